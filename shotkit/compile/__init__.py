@@ -1,0 +1,5 @@
+"""ShotSpec + SceneSpec -> Plan."""
+
+from shotkit.compile.plan import FeatureTask, Plan, StopSettings
+
+__all__ = ["FeatureTask", "Plan", "StopSettings"]

@@ -1,0 +1,125 @@
+"""The compiled shot: everything the simulation needs, nothing it must look up.
+
+A Plan is pure data (numpy arrays, frozen dataclasses); it can be built by hand in
+tests, by ``compile_shot`` from a validated shot file, or by the benchmarks.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shotkit.features.base import Feature
+from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.types import Array, FeatureVec, Pose
+from shotkit.scene.world import Source, World
+from shotkit.tasks.control import ControlSettings
+from shotkit.tasks.secondary import WeightedCost
+
+
+@dataclass(frozen=True)
+class FeatureTask:
+    """One block of rows of the primary task.
+
+    Attributes
+    ----------
+    name : str
+        Label of the block (``target``, ``tower.line``...), used in trajectory columns.
+    feature : Feature
+        The visual feature (measure / interaction / error).
+    source : Source
+        Where its primitive is in the scene.
+    s_star : (k,)
+        Desired feature values.
+    depth_star : array or None
+        3-D information at the desired features, for the ``desired``/``mean``
+        interaction modes (None when only ``current`` is possible).
+    rows : tuple[int, ...] or None
+        Row selection within the feature (None: all rows).
+    """
+
+    name: str
+    feature: Feature
+    source: Source
+    s_star: FeatureVec
+    depth_star: Array | None = None
+    rows: tuple[int, ...] | None = None
+
+    @property
+    def dim(self) -> int:
+        return self.feature.dim if self.rows is None else len(self.rows)
+
+
+@dataclass(frozen=True)
+class StopSettings:
+    """When the simulation ends.
+
+    Attributes
+    ----------
+    duration : float
+        Longest simulated time (s).
+    error_below : float or None
+        Stop early once ``||e|| < error_below`` (None: always run the whole duration).
+    converged_below : float
+        ``||e||`` under which the shot counts as converged in the summary.
+    """
+
+    duration: float
+    error_below: float | None = None
+    converged_below: float = 1e-3
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A compiled shot.
+
+    Attributes
+    ----------
+    name : str
+    camera : PinholeCamera
+    T_wc0 : Pose (4, 4)
+        Initial camera pose in the world.
+    dt : float
+        Control step (s).
+    fps : float
+        Output frame rate (frames per second).
+    world : World
+    tasks : tuple[FeatureTask, ...]
+        The primary task, stacked in this order.
+    control : ControlSettings
+    secondary : tuple[WeightedCost, ...]
+    stop : StopSettings
+    metadata : dict
+        Free-form facts carried to the summary (source file, scene file...).
+    """
+
+    name: str
+    camera: PinholeCamera
+    T_wc0: Pose
+    dt: float
+    world: World
+    tasks: tuple[FeatureTask, ...]
+    control: ControlSettings
+    stop: StopSettings
+    fps: float = 25.0
+    secondary: tuple[WeightedCost, ...] = ()
+    metadata: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def dim(self) -> int:
+        return sum(t.dim for t in self.tasks)
+
+    @property
+    def n_steps(self) -> int:
+        """Number of control steps to cover the duration."""
+        return int(np.ceil(self.stop.duration / self.dt - 1e-9))
+
+    def labels(self) -> list[str]:
+        """One label per primary-task row: ``<task>.<row>``."""
+        out: list[str] = []
+        for task in self.tasks:
+            names = task.feature.labels
+            rows = range(len(names)) if task.rows is None else task.rows
+            out.extend(f"{task.name}.{names[r]}" for r in rows)
+        return out

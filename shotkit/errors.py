@@ -1,0 +1,60 @@
+"""One error hierarchy; each class carries the CLI exit code it maps to.
+
+Exit codes
+----------
+0  success
+1  internal error (a bug: please report it)
+2  bad input (shot or scene file, command-line option)
+3  the shot cannot be solved (task singular from the start, camera diverged, ...)
+4  rendering is not available or failed (no OpenGL context could be made)
+130 interrupted by the user
+"""
+
+from __future__ import annotations
+
+
+class ShotkitError(Exception):
+    """Base of every error shotkit reports to a user (never with a traceback)."""
+
+    exit_code: int = 1
+
+    def lines(self) -> list[str]:
+        """The message as one or more one-line reports."""
+        return [str(self)]
+
+
+class SpecError(ShotkitError):
+    """Bad input: one or more located problems in a shot or scene file.
+
+    Parameters
+    ----------
+    problems
+        One-line messages, each ``file:line:col: field.path: message``.
+    """
+
+    exit_code = 2
+
+    def __init__(self, problems: list[str] | str) -> None:
+        self.problems = [problems] if isinstance(problems, str) else list(problems)
+        super().__init__("\n".join(self.problems))
+
+    def lines(self) -> list[str]:
+        return list(self.problems)
+
+
+class UsageError(ShotkitError):
+    """Bad command-line usage (an option value that makes no sense)."""
+
+    exit_code = 2
+
+
+class SolveError(ShotkitError):
+    """The shot is well formed but cannot be solved (singular task, divergence)."""
+
+    exit_code = 3
+
+
+class RenderError(ShotkitError):
+    """No OpenGL context could be created, or rendering failed."""
+
+    exit_code = 4

@@ -1,0 +1,102 @@
+"""The visual-feature protocol and the registry keyed by ``kind``.
+
+A feature turns a primitive seen by the camera into a vector ``s`` (k,) of image
+measurements in normalized coordinates, and gives the interaction matrix ``L`` (k, 6)
+with ``ds/dt = L @ v`` for a camera twist ``v`` expressed in the camera frame
+(x right, y down, z forward; the scene is static).
+
+Measuring and building ``L`` are split in two so that ``L`` can be evaluated at the
+desired features too: ``depth(T_cw, prim)`` returns whatever 3-D information the
+interaction matrix needs beyond ``s`` (point depths, a plane, a radius), and
+``interaction(s, depth)`` uses only that.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar, Protocol, runtime_checkable
+
+import numpy as np
+
+from shotkit.geometry.primitives import Primitive
+from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
+
+
+def wrap_angle(a: Array | float) -> Array:
+    """Wrap angles (radians) to (-pi, pi]."""
+    out = np.pi - np.mod(np.pi - np.asarray(a, dtype=np.float64), 2.0 * np.pi)
+    return out
+
+
+@runtime_checkable
+class Feature(Protocol):
+    """What every visual feature provides.
+
+    Attributes
+    ----------
+    kind : str
+        Registry key, the ``kind`` of the feature in a shot file.
+    dim : int
+        Number of rows ``k`` of ``s`` and ``L``.
+    labels : tuple[str, ...]
+        One short name per row (``x0``, ``y0``, ``rho``, ...), used in trajectory columns.
+    """
+
+    kind: ClassVar[str]
+
+    @property
+    def dim(self) -> int: ...
+
+    @property
+    def labels(self) -> tuple[str, ...]: ...
+
+    def measure(self, T_cw: Pose, prim: Primitive) -> FeatureVec:
+        """Features ``s`` (k,) of primitive ``prim`` (world frame) seen from ``T_cw``."""
+        ...
+
+    def depth(self, T_cw: Pose, prim: Primitive) -> Array:
+        """The 3-D information ``interaction`` needs (depths, plane, radius...)."""
+        ...
+
+    def interaction(self, s: FeatureVec, depth: Array) -> Interaction:
+        """Interaction matrix ``L`` (k, 6) at features ``s``."""
+        ...
+
+    def error(self, s: FeatureVec, s_star: FeatureVec) -> FeatureVec:
+        """Task error ``e`` (k,) = ``s - s_star``, angles wrapped to (-pi, pi]."""
+        ...
+
+    def in_front(self, T_cw: Pose, prim: Primitive) -> bool:
+        """True when the primitive is measurable (in front of the camera)."""
+        ...
+
+    def image_points(self, s: FeatureVec) -> Array:
+        """Representative image points (m, 2), normalized coords, for plots (may be m=0)."""
+        ...
+
+
+_REGISTRY: dict[str, type] = {}
+
+
+def register(cls: type) -> type:
+    """Class decorator: add a feature class to the registry under its ``kind``."""
+    kind = cls.kind  # type: ignore[attr-defined]
+    if kind in _REGISTRY:
+        raise ValueError(f"feature kind {kind!r} registered twice")
+    _REGISTRY[kind] = cls
+    return cls
+
+
+def feature_class(kind: str) -> type:
+    """The feature class registered as ``kind``; KeyError names the known kinds."""
+    import shotkit.features  # noqa: F401  (importing the package registers every feature)
+
+    try:
+        return _REGISTRY[kind]
+    except KeyError:
+        raise KeyError(f"unknown feature kind {kind!r}; known: {', '.join(sorted(_REGISTRY))}") from None
+
+
+def known_kinds() -> list[str]:
+    import shotkit.features  # noqa: F401
+
+    return sorted(_REGISTRY)

@@ -1,0 +1,1 @@
+"""Pure ndarray geometry: SE(3), rotations, the pinhole camera."""

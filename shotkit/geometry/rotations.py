@@ -1,0 +1,123 @@
+"""Rotation and pose builders: quaternion, theta-u, Euler angles, look-at.
+
+Quaternions are ordered (x, y, z, w), the order of ``trajectory.csv``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shotkit.geometry.se3 import so3_exp
+from shotkit.geometry.types import Array, Pose, Rotation, Vec3
+
+
+def quat_to_matrix(q: Array) -> Rotation:
+    """Rotation (3, 3) of quaternion ``q = (x, y, z, w)``; normalized first."""
+    q = np.asarray(q, dtype=np.float64)
+    n = float(np.sqrt(q @ q))
+    if n == 0.0:
+        raise ValueError("quaternion has zero norm")
+    x, y, z, w = q / n
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def quat_from_matrix(R: Rotation) -> Array:
+    """Unit quaternion (x, y, z, w) of rotation ``R``, with ``w >= 0`` (Shepperd's method)."""
+    m = np.asarray(R, dtype=np.float64)
+    tr = m[0, 0] + m[1, 1] + m[2, 2]
+    if tr > 0.0:
+        s = 2.0 * np.sqrt(tr + 1.0)
+        q = np.array(
+            [(m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s]
+        )
+    elif m[0, 0] > m[1, 1] and m[0, 0] > m[2, 2]:
+        s = 2.0 * np.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
+        q = np.array(
+            [0.25 * s, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s]
+        )
+    elif m[1, 1] > m[2, 2]:
+        s = 2.0 * np.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
+        q = np.array(
+            [(m[0, 1] + m[1, 0]) / s, 0.25 * s, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s]
+        )
+    else:
+        s = 2.0 * np.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
+        q = np.array(
+            [(m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s, (m[1, 0] - m[0, 1]) / s]
+        )
+    q = q / np.sqrt(q @ q)
+    if q[3] < 0.0:
+        q = -q
+    return q
+
+
+def thetau_to_matrix(tu: Vec3) -> Rotation:
+    """Rotation (3, 3) of the rotation vector theta * u (radians)."""
+    return so3_exp(np.asarray(tu, dtype=np.float64))
+
+
+def _axis_rotation(axis: str, angle: float) -> Rotation:
+    c, s = np.cos(angle), np.sin(angle)
+    if axis == "x":
+        return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+    if axis == "y":
+        return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def euler_to_matrix(angles: Array, seq: str = "xyz") -> Rotation:
+    """Rotation (3, 3) from three Euler angles (radians).
+
+    ``seq`` follows scipy's convention: lower case is extrinsic (rotations about the
+    fixed world axes, applied in order), upper case intrinsic (about the moving axes).
+    ``"xyz"`` is roll-pitch-yaw: ``R = Rz(a2) @ Ry(a1) @ Rx(a0)``.
+    """
+    if len(seq) != 3 or not (seq.islower() or seq.isupper()) or set(seq.lower()) - set("xyz"):
+        raise ValueError(f"bad Euler sequence {seq!r}: three of x, y, z, all lower or all upper")
+    a = np.asarray(angles, dtype=np.float64)
+    mats = [_axis_rotation(ax, float(ang)) for ax, ang in zip(seq.lower(), a, strict=True)]
+    if seq.islower():  # extrinsic: later rotations multiply on the left
+        return mats[2] @ mats[1] @ mats[0]
+    return mats[0] @ mats[1] @ mats[2]
+
+
+def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 0.0, 1.0)) -> Pose:  # type: ignore[assignment]
+    """Camera pose ``T_wc`` (4, 4) at ``eye`` looking at ``target``.
+
+    The camera frame is x right, y down, z forward (optical axis toward ``target``);
+    ``up`` (world) ends up pointing to the top of the image (along -y of the camera).
+
+    Raises
+    ------
+    ValueError
+        If ``eye == target`` or the viewing direction is parallel to ``up``.
+    """
+    eye = np.asarray(eye, dtype=np.float64)
+    z = np.asarray(target, dtype=np.float64) - eye
+    nz = float(np.linalg.norm(z))
+    if nz < 1e-12:
+        raise ValueError("look-at target coincides with the camera position")
+    z = z / nz
+    x = np.cross(z, np.asarray(up, dtype=np.float64))
+    nx = float(np.linalg.norm(x))
+    if nx < 1e-9:
+        raise ValueError("viewing direction is parallel to the up vector; give another 'up'")
+    x = x / nx
+    y = np.cross(z, x)
+    T = np.eye(4)
+    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = x, y, z, eye
+    return T
+
+
+def pose_from(R: Rotation, t: Vec3) -> Pose:
+    """Homogeneous pose (4, 4) from rotation ``R`` and translation ``t``."""
+    T = np.eye(4)
+    T[:3, :3] = R
+    T[:3, 3] = t
+    return T

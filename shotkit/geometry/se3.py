@@ -1,0 +1,128 @@
+"""SE(3) and SO(3) in closed form: hat, exponential, logarithm, adjoint, inverse.
+
+Twists are ordered (v, w): linear part first, as everywhere in shotkit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shotkit.geometry.types import Array, Pose, Rotation, Twist, Vec3
+
+_SMALL = 1e-8
+
+
+def skew(w: Vec3) -> Array:
+    """Skew-symmetric matrix ``[w]x`` (3, 3) with ``skew(w) @ u == cross(w, u)``."""
+    return np.array(
+        [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]], dtype=np.float64
+    )
+
+
+def hat(xi: Twist) -> Array:
+    """The (4, 4) matrix of twist ``xi = (v, w)`` in se(3)."""
+    out = np.zeros((4, 4))
+    out[:3, :3] = skew(xi[3:])
+    out[:3, 3] = xi[:3]
+    return out
+
+
+def so3_exp(w: Vec3) -> Rotation:
+    """Rotation (3, 3) of rotation vector ``w`` = theta * u (Rodrigues)."""
+    w = np.asarray(w, dtype=np.float64)
+    theta = float(np.sqrt(w @ w))
+    K = skew(w)
+    if theta < _SMALL:
+        return np.eye(3) + K + 0.5 * (K @ K)
+    return np.eye(3) + (np.sin(theta) / theta) * K + ((1.0 - np.cos(theta)) / theta**2) * (K @ K)
+
+
+def so3_log(R: Rotation) -> Vec3:
+    """Rotation vector theta * u (3,) of rotation ``R``, theta in [0, pi].
+
+    Goes through the unit quaternion, which stays accurate near theta = pi.
+    """
+    from shotkit.geometry.rotations import quat_from_matrix
+
+    q = quat_from_matrix(R)  # (x, y, z, w), w >= 0
+    vec = q[:3]
+    n = float(np.sqrt(vec @ vec))
+    if n < _SMALL:
+        return 2.0 * vec / max(q[3], _SMALL)  # first order near identity
+    theta = 2.0 * np.arctan2(n, q[3])
+    return theta * vec / n
+
+
+def _v_matrix(w: Vec3) -> Array:
+    """Left Jacobian V(w) of SO(3): translation part of exp is ``V(w) @ v``."""
+    theta = float(np.sqrt(w @ w))
+    K = skew(w)
+    if theta < 1e-5:
+        return np.eye(3) + 0.5 * K + (K @ K) / 6.0
+    return (
+        np.eye(3)
+        + ((1.0 - np.cos(theta)) / theta**2) * K
+        + ((theta - np.sin(theta)) / theta**3) * (K @ K)
+    )
+
+
+def exp(xi: Twist) -> Pose:
+    """Exact exponential ``expm(hat(xi))`` (4, 4) of twist ``xi = (v, w)``."""
+    xi = np.asarray(xi, dtype=np.float64)
+    T = np.eye(4)
+    w = xi[3:]
+    T[:3, :3] = so3_exp(w)
+    T[:3, 3] = _v_matrix(w) @ xi[:3]
+    return T
+
+
+def log(T: Pose) -> Twist:
+    """Twist (6,) whose exponential is ``T``; rotation angle in [0, pi]."""
+    w = so3_log(T[:3, :3])
+    theta = float(np.sqrt(w @ w))
+    K = skew(w)
+    if theta < 1e-5:
+        Vinv = np.eye(3) - 0.5 * K + (K @ K) / 12.0
+    else:
+        half = 0.5 * theta
+        coef = (1.0 - half * np.cos(half) / np.sin(half)) / theta**2
+        Vinv = np.eye(3) - 0.5 * K + coef * (K @ K)
+    return np.concatenate([Vinv @ T[:3, 3], w])
+
+
+def inv(T: Pose) -> Pose:
+    """Inverse of a rigid transform, using ``R.T`` (no general matrix inverse)."""
+    out = np.eye(4)
+    R = T[:3, :3]
+    out[:3, :3] = R.T
+    out[:3, 3] = -R.T @ T[:3, 3]
+    return out
+
+
+def adjoint(T: Pose) -> Array:
+    """Adjoint (6, 6) of ``T_ab``: maps a twist in frame b to the same motion in frame a.
+
+    For ``(v, w)`` ordering: ``Ad = [[R, [t]x R], [0, R]]``.
+    """
+    R = T[:3, :3]
+    A = np.zeros((6, 6))
+    A[:3, :3] = R
+    A[3:, 3:] = R
+    A[:3, 3:] = skew(T[:3, 3]) @ R
+    return A
+
+
+def transform_points(T: Pose, P: Array) -> Array:
+    """Apply ``T`` to points ``P`` (n, 3) or (3,); returns the same shape."""
+    P = np.asarray(P, dtype=np.float64)
+    return P @ T[:3, :3].T + T[:3, 3]
+
+
+def transform_vectors(T: Pose, D: Array) -> Array:
+    """Rotate direction vectors ``D`` (n, 3) or (3,) by ``T`` (no translation)."""
+    return np.asarray(D, dtype=np.float64) @ T[:3, :3].T
+
+
+def interpolate(T0: Pose, T1: Pose, u: float) -> Pose:
+    """Geodesic interpolation ``T0 @ exp(u * log(inv(T0) @ T1))``, u in [0, 1]."""
+    return T0 @ exp(u * log(inv(T0) @ T1))

@@ -1,0 +1,134 @@
+"""Object motions over time: the object's position ``p(t)`` and velocity ``dp/dt``.
+
+Motions translate an object (its orientation stays the one of its pose); the object's
+spatial twist in the world is therefore ``(dp/dt, 0)``. Before the first time and after
+the last one an object rests where the motion puts it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal, Protocol
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from shotkit.geometry.types import Array, Vec3
+
+
+class Motion(Protocol):
+    """A translation over time, world frame, metres and seconds."""
+
+    def position(self, t: float) -> Vec3: ...
+
+    def velocity(self, t: float) -> Vec3: ...
+
+
+@dataclass(frozen=True)
+class Waypoints:
+    """Timed waypoints ``times`` (m,) strictly increasing, ``positions`` (m, 3).
+
+    ``interp="linear"`` moves at constant speed between waypoints; ``"smooth"`` follows a
+    natural cubic spline through them (continuous velocity and acceleration).
+    """
+
+    times: Array
+    positions: Array
+    interp: Literal["linear", "smooth"] = "linear"
+    _spline: CubicSpline | None = field(default=None, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        times = np.asarray(self.times, dtype=np.float64)
+        pos = np.asarray(self.positions, dtype=np.float64)
+        if times.ndim != 1 or pos.shape != (times.size, 3) or times.size < 2:
+            raise ValueError("waypoints need at least two times and as many 3-D positions")
+        if np.any(np.diff(times) <= 0.0):
+            raise ValueError("waypoint times must be strictly increasing")
+        object.__setattr__(self, "times", times)
+        object.__setattr__(self, "positions", pos)
+        if self.interp == "smooth":
+            object.__setattr__(self, "_spline", CubicSpline(times, pos, bc_type="natural"))
+
+    def position(self, t: float) -> Vec3:
+        tc = min(max(t, self.times[0]), self.times[-1])
+        if self._spline is not None:
+            return np.asarray(self._spline(tc), dtype=np.float64)
+        i = int(np.searchsorted(self.times, tc, side="right")) - 1
+        i = min(max(i, 0), self.times.size - 2)
+        u = (tc - self.times[i]) / (self.times[i + 1] - self.times[i])
+        return (1.0 - u) * self.positions[i] + u * self.positions[i + 1]
+
+    def velocity(self, t: float) -> Vec3:
+        if t < self.times[0] or t > self.times[-1]:
+            return np.zeros(3)
+        if self._spline is not None:
+            return np.asarray(self._spline(t, 1), dtype=np.float64)
+        i = int(np.searchsorted(self.times, t, side="right")) - 1
+        i = min(max(i, 0), self.times.size - 2)
+        return (self.positions[i + 1] - self.positions[i]) / (self.times[i + 1] - self.times[i])
+
+
+@dataclass(frozen=True)
+class LinePath:
+    """Straight line from ``start`` along unit ``direction`` at ``speed`` m/s.
+
+    Moves from ``t_start`` for ``duration`` seconds (None: for ever).
+    """
+
+    start: Array
+    direction: Array
+    speed: float
+    t_start: float = 0.0
+    duration: float | None = None
+
+    def __post_init__(self) -> None:
+        d = np.asarray(self.direction, dtype=np.float64)
+        n = float(np.linalg.norm(d))
+        if n < 1e-12:
+            raise ValueError("line path direction has zero length")
+        object.__setattr__(self, "direction", d / n)
+        object.__setattr__(self, "start", np.asarray(self.start, dtype=np.float64))
+
+    def _elapsed(self, t: float) -> float:
+        tau = max(t - self.t_start, 0.0)
+        return tau if self.duration is None else min(tau, self.duration)
+
+    def position(self, t: float) -> Vec3:
+        return self.start + self.speed * self._elapsed(t) * self.direction
+
+    def velocity(self, t: float) -> Vec3:
+        moving = t >= self.t_start and (self.duration is None or t <= self.t_start + self.duration)
+        return self.speed * self.direction if moving else np.zeros(3)
+
+
+@dataclass(frozen=True)
+class CirclePath:
+    """Horizontal circle (world z up) of ``centre`` and ``radius`` at ``speed`` m/s.
+
+    Starts at angle ``phase`` (radians from +x), counter-clockwise seen from above
+    unless ``clockwise``.
+    """
+
+    centre: Array
+    radius: float
+    speed: float
+    phase: float = 0.0
+    clockwise: bool = False
+    t_start: float = 0.0
+
+    def _angle(self, t: float) -> float:
+        sign = -1.0 if self.clockwise else 1.0
+        return self.phase + sign * self.speed / self.radius * max(t - self.t_start, 0.0)
+
+    def position(self, t: float) -> Vec3:
+        a = self._angle(t)
+        c = np.asarray(self.centre, dtype=np.float64)
+        return c + self.radius * np.array([math.cos(a), math.sin(a), 0.0])
+
+    def velocity(self, t: float) -> Vec3:
+        if t < self.t_start:
+            return np.zeros(3)
+        a = self._angle(t)
+        sign = -1.0 if self.clockwise else 1.0
+        return sign * self.speed * np.array([-math.sin(a), math.cos(a), 0.0])

@@ -1,0 +1,166 @@
+"""The scene as the simulation sees it: objects with shapes, poses, motions, anchors.
+
+Shapes are described in their object's frame, centred on its origin (a cylinder's axis
+and a plane's normal along the object's z). ``World`` answers "where is this object, or
+this anchor, at time t" and "how fast does it move" (its spatial twist in the world).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from shotkit.geometry.primitives import Primitive
+from shotkit.geometry.se3 import transform_points
+from shotkit.geometry.types import Array, Pose, Twist, Vec3
+from shotkit.scene.motion import Motion
+
+
+@dataclass(frozen=True)
+class BoxShape:
+    """Box of full side lengths ``extents`` (3,)."""
+
+    extents: Array
+
+
+@dataclass(frozen=True)
+class SphereShape:
+    radius: float
+
+
+@dataclass(frozen=True)
+class CylinderShape:
+    """Closed cylinder of ``radius`` and ``height``, axis along the object's z."""
+
+    radius: float
+    height: float
+
+
+@dataclass(frozen=True)
+class PlaneShape:
+    """Rectangle ``size`` (2,) in the object's xy plane, normal +z."""
+
+    size: Array
+
+
+@dataclass(frozen=True)
+class MeshShape:
+    """Triangle mesh loaded from ``path``: ``vertices`` (n, 3), ``faces`` (m, 3) int."""
+
+    path: str
+    vertices: Array
+    faces: Array
+
+
+Shape = BoxShape | SphereShape | CylinderShape | PlaneShape | MeshShape
+
+
+@dataclass(frozen=True)
+class Material:
+    """Base colour RGBA in [0, 1], metallic and roughness factors (glTF PBR)."""
+
+    color: tuple[float, float, float, float] = (0.8, 0.8, 0.8, 1.0)
+    metallic: float = 0.0
+    roughness: float = 0.6
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """A named object: shape, initial pose ``T_wo`` (4, 4), optional motion, anchors.
+
+    ``anchors`` maps a name to a point (3,) in the object's frame.
+    """
+
+    name: str
+    shape: Shape
+    T_wo: Pose
+    material: Material = field(default_factory=Material)
+    motion: Motion | None = None
+    anchors: dict[str, Array] = field(default_factory=dict)
+    visible: bool = True
+
+    def pose(self, t: float) -> Pose:
+        """``T_wo(t)``: the motion replaces the position, the orientation stays."""
+        if self.motion is None:
+            return self.T_wo
+        T = self.T_wo.copy()
+        T[:3, 3] = self.motion.position(t)
+        return T
+
+    def twist(self, t: float) -> Twist:
+        """Spatial twist (6,) of the object in the world: ``(dp/dt, 0)``."""
+        if self.motion is None:
+            return np.zeros(6)
+        return np.concatenate([self.motion.velocity(t), np.zeros(3)])
+
+
+@dataclass(frozen=True)
+class Light:
+    """A light: ``kind`` in {point, directional, spot}; pose ``T_wl`` (4, 4).
+
+    Directional and spot lights shine along the light frame's -z (OpenGL lights).
+    Intensity in candela (point, spot) or lux (directional), as pyrender.
+    """
+
+    kind: str
+    T_wl: Pose
+    color: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    intensity: float = 1.0
+    inner_cone: float = 0.0
+    outer_cone: float = np.pi / 4.0
+
+    @property
+    def position(self) -> Vec3:
+        return self.T_wl[:3, 3]
+
+
+@dataclass(frozen=True)
+class World:
+    """Objects by name, lights and ambient light."""
+
+    objects: dict[str, SceneObject]
+    lights: tuple[Light, ...] = ()
+    ambient: tuple[float, float, float] = (0.1, 0.1, 0.1)
+
+    def obj(self, name: str) -> SceneObject:
+        return self.objects[name]
+
+    def pose(self, name: str, t: float) -> Pose:
+        return self.objects[name].pose(t)
+
+    def twist(self, name: str, t: float) -> Twist:
+        return self.objects[name].twist(t)
+
+    def anchor(self, name: str, anchor: str, t: float) -> Vec3:
+        """World position (3,) of ``anchor`` of object ``name`` at time ``t``."""
+        return transform_points(self.pose(name, t), self.objects[name].anchors[anchor])
+
+    def is_moving(self, name: str) -> bool:
+        return self.objects[name].motion is not None
+
+
+@dataclass(frozen=True)
+class Source:
+    """Where a feature's primitive comes from.
+
+    ``parts`` is one ``(object, primitive_in_object_frame)`` pair for a primitive on a
+    single object; a point set may gather points of several objects, one pair per point
+    (each a PointSet of one point).
+    """
+
+    parts: tuple[tuple[str, Primitive], ...]
+
+    @property
+    def objects(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(o for o, _ in self.parts))
+
+    def at(self, world: World, t: float) -> Primitive:
+        """The primitive in the world frame at time ``t``."""
+        from shotkit.geometry.primitives import PointSet
+
+        if len(self.parts) == 1:
+            name, prim = self.parts[0]
+            return prim.transformed(world.pose(name, t))
+        pts = [prim.transformed(world.pose(name, t)).P for name, prim in self.parts]  # type: ignore[union-attr]
+        return PointSet(np.vstack(pts))

@@ -1,0 +1,229 @@
+"""simulate(plan) -> Trajectory: the closed loop, step by step, deterministic.
+
+Each step: place the scene at ``t``, measure every feature from the current camera
+pose, stack ``s``, ``e`` and ``L`` (current / desired / mean), evaluate the secondary
+costs, add the moving-target feed-forward, apply the control law and integrate with the
+exact SE(3) exponential ``T_wc <- T_wc @ exp(v dt)``. No I/O, no randomness; the plan
+is never modified.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from shotkit.compile.plan import FeatureTask, Plan
+from shotkit.errors import SolveError
+from shotkit.geometry import se3
+from shotkit.geometry.types import Array, Pose
+from shotkit.scene.footprint import footprint
+from shotkit.sim.trajectory import ObjectTrack, Trajectory
+from shotkit.tasks.control import control_law
+from shotkit.tasks.secondary import StepContext
+
+ProgressFn = Callable[[int, int], None]
+_FD_TIME = 1e-4  # s, central difference in time for multi-object feed-forward
+
+
+def _task_rows(task: FeatureTask, a: Array) -> Array:
+    return a if task.rows is None else a[list(task.rows)]
+
+
+def _target_motion(plan: Plan, task: FeatureTask, T_cw: Pose, t: float, L_cur: Array) -> Array | None:
+    """Image motion ``(ds/dt)_target`` (rows of the task) caused by the objects' motion.
+
+    A primitive on one rigid object moving with spatial twist ``xi_w`` is seen as if the
+    camera moved with ``-Ad(T_cw) xi_w``: exactly ``L @ (-Ad(T_cw) xi_w)``. A point set
+    spread over several moving objects uses a central difference in time instead.
+    """
+    objs = task.source.objects
+    if not any(plan.world.is_moving(o) for o in objs):
+        return None
+    if len(objs) == 1:
+        xi = plan.world.twist(objs[0], t)
+        return L_cur @ (-(se3.adjoint(T_cw) @ xi))
+    f = task.feature
+    sp = f.measure(T_cw, task.source.at(plan.world, t + _FD_TIME))
+    sm = f.measure(T_cw, task.source.at(plan.world, t - _FD_TIME))
+    return _task_rows(task, f.error(sp, sm) / (2.0 * _FD_TIME))
+
+
+def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None) -> Trajectory:
+    """Run the closed loop of ``plan``.
+
+    Parameters
+    ----------
+    plan : Plan
+    sensor : object, optional
+        Image sensor injected into the step context, for image-in-the-loop costs.
+    progress : callable(done, total), optional
+        Called every few steps (for a progress bar).
+
+    Returns
+    -------
+    Trajectory
+
+    Raises
+    ------
+    SolveError
+        A feature left the front of the camera, or the control produced NaN.
+    """
+    world, ctrl = plan.world, plan.control
+    n_max = plan.n_steps + 1
+    k = plan.dim
+    names = [wc.cost.name for wc in plan.secondary]
+
+    t_arr = np.empty(n_max)
+    T_arr = np.empty((n_max, 4, 4))
+    s_arr = np.empty((n_max, k))
+    ss_arr = np.empty((n_max, k))
+    e_arr = np.empty((n_max, k))
+    v_arr = np.empty((n_max, 6))
+    lam_arr = np.empty(n_max)
+    rank_arr = np.empty(n_max, dtype=np.int64)
+    cond_arr = np.empty(n_max)
+    cost_arr = {n: np.empty(n_max) for n in names}
+    metrics: dict[str, Array] = {}
+    img_rows: list[Array] = []
+    img_star: list[Array] = []
+
+    T_wc = np.array(plan.T_wc0, dtype=np.float64, copy=True)
+    e1_initial: Array | None = None
+    moving = any(world.is_moving(o) for task in plan.tasks for o in task.source.objects)
+    use_ff = moving and ctrl.feedforward != 0.0
+    mode = ctrl.interaction
+    n_done = 0
+    report_every = max(1, n_max // 100)
+
+    for i in range(n_max):
+        t = i * plan.dt
+        T_cw = se3.inv(T_wc)
+        s_parts, ss_parts, e_parts, L_parts, ff_parts = [], [], [], [], []
+        pts, pts_star = [], []
+        for task in plan.tasks:
+            f = task.feature
+            prim = task.source.at(world, t)
+            if not f.in_front(T_cw, prim):
+                raise SolveError(
+                    f"{plan.name}: at t={t:.3f}s the feature '{task.name}' is behind the camera;"
+                    " the task cannot be solved from here (try a smaller gain or another start)"
+                )
+            s = f.measure(T_cw, prim)
+            L_cur = f.interaction(s, f.depth(T_cw, prim))
+            if mode == "current":
+                L = L_cur
+            else:
+                if task.depth_star is None:
+                    raise SolveError(f"{plan.name}: feature '{task.name}' has no desired depth")
+                L_star = f.interaction(task.s_star, task.depth_star)
+                L = L_star if mode == "desired" else 0.5 * (L_cur + L_star)
+            e = f.error(s, task.s_star)
+            pts.append(f.image_points(s))
+            pts_star.append(f.image_points(task.s_star))
+            if task.rows is not None:
+                rows = list(task.rows)
+                s, e, L, L_cur = s[rows], e[rows], L[rows], L_cur[rows]
+                ss = task.s_star[rows]
+            else:
+                ss = task.s_star
+            s_parts.append(s)
+            ss_parts.append(ss)
+            e_parts.append(e)
+            L_parts.append(L)
+            if use_ff:
+                ff = _target_motion(plan, task, T_cw, t, L_cur)
+                ff_parts.append(np.zeros(task.dim) if ff is None else ff)
+
+        if len(plan.tasks) == 1:
+            s_all, ss_all, e_all, L_all = s_parts[0], ss_parts[0], e_parts[0], L_parts[0]
+        else:
+            s_all = np.concatenate(s_parts)
+            ss_all = np.concatenate(ss_parts)
+            e_all = np.concatenate(e_parts)
+            L_all = np.vstack(L_parts)
+        ds_target = np.concatenate(ff_parts) if use_ff else None
+
+        grad = None
+        if plan.secondary:
+            ctx = StepContext(t, T_wc, world, plan.camera, sensor)
+            grad = np.zeros(6)
+            for wc in plan.secondary:
+                ev = wc.cost.evaluate(ctx)
+                cost_arr[wc.cost.name][i] = ev.value
+                grad += wc.weight * ev.gradient
+                extra = getattr(ev, "metrics", None)
+                if extra:
+                    for key, val in extra.items():
+                        metrics.setdefault(key, np.full(n_max, np.nan))[i] = val
+
+        out = control_law(L_all, e_all, ctrl, t, e1_initial, grad, ds_target)
+        if e1_initial is None:
+            e1_initial = out.e1
+        v = out.v
+        if not np.all(np.isfinite(v)):
+            raise SolveError(f"{plan.name}: the control law gave a non-finite twist at t={t:.3f}s")
+
+        t_arr[i] = t
+        T_arr[i] = T_wc
+        s_arr[i] = s_all
+        ss_arr[i] = ss_all
+        e_arr[i] = e_all
+        v_arr[i] = v
+        lam_arr[i] = out.lam
+        rank_arr[i] = out.rank
+        cond_arr[i] = out.cond
+        img_rows.append(np.vstack(pts) if pts else np.zeros((0, 2)))
+        img_star.append(np.vstack(pts_star) if pts_star else np.zeros((0, 2)))
+        n_done = i + 1
+        if progress is not None and (i % report_every == 0 or i == n_max - 1):
+            progress(n_done, n_max)
+
+        err = math.sqrt(float(e_all @ e_all))
+        if plan.stop.error_below is not None and err < plan.stop.error_below:
+            break
+        if i + 1 < n_max:
+            T_wc = T_wc @ se3.exp(v * plan.dt)
+
+    n = n_done
+    t_out = t_arr[:n].copy()
+    final_err = math.sqrt(float(e_arr[n - 1] @ e_arr[n - 1]))
+    objects = {
+        name: ObjectTrack(
+            footprint(obj.shape, obj.pose(0.0)),
+            np.array([obj.pose(float(tt))[:3, 3] for tt in t_out]) if obj.motion else obj.T_wo[:3, 3][None].copy(),
+            obj.motion is not None,
+            obj.material.color,
+        )
+        for name, obj in world.objects.items()
+    }
+    image_labels: list[str] = []
+    for task in plan.tasks:
+        m = task.feature.image_points(task.s_star).shape[0]
+        image_labels.extend([task.name] if m == 1 else [f"{task.name}[{j}]" for j in range(m)])
+    cam = plan.camera
+    return Trajectory(
+        name=plan.name,
+        dt=plan.dt,
+        t=t_out,
+        T_wc=T_arr[:n].copy(),
+        s=s_arr[:n].copy(),
+        s_star=ss_arr[:n].copy(),
+        e=e_arr[:n].copy(),
+        v=v_arr[:n].copy(),
+        lam=lam_arr[:n].copy(),
+        rank=rank_arr[:n].copy(),
+        cond=cond_arr[:n].copy(),
+        labels=tuple(plan.labels()),
+        costs={k2: a[:n].copy() for k2, a in cost_arr.items()},
+        metrics={k2: a[:n].copy() for k2, a in metrics.items()},
+        image_points=np.array(img_rows[:n]),
+        image_points_star=np.array(img_star[:n]),
+        image_labels=tuple(image_labels),
+        intrinsics=np.array([cam.fx, cam.fy, cam.cx, cam.cy, cam.width, cam.height], dtype=np.float64),
+        objects=objects,
+        lights=np.array([lt.position for lt in world.lights]).reshape(-1, 3),
+        converged=bool(final_err < plan.stop.converged_below),
+    )

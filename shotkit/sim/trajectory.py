@@ -1,0 +1,170 @@
+"""The Trajectory: per-step arrays of a simulated shot, and its save/load.
+
+Rows are control steps: row i is the state at ``t[i]`` and the twist ``v[i]`` applied
+from ``t[i]`` to ``t[i+1]`` (for the last row, the twist the law asks for there).
+Plotting and reporting read only a Trajectory.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import zipfile
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+import numpy as np
+
+from shotkit.geometry.types import Array
+
+_FORMAT = "shotkit-trajectory/1"
+_ZIP_DATE = (2000, 1, 1, 0, 0, 0)
+
+
+@dataclass(frozen=True)
+class ObjectTrack:
+    """An object seen from above: its footprint at t = 0 (m, 2) and its path (N, 3)."""
+
+    footprint: Array
+    path: Array
+    moving: bool
+    color: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A simulated shot.
+
+    Attributes
+    ----------
+    name : str
+    dt : float
+        Control step (s).
+    t : (N,)
+        Times (s).
+    T_wc : (N, 4, 4)
+        Camera poses in the world.
+    s, s_star, e : (N, k)
+        Features, desired features, errors of the primary task.
+    v : (N, 6)
+        Camera twists (camera frame): vx vy vz (m/s) wx wy wz (rad/s).
+    lam, cond : (N,)
+        Gain used and condition number of L at each step.
+    rank : (N,) int
+        Rank of L (free axes only).
+    labels : tuple[str, ...]
+        One name per primary-task row.
+    costs : dict[str, (N,)]
+        Value of each secondary cost per step.
+    metrics : dict[str, (N,)]
+        Further per-step measurements (clearance, distance to a curve...).
+    image_points, image_points_star : (N, m, 2)
+        Representative image points of the features and of their desired values,
+        normalized coordinates.
+    image_labels : tuple[str, ...]
+        One name per image point.
+    intrinsics : (6,)
+        fx, fy, cx, cy, width, height of the camera.
+    objects : dict[str, ObjectTrack]
+    lights : (n, 3)
+        Light positions (world), for plots.
+    converged : bool
+        ``||e||`` under the shot's convergence threshold at the last step.
+    """
+
+    name: str
+    dt: float
+    t: Array
+    T_wc: Array
+    s: Array
+    s_star: Array
+    e: Array
+    v: Array
+    lam: Array
+    rank: Array
+    cond: Array
+    labels: tuple[str, ...]
+    costs: dict[str, Array]
+    metrics: dict[str, Array]
+    image_points: Array
+    image_points_star: Array
+    image_labels: tuple[str, ...]
+    intrinsics: Array
+    objects: dict[str, ObjectTrack] = field(default_factory=dict)
+    lights: Array = field(default_factory=lambda: np.zeros((0, 3)))
+    converged: bool = False
+
+    @property
+    def n(self) -> int:
+        return int(self.t.shape[0])
+
+    @property
+    def error_norm(self) -> Array:
+        """``||e||`` per step (N,)."""
+        return np.sqrt(np.einsum("ij,ij->i", self.e, self.e))
+
+    @property
+    def positions(self) -> Array:
+        """Camera centres in the world (N, 3)."""
+        return self.T_wc[:, :3, 3]
+
+    # ------------------------------------------------------------------ save / load
+    def save(self, path: str | Path) -> None:
+        """Write to a ``.npz``-style zip; the same trajectory gives the same bytes."""
+        arrays: dict[str, Array] = {}
+        meta: dict[str, object] = {"format": _FORMAT}
+        for f in fields(self):
+            val = getattr(self, f.name)
+            if isinstance(val, np.ndarray):
+                arrays[f.name] = val
+            elif f.name in ("costs", "metrics"):
+                meta[f.name] = sorted(val)
+                for k, a in val.items():
+                    arrays[f"{f.name}/{k}"] = a
+            elif f.name == "objects":
+                meta["objects"] = {k: {"moving": o.moving, "color": list(o.color)} for k, o in val.items()}
+                for k, o in val.items():
+                    arrays[f"objects/{k}/footprint"] = o.footprint
+                    arrays[f"objects/{k}/path"] = o.path
+            else:
+                meta[f.name] = list(val) if isinstance(val, tuple) else val
+        with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+            info = zipfile.ZipInfo("meta.json", date_time=_ZIP_DATE)
+            zf.writestr(info, json.dumps(meta, sort_keys=True, indent=1))
+            for key in sorted(arrays):
+                buf = io.BytesIO()
+                np.lib.format.write_array(buf, np.ascontiguousarray(arrays[key]), allow_pickle=False)
+                zf.writestr(zipfile.ZipInfo(key + ".npy", date_time=_ZIP_DATE), buf.getvalue())
+
+    @classmethod
+    def load(cls, path: str | Path) -> Trajectory:
+        """Read a trajectory written by ``save``."""
+        with zipfile.ZipFile(path) as zf:
+            meta = json.loads(zf.read("meta.json"))
+            if meta.get("format") != _FORMAT:
+                raise ValueError(f"{path}: not a shotkit trajectory")
+            arrays = {
+                n[:-4]: np.lib.format.read_array(io.BytesIO(zf.read(n)), allow_pickle=False)
+                for n in zf.namelist()
+                if n.endswith(".npy")
+            }
+        kw: dict[str, object] = {}
+        for f in fields(cls):
+            if f.name in arrays:
+                kw[f.name] = arrays[f.name]
+            elif f.name in ("costs", "metrics"):
+                kw[f.name] = {k: arrays[f"{f.name}/{k}"] for k in meta[f.name]}
+            elif f.name == "objects":
+                kw[f.name] = {
+                    k: ObjectTrack(
+                        arrays[f"objects/{k}/footprint"],
+                        arrays[f"objects/{k}/path"],
+                        bool(o["moving"]),
+                        tuple(o["color"]),
+                    )
+                    for k, o in meta["objects"].items()
+                }
+            elif f.name in meta:
+                val = meta[f.name]
+                kw[f.name] = tuple(val) if isinstance(val, list) else val
+        return cls(**kw)  # type: ignore[arg-type]

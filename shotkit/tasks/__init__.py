@@ -1,0 +1,1 @@
+"""Task stack, control law, gains and secondary costs."""

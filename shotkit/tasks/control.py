@@ -1,0 +1,159 @@
+"""The control law of the paper (eq. 6-9) with the practical options of DESIGN.md sec. 3.
+
+    v = -lambda L^+ e1  (+ lambda e1(0) exp(-mu t))  - alpha L^+ (ds/dt)_target
+        - P sum_i w_i grad h_i,          P = I - L^+ L
+
+Locked axes are removed as columns of L before inversion: the free-axis subspace is
+where the pseudo-inverse, the projector and the secondary motion live; locked axes get
+exactly zero velocity. Velocity saturation scales the whole twist uniformly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal, NamedTuple
+
+import numpy as np
+
+from shotkit.geometry.types import Array, Interaction, Twist
+from shotkit.tasks.gain import ConstantGain, Gain
+from shotkit.tasks.linalg import DEFAULT_RTOL, pinv
+
+InteractionMode = Literal["current", "desired", "mean"]
+ALL_FREE: tuple[bool, ...] = (True,) * 6
+TRIPOD: tuple[bool, ...] = (False, False, False, True, True, True)
+
+
+@dataclass(frozen=True)
+class ControlSettings:
+    """Options of the control law.
+
+    Attributes
+    ----------
+    gain : Gain
+        lambda, constant or adaptive (1/s).
+    interaction : {"current", "desired", "mean"}
+        Which interaction matrix to invert: at the current features, the desired ones,
+        or their mean.
+    free_axes : tuple of 6 bool
+        Camera axes (vx, vy, vz, wx, wy, wz) that may move; False locks an axis.
+    max_linear, max_angular : float or None
+        Limits on ``||(vx, vy, vz)||`` (m/s) and ``||(wx, wy, wz)||`` (rad/s).
+    smooth_start : float or None
+        mu (1/s) of the smooth start ``+ lambda e1(0) exp(-mu t)``; None disables it.
+    feedforward : float
+        alpha in [0, 1], weight of the moving-target feed-forward term.
+    rtol : float
+        Relative singular-value threshold of the pseudo-inverse.
+    """
+
+    gain: Gain = field(default_factory=lambda: ConstantGain(1.0))
+    interaction: InteractionMode = "current"
+    free_axes: tuple[bool, ...] = ALL_FREE
+    max_linear: float | None = None
+    max_angular: float | None = None
+    smooth_start: float | None = None
+    feedforward: float = 0.0
+    rtol: float = DEFAULT_RTOL
+
+    @property
+    def free_index(self) -> Array:
+        return np.flatnonzero(np.asarray(self.free_axes, dtype=bool))
+
+
+class ControlOutput(NamedTuple):
+    """One evaluation of the control law.
+
+    Attributes
+    ----------
+    v : Twist (6,)
+        Camera twist (camera frame), after saturation.
+    e1 : (nfree,)
+        ``L^+ e``, the quantity the adaptive gain is evaluated on.
+    lam : float
+        Gain used.
+    rank : int
+        Rank of L restricted to the free axes.
+    cond : float
+        Condition number of that matrix.
+    P : (nfree, nfree)
+        Null-space projector of the primary task, in the free-axis subspace.
+    """
+
+    v: Twist
+    e1: Array
+    lam: float
+    rank: int
+    cond: float
+    P: Array
+
+
+def saturate(v: Twist, max_linear: float | None, max_angular: float | None) -> Twist:
+    """Scale ``v`` uniformly so its linear and angular norms respect the limits."""
+    scale = 1.0
+    if max_linear is not None:
+        n = math.sqrt(float(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))
+        if n > max_linear:
+            scale = min(scale, max_linear / n)
+    if max_angular is not None:
+        n = math.sqrt(float(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]))
+        if n > max_angular:
+            scale = min(scale, max_angular / n)
+    return v * scale if scale < 1.0 else v
+
+
+def null_space_projector(L: Interaction, rtol: float = DEFAULT_RTOL) -> Array:
+    """``P = I - L^+ L`` (n, n) for ``L`` (k, n)."""
+    Lp = pinv(L, rtol).pinv
+    return np.eye(L.shape[1]) - Lp @ L
+
+
+def control_law(
+    L: Interaction,
+    e: Array,
+    settings: ControlSettings,
+    t: float = 0.0,
+    e1_initial: Array | None = None,
+    secondary: Twist | None = None,
+    ds_target: Array | None = None,
+) -> ControlOutput:
+    """Evaluate the control law once.
+
+    Parameters
+    ----------
+    L : (k, 6)
+        Stacked interaction matrix of the primary task (already in the chosen mode).
+    e : (k,)
+        Primary task error ``s - s*``.
+    settings : ControlSettings
+    t : float
+        Time since the start of the shot (s), for the smooth start.
+    e1_initial : (nfree,) or None
+        ``L^+ e`` at t = 0, for the smooth start.
+    secondary : Twist (6,) or None
+        Weighted sum of secondary-cost gradients ``sum_i w_i dh_i/dr`` (camera frame).
+    ds_target : (k,) or None
+        Image motion caused by the targets' own motion, for the feed-forward term.
+
+    Returns
+    -------
+    ControlOutput
+    """
+    free = settings.free_index
+    Lf = L[:, free] if free.size < 6 else L
+    Lp, rank, cond = pinv(Lf, settings.rtol)
+    e1 = Lp @ e
+    lam = settings.gain(float(np.max(np.abs(e1))) if e1.size else 0.0)
+    vf = -lam * e1
+    if settings.smooth_start is not None and e1_initial is not None:
+        vf = vf + lam * e1_initial * math.exp(-settings.smooth_start * t)
+    if ds_target is not None and settings.feedforward != 0.0:
+        vf = vf - settings.feedforward * (Lp @ ds_target)
+    P = np.eye(free.size) - Lp @ Lf
+    if secondary is not None:
+        vf = vf - P @ secondary[free]
+    v = np.zeros(6)
+    v[free] = vf
+    v = saturate(v, settings.max_linear, settings.max_angular)
+    return ControlOutput(v, e1, lam, rank, cond, P)

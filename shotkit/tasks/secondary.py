@@ -1,0 +1,116 @@
+"""Secondary tasks: a cost ``h`` and its gradient ``dh/dr`` along camera motion.
+
+The gradient ``g`` (6,) is defined by ``dh/dt = g @ v`` for a camera twist ``v``
+expressed in the camera frame, i.e. ``g_i = d h(T_wc @ exp(eps * e_i)) / d eps`` at 0.
+The control law moves the camera by ``-P @ (w * g)``: down the cost, inside the null
+space of the primary task.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, NamedTuple, Protocol
+
+import numpy as np
+
+from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.types import Pose, Twist, Vec3
+from shotkit.scene.world import World
+
+
+@dataclass(frozen=True)
+class StepContext:
+    """What a secondary cost may look at during one control step.
+
+    Attributes
+    ----------
+    t : float
+        Time (s).
+    T_wc : Pose (4, 4)
+        Camera pose in the world.
+    world : World
+        The scene (query object poses at ``t``).
+    camera : PinholeCamera
+        Intrinsics of the output camera.
+    sensor : object or None
+        Injected image sensor for image-in-the-loop costs (None when not provided).
+    """
+
+    t: float
+    T_wc: Pose
+    world: World
+    camera: PinholeCamera
+    sensor: Any = None
+
+
+class CostEval(NamedTuple):
+    """Value ``h`` and gradient ``g`` (6,) of a secondary cost at one step."""
+
+    value: float
+    gradient: Twist
+
+
+class SecondaryCost(Protocol):
+    """A secondary task; ``name`` labels its column in the trajectory."""
+
+    name: str
+
+    def evaluate(self, ctx: StepContext) -> CostEval: ...
+
+
+def _translation_gradient(T_wc: Pose, dh_dc: Vec3) -> Twist:
+    """Gradient of a cost that depends only on the camera centre ``c`` (world).
+
+    The centre moves as ``dc/dt = R_wc @ v_lin``, so ``g = (R_wc^T dh/dc, 0, 0, 0)``.
+    """
+    g = np.zeros(6)
+    g[:3] = T_wc[:3, :3].T @ dh_dc
+    return g
+
+
+@dataclass(frozen=True)
+class MoveToward:
+    """``h = 1/2 ||c - goal||^2``: draw the camera centre toward a world position."""
+
+    goal: Vec3
+    name: str = "move_toward"
+
+    def evaluate(self, ctx: StepContext) -> CostEval:
+        d = ctx.T_wc[:3, 3] - self.goal
+        return CostEval(0.5 * float(d @ d), _translation_gradient(ctx.T_wc, d))
+
+
+@dataclass(frozen=True)
+class KeepDistance:
+    """``h = 1/2 (||c - o(t)|| - distance)^2``: hold the camera at a distance from a point.
+
+    ``target`` is an object name, ``anchor`` an optional anchor on it (default: the
+    object's origin).
+    """
+
+    target: str
+    distance: float
+    anchor: str | None = None
+    name: str = "keep_distance"
+
+    def point(self, world: World, t: float) -> Vec3:
+        if self.anchor is None:
+            return world.pose(self.target, t)[:3, 3]
+        return world.anchor(self.target, self.anchor, t)
+
+    def evaluate(self, ctx: StepContext) -> CostEval:
+        d = ctx.T_wc[:3, 3] - self.point(ctx.world, ctx.t)
+        r = math.sqrt(float(d @ d))
+        if r < 1e-12:
+            return CostEval(0.5 * self.distance**2, np.zeros(6))
+        gap = r - self.distance
+        return CostEval(0.5 * gap * gap, _translation_gradient(ctx.T_wc, gap * d / r))
+
+
+@dataclass(frozen=True)
+class WeightedCost:
+    """A secondary cost with its weight ``w`` (the gain of its motion, 1/s)."""
+
+    cost: SecondaryCost
+    weight: float = 1.0
