@@ -74,6 +74,21 @@ class Feature(Protocol):
         ...
 
 
+def observe(feature: Feature, T_cw: Pose, prim: Primitive) -> tuple[FeatureVec, Array, bool]:
+    """``(s, depth, in_front)`` in one call.
+
+    A feature may define ``observe`` to compute the three from one pass (the control
+    loop calls this every step); otherwise the three methods are called.
+    """
+    fast = getattr(feature, "observe", None)
+    if fast is not None:
+        return fast(T_cw, prim)  # type: ignore[no-any-return]
+    ok = feature.in_front(T_cw, prim)
+    if not ok:
+        return np.zeros(feature.dim), np.zeros(0), False
+    return feature.measure(T_cw, prim), feature.depth(T_cw, prim), True
+
+
 _REGISTRY: dict[str, type] = {}
 
 
@@ -93,7 +108,9 @@ def feature_class(kind: str) -> type:
     try:
         return _REGISTRY[kind]
     except KeyError:
-        raise KeyError(f"unknown feature kind {kind!r}; known: {', '.join(sorted(_REGISTRY))}") from None
+        raise KeyError(
+            f"unknown feature kind {kind!r}; known: {', '.join(sorted(_REGISTRY))}"
+        ) from None
 
 
 def known_kinds() -> list[str]:

@@ -24,6 +24,14 @@ from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
 def point_interaction(x: Array, y: Array, Z: Array) -> Interaction:
     """Stacked interaction rows (2n, 6) of points ``x, y`` (n,) at depths ``Z`` (n,)."""
     n = x.shape[0]
+    if n <= 16:  # a handful of points: Python floats and one array build are faster
+        rows = []
+        for xi, yi, zi in zip(x.tolist(), y.tolist(), Z.tolist(), strict=True):
+            iz = 1.0 / zi
+            xy = xi * yi
+            rows.append((-iz, 0.0, xi * iz, xy, -1.0 - xi * xi, yi))
+            rows.append((0.0, -iz, yi * iz, 1.0 + yi * yi, -xy, -xi))
+        return np.array(rows)
     iz = 1.0 / Z
     L = np.empty((n, 2, 6))
     L[:, 0, 0] = -iz
@@ -76,6 +84,12 @@ class PointFeature:
 
     def error(self, s: FeatureVec, s_star: FeatureVec) -> FeatureVec:
         return s - s_star
+
+    def observe(self, T_cw: Pose, prim: PointSet) -> tuple[FeatureVec, Array, bool]:
+        """``(measure, depth, in_front)`` from one pass over the points (control loop)."""
+        Pc = camera_points(T_cw, prim)
+        Z = Pc[:, 2]
+        return (Pc[:, :2] / Z[:, None]).reshape(-1), Z.copy(), bool(Z.min() > 1e-6)
 
     def in_front(self, T_cw: Pose, prim: PointSet) -> bool:  # type: ignore[override]
         return bool(np.all(camera_points(T_cw, prim)[:, 2] > 1e-6))

@@ -1,0 +1,54 @@
+"""Every feature is registered and honours the protocol's shapes."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from shotkit.features import Feature, feature_class, known_kinds
+from shotkit.geometry import se3
+
+KINDS = ["centroid", "circle", "cylinder", "depth", "line", "point", "segment", "sphere"]
+
+# (feature, primitive maker, number of image points)
+CASES = {
+    "point": (lambda c: c(), lambda fd, r: fd.camera_points(r, 1), 1),
+    "segment": (lambda c: c("polar"), lambda fd, r: fd.camera_points(r, 2), 2),
+    "line": (lambda c: c(), lambda fd, r: fd.camera_line(r), 1),
+    "sphere": (lambda c: c("moments"), lambda fd, r: fd.camera_sphere(r), 1),
+    "circle": (lambda c: c(), lambda fd, r: fd.camera_circle(r), 1),
+    "cylinder": (lambda c: c(), lambda fd, r: fd.camera_cylinder(r), 2),
+    "depth": (lambda c: c(z_star=2.0), lambda fd, r: fd.camera_points(r, 1), 0),
+    "centroid": (lambda c: c(), lambda fd, r: fd.camera_points(r, 5), 1),
+}
+
+
+def test_known_kinds():
+    assert known_kinds() == KINDS
+    with pytest.raises(KeyError, match="known: centroid, circle"):
+        feature_class("ellipse")
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_protocol_shapes(fd, kind):
+    make, prim_maker, m = CASES[kind]
+    cls = feature_class(kind)
+    f = make(cls)
+    assert f.kind == kind
+    assert isinstance(f, Feature)
+    assert len(f.labels) == f.dim
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        f.foo = 1  # type: ignore[attr-defined]
+    rng = np.random.default_rng(42)
+    T_wc = fd.random_pose(rng)
+    prim = fd.to_world(T_wc, prim_maker(fd, rng))
+    T_cw = se3.inv(T_wc)
+    assert f.in_front(T_cw, prim)
+    s = f.measure(T_cw, prim)
+    assert s.shape == (f.dim,) and s.dtype == np.float64
+    L = f.interaction(s, f.depth(T_cw, prim))
+    assert L.shape == (f.dim, 6)
+    np.testing.assert_array_equal(f.error(s, s), np.zeros(f.dim))
+    assert f.image_points(s).shape == (m, 2)
