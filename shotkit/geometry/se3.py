@@ -5,6 +5,8 @@ Twists are ordered (v, w): linear part first, as everywhere in shotkit.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from shotkit.geometry.types import Array, Pose, Rotation, Twist, Vec3
@@ -14,9 +16,7 @@ _SMALL = 1e-8
 
 def skew(w: Vec3) -> Array:
     """Skew-symmetric matrix ``[w]x`` (3, 3) with ``skew(w) @ u == cross(w, u)``."""
-    return np.array(
-        [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]], dtype=np.float64
-    )
+    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]], dtype=np.float64)
 
 
 def hat(xi: Twist) -> Array:
@@ -67,13 +67,39 @@ def _v_matrix(w: Vec3) -> Array:
 
 
 def exp(xi: Twist) -> Pose:
-    """Exact exponential ``expm(hat(xi))`` (4, 4) of twist ``xi = (v, w)``."""
-    xi = np.asarray(xi, dtype=np.float64)
-    T = np.eye(4)
-    w = xi[3:]
-    T[:3, :3] = so3_exp(w)
-    T[:3, 3] = _v_matrix(w) @ xi[:3]
-    return T
+    """Exact exponential ``expm(hat(xi))`` (4, 4) of twist ``xi = (v, w)``.
+
+    ``R = I + a K + b K^2`` and ``t = (I + b K + c K^2) v`` with ``K = [w]x``,
+    ``a = sin(th)/th``, ``b = (1 - cos th)/th^2``, ``c = (th - sin th)/th^3``; written
+    with scalar maths (``K^2 = w w^T - th^2 I``) because this runs once per control step.
+    """
+    vx, vy, vz, wx, wy, wz = np.asarray(xi, dtype=np.float64).tolist()
+    th2 = wx * wx + wy * wy + wz * wz
+    th = math.sqrt(th2)
+    if th < 1e-3:  # Taylor series: exact to double precision here, no cancellation
+        t4 = th2 * th2
+        a = 1.0 - th2 / 6.0 + t4 / 120.0
+        b = 0.5 - th2 / 24.0 + t4 / 720.0
+        c = 1.0 / 6.0 - th2 / 120.0 + t4 / 5040.0
+    else:
+        st, ct = math.sin(th), math.cos(th)
+        a = st / th
+        b = (1.0 - ct) / th2
+        c = (th - st) / (th2 * th)
+    xx, yy, zz = wx * wx - th2, wy * wy - th2, wz * wz - th2
+    xy, xz, yz = wx * wy, wx * wz, wy * wz
+    v00, v11, v22 = 1.0 + c * xx, 1.0 + c * yy, 1.0 + c * zz
+    v01, v10 = c * xy - b * wz, c * xy + b * wz
+    v02, v20 = c * xz + b * wy, c * xz - b * wy
+    v12, v21 = c * yz - b * wx, c * yz + b * wx
+    return np.array(
+        [
+            [1.0 + b * xx, b * xy - a * wz, b * xz + a * wy, v00 * vx + v01 * vy + v02 * vz],
+            [b * xy + a * wz, 1.0 + b * yy, b * yz - a * wx, v10 * vx + v11 * vy + v12 * vz],
+            [b * xz - a * wy, b * yz + a * wx, 1.0 + b * zz, v20 * vx + v21 * vy + v22 * vz],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    )
 
 
 def log(T: Pose) -> Twist:
@@ -92,10 +118,11 @@ def log(T: Pose) -> Twist:
 
 def inv(T: Pose) -> Pose:
     """Inverse of a rigid transform, using ``R.T`` (no general matrix inverse)."""
-    out = np.eye(4)
-    R = T[:3, :3]
-    out[:3, :3] = R.T
-    out[:3, 3] = -R.T @ T[:3, 3]
+    out = np.empty((4, 4))
+    Rt = T[:3, :3].T
+    out[:3, :3] = Rt
+    out[:3, 3] = -(Rt @ T[:3, 3])
+    out[3] = (0.0, 0.0, 0.0, 1.0)
     return out
 
 

@@ -17,6 +17,7 @@ import numpy as np
 
 from shotkit.compile.plan import FeatureTask, Plan
 from shotkit.errors import SolveError
+from shotkit.features.base import observe
 from shotkit.geometry import se3
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.footprint import footprint
@@ -32,7 +33,9 @@ def _task_rows(task: FeatureTask, a: Array) -> Array:
     return a if task.rows is None else a[list(task.rows)]
 
 
-def _target_motion(plan: Plan, task: FeatureTask, T_cw: Pose, t: float, L_cur: Array) -> Array | None:
+def _target_motion(
+    plan: Plan, task: FeatureTask, T_cw: Pose, t: float, L_cur: Array
+) -> Array | None:
     """Image motion ``(ds/dt)_target`` (rows of the task) caused by the objects' motion.
 
     A primitive on one rigid object moving with spatial twist ``xi_w`` is seen as if the
@@ -88,7 +91,6 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     cost_arr = {n: np.empty(n_max) for n in names}
     metrics: dict[str, Array] = {}
     img_rows: list[Array] = []
-    img_star: list[Array] = []
 
     T_wc = np.array(plan.T_wc0, dtype=np.float64, copy=True)
     e1_initial: Array | None = None
@@ -98,21 +100,31 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     n_done = 0
     report_every = max(1, n_max // 100)
 
+    # Primitives of tasks on static objects do not change: place them once.
+    static_prim = [
+        None if any(world.is_moving(o) for o in task.source.objects) else task.source.at(world, 0.0)
+        for task in plan.tasks
+    ]
+    star_points = [task.feature.image_points(task.s_star) for task in plan.tasks]
+    img_star_row = np.vstack(star_points) if star_points else np.zeros((0, 2))
+
     for i in range(n_max):
         t = i * plan.dt
         T_cw = se3.inv(T_wc)
         s_parts, ss_parts, e_parts, L_parts, ff_parts = [], [], [], [], []
-        pts, pts_star = [], []
-        for task in plan.tasks:
+        pts = []
+        for j, task in enumerate(plan.tasks):
             f = task.feature
-            prim = task.source.at(world, t)
-            if not f.in_front(T_cw, prim):
+            prim = static_prim[j]
+            if prim is None:
+                prim = task.source.at(world, t)
+            s, depth, ok = observe(f, T_cw, prim)
+            if not ok:
                 raise SolveError(
                     f"{plan.name}: at t={t:.3f}s the feature '{task.name}' is behind the camera;"
                     " the task cannot be solved from here (try a smaller gain or another start)"
                 )
-            s = f.measure(T_cw, prim)
-            L_cur = f.interaction(s, f.depth(T_cw, prim))
+            L_cur = f.interaction(s, depth)
             if mode == "current":
                 L = L_cur
             else:
@@ -122,7 +134,6 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 L = L_star if mode == "desired" else 0.5 * (L_cur + L_star)
             e = f.error(s, task.s_star)
             pts.append(f.image_points(s))
-            pts_star.append(f.image_points(task.s_star))
             if task.rows is not None:
                 rows = list(task.rows)
                 s, e, L, L_cur = s[rows], e[rows], L[rows], L_cur[rows]
@@ -163,7 +174,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         if e1_initial is None:
             e1_initial = out.e1
         v = out.v
-        if not np.all(np.isfinite(v)):
+        if not math.isfinite(float(v @ v)):
             raise SolveError(f"{plan.name}: the control law gave a non-finite twist at t={t:.3f}s")
 
         t_arr[i] = t
@@ -175,8 +186,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         lam_arr[i] = out.lam
         rank_arr[i] = out.rank
         cond_arr[i] = out.cond
-        img_rows.append(np.vstack(pts) if pts else np.zeros((0, 2)))
-        img_star.append(np.vstack(pts_star) if pts_star else np.zeros((0, 2)))
+        img_rows.append(pts[0] if len(pts) == 1 else np.vstack(pts))
         n_done = i + 1
         if progress is not None and (i % report_every == 0 or i == n_max - 1):
             progress(n_done, n_max)
@@ -193,7 +203,9 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     objects = {
         name: ObjectTrack(
             footprint(obj.shape, obj.pose(0.0)),
-            np.array([obj.pose(float(tt))[:3, 3] for tt in t_out]) if obj.motion else obj.T_wo[:3, 3][None].copy(),
+            np.array([obj.pose(float(tt))[:3, 3] for tt in t_out])
+            if obj.motion
+            else obj.T_wo[:3, 3][None].copy(),
             obj.motion is not None,
             obj.material.color,
         )
@@ -220,9 +232,11 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         costs={k2: a[:n].copy() for k2, a in cost_arr.items()},
         metrics={k2: a[:n].copy() for k2, a in metrics.items()},
         image_points=np.array(img_rows[:n]),
-        image_points_star=np.array(img_star[:n]),
+        image_points_star=np.broadcast_to(img_star_row, (n, *img_star_row.shape)).copy(),
         image_labels=tuple(image_labels),
-        intrinsics=np.array([cam.fx, cam.fy, cam.cx, cam.cy, cam.width, cam.height], dtype=np.float64),
+        intrinsics=np.array(
+            [cam.fx, cam.fy, cam.cx, cam.cy, cam.width, cam.height], dtype=np.float64
+        ),
         objects=objects,
         lights=np.array([lt.position for lt in world.lights]).reshape(-1, 3),
         converged=bool(final_err < plan.stop.converged_below),

@@ -122,7 +122,9 @@ class Trajectory:
                 for k, a in val.items():
                     arrays[f"{f.name}/{k}"] = a
             elif f.name == "objects":
-                meta["objects"] = {k: {"moving": o.moving, "color": list(o.color)} for k, o in val.items()}
+                meta["objects"] = {
+                    k: {"moving": o.moving, "color": list(o.color)} for k, o in val.items()
+                }
                 for k, o in val.items():
                     arrays[f"objects/{k}/footprint"] = o.footprint
                     arrays[f"objects/{k}/path"] = o.path
@@ -133,7 +135,9 @@ class Trajectory:
             zf.writestr(info, json.dumps(meta, sort_keys=True, indent=1))
             for key in sorted(arrays):
                 buf = io.BytesIO()
-                np.lib.format.write_array(buf, np.ascontiguousarray(arrays[key]), allow_pickle=False)
+                np.lib.format.write_array(
+                    buf, np.ascontiguousarray(arrays[key]), allow_pickle=False
+                )
                 zf.writestr(zipfile.ZipInfo(key + ".npy", date_time=_ZIP_DATE), buf.getvalue())
 
     @classmethod

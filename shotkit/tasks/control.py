@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Literal, NamedTuple
 
 import numpy as np
@@ -21,6 +22,7 @@ from shotkit.tasks.gain import ConstantGain, Gain
 from shotkit.tasks.linalg import DEFAULT_RTOL, pinv
 
 InteractionMode = Literal["current", "desired", "mean"]
+_EYE6 = np.eye(6)
 ALL_FREE: tuple[bool, ...] = (True,) * 6
 TRIPOD: tuple[bool, ...] = (False, False, False, True, True, True)
 
@@ -57,9 +59,14 @@ class ControlSettings:
     feedforward: float = 0.0
     rtol: float = DEFAULT_RTOL
 
-    @property
+    @cached_property
     def free_index(self) -> Array:
+        """Indices (nfree,) of the free axes."""
         return np.flatnonzero(np.asarray(self.free_axes, dtype=bool))
+
+    @cached_property
+    def all_free(self) -> bool:
+        return all(self.free_axes)
 
 
 class ControlOutput(NamedTuple):
@@ -130,7 +137,8 @@ def control_law(
     t : float
         Time since the start of the shot (s), for the smooth start.
     e1_initial : (nfree,) or None
-        ``L^+ e`` at t = 0, for the smooth start.
+        ``L^+ e`` at t = 0, for the smooth start (None: this is the first step, and
+        its own ``L^+ e`` is used, so the twist starts at exactly zero).
     secondary : Twist (6,) or None
         Weighted sum of secondary-cost gradients ``sum_i w_i dh_i/dr`` (camera frame).
     ds_target : (k,) or None
@@ -140,20 +148,29 @@ def control_law(
     -------
     ControlOutput
     """
+    all_free = settings.all_free
     free = settings.free_index
-    Lf = L[:, free] if free.size < 6 else L
+    Lf = L if all_free else L[:, free]
     Lp, rank, cond = pinv(Lf, settings.rtol)
     e1 = Lp @ e
-    lam = settings.gain(float(np.max(np.abs(e1))) if e1.size else 0.0)
-    vf = -lam * e1
-    if settings.smooth_start is not None and e1_initial is not None:
-        vf = vf + lam * e1_initial * math.exp(-settings.smooth_start * t)
+    gain = settings.gain
+    if isinstance(gain, ConstantGain):
+        lam = gain.value
+    else:
+        lam = gain(float(np.abs(e1).max()) if e1.size else 0.0)
+    vf = e1 * (-lam)
+    if settings.smooth_start is not None:
+        e1_0 = e1 if e1_initial is None else e1_initial  # the first step defines e1(0)
+        vf = vf + lam * e1_0 * math.exp(-settings.smooth_start * t)
     if ds_target is not None and settings.feedforward != 0.0:
         vf = vf - settings.feedforward * (Lp @ ds_target)
-    P = np.eye(free.size) - Lp @ Lf
+    P = (_EYE6 if all_free else np.eye(free.size)) - Lp @ Lf
     if secondary is not None:
-        vf = vf - P @ secondary[free]
-    v = np.zeros(6)
-    v[free] = vf
+        vf = vf - P @ (secondary if all_free else secondary[free])
+    if all_free:
+        v = vf
+    else:
+        v = np.zeros(6)
+        v[free] = vf
     v = saturate(v, settings.max_linear, settings.max_angular)
     return ControlOutput(v, e1, lam, rank, cond, P)

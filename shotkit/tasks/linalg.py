@@ -1,10 +1,15 @@
-"""Pseudo-inverse with a relative threshold, its rank and condition number."""
+"""Pseudo-inverse with a relative threshold, its rank and condition number.
+
+The SVD goes straight to LAPACK's dgesdd through scipy (the routine numpy.linalg.svd
+calls), which halves the wrapper overhead on the small matrices of a control step.
+"""
 
 from __future__ import annotations
 
 from typing import NamedTuple
 
 import numpy as np
+from scipy.linalg.lapack import dgesdd as _dgesdd
 
 from shotkit.geometry.types import Array
 
@@ -33,13 +38,16 @@ def pinv(A: Array, rtol: float = DEFAULT_RTOL) -> PinvResult:
     k, n = A.shape
     if k == 0 or n == 0:
         return PinvResult(np.zeros((n, k)), 0, float("inf"))
-    U, sv, Vt = np.linalg.svd(A, full_matrices=False)
-    smax = sv[0]
+    U, sv, Vt, info = _dgesdd(A, compute_uv=1, full_matrices=0)
+    if info != 0:
+        raise np.linalg.LinAlgError("SVD did not converge")
+    smax, smin = float(sv[0]), float(sv[-1])
+    if smin > rtol * smax:  # full rank, nothing dropped: the usual case, kept fast
+        return PinvResult((Vt.T / sv) @ U.T, int(sv.shape[0]), smax / smin)
     if smax <= 0.0:
         return PinvResult(np.zeros((n, k)), 0, float("inf"))
     keep = sv > rtol * smax
     rank = int(np.count_nonzero(keep))
-    smin = sv[-1]
     cond = float(smax / smin) if smin > 0.0 else float("inf")
     inv_s = np.where(keep, 1.0 / np.where(keep, sv, 1.0), 0.0)
     return PinvResult((Vt.T * inv_s) @ U.T, rank, cond)

@@ -1,0 +1,97 @@
+"""Writers of the output contract that need no OpenGL: trajectory.csv and summary.json."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shotkit.geometry.rotations import quat_from_matrix
+from shotkit.sim.trajectory import Trajectory
+
+BASE_COLUMNS = (
+    "step", "t", "x", "y", "z", "qx", "qy", "qz", "qw", "error_norm",
+    "vx", "vy", "vz", "wx", "wy", "wz", "lambda", "rank", "cond",
+)  # fmt: skip
+
+
+def _fmt(x: float) -> str:
+    """Shortest text that reads back as the same float (``repr``), ``nan``/``inf`` as such."""
+    if math.isfinite(x):
+        return repr(float(x))
+    return "nan" if math.isnan(x) else ("inf" if x > 0 else "-inf")
+
+
+def csv_columns(traj: Trajectory) -> list[str]:
+    """Column names: the base columns, then ``s:``/``e:`` per task row, costs, metrics."""
+    cols = list(BASE_COLUMNS)
+    cols += [f"s:{lab}" for lab in traj.labels]
+    cols += [f"s*:{lab}" for lab in traj.labels]
+    cols += [f"e:{lab}" for lab in traj.labels]
+    cols += [f"cost:{k}" for k in sorted(traj.costs)]
+    cols += [f"metric:{k}" for k in sorted(traj.metrics)]
+    return cols
+
+
+def write_csv(traj: Trajectory, path: str | Path) -> None:
+    """One row per control step; floats written so they read back bit for bit."""
+    en = traj.error_norm
+    with open(path, "w", encoding="utf-8", newline="\n") as fh:
+        fh.write(",".join(csv_columns(traj)) + "\n")
+        costs = [traj.costs[k] for k in sorted(traj.costs)]
+        metrics = [traj.metrics[k] for k in sorted(traj.metrics)]
+        for i in range(traj.n):
+            T = traj.T_wc[i]
+            q = quat_from_matrix(T[:3, :3])
+            row = [str(i), _fmt(traj.t[i])]
+            row += [_fmt(c) for c in T[:3, 3]]
+            row += [_fmt(c) for c in q]
+            row.append(_fmt(en[i]))
+            row += [_fmt(c) for c in traj.v[i]]
+            row += [_fmt(traj.lam[i]), str(int(traj.rank[i])), _fmt(traj.cond[i])]
+            row += [_fmt(c) for c in traj.s[i]]
+            row += [_fmt(c) for c in traj.s_star[i]]
+            row += [_fmt(c) for c in traj.e[i]]
+            row += [_fmt(a[i]) for a in costs]
+            row += [_fmt(a[i]) for a in metrics]
+            fh.write(",".join(row) + "\n")
+
+
+def _stat(a: np.ndarray) -> dict[str, float | None]:
+    good = a[np.isfinite(a)]
+    if good.size == 0:
+        return {"min": None, "max": None, "final": None}
+    return {
+        "min": float(good.min()),
+        "max": float(good.max()),
+        "final": float(a[-1]) if math.isfinite(a[-1]) else None,
+    }
+
+
+def summary(traj: Trajectory, extra: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The facts of a run for ``summary.json``."""
+    en = traj.error_norm
+    out: dict[str, Any] = {
+        "shot": traj.name,
+        "steps": traj.n,
+        "dt": traj.dt,
+        "simulated_time": float(traj.t[-1]),
+        "converged": traj.converged,
+        "initial_error": float(en[0]),
+        "final_error": float(en[-1]),
+        "rank_min": int(traj.rank.min()),
+        "rank_max": int(traj.rank.max()),
+        "cond_max": float(traj.cond.max()) if np.all(np.isfinite(traj.cond)) else None,
+        "costs": {k: _stat(v) for k, v in sorted(traj.costs.items())},
+        "metrics": {k: _stat(v) for k, v in sorted(traj.metrics.items())},
+    }
+    if extra:
+        out.update(extra)
+    return out
+
+
+def write_summary(data: dict[str, Any], path: str | Path) -> None:
+    Path(path).write_text(json.dumps(data, indent=2, sort_keys=True) + "\n", encoding="utf-8")
