@@ -82,7 +82,7 @@ def observe(feature: Feature, T_cw: Pose, prim: Primitive) -> tuple[FeatureVec, 
     """
     fast = getattr(feature, "observe", None)
     if fast is not None:
-        return fast(T_cw, prim)  # type: ignore[no-any-return]
+        return fast(T_cw, prim)
     ok = feature.in_front(T_cw, prim)
     if not ok:
         return np.zeros(feature.dim), np.zeros(0), False

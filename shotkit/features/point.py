@@ -72,11 +72,11 @@ class PointFeature:
             return ("x", "y")
         return tuple(f"{c}{i}" for i in range(self.n) for c in "xy")
 
-    def measure(self, T_cw: Pose, prim: PointSet) -> FeatureVec:  # type: ignore[override]
+    def measure(self, T_cw: Pose, prim: PointSet) -> FeatureVec:
         Pc = camera_points(T_cw, prim)
         return (Pc[:, :2] / Pc[:, 2:3]).reshape(-1)
 
-    def depth(self, T_cw: Pose, prim: PointSet) -> Array:  # type: ignore[override]
+    def depth(self, T_cw: Pose, prim: PointSet) -> Array:
         return camera_points(T_cw, prim)[:, 2].copy()
 
     def interaction(self, s: FeatureVec, depth: Array) -> Interaction:
@@ -91,7 +91,7 @@ class PointFeature:
         Z = Pc[:, 2]
         return (Pc[:, :2] / Z[:, None]).reshape(-1), Z.copy(), bool(Z.min() > 1e-6)
 
-    def in_front(self, T_cw: Pose, prim: PointSet) -> bool:  # type: ignore[override]
+    def in_front(self, T_cw: Pose, prim: PointSet) -> bool:
         return bool(np.all(camera_points(T_cw, prim)[:, 2] > 1e-6))
 
     def image_points(self, s: FeatureVec) -> Array:

@@ -53,19 +53,6 @@ def so3_log(R: Rotation) -> Vec3:
     return theta * vec / n
 
 
-def _v_matrix(w: Vec3) -> Array:
-    """Left Jacobian V(w) of SO(3): translation part of exp is ``V(w) @ v``."""
-    theta = float(np.sqrt(w @ w))
-    K = skew(w)
-    if theta < 1e-5:
-        return np.eye(3) + 0.5 * K + (K @ K) / 6.0
-    return (
-        np.eye(3)
-        + ((1.0 - np.cos(theta)) / theta**2) * K
-        + ((theta - np.sin(theta)) / theta**3) * (K @ K)
-    )
-
-
 def exp(xi: Twist) -> Pose:
     """Exact exponential ``expm(hat(xi))`` (4, 4) of twist ``xi = (v, w)``.
 
@@ -82,9 +69,9 @@ def exp(xi: Twist) -> Pose:
         b = 0.5 - th2 / 24.0 + t4 / 720.0
         c = 1.0 / 6.0 - th2 / 120.0 + t4 / 5040.0
     else:
-        st, ct = math.sin(th), math.cos(th)
+        st = math.sin(th)
         a = st / th
-        b = (1.0 - ct) / th2
+        b = 2.0 * math.sin(0.5 * th) ** 2 / th2  # (1 - cos th)/th^2 without cancellation
         c = (th - st) / (th2 * th)
     xx, yy, zz = wx * wx - th2, wy * wy - th2, wz * wz - th2
     xy, xz, yz = wx * wy, wx * wz, wy * wz

@@ -19,14 +19,16 @@ from shotkit.compile.plan import FeatureTask, Plan
 from shotkit.errors import SolveError
 from shotkit.features.base import observe
 from shotkit.geometry import se3
+from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.footprint import footprint
+from shotkit.scene.world import PlaneShape
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
 from shotkit.tasks.control import control_law
 from shotkit.tasks.secondary import StepContext
 
 ProgressFn = Callable[[int, int], None]
-_FD_TIME = 1e-4  # s, central difference in time for multi-object feed-forward
+_FD_STEP = 1e-5  # s, central-difference step for multi-object feed-forward
 
 
 def _task_rows(task: FeatureTask, a: Array) -> Array:
@@ -40,7 +42,9 @@ def _target_motion(
 
     A primitive on one rigid object moving with spatial twist ``xi_w`` is seen as if the
     camera moved with ``-Ad(T_cw) xi_w``: exactly ``L @ (-Ad(T_cw) xi_w)``. A point set
-    spread over several moving objects uses a central difference in time instead.
+    spread over several objects moves each point with its own object's velocity
+    ``v + w x p``; the feature's derivative along those velocities is taken by a central
+    difference in space (exact velocities, so no lag at the start or at a kink).
     """
     objs = task.source.objects
     if not any(plan.world.is_moving(o) for o in objs):
@@ -48,10 +52,16 @@ def _target_motion(
     if len(objs) == 1:
         xi = plan.world.twist(objs[0], t)
         return L_cur @ (-(se3.adjoint(T_cw) @ xi))
+    prim = task.source.at(plan.world, t)
+    assert isinstance(prim, PointSet)
+    vel = np.empty_like(prim.P)
+    for j, (name, _) in enumerate(task.source.parts):
+        xi = plan.world.twist(name, t)
+        vel[j] = xi[:3] + np.cross(xi[3:], prim.P[j])
     f = task.feature
-    sp = f.measure(T_cw, task.source.at(plan.world, t + _FD_TIME))
-    sm = f.measure(T_cw, task.source.at(plan.world, t - _FD_TIME))
-    return _task_rows(task, f.error(sp, sm) / (2.0 * _FD_TIME))
+    sp = f.measure(T_cw, PointSet(prim.P + _FD_STEP * vel))
+    sm = f.measure(T_cw, PointSet(prim.P - _FD_STEP * vel))
+    return _task_rows(task, f.error(sp, sm) / (2.0 * _FD_STEP))
 
 
 def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None) -> Trajectory:
@@ -208,6 +218,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             else obj.T_wo[:3, 3][None].copy(),
             obj.motion is not None,
             obj.material.color,
+            isinstance(obj.shape, PlaneShape) and abs(float(obj.T_wo[2, 2])) > 0.99,
         )
         for name, obj in world.objects.items()
     }

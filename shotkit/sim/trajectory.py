@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import NDArray
 
 from shotkit.geometry.types import Array
 
@@ -23,12 +24,17 @@ _ZIP_DATE = (2000, 1, 1, 0, 0, 0)
 
 @dataclass(frozen=True)
 class ObjectTrack:
-    """An object seen from above: its footprint at t = 0 (m, 2) and its path (N, 3)."""
+    """An object seen from above: its footprint at t = 0 (m, 2) and its path (N, 3).
+
+    ``ground`` marks a horizontal plane (a floor): plots draw it as a backdrop and do
+    not fit their view to it.
+    """
 
     footprint: Array
     path: Array
     moving: bool
     color: tuple[float, float, float, float] = (0.5, 0.5, 0.5, 1.0)
+    ground: bool = False
 
 
 @dataclass(frozen=True)
@@ -81,7 +87,7 @@ class Trajectory:
     e: Array
     v: Array
     lam: Array
-    rank: Array
+    rank: NDArray[np.int64]
     cond: Array
     labels: tuple[str, ...]
     costs: dict[str, Array]
@@ -165,6 +171,7 @@ class Trajectory:
                         arrays[f"objects/{k}/path"],
                         bool(o["moving"]),
                         tuple(o["color"]),
+                        bool(o.get("ground", False)),
                     )
                     for k, o in meta["objects"].items()
                 }

@@ -16,6 +16,7 @@ from functools import cached_property
 from typing import Literal, NamedTuple
 
 import numpy as np
+from numpy.typing import NDArray
 
 from shotkit.geometry.types import Array, Interaction, Twist
 from shotkit.tasks.gain import ConstantGain, Gain
@@ -60,7 +61,7 @@ class ControlSettings:
     rtol: float = DEFAULT_RTOL
 
     @cached_property
-    def free_index(self) -> Array:
+    def free_index(self) -> NDArray[np.intp]:
         """Indices (nfree,) of the free axes."""
         return np.flatnonzero(np.asarray(self.free_axes, dtype=bool))
 

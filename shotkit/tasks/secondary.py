@@ -54,7 +54,8 @@ class CostEval(NamedTuple):
 class SecondaryCost(Protocol):
     """A secondary task; ``name`` labels its column in the trajectory."""
 
-    name: str
+    @property
+    def name(self) -> str: ...
 
     def evaluate(self, ctx: StepContext) -> CostEval: ...
 
