@@ -1,0 +1,1 @@
+"""Shot and scene file models and YAML loading."""

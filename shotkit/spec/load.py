@@ -1,0 +1,241 @@
+"""load_shot(path) -> LoadedShot: read, validate and cross-check a shot and its scene.
+
+All problems of a file are reported in one pass, each as ``file:line:col: field: message``;
+a shot whose scene file is broken reports the scene's problems with the scene's file name.
+Meshes named by the scene are read here (the only file reading before rendering).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from shotkit.errors import SpecError
+from shotkit.spec.report import validate
+from shotkit.spec.scene import MeshSpec, SceneSpec
+from shotkit.spec.shot import (
+    CentroidFeatureSpec,
+    CircleFeatureSpec,
+    CylinderFeatureSpec,
+    DepthFeatureSpec,
+    KeepDistanceSpec,
+    LineFeatureSpec,
+    PointFeatureSpec,
+    PointsFeatureSpec,
+    SegmentFeatureSpec,
+    ShotSpec,
+    SphereFeatureSpec,
+)
+from shotkit.spec.yamlio import LoadedYaml, load_yaml
+
+Loc = tuple[str | int, ...]
+
+
+@dataclass(frozen=True)
+class Located:
+    """A YAML document and the prefix of its locations (an inline scene lives in a shot)."""
+
+    doc: LoadedYaml
+    prefix: Loc = ()
+
+    def where(self, loc: Loc) -> str:
+        line, col = self.doc.locate(self.prefix + tuple(loc))
+        return f"{self.doc.path}:{line}:{col}"
+
+    def problem(self, loc: Loc, message: str) -> str:
+        return (
+            f"{self.where(loc)}: {_dotted(loc)}: {message}"
+            if loc
+            else f"{self.where(loc)}: {message}"
+        )
+
+
+def _dotted(loc: Sequence[str | int]) -> str:
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+@dataclass(frozen=True)
+class LoadedShot:
+    """The output of the load phase.
+
+    Attributes
+    ----------
+    path : Path
+        The shot file.
+    spec : ShotSpec
+    scene : SceneSpec
+    scene_path : Path or None
+        The scene file (None for an inline scene).
+    shot_src, scene_src : Located
+        Where things are in the files, for later (compile-time) error messages.
+    meshes : dict[str, tuple[ndarray (n, 3), ndarray (m, 3)]]
+        Vertices (scaled, object frame) and faces of mesh objects, by object name.
+    """
+
+    path: Path
+    spec: ShotSpec
+    scene: SceneSpec
+    scene_path: Path | None
+    shot_src: Located
+    scene_src: Located
+    meshes: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        return self.spec.name or self.path.stem
+
+
+def _load_mesh(path: Path, scale: float) -> tuple[np.ndarray, np.ndarray]:
+    import trimesh
+
+    mesh = trimesh.load(str(path), force="mesh")
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise ValueError("no triangles in the file")
+    return np.asarray(mesh.vertices, dtype=np.float64) * scale, np.asarray(
+        mesh.faces, dtype=np.int64
+    )
+
+
+def load_scene(path: Path) -> tuple[SceneSpec, Located, dict[str, tuple[np.ndarray, np.ndarray]]]:
+    """Read and check a scene file on its own (``shotkit validate scene.yaml``)."""
+    doc = load_yaml(path)
+    src = Located(doc)
+    scene = validate(SceneSpec, doc)
+    meshes = _check_scene(scene, src, path.parent)
+    return scene, src, meshes
+
+
+def _check_scene(
+    scene: SceneSpec, src: Located, base: Path
+) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    problems: list[str] = []
+    meshes: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+    seen: dict[str, int] = {}
+    for i, obj in enumerate(scene.objects):
+        if obj.name in seen:
+            problems.append(
+                src.problem(
+                    ("objects", i, "name"),
+                    f"duplicate object name '{obj.name}' (first at objects[{seen[obj.name]}])",
+                )
+            )
+        seen.setdefault(obj.name, i)
+        if isinstance(obj.shape, MeshSpec):
+            mpath = (base / obj.shape.path).resolve()
+            if not mpath.is_file():
+                problems.append(
+                    src.problem(
+                        ("objects", i, "shape", "path"), f"mesh file not found: {obj.shape.path}"
+                    )
+                )
+            else:
+                try:
+                    meshes[obj.name] = _load_mesh(mpath, obj.shape.scale)
+                except Exception as exc:  # trimesh raises many kinds
+                    problems.append(
+                        src.problem(
+                            ("objects", i, "shape", "path"),
+                            f"cannot read mesh {obj.shape.path}: {exc}",
+                        )
+                    )
+        if obj.motion is not None and obj.motion.kind == "circle":
+            c, p = obj.motion.centre, obj.pose.position
+            if (c[0] - p[0]) ** 2 + (c[1] - p[1]) ** 2 < 1e-12:
+                problems.append(
+                    src.problem(
+                        ("objects", i, "motion", "centre"),
+                        "the object sits on the circle's centre (radius 0)",
+                    )
+                )
+    if problems:
+        raise SpecError(problems)
+    return meshes
+
+
+def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
+    objs = {o.name: o for o in scene.objects}
+    problems: list[str] = []
+
+    def ref(loc: Loc, r: str) -> None:
+        name, _, anchor = r.partition(".")
+        if name not in objs:
+            problems.append(
+                src.problem(
+                    loc, f"unknown object '{name}'; scene objects: {', '.join(sorted(objs))}"
+                )
+            )
+        elif anchor and anchor not in objs[name].anchors:
+            known = ", ".join(sorted(objs[name].anchors)) or "none"
+            problems.append(
+                src.problem(loc, f"object '{name}' has no anchor '{anchor}' (anchors: {known})")
+            )
+
+    for i, f in enumerate(spec.task):
+        base: Loc = ("task", i)
+        if isinstance(f, PointFeatureSpec | DepthFeatureSpec):
+            ref((*base, "point"), f.point)
+        elif isinstance(f, PointsFeatureSpec | CentroidFeatureSpec):
+            for j, r in enumerate(f.points):
+                ref((*base, "points", j), r)
+        elif isinstance(f, SegmentFeatureSpec):
+            for j, r in enumerate(f.ends):
+                ref((*base, "ends", j), r)
+        elif isinstance(f, LineFeatureSpec):
+            for j, r in enumerate(f.through):
+                ref((*base, "through", j), r)
+            if f.through[0].partition(".")[0] != f.through[1].partition(".")[0]:
+                problems.append(
+                    src.problem(
+                        (*base, "through"), "both points of a line must be on the same object"
+                    )
+                )
+        elif isinstance(f, CircleFeatureSpec):
+            ref((*base, "centre"), f.centre)
+        elif isinstance(f, SphereFeatureSpec | CylinderFeatureSpec):
+            want = "sphere" if isinstance(f, SphereFeatureSpec) else "cylinder"
+            if f.object not in objs:
+                problems.append(src.problem((*base, "object"), f"unknown object '{f.object}'"))
+            elif objs[f.object].shape.kind != want:
+                problems.append(
+                    src.problem(
+                        (*base, "object"),
+                        f"object '{f.object}' is a {objs[f.object].shape.kind}, not a {want}",
+                    )
+                )
+    for i, sc in enumerate(spec.secondary):
+        if isinstance(sc, KeepDistanceSpec):
+            ref(("secondary", i, "target"), sc.target)
+    return problems
+
+
+def load_shot(path: str | Path) -> LoadedShot:
+    """Load phase: parse and validate a shot file and its scene; check every reference.
+
+    Raises
+    ------
+    SpecError
+        With every problem found, each a located one-line message.
+    """
+    path = Path(path)
+    doc = load_yaml(path)
+    shot_src = Located(doc)
+    spec = validate(ShotSpec, doc)
+    if isinstance(spec.scene, SceneSpec):
+        scene, scene_path = spec.scene, None
+        scene_src = Located(doc, ("scene",))
+        meshes = _check_scene(scene, scene_src, path.parent)
+    else:
+        scene_path = path.parent / spec.scene
+        if not scene_path.is_file():
+            raise SpecError(shot_src.problem(("scene",), f"scene file not found: {spec.scene}"))
+        scene, scene_src, meshes = load_scene(scene_path)
+    problems = _check_refs(spec, scene, shot_src)
+    if problems:
+        raise SpecError(problems)
+    return LoadedShot(path, spec, scene, scene_path, shot_src, scene_src, meshes)

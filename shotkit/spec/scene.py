@@ -1,0 +1,158 @@
+"""Scene files: objects (shape, pose, material, motion, anchors), lights, ambient."""
+
+from __future__ import annotations
+
+from itertools import pairwise
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from shotkit.spec.common import Color, Interp, Name, NonNegative, PoseSpec, Positive, Strict, Vec3
+
+# ----------------------------------------------------------------------------- shapes
+
+
+class BoxSpec(Strict):
+    kind: Literal["box"]
+    size: tuple[Positive, Positive, Positive] = Field(description="full side lengths x, y, z (m)")
+
+
+class SphereShapeSpec(Strict):
+    kind: Literal["sphere"]
+    radius: Positive
+
+
+class CylinderShapeSpec(Strict):
+    kind: Literal["cylinder"]
+    radius: Positive
+    height: Positive = Field(description="along the object's z axis, centred on its origin")
+
+
+class PlaneSpec(Strict):
+    kind: Literal["plane"]
+    size: tuple[Positive, Positive] = Field(description="x, y extent (m); normal +z")
+
+
+class MeshSpec(Strict):
+    kind: Literal["mesh"]
+    path: str = Field(description="OBJ, STL, glTF or GLB, relative to the scene file")
+    scale: Positive = 1.0
+
+
+ShapeSpec = Annotated[
+    BoxSpec | SphereShapeSpec | CylinderShapeSpec | PlaneSpec | MeshSpec,
+    Field(discriminator="kind"),
+]
+
+# ----------------------------------------------------------------------------- motions
+
+
+class WaypointSpec(Strict):
+    t: NonNegative = Field(description="time (s)")
+    position: Vec3
+
+
+class WaypointsMotion(Strict):
+    """Timed waypoints; the object rests at the first before and at the last after."""
+
+    kind: Literal["waypoints"]
+    points: list[WaypointSpec] = Field(min_length=2)
+    interp: Interp = "linear"
+
+    @model_validator(mode="after")
+    def _increasing(self) -> WaypointsMotion:
+        ts = [p.t for p in self.points]
+        if any(b <= a for a, b in pairwise(ts)):
+            raise ValueError("waypoint times must be strictly increasing")
+        return self
+
+
+class LineMotion(Strict):
+    """From the object's position along ``direction`` at ``speed``."""
+
+    kind: Literal["line"]
+    direction: Vec3
+    speed: NonNegative = Field(description="m/s")
+    start: NonNegative = Field(0.0, description="time the motion starts (s)")
+    duration: Positive | None = Field(None, description="how long it moves (s); none: for ever")
+
+    @model_validator(mode="after")
+    def _nonzero(self) -> LineMotion:
+        if sum(d * d for d in self.direction) == 0.0:
+            raise ValueError("direction has zero length")
+        return self
+
+
+class CircleMotion(Strict):
+    """Horizontal circle around ``centre`` through the object's position."""
+
+    kind: Literal["circle"]
+    centre: Vec3
+    speed: NonNegative = Field(description="m/s along the circle")
+    clockwise: bool = False
+    start: NonNegative = 0.0
+
+
+MotionSpec = Annotated[WaypointsMotion | LineMotion | CircleMotion, Field(discriminator="kind")]
+
+# ----------------------------------------------------------------------------- objects
+
+
+class MaterialSpec(Strict):
+    color: Color = (0.8, 0.8, 0.8)
+    metallic: Annotated[float, Field(ge=0, le=1)] = 0.0
+    roughness: Annotated[float, Field(ge=0, le=1)] = 0.6
+
+
+class ObjectSpec(Strict):
+    """A named object of the scene."""
+
+    name: Name
+    shape: ShapeSpec
+    pose: PoseSpec = Field(description="object frame in the world (look_at aims the object's z)")
+    material: MaterialSpec = MaterialSpec()
+    motion: MotionSpec | None = None
+    anchors: dict[Name, Vec3] = Field(
+        default_factory=dict, description="named points in the object's frame (m)"
+    )
+    visible: bool = Field(True, description="false: geometry for tasks only, not rendered")
+
+
+# ----------------------------------------------------------------------------- lights
+
+
+class PointLightSpec(Strict):
+    kind: Literal["point"]
+    position: Vec3
+    color: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    intensity: Positive = Field(10.0, description="candela")
+
+
+class DirectionalLightSpec(Strict):
+    kind: Literal["directional"]
+    direction: Vec3 = Field(description="direction the light travels (world)")
+    color: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    intensity: Positive = Field(3.0, description="lux")
+
+
+class SpotLightSpec(Strict):
+    kind: Literal["spot"]
+    position: Vec3
+    look_at: Vec3
+    color: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    intensity: Positive = 10.0
+    inner_cone: Annotated[float, Field(ge=0, lt=90)] = 0.0
+    outer_cone: Annotated[float, Field(gt=0, le=90)] = 45.0
+
+
+LightSpec = Annotated[
+    PointLightSpec | DirectionalLightSpec | SpotLightSpec, Field(discriminator="kind")
+]
+
+
+class SceneSpec(Strict):
+    """A scene file."""
+
+    objects: list[ObjectSpec] = Field(min_length=1)
+    lights: list[LightSpec] = Field(default_factory=list)
+    ambient: tuple[float, float, float] = (0.15, 0.15, 0.15)
