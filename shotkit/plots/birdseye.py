@@ -59,6 +59,8 @@ def _scene_points(traj: Trajectory, objects: bool = True) -> list[Array]:
     pts = [_xy(traj.positions)]
     if objects:
         for obj in traj.objects.values():
+            if obj.ground:  # a floor is a backdrop: the view fits what stands on it
+                continue
             pts.append(_xy(obj.footprint))
             pts.append(_xy(obj.path))
         pts.append(_xy(traj.lights))
@@ -154,6 +156,10 @@ def _draw_object(ax: Axes, name: str, obj: ObjectTrack, arrow_len: float) -> Pat
     fill = (*color[:3], 0.55 * color[3])
     fp = _xy(obj.footprint)
     handle: Patch | None = None
+    if obj.ground:
+        fill = (*color[:3], 0.18 * color[3])
+        ax.add_patch(Polygon(fp, closed=True, fc=fill, ec="none", zorder=0))
+        return None
     if fp.shape[0] >= 3:
         ax.add_patch(Polygon(fp, closed=True, fc=fill, ec=_edge(color), lw=1.0, zorder=1))
         handle = Patch(fc=fill, ec=_edge(color), label=name)

@@ -1,0 +1,240 @@
+"""The Python API the CLI and the tests call: load -> compile -> simulate -> render/plot.
+
+Each phase is a function with a typed result; ``run_shot`` chains them and writes the
+output folder atomically (a failed or interrupted run leaves nothing behind).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shotkit import __version__
+from shotkit.compile.compiler import compile_shot
+from shotkit.compile.plan import Plan
+from shotkit.errors import SpecError
+from shotkit.geometry import se3
+from shotkit.sim.export import summary, write_csv, write_summary
+from shotkit.sim.simulate import simulate
+from shotkit.sim.trajectory import Trajectory
+from shotkit.spec.load import LoadedShot, load_scene, load_shot
+from shotkit.spec.yamlio import load_yaml
+from shotkit.tasks.linalg import pinv
+
+__all__ = [
+    "RunOptions",
+    "compile_shot",
+    "describe",
+    "load_shot",
+    "run_shot",
+    "simulate",
+    "validate_files",
+]
+
+Progress = Callable[[str, int, int], None]
+
+
+def validate_files(paths: list[Path]) -> list[str]:
+    """Validate shot or scene files; returns every problem found (empty: all good).
+
+    A file with a top-level ``objects`` key is a scene, anything else a shot. Shots are
+    also compiled (semantic checks that need the geometry).
+    """
+    problems: list[str] = []
+    for p in paths:
+        try:
+            doc = load_yaml(p)
+            if isinstance(doc.data, dict) and "objects" in doc.data and "camera" not in doc.data:
+                load_scene(p)
+            else:
+                compile_shot(load_shot(p))
+        except SpecError as exc:
+            problems.extend(exc.lines())
+    return problems
+
+
+def describe(plan: Plan) -> dict[str, Any]:
+    """What a shot became: tasks, dimensions, rank at the start, free axes, secondary tasks."""
+    from shotkit.tasks.control import control_law
+
+    T_cw = se3.inv(plan.T_wc0)
+    Ls, es = [], []
+    tasks = []
+    for task in plan.tasks:
+        prim = task.source.at(plan.world, 0.0)
+        s = task.feature.measure(T_cw, prim)
+        L = task.feature.interaction(s, task.feature.depth(T_cw, prim))
+        e = task.feature.error(s, task.s_star)
+        if task.rows is not None:
+            L, e = L[list(task.rows)], e[list(task.rows)]
+        Ls.append(L)
+        es.append(e)
+        tasks.append(
+            {
+                "name": task.name,
+                "kind": task.feature.kind,
+                "rows": task.dim,
+                "objects": list(task.source.objects),
+                "rank": pinv(L).rank,
+            }
+        )
+    L_all, e_all = np.vstack(Ls), np.concatenate(es)
+    out = control_law(L_all, e_all, plan.control)
+    axes = ("vx", "vy", "vz", "wx", "wy", "wz")
+    free = [a for a, f in zip(axes, plan.control.free_axes, strict=True) if f]
+    return {
+        "shot": plan.name,
+        "dt": plan.dt,
+        "duration": plan.stop.duration,
+        "steps": plan.n_steps,
+        "fps": plan.fps,
+        "camera": {
+            "width": plan.camera.width,
+            "height": plan.camera.height,
+            "fx": plan.camera.fx,
+            "fy": plan.camera.fy,
+            "vfov_deg": float(np.degrees(plan.camera.vfov)),
+        },
+        "tasks": tasks,
+        "rows": plan.dim,
+        "rank_at_start": out.rank,
+        "free_axes": free,
+        "locked_axes": [a for a in axes if a not in free],
+        "null_space_dim": len(free) - out.rank,
+        "initial_error": float(np.linalg.norm(e_all)),
+        "gain": repr(plan.control.gain),
+        "interaction": plan.control.interaction,
+        "feedforward": plan.control.feedforward,
+        "secondary": [
+            {"name": w.cost.name, "kind": type(w.cost).__name__, "weight": w.weight}
+            for w in plan.secondary
+        ],
+    }
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """Options of ``run_shot`` (CLI flags override the shot file's output section).
+
+    Attributes
+    ----------
+    out : Path or None
+        Output folder (default ``out/<shot>``).
+    size : (width, height) or None
+        Frame size (default: the shot's output size, else the camera resolution).
+    frames, plots : bool or None
+        Write frames / plots (None: as the shot file says).
+    workers : int
+        Frame-rendering processes.
+    """
+
+    out: Path | None = None
+    size: tuple[int, int] | None = None
+    frames: bool | None = None
+    plots: bool | None = None
+    workers: int = 1
+
+
+@contextmanager
+def atomic_dir(final: Path) -> Iterator[Path]:
+    """Yield a fresh temporary folder next to ``final``; on success it replaces ``final``.
+
+    On any exception (KeyboardInterrupt included) the temporary folder is removed and
+    ``final`` is left as it was.
+    """
+    final.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{final.name}.tmp-", dir=final.parent))
+    try:
+        yield tmp
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    old = None
+    if final.exists():
+        old = final.parent / f".{final.name}.old-{os.getpid()}"
+        os.replace(final, old)
+    os.replace(tmp, final)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def run_shot(
+    path: str | Path,
+    options: RunOptions = RunOptions(),
+    progress: Progress | None = None,
+) -> tuple[Path, dict[str, Any]]:
+    """Load, compile, simulate, then write the output folder of one shot.
+
+    Returns
+    -------
+    out_dir : Path
+    summary : dict
+        What ``summary.json`` holds.
+    """
+    shot: LoadedShot = load_shot(path)
+    plan = compile_shot(shot)
+    out_spec = shot.spec.output
+    size = options.size or out_spec.size or (plan.camera.width, plan.camera.height)
+    want_frames = out_spec.frames if options.frames is None else options.frames
+    want_plots = out_spec.plots if options.plots is None else options.plots
+    final = options.out if options.out is not None else Path("out") / plan.name
+
+    def sim_progress(done: int, total: int) -> None:
+        if progress:
+            progress("simulate", done, total)
+
+    traj = simulate(plan, progress=sim_progress)
+    with atomic_dir(final) as tmp:
+        traj.save(tmp / "trajectory.npz")
+        write_csv(traj, tmp / "trajectory.csv")
+        files = ["trajectory.csv", "trajectory.npz"]
+        n_frames = 0
+        if want_plots:
+            from shotkit.plots import plot_all
+
+            plot_paths = plot_all(traj, tmp / "plots")
+            files += [f"plots/{p.name}" for p in plot_paths]
+        if want_frames:
+            from shotkit.render import render_frames
+
+            def frame_progress(done: int, total: int) -> None:
+                if progress:
+                    progress("render", done, total)
+
+            frames = render_frames(
+                traj,
+                plan.world,
+                plan.camera,
+                tmp / "frames",
+                plan.fps,
+                size=size,
+                workers=options.workers,
+                progress=frame_progress,
+            )
+            n_frames = len(frames)
+        data = summary(
+            traj,
+            {
+                "shotkit_version": __version__,
+                "source": str(shot.path),
+                "frames": n_frames,
+                "fps": plan.fps,
+                "size": list(size),
+                "files": sorted(files + ["summary.json"] + (["frames/"] if n_frames else [])),
+            },
+        )
+        write_summary(data, tmp / "summary.json")
+    return final, data
+
+
+def load_trajectory(path: str | Path) -> Trajectory:
+    """Read a ``trajectory.npz`` written by ``run_shot``."""
+    return Trajectory.load(path)

@@ -1,0 +1,31 @@
+"""The shotkit command line: a thin typer shell over ``shotkit.api``."""
+
+from __future__ import annotations
+
+import typer
+
+from shotkit.cli import compile as compile_cmd
+from shotkit.cli import render as render_cmd
+from shotkit.cli import schema as schema_cmd
+from shotkit.cli import validate as validate_cmd
+
+
+def make_app() -> typer.Typer:
+    """Build the typer application (no global state: a new app each call)."""
+    app = typer.Typer(
+        name="shotkit",
+        help="Declarative shot scripting for virtual cameras (image-based visual servoing).",
+        no_args_is_help=True,
+        add_completion=False,
+        pretty_exceptions_enable=False,
+    )
+    app.command("render")(render_cmd.render)
+    app.command("validate")(validate_cmd.validate)
+    app.command("compile")(compile_cmd.compile_)
+    app.command("schema")(schema_cmd.schema)
+    return app
+
+
+def main() -> None:
+    """Console-script entry point."""
+    make_app()()

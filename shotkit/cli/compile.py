@@ -1,0 +1,48 @@
+"""``shotkit compile SHOT.yaml``: show what the shot became (tasks, ranks, free axes)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from shotkit.api import compile_shot, describe, load_shot
+from shotkit.cli._common import guarded
+
+
+@guarded
+def compile_(
+    shot: Annotated[Path, typer.Argument(help="shot file")],
+    as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
+) -> None:
+    """Compile a shot and print its task stack without simulating."""
+    info = describe(compile_shot(load_shot(shot)))
+    if as_json:
+        print(json.dumps(info, indent=2))
+        return
+    console = Console(highlight=False)
+    console.print(
+        f"[bold]{info['shot']}[/]  {info['steps']} steps of {info['dt']} s, {info['fps']} fps"
+    )
+    table = Table("task", "kind", "rows", "rank", "objects")
+    for t in info["tasks"]:
+        table.add_row(t["name"], t["kind"], str(t["rows"]), str(t["rank"]), ", ".join(t["objects"]))
+    console.print(table)
+    console.print(
+        f"primary task: {info['rows']} rows, rank {info['rank_at_start']} at the start; "
+        f"free axes: {' '.join(info['free_axes'])}"
+        + (f"; locked: {' '.join(info['locked_axes'])}" if info["locked_axes"] else "")
+    )
+    console.print(f"null space left for secondary tasks: {info['null_space_dim']} dof")
+    console.print(
+        f"gain {info['gain']}, interaction matrix: {info['interaction']},"
+        f" feed-forward {info['feedforward']}"
+    )
+    for s in info["secondary"]:
+        console.print(f"secondary: {s['name']} ({s['kind']}), weight {s['weight']}")
+    if not info["secondary"]:
+        console.print("secondary: none")
