@@ -175,9 +175,8 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 ev = wc.cost.evaluate(ctx)
                 cost_arr[wc.cost.name][i] = ev.value
                 grad += wc.weight * ev.gradient
-                extra = getattr(ev, "metrics", None)
-                if extra:
-                    for key, val in extra.items():
+                if ev.metrics:
+                    for key, val in ev.metrics.items():
                         metrics.setdefault(key, np.full(n_max, np.nan))[i] = val
 
         out = control_law(L_all, e_all, ctrl, t, e1_initial, grad, ds_target)
@@ -249,6 +248,8 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             [cam.fx, cam.fy, cam.cx, cam.cy, cam.width, cam.height], dtype=np.float64
         ),
         objects=objects,
-        lights=np.array([lt.position for lt in world.lights]).reshape(-1, 3),
+        lights=np.array([lt.position for lt in world.lights if lt.kind != "directional"]).reshape(
+            -1, 3
+        ),
         converged=bool(final_err < plan.stop.converged_below),
     )

@@ -45,10 +45,15 @@ class StepContext:
 
 
 class CostEval(NamedTuple):
-    """Value ``h`` and gradient ``g`` (6,) of a secondary cost at one step."""
+    """Value ``h`` and gradient ``g`` (6,) of a secondary cost at one step.
+
+    ``metrics`` optionally reports further per-step measurements (name -> value, e.g.
+    ``clearance`` or ``curve_distance``); they become ``metric:<name>`` columns.
+    """
 
     value: float
     gradient: Twist
+    metrics: dict[str, float] | None = None
 
 
 class SecondaryCost(Protocol):
