@@ -1,0 +1,36 @@
+"""The JSON Schemas in schemas/ (named by the shots' yaml-language-server modelines) are
+the ones the models produce: editors check shot files against what shotkit accepts."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from shotkit.cli.schema import schema_text
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.mark.parametrize("scene", [False, True], ids=["shot", "scene"])
+def test_committed_schema_is_current(scene: bool) -> None:
+    name = "scene.schema.json" if scene else "shot.schema.json"
+    committed = (ROOT / "schemas" / name).read_text(encoding="utf-8")
+    assert committed == schema_text(scene), (
+        f"schemas/{name} is stale: run `shotkit schema{' --scene' if scene else ''}"
+        f" -o schemas/{name}`"
+    )
+
+
+def test_schema_describes_the_shot_file() -> None:
+    data = json.loads(schema_text(False))
+    assert {"scene", "camera", "timing", "task"} <= set(data["required"])
+    assert "additionalProperties" in json.dumps(data)  # extra="forbid" shows in the schema
+
+
+def test_every_example_file_has_the_schema_modeline() -> None:
+    for folder, schema in (("shots", "shot"), ("scenes", "scene")):
+        for path in sorted((ROOT / folder).glob("*.yaml")):
+            first = path.read_text(encoding="utf-8").splitlines()[0]
+            assert first == f"# yaml-language-server: $schema=../schemas/{schema}.schema.json", path
