@@ -1,7 +1,8 @@
 # yaml-language-server: $schema=../schemas/shot.schema.json
 # Keep the ball centred at a constant apparent size (3 dof) while a secondary task
 # draws the camera toward a point behind the ball: the camera swings around the ball
-# in the null space of the focusing task, which stays satisfied all along.
+# in the null space of the focusing task, which stays satisfied all along. A second
+# secondary task keeps the horizon level (the null space would otherwise let it roll).
 name: focus_sphere
 scene: ../scenes/sphere_plinth.yaml
 camera:
@@ -22,3 +23,5 @@ secondary:
     name: swing
     position: [2.5, 2.5, 2.0]
     weight: 0.4
+  - kind: level_horizon
+    weight: 6.0

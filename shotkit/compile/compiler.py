@@ -20,6 +20,8 @@ from shotkit.geometry.primitives import Circle, Cylinder, Line, PointSet, Primit
 from shotkit.geometry.rotations import euler_to_matrix, look_at, pose_from, quat_to_matrix
 from shotkit.geometry.se3 import so3_exp
 from shotkit.geometry.types import Array, Pose
+from shotkit.moves.spec import MOVE_SPECS
+from shotkit.moves.spec import build as build_move
 from shotkit.scene.motion import CirclePath, LinePath, Motion, Waypoints
 from shotkit.scene.world import (
     BoxShape,
@@ -361,8 +363,9 @@ def _control(spec: sh.ControlSpec) -> ControlSettings:
     )
 
 
-def _secondary(spec: sh.ShotSpec, world: World) -> tuple[WeightedCost, ...]:
+def _secondary(spec: sh.ShotSpec, world: World, src: Located) -> tuple[WeightedCost, ...]:
     out: list[WeightedCost] = []
+    problems: list[str] = []
     used: set[str] = set()
     for i, s in enumerate(spec.secondary):
         name = s.name or s.kind
@@ -371,10 +374,18 @@ def _secondary(spec: sh.ShotSpec, world: World) -> tuple[WeightedCost, ...]:
         used.add(name)
         if isinstance(s, sh.MoveTowardSpec):
             cost = MoveToward(np.asarray(s.position, dtype=np.float64), name)
+        elif isinstance(s, MOVE_SPECS):
+            try:
+                cost = build_move(s, world, name)  # type: ignore[assignment]
+            except ValueError as exc:
+                problems.append(src.problem(("secondary", i), str(exc)))
+                continue
         else:
             obj, _, anchor = s.target.partition(".")
             cost = KeepDistance(obj, s.distance, anchor or None, name)  # type: ignore[assignment]
         out.append(WeightedCost(cost, s.weight))
+    if problems:
+        raise SpecError(problems)
     return tuple(out)
 
 
@@ -430,7 +441,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
         control=control,
         stop=StopSettings(spec.timing.duration, spec.stop.error_below, spec.stop.converged_below),
         fps=spec.timing.fps,
-        secondary=_secondary(spec, world),
+        secondary=_secondary(spec, world, src),
         metadata={
             "shot": str(shot.path),
             "scene": str(shot.scene_path) if shot.scene_path else "inline",

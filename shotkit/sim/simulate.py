@@ -175,6 +175,8 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 ev = wc.cost.evaluate(ctx)
                 cost_arr[wc.cost.name][i] = ev.value
                 grad += wc.weight * ev.gradient
+                if ev.rate is not None:
+                    grad += ev.rate
                 if ev.metrics:
                     for key, val in ev.metrics.items():
                         metrics.setdefault(key, np.full(n_max, np.nan))[i] = val

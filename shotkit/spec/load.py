@@ -14,6 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from shotkit.errors import SpecError
+from shotkit.moves.spec import MOVE_SPECS
+from shotkit.moves.spec import refs as move_refs
 from shotkit.spec.report import validate
 from shotkit.spec.scene import MeshSpec, SceneSpec
 from shotkit.spec.shot import (
@@ -211,6 +213,9 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
     for i, sc in enumerate(spec.secondary):
         if isinstance(sc, KeepDistanceSpec):
             ref(("secondary", i, "target"), sc.target)
+        elif isinstance(sc, MOVE_SPECS):
+            for loc, r in move_refs(sc):
+                ref(("secondary", i, *loc), r)
     return problems
 
 

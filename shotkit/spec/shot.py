@@ -11,6 +11,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
+from shotkit.moves.spec import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
 from shotkit.spec.common import Name, PoseSpec, Positive, Ref, Strict, Vec2, Vec3
 from shotkit.spec.scene import SceneSpec
 
@@ -221,7 +222,10 @@ class KeepDistanceSpec(_SecondaryBase):
     distance: Positive
 
 
-SecondarySpec = Annotated[MoveTowardSpec | KeepDistanceSpec, Field(discriminator="kind")]
+SecondarySpec = Annotated[
+    MoveTowardSpec | KeepDistanceSpec | FollowCurveSpec | LevelHorizonSpec | KeepSideSpec,
+    Field(discriminator="kind"),
+]
 
 # ----------------------------------------------------------------------------- shot
 

@@ -49,11 +49,15 @@ class CostEval(NamedTuple):
 
     ``metrics`` optionally reports further per-step measurements (name -> value, e.g.
     ``clearance`` or ``curve_distance``); they become ``metric:<name>`` columns.
+    ``rate`` is the explicit time derivative ``de2/dt`` of the gradient with the camera
+    held still (a moving curve or line); the loop adds it unweighted, as in eq. 7:
+    ``v = ... - P (w e2 + de2/dt)``.
     """
 
     value: float
     gradient: Twist
     metrics: dict[str, float] | None = None
+    rate: Twist | None = None
 
 
 class SecondaryCost(Protocol):
