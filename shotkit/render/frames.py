@@ -1,0 +1,341 @@
+"""Render a trajectory to a PNG sequence, optionally in parallel worker processes.
+
+Frames are independent once the trajectory is known. ``render_frames`` samples the
+frame poses (``shotkit.render.sampling``), then renders and writes them either in this
+process (``workers=1``) or in ``workers`` processes, each with its own Renderer and a
+contiguous chunk of frames. Output bytes do not depend on the number of workers.
+
+Worker processes
+----------------
+A process that has made a GL context must not fork (Mesa's state and threads do not
+survive it), so the parent of workers never makes one here. Workers are forked when that
+is safe (POSIX, no context made in this process yet): they start in milliseconds and
+share the parent's imports. Otherwise they are spawned (a fresh interpreter each, about
+a second of imports). llvmpipe rasterizes with several threads of its own
+(``LP_NUM_THREADS``, default: the number of CPUs); each worker gets
+``max(1, cpus // workers)`` unless the user set the variable.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import queue as queue_mod
+import sys
+import traceback
+from collections.abc import Callable, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shotkit.errors import RenderError, ShotkitError, UsageError
+from shotkit.geometry.camera import PinholeCamera
+from shotkit.render import gl
+from shotkit.render.renderer import DEFAULT_BACKGROUND, Renderer
+from shotkit.render.sampling import trajectory_frames
+from shotkit.scene.world import World
+from shotkit.sim.trajectory import Trajectory
+
+#: zlib level of the PNG frames: 1 is ~4x faster to encode than Pillow's default 6 for
+#: files ~10-25 % larger on rendered frames (see benchmarks/bench_render.py).
+PNG_COMPRESS_LEVEL = 1
+FRAME_PATTERN = "frame_{:05d}.png"
+
+Progress = Callable[[int, int], None]
+
+
+def frame_path(out_dir: Path, k: int) -> Path:
+    """Path of frame ``k``: ``out_dir / frame_{k:05d}.png``."""
+    return out_dir / FRAME_PATTERN.format(k)
+
+
+def write_png(path: Path, rgb: np.ndarray, compress_level: int = PNG_COMPRESS_LEVEL) -> None:
+    """Write an RGB image (H, W, 3) uint8 as PNG (no timestamp: same pixels, same bytes)."""
+    from PIL import Image
+
+    Image.fromarray(rgb).save(path, format="PNG", compress_level=compress_level)
+
+
+def _render_chunk(
+    world: World,
+    camera: PinholeCamera,
+    poses: np.ndarray,
+    times: np.ndarray,
+    indices: Sequence[int],
+    out_dir: Path,
+    compress_level: int,
+    background: tuple[float, float, float],
+    done: Callable[[int], None],
+    current: list[int] | None = None,
+) -> None:
+    """Render frames ``indices`` (poses (n, 4, 4), times (n,)) and write them.
+
+    PNG encoding runs in one helper thread, overlapped with the next render (Pillow and
+    zlib release the GIL); ``done(k)`` is called once frame ``k`` is on disk.
+    ``current[0]``, if given, holds the frame being rendered (for error reports).
+    """
+    with Renderer(world, camera, background=background) as r, ThreadPoolExecutor(1) as pool:
+        pending: Future[None] | None = None
+        last = -1
+        for k, T, t in zip(indices, poses, times, strict=True):
+            if current is not None:
+                current[0] = k
+            rgb = r.render(T, float(t))
+            if pending is not None:
+                pending.result()
+                done(last)
+            pending = pool.submit(write_png, frame_path(out_dir, k), rgb, compress_level)
+            last = k
+        if pending is not None:
+            pending.result()
+            done(last)
+
+
+def _worker(
+    wid: int,
+    world: World,
+    camera: PinholeCamera,
+    poses: np.ndarray,
+    times: np.ndarray,
+    indices: list[int],
+    out_dir: Path,
+    compress_level: int,
+    background: tuple[float, float, float],
+    lp_threads: int | None,
+    q: Any,
+) -> None:
+    """Entry point of a worker process: render its chunk, report on ``q``.
+
+    Messages: ``("done", k)`` per frame, ``("error", wid, message)``, ``("exit", wid)``.
+    """
+    if lp_threads is not None:
+        os.environ.setdefault("LP_NUM_THREADS", str(lp_threads))
+    current = [-1]
+    try:
+        _render_chunk(
+            world,
+            camera,
+            poses,
+            times,
+            indices,
+            out_dir,
+            compress_level,
+            background,
+            lambda k: q.put(("done", k)),
+            current,
+        )
+    except BaseException as exc:  # report everything, KeyboardInterrupt included
+        if isinstance(exc, ShotkitError):
+            msg = str(exc)
+        else:
+            tb = traceback.extract_tb(exc.__traceback__)
+            where = f" ({tb[-1].filename}:{tb[-1].lineno})" if tb else ""
+            msg = f"{type(exc).__name__}: {exc}{where}"
+        if current[0] >= 0:
+            msg = f"frame {current[0]}: {msg}"
+        q.put(("error", wid, msg))
+    else:
+        q.put(("exit", wid))
+    finally:
+        q.close()
+        q.join_thread()
+
+
+def choose_start_method() -> str:
+    """``fork`` when safe (POSIX, no GL context in this process), else ``spawn``."""
+    if "fork" in mp.get_all_start_methods() and sys.platform != "darwin":
+        if not gl.context_created():
+            return "fork"
+    return "spawn"
+
+
+def _split(n: int, parts: int) -> list[list[int]]:
+    """Contiguous chunks of ``range(n)``, sizes differing by at most one."""
+    bounds = np.linspace(0, n, parts + 1).round().astype(int)
+    return [list(range(bounds[i], bounds[i + 1])) for i in range(parts)]
+
+
+def _run_workers(
+    workers: int,
+    world: World,
+    camera: PinholeCamera,
+    poses: np.ndarray,
+    times: np.ndarray,
+    out_dir: Path,
+    compress_level: int,
+    background: tuple[float, float, float],
+    progress: Progress | None,
+    start_method: str | None,
+) -> None:
+    method = start_method or choose_start_method()
+    if method == "fork" and gl.context_created():
+        raise RenderError("cannot fork render workers after an OpenGL context was made")
+    gl.ensure_platform()  # children inherit the choice (no GL is loaded here)
+    ctx: Any = mp.get_context(method)
+    n = poses.shape[0]
+    lp = None if "LP_NUM_THREADS" in os.environ else max(1, (os.cpu_count() or 1) // workers)
+    q = ctx.Queue()
+    procs = []
+    for wid, idx in enumerate(_split(n, workers)):
+        a, b = idx[0], idx[-1] + 1
+        p = ctx.Process(
+            target=_worker,
+            args=(
+                wid,
+                world,
+                camera,
+                poses[a:b],
+                times[a:b],
+                idx,
+                out_dir,
+                compress_level,
+                background,
+                lp,
+                q,
+            ),
+            name=f"shotkit-render-{wid}",
+            daemon=True,
+        )
+        procs.append(p)
+    try:
+        for p in procs:
+            p.start()
+        done, exited, silent = 0, 0, 0
+        while exited < len(procs):
+            try:
+                msg = q.get(timeout=0.25)
+            except queue_mod.Empty:
+                for wid, p in enumerate(procs):
+                    if p.exitcode not in (None, 0):
+                        raise RenderError(
+                            f"render worker {wid} died (exit code {p.exitcode}) "
+                            f"before finishing its frames"
+                        ) from None
+                if all(p.exitcode is not None for p in procs):
+                    silent += 1
+                    if silent > 8:  # 2 s with every worker gone and nothing queued
+                        raise RenderError("render workers ended without reporting") from None
+                continue
+            if msg[0] == "done":
+                done += 1
+                if progress is not None:
+                    progress(done, n)
+            elif msg[0] == "exit":
+                exited += 1
+            else:
+                _, wid, text = msg
+                raise RenderError(f"render worker {wid} failed: {text}")
+        for p in procs:
+            p.join()
+    finally:
+        for p in procs:
+            if p.is_alive():
+                p.terminate()
+        for p in procs:
+            if p.pid is not None:
+                p.join(timeout=5.0)
+        q.close()
+        q.cancel_join_thread()
+
+
+def render_frames(
+    traj: Trajectory,
+    world: World,
+    camera: PinholeCamera,
+    out_dir: str | Path,
+    fps: float,
+    size: tuple[int, int] | None = None,
+    workers: int = 1,
+    progress: Progress | None = None,
+    *,
+    compress_level: int = PNG_COMPRESS_LEVEL,
+    background: tuple[float, float, float] = DEFAULT_BACKGROUND,
+    start_method: str | None = None,
+) -> list[Path]:
+    """Render the frames of a trajectory into ``out_dir/frame_00000.png``, ...
+
+    Parameters
+    ----------
+    traj : Trajectory
+        Camera poses ``T_wc`` (N, 4, 4) and twists ``v`` (N, 6) at times ``t`` (N,).
+        Frame ``k`` is at time ``t[0] <= k / fps <= t[-1]``, its pose exact under the
+        step's constant twist (``shotkit.render.sampling``).
+    world : World
+        The scene; moving objects are placed at each frame's time.
+    camera : PinholeCamera
+        Intrinsics.
+    out_dir : path
+        Folder of the PNG files (created; older ``frame_*.png`` in it are removed).
+    fps : float
+        Frame rate.
+    size : (width, height), optional
+        Frame size; the camera is scaled to it (same field of view).
+    workers : int
+        Rendering processes; 1 renders in this process.
+    progress : callable, optional
+        ``progress(done, total)`` after each frame is written.
+    compress_level : int
+        PNG zlib level 0-9.
+    background : (3,) float
+        Clear colour, linear RGB in [0, 1].
+    start_method : {"fork", "spawn", "forkserver"}, optional
+        Worker start method (default: ``choose_start_method()``).
+
+    Returns
+    -------
+    list of Path
+        The frame files, in order.
+
+    Raises
+    ------
+    RenderError
+        No OpenGL context, or a frame failed (in any worker).
+    UsageError
+        ``fps <= 0``, ``workers < 1`` or a size that is not two positive integers.
+    """
+    if not fps > 0:
+        raise UsageError(f"fps must be positive, got {fps}")
+    if workers < 1:
+        raise UsageError(f"workers must be at least 1, got {workers}")
+    if size is not None:
+        w, h = (int(x) for x in size)
+        if w <= 0 or h <= 0:
+            raise UsageError(f"frame size must be positive, got {size}")
+        camera = camera.scaled(w, h)
+    if not 0 <= compress_level <= 9:
+        raise UsageError(f"PNG compress level must be 0-9, got {compress_level}")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    for old in out.glob("frame_*.png"):
+        old.unlink()
+    times, poses = trajectory_frames(traj.t, traj.T_wc, traj.v, fps)
+    n = times.shape[0]
+    paths = [frame_path(out, k) for k in range(n)]
+    if n == 0:
+        return paths
+    workers = min(workers, n)
+    if workers == 1:
+        count = [0]
+
+        def done(_k: int) -> None:
+            count[0] += 1
+            if progress is not None:
+                progress(count[0], n)
+
+        _render_chunk(world, camera, poses, times, range(n), out, compress_level, background, done)
+    else:
+        _run_workers(
+            workers,
+            world,
+            camera,
+            poses,
+            times,
+            out,
+            compress_level,
+            background,
+            progress,
+            start_method,
+        )
+    return paths

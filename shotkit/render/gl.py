@@ -1,0 +1,358 @@
+"""Everything that touches pyrender / OpenGL: platform, context, scene, passes.
+
+This is the only module of shotkit that imports pyrender or PyOpenGL, and it does so
+inside functions: importing shotkit (or this module) never loads OpenGL.
+
+Platform
+--------
+PyOpenGL chooses its platform (EGL, OSMesa, GLX) once, at its first import, from the
+``PYOPENGL_PLATFORM`` environment variable. ``ensure_platform`` therefore runs before
+any OpenGL import and sets ``PYOPENGL_PLATFORM=egl`` (headless; Mesa llvmpipe without a
+GPU) unless the user set the variable. When this default fails to make a context,
+``offscreen`` probes OSMesa in a fresh subprocess (a process that has loaded PyOpenGL
+for EGL cannot simply switch); if OSMesa works there, this process drops its PyOpenGL
+and pyrender modules, switches to ``osmesa`` and retries. Worker processes started
+afterwards inherit the choice through the environment. A platform the user chose is
+never second-guessed. When nothing works, a ``RenderError`` (exit code 4) says what to
+install.
+
+Poses
+-----
+shotkit's camera frame is x right, y down, z forward; an OpenGL camera looks down its
+-z with y up. ``cv_to_gl`` is the one conversion: ``T_gl = T_wc @ diag(1, -1, -1, 1)``.
+pyrender lights shine along -z of their pose, the convention of ``shotkit`` lights, so
+light poses are used as they are.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from shotkit.errors import RenderError
+from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.types import Array, Pose
+from shotkit.render.meshes import shape_mesh
+from shotkit.scene.world import World
+
+PLATFORM_ENV = "PYOPENGL_PLATFORM"
+#: Diagonal that flips the y and z axes: CV camera frame <-> OpenGL camera frame.
+_CV_TO_GL = np.diag([1.0, -1.0, -1.0, 1.0])
+
+_INSTALL_HINT = (
+    "install Mesa EGL (Debian/Ubuntu: libegl1 libegl-mesa0) or OSMesa (libosmesa6, and "
+    "PyOpenGL >= 3.1.5: the 3.1.0 that pyrender pins lacks OSMesaCreateContextAttribs); "
+    "OSMesa is tried when EGL fails, or set PYOPENGL_PLATFORM=osmesa"
+)
+
+
+class _State:
+    """Process-wide facts about OpenGL (module private, never configuration)."""
+
+    defaulted = False  # PYOPENGL_PLATFORM was set by ensure_platform, not by the user
+    context_created = False  # a GL context has been made in this process
+
+
+# --------------------------------------------------------------------------- poses
+def cv_to_gl(T_wc: Pose) -> Pose:
+    """OpenGL camera pose (4, 4) of a CV camera pose ``T_wc`` (4, 4).
+
+    ``T_gl = T_wc @ diag(1, -1, -1, 1)``: same centre, y and z axes flipped, so the
+    OpenGL camera looks down its -z (= CV +z) with its y up (= CV -y).
+    """
+    return np.asarray(T_wc, dtype=np.float64) @ _CV_TO_GL
+
+
+# ------------------------------------------------------------------------ platform
+def ensure_platform() -> str:
+    """Set the default ``PYOPENGL_PLATFORM=egl`` unless set; return the platform name.
+
+    Must run before OpenGL is first imported in the process (every function of this
+    module that imports pyrender calls it first).
+    """
+    plat = os.environ.get(PLATFORM_ENV)
+    if plat:
+        return plat
+    os.environ[PLATFORM_ENV] = "egl"
+    _State.defaulted = True
+    return "egl"
+
+
+def context_created() -> bool:
+    """True once this process has made an OpenGL context (it must not fork after)."""
+    return _State.context_created
+
+
+def _forget_opengl_modules() -> None:
+    for name in list(sys.modules):
+        if name == "OpenGL" or name.startswith(("OpenGL.", "pyrender")):
+            del sys.modules[name]
+
+
+_PROBE = """
+import pyrender
+r = pyrender.OffscreenRenderer(8, 8)
+r.delete()
+print("ok")
+"""
+
+
+def probe_platform_subprocess(platform: str, timeout: float = 120.0) -> str | None:
+    """Try to make a context with ``platform`` in a fresh Python; None if it works.
+
+    Returns the reason (last line of the error) when it does not.
+    """
+    env = dict(os.environ)
+    env[PLATFORM_ENV] = platform
+    try:
+        res = subprocess.run(
+            [sys.executable, "-c", _PROBE],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            check=False,
+        )
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        return f"{type(exc).__name__}: {exc}"
+    if res.returncode == 0 and res.stdout.strip().endswith("ok"):
+        return None
+    lines = [ln for ln in res.stderr.strip().splitlines() if ln.strip()]
+    return lines[-1] if lines else f"exit code {res.returncode}"
+
+
+def _new_offscreen(width: int, height: int) -> Any:
+    import pyrender
+
+    return pyrender.OffscreenRenderer(int(width), int(height))
+
+
+def _reason(exc: BaseException) -> str:
+    msg = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {msg[-1]}" if msg else type(exc).__name__
+
+
+def offscreen(width: int, height: int) -> Any:
+    """A ``pyrender.OffscreenRenderer`` of ``width`` x ``height`` pixels.
+
+    Raises
+    ------
+    RenderError
+        When no OpenGL context can be made (see the module docstring for the fallback).
+    """
+    plat = ensure_platform()
+    try:
+        r = _new_offscreen(width, height)
+    except Exception as exc:
+        first = _reason(exc)
+        if not (plat == "egl" and _State.defaulted):
+            raise RenderError(
+                f"no OpenGL context ({PLATFORM_ENV}={plat}: {first}): {_INSTALL_HINT}"
+            ) from exc
+        why = probe_platform_subprocess("osmesa")
+        if why is not None:
+            raise RenderError(
+                f"no OpenGL context (EGL: {first}; OSMesa: {why}): {_INSTALL_HINT}"
+            ) from exc
+        _forget_opengl_modules()
+        os.environ[PLATFORM_ENV] = "osmesa"
+        try:
+            r = _new_offscreen(width, height)
+        except Exception as exc2:
+            raise RenderError(
+                f"no OpenGL context (EGL: {first}; OSMesa in this process: "
+                f"{_reason(exc2)}); set {PLATFORM_ENV}=osmesa before starting: {_INSTALL_HINT}"
+            ) from exc2
+    _State.context_created = True
+    return r
+
+
+def probe() -> str | None:
+    """Make a tiny context and render an empty scene; None if it works, else why.
+
+    The context is made in this process (so it can no longer fork render workers).
+    """
+    try:
+        r = offscreen(8, 8)
+    except RenderError as exc:
+        return str(exc)
+    try:
+        import pyrender
+
+        scene = pyrender.Scene()
+        scene.add(pyrender.IntrinsicsCamera(8.0, 8.0, 4.0, 4.0), pose=np.eye(4))
+        r.render(scene)
+    except Exception as exc:
+        return f"OpenGL context made but rendering failed: {_reason(exc)}"
+    finally:
+        r.delete()
+    return None
+
+
+def gl_info() -> dict[str, str]:
+    """Platform, vendor, renderer and version strings of the current GL (for reports).
+
+    Makes a tiny context of its own; call only where a context is acceptable.
+    """
+    r = offscreen(8, 8)
+    try:
+        r._platform.make_current()
+        from OpenGL import GL
+
+        def s(name: int) -> str:
+            v = GL.glGetString(name)
+            return v.decode() if isinstance(v, bytes) else str(v)
+
+        return {
+            "platform": os.environ.get(PLATFORM_ENV, ""),
+            "vendor": s(GL.GL_VENDOR),
+            "renderer": s(GL.GL_RENDERER),
+            "version": s(GL.GL_VERSION),
+        }
+    finally:
+        r.delete()
+
+
+# --------------------------------------------------------------------------- scene
+@dataclass
+class GLScene:
+    """A pyrender scene built from a World.
+
+    Attributes
+    ----------
+    scene : pyrender.Scene
+    camera_node : pyrender.Node
+        Pose: ``cv_to_gl(T_wc)``.
+    nodes : dict[str, pyrender.Node]
+        Mesh node of each rendered object (visible objects only), in World order.
+    moving : tuple[str, ...]
+        Names of the rendered objects whose pose changes over time.
+    """
+
+    scene: Any
+    camera_node: Any
+    nodes: dict[str, Any]
+    moving: tuple[str, ...]
+
+
+def _material(mat: Any) -> Any:
+    import pyrender
+
+    color = [float(c) for c in mat.color]
+    return pyrender.MetallicRoughnessMaterial(
+        baseColorFactor=color,
+        metallicFactor=float(mat.metallic),
+        roughnessFactor=float(mat.roughness),
+        alphaMode="BLEND" if color[3] < 1.0 else "OPAQUE",
+    )
+
+
+def _light(light: Any) -> Any:
+    import pyrender
+
+    color = np.asarray(light.color, dtype=np.float64)
+    if light.kind == "point":
+        return pyrender.PointLight(color=color, intensity=float(light.intensity))
+    if light.kind == "directional":
+        return pyrender.DirectionalLight(color=color, intensity=float(light.intensity))
+    if light.kind == "spot":
+        return pyrender.SpotLight(
+            color=color,
+            intensity=float(light.intensity),
+            innerConeAngle=float(light.inner_cone),
+            outerConeAngle=float(light.outer_cone),
+        )
+    raise RenderError(f"unknown light kind {light.kind!r} (point, directional, spot)")
+
+
+def build_scene(
+    world: World,
+    camera: PinholeCamera,
+    *,
+    background: tuple[float, float, float],
+    znear: float,
+    zfar: float,
+    t: float = 0.0,
+) -> GLScene:
+    """A pyrender scene of ``world`` at time ``t`` seen through ``camera``.
+
+    Objects with ``visible=False`` are left out. The camera is a
+    ``pyrender.IntrinsicsCamera(fx, fy, cx, cy, znear, zfar)``; its node starts at the
+    identity (set it with ``set_camera``).
+    """
+    ensure_platform()
+    import pyrender
+    import trimesh
+
+    scene = pyrender.Scene(
+        bg_color=[*(float(c) for c in background), 1.0],
+        ambient_light=[float(c) for c in world.ambient],
+    )
+    nodes: dict[str, Any] = {}
+    moving: list[str] = []
+    for name, obj in world.objects.items():
+        if not obj.visible:
+            continue
+        m = shape_mesh(obj.shape)
+        tm = trimesh.Trimesh(
+            vertices=m.vertices,
+            faces=m.faces,
+            vertex_normals=m.normals,
+            process=False,
+        )
+        mesh = pyrender.Mesh.from_trimesh(tm, material=_material(obj.material), smooth=m.smooth)
+        nodes[name] = scene.add(mesh, name=name, pose=world.pose(name, t))
+        if world.is_moving(name):
+            moving.append(name)
+    for i, light in enumerate(world.lights):
+        scene.add(_light(light), name=f"light{i}", pose=np.asarray(light.T_wl, dtype=np.float64))
+    cam = pyrender.IntrinsicsCamera(
+        fx=camera.fx, fy=camera.fy, cx=camera.cx, cy=camera.cy, znear=znear, zfar=zfar
+    )
+    camera_node = scene.add(cam, name="camera", pose=np.eye(4))
+    return GLScene(scene, camera_node, nodes, tuple(moving))
+
+
+def set_camera(gs: GLScene, T_wc: Pose) -> None:
+    """Place the camera at ``T_wc`` (4, 4), CV convention."""
+    gs.scene.set_pose(gs.camera_node, cv_to_gl(T_wc))
+
+
+def set_time(gs: GLScene, world: World, t: float) -> None:
+    """Move the moving objects to ``world.pose(name, t)``."""
+    for name in gs.moving:
+        gs.scene.set_pose(gs.nodes[name], world.pose(name, t))
+
+
+# -------------------------------------------------------------------------- passes
+def color_pass(r: Any, gs: GLScene) -> np.ndarray:
+    """RGB image (H, W, 3) uint8 of the scene (no shadows: see ``renderer``)."""
+    import pyrender
+
+    color, _ = r.render(gs.scene, flags=pyrender.RenderFlags.NONE)
+    return np.ascontiguousarray(color)
+
+
+def depth_pass(r: Any, gs: GLScene) -> Array:
+    """Depth (H, W) float32: camera-frame Z (m) of the nearest surface, 0 where empty."""
+    import pyrender
+
+    return np.asarray(r.render(gs.scene, flags=pyrender.RenderFlags.DEPTH_ONLY))
+
+
+def seg_pass(r: Any, gs: GLScene, colors: dict[str, tuple[int, int, int]]) -> np.ndarray:
+    """Segmentation image (H, W, 3) uint8: each named object in its colour, else black.
+
+    Objects not in ``colors`` are not drawn at all (they hide nothing). Multisampling
+    is off in this pass, so colours are exact (no blending at edges).
+    """
+    import pyrender
+
+    node_map = {gs.nodes[name]: np.asarray(c, dtype=np.float64) for name, c in colors.items()}
+    color, _ = r.render(gs.scene, flags=pyrender.RenderFlags.SEG, seg_node_map=node_map)
+    return np.ascontiguousarray(color)

@@ -1,0 +1,171 @@
+"""The frame renderer: one offscreen context and one scene, rendered from camera poses.
+
+``Renderer(world, camera)`` builds the scene once; each call places the camera (CV
+convention ``T_wc``) and the moving objects (``world.pose(name, t)``) and renders:
+colour, depth, object labels, or the mask of one object (with the others in front of it,
+or alone). The mask pair gives the measured visibility of a target:
+``visible fraction = visible target pixels / target pixels when rendered alone``.
+
+One Renderer per process (or per worker); release it with ``close()`` or a ``with``
+block. Not thread-safe. No shadows: pyrender 0.1.45's shadow pass calls ``np.infty``,
+which NumPy 2 removed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import TracebackType
+from typing import Any
+
+import numpy as np
+
+from shotkit.errors import RenderError
+from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.types import Array, Pose
+from shotkit.render import gl
+from shotkit.scene.world import World
+
+#: Background colour (linear RGB in [0, 1]) of rendered frames.
+DEFAULT_BACKGROUND = (0.12, 0.12, 0.14)
+#: Near and far clipping distances (m).
+DEFAULT_ZNEAR = 0.05
+DEFAULT_ZFAR = 500.0
+
+
+@dataclass(frozen=True)
+class Visibility:
+    """Measured visibility of one object in one view.
+
+    Attributes
+    ----------
+    visible_px : int
+        Pixels where the object is the nearest surface.
+    total_px : int
+        Pixels the object covers when rendered alone (others removed).
+    """
+
+    visible_px: int
+    total_px: int
+
+    @property
+    def fraction(self) -> float:
+        """``visible_px / total_px``; 0.0 when the object is out of view (total 0)."""
+        return self.visible_px / self.total_px if self.total_px else 0.0
+
+
+def _label_color(label: int) -> tuple[int, int, int]:
+    """RGB code (r, g, b) of label ``label`` >= 1 (24-bit little-endian)."""
+    return (label & 0xFF, (label >> 8) & 0xFF, (label >> 16) & 0xFF)
+
+
+class Renderer:
+    """Renders a World through a PinholeCamera with pyrender.
+
+    Parameters
+    ----------
+    world : World
+        Objects (``visible=False`` ones are not drawn), lights, ambient light.
+    camera : PinholeCamera
+        Intrinsics and resolution of every image.
+    background : (3,) float
+        Clear colour, linear RGB in [0, 1].
+    znear, zfar : float
+        Clipping distances (m).
+
+    Raises
+    ------
+    RenderError
+        When no OpenGL context can be made.
+    """
+
+    def __init__(
+        self,
+        world: World,
+        camera: PinholeCamera,
+        *,
+        background: tuple[float, float, float] = DEFAULT_BACKGROUND,
+        znear: float = DEFAULT_ZNEAR,
+        zfar: float = DEFAULT_ZFAR,
+    ) -> None:
+        self.world = world
+        self.camera = camera
+        # context first: a platform fallback must happen before scene objects exist
+        self._r: Any = gl.offscreen(camera.width, camera.height)
+        try:
+            self._gs = gl.build_scene(world, camera, background=background, znear=znear, zfar=zfar)
+        except Exception:
+            self.close()
+            raise
+        self.names: tuple[str, ...] = tuple(self._gs.nodes)
+        self._labels = {name: i + 1 for i, name in enumerate(self.names)}
+
+    # ------------------------------------------------------------------ lifecycle
+    def close(self) -> None:
+        """Free the GL context and its resources (idempotent)."""
+        r, self._r = getattr(self, "_r", None), None
+        if r is not None:
+            r.delete()
+
+    def __enter__(self) -> Renderer:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+    def _place(self, T_wc: Pose, t: float) -> Any:
+        if self._r is None:
+            raise RenderError("renderer already closed")
+        gl.set_camera(self._gs, T_wc)
+        gl.set_time(self._gs, self.world, t)
+        return self._r
+
+    # --------------------------------------------------------------------- passes
+    def render(self, T_wc: Pose, t: float = 0.0) -> np.ndarray:
+        """Colour image (H, W, 3) uint8 from camera pose ``T_wc`` (4, 4) at time ``t``."""
+        return gl.color_pass(self._place(T_wc, t), self._gs)
+
+    def render_depth(self, T_wc: Pose, t: float = 0.0) -> Array:
+        """Depth (H, W) float32: camera-frame Z (m) per pixel, 0 where nothing is seen."""
+        return gl.depth_pass(self._place(T_wc, t), self._gs)
+
+    def render_labels(self, T_wc: Pose, t: float = 0.0) -> np.ndarray:
+        """Object label (H, W) int32 per pixel: ``names.index(name) + 1``, 0 = background."""
+        colors = {name: _label_color(k) for name, k in self._labels.items()}
+        seg = gl.seg_pass(self._place(T_wc, t), self._gs, colors).astype(np.int32)
+        return seg[..., 0] | (seg[..., 1] << 8) | (seg[..., 2] << 16)
+
+    def label(self, name: str) -> int:
+        """Label of object ``name`` in ``render_labels`` images."""
+        try:
+            return self._labels[name]
+        except KeyError:
+            raise RenderError(
+                f"object {name!r} is not rendered (unknown or visible: false)"
+            ) from None
+
+    def mask(self, name: str, T_wc: Pose, t: float = 0.0, *, alone: bool = False) -> np.ndarray:
+        """Mask (H, W) bool of the pixels of object ``name``.
+
+        ``alone=False``: where ``name`` is the nearest surface (others may hide it);
+        ``alone=True``: where it would be seen with every other object removed.
+        """
+        k = self.label(name)
+        if alone:
+            seg = gl.seg_pass(self._place(T_wc, t), self._gs, {name: (255, 255, 255)})
+            return seg[..., 0] > 0
+        return self.render_labels(T_wc, t) == k
+
+    def visibility(self, name: str, T_wc: Pose, t: float = 0.0) -> Visibility:
+        """Visible and total (alone) pixel counts of object ``name`` (two SEG passes)."""
+        vis = int(np.count_nonzero(self.mask(name, T_wc, t)))
+        tot = int(np.count_nonzero(self.mask(name, T_wc, t, alone=True)))
+        return Visibility(vis, tot)
+
+    def visible_fraction(self, name: str, T_wc: Pose, t: float = 0.0) -> float:
+        """Visible pixels of ``name`` over its pixels when rendered alone (0 if unseen)."""
+        return self.visibility(name, T_wc, t).fraction

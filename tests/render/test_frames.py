@@ -1,0 +1,171 @@
+"""render_frames: PNG sequence, progress, determinism across workers, errors."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from shotkit.errors import RenderError, UsageError
+from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.rotations import look_at
+from shotkit.render import render_frames
+from shotkit.render.frames import choose_start_method
+from shotkit.scene.motion import Waypoints
+from shotkit.scene.world import BoxShape, Light, Material, SceneObject, SphereShape, World
+
+CAM = PinholeCamera.from_fov(60.0, 320, 240)
+
+
+def _world(make_pose, motion=None) -> World:
+    moving = Waypoints(np.array([0.0, 1.0]), np.array([[-0.6, -0.4, 0.2], [0.6, -0.4, 0.2]]))
+    return World(
+        {
+            "box": SceneObject(
+                "box",
+                BoxShape(np.array([0.6, 0.6, 0.6])),
+                make_pose((0, 0, 0.3)),
+                Material((0.8, 0.3, 0.2, 1.0)),
+            ),
+            "ball": SceneObject(
+                "ball",
+                SphereShape(0.15),
+                make_pose((0, 0, 0)),
+                Material((0.2, 0.7, 0.3, 1.0)),
+                motion=motion or moving,
+            ),
+        },
+        (Light("point", make_pose((1.0, -2.0, 3.0)), intensity=15.0),),
+        ambient=(0.15, 0.15, 0.15),
+    )
+
+
+def _orbit(make_trajectory, n: int = 11, dt: float = 0.1):
+    """Camera circling the origin at 2.5 m (yaw about world z through the target)."""
+    T0 = look_at([0.0, -2.5, 1.0], [0.0, 0.0, 0.3])
+    # constant twist: rotate about the camera's own axis that is world z, moving sideways
+    z_c = T0[:3, :3].T @ np.array([0.0, 0.0, 1.0])
+    w = 0.4 * z_c
+    c = T0[:3, :3].T @ (np.array([0.0, 0.0, 0.3]) - T0[:3, 3])  # target in camera frame
+    v = -np.cross(w, c)  # velocity of the camera centre for a rotation about the target
+    return make_trajectory(T0, np.tile(np.concatenate([v, w]), (n, 1)), dt)
+
+
+pytestmark = pytest.mark.render
+
+
+def test_frames_are_written_with_progress(tmp_path, make_pose, make_trajectory):
+    traj = _orbit(make_trajectory)  # t = 0 .. 1 s
+    calls = []
+    paths = render_frames(
+        traj,
+        _world(make_pose),
+        CAM,
+        tmp_path / "frames",
+        fps=10,
+        size=(64, 48),
+        progress=lambda d, n: calls.append((d, n)),
+    )
+    assert [p.name for p in paths] == [f"frame_{k:05d}.png" for k in range(11)]
+    assert calls == [(k, 11) for k in range(1, 12)]
+    im = Image.open(paths[0])
+    assert im.size == (64, 48) and im.mode == "RGB"
+    a = np.asarray(im)
+    assert a.std() > 5  # not a blank frame
+    # stale frames of an older, longer run are removed
+    (tmp_path / "frames" / "frame_00099.png").write_bytes(b"")
+    render_frames(traj, _world(make_pose), CAM, tmp_path / "frames", fps=5, size=(64, 48))
+    assert len(list((tmp_path / "frames").glob("frame_*.png"))) == 6
+
+
+def test_parallel_frames_are_byte_identical(tmp_path, make_pose, make_trajectory):
+    traj = _orbit(make_trajectory)
+    world = _world(make_pose)
+    one = render_frames(traj, world, CAM, tmp_path / "w1", fps=10, size=(64, 48), workers=1)
+    calls = []
+    two = render_frames(
+        traj,
+        world,
+        CAM,
+        tmp_path / "w2",
+        fps=10,
+        size=(64, 48),
+        workers=2,
+        progress=lambda d, n: calls.append(d),
+    )
+    assert sorted(calls) == list(range(1, 12))
+    assert [p.name for p in one] == [p.name for p in two]
+    for a, b in zip(one, two, strict=True):
+        assert a.read_bytes() == b.read_bytes(), a.name
+    # and the frames differ from one another (the camera moves)
+    assert one[0].read_bytes() != one[-1].read_bytes()
+
+
+def test_worker_errors_become_render_errors(tmp_path, make_pose, make_trajectory, monkeypatch):
+    # spawned workers unpickle the motion by module name: make it a top-level module
+    monkeypatch.syspath_prepend(str(Path(__file__).parent))
+    from failing_motion import FailingMotion
+
+    traj = _orbit(make_trajectory)
+    world = _world(make_pose, motion=FailingMotion())
+    with pytest.raises(ValueError, match="motion exploded"):
+        render_frames(traj, world, CAM, tmp_path / "a", fps=10, size=(32, 24))
+    with pytest.raises(
+        RenderError, match=r"render worker \d failed: frame \d+: ValueError: motion exploded"
+    ):
+        render_frames(traj, world, CAM, tmp_path / "b", fps=10, size=(32, 24), workers=2)
+    bad = World(world.objects, (Light("laser", np.eye(4)),))
+    with pytest.raises(RenderError, match=r"render worker \d failed: unknown light kind 'laser'"):
+        render_frames(traj, bad, CAM, tmp_path / "c", fps=10, size=(32, 24), workers=2)
+
+
+@pytest.mark.parametrize(
+    "kw", [{"fps": 0}, {"fps": 10, "workers": 0}, {"fps": 10, "size": (0, 10)}]
+)
+def test_bad_options(tmp_path, make_pose, make_trajectory, kw):
+    with pytest.raises(UsageError):
+        render_frames(_orbit(make_trajectory), _world(make_pose), CAM, tmp_path, **kw)
+
+
+def test_no_fork_after_a_context():
+    # the session probe has made a context in this process
+    assert choose_start_method() == "spawn"
+
+
+_FRESH = textwrap.dedent(
+    """
+    import sys
+    from pathlib import Path
+    sys.path[:0] = [{here!r}]
+    from conftest import integrated_trajectory, pose
+    from test_frames import _orbit, _world, CAM
+    from shotkit.render import render_frames, gl
+    from shotkit.render.frames import choose_start_method
+    assert choose_start_method() == "fork", choose_start_method()
+    traj = _orbit(lambda *a: integrated_trajectory(*a))
+    render_frames(traj, _world(pose), CAM, Path({out!r}), fps=10, size=(64, 48), workers=2)
+    assert not gl.context_created(), "the parent of workers made a GL context"
+    print("ok")
+    """
+)
+
+
+def test_forked_workers_in_a_fresh_process(tmp_path, make_pose, make_trajectory):
+    """A process without a GL context forks its workers; same bytes as in-process."""
+    code = _FRESH.format(here=str(Path(__file__).parent), out=str(tmp_path / "fork"))
+    env = dict(os.environ)
+    res = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300
+    )
+    assert res.returncode == 0 and res.stdout.strip().endswith("ok"), res.stderr[-2000:]
+    ref = render_frames(
+        _orbit(make_trajectory), _world(make_pose), CAM, tmp_path / "ref", fps=10, size=(64, 48)
+    )
+    for p in ref:
+        assert (tmp_path / "fork" / p.name).read_bytes() == p.read_bytes(), p.name
