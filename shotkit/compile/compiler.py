@@ -153,6 +153,7 @@ def build_world(scene: sc.SceneSpec, meshes: dict[str, tuple[Array, Array]] | No
             motion=_motion(o),
             anchors={k: np.asarray(v, dtype=np.float64) for k, v in o.anchors.items()},
             visible=o.visible,
+            attached_to=o.attached_to,
         )
     return World(objects, tuple(_light(lt) for lt in scene.lights), tuple(scene.ambient))  # type: ignore[arg-type]
 
@@ -289,6 +290,7 @@ def _desired(
 
 def _feature_task(
     i: int,
+    loc: tuple[str | int, ...],
     f: sh.FeatureSpec,
     world: World,
     camera: PinholeCamera,
@@ -296,7 +298,7 @@ def _feature_task(
     src: Located,
     problems: list[str],
 ) -> FeatureTask | None:
-    loc: tuple[str | int, ...] = ("task", i)
+    """Task ``i`` of the stack; ``loc`` is where it is written in the file."""
     feat, source = _feature_and_source(f, world)
     prim = source.at(world, 0.0)
     if isinstance(f, sh.DepthFeatureSpec):
@@ -363,7 +365,8 @@ def _control(spec: sh.ControlSpec) -> ControlSettings:
     )
 
 
-def _secondary(spec: sh.ShotSpec, world: World, src: Located) -> tuple[WeightedCost, ...]:
+def _secondary(shot: LoadedShot, world: World, src: Located) -> tuple[WeightedCost, ...]:
+    spec = shot.spec
     out: list[WeightedCost] = []
     problems: list[str] = []
     used: set[str] = set()
@@ -378,7 +381,7 @@ def _secondary(spec: sh.ShotSpec, world: World, src: Located) -> tuple[WeightedC
             try:
                 cost = build_move(s, world, name)  # type: ignore[assignment]
             except ValueError as exc:
-                problems.append(src.problem(("secondary", i), str(exc)))
+                problems.append(src.problem(shot.secondary_loc(i), str(exc)))
                 continue
         else:
             obj, _, anchor = s.target.partition(".")
@@ -412,7 +415,8 @@ def compile_shot(shot: LoadedShot) -> Plan:
     T_cw0 = se3.inv(T_wc0)
     problems: list[str] = []
     tasks = [
-        _feature_task(i, f, world, camera, T_cw0, src, problems) for i, f in enumerate(spec.task)
+        _feature_task(i, shot.task_loc(i), f, world, camera, T_cw0, src, problems)
+        for i, f in enumerate(spec.task)
     ]
     control = _control(spec.control)
     if control.interaction != "current":
@@ -420,7 +424,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
             if t is not None and t.depth_star is None and t.feature.kind != "depth":
                 problems.append(
                     src.problem(
-                        ("task", i, "desired"),
+                        (*shot.task_loc(i), "desired"),
                         f"interaction '{control.interaction}' needs the desired depth:"
                         " give desired.depth or desired.from_camera",
                     )
@@ -428,7 +432,9 @@ def compile_shot(shot: LoadedShot) -> Plan:
     names = [t.name for t in tasks if t is not None]
     for i, t in enumerate(tasks):
         if t is not None and names.count(t.name) > 1:
-            problems.append(src.problem(("task", i, "name"), f"duplicate task name '{t.name}'"))
+            problems.append(
+                src.problem((*shot.task_loc(i), "name"), f"duplicate task name '{t.name}'")
+            )
     if problems:
         raise SpecError(problems)
     return Plan(
@@ -441,7 +447,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
         control=control,
         stop=StopSettings(spec.timing.duration, spec.stop.error_below, spec.stop.converged_below),
         fps=spec.timing.fps,
-        secondary=_secondary(spec, world, src),
+        secondary=_secondary(shot, world, src),
         metadata={
             "shot": str(shot.path),
             "scene": str(shot.scene_path) if shot.scene_path else "inline",

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from shotkit.geometry.primitives import Primitive
-from shotkit.geometry.se3 import transform_points
+from shotkit.geometry.se3 import adjoint, transform_points
 from shotkit.geometry.types import Array, Pose, Twist, Vec3
 from shotkit.scene.motion import Motion
 
@@ -69,7 +69,9 @@ class Material:
 class SceneObject:
     """A named object: shape, initial pose ``T_wo`` (4, 4), optional motion, anchors.
 
-    ``anchors`` maps a name to a point (3,) in the object's frame.
+    ``anchors`` maps a name to a point (3,) in the object's frame. An object
+    ``attached_to`` another one moves with it: its ``T_wo`` and motion are then
+    relative to the parent's frame (``World.pose`` composes them).
     """
 
     name: str
@@ -79,6 +81,7 @@ class SceneObject:
     motion: Motion | None = None
     anchors: dict[str, Array] = field(default_factory=dict)
     visible: bool = True
+    attached_to: str | None = None
 
     def pose(self, t: float) -> Pose:
         """``T_wo(t)``: the motion replaces the position, the orientation stays."""
@@ -127,17 +130,31 @@ class World:
         return self.objects[name]
 
     def pose(self, name: str, t: float) -> Pose:
-        return self.objects[name].pose(t)
+        """``T_wo(t)`` (4, 4) of object ``name``, through its parents if attached."""
+        obj = self.objects[name]
+        T = obj.pose(t)
+        return T if obj.attached_to is None else self.pose(obj.attached_to, t) @ T
 
     def twist(self, name: str, t: float) -> Twist:
-        return self.objects[name].twist(t)
+        """Spatial twist (6,) of object ``name`` in the world.
+
+        For ``T = P(t) M(t)`` (parent, then own motion): ``xi = xi_P + Ad(P) xi_M``.
+        """
+        obj = self.objects[name]
+        xi = obj.twist(t)
+        if obj.attached_to is None:
+            return xi
+        return self.twist(obj.attached_to, t) + adjoint(self.pose(obj.attached_to, t)) @ xi
 
     def anchor(self, name: str, anchor: str, t: float) -> Vec3:
         """World position (3,) of ``anchor`` of object ``name`` at time ``t``."""
         return transform_points(self.pose(name, t), self.objects[name].anchors[anchor])
 
     def is_moving(self, name: str) -> bool:
-        return self.objects[name].motion is not None
+        obj = self.objects[name]
+        return obj.motion is not None or (
+            obj.attached_to is not None and self.is_moving(obj.attached_to)
+        )
 
 
 @dataclass(frozen=True)

@@ -213,13 +213,13 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     final_err = math.sqrt(float(e_arr[n - 1] @ e_arr[n - 1]))
     objects = {
         name: ObjectTrack(
-            footprint(obj.shape, obj.pose(0.0)),
-            np.array([obj.pose(float(tt))[:3, 3] for tt in t_out])
-            if obj.motion
-            else obj.T_wo[:3, 3][None].copy(),
-            obj.motion is not None,
+            footprint(obj.shape, world.pose(name, 0.0)),
+            np.array([world.pose(name, float(tt))[:3, 3] for tt in t_out])
+            if world.is_moving(name)
+            else world.pose(name, 0.0)[:3, 3][None].copy(),
+            world.is_moving(name),
             obj.material.color,
-            isinstance(obj.shape, PlaneShape) and abs(float(obj.T_wo[2, 2])) > 0.99,
+            isinstance(obj.shape, PlaneShape) and abs(float(world.pose(name, 0.0)[2, 2])) > 0.99,
         )
         for name, obj in world.objects.items()
     }

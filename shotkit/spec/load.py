@@ -12,13 +12,19 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from pydantic import TypeAdapter, ValidationError
 
 from shotkit.errors import SpecError
 from shotkit.moves.spec import MOVE_SPECS
-from shotkit.moves.spec import refs as move_refs
+from shotkit.moves.spec import refs as cost_refs
 from shotkit.spec.report import validate
 from shotkit.spec.scene import MeshSpec, SceneSpec
+from shotkit.spec.camera_moves import expand as expand_move
+from shotkit.spec.camera_moves import move_refs
 from shotkit.spec.shot import (
+    ControlSpec,
+    FeatureSpec,
+    SecondarySpec,
     CentroidFeatureSpec,
     CircleFeatureSpec,
     CylinderFeatureSpec,
@@ -78,6 +84,9 @@ class LoadedShot:
         Where things are in the files, for later (compile-time) error messages.
     meshes : dict[str, tuple[ndarray (n, 3), ndarray (m, 3)]]
         Vertices (scaled, object frame) and faces of mesh objects, by object name.
+    n_move_tasks, n_user_secondary : int
+        A ``move`` puts its features first in ``spec.task`` and its costs last in
+        ``spec.secondary``; these counts map entries back to the file (``task_loc``).
     """
 
     path: Path
@@ -87,10 +96,23 @@ class LoadedShot:
     shot_src: Located
     scene_src: Located
     meshes: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
+    n_move_tasks: int = 0
+    n_user_secondary: int | None = None
 
     @property
     def name(self) -> str:
         return self.spec.name or self.path.stem
+
+    def task_loc(self, i: int) -> Loc:
+        """Where task ``i`` of the (expanded) spec is written in the shot file."""
+        return ("move",) if i < self.n_move_tasks else ("task", i - self.n_move_tasks)
+
+    def secondary_loc(self, i: int) -> Loc:
+        """Where secondary entry ``i`` of the (expanded) spec is written."""
+        n_user = (
+            len(self.spec.secondary) if self.n_user_secondary is None else self.n_user_secondary
+        )
+        return ("secondary", i) if i < n_user else ("move",)
 
 
 def _load_mesh(path: Path, scale: float) -> tuple[np.ndarray, np.ndarray]:
@@ -146,6 +168,26 @@ def _check_scene(
                             f"cannot read mesh {obj.shape.path}: {exc}",
                         )
                     )
+        if obj.attached_to is not None:
+            names = {o.name for o in scene.objects}
+            chain: list[str] = [obj.name]
+            cur: str | None = obj.attached_to
+            while cur is not None and cur in names and cur not in chain:
+                chain.append(cur)
+                cur = next(o.attached_to for o in scene.objects if o.name == cur)
+            if obj.attached_to not in names:
+                problems.append(
+                    src.problem(
+                        ("objects", i, "attached_to"), f"unknown object '{obj.attached_to}'"
+                    )
+                )
+            elif cur is not None and cur in chain:
+                problems.append(
+                    src.problem(
+                        ("objects", i, "attached_to"),
+                        f"attachment loop: {' -> '.join([*chain, cur])}",
+                    )
+                )
         if obj.motion is not None and obj.motion.kind == "circle":
             c, p = obj.motion.centre, obj.pose.position
             if (c[0] - p[0]) ** 2 + (c[1] - p[1]) ** 2 < 1e-12:
@@ -214,7 +256,7 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
         if isinstance(sc, KeepDistanceSpec):
             ref(("secondary", i, "target"), sc.target)
         elif isinstance(sc, MOVE_SPECS):
-            for loc, r in move_refs(sc):
+            for loc, r in cost_refs(sc):
                 ref(("secondary", i, *loc), r)
     return problems
 
@@ -241,6 +283,52 @@ def load_shot(path: str | Path) -> LoadedShot:
             raise SpecError(shot_src.problem(("scene",), f"scene file not found: {spec.scene}"))
         scene, scene_src, meshes = load_scene(scene_path)
     problems = _check_refs(spec, scene, shot_src)
+    if spec.move is not None:
+        problems += _check_move_refs(spec, scene, shot_src)
     if problems:
         raise SpecError(problems)
-    return LoadedShot(path, spec, scene, scene_path, shot_src, scene_src, meshes)
+    n_move, n_user_sec = 0, len(spec.secondary)
+    if spec.move is not None:
+        spec, n_move = _expanded(spec, shot_src)
+    return LoadedShot(
+        path, spec, scene, scene_path, shot_src, scene_src, meshes, n_move, n_user_sec
+    )
+
+
+def _check_move_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
+    assert spec.move is not None
+    objs = {o.name: o for o in scene.objects}
+    problems = []
+    for loc, r in move_refs(spec.move):
+        name, _, anchor = r.partition(".")
+        if name not in objs:
+            problems.append(src.problem(("move", *loc), f"unknown object '{name}'"))
+        elif anchor and anchor not in objs[name].anchors:
+            problems.append(
+                src.problem(("move", *loc), f"object '{name}' has no anchor '{anchor}'")
+            )
+    return problems
+
+
+def _expanded(spec: ShotSpec, src: Located) -> tuple[ShotSpec, int]:
+    """The shot with its move turned into features, control settings and costs.
+
+    The shot's own ``control`` fields win over the move's: a move sets defaults.
+    """
+    assert spec.move is not None
+    tasks, control, secondary = expand_move(spec.move)
+    try:
+        new_tasks = [TypeAdapter(FeatureSpec).validate_python(t) for t in tasks]
+        new_sec = [TypeAdapter(SecondarySpec).validate_python(s) for s in secondary]
+        own = spec.control.model_dump(include=spec.control.model_fields_set)
+        new_control = ControlSpec.model_validate({**control, **own})
+    except ValidationError as exc:  # a move that cannot be expanded is a bug, but say where
+        raise SpecError(src.problem(("move",), f"cannot expand this move: {exc}")) from None
+    spec = spec.model_copy(
+        update={
+            "task": new_tasks + list(spec.task),
+            "control": new_control,
+            "secondary": list(spec.secondary) + new_sec,
+        }
+    )
+    return spec, len(new_tasks)

@@ -116,6 +116,9 @@ class ObjectSpec(Strict):
         default_factory=dict, description="named points in the object's frame (m)"
     )
     visible: bool = Field(True, description="false: geometry for tasks only, not rendered")
+    attached_to: Name | None = Field(
+        None, description="move with this object: pose and motion are relative to its frame"
+    )
 
 
 # ----------------------------------------------------------------------------- lights

@@ -12,6 +12,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from shotkit.moves.spec import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
+from shotkit.spec.camera_moves import MoveEntry
 from shotkit.spec.common import Name, PoseSpec, Positive, Ref, Strict, Vec2, Vec3
 from shotkit.spec.scene import SceneSpec
 
@@ -252,8 +253,19 @@ class ShotSpec(Strict):
     )
     camera: CameraSpec
     timing: TimingSpec
-    task: list[FeatureSpec] = Field(min_length=1, description="the primary task, stacked in order")
+    move: MoveEntry | None = Field(
+        None, description="a named camera move; it adds its features, control and costs"
+    )
+    task: list[FeatureSpec] = Field(
+        default_factory=list, description="the primary task, stacked in order (after a move's)"
+    )
     control: ControlSpec = ControlSpec()
     secondary: list[SecondarySpec] = Field(default_factory=list)
     stop: StopSpec = StopSpec()
     output: OutputSpec = OutputSpec()
+
+    @model_validator(mode="after")
+    def _some_task(self) -> ShotSpec:
+        if not self.task and self.move is None:
+            raise ValueError("the shot needs a primary task: give 'task' or a 'move'")
+        return self

@@ -1,0 +1,20 @@
+# yaml-language-server: $schema=../schemas/shot.schema.json
+# External view (over the shoulder): Alice is the subject, seen past Bob's shoulder.
+# The line of interest runs from Alice to Bob; the camera keeps to its right side
+# (the 180-degree rule): Alice left of centre, Bob's shoulder near the right edge.
+name: external_view
+scene: ../scenes/two_characters.yaml
+camera:
+  fov: 50
+  position: [2.4, -1.3, 1.7]
+  look_at: [-0.5, 0.0, 1.45]
+timing: {duration: 6.0, dt: 0.01, fps: 25}
+move:
+  kind: external_view
+  subject: alice.head
+  other: bob.shoulder
+  side: right
+  at: [0.4, 0.4]
+  other_at: [0.85, 0.6]
+control:
+  gain: 1.5

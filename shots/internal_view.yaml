@@ -1,0 +1,25 @@
+# yaml-language-server: $schema=../schemas/shot.schema.json
+# Internal view (reverse): only Alice in frame, from between the two characters, on
+# the same side of the line of interest as the external view; a distance cost holds
+# the camera 1.4 m from her.
+name: internal_view
+scene: ../scenes/two_characters.yaml
+camera:
+  fov: 45
+  position: [0.8, -1.6, 1.6]
+  look_at: [-1.0, 0.0, 1.6]
+timing: {duration: 6.0, dt: 0.01, fps: 25}
+move:
+  kind: internal_view
+  subject: alice.head
+  other: bob.head
+  side: right
+  at: [0.5, 0.4]
+  margin: 0.4
+control:
+  gain: 1.5
+secondary:
+  - kind: keep_distance
+    target: alice.head
+    distance: 1.4
+    weight: 1.0

@@ -1,0 +1,116 @@
+"""Cinematographic moves, measured on the simulated trajectories of the example shots.
+
+Each test states what a user of the move depends on: locked axes really locked, the
+framing held, the curve followed (or, for the tower seen as two points, not), the
+side of the line of interest kept.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from shotkit.api import compile_shot, describe, load_shot, simulate
+from shotkit.compile.plan import Plan
+from shotkit.moves import horizon_roll
+from shotkit.sim.trajectory import Trajectory
+
+SHOTS = Path(__file__).resolve().parents[1] / "shots"
+
+
+@cache
+def run(name: str) -> tuple[Plan, Trajectory]:
+    plan = compile_shot(load_shot(SHOTS / f"{name}.yaml"))
+    return plan, simulate(plan)
+
+
+def pixels(plan: Plan, traj: Trajectory, i: int) -> np.ndarray:
+    """Image points (m, 2) at step i, and their desired positions, in pixels."""
+    return plan.camera.to_pixels(traj.image_points[i]), plan.camera.to_pixels(
+        traj.image_points_star[i]
+    )
+
+
+def test_pan_is_a_tripod_shot() -> None:
+    plan, traj = run("pan")
+    info = describe(plan)
+    assert info["locked_axes"] == ["vx", "vy", "vz"]
+    assert [s["kind"] for s in info["secondary"]] == ["LevelHorizon"]
+    assert np.all(traj.v[:, :3] == 0.0)
+    assert np.all(traj.positions == traj.positions[0])  # not a micrometre of travel
+    late = traj.t > 2.0  # 150 px off at the start, gain 3: settled after 2 s
+    _, p_star = pixels(plan, traj, -1)
+    err_px = np.linalg.norm(plan.camera.to_pixels(traj.image_points[late]) - p_star, axis=-1).max()
+    assert err_px < 1.0, f"head drifted {err_px:.2f} px off its mark while panning"
+    assert max(abs(horizon_roll(T)) for T in traj.T_wc) < np.radians(0.5)
+    # the walker really crossed the frame's world: the camera turned a lot
+    yaw = np.degrees(np.arctan2(traj.T_wc[:, 1, 2], traj.T_wc[:, 0, 2]))
+    assert yaw.max() - yaw.min() > 60.0
+
+
+def test_track_holds_the_framing_and_moves_with_the_van() -> None:
+    plan, traj = run("track")
+    assert plan.control.feedforward == 1.0
+    late = traj.t > 2.0
+    err_px = np.linalg.norm(
+        plan.camera.to_pixels(traj.image_points[late]) - pixels(plan, traj, -1)[1], axis=-1
+    ).max()
+    assert err_px < 1.0, f"framing error {err_px:.2f} px while tracking"
+    # camera velocity in the world equals the van's (0.8 m/s along +x)
+    dt = traj.dt
+    steady = traj.t > 4.0  # the link is established: the camera only follows
+    vel = np.diff(traj.positions[steady], axis=0) / dt
+    np.testing.assert_allclose(vel.mean(axis=0), [0.8, 0.0, 0.0], atol=1e-3)
+
+
+def test_tower_as_a_line_follows_the_trajectory_and_stays_vertical() -> None:
+    _, traj = run("tower_line")
+    late = traj.t > 2.0
+    dist = traj.metrics["curve_distance"]
+    assert dist[late].max() < 0.1, f"camera strayed {dist[late].max():.3f} m from the curve"
+    rho_theta = traj.s[late]
+    assert np.abs(rho_theta[:, 0]).max() < 1e-3  # centred
+    theta = np.abs(np.angle(np.exp(1j * rho_theta[:, 1])))
+    assert np.minimum(theta, np.pi - theta).max() < 1e-3  # vertical (theta = 0 or pi)
+
+
+def test_tower_as_two_points_cannot_follow_without_breaking_the_framing() -> None:
+    plan_l, line = run("tower_line")
+    plan_p, pts = run("tower_points")
+    late = pts.t > 2.0
+    assert pts.error_norm[late].max() < 1e-3  # the framing is kept...
+    far = pts.metrics["curve_distance"][late].max()
+    assert far > 2.0, (
+        f"with 4 dof fixed the camera still got within {far:.2f} m"
+    )  # ...not the curve
+    assert far > 20 * line.metrics["curve_distance"][late].max()
+    assert describe(plan_p)["null_space_dim"] == 2
+    assert describe(plan_l)["null_space_dim"] == 4
+
+
+def test_apex_puts_each_subject_on_its_third() -> None:
+    plan, traj = run("apex")
+    p, p_star = pixels(plan, traj, -1)
+    np.testing.assert_allclose(p_star[:, 0], [0.333 * 640, 0.667 * 640], atol=1e-6)
+    assert np.linalg.norm(p - p_star, axis=1).max() < 0.5
+    assert abs(horizon_roll(traj.T_wc[-1])) < np.radians(2.0)
+
+
+@pytest.mark.parametrize("name", ["external_view", "internal_view"])
+def test_views_keep_the_side_of_the_line_of_interest(name: str) -> None:
+    plan, traj = run(name)
+    side = traj.metrics["side_distance"]
+    assert side.min() > 0.0, f"{name} crossed the line of interest"
+    p, p_star = pixels(plan, traj, -1)
+    assert np.linalg.norm(p - p_star, axis=1).max() < 1.0
+    assert abs(horizon_roll(traj.T_wc[-1])) < np.radians(2.0)
+
+
+def test_internal_view_holds_its_distance() -> None:
+    _, traj = run("internal_view")
+    alice_head = np.array([-1.0, 0.0, 0.725 + 0.87])
+    d = np.linalg.norm(traj.positions[-1] - alice_head)
+    assert d == pytest.approx(1.4, abs=0.02)
