@@ -168,3 +168,25 @@ def T_desired() -> np.ndarray:
 @pytest.fixture
 def T_start() -> np.ndarray:
     return T_START.copy()
+
+
+# --------------------------------------------------------------------------- goldens
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption(
+        "--update-goldens",
+        action="store_true",
+        default=False,
+        help="rewrite tests/golden/*.npz from the current code (or SHOTKIT_UPDATE_GOLDENS=1)",
+    )
+
+
+@pytest.fixture
+def update_goldens(request: pytest.FixtureRequest) -> bool:
+    """True when goldens are to be regenerated on purpose (--update-goldens or the env var)."""
+    import os
+
+    return bool(request.config.getoption("--update-goldens")) or (
+        os.environ.get("SHOTKIT_UPDATE_GOLDENS", "") == "1"
+    )

@@ -19,9 +19,9 @@ from rich.progress import (
     TimeRemainingColumn,
 )
 
-from shotkit.api import RunOptions, run_shot
+from shotkit.api import RunOptions, compile_shot, load_shot, run_shot
 from shotkit.cli._common import guarded
-from shotkit.errors import UsageError
+from shotkit.errors import SpecError, UsageError
 
 
 def parse_size(text: str | None) -> tuple[int, int] | None:
@@ -64,8 +64,25 @@ def render(
     """Simulate each shot and write out/<shot>/: frames/, trajectory.csv, summary.json, plots/."""
     wh = parse_size(size)
     console = Console(stderr=True)
-    for shot in shots:
-        target: Path | None = out / shot.stem if len(shots) > 1 and out is not None else out
+    targets = [out / s.stem if len(shots) > 1 and out is not None else out for s in shots]
+    if len(shots) > 1 and out is not None and len(set(targets)) < len(targets):
+        clash = sorted(
+            {str(s) for s, t in zip(shots, targets, strict=True) if targets.count(t) > 1}
+        )
+        raise UsageError(
+            f"--out {out}: these shots share a file name and would write the same folder: "
+            + ", ".join(clash)
+        )
+    # Load and compile every shot first: a broken one is reported before anything is written.
+    problems: list[str] = []
+    for s in shots:
+        try:
+            compile_shot(load_shot(s))
+        except SpecError as exc:
+            problems.extend(exc.lines())
+    if problems:
+        raise SpecError(problems)
+    for shot, target in zip(shots, targets, strict=True):
         opts = RunOptions(
             out=target,
             size=wh,

@@ -27,7 +27,7 @@ Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_\-]*$")]
 class Strict(BaseModel):
     """Base of every file model: unknown fields are errors."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class PoseSpec(Strict):
@@ -58,8 +58,25 @@ class PoseSpec(Strict):
             raise ValueError(f"give one orientation, not {' and '.join(given)}")
         if self.quaternion is not None and sum(q * q for q in self.quaternion) == 0.0:
             raise ValueError("quaternion has zero norm")
-        if self.look_at is not None and tuple(self.look_at) == tuple(self.position):
-            raise ValueError("look_at is the position itself")
+        if self.look_at is not None:
+            d = [a - b for a, b in zip(self.look_at, self.position, strict=True)]
+            if d == [0.0, 0.0, 0.0]:
+                raise ValueError("look_at is the position itself")
+            u = self.up
+            cross = (
+                d[1] * u[2] - d[2] * u[1],
+                d[2] * u[0] - d[0] * u[2],
+                d[0] * u[1] - d[1] * u[0],
+            )
+            nd = sum(x * x for x in d) ** 0.5
+            nu = sum(x * x for x in u) ** 0.5
+            if nu == 0.0:
+                raise ValueError("up has zero length")
+            if sum(c * c for c in cross) ** 0.5 < 1e-9 * nd * nu:
+                raise ValueError(
+                    "the viewing direction (look_at - position) is parallel to 'up':"
+                    " give another 'up' (the world direction shown at the top of the image)"
+                )
         return self
 
 

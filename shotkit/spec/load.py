@@ -17,22 +17,22 @@ from pydantic import TypeAdapter, ValidationError
 from shotkit.errors import SpecError
 from shotkit.moves.spec import MOVE_SPECS
 from shotkit.moves.spec import refs as cost_refs
-from shotkit.spec.report import validate
-from shotkit.spec.scene import MeshSpec, SceneSpec
 from shotkit.spec.camera_moves import expand as expand_move
 from shotkit.spec.camera_moves import move_refs
+from shotkit.spec.report import validate
+from shotkit.spec.scene import MeshSpec, ObjectSpec, SceneSpec
 from shotkit.spec.shot import (
-    ControlSpec,
-    FeatureSpec,
-    SecondarySpec,
     CentroidFeatureSpec,
     CircleFeatureSpec,
+    ControlSpec,
     CylinderFeatureSpec,
     DepthFeatureSpec,
+    FeatureSpec,
     KeepDistanceSpec,
     LineFeatureSpec,
     PointFeatureSpec,
     PointsFeatureSpec,
+    SecondarySpec,
     SegmentFeatureSpec,
     ShotSpec,
     SphereFeatureSpec,
@@ -54,11 +54,11 @@ class Located:
         return f"{self.doc.path}:{line}:{col}"
 
     def problem(self, loc: Loc, message: str) -> str:
-        return (
-            f"{self.where(loc)}: {_dotted(loc)}: {message}"
-            if loc
-            else f"{self.where(loc)}: {message}"
-        )
+        """``file:line:col: field.path: message`` (the path includes the prefix)."""
+        full = self.prefix + tuple(loc)
+        if not full:
+            return f"{self.where(loc)}: {message}"
+        return f"{self.where(loc)}: {_dotted(full)}: {message}"
 
 
 def _dotted(loc: Sequence[str | int]) -> str:
@@ -202,6 +202,18 @@ def _check_scene(
     return meshes
 
 
+def _same_point(objs: dict[str, ObjectSpec], a: str, b: str) -> bool:
+    """Whether two references name the same point of the same object."""
+    (na, _, aa), (nb, _, ab) = a.partition("."), b.partition(".")
+    if na != nb or na not in objs:
+        return False
+    anchors = objs[na].anchors
+    origin = (0.0, 0.0, 0.0)
+    pa = anchors.get(aa, origin) if aa else origin
+    pb = anchors.get(ab, origin) if ab else origin
+    return tuple(pa) == tuple(pb)
+
+
 def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
     objs = {o.name: o for o in scene.objects}
     problems: list[str] = []
@@ -230,6 +242,8 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
         elif isinstance(f, SegmentFeatureSpec):
             for j, r in enumerate(f.ends):
                 ref((*base, "ends", j), r)
+            if _same_point(objs, *f.ends):
+                problems.append(src.problem((*base, "ends"), "the two ends are the same point"))
         elif isinstance(f, LineFeatureSpec):
             for j, r in enumerate(f.through):
                 ref((*base, "through", j), r)
@@ -238,6 +252,10 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
                     src.problem(
                         (*base, "through"), "both points of a line must be on the same object"
                     )
+                )
+            elif _same_point(objs, *f.through):
+                problems.append(
+                    src.problem((*base, "through"), "the two points are the same point")
                 )
         elif isinstance(f, CircleFeatureSpec):
             ref((*base, "centre"), f.centre)

@@ -32,7 +32,7 @@ import types
 from collections.abc import Mapping, Sequence
 from typing import Annotated, Any, Literal, TypeVar, Union, get_args, get_origin
 
-from pydantic import BaseModel, RootModel, ValidationError
+from pydantic import BaseModel, RootModel, Tag, ValidationError
 
 from shotkit.errors import SpecError
 from shotkit.spec.yamlio import LoadedYaml, Loc, format_path
@@ -108,11 +108,13 @@ def format_validation_error(
     entries: list[tuple[tuple[int, int], int, str]] = []
     seen: set[str] = set()
     for index, e in enumerate(err.errors(include_url=False)):
-        tags = _type_walk(model_cls, tuple(e["loc"]))[1] if model_cls is not None else None
+        walked = _type_walk(model_cls, tuple(e["loc"])) if model_cls is not None else None
+        tags = walked[1] if walked is not None else None
         loc, key, message, hint = _describe(e, loaded, model_cls, tags)
         dotted = format_path(loaded.field_path(loc, tags=tags))
         where = loaded.locate(loc, key=key, tags=tags)
-        text = f"{message}{_member_note(loaded, loc, tags)}{hint}"
+        quiet = walked[2] if walked is not None else frozenset()
+        text = f"{message}{_member_note(loaded, loc, tags, quiet)}{hint}"
         line = f"{loaded.path}:{where[0]}:{where[1]}: " + (f"{dotted}: {text}" if dotted else text)
         if line not in seen:
             seen.add(line)
@@ -208,12 +210,18 @@ def _show(value: Any) -> str:
     return type(value).__name__
 
 
-def _member_note(loaded: LoadedYaml, loc: Loc, tags: frozenset[int] | None) -> str:
-    """``' (as PoseSpec)'`` when the error is about one member of a plain union."""
+def _member_note(
+    loaded: LoadedYaml, loc: Loc, tags: frozenset[int] | None, quiet: frozenset[int] = frozenset()
+) -> str:
+    """``' (as PoseSpec)'`` when the error is about one member of a plain union.
+
+    ``quiet``: positions of tags of callable-discriminated unions, which the value's own
+    form already decides (saying "as inline" would add nothing).
+    """
     walk = loaded.walk(loc, tags=tags)
     names: list[str] = []
     for i, comp, node in walk.skipped:
-        if comp == "[key]" or (tags is not None and i not in tags):
+        if comp == "[key]" or (tags is not None and i not in tags) or i in quiet:
             continue
         if tags is None and i == len(loc) - 1 and isinstance(node, dict | list):
             continue  # the missing field itself
@@ -280,6 +288,24 @@ def _step(tp: Any, comp: str | int) -> list[Any] | None:
     return None
 
 
+def _tagged_members(tp: Any) -> dict[Any, Any]:
+    """Members of a callable-discriminated union by their ``Tag``: tag -> type."""
+    out: dict[Any, Any] = {}
+    todo = [tp]
+    while todo:
+        t = todo.pop(0)
+        origin = get_origin(t)
+        if origin is Annotated:
+            inner, *meta = get_args(t)
+            for m in meta:
+                if isinstance(m, Tag):
+                    out[m.tag] = inner
+            todo.insert(0, inner)
+        elif origin is Union or origin is types.UnionType:
+            todo[0:0] = list(get_args(t))
+    return out
+
+
 def _has_tag(model: type[BaseModel], tag: Any) -> bool:
     for ann in _field_names(model).values():
         for t in _expand(ann):
@@ -290,7 +316,7 @@ def _has_tag(model: type[BaseModel], tag: Any) -> bool:
 
 def _type_walk(
     model_cls: type[BaseModel], loc: Loc
-) -> tuple[list[type[BaseModel]], frozenset[int]]:
+) -> tuple[list[type[BaseModel]], frozenset[int], frozenset[int]]:
     """Follow ``loc`` through the model's types.
 
     Returns
@@ -300,13 +326,21 @@ def _type_walk(
     tags : frozenset of int
         The positions in ``loc`` that name a union member (a discriminated-union tag, a
         model or type name): pydantic inserts one wherever a union has several members.
+    quiet : frozenset of int
+        Those of ``tags`` that are ``Tag`` values of a callable-discriminated union.
     """
+    quiet: set[int] = set()
     cands: list[Any] = [model_cls]
     tags: set[int] = set()
     for i, comp in enumerate(loc):
         leaves = [leaf for c in cands for leaf in _expand(c) if leaf is not type(None)]
         if len(leaves) > 1:
             tags.add(i)
+            tagged = {k: v for c in cands for k, v in _tagged_members(c).items()}
+            if comp in tagged:
+                cands = [tagged[comp]]
+                quiet.add(i)
+                continue
             m = _MEMBER_RE.match(str(comp))
             name = m.group(1).strip() if m else comp
             chosen = [
@@ -320,12 +354,12 @@ def _type_walk(
         if not cands:
             break  # beyond what the types tell (an unknown field, a custom type)
     models = [leaf for c in cands for leaf in _expand(c) if _is_model(leaf)]
-    return models, frozenset(tags)
+    return models, frozenset(tags), frozenset(quiet)
 
 
 def _models_at(model_cls: type[BaseModel], loc: Loc) -> list[type[BaseModel]]:
     """The model classes that may sit at ``loc``."""
-    return _type_walk(model_cls, loc)[0]
+    return _type_walk(model_cls, loc)[0]  # models only
 
 
 def _suggest(

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Discriminator, Field, Tag, field_validator, model_validator
 
 from shotkit.moves.spec import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
 from shotkit.spec.camera_moves import MoveEntry
@@ -83,7 +83,9 @@ class DesiredSpec(Strict):
     fraction: list[Vec2] | None = None
     from_camera: PoseSpec | None = None
     values: list[float] | None = None
-    size: Positive | None = Field(None, description="sphere: apparent size R/distance")
+    size: Annotated[float, Field(gt=0, lt=1)] | None = Field(
+        None, description="sphere: apparent size R/distance, in (0, 1)"
+    )
     depth: Positive | None = None
 
     @model_validator(mode="after")
@@ -107,7 +109,15 @@ class DesiredSpec(Strict):
 class _FeatureBase(Strict):
     name: Name | None = Field(None, description="label in outputs (default: kind and index)")
     desired: DesiredSpec
-    rows: list[Annotated[int, Field(ge=0)]] | None = Field(None, description="keep only these rows")
+    rows: list[Annotated[int, Field(ge=0)]] | None = Field(
+        None, min_length=1, description="keep only these rows (each once)"
+    )
+
+    @model_validator(mode="after")
+    def _unique_rows(self) -> _FeatureBase:
+        if self.rows is not None and len(set(self.rows)) != len(self.rows):
+            raise ValueError("rows lists a row twice")
+        return self
 
 
 class PointFeatureSpec(_FeatureBase):
@@ -146,6 +156,13 @@ class CircleFeatureSpec(_FeatureBase):
     centre: Ref
     normal: Vec3 = Field(description="normal of the circle's plane, in the object's frame")
     radius: Positive
+
+    @field_validator("normal")
+    @classmethod
+    def _normal(cls, n: Vec3) -> Vec3:
+        if sum(c * c for c in n) == 0.0:
+            raise ValueError("the circle's normal has zero length")
+        return n
 
 
 class CylinderFeatureSpec(_FeatureBase):
@@ -244,12 +261,24 @@ class OutputSpec(Strict):
     plots: bool = True
 
 
+def _scene_form(value: object) -> str:
+    return "file" if isinstance(value, str) else "inline"
+
+
+# A path or an inline scene, told apart by the value's type, so an error inside an
+# inline scene is reported once (not also as "not a valid string").
+SceneRef = Annotated[
+    Annotated[str, Tag("file")] | Annotated[SceneSpec, Tag("inline")],
+    Discriminator(_scene_form),
+]
+
+
 class ShotSpec(Strict):
     """A shot file."""
 
     name: Name | None = Field(None, description="default: the file name without extension")
-    scene: str | SceneSpec = Field(
-        description="path of a scene file (relative to this file) or inline"
+    scene: SceneRef = Field(
+        description="path of a scene file (relative to this file), or the scene inline"
     )
     camera: CameraSpec
     timing: TimingSpec

@@ -25,7 +25,8 @@ def test_committed_schema_is_current(scene: bool) -> None:
 
 def test_schema_describes_the_shot_file() -> None:
     data = json.loads(schema_text(False))
-    assert {"scene", "camera", "timing", "task"} <= set(data["required"])
+    assert {"scene", "camera", "timing"} <= set(data["required"])
+    assert {"task", "move"} <= set(data["properties"])  # one or the other gives the task
     assert "additionalProperties" in json.dumps(data)  # extra="forbid" shows in the schema
 
 

@@ -1,0 +1,11 @@
+# Breaks: the camera looks away from the board, so the feature starts behind it.
+scene: scenes/board.yaml
+camera:
+  fov: 60
+  position: [0.0, -1.5, 1.0]
+  look_at: [0.0, -3.0, 1.0]
+timing: {duration: 0.1}
+task:
+  - kind: point
+    point: board.tl
+    desired: {normalized: [[0.0, 0.0]]}

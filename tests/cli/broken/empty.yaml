@@ -1,0 +1,1 @@
+# Breaks: the file holds nothing but comments (an empty document).

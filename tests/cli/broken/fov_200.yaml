@@ -1,0 +1,11 @@
+# Breaks: a field of view of 200 degrees (a pinhole camera sees less than 180).
+scene: scenes/board.yaml
+camera:
+  fov: 200
+  position: [0.0, -1.5, 1.0]
+  look_at: [0.0, 0.0, 1.0]
+timing: {duration: 0.1}
+task:
+  - kind: point
+    point: board.tl
+    desired: {normalized: [[0.0, 0.0]]}

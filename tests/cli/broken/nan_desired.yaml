@@ -1,0 +1,11 @@
+# Breaks: a desired image position that is not a number (.nan).
+scene: scenes/board.yaml
+camera:
+  fov: 60
+  position: [0.0, -1.5, 1.0]
+  look_at: [0.0, 0.0, 1.0]
+timing: {duration: 0.1}
+task:
+  - kind: point
+    point: board.tl
+    desired: {normalized: [[.nan, 0.0]]}

@@ -1,0 +1,12 @@
+# Breaks: a Python object tag (must be refused, never constructed).
+scene: scenes/board.yaml
+camera:
+  fov: 60
+  position: [0.0, -1.5, 1.0]
+  look_at: [0.0, 0.0, 1.0]
+timing: {duration: 0.1}
+name: !!python/object/apply:os.system ["echo pwned"]
+task:
+  - kind: point
+    point: board.tl
+    desired: {normalized: [[0.0, 0.0]]}

@@ -1,0 +1,10 @@
+# Breaks: a tab character used for indentation.
+scene: scenes/board.yaml
+camera:
+	fov: 60
+  position: [0.0, -1.5, 1.0]
+timing: {duration: 0.1}
+task:
+  - kind: point
+    point: board.tl
+    desired: {normalized: [[0.0, 0.0]]}

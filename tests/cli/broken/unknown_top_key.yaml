@@ -1,0 +1,12 @@
+# Breaks: an unknown top-level key ('soundtrack' is not part of a shot).
+scene: scenes/board.yaml
+camera:
+  fov: 60
+  position: [0.0, -1.5, 1.0]
+  look_at: [0.0, 0.0, 1.0]
+timing: {duration: 0.1}
+task:
+  - kind: point
+    point: board.tl
+    desired: {normalized: [[0.0, 0.0]]}
+soundtrack: theme.ogg

@@ -1,0 +1,12 @@
+# Breaks: an unquoted 'yes' where text is expected (YAML 1.1 reads it as a boolean).
+name: yes
+scene: scenes/board.yaml
+camera:
+  fov: 60
+  position: [0.0, -1.5, 1.0]
+  look_at: [0.0, 0.0, 1.0]
+timing: {duration: 0.1}
+task:
+  - kind: point
+    point: board.tl
+    desired: {normalized: [[0.0, 0.0]]}

@@ -1,0 +1,65 @@
+"""Fixtures of the CLI tests: paths, a runner, and the OpenGL probe for ``render`` tests."""
+
+from __future__ import annotations
+
+import shutil
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+
+
+@pytest.fixture(scope="session")
+def gl_problem() -> str | None:
+    """None when an OpenGL context can be made in this process, else the reason."""
+    from shotkit.render import gl
+
+    return gl.probe()
+
+
+@pytest.fixture(autouse=True)
+def _skip_without_gl(request: pytest.FixtureRequest) -> None:
+    if request.node.get_closest_marker("render") is not None:
+        problem = request.getfixturevalue("gl_problem")
+        if problem is not None:
+            pytest.skip(f"no OpenGL context can be made: {problem}")
+
+
+@pytest.fixture
+def runner() -> CliRunner:
+    return CliRunner()
+
+
+@pytest.fixture
+def data_dir() -> Path:
+    """``tests/cli/data``: a small board scene, ``tiny.yaml`` and ``diverge.yaml``."""
+    return HERE / "data"
+
+
+@pytest.fixture
+def repo_root() -> Path:
+    return ROOT
+
+
+@pytest.fixture
+def shot_copy(tmp_path: Path, data_dir: Path) -> Callable[[str, str, str], Path]:
+    """``shot_copy(name, old, new)``: ``tiny.yaml`` with ``old`` replaced by ``new``,
+    written as ``tmp_path/shots/<name>.yaml`` next to a copy of its scene."""
+
+    def make(name: str, old: str = "", new: str = "") -> Path:
+        folder = tmp_path / "shots"
+        folder.mkdir(exist_ok=True)
+        shutil.copy(data_dir / "board.yaml", folder / "board.yaml")
+        text = (data_dir / "tiny.yaml").read_text(encoding="utf-8")
+        if old:
+            assert old in text, old
+            text = text.replace(old, new)
+        path = folder / f"{name}.yaml"
+        path.write_text(text, encoding="utf-8")
+        return path
+
+    return make

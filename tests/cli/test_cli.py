@@ -1,0 +1,446 @@
+"""The command line through ``typer.testing.CliRunner`` on ``shotkit.cli.make_app()``.
+
+What is pinned here is the user's contract (DESIGN.md section 7 and ``shotkit.errors``):
+commands and their output, the files of ``shotkit render`` and their columns, exit codes
+(0 ok, 1 internal error, 2 bad input, 3 cannot solve, 4 no rendering, 130 interrupted),
+and the atomic output folder: a run that fails or is interrupted leaves neither a new
+folder nor a temporary ``.NAME.tmp-*`` one, and a previous good output untouched.
+
+Renders run with ``--no-frames`` (no OpenGL) on ``data/tiny.yaml`` (51 steps) or the
+example shots; the one test that writes frames is marked ``render``.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+import shotkit.api
+import shotkit.plots
+import shotkit.render
+from shotkit.cli import make_app
+from shotkit.errors import RenderError
+from shotkit.sim.trajectory import Trajectory
+
+HEADER = "step,t,x,y,z,qx,qy,qz,qw,error_norm,vx,vy,vz,wx,wy,wz"
+SHOTKIT = Path(sys.executable).parent / "shotkit"
+
+
+def run(runner: CliRunner, *args: object) -> Any:
+    return runner.invoke(make_app(), [str(a) for a in args])
+
+
+def leftovers(folder: Path) -> list[str]:
+    """Temporary or backup folders an atomic write may leave next to its target."""
+    return sorted(p.name for p in folder.iterdir() if ".tmp-" in p.name or ".old-" in p.name)
+
+
+def snapshot(folder: Path) -> dict[str, bytes]:
+    """Every file under ``folder`` with its bytes (to check it was left untouched)."""
+    return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+
+# --------------------------------------------------------------------------- validate
+
+
+def test_validate_ok(runner: CliRunner, data_dir: Path) -> None:
+    files = [data_dir / "tiny.yaml", data_dir / "board.yaml", data_dir / "diverge.yaml"]
+    result = run(runner, "validate", *files)
+    assert result.exit_code == 0, result.output
+    assert result.stdout.splitlines() == [f"ok: {f}" for f in files]
+    assert result.stderr == ""
+
+
+def test_validate_the_example_shots_and_scenes(runner: CliRunner, repo_root: Path) -> None:
+    files = sorted(repo_root.glob("shots/*.yaml")) + sorted(repo_root.glob("scenes/*.yaml"))
+    assert files
+    result = run(runner, "validate", *files)
+    assert result.exit_code == 0, result.output
+    assert result.stdout.splitlines() == [f"ok: {f}" for f in files]
+
+
+def test_validate_bad(runner: CliRunner, data_dir: Path) -> None:
+    broken = data_dir.parent / "broken"
+    good, empty, typo = data_dir / "tiny.yaml", broken / "empty.yaml", broken / "yes_as_name.yaml"
+    result = run(runner, "validate", empty, good, typo)
+    assert result.exit_code == 2
+    assert result.stdout.splitlines() == [f"ok: {good}"]
+    lines = result.stderr.splitlines()
+    assert len(lines) == 2, result.stderr
+    assert lines[0] == f"{empty}:1:1: file is empty"
+    assert lines[1].startswith(f"{typo}:2:7: name: ")
+
+
+def test_validate_missing_file(runner: CliRunner, tmp_path: Path) -> None:
+    missing = tmp_path / "nowhere.yaml"
+    result = run(runner, "validate", missing)
+    assert result.exit_code == 2
+    assert result.stderr == f"{missing}:1:1: file not found\n"
+
+
+# --------------------------------------------------------------------------- compile
+
+
+def test_compile_table(runner: CliRunner, repo_root: Path) -> None:
+    result = run(runner, "compile", repo_root / "shots" / "positioning.yaml")
+    assert result.exit_code == 0, result.output
+    text = result.stdout
+    assert "markers" in text
+    assert "rank 6 at the start" in text
+    assert "free axes: vx vy vz wx wy wz" in text
+    assert "null space left for secondary tasks: 0 dof" in text
+
+
+def test_compile_json(runner: CliRunner, repo_root: Path) -> None:
+    result = run(runner, "compile", "--json", repo_root / "shots" / "focus_sphere.yaml")
+    assert result.exit_code == 0, result.output
+    info = json.loads(result.stdout)
+    assert {"rows", "rank_at_start", "free_axes", "null_space_dim"} <= set(info)
+    assert info["rows"] == 3
+    assert info["rank_at_start"] == 3
+    assert info["free_axes"] == ["vx", "vy", "vz", "wx", "wy", "wz"]
+    assert info["locked_axes"] == []
+    assert info["null_space_dim"] == 3
+    assert "swing" in [s["name"] for s in info["secondary"]]
+
+
+def test_compile_json_tripod(runner: CliRunner, shot_copy: Callable[..., Path]) -> None:
+    shot = shot_copy("tripod", "gain: 2.0", "gain: 2.0\n  rig: tripod")
+    result = run(runner, "compile", "--json", shot)
+    assert result.exit_code == 0, result.output
+    info = json.loads(result.stdout)
+    assert info["free_axes"] == ["wx", "wy", "wz"]
+    assert info["locked_axes"] == ["vx", "vy", "vz"]
+    assert info["rows"] == 8
+    assert info["rank_at_start"] == 3
+    assert info["null_space_dim"] == 0
+    table = run(runner, "compile", shot)
+    assert "free axes: wx wy wz; locked: vx vy vz" in table.stdout
+
+
+def test_compile_bad_input(runner: CliRunner, data_dir: Path) -> None:
+    bad = data_dir.parent / "broken" / "behind_camera.yaml"
+    result = run(runner, "compile", "--json", bad)
+    assert result.exit_code == 2
+    assert result.stdout == ""
+    assert result.stderr.startswith(f"{bad}:9:5: task[0]: ")
+
+
+# --------------------------------------------------------------------------- schema
+
+
+def _check_refs(node: Any, root: dict[str, Any]) -> int:
+    """Every ``$ref`` of the schema resolves inside it; returns how many there are."""
+    count = 0
+    if isinstance(node, dict):
+        ref = node.get("$ref")
+        if ref is not None:
+            assert isinstance(ref, str) and ref.startswith("#/"), ref
+            target: Any = root
+            for part in ref[2:].split("/"):
+                assert isinstance(target, dict) and part in target, f"dangling $ref {ref}"
+                target = target[part]
+            count += 1
+        count += sum(_check_refs(v, root) for v in node.values())
+    elif isinstance(node, list):
+        count += sum(_check_refs(v, root) for v in node)
+    return count
+
+
+@pytest.mark.parametrize(
+    ("flags", "props"),
+    [([], {"task", "camera", "scene", "timing"}), (["--scene"], {"objects", "lights"})],
+    ids=["shot", "scene"],
+)
+def test_schema(runner: CliRunner, flags: list[str], props: set[str]) -> None:
+    result = run(runner, "schema", *flags)
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["$schema"] == "https://json-schema.org/draft/2020-12/schema"
+    assert data["type"] == "object"
+    assert props <= set(data["properties"])
+    assert _check_refs(data, data) > 0
+
+
+def test_schema_with_jsonschema(runner: CliRunner, data_dir: Path, repo_root: Path) -> None:
+    """A real JSON Schema validator accepts the schemas and the example files."""
+    jsonschema = pytest.importorskip("jsonschema", reason="jsonschema is not installed")
+    for flags, files in (
+        ([], [data_dir / "tiny.yaml", *sorted(repo_root.glob("shots/*.yaml"))]),
+        (["--scene"], [data_dir / "board.yaml", *sorted(repo_root.glob("scenes/*.yaml"))]),
+    ):
+        schema = json.loads(run(runner, "schema", *flags).stdout)
+        jsonschema.Draft202012Validator.check_schema(schema)
+        for f in files:
+            jsonschema.validate(yaml.safe_load(f.read_text(encoding="utf-8")), schema)
+
+
+def test_schema_out(runner: CliRunner, tmp_path: Path) -> None:
+    out = tmp_path / "shot.schema.json"
+    result = run(runner, "schema", "--out", out)
+    assert result.exit_code == 0
+    assert result.stdout == ""
+    assert out.read_text(encoding="utf-8") == run(runner, "schema").stdout
+
+
+# --------------------------------------------------------------------------- render
+
+
+def test_render_no_frames(runner: CliRunner, data_dir: Path, tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    result = run(runner, "render", data_dir / "tiny.yaml", "--no-frames", "--out", out)
+    assert result.exit_code == 0, result.output
+    assert result.stdout.strip().endswith(f"-> {out}")
+    assert "51 steps" in result.stdout
+
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["shot"] == "tiny"
+    assert summary["steps"] == 51
+    assert isinstance(summary["converged"], bool)
+    assert summary["final_error"] < summary["initial_error"]
+    assert summary["frames"] == 0
+    assert not (out / "frames").exists()
+
+    with open(out / "trajectory.csv", encoding="utf-8", newline="") as fh:
+        rows = list(csv.reader(fh))
+    header = ",".join(rows[0])
+    assert header.startswith(HEADER), header
+    assert len(rows) == 1 + summary["steps"]
+    assert [int(r[0]) for r in rows[1:]] == list(range(summary["steps"]))
+    # the CSV holds the trajectory exactly (floats written to read back bit for bit)
+    traj = Trajectory.load(out / "trajectory.npz")
+    xyz = np.array([[float(v) for v in r[2:5]] for r in rows[1:]])
+    assert np.array_equal(xyz, traj.positions)
+    err = np.array([float(r[9]) for r in rows[1:]])
+    assert np.array_equal(err, traj.error_norm)
+    assert err[-1] == summary["final_error"]
+
+    plots = sorted((out / "plots").glob("*.png"))
+    assert plots, "no plots written"
+    for p in plots:
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", p
+    assert leftovers(tmp_path) == []
+
+
+def test_render_no_plots_quiet(runner: CliRunner, data_dir: Path, tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    result = run(
+        runner, "render", data_dir / "tiny.yaml", "--no-frames", "--no-plots", "-q", "-o", out
+    )
+    assert result.exit_code == 0, result.output
+    assert result.stdout == ""
+    assert not (out / "plots").exists()
+    assert {p.name for p in out.iterdir()} == {"summary.json", "trajectory.csv", "trajectory.npz"}
+
+
+def test_render_default_output_folder(
+    runner: CliRunner, data_dir: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    result = run(runner, "render", data_dir / "tiny.yaml", "--no-frames", "--no-plots")
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "out" / "tiny" / "summary.json").is_file()
+
+
+@pytest.mark.parametrize("size", ["0x5", "640x0", "abc", "640*480", "99999x10", "-640x480"])
+def test_render_bad_size(runner: CliRunner, data_dir: Path, tmp_path: Path, size: str) -> None:
+    out = tmp_path / "out"
+    result = run(runner, "render", data_dir / "tiny.yaml", f"--size={size}", "--out", out)
+    assert result.exit_code == 2
+    assert result.stderr == f"--size: expected WIDTHxHEIGHT such as 640x480, got {size!r}\n"
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_render_several_shots(
+    runner: CliRunner, data_dir: Path, tmp_path: Path, shot_copy: Callable[..., Path]
+) -> None:
+    shots = [data_dir / "tiny.yaml", shot_copy("second", "name: tiny", "name: second")]
+    out = tmp_path / "out"
+    result = run(runner, "render", *shots, "--no-frames", "--no-plots", "--out", out)
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in out.iterdir()) == ["second", "tiny"]
+    assert len(result.stdout.splitlines()) == 2
+    for s in shots:
+        summary = json.loads((out / s.stem / "summary.json").read_text(encoding="utf-8"))
+        assert summary["source"] == str(s)
+        assert summary["shot"] == s.stem
+    assert leftovers(out) == [] and leftovers(tmp_path) == []
+
+
+def test_render_several_shots_with_the_same_name(
+    runner: CliRunner, data_dir: Path, tmp_path: Path, shot_copy: Callable[..., Path]
+) -> None:
+    shots = [data_dir / "tiny.yaml", shot_copy("tiny", "gain: 2.0", "gain: 3.0")]
+    out = tmp_path / "out"
+    result = run(runner, "render", *shots, "--no-frames", "--no-plots", "--out", out)
+    assert result.exit_code == 2, result.output
+    assert all(str(s) in result.stderr for s in shots), result.stderr
+    assert not out.exists()
+
+
+def test_render_replaces_a_previous_output_on_success(
+    runner: CliRunner, data_dir: Path, tmp_path: Path
+) -> None:
+    out = tmp_path / "out"
+    args = ("render", data_dir / "tiny.yaml", "--no-frames", "--no-plots", "--out", out)
+    assert run(runner, *args).exit_code == 0
+    (out / "stale.txt").write_text("from an older run", encoding="utf-8")
+    result = run(runner, *args)
+    assert result.exit_code == 0, result.output
+    assert not (out / "stale.txt").exists(), "the folder was merged into, not replaced"
+    assert (out / "summary.json").is_file()
+    assert leftovers(tmp_path) == []
+
+
+def test_render_unsolvable_shot(runner: CliRunner, data_dir: Path, tmp_path: Path) -> None:
+    """A SolveError (the board goes behind the camera): exit 3, one line, no folder."""
+    out = tmp_path / "out"
+    result = run(runner, "render", data_dir / "diverge.yaml", "--no-frames", "--out", out)
+    assert result.exit_code == 3, result.output
+    assert result.stdout == ""
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1 and "behind the camera" in lines[0], result.stderr
+    assert "Traceback" not in result.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_failed_run_keeps_the_previous_output(
+    runner: CliRunner, data_dir: Path, tmp_path: Path
+) -> None:
+    out = tmp_path / "out"
+    assert run(runner, "render", data_dir / "tiny.yaml", "--no-frames", "--out", out).exit_code == 0
+    before = snapshot(out)
+    result = run(runner, "render", data_dir / "diverge.yaml", "--no-frames", "--out", out)
+    assert result.exit_code == 3, result.output
+    assert snapshot(out) == before
+    assert leftovers(tmp_path) == []
+
+
+def test_interrupt_during_simulation(
+    runner: CliRunner, data_dir: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def interrupted(*args: object, **kwargs: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(shotkit.api, "simulate", interrupted)
+    out = tmp_path / "out"
+    result = run(runner, "render", data_dir / "tiny.yaml", "--no-frames", "--out", out)
+    assert result.exit_code == 130
+    assert "interrupted" in result.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_interrupt_while_writing_keeps_the_previous_output(
+    runner: CliRunner, data_dir: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Ctrl-C while frames are written (inside the temporary folder): nothing changes."""
+    out = tmp_path / "out"
+    assert run(runner, "render", data_dir / "tiny.yaml", "--no-frames", "--out", out).exit_code == 0
+    before = snapshot(out)
+    calls = []
+
+    def interrupted(
+        traj: object, world: object, camera: object, out_dir: Path, *a: object, **k: object
+    ) -> None:
+        calls.append(Path(out_dir))
+        Path(out_dir).mkdir(parents=True)
+        (Path(out_dir) / "frame_00000.png").write_bytes(b"half a frame")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(shotkit.render, "render_frames", interrupted)
+    result = run(runner, "render", data_dir / "tiny.yaml", "--out", out)
+    assert calls, "the renderer was not called"
+    assert result.exit_code == 130
+    assert "interrupted" in result.stderr
+    assert snapshot(out) == before
+    assert leftovers(tmp_path) == []
+    assert not calls[0].exists()
+
+
+def test_render_error_exit_code(
+    runner: CliRunner, data_dir: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def no_gl(*args: object, **kwargs: object) -> None:
+        raise RenderError("no OpenGL context (test)")
+
+    monkeypatch.setattr(shotkit.render, "render_frames", no_gl)
+    out = tmp_path / "out"
+    result = run(runner, "render", data_dir / "tiny.yaml", "--out", out)
+    assert result.exit_code == 4
+    assert result.stderr == "no OpenGL context (test)\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_internal_error_cleans_up(
+    runner: CliRunner, data_dir: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A bug while writing (exit 1, the exception is not hidden) leaves no temp folder."""
+
+    def broken(*args: object, **kwargs: object) -> None:
+        raise RuntimeError("a bug in the plots")
+
+    monkeypatch.setattr(shotkit.plots, "plot_all", broken)
+    out = tmp_path / "out"
+    result = run(runner, "render", data_dir / "tiny.yaml", "--no-frames", "--out", out)
+    assert result.exit_code == 1
+    assert isinstance(result.exception, RuntimeError)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.render
+def test_render_frames_small(runner: CliRunner, data_dir: Path, tmp_path: Path) -> None:
+    from PIL import Image
+
+    out = tmp_path / "out"
+    result = run(
+        runner, "render", data_dir / "tiny.yaml", "--size", "40x30", "--no-plots", "-o", out
+    )
+    assert result.exit_code == 0, result.output
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    frames = sorted((out / "frames").glob("*.png"))
+    assert summary["frames"] == len(frames) == 6  # 0.5 s at 10 fps, both ends included
+    assert summary["size"] == [40, 30]
+    for f in frames:
+        with Image.open(f) as im:
+            assert im.size == (40, 30)
+
+
+# --------------------------------------------------------------------------- a real process
+
+
+def test_console_script_end_to_end(data_dir: Path, tmp_path: Path) -> None:
+    assert SHOTKIT.is_file(), f"no console script at {SHOTKIT}: is shotkit installed?"
+    out = tmp_path / "out"
+    proc = subprocess.run(
+        [str(SHOTKIT), "render", "tiny.yaml", "--no-frames", "--no-plots", "--out", str(out)],
+        cwd=data_dir,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith("tiny.yaml: 51 steps, ")
+    assert (out / "trajectory.csv").read_text(encoding="utf-8").startswith(HEADER)
+    bad = subprocess.run(
+        [str(SHOTKIT), "render", "diverge.yaml", "--no-frames", "--out", str(out)],
+        cwd=data_dir,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert bad.returncode == 3
+    assert "Traceback" not in bad.stderr
+    assert (out / "trajectory.csv").is_file()
