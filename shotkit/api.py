@@ -10,6 +10,7 @@ import os
 import shutil
 import tempfile
 from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -197,29 +198,40 @@ def run_shot(
         write_csv(traj, tmp / "trajectory.csv")
         files = ["trajectory.csv", "trajectory.npz"]
         n_frames = 0
-        if want_plots:
+        # Plots (matplotlib, CPU) are drawn in a thread while the frames render: the
+        # renderer spends its time in OpenGL calls that release the GIL. Leaving the
+        # pool's block waits for the plots, also when rendering fails, so nothing is
+        # still writing into the temporary folder when it is removed.
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            plots_done = None
             from shotkit.plots import plot_all
 
-            plot_paths = plot_all(traj, tmp / "plots")
-            files += [f"plots/{p.name}" for p in plot_paths]
-        if want_frames:
-            from shotkit.render import render_frames
+            # Worker processes are forked: no other thread may run while they start.
+            overlap = options.workers == 1 or not want_frames
+            if want_plots and overlap:
+                plots_done = pool.submit(plot_all, traj, tmp / "plots")
+            if want_frames:
+                from shotkit.render import render_frames
 
-            def frame_progress(done: int, total: int) -> None:
-                if progress:
-                    progress("render", done, total)
+                def frame_progress(done: int, total: int) -> None:
+                    if progress:
+                        progress("render", done, total)
 
-            frames = render_frames(
-                traj,
-                plan.world,
-                plan.camera,
-                tmp / "frames",
-                plan.fps,
-                size=size,
-                workers=options.workers,
-                progress=frame_progress,
-            )
-            n_frames = len(frames)
+                frames = render_frames(
+                    traj,
+                    plan.world,
+                    plan.camera,
+                    tmp / "frames",
+                    plan.fps,
+                    size=size,
+                    workers=options.workers,
+                    progress=frame_progress,
+                )
+                n_frames = len(frames)
+            if want_plots and not overlap:
+                plots_done = pool.submit(plot_all, traj, tmp / "plots")
+            if plots_done is not None:
+                files += [f"plots/{p.name}" for p in plots_done.result()]
         data = summary(
             traj,
             {
