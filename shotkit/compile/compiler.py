@@ -8,10 +8,14 @@ are reported as located SpecErrors, all of them in one pass.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
 from shotkit.compile.plan import FeatureTask, Plan, StopSettings
+from shotkit.constraints.obstacles import build as build_obstacles
+from shotkit.constraints.occlusion import build as build_occlusions
+from shotkit.constraints.risk import build as build_prediction
 from shotkit.errors import SpecError
 from shotkit.features.base import Feature, feature_class
 from shotkit.geometry import se3
@@ -45,6 +49,11 @@ from shotkit.tasks.gain import AdaptiveGain, ConstantGain
 from shotkit.tasks.secondary import KeepDistance, MoveToward, WeightedCost
 
 _AXES = ("vx", "vy", "vz", "wx", "wy", "wz")
+_CONSTRAINT_BUILDERS: dict[str, Any] = {
+    "avoid_obstacles": build_obstacles,
+    "avoid_occlusions": build_occlusions,
+    "predict_occlusions": build_prediction,
+}
 # Feature kinds whose desired value may be given as image positions, and how many.
 _POINT_LIKE = {"point", "points", "centroid", "segment"}
 
@@ -365,7 +374,9 @@ def _control(spec: sh.ControlSpec) -> ControlSettings:
     )
 
 
-def _secondary(shot: LoadedShot, world: World, src: Located) -> tuple[WeightedCost, ...]:
+def _secondary(
+    shot: LoadedShot, world: World, src: Located, task_objects: tuple[str, ...] = ()
+) -> tuple[WeightedCost, ...]:
     spec = shot.spec
     out: list[WeightedCost] = []
     problems: list[str] = []
@@ -377,6 +388,15 @@ def _secondary(shot: LoadedShot, world: World, src: Located) -> tuple[WeightedCo
         used.add(name)
         if isinstance(s, sh.MoveTowardSpec):
             cost = MoveToward(np.asarray(s.position, dtype=np.float64), name)
+        elif isinstance(
+            s, sh.AvoidObstaclesSpec | sh.AvoidOcclusionsSpec | sh.PredictOcclusionsSpec
+        ):
+            builder = _CONSTRAINT_BUILDERS[s.kind]
+            try:
+                cost = builder(s, world, task_objects=task_objects, name=name)
+            except ValueError as exc:
+                problems.append(src.problem(shot.secondary_loc(i), str(exc)))
+                continue
         elif isinstance(s, MOVE_SPECS):
             try:
                 cost = build_move(s, world, name)  # type: ignore[assignment]
@@ -447,7 +467,9 @@ def compile_shot(shot: LoadedShot) -> Plan:
         control=control,
         stop=StopSettings(spec.timing.duration, spec.stop.error_below, spec.stop.converged_below),
         fps=spec.timing.fps,
-        secondary=_secondary(shot, world, src),
+        secondary=_secondary(
+            shot, world, src, tuple(dict.fromkeys(o for t in tasks if t for o in t.source.objects))
+        ),
         metadata={
             "shot": str(shot.path),
             "scene": str(shot.scene_path) if shot.scene_path else "inline",

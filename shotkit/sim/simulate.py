@@ -104,6 +104,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
 
     T_wc = np.array(plan.T_wc0, dtype=np.float64, copy=True)
     e1_initial: Array | None = None
+    v_prev: Array | None = None
     moving = any(world.is_moving(o) for task in plan.tasks for o in task.source.objects)
     use_ff = moving and ctrl.feedforward != 0.0
     mode = ctrl.interaction
@@ -169,7 +170,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
 
         grad = None
         if plan.secondary:
-            ctx = StepContext(t, T_wc, world, plan.camera, sensor)
+            ctx = StepContext(t, T_wc, world, plan.camera, sensor, v_prev)
             grad = np.zeros(6)
             for wc in plan.secondary:
                 ev = wc.cost.evaluate(ctx)
@@ -185,6 +186,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         if e1_initial is None:
             e1_initial = out.e1
         v = out.v
+        v_prev = v
         if not math.isfinite(float(v @ v)):
             raise SolveError(f"{plan.name}: the control law gave a non-finite twist at t={t:.3f}s")
 

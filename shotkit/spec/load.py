@@ -14,6 +14,9 @@ from pathlib import Path
 import numpy as np
 from pydantic import TypeAdapter, ValidationError
 
+from shotkit.constraints.obstacles import AvoidObstaclesSpec
+from shotkit.constraints.occlusion import AvoidOcclusionsSpec
+from shotkit.constraints.risk import PredictOcclusionsSpec
 from shotkit.errors import SpecError
 from shotkit.moves.spec import MOVE_SPECS
 from shotkit.moves.spec import refs as cost_refs
@@ -276,6 +279,16 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
         elif isinstance(sc, MOVE_SPECS):
             for loc, r in cost_refs(sc):
                 ref(("secondary", i, *loc), r)
+        elif isinstance(sc, AvoidObstaclesSpec | AvoidOcclusionsSpec | PredictOcclusionsSpec):
+            for j, r in enumerate(sc.targets):
+                ref(("secondary", i, "targets", j), r)
+            names = sc.obstacles if isinstance(sc, AvoidObstaclesSpec) else sc.occluders
+            field = "obstacles" if isinstance(sc, AvoidObstaclesSpec) else "occluders"
+            for j, r in enumerate(names or []):
+                if r not in objs:
+                    problems.append(
+                        src.problem(("secondary", i, field, j), f"unknown object '{r}'")
+                    )
     return problems
 
 

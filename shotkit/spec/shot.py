@@ -11,6 +11,9 @@ from typing import Annotated, Literal
 
 from pydantic import Discriminator, Field, Tag, field_validator, model_validator
 
+from shotkit.constraints.obstacles import AvoidObstaclesSpec
+from shotkit.constraints.occlusion import AvoidOcclusionsSpec
+from shotkit.constraints.risk import PredictOcclusionsSpec
 from shotkit.moves.spec import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
 from shotkit.spec.camera_moves import MoveEntry
 from shotkit.spec.common import Name, PoseSpec, Positive, Ref, Strict, Vec2, Vec3
@@ -241,7 +244,14 @@ class KeepDistanceSpec(_SecondaryBase):
 
 
 SecondarySpec = Annotated[
-    MoveTowardSpec | KeepDistanceSpec | FollowCurveSpec | LevelHorizonSpec | KeepSideSpec,
+    MoveTowardSpec
+    | KeepDistanceSpec
+    | FollowCurveSpec
+    | LevelHorizonSpec
+    | KeepSideSpec
+    | AvoidObstaclesSpec
+    | AvoidOcclusionsSpec
+    | PredictOcclusionsSpec,
     Field(discriminator="kind"),
 ]
 

@@ -35,6 +35,9 @@ class StepContext:
         Intrinsics of the output camera.
     sensor : object or None
         Injected image sensor for image-in-the-loop costs (None when not provided).
+    v_prev : Twist (6,) or None
+        The twist applied over the previous step (after locks and saturation), camera
+        frame; None at the first step. Prediction (risk of occlusion) extrapolates it.
     """
 
     t: float
@@ -42,6 +45,7 @@ class StepContext:
     world: World
     camera: PinholeCamera
     sensor: Any = None
+    v_prev: Twist | None = None
 
 
 class CostEval(NamedTuple):

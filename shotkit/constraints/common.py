@@ -1,0 +1,189 @@
+"""Pieces shared by the reactive constraints: object selection, target points, smoothstep.
+
+Default selection
+-----------------
+Obstacles and occluders default to "every object of the scene except the targets and the
+ground". The *ground* is what the camera flies over and looks down at, which neither
+blocks nor hides anything in the sense of these costs:
+
+- a static plane whose normal is vertical (``|n_z| > 0.99``, world z up), or
+- a static object lying flat on the floor: the top of its world bounding box is at most
+  ``GROUND_HEIGHT`` above z = 0 (a lane, a rug, a road marking).
+
+Objects attached to a parent are placed through ``World.pose`` (composed with the
+parent's pose); motions translate, so every object keeps its initial world rotation.
+
+Objects with ``visible: false`` (geometry for tasks only) are left out too: they are never
+rendered, so they hide nothing, and they stand for abstract helpers rather than bodies.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import Any, TypeAlias
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shotkit.geometry.types import Array, Vec3
+from shotkit.scene.footprint import shape_points
+from shotkit.scene.world import PlaneShape, World
+
+#: Integer or boolean arrays (indices, masks).
+Index: TypeAlias = NDArray[Any]
+
+#: Height (m, world z) under which a flat static object counts as ground.
+GROUND_HEIGHT = 0.05
+
+
+def is_ground(world: World, name: str) -> bool:
+    """True for a horizontal static plane or a static object lying flat on z = 0."""
+    if world.is_moving(name):
+        return False
+    obj = world.obj(name)
+    T = world.pose(name, 0.0)
+    R = T[:3, :3]
+    if isinstance(obj.shape, PlaneShape) and abs(float(R[2, 2])) > 0.99:
+        return True
+    P = shape_points(obj.shape, n_circle=16) @ R.T + T[:3, 3]
+    return bool(P[:, 2].max() <= GROUND_HEIGHT)
+
+
+def split_ref(ref: str) -> tuple[str, str | None]:
+    """``'object'`` -> ``('object', None)``; ``'object.anchor'`` -> ``('object', 'anchor')``."""
+    obj, _, anchor = ref.partition(".")
+    return obj, (anchor or None)
+
+
+def ref_point(world: World, ref: str, t: float) -> Vec3:
+    """World position (3,) of a reference: an object's origin or one of its anchors."""
+    obj, anchor = split_ref(ref)
+    if anchor is None:
+        return world.pose(obj, t)[:3, 3].copy()
+    return world.anchor(obj, anchor, t)
+
+
+def ref_velocity(world: World, ref: str, t: float) -> Vec3:
+    """World velocity (3,) of a reference point (objects translate: the object's dp/dt)."""
+    obj, _ = split_ref(ref)
+    return world.twist(obj, t)[:3].copy()
+
+
+def check_refs(world: World, refs: Iterable[str], what: str) -> None:
+    """Raise ``ValueError`` naming the first reference that is not in ``world``."""
+    for ref in refs:
+        obj, anchor = split_ref(ref)
+        if obj not in world.objects:
+            known = ", ".join(sorted(world.objects))
+            raise ValueError(f"{what}: unknown object {obj!r} (known: {known})")
+        if anchor is not None and anchor not in world.objects[obj].anchors:
+            known = ", ".join(sorted(world.objects[obj].anchors)) or "none"
+            raise ValueError(f"{what}: object {obj!r} has no anchor {anchor!r} (anchors: {known})")
+
+
+def select_objects(
+    world: World, names: Sequence[str] | None, exclude: Iterable[str] = (), what: str = "objects"
+) -> tuple[str, ...]:
+    """The object names a constraint acts on.
+
+    Parameters
+    ----------
+    world : World
+    names : sequence of str or None
+        Explicit object names (kept as given, checked against the world); None for the
+        default: every visible object that is not ground and not in ``exclude``.
+    exclude : iterable of str
+        Object names (or ``object.anchor`` references) to leave out of the default.
+    what : str
+        Label for error messages.
+
+    Raises
+    ------
+    ValueError
+        An explicit name is not an object of the world.
+    """
+    if names is not None:
+        check_refs(world, names, what)
+        return tuple(dict.fromkeys(names))
+    skip = {split_ref(e)[0] for e in exclude}
+    return tuple(
+        n
+        for n, o in world.objects.items()
+        if n not in skip and o.visible and not is_ground(world, n)
+    )
+
+
+def smoothstep(x: Array | float) -> Array:
+    """``3x^2 - 2x^3`` on [0, 1], clamped outside: C^1, 0 -> 0, 1 -> 1."""
+    x = np.minimum(np.maximum(np.asarray(x, dtype=np.float64), 0.0), 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+def smoothstep_slope(x: Array | float) -> Array:
+    """Derivative of :func:`smoothstep`: ``6x(1-x)`` on [0, 1], 0 outside."""
+    x = np.asarray(x, dtype=np.float64)
+    inside = (x > 0.0) & (x < 1.0)
+    return np.where(inside, 6.0 * x * (1.0 - x), 0.0)
+
+
+class MotionBatch:
+    """Positions and velocities of several objects' origins at once (world, m and m/s).
+
+    Free objects on straight-line motions (:class:`~shotkit.scene.motion.LinePath`, the
+    common case) are evaluated together in a handful of array operations; the others
+    (other motions, objects attached to a parent) one by one through ``World``.
+
+    Parameters
+    ----------
+    world : World
+    names : sequence of str
+        The objects, in the order of the returned rows.
+    """
+
+    def __init__(self, world: World, names: Sequence[str]) -> None:
+        from shotkit.scene.motion import LinePath
+
+        self.world = world
+        self.names = tuple(names)
+        objs = [world.obj(n) for n in self.names]
+        n = len(objs)
+        self._line = np.array(
+            [isinstance(o.motion, LinePath) and o.attached_to is None for o in objs], dtype=bool
+        ).reshape(n)
+        lines = [o.motion for o, ok in zip(objs, self._line, strict=True) if ok]
+        self._start = np.array([m.start for m in lines], dtype=np.float64).reshape(-1, 3)  # type: ignore[union-attr]
+        self._vel = np.array(
+            [m.speed * np.asarray(m.direction) for m in lines],  # type: ignore[union-attr]
+            dtype=np.float64,
+        ).reshape(-1, 3)
+        self._t0 = np.array([m.t_start for m in lines], dtype=np.float64)  # type: ignore[union-attr]
+        self._dur = np.array(
+            [np.inf if m.duration is None else m.duration for m in lines],  # type: ignore[union-attr]
+            dtype=np.float64,
+        )
+        self._others = [k for k in range(n) if not self._line[k]]
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    def positions(self, t: float) -> Array:
+        """Object origins (n, 3) at time ``t``."""
+        out = np.empty((len(self.names), 3))
+        if self._start.shape[0]:
+            tau = np.minimum(np.maximum(t - self._t0, 0.0), self._dur)
+            out[self._line] = self._start + tau[:, None] * self._vel
+        for k in self._others:
+            out[k] = self.world.pose(self.names[k], t)[:3, 3]
+        return out
+
+    def velocities(self, t: float) -> Array:
+        """Velocities (n, 3) of the object origins at time ``t``."""
+        out = np.empty((len(self.names), 3))
+        if self._start.shape[0]:
+            on = (t >= self._t0) & (t <= self._t0 + self._dur)
+            out[self._line] = np.where(on[:, None], self._vel, 0.0)
+        for k in self._others:
+            xi = self.world.twist(self.names[k], t)
+            p = self.world.pose(self.names[k], t)[:3, 3]
+            out[k] = xi[:3] + np.cross(xi[3:], p)
+        return out

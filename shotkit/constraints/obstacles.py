@@ -1,0 +1,230 @@
+"""Obstacle avoidance (Marchand & Courty 2000, eq. 10-11): keep the camera off the scene.
+
+Cost
+----
+With ``C`` the camera centre (world) and ``d_i`` the signed distance from ``C`` to the
+surface of obstacle ``i`` (``d_i = ||C - O_i||`` outside, ``O_i`` its closest point)::
+
+    h = sum_i f(d_i),        f(d) = 1 / (2 d^2)                      (paper, no influence)
+
+With an influence distance ``rho`` only obstacles nearer than ``rho`` count, and ``f`` is
+shifted by its value and slope at ``rho`` so that ``h`` and its gradient are continuous
+(C^1) when an obstacle enters or leaves the influence zone::
+
+    f(d) = 1/(2 d^2) - 3/(2 rho^2) + d / rho^3     for d < rho,   0 for d >= rho
+
+``f`` is positive, decreasing and convex on (0, rho). Near contact, below ``d_c``
+(``contact``, default 1 cm) and inside an obstacle (``d <= 0``), ``f`` continues as its
+tangent at ``d_c``: finite, still decreasing, so the gradient keeps pushing the camera
+*out* along the surface normal instead of blowing up (or pulling it deeper, which the
+raw ``1/(2||C - O||^2)`` would do once ``C`` is inside).
+
+Gradient
+--------
+``dh/dC = sum_i f'(d_i) n_i`` with ``n_i`` the unit gradient of the signed distance
+(``(C - O_i)/d_i`` outside); the camera centre moves as ``dC/dt = R_wc v_lin`` and does
+not move under rotation, so ``g = (R_wc^T dh/dC, 0, 0, 0)`` in the camera frame.
+
+Metric: ``clearance`` = the smallest signed distance (m) from the camera centre to any
+obstacle surface (all obstacles, whatever the influence distance).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from typing import Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from shotkit.constraints.closest import ShapeSet, closest_on_mesh
+from shotkit.constraints.common import select_objects
+from shotkit.geometry.types import Array
+from shotkit.scene.world import World
+from shotkit.spec.common import Name, Positive, Ref, Strict
+from shotkit.tasks.secondary import CostEval, StepContext
+
+
+def barrier(d: Array, influence: float | None, contact: float) -> tuple[Array, Array]:
+    """``f(d)`` and ``f'(d)`` (n,) of the obstacle barrier (see the module docstring).
+
+    Parameters
+    ----------
+    d : (n,)
+        Signed distances (m).
+    influence : float or None
+        ``rho`` (m); None: no cut-off (the paper's ``1/(2 d^2)``).
+    contact : float
+        ``d_c`` (m), below which ``f`` continues linearly.
+    """
+    d = np.asarray(d, dtype=np.float64)
+    if influence is None:
+        a = b = 0.0
+    else:
+        a, b = -1.5 / influence**2, 1.0 / influence**3
+
+    if float(d.min(initial=math.inf)) >= contact:  # the usual case: no contact
+        inv = 1.0 / d
+        inv2 = inv * inv
+        f, s = 0.5 * inv2 + a + b * d, b - inv2 * inv
+    else:
+        x = np.maximum(d, contact)
+        inv = 1.0 / x
+        inv2 = inv * inv
+        fc = 0.5 / contact**2 + a + b * contact
+        sc = b - 1.0 / contact**3
+        near = d < contact
+        f = np.where(near, fc + sc * (d - contact), 0.5 * inv2 + a + b * x)
+        s = np.where(near, sc, b - inv2 * inv)
+    if influence is not None:
+        far = d >= influence
+        if far.any():
+            f = np.where(far, 0.0, f)
+            s = np.where(far, 0.0, s)
+    return f, s
+
+
+class ObstacleAvoidance:
+    """Secondary cost that keeps the camera centre away from obstacle surfaces.
+
+    Parameters
+    ----------
+    world : World
+        The scene (shapes and static poses are read once; moving obstacles are placed at
+        ``ctx.t`` from ``ctx.world`` at each step).
+    obstacles : sequence of str, optional
+        Object names. Default: every visible object except ``exclude`` and the ground
+        (see :mod:`shotkit.constraints.common`).
+    exclude : iterable of str
+        Objects (or ``object.anchor`` refs) left out of the default, typically the
+        objects of the primary task.
+    influence : float, optional
+        ``rho`` (m): obstacles farther than this are ignored (C^1 cut-off). None: all.
+    contact : float
+        ``d_c`` (m) under which the barrier continues linearly (default 0.01).
+    name : str
+        Label of the cost in the trajectory.
+    """
+
+    def __init__(
+        self,
+        world: World,
+        obstacles: Sequence[str] | None = None,
+        *,
+        exclude: Iterable[str] = (),
+        influence: float | None = None,
+        contact: float = 0.01,
+        name: str = "avoid_obstacles",
+    ) -> None:
+        if contact <= 0.0:
+            raise ValueError("contact distance must be positive")
+        if influence is not None and influence <= contact:
+            raise ValueError("influence distance must be larger than the contact distance")
+        self.obstacles = select_objects(world, obstacles, exclude, "avoid_obstacles")
+        self.shapes = ShapeSet(world, self.obstacles)
+        self.influence = influence
+        self.contact = contact
+        self.name = name
+
+    def distances(self, ctx: StepContext) -> tuple[Array, Array]:
+        """Signed distances (n,) and unit distance gradients (n, 3), world, per obstacle.
+
+        Meshes beyond the influence distance (and not the nearest obstacle) get the lower
+        bound of their distance and a NaN gradient.
+        """
+        cull = math.inf if self.influence is None else self.influence
+        res, _ = self.shapes.closest(ctx.T_wc[:3, 3], ctx.t, ctx.world, cull=cull)
+        return res.distance, res.normal
+
+    def evaluate(self, ctx: StepContext) -> CostEval:
+        if not self.obstacles:
+            return CostEval(0.0, np.zeros(6))
+        C = ctx.T_wc[:3, 3]
+        ss = self.shapes
+        h = 0.0
+        dh_dc = np.zeros(3)
+        clearance = math.inf
+        if ss.n_primitives:
+            d, n_loc, _, _ = ss.primitive_distances(C, ctx.t, ctx.world, want_base=False)
+            clearance = float(d.min())
+            if self.influence is not None:
+                act = np.flatnonzero(d < self.influence)
+                d, n_loc, R = d[act], n_loc[act], ss.R[act]
+            else:
+                R = ss.R
+            if d.size:
+                f, s = barrier(d, self.influence, self.contact)
+                h += float(f.sum())
+                dh_dc += np.einsum("nij,nj->i", R, s[:, None] * n_loc)
+        if ss._meshes:
+            cull = math.inf if self.influence is None else self.influence
+            for (_, _, mg, bc, br), T in zip(
+                ss._meshes, ss.mesh_poses(ctx.t, ctx.world), strict=True
+            ):
+                lb = float(np.linalg.norm(T[:3, :3] @ bc + T[:3, 3] - C)) - br
+                if lb > cull and lb > clearance:
+                    continue
+                r = closest_on_mesh(C, T[:3, :3], T[:3, 3], mg)
+                dm = r.distance
+                clearance = min(clearance, float(dm[0]))
+                f, s = barrier(dm, self.influence, self.contact)
+                h += float(f[0])
+                dh_dc += s[0] * r.normal[0]
+        g = np.zeros(6)
+        g[:3] = ctx.T_wc[:3, :3].T @ dh_dc
+        return CostEval(h, g, {"clearance": clearance})
+
+
+# ----------------------------------------------------------------------------- shot file
+
+
+class AvoidObstaclesSpec(Strict):
+    """Keep the camera away from obstacles (paper eq. 10-11)."""
+
+    kind: Literal["avoid_obstacles"]
+    name: Name | None = None
+    weight: Positive = Field(1.0, description="gain of the secondary motion (1/s)")
+    obstacles: list[Name] | None = Field(
+        None, description="object names (default: all but the targets and the ground)"
+    )
+    targets: list[Ref] = Field(
+        default_factory=list, description="objects left out of the default obstacles"
+    )
+    influence: Positive | None = Field(
+        None, description="ignore obstacles farther than this (m); none: all count"
+    )
+    contact: Positive = Field(0.01, description="distance (m) under which the barrier is linear")
+
+    @model_validator(mode="after")
+    def _distances(self) -> AvoidObstaclesSpec:
+        if self.influence is not None and self.influence <= self.contact:
+            raise ValueError("influence must be larger than contact")
+        return self
+
+
+def build(
+    spec: AvoidObstaclesSpec,
+    world: World,
+    *,
+    task_objects: Iterable[str] = (),
+    name: str | None = None,
+) -> ObstacleAvoidance:
+    """The cost described by ``spec`` (its ``weight`` is left to the caller).
+
+    ``task_objects`` (the primary task's objects) join ``spec.targets`` in the default
+    exclusion; ``name`` overrides the label (default ``spec.name`` or the kind).
+
+    Raises
+    ------
+    ValueError
+        An obstacle name is not an object of ``world``.
+    """
+    return ObstacleAvoidance(
+        world,
+        spec.obstacles,
+        exclude=(*spec.targets, *task_objects),
+        influence=spec.influence,
+        contact=spec.contact,
+        name=name or spec.name or spec.kind,
+    )

@@ -1,0 +1,570 @@
+"""Risk of occlusion (Marchand & Courty 2000, section 3.2): predict, then react in time.
+
+Prediction
+----------
+Everything moves at constant velocity over a horizon ``H`` (s): the camera centre
+``C(tau) = C + tau V_c`` (``V_c = R_wc v_lin``, from the camera twist of the last step),
+each target point ``T(tau) = T + tau V_T`` and each object ``O(tau) = O + tau V_O`` (its
+world velocity at ``t``; objects translate).
+
+*Occlusion.* The paper bounds the lines of sight between ``t`` and ``t + n dt`` by a
+volume containing camera and target at both times, and predicts an occlusion at the
+first ``n`` for which an object (swept the same way) meets the volume. Here the volume
+is the union of the lines of sight themselves, ``L(tau) = [C(tau), T(tau)]``, and an
+object counts when it meets the line of sight *at the same time* ``tau``: when only one
+of camera, target or object moves (the three cases of the paper's Figure 1) this is
+exactly the paper's volume test (the hull of ``[C, T]`` and ``[C_n, T_n]`` is then the
+union of the intermediate lines of sight); when several move, the paper's hull also
+flags objects that pass through the region the line of sight has already left, which
+is not an occlusion. The test runs on ``samples + 1`` instants ``tau_k = k H / samples``
+with every object inflated by ``m = (dtau / 2) (v_los + |V_O|)``, where ``v_los`` is the
+fastest the line-of-sight points next to the object move (``(1 - s)|V_c| + s |V_T|``
+over the segment parameters ``s`` the object spans): the most the line of sight and the
+object approach each other in half a sample interval. So no occlusion between samples
+is missed (no tunnelling), and the first flagged ``tau_k`` is never later than the
+contact; it is earlier by about ``dtau / 2`` (more when the gap closes much slower than
+``v_los + |V_O|``), and near misses within ``m`` are flagged too (conservative).
+
+Objects are bounded by their sphere (sphere shapes) or their oriented bounding box
+(boxes; a cylinder's ``2R x 2R x H`` box; a plane's rectangle; a mesh's box in its own
+frame): a sphere meets a segment when its centre is within ``r + m`` of it; a box when
+the segment clipped by its slabs (inflated by ``m``) is not empty. The segment stops at
+the target point, so an object behind the target (farther along the line of sight)
+never counts: moving the camera is neither needed nor wanted then.
+
+A cheap cull comes first: the lines of sight over the whole horizon stay within
+``H max(|V_c|, |V_T|) / 2`` of the mid-horizon segment, so objects whose path is farther
+from it than that plus their bounding radius are skipped without sampling.
+
+*Collision.* The camera (a sphere of ``camera_radius``) meets an object when the relative
+motion ``C(tau) - O(tau)`` enters the object's bounds inflated by that radius: a
+quadratic for spheres, a slab test for boxes; exact in ``tau``.
+
+Time to occlusion ``t_occ`` (s) is the first such ``tau`` (``inf`` when none within the
+horizon); ``n = ceil(t_occ / dt)`` in control steps.
+
+Amplitude law
+-------------
+The occlusion-avoidance amplitude of an object rises smoothly as its predicted
+occlusion approaches::
+
+    alpha_i = alpha_max * smoothstep(1 - t_occ,i / H),     smoothstep(x) = 3x^2 - 2x^3
+
+``alpha_max`` at ``t_occ = 0`` (occluding now), 0 for ``t_occ >= H`` (or none), C^1 in
+``t_occ``: the reaction starts gently ``H`` seconds ahead and is full at contact. Each
+object gets its own amplitude, so only the objects on their way into the line of sight
+push the camera. The amplitude is a gain schedule: it is not differentiated with respect
+to the camera motion (as in the paper).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from pydantic import Field
+
+from shotkit.constraints.common import (
+    Index,
+    MotionBatch,
+    check_refs,
+    ref_point,
+    ref_velocity,
+    select_objects,
+    smoothstep,
+    split_ref,
+)
+from shotkit.constraints.occlusion import OcclusionAvoidance
+from shotkit.geometry.types import Array, Pose, Twist
+from shotkit.scene.world import (
+    BoxShape,
+    CylinderShape,
+    MeshShape,
+    PlaneShape,
+    Shape,
+    SphereShape,
+    World,
+)
+from shotkit.spec.common import Name, NonNegative, Positive, Ref, Strict
+from shotkit.tasks.secondary import CostEval, StepContext
+
+_THIN = 5e-4  # half thickness (m) of a plane's box
+
+
+def shape_bounds(shape: Shape) -> tuple[Array, Array, bool]:
+    """Bounds of a shape in its object frame: ``(centre (3,), half (3,), is_sphere)``.
+
+    A sphere gives its radius in ``half[0]``; any other shape its oriented box.
+    """
+    if isinstance(shape, SphereShape):
+        return np.zeros(3), np.full(3, float(shape.radius)), True
+    if isinstance(shape, BoxShape):
+        return np.zeros(3), 0.5 * np.asarray(shape.extents, dtype=np.float64), False
+    if isinstance(shape, CylinderShape):
+        r = float(shape.radius)
+        return np.zeros(3), np.array([r, r, 0.5 * shape.height]), False
+    if isinstance(shape, PlaneShape):
+        sx, sy = 0.5 * np.asarray(shape.size, dtype=np.float64)
+        return np.zeros(3), np.array([sx, sy, _THIN]), False
+    if isinstance(shape, MeshShape):
+        V = np.asarray(shape.vertices, dtype=np.float64)
+        lo, hi = V.min(0), V.max(0)
+        return 0.5 * (lo + hi), np.maximum(0.5 * (hi - lo), _THIN), False
+    raise TypeError(f"unknown shape {shape!r}")
+
+
+def segment_distances(P0: Array, P1: Array, Q0: Array, Q1: Array) -> Array:
+    """Distances (n,) between segments ``[P0, P1]`` and ``[Q0, Q1]`` (n, 3), row by row.
+
+    Closed form (Ericson 5.1.9), degenerate segments (points) included.
+    """
+    d1, d2, r = P1 - P0, Q1 - Q0, P0 - Q0
+    a = (d1 * d1).sum(-1)
+    e = (d2 * d2).sum(-1)
+    f = (d2 * r).sum(-1)
+    c = (d1 * r).sum(-1)
+    b = (d1 * d2).sum(-1)
+    tiny = 1e-18
+    denom = a * e - b * b
+    s = np.where(denom > tiny, (b * f - c * e) / np.where(denom > tiny, denom, 1.0), 0.0)
+    s = np.where(a > tiny, np.minimum(np.maximum(s, 0.0), 1.0), 0.0)
+    # Q a point: the closest point of P to it
+    s = np.where(
+        (e <= tiny) & (a > tiny),
+        np.minimum(np.maximum(-c / np.where(a > tiny, a, 1.0), 0.0), 1.0),
+        s,
+    )
+    t = np.where(e > tiny, (b * s + f) / np.where(e > tiny, e, 1.0), 0.0)
+    # t out of [0, 1]: clamp it and recompute s
+    t_c = np.minimum(np.maximum(t, 0.0), 1.0)
+    s = np.where(
+        (t != t_c) & (a > tiny),
+        np.minimum(np.maximum((t_c * b - c) / np.where(a > tiny, a, 1.0), 0.0), 1.0),
+        s,
+    )
+    D = (P0 + s[..., None] * d1) - (Q0 + t_c[..., None] * d2)
+    return np.sqrt((D * D).sum(-1))
+
+
+def _slab(p0: Array, d: Array, half: Array) -> tuple[Array, Array]:
+    """Parameter interval ``[t_in, t_out]`` of lines ``p0 + t d`` inside boxes ``|x| <= half``.
+
+    All (..., 3) in the box frames; empty when ``t_in > t_out``.
+    """
+    small = np.abs(d) < 1e-15
+    inv = 1.0 / np.where(small, 1.0, d)
+    t1 = (-half - p0) * inv
+    t2 = (half - p0) * inv
+    lo = np.where(small, np.where(np.abs(p0) <= half, -np.inf, np.inf), np.minimum(t1, t2))
+    hi = np.where(small, np.where(np.abs(p0) <= half, np.inf, -np.inf), np.maximum(t1, t2))
+    return lo.max(-1), hi.min(-1)
+
+
+def smoothstep_amplitude(t_occ: Array, horizon: float, alpha_max: float) -> Array:
+    """``alpha_max * smoothstep(1 - t_occ / horizon)`` (n,): the amplitude law."""
+    t = np.asarray(t_occ, dtype=np.float64)
+    return alpha_max * smoothstep(1.0 - np.where(np.isfinite(t), t, np.inf) / horizon)
+
+
+@dataclass(frozen=True)
+class RiskReport:
+    """Predicted times (s) per object, ``inf`` when nothing happens within the horizon.
+
+    Attributes
+    ----------
+    names : tuple of str
+    t_occlusion : (n,)
+        First time the object meets a line of sight camera -> target (any target).
+    t_collision : (n,)
+        First time the camera sphere meets the object.
+    """
+
+    names: tuple[str, ...]
+    t_occlusion: Array
+    t_collision: Array
+
+    @property
+    def time_to_occlusion(self) -> float:
+        return float(self.t_occlusion.min(initial=math.inf))
+
+    @property
+    def time_to_collision(self) -> float:
+        return float(self.t_collision.min(initial=math.inf))
+
+    def steps_to_occlusion(self, dt: float) -> Array:
+        """``n`` (n,) control steps of ``dt`` to each occlusion (``-1`` for none)."""
+        t = self.t_occlusion
+        return np.where(np.isfinite(t), np.ceil(np.where(np.isfinite(t), t, 0.0) / dt - 1e-9), -1)
+
+
+class OcclusionRisk:
+    """Predicts occlusions of target points and collisions with the camera.
+
+    Parameters
+    ----------
+    world : World
+    targets : sequence of str
+        Target points, ``object`` or ``object.anchor``.
+    objects : sequence of str, optional
+        Objects that may occlude or be hit. Default: all visible objects except the
+        targets' objects, ``exclude`` and the ground.
+    exclude : iterable of str
+    horizon : float
+        ``H`` (s).
+    samples : int
+        Sample intervals over the horizon.
+    camera_radius : float
+        Radius (m) of the camera body for collisions.
+    """
+
+    def __init__(
+        self,
+        world: World,
+        targets: Sequence[str],
+        objects: Sequence[str] | None = None,
+        *,
+        exclude: Iterable[str] = (),
+        horizon: float = 2.0,
+        samples: int = 40,
+        camera_radius: float = 0.1,
+    ) -> None:
+        if isinstance(targets, str):
+            targets = (targets,)
+        check_refs(world, targets, "risk")
+        if horizon <= 0.0 or samples < 1 or camera_radius < 0.0:
+            raise ValueError("horizon and samples must be positive, camera_radius >= 0")
+        self.world = world
+        self.targets = tuple(targets)
+        skip = [split_ref(r)[0] for r in self.targets]
+        self.names = tuple(
+            n for n in select_objects(world, objects, (*skip, *exclude), "risk") if n not in skip
+        )
+        self.horizon = float(horizon)
+        self.samples = int(samples)
+        self.camera_radius = float(camera_radius)
+        n = len(self.names)
+        T0 = [world.pose(nm, 0.0) for nm in self.names]
+        self._R = np.array([T[:3, :3] for T in T0], dtype=np.float64).reshape(n, 3, 3)
+        bounds = [shape_bounds(world.obj(nm).shape) for nm in self.names]
+        self._off = np.array([b[0] for b in bounds], dtype=np.float64).reshape(n, 3)
+        self._half = np.array([b[1] for b in bounds], dtype=np.float64).reshape(n, 3)
+        self._sphere = np.array([b[2] for b in bounds], dtype=bool).reshape(n)
+        self._radius = np.where(
+            self._sphere, self._half[:, 0], np.sqrt((self._half**2).sum(1))
+        ).reshape(n)
+        self._c0 = np.array([T[:3, 3] for T in T0], dtype=np.float64).reshape(n, 3)
+        self._offw = np.einsum("nij,nj->ni", self._R, self._off)
+        self._moving = np.array([k for k, nm in enumerate(self.names) if world.is_moving(nm)])
+        self._motions = MotionBatch(world, [self.names[k] for k in self._moving])
+        self._tau = np.linspace(0.0, self.horizon, self.samples + 1)
+
+    def _objects(self, t: float, world: World | None) -> tuple[Array, Array]:
+        """Bound centres (n, 3) and velocities (n, 3) at ``t`` (world)."""
+        c = self._c0.copy()
+        v = np.zeros_like(c)
+        if self._moving.size:
+            if world is not None and world is not self.world:
+                for k in self._moving:
+                    c[k] = world.pose(self.names[k], t)[:3, 3]
+                    v[k] = world.twist(self.names[k], t)[:3]
+            else:
+                c[self._moving] = self._motions.positions(t)
+                v[self._moving] = self._motions.velocities(t)
+        return c + self._offw, v
+
+    def predict(
+        self, T_wc: Pose, v_cam: Twist | None, t: float, world: World | None = None
+    ) -> RiskReport:
+        """Times to occlusion and to collision of every object, from time ``t``.
+
+        Parameters
+        ----------
+        T_wc : (4, 4)
+            Camera pose.
+        v_cam : (6,) or None
+            Camera twist (camera frame) held over the horizon; None: the camera rests.
+        t : float
+            Time (s).
+        world : World, optional
+            Where to read targets and moving objects (default: the own world).
+        """
+        world = self.world if world is None else world
+        n = len(self.names)
+        t_occ = np.full(n, math.inf)
+        t_col = np.full(n, math.inf)
+        if n == 0:
+            return RiskReport(self.names, t_occ, t_col)
+        C0 = T_wc[:3, 3]
+        Vc = np.zeros(3) if v_cam is None else T_wc[:3, :3] @ np.asarray(v_cam[:3], dtype=float)
+        O0, Vo = self._objects(t, world)
+        H = self.horizon
+        # --- collision: relative motion against the bounds inflated by the camera radius
+        r0 = C0 - O0
+        w = Vc - Vo
+        reach = self._radius + self.camera_radius
+        near = np.flatnonzero((r0 * r0).sum(1) <= (reach + H * np.sqrt((w * w).sum(1))) ** 2)
+        if near.size:
+            t_col[near] = self._first_contact(near, r0[near], w[near])
+        # --- occlusion of each target
+        dtau = H / self.samples
+        sp_o = np.sqrt((Vo * Vo).sum(1))
+        for ref in self.targets:
+            T0 = ref_point(world, ref, t)
+            Vt = ref_velocity(world, ref, t)
+            v_los = max(float(np.linalg.norm(Vc)), float(np.linalg.norm(Vt)))
+            m = 0.5 * dtau * (v_los + sp_o)  # (n,) inflation
+            # cull: the lines of sight stay within H v_los / 2 of the mid-horizon one, the
+            # object within r + H |V_O| / 2 of its mid-horizon centre
+            Cm, Tm = C0 + 0.5 * H * Vc, T0 + 0.5 * H * Vt
+            Om = O0 + 0.5 * H * Vo
+            bm = Tm - Cm
+            am = Om - Cm
+            sm = np.minimum(np.maximum(am @ bm / max(float(bm @ bm), 1e-300), 0.0), 1.0)
+            Dm = am - sm[:, None] * bm
+            reach = 0.5 * H * (v_los + sp_o) + self._radius + 2.0 * m
+            cand = np.flatnonzero((Dm * Dm).sum(1) <= reach * reach)
+            if cand.size == 0:
+                continue
+            tau = np.broadcast_to(self._tau, (cand.size, self._tau.size))
+            hit = self._may_hit(cand, C0, Vc, T0, Vt, O0, Vo, tau, 0.5 * dtau)
+            found = hit.any(1)
+            times = np.where(found, self._tau[np.argmax(hit, axis=1)], math.inf)
+            t_occ[cand] = np.minimum(t_occ[cand], times)
+        return RiskReport(self.names, t_occ, t_col)
+
+    def _may_hit(
+        self,
+        cand: Index,
+        C0: Array,
+        Vc: Array,
+        T0: Array,
+        Vt: Array,
+        O0: Array,
+        Vo: Array,
+        tau: Array,
+        half_dt: float,
+    ) -> Array:
+        """May objects ``cand`` (K,) meet the line of sight within ``half_dt`` of ``tau`` (K, S)?
+
+        Each object is inflated by ``half_dt (v_los + |V_O|)``, ``v_los`` the fastest the
+        line-of-sight points next to it move: ``(1 - s)|V_c| + s |V_T|`` over the range of
+        segment parameters ``s`` the object spans. Returns (K, S) bool.
+        """
+        Ct = C0 + tau[..., None] * Vc  # (K, S, 3)
+        b = T0 - C0 + tau[..., None] * (Vt - Vc)  # segment vectors C -> T
+        Ot = O0[cand, None, :] + tau[..., None] * Vo[cand, None, :]
+        a = Ot - Ct
+        bb = np.maximum((b * b).sum(-1), 1e-300)
+        s_c = (a * b).sum(-1) / bb
+        ds = self._radius[cand, None] / np.sqrt(bb)
+        s_lo = np.minimum(np.maximum(s_c - ds, 0.0), 1.0)
+        s_hi = np.minimum(np.maximum(s_c + ds, 0.0), 1.0)
+        vc, vt = float(np.linalg.norm(Vc)), float(np.linalg.norm(Vt))
+        v_los = np.maximum((1.0 - s_lo) * vc + s_lo * vt, (1.0 - s_hi) * vc + s_hi * vt)
+        grow = half_dt * (v_los + np.sqrt((Vo[cand] ** 2).sum(1))[:, None])  # (K, S)
+        out = np.zeros(tau.shape, dtype=bool)
+        sph = self._sphere[cand]
+        if sph.any():
+            sp = np.minimum(np.maximum(s_c[sph], 0.0), 1.0)
+            D = a[sph] - sp[..., None] * b[sph]
+            rr = self._half[cand[sph], 0][:, None] + grow[sph]
+            out[sph] = (D * D).sum(-1) <= rr * rr
+        box = ~sph
+        if box.any():
+            kb = cand[box]
+            Rt = self._R[kb].transpose(0, 2, 1)  # world -> object
+            p0 = np.einsum("kij,ksj->ksi", Rt, -a[box])
+            dd = np.einsum("kij,ksj->ksi", Rt, b[box])
+            half = self._half[kb][:, None, :] + grow[box][..., None]
+            lo, hi = _slab(p0, dd, half)
+            out[box] = np.maximum(lo, 0.0) <= np.minimum(hi, 1.0)
+        return out
+
+    def _first_contact(self, idx: Index, r0: Array, w: Array) -> Array:
+        """First ``tau`` in [0, H] with ``r0 + tau w`` (k, 3) inside the bounds of ``idx`` (k,).
+
+        Bounds are inflated by the camera radius (a box per axis: conservative).
+        """
+        H = self.horizon
+        rc = self.camera_radius
+        out = np.full(idx.size, math.inf)
+        sph = self._sphere[idx]
+        if sph.any():
+            ws, rs = w[sph], r0[sph]
+            a = (ws * ws).sum(1)
+            b = 2.0 * (rs * ws).sum(1)
+            c = (rs * rs).sum(1) - (self._half[idx[sph], 0] + rc) ** 2
+            disc = b * b - 4.0 * a * c
+            ok = (disc >= 0.0) & (a > 1e-18)
+            root = (-b - np.sqrt(np.maximum(disc, 0.0))) / np.where(a > 1e-18, 2.0 * a, 1.0)
+            tt = np.where(c <= 0.0, 0.0, np.where(ok & (root >= 0.0), root, math.inf))
+            out[sph] = np.where(tt <= H, tt, math.inf)
+        box = ~sph
+        if box.any():
+            ib = idx[box]
+            Rt = self._R[ib].transpose(0, 2, 1)
+            p0 = np.einsum("nij,nj->ni", Rt, r0[box])
+            d = np.einsum("nij,nj->ni", Rt, w[box])
+            lo, hi = _slab(p0, d, self._half[ib] + rc)
+            ok = (lo <= hi) & (hi >= 0.0) & (lo <= H)
+            out[box] = np.where(ok, np.maximum(lo, 0.0), math.inf)
+        return out
+
+    def amplitudes(self, report: RiskReport, alpha_max: float) -> Array:
+        """Per-object amplitudes (n,) from the amplitude law (module docstring)."""
+        return smoothstep_amplitude(report.t_occlusion, self.horizon, alpha_max)
+
+
+class PredictiveOcclusionAvoidance:
+    """Occlusion avoidance whose per-object amplitude follows the predicted risk.
+
+    At each step :class:`OcclusionRisk` predicts when each object will cross a line of
+    sight; its amplitude ``alpha_i = alpha * smoothstep(1 - t_occ,i / horizon)`` weighs
+    its term in :class:`~shotkit.constraints.occlusion.OcclusionAvoidance` (the gradient
+    treats the amplitudes as constants).
+
+    The camera velocity comes from ``ctx.v_prev`` (the twist applied over the previous
+    step, camera frame) when the step context has it; without it the camera is assumed
+    at rest for the prediction (moving objects and targets are still predicted).
+
+    Parameters
+    ----------
+    world : World
+    targets : sequence of str
+    occluders : sequence of str, optional
+        Default: every visible object except the targets' objects, ``exclude`` and the
+        ground.
+    exclude : iterable of str
+    alpha : float
+        ``alpha_max``, the amplitude at ``t_occ = 0``.
+    beta, inner, cutoff, behind, margin
+        As in :class:`~shotkit.constraints.occlusion.OcclusionAvoidance`.
+    horizon : float
+        Prediction horizon ``H`` (s).
+    samples : int
+        Sample intervals over the horizon.
+    camera_radius : float
+        Camera body radius (m) for the collision prediction (reported only).
+    name : str
+
+    Notes
+    -----
+    Metrics: those of the occlusion cost, plus ``time_to_occlusion`` and
+    ``time_to_collision`` (s, the smallest over the objects, ``horizon`` when nothing is
+    predicted) and ``occlusion_alpha`` (the largest amplitude this step).
+    """
+
+    def __init__(
+        self,
+        world: World,
+        targets: Sequence[str],
+        occluders: Sequence[str] | None = None,
+        *,
+        exclude: Iterable[str] = (),
+        alpha: float = 1.0,
+        beta: float = 30.0,
+        inner: float | None = None,
+        cutoff: float = 1e-3,
+        behind: bool = False,
+        margin: float = 0.05,
+        horizon: float = 2.0,
+        samples: int = 40,
+        camera_radius: float = 0.1,
+        name: str = "predict_occlusions",
+    ) -> None:
+        self.occlusion = OcclusionAvoidance(
+            world,
+            targets,
+            occluders,
+            exclude=exclude,
+            alpha=alpha,
+            beta=beta,
+            inner=inner,
+            cutoff=cutoff,
+            behind=behind,
+            margin=margin,
+            name=name,
+        )
+        self.risk = OcclusionRisk(
+            world,
+            self.occlusion.targets,
+            self.occlusion.occluders,
+            horizon=horizon,
+            samples=samples,
+            camera_radius=camera_radius,
+        )
+        self.alpha = float(alpha)
+        self.name = name
+
+    def evaluate(self, ctx: StepContext) -> CostEval:
+        v_prev = getattr(ctx, "v_prev", None)
+        report = self.risk.predict(ctx.T_wc, v_prev, ctx.t, ctx.world)
+        alphas = self.risk.amplitudes(report, self.alpha)
+        ev = self.occlusion.evaluate_with(ctx, alphas)
+        H = self.risk.horizon
+        metrics = dict(ev.metrics or {})
+        metrics["time_to_occlusion"] = min(report.time_to_occlusion, H)
+        metrics["time_to_collision"] = min(report.time_to_collision, H)
+        metrics["occlusion_alpha"] = float(alphas.max(initial=0.0))
+        return CostEval(ev.value, ev.gradient, metrics)
+
+
+# ----------------------------------------------------------------------------- shot file
+
+
+class PredictOcclusionsSpec(Strict):
+    """Occlusion avoidance driven by the predicted time to occlusion (paper 3.2)."""
+
+    kind: Literal["predict_occlusions"]
+    name: Name | None = None
+    weight: Positive = Field(1.0, description="gain of the secondary motion (1/s)")
+    targets: list[Ref] = Field(min_length=1, description="target points: object or object.anchor")
+    occluders: list[Name] | None = Field(
+        None, description="object names (default: all but the targets and the ground)"
+    )
+    alpha: Positive = Field(1.0, description="amplitude when an occlusion is imminent")
+    beta: Positive = Field(30.0, description="sharpness: 1/e over an image distance 1/sqrt(beta)")
+    inner: NonNegative | None = Field(
+        None, description="shift of the bell inside the occluder (default 1/sqrt(2 beta); 0: paper)"
+    )
+    cutoff: float = Field(1e-3, gt=0, lt=1, description="relative level of the cut-off")
+    behind: bool = Field(False, description="also react to occluders behind the target")
+    margin: Positive = Field(0.05, description="width (m) of the depth gate")
+    horizon: Positive = Field(2.0, description="prediction horizon (s)")
+    samples: int = Field(40, ge=1, le=10000, description="sample intervals over the horizon")
+    camera_radius: NonNegative = Field(0.1, description="camera body radius (m), collisions")
+
+
+def build(
+    spec: PredictOcclusionsSpec,
+    world: World,
+    *,
+    task_objects: Iterable[str] = (),
+    name: str | None = None,
+) -> PredictiveOcclusionAvoidance:
+    """The cost described by ``spec`` (its ``weight`` is left to the caller).
+
+    Raises
+    ------
+    ValueError
+        A target or occluder is not in ``world``.
+    """
+    return PredictiveOcclusionAvoidance(
+        world,
+        spec.targets,
+        spec.occluders,
+        exclude=task_objects,
+        alpha=spec.alpha,
+        beta=spec.beta,
+        inner=spec.inner,
+        cutoff=spec.cutoff,
+        behind=spec.behind,
+        margin=spec.margin,
+        horizon=spec.horizon,
+        samples=spec.samples,
+        camera_radius=spec.camera_radius,
+        name=name or spec.name or spec.kind,
+    )

@@ -1,0 +1,209 @@
+"""Obstacle avoidance: value (paper eq. 10), gradient against finite differences, cut-off."""
+
+from __future__ import annotations
+
+import numpy as np
+import pydantic
+import pytest
+import trimesh
+
+from shotkit.constraints.closest import closest_point
+from shotkit.constraints.common import select_objects
+from shotkit.constraints.obstacles import (
+    AvoidObstaclesSpec,
+    ObstacleAvoidance,
+    barrier,
+    build,
+)
+from shotkit.geometry import se3
+from shotkit.geometry.rotations import look_at, pose_from
+from shotkit.scene.motion import CirclePath, LinePath
+from shotkit.scene.world import (
+    BoxShape,
+    CylinderShape,
+    MeshShape,
+    PlaneShape,
+    SceneObject,
+    SphereShape,
+    World,
+)
+
+
+def _scene(rng, n=9, mesh=True):
+    objs = {
+        "target": SceneObject("target", SphereShape(0.2), pose_from(np.eye(3), [0, 0, 0.5])),
+        "floor": SceneObject("floor", PlaneShape(np.array([20.0, 20.0])), np.eye(4)),
+    }
+    shapes = [
+        BoxShape(np.array([0.6, 0.3, 0.8])),
+        SphereShape(0.3),
+        CylinderShape(0.15, 1.2),
+        PlaneShape(np.array([1.0, 0.6])),
+    ]
+    for i in range(n):
+        p = np.r_[rng.uniform(-2.5, 2.5, 2), rng.uniform(0.3, 1.8)]
+        T = pose_from(se3.so3_exp(rng.normal(size=3)), p)
+        motion = None
+        if i % 3 == 1:
+            motion = LinePath(p, rng.normal(size=3), 0.4)
+        elif i % 3 == 2 and i > 4:
+            motion = CirclePath(p - [0.5, 0, 0], 0.5, 0.3)
+        objs[f"o{i}"] = SceneObject(f"o{i}", shapes[i % 4], T, motion=motion)
+    if mesh:
+        tm = trimesh.creation.icosphere(subdivisions=2, radius=0.35)
+        shape = MeshShape("ico", np.asarray(tm.vertices), np.asarray(tm.faces))
+        objs["rock"] = SceneObject("rock", shape, pose_from(np.eye(3), [1.0, -1.0, 0.4]))
+    return World(objs)
+
+
+def _random_camera(rng):
+    eye = np.r_[rng.uniform(-3, 3, 2), rng.uniform(0.3, 2.0)]
+    return look_at(eye, np.array([0.0, 0.0, 0.5]) + rng.normal(scale=0.2, size=3))
+
+
+@pytest.mark.parametrize("influence", [None, 0.8])
+def test_gradient_matches_finite_differences(rng, cx, influence):
+    world = _scene(rng)
+    cost = ObstacleAvoidance(world, exclude=["target"], influence=influence)
+    assert "floor" not in cost.obstacles and "target" not in cost.obstacles
+    checked = 0
+    for k in range(40):
+        T_wc = _random_camera(rng)
+        t = 0.37 * k
+        ev = cost.evaluate(cx.ctx(T_wc, world, t))
+        if ev.metrics["clearance"] < 0.05:
+            continue  # inside or touching: checked separately
+        fd = cx.fd_gradient(cost, T_wc, world, t)
+        scale = max(1.0, float(np.abs(ev.gradient).max()))
+        np.testing.assert_allclose(ev.gradient, fd, rtol=1e-5, atol=1e-6 * scale)
+        np.testing.assert_array_equal(ev.gradient[3:], 0.0)
+        checked += int(np.any(ev.gradient != 0.0))
+    assert checked >= 20
+
+
+def test_value_is_the_paper_sum_and_clearance_the_nearest(rng, cx):
+    world = _scene(rng, mesh=True)
+    cost = ObstacleAvoidance(world, exclude=["target"])
+    for k in range(10):
+        T_wc = _random_camera(rng)
+        t = 0.5 * k
+        C = T_wc[:3, 3]
+        d = np.array(
+            [
+                closest_point(world.obj(n).shape, world.pose(n, t), C).distance[0]
+                for n in cost.obstacles
+            ]
+        )
+        if d.min() < 0.05:
+            continue
+        ev = cost.evaluate(cx.ctx(T_wc, world, t))
+        assert ev.value == pytest.approx(float(np.sum(0.5 / d**2)), rel=1e-12)
+        assert ev.metrics["clearance"] == pytest.approx(float(d.min()), abs=1e-12)
+
+
+def test_barrier_is_c1_at_the_influence_distance_and_linear_at_contact():
+    rho, dc = 0.8, 0.01
+    f, s = barrier(np.array([rho - 1e-7, rho, rho + 1e-7, 2.0]), rho, dc)
+    assert f[0] == pytest.approx(0.0, abs=1e-12) and f[1:].tolist() == [0.0, 0.0, 0.0]
+    assert s[0] == pytest.approx(0.0, abs=1e-5) and s[1] == 0.0
+    d = np.linspace(0.02, rho - 0.01, 200)
+    f, s = barrier(d, rho, dc)
+    assert np.all(f > 0) and np.all(np.diff(f) < 0) and np.all(s < 0)
+    h = 1e-7
+    fd = (barrier(d + h, rho, dc)[0] - barrier(d - h, rho, dc)[0]) / (2 * h)
+    np.testing.assert_allclose(s, fd, rtol=1e-6)
+    # below contact and inside: linear continuation, same slope as at contact
+    f, s = barrier(np.array([dc, 0.0, -0.1]), None, dc)
+    np.testing.assert_allclose(s, -1.0 / dc**3, rtol=1e-12)
+    assert f[1] == pytest.approx(f[0] - s[0] * dc)
+    assert f[2] > f[1] > f[0]
+
+
+def test_inside_an_obstacle_the_descent_pushes_out(cx):
+    box = SceneObject("box", BoxShape(np.array([2.0, 2.0, 2.0])), np.eye(4))
+    world = World({"box": box})
+    cost = ObstacleAvoidance(world)
+    # camera inside the box, 0.2 m from the +x face, looking along world +y
+    T_wc = look_at([0.8, 0.0, 0.0], [0.8, 5.0, 0.0])
+    ev = cost.evaluate(cx.ctx(T_wc, world))
+    assert ev.metrics["clearance"] == pytest.approx(-0.2)
+    step_world = T_wc[:3, :3] @ (-ev.gradient[:3])
+    assert step_world[0] > 0 and abs(step_world[1]) < 1e-9 and abs(step_world[2]) < 1e-9
+    np.testing.assert_allclose(ev.gradient, cx.fd_gradient(cost, T_wc, world), rtol=1e-5)
+
+
+def test_moving_obstacle_is_placed_at_t(cx):
+    ball = SceneObject(
+        "ball",
+        SphereShape(0.5),
+        pose_from(np.eye(3), [0.0, 0.0, 0.0]),
+        motion=LinePath(np.zeros(3), np.array([1.0, 0.0, 0.0]), 1.0),
+    )
+    world = World({"ball": ball})
+    cost = ObstacleAvoidance(world)
+    T_wc = look_at([3.0, -2.0, 0.0], [3.0, 0.0, 0.0])
+    assert cost.evaluate(cx.ctx(T_wc, world, 0.0)).metrics["clearance"] == pytest.approx(
+        np.hypot(3.0, 2.0) - 0.5
+    )
+    assert cost.evaluate(cx.ctx(T_wc, world, 3.0)).metrics["clearance"] == pytest.approx(1.5)
+
+
+def test_influence_ignores_far_obstacles(rng, cx):
+    world = _scene(rng)
+    near = ObstacleAvoidance(world, exclude=["target"], influence=0.5)
+    T_wc = look_at([8.0, 8.0, 1.0], [0.0, 0.0, 0.5])  # far from everything
+    ev = near.evaluate(cx.ctx(T_wc, world))
+    assert ev.value == 0.0 and not ev.gradient.any()
+    assert ev.metrics["clearance"] > 5.0
+
+
+def test_default_selection_and_spec(rng):
+    world = _scene(rng, n=4, mesh=False)
+    objs = dict(world.objects)
+    objs["ghost"] = SceneObject("ghost", SphereShape(0.1), np.eye(4), visible=False)
+    objs["lane"] = SceneObject(
+        "lane", BoxShape(np.array([5.0, 1.0, 0.02])), pose_from(np.eye(3), [0, 0, 0.01])
+    )
+    world = World(objs)
+    assert select_objects(world, None, ["target"]) == ("o0", "o1", "o2", "o3")
+    assert select_objects(world, ["lane", "o1"]) == ("lane", "o1")
+    with pytest.raises(ValueError, match="unknown object 'nope'"):
+        select_objects(world, ["nope"])
+
+    spec = AvoidObstaclesSpec.model_validate({"kind": "avoid_obstacles", "influence": 1.5})
+    cost = build(spec, world, task_objects=["target"])
+    assert cost.name == "avoid_obstacles" and cost.influence == 1.5
+    assert cost.obstacles == ("o0", "o1", "o2", "o3")
+    spec = AvoidObstaclesSpec.model_validate(
+        {"kind": "avoid_obstacles", "name": "walls", "obstacles": ["o2"], "weight": 3.0}
+    )
+    assert build(spec, world).obstacles == ("o2",) and build(spec, world).name == "walls"
+    with pytest.raises(pydantic.ValidationError):
+        AvoidObstaclesSpec.model_validate({"kind": "avoid_obstacles", "radius": 1.0})
+    with pytest.raises(pydantic.ValidationError):
+        AvoidObstaclesSpec.model_validate(
+            {"kind": "avoid_obstacles", "influence": 0.005, "contact": 0.01}
+        )
+
+
+def test_attached_objects_follow_their_parent(cx):
+    """An object attached to a moving parent is placed through World.pose (composed)."""
+    cart = SceneObject(
+        "cart",
+        BoxShape(np.array([0.4, 0.4, 0.2])),
+        pose_from(np.eye(3), [0.0, 0.0, 0.1]),
+        motion=LinePath(np.array([0.0, 0.0, 0.1]), np.array([1.0, 0.0, 0.0]), 1.0),
+    )
+    pole = SceneObject(
+        "pole",
+        CylinderShape(0.05, 1.0),
+        pose_from(np.eye(3), [0.0, 0.0, 0.6]),  # in the cart's frame
+        attached_to="cart",
+    )
+    world = World({"cart": cart, "pole": pole})
+    cost = ObstacleAvoidance(world, ["pole"])
+    T_wc = look_at([2.0, -1.0, 0.7], [2.0, 5.0, 0.7])
+    # at t = 2 s the pole stands at x = 2, 1 m in front of the camera
+    ev = cost.evaluate(cx.ctx(T_wc, world, 2.0))
+    assert ev.metrics["clearance"] == pytest.approx(0.95)
+    np.testing.assert_allclose(ev.gradient, cx.fd_gradient(cost, T_wc, world, 2.0), rtol=1e-6)

@@ -1,0 +1,326 @@
+"""Occlusion avoidance: image contacts against brute force, gradient against finite differences."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pydantic
+import pytest
+import trimesh
+from scipy.spatial import ConvexHull
+
+from shotkit.constraints.occlusion import (
+    Z_NEAR,
+    AvoidOcclusionsSpec,
+    OcclusionAvoidance,
+    build,
+    shape_polytope,
+)
+from shotkit.geometry import se3
+from shotkit.geometry.rotations import look_at, pose_from
+from shotkit.scene.motion import LinePath
+from shotkit.scene.world import (
+    BoxShape,
+    CylinderShape,
+    MeshShape,
+    PlaneShape,
+    SceneObject,
+    SphereShape,
+    World,
+)
+
+TARGET = np.array([0.0, 0.0, 0.8])
+
+
+def _ico(r):
+    tm = trimesh.creation.icosphere(subdivisions=1, radius=r)
+    return MeshShape("ico", np.asarray(tm.vertices), np.asarray(tm.faces))
+
+
+SHAPES = [
+    BoxShape(np.array([0.5, 0.3, 0.9])),
+    CylinderShape(0.2, 1.0),
+    SphereShape(0.3),
+    PlaneShape(np.array([0.8, 0.5])),
+    _ico(0.3),
+]
+
+
+def _world(occluders, target_motion=None):
+    objs = {
+        "hero": SceneObject(
+            "hero", SphereShape(0.15), pose_from(np.eye(3), TARGET), motion=target_motion
+        ),
+        "floor": SceneObject("floor", PlaneShape(np.array([30.0, 30.0])), np.eye(4)),
+    }
+    for i, (shape, T, motion) in enumerate(occluders):
+        objs[f"occ{i}"] = SceneObject(f"occ{i}", shape, T, motion=motion)
+    return World(objs)
+
+
+def _random_occluded_scene(rng, n=3):
+    """A camera looking at the target with ``n`` occluders scattered near the line of sight."""
+    eye = TARGET + np.r_[rng.uniform(-3.0, 3.0), -rng.uniform(2.5, 4.0), rng.uniform(-0.3, 1.2)]
+    T_wc = look_at(eye, TARGET + rng.normal(scale=0.05, size=3))
+    occ = []
+    for i in range(n):
+        s = rng.uniform(0.25, 0.8)  # fraction of the way from the camera to the target
+        p = eye + s * (TARGET - eye) + rng.normal(scale=0.35, size=3)
+        R = se3.so3_exp(rng.normal(size=3))
+        motion = LinePath(p, rng.normal(size=3), 0.3) if i == 1 else None
+        occ.append((SHAPES[int(rng.integers(len(SHAPES)))], pose_from(R, p), motion))
+    return _world(occ), T_wc
+
+
+def _brute_contact(shape, T_wo, T_wc, p):
+    """Closest point of the projected polytope (scipy hull) to p, and whether p is inside."""
+    poly = shape_polytope(shape)
+    Pw = poly.vertices @ T_wo[:3, :3].T + T_wo[:3, 3]
+    Pc = (Pw - T_wc[:3, 3]) @ T_wc[:3, :3]
+    assert Pc[:, 2].min() > Z_NEAR
+    xy = Pc[:, :2] / Pc[:, 2:3]
+    hull = ConvexHull(xy)
+    inside = bool(np.all(hull.equations[:, :2] @ p + hull.equations[:, 2] <= 0.0))
+    best, bd = None, np.inf
+    ring = hull.vertices
+    for a, b in zip(ring, np.roll(ring, -1), strict=True):
+        A, B = xy[a], xy[b]
+        u = np.clip((p - A) @ (B - A) / ((B - A) @ (B - A)), 0.0, 1.0)
+        O = A + u * (B - A)
+        if np.linalg.norm(p - O) < bd:
+            best, bd = O, float(np.linalg.norm(p - O))
+    return best, bd, inside
+
+
+def test_polytopes_contain_their_shapes():
+    rng = np.random.default_rng(3)
+    for shape in SHAPES[:4]:
+        poly = shape_polytope(shape)
+        v = rng.normal(size=(5000, 3))
+        if isinstance(shape, SphereShape):
+            pts = shape.radius * v / np.linalg.norm(v, axis=1, keepdims=True)
+        elif isinstance(shape, CylinderShape):
+            a = rng.uniform(0, 2 * np.pi, 5000)
+            pts = np.column_stack(
+                [
+                    shape.radius * np.cos(a),
+                    shape.radius * np.sin(a),
+                    rng.uniform(-0.5, 0.5, 5000) * shape.height,
+                ]
+            )
+        elif isinstance(shape, BoxShape):
+            pts = rng.uniform(-0.5, 0.5, (5000, 3)) * shape.extents
+        else:
+            pts = np.column_stack([rng.uniform(-0.5, 0.5, (5000, 2)) * shape.size, np.zeros(5000)])
+        assert np.all(pts @ poly.normals.T <= poly.offsets + 1e-12)
+        assert np.all(np.linalg.norm(poly.vertices - poly.centre, axis=1) <= poly.radius + 1e-12)
+    box = shape_polytope(SHAPES[0])
+    assert box.vertices.shape == (8, 3) and box.edges.shape == (12, 2)
+    sph = shape_polytope(SphereShape(1.0))
+    assert 1.0 <= np.linalg.norm(sph.vertices, axis=1).max() < 1.07
+
+
+def test_image_contacts_match_brute_force(rng):
+    checked = inside_seen = 0
+    for _ in range(60):
+        world, T_wc = _random_occluded_scene(rng, n=2)
+        cost = OcclusionAvoidance(world, ["hero"], behind=True)
+        P_c = (TARGET - T_wc[:3, 3]) @ T_wc[:3, :3]
+        p = P_c[:2] / P_c[2]
+        c = cost.contacts(T_wc, 0.0, P_c, world)
+        if c is None:
+            continue
+        for k, i in enumerate(c.occluder):
+            name = cost.occluders[i]
+            T_wo = world.pose(name, 0.0)
+            Pc = (T_wo[:3, 3] - T_wc[:3, 3]) @ T_wc[:3, :3]
+            if Pc[2] < 1.5:  # keep every vertex in front for the reference
+                continue
+            O, d, inside = _brute_contact(world.obj(name).shape, T_wo, T_wc, p)
+            assert bool(c.inside[k]) == inside
+            assert abs(c.dist[k]) == pytest.approx(d, abs=1e-10)
+            np.testing.assert_allclose(c.O[k], O, atol=1e-9)
+            assert c.Z_O[k] > 0
+            checked += 1
+            inside_seen += inside
+    assert checked >= 40 and inside_seen >= 5
+
+
+def _fd(cost, T_wc, world, cx, t, eps):
+    return cx.fd_gradient(cost, T_wc, world, t, eps=eps)
+
+
+def test_gradient_matches_finite_differences(rng, cx):
+    """Random poses where the closest point lies on an edge, at a vertex, or inside.
+
+    Where the closest point jumps from one edge to another within the finite-difference
+    step, ``h`` has a kink and no gradient: such poses are recognised (two steps
+    disagree) and skipped; they must stay rare.
+    """
+    checked = skipped = inside_seen = gated = at_vertex = on_edge = 0
+    for k in range(150):
+        world, T_wc = _random_occluded_scene(rng)
+        cost = OcclusionAvoidance(world, ["hero"], beta=12.0, margin=0.5)
+        t = 0.1 * k
+        ev = cost.evaluate(cx.ctx(T_wc, world, t))
+        if ev.value == 0.0:
+            continue
+        fd1 = _fd(cost, T_wc, world, cx, t, 1e-6)
+        fd2 = _fd(cost, T_wc, world, cx, t, 2.5e-7)
+        scale = max(1e-3, float(np.abs(fd1).max()))
+        if np.abs(fd1 - fd2).max() > 1e-4 * scale:
+            skipped += 1
+            continue
+        np.testing.assert_allclose(ev.gradient, fd1, rtol=0, atol=1e-5 * scale)
+        checked += 1
+        inside_seen += ev.metrics["occluded"] > 0
+        P_c = (world.pose("hero", t)[:3, 3] - T_wc[:3, 3]) @ T_wc[:3, :3]
+        c = cost.contacts(T_wc, t, P_c, world)
+        gated += bool(np.any((c.gate > 0) & (c.gate < 1)))
+        for i, O in zip(c.occluder, c.O, strict=True):  # closest point: a vertex or an edge?
+            name = cost.occluders[i]
+            T_wo = world.pose(name, t)
+            Pw = cost.polytopes[i].vertices @ T_wo[:3, :3].T + T_wo[:3, 3]
+            Pc = (Pw - T_wc[:3, 3]) @ T_wc[:3, :3]
+            front = Pc[:, 2] > Z_NEAR
+            xy = Pc[front, :2] / Pc[front, 2:3]
+            at_vertex += bool(np.min(np.linalg.norm(xy - O, axis=1)) < 1e-9)
+            on_edge += bool(np.min(np.linalg.norm(xy - O, axis=1)) >= 1e-9)
+    print(f"checked {checked} skipped {skipped} inside {inside_seen} gated {gated}", end=" ")
+    print(f"vertex {at_vertex} edge {on_edge}")
+    assert checked >= 60 and at_vertex >= 10 and on_edge >= 60
+    assert skipped <= 0.1 * (checked + skipped)
+    assert inside_seen >= 10 and gated >= 5
+
+
+def test_occluder_behind_the_target_causes_no_reaction(cx):
+    T_wc = look_at([0.0, -4.0, 0.8], TARGET)
+    box = BoxShape(np.array([0.6, 0.3, 0.6]))
+    behind = _world([(box, pose_from(np.eye(3), [0.1, 1.5, 0.8]), None)])
+    ev = OcclusionAvoidance(behind, ["hero"]).evaluate(cx.ctx(T_wc, behind))
+    assert ev.value == 0.0 and not ev.gradient.any() and ev.metrics["occluded"] == 0.0
+    # the same box on the near side reacts and is reported
+    front = _world([(box, pose_from(np.eye(3), [0.1, -1.5, 0.8]), None)])
+    ev = OcclusionAvoidance(front, ["hero"]).evaluate(cx.ctx(T_wc, front))
+    assert ev.value > 0.0 and ev.metrics["occluded"] == 1.0
+    assert ev.metrics["occlusion_margin"] < 0.0
+    # with behind=True the far box counts too (it covers the target's image point)
+    ev = OcclusionAvoidance(behind, ["hero"], behind=True).evaluate(cx.ctx(T_wc, behind))
+    assert ev.value > 0.0
+
+
+def test_descent_uncovers_the_target(cx):
+    """From an occluded view, steps down the gradient move P out of the occluder's image,
+    and a sideways translation does it: the depths of P and O differ."""
+    T_wc = look_at([0.0, -4.0, 0.8], TARGET)
+    box = BoxShape(np.array([0.4, 0.2, 0.8]))
+    world = _world([(box, pose_from(np.eye(3), [0.05, -2.0, 0.8]), None)])
+    cost = OcclusionAvoidance(world, ["hero"], beta=20.0)
+    m0 = cost.evaluate(cx.ctx(T_wc, world)).metrics["occlusion_margin"]
+    assert m0 < 0
+    g = cost.evaluate(cx.ctx(T_wc, world)).gradient
+    assert abs(g[0]) > 10 * abs(g[1])  # mostly a sideways translation (and a pan)
+    h0 = cost.evaluate(cx.ctx(T_wc, world)).value
+    T = T_wc.copy()
+    for _ in range(300):
+        ev = cost.evaluate(cx.ctx(T, world))
+        v = np.zeros(6)
+        v[:3] = -ev.gradient[:3]  # translate only (the primary task would hold the target)
+        T = T @ se3.exp(0.05 * v / max(1.0, np.linalg.norm(v)))
+    ev = cost.evaluate(cx.ctx(T, world))
+    assert ev.value < h0 and ev.metrics["occluded"] == 0.0
+    assert ev.metrics["occlusion_margin"] > 0.0
+
+
+def test_moving_occluder_and_target_are_placed_at_t(cx):
+    T_wc = look_at([0.0, -4.0, 0.8], TARGET)
+    box = BoxShape(np.array([0.3, 0.3, 0.3]))
+    # crosses the line of sight at y = -2 at t = 2 s (off-centre: no tie between edges)
+    start = np.array([-2.03, -2.0, 0.85])
+    moving = LinePath(start, np.array([1.0, 0.0, 0.0]), 1.0)
+    world = _world([(box, pose_from(np.eye(3), start), moving)])
+    cost = OcclusionAvoidance(world, ["hero"])
+    assert cost.evaluate(cx.ctx(T_wc, world, 0.0)).value == 0.0
+    ev = cost.evaluate(cx.ctx(T_wc, world, 2.0))
+    assert ev.metrics["occluded"] == 1.0
+    np.testing.assert_allclose(
+        ev.gradient, cx.fd_gradient(cost, T_wc, world, 2.0), atol=1e-5 * np.abs(ev.gradient).max()
+    )
+
+
+def test_value_is_the_paper_formula_outside(cx):
+    """With inner = 0 and a negligible cut-off, h = alpha/2 exp(-beta d^2)."""
+    T_wc = look_at([0.0, -4.0, 0.8], TARGET)
+    box = BoxShape(np.array([0.2, 0.2, 0.2]))
+    world = _world([(box, pose_from(np.eye(3), [0.5, -2.0, 0.8]), None)])
+    cost = OcclusionAvoidance(world, ["hero"], alpha=2.0, beta=10.0, inner=0.0, cutoff=1e-9)
+    ev = cost.evaluate(cx.ctx(T_wc, world))
+    # the box spans depths 1.9 to 2.1 and x >= 0.4 m: its far edge is nearest, 0.4/2.1
+    d = 0.4 / 2.1
+    assert ev.metrics["occlusion_margin"] == pytest.approx(d, rel=1e-12)
+    assert ev.value == pytest.approx(math.exp(-10.0 * d * d), rel=1e-6)
+
+
+def test_camera_inside_an_occluder_is_skipped(cx):
+    T_wc = look_at([0.0, -4.0, 0.8], TARGET)
+    big = BoxShape(np.array([2.0, 2.0, 2.0]))
+    world = _world([(big, pose_from(np.eye(3), [0.0, -4.0, 0.8]), None)])
+    ev = OcclusionAvoidance(world, ["hero"]).evaluate(cx.ctx(T_wc, world))
+    assert ev.value == 0.0
+
+
+def test_straddling_occluder_is_clipped(cx, rng):
+    """An occluder crossing the camera plane: its front part counts, the gradient is sound."""
+    T_wc = look_at([0.0, -4.0, 0.8], TARGET)
+    wall = BoxShape(np.array([0.2, 3.0, 0.6]))  # from behind the camera to y = -2.5
+    world = _world([(wall, pose_from(np.eye(3), [0.25, -4.0, 0.8]), None)])
+    cost = OcclusionAvoidance(world, ["hero"], beta=5.0)
+    ev = cost.evaluate(cx.ctx(T_wc, world))
+    assert ev.value > 0.0 and np.all(np.isfinite(ev.gradient))
+    fd = cx.fd_gradient(cost, T_wc, world)
+    np.testing.assert_allclose(ev.gradient, fd, atol=1e-5 * np.abs(fd).max())
+
+
+def test_spec_and_build():
+    world, _ = _random_occluded_scene(np.random.default_rng(0))
+    spec = AvoidOcclusionsSpec.model_validate(
+        {"kind": "avoid_occlusions", "targets": ["hero"], "beta": 40}
+    )
+    cost = build(spec, world)
+    assert cost.name == "avoid_occlusions" and cost.beta == 40.0
+    assert cost.occluders == ("occ0", "occ1", "occ2")  # not the target, not the floor
+    spec = AvoidOcclusionsSpec.model_validate(
+        {"kind": "avoid_occlusions", "targets": ["hero"], "occluders": ["occ2"], "name": "oc"}
+    )
+    assert build(spec, world).occluders == ("occ2",)
+    with pytest.raises(ValueError, match="unknown object"):
+        build(
+            AvoidOcclusionsSpec.model_validate({"kind": "avoid_occlusions", "targets": ["zz"]}),
+            world,
+        )
+    with pytest.raises(pydantic.ValidationError):
+        AvoidOcclusionsSpec.model_validate({"kind": "avoid_occlusions", "targets": []})
+
+
+def test_attached_occluder_follows_its_parent(cx):
+    cart = SceneObject(
+        "cart",
+        BoxShape(np.array([0.4, 0.4, 0.2])),
+        pose_from(np.eye(3), [-2.0, -2.0, 0.1]),
+        motion=LinePath(np.array([-2.0, -2.0, 0.1]), np.array([1.0, 0.0, 0.0]), 1.0),
+    )
+    sign = SceneObject(
+        "sign",
+        BoxShape(np.array([0.3, 0.05, 0.3])),
+        pose_from(np.eye(3), [0, 0, 0.72]),
+        attached_to="cart",
+    )
+    world = World({**_world([]).objects, "cart": cart, "sign": sign})
+    cost = OcclusionAvoidance(world, ["hero"], ["sign"])
+    T_wc = look_at([0.0, -4.0, 0.8], TARGET)
+    assert cost.evaluate(cx.ctx(T_wc, world, 0.0)).metrics["occluded"] == 0.0
+    ev = cost.evaluate(cx.ctx(T_wc, world, 2.05))  # the sign passes in front of the target
+    assert ev.metrics["occluded"] == 1.0
+    fd = cx.fd_gradient(cost, T_wc, world, 2.05)
+    np.testing.assert_allclose(ev.gradient, fd, atol=1e-5 * np.abs(fd).max())
