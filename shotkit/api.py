@@ -12,7 +12,7 @@ import tempfile
 from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +21,7 @@ import numpy as np
 from shotkit import __version__
 from shotkit.compile.compiler import compile_shot
 from shotkit.compile.plan import Plan
+from shotkit.constraints.clearance import clearance
 from shotkit.errors import SpecError
 from shotkit.geometry import se3
 from shotkit.sim.export import summary, write_csv, write_summary
@@ -193,9 +194,13 @@ def run_shot(
             progress("simulate", done, total)
 
     traj = simulate(plan, progress=sim_progress)
+    if "clearance" not in traj.metrics:  # the obstacle cost reports its own
+        task_objects = [o for task in plan.tasks for o in task.source.objects]
+        c = clearance(traj.positions, traj.t, plan.world, task_objects)
+        if not np.all(np.isnan(c)):
+            traj = replace(traj, metrics={**traj.metrics, "clearance": c})
+    vis_targets = visibility_targets(shot)
     with atomic_dir(final) as tmp:
-        traj.save(tmp / "trajectory.npz")
-        write_csv(traj, tmp / "trajectory.csv")
         files = ["trajectory.csv", "trajectory.npz"]
         n_frames = 0
         # Plots (matplotlib, CPU) are drawn in a thread while the frames render: the
@@ -230,8 +235,45 @@ def run_shot(
                 n_frames = len(frames)
             if want_plots and not overlap:
                 plots_done = pool.submit(plot_all, traj, tmp / "plots")
+            vis_summary: dict[str, Any] = {}
+            if vis_targets:
+                from shotkit.render.visibility import measure_visibility, per_step
+
+                def vis_progress(done: int, total: int) -> None:
+                    if progress:
+                        progress("visibility", done, total)
+
+                times, fractions = measure_visibility(
+                    traj, plan.world, plan.camera, vis_targets, plan.fps, progress=vis_progress
+                )
+                thr = out_spec.visibility_threshold
+                extra = {f"visibility:{n}": per_step(traj, times, f) for n, f in fractions.items()}
+                traj = replace(traj, metrics={**traj.metrics, **extra})
+                vis_summary = {
+                    n: {
+                        "frames": int(f.size),
+                        "min": float(f.min()) if f.size else None,
+                        "mean": float(f.mean()) if f.size else None,
+                        "threshold": thr,
+                        "frames_under": int(np.count_nonzero(f < thr)),
+                    }
+                    for n, f in fractions.items()
+                }
             if plots_done is not None:
                 files += [f"plots/{p.name}" for p in plots_done.result()]
+            if want_plots and vis_targets:
+                from shotkit.plots import series
+
+                for n in vis_targets:
+                    path = series(
+                        traj,
+                        f"visibility:{n}",
+                        tmp / "plots" / f"visibility_{n}.png",
+                        ylabel=f"visible fraction of {n}",
+                    )
+                    files.append(f"plots/{path.name}")
+        traj.save(tmp / "trajectory.npz")
+        write_csv(traj, tmp / "trajectory.csv")
         data = summary(
             traj,
             {
@@ -241,10 +283,35 @@ def run_shot(
                 "fps": plan.fps,
                 "size": list(size),
                 "files": sorted(files + ["summary.json"] + (["frames/"] if n_frames else [])),
+                "visibility": vis_summary,
+                "clearance": _clearance_summary(traj, out_spec.clearance_threshold),
             },
         )
         write_summary(data, tmp / "summary.json")
     return final, data
+
+
+def visibility_targets(shot: LoadedShot) -> list[str]:
+    """Objects whose visibility a run measures: as the shot says, else the objects that
+    its occlusion tasks protect."""
+    if shot.spec.output.visibility is not None:
+        return list(shot.spec.output.visibility)
+    names: list[str] = []
+    for s in shot.spec.secondary:
+        if s.kind in ("avoid_occlusions", "predict_occlusions"):
+            names += [r.partition(".")[0] for r in s.targets]
+    return list(dict.fromkeys(names))
+
+
+def _clearance_summary(traj: Trajectory, threshold: float) -> dict[str, Any] | None:
+    c = traj.metrics.get("clearance")
+    if c is None or np.all(np.isnan(c)):
+        return None
+    return {
+        "min": float(np.nanmin(c)),
+        "threshold": threshold,
+        "steps_under": int(np.count_nonzero(c < threshold)),
+    }
 
 
 def load_trajectory(path: str | Path) -> Trajectory:

@@ -269,6 +269,17 @@ class OutputSpec(Strict):
     ) = Field(None, description="frame size (default: the camera resolution)")
     frames: bool = True
     plots: bool = True
+    visibility: list[Name] | None = Field(
+        None,
+        description="objects whose visible fraction is measured per frame (default: the"
+        " targets of occlusion tasks)",
+    )
+    visibility_threshold: Annotated[float, Field(ge=0, le=1)] = Field(
+        0.95, description="summary counts the frames where a target is less visible"
+    )
+    clearance_threshold: float = Field(
+        0.0, description="summary counts the steps closer than this to an obstacle (m)"
+    )
 
 
 def _scene_form(value: object) -> str:
