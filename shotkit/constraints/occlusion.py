@@ -96,6 +96,7 @@ from shotkit.constraints.common import (
     smoothstep_slope,
     split_ref,
 )
+from shotkit.features.point import point_interaction
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import (
     BoxShape,
@@ -241,21 +242,7 @@ def shape_polytope(shape: Shape, sides: int = 24, sphere_points: int = 64) -> Po
 
 def point_rows(x: Array, y: Array, Z: Array) -> Array:
     """Point interaction matrices (k, 2, 6) of image points ``x, y`` (k,) at depths ``Z``."""
-    iz = 1.0 / Z
-    L = np.empty((x.shape[0], 2, 6))
-    L[:, 0, 0] = -iz
-    L[:, 0, 1] = 0.0
-    L[:, 0, 2] = x * iz
-    L[:, 0, 3] = x * y
-    L[:, 0, 4] = -(1.0 + x * x)
-    L[:, 0, 5] = y
-    L[:, 1, 0] = 0.0
-    L[:, 1, 1] = -iz
-    L[:, 1, 2] = y * iz
-    L[:, 1, 3] = 1.0 + y * y
-    L[:, 1, 4] = -x * y
-    L[:, 1, 5] = -x
-    return L
+    return point_interaction(x, y, Z).reshape(-1, 2, 6)
 
 
 def depth_rows(P: Array) -> Array:

@@ -77,7 +77,7 @@ from shotkit.constraints.common import (
     smoothstep,
     split_ref,
 )
-from shotkit.constraints.occlusion import OcclusionAvoidance
+from shotkit.constraints.occlusion import AvoidOcclusionsSpec, OcclusionAvoidance
 from shotkit.geometry.types import Array, Pose, Twist
 from shotkit.scene.world import (
     BoxShape,
@@ -88,7 +88,7 @@ from shotkit.scene.world import (
     SphereShape,
     World,
 )
-from shotkit.spec.common import Name, NonNegative, Positive, Ref, Strict
+from shotkit.spec.common import NonNegative, Positive
 from shotkit.tasks.secondary import CostEval, StepContext
 
 _THIN = 5e-4  # half thickness (m) of a plane's box
@@ -515,24 +515,14 @@ class PredictiveOcclusionAvoidance:
 # ----------------------------------------------------------------------------- shot file
 
 
-class PredictOcclusionsSpec(Strict):
-    """Occlusion avoidance driven by the predicted time to occlusion (paper 3.2)."""
+class PredictOcclusionsSpec(AvoidOcclusionsSpec):
+    """Occlusion avoidance driven by the predicted time to occlusion (paper 3.2).
 
-    kind: Literal["predict_occlusions"]
-    name: Name | None = None
-    weight: Positive = Field(1.0, description="gain of the secondary motion (1/s)")
-    targets: list[Ref] = Field(min_length=1, description="target points: object or object.anchor")
-    occluders: list[Name] | None = Field(
-        None, description="object names (default: all but the targets and the ground)"
-    )
+    The fields of ``avoid_occlusions``, plus the prediction's.
+    """
+
+    kind: Literal["predict_occlusions"]  # type: ignore[assignment]
     alpha: Positive = Field(1.0, description="amplitude when an occlusion is imminent")
-    beta: Positive = Field(30.0, description="sharpness: 1/e over an image distance 1/sqrt(beta)")
-    inner: NonNegative | None = Field(
-        None, description="shift of the bell inside the occluder (default 1/sqrt(2 beta); 0: paper)"
-    )
-    cutoff: float = Field(1e-3, gt=0, lt=1, description="relative level of the cut-off")
-    behind: bool = Field(False, description="also react to occluders behind the target")
-    margin: Positive = Field(0.05, description="width (m) of the depth gate")
     horizon: Positive = Field(2.0, description="prediction horizon (s)")
     samples: int = Field(40, ge=1, le=10000, description="sample intervals over the horizon")
     camera_radius: NonNegative = Field(0.1, description="camera body radius (m), collisions")
