@@ -38,6 +38,7 @@ __all__ = [
     "load_shot",
     "run_shot",
     "simulate",
+    "simulate_with_sensor",
     "validate_files",
 ]
 
@@ -193,7 +194,7 @@ def run_shot(
         if progress:
             progress("simulate", done, total)
 
-    traj = simulate(plan, progress=sim_progress)
+    traj = simulate_with_sensor(plan, progress=sim_progress)
     if "clearance" not in traj.metrics:  # the obstacle cost reports its own
         task_objects = [o for task in plan.tasks for o in task.source.objects]
         c = clearance(traj.positions, traj.t, plan.world, task_objects)
@@ -289,6 +290,27 @@ def run_shot(
         )
         write_summary(data, tmp / "summary.json")
     return final, data
+
+
+def simulate_with_sensor(
+    plan: Plan, progress: Callable[[int, int], None] | None = None
+) -> Trajectory:
+    """``simulate`` with the image sensor the plan's lighting tasks need (if any).
+
+    The sensor's OpenGL context is closed before returning: pyrender keeps one EGL
+    context alive at a time, and frames are rendered next.
+    """
+    from shotkit.lighting.spec import make_sensor
+
+    try:
+        sensor = make_sensor(plan)
+    except ValueError as exc:
+        raise SpecError(f"{plan.metadata.get('shot', plan.name)}: {exc}") from None
+    try:
+        return simulate(plan, sensor=sensor, progress=progress)
+    finally:
+        if sensor is not None:
+            sensor.close()
 
 
 def visibility_targets(shot: LoadedShot) -> list[str]:

@@ -190,3 +190,20 @@ def update_goldens(request: pytest.FixtureRequest) -> bool:
     return bool(request.config.getoption("--update-goldens")) or (
         os.environ.get("SHOTKIT_UPDATE_GOLDENS", "") == "1"
     )
+
+
+@pytest.fixture(scope="session")
+def gl_problem() -> str | None:
+    """None when an OpenGL context can be made in this process, else the reason."""
+    from shotkit.render import gl
+
+    return gl.probe()
+
+
+@pytest.fixture(autouse=True)
+def _skip_without_gl(request: pytest.FixtureRequest) -> None:
+    """Tests marked ``render`` are skipped, with the reason, where no GL context exists."""
+    if request.node.get_closest_marker("render") is not None:
+        problem = request.getfixturevalue("gl_problem")
+        if problem is not None:
+            pytest.skip(f"no OpenGL context can be made: {problem}")

@@ -20,7 +20,9 @@ are compared to 1e-9 m, rotation-matrix entries and image features (normalized
 coordinates) to 1e-9, twists to 1e-8: four orders of magnitude above that noise and far
 below any real change of the maths (a gain changed in its fifth digit moves these
 trajectories by 5e-7 to 4e-6 m). Step counts, ranks, labels and the converged flag must
-match exactly.
+match exactly. Shots with the image in the loop (lighting) also depend on the renderer
+(Mesa llvmpipe): they are deterministic on one machine image, and carry the ``render``
+mark.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from shotkit.api import compile_shot, load_shot, simulate
+from shotkit.api import compile_shot, load_shot, simulate_with_sensor
 from shotkit.sim.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -57,8 +59,20 @@ DESIRED = Quantity("desired features s*", "normalized", 1e-9)
 TWIST = Quantity("twist v", "m/s, rad/s", 1e-8)
 
 
+def needs_gl(path: Path) -> bool:
+    """Shots with an image in the loop (lighting) render during the simulation."""
+    return "kind: maximize_" in path.read_text(encoding="utf-8")
+
+
+def shot_params() -> list[object]:
+    """One parameter per shot; image-in-the-loop shots carry the ``render`` mark."""
+    return [
+        pytest.param(p, id=p.stem, marks=[pytest.mark.render] if needs_gl(p) else []) for p in SHOTS
+    ]
+
+
 def simulate_shot(path: Path) -> Trajectory:
-    return simulate(compile_shot(load_shot(path)))
+    return simulate_with_sensor(compile_shot(load_shot(path)))
 
 
 def worst_step(q: Quantity, new: np.ndarray, old: np.ndarray, t: np.ndarray) -> str | None:
@@ -116,7 +130,7 @@ def compare(shot: str, new: Trajectory, old: Trajectory, golden: Path) -> list[s
     return problems
 
 
-@pytest.mark.parametrize("path", SHOTS, ids=[p.stem for p in SHOTS])
+@pytest.mark.parametrize("path", shot_params())
 def test_shot_matches_its_golden(path: Path, update_goldens: bool) -> None:
     golden = GOLDEN / f"{path.stem}.npz"
     traj = simulate_shot(path)
@@ -147,11 +161,11 @@ def test_every_golden_has_a_shot() -> None:
     assert not orphans, f"goldens without a shot in shots/: {orphans}; delete them"
 
 
-@pytest.mark.parametrize("path", SHOTS, ids=[p.stem for p in SHOTS])
+@pytest.mark.parametrize("path", shot_params())
 def test_simulation_is_deterministic(path: Path, tmp_path: Path) -> None:
     """Same input, same bytes: two runs give bit-identical poses and trajectory files."""
     plan = compile_shot(load_shot(path))
-    a, b = simulate(plan), simulate(plan)
+    a, b = simulate_with_sensor(plan), simulate_with_sensor(plan)
     assert a.T_wc.tobytes() == b.T_wc.tobytes(), f"{path.stem}: T_wc differs between two runs"
     c = simulate_shot(path)  # loaded and compiled afresh
     assert a.T_wc.tobytes() == c.T_wc.tobytes(), f"{path.stem}: T_wc differs after a reload"

@@ -24,6 +24,8 @@ from shotkit.geometry.primitives import Circle, Cylinder, Line, PointSet, Primit
 from shotkit.geometry.rotations import euler_to_matrix, look_at, pose_from, quat_to_matrix
 from shotkit.geometry.se3 import so3_exp
 from shotkit.geometry.types import Array, Pose
+from shotkit.lighting.spec import LIGHTING_SPECS
+from shotkit.lighting.spec import build as build_lighting
 from shotkit.moves.spec import MOVE_SPECS
 from shotkit.moves.spec import build as build_move
 from shotkit.scene.motion import CirclePath, LinePath, Motion, Waypoints
@@ -394,6 +396,12 @@ def _secondary(
             builder = _CONSTRAINT_BUILDERS[s.kind]
             try:
                 cost = builder(s, world, task_objects=task_objects, name=name)
+            except ValueError as exc:
+                problems.append(src.problem(shot.secondary_loc(i), str(exc)))
+                continue
+        elif isinstance(s, LIGHTING_SPECS):
+            try:
+                cost = build_lighting(s, world, name)  # type: ignore[assignment]
             except ValueError as exc:
                 problems.append(src.problem(shot.secondary_loc(i), str(exc)))
                 continue

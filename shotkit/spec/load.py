@@ -18,6 +18,8 @@ from shotkit.constraints.obstacles import AvoidObstaclesSpec
 from shotkit.constraints.occlusion import AvoidOcclusionsSpec
 from shotkit.constraints.risk import PredictOcclusionsSpec
 from shotkit.errors import SpecError
+from shotkit.lighting.spec import LIGHTING_SPECS
+from shotkit.lighting.spec import refs as lighting_refs
 from shotkit.moves.spec import MOVE_SPECS
 from shotkit.moves.spec import refs as cost_refs
 from shotkit.spec.camera_moves import expand as expand_move
@@ -278,6 +280,9 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
             ref(("secondary", i, "target"), sc.target)
         elif isinstance(sc, MOVE_SPECS):
             for loc, r in cost_refs(sc):
+                ref(("secondary", i, *loc), r)
+        elif isinstance(sc, LIGHTING_SPECS):
+            for loc, r in lighting_refs(sc):
                 ref(("secondary", i, *loc), r)
         elif isinstance(sc, AvoidObstaclesSpec | AvoidOcclusionsSpec | PredictOcclusionsSpec):
             for j, r in enumerate(sc.targets):

@@ -14,6 +14,7 @@ from pydantic import Discriminator, Field, Tag, field_validator, model_validator
 from shotkit.constraints.obstacles import AvoidObstaclesSpec
 from shotkit.constraints.occlusion import AvoidOcclusionsSpec
 from shotkit.constraints.risk import PredictOcclusionsSpec
+from shotkit.lighting.spec import MaximizeContrastSpec, MaximizeIntensitySpec
 from shotkit.moves.spec import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
 from shotkit.spec.camera_moves import MoveEntry
 from shotkit.spec.common import Name, PoseSpec, Positive, Ref, Strict, Vec2, Vec3
@@ -251,7 +252,9 @@ SecondarySpec = Annotated[
     | KeepSideSpec
     | AvoidObstaclesSpec
     | AvoidOcclusionsSpec
-    | PredictOcclusionsSpec,
+    | PredictOcclusionsSpec
+    | MaximizeIntensitySpec
+    | MaximizeContrastSpec,
     Field(discriminator="kind"),
 ]
 

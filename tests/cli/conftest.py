@@ -13,22 +13,6 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 
 
-@pytest.fixture(scope="session")
-def gl_problem() -> str | None:
-    """None when an OpenGL context can be made in this process, else the reason."""
-    from shotkit.render import gl
-
-    return gl.probe()
-
-
-@pytest.fixture(autouse=True)
-def _skip_without_gl(request: pytest.FixtureRequest) -> None:
-    if request.node.get_closest_marker("render") is not None:
-        problem = request.getfixturevalue("gl_problem")
-        if problem is not None:
-            pytest.skip(f"no OpenGL context can be made: {problem}")
-
-
 @pytest.fixture
 def runner() -> CliRunner:
     return CliRunner()

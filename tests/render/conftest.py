@@ -15,22 +15,6 @@ from shotkit.geometry import se3
 from shotkit.sim.trajectory import Trajectory
 
 
-@pytest.fixture(scope="session")
-def gl_problem() -> str | None:
-    """None when an OpenGL context can be made in this process, else the reason."""
-    from shotkit.render import gl
-
-    return gl.probe()
-
-
-@pytest.fixture(autouse=True)
-def _skip_without_gl(request: pytest.FixtureRequest) -> None:
-    if request.node.get_closest_marker("render") is not None:
-        problem = request.getfixturevalue("gl_problem")
-        if problem is not None:
-            pytest.skip(f"no OpenGL context: {problem}")
-
-
 def pose(p: tuple[float, float, float] | np.ndarray) -> np.ndarray:
     T = np.eye(4)
     T[:3, 3] = p

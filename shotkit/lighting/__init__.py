@@ -1,0 +1,45 @@
+"""Lighting: image-in-the-loop secondary costs (Marchand & Courty 2000, sections 4.2, 5.4).
+
+The camera moves to where its target is well lit, judged on the rendered image itself:
+
+- :class:`MaximizeIntensity` (eq. 14-15): mean linear intensity of the target's pixels;
+- :class:`MaximizeContrast` (eq. 16-18): shading contrast (gradient energy) over them.
+
+Both read an image sensor injected into the simulation (``StepContext.sensor``):
+:class:`RenderSensor` renders the scene with pyrender at a control resolution,
+:class:`FakeSensor` computes a Lambertian sphere in numpy (tests). ``make_sensor(plan)``
+creates the sensor a compiled plan needs. Shot-file entries: ``maximize_intensity``
+and ``maximize_contrast`` (:mod:`shotkit.lighting.spec`).
+"""
+
+from shotkit.lighting.contrast import MaximizeContrast, contrast_gradient
+from shotkit.lighting.intensity import (
+    MaximizeIntensity,
+    intensity_gradient,
+    light_axis_distance,
+)
+from shotkit.lighting.sensor import FakeSensor, Observation, RenderSensor, linear_gray
+from shotkit.lighting.spec import (
+    LIGHTING_SPECS,
+    MaximizeContrastSpec,
+    MaximizeIntensitySpec,
+    build,
+    make_sensor,
+)
+
+__all__ = [
+    "LIGHTING_SPECS",
+    "FakeSensor",
+    "MaximizeContrast",
+    "MaximizeContrastSpec",
+    "MaximizeIntensity",
+    "MaximizeIntensitySpec",
+    "Observation",
+    "RenderSensor",
+    "build",
+    "contrast_gradient",
+    "intensity_gradient",
+    "light_axis_distance",
+    "linear_gray",
+    "make_sensor",
+]

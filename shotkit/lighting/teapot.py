@@ -1,0 +1,134 @@
+"""The Utah teapot as a triangle mesh, tessellated from Newell's Bezier patches.
+
+``python -m shotkit.lighting.teapot OUT.obj [--steps N] [--scale S]`` writes the OBJ
+file the teapot scene loads (``scenes/teapot.obj``); the output is deterministic (same
+arguments, same bytes), and a test regenerates it to check.
+
+Each of the 32 bicubic patches (``teapot_data``) is evaluated on an ``(N + 1) x (N + 1)``
+grid of its ``(u, v)`` square (Bernstein basis, ``S(u, v) = B(u) P B(v)^T``) and split
+into ``2 N^2`` triangles. Vertices shared by neighbouring patches (their common edges
+are the same control points) are merged, and the triangles that collapse at the
+lid's knob and the bottom's centre (patches whose first row is one repeated point)
+are dropped. The patches of the original data are oriented so that
+``dS/du x dS/dv`` points *into* the teapot; the triangles are wound counter-clockwise
+seen from outside (front faces for OpenGL's back-face culling).
+
+Every triangle is written twice, the second copy with the opposite winding
+(``--one-sided`` leaves it out): the spout is an open tube and the lid does not close
+the body's opening, so with back-face culling one would see through the teapot where
+its inside shows; the back copy is shaded from the inside instead. Vertex normals are
+not written: shotkit's mesh shapes are shaded flat.
+
+Units: the data's own (height 3.15, length 6.525 from handle to spout) times
+``--scale``; z up, the base on z = 0, spout toward +x.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from shotkit.geometry.types import Array
+from shotkit.lighting.teapot_data import PATCHES, VERTICES
+
+#: Default grid steps per patch side.
+DEFAULT_STEPS = 8
+_MERGE_DECIMALS = 9
+
+
+def bernstein(t: Array) -> Array:
+    """Cubic Bernstein basis (len(t), 4) at parameters ``t``."""
+    t = np.asarray(t, dtype=np.float64)[:, None]
+    s = 1.0 - t
+    return np.hstack([s**3, 3.0 * s * s * t, 3.0 * s * t * t, t**3])
+
+
+def patch_points(index: int, steps: int) -> Array:
+    """Points (steps + 1, steps + 1, 3) of patch ``index`` on a regular (u, v) grid."""
+    P = VERTICES[PATCHES[index] - 1].reshape(4, 4, 3)
+    B = bernstein(np.linspace(0.0, 1.0, steps + 1))
+    return np.einsum("ui,ijk,vj->uvk", B, P, B)
+
+
+def tessellate(steps: int = DEFAULT_STEPS, scale: float = 1.0) -> tuple[Array, np.ndarray]:
+    """``(vertices (n, 3), faces (m, 3))`` of the teapot, one-sided, outward winding."""
+    if steps < 1:
+        raise ValueError("steps must be at least 1")
+    pts, tris = [], []
+    k = steps + 1
+    base = 0
+    for p in range(PATCHES.shape[0]):
+        pts.append(patch_points(p, steps).reshape(-1, 3))
+        i, j = np.meshgrid(np.arange(steps), np.arange(steps), indexing="ij")
+        a = (base + i * k + j).ravel()
+        b, c, d = a + k, a + k + 1, a + 1  # (u+1, v), (u+1, v+1), (u, v+1)
+        # dS/du x dS/dv points inward: (a, d, c) and (a, c, b) wind outward
+        tris.append(np.stack([a, d, c], 1))
+        tris.append(np.stack([a, c, b], 1))
+        base += k * k
+    V = np.vstack(pts)
+    F = np.vstack(tris)
+    # merge coincident vertices, keeping the first occurrence's order
+    key = np.round(V, _MERGE_DECIMALS) + 0.0  # + 0.0 turns -0.0 into 0.0
+    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    order = np.argsort(first, kind="stable")
+    rank = np.empty_like(order)
+    rank[order] = np.arange(order.size)
+    V = V[first[order]]
+    F = rank[inverse.reshape(-1)][F]
+    # drop the triangles that collapsed (two equal corners) or have no area
+    ok = (F[:, 0] != F[:, 1]) & (F[:, 1] != F[:, 2]) & (F[:, 0] != F[:, 2])
+    F = F[ok]
+    area = np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
+    F = F[area > 1e-12]
+    return V * float(scale), F.astype(np.int64)
+
+
+def two_sided(faces: np.ndarray) -> np.ndarray:
+    """The faces followed by copies with the opposite winding."""
+    return np.vstack([faces, faces[:, ::-1]])
+
+
+def obj_text(vertices: Array, faces: np.ndarray, header: str = "") -> str:
+    """Wavefront OBJ text (1-based indices, 6 decimals), deterministic."""
+    lines = [f"# {ln}" for ln in header.splitlines()] if header else []
+    lines += [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in np.asarray(vertices).tolist()]
+    lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in np.asarray(faces).tolist()]
+    return "\n".join(lines) + "\n"
+
+
+def teapot_obj(steps: int = DEFAULT_STEPS, scale: float = 1.0, one_sided: bool = False) -> str:
+    """The OBJ text ``python -m shotkit.lighting.teapot`` writes."""
+    V, F = tessellate(steps, scale)
+    if not one_sided:
+        F = two_sided(F)
+    args = f"--steps {steps} --scale {scale:g}" + (" --one-sided" if one_sided else "")
+    header = (
+        "Utah teapot (Newell, 1975): 32 bicubic Bezier patches tessellated by shotkit.\n"
+        f"Generated by: python -m shotkit.lighting.teapot OUT.obj {args}\n"
+        f"{V.shape[0]} vertices, {F.shape[0]} triangles; z up, base on z = 0."
+    )
+    return obj_text(V, F, header)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(
+        prog="python -m shotkit.lighting.teapot", description="Write the Utah teapot as OBJ."
+    )
+    ap.add_argument("out", type=Path, help="output .obj file")
+    ap.add_argument("--steps", type=int, default=DEFAULT_STEPS, help="grid steps per patch side")
+    ap.add_argument("--scale", type=float, default=1.0, help="scale factor (data units)")
+    ap.add_argument("--one-sided", action="store_true", help="no back copies of the faces")
+    args = ap.parse_args(argv)
+    text = teapot_obj(args.steps, args.scale, args.one_sided)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    args.out.write_text(text)
+    print(f"wrote {args.out} ({text.count(chr(10) + 'f ')} triangles)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
