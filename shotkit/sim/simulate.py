@@ -64,6 +64,18 @@ def _target_motion(
     return _task_rows(task, f.error(sp, sm) / (2.0 * _FD_STEP))
 
 
+def _metric_columns(by_cost: dict[tuple[str, str], Array], n: int) -> dict[str, Array]:
+    """Metrics by name: ``key`` when one cost reports it, ``<cost>.<key>`` when several do
+    (two occlusion costs both report ``occluded``: neither may hide the other)."""
+    count: dict[str, int] = {}
+    for _, key in by_cost:
+        count[key] = count.get(key, 0) + 1
+    return {
+        (key if count[key] == 1 else f"{cost}.{key}"): a[:n].copy()
+        for (cost, key), a in by_cost.items()
+    }
+
+
 def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None) -> Trajectory:
     """Run the closed loop of ``plan``.
 
@@ -99,7 +111,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     rank_arr = np.empty(n_max, dtype=np.int64)
     cond_arr = np.empty(n_max)
     cost_arr = {n: np.empty(n_max) for n in names}
-    metrics: dict[str, Array] = {}
+    by_cost: dict[tuple[str, str], Array] = {}  # (cost name, metric) -> per-step values
     img_rows: list[Array] = []
 
     T_wc = np.array(plan.T_wc0, dtype=np.float64, copy=True)
@@ -180,7 +192,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                     grad += ev.rate
                 if ev.metrics:
                     for key, val in ev.metrics.items():
-                        metrics.setdefault(key, np.full(n_max, np.nan))[i] = val
+                        by_cost.setdefault((wc.cost.name, key), np.full(n_max, np.nan))[i] = val
 
         out = control_law(L_all, e_all, ctrl, t, e1_initial, grad, ds_target)
         if e1_initial is None:
@@ -244,7 +256,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         cond=cond_arr[:n].copy(),
         labels=tuple(plan.labels()),
         costs={k2: a[:n].copy() for k2, a in cost_arr.items()},
-        metrics={k2: a[:n].copy() for k2, a in metrics.items()},
+        metrics=_metric_columns(by_cost, n),
         image_points=np.array(img_rows[:n]),
         image_points_star=np.broadcast_to(img_star_row, (n, *img_star_row.shape)).copy(),
         image_labels=tuple(image_labels),

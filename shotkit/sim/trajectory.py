@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from shotkit.geometry.types import Array
 
-_FORMAT = "shotkit-trajectory/1"
+_FORMAT = "shotkit-trajectory/2"
 _ZIP_DATE = (2000, 1, 1, 0, 0, 0)
 
 
@@ -128,9 +128,12 @@ class Trajectory:
                 for k, a in val.items():
                     arrays[f"{f.name}/{k}"] = a
             elif f.name == "objects":
-                meta["objects"] = {
-                    k: {"moving": o.moving, "color": list(o.color)} for k, o in val.items()
-                }
+                # a list, not a mapping: meta.json is written with sorted keys, and the
+                # scene's order (the legend's) must survive
+                meta["objects"] = [
+                    {"name": k, "moving": o.moving, "color": list(o.color), "ground": o.ground}
+                    for k, o in val.items()
+                ]
                 for k, o in val.items():
                     arrays[f"objects/{k}/footprint"] = o.footprint
                     arrays[f"objects/{k}/path"] = o.path
@@ -166,14 +169,14 @@ class Trajectory:
                 kw[f.name] = {k: arrays[f"{f.name}/{k}"] for k in meta[f.name]}
             elif f.name == "objects":
                 kw[f.name] = {
-                    k: ObjectTrack(
-                        arrays[f"objects/{k}/footprint"],
-                        arrays[f"objects/{k}/path"],
+                    o["name"]: ObjectTrack(
+                        arrays[f"objects/{o['name']}/footprint"],
+                        arrays[f"objects/{o['name']}/path"],
                         bool(o["moving"]),
                         tuple(o["color"]),
-                        bool(o.get("ground", False)),
+                        bool(o["ground"]),
                     )
-                    for k, o in meta["objects"].items()
+                    for o in meta["objects"]
                 }
             elif f.name in meta:
                 val = meta[f.name]

@@ -100,7 +100,7 @@ class KeepDistance:
     """``h = 1/2 (||c - o(t)|| - distance)^2``: hold the camera at a distance from a point.
 
     ``target`` is an object name, ``anchor`` an optional anchor on it (default: the
-    object's origin).
+    object's origin). Reports the metric ``target_distance`` = ``||c - o(t)||``.
     """
 
     target: str
@@ -117,9 +117,13 @@ class KeepDistance:
         d = ctx.T_wc[:3, 3] - self.point(ctx.world, ctx.t)
         r = math.sqrt(float(d @ d))
         if r < 1e-12:
-            return CostEval(0.5 * self.distance**2, np.zeros(6))
+            return CostEval(0.5 * self.distance**2, np.zeros(6), {"target_distance": r})
         gap = r - self.distance
-        return CostEval(0.5 * gap * gap, _translation_gradient(ctx.T_wc, gap * d / r))
+        return CostEval(
+            0.5 * gap * gap,
+            _translation_gradient(ctx.T_wc, gap * d / r),
+            {"target_distance": r},
+        )
 
 
 @dataclass(frozen=True)

@@ -122,3 +122,29 @@ def test_derived_properties(make_positioning_plan):
     np.testing.assert_allclose(traj.error_norm, np.linalg.norm(traj.e, axis=1), rtol=1e-15)
     np.testing.assert_array_equal(traj.positions, traj.T_wc[:, :3, 3])
     assert traj.n == 21
+
+
+def test_object_tracks_keep_their_order_and_ground_flag(tmp_path) -> None:
+    """Plots draw floors as a backdrop and list objects in scene order: both must survive
+    a save/load (meta.json is written with sorted keys)."""
+    from shotkit.sim.trajectory import ObjectTrack, Trajectory
+
+    n = 3
+    objects = {
+        "zeta": ObjectTrack(np.zeros((4, 2)), np.zeros((1, 3)), False),
+        "floor": ObjectTrack(np.ones((4, 2)), np.zeros((1, 3)), False, ground=True),
+        "alpha": ObjectTrack(np.zeros((4, 2)), np.ones((n, 3)), True, (1.0, 0.0, 0.0, 1.0)),
+    }
+    traj = Trajectory(
+        name="t", dt=0.1, t=np.arange(n) * 0.1, T_wc=np.tile(np.eye(4), (n, 1, 1)),
+        s=np.zeros((n, 2)), s_star=np.zeros((n, 2)), e=np.zeros((n, 2)), v=np.zeros((n, 6)),
+        lam=np.ones(n), rank=np.full(n, 2), cond=np.ones(n), labels=("x", "y"), costs={},
+        metrics={}, image_points=np.zeros((n, 1, 2)), image_points_star=np.zeros((n, 1, 2)),
+        image_labels=("p",), intrinsics=np.array([1.0, 1.0, 0.0, 0.0, 2.0, 2.0]),
+        objects=objects,
+    )  # fmt: skip
+    traj.save(tmp_path / "t.npz")
+    back = Trajectory.load(tmp_path / "t.npz")
+    assert list(back.objects) == ["zeta", "floor", "alpha"]
+    assert [o.ground for o in back.objects.values()] == [False, True, False]
+    assert back.objects["alpha"].color == (1.0, 0.0, 0.0, 1.0) and back.objects["alpha"].moving
