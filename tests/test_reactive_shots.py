@@ -47,22 +47,6 @@ THRESHOLD = 0.95
 # ----------------------------------------------------------------------------- fixtures
 
 
-@pytest.fixture(scope="module")
-def gl_problem() -> str | None:
-    """None when an OpenGL context can be made in this process, else the reason."""
-    from shotkit.render import gl
-
-    return gl.probe()
-
-
-@pytest.fixture(autouse=True)
-def _skip_without_gl(request: pytest.FixtureRequest) -> None:
-    if request.node.get_closest_marker("render") is not None:
-        problem = request.getfixturevalue("gl_problem")
-        if problem is not None:
-            pytest.skip(f"no OpenGL context can be made: {problem}")
-
-
 @functools.cache
 def run(shot: str) -> tuple[Plan, Trajectory]:
     """The compiled plan and simulated trajectory of ``shots/<shot>.yaml`` (cached)."""

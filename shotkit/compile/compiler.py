@@ -48,7 +48,7 @@ from shotkit.spec.common import PoseSpec
 from shotkit.spec.load import LoadedShot, Located
 from shotkit.tasks.control import ALL_FREE, TRIPOD, ControlSettings
 from shotkit.tasks.gain import AdaptiveGain, ConstantGain
-from shotkit.tasks.secondary import KeepDistance, MoveToward, WeightedCost
+from shotkit.tasks.secondary import KeepDistance, MoveToward, SecondaryCost, WeightedCost
 
 _AXES = ("vx", "vy", "vz", "wx", "wy", "wz")
 _CONSTRAINT_BUILDERS: dict[str, Any] = {
@@ -376,6 +376,23 @@ def _control(spec: sh.ControlSpec) -> ControlSettings:
     )
 
 
+def _build_cost(
+    s: sh.SecondarySpec, world: World, name: str, task_objects: tuple[str, ...]
+) -> SecondaryCost:
+    """The cost of one validated ``secondary`` entry (``ValueError``: geometry problem)."""
+    if isinstance(s, sh.MoveTowardSpec):
+        return MoveToward(np.asarray(s.position, dtype=np.float64), name)
+    if isinstance(s, sh.KeepDistanceSpec):
+        obj, _, anchor = s.target.partition(".")
+        return KeepDistance(obj, s.distance, anchor or None, name)
+    if s.kind in _CONSTRAINT_BUILDERS:
+        return _CONSTRAINT_BUILDERS[s.kind](s, world, task_objects=task_objects, name=name)
+    if isinstance(s, LIGHTING_SPECS):
+        return build_lighting(s, world, name)
+    assert isinstance(s, MOVE_SPECS)
+    return build_move(s, world, name)
+
+
 def _secondary(
     shot: LoadedShot, world: World, src: Located, task_objects: tuple[str, ...] = ()
 ) -> tuple[WeightedCost, ...]:
@@ -388,32 +405,11 @@ def _secondary(
         if name in used:
             name = f"{name}{i}"
         used.add(name)
-        if isinstance(s, sh.MoveTowardSpec):
-            cost = MoveToward(np.asarray(s.position, dtype=np.float64), name)
-        elif isinstance(
-            s, sh.AvoidObstaclesSpec | sh.AvoidOcclusionsSpec | sh.PredictOcclusionsSpec
-        ):
-            builder = _CONSTRAINT_BUILDERS[s.kind]
-            try:
-                cost = builder(s, world, task_objects=task_objects, name=name)
-            except ValueError as exc:
-                problems.append(src.problem(shot.secondary_loc(i), str(exc)))
-                continue
-        elif isinstance(s, LIGHTING_SPECS):
-            try:
-                cost = build_lighting(s, world, name)  # type: ignore[assignment]
-            except ValueError as exc:
-                problems.append(src.problem(shot.secondary_loc(i), str(exc)))
-                continue
-        elif isinstance(s, MOVE_SPECS):
-            try:
-                cost = build_move(s, world, name)  # type: ignore[assignment]
-            except ValueError as exc:
-                problems.append(src.problem(shot.secondary_loc(i), str(exc)))
-                continue
-        else:
-            obj, _, anchor = s.target.partition(".")
-            cost = KeepDistance(obj, s.distance, anchor or None, name)  # type: ignore[assignment]
+        try:
+            cost = _build_cost(s, world, name, task_objects)
+        except ValueError as exc:  # a builder's geometric check, located at the entry
+            problems.append(src.problem(shot.secondary_loc(i), str(exc)))
+            continue
         out.append(WeightedCost(cost, s.weight))
     if problems:
         raise SpecError(problems)
