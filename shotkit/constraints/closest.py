@@ -436,6 +436,8 @@ def rounded_box_local(
     ex = np.maximum(-gap, 0.0)
     d_out = np.sqrt(np.einsum("ij,ij->i", ex, ex))
     outside = d_out > 0.0
+    if radial is None and not want_base and outside.all():  # the usual case: all outside
+        return d_out - radius, ex * (1.0 / d_out)[:, None] * sgn, None
     k = np.argmin(gap, axis=1)
     gmin = gap.min(axis=1)
     onehot = k[:, None] == _AXES3
@@ -515,6 +517,8 @@ class ShapeSet:
             [k for k, o in enumerate(self._objs) if world.is_moving(o.name)], dtype=np.int64
         )
         self._motions = MotionBatch(world, [self._objs[k].name for k in self._moving])
+        # moving primitives whose rotation is the identity: R^T c is c itself
+        self._mov_identity = bool(np.all(self.R[self._moving] == np.eye(3)))
         self._mesh_static = [
             None if world.is_moving(o.name) else world.pose(o.name, 0.0)
             for _, o, _, _, _ in self._meshes
@@ -538,7 +542,7 @@ class ShapeSet:
         else:
             pos = self._motions.positions(t)
         c[mov] = pos
-        b[mov] = np.einsum("nji,nj->ni", self.R[mov], pos)
+        b[mov] = pos if self._mov_identity else np.einsum("nji,nj->ni", self.R[mov], pos)
         return c, b
 
     def primitive_distances(

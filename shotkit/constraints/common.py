@@ -162,14 +162,20 @@ class MotionBatch:
             dtype=np.float64,
         )
         self._others = [k for k in range(n) if not self._line[k]]
+        self._all_line = not self._others and n > 0
+        self._any_line = bool(self._start.shape[0])
+        self._end = self._t0 + self._dur
 
     def __len__(self) -> int:
         return len(self.names)
 
     def positions(self, t: float) -> Array:
         """Object origins (n, 3) at time ``t``."""
+        if self._all_line:  # the common case: no masked assignment
+            tau = np.minimum(np.maximum(t - self._t0, 0.0), self._dur)
+            return self._start + tau[:, None] * self._vel
         out = np.empty((len(self.names), 3))
-        if self._start.shape[0]:
+        if self._any_line:
             tau = np.minimum(np.maximum(t - self._t0, 0.0), self._dur)
             out[self._line] = self._start + tau[:, None] * self._vel
         for k in self._others:
@@ -178,9 +184,12 @@ class MotionBatch:
 
     def velocities(self, t: float) -> Array:
         """Velocities (n, 3) of the object origins at time ``t``."""
+        if self._all_line:
+            on = (t >= self._t0) & (t <= self._end)
+            return np.where(on[:, None], self._vel, 0.0)
         out = np.empty((len(self.names), 3))
-        if self._start.shape[0]:
-            on = (t >= self._t0) & (t <= self._t0 + self._dur)
+        if self._any_line:
+            on = (t >= self._t0) & (t <= self._end)
             out[self._line] = np.where(on[:, None], self._vel, 0.0)
         for k in self._others:
             xi = self.world.twist(self.names[k], t)

@@ -423,6 +423,11 @@ class OcclusionAvoidance:
 
     def _placement(self, T_wc: Pose, t: float, world: World | None) -> tuple[Array, Array]:
         """Occluder rotations ``R_co`` (n, 3, 3) and origins ``t_co`` (n, 3), camera frame."""
+        R_cw = T_wc[:3, :3].T
+        return np.matmul(R_cw, self._R), self._origins(T_wc, t, world)
+
+    def _origins(self, T_wc: Pose, t: float, world: World | None) -> Array:
+        """Occluder origins ``t_co`` (n, 3), camera frame."""
         c = self._c
         if self._moving.size:
             c = c.copy()
@@ -431,7 +436,7 @@ class OcclusionAvoidance:
             else:
                 c[self._moving] = self._motions.positions(t)
         R_cw = T_wc[:3, :3].T
-        return np.matmul(R_cw, self._R), (c - T_wc[:3, 3]) @ R_cw.T
+        return (c - T_wc[:3, 3]) @ R_cw.T
 
     def contacts(
         self,
@@ -440,20 +445,25 @@ class OcclusionAvoidance:
         P_c: Array,
         world: World | None = None,
         active: Index | None = None,
-        placement: tuple[Array, Array] | None = None,
+        placement: tuple[Array | None, Array] | None = None,
     ) -> ImageContacts | None:
         """Closest image points of the occluders near the target point ``P_c`` (3,) (camera).
 
         Occluders are culled first by bounding spheres: behind the camera, behind the
         target (unless ``behind``), or farther than ``d_c`` from ``P`` in the image (the
         image distance is at least the angle between the viewing rays). ``active``
-        (n,) bool restricts the occluders further. None when nothing is left.
+        (n,) bool restricts the occluders further. ``placement``: ``(R_co, t_co)`` from
+        :meth:`_placement` (``R_co`` may be None: only the kept occluders' rotations are
+        then computed). None when nothing is left.
         """
         n = len(self.occluders)
         Z_P = float(P_c[2])
         if n == 0 or Z_P <= Z_NEAR:
             return None
-        R_co, t_co = self._placement(T_wc, t, world) if placement is None else placement
+        if placement is None:
+            R_co, t_co = None, self._origins(T_wc, t, world)
+        else:
+            R_co, t_co = placement
         R_cw = T_wc[:3, :3].T
         b = t_co + self._bc @ R_cw.T  # bounding-sphere centres, camera frame
         br = self._br
@@ -471,7 +481,8 @@ class OcclusionAvoidance:
         sel = np.flatnonzero(keep)
         if sel.size == 0:
             return None
-        return self._contacts_of(sel, R_co[sel], t_co[sel], P_c)
+        R_sel = np.matmul(R_cw, self._R[sel]) if R_co is None else R_co[sel]
+        return self._contacts_of(sel, R_sel, t_co[sel], P_c)
 
     def _gather(self, sel: Index) -> tuple[Any, ...]:
         """Index structures of the occluders ``sel`` (k > 1), memoized for the last ``sel``.
@@ -637,7 +648,7 @@ class OcclusionAvoidance:
         active = None if alphas is None else alphas > 0.0
         if not self.occluders or (active is not None and not active.any()):
             return CostEval(0.0, np.zeros(6), {"occluded": 0.0, "occlusion_margin": margin})
-        placement = self._placement(T_wc, ctx.t, ctx.world)
+        placement = (None, self._origins(T_wc, ctx.t, ctx.world))
         R_cw = T_wc[:3, :3].T
         for ref in self.targets:
             P_c = R_cw @ (ref_point(ctx.world, ref, ctx.t) - T_wc[:3, 3])

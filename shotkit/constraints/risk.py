@@ -92,6 +92,7 @@ from shotkit.spec.common import NonNegative, Positive
 from shotkit.tasks.secondary import CostEval, StepContext
 
 _THIN = 5e-4  # half thickness (m) of a plane's box
+_CULL_PIECES = 10  # sub-intervals of the horizon in the second occlusion cull
 
 
 def shape_bounds(shape: Shape) -> tuple[Array, Array, bool]:
@@ -155,6 +156,11 @@ def _slab(p0: Array, d: Array, half: Array) -> tuple[Array, Array]:
     All (..., 3) in the box frames; empty when ``t_in > t_out``.
     """
     small = np.abs(d) < 1e-15
+    if not small.any():  # the usual case: no ray parallel to a slab
+        inv = 1.0 / d
+        t1 = (-half - p0) * inv
+        t2 = (half - p0) * inv
+        return np.minimum(t1, t2).max(-1), np.maximum(t1, t2).min(-1)
     inv = 1.0 / np.where(small, 1.0, d)
     t1 = (-half - p0) * inv
     t2 = (half - p0) * inv
@@ -166,6 +172,8 @@ def _slab(p0: Array, d: Array, half: Array) -> tuple[Array, Array]:
 def smoothstep_amplitude(t_occ: Array, horizon: float, alpha_max: float) -> Array:
     """``alpha_max * smoothstep(1 - t_occ / horizon)`` (n,): the amplitude law."""
     t = np.asarray(t_occ, dtype=np.float64)
+    if not np.isfinite(t).any():  # nothing predicted: smoothstep(-inf) = 0 everywhere
+        return np.full(t.shape, alpha_max * 0.0)
     return alpha_max * smoothstep(1.0 - np.where(np.isfinite(t), t, np.inf) / horizon)
 
 
@@ -260,20 +268,35 @@ class OcclusionRisk:
         self._moving = np.array([k for k, nm in enumerate(self.names) if world.is_moving(nm)])
         self._motions = MotionBatch(world, [self.names[k] for k in self._moving])
         self._tau = np.linspace(0.0, self.horizon, self.samples + 1)
+        # static parts, computed once: bound centres at rest, zero velocities, and whether
+        # every object frame is the world's (rotations by the identity are then skipped)
+        self._c0w = self._c0 + self._offw
+        self._v0 = np.zeros((n, 3))
+        self._offw_mov = self._offw[self._moving] if self._moving.size else self._offw[:0]
+        self._identity = bool(np.all(self._R == np.eye(3)))
+        # sub-intervals of the horizon for the second cull: sample ranges [k_j, k_j+1]
+        nj = min(_CULL_PIECES, self.samples)
+        kj = np.unique(np.round(np.linspace(0, self.samples, nj + 1)).astype(np.int64))
+        lo, hi = self._tau[kj[:-1]], self._tau[kj[1:]]
+        self._piece_mid = 0.5 * (lo + hi)
+        self._piece_half = 0.5 * (hi - lo)
 
     def _objects(self, t: float, world: World | None) -> tuple[Array, Array]:
         """Bound centres (n, 3) and velocities (n, 3) at ``t`` (world)."""
-        c = self._c0.copy()
-        v = np.zeros_like(c)
-        if self._moving.size:
-            if world is not None and world is not self.world:
-                for k in self._moving:
-                    c[k] = world.pose(self.names[k], t)[:3, 3]
-                    v[k] = world.twist(self.names[k], t)[:3]
-            else:
-                c[self._moving] = self._motions.positions(t)
-                v[self._moving] = self._motions.velocities(t)
-        return c + self._offw, v
+        if not self._moving.size:
+            return self._c0w, self._v0  # read only
+        if world is not None and world is not self.world:
+            c = self._c0.copy()
+            v = np.zeros_like(c)
+            for k in self._moving:
+                c[k] = world.pose(self.names[k], t)[:3, 3]
+                v[k] = world.twist(self.names[k], t)[:3]
+            return c + self._offw, v
+        c = self._c0w.copy()
+        v = self._v0.copy()
+        c[self._moving] = self._motions.positions(t) + self._offw_mov
+        v[self._moving] = self._motions.velocities(t)
+        return c, v
 
     def predict(
         self, T_wc: Pose, v_cam: Twist | None, t: float, world: World | None = None
@@ -311,10 +334,12 @@ class OcclusionRisk:
         # --- occlusion of each target
         dtau = H / self.samples
         sp_o = np.sqrt((Vo * Vo).sum(1))
+        vc = math.sqrt(float(Vc.dot(Vc)))  # = np.linalg.norm(Vc)
         for ref in self.targets:
             T0 = ref_point(world, ref, t)
             Vt = ref_velocity(world, ref, t)
-            v_los = max(float(np.linalg.norm(Vc)), float(np.linalg.norm(Vt)))
+            vt = math.sqrt(float(Vt.dot(Vt)))
+            v_los = max(vc, vt)
             m = 0.5 * dtau * (v_los + sp_o)  # (n,) inflation
             # cull: the lines of sight stay within H v_los / 2 of the mid-horizon one, the
             # object within r + H |V_O| / 2 of its mid-horizon centre
@@ -326,14 +351,50 @@ class OcclusionRisk:
             Dm = am - sm[:, None] * bm
             reach = 0.5 * H * (v_los + sp_o) + self._radius + 2.0 * m
             cand = np.flatnonzero((Dm * Dm).sum(1) <= reach * reach)
+            if cand.size:
+                cand = self._cull_pieces(cand, C0, Vc, T0, Vt, O0, Vo, v_los, sp_o, m)
             if cand.size == 0:
                 continue
-            tau = np.broadcast_to(self._tau, (cand.size, self._tau.size))
-            hit = self._may_hit(cand, C0, Vc, T0, Vt, O0, Vo, tau, 0.5 * dtau)
+            hit = self._may_hit(cand, C0, Vc, T0, Vt, O0, Vo, self._tau, 0.5 * dtau, sp_o, vc, vt)
             found = hit.any(1)
             times = np.where(found, self._tau[np.argmax(hit, axis=1)], math.inf)
             t_occ[cand] = np.minimum(t_occ[cand], times)
         return RiskReport(self.names, t_occ, t_col)
+
+    def _cull_pieces(
+        self,
+        cand: Index,
+        C0: Array,
+        Vc: Array,
+        T0: Array,
+        Vt: Array,
+        O0: Array,
+        Vo: Array,
+        v_los: float,
+        sp_o: Array,
+        m: Array,
+    ) -> Index:
+        """The candidates ``cand`` that may meet a line of sight at some sample (exact cull).
+
+        The mid-horizon cull of :meth:`predict` applied to each sub-interval ``[tau_a,
+        tau_b]`` of the samples, with mid-time ``tau_m`` and half width ``w``: over it the
+        line of sight stays within ``w v_los`` of ``L(tau_m)`` (point by point along the
+        segment) and the object's centre within ``w |V_O|`` of ``O(tau_m)``, and a hit at a
+        sample needs the centre within ``r + 2 m`` of the line of sight (a sphere: ``r +
+        grow``; a box inflated by ``grow`` per axis lies within ``r + sqrt(3) grow`` of
+        its centre; ``grow <= m``). An object that fails on every sub-interval has no hit
+        at any sample: :meth:`_may_hit` would return a row of False.
+        """
+        tm, hw = self._piece_mid, self._piece_half  # (J,)
+        Cm = C0 + tm[:, None] * Vc  # (J, 3)
+        bm = T0 + tm[:, None] * Vt - Cm
+        am = O0[cand, None, :] + tm[:, None] * Vo[cand, None, :] - Cm  # (K, J, 3)
+        bb = np.maximum((bm * bm).sum(-1), 1e-300)
+        sm = np.minimum(np.maximum((am * bm).sum(-1) / bb, 0.0), 1.0)
+        D = am - sm[..., None] * bm
+        reach = hw * (v_los + sp_o[cand])[:, None] + (self._radius[cand] + 2.0 * m[cand])[:, None]
+        reach = reach * (1.0 + 1e-9) + 1e-9  # rounding: never cull a borderline object
+        return cand[((D * D).sum(-1) <= reach * reach).any(1)]
 
     def _may_hit(
         self,
@@ -346,38 +407,61 @@ class OcclusionRisk:
         Vo: Array,
         tau: Array,
         half_dt: float,
-    ) -> Array:
-        """May objects ``cand`` (K,) meet the line of sight within ``half_dt`` of ``tau`` (K, S)?
+        sp_o: Array | None = None,
+        vc: float | None = None,
+        vt: float | None = None,
+    ) -> Index:
+        """May objects ``cand`` (K,) meet the line of sight within ``half_dt`` of ``tau`` (S,)?
 
         Each object is inflated by ``half_dt (v_los + |V_O|)``, ``v_los`` the fastest the
         line-of-sight points next to it move: ``(1 - s)|V_c| + s |V_T|`` over the range of
-        segment parameters ``s`` the object spans. Returns (K, S) bool.
+        segment parameters ``s`` the object spans. ``sp_o`` (n,) ``|V_O|``, ``vc = |V_c|``
+        and ``vt = |V_T|`` may be given (computed otherwise). Returns (K, S) bool.
         """
-        Ct = C0 + tau[..., None] * Vc  # (K, S, 3)
-        b = T0 - C0 + tau[..., None] * (Vt - Vc)  # segment vectors C -> T
-        Ot = O0[cand, None, :] + tau[..., None] * Vo[cand, None, :]
+        if tau.ndim > 1:  # the same instants for every object
+            tau = tau[0]
+        Ct = C0 + tau[:, None] * Vc  # (S, 3), shared by the objects
+        b = T0 - C0 + tau[:, None] * (Vt - Vc)  # (S, 3) segment vectors C -> T
+        Ot = O0[cand, None, :] + tau[:, None] * Vo[cand, None, :]  # (K, S, 3)
         a = Ot - Ct
         bb = np.maximum((b * b).sum(-1), 1e-300)
         s_c = (a * b).sum(-1) / bb
         ds = self._radius[cand, None] / np.sqrt(bb)
         s_lo = np.minimum(np.maximum(s_c - ds, 0.0), 1.0)
         s_hi = np.minimum(np.maximum(s_c + ds, 0.0), 1.0)
-        vc, vt = float(np.linalg.norm(Vc)), float(np.linalg.norm(Vt))
+        if vc is None:
+            vc = math.sqrt(float(Vc.dot(Vc)))
+        if vt is None:
+            vt = math.sqrt(float(Vt.dot(Vt)))
         v_los = np.maximum((1.0 - s_lo) * vc + s_lo * vt, (1.0 - s_hi) * vc + s_hi * vt)
-        grow = half_dt * (v_los + np.sqrt((Vo[cand] ** 2).sum(1))[:, None])  # (K, S)
-        out = np.zeros(tau.shape, dtype=bool)
+        sp = np.sqrt((Vo[cand] ** 2).sum(1)) if sp_o is None else sp_o[cand]
+        grow = half_dt * (v_los + sp[:, None])  # (K, S)
         sph = self._sphere[cand]
+        if not sph.any():  # boxes only: no masked gather / scatter
+            if self._identity:
+                p0, dd = -a, b
+            else:
+                Rt = self._R[cand].transpose(0, 2, 1)
+                p0 = np.einsum("kij,ksj->ksi", Rt, -a)
+                dd = np.einsum("kij,ksj->ksi", Rt, np.broadcast_to(b, a.shape))
+            lo, hi = _slab(p0, dd, self._half[cand][:, None, :] + grow[..., None])
+            return np.maximum(lo, 0.0) <= np.minimum(hi, 1.0)
+        out = np.zeros(s_c.shape, dtype=bool)
         if sph.any():
             sp = np.minimum(np.maximum(s_c[sph], 0.0), 1.0)
-            D = a[sph] - sp[..., None] * b[sph]
+            D = a[sph] - sp[..., None] * b
             rr = self._half[cand[sph], 0][:, None] + grow[sph]
             out[sph] = (D * D).sum(-1) <= rr * rr
         box = ~sph
         if box.any():
             kb = cand[box]
-            Rt = self._R[kb].transpose(0, 2, 1)  # world -> object
-            p0 = np.einsum("kij,ksj->ksi", Rt, -a[box])
-            dd = np.einsum("kij,ksj->ksi", Rt, b[box])
+            if self._identity:  # object frames = world frame: nothing to rotate
+                p0 = -a[box]
+                dd = b  # (S, 3), broadcast over the objects
+            else:
+                Rt = self._R[kb].transpose(0, 2, 1)  # world -> object
+                p0 = np.einsum("kij,ksj->ksi", Rt, -a[box])
+                dd = np.einsum("kij,ksj->ksi", Rt, np.broadcast_to(b, a[box].shape))
             half = self._half[kb][:, None, :] + grow[box][..., None]
             lo, hi = _slab(p0, dd, half)
             out[box] = np.maximum(lo, 0.0) <= np.minimum(hi, 1.0)
