@@ -33,8 +33,29 @@ def shape_points(shape: Shape, n_circle: int = 32) -> Array:
     raise TypeError(f"unknown shape {shape!r}")
 
 
+def _circle(centre: Array, r: float, n: int = 32) -> Array:
+    a = np.linspace(0.0, 2.0 * np.pi, n, endpoint=False)
+    return centre[:2] + r * np.stack([np.cos(a), np.sin(a)], 1)
+
+
 def footprint(shape: Shape, T_wo: Pose) -> Array:
-    """Convex outline (m, 2) of the shape seen from above (world x, y), counter-clockwise."""
+    """Convex outline (m, 2) of the shape seen from above (world x, y), counter-clockwise.
+
+    Upright boxes and cylinders and all spheres have their outline in closed form; other
+    shapes and poses take the convex hull of points bounding the shape.
+    """
+    upright = abs(float(T_wo[2, 2])) > 1.0 - 1e-12
+    if isinstance(shape, SphereShape):
+        return _circle(T_wo[:3, 3], shape.radius)
+    if isinstance(shape, CylinderShape) and upright:
+        return _circle(T_wo[:3, 3], shape.radius)
+    if isinstance(shape, BoxShape) and upright:
+        ex, ey = float(shape.extents[0]) / 2.0, float(shape.extents[1]) / 2.0
+        corners = np.array([[-ex, -ey, 0.0], [ex, -ey, 0.0], [ex, ey, 0.0], [-ex, ey, 0.0]])
+        xy = transform_points(T_wo, corners)[:, :2]
+        if T_wo[2, 2] < 0.0:  # upside down: the same corners, seen mirrored
+            xy = xy[::-1]
+        return xy
     xy = transform_points(T_wo, shape_points(shape))[:, :2]
     try:
         hull = ConvexHull(xy)

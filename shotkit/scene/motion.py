@@ -24,6 +24,10 @@ class Motion(Protocol):
 
     def velocity(self, t: float) -> Vec3: ...
 
+    def positions_at(self, ts: Array) -> Array:
+        """``position`` at many times ``ts`` (n,) at once: (n, 3)."""
+        ...
+
 
 @dataclass(frozen=True)
 class Waypoints:
@@ -58,6 +62,12 @@ class Waypoints:
         i = min(max(i, 0), self.times.size - 2)
         u = (tc - self.times[i]) / (self.times[i + 1] - self.times[i])
         return (1.0 - u) * self.positions[i] + u * self.positions[i + 1]
+
+    def positions_at(self, ts: Array) -> Array:
+        tc = np.clip(np.asarray(ts, dtype=np.float64), self.times[0], self.times[-1])
+        if self._spline is not None:
+            return np.asarray(self._spline(tc), dtype=np.float64).reshape(-1, 3)
+        return np.stack([np.interp(tc, self.times, self.positions[:, k]) for k in range(3)], 1)
 
     def velocity(self, t: float) -> Vec3:
         if t < self.times[0] or t > self.times[-1]:
@@ -97,6 +107,12 @@ class LinePath:
     def position(self, t: float) -> Vec3:
         return self.start + self.speed * self._elapsed(t) * self.direction
 
+    def positions_at(self, ts: Array) -> Array:
+        tau = np.maximum(np.asarray(ts, dtype=np.float64) - self.t_start, 0.0)
+        if self.duration is not None:
+            tau = np.minimum(tau, self.duration)
+        return self.start + (self.speed * tau)[:, None] * self.direction
+
     def velocity(self, t: float) -> Vec3:
         moving = t >= self.t_start and (self.duration is None or t <= self.t_start + self.duration)
         return self.speed * self.direction if moving else np.zeros(3)
@@ -125,6 +141,13 @@ class CirclePath:
         a = self._angle(t)
         c = np.asarray(self.centre, dtype=np.float64)
         return c + self.radius * np.array([math.cos(a), math.sin(a), 0.0])
+
+    def positions_at(self, ts: Array) -> Array:
+        sign = -1.0 if self.clockwise else 1.0
+        tau = np.maximum(np.asarray(ts, dtype=np.float64) - self.t_start, 0.0)
+        a = self.phase + sign * self.speed / self.radius * tau
+        ring = np.stack([np.cos(a), np.sin(a), np.zeros_like(a)], 1)
+        return np.asarray(self.centre, dtype=np.float64) + self.radius * ring
 
     def velocity(self, t: float) -> Vec3:
         if t < self.t_start:

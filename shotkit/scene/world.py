@@ -150,6 +150,24 @@ class World:
         """World position (3,) of ``anchor`` of object ``name`` at time ``t``."""
         return transform_points(self.pose(name, t), self.objects[name].anchors[anchor])
 
+    def path(self, name: str, ts: Array) -> Array:
+        """World positions (n, 3) of object ``name``'s origin at times ``ts`` (n,).
+
+        Equal to ``pose(name, t)[:3, 3]`` at each time, computed at once: motions only
+        translate, so every frame's rotation is constant in time.
+        """
+        obj = self.objects[name]
+        ts = np.asarray(ts, dtype=np.float64)
+        own = (
+            np.broadcast_to(obj.T_wo[:3, 3], (ts.shape[0], 3)).copy()
+            if obj.motion is None
+            else obj.motion.positions_at(ts)
+        )
+        if obj.attached_to is None:
+            return own
+        R_parent = self.pose(obj.attached_to, 0.0)[:3, :3]
+        return self.path(obj.attached_to, ts) + own @ R_parent.T
+
     def is_moving(self, name: str) -> bool:
         obj = self.objects[name]
         return obj.motion is not None or (

@@ -192,7 +192,10 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                     grad += ev.rate
                 if ev.metrics:
                     for key, val in ev.metrics.items():
-                        by_cost.setdefault((wc.cost.name, key), np.full(n_max, np.nan))[i] = val
+                        column = by_cost.get((wc.cost.name, key))
+                        if column is None:  # first report: allocate once, not every step
+                            column = by_cost[wc.cost.name, key] = np.full(n_max, np.nan)
+                        column[i] = val
 
         out = control_law(L_all, e_all, ctrl, t, e1_initial, grad, ds_target)
         if e1_initial is None:
@@ -228,7 +231,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     objects = {
         name: ObjectTrack(
             footprint(obj.shape, world.pose(name, 0.0)),
-            np.array([world.pose(name, float(tt))[:3, 3] for tt in t_out])
+            world.path(name, t_out)
             if world.is_moving(name)
             else world.pose(name, 0.0)[:3, 3][None].copy(),
             world.is_moving(name),

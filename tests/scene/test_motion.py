@@ -153,3 +153,37 @@ def test_scene_object_pose_and_twist():
     still = SceneObject("s", BoxShape(np.ones(3)), T_wo)
     np.testing.assert_array_equal(still.pose(3.0), T_wo)
     np.testing.assert_array_equal(still.twist(3.0), np.zeros(6))
+
+
+def test_world_path_equals_the_poses_at_each_time() -> None:
+    """World.path (vectorized, for the trajectory's object tracks) agrees with pose(t)."""
+    from shotkit.geometry.rotations import euler_to_matrix, pose_from
+    from shotkit.scene.motion import CirclePath, LinePath, Waypoints
+    from shotkit.scene.world import BoxShape, SceneObject, SphereShape, World
+
+    box = BoxShape(np.ones(3))
+    R = euler_to_matrix(np.array([0.1, -0.3, 0.7]))
+    wp = Waypoints([0.0, 1.0, 2.5], [[0, 0, 1], [1, 2, 1], [3, 0, 2]], "smooth")
+    objects = {
+        "w": SceneObject("w", box, pose_from(R, [0, 0, 1.0]), motion=wp),
+        "l": SceneObject("l", box, np.eye(4), motion=Waypoints([0.5, 2.0], [[0, 0, 0], [1, 1, 0]])),
+        "line": SceneObject(
+            "line", box, np.eye(4), motion=LinePath([1, 2, 3], [1, 1, 0], 0.7, 0.3, 1.5)
+        ),
+        "circle": SceneObject(
+            "circle", box, np.eye(4), motion=CirclePath([0, 0, 1], 2.0, 0.9, 0.4, True, 0.2)
+        ),
+        "head": SceneObject(
+            "head", SphereShape(0.1), pose_from(np.eye(3), [0, 0, 0.8]), attached_to="w"
+        ),
+        "hat": SceneObject(
+            "hat", SphereShape(0.1), pose_from(np.eye(3), [0.1, 0, 0.2]),
+            motion=LinePath([0.1, 0, 0.2], [0, 0, 1], 0.2), attached_to="head",
+        ),
+        "still": SceneObject("still", box, pose_from(R, [4, 5, 6])),
+    }  # fmt: skip
+    world = World(objects)
+    ts = np.linspace(-0.5, 3.0, 57)
+    for name in objects:
+        expected = np.array([world.pose(name, float(t))[:3, 3] for t in ts])
+        np.testing.assert_allclose(world.path(name, ts), expected, atol=1e-12, err_msg=name)
