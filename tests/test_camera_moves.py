@@ -114,3 +114,23 @@ def test_internal_view_holds_its_distance() -> None:
     alice_head = np.array([-1.0, 0.0, 0.725 + 0.87])
     d = np.linalg.norm(traj.positions[-1] - alice_head)
     assert d == pytest.approx(1.4, abs=0.02)
+
+
+def test_pan_can_hold_a_line(tmp_path: Path) -> None:
+    """A tripod pan on the tower's line: the tower ends vertical and centred, the
+    camera never leaves its tripod."""
+    text = (SHOTS / "tower_line.yaml").read_text(encoding="utf-8")
+    head, _, _ = text.partition("task:")
+    shot = tmp_path / "tower_pan.yaml"
+    shot.write_text(
+        head.replace("../scenes/", f"{(SHOTS.parent / 'scenes').as_posix()}/").replace(
+            "look_at: [0.0, 0.0, 4.0]", "look_at: [2.0, 1.0, 5.0]"
+        )
+        + "move: {kind: pan, line: [tower.bottom, tower.top]}\ncontrol: {gain: 2.0}\n",
+        encoding="utf-8",
+    )
+    plan = compile_shot(load_shot(shot))
+    assert describe(plan)["locked_axes"] == ["vx", "vy", "vz"]
+    traj = simulate(plan)
+    assert np.all(traj.positions == traj.positions[0])
+    assert traj.error_norm[0] > 0.1 and traj.error_norm[-1] < 1e-6

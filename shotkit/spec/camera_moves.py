@@ -8,9 +8,10 @@ be tuned in the shot's own ``control`` and ``secondary`` sections.
 
 ``pan``
     A tripod: the camera position is locked, it pans and tilts to hold one or two
-    subjects where the shot puts them (``at``, frame fractions). ->
-    ``points`` feature, ``control.rig: tripod``, a ``level_horizon`` cost (one point
-    leaves the roll free).
+    subjects where the shot puts them (``at``, frame fractions), or a straight line
+    (``line`` through two points, at ``line_at`` = (rho, theta in degrees)). ->
+    ``points`` (or ``line``) feature, ``control.rig: tripod``, a ``level_horizon``
+    cost (one point leaves the roll free).
 ``track``
     A rigid camera-subject link: four (or more) points held as seen from a reference
     camera, with the moving-target feed-forward on. -> ``points`` feature
@@ -40,16 +41,24 @@ THIRDS: tuple[Vec2, Vec2] = ((1.0 / 3.0, 0.45), (2.0 / 3.0, 0.45))
 
 
 class PanMove(Strict):
-    """Tripod pan/tilt holding one or two subjects at frame fractions."""
+    """Tripod pan/tilt holding one or two subjects at frame fractions, or a line."""
 
     kind: Literal["pan"]
-    subjects: list[Ref] = Field(min_length=1, max_length=2)
+    subjects: list[Ref] = Field(default_factory=list, max_length=2)
     at: list[Vec2] | None = Field(
         None, description="frame fractions per subject (default: centre, or the thirds)"
+    )
+    line: tuple[Ref, Ref] | None = Field(
+        None, description="instead of subjects: a straight line through two points"
+    )
+    line_at: tuple[float, float] = Field(
+        (0.0, 0.0), description="the line's (rho, theta in degrees): default vertical, centred"
     )
 
     @model_validator(mode="after")
     def _sizes(self) -> PanMove:
+        if bool(self.subjects) == (self.line is not None):
+            raise ValueError("a pan holds 'subjects' (one or two points) or a 'line', not both")
         if self.at is not None and len(self.at) != len(self.subjects):
             raise ValueError(f"'at' needs {len(self.subjects)} position(s), one per subject")
         return self
@@ -94,6 +103,8 @@ MoveEntry = Annotated[PanMove | TrackMove | ApexMove | ViewMove, Field(discrimin
 def move_refs(move: MoveEntry) -> list[tuple[Loc, str]]:
     """Object references of a move: ``(location inside the move, 'object[.anchor]')``."""
     if isinstance(move, PanMove):
+        if move.line is not None:
+            return [(("line", i), r) for i, r in enumerate(move.line)]
         return [(("subjects", i), r) for i, r in enumerate(move.subjects)]
     if isinstance(move, TrackMove):
         return [(("points", i), r) for i, r in enumerate(move.points)]
@@ -109,13 +120,21 @@ def expand(move: MoveEntry) -> tuple[list[dict], dict, list[dict]]:
     with the shot models, so a move can produce nothing a shot file could not say.
     """
     if isinstance(move, PanMove):
-        at = move.at or ([(0.5, 0.5)] if len(move.subjects) == 1 else list(THIRDS))
-        task = {
-            "kind": "points",
-            "name": "pan",
-            "points": list(move.subjects),
-            "desired": {"fraction": [list(p) for p in at]},
-        }
+        if move.line is not None:
+            task = {
+                "kind": "line",
+                "name": "pan",
+                "through": list(move.line),
+                "desired": {"values": list(move.line_at)},
+            }
+        else:
+            at = move.at or ([(0.5, 0.5)] if len(move.subjects) == 1 else list(THIRDS))
+            task = {
+                "kind": "points",
+                "name": "pan",
+                "points": list(move.subjects),
+                "desired": {"fraction": [list(p) for p in at]},
+            }
         level = [{"kind": "level_horizon", "name": "level", "weight": 2.0}]
         return [task], {"rig": "tripod"}, level
     if isinstance(move, TrackMove):
