@@ -158,7 +158,8 @@ def _draw_object(ax: Axes, name: str, obj: ObjectTrack, arrow_len: float) -> Pat
     handle: Patch | None = None
     if obj.ground:
         fill = (*color[:3], 0.18 * color[3])
-        ax.add_patch(Polygon(fp, closed=True, fc=fill, ec="none", zorder=0))
+        # add_artist, not add_patch: a backdrop must not widen the autoscaled view
+        ax.add_artist(Polygon(fp, closed=True, fc=fill, ec="none", zorder=0))
         return None
     if fp.shape[0] >= 3:
         ax.add_patch(Polygon(fp, closed=True, fc=fill, ec=_edge(color), lw=1.0, zorder=1))

@@ -20,8 +20,8 @@ Usage::
 The scene drawn is that of the first trajectory, its moving objects listed first in the
 legend (it shows ten entries). ``--hide`` leaves out objects whose names match the
 shell-style patterns (a helper object such as an invisible bounding sphere);
-``--ground`` marks floors, drawn as a backdrop (a loaded ``trajectory.npz`` does not
-keep that flag).
+``--ground`` marks further objects as floors, drawn as a backdrop (horizontal planes
+are marked already).
 
 ``--offset`` is a point of the object in world axes relative to its origin (objects
 translate, so an anchor is the origin plus a fixed offset); ``--reference`` draws the
