@@ -21,13 +21,14 @@ coordinates) to 1e-9, twists to 1e-8: four orders of magnitude above that noise 
 below any real change of the maths (a gain changed in its fifth digit moves these
 trajectories by 5e-7 to 4e-6 m). Step counts, ranks, labels and the converged flag must
 match exactly. Shots with the image in the loop (lighting) also depend on the renderer
-(Mesa llvmpipe): they are deterministic on one machine image, and carry the ``render``
-mark.
+(Mesa llvmpipe): they are deterministic on one machine (asserted) and carry the
+``render`` mark; against their goldens the tolerances are ``RENDERED_SCALE`` times
+larger (1 mm), since another host's renderer may flip a few pixels.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -94,8 +95,20 @@ def worst_step(q: Quantity, new: np.ndarray, old: np.ndarray, t: np.ndarray) -> 
     )
 
 
-def compare(shot: str, new: Trajectory, old: Trajectory, golden: Path) -> list[str]:
-    """Every difference between a trajectory and its golden, each on one line."""
+#: Image-in-the-loop shots: their costs read 8-bit rendered pixels, so a renderer built
+#: for another CPU (llvmpipe JIT-compiles for the host) may flip a few pixels and move the
+#: trajectory by ~1e-5; a millimetre still catches any real change (a gain in its third
+#: digit moves them by centimetres).
+RENDERED_SCALE = 1e6
+
+
+def compare(
+    shot: str, new: Trajectory, old: Trajectory, golden: Path, scale: float = 1.0
+) -> list[str]:
+    """Every difference between a trajectory and its golden, each on one line.
+
+    ``scale`` multiplies every tolerance (``RENDERED_SCALE`` for image-in-the-loop shots).
+    """
     problems: list[str] = []
     if new.n != old.n:
         return [f"{new.n} steps, the golden has {old.n} (stop or duration changed?)"]
@@ -110,7 +123,7 @@ def compare(shot: str, new: Trajectory, old: Trajectory, golden: Path) -> list[s
         (DESIRED, new.s_star, old.s_star),
         (TWIST, new.v, old.v),
     ):
-        line = worst_step(q, a, b, new.t)
+        line = worst_step(replace(q, atol=q.atol * scale, rtol=q.rtol * scale), a, b, new.t)
         if line:
             problems.append(line)
     if sorted(new.costs) != sorted(old.costs):
@@ -118,7 +131,10 @@ def compare(shot: str, new: Trajectory, old: Trajectory, golden: Path) -> list[s
     else:
         for k in sorted(new.costs):
             line = worst_step(
-                Quantity(f"cost {k}", "", 1e-9, 1e-9), new.costs[k], old.costs[k], new.t
+                Quantity(f"cost {k}", "", 1e-9 * scale, 1e-9 * scale),
+                new.costs[k],
+                old.costs[k],
+                new.t,
             )
             if line:
                 problems.append(line)
@@ -144,7 +160,8 @@ def test_shot_matches_its_golden(path: Path, update_goldens: bool) -> None:
             f"run {REGENERATE}, check the new trajectory, and commit the file",
             pytrace=False,
         )
-    problems = compare(path.stem, traj, Trajectory.load(golden), golden)
+    scale = RENDERED_SCALE if needs_gl(path) else 1.0
+    problems = compare(path.stem, traj, Trajectory.load(golden), golden, scale)
     if problems:
         pytest.fail(
             f"shot '{path.stem}' ({path.relative_to(ROOT)}) no longer matches "
