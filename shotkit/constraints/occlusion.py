@@ -737,18 +737,25 @@ def build(
         A target or occluder is not in ``world``.
     """
     return OcclusionAvoidance(
-        world,
-        spec.targets,
-        spec.occluders,
-        exclude=task_objects,
-        alpha=spec.alpha,
-        beta=spec.beta,
-        inner=spec.inner,
-        cutoff=spec.cutoff,
-        behind=spec.behind,
-        margin=spec.margin,
-        name=name or spec.name or spec.kind,
+        world, spec.targets, spec.occluders, **occlusion_options(spec, task_objects, name)
     )
+
+
+def occlusion_options(
+    spec: AvoidOcclusionsSpec, task_objects: Iterable[str] = (), name: str | None = None
+) -> dict[str, Any]:
+    """Keyword arguments of the occlusion cost taken from a spec (shared by the predictive
+    cost, whose spec extends this one)."""
+    return {
+        "exclude": task_objects,
+        "alpha": spec.alpha,
+        "beta": spec.beta,
+        "inner": spec.inner,
+        "cutoff": spec.cutoff,
+        "behind": spec.behind,
+        "margin": spec.margin,
+        "name": name or spec.name or spec.kind,
+    }
 
 
 __all__ = [

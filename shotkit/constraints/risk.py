@@ -77,7 +77,11 @@ from shotkit.constraints.common import (
     smoothstep,
     split_ref,
 )
-from shotkit.constraints.occlusion import AvoidOcclusionsSpec, OcclusionAvoidance
+from shotkit.constraints.occlusion import (
+    AvoidOcclusionsSpec,
+    OcclusionAvoidance,
+    occlusion_options,
+)
 from shotkit.geometry.types import Array, Pose, Twist
 from shotkit.scene.world import (
     BoxShape,
@@ -630,15 +634,8 @@ def build(
         world,
         spec.targets,
         spec.occluders,
-        exclude=task_objects,
-        alpha=spec.alpha,
-        beta=spec.beta,
-        inner=spec.inner,
-        cutoff=spec.cutoff,
-        behind=spec.behind,
-        margin=spec.margin,
         horizon=spec.horizon,
         samples=spec.samples,
         camera_radius=spec.camera_radius,
-        name=name or spec.name or spec.kind,
+        **occlusion_options(spec, task_objects, name),
     )
