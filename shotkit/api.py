@@ -170,11 +170,14 @@ def atomic_dir(final: Path) -> Iterator[Path]:
 
 
 def run_shot(
-    path: str | Path,
+    path: str | Path | LoadedShot,
     options: RunOptions = RunOptions(),
     progress: Progress | None = None,
 ) -> tuple[Path, dict[str, Any]]:
     """Load, compile, simulate, then write the output folder of one shot.
+
+    ``path`` may be an already loaded shot (the CLI loads every shot first, to report
+    every broken one before anything runs).
 
     Returns
     -------
@@ -182,7 +185,7 @@ def run_shot(
     summary : dict
         What ``summary.json`` holds.
     """
-    shot: LoadedShot = load_shot(path)
+    shot = path if isinstance(path, LoadedShot) else load_shot(path)
     plan = compile_shot(shot)
     out_spec = shot.spec.output
     size = options.size or out_spec.size or (plan.camera.width, plan.camera.height)

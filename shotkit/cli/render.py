@@ -22,6 +22,7 @@ from rich.progress import (
 from shotkit.api import RunOptions, compile_shot, load_shot, run_shot
 from shotkit.cli._common import guarded
 from shotkit.errors import SpecError, UsageError
+from shotkit.spec.load import LoadedShot
 
 
 def parse_size(text: str | None) -> tuple[int, int] | None:
@@ -75,14 +76,16 @@ def render(
         )
     # Load and compile every shot first: a broken one is reported before anything is written.
     problems: list[str] = []
+    loaded: list[LoadedShot] = []
     for s in shots:
         try:
-            compile_shot(load_shot(s))
+            loaded.append(load_shot(s))
+            compile_shot(loaded[-1])
         except SpecError as exc:
             problems.extend(exc.lines())
     if problems:
         raise SpecError(problems)
-    for shot, target in zip(shots, targets, strict=True):
+    for shot, shot_file, target in zip(shots, loaded, targets, strict=True):
         opts = RunOptions(
             out=target,
             size=wh,
@@ -100,7 +103,7 @@ def render(
             transient=True,
             disable=not show,
         ) as bar:
-            folder, data = run_shot(shot, opts, _progress_to(bar, shot.name))
+            folder, data = run_shot(shot_file, opts, _progress_to(bar, shot.name))
         if not quiet:
             state = "converged" if data["converged"] else "not converged"
             print(
