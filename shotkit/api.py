@@ -6,12 +6,8 @@ output folder atomically (a failed or interrupted run leaves nothing behind).
 
 from __future__ import annotations
 
-import os
-import shutil
-import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -24,6 +20,8 @@ from shotkit.compile.plan import Plan
 from shotkit.constraints.clearance import clearance
 from shotkit.errors import SpecError
 from shotkit.geometry import se3
+from shotkit.limits import Limits
+from shotkit.outdir import output_folder, write_marker
 from shotkit.sim.export import summary, write_csv, write_summary
 from shotkit.sim.simulate import simulate
 from shotkit.sim.trajectory import Trajectory
@@ -32,6 +30,7 @@ from shotkit.spec.yamlio import load_yaml
 from shotkit.tasks.linalg import pinv
 
 __all__ = [
+    "Limits",
     "RunOptions",
     "compile_shot",
     "describe",
@@ -45,20 +44,21 @@ __all__ = [
 Progress = Callable[[str, int, int], None]
 
 
-def validate_files(paths: list[Path]) -> list[str]:
+def validate_files(paths: list[Path], limits: Limits | None = None) -> list[str]:
     """Validate shot or scene files; returns every problem found (empty: all good).
 
     A file with a top-level ``objects`` key is a scene, anything else a shot. Shots are
     also compiled (semantic checks that need the geometry).
     """
+    limits = limits or Limits()
     problems: list[str] = []
     for p in paths:
         try:
-            doc = load_yaml(p)
+            doc = load_yaml(p, max_bytes=limits.max_yaml_bytes)
             if isinstance(doc.data, dict) and "objects" in doc.data and "camera" not in doc.data:
-                load_scene(p)
+                load_scene(p, limits)
             else:
-                compile_shot(load_shot(p))
+                compile_shot(load_shot(p, limits))
         except SpecError as exc:
             problems.extend(exc.lines())
     return problems
@@ -137,6 +137,9 @@ class RunOptions:
         Write frames / plots (None: as the shot file says).
     workers : int
         Frame-rendering processes.
+    force : bool
+        Replace an existing ``out`` folder even if shotkit did not write it
+        (``shotkit.outdir``: a protected folder is never replaced).
     """
 
     out: Path | None = None
@@ -144,29 +147,20 @@ class RunOptions:
     frames: bool | None = None
     plots: bool | None = None
     workers: int = 1
+    force: bool = False
 
 
-@contextmanager
-def atomic_dir(final: Path) -> Iterator[Path]:
-    """Yield a fresh temporary folder next to ``final``; on success it replaces ``final``.
+def output_target(shot: LoadedShot, options: RunOptions = RunOptions()) -> Path:
+    """The folder ``run_shot`` writes: ``options.out``, else ``out/<shot name>``."""
+    return options.out if options.out is not None else Path("out") / shot.name
 
-    On any exception (KeyboardInterrupt included) the temporary folder is removed and
-    ``final`` is left as it was.
-    """
-    final.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{final.name}.tmp-", dir=final.parent))
-    try:
-        yield tmp
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    old = None
-    if final.exists():
-        old = final.parent / f".{final.name}.old-{os.getpid()}"
-        os.replace(final, old)
-    os.replace(tmp, final)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
+
+def shot_inputs(shot: LoadedShot) -> list[Path]:
+    """The files a shot reads (shot, scene, meshes): an output never replaces them."""
+    paths = [shot.path]
+    if shot.scene_path is not None:
+        paths.append(shot.scene_path)
+    return paths
 
 
 def run_shot(
@@ -191,20 +185,22 @@ def run_shot(
     size = options.size or out_spec.size or (plan.camera.width, plan.camera.height)
     want_frames = out_spec.frames if options.frames is None else options.frames
     want_plots = out_spec.plots if options.plots is None else options.plots
-    final = options.out if options.out is not None else Path("out") / plan.name
+    final = output_target(shot, options)
 
     def sim_progress(done: int, total: int) -> None:
         if progress:
             progress("simulate", done, total)
 
-    traj = simulate_with_sensor(plan, progress=sim_progress)
-    if "clearance" not in traj.metrics:  # the obstacle cost reports its own
-        task_objects = [o for task in plan.tasks for o in task.source.objects]
-        c = clearance(traj.positions, traj.t, plan.world, task_objects)
-        if not np.all(np.isnan(c)):
-            traj = replace(traj, metrics={**traj.metrics, "clearance": c})
-    vis_targets = visibility_targets(shot)
-    with atomic_dir(final) as tmp:
+    # The folder is checked and made first: a refused or unwritable target is reported
+    # before any simulating, and nothing is half-written if the run fails.
+    with output_folder(final, plan.name, force=options.force, inputs=shot_inputs(shot)) as tmp:
+        traj = simulate_with_sensor(plan, progress=sim_progress)
+        if "clearance" not in traj.metrics:  # the obstacle cost reports its own
+            task_objects = [o for task in plan.tasks for o in task.source.objects]
+            c = clearance(traj.positions, traj.t, plan.world, task_objects)
+            if not np.all(np.isnan(c)):
+                traj = replace(traj, metrics={**traj.metrics, "clearance": c})
+        vis_targets = visibility_targets(shot)
         files = ["trajectory.csv", "trajectory.npz"]
         n_frames = 0
         # Plots (matplotlib, CPU) are drawn in a thread while the frames render: the
@@ -292,6 +288,7 @@ def run_shot(
             },
         )
         write_summary(data, tmp / "summary.json")
+        write_marker(tmp, plan.name)
     return final, data
 
 

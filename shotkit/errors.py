@@ -48,6 +48,12 @@ class UsageError(ShotkitError):
     exit_code = 2
 
 
+class OutputError(ShotkitError):
+    """The output folder must not or cannot be written (refused before any work)."""
+
+    exit_code = 2
+
+
 class SolveError(ShotkitError):
     """The shot is well formed but cannot be solved (singular task, divergence)."""
 

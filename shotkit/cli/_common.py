@@ -5,11 +5,13 @@ from __future__ import annotations
 import functools
 import sys
 from collections.abc import Callable
-from typing import Any, TypeVar
+from typing import Annotated, Any, TypeVar
 
 import typer
 
 from shotkit.errors import ShotkitError
+from shotkit.limits import Limits
+from shotkit.signals import Interrupted, check_interrupt, handle_signals
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -20,17 +22,53 @@ def report(lines: list[str]) -> None:
 
 
 def guarded(fn: F) -> F:
-    """Turn ShotkitError into one-line messages on stderr and its exit code; Ctrl-C into 130."""
+    """Turn ShotkitError into one-line messages on stderr and its exit code; SIGINT
+    (Ctrl-C) into 130 and SIGTERM into 143, the shot in progress left unwritten."""
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         try:
-            return fn(*args, **kwargs)
+            with handle_signals():
+                result = fn(*args, **kwargs)
+                check_interrupt()  # a signal whose exception a finalizer swallowed
+                return result
         except ShotkitError as exc:
             report(exc.lines())
             raise typer.Exit(exc.exit_code) from None
-        except KeyboardInterrupt:
-            print("shotkit: interrupted; nothing was written", file=sys.stderr)
-            raise typer.Exit(130) from None
+        except KeyboardInterrupt as exc:
+            code = exc.exit_code if isinstance(exc, Interrupted) else 130
+            what = "terminated" if code == 143 else "interrupted"
+            print(f"shotkit: {what}; the shot in progress was not written", file=sys.stderr)
+            raise typer.Exit(code) from None
 
     return wrapper  # type: ignore[return-value]
+
+
+_DEFAULT = Limits()
+MaxSteps = Annotated[
+    int,
+    typer.Option("--max-steps", min=1, help="refuse shots with more control steps than this"),
+]
+MaxFrames = Annotated[
+    int, typer.Option("--max-frames", min=1, help="refuse shots with more frames than this")
+]
+MaxYamlMb = Annotated[
+    float, typer.Option("--max-yaml-mb", min=0.001, help="largest shot or scene file (MiB)")
+]
+MaxMeshMb = Annotated[
+    float, typer.Option("--max-mesh-mb", min=0.001, help="largest mesh file (MiB)")
+]
+DEFAULT_MAX_STEPS = _DEFAULT.max_steps
+DEFAULT_MAX_FRAMES = _DEFAULT.max_frames
+DEFAULT_MAX_YAML_MB = _DEFAULT.max_yaml_bytes / 2**20
+DEFAULT_MAX_MESH_MB = _DEFAULT.max_mesh_bytes / 2**20
+
+
+def make_limits(steps: int, frames: int, yaml_mb: float, mesh_mb: float) -> Limits:
+    """The ``Limits`` of the ``--max-*`` options."""
+    return Limits(
+        max_steps=steps,
+        max_frames=frames,
+        max_yaml_bytes=int(yaml_mb * 2**20),
+        max_mesh_bytes=int(mesh_mb * 2**20),
+    )

@@ -19,9 +19,29 @@ from rich.progress import (
     TimeRemainingColumn,
 )
 
-from shotkit.api import RunOptions, compile_shot, load_shot, run_shot
-from shotkit.cli._common import guarded
+from shotkit.api import (
+    RunOptions,
+    compile_shot,
+    load_shot,
+    output_target,
+    run_shot,
+    shot_inputs,
+)
+from shotkit.cli._common import (
+    DEFAULT_MAX_FRAMES,
+    DEFAULT_MAX_MESH_MB,
+    DEFAULT_MAX_STEPS,
+    DEFAULT_MAX_YAML_MB,
+    MaxFrames,
+    MaxMeshMb,
+    MaxSteps,
+    MaxYamlMb,
+    guarded,
+    make_limits,
+)
 from shotkit.errors import SpecError, UsageError
+from shotkit.limits import MAX_FRAME_SIDE
+from shotkit.outdir import check_target
 from shotkit.spec.load import LoadedShot
 
 
@@ -30,8 +50,13 @@ def parse_size(text: str | None) -> tuple[int, int] | None:
     if text is None:
         return None
     m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text)
-    if not m or int(m[1]) == 0 or int(m[2]) == 0 or int(m[1]) > 16384 or int(m[2]) > 16384:
+    if not m or int(m[1]) == 0 or int(m[2]) == 0:
         raise UsageError(f"--size: expected WIDTHxHEIGHT such as 640x480, got {text!r}")
+    if int(m[1]) > MAX_FRAME_SIDE or int(m[2]) > MAX_FRAME_SIDE:
+        raise UsageError(
+            f"--size {text}: a frame side is over the limit of {MAX_FRAME_SIDE} pixels"
+            " (the OpenGL framebuffer's)"
+        )
     return int(m[1]), int(m[2])
 
 
@@ -58,33 +83,52 @@ def render(
     no_frames: Annotated[bool, typer.Option("--no-frames", help="skip rendering frames")] = False,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="skip plots")] = False,
     workers: Annotated[int, typer.Option(min=1, max=64, help="frame-rendering processes")] = 1,
+    force: Annotated[
+        bool,
+        typer.Option(
+            "--force", help="replace an existing --out folder even if shotkit did not write it"
+        ),
+    ] = False,
     quiet: Annotated[
         bool, typer.Option("--quiet", "-q", help="no progress, no summary line")
     ] = False,
+    max_steps: MaxSteps = DEFAULT_MAX_STEPS,
+    max_frames: MaxFrames = DEFAULT_MAX_FRAMES,
+    max_yaml_mb: MaxYamlMb = DEFAULT_MAX_YAML_MB,
+    max_mesh_mb: MaxMeshMb = DEFAULT_MAX_MESH_MB,
 ) -> None:
     """Simulate each shot and write out/<shot>/: frames/, trajectory.csv, summary.json, plots/."""
     wh = parse_size(size)
+    limits = make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
     console = Console(stderr=True)
-    targets = [out / s.stem if len(shots) > 1 and out is not None else out for s in shots]
-    if len(shots) > 1 and out is not None and len(set(targets)) < len(targets):
-        clash = sorted(
-            {str(s) for s, t in zip(shots, targets, strict=True) if targets.count(t) > 1}
-        )
-        raise UsageError(
-            f"--out {out}: these shots share a file name and would write the same folder: "
-            + ", ".join(clash)
-        )
     # Load and compile every shot first: a broken one is reported before anything is written.
     problems: list[str] = []
     loaded: list[LoadedShot] = []
     for s in shots:
         try:
-            loaded.append(load_shot(s))
+            loaded.append(load_shot(s, limits))
             compile_shot(loaded[-1])
         except SpecError as exc:
             problems.extend(exc.lines())
     if problems:
         raise SpecError(problems)
+    if out is None:
+        targets = [output_target(shot) for shot in loaded]
+    elif len(loaded) == 1:
+        targets = [out]
+    else:
+        targets = [out / shot.name for shot in loaded]
+    if len(set(targets)) < len(targets):
+        clash = sorted(
+            {str(s.path) for s, t in zip(loaded, targets, strict=True) if targets.count(t) > 1}
+        )
+        raise UsageError(
+            f"--out {out or 'out'}: these shots have the same name and would write the same"
+            " folder: " + ", ".join(clash)
+        )
+    # Every target is checked before any shot runs (refused folders, files, permissions).
+    for shot_file, target in zip(loaded, targets, strict=True):
+        check_target(target, force=force, inputs=shot_inputs(shot_file))
     for shot, shot_file, target in zip(shots, loaded, targets, strict=True):
         opts = RunOptions(
             out=target,
@@ -92,6 +136,7 @@ def render(
             frames=False if no_frames else None,
             plots=False if no_plots else None,
             workers=workers,
+            force=force,
         )
         show = not quiet and console.is_terminal
         with Progress(

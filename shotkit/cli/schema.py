@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
 from shotkit.cli._common import guarded
+from shotkit.errors import OutputError
 from shotkit.spec.scene import SceneSpec
 from shotkit.spec.shot import ShotSpec
 
@@ -21,14 +23,38 @@ def schema_text(scene: bool = False) -> str:
     return json.dumps(data, indent=2, sort_keys=True) + "\n"
 
 
+def _is_shotkit_schema(path: Path) -> bool:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(data, dict) and str(data.get("title", "")).startswith("shotkit ")
+
+
 @guarded
 def schema(
     scene: Annotated[bool, typer.Option("--scene", help="the scene-file schema")] = False,
     out: Annotated[Path | None, typer.Option("--out", "-o", help="write to this file")] = None,
+    force: Annotated[
+        bool, typer.Option("--force", help="overwrite an existing file that is not a schema")
+    ] = False,
 ) -> None:
     """Print the JSON Schema of shot files (or scene files with --scene)."""
     text = schema_text(scene)
     if out is None:
         print(text, end="")
-    else:
-        out.write_text(text, encoding="utf-8")
+        return
+    if out.is_dir():
+        raise OutputError(f"--out {out}: is a folder; give a file name")
+    if out.exists() and not force and not _is_shotkit_schema(out):
+        raise OutputError(
+            f"--out {out}: the file exists and is not a shotkit schema; give --force to"
+            " overwrite it"
+        )
+    tmp = out.with_name(f".{out.name}.tmp-{os.getpid()}")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, out)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise OutputError(f"--out {out}: cannot write it: {exc.strerror or exc}") from None

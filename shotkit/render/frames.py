@@ -93,6 +93,12 @@ def _render_chunk(
             done(last)
 
 
+def _report_done(q: Any, k: int, parent_pid: int) -> None:
+    if os.getppid() != parent_pid:  # orphaned (where PR_SET_PDEATHSIG is not available)
+        os._exit(1)
+    q.put(("done", k))
+
+
 def _worker(
     wid: int,
     world: World,
@@ -105,11 +111,13 @@ def _worker(
     background: tuple[float, float, float],
     lp_threads: int | None,
     q: Any,
+    parent_pid: int,
 ) -> None:
     """Entry point of a worker process: render its chunk, report on ``q``.
 
     Messages: ``("done", k)`` per frame, ``("error", wid, message)``, ``("exit", wid)``.
     """
+    _die_with_parent(parent_pid)
     if lp_threads is not None:
         os.environ.setdefault("LP_NUM_THREADS", str(lp_threads))
     current = [-1]
@@ -123,7 +131,7 @@ def _worker(
             out_dir,
             compress_level,
             background,
-            lambda k: q.put(("done", k)),
+            lambda k: _report_done(q, k, parent_pid),
             current,
         )
     except BaseException as exc:  # report everything, KeyboardInterrupt included
@@ -141,6 +149,30 @@ def _worker(
     finally:
         q.close()
         q.join_thread()
+
+
+def _die_with_parent(parent_pid: int) -> None:
+    """Make this worker end with its parent, however the parent ends (SIGKILL included).
+
+    The parent stops its workers itself on an error, Ctrl-C or SIGTERM; these signals are
+    therefore left to it (SIGINT ignored here, SIGTERM back to its default action). On
+    Linux the kernel also kills the worker when the parent dies (``PR_SET_PDEATHSIG``);
+    elsewhere a worker finds out at its next frame (``os.getppid``).
+    """
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent_pid:  # the parent died before the line above
+        os._exit(1)
 
 
 def choose_start_method() -> str:
@@ -194,6 +226,7 @@ def _run_workers(
                 background,
                 lp,
                 q,
+                os.getpid(),
             ),
             name=f"shotkit-render-{wid}",
             daemon=True,

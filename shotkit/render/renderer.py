@@ -24,6 +24,7 @@ from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Array, Pose
 from shotkit.render import gl
 from shotkit.scene.world import World
+from shotkit.signals import check_interrupt
 
 #: Background colour (linear RGB in [0, 1]) of rendered frames.
 DEFAULT_BACKGROUND = (0.12, 0.12, 0.14)
@@ -105,6 +106,8 @@ class Renderer:
         r, self._r = getattr(self, "_r", None), None
         if r is not None:
             r.delete()
+            del r  # pyrender's __del__ runs here, where an exception would be dropped
+        check_interrupt()  # ... so a Ctrl-C or SIGTERM that landed in it is raised now
 
     def __enter__(self) -> Renderer:
         return self

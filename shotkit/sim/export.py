@@ -1,4 +1,9 @@
-"""Writers of the output contract that need no OpenGL: trajectory.csv and summary.json."""
+"""Writers of the output contract that need no OpenGL: trajectory.csv and summary.json.
+
+Neither file ever holds NaN or infinity. In the CSV a value that does not exist at a
+step is an empty field: a visibility metric at a step without a frame, the condition
+number of a singular task. In the JSON such a value is ``null``.
+"""
 
 from __future__ import annotations
 
@@ -19,10 +24,10 @@ BASE_COLUMNS = (
 
 
 def _fmt(x: float) -> str:
-    """Shortest text that reads back as the same float (``repr``), ``nan``/``inf`` as such."""
+    """Shortest text that reads back as the same float (``repr``); empty if not finite."""
     if math.isfinite(x):
         return repr(float(x))
-    return "nan" if math.isnan(x) else ("inf" if x > 0 else "-inf")
+    return ""
 
 
 def csv_columns(traj: Trajectory) -> list[str]:
@@ -80,8 +85,8 @@ def summary(traj: Trajectory, extra: dict[str, Any] | None = None) -> dict[str, 
         "dt": traj.dt,
         "simulated_time": float(traj.t[-1]),
         "converged": traj.converged,
-        "initial_error": float(en[0]),
-        "final_error": float(en[-1]),
+        "initial_error": _finite(en[0]),
+        "final_error": _finite(en[-1]),
         "rank_min": int(traj.rank.min()),
         "rank_max": int(traj.rank.max()),
         "cond_max": float(traj.cond.max()) if np.all(np.isfinite(traj.cond)) else None,
@@ -93,5 +98,11 @@ def summary(traj: Trajectory, extra: dict[str, Any] | None = None) -> dict[str, 
     return out
 
 
+def _finite(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
 def write_summary(data: dict[str, Any], path: str | Path) -> None:
-    Path(path).write_text(json.dumps(data, indent=2, sort_keys=True) + "\n", encoding="utf-8")
+    """Write ``summary.json``; a NaN or infinity in ``data`` is a bug and raises."""
+    text = json.dumps(data, indent=2, sort_keys=True, allow_nan=False)
+    Path(path).write_text(text + "\n", encoding="utf-8")

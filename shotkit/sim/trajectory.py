@@ -18,7 +18,10 @@ from numpy.typing import NDArray
 
 from shotkit.geometry.types import Array
 
-_FORMAT = "shotkit-trajectory/2"
+_FORMAT = "shotkit-trajectory/3"
+_READS = ("shotkit-trajectory/2", _FORMAT)
+#: Codes of the ``<array>.nonfinite.npy`` companions: where the array had NaN, +inf, -inf.
+_NAN, _POSINF, _NEGINF = 1, 2, 3
 _ZIP_DATE = (2000, 1, 1, 0, 0, 0)
 
 
@@ -116,7 +119,12 @@ class Trajectory:
 
     # ------------------------------------------------------------------ save / load
     def save(self, path: str | Path) -> None:
-        """Write to a ``.npz``-style zip; the same trajectory gives the same bytes."""
+        """Write to a ``.npz``-style zip; the same trajectory gives the same bytes.
+
+        No array in the file holds NaN or infinity: a float array that has them is
+        stored with 0 in their place and an int8 companion ``<name>.nonfinite`` (1 NaN,
+        2 +inf, 3 -inf); ``load`` puts them back, so the round trip is exact.
+        """
         arrays: dict[str, Array] = {}
         meta: dict[str, object] = {"format": _FORMAT}
         for f in fields(self):
@@ -141,26 +149,42 @@ class Trajectory:
                 meta[f.name] = list(val) if isinstance(val, tuple) else val
         with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as zf:
             info = zipfile.ZipInfo("meta.json", date_time=_ZIP_DATE)
-            zf.writestr(info, json.dumps(meta, sort_keys=True, indent=1))
+            zf.writestr(info, json.dumps(meta, sort_keys=True, indent=1, allow_nan=False))
             for key in sorted(arrays):
-                buf = io.BytesIO()
-                np.lib.format.write_array(
-                    buf, np.ascontiguousarray(arrays[key]), allow_pickle=False
-                )
-                zf.writestr(zipfile.ZipInfo(key + ".npy", date_time=_ZIP_DATE), buf.getvalue())
+                a = np.ascontiguousarray(arrays[key])
+                parts = {key: a}
+                if a.dtype.kind == "f" and not np.all(np.isfinite(a)):
+                    # the file holds no NaN or inf: 0 there, and where they were beside it
+                    codes = np.zeros(a.shape, dtype=np.int8)
+                    codes[np.isnan(a)] = _NAN
+                    codes[np.isposinf(a)] = _POSINF
+                    codes[np.isneginf(a)] = _NEGINF
+                    parts = {key: np.where(codes == 0, a, 0.0), f"{key}.nonfinite": codes}
+                for name, arr in parts.items():
+                    buf = io.BytesIO()
+                    np.lib.format.write_array(buf, arr, allow_pickle=False)
+                    info = zipfile.ZipInfo(name + ".npy", date_time=_ZIP_DATE)
+                    zf.writestr(info, buf.getvalue())
 
     @classmethod
     def load(cls, path: str | Path) -> Trajectory:
         """Read a trajectory written by ``save``."""
         with zipfile.ZipFile(path) as zf:
             meta = json.loads(zf.read("meta.json"))
-            if meta.get("format") != _FORMAT:
+            if meta.get("format") not in _READS:
                 raise ValueError(f"{path}: not a shotkit trajectory")
             arrays = {
                 n[:-4]: np.lib.format.read_array(io.BytesIO(zf.read(n)), allow_pickle=False)
                 for n in zf.namelist()
                 if n.endswith(".npy")
             }
+        for key in [k for k in arrays if k.endswith(".nonfinite")]:
+            codes, base = arrays.pop(key), key[: -len(".nonfinite")]
+            a = arrays[base].copy()
+            a[codes == _NAN] = np.nan
+            a[codes == _POSINF] = np.inf
+            a[codes == _NEGINF] = -np.inf
+            arrays[base] = a
         kw: dict[str, object] = {}
         for f in fields(cls):
             if f.name in arrays:

@@ -7,6 +7,7 @@ Meshes named by the scene are read here (the only file reading before rendering)
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,6 +21,7 @@ from shotkit.constraints.risk import PredictOcclusionsSpec
 from shotkit.errors import SpecError
 from shotkit.lighting.spec import LIGHTING_SPECS
 from shotkit.lighting.spec import refs as lighting_refs
+from shotkit.limits import Limits
 from shotkit.moves.spec import MOVE_SPECS
 from shotkit.moves.spec import refs as cost_refs
 from shotkit.spec.camera_moves import expand as expand_move
@@ -45,6 +47,9 @@ from shotkit.spec.shot import (
 from shotkit.spec.yamlio import LoadedYaml, load_yaml
 
 Loc = tuple[str | int, ...]
+
+#: A file name stem usable as a shot name (and output folder): no hidden or dot names.
+_STEM_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.\- ]*$")
 
 
 @dataclass(frozen=True)
@@ -120,8 +125,15 @@ class LoadedShot:
         return ("secondary", i) if i < n_user else ("move",)
 
 
-def _load_mesh(path: Path, scale: float) -> tuple[np.ndarray, np.ndarray]:
+def _load_mesh(path: Path, scale: float, limits: Limits) -> tuple[np.ndarray, np.ndarray]:
     import trimesh
+
+    size = path.stat().st_size
+    if size > limits.max_mesh_bytes:
+        raise ValueError(
+            f"the file is {size / 2**20:.1f} MiB, over the limit of"
+            f" {limits.max_mesh_bytes / 2**20:.0f} MiB (--max-mesh-mb)"
+        )
 
     mesh = trimesh.load(str(path), force="mesh")
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
@@ -131,17 +143,20 @@ def _load_mesh(path: Path, scale: float) -> tuple[np.ndarray, np.ndarray]:
     )
 
 
-def load_scene(path: Path) -> tuple[SceneSpec, Located, dict[str, tuple[np.ndarray, np.ndarray]]]:
+def load_scene(
+    path: Path, limits: Limits | None = None
+) -> tuple[SceneSpec, Located, dict[str, tuple[np.ndarray, np.ndarray]]]:
     """Read and check a scene file on its own (``shotkit validate scene.yaml``)."""
-    doc = load_yaml(path)
+    limits = limits or Limits()
+    doc = load_yaml(path, max_bytes=limits.max_yaml_bytes)
     src = Located(doc)
     scene = validate(SceneSpec, doc)
-    meshes = _check_scene(scene, src, path.parent)
+    meshes = _check_scene(scene, src, path.parent, limits)
     return scene, src, meshes
 
 
 def _check_scene(
-    scene: SceneSpec, src: Located, base: Path
+    scene: SceneSpec, src: Located, base: Path, limits: Limits
 ) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     problems: list[str] = []
     meshes: dict[str, tuple[np.ndarray, np.ndarray]] = {}
@@ -157,7 +172,14 @@ def _check_scene(
         seen.setdefault(obj.name, i)
         if isinstance(obj.shape, MeshSpec):
             mpath = (base / obj.shape.path).resolve()
-            if not mpath.is_file():
+            if mpath.exists() and not mpath.is_file():
+                problems.append(
+                    src.problem(
+                        ("objects", i, "shape", "path"),
+                        f"not a regular file: {obj.shape.path}",
+                    )
+                )
+            elif not mpath.is_file():
                 problems.append(
                     src.problem(
                         ("objects", i, "shape", "path"), f"mesh file not found: {obj.shape.path}"
@@ -165,7 +187,7 @@ def _check_scene(
                 )
             else:
                 try:
-                    meshes[obj.name] = _load_mesh(mpath, obj.shape.scale)
+                    meshes[obj.name] = _load_mesh(mpath, obj.shape.scale, limits)
                 except Exception as exc:  # trimesh raises many kinds
                     problems.append(
                         src.problem(
@@ -297,8 +319,15 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
     return problems
 
 
-def load_shot(path: str | Path) -> LoadedShot:
+def load_shot(path: str | Path, limits: Limits | None = None) -> LoadedShot:
     """Load phase: parse and validate a shot file and its scene; check every reference.
+
+    Parameters
+    ----------
+    path
+        The shot file.
+    limits
+        Bounds on file sizes, control steps and frames (``shotkit.limits``).
 
     Raises
     ------
@@ -306,18 +335,33 @@ def load_shot(path: str | Path) -> LoadedShot:
         With every problem found, each a located one-line message.
     """
     path = Path(path)
-    doc = load_yaml(path)
+    limits = limits or Limits()
+    doc = load_yaml(path, max_bytes=limits.max_yaml_bytes)
     shot_src = Located(doc)
     spec = validate(ShotSpec, doc)
+    _check_work(spec, shot_src, limits)
+    if spec.name is None and not _STEM_RE.match(path.stem):
+        raise SpecError(
+            shot_src.problem(
+                (),
+                f"the file name {path.name!r} gives no usable shot name (the output folder is"
+                " named after it): add 'name:' (letters, digits, '_', '-' and '.', not"
+                " starting with '.')",
+            )
+        )
     if isinstance(spec.scene, SceneSpec):
         scene, scene_path = spec.scene, None
         scene_src = Located(doc, ("scene",))
-        meshes = _check_scene(scene, scene_src, path.parent)
+        meshes = _check_scene(scene, scene_src, path.parent, limits)
     else:
         scene_path = path.parent / spec.scene
         if not scene_path.is_file():
             raise SpecError(shot_src.problem(("scene",), f"scene file not found: {spec.scene}"))
-        scene, scene_src, meshes = load_scene(scene_path)
+        if scene_path.exists() and not scene_path.is_file():
+            raise SpecError(
+                shot_src.problem(("scene",), f"scene is not a regular file: {spec.scene}")
+            )
+        scene, scene_src, meshes = load_scene(scene_path, limits)
     problems = _check_refs(spec, scene, shot_src)
     if spec.move is not None:
         problems += _check_move_refs(spec, scene, shot_src)
@@ -329,6 +373,32 @@ def load_shot(path: str | Path) -> LoadedShot:
     return LoadedShot(
         path, spec, scene, scene_path, shot_src, scene_src, meshes, n_move, n_user_sec
     )
+
+
+def _check_work(spec: ShotSpec, src: Located, limits: Limits) -> None:
+    """Refuse a shot that asks for more steps or frames than ``limits`` allow."""
+    t = spec.timing
+    problems = []
+    steps = t.duration / t.dt
+    if steps > limits.max_steps:
+        problems.append(
+            src.problem(
+                ("timing", "dt"),
+                f"{steps:.3g} control steps (duration / dt) is over the limit of"
+                f" {limits.max_steps:,}: use a larger dt or raise it with --max-steps",
+            )
+        )
+    frames = t.duration * t.fps
+    if spec.output.frames and frames > limits.max_frames:
+        problems.append(
+            src.problem(
+                ("timing", "fps"),
+                f"{frames:.3g} frames (duration x fps) is over the limit of"
+                f" {limits.max_frames:,}: lower fps or raise it with --max-frames",
+            )
+        )
+    if problems:
+        raise SpecError(problems)
 
 
 def _check_move_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:

@@ -15,12 +15,15 @@ from shotkit.constraints.obstacles import AvoidObstaclesSpec
 from shotkit.constraints.occlusion import AvoidOcclusionsSpec
 from shotkit.constraints.risk import PredictOcclusionsSpec
 from shotkit.lighting.spec import MaximizeContrastSpec, MaximizeIntensitySpec
+from shotkit.limits import MAX_FRAME_SIDE
 from shotkit.moves.spec import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
 from shotkit.spec.camera_moves import MoveEntry
 from shotkit.spec.common import Name, PoseSpec, Positive, Ref, Strict, Vec2, Vec3
 from shotkit.spec.scene import SceneSpec
 
 # ----------------------------------------------------------------------------- camera
+
+FrameSide = Annotated[int, Field(gt=0, le=MAX_FRAME_SIDE, description="pixels")]
 
 
 class IntrinsicsSpec(Strict):
@@ -37,12 +40,7 @@ class CameraSpec(PoseSpec):
         None, description="vertical field of view (degrees)"
     )
     intrinsics: IntrinsicsSpec | None = Field(None, description="pixels, at 'resolution'")
-    resolution: tuple[
-        Annotated[int, Field(gt=0, le=16384)], Annotated[int, Field(gt=0, le=16384)]
-    ] = (
-        640,
-        480,
-    )
+    resolution: tuple[FrameSide, FrameSide] = (640, 480)
 
     @model_validator(mode="after")
     def _one_intrinsics(self) -> CameraSpec:
@@ -60,8 +58,6 @@ class TimingSpec(Strict):
     def _steps(self) -> TimingSpec:
         if self.dt > self.duration:
             raise ValueError("dt is longer than the duration")
-        if self.duration / self.dt > 1_000_000:
-            raise ValueError("more than a million control steps: use a larger dt")
         return self
 
 
@@ -267,9 +263,9 @@ class StopSpec(Strict):
 
 
 class OutputSpec(Strict):
-    size: (
-        tuple[Annotated[int, Field(gt=0, le=16384)], Annotated[int, Field(gt=0, le=16384)]] | None
-    ) = Field(None, description="frame size (default: the camera resolution)")
+    size: tuple[FrameSide, FrameSide] | None = Field(
+        None, description="frame size (default: the camera resolution)"
+    )
     frames: bool = True
     plots: bool = True
     visibility: list[Name] | None = Field(

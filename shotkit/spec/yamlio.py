@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import json
 import re
+import stat
 from collections.abc import Collection, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -645,7 +646,12 @@ def parse_yaml(
     return LoadedYaml(path, data, builder.values, builder.keys)
 
 
-def load_yaml(path: str | Path, *, max_alias_nodes: int = DEFAULT_MAX_ALIAS_NODES) -> LoadedYaml:
+def load_yaml(
+    path: str | Path,
+    *,
+    max_alias_nodes: int = DEFAULT_MAX_ALIAS_NODES,
+    max_bytes: int | None = None,
+) -> LoadedYaml:
     """Read a YAML file into plain data with the position of every key and value.
 
     Parameters
@@ -654,6 +660,8 @@ def load_yaml(path: str | Path, *, max_alias_nodes: int = DEFAULT_MAX_ALIAS_NODE
         The file; kept as given (relative stays relative) for messages.
     max_alias_nodes
         How many values aliases may expand to in total before the file is refused.
+    max_bytes
+        Largest file size accepted (None: no limit); checked before reading.
 
     Returns
     -------
@@ -669,7 +677,20 @@ def load_yaml(path: str | Path, *, max_alias_nodes: int = DEFAULT_MAX_ALIAS_NODE
     """
     path = Path(path)
     try:
-        raw = path.read_bytes()
+        st = path.stat()
+        if stat.S_ISDIR(st.st_mode):
+            raise IsADirectoryError
+        if not stat.S_ISREG(st.st_mode):  # a FIFO would block, /dev/zero never ends
+            raise SpecError(f"{path}:1:1: not a regular file (a device, pipe or socket)")
+        if max_bytes is not None and st.st_size > max_bytes:
+            raise SpecError(
+                f"{path}:1:1: file is {st.st_size / 2**20:.1f} MiB, over the limit of"
+                f" {max_bytes / 2**20:.0f} MiB (--max-yaml-mb)"
+            )
+        with open(path, "rb") as fh:
+            raw = fh.read(max_bytes + 1 if max_bytes is not None else -1)
+        if max_bytes is not None and len(raw) > max_bytes:  # it grew while we looked
+            raise SpecError(f"{path}:1:1: file is over the limit of {max_bytes} bytes")
     except FileNotFoundError:
         raise SpecError(f"{path}:1:1: file not found") from None
     except IsADirectoryError:

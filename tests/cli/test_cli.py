@@ -240,7 +240,12 @@ def test_render_no_plots_quiet(runner: CliRunner, data_dir: Path, tmp_path: Path
     assert result.exit_code == 0, result.output
     assert result.stdout == ""
     assert not (out / "plots").exists()
-    assert {p.name for p in out.iterdir()} == {"summary.json", "trajectory.csv", "trajectory.npz"}
+    assert {p.name for p in out.iterdir()} == {
+        ".shotkit-output",
+        "summary.json",
+        "trajectory.csv",
+        "trajectory.npz",
+    }
 
 
 def test_render_default_output_folder(
@@ -252,13 +257,28 @@ def test_render_default_output_folder(
     assert (tmp_path / "out" / "tiny" / "summary.json").is_file()
 
 
-@pytest.mark.parametrize("size", ["0x5", "640x0", "abc", "640*480", "99999x10", "-640x480"])
+@pytest.mark.parametrize("size", ["0x5", "640x0", "abc", "640*480", "-640x480"])
 def test_render_bad_size(runner: CliRunner, data_dir: Path, tmp_path: Path, size: str) -> None:
     out = tmp_path / "out"
     result = run(runner, "render", data_dir / "tiny.yaml", f"--size={size}", "--out", out)
     assert result.exit_code == 2
     assert result.stderr == f"--size: expected WIDTHxHEIGHT such as 640x480, got {size!r}\n"
     assert not out.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("size", ["99999x10", "16384x16384", "8193x100"])
+def test_render_size_over_the_framebuffer_limit(
+    runner: CliRunner, data_dir: Path, tmp_path: Path, size: str
+) -> None:
+    """Refused at once with exit 2 (16384 x 16384 used to fail in OpenGL after 18 s)."""
+    out = tmp_path / "out"
+    result = run(runner, "render", data_dir / "tiny.yaml", f"--size={size}", "--out", out)
+    assert result.exit_code == 2
+    assert result.stderr == (
+        f"--size {size}: a frame side is over the limit of 8192 pixels (the OpenGL"
+        " framebuffer's)\n"
+    )
     assert list(tmp_path.iterdir()) == []
 
 
@@ -292,13 +312,14 @@ def test_render_several_shots_with_the_same_name(
 def test_render_replaces_a_previous_output_on_success(
     runner: CliRunner, data_dir: Path, tmp_path: Path
 ) -> None:
+    """A previous shotkit output is replaced whole: what the new run does not write is gone."""
     out = tmp_path / "out"
-    args = ("render", data_dir / "tiny.yaml", "--no-frames", "--no-plots", "--out", out)
+    args = ("render", data_dir / "tiny.yaml", "--no-frames", "--out", out)
     assert run(runner, *args).exit_code == 0
-    (out / "stale.txt").write_text("from an older run", encoding="utf-8")
-    result = run(runner, *args)
+    assert (out / "plots").is_dir()
+    result = run(runner, *args, "--no-plots")
     assert result.exit_code == 0, result.output
-    assert not (out / "stale.txt").exists(), "the folder was merged into, not replaced"
+    assert not (out / "plots").exists(), "the folder was merged into, not replaced"
     assert (out / "summary.json").is_file()
     assert leftovers(tmp_path) == []
 

@@ -1,0 +1,329 @@
+"""Output folders that never destroy what shotkit did not write.
+
+A run writes into a hidden temporary folder next to its target and renames it into
+place at the end (:func:`output_folder`), so a failed or interrupted run leaves nothing
+behind and a previous output stays as it was. A folder is replaced only when it is a
+previous shotkit output: it holds the marker file :data:`MARKER`, which lists every file
+shotkit wrote there, and nothing else has been added since. Anything else is refused
+(:class:`~shotkit.errors.OutputError`, exit 2) unless ``force`` is given; even then the
+filesystem root, the home folder, the current folder and its parents, and a folder
+holding the shot's own input files are never replaced.
+
+Temporary folders are named ``.NAME.tmp-PID-TOKEN`` (and a replaced output, for the
+instant of the swap, ``.NAME.old-PID-TOKEN``); each holds a marker naming its process.
+A run removes such folders left next to its target by processes that no longer exist
+(a run killed with SIGKILL), and only those.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import errno
+import json
+import os
+import re
+import secrets
+import shutil
+import socket
+from collections.abc import Iterable, Iterator
+from pathlib import Path
+from typing import Any
+
+from shotkit import __version__
+from shotkit.errors import OutputError
+from shotkit.signals import check_interrupt
+
+__all__ = [
+    "MARKER",
+    "check_target",
+    "clean_stale",
+    "is_shotkit_output",
+    "output_folder",
+    "write_marker",
+]
+
+#: The file that marks a folder as a shotkit output (JSON: version, shot, files).
+MARKER = ".shotkit-output"
+_FORMAT = "shotkit-output/1"
+_WORK_RE = re.compile(r"^\.(?P<name>.+)\.(?P<kind>tmp|old)-(?P<pid>\d+)-(?P<token>[0-9a-f]{8})$")
+
+
+def _read_marker(folder: Path) -> dict[str, Any] | None:
+    """The marker of ``folder`` as a mapping, or None if absent or not shotkit's."""
+    path = folder / MARKER
+    try:
+        if not path.is_file() or path.is_symlink() or path.stat().st_size > 64 * 1024 * 1024:
+            return None
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict) or data.get("format") != _FORMAT:
+        return None
+    return data
+
+
+def _listing(folder: Path) -> tuple[set[str], set[str]]:
+    """Relative paths (POSIX) of the files and of the folders under ``folder``."""
+    files: set[str] = set()
+    dirs: set[str] = set()
+    for root, dirnames, filenames in os.walk(folder):
+        rel = Path(root).relative_to(folder)
+        for d in dirnames:
+            dirs.add((rel / d).as_posix())
+        for f in filenames:
+            files.add((rel / f).as_posix())
+    return files, dirs
+
+
+def is_shotkit_output(folder: Path) -> tuple[bool, str]:
+    """Whether ``folder`` is a previous shotkit output that may be replaced.
+
+    Returns
+    -------
+    ok : bool
+    why : str
+        When not ok, what was found instead (for the message).
+    """
+    marker = _read_marker(folder)
+    if marker is None:
+        return False, f"was not written by shotkit (no {MARKER} marker)"
+    written = set(marker.get("files", []))
+    written.add(MARKER)
+    files, dirs = _listing(folder)
+    parents = {p.as_posix() for f in written for p in Path(f).parents if p != Path(".")}
+    extra = sorted((files - written) | (dirs - parents))
+    if extra:
+        shown = ", ".join(extra[:3]) + (f" and {len(extra) - 3} more" if len(extra) > 3 else "")
+        return False, f"holds files shotkit did not write ({shown})"
+    return True, ""
+
+
+def _protected(final: Path, inputs: Iterable[Path]) -> str | None:
+    """Why ``final`` may never be replaced, even with ``force`` (None: it may)."""
+    resolved = final.resolve()
+    if resolved == Path(resolved.anchor):
+        return "it is the root of the filesystem"
+    home = Path.home().resolve()
+    if resolved == home:
+        return "it is your home folder"
+    cwd = Path.cwd().resolve()
+    if resolved == cwd or resolved in cwd.parents:
+        return "it is the current folder or one of its parents"
+    for p in inputs:
+        rp = p.resolve()
+        if resolved == rp or resolved in rp.parents:
+            return f"it holds an input of this shot ({p})"
+    return None
+
+
+def check_target(final: Path, *, force: bool = False, inputs: Iterable[Path] = ()) -> None:
+    """Refuse an output folder that must not be written, before any work is done.
+
+    Parameters
+    ----------
+    final
+        The output folder.
+    force
+        Replace an existing folder that is not a shotkit output.
+    inputs
+        The shot's input files (shot, scene, meshes): a folder holding one is never
+        replaced.
+
+    Raises
+    ------
+    OutputError
+        The target is a file, a protected folder, a folder shotkit did not write
+        (without ``force``), or cannot be written.
+    """
+    name = final.name
+    if name in ("", ".", "..") or final.resolve() == Path(final.resolve().anchor):
+        raise OutputError(
+            f"--out {final}: not a usable output folder (give a folder to create, such"
+            " as out/myshot)"
+        )
+    why = _protected(final, inputs)
+    if why is not None and (final.exists() or final.is_symlink()):
+        raise OutputError(f"--out {final}: refusing to replace it: {why}")
+    if final.is_symlink():
+        raise OutputError(f"--out {final}: is a symbolic link; give the folder it points to")
+    if final.exists():
+        if not final.is_dir():
+            raise OutputError(f"--out {final}: is an existing file, not a folder; remove it first")
+        ok, reason = is_shotkit_output(final)
+        if not ok and not force and any(final.iterdir()):
+            raise OutputError(
+                f"--out {final}: the folder exists and {reason}; choose another folder, or"
+                " give --force to replace it"
+            )
+        err = _probe(final)
+        if err is not None:
+            raise OutputError(f"--out {final}: the existing folder cannot be replaced: {err}")
+    parent = final.parent
+    probe = parent
+    while not probe.exists():
+        if probe.is_symlink() or probe == probe.parent:
+            break
+        probe = probe.parent
+    if probe.exists() and not probe.is_dir():
+        raise OutputError(f"--out {final}: {probe} is a file, not a folder")
+    if probe.exists():
+        err = _probe(probe)
+        if err is not None:
+            raise OutputError(f"--out {final}: cannot write in {probe}: {err}")
+
+
+def _probe(folder: Path) -> str | None:
+    """Why new entries cannot be made in ``folder`` (None: they can), by trying it: the
+    only test that also holds for root, immutable folders and read-only mounts."""
+    probe = folder / f".shotkit-probe-{os.getpid()}-{secrets.token_hex(4)}"
+    try:
+        probe.mkdir()
+    except OSError as exc:
+        return _reason(exc)
+    probe.rmdir()
+    return None
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    except OSError:
+        return True
+    return True
+
+
+def clean_stale(parent: Path) -> list[Path]:
+    """Remove the work folders of dead shotkit runs in ``parent``; returns what it removed.
+
+    A folder is removed only if its name has the work-folder form, it holds a shotkit
+    marker naming the same process id and this host, and that process no longer exists.
+    """
+    removed: list[Path] = []
+    try:
+        entries = list(parent.iterdir())
+    except OSError:
+        return removed
+    host = socket.gethostname()
+    for entry in entries:
+        m = _WORK_RE.match(entry.name)
+        if not m or entry.is_symlink() or not entry.is_dir():
+            continue
+        marker = _read_marker(entry)
+        if marker is None:
+            continue
+        pid = int(m["pid"])
+        if marker.get("pid") != pid or marker.get("host") != host or _alive(pid):
+            continue
+        shutil.rmtree(entry, ignore_errors=True)
+        if not entry.exists():
+            removed.append(entry)
+    return removed
+
+
+def write_marker(folder: Path, shot: str) -> None:
+    """Write the marker of a finished output: it lists every file now in ``folder``."""
+    files, _ = _listing(folder)
+    files.discard(MARKER)
+    data = {
+        "format": _FORMAT,
+        "shotkit_version": __version__,
+        "shot": shot,
+        "pid": os.getpid(),
+        "host": socket.gethostname(),
+        "files": sorted(set(files)),
+    }
+    (folder / MARKER).write_text(json.dumps(data, indent=1, sort_keys=True) + "\n", "utf-8")
+
+
+def _work_dir(final: Path, kind: str) -> Path:
+    return final.parent / f".{final.name}.{kind}-{os.getpid()}-{secrets.token_hex(4)}"
+
+
+def _reason(exc: OSError) -> str:
+    return {
+        errno.EACCES: "permission denied",
+        errno.EPERM: "operation not permitted (an immutable or protected folder?)",
+        errno.EROFS: "read-only file system",
+        errno.ENOSPC: "no space left on the device",
+        errno.ENOTDIR: "a part of the path is a file, not a folder",
+        errno.EDQUOT: "disk quota exceeded",
+    }.get(exc.errno or 0, (exc.strerror or str(exc)).lower())
+
+
+def _oserror(final: Path, exc: OSError) -> OutputError:
+    return OutputError(f"--out {final}: cannot write the output folder: {_reason(exc)}")
+
+
+@contextlib.contextmanager
+def output_folder(
+    final: Path, shot: str, *, force: bool = False, inputs: Iterable[Path] = ()
+) -> Iterator[Path]:
+    """Yield a new temporary folder next to ``final``; on success it replaces ``final``.
+
+    The target is checked first (:func:`check_target`), then the work folders of dead
+    runs next to it are removed (:func:`clean_stale`) and the temporary folder is made
+    (with the umask's mode). On any exception -- KeyboardInterrupt and termination
+    included -- the temporary folder is removed and ``final`` is left as it was. The
+    caller writes the marker (:func:`write_marker`) into the folder before leaving.
+
+    Raises
+    ------
+    OutputError
+        Refused target, or a folder that cannot be made or renamed into place.
+    """
+    inputs = list(inputs)
+    check_target(final, force=force, inputs=inputs)
+    try:
+        final.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise _oserror(final, exc) from None
+    clean_stale(final.parent)
+    tmp = _work_dir(final, "tmp")
+    try:
+        tmp.mkdir()
+        (tmp / MARKER).write_text(
+            json.dumps(
+                {
+                    "format": _FORMAT,
+                    "pid": os.getpid(),
+                    "host": socket.gethostname(),
+                    "files": [],
+                }
+            ),
+            "utf-8",
+        )
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise _oserror(final, exc) from None
+    try:
+        yield tmp
+        check_interrupt()
+        marker = _read_marker(tmp)
+        if marker is None or not marker.get("shot"):
+            raise RuntimeError("output folder finished without its marker (write_marker)")
+        # the target may have changed while the shot ran: check it again
+        check_target(final, force=force, inputs=inputs)
+        old = None
+        if final.exists():
+            old = _work_dir(final, "old")
+            os.replace(final, old)
+        try:
+            os.replace(tmp, final)
+        except OSError:
+            if old is not None:
+                os.replace(old, final)
+            raise
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except OSError as exc:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise _oserror(final, exc) from None
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
