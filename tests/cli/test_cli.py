@@ -276,8 +276,7 @@ def test_render_size_over_the_framebuffer_limit(
     result = run(runner, "render", data_dir / "tiny.yaml", f"--size={size}", "--out", out)
     assert result.exit_code == 2
     assert result.stderr == (
-        f"--size {size}: a frame side is over the limit of 8192 pixels (the OpenGL"
-        " framebuffer's)\n"
+        f"--size {size}: a frame side is over the limit of 8192 pixels (the OpenGL framebuffer's)\n"
     )
     assert list(tmp_path.iterdir()) == []
 
