@@ -2,12 +2,21 @@
 
 from __future__ import annotations
 
+from typing import Annotated
+
 import typer
 
+from shotkit import __version__
 from shotkit.cli import compile as compile_cmd
 from shotkit.cli import render as render_cmd
 from shotkit.cli import schema as schema_cmd
 from shotkit.cli import validate as validate_cmd
+
+
+def _print_version(value: bool) -> None:
+    if value:
+        print(f"shotkit {__version__}")
+        raise typer.Exit(0)
 
 
 def make_app() -> typer.Typer:
@@ -16,9 +25,24 @@ def make_app() -> typer.Typer:
         name="shotkit",
         help="Declarative shot scripting for virtual cameras (image-based visual servoing).",
         no_args_is_help=True,
-        add_completion=False,
+        add_completion=True,
         pretty_exceptions_enable=False,
     )
+
+    @app.callback()
+    def _root(
+        version: Annotated[
+            bool,
+            typer.Option(
+                "--version",
+                is_eager=True,
+                callback=_print_version,
+                help="print shotkit's version and exit",
+            ),
+        ] = False,
+    ) -> None:
+        """Declarative shot scripting for virtual cameras (image-based visual servoing)."""
+
     app.command("render")(render_cmd.render)
     app.command("validate")(validate_cmd.validate)
     app.command("compile")(compile_cmd.compile_)

@@ -17,7 +17,7 @@ from shotkit.constraints.obstacles import build as build_obstacles
 from shotkit.constraints.occlusion import build as build_occlusions
 from shotkit.constraints.risk import build as build_prediction
 from shotkit.errors import SpecError
-from shotkit.features.base import Feature, feature_class
+from shotkit.features.base import Feature, feature_class, why_unmeasurable
 from shotkit.geometry import se3
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.primitives import Circle, Cylinder, Line, PointSet, Primitive, Sphere
@@ -229,6 +229,11 @@ def _angle_rows(f: sh.FeatureSpec, feat: Feature) -> tuple[int, ...]:
     return ()
 
 
+#: Desired image positions closer than this (normalized units, ~0.001 px at f = 1000 px)
+#: count as one spot.
+_DEGENERATE = 1e-6
+
+
 def _desired(
     f: sh.FeatureSpec,
     feat: Feature,
@@ -243,8 +248,11 @@ def _desired(
     if d.from_camera is not None:
         T_cw = se3.inv(pose_of(d.from_camera))
         if not feat.in_front(T_cw, prim):
+            why = why_unmeasurable(feat, T_cw, prim)
             problems.append(
-                src.problem((*dloc, "from_camera"), "the feature is behind this reference camera")
+                src.problem(
+                    (*dloc, "from_camera"), f"{why} (seen from this reference camera)"
+                )
             )
             return np.zeros(feat.dim), None
         return feat.measure(T_cw, prim), feat.depth(T_cw, prim)
@@ -295,6 +303,22 @@ def _desired(
             src.problem((*dloc, key), f"expected {want} image position(s), got {pts.shape[0]}")
         )
         return np.zeros(feat.dim), None
+    if f.kind in ("point", "points", "segment") and pts.shape[0] > 1:
+        P = getattr(prim, "P", None)
+        for j in range(1, pts.shape[0]):
+            for i in range(j):
+                same_spot = float(np.hypot(*(pts[j] - pts[i]))) < _DEGENERATE
+                distinct = P is None or float(np.linalg.norm(P[j] - P[i])) > 1e-9
+                if same_spot and distinct:
+                    problems.append(
+                        src.problem(
+                            (*dloc, key, j),
+                            f"image position {j} is the same as position {i}: two different"
+                            " points cannot be seen at one spot (the camera would fly away"
+                            " to shrink them together)",
+                        )
+                    )
+                    return np.zeros(feat.dim), None
     depth = None if d.depth is None else np.full(want if f.kind != "centroid" else feat.n, d.depth)  # type: ignore[attr-defined]
     return pts.reshape(-1), depth
 
@@ -337,7 +361,8 @@ def _feature_task(
     else:
         s_star, depth_star = _desired(f, feat, prim, camera, src, loc, problems)
     if not feat.in_front(T_cw0, prim):
-        problems.append(src.problem(loc, f"the {f.kind} feature is behind the camera at the start"))
+        why = why_unmeasurable(feat, T_cw0, prim)
+        problems.append(src.problem(loc, f"{why} (at the start)"))
         return None
     rows = None
     if f.rows is not None:

@@ -42,7 +42,7 @@ from shotkit.constraints.closest import ShapeSet, closest_on_mesh
 from shotkit.constraints.common import select_objects
 from shotkit.geometry.types import Array
 from shotkit.scene.world import World
-from shotkit.spec.common import Name, Positive, Ref, Strict
+from shotkit.spec.common import Length, Name, Positive, Ref, Strict
 from shotkit.tasks.secondary import CostEval, StepContext
 
 
@@ -191,10 +191,10 @@ class AvoidObstaclesSpec(Strict):
     targets: list[Ref] = Field(
         default_factory=list, description="objects left out of the default obstacles"
     )
-    influence: Positive | None = Field(
+    influence: Length | None = Field(
         None, description="ignore obstacles farther than this (m); none: all count"
     )
-    contact: Positive = Field(0.01, description="distance (m) under which the barrier is linear")
+    contact: Length = Field(0.01, description="distance (m) under which the barrier is linear")
 
     @model_validator(mode="after")
     def _distances(self) -> AvoidObstaclesSpec:

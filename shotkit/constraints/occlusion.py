@@ -107,7 +107,7 @@ from shotkit.scene.world import (
     SphereShape,
     World,
 )
-from shotkit.spec.common import Name, NonNegative, Positive, Ref, Strict
+from shotkit.spec.common import Float, Length, Name, NonNegative, Positive, Ref, Strict
 from shotkit.tasks.secondary import CostEval, StepContext
 
 #: Near plane (m): occluder parts closer to the camera plane than this are clipped.
@@ -715,9 +715,9 @@ class AvoidOcclusionsSpec(Strict):
     inner: NonNegative | None = Field(
         None, description="shift of the bell inside the occluder (default 1/sqrt(2 beta); 0: paper)"
     )
-    cutoff: float = Field(1e-3, gt=0, lt=1, description="relative level of the cut-off")
+    cutoff: Float = Field(1e-3, gt=0, lt=1, description="relative level of the cut-off")
     behind: bool = Field(False, description="also react to occluders behind the target")
-    margin: Positive = Field(0.05, description="width (m) of the depth gate")
+    margin: Length = Field(0.05, description="width (m) of the depth gate")
 
 
 def build(

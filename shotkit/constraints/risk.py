@@ -92,7 +92,7 @@ from shotkit.scene.world import (
     SphereShape,
     World,
 )
-from shotkit.spec.common import NonNegative, Positive
+from shotkit.spec.common import Int, NonNegative, Positive
 from shotkit.tasks.secondary import CostEval, StepContext
 
 _THIN = 5e-4  # half thickness (m) of a plane's box
@@ -612,7 +612,7 @@ class PredictOcclusionsSpec(AvoidOcclusionsSpec):
     kind: Literal["predict_occlusions"]  # type: ignore[assignment]
     alpha: Positive = Field(1.0, description="amplitude when an occlusion is imminent")
     horizon: Positive = Field(2.0, description="prediction horizon (s)")
-    samples: int = Field(40, ge=1, le=10000, description="sample intervals over the horizon")
+    samples: Int = Field(40, ge=1, le=10000, description="sample intervals over the horizon")
     camera_radius: NonNegative = Field(0.1, description="camera body radius (m), collisions")
 
 

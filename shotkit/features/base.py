@@ -74,6 +74,13 @@ class Feature(Protocol):
         ...
 
 
+def why_unmeasurable(feature: Feature, T_cw: Pose, prim: Primitive) -> str:
+    """Why ``feature.in_front`` is False, in words (a feature may define ``why_not``)."""
+    why = getattr(feature, "why_not", None)
+    reason = why(T_cw, prim) if why is not None else None
+    return reason or f"the {feature.kind} is behind the camera"
+
+
 def observe(feature: Feature, T_cw: Pose, prim: Primitive) -> tuple[FeatureVec, Array, bool]:
     """``(s, depth, in_front)`` in one call.
 

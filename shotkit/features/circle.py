@@ -169,6 +169,15 @@ class CircleFeature:
         z_min = c[2] - r * np.sqrt(max(0.0, 1.0 - n[2] * n[2]))
         return bool(z_min > 1e-6 and abs(float(n @ c)) > 1e-6)
 
+    def why_not(self, T_cw: Pose, prim: Circle) -> str | None:
+        """What ``in_front`` found wrong, in words."""
+        c, n, _r = camera_circle(T_cw, prim)
+        if abs(float(n @ c)) <= 1e-6:
+            return "the circle is seen edge-on (its plane passes through the camera centre)"
+        if not self.in_front(T_cw, prim):
+            return "part of the circle is behind the camera"
+        return None
+
     def image_points(self, s: FeatureVec) -> Array:
         """Centre of the image ellipse (1, 2)."""
         return np.asarray(s[:2], dtype=np.float64).reshape(1, 2)

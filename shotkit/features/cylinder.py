@@ -123,6 +123,20 @@ class CylinderFeature:
                 return False
         return bool(abs(d[2]) > _TOL or p0[2] > prim.r + _TOL)
 
+    def why_not(self, T_cw: Pose, prim: Cylinder) -> str | None:
+        """What ``in_front`` found wrong, in words."""
+        p0, d = camera_axis(T_cw, prim)
+        if float(np.linalg.norm(p0)) <= prim.r + _TOL:
+            return "the camera is inside the cylinder (or on its surface)"
+        for n in limb_normals(p0, d, float(prim.r)):
+            if float(np.hypot(n[0], n[1])) < _TOL:
+                return "a limb of the cylinder lies in the focal plane (no image line)"
+        if not self.in_front(T_cw, prim):
+            if abs(d[2]) > 1.0 - _TOL:
+                return "the cylinder is seen end-on along its axis (its limbs are not lines)"
+            return "the cylinder is behind the camera"
+        return None
+
     def image_points(self, s: FeatureVec) -> Array:
         """Feet of the perpendiculars from the image origin to the two limbs, (2, 2)."""
         return line_feet(s)

@@ -175,6 +175,17 @@ class LineFeature:
             return False
         return bool(abs(d[2]) > _TOL or p[2] > _TOL)
 
+    def why_not(self, T_cw: Pose, prim: Line) -> str | None:
+        """What ``in_front`` found wrong, in words."""
+        p, d = camera_line(T_cw, prim)
+        n = np.cross(p, d)
+        dist = float(np.linalg.norm(n))
+        if dist < _TOL:
+            return "the line passes through the camera centre (seen end-on, it is a point)"
+        if float(np.hypot(n[0], n[1])) < _TOL * dist:
+            return "the line lies in the camera's focal plane (its image is at infinity)"
+        return "the line is behind the camera" if not self.in_front(T_cw, prim) else None
+
     def image_points(self, s: FeatureVec) -> Array:
         """Foot of the perpendicular from the image origin, (1, 2)."""
         return line_feet(s)

@@ -133,6 +133,15 @@ class SegmentFeature:
             return bool(np.hypot(*(xy[1] - xy[0])) > 1e-9)
         return True
 
+    def why_not(self, T_cw: Pose, prim: PointSet) -> str | None:
+        """What ``in_front`` found wrong, in words."""
+        Pc = self._camera(T_cw, prim)
+        if not bool(np.all(Pc[:, 2] > 1e-6)):
+            return "an end of the segment is behind the camera"
+        if not self.in_front(T_cw, prim):
+            return "the segment is seen end-on (it has no length in the image)"
+        return None
+
     def image_points(self, s: FeatureVec) -> Array:
         """The two end points (2, 2)."""
         if self.representation == "endpoints":

@@ -119,6 +119,15 @@ class SphereFeature:
         """The whole sphere in front of the camera plane: ``Z0 > R + 1e-6`` (metres)."""
         return bool(camera_centre(T_cw, prim)[2] > prim.r + 1e-6)
 
+    def why_not(self, T_cw: Pose, prim: Sphere) -> str | None:
+        """What ``in_front`` found wrong, in words."""
+        O = camera_centre(T_cw, prim)
+        if float(np.linalg.norm(O)) <= prim.r:
+            return "the camera is inside the sphere"
+        if not self.in_front(T_cw, prim):
+            return "the sphere is not wholly in front of the camera"
+        return None
+
     def image_points(self, s: FeatureVec) -> Array:
         """Image of the centre (``centre_size``) or ellipse centre (``moments``), (1, 2)."""
         return np.asarray(s[:2], dtype=np.float64).reshape(1, 2)

@@ -6,6 +6,7 @@ Quaternions are ordered (x, y, z, w), the order of ``trajectory.csv``.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from shotkit.geometry.se3 import so3_exp
 from shotkit.geometry.types import Array, Pose, Rotation, Vec3
@@ -87,28 +88,59 @@ def euler_to_matrix(angles: Array, seq: str = "xyz") -> Rotation:
     return mats[0] @ mats[1] @ mats[2]
 
 
+#: Smallest distance (m) between a camera and the point it looks at.
+MIN_LOOK_DISTANCE = 1e-6
+#: Smallest sine of the angle between the viewing direction and ``up`` (~0.00006 deg).
+MIN_UP_SINE = 1e-6
+
+
+def look_at_problem(eye: ArrayLike, target: ArrayLike, up: ArrayLike) -> str | None:
+    """Why ``look_at(eye, target, up)`` has no well-defined answer (None: it has one).
+
+    The test is scale-free in ``up``: only its direction matters.
+    """
+    z = np.asarray(target, dtype=np.float64) - np.asarray(eye, dtype=np.float64)
+    nz = float(np.linalg.norm(z))
+    if not nz >= MIN_LOOK_DISTANCE:
+        return (
+            f"look_at is {nz:.3g} m from the position: too close to give a viewing direction"
+            f" (at least {MIN_LOOK_DISTANCE:g} m)"
+        )
+    u = np.asarray(up, dtype=np.float64)
+    nu = float(np.max(np.abs(u)))
+    if not nu > 0.0:
+        return "up has zero length"
+    u = u / nu  # scale first: a tiny up such as [0, 0, 1e-10] is a direction all the same
+    sine = float(np.linalg.norm(np.cross(z / nz, u / np.linalg.norm(u))))
+    if not sine >= MIN_UP_SINE:
+        return (
+            "the viewing direction (look_at - position) is parallel to 'up': give another"
+            " 'up' (the world direction shown at the top of the image)"
+        )
+    return None
+
+
 def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 0.0, 1.0)) -> Pose:  # type: ignore[assignment]
     """Camera pose ``T_wc`` (4, 4) at ``eye`` looking at ``target``.
 
     The camera frame is x right, y down, z forward (optical axis toward ``target``);
-    ``up`` (world) ends up pointing to the top of the image (along -y of the camera).
+    ``up`` (world; only its direction matters) ends up pointing to the top of the image
+    (along -y of the camera).
 
     Raises
     ------
     ValueError
-        If ``eye == target`` or the viewing direction is parallel to ``up``.
+        If ``target`` is within ``MIN_LOOK_DISTANCE`` of ``eye`` or the viewing direction
+        is parallel to ``up`` (``look_at_problem``).
     """
+    why = look_at_problem(eye, target, up)
+    if why is not None:
+        raise ValueError(why)
     eye = np.asarray(eye, dtype=np.float64)
     z = np.asarray(target, dtype=np.float64) - eye
-    nz = float(np.linalg.norm(z))
-    if nz < 1e-12:
-        raise ValueError("look-at target coincides with the camera position")
-    z = z / nz
+    z = z / float(np.linalg.norm(z))
     x = np.cross(z, np.asarray(up, dtype=np.float64))
-    nx = float(np.linalg.norm(x))
-    if nx < 1e-9:
-        raise ValueError("viewing direction is parallel to the up vector; give another 'up'")
-    x = x / nx
+    x = x / float(np.linalg.norm(x))
     y = np.cross(z, x)
     T = np.eye(4)
     T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = x, y, z, eye

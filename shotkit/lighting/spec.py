@@ -24,13 +24,13 @@ from shotkit.lighting.contrast import DEFAULT_ERODE, DEFAULT_SIGMA, MaximizeCont
 from shotkit.lighting.intensity import MaximizeIntensity
 from shotkit.lighting.sensor import DEFAULT_RESOLUTION, RenderSensor
 from shotkit.scene.world import World
-from shotkit.spec.common import Name, NonNegative, Positive, Strict
+from shotkit.spec.common import Int, Name, NonNegative, Positive, Strict
 
 if TYPE_CHECKING:  # compile imports the shot models, which import this module
     from shotkit.compile.plan import Plan
 
 Loc = tuple[str | int, ...]
-Pixels = Annotated[int, Field(gt=0, le=4096)]
+Pixels = Annotated[Int, Field(gt=0, le=4096)]
 
 LightingCost = MaximizeIntensity | MaximizeContrast
 
@@ -48,10 +48,10 @@ class MaximizeIntensitySpec(_LightingBase):
     """Move where the target looks brightest: its mean linear intensity (eq. 14-15)."""
 
     kind: Literal["maximize_intensity"]
-    erode: Annotated[int, Field(ge=0, le=16)] = Field(
+    erode: Annotated[Int, Field(ge=0, le=16)] = Field(
         0, description="pixels removed from the target's rim before averaging"
     )
-    light: Annotated[int, Field(ge=0)] | None = Field(
+    light: Annotated[Int, Field(ge=0, le=1000)] | None = Field(
         None,
         description="index of the light whose target-light axis distance is reported"
         " (default: the first point or spot light)",
@@ -62,7 +62,7 @@ class MaximizeContrastSpec(_LightingBase):
     """Move where the target shows the most shading contrast (eq. 16-18)."""
 
     kind: Literal["maximize_contrast"]
-    erode: Annotated[int, Field(ge=0, le=16)] = Field(
+    erode: Annotated[Int, Field(ge=0, le=16)] = Field(
         DEFAULT_ERODE,
         description="pixels kept off the silhouette (its step is not the target's contrast)",
     )

@@ -38,11 +38,22 @@ from shotkit.moves.follow import TrajectoryFollowing
 from shotkit.moves.horizon import LevelHorizon
 from shotkit.moves.side import KeepSide
 from shotkit.scene.world import World
-from shotkit.spec.common import Name, NonNegative, Positive, Ref, Strict, Vec3
+from shotkit.spec.common import (
+    Angle,
+    Coord,
+    Length,
+    Name,
+    NonNegative,
+    Positive,
+    Ref,
+    Strict,
+    Unit,
+    Vec3,
+)
 from shotkit.tasks.secondary import SecondaryCost
 
 Loc = tuple[str | int, ...]
-FeedForward = Annotated[float, Field(ge=0, le=1)]
+FeedForward = Unit
 
 # ----------------------------------------------------------------------------- curves
 
@@ -128,11 +139,11 @@ class CircleCurveSpec(_CurveBase):
 
     kind: Literal["circle"]
     centre: Vec3 = Field((0.0, 0.0, 0.0), description="centre (m)")
-    radius: Positive = Field(description="m")
-    height: float = Field(0.0, description="offset of the circle's plane along z (m)")
-    start_angle: float = Field(0.0, description="angle at the start, from +x toward +y")
-    angular_speed: float | None = Field(None, description="per second, + counter-clockwise")
-    sweep: float | None = Field(None, description="signed angle travelled in duration")
+    radius: Length = Field(description="m")
+    height: Coord = Field(0.0, description="offset of the circle's plane along z (m)")
+    start_angle: Angle = Field(0.0, description="angle at the start, from +x toward +y")
+    angular_speed: Angle | None = Field(None, description="per second, + counter-clockwise")
+    sweep: Angle | None = Field(None, description="signed angle travelled in duration")
     duration: Positive | None = Field(None, description="how long it moves (s); none: for ever")
     start: NonNegative = Field(0.0, description="time the motion starts (s)")
     degrees: bool = Field(True, description="angles in degrees (false: radians)")

@@ -17,7 +17,7 @@ import numpy as np
 
 from shotkit.compile.plan import FeatureTask, Plan
 from shotkit.errors import SolveError
-from shotkit.features.base import observe
+from shotkit.features.base import observe, why_unmeasurable
 from shotkit.geometry import se3
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, Pose
@@ -122,6 +122,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     mode = ctrl.interaction
     n_done = 0
     report_every = max(1, n_max // 100)
+    where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
 
     # Primitives of tasks on static objects do not change: place them once.
     static_prim = [
@@ -143,16 +144,18 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 prim = task.source.at(world, t)
             s, depth, ok = observe(f, T_cw, prim)
             if not ok:
+                why = why_unmeasurable(f, T_cw, prim)
                 raise SolveError(
-                    f"{plan.name}: at t={t:.3f}s the feature '{task.name}' is behind the camera;"
-                    " the task cannot be solved from here (try a smaller gain or another start)"
+                    f"{where}: at t={t:.3f}s the feature"
+                    f" '{task.name}' can no longer be measured: {why}; the task cannot be"
+                    " solved from here (try a smaller gain or another start)"
                 )
             L_cur = f.interaction(s, depth)
             if mode == "current":
                 L = L_cur
             else:
                 if task.depth_star is None:
-                    raise SolveError(f"{plan.name}: feature '{task.name}' has no desired depth")
+                    raise SolveError(f"{where}: feature '{task.name}' has no desired depth")
                 L_star = f.interaction(task.s_star, task.depth_star)
                 L = L_star if mode == "desired" else 0.5 * (L_cur + L_star)
             e = f.error(s, task.s_star)
@@ -203,7 +206,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         v = out.v
         v_prev = v
         if not math.isfinite(float(v @ v)):
-            raise SolveError(f"{plan.name}: the control law gave a non-finite twist at t={t:.3f}s")
+            raise SolveError(f"{where}: the control law gave a non-finite twist at t={t:.3f}s")
 
         t_arr[i] = t
         T_arr[i] = T_wc

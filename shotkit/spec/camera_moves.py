@@ -34,7 +34,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from shotkit.spec.common import PoseSpec, Positive, Ref, Strict, Vec2
+from shotkit.spec.common import PoseSpec, Positive, Ref, Strict, Unit, Vec2
 
 Loc = tuple[str | int, ...]
 THIRDS: tuple[Vec2, Vec2] = ((1.0 / 3.0, 0.45), (2.0 / 3.0, 0.45))
@@ -51,7 +51,7 @@ class PanMove(Strict):
     line: tuple[Ref, Ref] | None = Field(
         None, description="instead of subjects: a straight line through two points"
     )
-    line_at: tuple[float, float] = Field(
+    line_at: Vec2 = Field(
         (0.0, 0.0), description="the line's (rho, theta in degrees): default vertical, centred"
     )
 
@@ -70,7 +70,7 @@ class TrackMove(Strict):
     kind: Literal["track"]
     points: list[Ref] = Field(min_length=4, description="four or more points: full rank")
     view: PoseSpec = Field(description="where the camera would see the subject as wanted (t=0)")
-    feedforward: Annotated[float, Field(ge=0, le=1)] = 1.0
+    feedforward: Unit = 1.0
 
 
 class ApexMove(Strict):

@@ -1,19 +1,56 @@
-"""Pieces shared by shot and scene files: vectors, poses, object references."""
+"""Pieces shared by shot and scene files: numbers with sane ranges, vectors, poses, refs.
+
+Numbers are strict: a YAML boolean or a quoted string is not a number (``fov: true``
+used to run as 1 degree). Every quantity has a documented range, so that absurd but
+finite values (1e300 m, a gain of 1e150) are refused at validation with their location,
+never crashed on later:
+
+- coordinates and signed lengths: within +-1e6 m (``MAX_LENGTH``);
+- sizes and distances: 1e-6 m to 1e6 m;
+- other positive quantities (gains, weights, speeds, times, intensities): up to 1e6;
+- image positions (normalized, pixels or frame fractions): within +-1e6;
+- colours: each component in [0, 1].
+"""
 
 from __future__ import annotations
 
 from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Strict as StrictNumber
 
-Vec3 = tuple[float, float, float]
-Vec2 = tuple[float, float]
+from shotkit.geometry.rotations import look_at_problem
+
+#: Largest coordinate or length (m) in a file: beyond it float64 geometry loses
+#: sub-millimetre precision and products overflow.
+MAX_LENGTH = 1e6
+#: Smallest size or distance (m).
+MIN_LENGTH = 1e-6
+#: Largest positive quantity that is not a length (gain, weight, speed, time...).
+MAX_QUANTITY = 1e6
+
+Float = Annotated[float, StrictNumber()]
+"""Any number (an integer or a float), never a boolean or a string."""
+Int = Annotated[int, StrictNumber()]
+"""An integer, never a boolean, a float or a string."""
+Coord = Annotated[float, StrictNumber(), Field(ge=-MAX_LENGTH, le=MAX_LENGTH)]
+"""A coordinate or signed length (m), within +-1e6."""
+Vec3 = tuple[Coord, Coord, Coord]
+ImageCoord = Annotated[float, StrictNumber(), Field(ge=-1e6, le=1e6)]
+Vec2 = tuple[ImageCoord, ImageCoord]
+Unit = Annotated[float, StrictNumber(), Field(ge=0, le=1)]
+"""A number in [0, 1]."""
 Color = Annotated[
-    tuple[float, float, float] | tuple[float, float, float, float],
+    tuple[Unit, Unit, Unit] | tuple[Unit, Unit, Unit, Unit],
     Field(description="RGB or RGBA, each in [0, 1]"),
 ]
-Positive = Annotated[float, Field(gt=0)]
-NonNegative = Annotated[float, Field(ge=0)]
+RGB = tuple[Unit, Unit, Unit]
+Length = Annotated[float, StrictNumber(), Field(ge=MIN_LENGTH, le=MAX_LENGTH)]
+"""A size or distance (m), 1e-6 to 1e6."""
+Positive = Annotated[float, StrictNumber(), Field(gt=0, le=MAX_QUANTITY)]
+"""A positive quantity (gain, weight, speed, time...), at most 1e6."""
+NonNegative = Annotated[float, StrictNumber(), Field(ge=0, le=MAX_QUANTITY)]
+"""A quantity in [0, 1e6]."""
 Ref = Annotated[
     str,
     Field(
@@ -22,6 +59,11 @@ Ref = Annotated[
     ),
 ]
 Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_\-]*$")]
+
+
+Bounded = Annotated[float, StrictNumber(), Field(ge=-1e6, le=1e6)]
+"""A number within +-1e6 (an angle, a quaternion component, a raw feature value)."""
+Angle = Bounded
 
 
 class Strict(BaseModel):
@@ -43,9 +85,13 @@ class PoseSpec(Strict):
     position: Vec3 = Field(description="metres, world frame")
     look_at: Vec3 | None = Field(None, description="point the camera (or object z axis) looks at")
     up: Vec3 = Field((0.0, 0.0, 1.0), description="world direction shown as 'up' with look_at")
-    quaternion: tuple[float, float, float, float] | None = Field(None, description="x, y, z, w")
-    theta_u: Vec3 | None = Field(None, description="rotation vector theta * u")
-    euler: Vec3 | None = None
+    quaternion: tuple[Bounded, Bounded, Bounded, Bounded] | None = Field(
+        None, description="x, y, z, w"
+    )
+    theta_u: tuple[Angle, Angle, Angle] | None = Field(
+        None, description="rotation vector theta * u"
+    )
+    euler: tuple[Angle, Angle, Angle] | None = None
     euler_seq: str = Field("xyz", pattern=r"^([xyz]{3}|[XYZ]{3})$")
     degrees: bool = True
 
@@ -56,27 +102,12 @@ class PoseSpec(Strict):
         ]
         if len(given) > 1:
             raise ValueError(f"give one orientation, not {' and '.join(given)}")
-        if self.quaternion is not None and sum(q * q for q in self.quaternion) == 0.0:
-            raise ValueError("quaternion has zero norm")
+        if self.quaternion is not None and max(abs(q) for q in self.quaternion) < 1e-9:
+            raise ValueError("quaternion has (almost) zero norm")
         if self.look_at is not None:
-            d = [a - b for a, b in zip(self.look_at, self.position, strict=True)]
-            if d == [0.0, 0.0, 0.0]:
-                raise ValueError("look_at is the position itself")
-            u = self.up
-            cross = (
-                d[1] * u[2] - d[2] * u[1],
-                d[2] * u[0] - d[0] * u[2],
-                d[0] * u[1] - d[1] * u[0],
-            )
-            nd = sum(x * x for x in d) ** 0.5
-            nu = sum(x * x for x in u) ** 0.5
-            if nu == 0.0:
-                raise ValueError("up has zero length")
-            if sum(c * c for c in cross) ** 0.5 < 1e-9 * nd * nu:
-                raise ValueError(
-                    "the viewing direction (look_at - position) is parallel to 'up':"
-                    " give another 'up' (the world direction shown at the top of the image)"
-                )
+            why = look_at_problem(self.position, self.look_at, self.up)
+            if why is not None:
+                raise ValueError(why)
         return self
 
 

@@ -297,6 +297,16 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
                         f"object '{f.object}' is a {objs[f.object].shape.kind}, not a {want}",
                     )
                 )
+    for j, name in enumerate(spec.output.visibility or []):
+        loc: Loc = ("output", "visibility", j)
+        if name not in objs:
+            problems.append(
+                src.problem(
+                    loc, f"unknown object '{name}'; scene objects: {', '.join(sorted(objs))}"
+                )
+            )
+        elif not objs[name].visible:
+            problems.append(src.problem(loc, f"object '{name}' is not rendered (visible: false)"))
     for i, sc in enumerate(spec.secondary):
         if isinstance(sc, KeepDistanceSpec):
             ref(("secondary", i, "target"), sc.target)

@@ -7,30 +7,43 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from shotkit.spec.common import Color, Interp, Name, NonNegative, PoseSpec, Positive, Strict, Vec3
+from shotkit.spec.common import (
+    RGB,
+    Color,
+    Float,
+    Interp,
+    Length,
+    Name,
+    NonNegative,
+    PoseSpec,
+    Positive,
+    Strict,
+    Unit,
+    Vec3,
+)
 
 # ----------------------------------------------------------------------------- shapes
 
 
 class BoxSpec(Strict):
     kind: Literal["box"]
-    size: tuple[Positive, Positive, Positive] = Field(description="full side lengths x, y, z (m)")
+    size: tuple[Length, Length, Length] = Field(description="full side lengths x, y, z (m)")
 
 
 class SphereShapeSpec(Strict):
     kind: Literal["sphere"]
-    radius: Positive
+    radius: Length
 
 
 class CylinderShapeSpec(Strict):
     kind: Literal["cylinder"]
-    radius: Positive
-    height: Positive = Field(description="along the object's z axis, centred on its origin")
+    radius: Length
+    height: Length = Field(description="along the object's z axis, centred on its origin")
 
 
 class PlaneSpec(Strict):
     kind: Literal["plane"]
-    size: tuple[Positive, Positive] = Field(description="x, y extent (m); normal +z")
+    size: tuple[Length, Length] = Field(description="x, y extent (m); normal +z")
 
 
 class MeshSpec(Strict):
@@ -78,8 +91,8 @@ class LineMotion(Strict):
 
     @model_validator(mode="after")
     def _nonzero(self) -> LineMotion:
-        if sum(d * d for d in self.direction) == 0.0:
-            raise ValueError("direction has zero length")
+        if max(abs(d) for d in self.direction) < 1e-9:
+            raise ValueError("direction has (almost) zero length")
         return self
 
 
@@ -100,8 +113,8 @@ MotionSpec = Annotated[WaypointsMotion | LineMotion | CircleMotion, Field(discri
 
 class MaterialSpec(Strict):
     color: Color = (0.8, 0.8, 0.8)
-    metallic: Annotated[float, Field(ge=0, le=1)] = 0.0
-    roughness: Annotated[float, Field(ge=0, le=1)] = 0.6
+    metallic: Unit = 0.0
+    roughness: Unit = 0.6
 
 
 class ObjectSpec(Strict):
@@ -127,14 +140,14 @@ class ObjectSpec(Strict):
 class PointLightSpec(Strict):
     kind: Literal["point"]
     position: Vec3
-    color: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    color: RGB = (1.0, 1.0, 1.0)
     intensity: Positive = Field(10.0, description="candela")
 
 
 class DirectionalLightSpec(Strict):
     kind: Literal["directional"]
     direction: Vec3 = Field(description="direction the light travels (world)")
-    color: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    color: RGB = (1.0, 1.0, 1.0)
     intensity: Positive = Field(3.0, description="lux")
 
 
@@ -142,10 +155,10 @@ class SpotLightSpec(Strict):
     kind: Literal["spot"]
     position: Vec3
     look_at: Vec3
-    color: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    color: RGB = (1.0, 1.0, 1.0)
     intensity: Positive = 10.0
-    inner_cone: Annotated[float, Field(ge=0, lt=90)] = 0.0
-    outer_cone: Annotated[float, Field(gt=0, le=90)] = 45.0
+    inner_cone: Annotated[Float, Field(ge=0, lt=90)] = 0.0
+    outer_cone: Annotated[Float, Field(gt=0, le=90)] = 45.0
 
 
 LightSpec = Annotated[
@@ -158,4 +171,4 @@ class SceneSpec(Strict):
 
     objects: list[ObjectSpec] = Field(min_length=1)
     lights: list[LightSpec] = Field(default_factory=list)
-    ambient: tuple[float, float, float] = (0.15, 0.15, 0.15)
+    ambient: RGB = (0.15, 0.15, 0.15)

@@ -18,25 +18,39 @@ from shotkit.lighting.spec import MaximizeContrastSpec, MaximizeIntensitySpec
 from shotkit.limits import MAX_FRAME_SIDE
 from shotkit.moves.spec import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
 from shotkit.spec.camera_moves import MoveEntry
-from shotkit.spec.common import Name, PoseSpec, Positive, Ref, Strict, Vec2, Vec3
+from shotkit.spec.common import (
+    Bounded,
+    Coord,
+    Float,
+    Int,
+    Length,
+    Name,
+    PoseSpec,
+    Positive,
+    Ref,
+    Strict,
+    Unit,
+    Vec2,
+    Vec3,
+)
 from shotkit.spec.scene import SceneSpec
 
 # ----------------------------------------------------------------------------- camera
 
-FrameSide = Annotated[int, Field(gt=0, le=MAX_FRAME_SIDE, description="pixels")]
+FrameSide = Annotated[Int, Field(gt=0, le=MAX_FRAME_SIDE, description="pixels")]
 
 
 class IntrinsicsSpec(Strict):
     fx: Positive
     fy: Positive
-    cx: float
-    cy: float
+    cx: Bounded
+    cy: Bounded
 
 
 class CameraSpec(PoseSpec):
     """Intrinsics (``fov`` or ``intrinsics``), resolution, and the initial pose."""
 
-    fov: Annotated[float, Field(gt=0, lt=180)] | None = Field(
+    fov: Annotated[Float, Field(gt=0, lt=180)] | None = Field(
         None, description="vertical field of view (degrees)"
     )
     intrinsics: IntrinsicsSpec | None = Field(None, description="pixels, at 'resolution'")
@@ -82,8 +96,8 @@ class DesiredSpec(Strict):
     pixels: list[Vec2] | None = None
     fraction: list[Vec2] | None = None
     from_camera: PoseSpec | None = None
-    values: list[float] | None = None
-    size: Annotated[float, Field(gt=0, lt=1)] | None = Field(
+    values: list[Bounded] | None = None
+    size: Annotated[Float, Field(gt=0, lt=1)] | None = Field(
         None, description="sphere: apparent size R/distance, in (0, 1)"
     )
     depth: Positive | None = None
@@ -109,7 +123,7 @@ class DesiredSpec(Strict):
 class _FeatureBase(Strict):
     name: Name | None = Field(None, description="label in outputs (default: kind and index)")
     desired: DesiredSpec
-    rows: list[Annotated[int, Field(ge=0)]] | None = Field(
+    rows: list[Annotated[Int, Field(ge=0, le=1000)]] | None = Field(
         None, min_length=1, description="keep only these rows (each once)"
     )
 
@@ -155,13 +169,13 @@ class CircleFeatureSpec(_FeatureBase):
     kind: Literal["circle"]
     centre: Ref
     normal: Vec3 = Field(description="normal of the circle's plane, in the object's frame")
-    radius: Positive
+    radius: Length
 
     @field_validator("normal")
     @classmethod
     def _normal(cls, n: Vec3) -> Vec3:
-        if sum(c * c for c in n) == 0.0:
-            raise ValueError("the circle's normal has zero length")
+        if max(abs(c) for c in n) < 1e-9:
+            raise ValueError("the circle's normal has (almost) zero length")
         return n
 
 
@@ -216,9 +230,7 @@ class ControlSpec(Strict):
     max_linear: Positive | None = Field(None, description="m/s")
     max_angular: Positive | None = Field(None, description="degrees/s")
     smooth_start: Positive | None = Field(None, description="mu (1/s) of the smooth start")
-    feedforward: Annotated[float, Field(ge=0, le=1)] = Field(
-        0.0, description="alpha of the moving-target feed-forward"
-    )
+    feedforward: Unit = Field(0.0, description="alpha of the moving-target feed-forward")
 
 
 # ----------------------------------------------------------------------------- secondary
@@ -237,7 +249,7 @@ class MoveTowardSpec(_SecondaryBase):
 class KeepDistanceSpec(_SecondaryBase):
     kind: Literal["keep_distance"]
     target: Ref
-    distance: Positive
+    distance: Length
 
 
 SecondarySpec = Annotated[
@@ -273,10 +285,10 @@ class OutputSpec(Strict):
         description="objects whose visible fraction is measured per frame (default: the"
         " targets of occlusion tasks)",
     )
-    visibility_threshold: Annotated[float, Field(ge=0, le=1)] = Field(
+    visibility_threshold: Unit = Field(
         0.95, description="summary counts the frames where a target is less visible"
     )
-    clearance_threshold: float = Field(
+    clearance_threshold: Coord = Field(
         0.0, description="summary counts the steps closer than this to an obstacle (m)"
     )
 

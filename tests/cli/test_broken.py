@@ -163,13 +163,16 @@ EXPECTED: dict[str, Expect] = {
     ),
     "bad_scene_file": Expect(
         "a scene file with a negative radius: reported in the scene file",
-        one("4:35", r"^objects\[0\]\.shape\.radius: .*greater than 0 \(got -0\.3\)"),
+        one(
+            "4:35",
+            r"^objects\[0\]\.shape\.radius: .*greater than or equal to 0\.000001 \(got -0\.3\)",
+        ),
         file="scenes/wrong_radius.yaml",
     ),
     # --- geometry: problems that need the compiled scene
     "behind_camera": Expect(
         "the camera looks away: the feature is behind it at the start",
-        one("9:5", r"^task\[0\]: the point feature is behind the camera at the start$"),
+        one("9:5", r"^task\[0\]: the point is behind the camera \(at the start\)$"),
     ),
     "desired_wrong_count": Expect(
         "four points but three desired image positions",

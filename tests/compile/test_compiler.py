@@ -214,4 +214,4 @@ def test_problems_are_located_and_all_reported(tmp_path: Path) -> None:
     lines = err.value.lines()
     assert len(lines) == 2
     assert lines[0].startswith(f"{shot}:8:") and "expected 2 image position(s), got 1" in lines[0]
-    assert lines[1].startswith(f"{shot}:11:") and "behind this reference camera" in lines[1]
+    assert lines[1].startswith(f"{shot}:11:") and "(seen from this reference camera)" in lines[1]

@@ -187,8 +187,30 @@ def test_look_at_default_up_is_world_z():
 
 
 def test_look_at_eye_equals_target_raises():
-    with pytest.raises(ValueError, match="coincides"):
+    with pytest.raises(ValueError, match="too close to give a viewing direction"):
         look_at([1.0, 2.0, 3.0], [1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match="too close"):
+        look_at([1.0, 2.0, 3.0], [1.0, 2.0, 3.0 + 1e-13])
+
+
+def test_look_at_tiny_up_is_a_direction():
+    """Only the direction of up matters: [0, 0, 1e-10] is world z (it used to raise)."""
+    eye, target = [3.0, 1.0, 2.0], [0.0, 0.0, 0.0]
+    np.testing.assert_allclose(
+        look_at(eye, target, [0, 0, 1e-10]), look_at(eye, target), atol=1e-15
+    )
+
+
+def test_look_at_nearly_parallel_up_raises_with_the_same_rule_as_the_files():
+    from shotkit.geometry.rotations import look_at_problem
+
+    eye, target = np.zeros(3), np.array([0.0, 0.0, 1.0])
+    for up in ([1e-8, 0.0, 1.0], [0.0, 1e-9, -5.0]):
+        assert look_at_problem(eye, target, up) is not None
+        with pytest.raises(ValueError, match="parallel"):
+            look_at(eye, target, up)
+    T = look_at(eye, target, [1e-5, 0.0, 1.0])  # 0.0006 degrees off: well defined
+    np.testing.assert_allclose(T[:3, :3] @ T[:3, :3].T, np.eye(3), atol=1e-12)
 
 
 @pytest.mark.parametrize("up", [[0.0, 0.0, 1.0], [0.0, 0.0, -2.0]])
