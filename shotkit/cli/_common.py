@@ -69,6 +69,6 @@ def make_limits(steps: int, frames: int, yaml_mb: float, mesh_mb: float) -> Limi
     return Limits(
         max_steps=steps,
         max_frames=frames,
-        max_yaml_bytes=int(yaml_mb * 2**20),
-        max_mesh_bytes=int(mesh_mb * 2**20),
+        max_yaml_bytes=round(yaml_mb * 2**20),
+        max_mesh_bytes=round(mesh_mb * 2**20),
     )

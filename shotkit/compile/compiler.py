@@ -250,9 +250,7 @@ def _desired(
         if not feat.in_front(T_cw, prim):
             why = why_unmeasurable(feat, T_cw, prim)
             problems.append(
-                src.problem(
-                    (*dloc, "from_camera"), f"{why} (seen from this reference camera)"
-                )
+                src.problem((*dloc, "from_camera"), f"{why} (seen from this reference camera)")
             )
             return np.zeros(feat.dim), None
         return feat.measure(T_cw, prim), feat.depth(T_cw, prim)

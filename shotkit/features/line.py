@@ -181,7 +181,7 @@ class LineFeature:
         n = np.cross(p, d)
         dist = float(np.linalg.norm(n))
         if dist < _TOL:
-            return "the line passes through the camera centre (seen end-on, it is a point)"
+            return "the line passes through the camera centre: seen end-on, it is a point"
         if float(np.hypot(n[0], n[1])) < _TOL * dist:
             return "the line lies in the camera's focal plane (its image is at infinity)"
         return "the line is behind the camera" if not self.in_front(T_cw, prim) else None

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
 from pydantic import Strict as StrictNumber
 
 from shotkit.geometry.rotations import look_at_problem
@@ -40,9 +40,19 @@ ImageCoord = Annotated[float, StrictNumber(), Field(ge=-1e6, le=1e6)]
 Vec2 = tuple[ImageCoord, ImageCoord]
 Unit = Annotated[float, StrictNumber(), Field(ge=0, le=1)]
 """A number in [0, 1]."""
+
+
+def _color(value: tuple[float, ...]) -> tuple[float, ...]:
+    if len(value) not in (3, 4):
+        raise ValueError(f"a colour has 3 (RGB) or 4 (RGBA) components, got {len(value)}")
+    bad = [c for c in value if not 0.0 <= c <= 1.0]
+    if bad:
+        raise ValueError(f"colour components are in [0, 1] (got {bad[0]!r})")
+    return value
+
+
 Color = Annotated[
-    tuple[Unit, Unit, Unit] | tuple[Unit, Unit, Unit, Unit],
-    Field(description="RGB or RGBA, each in [0, 1]"),
+    tuple[Float, ...], AfterValidator(_color), Field(description="RGB or RGBA, each in [0, 1]")
 ]
 RGB = tuple[Unit, Unit, Unit]
 Length = Annotated[float, StrictNumber(), Field(ge=MIN_LENGTH, le=MAX_LENGTH)]

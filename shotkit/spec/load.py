@@ -131,8 +131,8 @@ def _load_mesh(path: Path, scale: float, limits: Limits) -> tuple[np.ndarray, np
     size = path.stat().st_size
     if size > limits.max_mesh_bytes:
         raise ValueError(
-            f"the file is {size / 2**20:.1f} MiB, over the limit of"
-            f" {limits.max_mesh_bytes / 2**20:.0f} MiB (--max-mesh-mb)"
+            f"the file is {size / 2**20:.3g} MiB, over the limit of"
+            f" {limits.max_mesh_bytes / 2**20:.3g} MiB (--max-mesh-mb)"
         )
 
     mesh = trimesh.load(str(path), force="mesh")
@@ -365,12 +365,12 @@ def load_shot(path: str | Path, limits: Limits | None = None) -> LoadedShot:
         meshes = _check_scene(scene, scene_src, path.parent, limits)
     else:
         scene_path = path.parent / spec.scene
-        if not scene_path.is_file():
-            raise SpecError(shot_src.problem(("scene",), f"scene file not found: {spec.scene}"))
         if scene_path.exists() and not scene_path.is_file():
             raise SpecError(
                 shot_src.problem(("scene",), f"scene is not a regular file: {spec.scene}")
             )
+        if not scene_path.is_file():
+            raise SpecError(shot_src.problem(("scene",), f"scene file not found: {spec.scene}"))
         scene, scene_src, meshes = load_scene(scene_path, limits)
     problems = _check_refs(spec, scene, shot_src)
     if spec.move is not None:

@@ -445,7 +445,8 @@ class _Builder:
             if tag == _INT:
                 return self.constructor.construct_yaml_int(node)
             return self.constructor.construct_yaml_float(node)
-        except (ValueError, KeyError):
+        except (ValueError, KeyError, IndexError, TypeError, OverflowError):
+            # e.g. '!!float' with nothing after it, '!!int 1_' or '!!bool maybe'
             raise _Problem(
                 _pos(node.start_mark), f"invalid {_show_tag(tag)} value {node.value!r}"
             ) from None
@@ -684,8 +685,8 @@ def load_yaml(
             raise SpecError(f"{path}:1:1: not a regular file (a device, pipe or socket)")
         if max_bytes is not None and st.st_size > max_bytes:
             raise SpecError(
-                f"{path}:1:1: file is {st.st_size / 2**20:.1f} MiB, over the limit of"
-                f" {max_bytes / 2**20:.0f} MiB (--max-yaml-mb)"
+                f"{path}:1:1: file is {st.st_size / 2**20:.3g} MiB, over the limit of"
+                f" {max_bytes / 2**20:.3g} MiB (--max-yaml-mb)"
             )
         with open(path, "rb") as fh:
             raw = fh.read(max_bytes + 1 if max_bytes is not None else -1)

@@ -212,6 +212,78 @@ EXPECTED: dict[str, Expect] = {
         "a sphere's desired apparent size R/d of 1.5 (must be < 1)",
         one(r"16:\d+", r"size"),
     ),
+    # --- issue 9: finite but absurd numbers, degenerate geometry, loose types, bounds
+    "up_nearly_parallel": Expect(
+        "an 'up' only 1e-8 away from the viewing direction",
+        one("4:3", r"^camera: the viewing direction .* is parallel to 'up'"),
+    ),
+    "look_at_too_close": Expect(
+        "a look_at point 1e-13 m from the position",
+        one("4:3", r"^camera: look_at is 9\.99e-14 m from the position: too close"),
+    ),
+    "huge_position": Expect(
+        "a camera position of 1e300 m",
+        one("5:14", r"^camera\.position\[0\]: .*less than or equal to 1000000 \(got 1e\+300\)"),
+    ),
+    "huge_fraction": Expect(
+        "a desired frame fraction of 1e300",
+        one("11:27", r"^task\[0\]\.desired\.fraction\[0\]\[0\]: .*less than or equal to 1000000"),
+    ),
+    "huge_influence": Expect(
+        "an obstacle influence of 1e150 m",
+        one("13:60", r"^secondary\[0\]\.influence: .*less than or equal to 1000000"),
+    ),
+    "huge_occluder": Expect(
+        "a 5e16 m occluder box",
+        one("5:46", r"^scene\.objects\[1\]\.shape\.size\[0\]: .*less than or equal to 1000000"),
+    ),
+    "huge_waypoint": Expect(
+        "a smooth waypoint at 1.7e308 m",
+        one("10:65", r"motion\.points\[1\]\.position\[0\]: .*less than or equal to 1000000"),
+    ),
+    "fov_true": Expect(
+        "'fov: true': a boolean is not a number",
+        one("4:8", r"^camera\.fov: input should be a valid number \(got true\)$"),
+        lines=1,
+    ),
+    "number_as_text": Expect(
+        "a number written as a quoted string",
+        one("4:8", r"^camera\.fov: input should be a valid number \(got '60'\)$"),
+        lines=1,
+    ),
+    "colour_out_of_range": Expect(
+        "a colour component of 2",
+        one("4:103", r"^scene\.objects\[0\]\.material\.color: colour components are in \[0, 1\]"),
+        lines=1,
+    ),
+    "float_tag_only": Expect(
+        "a file holding only 'name: !!float'",
+        one("2:7", r"^invalid !!float value ''$"),
+    ),
+    "desired_one_spot": Expect(
+        "four different points desired at one image spot",
+        one("11:36", r"^task\[0\]\.desired\.pixels\[1\]: image position 1 is the same as"),
+    ),
+    "ghost_visibility": Expect(
+        "output.visibility names an unknown object",
+        one("13:16", r"^output\.visibility\[0\]: unknown object 'ghost'"),
+    ),
+    "too_many_frames": Expect(
+        "a million frames",
+        one("7:31", r"^timing\.fps: 1e\+06 frames .* over the limit of 100,000.*--max-frames"),
+    ),
+    "too_many_steps": Expect(
+        "ten million control steps",
+        one("7:29", r"^timing\.dt: 1e\+07 control steps .* limit of 1,000,000.*--max-steps"),
+    ),
+    "end_on_line": Expect(
+        "a line seen end-on",
+        one("9:5", r"^task\[0\]: the line passes through the camera centre: seen end-on"),
+    ),
+    "inside_sphere_scene": Expect(
+        "the camera inside the sphere it must see",
+        one("11:5", r"^task\[0\]: the camera is inside the sphere \(at the start\)$"),
+    ),
 }
 
 LINE_RE = re.compile(r"^(?P<file>.+?):(?P<line>\d+):(?P<col>\d+): (?P<msg>.+)$")

@@ -1,0 +1,11 @@
+# Breaks: a number written as a quoted string (fov: "60").
+scene: scenes/board.yaml
+camera:
+  fov: "60"
+  position: [0.0, -1.5, 1.0]
+  look_at: [0.0, 0.0, 1.0]
+timing: {duration: 0.1}
+task:
+  - kind: point
+    point: board.tl
+    desired: {normalized: [[0.0, 0.0]]}

@@ -1,0 +1,116 @@
+"""Bounds on work, memory and input size: refused early with exit 2, raisable by a flag.
+
+Through the command line, as a user hits them (``shotkit.limits``).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+from typer.testing import CliRunner
+
+from shotkit.cli import make_app
+
+SHOTKIT = Path(sys.executable).parent / "shotkit"
+BROKEN = Path(__file__).resolve().parent / "broken"
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def run(runner: CliRunner, *args: object) -> Any:
+    return runner.invoke(make_app(), [str(a) for a in args])
+
+
+def test_the_step_limit_can_be_raised(runner: CliRunner) -> None:
+    shot = BROKEN / "too_many_steps.yaml"
+    assert run(runner, "validate", shot).exit_code == 2
+    result = run(runner, "validate", shot, "--max-steps", "20000000")
+    assert result.exit_code == 0, result.output
+
+
+def test_the_frame_limit_can_be_raised(runner: CliRunner) -> None:
+    shot = BROKEN / "too_many_frames.yaml"
+    assert run(runner, "compile", shot).exit_code == 2
+    result = run(runner, "compile", shot, "--max-frames", "2000000")
+    assert result.exit_code == 0, result.output
+
+
+def test_a_large_yaml_file_is_refused_before_it_is_read(runner: CliRunner, tmp_path: Path) -> None:
+    big = tmp_path / "big.yaml"
+    with open(big, "w", encoding="utf-8") as fh:  # 17 MiB of comments (50 MB took 99 s)
+        line = "#" * 1023 + "\n"
+        fh.write(line * (17 * 1024))
+    start = time.monotonic()
+    result = run(runner, "validate", big)
+    assert result.exit_code == 2
+    assert result.stderr == (
+        f"{big}:1:1: file is 17 MiB, over the limit of 16 MiB (--max-yaml-mb)\n"
+    )
+    assert time.monotonic() - start < 10  # refused from its size, not parsed (not a benchmark)
+    small = run(runner, "validate", ROOT / "shots" / "positioning.yaml", "--max-yaml-mb", "0.001")
+    assert small.exit_code == 2
+    assert "over the limit of 0.001 MiB (--max-yaml-mb)" in small.stderr
+
+
+def test_a_large_mesh_is_refused_before_it_is_read(runner: CliRunner, tmp_path: Path) -> None:
+    for name in ("teapot.yaml", "teapot.obj"):
+        shutil.copy(ROOT / "scenes" / name, tmp_path / name)
+    scene = tmp_path / "teapot.yaml"
+    size = (tmp_path / "teapot.obj").stat().st_size
+    assert run(runner, "validate", scene).exit_code == 0
+    result = run(runner, "validate", scene, "--max-mesh-mb", str(size / 2 / 2**20))
+    assert result.exit_code == 2
+    (line,) = result.stderr.splitlines()
+    assert line.startswith(f"{scene}:")
+    assert ".shape.path: cannot read mesh teapot.obj: the file is" in line
+    assert "(--max-mesh-mb)" in line
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs FIFOs")
+def test_a_fifo_does_not_hang_validate(tmp_path: Path) -> None:
+    fifo = tmp_path / "shot.yaml"
+    os.mkfifo(fifo)
+    result = subprocess.run(
+        [str(SHOTKIT), "validate", str(fifo)], capture_output=True, text=True, timeout=60
+    )
+    assert result.returncode == 2
+    assert result.stderr == f"{fifo}:1:1: not a regular file (a device, pipe or socket)\n"
+
+
+@pytest.mark.skipif(not Path("/dev/zero").exists(), reason="needs /dev/zero")
+def test_dev_zero_is_refused(runner: CliRunner) -> None:
+    result = run(runner, "validate", "/dev/zero")
+    assert result.exit_code == 2
+    assert result.stderr == "/dev/zero:1:1: not a regular file (a device, pipe or socket)\n"
+    render = run(runner, "render", "/dev/zero", "--no-frames")
+    assert render.exit_code == 2 and "Traceback" not in render.output
+
+
+def test_a_scene_that_is_a_folder_is_refused(runner: CliRunner, tmp_path: Path) -> None:
+    (tmp_path / "scenes").mkdir()
+    text = (BROKEN / "infinite_position.yaml").read_text(encoding="utf-8")
+    text = text.replace("scene: scenes/board.yaml", "scene: scenes").replace(".inf", "0.0")
+    shot = tmp_path / "shot.yaml"
+    shot.write_text(text, encoding="utf-8")
+    result = run(runner, "validate", shot)
+    assert result.exit_code == 2
+    assert result.stderr == f"{shot}:2:8: scene: scene is not a regular file: scenes\n"
+
+
+def test_an_output_size_over_the_framebuffer_limit_in_the_file(
+    runner: CliRunner, tmp_path: Path
+) -> None:
+    text = (ROOT / "tests" / "cli" / "data" / "tiny.yaml").read_text(encoding="utf-8")
+    shutil.copy(ROOT / "tests" / "cli" / "data" / "board.yaml", tmp_path / "board.yaml")
+    shot = tmp_path / "big.yaml"
+    shot.write_text(text + "output: {size: [16384, 16384]}\n", encoding="utf-8")
+    result = run(runner, "render", shot, "--out", tmp_path / "out")
+    assert result.exit_code == 2
+    assert "output.size[0]: input should be less than or equal to 8192" in result.stderr
+    assert not (tmp_path / "out").exists()
