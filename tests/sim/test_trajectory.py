@@ -148,3 +148,41 @@ def test_object_tracks_keep_their_order_and_ground_flag(tmp_path) -> None:
     assert list(back.objects) == ["zeta", "floor", "alpha"]
     assert [o.ground for o in back.objects.values()] == [False, True, False]
     assert back.objects["alpha"].color == (1.0, 0.0, 0.0, 1.0) and back.objects["alpha"].moving
+
+
+def test_non_finite_values_round_trip_and_never_reach_the_files(rich_trajectory, tmp_path):
+    """NaN (no value at a step) and inf (a singular task's cond) are stored as 0 plus a
+    code beside the array in the npz, and as empty fields in the CSV."""
+    import csv
+    import io
+    import json
+
+    from shotkit.sim.export import summary, write_csv, write_summary
+
+    cond = rich_trajectory.cond.copy()
+    cond[3] = np.inf
+    sparse = np.full(rich_trajectory.n, np.nan)
+    sparse[::4] = 0.5
+    sparse[5] = -np.inf
+    traj = dataclasses.replace(
+        rich_trajectory, cond=cond, metrics={**rich_trajectory.metrics, "sparse": sparse}
+    )
+    traj.save(tmp_path / "t.npz")
+    back = Trajectory.load(tmp_path / "t.npz")
+    assert_same_trajectory(traj, back)
+    with zipfile.ZipFile(tmp_path / "t.npz") as zf:
+        for name in zf.namelist():
+            if name.endswith(".npy"):
+                a = np.lib.format.read_array(io.BytesIO(zf.read(name)))
+                assert a.dtype.kind != "f" or np.all(np.isfinite(a)), name
+        assert "cond.nonfinite.npy" in zf.namelist()
+    write_csv(traj, tmp_path / "t.csv")
+    rows = list(csv.DictReader((tmp_path / "t.csv").open(encoding="utf-8")))
+    assert rows[3]["cond"] == "" and rows[2]["cond"] != ""
+    assert rows[0]["metric:sparse"] == "0.5" and rows[1]["metric:sparse"] == ""
+    assert rows[5]["metric:sparse"] == ""
+    write_summary(summary(traj), tmp_path / "s.json")
+    data = json.loads((tmp_path / "s.json").read_text(), parse_constant=pytest.fail)
+    assert data["cond_max"] is None
+    with pytest.raises(ValueError):
+        write_summary({"bad": float("nan")}, tmp_path / "bad.json")
