@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import sys
+import warnings
 from collections.abc import Callable
 from typing import Annotated, Any, TypeVar
 
@@ -27,19 +28,26 @@ def guarded(fn: F) -> F:
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
-        try:
-            with handle_signals():
-                result = fn(*args, **kwargs)
-                check_interrupt()  # a signal whose exception a finalizer swallowed
-                return result
-        except ShotkitError as exc:
-            report(exc.lines())
-            raise typer.Exit(exc.exit_code) from None
-        except KeyboardInterrupt as exc:
-            code = exc.exit_code if isinstance(exc, Interrupted) else 130
-            what = "terminated" if code == 143 else "interrupted"
-            print(f"shotkit: {what}; the shot in progress was not written", file=sys.stderr)
-            raise typer.Exit(code) from None
+        # Warnings (numpy's RuntimeWarnings of a diverging run, say) are held back: when
+        # the command fails, its one-line error says what matters and they are dropped;
+        # when it succeeds, they are shown as usual.
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("default")
+            try:
+                with handle_signals():
+                    result = fn(*args, **kwargs)
+                    check_interrupt()  # a signal whose exception a finalizer swallowed
+            except ShotkitError as exc:
+                report(exc.lines())
+                raise typer.Exit(exc.exit_code) from None
+            except KeyboardInterrupt as exc:
+                code = exc.exit_code if isinstance(exc, Interrupted) else 130
+                what = "terminated" if code == 143 else "interrupted"
+                print(f"shotkit: {what}; the shot in progress was not written", file=sys.stderr)
+                raise typer.Exit(code) from None
+        for w in caught:
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno, w.file, w.line)
+        return result
 
     return wrapper  # type: ignore[return-value]
 

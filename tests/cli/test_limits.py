@@ -114,3 +114,31 @@ def test_an_output_size_over_the_framebuffer_limit_in_the_file(
     assert result.exit_code == 2
     assert "output.size[0]: input should be less than or equal to 8192" in result.stderr
     assert not (tmp_path / "out").exists()
+
+
+_DIVERGING = """
+import sys
+import numpy as np
+import shotkit.api
+from shotkit.cli import main
+from shotkit.errors import SolveError
+
+def diverging(plan, **kwargs):
+    np.exp(np.array([1e6]))  # RuntimeWarning: overflow encountered in exp
+    raise SolveError(f"{plan.metadata['shot']}: the control law gave a non-finite twist")
+
+shotkit.api.simulate_with_sensor = diverging
+main()
+"""
+
+
+def test_numpy_warnings_do_not_precede_the_one_line_error(tmp_path: Path) -> None:
+    """A run that fails says one line: numpy's RuntimeWarnings on the way are dropped (in
+    a real process, where Python prints warnings to stderr)."""
+    shot = ROOT / "tests" / "cli" / "data" / "tiny.yaml"
+    args = ["render", str(shot), "--no-frames", "--out", str(tmp_path / "o")]
+    result = subprocess.run(
+        [sys.executable, "-c", _DIVERGING, *args], capture_output=True, text=True
+    )
+    assert result.returncode == 3
+    assert result.stderr == f"{shot}: the control law gave a non-finite twist\n"
