@@ -139,7 +139,11 @@ def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 0.0, 1.0)) -> Pose:  # typ
     eye = np.asarray(eye, dtype=np.float64)
     z = np.asarray(target, dtype=np.float64) - eye
     z = z / float(np.linalg.norm(z))
-    x = np.cross(z, np.asarray(up, dtype=np.float64))
+    u = np.asarray(up, dtype=np.float64)
+    # scaled by a power of two (exact: the same bits for a unit up), so that a tiny or
+    # huge up neither underflows nor overflows in the cross product
+    u = np.ldexp(u, -int(np.frexp(np.max(np.abs(u)))[1]))
+    x = np.cross(z, u)
     x = x / float(np.linalg.norm(x))
     y = np.cross(z, x)
     T = np.eye(4)

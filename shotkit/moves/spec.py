@@ -39,6 +39,7 @@ from shotkit.moves.horizon import LevelHorizon
 from shotkit.moves.side import KeepSide
 from shotkit.scene.world import World
 from shotkit.spec.common import (
+    MIN_TIME_STEP,
     Angle,
     Coord,
     Length,
@@ -94,6 +95,8 @@ class _PointsCurve(_CurveBase):
                 )
             if any(b <= a for a, b in pairwise(self.times)):
                 raise ValueError("times must be strictly increasing")
+            if any(b - a < MIN_TIME_STEP for a, b in pairwise(self.times)):
+                raise ValueError(f"times must be at least {MIN_TIME_STEP:g} s apart")
         elif any(a == b for a, b in pairwise(self.points)):
             raise ValueError("consecutive points coincide: cannot move at constant speed")
         return self

@@ -28,6 +28,8 @@ MAX_LENGTH = 1e6
 MIN_LENGTH = 1e-6
 #: Largest positive quantity that is not a length (gain, weight, speed, time...).
 MAX_QUANTITY = 1e6
+#: Smallest time between two timed points of a path (s).
+MIN_TIME_STEP = 1e-6
 
 Float = Annotated[float, StrictNumber()]
 """Any number (an integer or a float), never a boolean or a string."""
@@ -36,6 +38,21 @@ Int = Annotated[int, StrictNumber()]
 Coord = Annotated[float, StrictNumber(), Field(ge=-MAX_LENGTH, le=MAX_LENGTH)]
 """A coordinate or signed length (m), within +-1e6."""
 Vec3 = tuple[Coord, Coord, Coord]
+
+
+def _direction(value: tuple[float, float, float]) -> tuple[float, float, float]:
+    if max(abs(c) for c in value) < MIN_DIRECTION:
+        raise ValueError(
+            f"a direction needs a component of at least {MIN_DIRECTION:g} in size"
+            " (this one has (almost) zero length)"
+        )
+    return value
+
+
+#: Smallest largest-component of a direction vector (only its direction matters).
+MIN_DIRECTION = 1e-9
+Direction = Annotated[Vec3, AfterValidator(_direction)]
+"""A direction (up, a normal, a light's or a motion's direction): not (almost) zero."""
 ImageCoord = Annotated[float, StrictNumber(), Field(ge=-1e6, le=1e6)]
 Vec2 = tuple[ImageCoord, ImageCoord]
 Unit = Annotated[float, StrictNumber(), Field(ge=0, le=1)]
@@ -94,7 +111,7 @@ class PoseSpec(Strict):
 
     position: Vec3 = Field(description="metres, world frame")
     look_at: Vec3 | None = Field(None, description="point the camera (or object z axis) looks at")
-    up: Vec3 = Field((0.0, 0.0, 1.0), description="world direction shown as 'up' with look_at")
+    up: Direction = Field((0.0, 0.0, 1.0), description="world direction shown as 'up' with look_at")
     quaternion: tuple[Bounded, Bounded, Bounded, Bounded] | None = Field(
         None, description="x, y, z, w"
     )

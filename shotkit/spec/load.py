@@ -7,6 +7,7 @@ Meshes named by the scene are read here (the only file reading before rendering)
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -26,6 +27,7 @@ from shotkit.moves.spec import MOVE_SPECS
 from shotkit.moves.spec import refs as cost_refs
 from shotkit.spec.camera_moves import expand as expand_move
 from shotkit.spec.camera_moves import move_refs
+from shotkit.spec.common import MIN_LENGTH
 from shotkit.spec.report import validate
 from shotkit.spec.scene import MeshSpec, ObjectSpec, SceneSpec
 from shotkit.spec.shot import (
@@ -238,7 +240,7 @@ def _same_point(objs: dict[str, ObjectSpec], a: str, b: str) -> bool:
     origin = (0.0, 0.0, 0.0)
     pa = anchors.get(aa, origin) if aa else origin
     pb = anchors.get(ab, origin) if ab else origin
-    return tuple(pa) == tuple(pb)
+    return math.dist(pa, pb) < MIN_LENGTH
 
 
 def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
@@ -270,7 +272,12 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
             for j, r in enumerate(f.ends):
                 ref((*base, "ends", j), r)
             if _same_point(objs, *f.ends):
-                problems.append(src.problem((*base, "ends"), "the two ends are the same point"))
+                problems.append(
+                    src.problem(
+                        (*base, "ends"),
+                        f"the two ends are the same point (closer than {MIN_LENGTH:g} m)",
+                    )
+                )
         elif isinstance(f, LineFeatureSpec):
             for j, r in enumerate(f.through):
                 ref((*base, "through", j), r)
@@ -282,7 +289,10 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
                 )
             elif _same_point(objs, *f.through):
                 problems.append(
-                    src.problem((*base, "through"), "the two points are the same point")
+                    src.problem(
+                        (*base, "through"),
+                        f"the two points are the same point (closer than {MIN_LENGTH:g} m)",
+                    )
                 )
         elif isinstance(f, CircleFeatureSpec):
             ref((*base, "centre"), f.centre)

@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+import math
 from itertools import pairwise
 from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
 from shotkit.spec.common import (
+    MIN_LENGTH,
+    MIN_TIME_STEP,
     RGB,
     Color,
+    Direction,
     Float,
     Interp,
     Length,
@@ -77,6 +81,8 @@ class WaypointsMotion(Strict):
         ts = [p.t for p in self.points]
         if any(b <= a for a, b in pairwise(ts)):
             raise ValueError("waypoint times must be strictly increasing")
+        if any(b - a < MIN_TIME_STEP for a, b in pairwise(ts)):
+            raise ValueError(f"waypoint times must be at least {MIN_TIME_STEP:g} s apart")
         return self
 
 
@@ -84,16 +90,10 @@ class LineMotion(Strict):
     """From the object's position along ``direction`` at ``speed``."""
 
     kind: Literal["line"]
-    direction: Vec3
+    direction: Direction
     speed: NonNegative = Field(description="m/s")
     start: NonNegative = Field(0.0, description="time the motion starts (s)")
     duration: Positive | None = Field(None, description="how long it moves (s); none: for ever")
-
-    @model_validator(mode="after")
-    def _nonzero(self) -> LineMotion:
-        if max(abs(d) for d in self.direction) < 1e-9:
-            raise ValueError("direction has (almost) zero length")
-        return self
 
 
 class CircleMotion(Strict):
@@ -146,7 +146,7 @@ class PointLightSpec(Strict):
 
 class DirectionalLightSpec(Strict):
     kind: Literal["directional"]
-    direction: Vec3 = Field(description="direction the light travels (world)")
+    direction: Direction = Field(description="direction the light travels (world)")
     color: RGB = (1.0, 1.0, 1.0)
     intensity: Positive = Field(3.0, description="lux")
 
@@ -159,6 +159,13 @@ class SpotLightSpec(Strict):
     intensity: Positive = 10.0
     inner_cone: Annotated[Float, Field(ge=0, lt=90)] = 0.0
     outer_cone: Annotated[Float, Field(gt=0, le=90)] = 45.0
+
+    @model_validator(mode="after")
+    def _aimed(self) -> SpotLightSpec:
+        d = math.dist(self.position, self.look_at)
+        if not d >= MIN_LENGTH:
+            raise ValueError(f"look_at is {d:.3g} m from the position: the spot has no direction")
+        return self
 
 
 LightSpec = Annotated[

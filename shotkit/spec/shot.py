@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Discriminator, Field, Tag, field_validator, model_validator
+from pydantic import Discriminator, Field, Tag, model_validator
 
 from shotkit.constraints.obstacles import AvoidObstaclesSpec
 from shotkit.constraints.occlusion import AvoidOcclusionsSpec
@@ -21,6 +21,7 @@ from shotkit.spec.camera_moves import MoveEntry
 from shotkit.spec.common import (
     Bounded,
     Coord,
+    Direction,
     Float,
     Int,
     Length,
@@ -40,9 +41,12 @@ from shotkit.spec.scene import SceneSpec
 FrameSide = Annotated[Int, Field(gt=0, le=MAX_FRAME_SIDE, description="pixels")]
 
 
+FocalPixels = Annotated[Float, Field(ge=0.01, le=1e7, description="pixels")]
+
+
 class IntrinsicsSpec(Strict):
-    fx: Positive
-    fy: Positive
+    fx: FocalPixels
+    fy: FocalPixels
     cx: Bounded
     cy: Bounded
 
@@ -50,7 +54,7 @@ class IntrinsicsSpec(Strict):
 class CameraSpec(PoseSpec):
     """Intrinsics (``fov`` or ``intrinsics``), resolution, and the initial pose."""
 
-    fov: Annotated[Float, Field(gt=0, lt=180)] | None = Field(
+    fov: Annotated[Float, Field(ge=0.01, lt=180)] | None = Field(
         None, description="vertical field of view (degrees)"
     )
     intrinsics: IntrinsicsSpec | None = Field(None, description="pixels, at 'resolution'")
@@ -168,15 +172,8 @@ class SphereFeatureSpec(_FeatureBase):
 class CircleFeatureSpec(_FeatureBase):
     kind: Literal["circle"]
     centre: Ref
-    normal: Vec3 = Field(description="normal of the circle's plane, in the object's frame")
+    normal: Direction = Field(description="normal of the circle's plane, in the object's frame")
     radius: Length
-
-    @field_validator("normal")
-    @classmethod
-    def _normal(cls, n: Vec3) -> Vec3:
-        if max(abs(c) for c in n) < 1e-9:
-            raise ValueError("the circle's normal has (almost) zero length")
-        return n
 
 
 class CylinderFeatureSpec(_FeatureBase):

@@ -1,0 +1,1519 @@
+"""Property-based fuzzing of the load -> compile -> simulate -> export pipeline.
+
+Each example takes one of ``shots/*.yaml`` (with its scene, written next to it as a
+file or inlined), applies a few mutations (extreme numbers, wrong types, dropped keys,
+duplicated entries, degenerate geometry, YAML text tricks), writes it to a fresh
+temporary folder and runs::
+
+    load_shot -> compile_shot -> simulate -> write_csv, traj.save, summary/write_summary
+
+The property: the outcome is either
+
+- a ``ShotkitError`` with exit code 2 or 3 whose every line is located
+  (``file:line:col: ...``, the file one of the example's files, the line inside it) or
+  is a shot-level message naming the shot (``<shot file or name>: ...``), or
+- outputs that are all finite: no ``nan``/``inf`` in trajectory.csv, summary.json
+  parses with a strict parser (no ``NaN``/``Infinity``), every float array in
+  trajectory.npz is finite.
+
+Any other exception (ValueError, IndexError, OverflowError, ZeroDivisionError,
+LinAlgError, QhullError, ...) and any RuntimeWarning (numpy overflow / invalid value)
+fails, and so does any non-finite value in the outputs (an empty CSV field is the
+contract's "no value at this step").
+
+The lighting shots (light_sphere, teapot) need an OpenGL renderer in the loop: their
+``maximize_*`` entries are dropped, which keeps their scenes (the teapot mesh) in the
+fuzzed set. Every shot's ``timing.duration`` is clamped to 50 control steps before
+mutating; a mutated shot asking for more than ``SHOTKIT_FUZZ_MAX_STEPS`` (400) steps is
+loaded and compiled but not simulated.
+
+Environment
+-----------
+SHOTKIT_FUZZ_EXAMPLES   examples (default 800: about 25 s on one core)
+SHOTKIT_FUZZ_SEED       hypothesis seed (default 20000515); runs are deterministic
+SHOTKIT_FUZZ_REPORT     path of a JSON report: collect mode, the run does not stop at
+                        the first failure; it keeps one smallest reproduction per
+                        distinct signature and fails at the end if there were any
+SHOTKIT_FUZZ_WARNINGS   record (default: a RuntimeWarning is a failure, the run goes
+                        on to see the outcome), error (raise at once), ignore
+SHOTKIT_FUZZ_STRICT_METRICS  0: report non-finite visibility/clearance metrics apart
+                        (default 1: they fail like any other non-finite output)
+SHOTKIT_FUZZ_TIMEOUT    seconds per example before it counts as a hang (default 30)
+
+Long mode, by hand::
+
+    SHOTKIT_FUZZ_EXAMPLES=20000 SHOTKIT_FUZZ_REPORT=/tmp/fuzz_report.json \\
+        .venv/bin/pytest -q tests/test_fuzz.py -k pipeline -p no:cacheprovider
+"""
+
+from __future__ import annotations
+
+import copy
+import io
+import json
+import math
+import os
+import re
+import shutil
+import signal
+import tempfile
+import traceback
+import warnings
+import zipfile
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import HealthCheck, event, given, note, seed, settings
+from hypothesis import strategies as st
+
+import shotkit
+from shotkit.api import compile_shot, load_shot
+from shotkit.errors import ShotkitError
+from shotkit.sim import simulate
+from shotkit.sim.export import summary, write_csv, write_summary
+
+ROOT = Path(__file__).resolve().parents[1]
+PKG = Path(shotkit.__file__).resolve().parent
+EXAMPLES = int(os.environ.get("SHOTKIT_FUZZ_EXAMPLES", "800"))
+SEED = int(os.environ.get("SHOTKIT_FUZZ_SEED", "20000515"))
+REPORT = os.environ.get("SHOTKIT_FUZZ_REPORT")
+WARN_MODE = os.environ.get("SHOTKIT_FUZZ_WARNINGS", "record")
+STRICT_METRICS = os.environ.get("SHOTKIT_FUZZ_STRICT_METRICS", "1") == "1"
+MAX_STEPS = int(os.environ.get("SHOTKIT_FUZZ_MAX_STEPS", "400"))
+TIMEOUT = float(os.environ.get("SHOTKIT_FUZZ_TIMEOUT", "30"))
+BASE_STEPS = 50
+LIGHTING_KINDS = ("maximize_intensity", "maximize_contrast")
+SKIP_SHOTS: tuple[str, ...] = ()  # lighting shots are kept, without their lighting costs
+LOCATED = re.compile(r"^([^:]+):(\d+):(\d+): ")
+KNOWN_METRICS = ("visibility", "clearance")  # reported apart with STRICT_METRICS=0
+
+# ----------------------------------------------------------------------------- bases
+
+
+@dataclass(frozen=True)
+class Base:
+    name: str
+    shot: dict[str, Any]
+    scene: dict[str, Any]
+    files: tuple[Path, ...]  # files the scene needs next to it (meshes)
+
+
+def _bases() -> list[Base]:
+    out = []
+    for p in sorted((ROOT / "shots").glob("*.yaml")):
+        if p.stem in SKIP_SHOTS:
+            continue
+        shot = yaml.safe_load(p.read_text(encoding="utf-8"))
+        scene_path = (p.parent / shot["scene"]).resolve()
+        scene = yaml.safe_load(scene_path.read_text(encoding="utf-8"))
+        shot["secondary"] = [
+            s for s in shot.get("secondary", []) if s.get("kind") not in LIGHTING_KINDS
+        ]
+        if not shot["secondary"]:
+            del shot["secondary"]
+        t = shot["timing"]
+        t["duration"] = min(float(t["duration"]), BASE_STEPS * float(t.get("dt", 0.01)))
+        shot["scene"] = "scene.yaml"
+        files = tuple(
+            (scene_path.parent / o["shape"]["path"]).resolve()
+            for o in scene["objects"]
+            if o["shape"]["kind"] == "mesh"
+        )
+        out.append(Base(p.stem, shot, scene, files))
+    return out
+
+
+BASES = _bases()
+
+# ----------------------------------------------------------------------------- document paths
+
+Path_ = tuple[Any, ...]
+
+
+def _walk(node: Any, prefix: Path_ = ()) -> list[tuple[Path_, Any]]:
+    out = [(prefix, node)]
+    if isinstance(node, dict):
+        for k, v in node.items():
+            out += _walk(v, (*prefix, k))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            out += _walk(v, (*prefix, i))
+    return out
+
+
+def _get(root: Any, path: Path_) -> Any:
+    for p in path:
+        root = root[p]
+    return root
+
+
+def _set(root: Any, path: Path_, value: Any) -> None:
+    _get(root, path[:-1])[path[-1]] = value
+
+
+def _is_num(v: Any) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool)
+
+
+def _is_vec(v: Any, n: int | None = None) -> bool:
+    return (
+        isinstance(v, list)
+        and 2 <= len(v) <= 4
+        and all(_is_num(c) for c in v)
+        and (n is None or len(v) == n)
+    )
+
+
+def _fmt_path(path: Path_) -> str:
+    s = ""
+    for p in path:
+        s += f"[{p}]" if isinstance(p, int) else (f".{p}" if s else str(p))
+    return s
+
+
+def _short(v: Any) -> str:
+    text = json.dumps(v, default=str)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+# ----------------------------------------------------------------------------- value pools
+
+EXTREME: list[Any] = [
+    1e300, -1e300, 1e-300, -1e-300, 0, 0.0, -0.0, 1e16, -1e16, 1.8e308, -1.8e308, 5e16,
+    1e150, -1e150, 1e-13, 5e-324, 1e308, 1e-10, 1e10, -1, 1, 2, 0.5, 179.99999999999997,
+    16384, 16385, 2**53 + 1, 2**63, 10**400, -(10**400), 1e-7, 3,
+]  # fmt: skip
+WEIRD: list[Any] = [
+    True, False, None, "", "x", "ghost", [], {}, [0], [1, 2], [0, 0, 0], [1, 2, 3, 4],
+    "1e3", "nan", ".inf", "1.0", {"a": 1}, [[0.5, 0.5]], [None, None, None], ["a", "b", "c"],
+    [True, False, True], [1e300, 1e300, 1e300], 0, 1e300,
+]  # fmt: skip
+KINDS = [
+    "point", "points", "centroid", "segment", "line", "sphere", "circle", "cylinder", "depth",
+    "move_toward", "keep_distance", "follow_curve", "level_horizon", "keep_side",
+    "avoid_obstacles", "avoid_occlusions", "predict_occlusions", "box", "plane", "mesh",
+    "waypoints", "circle", "line", "spline", "polyline", "pan", "track", "apex",
+    "external_view", "internal_view", "directional", "spot", "smooth", "linear", "polar",
+    "endpoints", "tripod", "free", "desired", "mean", "current", "left", "right", "vx", "wz",
+    "xyx", "ZYX", "ghost", "a.b", "teapot.obj", "missing.obj", "scene.yaml", "../x.yaml",
+]  # fmt: skip
+TAGGED = [
+    "!!float", "!!int", "!!str", "!!null", "!!bool", "!!map", "!!seq", "!!float ''",
+    "!!binary", "!!set", "!!timestamp 2001-01-01", "!!int 0x1F", "!!float .nan", ".inf",
+    "-.inf", ".NaN", "1e3", "1.0e+999", "-1.0e+999", "0b101", "0x_1", "1_000", "190:20:30",
+    "~", "&a 1", "*a", "*undefined", '"\\0"', "!Local x", "! x", "{", "[", "'unterminated",
+    "yes", "off", "=", "?", "!!python/object:os.system x", "2024-01-01", "!!float 1e400",
+    "!!int 1.5", "!!bool maybe", "!!null x", "- a", "[1, [2, [3]]]", "{a: 1, a: 2}",
+    "&x [1, 2, 3]", "<<: 1", "| \n  text",
+]  # fmt: skip
+SPECIAL_FILES: list[bytes] = [
+    b"name: !!float\n", b"", b"\n", b"---\n", b"[]\n", b"null\n", b"1\n", b'"x"\n',
+    b"---\na: 1\n---\nb: 2\n", b"name: !!float\nscene: x\n", b"\xff\xfe\x00", b"\t\n",
+    b"a: &a [*a]\n", b"name: !!int\n", b"name: !!str\n", b"camera: !!float\n",
+    b"scene: !!float\n", b"timing: !!map\n", b"\xef\xbb\xbfname: x\n", b"name: x\nname: y\n",
+    b"? [a, b]\n: c\n", b"a: !!float\nb: !!int\n", b"name: [\n",
+]  # fmt: skip
+
+
+def _perp(d: np.ndarray) -> np.ndarray:
+    h = (
+        np.array([1.0, 0.0, 0.0])
+        if abs(d[0]) < 0.9 * np.linalg.norm(d)
+        else np.array([0.0, 1.0, 0.0])
+    )
+    p = np.cross(d, h)
+    return p / np.linalg.norm(p)
+
+
+# ----------------------------------------------------------------------------- mutations
+# Each takes (draw, docs) and returns a description, or None when it does not apply.
+# docs = {"shot": ..., "scene": ...}; scene references inside it are plain strings.
+
+
+def _pick(draw: Any, items: list[Any], label: str) -> Any:
+    return draw(st.sampled_from(items), label=label)
+
+
+def m_number(draw: Any, docs: dict) -> str | None:
+    nums = [(p, v) for p, v in _walk(docs) if _is_num(v)]
+    if not nums:
+        return None
+    path, old = _pick(draw, nums, "num path")
+    how = draw(st.integers(0, 3))
+    if how <= 2:
+        new = _pick(draw, EXTREME, "extreme")
+    else:  # a tiny offset from another number of the files
+        _, other = _pick(draw, nums, "other num")
+        eps = _pick(draw, [1e-13, -1e-13, 1e-16, 5e-324], "eps")
+        new = float(other) + eps if math.isfinite(float(other)) else float(other)
+    _set(docs, path, new)
+    return f"{_fmt_path(path)}: {_short(old)} -> {_short(new)}"
+
+
+def m_type(draw: Any, docs: dict) -> str | None:
+    nodes = [(p, v) for p, v in _walk(docs) if len(p) >= 2]
+    path, old = _pick(draw, nodes, "any path")
+    new = copy.deepcopy(_pick(draw, WEIRD, "weird"))
+    _set(docs, path, new)
+    return f"{_fmt_path(path)}: {_short(old)} -> {_short(new)}"
+
+
+def m_drop(draw: Any, docs: dict) -> str | None:
+    keys = [(p, v) for p, v in _walk(docs) if len(p) >= 2 and isinstance(p[-1], str)]
+    if not keys:
+        return None
+    path, _ = _pick(draw, keys, "drop path")
+    del _get(docs, path[:-1])[path[-1]]
+    return f"drop {_fmt_path(path)}"
+
+
+def m_list(draw: Any, docs: dict) -> str | None:
+    lists = [(p, v) for p, v in _walk(docs) if isinstance(v, list) and v and len(p) >= 2]
+    if not lists:
+        return None
+    path, lst = _pick(draw, lists, "list path")
+    i = draw(st.integers(0, len(lst) - 1))
+    how = draw(st.sampled_from(["dup", "pop", "dup_all", "reverse"]))
+    if how == "dup":
+        lst.insert(i, copy.deepcopy(lst[i]))
+    elif how == "pop":
+        lst.pop(i)
+    elif how == "dup_all":
+        lst[:] = [copy.deepcopy(lst[i]) for _ in lst]
+    else:
+        lst.reverse()
+    return f"{how} {_fmt_path(path)}[{i}]"
+
+
+def m_vector(draw: Any, docs: dict) -> str | None:
+    vecs = [(p, v) for p, v in _walk(docs) if _is_vec(v) and len(p) >= 2]
+    if not vecs:
+        return None
+    path, old = _pick(draw, vecs, "vec path")
+    n = len(old)
+    same = [v for _, v in vecs if len(v) == n]
+    how = draw(st.integers(0, 6))
+    if how == 0:  # coincident with another vector
+        new = list(map(float, _pick(draw, same, "other vec")))
+    elif how == 1:  # another vector + a tiny offset
+        new = [float(c) for c in _pick(draw, same, "other vec")]
+        new[draw(st.integers(0, n - 1))] += _pick(draw, [1e-13, -1e-13, 1e-300], "eps")
+    elif how == 2 and n == 3:  # parallel to the difference of two vectors
+        a = np.array(_pick(draw, same, "a"), dtype=float)
+        b = np.array(_pick(draw, same, "b"), dtype=float)
+        k = _pick(draw, [1.0, -1.0, 1e-10, 1e10], "k")
+        new = [float(c) for c in (a - b) * k]
+    elif how == 3:
+        new = [0.0] * n
+        new[-1] = _pick(draw, [1e-10, 1e-300, 0.0, -1.0, 1e300], "last")
+    elif how == 4:
+        new = [float(c) * _pick(draw, [1e300, 1e-300, -1.0, 1e16], "scale") for c in old]
+    elif how == 5:
+        new = [_pick(draw, EXTREME, "extreme")] * n
+    else:
+        new = [*old, 0.0] if draw(st.booleans()) else list(old)[:-1]
+    _set(docs, path, new)
+    return f"{_fmt_path(path)}: {_short(old)} -> {_short(new)}"
+
+
+def m_string(draw: Any, docs: dict) -> str | None:
+    strs = [(p, v) for p, v in _walk(docs) if isinstance(v, str) and len(p) >= 2]
+    if not strs:
+        return None
+    path, old = _pick(draw, strs, "str path")
+    if draw(st.booleans()):
+        new = _pick(draw, [v for _, v in strs], "other str")
+    else:
+        new = _pick(draw, KINDS, "kind")
+    _set(docs, path, new)
+    return f"{_fmt_path(path)}: {_short(old)} -> {_short(new)}"
+
+
+# -- targeted, domain-specific mutations
+
+
+def _camera(docs: dict) -> dict | None:
+    cam = docs["shot"].get("camera")
+    return cam if isinstance(cam, dict) else None
+
+
+def _cam_vecs(cam: dict) -> tuple[np.ndarray, np.ndarray] | None:
+    if not (_is_vec(cam.get("position"), 3) and _is_vec(cam.get("look_at"), 3)):
+        return None
+    return np.array(cam["position"], float), np.array(cam["look_at"], float)
+
+
+def t_up_parallel(draw: Any, docs: dict) -> str | None:
+    cam = _camera(docs)
+    pv = cam and _cam_vecs(cam)
+    if not pv:
+        return None
+    with np.errstate(all="ignore"):
+        d = pv[1] - pv[0]
+        nd = float(np.linalg.norm(d))
+    if not (math.isfinite(nd) and nd > 1e-150):
+        return None
+    k = _pick(draw, [0.0, 1e-12, 5e-10, 1e-9, 2e-9, 1e-8, 1e-6], "perp")
+    sign = _pick(draw, [1.0, -1.0], "sign")
+    up = sign * d + k * nd * _perp(d)
+    cam["up"] = [float(c) for c in up]
+    return f"camera.up = {sign:+g} (look_at - position) + {k:g} |d| perp -> {_short(cam['up'])}"
+
+
+def t_up_tiny(draw: Any, docs: dict) -> str | None:
+    cam = _camera(docs)
+    if cam is None:
+        return None
+    cam["up"] = _pick(
+        draw,
+        [[0, 0, 1e-10], [0, 0, 1e-300], [1e-300, 0, 0], [0, 0, 5e-324], [0, 0, -1], [0, 0, 1e300]],
+        "up",
+    )
+    return f"camera.up = {cam['up']}"
+
+
+def t_look_at_near(draw: Any, docs: dict) -> str | None:
+    poses = [
+        (p, v)
+        for p, v in _walk(docs)
+        if isinstance(v, dict) and _is_vec(v.get("position"), 3) and "look_at" in v
+    ]
+    if not poses:
+        return None
+    path, pose = _pick(draw, poses, "pose")
+    pos = [float(c) for c in pose["position"]]
+    eps = _pick(draw, [1e-13, 1e-300, 5e-324, 1e-16, 1e-9], "eps")
+    axis = draw(st.integers(0, 3))
+    la = [c + eps if (axis == 3 or i == axis) else c for i, c in enumerate(pos)]
+    pose["look_at"] = la
+    return f"{_fmt_path(path)}.look_at = position + {eps:g} on axis {axis} -> {la}"
+
+
+def t_huge_position(draw: Any, docs: dict) -> str | None:
+    poses = [
+        (p, v) for p, v in _walk(docs) if isinstance(v, dict) and _is_vec(v.get("position"), 3)
+    ]
+    if not poses:
+        return None
+    path, pose = _pick(draw, poses, "pose")
+    val = _pick(draw, [1e300, -1e300, 1e16, 5e16, 1.8e308, 1e150], "big")
+    which = _pick(draw, ["position", "look_at", "both"], "which")
+    if which in ("position", "both"):
+        pose["position"] = [val, val, val]
+    if which in ("look_at", "both") and "look_at" in pose:
+        pose["look_at"] = [val, val, -val]
+    return f"{_fmt_path(path)}.{which} = {val:g}"
+
+
+def _objects(docs: dict) -> list[dict]:
+    objs = docs["scene"].get("objects") if isinstance(docs["scene"], dict) else None
+    return [o for o in objs if isinstance(o, dict)] if isinstance(objs, list) else []
+
+
+def _secondaries(docs: dict) -> list[dict]:
+    sec = docs["shot"].get("secondary")
+    return [s for s in sec if isinstance(s, dict)] if isinstance(sec, list) else []
+
+
+def t_giant_box(draw: Any, docs: dict) -> str | None:
+    objs = _objects(docs)
+    if not objs:
+        return None
+    named = {o.get("name"): o for o in objs}
+    occ = [n for s in _secondaries(docs) for n in (s.get("occluders") or s.get("obstacles") or [])]
+    pool = [n for n in occ if n in named] or list(named)
+    name = _pick(draw, pool, "object")
+    size = _pick(draw, [5e16, 1e16, 1e300, 1e-300, 1e150], "size")
+    named[name]["shape"] = {"kind": "box", "size": [size, size, size]}
+    return f"object {name}: shape box size {size:g}"
+
+
+def t_influence(draw: Any, docs: dict) -> str | None:
+    val = _pick(draw, [1e150, 1e300, 1e-300, 1e16, 1.8e308], "influence")
+    for s in _secondaries(docs):
+        if s.get("kind") == "avoid_obstacles":
+            s["influence"] = val
+            return f"avoid_obstacles.influence = {val:g}"
+    objs = [o.get("name") for o in _objects(docs)]
+    if not objs:
+        return None
+    docs["shot"].setdefault("secondary", [])
+    if not isinstance(docs["shot"]["secondary"], list):
+        return None
+    docs["shot"]["secondary"].append(
+        {"kind": "avoid_obstacles", "weight": 0.5, "influence": val, "targets": [objs[0]]}
+    )
+    return f"add avoid_obstacles influence {val:g} targets [{objs[0]}]"
+
+
+def t_waypoint(draw: Any, docs: dict) -> str | None:
+    wps = [
+        (p, v)
+        for p, v in _walk(docs)
+        if isinstance(v, dict)
+        and v.get("kind") == "waypoints"
+        and isinstance(v.get("points"), list)
+    ]
+    if not wps:  # give one object a smooth waypoint motion
+        objs = _objects(docs)
+        if not objs:
+            return None
+        o = objs[0]
+        o["motion"] = {
+            "kind": "waypoints",
+            "interp": "smooth",
+            "points": [
+                {"t": 0.0, "position": [0.0, 0.0, 0.0]},
+                {"t": 0.2, "position": [1.0, 0.0, 0.0]},
+            ],
+        }
+        wps = [((), o["motion"])]
+    _, m = _pick(draw, wps, "motion")
+    pts = [p for p in m["points"] if isinstance(p, dict) and _is_vec(p.get("position"), 3)]
+    if not pts:
+        return None
+    j = draw(st.integers(0, len(pts) - 1))
+    val = _pick(draw, [1.8e308, 1e300, -1e300, 1e16, 1e-300], "val")
+    pts[j]["position"][draw(st.integers(0, 2))] = val
+    m["interp"] = _pick(draw, ["smooth", "linear"], "interp")
+    if draw(st.booleans()) and len(pts) > 1 and _is_num(pts[0].get("t")):
+        pts[1]["t"] = float(pts[0]["t"]) + _pick(draw, [1e-13, 1e-300, 5e-324], "dt")
+    times = [p.get("t") for p in pts]
+    return f"waypoint {j} coordinate = {val:g}, interp {m['interp']}, times {times}"
+
+
+def _features(docs: dict) -> list[dict]:
+    task = docs["shot"].get("task")
+    return [f for f in task if isinstance(f, dict)] if isinstance(task, list) else []
+
+
+def t_desired_extreme(draw: Any, docs: dict) -> str | None:
+    feats = [f for f in _features(docs) if isinstance(f.get("desired"), dict)]
+    if not feats:
+        return None
+    f = _pick(draw, feats, "feature")
+    n = len(f["points"]) if isinstance(f.get("points"), list) else 2 if "ends" in f else 1
+    key = _pick(draw, ["fraction", "pixels", "normalized"], "key")
+    val = _pick(draw, [1e300, -1e300, 1.8e308, 1e16, 1e-300, 0.5], "val")
+    size = f["desired"].get("size")
+    f["desired"] = {key: [[val, 0.5]] + [[0.5, 0.5]] * (n - 1)}
+    if f.get("kind") == "sphere":
+        f["desired"]["size"] = size if size is not None else 0.12
+    return f"task {f.get('name')}: desired = {_short(f['desired'])}"
+
+
+def t_desired_equal(draw: Any, docs: dict) -> str | None:
+    feats = [f for f in _features(docs) if f.get("kind") in ("points", "centroid", "segment")]
+    if not feats:
+        return None
+    f = _pick(draw, feats, "feature")
+    n = len(f["points"]) if isinstance(f.get("points"), list) else 2
+    key = _pick(draw, ["fraction", "pixels", "normalized"], "key")
+    pt = _pick(draw, [[0.5, 0.5], [0.0, 0.0], [320.0, 240.0]], "pt")
+    f["desired"] = {key: [list(pt) for _ in range(n)]}
+    if draw(st.booleans()) and n > 1:
+        f["desired"][key][1][0] += 1e-13
+    return f"task {f.get('name')}: desired all equal {_short(f['desired'])}"
+
+
+def t_visibility(draw: Any, docs: dict) -> str | None:
+    out = docs["shot"].setdefault("output", {})
+    if not isinstance(out, dict):
+        return None
+    out["visibility"] = _pick(draw, [["ghost"], [], ["floor", "floor"]], "vis")
+    return f"output.visibility = {out['visibility']}"
+
+
+def t_camera_intrinsics(draw: Any, docs: dict) -> str | None:
+    cam = _camera(docs)
+    if cam is None:
+        return None
+    choice = _pick(
+        draw,
+        [
+            ("fov", True),
+            ("fov", 1e-300),
+            ("fov", 179.99999999999997),
+            ("fov", 1e-13),
+            ("resolution", [1, 1]),
+            ("resolution", [16384, 1]),
+            ("resolution", [True, 480]),
+            ("intrinsics", {"fx": 1e-300, "fy": 1e300, "cx": 0, "cy": 0}),
+            ("intrinsics", {"fx": 1e300, "fy": 1e300, "cx": 1e300, "cy": -1e300}),
+            ("intrinsics", {"fx": 5e-324, "fy": 5e-324, "cx": 0.0, "cy": 0.0}),
+        ],
+        "intrinsics",
+    )
+    k, v = choice
+    if k == "intrinsics":
+        cam.pop("fov", None)
+    cam[k] = copy.deepcopy(v)
+    return f"camera.{k} = {_short(v)}"
+
+
+def t_color(draw: Any, docs: dict) -> str | None:
+    objs = _objects(docs)
+    if not objs:
+        return None
+    o = _pick(draw, objs, "object")
+    col = _pick(draw, [[2, 0, 0], [-1, 0, 0], [0, 0, 0, 2], [1e300, 0, 0], [0.5, 0.5]], "color")
+    o.setdefault("material", {})
+    if not isinstance(o["material"], dict):
+        return None
+    o["material"]["color"] = col
+    return f"object {o.get('name')}: color {col}"
+
+
+def t_anchor_equal(draw: Any, docs: dict) -> str | None:
+    objs = [
+        o for o in _objects(docs) if isinstance(o.get("anchors"), dict) and len(o["anchors"]) >= 2
+    ]
+    if not objs:
+        return None
+    o = _pick(draw, objs, "object")
+    names = sorted(o["anchors"])
+    a, b = names[0], names[1]
+    if not _is_vec(o["anchors"][a], 3):
+        return None
+    eps = _pick(draw, [0.0, 1e-13, 1e-300], "eps")
+    o["anchors"][b] = [float(c) for c in o["anchors"][a]]
+    o["anchors"][b][draw(st.integers(0, 2))] += eps
+    return f"object {o.get('name')}: anchor {b} = {a} + {eps:g}"
+
+
+def t_from_camera(draw: Any, docs: dict) -> str | None:
+    feats = [f for f in _features(docs) if isinstance(f.get("desired"), dict)]
+    cam = _camera(docs)
+    if not feats or cam is None:
+        return None
+    f = _pick(draw, feats, "feature")
+    how = _pick(draw, ["camera", "coincide", "huge"], "how")
+    if how == "camera":
+        pose = {k: copy.deepcopy(v) for k, v in cam.items() if k in ("position", "look_at", "up")}
+    elif how == "coincide":
+        pose = {"position": [0.0, 0.0, 1.0], "look_at": [0.0, 0.0, 1.0 + 1e-13]}
+    else:
+        pose = {"position": [1e300, 0.0, 0.0], "look_at": [0.0, 0.0, 0.0]}
+    f["desired"] = {"from_camera": pose}
+    return f"task {f.get('name')}: desired.from_camera = {_short(pose)}"
+
+
+def t_shape_extreme(draw: Any, docs: dict) -> str | None:
+    shapes = [
+        (p, v) for p, v in _walk(docs) if len(p) >= 2 and p[-1] == "shape" and isinstance(v, dict)
+    ]
+    if not shapes:
+        return None
+    path, s = _pick(draw, shapes, "shape")
+    keys = [k for k, v in s.items() if k in ("radius", "height", "size", "scale")]
+    if not keys:
+        return None
+    k = _pick(draw, keys, "key")
+    val = _pick(draw, [1e-300, 1e300, 5e16, 1e-13, 1.8e308, 5e-324], "val")
+    s[k] = [val] * len(s[k]) if isinstance(s[k], list) else val
+    return f"{_fmt_path(path)}.{k} = {_short(s[k])}"
+
+
+def t_timing(draw: Any, docs: dict) -> str | None:
+    t = docs["shot"].get("timing")
+    if not isinstance(t, dict):
+        return None
+    choice = _pick(
+        draw,
+        [
+            {"dt": 1e-300, "duration": 1e-299},
+            {"dt": 1e-13, "duration": 5e-13},
+            {"dt": 5e-324, "duration": 1e-322},
+            {"fps": 1e-300},
+            {"fps": 1e300},
+            {"dt": 0.01, "duration": 0.01},
+            {"dt": 0.01, "duration": 0.01 + 1e-13},
+            {"dt": 1e300, "duration": 1e300},
+            {"dt": 0.5, "duration": 1.0},
+            {"dt": 1e16, "duration": 5e16},
+            {"duration": 1e300},
+        ],
+        "timing",
+    )
+    t.update(choice)
+    return f"timing.update({choice})"
+
+
+def t_control(draw: Any, docs: dict) -> str | None:
+    c = docs["shot"].setdefault("control", {})
+    if not isinstance(c, dict):
+        return None
+    choice = _pick(
+        draw,
+        [
+            {"gain": 1e300},
+            {"gain": 1e-300},
+            {"gain": {"l0": 1e300, "linf": 1e-300, "slope": 1e300}},
+            {"gain": {"l0": 1.0, "linf": 1.0 - 1e-13, "slope": 1e-300}},
+            {"max_linear": 1e-300},
+            {"max_angular": 1e300},
+            {"max_angular": 1e-300},
+            {"smooth_start": 1e-300},
+            {"smooth_start": 1e300},
+            {"feedforward": 1.0},
+            {"lock": ["vx", "vy", "vz", "wx", "wy", "wz"]},
+            {"lock": ["vx", "vx"]},
+            {"rig": "tripod"},
+            {"interaction": "desired"},
+            {"interaction": "mean"},
+        ],
+        "control",
+    )
+    c.update(copy.deepcopy(choice))
+    return f"control.update({choice})"
+
+
+def t_stop(draw: Any, docs: dict) -> str | None:
+    choice = _pick(
+        draw,
+        [
+            {"error_below": 1e300},
+            {"error_below": 1e-300},
+            {"converged_below": 1e-300},
+            {"converged_below": 1e300},
+        ],
+        "stop",
+    )
+    docs["shot"]["stop"] = dict(choice)
+    return f"stop = {choice}"
+
+
+def t_pose_orientation(draw: Any, docs: dict) -> str | None:
+    poses = [
+        (p, v) for p, v in _walk(docs) if isinstance(v, dict) and _is_vec(v.get("position"), 3)
+    ]
+    if not poses:
+        return None
+    path, pose = _pick(draw, poses, "pose")
+    choice = _pick(
+        draw,
+        [
+            {"quaternion": [0, 0, 0, 1e-300]},
+            {"quaternion": [1e300, 0, 0, 1]},
+            {"quaternion": [5e-324, 0, 0, 0]},
+            {"quaternion": [1e200, 1e200, 1e200, 1e200]},
+            {"theta_u": [1e300, 0, 0]},
+            {"theta_u": [0, 0, 1e-300]},
+            {"theta_u": [1e16, 0, 0]},
+            {"euler": [1e300, 0, 0]},
+            {"euler": [90, 90, 90], "euler_seq": "xyx"},
+            {"euler": [0, 90, 0], "euler_seq": "XYZ", "degrees": False},
+        ],
+        "orientation",
+    )
+    for k in ("look_at", "up", "quaternion", "theta_u", "euler"):
+        pose.pop(k, None)
+    pose.update(copy.deepcopy(choice))
+    return f"{_fmt_path(path)}: orientation {choice}"
+
+
+def t_add_secondary(draw: Any, docs: dict) -> str | None:
+    names = [o.get("name") for o in _objects(docs) if isinstance(o.get("name"), str)]
+    if not names:
+        return None
+    a = _pick(draw, names, "a")
+    b = _pick(draw, names, "b")
+    cam = _camera(docs) or {}
+    entry = _pick(
+        draw,
+        [
+            {"kind": "avoid_occlusions", "targets": [a], "occluders": [b], "margin": 1e300},
+            {
+                "kind": "avoid_occlusions",
+                "targets": [a],
+                "occluders": [b],
+                "beta": 1e300,
+                "alpha": 1e300,
+            },
+            {"kind": "avoid_occlusions", "targets": [a, a], "inner": 1e300, "behind": True},
+            {"kind": "predict_occlusions", "targets": [a], "occluders": [b], "horizon": 1e300},
+            {
+                "kind": "predict_occlusions",
+                "targets": [a],
+                "occluders": [b],
+                "horizon": 1e-300,
+                "samples": 1,
+                "camera_radius": 1e300,
+            },
+            {"kind": "avoid_obstacles", "targets": [a], "influence": 1e150},
+            {"kind": "avoid_obstacles", "obstacles": [b], "contact": 1e300},
+            {"kind": "keep_distance", "target": a, "distance": 1e-300},
+            {"kind": "keep_distance", "target": a, "distance": 1e300},
+            {"kind": "move_toward", "position": cam.get("position", [0, 0, 0])},
+            {"kind": "move_toward", "position": [1e300, 0, 0]},
+            {"kind": "level_horizon", "weight": 1e300},
+            {"kind": "keep_side", "line": [a, b], "side": "left"},
+            {"kind": "keep_side", "line": [a, a], "side": "right", "margin": 1e300},
+            {
+                "kind": "follow_curve",
+                "curve": {"kind": "spline", "points": [[0, 0, 1], [0, 0, 1]], "times": [0, 1e-13]},
+            },
+            {
+                "kind": "follow_curve",
+                "curve": {
+                    "kind": "polyline",
+                    "points": [[0, 0, 1], [1e300, 0, 1]],
+                    "duration": 1e-300,
+                },
+            },
+            {
+                "kind": "follow_curve",
+                "curve": {"kind": "circle", "radius": 1e-300, "sweep": 1e300, "duration": 1.0},
+            },
+            {
+                "kind": "follow_curve",
+                "curve": {
+                    "kind": "circle",
+                    "radius": 1.0,
+                    "relative_to": a,
+                    "angular_speed": 1e300,
+                },
+            },
+        ],
+        "secondary entry",
+    )
+    sec = docs["shot"].setdefault("secondary", [])
+    if not isinstance(sec, list):
+        return None
+    sec.append(copy.deepcopy(entry))
+    return f"add secondary {_short(entry)}"
+
+
+def t_add_task(draw: Any, docs: dict) -> str | None:
+    objs = _objects(docs)
+    names = [o.get("name") for o in objs if isinstance(o.get("name"), str)]
+    if not names:
+        return None
+    a = _pick(draw, names, "a")
+    refs = names + [
+        f"{o['name']}.{k}" for o in objs if isinstance(o.get("anchors"), dict) for k in o["anchors"]
+    ]
+    r1 = _pick(draw, refs, "r1")
+    r2 = _pick(draw, refs, "r2")
+    entry = _pick(
+        draw,
+        [
+            {"kind": "point", "point": r1, "desired": {"fraction": [[0.5, 0.5]]}},
+            {"kind": "depth", "point": r1, "desired": {"values": [1e-300]}},
+            {"kind": "depth", "point": r1, "desired": {"values": [1e300]}},
+            {"kind": "centroid", "points": [r1, r1, r2], "desired": {"fraction": [[0.5, 0.5]]}},
+            {
+                "kind": "segment",
+                "ends": [r1, r2],
+                "desired": {"fraction": [[0.4, 0.5], [0.6, 0.5]]},
+            },
+            {
+                "kind": "segment",
+                "ends": [r1, r2],
+                "representation": "polar",
+                "desired": {"values": [0, 0, 1e-300, 0]},
+            },
+            {"kind": "line", "through": [r1, r2], "desired": {"values": [0.0, 1e300]}},
+            {
+                "kind": "circle",
+                "centre": r1,
+                "normal": [0, 0, 1e-300],
+                "radius": 1e300,
+                "desired": {"values": [0, 0, 0, 0, 0]},
+            },
+            {"kind": "sphere", "object": a, "desired": {"fraction": [[0.5, 0.5]], "size": 1e-300}},
+            {"kind": "cylinder", "object": a, "desired": {"values": [0, 0, 0, 0]}},
+            {
+                "kind": "points",
+                "points": [r1, r2, r1, r2],
+                "desired": {"from_camera": {"position": [0, -3, 1], "look_at": [0, 0, 1]}},
+            },
+        ],
+        "task entry",
+    )
+    task = docs["shot"].setdefault("task", [])
+    if not isinstance(task, list):
+        return None
+    task.append(copy.deepcopy(entry))
+    return f"add task {_short(entry)}"
+
+
+def t_move(draw: Any, docs: dict) -> str | None:
+    mv = docs["shot"].get("move")
+    if not isinstance(mv, dict):
+        return None
+    choice = _pick(
+        draw,
+        [
+            ("at", [[0.5, 0.5], [0.5, 0.5]]),
+            ("at", [[1e300, 0.5], [0.5, 0.5]]),
+            ("at", [0.5, 0.5]),
+            ("at", [[0.5, 0.5]]),
+            ("other_at", [0.4, 0.4]),
+            ("margin", 1e300),
+            ("margin", 1e-300),
+            ("side_weight", 1e300),
+            ("line_at", [1e300, 90]),
+            ("feedforward", 0.0),
+        ],
+        "move",
+    )
+    k, v = choice
+    mv[k] = copy.deepcopy(v)
+    if draw(st.booleans()):
+        refs = [
+            v for key in ("subjects", "points") if isinstance(mv.get(key), list) for v in mv[key]
+        ]
+        if refs:
+            if "subjects" in mv and isinstance(mv["subjects"], list):
+                mv["subjects"] = [refs[0]] * len(mv["subjects"])
+            if "subject" in mv and "other" in mv:
+                mv["other"] = mv["subject"]
+            return f"move.{k} = {v}, same subjects"
+    return f"move.{k} = {_short(v)}"
+
+
+def t_circle_motion(draw: Any, docs: dict) -> str | None:
+    objs = [
+        o
+        for o in _objects(docs)
+        if isinstance(o.get("pose"), dict) and _is_vec(o["pose"].get("position"), 3)
+    ]
+    if not objs:
+        return None
+    o = _pick(draw, objs, "object")
+    p = [float(c) for c in o["pose"]["position"]]
+    choice = _pick(
+        draw,
+        [
+            {"kind": "circle", "centre": [p[0] + 1e-13, p[1], p[2]], "speed": 1.0},
+            {"kind": "circle", "centre": [p[0] + 1e-6, p[1], p[2]], "speed": 1e300},
+            {"kind": "circle", "centre": [1e300, 0, 0], "speed": 1.0},
+            {"kind": "line", "direction": [5e-324, 0, 0], "speed": 1.0},
+            {"kind": "line", "direction": [1e300, 1e300, 0], "speed": 1e300},
+            {
+                "kind": "line",
+                "direction": [1, 0, 0],
+                "speed": 1.0,
+                "start": 1e300,
+                "duration": 1e-300,
+            },
+        ],
+        "motion",
+    )
+    o["motion"] = copy.deepcopy(choice)
+    return f"object {o.get('name')}: motion {_short(choice)}"
+
+
+def t_light(draw: Any, docs: dict) -> str | None:
+    lights = docs["scene"].get("lights") if isinstance(docs["scene"], dict) else None
+    if not isinstance(lights, list):
+        return None
+    choice = _pick(
+        draw,
+        [
+            {"kind": "spot", "position": [1.0, 1.0, 3.0], "look_at": [1.0, 1.0, 3.0]},
+            {"kind": "spot", "position": [1.0, 1.0, 3.0], "look_at": [1.0, 1.0, 3.0 + 1e-13]},
+            {"kind": "directional", "direction": [0.0, 0.0, 0.0]},
+            {"kind": "directional", "direction": [1e-300, 0.0, 0.0]},
+            {"kind": "directional", "direction": [1e300, 1e300, 0.0]},
+            {"kind": "point", "position": [1e300, 0.0, 0.0], "intensity": 1e300},
+            {
+                "kind": "spot",
+                "position": [0, 0, 0],
+                "look_at": [0, 0, -1],
+                "outer_cone": 90,
+                "inner_cone": 89.99999999999999,
+            },
+        ],
+        "light",
+    )
+    lights.append(copy.deepcopy(choice))
+    return f"add light {_short(choice)}"
+
+
+def t_mesh(draw: Any, docs: dict) -> str | None:
+    objs = _objects(docs)
+    if not objs:
+        return None
+    o = _pick(draw, objs, "object")
+    path = _pick(
+        draw,
+        ["teapot.obj", "empty.obj", "garbage.obj", "flat.obj", "missing.obj", "scene.yaml", "."],
+        "mesh",
+    )
+    scale = _pick(draw, [1.0, 1e-300, 1e300, 0.15], "scale")
+    o["shape"] = {"kind": "mesh", "path": path, "scale": scale}
+    return f"object {o.get('name')}: shape mesh {path} scale {scale:g}"
+
+
+GENERIC: list[Callable[..., str | None]] = [m_number, m_type, m_drop, m_list, m_vector, m_string]
+TARGETED: list[Callable[..., str | None]] = [
+    t_up_parallel, t_up_tiny, t_look_at_near, t_huge_position, t_giant_box, t_influence,
+    t_waypoint, t_desired_extreme, t_desired_equal, t_visibility, t_camera_intrinsics, t_color,
+    t_anchor_equal, t_from_camera, t_shape_extreme, t_timing, t_control, t_stop,
+    t_pose_orientation, t_add_secondary, t_add_task, t_move, t_circle_motion, t_light, t_mesh,
+]  # fmt: skip
+
+# ----------------------------------------------------------------------------- text level
+
+_KEY_LINE = re.compile(r"^(\s*(?:- )?[A-Za-z_][\w\-]*:)(\s.*)?$")
+
+
+def x_text(draw: Any, text: str) -> tuple[str, str]:
+    lines = text.splitlines()
+    how = draw(st.integers(0, 5))
+    if how <= 2:  # replace a value with a tagged / tricky scalar
+        cand = [i for i, ln in enumerate(lines) if _KEY_LINE.match(ln)]
+        if not cand:
+            return text, "no key line"
+        i = _pick(draw, cand, "line")
+        tok = _pick(draw, TAGGED, "token")
+        m = _KEY_LINE.match(lines[i])
+        assert m is not None
+        old = lines[i]
+        lines[i] = f"{m.group(1)} {tok}"
+        return "\n".join(lines) + "\n", f"line {i + 1}: {old.strip()!r} -> {lines[i].strip()!r}"
+    if how == 3 and lines:  # duplicate a line (duplicate keys)
+        i = draw(st.integers(0, len(lines) - 1))
+        lines.insert(i, lines[i])
+        return "\n".join(lines) + "\n", f"duplicate line {i + 1}: {lines[i].strip()!r}"
+    if how == 4 and lines:  # delete a line
+        i = draw(st.integers(0, len(lines) - 1))
+        old = lines.pop(i)
+        return "\n".join(lines) + "\n", f"delete line {i + 1}: {old.strip()!r}"
+    cut = draw(st.integers(0, max(0, len(text) - 1)))
+    return text[:cut], f"truncate at char {cut}"
+
+
+# ----------------------------------------------------------------------------- cases
+
+
+@dataclass
+class Case:
+    base: str
+    mode: str  # 'file' or 'inline'
+    shot: bytes
+    scene: bytes | None
+    files: tuple[Path, ...]
+    steps: list[str] = field(default_factory=list)
+
+    def describe(self) -> str:
+        return f"{self.base} ({self.mode} scene): " + ("; ".join(self.steps) or "unmutated")
+
+
+def _dump(data: Any) -> str:
+    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=4096)
+
+
+@st.composite
+def cases(draw: Any) -> Case:
+    base = draw(st.sampled_from(BASES), label="base")
+    mode = draw(st.sampled_from(["file", "inline"]), label="scene mode")
+    docs = {"shot": copy.deepcopy(base.shot), "scene": copy.deepcopy(base.scene)}
+    steps: list[str] = []
+    for _ in range(draw(st.integers(0, 4), label="n mutations")):
+        targeted = draw(st.booleans(), label="targeted?")
+        op = draw(st.sampled_from(TARGETED if targeted else GENERIC), label="op")
+        try:
+            desc = op(draw, docs)
+        except (OverflowError, ValueError, TypeError, KeyError, IndexError, AttributeError):
+            desc = f"{op.__name__}: partly applied"  # e.g. an int too large for a float
+        if desc is not None:
+            steps.append(desc)
+    shot = docs["shot"]
+    if mode == "inline" and isinstance(shot, dict) and shot.get("scene") == "scene.yaml":
+        shot["scene"] = docs["scene"]
+    shot_text = _dump(shot)
+    scene_text = _dump(docs["scene"]) if mode == "file" else None
+    if draw(st.integers(0, 4), label="text mutation?") == 0:
+        on_scene = scene_text is not None and draw(st.booleans(), label="on scene")
+        if on_scene:
+            assert scene_text is not None
+            scene_text, d = x_text(draw, scene_text)
+            steps.append("scene text: " + d)
+        else:
+            shot_text, d = x_text(draw, shot_text)
+            steps.append("shot text: " + d)
+    shot_bytes = shot_text.encode("utf-8")
+    if draw(st.integers(0, 39), label="special file?") == 0:
+        shot_bytes = draw(st.sampled_from(SPECIAL_FILES), label="special")
+        steps.append(f"shot file = {shot_bytes!r}")
+    return Case(
+        base.name,
+        mode,
+        shot_bytes,
+        None if scene_text is None else scene_text.encode("utf-8"),
+        base.files,
+        steps,
+    )
+
+
+# ----------------------------------------------------------------------------- running one case
+
+
+@dataclass
+class Outcome:
+    kind: str  # 'error', 'output', 'crash'
+    problems: list[tuple[str, str]] = field(default_factory=list)  # (signature, detail)
+    known: list[tuple[str, str]] = field(default_factory=list)  # known-defect non-finite
+    label: str = ""
+    msg: str = ""  # first line of the error, for reports
+
+
+class _Timeout(Exception):
+    pass
+
+
+def _alarm(_sig: int, _frame: Any) -> None:
+    raise _Timeout(f"example took more than {TIMEOUT} s")
+
+
+def _innermost(tb: Any) -> str:
+    """``file:line`` of the innermost frame inside the shotkit package (else the last)."""
+    frames = traceback.extract_tb(tb)
+    inside = [f for f in frames if Path(f.filename).resolve().is_relative_to(PKG)]
+    f = (inside or frames)[-1]
+    p = Path(f.filename).resolve()
+    where = p.relative_to(PKG.parent) if p.is_relative_to(PKG.parent) else p.name
+    return f"{where}:{f.lineno}"
+
+
+def _innermost_stack(filename: str, lineno: int) -> str:
+    """Where a warning was raised: the innermost shotkit frame of the current stack."""
+    frames = traceback.extract_stack()
+    inside = [f for f in frames if Path(f.filename).resolve().is_relative_to(PKG)]
+    if inside:
+        f = inside[-1]
+        return f"{Path(f.filename).resolve().relative_to(PKG.parent)}:{f.lineno}"
+    return f"{Path(filename).name}:{lineno}"
+
+
+def _check_visibility_targets(shot: Any) -> list[tuple[str, str]]:
+    """Objects whose visibility a render measures must be rendered objects.
+
+    ``shotkit render`` measures them after the simulation and stops with exit 4 and an
+    unlocated message for an unknown or invisible one (checked here without GL, as
+    ``api.visibility_targets`` picks them: output.visibility, else occlusion targets).
+    """
+    spec = shot.spec
+    if spec.output.visibility is not None:
+        targets, where = list(spec.output.visibility), "output.visibility"
+    else:
+        targets = [
+            r.partition(".")[0]
+            for s in spec.secondary
+            if getattr(s, "kind", "") in ("avoid_occlusions", "predict_occlusions")
+            for r in s.targets
+        ]
+        where = "occlusion targets (default visibility)"
+    objs = {o.name: o for o in shot.scene.objects}
+    bad = [n for n in dict.fromkeys(targets) if n not in objs or not objs[n].visible]
+    if not bad:
+        return []
+    return [(f"accepted unrenderable {where}", f"{bad}: load_shot accepts it, render exits 4")]
+
+
+def _check_error(
+    exc: ShotkitError, files: dict[Path, int], names: set[str], workdir: Path
+) -> list[str]:
+    bad = []
+    if exc.exit_code not in (2, 3):
+        bad.append(f"exit code {exc.exit_code} ({type(exc).__name__})")
+    lines = exc.lines()
+    if not lines:
+        bad.append("no message")
+    for line in lines:
+        if "\n" in line or not line.strip():
+            bad.append(f"multi-line or empty report line: {line!r}")
+            continue
+        m = LOCATED.match(line)
+        if m:
+            p = Path(m.group(1))
+            n = files.get(p)
+            if n is None and p.is_file() and workdir in p.resolve().parents:
+                n = p.read_bytes().count(b"\n") + 1  # another file of the example (a mesh)
+            if n is None:
+                bad.append(f"located in an unknown file: {line}")
+            elif not (1 <= int(m.group(2)) <= n + 1) or int(m.group(3)) < 1:
+                bad.append(f"location outside the file ({n} lines): {line}")
+            continue
+        if not any(line.startswith(f"{nm}: ") for nm in names):
+            bad.append(f"unlocated line: {line}")
+    return bad
+
+
+def _nonfinite_json(obj: Any, path: str = "") -> list[str]:
+    if isinstance(obj, float):
+        return [] if math.isfinite(obj) else [path or "<root>"]
+    if isinstance(obj, dict):
+        return [p for k, v in obj.items() for p in _nonfinite_json(v, f"{path}.{k}" if path else k)]
+    if isinstance(obj, list | tuple):
+        return [p for i, v in enumerate(obj) for p in _nonfinite_json(v, f"{path}[{i}]")]
+    return []
+
+
+def _strict_json(text: str) -> Any:
+    def refuse(name: str) -> Any:
+        raise ValueError(f"non-standard JSON constant {name}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def _known(field_name: str) -> bool:
+    return any(k in field_name for k in KNOWN_METRICS) and not STRICT_METRICS
+
+
+def _check_outputs(out: Path, base: str) -> tuple[list[tuple[str, str]], list[tuple[str, str]]]:
+    problems: list[tuple[str, str]] = []
+    known: list[tuple[str, str]] = []
+
+    def nonfinite(where: str, fld: str, detail: str) -> None:
+        # field names carry task labels; keep the signature to the column family
+        family = re.sub(r"\[\d+\]", "[i]", fld)
+        sig = f"nonfinite {where} {family} ({base})"
+        (known if _known(fld) else problems).append((sig, detail))
+
+    # trajectory.csv
+    rows = (out / "trajectory.csv").read_text(encoding="utf-8").splitlines()
+    header = rows[0].split(",")
+    seen: set[str] = set()
+    for r, row in enumerate(rows[1:], start=1):
+        cells = row.split(",")
+        if len(cells) != len(header):
+            problems.append(
+                ("csv row width", f"row {r}: {len(cells)} cells, {len(header)} columns")
+            )
+            continue
+        for col, cell in zip(header, cells, strict=True):
+            if cell == "":  # the contract: a value that does not exist at this step
+                continue
+            try:
+                ok = math.isfinite(float(cell))
+            except ValueError:
+                problems.append((f"csv unparsable cell {col}", f"row {r}: {cell!r}"))
+                continue
+            if not ok and col not in seen:
+                seen.add(col)
+                nonfinite("csv", col, f"row {r} {col} = {cell}")
+    # summary.json
+    text = (out / "summary.json").read_text(encoding="utf-8")
+    try:
+        _strict_json(text)
+    except ValueError as exc:
+        for p in _nonfinite_json(json.loads(text)) or ["?"]:
+            nonfinite("summary.json", p, str(exc))
+    # trajectory.npz
+    with zipfile.ZipFile(out / "trajectory.npz") as zf:
+        try:
+            _strict_json(zf.read("meta.json").decode("utf-8"))
+        except ValueError as exc:
+            for p in _nonfinite_json(json.loads(zf.read("meta.json"))) or ["?"]:
+                nonfinite("npz meta.json", p, str(exc))
+        for n in zf.namelist():
+            if not n.endswith(".npy"):
+                continue
+            a = np.lib.format.read_array(io.BytesIO(zf.read(n)), allow_pickle=False)
+            if np.issubdtype(a.dtype, np.floating) and not np.all(np.isfinite(a)):
+                key = n[:-4]
+                if key.startswith("objects/"):
+                    key = "objects/*/" + key.rsplit("/", 1)[-1]
+                nonfinite("npz", key, f"{n}: {int(np.count_nonzero(~np.isfinite(a)))} non-finite")
+    return problems, known
+
+
+def _clearance_summary(traj: Any, threshold: float) -> dict[str, Any] | None:
+    """As ``shotkit render`` writes it (api._clearance_summary, not imported: private)."""
+    c = traj.metrics.get("clearance")
+    if c is None or np.all(np.isnan(c)):
+        return None
+    return {
+        "min": float(np.nanmin(c)),
+        "threshold": threshold,
+        "steps_under": int(np.count_nonzero(c < threshold)),
+    }
+
+
+#: Mesh files every example folder holds (besides the scene's own), for ``t_mesh``.
+MESH_FILES = {
+    "empty.obj": b"",
+    "garbage.obj": b"v 1 2\nf 1 2 3 4 5\nv nan nan nan\n",
+    "flat.obj": b"v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n",
+}
+
+
+def run_case(case: Case, workdir: Path) -> Outcome:
+    shot_path = workdir / "shot.yaml"
+    shot_path.write_bytes(case.shot)
+    files = {shot_path: case.shot.count(b"\n") + 1}
+    if case.scene is not None:
+        (workdir / "scene.yaml").write_bytes(case.scene)
+        files[workdir / "scene.yaml"] = case.scene.count(b"\n") + 1
+    for f in case.files:
+        shutil.copy(f, workdir / f.name)
+    for name, text in MESH_FILES.items():
+        (workdir / name).write_bytes(text)
+    names = {str(shot_path), shot_path.stem}
+    caught: list[tuple[str, str]] = []  # (where, message) of RuntimeWarnings
+
+    def hook(message: Any, category: type, filename: str, lineno: int, *_: Any) -> None:
+        if WARN_MODE == "record" and issubclass(category, RuntimeWarning):
+            caught.append((_innermost_stack(filename, lineno), str(message)))
+
+    outcome = Outcome("output")
+    old = signal.signal(signal.SIGALRM, _alarm)
+    signal.setitimer(signal.ITIMER_REAL, TIMEOUT)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            warnings.showwarning = hook
+            if WARN_MODE != "ignore":
+                warnings.simplefilter("error" if WARN_MODE == "error" else "always", RuntimeWarning)
+            try:
+                shot = load_shot(shot_path)
+                names.add(shot.name)
+                spec = shot.spec
+                outcome.problems += _check_visibility_targets(shot)
+                plan = compile_shot(shot)
+                if any(getattr(s, "kind", "") in LIGHTING_KINDS for s in spec.secondary):
+                    outcome.label = "compiled (lighting: not simulated)"
+                elif spec.timing.duration / spec.timing.dt > MAX_STEPS:
+                    outcome.label = "compiled (too many steps: not simulated)"
+                else:
+                    traj = simulate(plan)
+                    out = workdir / "out"
+                    out.mkdir()
+                    traj.save(out / "trajectory.npz")
+                    write_csv(traj, out / "trajectory.csv")
+                    size = spec.output.size or (plan.camera.width, plan.camera.height)
+                    data = summary(
+                        traj,
+                        {
+                            "shotkit_version": shotkit.__version__,
+                            "source": str(shot.path),
+                            "frames": 0,
+                            "fps": plan.fps,
+                            "size": list(size),
+                            "files": ["summary.json", "trajectory.csv", "trajectory.npz"],
+                            "visibility": {},
+                            "clearance": _clearance_summary(traj, spec.output.clearance_threshold),
+                        },
+                    )
+                    write_summary(data, out / "summary.json")
+                    bad, outcome.known = _check_outputs(out, case.base)
+                    outcome.problems += bad
+                    outcome.label = "output" + (" (known non-finite)" if outcome.known else "")
+            except ShotkitError as exc:
+                outcome.kind = "error"
+                outcome.label = f"{type(exc).__name__}"
+                outcome.msg = (exc.lines() or [""])[0]
+                for b in _check_error(exc, files, names, workdir.resolve()):
+                    sig = f"bad {type(exc).__name__} report at {_innermost(exc.__traceback__)}"
+                    outcome.problems.append((sig, b))
+            except Exception as exc:  # every other exception is a finding
+                outcome.kind = "crash"
+                outcome.label = f"crash {type(exc).__name__}"
+                sig = f"{type(exc).__name__} at {_innermost(exc.__traceback__)}"
+                msg = str(exc).splitlines()[0][:200] if str(exc) else ""
+                outcome.problems.append((sig, f"{type(exc).__name__}: {msg}"))
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+    seen_w: set[str] = set()
+    for where, msg in caught:
+        sig = f"RuntimeWarning at {where}"
+        if sig not in seen_w:
+            seen_w.add(sig)
+            outcome.problems.append((sig, f"{msg} (then: {outcome.label})"))
+    return outcome
+
+
+# ----------------------------------------------------------------------------- collect mode
+
+
+class Collector:
+    def __init__(self, path: str) -> None:
+        self.path = Path(path)
+        self.n = 0
+        self.labels: dict[str, int] = {}
+        self.sigs: dict[str, dict[str, Any]] = {}
+        self.known: dict[str, dict[str, Any]] = {}
+        self.failed = 0
+
+    @staticmethod
+    def _add(table: dict, sig: str, detail: str, case: Case) -> None:
+        size = (len(case.steps), len(case.shot) + len(case.scene or b""))
+        cur = table.get(sig)
+        if cur is None:
+            table[sig] = cur = {"count": 0, "size": None}
+        cur["count"] += 1
+        if cur["size"] is None or size < tuple(cur["size"]):
+            cur.update(
+                size=list(size),
+                detail=detail,
+                case=case.describe(),
+                shot_yaml=case.shot.decode("utf-8", "replace"),
+                scene_yaml=None if case.scene is None else case.scene.decode("utf-8", "replace"),
+            )
+
+    def add(self, case: Case, o: Outcome) -> None:
+        self.n += 1
+        self.labels[o.label] = self.labels.get(o.label, 0) + 1
+        if o.problems:
+            self.failed += 1
+        for sig, detail in o.problems:
+            self._add(self.sigs, sig, detail, case)
+        for sig, detail in o.known:
+            self._add(self.known, sig, detail, case)
+
+    def write(self) -> None:
+        data = {
+            "seed": SEED,
+            "warnings": WARN_MODE,
+            "examples": self.n,
+            "failing_examples": self.failed,
+            "outcomes": dict(sorted(self.labels.items(), key=lambda kv: -kv[1])),
+            "signatures": dict(sorted(self.sigs.items(), key=lambda kv: -kv[1]["count"])),
+            "known_nonfinite": dict(sorted(self.known.items(), key=lambda kv: -kv[1]["count"])),
+        }
+        self.path.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+
+
+def _format(case: Case, o: Outcome) -> str:
+    lines = [case.describe()]
+    lines += [f"  {sig}: {detail}" for sig, detail in o.problems]
+    lines += ["--- shot.yaml", case.shot.decode("utf-8", "replace")]
+    if case.scene is not None and len(case.scene) < 4000:
+        lines += ["--- scene.yaml", case.scene.decode("utf-8", "replace")]
+    return "\n".join(lines)
+
+
+# ----------------------------------------------------------------------------- tests
+
+
+def test_fuzz_pipeline(tmp_path: Path) -> None:
+    collector = Collector(REPORT) if REPORT else None
+
+    @seed(SEED)
+    @settings(
+        max_examples=EXAMPLES,
+        deadline=None,
+        database=None,
+        derandomize=False,
+        print_blob=False,
+        suppress_health_check=list(HealthCheck),
+    )
+    @given(case=cases())
+    def run(case: Case) -> None:
+        work = Path(tempfile.mkdtemp(dir=tmp_path))
+        try:
+            o = run_case(case, work)
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
+        event(o.label)
+        if collector is not None:
+            collector.add(case, o)
+            return
+        note(_format(case, o))
+        assert not o.problems, _format(case, o)
+
+    try:
+        run()
+    finally:
+        if collector is not None:
+            collector.write()
+    if collector is not None:
+        assert collector.failed == 0, (
+            f"{collector.failed} of {collector.n} examples failed, "
+            f"{len(collector.sigs)} signatures: see {collector.path}"
+        )
+
+
+# Known cases, each a mutation of one example shot (checked with the same property).
+def _known_case(base: str, edit: Callable[[dict, dict], None], mode: str = "file") -> Case:
+    b = next(x for x in BASES if x.name == base)
+    shot, scene = copy.deepcopy(b.shot), copy.deepcopy(b.scene)
+    edit(shot, scene)
+    if mode == "inline":
+        shot["scene"] = scene
+    return Case(
+        base,
+        mode,
+        _dump(shot).encode(),
+        None if mode == "inline" else _dump(scene).encode(),
+        b.files,
+    )
+
+
+def _obj(scene: dict, name: str) -> dict:
+    return next(o for o in scene["objects"] if o["name"] == name)
+
+
+def _set_up_nearly_parallel(shot: dict, _scene: dict) -> None:
+    c = shot["camera"]
+    d = np.subtract(c["look_at"], c["position"])
+    c["up"] = [float(x) for x in d + 2e-9 * np.linalg.norm(d) * _perp(d)]
+
+
+KNOWN_CASES: dict[str, Callable[[], Case]] = {
+    "up_nearly_parallel": lambda: _known_case("positioning", _set_up_nearly_parallel),
+    "up_1e-10": lambda: _known_case(
+        "positioning", lambda s, _: s["camera"].update(up=[0, 0, 1e-10])
+    ),
+    "look_at_1e-13": lambda: _known_case(
+        "positioning",
+        lambda s, _: s["camera"].update(
+            look_at=[s["camera"]["position"][0] + 1e-13, *s["camera"]["position"][1:]]
+        ),
+    ),
+    "position_1e300": lambda: _known_case(
+        "focus_sphere", lambda s, _: s["camera"].update(position=[1e300, 1e300, 1e300])
+    ),
+    "occluder_box_5e16": lambda: _known_case(
+        "museum_static",
+        lambda _, sc: _obj(sc, "bench").update(shape={"kind": "box", "size": [5e16, 5e16, 5e16]}),
+    ),
+    "influence_1e150": lambda: _known_case(
+        "corridor", lambda s, _: s["secondary"][1].update(influence=1e150)
+    ),
+    "waypoint_1.8e308": lambda: _known_case(
+        "museum_focus",
+        lambda _, sc: _obj(sc, "visitor")["motion"]["points"][1].update(
+            position=[1.8e308, 2.4, 0.75]
+        ),
+    ),
+    "desired_fraction_1e300": lambda: _known_case(
+        "corridor", lambda s, _: s["task"][0].update(desired={"fraction": [[1e300, 0.5]]})
+    ),
+    "fov_true": lambda: _known_case("positioning", lambda s, _: s["camera"].update(fov=True)),
+    "colour_2": lambda: _known_case(
+        "positioning", lambda _, sc: _obj(sc, "board")["material"].update(color=[2, 0, 0])
+    ),
+    "desired_four_equal": lambda: _known_case(
+        "positioning", lambda s, _: s["task"][0].update(desired={"pixels": [[320, 240]] * 4})
+    ),
+    "visibility_ghost": lambda: _known_case(
+        "positioning", lambda s, _: s.setdefault("output", {}).update(visibility=["ghost"])
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(KNOWN_CASES))
+def test_known_case(name: str, tmp_path: Path) -> None:
+    case = KNOWN_CASES[name]()
+    case.steps.append(name)
+    o = run_case(case, tmp_path)
+    assert not o.problems, _format(case, o)
+
+
+def test_only_name_float(tmp_path: Path) -> None:
+    case = Case(
+        "positioning", "file", b"name: !!float\n", None, (), ["file holds only name: !!float"]
+    )
+    o = run_case(case, tmp_path)
+    assert o.kind == "error" and not o.problems, _format(case, o)
