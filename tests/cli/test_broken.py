@@ -121,7 +121,8 @@ EXPECTED: dict[str, Expect] = {
         "a negative control step", one("7:29", r"^timing\.dt: .*greater than 0 \(got -0\.01\)")
     ),
     "fov_zero": Expect(
-        "a field of view of 0 degrees", one("4:8", r"^camera\.fov: .*greater than 0 \(got 0\)")
+        "a field of view of 0 degrees",
+        one("4:8", r"^camera\.fov: .*greater than or equal to 0\.01 \(got 0\)"),
     ),
     "fov_200": Expect(
         "a field of view of 200 degrees",
