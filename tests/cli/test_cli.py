@@ -464,3 +464,35 @@ def test_console_script_end_to_end(data_dir: Path, tmp_path: Path) -> None:
     assert bad.returncode == 3
     assert "Traceback" not in bad.stderr
     assert (out / "trajectory.csv").is_file()
+
+
+# --------------------------------------------------------------------------- packaging
+
+
+def test_version_is_single_sourced() -> None:
+    """``shotkit --version``, the installed metadata and ``shotkit.__version__`` agree."""
+    from importlib.metadata import version
+
+    import shotkit
+
+    result = subprocess.run([str(SHOTKIT), "--version"], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout == f"shotkit {shotkit.__version__}\n"
+    assert version("shotkit") == shotkit.__version__
+
+
+def test_license_is_spdx_and_shipped() -> None:
+    from importlib.metadata import metadata
+
+    meta = metadata("shotkit")
+    assert meta["License-Expression"] == "MIT"
+    assert (Path(__file__).resolve().parents[2] / "LICENSE").read_text().startswith("MIT License")
+
+
+def test_shell_completion_script() -> None:
+    result = subprocess.run(
+        [str(SHOTKIT), "--show-completion", "bash"], capture_output=True, text=True
+    )
+    assert result.returncode == 0, result.stderr
+    assert "_shotkit_completion" in result.stdout
+    assert "complete" in result.stdout
