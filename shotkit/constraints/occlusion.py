@@ -157,10 +157,18 @@ def polytope_from_points(points: Array) -> Polytope:
     P = np.asarray(points, dtype=np.float64)
     c0 = P.mean(0)
     _, sv, vt = np.linalg.svd(P - c0, full_matrices=False)
+    if sv.size == 0 or sv[0] < 1e-12:  # one point: a cube of _THIN around it
+        cube = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
+        P = c0 + _THIN * cube
+        _, sv, vt = np.linalg.svd(P - c0, full_matrices=False)
     if sv.size < 3 or sv[2] < 1e-9 * max(sv[0], 1e-300):  # flat: extrude along the normal
         nrm = vt[2] if sv.size >= 3 else np.cross(vt[0], [0.3, 0.5, 0.8])
         nrm = nrm / np.linalg.norm(nrm)
         P = np.vstack([P + _THIN * nrm, P - _THIN * nrm])
+        if sv.size < 2 or sv[1] < 1e-9 * max(sv[0], 1e-300):  # on a line: also across it
+            side = np.cross(nrm, vt[0] if sv[0] > 0 else [1.0, 0.0, 0.0])
+            side = side / np.linalg.norm(side)
+            P = np.vstack([P + _THIN * side, P - _THIN * side])
     hull = ConvexHull(P)
     keep = hull.vertices
     remap = -np.ones(P.shape[0], dtype=np.int64)

@@ -27,7 +27,7 @@ from shotkit.moves.spec import MOVE_SPECS
 from shotkit.moves.spec import refs as cost_refs
 from shotkit.spec.camera_moves import expand as expand_move
 from shotkit.spec.camera_moves import move_refs
-from shotkit.spec.common import MIN_LENGTH
+from shotkit.spec.common import MAX_LENGTH, MIN_LENGTH
 from shotkit.spec.report import validate
 from shotkit.spec.scene import MeshSpec, ObjectSpec, SceneSpec
 from shotkit.spec.shot import (
@@ -140,9 +140,19 @@ def _load_mesh(path: Path, scale: float, limits: Limits) -> tuple[np.ndarray, np
     mesh = trimesh.load(str(path), force="mesh")
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
         raise ValueError("no triangles in the file")
-    return np.asarray(mesh.vertices, dtype=np.float64) * scale, np.asarray(
-        mesh.faces, dtype=np.int64
-    )
+    V = np.asarray(mesh.vertices, dtype=np.float64) * scale
+    if not np.all(np.isfinite(V)):
+        raise ValueError("some vertices are not finite numbers")
+    extent = float(np.ptp(V, axis=0).max())
+    if not MIN_LENGTH <= extent <= MAX_LENGTH:
+        raise ValueError(
+            f"the mesh is {extent:.3g} m across (after scale): sizes are"
+            f" {MIN_LENGTH:g} m to {MAX_LENGTH:g} m"
+        )
+    sv = np.linalg.svd(V - V.mean(0), compute_uv=False)
+    if sv.size < 2 or sv[1] < 1e-9 * sv[0]:
+        raise ValueError("all vertices lie on one line: the mesh has no surface")
+    return V, np.asarray(mesh.faces, dtype=np.int64)
 
 
 def load_scene(

@@ -281,6 +281,10 @@ EXPECTED: dict[str, Expect] = {
         "a line seen end-on",
         one("9:5", r"^task\[0\]: the line passes through the camera centre: seen end-on"),
     ),
+    "mesh_on_a_line": Expect(
+        "a mesh whose vertices all lie on one line",
+        one("5:45", r"^scene\.objects\[1\]\.shape\.path: cannot read mesh .*on one line"),
+    ),
     "inside_sphere_scene": Expect(
         "the camera inside the sphere it must see",
         one("11:5", r"^task\[0\]: the camera is inside the sphere \(at the start\)$"),

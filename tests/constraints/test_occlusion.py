@@ -324,3 +324,20 @@ def test_attached_occluder_follows_its_parent(cx):
     assert ev.metrics["occluded"] == 1.0
     fd = cx.fd_gradient(cost, T_wc, world, 2.05)
     np.testing.assert_allclose(ev.gradient, fd, atol=1e-5 * np.abs(fd).max())
+
+
+@pytest.mark.parametrize(
+    "points",
+    [
+        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]],  # on a line (a QhullError once)
+        [[0.3, 0.2, 0.1], [0.3, 0.2, 0.1]],  # one point
+        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],  # flat
+    ],
+)
+def test_degenerate_point_sets_still_give_a_polytope_that_contains_them(points):
+    from shotkit.constraints.occlusion import polytope_from_points
+
+    P = np.asarray(points)
+    poly = polytope_from_points(P)
+    # every input point is inside every face plane (N p <= e, up to rounding)
+    assert np.all(P @ poly.normals.T <= poly.offsets + 1e-9)
