@@ -236,7 +236,9 @@ def _member_note(
 
 
 def _is_model(tp: Any) -> bool:
-    return isinstance(tp, type) and issubclass(tp, BaseModel)
+    # ``list[int]`` passes ``isinstance(tp, type)`` on Python 3.10, and pydantic < 2.11's
+    # ``issubclass`` (ABCMeta's) raises TypeError for it: rule out parametrized generics.
+    return isinstance(tp, type) and get_origin(tp) is None and issubclass(tp, BaseModel)
 
 
 def _expand(tp: Any) -> list[Any]:

@@ -496,3 +496,12 @@ def test_shell_completion_script() -> None:
     assert result.returncode == 0, result.stderr
     assert "_shotkit_completion" in result.stdout
     assert "complete" in result.stdout
+
+
+@pytest.mark.parametrize("command", [[], ["render"], ["validate"], ["compile"], ["schema"]])
+def test_help_of_every_command(command: list[str]) -> None:
+    """``--help`` crashed with typer 0.13-0.15 (the reason for the typer floor)."""
+    result = subprocess.run([str(SHOTKIT), *command, "--help"], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert "Usage: shotkit" in result.stdout
+    assert "Traceback" not in result.stderr

@@ -1,0 +1,63 @@
+"""The declared dependency floors are the ones CI tests (``.ci/floors.txt``)."""
+
+from __future__ import annotations
+
+import re
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - the oldest Python reads the file by hand
+    tomllib = None
+
+
+def _declared() -> dict[str, str]:
+    text = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
+    if tomllib is not None:
+        project = tomllib.loads(text)["project"]
+        reqs = list(project["dependencies"]) + list(project["optional-dependencies"]["test"])
+    else:
+        reqs = re.findall(r'^\s*"([A-Za-z0-9_.\-]+>=[^"]+)",?\s*$', text, flags=re.M)
+    floors = {}
+    for r in reqs:
+        m = re.match(r"^([A-Za-z0-9_.\-]+)>=([0-9][^,;]*)", r)
+        if m:
+            floors[m[1].lower()] = m[2]
+    return floors
+
+
+def _pinned() -> dict[str, str]:
+    out = {}
+    for line in (ROOT / ".ci" / "floors.txt").read_text(encoding="utf-8").splitlines():
+        line = line.split("#", 1)[0].strip()
+        if line:
+            name, version = line.split("==")
+            out[name.lower()] = version
+    return out
+
+
+def _norm(v: str) -> tuple[int, ...]:
+    parts = [int(p) for p in v.split(".")]
+    while len(parts) < 3:
+        parts.append(0)
+    return tuple(parts)
+
+
+def test_ci_installs_exactly_the_declared_floors() -> None:
+    declared, pinned = _declared(), _pinned()
+    tools = {"ruff", "mypy"}  # linters: not run by the suite, so not pinned to their floor
+    assert set(pinned) == set(declared) - tools
+    for name, version in pinned.items():
+        assert _norm(version) == _norm(declared[name]), name
+
+
+@pytest.mark.skipif(tomllib is None, reason="reads pyproject with tomllib")
+def test_version_is_not_written_twice() -> None:
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+    assert "version" not in project and "version" in project["dynamic"]
+    assert project["license"] == "MIT"
