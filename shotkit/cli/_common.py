@@ -31,8 +31,7 @@ def guarded(fn: F) -> F:
         # Warnings (numpy's RuntimeWarnings of a diverging run, say) are held back: when
         # the command fails, its one-line error says what matters and they are dropped;
         # when it succeeds, they are shown as usual.
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("default")
+        with warnings.catch_warnings(record=True) as caught:  # the filters stay as they are
             try:
                 with handle_signals():
                     result = fn(*args, **kwargs)
