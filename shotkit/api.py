@@ -22,7 +22,7 @@ from shotkit.errors import SpecError
 from shotkit.geometry import se3
 from shotkit.limits import Limits
 from shotkit.outdir import output_folder, write_marker
-from shotkit.sim.export import summary, write_csv, write_summary
+from shotkit.sim.export import clearance_summary, summary, write_csv, write_summary
 from shotkit.sim.simulate import simulate
 from shotkit.sim.trajectory import Trajectory
 from shotkit.spec.load import LoadedShot, load_scene, load_shot
@@ -284,7 +284,7 @@ def run_shot(
                 "size": list(size),
                 "files": sorted(files + ["summary.json"] + (["frames/"] if n_frames else [])),
                 "visibility": vis_summary,
-                "clearance": _clearance_summary(traj, out_spec.clearance_threshold),
+                "clearance": clearance_summary(traj, out_spec.clearance_threshold),
             },
         )
         write_summary(data, tmp / "summary.json")
@@ -323,17 +323,6 @@ def visibility_targets(shot: LoadedShot) -> list[str]:
         if s.kind in ("avoid_occlusions", "predict_occlusions"):
             names += [r.partition(".")[0] for r in s.targets]
     return list(dict.fromkeys(names))
-
-
-def _clearance_summary(traj: Trajectory, threshold: float) -> dict[str, Any] | None:
-    c = traj.metrics.get("clearance")
-    if c is None or np.all(np.isnan(c)):
-        return None
-    return {
-        "min": float(np.nanmin(c)),
-        "threshold": threshold,
-        "steps_under": int(np.count_nonzero(c < threshold)),
-    }
 
 
 def load_trajectory(path: str | Path) -> Trajectory:

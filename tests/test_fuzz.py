@@ -75,7 +75,7 @@ import shotkit
 from shotkit.api import compile_shot, load_shot
 from shotkit.errors import ShotkitError
 from shotkit.sim import simulate
-from shotkit.sim.export import summary, write_csv, write_summary
+from shotkit.sim.export import clearance_summary, summary, write_csv, write_summary
 
 ROOT = Path(__file__).resolve().parents[1]
 PKG = Path(shotkit.__file__).resolve().parent
@@ -1227,18 +1227,6 @@ def _check_outputs(out: Path, base: str) -> tuple[list[tuple[str, str]], list[tu
     return problems, known
 
 
-def _clearance_summary(traj: Any, threshold: float) -> dict[str, Any] | None:
-    """As ``shotkit render`` writes it (api._clearance_summary, not imported: private)."""
-    c = traj.metrics.get("clearance")
-    if c is None or np.all(np.isnan(c)):
-        return None
-    return {
-        "min": float(np.nanmin(c)),
-        "threshold": threshold,
-        "steps_under": int(np.count_nonzero(c < threshold)),
-    }
-
-
 #: Mesh files every example folder holds (besides the scene's own), for ``t_mesh``.
 MESH_FILES = {
     "empty.obj": b"",
@@ -1301,7 +1289,7 @@ def run_case(case: Case, workdir: Path) -> Outcome:
                             "size": list(size),
                             "files": ["summary.json", "trajectory.csv", "trajectory.npz"],
                             "visibility": {},
-                            "clearance": _clearance_summary(traj, spec.output.clearance_threshold),
+                            "clearance": clearance_summary(traj, spec.output.clearance_threshold),
                         },
                     )
                     write_summary(data, out / "summary.json")

@@ -11,31 +11,21 @@ from rich.console import Console
 from rich.table import Table
 
 from shotkit.api import compile_shot, describe, load_shot
-from shotkit.cli._common import (
-    DEFAULT_MAX_FRAMES,
-    DEFAULT_MAX_MESH_MB,
-    DEFAULT_MAX_STEPS,
-    DEFAULT_MAX_YAML_MB,
-    MaxFrames,
-    MaxMeshMb,
-    MaxSteps,
-    MaxYamlMb,
-    guarded,
-    make_limits,
-)
+from shotkit.cli import _common as common
+from shotkit.cli._common import guarded
 
 
 @guarded
 def compile_(
     shot: Annotated[Path, typer.Argument(help="shot file")],
     as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
-    max_steps: MaxSteps = DEFAULT_MAX_STEPS,
-    max_frames: MaxFrames = DEFAULT_MAX_FRAMES,
-    max_yaml_mb: MaxYamlMb = DEFAULT_MAX_YAML_MB,
-    max_mesh_mb: MaxMeshMb = DEFAULT_MAX_MESH_MB,
+    max_steps: common.MaxSteps = common.DEFAULT_MAX_STEPS,
+    max_frames: common.MaxFrames = common.DEFAULT_MAX_FRAMES,
+    max_yaml_mb: common.MaxYamlMb = common.DEFAULT_MAX_YAML_MB,
+    max_mesh_mb: common.MaxMeshMb = common.DEFAULT_MAX_MESH_MB,
 ) -> None:
     """Compile a shot and print its task stack without simulating."""
-    limits = make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
+    limits = common.make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
     info = describe(compile_shot(load_shot(shot, limits)))
     if as_json:
         print(json.dumps(info, indent=2, allow_nan=False))

@@ -27,18 +27,8 @@ from shotkit.api import (
     run_shot,
     shot_inputs,
 )
-from shotkit.cli._common import (
-    DEFAULT_MAX_FRAMES,
-    DEFAULT_MAX_MESH_MB,
-    DEFAULT_MAX_STEPS,
-    DEFAULT_MAX_YAML_MB,
-    MaxFrames,
-    MaxMeshMb,
-    MaxSteps,
-    MaxYamlMb,
-    guarded,
-    make_limits,
-)
+from shotkit.cli import _common as common
+from shotkit.cli._common import guarded
 from shotkit.errors import SpecError, UsageError
 from shotkit.limits import MAX_FRAME_SIDE
 from shotkit.outdir import check_target
@@ -92,14 +82,14 @@ def render(
     quiet: Annotated[
         bool, typer.Option("--quiet", "-q", help="no progress, no summary line")
     ] = False,
-    max_steps: MaxSteps = DEFAULT_MAX_STEPS,
-    max_frames: MaxFrames = DEFAULT_MAX_FRAMES,
-    max_yaml_mb: MaxYamlMb = DEFAULT_MAX_YAML_MB,
-    max_mesh_mb: MaxMeshMb = DEFAULT_MAX_MESH_MB,
+    max_steps: common.MaxSteps = common.DEFAULT_MAX_STEPS,
+    max_frames: common.MaxFrames = common.DEFAULT_MAX_FRAMES,
+    max_yaml_mb: common.MaxYamlMb = common.DEFAULT_MAX_YAML_MB,
+    max_mesh_mb: common.MaxMeshMb = common.DEFAULT_MAX_MESH_MB,
 ) -> None:
     """Simulate each shot and write out/<shot>/: frames/, trajectory.csv, summary.json, plots/."""
     wh = parse_size(size)
-    limits = make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
+    limits = common.make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
     console = Console(stderr=True)
     # Load and compile every shot first: a broken one is reported before anything is written.
     problems: list[str] = []

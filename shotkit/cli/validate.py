@@ -8,31 +8,20 @@ from typing import Annotated
 import typer
 
 from shotkit.api import validate_files
-from shotkit.cli._common import (
-    DEFAULT_MAX_FRAMES,
-    DEFAULT_MAX_MESH_MB,
-    DEFAULT_MAX_STEPS,
-    DEFAULT_MAX_YAML_MB,
-    MaxFrames,
-    MaxMeshMb,
-    MaxSteps,
-    MaxYamlMb,
-    guarded,
-    make_limits,
-    report,
-)
+from shotkit.cli import _common as common
+from shotkit.cli._common import guarded, report
 
 
 @guarded
 def validate(
     files: Annotated[list[Path], typer.Argument(help="shot or scene files")],
-    max_steps: MaxSteps = DEFAULT_MAX_STEPS,
-    max_frames: MaxFrames = DEFAULT_MAX_FRAMES,
-    max_yaml_mb: MaxYamlMb = DEFAULT_MAX_YAML_MB,
-    max_mesh_mb: MaxMeshMb = DEFAULT_MAX_MESH_MB,
+    max_steps: common.MaxSteps = common.DEFAULT_MAX_STEPS,
+    max_frames: common.MaxFrames = common.DEFAULT_MAX_FRAMES,
+    max_yaml_mb: common.MaxYamlMb = common.DEFAULT_MAX_YAML_MB,
+    max_mesh_mb: common.MaxMeshMb = common.DEFAULT_MAX_MESH_MB,
 ) -> None:
     """Validate files; prints 'ok: FILE' for each good one, located problems otherwise."""
-    limits = make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
+    limits = common.make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
     bad = False
     for f in files:
         problems = validate_files([f], limits)

@@ -76,6 +76,19 @@ def _stat(a: np.ndarray) -> dict[str, float | None]:
     }
 
 
+def clearance_summary(traj: Trajectory, threshold: float) -> dict[str, Any] | None:
+    """The clearance entry of ``summary.json``: minimum (m) and the steps under
+    ``threshold``; None when the run has no clearance metric."""
+    c = traj.metrics.get("clearance")
+    if c is None or np.all(np.isnan(c)):
+        return None
+    return {
+        "min": float(np.nanmin(c)),
+        "threshold": threshold,
+        "steps_under": int(np.count_nonzero(c < threshold)),
+    }
+
+
 def summary(traj: Trajectory, extra: dict[str, Any] | None = None) -> dict[str, Any]:
     """The facts of a run for ``summary.json``."""
     en = traj.error_norm
