@@ -241,6 +241,9 @@ def _check_scene(
     return meshes
 
 
+_SAME_POINT = f"the two {{}} are the same point (closer than {MIN_LENGTH:g} m)"
+
+
 def _same_point(objs: dict[str, ObjectSpec], a: str, b: str) -> bool:
     """Whether two references name the same point of the same object."""
     (na, _, aa), (nb, _, ab) = a.partition("."), b.partition(".")
@@ -282,12 +285,7 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
             for j, r in enumerate(f.ends):
                 ref((*base, "ends", j), r)
             if _same_point(objs, *f.ends):
-                problems.append(
-                    src.problem(
-                        (*base, "ends"),
-                        f"the two ends are the same point (closer than {MIN_LENGTH:g} m)",
-                    )
-                )
+                problems.append(src.problem((*base, "ends"), _SAME_POINT.format("ends")))
         elif isinstance(f, LineFeatureSpec):
             for j, r in enumerate(f.through):
                 ref((*base, "through", j), r)
@@ -298,12 +296,7 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
                     )
                 )
             elif _same_point(objs, *f.through):
-                problems.append(
-                    src.problem(
-                        (*base, "through"),
-                        f"the two points are the same point (closer than {MIN_LENGTH:g} m)",
-                    )
-                )
+                problems.append(src.problem((*base, "through"), _SAME_POINT.format("points")))
         elif isinstance(f, CircleFeatureSpec):
             ref((*base, "centre"), f.centre)
         elif isinstance(f, SphereFeatureSpec | CylinderFeatureSpec):
