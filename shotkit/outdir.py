@@ -24,6 +24,7 @@ import os
 import re
 import secrets
 import shutil
+import signal
 import socket
 from collections.abc import Iterable, Iterator
 from pathlib import Path
@@ -241,6 +242,21 @@ def write_marker(folder: Path, shot: str) -> None:
     (folder / MARKER).write_text(json.dumps(data, indent=1, sort_keys=True) + "\n", "utf-8")
 
 
+@contextlib.contextmanager
+def _signals_held() -> Iterator[None]:
+    """SIGINT and SIGTERM wait until the block is left (where the platform allows)."""
+    mask = getattr(signal, "pthread_sigmask", None)
+    if mask is None:
+        yield
+        return
+    held = {signal.SIGINT, signal.SIGTERM}
+    previous = mask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        mask(signal.SIG_SETMASK, previous)
+
+
 def _work_dir(final: Path, kind: str) -> Path:
     return final.parent / f".{final.name}.{kind}-{os.getpid()}-{secrets.token_hex(4)}"
 
@@ -310,15 +326,16 @@ def output_folder(
         # the target may have changed while the shot ran: check it again
         check_target(final, force=force, inputs=inputs)
         old = None
-        if final.exists():
-            old = _work_dir(final, "old")
-            os.replace(final, old)
-        try:
-            os.replace(tmp, final)
-        except OSError:
-            if old is not None:
-                os.replace(old, final)
-            raise
+        with _signals_held():  # the two renames happen both or neither
+            if final.exists():
+                old = _work_dir(final, "old")
+                os.replace(final, old)
+            try:
+                os.replace(tmp, final)
+            except OSError:
+                if old is not None:
+                    os.replace(old, final)
+                raise
         if old is not None:
             shutil.rmtree(old, ignore_errors=True)
     except OSError as exc:
