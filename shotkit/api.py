@@ -323,8 +323,3 @@ def visibility_targets(shot: LoadedShot) -> list[str]:
         if s.kind in ("avoid_occlusions", "predict_occlusions"):
             names += [r.partition(".")[0] for r in s.targets]
     return list(dict.fromkeys(names))
-
-
-def load_trajectory(path: str | Path) -> Trajectory:
-    """Read a ``trajectory.npz`` written by ``run_shot``."""
-    return Trajectory.load(path)

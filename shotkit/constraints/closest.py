@@ -364,23 +364,6 @@ def closest_point(shape: Shape, T_wo: Pose, q: Vec3) -> Closest:
     raise TypeError(f"unknown shape {shape!r}")
 
 
-def bounding_sphere(shape: Shape) -> tuple[Array, float]:
-    """Centre (3,) in the object frame and radius of a sphere containing ``shape``."""
-    if isinstance(shape, SphereShape):
-        return np.zeros(3), float(shape.radius)
-    if isinstance(shape, BoxShape):
-        return np.zeros(3), float(0.5 * np.linalg.norm(shape.extents))
-    if isinstance(shape, CylinderShape):
-        return np.zeros(3), float(math.hypot(shape.radius, 0.5 * shape.height))
-    if isinstance(shape, PlaneShape):
-        return np.zeros(3), float(0.5 * np.linalg.norm(shape.size))
-    if isinstance(shape, MeshShape):
-        V = np.asarray(shape.vertices, dtype=np.float64)
-        c = 0.5 * (V.min(0) + V.max(0))
-        return c, float(np.sqrt(((V - c) ** 2).sum(1).max()))
-    raise TypeError(f"unknown shape {shape!r}")
-
-
 #: Half extent standing for "unbounded" along the unused axis of a cylinder row.
 _UNBOUNDED = 1e30
 

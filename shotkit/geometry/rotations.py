@@ -8,54 +8,18 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from shotkit.geometry.se3 import so3_exp
+from shotkit.geometry.so3 import quat_from_matrix, quat_to_matrix, so3_exp
 from shotkit.geometry.types import Array, Pose, Rotation, Vec3
 
-
-def quat_to_matrix(q: Array) -> Rotation:
-    """Rotation (3, 3) of quaternion ``q = (x, y, z, w)``; normalized first."""
-    q = np.asarray(q, dtype=np.float64)
-    n = float(np.sqrt(q @ q))
-    if n == 0.0:
-        raise ValueError("quaternion has zero norm")
-    x, y, z, w = q / n
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
-def quat_from_matrix(R: Rotation) -> Array:
-    """Unit quaternion (x, y, z, w) of rotation ``R``, with ``w >= 0`` (Shepperd's method)."""
-    m = np.asarray(R, dtype=np.float64)
-    tr = m[0, 0] + m[1, 1] + m[2, 2]
-    if tr > 0.0:
-        s = 2.0 * np.sqrt(tr + 1.0)
-        q = np.array(
-            [(m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s]
-        )
-    elif m[0, 0] > m[1, 1] and m[0, 0] > m[2, 2]:
-        s = 2.0 * np.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
-        q = np.array(
-            [0.25 * s, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s]
-        )
-    elif m[1, 1] > m[2, 2]:
-        s = 2.0 * np.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
-        q = np.array(
-            [(m[0, 1] + m[1, 0]) / s, 0.25 * s, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s]
-        )
-    else:
-        s = 2.0 * np.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
-        q = np.array(
-            [(m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s, (m[1, 0] - m[0, 1]) / s]
-        )
-    q = q / np.sqrt(q @ q)
-    if q[3] < 0.0:
-        q = -q
-    return q
+__all__ = [
+    "euler_to_matrix",
+    "look_at",
+    "look_at_problem",
+    "pose_from",
+    "quat_from_matrix",
+    "quat_to_matrix",
+    "thetau_to_matrix",
+]
 
 
 def thetau_to_matrix(tu: Vec3) -> Rotation:

@@ -9,14 +9,22 @@ import math
 
 import numpy as np
 
-from shotkit.geometry.types import Array, Pose, Rotation, Twist, Vec3
+from shotkit.geometry.so3 import skew, so3_exp, so3_log
+from shotkit.geometry.types import Array, Pose, Twist
 
-_SMALL = 1e-8
-
-
-def skew(w: Vec3) -> Array:
-    """Skew-symmetric matrix ``[w]x`` (3, 3) with ``skew(w) @ u == cross(w, u)``."""
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]], dtype=np.float64)
+__all__ = [
+    "adjoint",
+    "exp",
+    "hat",
+    "interpolate",
+    "inv",
+    "log",
+    "skew",
+    "so3_exp",
+    "so3_log",
+    "transform_points",
+    "transform_vectors",
+]
 
 
 def hat(xi: Twist) -> Array:
@@ -25,32 +33,6 @@ def hat(xi: Twist) -> Array:
     out[:3, :3] = skew(xi[3:])
     out[:3, 3] = xi[:3]
     return out
-
-
-def so3_exp(w: Vec3) -> Rotation:
-    """Rotation (3, 3) of rotation vector ``w`` = theta * u (Rodrigues)."""
-    w = np.asarray(w, dtype=np.float64)
-    theta = float(np.sqrt(w @ w))
-    K = skew(w)
-    if theta < _SMALL:
-        return np.eye(3) + K + 0.5 * (K @ K)
-    return np.eye(3) + (np.sin(theta) / theta) * K + ((1.0 - np.cos(theta)) / theta**2) * (K @ K)
-
-
-def so3_log(R: Rotation) -> Vec3:
-    """Rotation vector theta * u (3,) of rotation ``R``, theta in [0, pi].
-
-    Goes through the unit quaternion, which stays accurate near theta = pi.
-    """
-    from shotkit.geometry.rotations import quat_from_matrix
-
-    q = quat_from_matrix(R)  # (x, y, z, w), w >= 0
-    vec = q[:3]
-    n = float(np.sqrt(vec @ vec))
-    if n < _SMALL:
-        return 2.0 * vec / max(q[3], _SMALL)  # first order near identity
-    theta = 2.0 * np.arctan2(n, q[3])
-    return theta * vec / n
 
 
 def exp(xi: Twist) -> Pose:

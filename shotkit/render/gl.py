@@ -194,30 +194,6 @@ def probe() -> str | None:
     return None
 
 
-def gl_info() -> dict[str, str]:
-    """Platform, vendor, renderer and version strings of the current GL (for reports).
-
-    Makes a tiny context of its own; call only where a context is acceptable.
-    """
-    r = offscreen(8, 8)
-    try:
-        r._platform.make_current()
-        from OpenGL import GL
-
-        def s(name: int) -> str:
-            v = GL.glGetString(name)
-            return v.decode() if isinstance(v, bytes) else str(v)
-
-        return {
-            "platform": os.environ.get(PLATFORM_ENV, ""),
-            "vendor": s(GL.GL_VENDOR),
-            "renderer": s(GL.GL_RENDERER),
-            "version": s(GL.GL_VERSION),
-        }
-    finally:
-        r.delete()
-
-
 # --------------------------------------------------------------------------- scene
 @dataclass
 class GLScene:
