@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
 
-from shotkit.lighting import teapot
-from shotkit.lighting.teapot_data import GROUPS, PATCHES, VERTICES
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "tools"))  # the generator is a tool, not part of shotkit
 
-from .conftest import ROOT
+import teapot  # noqa: E402
+from teapot_data import GROUPS, PATCHES, VERTICES  # noqa: E402
 
 
 def test_data_is_the_classic_set() -> None:
