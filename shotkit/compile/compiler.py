@@ -8,6 +8,7 @@ are reported as located SpecErrors, all of them in one pass.
 from __future__ import annotations
 
 import math
+import re
 from typing import Any
 
 import numpy as np
@@ -439,6 +440,16 @@ def _secondary(
     return tuple(out)
 
 
+def _in_file_order(problems: list[str]) -> list[str]:
+    """Located lines sorted by file, line and column (the order a user reads them)."""
+
+    def key(line: str) -> tuple[str, int, int]:
+        m = re.match(r"^(.*?):(\d+):(\d+): ", line)
+        return (m[1], int(m[2]), int(m[3])) if m else (line, 0, 0)
+
+    return sorted(problems, key=key)
+
+
 def camera_of(spec: sh.CameraSpec) -> PinholeCamera:
     w, h = spec.resolution
     if spec.intrinsics is not None:
@@ -482,8 +493,13 @@ def compile_shot(shot: LoadedShot) -> Plan:
             problems.append(
                 src.problem((*shot.task_loc(i), "name"), f"duplicate task name '{t.name}'")
             )
+    task_objects = tuple(dict.fromkeys(o for t in tasks if t for o in t.source.objects))
+    try:  # the secondary entries are checked too, so that every problem is told at once
+        secondary = _secondary(shot, world, src, task_objects)
+    except SpecError as exc:
+        problems += exc.problems
     if problems:
-        raise SpecError(problems)
+        raise SpecError(_in_file_order(problems))
     return Plan(
         name=shot.name,
         camera=camera,
@@ -494,9 +510,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
         control=control,
         stop=StopSettings(spec.timing.duration, spec.stop.error_below, spec.stop.converged_below),
         fps=spec.timing.fps,
-        secondary=_secondary(
-            shot, world, src, tuple(dict.fromkeys(o for t in tasks if t for o in t.source.objects))
-        ),
+        secondary=secondary,
         metadata={
             "shot": str(shot.path),
             "scene": str(shot.scene_path) if shot.scene_path else "inline",

@@ -215,3 +215,45 @@ def test_problems_are_located_and_all_reported(tmp_path: Path) -> None:
     assert len(lines) == 2
     assert lines[0].startswith(f"{shot}:8:") and "expected 2 image position(s), got 1" in lines[0]
     assert lines[1].startswith(f"{shot}:11:") and "(seen from this reference camera)" in lines[1]
+
+
+def test_problems_in_three_sections_are_reported_in_one_pass(tmp_path):
+    """The move, a task entry and a secondary entry: each wrong, all told at once, in file
+    order (the secondary entries used to be checked only once the tasks were right)."""
+    import shutil
+
+    from shotkit.api import compile_shot, load_shot
+    from shotkit.errors import SpecError
+
+    root = Path(__file__).resolve().parents[2]
+    shutil.copy(root / "scenes" / "two_characters.yaml", tmp_path / "scene.yaml")
+    shot = tmp_path / "three.yaml"
+    shot.write_text(
+        "\n".join(
+            [
+                "scene: scene.yaml",
+                "camera: {fov: 45, position: [0.8, -1.6, 1.6], look_at: [-1.0, 0.0, 1.6]}",
+                "timing: {duration: 1.0}",
+                "move:",
+                "  kind: internal_view",
+                "  subject: alice.head",
+                "  other: alice.shoulder",
+                "  side: right",
+                "task:",
+                "  - kind: depth",
+                "    point: bob.head",
+                "    desired: {values: [1.0, 2.0]}",
+                "secondary:",
+                "  - {kind: keep_side, line: [bob.head, bob.shoulder], side: left}",
+                "",
+            ]
+        ),
+        encoding="utf-8",
+    )
+    with pytest.raises(SpecError) as info:
+        compile_shot(load_shot(shot))
+    lines = info.value.lines()
+    assert len(lines) == 3, lines
+    assert lines[0].startswith(f"{shot}:5:")  # the move
+    assert lines[1].startswith(f"{shot}:12:") and "task[0].desired" in lines[1]
+    assert lines[2].startswith(f"{shot}:14:") and "secondary[0]" in lines[2]
