@@ -61,3 +61,20 @@ def test_version_is_not_written_twice() -> None:
     project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
     assert "version" not in project and "version" in project["dynamic"]
     assert project["license"] == "MIT"
+
+
+def test_public_names_load_on_first_use() -> None:
+    """``import shotkit`` is light; every public name resolves to the real object."""
+    import subprocess
+
+    code = (
+        "import sys, shotkit\n"
+        "assert 'scipy' not in sys.modules and 'shotkit.api' not in sys.modules\n"
+        "from shotkit.api import load_shot\n"
+        "assert shotkit.load_shot is load_shot\n"
+        "for name in shotkit.__all__: getattr(shotkit, name)\n"
+        "print(len(shotkit.__all__))\n"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert int(result.stdout) >= 16
