@@ -23,7 +23,7 @@ from shotkit.geometry import se3
 from shotkit.limits import Limits
 from shotkit.outdir import output_folder, write_marker
 from shotkit.sim.export import clearance_summary, summary, write_csv, write_summary
-from shotkit.sim.simulate import simulate
+from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.trajectory import Trajectory
 from shotkit.spec.load import LoadedShot, load_scene, load_shot
 from shotkit.spec.yamlio import load_yaml
@@ -194,7 +194,7 @@ def run_shot(
     # The folder is checked and made first: a refused or unwritable target is reported
     # before any simulating, and nothing is half-written if the run fails.
     with output_folder(final, plan.name, force=options.force, inputs=shot_inputs(shot)) as tmp:
-        traj = simulate_with_sensor(plan, progress=sim_progress)
+        traj = simulate(plan, progress=sim_progress)
         if "clearance" not in traj.metrics:  # the obstacle cost reports its own
             task_objects = [o for task in plan.tasks for o in task.source.objects]
             c = clearance(traj.positions, traj.t, plan.world, task_objects)
@@ -292,6 +292,30 @@ def run_shot(
     return final, data
 
 
+def simulate(
+    plan: Plan, sensor: Any = None, progress: Callable[[int, int], None] | None = None
+) -> Trajectory:
+    """Simulate phase: the closed loop of ``shotkit.sim.simulate`` on a Plan.
+
+    Parameters
+    ----------
+    plan : Plan
+    sensor : optional
+        The image sensor of image-in-the-loop (lighting) costs. None: when the plan has
+        such costs, the renderer-backed one is made here and closed before returning,
+        so every shot simulates with this one call.
+    progress : callable, optional
+        ``progress(done, total)`` during the loop.
+
+    Returns
+    -------
+    Trajectory
+    """
+    if sensor is not None:
+        return closed_loop(plan, sensor=sensor, progress=progress)
+    return simulate_with_sensor(plan, progress)
+
+
 def simulate_with_sensor(
     plan: Plan, progress: Callable[[int, int], None] | None = None
 ) -> Trajectory:
@@ -307,7 +331,7 @@ def simulate_with_sensor(
     except ValueError as exc:
         raise SpecError(f"{plan.metadata.get('shot', plan.name)}: {exc}") from None
     try:
-        return simulate(plan, sensor=sensor, progress=progress)
+        return closed_loop(plan, sensor=sensor, progress=progress)
     finally:
         if sensor is not None:
             sensor.close()

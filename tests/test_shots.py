@@ -34,7 +34,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from shotkit.api import compile_shot, load_shot, simulate_with_sensor
+from shotkit.api import compile_shot, load_shot, simulate
 from shotkit.sim.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -73,7 +73,7 @@ def shot_params() -> list[object]:
 
 
 def simulate_shot(path: Path) -> Trajectory:
-    return simulate_with_sensor(compile_shot(load_shot(path)))
+    return simulate(compile_shot(load_shot(path)))  # the README's API example, on every shot
 
 
 def worst_step(q: Quantity, new: np.ndarray, old: np.ndarray, t: np.ndarray) -> str | None:
@@ -182,7 +182,7 @@ def test_every_golden_has_a_shot() -> None:
 def test_simulation_is_deterministic(path: Path, tmp_path: Path) -> None:
     """Same input, same bytes: two runs give bit-identical poses and trajectory files."""
     plan = compile_shot(load_shot(path))
-    a, b = simulate_with_sensor(plan), simulate_with_sensor(plan)
+    a, b = simulate(plan), simulate(plan)
     assert a.T_wc.tobytes() == b.T_wc.tobytes(), f"{path.stem}: T_wc differs between two runs"
     c = simulate_shot(path)  # loaded and compiled afresh
     assert a.T_wc.tobytes() == c.T_wc.tobytes(), f"{path.stem}: T_wc differs after a reload"

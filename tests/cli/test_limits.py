@@ -127,7 +127,7 @@ def diverging(plan, **kwargs):
     np.exp(np.array([1e6]))  # RuntimeWarning: overflow encountered in exp
     raise SolveError(f"{plan.metadata['shot']}: the control law gave a non-finite twist")
 
-shotkit.api.simulate_with_sensor = diverging
+shotkit.api.simulate = diverging
 main()
 """
 

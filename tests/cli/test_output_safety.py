@@ -120,7 +120,7 @@ def test_dot_dotdot_and_root_are_refused_before_simulating(
     work.mkdir()
     monkeypatch.chdir(work)
     monkeypatch.setattr(
-        "shotkit.api.simulate_with_sensor",
+        "shotkit.api.simulate",
         lambda *a, **k: pytest.fail("simulated although the target is refused"),
     )
     result = run(runner, *render_args(data_dir, target))
