@@ -165,16 +165,14 @@ class CircleFeature:
     def in_front(self, T_cw: Pose, prim: Circle) -> bool:
         """The whole circle in front (Z > 1e-6 m) and its plane 1e-6 m or more from the
         camera centre (otherwise the image degenerates to a segment)."""
-        c, n, r = camera_circle(T_cw, prim)
-        z_min = c[2] - r * np.sqrt(max(0.0, 1.0 - n[2] * n[2]))
-        return bool(z_min > 1e-6 and abs(float(n @ c)) > 1e-6)
+        return self.why_not(T_cw, prim) is None
 
     def why_not(self, T_cw: Pose, prim: Circle) -> str | None:
-        """What ``in_front`` found wrong, in words."""
-        c, n, _r = camera_circle(T_cw, prim)
-        if abs(float(n @ c)) <= 1e-6:
+        """What makes ``in_front`` False, in words (None: the circle is measurable)."""
+        c, n, r = camera_circle(T_cw, prim)
+        if not abs(float(n @ c)) > 1e-6:
             return "the circle is seen edge-on (its plane passes through the camera centre)"
-        if not self.in_front(T_cw, prim):
+        if not c[2] - r * np.sqrt(max(0.0, 1.0 - n[2] * n[2])) > 1e-6:
             return "part of the circle is behind the camera"
         return None
 

@@ -115,25 +115,17 @@ class CylinderFeature:
     def in_front(self, T_cw: Pose, prim: Cylinder) -> bool:
         """Camera outside the cylinder (by 1e-6 m), both limbs with an image line, and not
         entirely behind the camera (an axis parallel to the image plane must be ahead)."""
-        p0, d = camera_axis(T_cw, prim)
-        if float(np.linalg.norm(p0)) <= prim.r + _TOL:
-            return False
-        for n in limb_normals(p0, d, float(prim.r)):
-            if float(np.hypot(n[0], n[1])) < _TOL:
-                return False
-        return bool(abs(d[2]) > _TOL or p0[2] > prim.r + _TOL)
+        return self.why_not(T_cw, prim) is None
 
     def why_not(self, T_cw: Pose, prim: Cylinder) -> str | None:
-        """What ``in_front`` found wrong, in words."""
+        """What makes ``in_front`` False, in words (None: the cylinder is measurable)."""
         p0, d = camera_axis(T_cw, prim)
         if float(np.linalg.norm(p0)) <= prim.r + _TOL:
             return "the camera is inside the cylinder (or on its surface)"
         for n in limb_normals(p0, d, float(prim.r)):
             if float(np.hypot(n[0], n[1])) < _TOL:
                 return "a limb of the cylinder lies in the focal plane (no image line)"
-        if not self.in_front(T_cw, prim):
-            if abs(d[2]) > 1.0 - _TOL:
-                return "the cylinder is seen end-on along its axis (its limbs are not lines)"
+        if not (abs(d[2]) > _TOL or p0[2] > prim.r + _TOL):
             return "the cylinder is behind the camera"
         return None
 

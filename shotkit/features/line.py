@@ -166,25 +166,20 @@ class LineFeature:
     def in_front(self, T_cw: Pose, prim: Line) -> bool:
         """False when the line passes (within 1e-6 m) through the camera centre, lies in
         the focal plane, or lies entirely behind the camera (parallel to the image plane)."""
+        return self.why_not(T_cw, prim) is None
+
+    def why_not(self, T_cw: Pose, prim: Line) -> str | None:
+        """What makes ``in_front`` False, in words (None: the line is measurable)."""
         p, d = camera_line(T_cw, prim)
         n = np.cross(p, d)
         dist = float(np.linalg.norm(n))  # distance of the line to the camera centre
         if dist < _TOL:
-            return False
-        if float(np.hypot(n[0], n[1])) < _TOL * dist:
-            return False
-        return bool(abs(d[2]) > _TOL or p[2] > _TOL)
-
-    def why_not(self, T_cw: Pose, prim: Line) -> str | None:
-        """What ``in_front`` found wrong, in words."""
-        p, d = camera_line(T_cw, prim)
-        n = np.cross(p, d)
-        dist = float(np.linalg.norm(n))
-        if dist < _TOL:
             return "the line passes through the camera centre: seen end-on, it is a point"
         if float(np.hypot(n[0], n[1])) < _TOL * dist:
             return "the line lies in the camera's focal plane (its image is at infinity)"
-        return "the line is behind the camera" if not self.in_front(T_cw, prim) else None
+        if not (abs(d[2]) > _TOL or p[2] > _TOL):
+            return "the line is behind the camera"
+        return None
 
     def image_points(self, s: FeatureVec) -> Array:
         """Foot of the perpendicular from the image origin, (1, 2)."""

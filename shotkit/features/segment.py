@@ -125,21 +125,17 @@ class SegmentFeature:
 
     def in_front(self, T_cw: Pose, prim: PointSet) -> bool:
         """Both end points in front (Z > 1e-6 m); for ``polar``, a non-zero image length."""
-        Pc = self._camera(T_cw, prim)
-        if not bool(np.all(Pc[:, 2] > 1e-6)):
-            return False
-        if self.representation == "polar":
-            xy = Pc[:, :2] / Pc[:, 2:3]
-            return bool(np.hypot(*(xy[1] - xy[0])) > 1e-9)
-        return True
+        return self.why_not(T_cw, prim) is None
 
     def why_not(self, T_cw: Pose, prim: PointSet) -> str | None:
-        """What ``in_front`` found wrong, in words."""
+        """What makes ``in_front`` False, in words (None: the segment is measurable)."""
         Pc = self._camera(T_cw, prim)
         if not bool(np.all(Pc[:, 2] > 1e-6)):
             return "an end of the segment is behind the camera"
-        if not self.in_front(T_cw, prim):
-            return "the segment is seen end-on (it has no length in the image)"
+        if self.representation == "polar":
+            xy = Pc[:, :2] / Pc[:, 2:3]
+            if not np.hypot(*(xy[1] - xy[0])) > 1e-9:
+                return "the segment is seen end-on (it has no length in the image)"
         return None
 
     def image_points(self, s: FeatureVec) -> Array:

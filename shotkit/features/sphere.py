@@ -121,12 +121,11 @@ class SphereFeature:
 
     def why_not(self, T_cw: Pose, prim: Sphere) -> str | None:
         """What ``in_front`` found wrong, in words."""
-        O = camera_centre(T_cw, prim)
-        if float(np.linalg.norm(O)) <= prim.r:
+        if self.in_front(T_cw, prim):
+            return None
+        if float(np.linalg.norm(camera_centre(T_cw, prim))) <= prim.r:
             return "the camera is inside the sphere"
-        if not self.in_front(T_cw, prim):
-            return "the sphere is not wholly in front of the camera"
-        return None
+        return "the sphere is not wholly in front of the camera"
 
     def image_points(self, s: FeatureVec) -> Array:
         """Image of the centre (``centre_size``) or ellipse centre (``moments``), (1, 2)."""
