@@ -156,7 +156,7 @@ def output_target(shot: LoadedShot, options: RunOptions = RunOptions()) -> Path:
 
 
 def shot_inputs(shot: LoadedShot) -> list[Path]:
-    """The files a shot reads (shot, scene, meshes): an output never replaces them."""
+    """The shot and scene files: an output folder never replaces a folder holding them."""
     paths = [shot.path]
     if shot.scene_path is not None:
         paths.append(shot.scene_path)
@@ -313,28 +313,24 @@ def simulate(
     """
     if sensor is not None:
         return closed_loop(plan, sensor=sensor, progress=progress)
-    return simulate_with_sensor(plan, progress)
+    from shotkit.lighting.spec import make_sensor
+
+    try:
+        made = make_sensor(plan)
+    except ValueError as exc:
+        raise SpecError(f"{plan.metadata.get('shot', plan.name)}: {exc}") from None
+    try:  # closed before returning: pyrender keeps one EGL context alive at a time
+        return closed_loop(plan, sensor=made, progress=progress)
+    finally:
+        if made is not None:
+            made.close()
 
 
 def simulate_with_sensor(
     plan: Plan, progress: Callable[[int, int], None] | None = None
 ) -> Trajectory:
-    """``simulate`` with the image sensor the plan's lighting tasks need (if any).
-
-    The sensor's OpenGL context is closed before returning: pyrender keeps one EGL
-    context alive at a time, and frames are rendered next.
-    """
-    from shotkit.lighting.spec import make_sensor
-
-    try:
-        sensor = make_sensor(plan)
-    except ValueError as exc:
-        raise SpecError(f"{plan.metadata.get('shot', plan.name)}: {exc}") from None
-    try:
-        return closed_loop(plan, sensor=sensor, progress=progress)
-    finally:
-        if sensor is not None:
-            sensor.close()
+    """``simulate(plan)``: the name of the sensor-making call before ``simulate`` made it."""
+    return simulate(plan, progress=progress)
 
 
 def visibility_targets(shot: LoadedShot) -> list[str]:

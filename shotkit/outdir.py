@@ -101,9 +101,7 @@ def is_shotkit_output(folder: Path) -> tuple[bool, str]:
 
 def _protected(final: Path, inputs: Iterable[Path]) -> str | None:
     """Why ``final`` may never be replaced, even with ``force`` (None: it may)."""
-    resolved = final.resolve()
-    if resolved == Path(resolved.anchor):
-        return "it is the root of the filesystem"
+    resolved = final.resolve()  # the root itself is refused earlier, by check_target
     home = Path.home().resolve()
     if resolved == home:
         return "it is your home folder"
@@ -159,8 +157,7 @@ def check_target(final: Path, *, force: bool = False, inputs: Iterable[Path] = (
         err = _probe(final)
         if err is not None:
             raise OutputError(f"--out {final}: the existing folder cannot be replaced: {err}")
-    parent = final.parent
-    probe = parent
+    probe = final.parent  # the nearest folder that exists: where the path will be made
     while not probe.exists():
         if probe.is_symlink() or probe == probe.parent:
             break
@@ -192,9 +189,7 @@ def _alive(pid: int) -> bool:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except PermissionError:
-        return True
-    except OSError:
+    except OSError:  # EPERM: it exists, as another user's
         return True
     return True
 
@@ -231,13 +226,19 @@ def write_marker(folder: Path, shot: str) -> None:
     """Write the marker of a finished output: it lists every file now in ``folder``."""
     files, _ = _listing(folder)
     files.discard(MARKER)
+    _write_marker(folder, shot, files)
+
+
+def _write_marker(folder: Path, shot: str | None, files: Iterable[str]) -> None:
+    """The marker: format, version, the process that wrote it, the shot and its files
+    (a work folder's has no shot yet)."""
     data = {
         "format": _FORMAT,
         "shotkit_version": __version__,
         "shot": shot,
         "pid": os.getpid(),
         "host": socket.gethostname(),
-        "files": sorted(set(files)),
+        "files": sorted(files),
     }
     (folder / MARKER).write_text(json.dumps(data, indent=1, sort_keys=True) + "\n", "utf-8")
 
@@ -303,17 +304,7 @@ def output_folder(
     tmp = _work_dir(final, "tmp")
     try:
         tmp.mkdir()
-        (tmp / MARKER).write_text(
-            json.dumps(
-                {
-                    "format": _FORMAT,
-                    "pid": os.getpid(),
-                    "host": socket.gethostname(),
-                    "files": [],
-                }
-            ),
-            "utf-8",
-        )
+        _write_marker(tmp, None, ())  # names this process, for clean_stale
     except OSError as exc:
         shutil.rmtree(tmp, ignore_errors=True)
         raise _oserror(final, exc) from None

@@ -313,11 +313,7 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
     for j, name in enumerate(spec.output.visibility or []):
         loc: Loc = ("output", "visibility", j)
         if name not in objs:
-            problems.append(
-                src.problem(
-                    loc, f"unknown object '{name}'; scene objects: {', '.join(sorted(objs))}"
-                )
-            )
+            ref(loc, name)
         elif not objs[name].visible:
             problems.append(src.problem(loc, f"object '{name}' is not rendered (visible: false)"))
     for i, sc in enumerate(spec.secondary):
