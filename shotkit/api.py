@@ -25,8 +25,8 @@ from shotkit.outdir import output_folder, write_marker
 from shotkit.sim.export import clearance_summary, summary, write_csv, write_summary
 from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.trajectory import Trajectory
-from shotkit.spec.load import LoadedShot, load_scene, load_shot
-from shotkit.spec.yamlio import load_yaml
+from shotkit.shotfile.load import LoadedShot, load_scene, load_shot
+from shotkit.shotfile.yamlio import load_yaml
 from shotkit.tasks.linalg import pinv
 
 __all__ = [

@@ -32,7 +32,7 @@ from shotkit.cli._common import guarded
 from shotkit.errors import SpecError, UsageError
 from shotkit.limits import MAX_FRAME_SIDE
 from shotkit.outdir import check_target
-from shotkit.spec.load import LoadedShot
+from shotkit.shotfile.load import LoadedShot
 
 
 def parse_size(text: str | None) -> tuple[int, int] | None:

@@ -11,8 +11,8 @@ import typer
 
 from shotkit.cli._common import guarded
 from shotkit.errors import OutputError
-from shotkit.spec.scene import SceneSpec
-from shotkit.spec.shot import ShotSpec
+from shotkit.shotfile.scene import SceneSpec
+from shotkit.shotfile.shot import ShotSpec
 
 
 def schema_text(scene: bool = False) -> str:

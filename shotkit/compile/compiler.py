@@ -43,10 +43,10 @@ from shotkit.scene.world import (
     SphereShape,
     World,
 )
-from shotkit.spec import scene as sc
-from shotkit.spec import shot as sh
-from shotkit.spec.common import PoseSpec
-from shotkit.spec.load import LoadedShot, Located
+from shotkit.shotfile import scene as sc
+from shotkit.shotfile import shot as sh
+from shotkit.shotfile.common import PoseSpec
+from shotkit.shotfile.load import LoadedShot, Located
 from shotkit.tasks.control import ALL_FREE, TRIPOD, ControlSettings
 from shotkit.tasks.gain import AdaptiveGain, ConstantGain
 from shotkit.tasks.secondary import KeepDistance, MoveToward, SecondaryCost, WeightedCost

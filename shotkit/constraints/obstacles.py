@@ -42,7 +42,7 @@ from shotkit.constraints.closest import ShapeSet, closest_on_mesh
 from shotkit.constraints.common import select_objects
 from shotkit.geometry.types import Array
 from shotkit.scene.world import World
-from shotkit.spec.common import Length, Name, Positive, Ref, Strict
+from shotkit.shotfile.common import Length, Name, Positive, Ref, Strict
 from shotkit.tasks.secondary import CostEval, StepContext
 
 

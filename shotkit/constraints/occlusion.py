@@ -107,7 +107,7 @@ from shotkit.scene.world import (
     SphereShape,
     World,
 )
-from shotkit.spec.common import Float, Length, Name, NonNegative, Positive, Ref, Strict
+from shotkit.shotfile.common import Float, Length, Name, NonNegative, Positive, Ref, Strict
 from shotkit.tasks.secondary import CostEval, StepContext
 
 #: Near plane (m): occluder parts closer to the camera plane than this are clipped.

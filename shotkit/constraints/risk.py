@@ -92,7 +92,7 @@ from shotkit.scene.world import (
     SphereShape,
     World,
 )
-from shotkit.spec.common import Int, NonNegative, Positive
+from shotkit.shotfile.common import Int, NonNegative, Positive
 from shotkit.tasks.secondary import CostEval, StepContext
 
 _THIN = 5e-4  # half thickness (m) of a plane's box

@@ -24,7 +24,7 @@ from shotkit.lighting.contrast import DEFAULT_ERODE, DEFAULT_SIGMA, MaximizeCont
 from shotkit.lighting.intensity import MaximizeIntensity
 from shotkit.lighting.sensor import DEFAULT_RESOLUTION, RenderSensor
 from shotkit.scene.world import World
-from shotkit.spec.common import Int, Name, NonNegative, Positive, Strict
+from shotkit.shotfile.common import Int, Name, NonNegative, Positive, Strict
 
 if TYPE_CHECKING:  # compile imports the shot models, which import this module
     from shotkit.compile.plan import Plan

@@ -38,7 +38,7 @@ from shotkit.moves.follow import TrajectoryFollowing
 from shotkit.moves.horizon import LevelHorizon
 from shotkit.moves.side import KeepSide
 from shotkit.scene.world import World
-from shotkit.spec.common import (
+from shotkit.shotfile.common import (
     MIN_TIME_STEP,
     Angle,
     Coord,

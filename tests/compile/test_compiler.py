@@ -14,8 +14,8 @@ from shotkit.errors import SpecError
 from shotkit.geometry import se3
 from shotkit.geometry.rotations import look_at, quat_from_matrix
 from shotkit.scene.world import MeshShape
-from shotkit.spec.common import PoseSpec
-from shotkit.spec.load import load_shot
+from shotkit.shotfile.common import PoseSpec
+from shotkit.shotfile.load import load_shot
 
 SCENE = """
 objects:

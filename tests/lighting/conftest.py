@@ -82,7 +82,7 @@ def continuous_h() -> Callable[[np.ndarray], float]:
 @pytest.fixture(scope="session")
 def light_sphere_world():
     from shotkit.compile.compiler import build_world
-    from shotkit.spec.load import load_scene
+    from shotkit.shotfile.load import load_scene
 
     scene, _, meshes = load_scene(ROOT / "scenes" / "light_sphere.yaml")
     return build_world(scene, meshes)

@@ -21,7 +21,7 @@ from shotkit.lighting.spec import (
     make_sensor,
     refs,
 )
-from shotkit.spec.load import load_scene
+from shotkit.shotfile.load import load_scene
 from shotkit.tasks.secondary import WeightedCost
 
 from .conftest import ROOT

@@ -9,8 +9,8 @@ import pytest
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from shotkit.errors import SpecError
-from shotkit.spec.report import format_validation_error, validate
-from shotkit.spec.yamlio import load_yaml, parse_yaml
+from shotkit.shotfile.report import format_validation_error, validate
+from shotkit.shotfile.yamlio import load_yaml, parse_yaml
 
 
 class Strict(BaseModel):

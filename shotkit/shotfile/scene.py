@@ -8,7 +8,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from shotkit.spec.common import (
+from shotkit.shotfile.common import (
     MIN_LENGTH,
     MIN_TIME_STEP,
     RGB,

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from shotkit.errors import SpecError
-from shotkit.spec.yamlio import format_path, load_yaml, parse_yaml
+from shotkit.shotfile.yamlio import format_path, load_yaml, parse_yaml
 
 
 @pytest.fixture

@@ -17,8 +17,8 @@ from shotkit.constraints.risk import PredictOcclusionsSpec
 from shotkit.lighting.spec import MaximizeContrastSpec, MaximizeIntensitySpec
 from shotkit.limits import MAX_FRAME_SIDE
 from shotkit.moves.spec import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
-from shotkit.spec.camera_moves import MoveEntry
-from shotkit.spec.common import (
+from shotkit.shotfile.camera_moves import MoveEntry
+from shotkit.shotfile.common import (
     Bounded,
     Coord,
     Direction,
@@ -34,7 +34,7 @@ from shotkit.spec.common import (
     Vec2,
     Vec3,
 )
-from shotkit.spec.scene import SceneSpec
+from shotkit.shotfile.scene import SceneSpec
 
 # ----------------------------------------------------------------------------- camera
 

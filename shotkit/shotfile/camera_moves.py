@@ -34,7 +34,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from shotkit.spec.common import PoseSpec, Positive, Ref, Strict, Unit, Vec2
+from shotkit.shotfile.common import PoseSpec, Positive, Ref, Strict, Unit, Vec2
 
 Loc = tuple[str | int, ...]
 THIRDS: tuple[Vec2, Vec2] = ((1.0 / 3.0, 0.45), (2.0 / 3.0, 0.45))

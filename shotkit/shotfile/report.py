@@ -2,7 +2,7 @@
 
 Each error of a :class:`pydantic.ValidationError` becomes one line
 ``file:line:col: field.path: message``: the position comes from the
-:class:`~shotkit.spec.yamlio.LoadedYaml` the data was read from, the field path is the
+:class:`~shotkit.shotfile.yamlio.LoadedYaml` the data was read from, the field path is the
 error's ``loc`` without the components that are not in the data (discriminated-union tags,
 union member names), and the message is pydantic's, cleaned up for a shot author:
 
@@ -18,7 +18,7 @@ union member names), and the message is pydantic's, cleaned up for a shot author
 
 With the model class, the positions of union tags in a ``loc`` are known from the types
 (a tag such as ``points`` may also be a field name); without it, the data decides
-(:meth:`~shotkit.spec.yamlio.LoadedYaml.walk`).
+(:meth:`~shotkit.shotfile.yamlio.LoadedYaml.walk`).
 
 Lines are sorted by position; :func:`validate` raises them all at once as a
 :class:`~shotkit.errors.SpecError`.
@@ -35,7 +35,7 @@ from typing import Annotated, Any, Literal, TypeVar, Union, get_args, get_origin
 from pydantic import BaseModel, RootModel, Tag, ValidationError
 
 from shotkit.errors import SpecError
-from shotkit.spec.yamlio import LoadedYaml, Loc, format_path
+from shotkit.shotfile.yamlio import LoadedYaml, Loc, format_path
 
 __all__ = ["format_validation_error", "validate"]
 
@@ -65,7 +65,7 @@ def validate(model_cls: type[M], loaded: LoadedYaml, *, context: Any = None) -> 
     model_cls
         The pydantic model of the whole document.
     loaded
-        The document, from :func:`shotkit.spec.yamlio.load_yaml`.
+        The document, from :func:`shotkit.shotfile.yamlio.load_yaml`.
     context
         Passed to ``model_validate`` (for validators that need it).
 

@@ -25,12 +25,12 @@ from shotkit.lighting.spec import refs as lighting_refs
 from shotkit.limits import Limits
 from shotkit.moves.spec import MOVE_SPECS
 from shotkit.moves.spec import refs as cost_refs
-from shotkit.spec.camera_moves import expand as expand_move
-from shotkit.spec.camera_moves import move_refs
-from shotkit.spec.common import MAX_LENGTH, MIN_LENGTH
-from shotkit.spec.report import validate
-from shotkit.spec.scene import MeshSpec, ObjectSpec, SceneSpec
-from shotkit.spec.shot import (
+from shotkit.shotfile.camera_moves import expand as expand_move
+from shotkit.shotfile.camera_moves import move_refs
+from shotkit.shotfile.common import MAX_LENGTH, MIN_LENGTH
+from shotkit.shotfile.report import validate
+from shotkit.shotfile.scene import MeshSpec, ObjectSpec, SceneSpec
+from shotkit.shotfile.shot import (
     CentroidFeatureSpec,
     CircleFeatureSpec,
     ControlSpec,
@@ -46,7 +46,7 @@ from shotkit.spec.shot import (
     ShotSpec,
     SphereFeatureSpec,
 )
-from shotkit.spec.yamlio import LoadedYaml, load_yaml
+from shotkit.shotfile.yamlio import LoadedYaml, load_yaml
 
 Loc = tuple[str | int, ...]
 
