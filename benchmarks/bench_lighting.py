@@ -33,8 +33,8 @@ sys.path.insert(0, str(ROOT))
 
 from shotkit.api import compile_shot, load_shot  # noqa: E402
 from shotkit.compile.plan import Plan, StopSettings  # noqa: E402
+from shotkit.lighting.build import make_sensor  # noqa: E402
 from shotkit.lighting.intensity import MaximizeIntensity  # noqa: E402
-from shotkit.lighting.spec import make_sensor  # noqa: E402
 from shotkit.sim.simulate import simulate  # noqa: E402
 from shotkit.tasks.secondary import CostEval, StepContext, WeightedCost  # noqa: E402
 

@@ -22,11 +22,11 @@ from shotkit.errors import SpecError
 from shotkit.geometry import se3
 from shotkit.limits import Limits
 from shotkit.outdir import output_folder, write_marker
+from shotkit.shotfile.load import LoadedShot, load_scene, load_shot
+from shotkit.shotfile.yamlio import load_yaml
 from shotkit.sim.export import clearance_summary, summary, write_csv, write_summary
 from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.trajectory import Trajectory
-from shotkit.shotfile.load import LoadedShot, load_scene, load_shot
-from shotkit.shotfile.yamlio import load_yaml
 from shotkit.tasks.linalg import pinv
 
 __all__ = [
@@ -58,7 +58,7 @@ def validate_files(paths: list[Path], limits: Limits | None = None) -> list[str]
             if isinstance(doc.data, dict) and "objects" in doc.data and "camera" not in doc.data:
                 load_scene(p, limits)
             else:
-                compile_shot(load_shot(p, limits))
+                compile_shot(load_shot(p, limits, keep_going=True))
         except SpecError as exc:
             problems.extend(exc.lines())
     return problems
@@ -313,7 +313,7 @@ def simulate(
     """
     if sensor is not None:
         return closed_loop(plan, sensor=sensor, progress=progress)
-    from shotkit.lighting.spec import make_sensor
+    from shotkit.lighting.build import make_sensor
 
     try:
         made = make_sensor(plan)
@@ -336,10 +336,12 @@ def simulate_with_sensor(
 def visibility_targets(shot: LoadedShot) -> list[str]:
     """Objects whose visibility a run measures: as the shot says, else the objects that
     its occlusion tasks protect."""
+    from shotkit.shotfile.constraints import AvoidOcclusionsSpec  # and predict_occlusions
+
     if shot.spec.output.visibility is not None:
-        return list(shot.spec.output.visibility)
+        return [r.object for r in shot.spec.output.visibility]
     names: list[str] = []
     for s in shot.spec.secondary:
-        if s.kind in ("avoid_occlusions", "predict_occlusions"):
-            names += [r.partition(".")[0] for r in s.targets]
+        if isinstance(s, AvoidOcclusionsSpec):
+            names += [r.object for r in s.targets]
     return list(dict.fromkeys(names))

@@ -64,3 +64,15 @@ class RenderError(ShotkitError):
     """No OpenGL context could be created, or rendering failed."""
 
     exit_code = 4
+
+
+class EntryProblem(ValueError):
+    """A builder's problem with one shot-file entry, at ``loc`` inside the entry.
+
+    The compiler prefixes the entry's own location and reports it as a SpecError line.
+    """
+
+    def __init__(self, loc: tuple[str | int, ...], message: str) -> None:
+        super().__init__(message)
+        self.loc = loc
+        self.message = message

@@ -1101,17 +1101,14 @@ def _check_visibility_targets(shot: Any) -> list[tuple[str, str]]:
     unlocated message for an unknown or invisible one (checked here without GL, as
     ``api.visibility_targets`` picks them: output.visibility, else occlusion targets).
     """
-    spec = shot.spec
-    if spec.output.visibility is not None:
-        targets, where = list(spec.output.visibility), "output.visibility"
-    else:
-        targets = [
-            r.partition(".")[0]
-            for s in spec.secondary
-            if getattr(s, "kind", "") in ("avoid_occlusions", "predict_occlusions")
-            for r in s.targets
-        ]
-        where = "occlusion targets (default visibility)"
+    from shotkit.api import visibility_targets
+
+    targets = visibility_targets(shot)
+    where = (
+        "output.visibility"
+        if shot.spec.output.visibility is not None
+        else "occlusion targets (default visibility)"
+    )
     objs = {o.name: o for o in shot.scene.objects}
     bad = [n for n in dict.fromkeys(targets) if n not in objs or not objs[n].visible]
     if not bad:

@@ -26,7 +26,7 @@ def compile_(
 ) -> None:
     """Compile a shot and print its task stack without simulating."""
     limits = common.make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
-    info = describe(compile_shot(load_shot(shot, limits)))
+    info = describe(compile_shot(load_shot(shot, limits, keep_going=True)))
     if as_json:
         print(json.dumps(info, indent=2, allow_nan=False))
         return

@@ -96,7 +96,7 @@ def render(
     loaded: list[LoadedShot] = []
     for s in shots:
         try:
-            loaded.append(load_shot(s, limits))
+            loaded.append(load_shot(s, limits, keep_going=True))
             compile_shot(loaded[-1])
         except SpecError as exc:
             problems.extend(exc.lines())

@@ -1,7 +1,8 @@
 """Reactive constraints: obstacle avoidance, occlusion avoidance, risk of occlusion.
 
 Secondary costs (``evaluate(ctx) -> CostEval``, see :mod:`shotkit.tasks.secondary`) after
-Marchand & Courty (GI 2000), eq. 10-13 and section 3.2, with their shot-file specs:
+Marchand & Courty (GI 2000), eq. 10-13 and section 3.2 (file models in
+:mod:`shotkit.shotfile.constraints`):
 
 - :mod:`~shotkit.constraints.closest`: closest points and signed distances on shapes;
 - :mod:`~shotkit.constraints.obstacles`: :class:`ObstacleAvoidance` (``avoid_obstacles``);
@@ -9,29 +10,26 @@ Marchand & Courty (GI 2000), eq. 10-13 and section 3.2, with their shot-file spe
 - :mod:`~shotkit.constraints.risk`: :class:`OcclusionRisk` and
   :class:`PredictiveOcclusionAvoidance` (``predict_occlusions``).
 
-Nothing is registered anywhere: each module has a pydantic spec and a ``build(spec, world)``.
+Each module has a ``build(entry, world, name=..., task_objects=...)``, named by its
+file model's ``builder``.
 """
 
 from shotkit.constraints.closest import Closest, MeshGeometry, ShapeSet, closest_point
 from shotkit.constraints.common import is_ground, select_objects
-from shotkit.constraints.obstacles import AvoidObstaclesSpec, ObstacleAvoidance
-from shotkit.constraints.occlusion import AvoidOcclusionsSpec, OcclusionAvoidance
+from shotkit.constraints.obstacles import ObstacleAvoidance
+from shotkit.constraints.occlusion import OcclusionAvoidance
 from shotkit.constraints.risk import (
     OcclusionRisk,
     PredictiveOcclusionAvoidance,
-    PredictOcclusionsSpec,
     RiskReport,
 )
 
 __all__ = [
-    "AvoidObstaclesSpec",
-    "AvoidOcclusionsSpec",
     "Closest",
     "MeshGeometry",
     "ObstacleAvoidance",
     "OcclusionAvoidance",
     "OcclusionRisk",
-    "PredictOcclusionsSpec",
     "PredictiveOcclusionAvoidance",
     "RiskReport",
     "ShapeSet",

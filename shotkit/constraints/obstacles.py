@@ -33,16 +33,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from typing import Literal
 
 import numpy as np
-from pydantic import Field, model_validator
 
 from shotkit.constraints.closest import ShapeSet, closest_on_mesh
 from shotkit.constraints.common import select_objects
 from shotkit.geometry.types import Array
 from shotkit.scene.world import World
-from shotkit.shotfile.common import Length, Name, Positive, Ref, Strict
+from shotkit.shotfile.constraints import AvoidObstaclesSpec
 from shotkit.tasks.secondary import CostEval, StepContext
 
 
@@ -179,30 +177,6 @@ class ObstacleAvoidance:
 # ----------------------------------------------------------------------------- shot file
 
 
-class AvoidObstaclesSpec(Strict):
-    """Keep the camera away from obstacles (paper eq. 10-11)."""
-
-    kind: Literal["avoid_obstacles"]
-    name: Name | None = None
-    weight: Positive = Field(1.0, description="gain of the secondary motion (1/s)")
-    obstacles: list[Name] | None = Field(
-        None, description="object names (default: all but the targets and the ground)"
-    )
-    targets: list[Ref] = Field(
-        default_factory=list, description="objects left out of the default obstacles"
-    )
-    influence: Length | None = Field(
-        None, description="ignore obstacles farther than this (m); none: all count"
-    )
-    contact: Length = Field(0.01, description="distance (m) under which the barrier is linear")
-
-    @model_validator(mode="after")
-    def _distances(self) -> AvoidObstaclesSpec:
-        if self.influence is not None and self.influence <= self.contact:
-            raise ValueError("influence must be larger than contact")
-        return self
-
-
 def build(
     spec: AvoidObstaclesSpec,
     world: World,
@@ -220,10 +194,11 @@ def build(
     ValueError
         An obstacle name is not an object of ``world``.
     """
+    obstacles = None if spec.obstacles is None else [r.object for r in spec.obstacles]
     return ObstacleAvoidance(
         world,
-        spec.obstacles,
-        exclude=(*spec.targets, *task_objects),
+        obstacles,
+        exclude=(*(str(r) for r in spec.targets), *task_objects),
         influence=spec.influence,
         contact=spec.contact,
         name=name or spec.name or spec.kind,

@@ -80,10 +80,9 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
-from pydantic import Field
 from scipy.spatial import ConvexHull
 
 from shotkit.constraints.common import (
@@ -107,7 +106,7 @@ from shotkit.scene.world import (
     SphereShape,
     World,
 )
-from shotkit.shotfile.common import Float, Length, Name, NonNegative, Positive, Ref, Strict
+from shotkit.shotfile.constraints import AvoidOcclusionsSpec
 from shotkit.tasks.secondary import CostEval, StepContext
 
 #: Near plane (m): occluder parts closer to the camera plane than this are clipped.
@@ -708,26 +707,6 @@ class OcclusionAvoidance:
 # ----------------------------------------------------------------------------- shot file
 
 
-class AvoidOcclusionsSpec(Strict):
-    """Keep occluders off the target's image (paper eq. 12-13)."""
-
-    kind: Literal["avoid_occlusions"]
-    name: Name | None = None
-    weight: Positive = Field(1.0, description="gain of the secondary motion (1/s)")
-    targets: list[Ref] = Field(min_length=1, description="target points: object or object.anchor")
-    occluders: list[Name] | None = Field(
-        None, description="object names (default: all but the targets and the ground)"
-    )
-    alpha: Positive = Field(1.0, description="amplitude of the cost")
-    beta: Positive = Field(30.0, description="sharpness: 1/e over an image distance 1/sqrt(beta)")
-    inner: NonNegative | None = Field(
-        None, description="shift of the bell inside the occluder (default 1/sqrt(2 beta); 0: paper)"
-    )
-    cutoff: Float = Field(1e-3, gt=0, lt=1, description="relative level of the cut-off")
-    behind: bool = Field(False, description="also react to occluders behind the target")
-    margin: Length = Field(0.05, description="width (m) of the depth gate")
-
-
 def build(
     spec: AvoidOcclusionsSpec,
     world: World,
@@ -744,9 +723,16 @@ def build(
     ValueError
         A target or occluder is not in ``world``.
     """
+    targets, occluders = refs_of(spec)
     return OcclusionAvoidance(
-        world, spec.targets, spec.occluders, **occlusion_options(spec, task_objects, name)
+        world, targets, occluders, **occlusion_options(spec, task_objects, name)
     )
+
+
+def refs_of(spec: AvoidOcclusionsSpec) -> tuple[list[str], list[str] | None]:
+    """The run-time target references and occluder names of an entry."""
+    occluders = None if spec.occluders is None else [r.object for r in spec.occluders]
+    return [str(r) for r in spec.targets], occluders
 
 
 def occlusion_options(
@@ -767,7 +753,6 @@ def occlusion_options(
 
 
 __all__ = [
-    "AvoidOcclusionsSpec",
     "ImageContacts",
     "OcclusionAvoidance",
     "Polytope",

@@ -62,10 +62,8 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
-from pydantic import Field
 
 from shotkit.constraints.common import (
     Index,
@@ -77,11 +75,7 @@ from shotkit.constraints.common import (
     smoothstep,
     split_ref,
 )
-from shotkit.constraints.occlusion import (
-    AvoidOcclusionsSpec,
-    OcclusionAvoidance,
-    occlusion_options,
-)
+from shotkit.constraints.occlusion import OcclusionAvoidance, occlusion_options, refs_of
 from shotkit.geometry.types import Array, Pose, Twist
 from shotkit.scene.world import (
     BoxShape,
@@ -92,7 +86,7 @@ from shotkit.scene.world import (
     SphereShape,
     World,
 )
-from shotkit.shotfile.common import Int, NonNegative, Positive
+from shotkit.shotfile.constraints import PredictOcclusionsSpec
 from shotkit.tasks.secondary import CostEval, StepContext
 
 _THIN = 5e-4  # half thickness (m) of a plane's box
@@ -603,19 +597,6 @@ class PredictiveOcclusionAvoidance:
 # ----------------------------------------------------------------------------- shot file
 
 
-class PredictOcclusionsSpec(AvoidOcclusionsSpec):
-    """Occlusion avoidance driven by the predicted time to occlusion (paper 3.2).
-
-    The fields of ``avoid_occlusions``, plus the prediction's.
-    """
-
-    kind: Literal["predict_occlusions"]  # type: ignore[assignment]
-    alpha: Positive = Field(1.0, description="amplitude when an occlusion is imminent")
-    horizon: Positive = Field(2.0, description="prediction horizon (s)")
-    samples: Int = Field(40, ge=1, le=10000, description="sample intervals over the horizon")
-    camera_radius: NonNegative = Field(0.1, description="camera body radius (m), collisions")
-
-
 def build(
     spec: PredictOcclusionsSpec,
     world: World,
@@ -630,10 +611,11 @@ def build(
     ValueError
         A target or occluder is not in ``world``.
     """
+    targets, occluders = refs_of(spec)
     return PredictiveOcclusionAvoidance(
         world,
-        spec.targets,
-        spec.occluders,
+        targets,
+        occluders,
         horizon=spec.horizon,
         samples=spec.samples,
         camera_radius=spec.camera_radius,

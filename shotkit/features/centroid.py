@@ -18,14 +18,19 @@ equal.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from shotkit.features.base import register
 from shotkit.features.point import camera_points, point_interaction
+from shotkit.features.sources import FeatureBuild, points_source
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
+
+if TYPE_CHECKING:
+    from shotkit.scene.world import World
+    from shotkit.shotfile.features import CentroidFeatureSpec
 
 
 @register
@@ -100,3 +105,8 @@ class CentroidFeature:
     def image_points(self, s: FeatureVec) -> Array:
         """The centroid (1, 2)."""
         return np.asarray(s, dtype=np.float64).reshape(1, 2)
+
+
+def build(entry: CentroidFeatureSpec, world: World) -> FeatureBuild:
+    """A ``centroid`` entry: the image centroid of its points."""
+    return FeatureBuild(CentroidFeature(n=len(entry.points)), points_source(world, entry.points))

@@ -36,13 +36,20 @@ freedom (centre and normal), so ``L`` has rank 5 in general.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from shotkit.features.base import register
+from shotkit.features.sources import FeatureBuild, point_of
 from shotkit.geometry.primitives import Circle
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
+from shotkit.scene.world import Source
+
+if TYPE_CHECKING:
+    from shotkit.scene.world import World
+    from shotkit.shotfile.features import CircleFeatureSpec
+
 
 ELLIPSE_LABELS = ("xg", "yg", "n20", "n11", "n02")
 
@@ -179,3 +186,10 @@ class CircleFeature:
     def image_points(self, s: FeatureVec) -> Array:
         """Centre of the image ellipse (1, 2)."""
         return np.asarray(s[:2], dtype=np.float64).reshape(1, 2)
+
+
+def build(entry: CircleFeatureSpec, world: World) -> FeatureBuild:
+    """A ``circle`` entry: a circle of the given centre, normal and radius on an object."""
+    name, c = point_of(world, entry.centre)
+    prim = Circle(c, np.asarray(entry.normal), entry.radius)
+    return FeatureBuild(CircleFeature(), Source(((name, prim),)))

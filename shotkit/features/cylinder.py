@@ -26,14 +26,21 @@ wraps the angles, as for a line.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from shotkit.features.base import register
 from shotkit.features.line import line_error, line_feet, line_from_normal, line_interaction
+from shotkit.features.sources import FeatureBuild
 from shotkit.geometry.primitives import Cylinder
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
+from shotkit.scene.world import CylinderShape, Source
+
+if TYPE_CHECKING:
+    from shotkit.scene.world import World
+    from shotkit.shotfile.features import CylinderFeatureSpec
+
 
 _TOL = 1e-6
 
@@ -132,3 +139,11 @@ class CylinderFeature:
     def image_points(self, s: FeatureVec) -> Array:
         """Feet of the perpendiculars from the image origin to the two limbs, (2, 2)."""
         return line_feet(s)
+
+
+def build(entry: CylinderFeatureSpec, world: World) -> FeatureBuild:
+    """A ``cylinder`` entry: an object whose shape is a cylinder, along its z axis."""
+    shape = world.obj(entry.object.object).shape
+    assert isinstance(shape, CylinderShape)  # checked at load (CylinderFeatureSpec.check)
+    prim = Cylinder(np.zeros(3), np.array([0.0, 0.0, 1.0]), shape.radius)
+    return FeatureBuild(CylinderFeature(), Source(((entry.object.object, prim),)))

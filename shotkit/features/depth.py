@@ -12,14 +12,21 @@ twist ``(v, w)``), ``dZ/dt = -vz - wx Y + wy X`` and ``d log Z / dt = dZ/dt / Z`
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
+from shotkit.errors import EntryProblem
 from shotkit.features.base import register
 from shotkit.features.point import camera_points
+from shotkit.features.sources import FeatureBuild, points_source
+from shotkit.geometry import se3
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
+
+if TYPE_CHECKING:
+    from shotkit.scene.world import World
+    from shotkit.shotfile.features import DepthFeatureSpec
 
 
 @register
@@ -76,3 +83,27 @@ class DepthFeature:
     def image_points(self, s: FeatureVec) -> Array:
         """No image point: shape (0, 2)."""
         return np.zeros((0, 2))
+
+
+def build(entry: DepthFeatureSpec, world: World) -> FeatureBuild:
+    """A ``depth`` entry: made from its desired depth, ``values: [Z*]`` or ``from_camera``."""
+    d = entry.desired
+
+    def desired(prim: PointSet) -> tuple[DepthFeature, Array, Array | None]:
+        if d.from_camera is not None:
+            T_cw = se3.inv(d.from_camera.matrix())
+            z_star = float(se3.transform_points(T_cw, prim.P)[0, 2])
+        elif d.values is not None and len(d.values) == 1:
+            z_star = float(d.values[0])
+        else:
+            raise EntryProblem(
+                ("desired",), "a depth feature takes desired 'values: [Z*]' (m) or 'from_camera'"
+            )
+        if z_star <= 0:
+            raise EntryProblem(("desired",), "the desired depth must be positive")
+        feat = DepthFeature(z_star=z_star)
+        depth_star = feat.depth(se3.inv(d.from_camera.matrix()), prim) if d.from_camera else None
+        return feat, np.zeros(1), depth_star
+
+    # the feature is replaced by desired()'s, made from the desired depth
+    return FeatureBuild(DepthFeature(z_star=1.0), points_source(world, [entry.point]), desired)  # type: ignore[arg-type]

@@ -29,13 +29,20 @@ representation closest to ``s`` (smaller error norm), so that the error does not
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from shotkit.features.base import register, wrap_angle
+from shotkit.features.sources import FeatureBuild, point_of
 from shotkit.geometry.primitives import Line
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
+from shotkit.scene.world import Source
+
+if TYPE_CHECKING:
+    from shotkit.scene.world import World
+    from shotkit.shotfile.features import LineFeatureSpec
+
 
 _TOL = 1e-6  # metres (distance of the line to the camera centre), and unitless ratios
 
@@ -184,3 +191,9 @@ class LineFeature:
     def image_points(self, s: FeatureVec) -> Array:
         """Foot of the perpendicular from the image origin, (1, 2)."""
         return line_feet(s)
+
+
+def build(entry: LineFeatureSpec, world: World) -> FeatureBuild:
+    """A ``line`` entry: the straight line through two points of one object."""
+    (name, a), (_, b) = point_of(world, entry.through[0]), point_of(world, entry.through[1])
+    return FeatureBuild(LineFeature(), Source(((name, Line(a, b - a)),)))

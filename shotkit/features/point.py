@@ -12,13 +12,18 @@ Interaction (Chaumette), with depth ``Z`` of each point::
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from shotkit.features.base import register
+from shotkit.features.sources import FeatureBuild, points_source
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
+
+if TYPE_CHECKING:
+    from shotkit.scene.world import World
+    from shotkit.shotfile.features import PointFeatureSpec, PointsFeatureSpec
 
 
 def point_interaction(x: Array, y: Array, Z: Array) -> Interaction:
@@ -96,3 +101,13 @@ class PointFeature:
 
     def image_points(self, s: FeatureVec) -> Array:
         return s.reshape(-1, 2)
+
+
+def build_point(entry: PointFeatureSpec, world: World) -> FeatureBuild:
+    """A ``point`` entry: one point's image position."""
+    return FeatureBuild(PointFeature(n=1), points_source(world, [entry.point]))
+
+
+def build_points(entry: PointsFeatureSpec, world: World) -> FeatureBuild:
+    """A ``points`` entry: the image positions of several points, stacked."""
+    return FeatureBuild(PointFeature(n=len(entry.points)), points_source(world, entry.points))

@@ -24,14 +24,20 @@ Two representations, normalized image coordinates:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar, Literal
+from typing import TYPE_CHECKING, ClassVar, Literal
 
 import numpy as np
 
 from shotkit.features.base import register, wrap_angle
 from shotkit.features.point import camera_points, point_interaction
+from shotkit.features.sources import FeatureBuild, points_source
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
+
+if TYPE_CHECKING:
+    from shotkit.scene.world import World
+    from shotkit.shotfile.features import SegmentFeatureSpec
+
 
 _REPRESENTATIONS = ("endpoints", "polar")
 
@@ -143,3 +149,9 @@ class SegmentFeature:
         if self.representation == "endpoints":
             return s.reshape(-1, 2)
         return polar_to_endpoints(s)
+
+
+def build(entry: SegmentFeatureSpec, world: World) -> FeatureBuild:
+    """A ``segment`` entry between its two end points."""
+    feature = SegmentFeature(representation=entry.representation)
+    return FeatureBuild(feature, points_source(world, entry.ends))

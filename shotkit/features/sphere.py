@@ -30,15 +30,22 @@ exactly when the image of the sphere is a bounded ellipse.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar, Literal
+from typing import TYPE_CHECKING, ClassVar, Literal
 
 import numpy as np
 
 from shotkit.features.base import register
 from shotkit.features.circle import ELLIPSE_LABELS, ellipse_from_conic, ellipse_interaction
 from shotkit.features.point import point_interaction
+from shotkit.features.sources import FeatureBuild
 from shotkit.geometry.primitives import Sphere
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
+from shotkit.scene.world import Source, SphereShape
+
+if TYPE_CHECKING:
+    from shotkit.scene.world import World
+    from shotkit.shotfile.features import SphereFeatureSpec
+
 
 _REPRESENTATIONS = ("centre_size", "moments")
 
@@ -130,3 +137,11 @@ class SphereFeature:
     def image_points(self, s: FeatureVec) -> Array:
         """Image of the centre (``centre_size``) or ellipse centre (``moments``), (1, 2)."""
         return np.asarray(s[:2], dtype=np.float64).reshape(1, 2)
+
+
+def build(entry: SphereFeatureSpec, world: World) -> FeatureBuild:
+    """A ``sphere`` entry: an object whose shape is a sphere, about its origin."""
+    shape = world.obj(entry.object.object).shape
+    assert isinstance(shape, SphereShape)  # checked at load (SphereFeatureSpec.check)
+    prim = Sphere(np.zeros(3), shape.radius)
+    return FeatureBuild(SphereFeature(), Source(((entry.object.object, prim),)))

@@ -9,9 +9,11 @@ Both read an image sensor injected into the simulation (``StepContext.sensor``):
 :class:`RenderSensor` renders the scene with pyrender at a control resolution,
 :class:`FakeSensor` computes a Lambertian sphere in numpy (tests). ``make_sensor(plan)``
 creates the sensor a compiled plan needs. Shot-file entries: ``maximize_intensity``
-and ``maximize_contrast`` (:mod:`shotkit.lighting.spec`).
+and ``maximize_contrast`` (models in :mod:`shotkit.shotfile.lighting`, builders in
+:mod:`shotkit.lighting.build`).
 """
 
+from shotkit.lighting.build import lighting_costs, make_sensor
 from shotkit.lighting.contrast import MaximizeContrast, contrast_gradient
 from shotkit.lighting.intensity import (
     MaximizeIntensity,
@@ -19,27 +21,17 @@ from shotkit.lighting.intensity import (
     light_axis_distance,
 )
 from shotkit.lighting.sensor import FakeSensor, Observation, RenderSensor, linear_gray
-from shotkit.lighting.spec import (
-    LIGHTING_SPECS,
-    MaximizeContrastSpec,
-    MaximizeIntensitySpec,
-    build,
-    make_sensor,
-)
 
 __all__ = [
-    "LIGHTING_SPECS",
     "FakeSensor",
     "MaximizeContrast",
-    "MaximizeContrastSpec",
     "MaximizeIntensity",
-    "MaximizeIntensitySpec",
     "Observation",
     "RenderSensor",
-    "build",
     "contrast_gradient",
     "intensity_gradient",
     "light_axis_distance",
+    "lighting_costs",
     "linear_gray",
     "make_sensor",
 ]

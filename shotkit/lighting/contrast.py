@@ -64,13 +64,10 @@ from shotkit.geometry.types import Array
 from shotkit.lighting import _image
 from shotkit.lighting.intensity import MIN_PIXELS, observation
 from shotkit.lighting.sensor import DEFAULT_RESOLUTION, Observation
+from shotkit.shotfile.lighting import DEFAULT_ERODE, DEFAULT_SIGMA
 from shotkit.tasks.secondary import CostEval, StepContext
 
 _STRUCT = np.ones((3, 3), dtype=bool)
-#: Default Gaussian pre-smoothing (pixels) of the contrast cost.
-DEFAULT_SIGMA = 1.0
-#: Default erosion (pixels) of the target's mask.
-DEFAULT_ERODE = 2
 
 
 def contrast_gradient(

@@ -47,9 +47,8 @@ from shotkit.geometry import se3
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import SphereShape, World
+from shotkit.shotfile.lighting import DEFAULT_RESOLUTION
 
-#: Control resolution of the lighting costs (width, height).
-DEFAULT_RESOLUTION = (160, 120)
 #: Gamma of pyrender's output encoding (``mesh.frag``: ``pow(color, 1/2.2)``).
 DISPLAY_GAMMA = 2.2
 #: Rec. 709 / sRGB luminance weights of linear R, G, B.

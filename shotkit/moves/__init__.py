@@ -5,7 +5,8 @@
 - :mod:`~shotkit.moves.follow`: :class:`TrajectoryFollowing`, ``h = 1/2 ||C - V(t)||^2``.
 - :mod:`~shotkit.moves.horizon`: :class:`LevelHorizon`, no roll.
 - :mod:`~shotkit.moves.side`: :class:`KeepSide`, the 180-degree rule.
-- :mod:`~shotkit.moves.spec`: shot-file models and builders.
+- :mod:`~shotkit.moves.build`: the builders of the shot-file entries (models in
+  :mod:`shotkit.shotfile.moves`).
 
 Every cost follows ``shotkit.tasks.secondary.SecondaryCost``; the time-varying ones
 (follow, side) also give ``rate(ctx)``, the explicit ``de2/dt`` of eq. 7.

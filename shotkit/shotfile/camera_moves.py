@@ -30,17 +30,20 @@ be tuned in the shot's own ``control`` and ``secondary`` sections.
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Any, Literal
 
 from pydantic import Field, model_validator
 
-from shotkit.shotfile.common import PoseSpec, Positive, Ref, Strict, Unit, Vec2
+from shotkit.shotfile.common import PoseSpec, Positive, Ref, Unit, Vec2
+from shotkit.shotfile.registry import Kinds, MoveEntryBase
 
 Loc = tuple[str | int, ...]
+Entries = tuple[list[dict[str, Any]], dict[str, Any], list[dict[str, Any]]]
+_LEVEL = {"kind": "level_horizon", "name": "level", "weight": 2.0}
 THIRDS: tuple[Vec2, Vec2] = ((1.0 / 3.0, 0.45), (2.0 / 3.0, 0.45))
 
 
-class PanMove(Strict):
+class PanMove(MoveEntryBase):
     """Tripod pan/tilt holding one or two subjects at frame fractions, or a line."""
 
     kind: Literal["pan"]
@@ -63,8 +66,26 @@ class PanMove(Strict):
             raise ValueError(f"'at' needs {len(self.subjects)} position(s), one per subject")
         return self
 
+    def expand(self) -> Entries:
+        if self.line is not None:
+            task = {
+                "kind": "line",
+                "name": "pan",
+                "through": list(self.line),
+                "desired": {"values": list(self.line_at)},
+            }
+        else:
+            at = self.at or ([(0.5, 0.5)] if len(self.subjects) == 1 else list(THIRDS))
+            task = {
+                "kind": "points",
+                "name": "pan",
+                "points": list(self.subjects),
+                "desired": {"fraction": [list(p) for p in at]},
+            }
+        return [task], {"rig": "tripod"}, [dict(_LEVEL)]
 
-class TrackMove(Strict):
+
+class TrackMove(MoveEntryBase):
     """Rigid link to a moving subject: its points held as seen from a reference camera."""
 
     kind: Literal["track"]
@@ -72,8 +93,17 @@ class TrackMove(Strict):
     view: PoseSpec = Field(description="where the camera would see the subject as wanted (t=0)")
     feedforward: Unit = 1.0
 
+    def expand(self) -> Entries:
+        task = {
+            "kind": "points",
+            "name": "track",
+            "points": list(self.points),
+            "desired": {"from_camera": self.view.model_dump(exclude_defaults=True)},
+        }
+        return [task], {"feedforward": self.feedforward}, []
 
-class ApexMove(Strict):
+
+class ApexMove(MoveEntryBase):
     """Two subjects framed together, each at its own screen position."""
 
     kind: Literal["apex"]
@@ -81,8 +111,17 @@ class ApexMove(Strict):
     at: tuple[Vec2, Vec2] = Field(THIRDS, description="frame fractions of the two subjects")
     level: bool = Field(True, description="also keep the horizon level")
 
+    def expand(self) -> Entries:
+        task = {
+            "kind": "points",
+            "name": "apex",
+            "points": list(self.subjects),
+            "desired": {"fraction": [list(p) for p in self.at]},
+        }
+        return [task], {}, [dict(_LEVEL)] if self.level else []
 
-class ViewMove(Strict):
+
+class ViewMove(MoveEntryBase):
     """External (over the shoulder) or internal (reverse) view across a line of interest."""
 
     kind: Literal["external_view", "internal_view"]
@@ -96,90 +135,34 @@ class ViewMove(Strict):
     margin: Positive = Field(0.5, description="distance kept from the line's vertical plane (m)")
     side_weight: Positive = 2.0
 
-
-MoveEntry = Annotated[PanMove | TrackMove | ApexMove | ViewMove, Field(discriminator="kind")]
-
-
-def move_refs(move: MoveEntry) -> list[tuple[Loc, str]]:
-    """Object references of a move: ``(location inside the move, 'object[.anchor]')``."""
-    if isinstance(move, PanMove):
-        if move.line is not None:
-            return [(("line", i), r) for i, r in enumerate(move.line)]
-        return [(("subjects", i), r) for i, r in enumerate(move.subjects)]
-    if isinstance(move, TrackMove):
-        return [(("points", i), r) for i, r in enumerate(move.points)]
-    if isinstance(move, ApexMove):
-        return [(("subjects", i), r) for i, r in enumerate(move.subjects)]
-    return [(("subject",), move.subject), (("other",), move.other)]
-
-
-def expand(move: MoveEntry) -> tuple[list[dict], dict, list[dict]]:
-    """What a move becomes: (task entries, control settings, secondary entries).
-
-    Entries are plain dictionaries of the shot-file format, validated by the caller
-    with the shot models, so a move can produce nothing a shot file could not say.
-    """
-    if isinstance(move, PanMove):
-        if move.line is not None:
-            task = {
-                "kind": "line",
-                "name": "pan",
-                "through": list(move.line),
-                "desired": {"values": list(move.line_at)},
-            }
-        else:
-            at = move.at or ([(0.5, 0.5)] if len(move.subjects) == 1 else list(THIRDS))
+    def expand(self) -> Entries:
+        task: dict[str, Any]
+        if self.kind == "external_view":
             task = {
                 "kind": "points",
-                "name": "pan",
-                "points": list(move.subjects),
-                "desired": {"fraction": [list(p) for p in at]},
+                "name": "external",
+                "points": [self.subject, self.other],
+                "desired": {"fraction": [list(self.at), list(self.other_at)]},
             }
-        level = [{"kind": "level_horizon", "name": "level", "weight": 2.0}]
-        return [task], {"rig": "tripod"}, level
-    if isinstance(move, TrackMove):
-        task = {
-            "kind": "points",
-            "name": "track",
-            "points": list(move.points),
-            "desired": {"from_camera": move.view.model_dump(exclude_defaults=True)},
-        }
-        return [task], {"feedforward": move.feedforward}, []
-    if isinstance(move, ApexMove):
-        task = {
-            "kind": "points",
-            "name": "apex",
-            "points": list(move.subjects),
-            "desired": {"fraction": [list(p) for p in move.at]},
-        }
-        secondary = (
-            [{"kind": "level_horizon", "name": "level", "weight": 2.0}] if move.level else []
-        )
-        return [task], {}, secondary
-    external = move.kind == "external_view"
-    if external:
-        task = {
-            "kind": "points",
-            "name": "external",
-            "points": [move.subject, move.other],
-            "desired": {"fraction": [list(move.at), list(move.other_at)]},
-        }
-    else:
-        task = {
-            "kind": "point",
-            "name": "internal",
-            "point": move.subject,
-            "desired": {"fraction": [list(move.at)]},
-        }
-    secondary = [
-        {
+        else:
+            task = {
+                "kind": "point",
+                "name": "internal",
+                "point": self.subject,
+                "desired": {"fraction": [list(self.at)]},
+            }
+        side = {
             "kind": "keep_side",
             "name": "line_of_interest",
-            "line": [move.subject, move.other],
-            "side": move.side,
-            "margin": move.margin,
-            "weight": move.side_weight,
-        },
-        {"kind": "level_horizon", "name": "level", "weight": 2.0},
-    ]
-    return [task], {}, secondary
+            "line": [self.subject, self.other],
+            "side": self.side,
+            "margin": self.margin,
+            "weight": self.side_weight,
+        }
+        return [task], {}, [side, dict(_LEVEL)]
+
+
+#: The named camera moves of ``move:``.
+MOVES: Kinds[MoveEntryBase] = Kinds(
+    "camera move", MoveEntryBase, (PanMove, TrackMove, ApexMove, ViewMove)
+)

@@ -14,12 +14,35 @@ never crashed on later:
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+import math
+import re
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, model_validator
+import numpy as np
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    PlainSerializer,
+    PlainValidator,
+    WithJsonSchema,
+    model_validator,
+)
 from pydantic import Strict as StrictNumber
+from pydantic_core import PydanticCustomError
 
-from shotkit.geometry.rotations import look_at_problem
+from shotkit.geometry.rotations import (
+    euler_to_matrix,
+    look_at,
+    look_at_problem,
+    pose_from,
+    quat_to_matrix,
+)
+from shotkit.geometry.so3 import so3_exp
+from shotkit.geometry.types import Pose
 
 #: Largest coordinate or length (m) in a file: beyond it float64 geometry loses
 #: sub-millimetre precision and products overflow.
@@ -78,13 +101,76 @@ Positive = Annotated[float, StrictNumber(), Field(gt=0, le=MAX_QUANTITY)]
 """A positive quantity (gain, weight, speed, time...), at most 1e6."""
 NonNegative = Annotated[float, StrictNumber(), Field(ge=0, le=MAX_QUANTITY)]
 """A quantity in [0, 1e6]."""
+_NAME = r"[A-Za-z_][A-Za-z0-9_\-]*"
+_REF_RE = re.compile(rf"^{_NAME}(\.{_NAME})?$")
+_OBJECT_RE = re.compile(rf"^{_NAME}$")
+
+
+@dataclass(frozen=True, slots=True)
+class AnchorRef:
+    """A point of a scene object, as a shot file names it: ``'object'`` or ``'object.anchor'``.
+
+    Parsed once, when the file is validated; everything after reads ``object`` and
+    ``anchor``. ``str(ref)`` gives the file's spelling back.
+
+    Attributes
+    ----------
+    object : str
+        The object's name.
+    anchor : str or None
+        One of its anchors; None: the object's origin.
+    """
+
+    object: str
+    anchor: str | None = None
+
+    def __str__(self) -> str:
+        return self.object if self.anchor is None else f"{self.object}.{self.anchor}"
+
+    @classmethod
+    def parse(cls, text: str) -> AnchorRef:
+        """``'object'`` or ``'object.anchor'`` (no check of the spelling)."""
+        name, _, anchor = text.partition(".")
+        return cls(name, anchor or None)
+
+
+def _ref_validator(pattern: re.Pattern[str], what: str) -> Any:
+    def check(value: Any) -> AnchorRef:
+        if isinstance(value, AnchorRef):
+            value = str(value)
+        if not isinstance(value, str):
+            raise PydanticCustomError("string_type", "Input should be a valid string")
+        if not pattern.match(value):
+            raise PydanticCustomError(
+                "string_pattern_mismatch",
+                "String should match pattern '{pattern}'",
+                {"pattern": pattern.pattern},
+            )
+        return AnchorRef.parse(value)
+
+    return check
+
+
 Ref = Annotated[
-    str,
-    Field(
-        pattern=r"^[A-Za-z_][A-Za-z0-9_\-]*(\.[A-Za-z_][A-Za-z0-9_\-]*)?$",
-        description="'object' (its origin) or 'object.anchor'",
+    AnchorRef,
+    PlainValidator(_ref_validator(_REF_RE, "ref")),
+    PlainSerializer(str, return_type=str),
+    WithJsonSchema(
+        {
+            "type": "string",
+            "pattern": _REF_RE.pattern,
+            "description": "'object' (its origin) or 'object.anchor'",
+        }
     ),
 ]
+"""A reference to a point of the scene, parsed into an :class:`AnchorRef`."""
+ObjectRef = Annotated[
+    AnchorRef,
+    PlainValidator(_ref_validator(_OBJECT_RE, "object")),
+    PlainSerializer(str, return_type=str),
+    WithJsonSchema({"type": "string", "pattern": _OBJECT_RE.pattern, "description": "an object"}),
+]
+"""A reference to a whole scene object (no anchor), parsed into an :class:`AnchorRef`."""
 Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_\-]*$")]
 
 
@@ -93,10 +179,32 @@ Bounded = Annotated[float, StrictNumber(), Field(ge=-1e6, le=1e6)]
 Angle = Bounded
 
 
+Loc = tuple[str | int, ...]
+
+
 class Strict(BaseModel):
     """Base of every file model: unknown fields are errors."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    def refs(self) -> list[tuple[Loc, AnchorRef]]:
+        """Every scene reference in this entry: ``(location inside it, ref)``, in file order.
+
+        Found from the types (fields of type ``Ref`` or ``ObjectRef``, at any depth), so a
+        new kind of entry gets its references checked against the scene without code.
+        """
+        return list(_refs_in(self, ()))
+
+
+def _refs_in(value: object, loc: Loc) -> Iterator[tuple[Loc, AnchorRef]]:
+    if isinstance(value, AnchorRef):
+        yield loc, value
+    elif isinstance(value, BaseModel):
+        for name in type(value).model_fields:
+            yield from _refs_in(getattr(value, name), (*loc, name))
+    elif isinstance(value, list | tuple):
+        for i, item in enumerate(value):
+            yield from _refs_in(item, (*loc, i))
 
 
 class PoseSpec(Strict):
@@ -136,6 +244,26 @@ class PoseSpec(Strict):
             if why is not None:
                 raise ValueError(why)
         return self
+
+    def matrix(self) -> Pose:
+        """The pose ``T`` (4, 4) (angles in the file are degrees unless degrees=false)."""
+        pos = np.asarray(self.position, dtype=np.float64)
+        k = math.pi / 180.0 if self.degrees else 1.0
+        if self.look_at is not None:
+            return look_at(
+                pos,
+                np.asarray(self.look_at, dtype=np.float64),
+                np.asarray(self.up, dtype=np.float64),
+            )
+        if self.quaternion is not None:
+            R = quat_to_matrix(np.asarray(self.quaternion))
+        elif self.theta_u is not None:
+            R = so3_exp(np.asarray(self.theta_u) * k)
+        elif self.euler is not None:
+            R = euler_to_matrix(np.asarray(self.euler) * k, self.euler_seq)
+        else:
+            R = np.eye(3)
+        return pose_from(R, pos)
 
 
 Interp = Literal["linear", "smooth"]

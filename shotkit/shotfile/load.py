@@ -7,46 +7,26 @@ Meshes named by the scene are read here (the only file reading before rendering)
 
 from __future__ import annotations
 
-import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from pydantic import TypeAdapter, ValidationError
 
-from shotkit.constraints.obstacles import AvoidObstaclesSpec
-from shotkit.constraints.occlusion import AvoidOcclusionsSpec
-from shotkit.constraints.risk import PredictOcclusionsSpec
 from shotkit.errors import SpecError
-from shotkit.lighting.spec import LIGHTING_SPECS
-from shotkit.lighting.spec import refs as lighting_refs
 from shotkit.limits import Limits
-from shotkit.moves.spec import MOVE_SPECS
-from shotkit.moves.spec import refs as cost_refs
-from shotkit.shotfile.camera_moves import expand as expand_move
-from shotkit.shotfile.camera_moves import move_refs
-from shotkit.shotfile.common import MAX_LENGTH, MIN_LENGTH
+from shotkit.shotfile.camera_moves import MOVES
+from shotkit.shotfile.common import MAX_LENGTH, MIN_LENGTH, AnchorRef, Strict
+from shotkit.shotfile.features import FEATURES
+from shotkit.shotfile.registry import Kinds
 from shotkit.shotfile.report import validate
 from shotkit.shotfile.scene import MeshSpec, ObjectSpec, SceneSpec
-from shotkit.shotfile.shot import (
-    CentroidFeatureSpec,
-    CircleFeatureSpec,
-    ControlSpec,
-    CylinderFeatureSpec,
-    DepthFeatureSpec,
-    FeatureSpec,
-    KeepDistanceSpec,
-    LineFeatureSpec,
-    PointFeatureSpec,
-    PointsFeatureSpec,
-    SecondarySpec,
-    SegmentFeatureSpec,
-    ShotSpec,
-    SphereFeatureSpec,
-)
-from shotkit.shotfile.yamlio import LoadedYaml, load_yaml
+from shotkit.shotfile.secondary import SECONDARY
+from shotkit.shotfile.shot import ControlSpec, OutputSpec, ShotSpec, shot_model
+from shotkit.shotfile.yamlio import LoadedYaml, load_yaml, parse_yaml
 
 Loc = tuple[str | int, ...]
 
@@ -62,8 +42,7 @@ class Located:
     prefix: Loc = ()
 
     def where(self, loc: Loc) -> str:
-        line, col = self.doc.locate(self.prefix + tuple(loc))
-        return f"{self.doc.path}:{line}:{col}"
+        return self.doc.where(self.prefix + tuple(loc))
 
     def problem(self, loc: Loc, message: str) -> str:
         """``file:line:col: field.path: message`` (the path includes the prefix)."""
@@ -99,6 +78,12 @@ class LoadedShot:
     n_move_tasks, n_user_secondary : int
         A ``move`` puts its features first in ``spec.task`` and its costs last in
         ``spec.secondary``; these counts map entries back to the file (``task_loc``).
+    problems : tuple of str
+        Reference problems still to report, only with ``keep_going=True``: the compiler
+        adds its own and raises them all at once.
+    broken : frozenset of Loc
+        The entries (``("task", i)``, ``("secondary", i)``, ``("move",)``) those problems
+        are about; the compiler leaves them out.
     """
 
     path: Path
@@ -110,6 +95,8 @@ class LoadedShot:
     meshes: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
     n_move_tasks: int = 0
     n_user_secondary: int | None = None
+    problems: tuple[str, ...] = ()
+    broken: frozenset[Loc] = frozenset()
 
     @property
     def name(self) -> str:
@@ -241,104 +228,57 @@ def _check_scene(
     return meshes
 
 
-_SAME_POINT = f"the two {{}} are the same point (closer than {MIN_LENGTH:g} m)"
-
-
-def _same_point(objs: dict[str, ObjectSpec], a: str, b: str) -> bool:
-    """Whether two references name the same point of the same object."""
-    (na, _, aa), (nb, _, ab) = a.partition("."), b.partition(".")
-    if na != nb or na not in objs:
-        return False
-    anchors = objs[na].anchors
-    origin = (0.0, 0.0, 0.0)
-    pa = anchors.get(aa, origin) if aa else origin
-    pb = anchors.get(ab, origin) if ab else origin
-    return math.dist(pa, pb) < MIN_LENGTH
-
-
-def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
-    objs = {o.name: o for o in scene.objects}
+def _ref_problems(entry: Strict, base: Loc, objs: dict[str, ObjectSpec], src: Located) -> list[str]:
+    """Unknown objects and anchors among an entry's references, then the kind's own checks."""
     problems: list[str] = []
-
-    def ref(loc: Loc, r: str) -> None:
-        name, _, anchor = r.partition(".")
-        if name not in objs:
-            problems.append(
-                src.problem(
-                    loc, f"unknown object '{name}'; scene objects: {', '.join(sorted(objs))}"
-                )
-            )
-        elif anchor and anchor not in objs[name].anchors:
-            known = ", ".join(sorted(objs[name].anchors)) or "none"
-            problems.append(
-                src.problem(loc, f"object '{name}' has no anchor '{anchor}' (anchors: {known})")
-            )
-
-    for i, f in enumerate(spec.task):
-        base: Loc = ("task", i)
-        if isinstance(f, PointFeatureSpec | DepthFeatureSpec):
-            ref((*base, "point"), f.point)
-        elif isinstance(f, PointsFeatureSpec | CentroidFeatureSpec):
-            for j, r in enumerate(f.points):
-                ref((*base, "points", j), r)
-        elif isinstance(f, SegmentFeatureSpec):
-            for j, r in enumerate(f.ends):
-                ref((*base, "ends", j), r)
-            if _same_point(objs, *f.ends):
-                problems.append(src.problem((*base, "ends"), _SAME_POINT.format("ends")))
-        elif isinstance(f, LineFeatureSpec):
-            for j, r in enumerate(f.through):
-                ref((*base, "through", j), r)
-            if f.through[0].partition(".")[0] != f.through[1].partition(".")[0]:
-                problems.append(
-                    src.problem(
-                        (*base, "through"), "both points of a line must be on the same object"
-                    )
-                )
-            elif _same_point(objs, *f.through):
-                problems.append(src.problem((*base, "through"), _SAME_POINT.format("points")))
-        elif isinstance(f, CircleFeatureSpec):
-            ref((*base, "centre"), f.centre)
-        elif isinstance(f, SphereFeatureSpec | CylinderFeatureSpec):
-            want = "sphere" if isinstance(f, SphereFeatureSpec) else "cylinder"
-            if f.object not in objs:
-                problems.append(src.problem((*base, "object"), f"unknown object '{f.object}'"))
-            elif objs[f.object].shape.kind != want:
-                problems.append(
-                    src.problem(
-                        (*base, "object"),
-                        f"object '{f.object}' is a {objs[f.object].shape.kind}, not a {want}",
-                    )
-                )
-    for j, name in enumerate(spec.output.visibility or []):
-        loc: Loc = ("output", "visibility", j)
-        if name not in objs:
-            ref(loc, name)
-        elif not objs[name].visible:
-            problems.append(src.problem(loc, f"object '{name}' is not rendered (visible: false)"))
-    for i, sc in enumerate(spec.secondary):
-        if isinstance(sc, KeepDistanceSpec):
-            ref(("secondary", i, "target"), sc.target)
-        elif isinstance(sc, MOVE_SPECS):
-            for loc, r in cost_refs(sc):
-                ref(("secondary", i, *loc), r)
-        elif isinstance(sc, LIGHTING_SPECS):
-            for loc, r in lighting_refs(sc):
-                ref(("secondary", i, *loc), r)
-        elif isinstance(sc, AvoidObstaclesSpec | AvoidOcclusionsSpec | PredictOcclusionsSpec):
-            for j, r in enumerate(sc.targets):
-                ref(("secondary", i, "targets", j), r)
-            names = sc.obstacles if isinstance(sc, AvoidObstaclesSpec) else sc.occluders
-            field = "obstacles" if isinstance(sc, AvoidObstaclesSpec) else "occluders"
-            for j, r in enumerate(names or []):
-                if r not in objs:
-                    problems.append(
-                        src.problem(("secondary", i, field, j), f"unknown object '{r}'")
-                    )
+    for loc, r in entry.refs():
+        problem = _unknown(r, objs)
+        if problem:
+            problems.append(src.problem((*base, *loc), problem))
+    if not problems and hasattr(entry, "check"):
+        problems += [src.problem((*base, *loc), msg) for loc, msg in entry.check(objs)]
     return problems
 
 
-def load_shot(path: str | Path, limits: Limits | None = None) -> LoadedShot:
+def _unknown(r: AnchorRef, objs: dict[str, ObjectSpec]) -> str | None:
+    if r.object not in objs:
+        return f"unknown object '{r.object}'; scene objects: {', '.join(sorted(objs))}"
+    if r.anchor is not None and r.anchor not in objs[r.object].anchors:
+        known = ", ".join(sorted(objs[r.object].anchors)) or "none"
+        return f"object '{r.object}' has no anchor '{r.anchor}' (anchors: {known})"
+    return None
+
+
+def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> dict[Loc, list[str]]:
+    """Reference problems of every entry, by the entry they are in."""
+    objs = {o.name: o for o in scene.objects}
+    out: dict[Loc, list[str]] = {}
+    entries: list[tuple[Loc, Strict]] = [(("task", i), f) for i, f in enumerate(spec.task)]
+    entries += [(("secondary", i), s) for i, s in enumerate(spec.secondary)]
+    if spec.move is not None:
+        entries.append((("move",), spec.move))
+    entries.append((("output",), spec.output))
+    for base, entry in entries:
+        problems = _ref_problems(entry, base, objs, src)
+        if problems:
+            out[base] = problems
+    problems = []
+    for j, r in enumerate(spec.output.visibility or []):
+        if r.object in objs and not objs[r.object].visible:
+            problems.append(
+                src.problem(
+                    ("output", "visibility", j),
+                    f"object '{r.object}' is not rendered (visible: false)",
+                )
+            )
+    if problems:
+        out.setdefault(("output",), []).extend(problems)
+    return out
+
+
+def load_shot(
+    path: str | Path, limits: Limits | None = None, *, keep_going: bool = False
+) -> LoadedShot:
     """Load phase: parse and validate a shot file and its scene; check every reference.
 
     Parameters
@@ -347,6 +287,9 @@ def load_shot(path: str | Path, limits: Limits | None = None) -> LoadedShot:
         The shot file.
     limits
         Bounds on file sizes, control steps and frames (``shotkit.limits``).
+    keep_going
+        Return a shot whose references are wrong, with its ``problems`` and ``broken``
+        entries, so that ``compile_shot`` reports them together with its own.
 
     Raises
     ------
@@ -356,42 +299,155 @@ def load_shot(path: str | Path, limits: Limits | None = None) -> LoadedShot:
     path = Path(path)
     limits = limits or Limits()
     doc = load_yaml(path, max_bytes=limits.max_yaml_bytes)
+    return _load(doc, path.parent, path, limits, keep_going)
+
+
+def load_shot_text(
+    text: str,
+    name: str = "<string>",
+    base: str | Path = ".",
+    limits: Limits | None = None,
+    *,
+    keep_going: bool = False,
+) -> LoadedShot:
+    """:func:`load_shot` of YAML text: messages read ``<name>:line:col: field: message``.
+
+    ``base`` is the folder a ``scene:`` file and meshes are relative to. The shot needs
+    a ``name:`` unless ``name`` is usable as one.
+    """
+    limits = limits or Limits()
+    size = len(text.encode("utf-8", "surrogatepass"))
+    if size > limits.max_yaml_bytes:
+        raise SpecError(
+            f"{name}:1:1: the text is {size / 2**20:.3g} MiB, over the limit of"
+            f" {limits.max_yaml_bytes / 2**20:.3g} MiB (--max-yaml-mb)"
+        )
+    return _load(parse_yaml(text, name), Path(base), Path(name), limits, keep_going)
+
+
+def load_shot_data(
+    data: dict[str, Any],
+    name: str = "<dict>",
+    base: str | Path = ".",
+    limits: Limits | None = None,
+    *,
+    keep_going: bool = False,
+) -> LoadedShot:
+    """:func:`load_shot` of a dict in the shot-file format (the parsed YAML).
+
+    There are no lines: messages read ``<name>: task[0].point: message``, the key path.
+    """
+    limits = limits or Limits()
+    return _load(LoadedYaml.from_data(data, name), Path(base), Path(name), limits, keep_going)
+
+
+def _load(doc: LoadedYaml, base: Path, path: Path, limits: Limits, keep_going: bool) -> LoadedShot:
     shot_src = Located(doc)
-    spec = validate(ShotSpec, doc)
+    try:
+        spec = validate(shot_model(), doc)
+    except SpecError as exc:  # also tell what the valid entries get wrong
+        raise SpecError(in_file_order(exc.problems + _salvage(doc, base, limits))) from None
     _check_work(spec, shot_src, limits)
     if spec.name is None and not _STEM_RE.match(path.stem):
+        what = "file name" if doc.positions and path.suffix else "source name"
         raise SpecError(
             shot_src.problem(
                 (),
-                f"the file name {path.name!r} gives no usable shot name (the output folder is"
+                f"the {what} {path.name!r} gives no usable shot name (the output folder is"
                 " named after it): add 'name:' (letters, digits, '_', '-' and '.', not"
                 " starting with '.')",
             )
         )
-    if isinstance(spec.scene, SceneSpec):
-        scene, scene_path = spec.scene, None
-        scene_src = Located(doc, ("scene",))
-        meshes = _check_scene(scene, scene_src, path.parent, limits)
-    else:
-        scene_path = path.parent / spec.scene
-        if scene_path.exists() and not scene_path.is_file():
-            raise SpecError(
-                shot_src.problem(("scene",), f"scene is not a regular file: {spec.scene}")
-            )
-        if not scene_path.is_file():
-            raise SpecError(shot_src.problem(("scene",), f"scene file not found: {spec.scene}"))
-        scene, scene_src, meshes = load_scene(scene_path, limits)
-    problems = _check_refs(spec, scene, shot_src)
-    if spec.move is not None:
-        problems += _check_move_refs(spec, scene, shot_src)
-    if problems:
-        raise SpecError(problems)
+    scene, scene_path, scene_src, meshes = _shot_scene(spec, doc, base, shot_src, limits)
+    by_entry = _check_refs(spec, scene, shot_src)
+    problems = [p for ps in by_entry.values() for p in ps]
+    if problems and not keep_going:
+        raise SpecError(in_file_order(problems))
     n_move, n_user_sec = 0, len(spec.secondary)
-    if spec.move is not None:
+    if spec.move is not None and ("move",) not in by_entry:
         spec, n_move = _expanded(spec, shot_src)
     return LoadedShot(
-        path, spec, scene, scene_path, shot_src, scene_src, meshes, n_move, n_user_sec
+        path,
+        spec,
+        scene,
+        scene_path,
+        shot_src,
+        scene_src,
+        meshes,
+        n_move,
+        n_user_sec,
+        tuple(problems),
+        frozenset(by_entry),
     )
+
+
+def _shot_scene(
+    spec: ShotSpec, doc: LoadedYaml, base: Path, shot_src: Located, limits: Limits
+) -> tuple[SceneSpec, Path | None, Located, dict[str, tuple[np.ndarray, np.ndarray]]]:
+    """The shot's scene (inline or a file), its path, locations and meshes."""
+    if isinstance(spec.scene, SceneSpec):
+        scene_src = Located(doc, ("scene",))
+        return spec.scene, None, scene_src, _check_scene(spec.scene, scene_src, base, limits)
+    scene_path = base / spec.scene
+    if scene_path.exists() and not scene_path.is_file():
+        raise SpecError(shot_src.problem(("scene",), f"scene is not a regular file: {spec.scene}"))
+    if not scene_path.is_file():
+        raise SpecError(shot_src.problem(("scene",), f"scene file not found: {spec.scene}"))
+    scene, scene_src, meshes = load_scene(scene_path, limits)
+    return scene, scene_path, scene_src, meshes
+
+
+def _salvage(doc: LoadedYaml, base: Path, limits: Limits) -> list[str]:
+    """For a shot that failed validation: the problems of its scene file, and the
+    reference problems of the entries that are valid on their own."""
+    data = doc.data if isinstance(doc.data, dict) else {}
+    src = Located(doc)
+    raw = data.get("scene")
+    scene: SceneSpec | None = None
+    try:
+        if isinstance(raw, str) and (base / raw).is_file():
+            scene = load_scene(base / raw, limits)[0]
+        elif isinstance(raw, dict):
+            scene = SceneSpec.model_validate(raw)
+    except SpecError as exc:  # the scene file's own problems belong to this report
+        return exc.problems
+    except ValidationError:  # an inline scene: its problems are already reported
+        return []
+    if scene is None:
+        return []
+    objs = {o.name: o for o in scene.objects}
+    problems: list[str] = []
+    for section, kinds in (("task", FEATURES), ("secondary", SECONDARY)):
+        items = data.get(section)
+        for i, item in enumerate(items if isinstance(items, list) else []):
+            entry = _valid_alone(kinds, item)
+            if entry is not None:
+                problems += _ref_problems(entry, (section, i), objs, src)
+    move = _valid_alone(MOVES, data.get("move"))
+    if move is not None:
+        problems += _ref_problems(move, ("move",), objs, src)
+    try:
+        output = OutputSpec.model_validate(data.get("output", {}))
+    except ValidationError:
+        return problems
+    return problems + _ref_problems(output, ("output",), objs, src)
+
+
+def _valid_alone(kinds: Kinds[Any], item: object) -> Strict | None:
+    try:
+        return TypeAdapter(kinds.union()).validate_python(item)  # type: ignore[no-any-return,unused-ignore]
+    except ValidationError:
+        return None
+
+
+def in_file_order(problems: list[str]) -> list[str]:
+    """Located lines sorted by file, line and column (the order a user reads them)."""
+
+    def key(line: str) -> tuple[str, int, int]:
+        m = re.match(r"^(.*?):(\d+):(\d+): ", line)
+        return (m[1], int(m[2]), int(m[3])) if m else (line, 0, 0)
+
+    return sorted(dict.fromkeys(problems), key=key)
 
 
 def _check_work(spec: ShotSpec, src: Located, limits: Limits) -> None:
@@ -420,31 +476,16 @@ def _check_work(spec: ShotSpec, src: Located, limits: Limits) -> None:
         raise SpecError(problems)
 
 
-def _check_move_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> list[str]:
-    assert spec.move is not None
-    objs = {o.name: o for o in scene.objects}
-    problems = []
-    for loc, r in move_refs(spec.move):
-        name, _, anchor = r.partition(".")
-        if name not in objs:
-            problems.append(src.problem(("move", *loc), f"unknown object '{name}'"))
-        elif anchor and anchor not in objs[name].anchors:
-            problems.append(
-                src.problem(("move", *loc), f"object '{name}' has no anchor '{anchor}'")
-            )
-    return problems
-
-
 def _expanded(spec: ShotSpec, src: Located) -> tuple[ShotSpec, int]:
     """The shot with its move turned into features, control settings and costs.
 
     The shot's own ``control`` fields win over the move's: a move sets defaults.
     """
     assert spec.move is not None
-    tasks, control, secondary = expand_move(spec.move)
+    tasks, control, secondary = spec.move.expand()
     try:
-        new_tasks = [TypeAdapter(FeatureSpec).validate_python(t) for t in tasks]
-        new_sec = [TypeAdapter(SecondarySpec).validate_python(s) for s in secondary]
+        new_tasks = [TypeAdapter(FEATURES.union()).validate_python(t) for t in tasks]
+        new_sec = [TypeAdapter(SECONDARY.union()).validate_python(s) for s in secondary]
         own = spec.control.model_dump(include=spec.control.model_fields_set)
         new_control = ControlSpec.model_validate({**control, **own})
     except ValidationError as exc:  # a move that cannot be expanded is a bug, but say where

@@ -115,7 +115,9 @@ def format_validation_error(
         where = loaded.locate(loc, key=key, tags=tags)
         quiet = walked[2] if walked is not None else frozenset()
         text = f"{message}{_member_note(loaded, loc, tags, quiet)}{hint}"
-        line = f"{loaded.path}:{where[0]}:{where[1]}: " + (f"{dotted}: {text}" if dotted else text)
+        line = f"{loaded.where(loc, key=key, tags=tags)}: " + (
+            f"{dotted}: {text}" if dotted else text
+        )
         if line not in seen:
             seen.add(line)
             entries.append((where, index, line))

@@ -7,34 +7,28 @@ desired positions.
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Discriminator, Field, Tag, model_validator
+from pydantic import Discriminator, Field, Tag, create_model, model_validator
 
-from shotkit.constraints.obstacles import AvoidObstaclesSpec
-from shotkit.constraints.occlusion import AvoidOcclusionsSpec
-from shotkit.constraints.risk import PredictOcclusionsSpec
-from shotkit.lighting.spec import MaximizeContrastSpec, MaximizeIntensitySpec
 from shotkit.limits import MAX_FRAME_SIDE
-from shotkit.moves.spec import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
-from shotkit.shotfile.camera_moves import MoveEntry
+from shotkit.shotfile.camera_moves import MOVES
 from shotkit.shotfile.common import (
     Bounded,
     Coord,
-    Direction,
     Float,
     Int,
-    Length,
     Name,
+    ObjectRef,
     PoseSpec,
     Positive,
-    Ref,
     Strict,
     Unit,
-    Vec2,
-    Vec3,
 )
+from shotkit.shotfile.features import FEATURES
+from shotkit.shotfile.registry import FeatureEntry, MoveEntryBase, SecondaryEntry
 from shotkit.shotfile.scene import SceneSpec
+from shotkit.shotfile.secondary import SECONDARY
 
 # ----------------------------------------------------------------------------- camera
 
@@ -79,126 +73,6 @@ class TimingSpec(Strict):
         return self
 
 
-# ----------------------------------------------------------------------------- desired values
-
-
-class DesiredSpec(Strict):
-    """Where the feature must end up; give exactly one of the ways below.
-
-    - ``normalized`` / ``pixels`` / ``fraction``: image positions, one ``[x, y]`` per
-      point of a point-like feature (point, points, centroid, segment end points);
-      fractions run from (0, 0) top-left to (1, 1) bottom-right (rule of thirds:
-      ``[1/3, 1/3]``...).
-    - ``from_camera``: what the camera would see from this reference pose.
-    - ``values``: the raw feature vector (line: ``[rho, theta_deg]``; sphere:
-      ``[x, y, size]`` normalized; segment polar ``[xc, yc, length, alpha_deg]``).
-    - ``depth``: for point-like features, the depth (m) of the points at the desired
-      position, needed by the ``desired``/``mean`` interaction modes.
-    """
-
-    normalized: list[Vec2] | None = None
-    pixels: list[Vec2] | None = None
-    fraction: list[Vec2] | None = None
-    from_camera: PoseSpec | None = None
-    values: list[Bounded] | None = None
-    size: Annotated[Float, Field(gt=0, lt=1)] | None = Field(
-        None, description="sphere: apparent size R/distance, in (0, 1)"
-    )
-    depth: Positive | None = None
-
-    @model_validator(mode="after")
-    def _exactly_one(self) -> DesiredSpec:
-        given = [
-            n
-            for n in ("normalized", "pixels", "fraction", "from_camera", "values")
-            if getattr(self, n) is not None
-        ]
-        if len(given) != 1:
-            raise ValueError(
-                "give exactly one of normalized, pixels, fraction, from_camera, values"
-                + (f" (got {', '.join(given)})" if given else "")
-            )
-        return self
-
-
-# ----------------------------------------------------------------------------- features
-
-
-class _FeatureBase(Strict):
-    name: Name | None = Field(None, description="label in outputs (default: kind and index)")
-    desired: DesiredSpec
-    rows: list[Annotated[Int, Field(ge=0, le=1000)]] | None = Field(
-        None, min_length=1, description="keep only these rows (each once)"
-    )
-
-    @model_validator(mode="after")
-    def _unique_rows(self) -> _FeatureBase:
-        if self.rows is not None and len(set(self.rows)) != len(self.rows):
-            raise ValueError("rows lists a row twice")
-        return self
-
-
-class PointFeatureSpec(_FeatureBase):
-    kind: Literal["point"]
-    point: Ref
-
-
-class PointsFeatureSpec(_FeatureBase):
-    kind: Literal["points"]
-    points: list[Ref] = Field(min_length=1)
-
-
-class CentroidFeatureSpec(_FeatureBase):
-    kind: Literal["centroid"]
-    points: list[Ref] = Field(min_length=1)
-
-
-class SegmentFeatureSpec(_FeatureBase):
-    kind: Literal["segment"]
-    ends: tuple[Ref, Ref] = Field(description="the two end points")
-    representation: Literal["endpoints", "polar"] = "endpoints"
-
-
-class LineFeatureSpec(_FeatureBase):
-    kind: Literal["line"]
-    through: tuple[Ref, Ref] = Field(description="two points of the straight line")
-
-
-class SphereFeatureSpec(_FeatureBase):
-    kind: Literal["sphere"]
-    object: Name = Field(description="an object whose shape is a sphere")
-
-
-class CircleFeatureSpec(_FeatureBase):
-    kind: Literal["circle"]
-    centre: Ref
-    normal: Direction = Field(description="normal of the circle's plane, in the object's frame")
-    radius: Length
-
-
-class CylinderFeatureSpec(_FeatureBase):
-    kind: Literal["cylinder"]
-    object: Name = Field(description="an object whose shape is a cylinder")
-
-
-class DepthFeatureSpec(_FeatureBase):
-    kind: Literal["depth"]
-    point: Ref
-
-
-FeatureSpec = Annotated[
-    PointFeatureSpec
-    | PointsFeatureSpec
-    | CentroidFeatureSpec
-    | SegmentFeatureSpec
-    | LineFeatureSpec
-    | SphereFeatureSpec
-    | CircleFeatureSpec
-    | CylinderFeatureSpec
-    | DepthFeatureSpec,
-    Field(discriminator="kind"),
-]
-
 # ----------------------------------------------------------------------------- control
 
 
@@ -230,39 +104,6 @@ class ControlSpec(Strict):
     feedforward: Unit = Field(0.0, description="alpha of the moving-target feed-forward")
 
 
-# ----------------------------------------------------------------------------- secondary
-
-
-class _SecondaryBase(Strict):
-    name: Name | None = None
-    weight: Positive = Field(1.0, description="gain of the secondary motion (1/s)")
-
-
-class MoveTowardSpec(_SecondaryBase):
-    kind: Literal["move_toward"]
-    position: Vec3
-
-
-class KeepDistanceSpec(_SecondaryBase):
-    kind: Literal["keep_distance"]
-    target: Ref
-    distance: Length
-
-
-SecondarySpec = Annotated[
-    MoveTowardSpec
-    | KeepDistanceSpec
-    | FollowCurveSpec
-    | LevelHorizonSpec
-    | KeepSideSpec
-    | AvoidObstaclesSpec
-    | AvoidOcclusionsSpec
-    | PredictOcclusionsSpec
-    | MaximizeIntensitySpec
-    | MaximizeContrastSpec,
-    Field(discriminator="kind"),
-]
-
 # ----------------------------------------------------------------------------- shot
 
 
@@ -277,7 +118,7 @@ class OutputSpec(Strict):
     )
     frames: bool = True
     plots: bool = True
-    visibility: list[Name] | None = Field(
+    visibility: list[ObjectRef] | None = Field(
         None,
         description="objects whose visible fraction is measured per frame (default: the"
         " targets of occlusion tasks)",
@@ -302,8 +143,16 @@ SceneRef = Annotated[
 ]
 
 
+_MOVE_DOC = "a named camera move; it adds its features, control and costs"
+_TASK_DOC = "the primary task, stacked in order (after a move's)"
+
+
 class ShotSpec(Strict):
-    """A shot file."""
+    """A shot file.
+
+    Validate files with :func:`shot_model`, the model whose ``task``, ``secondary`` and
+    ``move`` take the registered kinds; this class is its base and its type.
+    """
 
     name: Name | None = Field(None, description="default: the file name without extension")
     scene: SceneRef = Field(
@@ -311,14 +160,10 @@ class ShotSpec(Strict):
     )
     camera: CameraSpec
     timing: TimingSpec
-    move: MoveEntry | None = Field(
-        None, description="a named camera move; it adds its features, control and costs"
-    )
-    task: list[FeatureSpec] = Field(
-        default_factory=list, description="the primary task, stacked in order (after a move's)"
-    )
+    move: MoveEntryBase | None = Field(None, description=_MOVE_DOC)
+    task: list[FeatureEntry] = Field(default_factory=list, description=_TASK_DOC)
     control: ControlSpec = ControlSpec()
-    secondary: list[SecondarySpec] = Field(default_factory=list)
+    secondary: list[SecondaryEntry] = Field(default_factory=list)
     stop: StopSpec = StopSpec()
     output: OutputSpec = OutputSpec()
 
@@ -327,3 +172,31 @@ class ShotSpec(Strict):
         if not self.task and self.move is None:
             raise ValueError("the shot needs a primary task: give 'task' or a 'move'")
         return self
+
+
+_BUILT: dict[tuple[int, int, int], type[ShotSpec]] = {}
+
+
+def shot_model() -> type[ShotSpec]:
+    """The shot-file model with every registered feature, secondary and move kind.
+
+    A subclass of :class:`ShotSpec`, rebuilt when a registry changes
+    (``shotkit.shotfile.registry``).
+    """
+    key = (FEATURES.version, SECONDARY.version, MOVES.version)
+    model = _BUILT.get(key)
+    if model is None:
+        fields: dict[str, Any] = {
+            "move": (MOVES.union() | None, Field(None, description=_MOVE_DOC)),
+            "task": (list[FEATURES.union()], Field(default_factory=list, description=_TASK_DOC)),  # type: ignore[misc]
+            "secondary": (
+                list[SECONDARY.union()],  # type: ignore[misc]
+                Field(default_factory=list),
+            ),
+        }
+        model = create_model(
+            "ShotSpec", __base__=ShotSpec, __module__=__name__, __doc__="A shot file.", **fields
+        )
+        _BUILT.clear()
+        _BUILT[key] = model
+    return model

@@ -160,6 +160,46 @@ class LoadedYaml:
     data: Any
     _values: dict[Loc, tuple[int, int]] = field(default_factory=dict, repr=False, compare=False)
     _keys: dict[Loc, tuple[int, int]] = field(default_factory=dict, repr=False, compare=False)
+    #: False for data that was never text (``from_data``): messages name key paths only.
+    positions: bool = True
+
+    @classmethod
+    def from_data(cls, data: Any, name: str = "<dict>") -> LoadedYaml:
+        """Plain Python data (a dict of lists, strings, numbers...) as a document.
+
+        Messages about it read ``<name>: field.path: message``: there are no lines.
+
+        Raises
+        ------
+        SpecError
+            The top level is not a mapping, a key is not text, or a value is not plain
+            data (dict, list, tuple, str, int, float, bool, None).
+        """
+        problems: list[str] = []
+
+        def plain(value: Any, path: Loc) -> Any:
+            where = f"{name}: {format_path(path)}: " if path else f"{name}: "
+            if isinstance(value, dict):
+                out = {}
+                for k, v in value.items():
+                    if not isinstance(k, str):
+                        problems.append(f"{where}keys must be text (got {k!r})")
+                        continue
+                    out[k] = plain(v, (*path, k))
+                return out
+            if isinstance(value, list | tuple):
+                return [plain(v, (*path, i)) for i, v in enumerate(value)]
+            if value is None or isinstance(value, str | bool | int | float):
+                return value
+            problems.append(f"{where}not plain data (got a {type(value).__name__})")
+            return None
+
+        if not isinstance(data, dict):
+            raise SpecError(f"{name}: the top level must be a mapping")
+        copied = plain(data, ())
+        if problems:
+            raise SpecError(problems)
+        return cls(Path(name), copied, positions=False)
 
     def walk(self, loc: Iterable[str | int], *, tags: Collection[int] | None = None) -> Walk:
         """Follow ``loc`` through the data as far as it goes.
@@ -276,9 +316,17 @@ class LoadedYaml:
                 return (*w.path, comp)
         return w.path
 
-    def where(self, loc: Iterable[str | int] = (), *, key: bool = False) -> str:
-        """``file:line:col`` of :meth:`locate`."""
-        line, col = self.locate(loc, key=key)
+    def where(
+        self,
+        loc: Iterable[str | int] = (),
+        *,
+        key: bool = False,
+        tags: Collection[int] | None = None,
+    ) -> str:
+        """``file:line:col`` of :meth:`locate` (just the name for data without positions)."""
+        if not self.positions:
+            return str(self.path)
+        line, col = self.locate(loc, key=key, tags=tags)
         return f"{self.path}:{line}:{col}"
 
     def problem(self, loc: Iterable[str | int], message: str, *, key: bool = False) -> str:

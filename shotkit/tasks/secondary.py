@@ -10,13 +10,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, NamedTuple, Protocol
+from typing import TYPE_CHECKING, Any, NamedTuple, Protocol
 
 import numpy as np
 
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Pose, Twist, Vec3
 from shotkit.scene.world import World
+
+if TYPE_CHECKING:
+    from shotkit.shotfile.secondary import KeepDistanceSpec, MoveTowardSpec
 
 
 @dataclass(frozen=True)
@@ -132,3 +135,17 @@ class WeightedCost:
 
     cost: SecondaryCost
     weight: float = 1.0
+
+
+def build_move_toward(
+    entry: MoveTowardSpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+) -> MoveToward:
+    """A ``move_toward`` entry (its ``weight`` is the caller's to apply)."""
+    return MoveToward(np.asarray(entry.position, dtype=np.float64), name)
+
+
+def build_keep_distance(
+    entry: KeepDistanceSpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+) -> KeepDistance:
+    """A ``keep_distance`` entry (its ``weight`` is the caller's to apply)."""
+    return KeepDistance(entry.target.object, entry.distance, entry.target.anchor, name)

@@ -3,27 +3,33 @@
 from __future__ import annotations
 
 import math
+from typing import Annotated
 
 import numpy as np
 import pytest
-from pydantic import TypeAdapter, ValidationError
+from pydantic import Field, TypeAdapter, ValidationError
 
 from shotkit.moves.curves import CircleCurve, PolylineCurve, SplineCurve
 from shotkit.moves.follow import TrajectoryFollowing
 from shotkit.moves.horizon import LevelHorizon
 from shotkit.moves.side import KeepSide
-from shotkit.moves.spec import (
-    MOVE_SPECS,
-    FollowCurveSpec,
-    KeepSideSpec,
-    LevelHorizonSpec,
-    MoveSpec,
-    build,
-    refs,
-)
 from shotkit.scene.world import BoxShape, SceneObject, World
+from shotkit.shotfile.moves import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
+from shotkit.shotfile.registry import resolve
 
-ADAPTER: TypeAdapter = TypeAdapter(MoveSpec)
+MOVE_SPECS = (FollowCurveSpec, LevelHorizonSpec, KeepSideSpec)
+ADAPTER: TypeAdapter = TypeAdapter(
+    Annotated[FollowCurveSpec | LevelHorizonSpec | KeepSideSpec, Field(discriminator="kind")]
+)
+
+
+def build(spec, world, name=None):
+    """The cost, built as the compiler builds it: by the builder the model names."""
+    return resolve(type(spec))(spec, world, name=name or spec.name or spec.kind)
+
+
+def refs(spec):
+    return [(loc, str(r)) for loc, r in spec.refs()]
 
 
 def _world() -> World:

@@ -1,66 +1,41 @@
-"""Shot-file models of the camera-move costs, and their builders.
+"""``secondary`` entries of camera moves: follow a curve, level the horizon, keep a side.
 
-Three secondary-cost entries, each discriminated by ``kind`` like the other entries of
-a shot's ``secondary`` list (their ``name`` and ``weight`` fields are the same):
-
-``follow_curve``
-    :class:`FollowCurveSpec`: stay on a curve (``curve``: ``polyline``, ``spline`` or
-    ``circle``, itself discriminated by ``kind``), optionally attached to an object.
-``level_horizon``
-    :class:`LevelHorizonSpec`: no roll about the optical axis.
-``keep_side``
-    :class:`KeepSideSpec`: the 180-degree rule, stay on one side of a line of interest.
-
-Angles in the file are in degrees unless ``degrees: false``; lengths in metres, times
-in seconds. :func:`build` turns a validated entry into a cost; :func:`refs` lists the
-object references an entry makes, for the loader's check against the scene.
+``follow_curve`` stays on a curve (``curve``: ``polyline``, ``spline`` or ``circle``,
+itself discriminated by ``kind``), optionally attached to an object; ``level_horizon``
+allows no roll about the optical axis; ``keep_side`` is the 180-degree rule. Angles in
+the file are in degrees unless ``degrees: false``; lengths in metres, times in seconds.
+The builders are in ``shotkit.moves.build``.
 """
 
 from __future__ import annotations
 
-import math
 from itertools import pairwise
-from typing import Annotated, Literal
+from typing import Annotated, ClassVar, Literal
 
-import numpy as np
 from pydantic import Field, model_validator
 
-from shotkit.moves._common import ScenePoint
-from shotkit.moves.curves import (
-    CircleCurve,
-    Curve,
-    PlacedCurve,
-    PolylineCurve,
-    SplineCurve,
-    arc_length_times,
-)
-from shotkit.moves.follow import TrajectoryFollowing
-from shotkit.moves.horizon import LevelHorizon
-from shotkit.moves.side import KeepSide
-from shotkit.scene.world import World
 from shotkit.shotfile.common import (
     MIN_TIME_STEP,
     Angle,
     Coord,
     Length,
-    Name,
     NonNegative,
+    ObjectRef,
     Positive,
     Ref,
     Strict,
     Unit,
     Vec3,
 )
-from shotkit.tasks.secondary import SecondaryCost
+from shotkit.shotfile.registry import SecondaryEntry
 
-Loc = tuple[str | int, ...]
 FeedForward = Unit
 
 # ----------------------------------------------------------------------------- curves
 
 
 class _CurveBase(Strict):
-    relative_to: Name | None = Field(
+    relative_to: ObjectRef | None = Field(
         None, description="object whose frame the curve is given in (none: the world)"
     )
     axes: Literal["object", "world"] = Field(
@@ -100,14 +75,6 @@ class _PointsCurve(_CurveBase):
         elif any(a == b for a, b in pairwise(self.points)):
             raise ValueError("consecutive points coincide: cannot move at constant speed")
         return self
-
-    def knots(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(times (m,), points (m, 3))``: the given times, or constant-speed ones."""
-        pts = np.asarray(self.points, dtype=np.float64)
-        if self.times is not None:
-            return np.asarray(self.times, dtype=np.float64), pts
-        assert self.duration is not None
-        return arc_length_times(pts, self.duration, self.start or 0.0), pts
 
 
 class PolylineCurveSpec(_PointsCurve):
@@ -165,57 +132,25 @@ CurveSpec = Annotated[
 ]
 
 
-def build_curve(spec: PolylineCurveSpec | SplineCurveSpec | CircleCurveSpec) -> PlacedCurve:
-    """The world-placed curve of a curve entry."""
-    curve: Curve
-    if isinstance(spec, CircleCurveSpec):
-        k = math.pi / 180.0 if spec.degrees else 1.0
-        if spec.angular_speed is not None:
-            speed = spec.angular_speed * k
-        else:
-            assert spec.sweep is not None and spec.duration is not None
-            speed = spec.sweep * k / spec.duration
-        curve = CircleCurve(
-            np.asarray(spec.centre, dtype=np.float64),
-            spec.radius,
-            speed,
-            spec.start_angle * k,
-            spec.height,
-            spec.start,
-            spec.duration,
-        )
-    elif isinstance(spec, SplineCurveSpec):
-        curve = SplineCurve(*spec.knots(), spec.ends)
-    else:
-        curve = PolylineCurve(*spec.knots())
-    return PlacedCurve(curve, spec.relative_to, spec.axes)
-
-
-# ----------------------------------------------------------------------------- costs
-
-
-class _MoveBase(Strict):
-    name: Name | None = None
-    weight: Positive = Field(1.0, description="gain of the secondary motion (1/s)")
-
-
-class FollowCurveSpec(_MoveBase):
+class FollowCurveSpec(SecondaryEntry):
     """Trajectory following: keep the camera centre on a curve ``V(t)``."""
 
     kind: Literal["follow_curve"]
+    builder: ClassVar[str] = "shotkit.moves.build:follow_curve"
     curve: CurveSpec
     feedforward: FeedForward = Field(
         1.0, description="weight of the curve-motion feed-forward (de2/dt of eq. 7)"
     )
 
 
-class LevelHorizonSpec(_MoveBase):
+class LevelHorizonSpec(SecondaryEntry):
     """Keep the image horizon level (no roll about the optical axis)."""
 
     kind: Literal["level_horizon"]
+    builder: ClassVar[str] = "shotkit.moves.build:level_horizon"
 
 
-class KeepSideSpec(_MoveBase):
+class KeepSideSpec(SecondaryEntry):
     """The 180-degree rule: stay on one side of the vertical plane through a line.
 
     ``side`` is seen from above, walking along the line from its first point to its
@@ -223,6 +158,7 @@ class KeepSideSpec(_MoveBase):
     """
 
     kind: Literal["keep_side"]
+    builder: ClassVar[str] = "shotkit.moves.build:keep_side"
     line: tuple[Ref, Ref] = Field(description="line of interest: 'object' or 'object.anchor'")
     side: Literal["left", "right"] = Field(
         description="seen from above, walking from line[0] to line[1]"
@@ -237,56 +173,3 @@ class KeepSideSpec(_MoveBase):
         if self.line[0] == self.line[1]:
             raise ValueError("the line of interest needs two different points")
         return self
-
-
-MOVE_SPECS = (FollowCurveSpec, LevelHorizonSpec, KeepSideSpec)
-MoveSpec = Annotated[FollowCurveSpec | LevelHorizonSpec | KeepSideSpec, Field(discriminator="kind")]
-
-
-def build(
-    spec: FollowCurveSpec | LevelHorizonSpec | KeepSideSpec,
-    world: World,
-    name: str | None = None,
-) -> SecondaryCost:
-    """The cost of a validated entry (its ``weight`` is the caller's to apply).
-
-    Parameters
-    ----------
-    spec : FollowCurveSpec, LevelHorizonSpec or KeepSideSpec
-    world : World
-        The scene; object references are assumed checked (see :func:`refs`).
-    name : str, optional
-        Column label (default: ``spec.name`` or ``spec.kind``).
-
-    Raises
-    ------
-    ValueError
-        ``keep_side`` whose two points are vertically aligned at t = 0 (no plane).
-    """
-    label = name or spec.name or spec.kind
-    if isinstance(spec, FollowCurveSpec):
-        return TrajectoryFollowing(build_curve(spec.curve), label, spec.feedforward)
-    if isinstance(spec, LevelHorizonSpec):
-        return LevelHorizon(label)
-    a, b = ScenePoint.parse(spec.line[0]), ScenePoint.parse(spec.line[1])
-    ab = b.position(world, 0.0) - a.position(world, 0.0)
-    if math.hypot(float(ab[0]), float(ab[1])) < 1e-9:
-        raise ValueError(
-            f"keep_side: {spec.line[0]} and {spec.line[1]} are on one vertical:"
-            " the line of interest defines no side"
-        )
-    return KeepSide(a, b, spec.side, spec.margin, label, spec.feedforward)
-
-
-def refs(spec: FollowCurveSpec | LevelHorizonSpec | KeepSideSpec) -> list[tuple[Loc, str]]:
-    """Object references of an entry: ``(location inside the entry, 'object[.anchor]')``.
-
-    E.g. ``[(("line", 0), "actor.head"), (("line", 1), "prop")]``; the loader prefixes
-    ``("secondary", i)`` and checks each against the scene.
-    """
-    if isinstance(spec, FollowCurveSpec):
-        rel = spec.curve.relative_to
-        return [] if rel is None else [(("curve", "relative_to"), rel)]
-    if isinstance(spec, KeepSideSpec):
-        return [(("line", 0), spec.line[0]), (("line", 1), spec.line[1])]
-    return []

@@ -1,32 +1,35 @@
-"""Shot-file models of the lighting costs, their builder, the sensor factory."""
+"""The lighting entries: their file models, their builders (through the registry), the sensor."""
 
 from __future__ import annotations
 
 import dataclasses
+from typing import Annotated
 
 import numpy as np
 import pytest
-from pydantic import TypeAdapter, ValidationError
+from pydantic import Field, TypeAdapter, ValidationError
 
 from shotkit.api import compile_shot, load_shot
 from shotkit.compile.compiler import build_world
+from shotkit.lighting.build import make_sensor
 from shotkit.lighting.contrast import MaximizeContrast
 from shotkit.lighting.intensity import MaximizeIntensity
 from shotkit.lighting.sensor import RenderSensor
-from shotkit.lighting.spec import (
-    LightingSpec,
-    MaximizeContrastSpec,
-    MaximizeIntensitySpec,
-    build,
-    make_sensor,
-    refs,
-)
+from shotkit.shotfile.lighting import MaximizeContrastSpec, MaximizeIntensitySpec
 from shotkit.shotfile.load import load_scene
+from shotkit.shotfile.registry import resolve
 from shotkit.tasks.secondary import WeightedCost
 
 from .conftest import ROOT
 
-ADAPTER: TypeAdapter[MaximizeIntensitySpec | MaximizeContrastSpec] = TypeAdapter(LightingSpec)
+ADAPTER: TypeAdapter[MaximizeIntensitySpec | MaximizeContrastSpec] = TypeAdapter(
+    Annotated[MaximizeIntensitySpec | MaximizeContrastSpec, Field(discriminator="kind")]
+)
+
+
+def build(spec, world, name=None):
+    """The cost, built as the compiler builds it: by the builder the model names."""
+    return resolve(type(spec))(spec, world, name=name or spec.name or spec.kind)
 
 
 @pytest.fixture(scope="module")
@@ -71,16 +74,25 @@ def test_build(light_sphere_world, teapot_world) -> None:
     assert build(s, light_sphere_world, "lit").name == "lit"
     c = build(MaximizeContrastSpec(kind="maximize_contrast", target="teapot"), teapot_world)
     assert isinstance(c, MaximizeContrast) and c.erode == 2
-    with pytest.raises(ValueError, match="unknown object 'cup'"):
-        build(MaximizeIntensitySpec(kind="maximize_intensity", target="cup"), teapot_world)
-    with pytest.raises(ValueError, match="not rendered"):
-        build(MaximizeIntensitySpec(kind="maximize_intensity", target="bounds"), teapot_world)
     with pytest.raises(ValueError, match="light 3 does not exist"):
         build(
             MaximizeIntensitySpec(kind="maximize_intensity", target="teapot", light=3),
             teapot_world,
         )
-    assert refs(s) == [(("target",), "ball")]
+    assert [(loc, str(r)) for loc, r in s.refs()] == [(("target",), "ball")]
+
+
+def test_a_target_that_is_not_rendered_is_a_load_problem() -> None:
+    scene, _, _ = load_scene(ROOT / "scenes" / "teapot.yaml")
+    objects = {o.name: o for o in scene.objects}
+    hidden = MaximizeIntensitySpec(kind="maximize_intensity", target="bounds")
+    assert hidden.check(objects) == [
+        (
+            ("target",),
+            "object 'bounds' is not rendered (visible: false): its pixels cannot be measured",
+        )
+    ]
+    assert MaximizeContrastSpec(kind="maximize_contrast", target="teapot").check(objects) == []
 
 
 def test_compile_lighting_shot() -> None:

@@ -1,0 +1,108 @@
+"""Builders of the camera-move costs: ``follow_curve``, ``level_horizon``, ``keep_side``.
+
+Each is named by its file model in ``shotkit.shotfile.moves`` and called by the compiler
+as ``build(entry, world, name=..., task_objects=...)``; the entry's ``weight`` is the
+caller's to apply.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from shotkit.errors import EntryProblem
+from shotkit.moves._common import ScenePoint
+from shotkit.moves.curves import (
+    CircleCurve,
+    Curve,
+    PlacedCurve,
+    PolylineCurve,
+    SplineCurve,
+    arc_length_times,
+)
+from shotkit.moves.follow import TrajectoryFollowing
+from shotkit.moves.horizon import LevelHorizon
+from shotkit.moves.side import KeepSide
+from shotkit.scene.world import World
+from shotkit.shotfile.moves import (
+    CircleCurveSpec,
+    FollowCurveSpec,
+    KeepSideSpec,
+    LevelHorizonSpec,
+    PolylineCurveSpec,
+    SplineCurveSpec,
+)
+
+__all__ = ["build_curve", "follow_curve", "keep_side", "level_horizon"]
+
+
+def _knots(spec: PolylineCurveSpec | SplineCurveSpec) -> tuple[np.ndarray, np.ndarray]:
+    """``(times (m,), points (m, 3))``: the given times, or constant-speed ones."""
+    pts = np.asarray(spec.points, dtype=np.float64)
+    if spec.times is not None:
+        return np.asarray(spec.times, dtype=np.float64), pts
+    assert spec.duration is not None
+    return arc_length_times(pts, spec.duration, spec.start or 0.0), pts
+
+
+def build_curve(spec: PolylineCurveSpec | SplineCurveSpec | CircleCurveSpec) -> PlacedCurve:
+    """The world-placed curve of a curve entry."""
+    curve: Curve
+    if isinstance(spec, CircleCurveSpec):
+        k = math.pi / 180.0 if spec.degrees else 1.0
+        if spec.angular_speed is not None:
+            speed = spec.angular_speed * k
+        else:
+            assert spec.sweep is not None and spec.duration is not None
+            speed = spec.sweep * k / spec.duration
+        curve = CircleCurve(
+            np.asarray(spec.centre, dtype=np.float64),
+            spec.radius,
+            speed,
+            spec.start_angle * k,
+            spec.height,
+            spec.start,
+            spec.duration,
+        )
+    elif isinstance(spec, SplineCurveSpec):
+        curve = SplineCurve(*_knots(spec), spec.ends)
+    else:
+        curve = PolylineCurve(*_knots(spec))
+    rel = None if spec.relative_to is None else spec.relative_to.object
+    return PlacedCurve(curve, rel, spec.axes)
+
+
+def follow_curve(
+    entry: FollowCurveSpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+) -> TrajectoryFollowing:
+    """Trajectory following of the entry's curve."""
+    return TrajectoryFollowing(build_curve(entry.curve), name, entry.feedforward)
+
+
+def level_horizon(
+    entry: LevelHorizonSpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+) -> LevelHorizon:
+    """No roll about the optical axis."""
+    return LevelHorizon(name)
+
+
+def keep_side(
+    entry: KeepSideSpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+) -> KeepSide:
+    """The 180-degree rule about the entry's line of interest.
+
+    Raises
+    ------
+    EntryProblem
+        The two points are vertically aligned at t = 0 (no plane).
+    """
+    a, b = (ScenePoint(r.object, r.anchor) for r in entry.line)
+    ab = b.position(world, 0.0) - a.position(world, 0.0)
+    if math.hypot(float(ab[0]), float(ab[1])) < 1e-9:
+        raise EntryProblem(
+            ("line",),
+            f"keep_side: {entry.line[0]} and {entry.line[1]} are on one vertical:"
+            " the line of interest defines no side",
+        )
+    return KeepSide(a, b, entry.side, entry.margin, name, entry.feedforward)

@@ -1,0 +1,246 @@
+"""``task`` entries: the visual features of the primary task, and where they must end up.
+
+Each kind is a model registered in :data:`FEATURES` (``shotkit.shotfile.registry``); its
+``builder`` names the function in ``shotkit.features`` that turns it into a feature and
+the primitive it reads. Its scene references are found from its ``Ref`` fields; what only
+the kind can check (a sphere feature on a sphere) is its ``check``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, ClassVar, Literal
+
+from pydantic import Field, model_validator
+
+from shotkit.shotfile.common import (
+    MIN_LENGTH,
+    AnchorRef,
+    Bounded,
+    Direction,
+    Float,
+    Int,
+    Length,
+    Name,
+    ObjectRef,
+    PoseSpec,
+    Positive,
+    Ref,
+    Strict,
+    Vec2,
+)
+from shotkit.shotfile.registry import FeatureEntry, Kinds
+
+Loc = tuple[str | int, ...]
+ImageForm = Literal["points", "sphere"] | None
+
+
+class DesiredSpec(Strict):
+    """Where the feature must end up; give exactly one of the ways below.
+
+    - ``normalized`` / ``pixels`` / ``fraction``: image positions, one ``[x, y]`` per
+      point of a point-like feature (point, points, centroid, segment end points);
+      fractions run from (0, 0) top-left to (1, 1) bottom-right (rule of thirds:
+      ``[1/3, 1/3]``...).
+    - ``from_camera``: what the camera would see from this reference pose.
+    - ``values``: the raw feature vector (line: ``[rho, theta_deg]``; sphere:
+      ``[x, y, size]`` normalized; segment polar ``[xc, yc, length, alpha_deg]``).
+    - ``depth``: for point-like features, the depth (m) of the points at the desired
+      position, needed by the ``desired``/``mean`` interaction modes.
+    """
+
+    normalized: list[Vec2] | None = None
+    pixels: list[Vec2] | None = None
+    fraction: list[Vec2] | None = None
+    from_camera: PoseSpec | None = None
+    values: list[Bounded] | None = None
+    size: Annotated[Float, Field(gt=0, lt=1)] | None = Field(
+        None, description="sphere: apparent size R/distance, in (0, 1)"
+    )
+    depth: Positive | None = None
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> DesiredSpec:
+        given = [
+            n
+            for n in ("normalized", "pixels", "fraction", "from_camera", "values")
+            if getattr(self, n) is not None
+        ]
+        if len(given) != 1:
+            raise ValueError(
+                "give exactly one of normalized, pixels, fraction, from_camera, values"
+                + (f" (got {', '.join(given)})" if given else "")
+            )
+        return self
+
+
+# ----------------------------------------------------------------------------- features
+
+
+class _FeatureBase(FeatureEntry):
+    name: Name | None = Field(None, description="label in outputs (default: kind and index)")
+    desired: DesiredSpec
+    rows: list[Annotated[Int, Field(ge=0, le=1000)]] | None = Field(
+        None, min_length=1, description="keep only these rows (each once)"
+    )
+
+    @model_validator(mode="after")
+    def _unique_rows(self) -> _FeatureBase:
+        if self.rows is not None and len(set(self.rows)) != len(self.rows):
+            raise ValueError("rows lists a row twice")
+        return self
+
+    def image_form(self) -> ImageForm:
+        """How image positions in ``desired`` map to the feature: ``points`` (one per
+        point), ``sphere`` (centre and ``size``), or None (``from_camera``/``values`` only)."""
+        return None
+
+    def angle_rows(self) -> tuple[int, ...]:
+        """Rows of ``desired.values`` written in degrees in the file."""
+        return ()
+
+    def what(self) -> str:
+        """What the entry is, in messages ("line feature")."""
+        return f"{self.kind} feature"
+
+
+_SAME_POINT = f"the two {{}} are the same point (closer than {MIN_LENGTH:g} m)"
+
+
+def _same_point(objects: dict[str, Any], a: AnchorRef, b: AnchorRef) -> bool:
+    """Whether two references name the same point of the same object."""
+    if a.object != b.object or a.object not in objects:
+        return False
+    anchors = objects[a.object].anchors
+    origin = (0.0, 0.0, 0.0)
+    pa = anchors.get(a.anchor, origin) if a.anchor else origin
+    pb = anchors.get(b.anchor, origin) if b.anchor else origin
+    return math.dist(pa, pb) < MIN_LENGTH
+
+
+def _shape_is(objects: dict[str, Any], ref: AnchorRef, want: str) -> list[tuple[Loc, str]]:
+    got = objects[ref.object].shape.kind
+    if got == want:
+        return []
+    return [(("object",), f"object '{ref.object}' is a {got}, not a {want}")]
+
+
+class PointFeatureSpec(_FeatureBase):
+    kind: Literal["point"]
+    point: Ref
+    builder: ClassVar[str] = "shotkit.features.point:build_point"
+
+    def image_form(self) -> ImageForm:
+        return "points"
+
+
+class PointsFeatureSpec(_FeatureBase):
+    kind: Literal["points"]
+    points: list[Ref] = Field(min_length=1)
+    builder: ClassVar[str] = "shotkit.features.point:build_points"
+
+    def image_form(self) -> ImageForm:
+        return "points"
+
+
+class CentroidFeatureSpec(_FeatureBase):
+    kind: Literal["centroid"]
+    points: list[Ref] = Field(min_length=1)
+    builder: ClassVar[str] = "shotkit.features.centroid:build"
+
+    def image_form(self) -> ImageForm:
+        return "points"
+
+
+class SegmentFeatureSpec(_FeatureBase):
+    kind: Literal["segment"]
+    ends: tuple[Ref, Ref] = Field(description="the two end points")
+    representation: Literal["endpoints", "polar"] = "endpoints"
+    builder: ClassVar[str] = "shotkit.features.segment:build"
+
+    def image_form(self) -> ImageForm:
+        return "points" if self.representation == "endpoints" else None
+
+    def angle_rows(self) -> tuple[int, ...]:
+        return (3,) if self.representation == "polar" else ()
+
+    def what(self) -> str:
+        return "polar segment" if self.representation == "polar" else "segment feature"
+
+    def check(self, objects: dict[str, Any]) -> list[tuple[Loc, str]]:
+        if _same_point(objects, *self.ends):
+            return [(("ends",), _SAME_POINT.format("ends"))]
+        return []
+
+
+class LineFeatureSpec(_FeatureBase):
+    kind: Literal["line"]
+    through: tuple[Ref, Ref] = Field(description="two points of the straight line")
+    builder: ClassVar[str] = "shotkit.features.line:build"
+
+    def angle_rows(self) -> tuple[int, ...]:
+        return (1,)
+
+    def check(self, objects: dict[str, Any]) -> list[tuple[Loc, str]]:
+        a, b = self.through
+        if a.object != b.object:
+            return [(("through",), "both points of a line must be on the same object")]
+        if _same_point(objects, a, b):
+            return [(("through",), _SAME_POINT.format("points"))]
+        return []
+
+
+class SphereFeatureSpec(_FeatureBase):
+    kind: Literal["sphere"]
+    object: ObjectRef = Field(description="an object whose shape is a sphere")
+    builder: ClassVar[str] = "shotkit.features.sphere:build"
+
+    def image_form(self) -> ImageForm:
+        return "sphere"
+
+    def check(self, objects: dict[str, Any]) -> list[tuple[Loc, str]]:
+        return _shape_is(objects, self.object, "sphere")
+
+
+class CircleFeatureSpec(_FeatureBase):
+    kind: Literal["circle"]
+    centre: Ref
+    normal: Direction = Field(description="normal of the circle's plane, in the object's frame")
+    radius: Length
+    builder: ClassVar[str] = "shotkit.features.circle:build"
+
+
+class CylinderFeatureSpec(_FeatureBase):
+    kind: Literal["cylinder"]
+    object: ObjectRef = Field(description="an object whose shape is a cylinder")
+    builder: ClassVar[str] = "shotkit.features.cylinder:build"
+
+    def angle_rows(self) -> tuple[int, ...]:
+        return (1, 3)
+
+    def check(self, objects: dict[str, Any]) -> list[tuple[Loc, str]]:
+        return _shape_is(objects, self.object, "cylinder")
+
+
+class DepthFeatureSpec(_FeatureBase):
+    kind: Literal["depth"]
+    point: Ref
+    builder: ClassVar[str] = "shotkit.features.depth:build"
+
+
+#: The feature kinds of ``task`` entries.
+FEATURES: Kinds[FeatureEntry] = Kinds(
+    "feature",
+    FeatureEntry,
+    (
+        PointFeatureSpec,
+        PointsFeatureSpec,
+        CentroidFeatureSpec,
+        SegmentFeatureSpec,
+        LineFeatureSpec,
+        SphereFeatureSpec,
+        CircleFeatureSpec,
+        CylinderFeatureSpec,
+        DepthFeatureSpec,
+    ),
+)

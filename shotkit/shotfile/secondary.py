@@ -1,0 +1,56 @@
+"""``secondary`` entries: the costs minimized in the null space of the primary task.
+
+Every entry has ``name`` and ``weight`` (:class:`~shotkit.shotfile.registry.SecondaryEntry`)
+and a ``kind``; :data:`SECONDARY` lists the kinds. The generic costs are here; camera
+moves, reactive constraints and lighting costs are in the modules next to this one.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar, Literal
+
+from shotkit.shotfile.common import Length, Ref, Vec3
+from shotkit.shotfile.constraints import (
+    AvoidObstaclesSpec,
+    AvoidOcclusionsSpec,
+    PredictOcclusionsSpec,
+)
+from shotkit.shotfile.lighting import MaximizeContrastSpec, MaximizeIntensitySpec
+from shotkit.shotfile.moves import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
+from shotkit.shotfile.registry import Kinds, SecondaryEntry
+
+
+class MoveTowardSpec(SecondaryEntry):
+    """Pull the camera centre toward a fixed point of the world."""
+
+    kind: Literal["move_toward"]
+    position: Vec3
+    builder: ClassVar[str] = "shotkit.tasks.secondary:build_move_toward"
+
+
+class KeepDistanceSpec(SecondaryEntry):
+    """Hold the camera at a distance from a point of the scene."""
+
+    kind: Literal["keep_distance"]
+    target: Ref
+    distance: Length
+    builder: ClassVar[str] = "shotkit.tasks.secondary:build_keep_distance"
+
+
+#: The kinds of ``secondary`` entries.
+SECONDARY: Kinds[SecondaryEntry] = Kinds(
+    "secondary cost",
+    SecondaryEntry,
+    (
+        MoveTowardSpec,
+        KeepDistanceSpec,
+        FollowCurveSpec,
+        LevelHorizonSpec,
+        KeepSideSpec,
+        AvoidObstaclesSpec,
+        AvoidOcclusionsSpec,
+        PredictOcclusionsSpec,
+        MaximizeIntensitySpec,
+        MaximizeContrastSpec,
+    ),
+)
