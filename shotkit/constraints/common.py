@@ -20,17 +20,12 @@ rendered, so they hide nothing, and they stand for abstract helpers rather than 
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from typing import Any, TypeAlias
 
 import numpy as np
-from numpy.typing import NDArray
 
 from shotkit.geometry.types import Array, Vec3
-from shotkit.scene.footprint import shape_points
+from shotkit.geometry.types import Index as Index  # re-exported for the constraints
 from shotkit.scene.world import PlaneShape, World
-
-#: Integer or boolean arrays (indices, masks).
-Index: TypeAlias = NDArray[Any]
 
 #: Height (m, world z) under which a flat static object counts as ground.
 GROUND_HEIGHT = 0.05
@@ -45,7 +40,7 @@ def is_ground(world: World, name: str) -> bool:
     R = T[:3, :3]
     if isinstance(obj.shape, PlaneShape) and abs(float(R[2, 2])) > 0.99:
         return True
-    P = shape_points(obj.shape, n_circle=16) @ R.T + T[:3, 3]
+    P = obj.shape.hull_points(n_circle=16) @ R.T + T[:3, 3]
     return bool(P[:, 2].max() <= GROUND_HEIGHT)
 
 

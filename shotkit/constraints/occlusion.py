@@ -84,7 +84,6 @@ from typing import Any, Literal
 
 import numpy as np
 from pydantic import Field
-from scipy.spatial import ConvexHull
 
 from shotkit.constraints.common import (
     Index,
@@ -98,151 +97,13 @@ from shotkit.constraints.common import (
 )
 from shotkit.features.point import point_interaction
 from shotkit.geometry.types import Array, Pose
-from shotkit.scene.world import (
-    BoxShape,
-    CylinderShape,
-    MeshShape,
-    PlaneShape,
-    Shape,
-    SphereShape,
-    World,
-)
+from shotkit.scene.polytope import Polytope, polytope_from_points
+from shotkit.scene.world import World
 from shotkit.spec.common import Float, Length, Name, NonNegative, Positive, Ref, Strict
 from shotkit.tasks.secondary import CostEval, StepContext
 
 #: Near plane (m): occluder parts closer to the camera plane than this are clipped.
 Z_NEAR = 0.01
-#: Half thickness (m) given to flat occluders (planes, flat meshes).
-_THIN = 5e-4
-
-# ----------------------------------------------------------------------------- polytopes
-
-
-@dataclass(frozen=True)
-class Polytope:
-    """A convex polytope in an object frame, with what silhouette queries need.
-
-    Attributes
-    ----------
-    vertices : (nv, 3)
-    edges : (ne, 2) int
-        Vertex indices of each edge (edges between coplanar faces are dropped).
-    edge_faces : (ne, 2) int
-        The two faces adjacent to each edge.
-    normals : (nf, 3), offsets : (nf,)
-        Face planes: the polytope is ``{x : normals @ x <= offsets}`` (outward normals).
-    centre : (3,), radius : float
-        A bounding sphere.
-    """
-
-    vertices: Array
-    edges: Index
-    edge_faces: Index
-    normals: Array
-    offsets: Array
-    centre: Array
-    radius: float
-
-
-def _fibonacci_sphere(n: int) -> Array:
-    k = np.arange(n) + 0.5
-    z = 1.0 - 2.0 * k / n
-    r = np.sqrt(1.0 - z * z)
-    a = math.pi * (1.0 + math.sqrt(5.0)) * k
-    return np.column_stack([r * np.cos(a), r * np.sin(a), z])
-
-
-def polytope_from_points(points: Array) -> Polytope:
-    """Convex hull of ``points`` (n, 3) as a :class:`Polytope` (flat sets get 1 mm thick)."""
-    P = np.asarray(points, dtype=np.float64)
-    c0 = P.mean(0)
-    _, sv, vt = np.linalg.svd(P - c0, full_matrices=False)
-    if sv.size == 0 or sv[0] < 1e-12:  # one point: a cube of _THIN around it
-        cube = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
-        P = c0 + _THIN * cube
-        _, sv, vt = np.linalg.svd(P - c0, full_matrices=False)
-    if sv.size < 3 or sv[2] < 1e-9 * max(sv[0], 1e-300):  # flat: extrude along the normal
-        nrm = vt[2] if sv.size >= 3 else np.cross(vt[0], [0.3, 0.5, 0.8])
-        nrm = nrm / np.linalg.norm(nrm)
-        P = np.vstack([P + _THIN * nrm, P - _THIN * nrm])
-        if sv.size < 2 or sv[1] < 1e-9 * max(sv[0], 1e-300):  # on a line: also across it
-            side = np.cross(nrm, vt[0] if sv[0] > 0 else [1.0, 0.0, 0.0])
-            side = side / np.linalg.norm(side)
-            P = np.vstack([P + _THIN * side, P - _THIN * side])
-    hull = ConvexHull(P)
-    keep = hull.vertices
-    remap = -np.ones(P.shape[0], dtype=np.int64)
-    remap[keep] = np.arange(keep.size)
-    V = P[keep]
-    F = remap[hull.simplices]
-    # qhull triangulates facets: merge the triangles of one plane into one face
-    scale = float(np.abs(P - c0).max())
-    planes: dict[tuple[float, ...], int] = {}
-    tri_face = np.empty(F.shape[0], dtype=np.int64)
-    for f, eq in enumerate(hull.equations):
-        key = (*np.round(eq[:3], 7).tolist(), round(float(eq[3]) / scale, 7))
-        tri_face[f] = planes.setdefault(key, len(planes))
-    first = np.zeros(len(planes), dtype=np.int64)
-    first[tri_face[::-1]] = np.arange(F.shape[0])[::-1]
-    N = hull.equations[first, :3]
-    e = -hull.equations[first, 3]
-    # edges between two different faces, with those faces
-    where: dict[tuple[int, int], list[int]] = {}
-    for f, (a, b, c) in enumerate(F.tolist()):
-        for i, j in ((a, b), (b, c), (c, a)):
-            where.setdefault((min(i, j), max(i, j)), []).append(int(tri_face[f]))
-    edges, faces = [], []
-    for (i, j), fs in where.items():
-        if len(fs) != 2 or fs[0] == fs[1]:  # inside a merged face
-            continue
-        edges.append((i, j))
-        faces.append(fs)
-    centre = 0.5 * (V.min(0) + V.max(0))
-    radius = float(np.sqrt(((V - centre) ** 2).sum(1).max()))
-    return Polytope(
-        V,
-        np.array(edges, dtype=np.int64).reshape(-1, 2),
-        np.array(faces, dtype=np.int64).reshape(-1, 2),
-        N,
-        e,
-        centre,
-        radius,
-    )
-
-
-def shape_polytope(shape: Shape, sides: int = 24, sphere_points: int = 64) -> Polytope:
-    """A convex polytope containing ``shape`` (object frame), for image silhouettes.
-
-    Parameters
-    ----------
-    shape : Shape
-    sides : int
-        Sides of the prism standing for a cylinder (circumscribed).
-    sphere_points : int
-        Points of the hull standing for a sphere (scaled to contain it).
-    """
-    if isinstance(shape, BoxShape):
-        h = 0.5 * np.asarray(shape.extents, dtype=np.float64)
-        pts = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * h
-        return polytope_from_points(pts)
-    if isinstance(shape, CylinderShape):
-        a = np.linspace(0.0, 2.0 * math.pi, sides, endpoint=False)
-        r = shape.radius / math.cos(math.pi / sides)
-        ring = np.column_stack([r * np.cos(a), r * np.sin(a), np.zeros(sides)])
-        up = np.array([0.0, 0.0, 0.5 * shape.height])
-        return polytope_from_points(np.vstack([ring + up, ring - up]))
-    if isinstance(shape, SphereShape):
-        pts = _fibonacci_sphere(sphere_points)
-        inner = polytope_from_points(pts)
-        return polytope_from_points(pts * (shape.radius / float(inner.offsets.min())))
-    if isinstance(shape, PlaneShape):
-        sx, sy = 0.5 * np.asarray(shape.size, dtype=np.float64)
-        return polytope_from_points(
-            np.array([[-sx, -sy, 0.0], [sx, -sy, 0.0], [sx, sy, 0.0], [-sx, sy, 0.0]])
-        )
-    if isinstance(shape, MeshShape):
-        return polytope_from_points(np.asarray(shape.vertices, dtype=np.float64))
-    raise TypeError(f"unknown shape {shape!r}")
 
 
 # ----------------------------------------------------------------------------- helpers
@@ -397,7 +258,7 @@ class OcclusionAvoidance:
 
     def _build(self) -> None:
         objs = [self.world.obj(n) for n in self.occluders]
-        polys = [shape_polytope(o.shape) for o in objs]
+        polys = [o.shape.polytope() for o in objs]
         self.polytopes = tuple(polys)
         n = len(objs)
         T0 = [self.world.pose(o.name, 0.0) for o in objs]
@@ -775,5 +636,4 @@ __all__ = [
     "depth_rows",
     "point_rows",
     "polytope_from_points",
-    "shape_polytope",
 ]

@@ -83,42 +83,11 @@ from shotkit.constraints.occlusion import (
     occlusion_options,
 )
 from shotkit.geometry.types import Array, Pose, Twist
-from shotkit.scene.world import (
-    BoxShape,
-    CylinderShape,
-    MeshShape,
-    PlaneShape,
-    Shape,
-    SphereShape,
-    World,
-)
+from shotkit.scene.world import World
 from shotkit.spec.common import Int, NonNegative, Positive
 from shotkit.tasks.secondary import CostEval, StepContext
 
-_THIN = 5e-4  # half thickness (m) of a plane's box
 _CULL_PIECES = 10  # sub-intervals of the horizon in the second occlusion cull
-
-
-def shape_bounds(shape: Shape) -> tuple[Array, Array, bool]:
-    """Bounds of a shape in its object frame: ``(centre (3,), half (3,), is_sphere)``.
-
-    A sphere gives its radius in ``half[0]``; any other shape its oriented box.
-    """
-    if isinstance(shape, SphereShape):
-        return np.zeros(3), np.full(3, float(shape.radius)), True
-    if isinstance(shape, BoxShape):
-        return np.zeros(3), 0.5 * np.asarray(shape.extents, dtype=np.float64), False
-    if isinstance(shape, CylinderShape):
-        r = float(shape.radius)
-        return np.zeros(3), np.array([r, r, 0.5 * shape.height]), False
-    if isinstance(shape, PlaneShape):
-        sx, sy = 0.5 * np.asarray(shape.size, dtype=np.float64)
-        return np.zeros(3), np.array([sx, sy, _THIN]), False
-    if isinstance(shape, MeshShape):
-        V = np.asarray(shape.vertices, dtype=np.float64)
-        lo, hi = V.min(0), V.max(0)
-        return 0.5 * (lo + hi), np.maximum(0.5 * (hi - lo), _THIN), False
-    raise TypeError(f"unknown shape {shape!r}")
 
 
 def segment_distances(P0: Array, P1: Array, Q0: Array, Q1: Array) -> Array:
@@ -260,7 +229,7 @@ class OcclusionRisk:
         n = len(self.names)
         T0 = [world.pose(nm, 0.0) for nm in self.names]
         self._R = np.array([T[:3, :3] for T in T0], dtype=np.float64).reshape(n, 3, 3)
-        bounds = [shape_bounds(world.obj(nm).shape) for nm in self.names]
+        bounds = [world.obj(nm).shape.bounds() for nm in self.names]
         self._off = np.array([b[0] for b in bounds], dtype=np.float64).reshape(n, 3)
         self._half = np.array([b[1] for b in bounds], dtype=np.float64).reshape(n, 3)
         self._sphere = np.array([b[2] for b in bounds], dtype=bool).reshape(n)

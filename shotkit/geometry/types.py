@@ -13,7 +13,7 @@ FeatureVec (k,)  feature values (normalized image coordinates, radians, ...).
 
 from __future__ import annotations
 
-from typing import TypeAlias
+from typing import Any, TypeAlias
 
 import numpy as np
 from numpy.typing import NDArray
@@ -26,3 +26,6 @@ Vec3: TypeAlias = NDArray[np.float64]
 Points: TypeAlias = NDArray[np.float64]
 Interaction: TypeAlias = NDArray[np.float64]
 FeatureVec: TypeAlias = NDArray[np.float64]
+
+#: Integer or boolean arrays (indices, masks).
+Index: TypeAlias = NDArray[Any]

@@ -1,7 +1,8 @@
 """The scene as the simulation sees it: objects with shapes, poses, motions, anchors.
 
-Shapes are described in their object's frame, centred on its origin (a cylinder's axis
-and a plane's normal along the object's z). ``World`` answers "where is this object, or
+Shapes (:mod:`shotkit.scene.shapes`, re-exported here) are described in their object's
+frame, centred on its origin (a cylinder's axis and a plane's normal along the object's
+z). ``World`` answers "where is this object, or
 this anchor, at time t" and "how fast does it move" (its spatial twist in the world).
 """
 
@@ -15,45 +16,28 @@ from shotkit.geometry.primitives import Primitive
 from shotkit.geometry.se3 import adjoint, transform_points
 from shotkit.geometry.types import Array, Pose, Twist, Vec3
 from shotkit.scene.motion import Motion
+from shotkit.scene.shapes import (
+    BoxShape,
+    CylinderShape,
+    MeshShape,
+    PlaneShape,
+    Shape,
+    SphereShape,
+)
 
-
-@dataclass(frozen=True)
-class BoxShape:
-    """Box of full side lengths ``extents`` (3,)."""
-
-    extents: Array
-
-
-@dataclass(frozen=True)
-class SphereShape:
-    radius: float
-
-
-@dataclass(frozen=True)
-class CylinderShape:
-    """Closed cylinder of ``radius`` and ``height``, axis along the object's z."""
-
-    radius: float
-    height: float
-
-
-@dataclass(frozen=True)
-class PlaneShape:
-    """Rectangle ``size`` (2,) in the object's xy plane, normal +z."""
-
-    size: Array
-
-
-@dataclass(frozen=True)
-class MeshShape:
-    """Triangle mesh loaded from ``path``: ``vertices`` (n, 3), ``faces`` (m, 3) int."""
-
-    path: str
-    vertices: Array
-    faces: Array
-
-
-Shape = BoxShape | SphereShape | CylinderShape | PlaneShape | MeshShape
+__all__ = [
+    "BoxShape",
+    "CylinderShape",
+    "Light",
+    "Material",
+    "MeshShape",
+    "PlaneShape",
+    "SceneObject",
+    "Shape",
+    "Source",
+    "SphereShape",
+    "World",
+]
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,6 @@ from shotkit.features.base import observe, why_unmeasurable
 from shotkit.geometry import se3
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, Pose
-from shotkit.scene.footprint import footprint
 from shotkit.scene.world import PlaneShape
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
 from shotkit.tasks.control import control_law
@@ -233,7 +232,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     final_err = math.sqrt(float(e_arr[n - 1] @ e_arr[n - 1]))
     objects = {
         name: ObjectTrack(
-            footprint(obj.shape, world.pose(name, 0.0)),
+            obj.shape.footprint(world.pose(name, 0.0)),
             world.path(name, t_out)
             if world.is_moving(name)
             else world.pose(name, 0.0)[:3, 3][None].copy(),

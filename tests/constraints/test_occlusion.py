@@ -15,7 +15,6 @@ from shotkit.constraints.occlusion import (
     AvoidOcclusionsSpec,
     OcclusionAvoidance,
     build,
-    shape_polytope,
 )
 from shotkit.geometry import se3
 from shotkit.geometry.rotations import look_at, pose_from
@@ -75,7 +74,7 @@ def _random_occluded_scene(rng, n=3):
 
 def _brute_contact(shape, T_wo, T_wc, p):
     """Closest point of the projected polytope (scipy hull) to p, and whether p is inside."""
-    poly = shape_polytope(shape)
+    poly = shape.polytope()
     Pw = poly.vertices @ T_wo[:3, :3].T + T_wo[:3, 3]
     Pc = (Pw - T_wc[:3, 3]) @ T_wc[:3, :3]
     assert Pc[:, 2].min() > Z_NEAR
@@ -91,34 +90,6 @@ def _brute_contact(shape, T_wo, T_wc, p):
         if np.linalg.norm(p - O) < bd:
             best, bd = O, float(np.linalg.norm(p - O))
     return best, bd, inside
-
-
-def test_polytopes_contain_their_shapes():
-    rng = np.random.default_rng(3)
-    for shape in SHAPES[:4]:
-        poly = shape_polytope(shape)
-        v = rng.normal(size=(5000, 3))
-        if isinstance(shape, SphereShape):
-            pts = shape.radius * v / np.linalg.norm(v, axis=1, keepdims=True)
-        elif isinstance(shape, CylinderShape):
-            a = rng.uniform(0, 2 * np.pi, 5000)
-            pts = np.column_stack(
-                [
-                    shape.radius * np.cos(a),
-                    shape.radius * np.sin(a),
-                    rng.uniform(-0.5, 0.5, 5000) * shape.height,
-                ]
-            )
-        elif isinstance(shape, BoxShape):
-            pts = rng.uniform(-0.5, 0.5, (5000, 3)) * shape.extents
-        else:
-            pts = np.column_stack([rng.uniform(-0.5, 0.5, (5000, 2)) * shape.size, np.zeros(5000)])
-        assert np.all(pts @ poly.normals.T <= poly.offsets + 1e-12)
-        assert np.all(np.linalg.norm(poly.vertices - poly.centre, axis=1) <= poly.radius + 1e-12)
-    box = shape_polytope(SHAPES[0])
-    assert box.vertices.shape == (8, 3) and box.edges.shape == (12, 2)
-    sph = shape_polytope(SphereShape(1.0))
-    assert 1.0 <= np.linalg.norm(sph.vertices, axis=1).max() < 1.07
 
 
 def test_image_contacts_match_brute_force(rng):
@@ -324,20 +295,3 @@ def test_attached_occluder_follows_its_parent(cx):
     assert ev.metrics["occluded"] == 1.0
     fd = cx.fd_gradient(cost, T_wc, world, 2.05)
     np.testing.assert_allclose(ev.gradient, fd, atol=1e-5 * np.abs(fd).max())
-
-
-@pytest.mark.parametrize(
-    "points",
-    [
-        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]],  # on a line (a QhullError once)
-        [[0.3, 0.2, 0.1], [0.3, 0.2, 0.1]],  # one point
-        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],  # flat
-    ],
-)
-def test_degenerate_point_sets_still_give_a_polytope_that_contains_them(points):
-    from shotkit.constraints.occlusion import polytope_from_points
-
-    P = np.asarray(points)
-    poly = polytope_from_points(P)
-    # every input point is inside every face plane (N p <= e, up to rounding)
-    assert np.all(P @ poly.normals.T <= poly.offsets + 1e-9)
