@@ -3,12 +3,8 @@
 Default selection
 -----------------
 Obstacles and occluders default to "every object of the scene except the targets and the
-ground". The *ground* is what the camera flies over and looks down at, which neither
-blocks nor hides anything in the sense of these costs:
-
-- a static plane whose normal is vertical (``|n_z| > 0.99``, world z up), or
-- a static object lying flat on the floor: the top of its world bounding box is at most
-  ``GROUND_HEIGHT`` above z = 0 (a lane, a rug, a road marking).
+ground" (:func:`~shotkit.scene.ground.is_ground`: static floor planes and static objects
+lying flat on z = 0, which neither block nor hide anything in the sense of these costs).
 
 Objects attached to a parent are placed through ``World.pose`` (composed with the
 parent's pose); motions translate, so every object keeps its initial world rotation.
@@ -25,23 +21,9 @@ import numpy as np
 
 from shotkit.geometry.types import Array, Vec3
 from shotkit.geometry.types import Index as Index  # re-exported for the constraints
-from shotkit.scene.world import PlaneShape, World
-
-#: Height (m, world z) under which a flat static object counts as ground.
-GROUND_HEIGHT = 0.05
-
-
-def is_ground(world: World, name: str) -> bool:
-    """True for a horizontal static plane or a static object lying flat on z = 0."""
-    if world.is_moving(name):
-        return False
-    obj = world.obj(name)
-    T = world.pose(name, 0.0)
-    R = T[:3, :3]
-    if isinstance(obj.shape, PlaneShape) and abs(float(R[2, 2])) > 0.99:
-        return True
-    P = obj.shape.hull_points(n_circle=16) @ R.T + T[:3, 3]
-    return bool(P[:, 2].max() <= GROUND_HEIGHT)
+from shotkit.scene.ground import GROUND_HEIGHT as GROUND_HEIGHT  # re-exported
+from shotkit.scene.ground import is_ground as is_ground  # re-exported
+from shotkit.scene.world import World
 
 
 def split_ref(ref: str) -> tuple[str, str | None]:

@@ -21,7 +21,7 @@ from shotkit.features.base import observe, why_unmeasurable
 from shotkit.geometry import se3
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, Pose
-from shotkit.scene.world import PlaneShape
+from shotkit.scene.ground import is_floor_plane
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
 from shotkit.tasks.control import control_law
 from shotkit.tasks.secondary import StepContext
@@ -238,7 +238,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             else world.pose(name, 0.0)[:3, 3][None].copy(),
             world.is_moving(name),
             obj.material.color,
-            isinstance(obj.shape, PlaneShape) and abs(float(world.pose(name, 0.0)[2, 2])) > 0.99,
+            is_floor_plane(obj.shape, world.pose(name, 0.0)),
         )
         for name, obj in world.objects.items()
     }
