@@ -3,11 +3,13 @@
 Secondary costs (``evaluate(ctx) -> CostEval``, see :mod:`shotkit.tasks.secondary`) after
 Marchand & Courty (GI 2000), eq. 10-13 and section 3.2, with their shot-file specs:
 
-- :mod:`~shotkit.constraints.closest`: closest points and signed distances on shapes;
+- :mod:`~shotkit.constraints.closest`: closest points of many objects at once;
 - :mod:`~shotkit.constraints.obstacles`: :class:`ObstacleAvoidance` (``avoid_obstacles``);
+- :mod:`~shotkit.constraints.silhouette`: occluders' images near a target's image;
 - :mod:`~shotkit.constraints.occlusion`: :class:`OcclusionAvoidance` (``avoid_occlusions``);
-- :mod:`~shotkit.constraints.risk`: :class:`OcclusionRisk` and
-  :class:`PredictiveOcclusionAvoidance` (``predict_occlusions``).
+- :mod:`~shotkit.constraints.sweep`: :class:`OcclusionRisk` (swept lines of sight);
+- :mod:`~shotkit.constraints.risk`: :class:`PredictiveOcclusionAvoidance`
+  (``predict_occlusions``).
 
 Nothing is registered anywhere: each module has a pydantic spec and a ``build(spec, world)``.
 """

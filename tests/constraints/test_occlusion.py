@@ -99,7 +99,7 @@ def test_image_contacts_match_brute_force(rng):
         cost = OcclusionAvoidance(world, ["hero"], behind=True)
         P_c = (TARGET - T_wc[:3, 3]) @ T_wc[:3, :3]
         p = P_c[:2] / P_c[2]
-        c = cost.contacts(T_wc, 0.0, P_c, world)
+        c = cost.images.contacts(T_wc, 0.0, P_c, world)
         if c is None:
             continue
         for k, i in enumerate(c.occluder):
@@ -147,12 +147,12 @@ def test_gradient_matches_finite_differences(rng, cx):
         checked += 1
         inside_seen += ev.metrics["occluded"] > 0
         P_c = (world.pose("hero", t)[:3, 3] - T_wc[:3, 3]) @ T_wc[:3, :3]
-        c = cost.contacts(T_wc, t, P_c, world)
+        c = cost.images.contacts(T_wc, t, P_c, world)
         gated += bool(np.any((c.gate > 0) & (c.gate < 1)))
         for i, O in zip(c.occluder, c.O, strict=True):  # closest point: a vertex or an edge?
             name = cost.occluders[i]
             T_wo = world.pose(name, t)
-            Pw = cost.polytopes[i].vertices @ T_wo[:3, :3].T + T_wo[:3, 3]
+            Pw = cost.images.polytopes[i].vertices @ T_wo[:3, :3].T + T_wo[:3, 3]
             Pc = (Pw - T_wc[:3, 3]) @ T_wc[:3, :3]
             front = Pc[:, 2] > Z_NEAR
             xy = Pc[front, :2] / Pc[front, 2:3]

@@ -237,3 +237,15 @@ def test_spec_and_build():
         PredictOcclusionsSpec.model_validate(
             {"kind": "predict_occlusions", "targets": ["hero"], "samples": 0}
         )
+
+
+def test_predictive_cost_forwards_the_occlusion_options():
+    world = _world(np.array([0.0, -2.0, 1.0]))
+    cost = PredictiveOcclusionAvoidance(
+        world, ["hero"], horizon=H, samples=S, alpha=2.5, beta=12.0, inner=0.0, margin=0.2
+    )
+    occ = cost.occlusion
+    assert (occ.alpha, occ.beta, occ.inner, occ.margin) == (2.5, 12.0, 0.0, 0.2)
+    assert cost.alpha == 2.5 and occ.name == cost.name == "predict_occlusions"
+    with pytest.raises(TypeError):
+        PredictiveOcclusionAvoidance(world, ["hero"], horizon=H, bogus=1.0)

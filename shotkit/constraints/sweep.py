@@ -1,0 +1,418 @@
+"""Swept lines of sight (Marchand & Courty 2000, section 3.2): when will an object occlude?
+
+Camera, target points and objects move at constant velocity over a horizon ``H`` (s). An
+object occludes at ``tau`` when it meets the line of sight ``[C(tau), T(tau)]`` at that
+same instant; :class:`OcclusionRisk` tests ``samples + 1`` instants with every object's
+bound (its shape's ``bounds()``: a sphere or an oriented box) inflated so that nothing is
+missed between samples, and predicts collisions of the camera sphere exactly in ``tau``.
+The construction, its relation to the paper's volume test and the culls are derived in
+``docs/risk.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from shotkit.constraints.common import (
+    Index,
+    MotionBatch,
+    check_refs,
+    ref_point,
+    ref_velocity,
+    select_objects,
+    smoothstep,
+    split_ref,
+)
+from shotkit.geometry.types import Array, Pose, Twist
+from shotkit.scene.world import World
+
+_CULL_PIECES = 10  # sub-intervals of the horizon in the second occlusion cull
+
+
+def segment_distances(P0: Array, P1: Array, Q0: Array, Q1: Array) -> Array:
+    """Distances (n,) between segments ``[P0, P1]`` and ``[Q0, Q1]`` (n, 3), row by row.
+
+    Closed form (Ericson 5.1.9), degenerate segments (points) included.
+    """
+    d1, d2, r = P1 - P0, Q1 - Q0, P0 - Q0
+    a = (d1 * d1).sum(-1)
+    e = (d2 * d2).sum(-1)
+    f = (d2 * r).sum(-1)
+    c = (d1 * r).sum(-1)
+    b = (d1 * d2).sum(-1)
+    tiny = 1e-18
+    denom = a * e - b * b
+    s = np.where(denom > tiny, (b * f - c * e) / np.where(denom > tiny, denom, 1.0), 0.0)
+    s = np.where(a > tiny, np.minimum(np.maximum(s, 0.0), 1.0), 0.0)
+    # Q a point: the closest point of P to it
+    s = np.where(
+        (e <= tiny) & (a > tiny),
+        np.minimum(np.maximum(-c / np.where(a > tiny, a, 1.0), 0.0), 1.0),
+        s,
+    )
+    t = np.where(e > tiny, (b * s + f) / np.where(e > tiny, e, 1.0), 0.0)
+    # t out of [0, 1]: clamp it and recompute s
+    t_c = np.minimum(np.maximum(t, 0.0), 1.0)
+    s = np.where(
+        (t != t_c) & (a > tiny),
+        np.minimum(np.maximum((t_c * b - c) / np.where(a > tiny, a, 1.0), 0.0), 1.0),
+        s,
+    )
+    D = (P0 + s[..., None] * d1) - (Q0 + t_c[..., None] * d2)
+    return np.sqrt((D * D).sum(-1))
+
+
+def _slab(p0: Array, d: Array, half: Array) -> tuple[Array, Array]:
+    """Parameter interval ``[t_in, t_out]`` of lines ``p0 + t d`` inside boxes ``|x| <= half``.
+
+    All (..., 3) in the box frames; empty when ``t_in > t_out``.
+    """
+    small = np.abs(d) < 1e-15
+    if not small.any():  # the usual case: no ray parallel to a slab
+        inv = 1.0 / d
+        t1 = (-half - p0) * inv
+        t2 = (half - p0) * inv
+        return np.minimum(t1, t2).max(-1), np.maximum(t1, t2).min(-1)
+    inv = 1.0 / np.where(small, 1.0, d)
+    t1 = (-half - p0) * inv
+    t2 = (half - p0) * inv
+    lo = np.where(small, np.where(np.abs(p0) <= half, -np.inf, np.inf), np.minimum(t1, t2))
+    hi = np.where(small, np.where(np.abs(p0) <= half, np.inf, -np.inf), np.maximum(t1, t2))
+    return lo.max(-1), hi.min(-1)
+
+
+def smoothstep_amplitude(t_occ: Array, horizon: float, alpha_max: float) -> Array:
+    """``alpha_max * smoothstep(1 - t_occ / horizon)`` (n,): the amplitude law."""
+    t = np.asarray(t_occ, dtype=np.float64)
+    if not np.isfinite(t).any():  # nothing predicted: smoothstep(-inf) = 0 everywhere
+        return np.full(t.shape, alpha_max * 0.0)
+    return alpha_max * smoothstep(1.0 - np.where(np.isfinite(t), t, np.inf) / horizon)
+
+
+@dataclass(frozen=True)
+class RiskReport:
+    """Predicted times (s) per object, ``inf`` when nothing happens within the horizon.
+
+    Attributes
+    ----------
+    names : tuple of str
+    t_occlusion : (n,)
+        First time the object meets a line of sight camera -> target (any target).
+    t_collision : (n,)
+        First time the camera sphere meets the object.
+    """
+
+    names: tuple[str, ...]
+    t_occlusion: Array
+    t_collision: Array
+
+    @property
+    def time_to_occlusion(self) -> float:
+        return float(self.t_occlusion.min(initial=math.inf))
+
+    @property
+    def time_to_collision(self) -> float:
+        return float(self.t_collision.min(initial=math.inf))
+
+    def steps_to_occlusion(self, dt: float) -> Array:
+        """``n`` (n,) control steps of ``dt`` to each occlusion (``-1`` for none)."""
+        t = self.t_occlusion
+        return np.where(np.isfinite(t), np.ceil(np.where(np.isfinite(t), t, 0.0) / dt - 1e-9), -1)
+
+
+class OcclusionRisk:
+    """Predicts occlusions of target points and collisions with the camera.
+
+    Parameters
+    ----------
+    world : World
+    targets : sequence of str
+        Target points, ``object`` or ``object.anchor``.
+    objects : sequence of str, optional
+        Objects that may occlude or be hit. Default: all visible objects except the
+        targets' objects, ``exclude`` and the ground.
+    exclude : iterable of str
+    horizon : float
+        ``H`` (s).
+    samples : int
+        Sample intervals over the horizon.
+    camera_radius : float
+        Radius (m) of the camera body for collisions.
+    """
+
+    def __init__(
+        self,
+        world: World,
+        targets: Sequence[str],
+        objects: Sequence[str] | None = None,
+        *,
+        exclude: Iterable[str] = (),
+        horizon: float = 2.0,
+        samples: int = 40,
+        camera_radius: float = 0.1,
+    ) -> None:
+        if isinstance(targets, str):
+            targets = (targets,)
+        check_refs(world, targets, "risk")
+        if horizon <= 0.0 or samples < 1 or camera_radius < 0.0:
+            raise ValueError("horizon and samples must be positive, camera_radius >= 0")
+        self.world = world
+        self.targets = tuple(targets)
+        skip = [split_ref(r)[0] for r in self.targets]
+        self.names = tuple(
+            n for n in select_objects(world, objects, (*skip, *exclude), "risk") if n not in skip
+        )
+        self.horizon = float(horizon)
+        self.samples = int(samples)
+        self.camera_radius = float(camera_radius)
+        n = len(self.names)
+        T0 = [world.pose(nm, 0.0) for nm in self.names]
+        self._R = np.array([T[:3, :3] for T in T0], dtype=np.float64).reshape(n, 3, 3)
+        bounds = [world.obj(nm).shape.bounds() for nm in self.names]
+        self._off = np.array([b[0] for b in bounds], dtype=np.float64).reshape(n, 3)
+        self._half = np.array([b[1] for b in bounds], dtype=np.float64).reshape(n, 3)
+        self._sphere = np.array([b[2] for b in bounds], dtype=bool).reshape(n)
+        self._radius = np.where(
+            self._sphere, self._half[:, 0], np.sqrt((self._half**2).sum(1))
+        ).reshape(n)
+        self._c0 = np.array([T[:3, 3] for T in T0], dtype=np.float64).reshape(n, 3)
+        self._offw = np.einsum("nij,nj->ni", self._R, self._off)
+        self._moving = np.array([k for k, nm in enumerate(self.names) if world.is_moving(nm)])
+        self._motions = MotionBatch(world, [self.names[k] for k in self._moving])
+        self._tau = np.linspace(0.0, self.horizon, self.samples + 1)
+        # static parts, computed once: bound centres at rest, zero velocities, and whether
+        # every object frame is the world's (rotations by the identity are then skipped)
+        self._c0w = self._c0 + self._offw
+        self._v0 = np.zeros((n, 3))
+        self._offw_mov = self._offw[self._moving] if self._moving.size else self._offw[:0]
+        self._identity = bool(np.all(self._R == np.eye(3)))
+        # sub-intervals of the horizon for the second cull: sample ranges [k_j, k_j+1]
+        nj = min(_CULL_PIECES, self.samples)
+        kj = np.unique(np.round(np.linspace(0, self.samples, nj + 1)).astype(np.int64))
+        lo, hi = self._tau[kj[:-1]], self._tau[kj[1:]]
+        self._piece_mid = 0.5 * (lo + hi)
+        self._piece_half = 0.5 * (hi - lo)
+
+    def _objects(self, t: float, world: World | None) -> tuple[Array, Array]:
+        """Bound centres (n, 3) and velocities (n, 3) at ``t`` (world)."""
+        if not self._moving.size:
+            return self._c0w, self._v0  # read only
+        if world is not None and world is not self.world:
+            c = self._c0.copy()
+            v = np.zeros_like(c)
+            for k in self._moving:
+                c[k] = world.pose(self.names[k], t)[:3, 3]
+                v[k] = world.twist(self.names[k], t)[:3]
+            return c + self._offw, v
+        c = self._c0w.copy()
+        v = self._v0.copy()
+        c[self._moving] = self._motions.positions(t) + self._offw_mov
+        v[self._moving] = self._motions.velocities(t)
+        return c, v
+
+    def predict(
+        self, T_wc: Pose, v_cam: Twist | None, t: float, world: World | None = None
+    ) -> RiskReport:
+        """Times to occlusion and to collision of every object, from time ``t``.
+
+        Parameters
+        ----------
+        T_wc : (4, 4)
+            Camera pose.
+        v_cam : (6,) or None
+            Camera twist (camera frame) held over the horizon; None: the camera rests.
+        t : float
+            Time (s).
+        world : World, optional
+            Where to read targets and moving objects (default: the own world).
+        """
+        world = self.world if world is None else world
+        n = len(self.names)
+        t_occ = np.full(n, math.inf)
+        t_col = np.full(n, math.inf)
+        if n == 0:
+            return RiskReport(self.names, t_occ, t_col)
+        C0 = T_wc[:3, 3]
+        Vc = np.zeros(3) if v_cam is None else T_wc[:3, :3] @ np.asarray(v_cam[:3], dtype=float)
+        O0, Vo = self._objects(t, world)
+        H = self.horizon
+        # --- collision: relative motion against the bounds inflated by the camera radius
+        r0 = C0 - O0
+        w = Vc - Vo
+        reach = self._radius + self.camera_radius
+        near = np.flatnonzero((r0 * r0).sum(1) <= (reach + H * np.sqrt((w * w).sum(1))) ** 2)
+        if near.size:
+            t_col[near] = self._first_contact(near, r0[near], w[near])
+        # --- occlusion of each target
+        dtau = H / self.samples
+        sp_o = np.sqrt((Vo * Vo).sum(1))
+        vc = math.sqrt(float(Vc.dot(Vc)))  # = np.linalg.norm(Vc)
+        for ref in self.targets:
+            T0 = ref_point(world, ref, t)
+            Vt = ref_velocity(world, ref, t)
+            vt = math.sqrt(float(Vt.dot(Vt)))
+            v_los = max(vc, vt)
+            m = 0.5 * dtau * (v_los + sp_o)  # (n,) inflation
+            # cull: the lines of sight stay within H v_los / 2 of the mid-horizon one, the
+            # object within r + H |V_O| / 2 of its mid-horizon centre
+            Cm, Tm = C0 + 0.5 * H * Vc, T0 + 0.5 * H * Vt
+            Om = O0 + 0.5 * H * Vo
+            bm = Tm - Cm
+            am = Om - Cm
+            sm = np.minimum(np.maximum(am @ bm / max(float(bm @ bm), 1e-300), 0.0), 1.0)
+            Dm = am - sm[:, None] * bm
+            reach = 0.5 * H * (v_los + sp_o) + self._radius + 2.0 * m
+            cand = np.flatnonzero((Dm * Dm).sum(1) <= reach * reach)
+            if cand.size:
+                cand = self._cull_pieces(cand, C0, Vc, T0, Vt, O0, Vo, v_los, sp_o, m)
+            if cand.size == 0:
+                continue
+            hit = self._may_hit(cand, C0, Vc, T0, Vt, O0, Vo, self._tau, 0.5 * dtau, sp_o, vc, vt)
+            found = hit.any(1)
+            times = np.where(found, self._tau[np.argmax(hit, axis=1)], math.inf)
+            t_occ[cand] = np.minimum(t_occ[cand], times)
+        return RiskReport(self.names, t_occ, t_col)
+
+    def _cull_pieces(
+        self,
+        cand: Index,
+        C0: Array,
+        Vc: Array,
+        T0: Array,
+        Vt: Array,
+        O0: Array,
+        Vo: Array,
+        v_los: float,
+        sp_o: Array,
+        m: Array,
+    ) -> Index:
+        """The candidates ``cand`` that may meet a line of sight at some sample (exact cull).
+
+        The mid-horizon cull of :meth:`predict` applied to each sub-interval ``[tau_a,
+        tau_b]`` of the samples, with mid-time ``tau_m`` and half width ``w``: over it the
+        line of sight stays within ``w v_los`` of ``L(tau_m)`` (point by point along the
+        segment) and the object's centre within ``w |V_O|`` of ``O(tau_m)``, and a hit at a
+        sample needs the centre within ``r + 2 m`` of the line of sight (a sphere: ``r +
+        grow``; a box inflated by ``grow`` per axis lies within ``r + sqrt(3) grow`` of
+        its centre; ``grow <= m``). An object that fails on every sub-interval has no hit
+        at any sample: :meth:`_may_hit` would return a row of False.
+        """
+        tm, hw = self._piece_mid, self._piece_half  # (J,)
+        Cm = C0 + tm[:, None] * Vc  # (J, 3)
+        bm = T0 + tm[:, None] * Vt - Cm
+        am = O0[cand, None, :] + tm[:, None] * Vo[cand, None, :] - Cm  # (K, J, 3)
+        bb = np.maximum((bm * bm).sum(-1), 1e-300)
+        sm = np.minimum(np.maximum((am * bm).sum(-1) / bb, 0.0), 1.0)
+        D = am - sm[..., None] * bm
+        reach = hw * (v_los + sp_o[cand])[:, None] + (self._radius[cand] + 2.0 * m[cand])[:, None]
+        reach = reach * (1.0 + 1e-9) + 1e-9  # rounding: never cull a borderline object
+        return cand[((D * D).sum(-1) <= reach * reach).any(1)]
+
+    def _may_hit(
+        self,
+        cand: Index,
+        C0: Array,
+        Vc: Array,
+        T0: Array,
+        Vt: Array,
+        O0: Array,
+        Vo: Array,
+        tau: Array,
+        half_dt: float,
+        sp_o: Array | None = None,
+        vc: float | None = None,
+        vt: float | None = None,
+    ) -> Index:
+        """May objects ``cand`` (K,) meet the line of sight within ``half_dt`` of ``tau`` (S,)?
+
+        Each object is inflated by ``half_dt (v_los + |V_O|)``, ``v_los`` the fastest the
+        line-of-sight points next to it move: ``(1 - s)|V_c| + s |V_T|`` over the range of
+        segment parameters ``s`` the object spans. ``sp_o`` (n,) ``|V_O|``, ``vc = |V_c|``
+        and ``vt = |V_T|`` may be given (computed otherwise). Returns (K, S) bool.
+        """
+        if tau.ndim > 1:  # the same instants for every object
+            tau = tau[0]
+        Ct = C0 + tau[:, None] * Vc  # (S, 3), shared by the objects
+        b = T0 - C0 + tau[:, None] * (Vt - Vc)  # (S, 3) segment vectors C -> T
+        Ot = O0[cand, None, :] + tau[:, None] * Vo[cand, None, :]  # (K, S, 3)
+        a = Ot - Ct
+        bb = np.maximum((b * b).sum(-1), 1e-300)
+        s_c = (a * b).sum(-1) / bb
+        ds = self._radius[cand, None] / np.sqrt(bb)
+        s_lo = np.minimum(np.maximum(s_c - ds, 0.0), 1.0)
+        s_hi = np.minimum(np.maximum(s_c + ds, 0.0), 1.0)
+        if vc is None:
+            vc = math.sqrt(float(Vc.dot(Vc)))
+        if vt is None:
+            vt = math.sqrt(float(Vt.dot(Vt)))
+        v_los = np.maximum((1.0 - s_lo) * vc + s_lo * vt, (1.0 - s_hi) * vc + s_hi * vt)
+        sp = np.sqrt((Vo[cand] ** 2).sum(1)) if sp_o is None else sp_o[cand]
+        grow = half_dt * (v_los + sp[:, None])  # (K, S)
+        sph = self._sphere[cand]
+        if not sph.any():  # boxes only: no masked gather / scatter
+            if self._identity:
+                p0, dd = -a, b
+            else:
+                Rt = self._R[cand].transpose(0, 2, 1)
+                p0 = np.einsum("kij,ksj->ksi", Rt, -a)
+                dd = np.einsum("kij,ksj->ksi", Rt, np.broadcast_to(b, a.shape))
+            lo, hi = _slab(p0, dd, self._half[cand][:, None, :] + grow[..., None])
+            return np.maximum(lo, 0.0) <= np.minimum(hi, 1.0)
+        out = np.zeros(s_c.shape, dtype=bool)
+        if sph.any():
+            sp = np.minimum(np.maximum(s_c[sph], 0.0), 1.0)
+            D = a[sph] - sp[..., None] * b
+            rr = self._half[cand[sph], 0][:, None] + grow[sph]
+            out[sph] = (D * D).sum(-1) <= rr * rr
+        box = ~sph
+        if box.any():
+            kb = cand[box]
+            if self._identity:  # object frames = world frame: nothing to rotate
+                p0 = -a[box]
+                dd = b  # (S, 3), broadcast over the objects
+            else:
+                Rt = self._R[kb].transpose(0, 2, 1)  # world -> object
+                p0 = np.einsum("kij,ksj->ksi", Rt, -a[box])
+                dd = np.einsum("kij,ksj->ksi", Rt, np.broadcast_to(b, a[box].shape))
+            half = self._half[kb][:, None, :] + grow[box][..., None]
+            lo, hi = _slab(p0, dd, half)
+            out[box] = np.maximum(lo, 0.0) <= np.minimum(hi, 1.0)
+        return out
+
+    def _first_contact(self, idx: Index, r0: Array, w: Array) -> Array:
+        """First ``tau`` in [0, H] with ``r0 + tau w`` (k, 3) inside the bounds of ``idx`` (k,).
+
+        Bounds are inflated by the camera radius (a box per axis: conservative).
+        """
+        H = self.horizon
+        rc = self.camera_radius
+        out = np.full(idx.size, math.inf)
+        sph = self._sphere[idx]
+        if sph.any():
+            ws, rs = w[sph], r0[sph]
+            a = (ws * ws).sum(1)
+            b = 2.0 * (rs * ws).sum(1)
+            c = (rs * rs).sum(1) - (self._half[idx[sph], 0] + rc) ** 2
+            disc = b * b - 4.0 * a * c
+            ok = (disc >= 0.0) & (a > 1e-18)
+            root = (-b - np.sqrt(np.maximum(disc, 0.0))) / np.where(a > 1e-18, 2.0 * a, 1.0)
+            tt = np.where(c <= 0.0, 0.0, np.where(ok & (root >= 0.0), root, math.inf))
+            out[sph] = np.where(tt <= H, tt, math.inf)
+        box = ~sph
+        if box.any():
+            ib = idx[box]
+            Rt = self._R[ib].transpose(0, 2, 1)
+            p0 = np.einsum("nij,nj->ni", Rt, r0[box])
+            d = np.einsum("nij,nj->ni", Rt, w[box])
+            lo, hi = _slab(p0, d, self._half[ib] + rc)
+            ok = (lo <= hi) & (hi >= 0.0) & (lo <= H)
+            out[box] = np.where(ok, np.maximum(lo, 0.0), math.inf)
+        return out
+
+    def amplitudes(self, report: RiskReport, alpha_max: float) -> Array:
+        """Per-object amplitudes (n,) from the amplitude law (docs/risk.md)."""
+        return smoothstep_amplitude(report.t_occlusion, self.horizon, alpha_max)
