@@ -4,11 +4,13 @@ Secondary costs (``evaluate(ctx) -> CostEval``, see :mod:`shotkit.tasks.secondar
 Marchand & Courty (GI 2000), eq. 10-13 and section 3.2 (file models in
 :mod:`shotkit.shotfile.constraints`):
 
-- :mod:`~shotkit.constraints.closest`: closest points and signed distances on shapes;
+- :mod:`~shotkit.constraints.closest`: closest points of many objects at once;
 - :mod:`~shotkit.constraints.obstacles`: :class:`ObstacleAvoidance` (``avoid_obstacles``);
+- :mod:`~shotkit.constraints.silhouette`: occluders' images near a target's image;
 - :mod:`~shotkit.constraints.occlusion`: :class:`OcclusionAvoidance` (``avoid_occlusions``);
-- :mod:`~shotkit.constraints.risk`: :class:`OcclusionRisk` and
-  :class:`PredictiveOcclusionAvoidance` (``predict_occlusions``).
+- :mod:`~shotkit.constraints.sweep`: :class:`OcclusionRisk` (swept lines of sight);
+- :mod:`~shotkit.constraints.risk`: :class:`PredictiveOcclusionAvoidance`
+  (``predict_occlusions``).
 
 Each module has a ``build(entry, world, name=..., task_objects=...)``, named by its
 file model's ``builder``.

@@ -10,7 +10,6 @@ import trimesh
 from shotkit.constraints.closest import closest_point
 from shotkit.constraints.common import select_objects
 from shotkit.constraints.obstacles import (
-    AvoidObstaclesSpec,
     ObstacleAvoidance,
     barrier,
     build,
@@ -27,6 +26,7 @@ from shotkit.scene.world import (
     SphereShape,
     World,
 )
+from shotkit.shotfile.constraints import AvoidObstaclesSpec
 
 
 def _scene(rng, n=9, mesh=True):
