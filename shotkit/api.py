@@ -24,6 +24,7 @@ from shotkit.limits import Limits
 from shotkit.outdir import output_folder, write_marker
 from shotkit.sim.export import clearance_summary, summary, write_csv, write_summary
 from shotkit.sim.simulate import simulate as closed_loop
+from shotkit.sim.stack import evaluate_tasks
 from shotkit.sim.trajectory import Trajectory
 from shotkit.spec.load import LoadedShot, load_scene, load_shot
 from shotkit.spec.yamlio import load_yaml
@@ -65,32 +66,31 @@ def validate_files(paths: list[Path], limits: Limits | None = None) -> list[str]
 
 
 def describe(plan: Plan) -> dict[str, Any]:
-    """What a shot became: tasks, dimensions, rank at the start, free axes, secondary tasks."""
+    """What a shot became: tasks, dimensions, rank at the start, free axes, secondary tasks.
+
+    The task stack is evaluated as the first control step of ``simulate`` evaluates it
+    (``shotkit.sim.stack.evaluate_tasks``: the same interaction matrix mode and rows).
+
+    Raises
+    ------
+    SolveError
+        A feature cannot be measured from the start pose.
+    """
     from shotkit.tasks.control import control_law
 
-    T_cw = se3.inv(plan.T_wc0)
-    Ls, es = [], []
-    tasks = []
-    for task in plan.tasks:
-        prim = task.source.at(plan.world, 0.0)
-        s = task.feature.measure(T_cw, prim)
-        L = task.feature.interaction(s, task.feature.depth(T_cw, prim))
-        e = task.feature.error(s, task.s_star)
-        if task.rows is not None:
-            L, e = L[list(task.rows)], e[list(task.rows)]
-        Ls.append(L)
-        es.append(e)
-        tasks.append(
-            {
-                "name": task.name,
-                "kind": task.feature.kind,
-                "rows": task.dim,
-                "objects": list(task.source.objects),
-                "rank": pinv(L).rank,
-            }
-        )
-    L_all, e_all = np.vstack(Ls), np.concatenate(es)
-    out = control_law(L_all, e_all, plan.control)
+    stack = evaluate_tasks(plan, se3.inv(plan.T_wc0), 0.0)
+    tasks = [
+        {
+            "name": task.name,
+            "kind": task.feature.kind,
+            "rows": task.dim,
+            "objects": list(task.source.objects),
+            "rank": pinv(L).rank,
+        }
+        for task, L in zip(plan.tasks, stack.L_parts, strict=True)
+    ]
+    e_all = stack.e
+    out = control_law(stack.L, e_all, plan.control)
     axes = ("vx", "vy", "vz", "wx", "wy", "wz")
     free = [a for a, f in zip(axes, plan.control.free_axes, strict=True) if f]
     return {

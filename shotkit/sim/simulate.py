@@ -17,12 +17,12 @@ import numpy as np
 
 from shotkit.compile.plan import FeatureTask, Plan
 from shotkit.errors import SolveError
-from shotkit.features.base import observe, why_unmeasurable
 from shotkit.geometry import se3
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.footprint import footprint
 from shotkit.scene.world import PlaneShape
+from shotkit.sim.stack import evaluate_tasks
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
 from shotkit.tasks.control import control_law
 from shotkit.tasks.secondary import StepContext
@@ -119,7 +119,6 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     v_prev: Array | None = None
     moving = any(world.is_moving(o) for task in plan.tasks for o in task.source.objects)
     use_ff = moving and ctrl.feedforward != 0.0
-    mode = ctrl.interaction
     n_done = 0
     report_every = max(1, n_max // 100)
     where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
@@ -135,53 +134,15 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     for i in range(n_max):
         t = i * plan.dt
         T_cw = se3.inv(T_wc)
-        s_parts, ss_parts, e_parts, L_parts, ff_parts = [], [], [], [], []
-        pts = []
-        for j, task in enumerate(plan.tasks):
-            f = task.feature
-            prim = static_prim[j]
-            if prim is None:
-                prim = task.source.at(world, t)
-            s, depth, ok = observe(f, T_cw, prim)
-            if not ok:
-                why = why_unmeasurable(f, T_cw, prim)
-                raise SolveError(
-                    f"{where}: at t={t:.3f}s the feature"
-                    f" '{task.name}' can no longer be measured: {why}; the task cannot be"
-                    " solved from here (try a smaller gain or another start)"
-                )
-            L_cur = f.interaction(s, depth)
-            if mode == "current":
-                L = L_cur
-            else:
-                if task.depth_star is None:
-                    raise SolveError(f"{where}: feature '{task.name}' has no desired depth")
-                L_star = f.interaction(task.s_star, task.depth_star)
-                L = L_star if mode == "desired" else 0.5 * (L_cur + L_star)
-            e = f.error(s, task.s_star)
-            pts.append(f.image_points(s))
-            if task.rows is not None:
-                rows = list(task.rows)
-                s, e, L, L_cur = s[rows], e[rows], L[rows], L_cur[rows]
-                ss = task.s_star[rows]
-            else:
-                ss = task.s_star
-            s_parts.append(s)
-            ss_parts.append(ss)
-            e_parts.append(e)
-            L_parts.append(L)
-            if use_ff:
+        stack = evaluate_tasks(plan, T_cw, t, static_prim)
+        s_all, ss_all, e_all, L_all = stack.s, stack.s_star, stack.e, stack.L
+        ds_target = None
+        if use_ff:
+            ff_parts = []
+            for task, L_cur in zip(plan.tasks, stack.L_current, strict=True):
                 ff = _target_motion(plan, task, T_cw, t, L_cur)
                 ff_parts.append(np.zeros(task.dim) if ff is None else ff)
-
-        if len(plan.tasks) == 1:
-            s_all, ss_all, e_all, L_all = s_parts[0], ss_parts[0], e_parts[0], L_parts[0]
-        else:
-            s_all = np.concatenate(s_parts)
-            ss_all = np.concatenate(ss_parts)
-            e_all = np.concatenate(e_parts)
-            L_all = np.vstack(L_parts)
-        ds_target = np.concatenate(ff_parts) if use_ff else None
+            ds_target = np.concatenate(ff_parts)
 
         grad = None
         if plan.secondary:
@@ -217,7 +178,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         lam_arr[i] = out.lam
         rank_arr[i] = out.rank
         cond_arr[i] = out.cond
-        img_rows.append(pts[0] if len(pts) == 1 else np.vstack(pts))
+        img_rows.append(stack.image_points)
         n_done = i + 1
         if progress is not None and (i % report_every == 0 or i == n_max - 1):
             progress(n_done, n_max)
