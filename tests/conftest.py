@@ -7,6 +7,7 @@ All randomness is seeded: every test that draws numbers asks for the ``rng`` fix
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -207,3 +208,15 @@ def _skip_without_gl(request: pytest.FixtureRequest) -> None:
         problem = request.getfixturevalue("gl_problem")
         if problem is not None:
             pytest.skip(f"no OpenGL context can be made: {problem}")
+
+
+@pytest.fixture(scope="session")
+def light_sphere_world() -> World:
+    """The light_sphere scene (tests/lighting, tests/render)."""
+    from shotkit.compile.compiler import build_world
+    from shotkit.spec.load import load_scene
+
+    scene, _, meshes = load_scene(
+        Path(__file__).resolve().parents[1] / "scenes" / "light_sphere.yaml"
+    )
+    return build_world(scene, meshes)

@@ -5,11 +5,11 @@ The camera moves to where its target is well lit, judged on the rendered image i
 - :class:`MaximizeIntensity` (eq. 14-15): mean linear intensity of the target's pixels;
 - :class:`MaximizeContrast` (eq. 16-18): shading contrast (gradient energy) over them.
 
-Both read an image sensor injected into the simulation (``StepContext.sensor``):
-:class:`RenderSensor` renders the scene with pyrender at a control resolution,
-:class:`FakeSensor` computes a Lambertian sphere in numpy (tests). ``make_sensor(plan)``
-creates the sensor a compiled plan needs. Shot-file entries: ``maximize_intensity``
-and ``maximize_contrast`` (:mod:`shotkit.lighting.spec`).
+Both read an image sensor injected into the simulation (``StepContext.sensor``, see
+:mod:`shotkit.render.sensor`): ``RenderSensor`` renders the scene with pyrender at a
+control resolution, ``FakeSensor`` computes a Lambertian sphere in numpy (tests).
+``make_sensor(plan)`` creates the sensor a compiled plan needs. Shot-file entries:
+``maximize_intensity`` and ``maximize_contrast`` (:mod:`shotkit.lighting.spec`).
 """
 
 from shotkit.lighting.contrast import MaximizeContrast, contrast_gradient
@@ -18,7 +18,6 @@ from shotkit.lighting.intensity import (
     intensity_gradient,
     light_axis_distance,
 )
-from shotkit.lighting.sensor import FakeSensor, Observation, RenderSensor, linear_gray
 from shotkit.lighting.spec import (
     LIGHTING_SPECS,
     MaximizeContrastSpec,
@@ -29,17 +28,13 @@ from shotkit.lighting.spec import (
 
 __all__ = [
     "LIGHTING_SPECS",
-    "FakeSensor",
     "MaximizeContrast",
     "MaximizeContrastSpec",
     "MaximizeIntensity",
     "MaximizeIntensitySpec",
-    "Observation",
-    "RenderSensor",
     "build",
     "contrast_gradient",
     "intensity_gradient",
     "light_axis_distance",
-    "linear_gray",
     "make_sensor",
 ]

@@ -63,7 +63,7 @@ from scipy import ndimage
 from shotkit.geometry.types import Array
 from shotkit.lighting import _image
 from shotkit.lighting.intensity import MIN_PIXELS, observation
-from shotkit.lighting.sensor import DEFAULT_RESOLUTION, Observation
+from shotkit.render.sensor import DEFAULT_RESOLUTION, Observation
 from shotkit.tasks.secondary import CostEval, StepContext
 
 _STRUCT = np.ones((3, 3), dtype=bool)

@@ -52,7 +52,7 @@ import numpy as np
 from shotkit.errors import ShotkitError
 from shotkit.geometry.types import Array, Pose, Vec3
 from shotkit.lighting import _image
-from shotkit.lighting.sensor import DEFAULT_RESOLUTION, Observation, Sensor
+from shotkit.render.sensor import DEFAULT_RESOLUTION, Observation, Sensor
 from shotkit.scene.world import Light, World
 from shotkit.tasks.secondary import CostEval, StepContext
 

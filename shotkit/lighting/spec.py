@@ -22,7 +22,7 @@ from pydantic import Field
 
 from shotkit.lighting.contrast import DEFAULT_ERODE, DEFAULT_SIGMA, MaximizeContrast
 from shotkit.lighting.intensity import MaximizeIntensity
-from shotkit.lighting.sensor import DEFAULT_RESOLUTION, RenderSensor
+from shotkit.render.sensor import DEFAULT_RESOLUTION, RenderSensor
 from shotkit.scene.world import World
 from shotkit.spec.common import Int, Name, NonNegative, Positive, Strict
 

@@ -2,6 +2,8 @@
 
 Each plot has a ``*_figure`` function that returns the ``Figure`` (for tests and
 notebooks) and a function that writes it as a deterministic PNG and returns the path.
+``shotkit.plots.lighting`` (Figure 10 of a lighting shot) also renders views, so it is
+not imported here.
 """
 
 from shotkit.plots._base import DPI, save_figure

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from types import TracebackType
-from typing import Any
+from typing import Any, Self
 
 import numpy as np
 
@@ -59,7 +59,26 @@ def _label_color(label: int) -> tuple[int, int, int]:
     return (label & 0xFF, (label >> 8) & 0xFF, (label >> 16) & 0xFF)
 
 
-class Renderer:
+class Closing:
+    """``with`` support for an object holding a GL context: leaving the block calls
+    ``close()`` (which subclasses define, idempotent)."""
+
+    def close(self) -> None:
+        raise NotImplementedError
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+
+class Renderer(Closing):
     """Renders a World through a PinholeCamera with pyrender.
 
     Parameters
@@ -108,17 +127,6 @@ class Renderer:
             r.delete()
             del r  # pyrender's __del__ runs here, where an exception would be dropped
         check_interrupt()  # ... so a Ctrl-C or SIGTERM that landed in it is raised now
-
-    def __enter__(self) -> Renderer:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
     def _place(self, T_wc: Pose, t: float) -> Any:
         if self._r is None:

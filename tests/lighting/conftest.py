@@ -77,12 +77,3 @@ def continuous_mean_intensity(
 def continuous_h() -> Callable[[np.ndarray], float]:
     """``h(T_wc) = -mean`` of the analytic sphere, without pixels."""
     return lambda T: -continuous_mean_intensity(T)
-
-
-@pytest.fixture(scope="session")
-def light_sphere_world():
-    from shotkit.compile.compiler import build_world
-    from shotkit.spec.load import load_scene
-
-    scene, _, meshes = load_scene(ROOT / "scenes" / "light_sphere.yaml")
-    return build_world(scene, meshes)

@@ -15,8 +15,8 @@ import pytest
 
 from shotkit.api import compile_shot, load_shot, simulate_with_sensor
 from shotkit.compile.plan import StopSettings
-from shotkit.lighting.plots import figure10
-from shotkit.lighting.sensor import FakeSensor
+from shotkit.plots.lighting import figure10
+from shotkit.render.sensor import FakeSensor
 from shotkit.sim.simulate import simulate
 
 from .conftest import ROOT

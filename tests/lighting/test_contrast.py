@@ -30,7 +30,7 @@ from scipy import ndimage
 from shotkit.geometry import se3
 from shotkit.lighting import _image
 from shotkit.lighting.contrast import MaximizeContrast, contrast_gradient
-from shotkit.lighting.sensor import FakeSensor, RenderSensor, pixel_grid
+from shotkit.render.sensor import FakeSensor, RenderSensor, pixel_grid
 from shotkit.scene.world import SceneObject, SphereShape, World
 from shotkit.tasks.secondary import StepContext
 

@@ -41,7 +41,7 @@ from shotkit.lighting.intensity import (
     intensity_gradient,
     light_axis_distance,
 )
-from shotkit.lighting.sensor import FakeSensor, Observation, RenderSensor, pixel_grid
+from shotkit.render.sensor import FakeSensor, Observation, RenderSensor, pixel_grid
 from shotkit.scene.world import Light, SceneObject, SphereShape, World
 from shotkit.tasks.secondary import StepContext
 

@@ -12,7 +12,6 @@ from shotkit.api import compile_shot, load_shot
 from shotkit.compile.compiler import build_world
 from shotkit.lighting.contrast import MaximizeContrast
 from shotkit.lighting.intensity import MaximizeIntensity
-from shotkit.lighting.sensor import RenderSensor
 from shotkit.lighting.spec import (
     LightingSpec,
     MaximizeContrastSpec,
@@ -21,6 +20,7 @@ from shotkit.lighting.spec import (
     make_sensor,
     refs,
 )
+from shotkit.render.sensor import RenderSensor
 from shotkit.spec.load import load_scene
 from shotkit.tasks.secondary import WeightedCost
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from shotkit.geometry import se3
-from shotkit.lighting.sensor import (
+from shotkit.render.sensor import (
     DISPLAY_GAMMA,
     FakeSensor,
     Observation,
@@ -15,7 +15,7 @@ from shotkit.lighting.sensor import (
     pixel_grid,
 )
 
-from .conftest import CAMERA, CENTRE, LIGHT, RADIUS, orbit_pose
+from ..lighting.conftest import CAMERA, CENTRE, LIGHT, RADIUS, orbit_pose
 
 
 def fake(res: tuple[int, int] = (160, 120)) -> FakeSensor:

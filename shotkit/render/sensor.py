@@ -38,7 +38,6 @@ renderer after the simulation); opening and closing them in turn works.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from types import TracebackType
 from typing import Any, Protocol
 
 import numpy as np
@@ -46,6 +45,7 @@ import numpy as np
 from shotkit.geometry import se3
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Array, Pose
+from shotkit.render.renderer import Closing, Renderer
 from shotkit.scene.world import SphereShape, World
 
 #: Control resolution of the lighting costs (width, height).
@@ -119,7 +119,7 @@ def _key(T_wc: Pose, t: float) -> tuple[float, bytes]:
     return float(t), np.ascontiguousarray(T_wc, dtype=np.float64).tobytes()
 
 
-class RenderSensor:
+class RenderSensor(Closing):
     """Renders the World with pyrender at the control resolution.
 
     Three passes per new pose: colour, depth and object labels (the visible mask of
@@ -152,8 +152,6 @@ class RenderSensor:
         resolution: tuple[int, int] = DEFAULT_RESOLUTION,
         target: str | None = None,
     ) -> None:
-        from shotkit.render.renderer import Renderer
-
         w, h = (int(resolution[0]), int(resolution[1]))
         self._camera = camera.scaled(w, h)
         self.target = target
@@ -208,17 +206,6 @@ class RenderSensor:
         if r is not None:
             r.close()
         self._last = None
-
-    def __enter__(self) -> RenderSensor:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
 
 class FakeSensor:

@@ -11,8 +11,9 @@
 ``birdseye.png``
     Camera path over the scene seen from above, with the light.
 
-The time series and the bird's-eye view come from the Trajectory alone
-(``shotkit.plots``); only ``views.png`` renders (one GL context, closed after).
+The time series and the bird's-eye view come from the Trajectory alone, like every other
+plot; only ``views.png`` renders (``shotkit.render``: one GL context, closed after), which
+is why ``shotkit.plots`` does not import this module.
 ``shotkit.plots.plot_all`` already draws every metric, so a ``shotkit render`` of a
 lighting shot gets the middle two panels as ``metric_*.png`` without this module.
 """
