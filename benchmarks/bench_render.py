@@ -52,11 +52,11 @@ import numpy as np
 
 from shotkit.api import compile_shot, load_shot, simulate
 from shotkit.geometry.camera import PinholeCamera
-from shotkit.render.frames import PNG_COMPRESS_LEVEL, write_png
 from shotkit.render.meshes import shape_mesh
 from shotkit.render.renderer import DEFAULT_BACKGROUND, DEFAULT_ZFAR, DEFAULT_ZNEAR
 from shotkit.render.sampling import trajectory_frames
 from shotkit.scene.world import World
+from shotkit.sinks.frames import PNG_COMPRESS_LEVEL, write_png
 
 ROOT = Path(__file__).resolve().parent.parent
 PLATFORM_ENV = "PYOPENGL_PLATFORM"

@@ -1,4 +1,4 @@
-"""The Python API the CLI and the tests call: load -> compile -> simulate -> render/plot.
+"""The Python API the CLI and the tests call: load -> compile -> simulate -> measure -> sinks.
 
 Each phase is a function with a typed result; ``run_shot`` chains them and writes the
 output folder atomically (a failed or interrupted run leaves nothing behind).
@@ -7,25 +7,23 @@ output folder atomically (a failed or interrupted run leaves nothing behind).
 from __future__ import annotations
 
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from shotkit import __version__
 from shotkit.compile.compiler import compile_shot
 from shotkit.compile.plan import Plan
-from shotkit.constraints.clearance import clearance
 from shotkit.errors import SpecError
 from shotkit.geometry import se3
 from shotkit.limits import Limits
+from shotkit.measure import MeasureOptions, measure
 from shotkit.outdir import output_folder, write_marker
-from shotkit.sim.export import clearance_summary, summary, write_csv, write_summary
 from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.stack import evaluate_tasks
 from shotkit.sim.trajectory import Trajectory
+from shotkit.sinks import Progress, RenderJob, shot_summary, write_outputs
 from shotkit.spec.load import LoadedShot, load_scene, load_shot
 from shotkit.spec.yamlio import load_yaml
 from shotkit.tasks.linalg import pinv
@@ -41,8 +39,6 @@ __all__ = [
     "simulate_with_sensor",
     "validate_files",
 ]
-
-Progress = Callable[[str, int, int], None]
 
 
 def validate_files(paths: list[Path], limits: Limits | None = None) -> list[str]:
@@ -164,14 +160,28 @@ def shot_inputs(shot: LoadedShot) -> list[Path]:
 
 
 def run_shot(
-    path: str | Path | LoadedShot,
+    shot: str | Path | LoadedShot,
     options: RunOptions = RunOptions(),
     progress: Progress | None = None,
+    *,
+    plan: Plan | None = None,
 ) -> tuple[Path, dict[str, Any]]:
-    """Load, compile, simulate, then write the output folder of one shot.
+    """Load, compile, simulate, measure, then write the output folder of one shot.
 
-    ``path`` may be an already loaded shot (the CLI loads every shot first, to report
-    every broken one before anything runs).
+    The phases: ``load_shot`` -> ``compile_shot`` (once) -> ``simulate`` -> ``measure``
+    (clearance, visibility) -> the sinks (``shotkit.sinks``: frames, plots, CSV, npz,
+    summary), into a temporary folder renamed into place at the end (``outdir``).
+
+    Parameters
+    ----------
+    shot : path or LoadedShot
+        The shot file, or the shot already loaded (the CLI loads and compiles every
+        shot first, to report every broken one before anything runs).
+    options : RunOptions
+    progress : callable, optional
+        ``progress(phase, done, total)``; phases ``simulate``, ``visibility``, ``render``.
+    plan : Plan, optional
+        ``compile_shot(shot)`` when the caller already has it (it is not compiled again).
 
     Returns
     -------
@@ -179,117 +189,55 @@ def run_shot(
     summary : dict
         What ``summary.json`` holds.
     """
-    shot = path if isinstance(path, LoadedShot) else load_shot(path)
-    plan = compile_shot(shot)
-    out_spec = shot.spec.output
+    loaded = shot if isinstance(shot, LoadedShot) else load_shot(shot)
+    if plan is None:
+        plan = compile_shot(loaded)
+    out_spec = loaded.spec.output
     size = options.size or out_spec.size or (plan.camera.width, plan.camera.height)
     want_frames = out_spec.frames if options.frames is None else options.frames
     want_plots = out_spec.plots if options.plots is None else options.plots
-    final = output_target(shot, options)
-
-    def sim_progress(done: int, total: int) -> None:
-        if progress:
-            progress("simulate", done, total)
+    outputs = (
+        *(["frames"] if want_frames else []),
+        *(["plots"] if want_plots else []),
+        "npz",
+        "csv",
+        "summary",
+    )
+    final = output_target(loaded, options)
 
     # The folder is checked and made first: a refused or unwritable target is reported
     # before any simulating, and nothing is half-written if the run fails.
-    with output_folder(final, plan.name, force=options.force, inputs=shot_inputs(shot)) as tmp:
-        traj = simulate(plan, progress=sim_progress)
-        if "clearance" not in traj.metrics:  # the obstacle cost reports its own
-            task_objects = [o for task in plan.tasks for o in task.source.objects]
-            c = clearance(traj.positions, traj.t, plan.world, task_objects)
-            if not np.all(np.isnan(c)):
-                traj = replace(traj, metrics={**traj.metrics, "clearance": c})
-        vis_targets = visibility_targets(shot)
-        files = ["trajectory.csv", "trajectory.npz"]
-        n_frames = 0
-        # Plots (matplotlib, CPU) are drawn in a thread while the frames render: the
-        # renderer spends its time in OpenGL calls that release the GIL. Leaving the
-        # pool's block waits for the plots, also when rendering fails, so nothing is
-        # still writing into the temporary folder when it is removed.
-        with ThreadPoolExecutor(max_workers=1) as pool:
-            plots_done = None
-            from shotkit.plots import plot_all
-
-            # Worker processes are forked: no other thread may run while they start.
-            overlap = options.workers == 1 or not want_frames
-            if want_plots and overlap:
-                plots_done = pool.submit(plot_all, traj, tmp / "plots")
-            if want_frames:
-                from shotkit.render import render_frames
-
-                def frame_progress(done: int, total: int) -> None:
-                    if progress:
-                        progress("render", done, total)
-
-                frames = render_frames(
-                    traj,
-                    plan.world,
-                    plan.camera,
-                    tmp / "frames",
-                    plan.fps,
-                    size=size,
-                    workers=options.workers,
-                    progress=frame_progress,
-                )
-                n_frames = len(frames)
-            if want_plots and not overlap:
-                plots_done = pool.submit(plot_all, traj, tmp / "plots")
-            vis_summary: dict[str, Any] = {}
-            if vis_targets:
-                from shotkit.render.visibility import measure_visibility, per_step
-
-                def vis_progress(done: int, total: int) -> None:
-                    if progress:
-                        progress("visibility", done, total)
-
-                times, fractions = measure_visibility(
-                    traj, plan.world, plan.camera, vis_targets, plan.fps, progress=vis_progress
-                )
-                thr = out_spec.visibility_threshold
-                extra = {f"visibility:{n}": per_step(traj, times, f) for n, f in fractions.items()}
-                traj = replace(traj, metrics={**traj.metrics, **extra})
-                vis_summary = {
-                    n: {
-                        "frames": int(f.size),
-                        "min": float(f.min()) if f.size else None,
-                        "mean": float(f.mean()) if f.size else None,
-                        "threshold": thr,
-                        "frames_under": int(np.count_nonzero(f < thr)),
-                    }
-                    for n, f in fractions.items()
-                }
-            if plots_done is not None:
-                files += [f"plots/{p.name}" for p in plots_done.result()]
-            if want_plots and vis_targets:
-                from shotkit.plots import series
-
-                for n in vis_targets:
-                    path = series(
-                        traj,
-                        f"visibility:{n}",
-                        tmp / "plots" / f"visibility_{n}.png",
-                        ylabel=f"visible fraction of {n}",
-                    )
-                    files.append(f"plots/{path.name}")
-        traj.save(tmp / "trajectory.npz")
-        write_csv(traj, tmp / "trajectory.csv")
-        data = summary(
+    with output_folder(final, plan.name, force=options.force, inputs=shot_inputs(loaded)) as tmp:
+        traj = simulate(plan, progress=_phase(progress, "simulate"))
+        measured = measure(
             traj,
-            {
-                "shotkit_version": __version__,
-                "source": str(shot.path),
-                "frames": n_frames,
-                "fps": plan.fps,
-                "size": list(size),
-                "files": sorted(files + ["summary.json"] + (["frames/"] if n_frames else [])),
-                "visibility": vis_summary,
-                "clearance": clearance_summary(traj, out_spec.clearance_threshold),
-            },
+            plan,
+            MeasureOptions(visibility=tuple(visibility_targets(loaded))),
+            progress=_phase(progress, "visibility"),
         )
-        write_summary(data, tmp / "summary.json")
-        write_marker(tmp, plan.name)
-    return final, data
+        job = RenderJob(
+            trajectory=measured.trajectory,
+            plan=plan,
+            size=size,
+            outputs=outputs,
+            visibility_threshold=out_spec.visibility_threshold,
+            clearance_threshold=out_spec.clearance_threshold,
+            frame_times=measured.frame_times,
+            visibility=measured.visibility,
+            source=str(loaded.path),
+            workers=options.workers,
+            progress=progress,
+        )
+        done = write_outputs(job, tmp)
+        write_marker(tmp, plan.name, done.written)
+    return final, shot_summary(done)
+
+
+def _phase(progress: Progress | None, phase: str) -> Callable[[int, int], None] | None:
+    """``progress`` as a ``(done, total)`` callback of one phase (None stays None)."""
+    if progress is None:
+        return None
+    return lambda done, total: progress(phase, done, total)
 
 
 def simulate(

@@ -222,11 +222,30 @@ def clean_stale(parent: Path) -> list[Path]:
     return removed
 
 
-def write_marker(folder: Path, shot: str) -> None:
-    """Write the marker of a finished output: it lists every file now in ``folder``."""
-    files, _ = _listing(folder)
-    files.discard(MARKER)
-    _write_marker(folder, shot, files)
+def write_marker(folder: Path, shot: str, files: Iterable[str] | None = None) -> None:
+    """Write the marker of a finished output: it lists every file now in ``folder``.
+
+    Parameters
+    ----------
+    folder : Path
+    shot : str
+        The shot's name.
+    files : iterable of str, optional
+        The files the run says it wrote (POSIX paths relative to ``folder``). Given, they
+        must be exactly the files in ``folder``: a writer that left an unlisted file, or
+        listed one it did not write, is a bug (RuntimeError), not a marker that lies.
+    """
+    found, _ = _listing(folder)
+    found.discard(MARKER)
+    if files is not None:
+        said = set(files)
+        if said != found:
+            unlisted, missing = sorted(found - said), sorted(said - found)
+            raise RuntimeError(
+                f"{folder}: the files written are not the files listed"
+                f" (not listed: {unlisted}; listed but absent: {missing})"
+            )
+    _write_marker(folder, shot, found)
 
 
 def _write_marker(folder: Path, shot: str | None, files: Iterable[str]) -> None:

@@ -40,8 +40,8 @@ def view_strip(
     size: tuple[int, int] = (320, 240),
 ) -> Path:
     """Render the views at ``steps`` (default: first, middle, last) side by side (PNG)."""
-    from shotkit.render.frames import write_png
     from shotkit.render.renderer import Renderer
+    from shotkit.sinks.frames import write_png
 
     idx = list(steps) if steps is not None else [0, traj.n // 2, traj.n - 1]
     cam = camera.scaled(*size)

@@ -8,15 +8,25 @@ from shotkit.plots._base import safe_name
 from shotkit.plots.birdseye import birdseye
 from shotkit.plots.image import image_paths
 from shotkit.plots.timeseries import feature_errors, series, velocities
-from shotkit.sim.trajectory import Trajectory
+from shotkit.sim.trajectory import VISIBILITY_METRIC, Trajectory
+
+_VISIBILITY_PREFIX = VISIBILITY_METRIC.format("")
+
+
+def visibility_targets(traj: Trajectory) -> list[str]:
+    """Objects whose measured visibility ``traj`` holds (``visibility:<name>`` metrics),
+    in the order they were measured."""
+    return [k[len(_VISIBILITY_PREFIX) :] for k in traj.metrics if k.startswith(_VISIBILITY_PREFIX)]
 
 
 def series_file_names(traj: Trajectory) -> dict[tuple[str, str], str]:
     """``{(kind, key): file name}`` of the series plots: ``cost_<key>.png`` /
-    ``metric_<key>.png``, unique even when two keys sanitize to the same name."""
+    ``metric_<key>.png``, unique even when two keys sanitize to the same name (the
+    measured visibility has plots of its own: ``plot_all``)."""
     names: dict[tuple[str, str], str] = {}
     used: set[str] = set()
-    for kind, keys in (("cost", traj.costs), ("metric", traj.metrics)):
+    metrics = [k for k in traj.metrics if not k.startswith(_VISIBILITY_PREFIX)]
+    for kind, keys in (("cost", list(traj.costs)), ("metric", metrics)):
         for key in sorted(keys):
             base = f"{kind}_{safe_name(key)}"
             name, i = f"{base}.png", 2
@@ -32,7 +42,9 @@ def plot_all(traj: Trajectory, out_dir: str | Path) -> list[Path]:
 
     ``birdseye.png``, ``errors.png``, ``velocities.png``, ``image_paths.png``, then one
     ``cost_<name>.png`` per secondary cost and one ``metric_<name>.png`` per metric
-    (sorted by name). Returns the paths written, in that order.
+    (sorted by name), then one ``visibility_<object>.png`` per measured visibility
+    (``visibility:<object>`` metrics, from ``shotkit.measure``). Returns the paths
+    written, in that order.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -44,4 +56,9 @@ def plot_all(traj: Trajectory, out_dir: str | Path) -> list[Path]:
     ]
     for (_, key), name in series_file_names(traj).items():
         paths.append(series(traj, key, out / name))
+    for n in visibility_targets(traj):
+        key = VISIBILITY_METRIC.format(n)
+        paths.append(
+            series(traj, key, out / f"visibility_{n}.png", ylabel=f"visible fraction of {n}")
+        )
     return paths

@@ -1,16 +1,17 @@
-"""Rendering: pyrender scene building, offscreen renderer, frame sampling and sinks.
+"""Rendering: pyrender scene building, offscreen renderer, frame sampling, the image sensor.
 
 Importing this package does not load OpenGL: only ``shotkit.render.gl`` imports
-pyrender / PyOpenGL, inside its functions.
+pyrender / PyOpenGL, inside its functions. The files of a run (PNG frames included) are
+written by the sinks of ``shotkit.sinks``.
 """
 
-from shotkit.render.frames import PNG_COMPRESS_LEVEL, render_frames, write_png
+from shotkit.render.frames import FrameWriter, render_frames
 from shotkit.render.gl import context_created, cv_to_gl, ensure_platform
 from shotkit.render.renderer import Renderer, Visibility
 from shotkit.render.sampling import frame_times, pose_at, sample_poses, trajectory_frames
 
 __all__ = [
-    "PNG_COMPRESS_LEVEL",
+    "FrameWriter",
     "Renderer",
     "Visibility",
     "context_created",
@@ -21,5 +22,4 @@ __all__ = [
     "render_frames",
     "sample_poses",
     "trajectory_frames",
-    "write_png",
 ]

@@ -1,9 +1,11 @@
-"""Render a trajectory to a PNG sequence, optionally in parallel worker processes.
+"""Render a trajectory to an image sequence, optionally in parallel worker processes.
 
 Frames are independent once the trajectory is known. ``render_frames`` samples the
-frame poses (``shotkit.render.sampling``), then renders and writes them either in this
-process (``workers=1``) or in ``workers`` processes, each with its own Renderer and a
-contiguous chunk of frames. Output bytes do not depend on the number of workers.
+frame poses (``shotkit.render.sampling``), then renders them either in this process
+(``workers=1``) or in ``workers`` processes, each with its own Renderer and a
+contiguous chunk of frames, and hands each image to a :class:`FrameWriter` (the file
+format: ``shotkit.sinks.frames.PngWriter``). Output bytes do not depend on the number of
+workers.
 
 Worker processes
 ----------------
@@ -26,7 +28,7 @@ import traceback
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -38,24 +40,30 @@ from shotkit.render.sampling import trajectory_frames
 from shotkit.scene.world import World
 from shotkit.sim.trajectory import Trajectory
 
-#: zlib level of the PNG frames: 1 is ~4x faster to encode than Pillow's default 6 for
-#: files ~10-25 % larger on rendered frames (see benchmarks/bench_render.py).
-PNG_COMPRESS_LEVEL = 1
-FRAME_PATTERN = "frame_{:05d}.png"
+FRAME_STEM = "frame_{:05d}"
 
 Progress = Callable[[int, int], None]
 
 
-def frame_path(out_dir: Path, k: int) -> Path:
-    """Path of frame ``k``: ``out_dir / frame_{k:05d}.png``."""
-    return out_dir / FRAME_PATTERN.format(k)
+class FrameWriter(Protocol):
+    """Writes one rendered frame: an image file format.
+
+    It is called in worker processes too, so it must pickle (a module-level class).
+    """
+
+    @property
+    def suffix(self) -> str:
+        """File name suffix, such as ``".png"``."""
+        ...
+
+    def __call__(self, path: Path, rgb: np.ndarray) -> None:
+        """Write the RGB image ``rgb`` (H, W, 3) uint8 to ``path``."""
+        ...
 
 
-def write_png(path: Path, rgb: np.ndarray, compress_level: int = PNG_COMPRESS_LEVEL) -> None:
-    """Write an RGB image (H, W, 3) uint8 as PNG (no timestamp: same pixels, same bytes)."""
-    from PIL import Image
-
-    Image.fromarray(rgb).save(path, format="PNG", compress_level=compress_level)
+def frame_path(out_dir: Path, k: int, suffix: str) -> Path:
+    """Path of frame ``k``: ``out_dir / frame_{k:05d}<suffix>``."""
+    return out_dir / (FRAME_STEM.format(k) + suffix)
 
 
 def _render_chunk(
@@ -65,14 +73,14 @@ def _render_chunk(
     times: np.ndarray,
     indices: Sequence[int],
     out_dir: Path,
-    compress_level: int,
+    writer: FrameWriter,
     background: tuple[float, float, float],
     done: Callable[[int], None],
     current: list[int] | None = None,
 ) -> None:
     """Render frames ``indices`` (poses (n, 4, 4), times (n,)) and write them.
 
-    PNG encoding runs in one helper thread, overlapped with the next render (Pillow and
+    Encoding runs in one helper thread, overlapped with the next render (Pillow and
     zlib release the GIL); ``done(k)`` is called once frame ``k`` is on disk.
     ``current[0]``, if given, holds the frame being rendered (for error reports).
     """
@@ -86,7 +94,7 @@ def _render_chunk(
             if pending is not None:
                 pending.result()
                 done(last)
-            pending = pool.submit(write_png, frame_path(out_dir, k), rgb, compress_level)
+            pending = pool.submit(writer, frame_path(out_dir, k, writer.suffix), rgb)
             last = k
         if pending is not None:
             pending.result()
@@ -107,7 +115,7 @@ def _worker(
     times: np.ndarray,
     indices: list[int],
     out_dir: Path,
-    compress_level: int,
+    writer: FrameWriter,
     background: tuple[float, float, float],
     lp_threads: int | None,
     q: Any,
@@ -129,7 +137,7 @@ def _worker(
             times,
             indices,
             out_dir,
-            compress_level,
+            writer,
             background,
             lambda k: _report_done(q, k, parent_pid),
             current,
@@ -196,7 +204,7 @@ def _run_workers(
     poses: np.ndarray,
     times: np.ndarray,
     out_dir: Path,
-    compress_level: int,
+    writer: FrameWriter,
     background: tuple[float, float, float],
     progress: Progress | None,
     start_method: str | None,
@@ -222,7 +230,7 @@ def _run_workers(
                 times[a:b],
                 idx,
                 out_dir,
-                compress_level,
+                writer,
                 background,
                 lp,
                 q,
@@ -283,11 +291,11 @@ def render_frames(
     workers: int = 1,
     progress: Progress | None = None,
     *,
-    compress_level: int = PNG_COMPRESS_LEVEL,
+    writer: FrameWriter,
     background: tuple[float, float, float] = DEFAULT_BACKGROUND,
     start_method: str | None = None,
 ) -> list[Path]:
-    """Render the frames of a trajectory into ``out_dir/frame_00000.png``, ...
+    """Render the frames of a trajectory into ``out_dir/frame_00000<suffix>``, ...
 
     Parameters
     ----------
@@ -300,7 +308,7 @@ def render_frames(
     camera : PinholeCamera
         Intrinsics.
     out_dir : path
-        Folder of the PNG files (created; older ``frame_*.png`` in it are removed).
+        Folder of the frame files (created; older ``frame_*<suffix>`` in it are removed).
     fps : float
         Frame rate.
     size : (width, height), optional
@@ -309,8 +317,8 @@ def render_frames(
         Rendering processes; 1 renders in this process.
     progress : callable, optional
         ``progress(done, total)`` after each frame is written.
-    compress_level : int
-        PNG zlib level 0-9.
+    writer : FrameWriter
+        Writes each frame (its file format and ``suffix``).
     background : (3,) float
         Clear colour, linear RGB in [0, 1].
     start_method : {"fork", "spawn", "forkserver"}, optional
@@ -337,15 +345,13 @@ def render_frames(
         if w <= 0 or h <= 0:
             raise UsageError(f"frame size must be positive, got {size}")
         camera = camera.scaled(w, h)
-    if not 0 <= compress_level <= 9:
-        raise UsageError(f"PNG compress level must be 0-9, got {compress_level}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    for old in out.glob("frame_*.png"):
+    for old in out.glob(f"frame_*{writer.suffix}"):
         old.unlink()
     times, poses = trajectory_frames(traj.t, traj.T_wc, traj.v, fps)
     n = times.shape[0]
-    paths = [frame_path(out, k) for k in range(n)]
+    paths = [frame_path(out, k, writer.suffix) for k in range(n)]
     if n == 0:
         return paths
     workers = min(workers, n)
@@ -357,7 +363,7 @@ def render_frames(
             if progress is not None:
                 progress(count[0], n)
 
-        _render_chunk(world, camera, poses, times, range(n), out, compress_level, background, done)
+        _render_chunk(world, camera, poses, times, range(n), out, writer, background, done)
     else:
         _run_workers(
             workers,
@@ -366,7 +372,7 @@ def render_frames(
             poses,
             times,
             out,
-            compress_level,
+            writer,
             background,
             progress,
             start_method,

@@ -9,12 +9,14 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from shotkit.geometry.rotations import quat_from_matrix
+from shotkit.geometry.types import Array
 from shotkit.sim.trajectory import Trajectory
 
 BASE_COLUMNS = (
@@ -86,6 +88,22 @@ def clearance_summary(traj: Trajectory, threshold: float) -> dict[str, Any] | No
         "min": float(np.nanmin(c)),
         "threshold": threshold,
         "steps_under": int(np.count_nonzero(c < threshold)),
+    }
+
+
+def visibility_summary(fractions: Mapping[str, Array], threshold: float) -> dict[str, Any]:
+    """The visibility entry of ``summary.json``: per target, over its measured frames
+    (``fractions[name]`` (F,) in [0, 1]), their number, minimum, mean and how many are
+    under ``threshold``."""
+    return {
+        n: {
+            "frames": int(f.size),
+            "min": float(f.min()) if f.size else None,
+            "mean": float(f.mean()) if f.size else None,
+            "threshold": threshold,
+            "frames_under": int(np.count_nonzero(f < threshold)),
+        }
+        for n, f in fractions.items()
     }
 
 

@@ -23,6 +23,8 @@ _READS = ("shotkit-trajectory/2", _FORMAT)
 #: Codes of the ``<array>.nonfinite.npy`` companions: where the array had NaN, +inf, -inf.
 _NAN, _POSINF, _NEGINF = 1, 2, 3
 _ZIP_DATE = (2000, 1, 1, 0, 0, 0)
+#: Key in ``Trajectory.metrics`` of an object's measured visible fraction (``measure``).
+VISIBILITY_METRIC = "visibility:{}"
 
 
 @dataclass(frozen=True)
@@ -66,7 +68,9 @@ class Trajectory:
     costs : dict[str, (N,)]
         Value of each secondary cost per step.
     metrics : dict[str, (N,)]
-        Further per-step measurements (clearance, distance to a curve...).
+        Further per-step measurements (distance to a curve...), including those of the
+        measure phase (``shotkit.measure``): ``clearance`` (m) and
+        ``visibility:<object>`` (visible fraction, NaN at steps without a frame).
     image_points, image_points_star : (N, m, 2)
         Representative image points of the features and of their desired values,
         normalized coordinates.

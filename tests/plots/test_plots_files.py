@@ -203,3 +203,17 @@ def test_series_unknown_key_is_a_clear_error(traj, tmp_path):
 def test_overlay_needs_a_trajectory(tmp_path):
     with pytest.raises(ValueError, match="at least one"):
         birdseye_overlay({}, tmp_path / "o.png")
+
+
+def test_measured_visibility_has_its_own_plot(make_traj, tmp_path):
+    """``visibility:<object>`` metrics (the measure phase) are drawn as
+    ``visibility_<object>.png`` with the visible-fraction label, not as metric plots."""
+    n = make_traj().n
+    frac = np.where(np.arange(n) % 4 == 0, 0.75, np.nan)
+    tr = dataclasses.replace(
+        make_traj(), costs={}, metrics={"visibility:walker": frac, "occluded": np.zeros(n)}
+    )
+    names = [p.name for p in plot_all(tr, tmp_path)][4:]
+    assert names == ["metric_occluded.png", "visibility_walker.png"]
+    ref = series(tr, "visibility:walker", tmp_path / "ref.png", "visible fraction of walker")
+    assert (tmp_path / "visibility_walker.png").read_bytes() == ref.read_bytes()

@@ -1,4 +1,5 @@
-"""render_frames: PNG sequence, progress, determinism across workers, errors."""
+"""render_frames: image sequence (PNG, or any FrameWriter), progress, determinism across
+workers, errors."""
 
 from __future__ import annotations
 
@@ -15,12 +16,27 @@ from PIL import Image
 from shotkit.errors import RenderError, UsageError
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.rotations import look_at
-from shotkit.render import render_frames
+from shotkit.render import render_frames as render_with
 from shotkit.render.frames import choose_start_method
 from shotkit.scene.motion import Waypoints
 from shotkit.scene.world import BoxShape, Light, Material, SceneObject, SphereShape, World
+from shotkit.sinks.frames import PngWriter
 
 CAM = PinholeCamera.from_fov(60.0, 320, 240)
+
+
+def render_frames(*args, **kwargs):
+    """``shotkit.render.render_frames`` writing PNG files (the frames sink's writer)."""
+    return render_with(*args, writer=PngWriter(), **kwargs)
+
+
+class NpyWriter:
+    """A FrameWriter of another format: the raw array (tests that the format is pluggable)."""
+
+    suffix = ".npy"
+
+    def __call__(self, path: Path, rgb: np.ndarray) -> None:
+        np.save(path, rgb)
 
 
 def _world(make_pose, motion=None) -> World:
@@ -144,8 +160,8 @@ _FRESH = textwrap.dedent(
     from pathlib import Path
     sys.path[:0] = [{here!r}]
     from conftest import integrated_trajectory, pose
-    from test_frames import _orbit, _world, CAM
-    from shotkit.render import render_frames, gl
+    from test_frames import _orbit, _world, CAM, render_frames
+    from shotkit.render import gl
     from shotkit.render.frames import choose_start_method
     assert choose_start_method() == "fork", choose_start_method()
     traj = _orbit(lambda *a: integrated_trajectory(*a))
@@ -169,3 +185,14 @@ def test_forked_workers_in_a_fresh_process(tmp_path, make_pose, make_trajectory)
     )
     for p in ref:
         assert (tmp_path / "fork" / p.name).read_bytes() == p.read_bytes(), p.name
+
+
+def test_a_frame_writer_chooses_the_format(tmp_path, make_pose, make_trajectory):
+    """The writer decides the files: suffix and bytes; the pixels are the PNG frames'."""
+    traj, world = _orbit(make_trajectory), _world(make_pose)
+    png = render_frames(traj, world, CAM, tmp_path / "png", fps=5, size=(64, 48))
+    npy = render_with(traj, world, CAM, tmp_path / "npy", fps=5, size=(64, 48), writer=NpyWriter())
+    assert [p.name for p in npy] == [p.name.replace(".png", ".npy") for p in png]
+    for a, b in zip(png, npy, strict=True):
+        with Image.open(a) as im:
+            assert np.array_equal(np.asarray(im.convert("RGB")), np.load(b))

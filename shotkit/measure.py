@@ -1,0 +1,115 @@
+"""The measure phase: per-step metrics of a simulated shot that the loop itself does not
+compute, added to its Trajectory before any output is written.
+
+``measure(traj, plan, options)`` adds
+
+- ``clearance`` (m): the distance from the camera centre to the nearest obstacle
+  (``shotkit.constraints.clearance``), unless an obstacle cost already reported it;
+- ``visibility:<object>``: the measured visible fraction of each target in the output
+  frames (``shotkit.render.visibility``: two segmentation passes per frame, OpenGL),
+  spread onto control steps (the smallest fraction among a step's frames, NaN for a
+  step without a frame).
+
+The plots, the CSV, the ``.npz`` and the summary then read one Trajectory. The per-frame
+fractions are kept beside it (:class:`Measured`) because the summary reports frames
+(how many were under the threshold), which the per-step metric cannot tell when a step
+holds several frames.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from shotkit.compile.plan import Plan
+from shotkit.geometry.types import Array
+from shotkit.sim.trajectory import VISIBILITY_METRIC, Trajectory
+
+__all__ = ["MeasureOptions", "Measured", "measure"]
+
+
+@dataclass(frozen=True)
+class MeasureOptions:
+    """What ``measure`` adds.
+
+    Attributes
+    ----------
+    clearance : bool
+        Add the ``clearance`` metric (when the scene has obstacles).
+    visibility : tuple of str
+        Objects whose visible fraction is measured in the output frames (needs OpenGL
+        when not empty).
+    """
+
+    clearance: bool = True
+    visibility: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Measured:
+    """The result of the measure phase.
+
+    Attributes
+    ----------
+    trajectory : Trajectory
+        The simulated trajectory with the measured metrics in ``metrics``.
+    frame_times : (F,)
+        Times (s) of the output frames the visibility was measured at (empty when no
+        visibility was measured).
+    visibility : dict[str, (F,)]
+        Per target, its visible fraction in [0, 1] at each frame.
+    """
+
+    trajectory: Trajectory
+    frame_times: Array = field(default_factory=lambda: np.zeros(0))
+    visibility: Mapping[str, Array] = field(default_factory=dict)
+
+
+def measure(
+    traj: Trajectory,
+    plan: Plan,
+    options: MeasureOptions = MeasureOptions(),
+    progress: Callable[[int, int], None] | None = None,
+) -> Measured:
+    """Measure phase: clearance and visibility of ``traj``, a new Trajectory holding them.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The simulated shot (not modified).
+    plan : Plan
+        Its plan: the world (obstacles, objects to render), the camera, the frame rate.
+    options : MeasureOptions
+    progress : callable, optional
+        ``progress(done, total)`` per measured frame.
+
+    Returns
+    -------
+    Measured
+
+    Raises
+    ------
+    RenderError
+        Visibility is asked for and no OpenGL context can be made.
+    """
+    metrics = dict(traj.metrics)
+    if options.clearance and "clearance" not in metrics:  # the obstacle cost reports its own
+        from shotkit.constraints.clearance import clearance
+
+        task_objects = [o for task in plan.tasks for o in task.source.objects]
+        c = clearance(traj.positions, traj.t, plan.world, task_objects)
+        if not np.all(np.isnan(c)):
+            metrics["clearance"] = c
+    times: Array = np.zeros(0)
+    fractions: dict[str, Array] = {}
+    if options.visibility:
+        from shotkit.render.visibility import measure_visibility, per_step
+
+        times, fractions = measure_visibility(
+            traj, plan.world, plan.camera, options.visibility, plan.fps, progress=progress
+        )
+        for name, f in fractions.items():
+            metrics[VISIBILITY_METRIC.format(name)] = per_step(traj, times, f)
+    return Measured(replace(traj, metrics=metrics), times, fractions)

@@ -1,0 +1,34 @@
+"""Output sinks: what a run writes, one module per kind, registered by ``name``.
+
+Importing this package registers every sink: ``frames`` (PNG), ``plots``, ``csv``,
+``npz``, ``summary``. A new output kind (video, glTF...) is one module with a class
+decorated by :func:`register`, imported here.
+"""
+
+from shotkit.sinks import frames, plots, summary, tables  # noqa: F401  (registers the sinks)
+from shotkit.sinks.base import (
+    PNG_COMPRESS_LEVEL,
+    Progress,
+    RenderJob,
+    Sink,
+    known_sinks,
+    register,
+    sink_class,
+    write_outputs,
+)
+from shotkit.sinks.frames import PngWriter, write_png
+from shotkit.sinks.summary import shot_summary
+
+__all__ = [
+    "PNG_COMPRESS_LEVEL",
+    "PngWriter",
+    "Progress",
+    "RenderJob",
+    "Sink",
+    "known_sinks",
+    "register",
+    "shot_summary",
+    "sink_class",
+    "write_outputs",
+    "write_png",
+]

@@ -1,0 +1,195 @@
+"""The output sinks of a run: one small interface, one job object, a registry by name.
+
+A :class:`RenderJob` holds everything the outputs of one shot are made from: the
+measured Trajectory, the Plan (world, camera, frame rate), the frame size, the per-frame
+visibility, the summary's thresholds and how to work (PNG level, worker processes,
+progress). A sink turns a job into files of the output folder and returns their names
+(relative POSIX paths), which the ``.shotkit-output`` marker lists. Sinks are registered
+by ``name`` (:func:`register`); an output kind is one module with one class.
+
+``write_outputs(job, folder)`` runs the sinks of ``job.outputs`` stage by stage (the
+summary, stage 1, lists the files of stage 0). Within a stage, *background* sinks (CPU
+work without OpenGL: the plots) run in one helper thread while the others run here (the
+frame renderer spends its time in OpenGL calls that release the GIL); when the job forks
+worker processes they run after, since no other thread may run while workers are forked.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import ClassVar, Protocol, TypeVar
+
+import numpy as np
+
+from shotkit.compile.plan import Plan
+from shotkit.geometry.types import Array
+from shotkit.sim.trajectory import Trajectory
+
+__all__ = [
+    "Progress",
+    "RenderJob",
+    "Sink",
+    "known_sinks",
+    "register",
+    "sink_class",
+    "write_outputs",
+]
+
+#: ``progress(phase, done, total)``: phases ``"render"`` (frames) and any a sink adds.
+Progress = Callable[[str, int, int], None]
+#: zlib level of the PNG frames: 1 is ~4x faster to encode than Pillow's default 6 for
+#: files ~10-25 % larger on rendered frames (see benchmarks/bench_render.py).
+PNG_COMPRESS_LEVEL = 1
+
+
+@dataclass(frozen=True)
+class RenderJob:
+    """What the outputs of one shot are made from.
+
+    Attributes
+    ----------
+    trajectory : Trajectory
+        The simulated and measured shot (``shotkit.measure``).
+    plan : Plan
+        Its plan: ``world``, ``camera`` (intrinsics), ``fps`` and ``name``.
+    size : (width, height)
+        Frame size (pixels); the camera is scaled to it (same field of view).
+    outputs : tuple of str
+        Names of the sinks to run (:func:`known_sinks`).
+    visibility_threshold : float
+        Visible fraction under which the summary counts a frame.
+    clearance_threshold : float
+        Clearance (m) under which the summary counts a step.
+    frame_times : (F,)
+        Times (s) of the frames the visibility was measured at.
+    visibility : dict[str, (F,)]
+        Per target, its measured visible fraction at each of those frames.
+    source : str
+        The shot file, for the summary.
+    workers : int
+        Frame-rendering processes (1: in this process).
+    compress_level : int
+        PNG zlib level 0-9 of the frames.
+    progress : callable, optional
+        ``progress(phase, done, total)``.
+    written : tuple of str
+        Files the sinks of earlier stages wrote (filled by :func:`write_outputs`).
+    """
+
+    trajectory: Trajectory
+    plan: Plan
+    size: tuple[int, int]
+    outputs: tuple[str, ...]
+    visibility_threshold: float
+    clearance_threshold: float
+    frame_times: Array = field(default_factory=lambda: np.zeros(0))
+    visibility: Mapping[str, Array] = field(default_factory=dict)
+    source: str = ""
+    workers: int = 1
+    compress_level: int = PNG_COMPRESS_LEVEL
+    progress: Progress | None = None
+    written: tuple[str, ...] = ()
+
+    @property
+    def forks(self) -> bool:
+        """Whether the frames are rendered in forked worker processes."""
+        return self.workers > 1 and "frames" in self.outputs
+
+    def report(self, phase: str) -> Callable[[int, int], None]:
+        """A ``progress(done, total)`` callback that reports ``phase`` to ``progress``."""
+
+        def progress(done: int, total: int) -> None:
+            if self.progress is not None:
+                self.progress(phase, done, total)
+
+        return progress
+
+
+class Sink(Protocol):
+    """An output kind: writes files of a job into a folder.
+
+    Attributes
+    ----------
+    name : str
+        Registry name (``RenderJob.outputs``).
+    stage : int
+        Sinks run by increasing stage; a sink sees in ``job.written`` the files of the
+        stages before its own.
+    background : bool
+        Runs in the helper thread, beside the others of its stage (no OpenGL, no
+        processes).
+    """
+
+    name: ClassVar[str]
+    stage: ClassVar[int]
+    background: ClassVar[bool]
+
+    def write(self, job: RenderJob, folder: Path) -> list[str]:
+        """Write into ``folder``; returns the files written (POSIX paths relative to it)."""
+        ...
+
+
+_REGISTRY: dict[str, type[Sink]] = {}
+S = TypeVar("S", bound=type[Sink])
+
+
+def register(cls: S) -> S:
+    """Class decorator: make ``cls`` the sink named ``cls.name``."""
+    if cls.name in _REGISTRY:
+        raise ValueError(f"sink {cls.name!r} registered twice")
+    _REGISTRY[cls.name] = cls
+    return cls
+
+
+def sink_class(name: str) -> type[Sink]:
+    """The sink class registered as ``name``; KeyError names the known sinks."""
+    import shotkit.sinks  # noqa: F401  (importing the package registers every sink)
+
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        raise KeyError(f"unknown sink {name!r}; known: {', '.join(known_sinks())}") from None
+
+
+def known_sinks() -> list[str]:
+    """Names of the registered sinks, sorted."""
+    import shotkit.sinks  # noqa: F401
+
+    return sorted(_REGISTRY)
+
+
+def write_outputs(job: RenderJob, folder: Path) -> RenderJob:
+    """Run the sinks of ``job.outputs`` into ``folder`` (module docstring: the order).
+
+    Returns
+    -------
+    RenderJob
+        ``job`` with ``written`` listing every file the sinks wrote.
+
+    Raises
+    ------
+    Exception
+        Whatever a sink raised; every sink already started has finished by then (nothing
+        writes into ``folder`` any more).
+    """
+    sinks = [sink_class(name)() for name in job.outputs]
+    for stage in sorted({s.stage for s in sinks}):
+        here = [s for s in sinks if s.stage == stage and not s.background]
+        beside = [s for s in sinks if s.stage == stage and s.background]
+        names: list[str] = []
+        with ThreadPoolExecutor(max_workers=1) as pool:
+            # leaving the block waits for the helper thread, also when a sink here fails
+            pending: list[Future[list[str]]] = []
+            if not job.forks:
+                pending = [pool.submit(s.write, job, folder) for s in beside]
+            for s in here:
+                names += s.write(job, folder)
+            if job.forks:
+                pending = [pool.submit(s.write, job, folder) for s in beside]
+            for p in pending:
+                names += p.result()
+        job = replace(job, written=job.written + tuple(names))
+    return job

@@ -1,0 +1,72 @@
+"""The ``frames`` sink: the rendered frames as ``frames/frame_00000.png``, ...
+
+The one place frames become PNG files (:class:`PngWriter`); the rendering itself, in
+this process or in workers, is ``shotkit.render.render_frames``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import ClassVar
+
+import numpy as np
+
+from shotkit.errors import UsageError
+from shotkit.sinks.base import PNG_COMPRESS_LEVEL, RenderJob, register
+
+#: The folder of the frames in an output folder.
+FRAMES_DIR = "frames"
+
+
+def write_png(path: Path, rgb: np.ndarray, compress_level: int = PNG_COMPRESS_LEVEL) -> None:
+    """Write an RGB image (H, W, 3) uint8 as PNG (no timestamp: same pixels, same bytes)."""
+    from PIL import Image
+
+    Image.fromarray(rgb).save(path, format="PNG", compress_level=compress_level)
+
+
+@dataclass(frozen=True)
+class PngWriter:
+    """The PNG ``FrameWriter`` of ``render_frames``: zlib level ``compress_level`` (0-9).
+
+    Raises
+    ------
+    UsageError
+        A level outside 0-9.
+    """
+
+    compress_level: int = PNG_COMPRESS_LEVEL
+    suffix: str = ".png"
+
+    def __post_init__(self) -> None:
+        if not 0 <= self.compress_level <= 9:
+            raise UsageError(f"PNG compress level must be 0-9, got {self.compress_level}")
+
+    def __call__(self, path: Path, rgb: np.ndarray) -> None:
+        write_png(path, rgb, self.compress_level)
+
+
+@register
+class FramesSink:
+    """Renders every frame of the job (``plan.fps``, ``size``, ``workers``)."""
+
+    name: ClassVar[str] = "frames"
+    stage: ClassVar[int] = 0
+    background: ClassVar[bool] = False
+
+    def write(self, job: RenderJob, folder: Path) -> list[str]:
+        from shotkit import render  # looked up here: tests replace render_frames
+
+        paths = render.render_frames(
+            job.trajectory,
+            job.plan.world,
+            job.plan.camera,
+            folder / FRAMES_DIR,
+            job.plan.fps,
+            size=job.size,
+            workers=job.workers,
+            progress=job.report("render"),
+            writer=PngWriter(job.compress_level),
+        )
+        return [f"{FRAMES_DIR}/{p.name}" for p in paths]

@@ -1,0 +1,22 @@
+"""The ``plots`` sink: ``plots/*.png``, every plot of the Trajectory (``plots.plot_all``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import ClassVar
+
+from shotkit.sinks.base import RenderJob, register
+
+
+@register
+class PlotsSink:
+    """Matplotlib figures of the Trajectory alone; runs beside the frames (CPU, no GL)."""
+
+    name: ClassVar[str] = "plots"
+    stage: ClassVar[int] = 0
+    background: ClassVar[bool] = True
+
+    def write(self, job: RenderJob, folder: Path) -> list[str]:
+        from shotkit import plots  # looked up here: matplotlib loads on first use
+
+        return [f"plots/{p.name}" for p in plots.plot_all(job.trajectory, folder / "plots")]

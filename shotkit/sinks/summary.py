@@ -1,0 +1,53 @@
+"""The ``summary`` sink: ``summary.json``, the facts of a run (``shot_summary``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, ClassVar
+
+from shotkit import __version__
+from shotkit.sim.export import clearance_summary, summary, visibility_summary, write_summary
+from shotkit.sinks.base import RenderJob, register
+from shotkit.sinks.frames import FRAMES_DIR
+
+SUMMARY = "summary.json"
+
+
+def shot_summary(job: RenderJob) -> dict[str, Any]:
+    """What ``summary.json`` holds for ``job``: ``sim.export.summary`` of the trajectory,
+    the run's facts, the visibility over its measured frames and the clearance.
+
+    ``files`` lists ``job.written`` (the frames as one ``frames/`` entry) and the summary
+    itself; ``frames`` counts the frames written.
+    """
+    prefix = f"{FRAMES_DIR}/"
+    n_frames = sum(1 for f in job.written if f.startswith(prefix))
+    files = {f for f in job.written if not f.startswith(prefix)} | {SUMMARY}
+    if n_frames:
+        files.add(prefix)
+    return summary(
+        job.trajectory,
+        {
+            "shotkit_version": __version__,
+            "source": job.source,
+            "frames": n_frames,
+            "fps": job.plan.fps,
+            "size": list(job.size),
+            "files": sorted(files),
+            "visibility": visibility_summary(job.visibility, job.visibility_threshold),
+            "clearance": clearance_summary(job.trajectory, job.clearance_threshold),
+        },
+    )
+
+
+@register
+class SummarySink:
+    """Runs after the other sinks (stage 1): it lists their files."""
+
+    name: ClassVar[str] = "summary"
+    stage: ClassVar[int] = 1
+    background: ClassVar[bool] = False
+
+    def write(self, job: RenderJob, folder: Path) -> list[str]:
+        write_summary(shot_summary(job), folder / SUMMARY)
+        return [SUMMARY]

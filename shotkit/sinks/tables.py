@@ -1,0 +1,36 @@
+"""The ``csv`` and ``npz`` sinks: ``trajectory.csv`` (``sim.export.write_csv``) and
+``trajectory.npz`` (``Trajectory.save``, read back with ``Trajectory.load``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import ClassVar
+
+from shotkit.sim.export import write_csv
+from shotkit.sinks.base import RenderJob, register
+
+
+@register
+class CsvSink:
+    """One row per control step, floats that read back bit for bit."""
+
+    name: ClassVar[str] = "csv"
+    stage: ClassVar[int] = 0
+    background: ClassVar[bool] = False
+
+    def write(self, job: RenderJob, folder: Path) -> list[str]:
+        write_csv(job.trajectory, folder / "trajectory.csv")
+        return ["trajectory.csv"]
+
+
+@register
+class NpzSink:
+    """The whole Trajectory, deterministic bytes."""
+
+    name: ClassVar[str] = "npz"
+    stage: ClassVar[int] = 0
+    background: ClassVar[bool] = False
+
+    def write(self, job: RenderJob, folder: Path) -> list[str]:
+        job.trajectory.save(folder / "trajectory.npz")
+        return ["trajectory.npz"]

@@ -1,0 +1,168 @@
+"""The sink interface: registry by name, stages, the helper thread, the marker's list."""
+
+from __future__ import annotations
+
+import json
+import threading
+from dataclasses import replace
+from pathlib import Path
+from typing import ClassVar
+
+import pytest
+
+from shotkit.outdir import MARKER, output_folder, write_marker
+from shotkit.sim.simulate import simulate
+from shotkit.sinks import RenderJob, known_sinks, register, sink_class, write_outputs
+from shotkit.sinks import base as sinks_base
+
+
+@pytest.fixture
+def job(make_positioning_plan) -> RenderJob:
+    plan = make_positioning_plan()
+    return RenderJob(
+        trajectory=simulate(plan),
+        plan=plan,
+        size=(64, 48),
+        outputs=("csv", "summary"),
+        visibility_threshold=0.5,
+        clearance_threshold=0.3,
+    )
+
+
+@pytest.fixture
+def toy_registry(monkeypatch: pytest.MonkeyPatch) -> dict[str, type]:
+    """The registry, restored after the test (toy sinks do not leak into other tests)."""
+    registry = dict(sinks_base._REGISTRY)
+    monkeypatch.setattr(sinks_base, "_REGISTRY", registry)
+    return registry
+
+
+def test_the_standard_sinks_are_registered() -> None:
+    assert known_sinks() == ["csv", "frames", "npz", "plots", "summary"]
+    assert sink_class("csv").name == "csv"
+
+
+def test_an_unknown_sink_names_the_known_ones() -> None:
+    with pytest.raises(KeyError, match="unknown sink 'video'; known: csv, frames, npz"):
+        sink_class("video")
+
+
+def test_a_name_is_registered_once(toy_registry) -> None:
+    class Again:
+        name: ClassVar[str] = "csv"
+        stage: ClassVar[int] = 0
+        background: ClassVar[bool] = False
+
+        def write(self, job: RenderJob, folder: Path) -> list[str]:
+            return []
+
+    with pytest.raises(ValueError, match="sink 'csv' registered twice"):
+        register(Again)
+
+
+def test_a_registered_toy_sink_writes_its_file_and_the_marker_and_summary_list_it(
+    toy_registry, job, tmp_path: Path
+) -> None:
+    @register
+    class Toy:
+        name: ClassVar[str] = "toy"
+        stage: ClassVar[int] = 0
+        background: ClassVar[bool] = False
+
+        def write(self, job: RenderJob, folder: Path) -> list[str]:
+            (folder / "toy.txt").write_text(job.plan.name, encoding="utf-8")
+            return ["toy.txt"]
+
+    final = tmp_path / "out"
+    with output_folder(final, "shot") as tmp:
+        done = write_outputs(replace(job, outputs=("toy", "csv", "summary")), tmp)
+        write_marker(tmp, "shot", done.written)
+    assert sorted(done.written) == ["summary.json", "toy.txt", "trajectory.csv"]
+    assert (final / "toy.txt").read_text(encoding="utf-8") == job.plan.name
+    marker = json.loads((final / MARKER).read_text(encoding="utf-8"))
+    assert marker["files"] == ["summary.json", "toy.txt", "trajectory.csv"]
+    summary = json.loads((final / "summary.json").read_text(encoding="utf-8"))
+    assert summary["files"] == ["summary.json", "toy.txt", "trajectory.csv"]
+    assert summary["frames"] == 0
+
+
+def test_a_sink_sees_the_files_of_earlier_stages_only(toy_registry, job, tmp_path: Path) -> None:
+    seen: dict[str, tuple[str, ...]] = {}
+
+    def sink(sink_name: str, sink_stage: int, background: bool = False) -> type:
+        class S:
+            name: ClassVar[str] = sink_name
+            stage: ClassVar[int] = sink_stage
+
+            def write(self, job: RenderJob, folder: Path) -> list[str]:
+                seen[self.name] = job.written
+                (folder / f"{self.name}.txt").write_text("x", encoding="utf-8")
+                return [f"{self.name}.txt"]
+
+        S.background = background  # type: ignore[attr-defined]
+        return register(S)  # type: ignore[arg-type]
+
+    sink("late", 1)
+    sink("early", 0)
+    sink("beside", 0, background=True)
+    done = write_outputs(replace(job, outputs=("late", "early", "beside")), tmp_path)
+    assert seen["early"] == () and seen["beside"] == ()
+    assert sorted(seen["late"]) == ["beside.txt", "early.txt"]
+    assert sorted(done.written) == ["beside.txt", "early.txt", "late.txt"]
+
+
+def test_background_sinks_run_in_the_helper_thread_beside_the_others(
+    toy_registry, job, tmp_path: Path
+) -> None:
+    """The background sink starts first and runs while the foreground one waits for it:
+    this only finishes if the two run at the same time."""
+    started = threading.Event()
+    threads: dict[str, str] = {}
+
+    @register
+    class Beside:
+        name: ClassVar[str] = "beside"
+        stage: ClassVar[int] = 0
+        background: ClassVar[bool] = True
+
+        def write(self, job: RenderJob, folder: Path) -> list[str]:
+            threads["beside"] = threading.current_thread().name
+            started.set()
+            return []
+
+    @register
+    class Here:
+        name: ClassVar[str] = "here"
+        stage: ClassVar[int] = 0
+        background: ClassVar[bool] = False
+
+        def write(self, job: RenderJob, folder: Path) -> list[str]:
+            threads["here"] = threading.current_thread().name
+            assert started.wait(timeout=10), "the background sink did not run meanwhile"
+            return []
+
+    write_outputs(replace(job, outputs=("here", "beside")), tmp_path)
+    assert threads["here"] == threading.current_thread().name != threads["beside"]
+
+
+def test_a_job_that_forks_workers_runs_background_sinks_after(
+    toy_registry, job, tmp_path: Path
+) -> None:
+    order: list[str] = []
+
+    for sink_name, bg in (("frames", False), ("beside", True)):
+
+        class S:
+            name: ClassVar[str] = sink_name
+            stage: ClassVar[int] = 0
+            background: ClassVar[bool] = bg
+
+            def write(self, job: RenderJob, folder: Path) -> list[str]:
+                order.append(self.name)
+                return []
+
+        toy_registry[sink_name] = S
+    forking = replace(job, outputs=("beside", "frames"), workers=2)
+    assert forking.forks
+    write_outputs(forking, tmp_path)
+    assert order == ["frames", "beside"]

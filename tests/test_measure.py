@@ -1,0 +1,80 @@
+"""The measure phase: clearance and visibility in the Trajectory, before any output."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from shotkit.api import compile_shot, load_shot, simulate
+from shotkit.measure import MeasureOptions, measure
+
+DATA = Path(__file__).resolve().parent / "cli" / "data"
+
+#: The CLI's board scene with a pillar beside the board (an obstacle for the clearance).
+SCENE = (
+    (DATA / "board.yaml")
+    .read_text(encoding="utf-8")
+    .replace(
+        "lights:\n",
+        "  - name: pillar\n"
+        "    shape: {kind: box, size: [0.2, 0.2, 2.0]}\n"
+        "    pose: {position: [1.0, -1.0, 1.0]}\n"
+        "lights:\n",
+    )
+)
+
+
+def tiny_with_pillar(tmp_path: Path, output: str = "") -> Path:
+    """The CLI's tiny shot over the board and the pillar, ``output`` appended."""
+    (tmp_path / "board.yaml").write_text(SCENE, encoding="utf-8")
+    shot = tmp_path / "tiny.yaml"
+    shot.write_text((DATA / "tiny.yaml").read_text(encoding="utf-8") + output, encoding="utf-8")
+    return shot
+
+
+@pytest.fixture
+def pillar_shot(tmp_path: Path):
+    plan = compile_shot(load_shot(tiny_with_pillar(tmp_path)))
+    return plan, simulate(plan)
+
+
+def test_clearance_is_added_and_the_trajectory_is_not_changed(pillar_shot) -> None:
+    plan, traj = pillar_shot
+    out = measure(traj, plan).trajectory
+    assert "clearance" not in traj.metrics
+    c = out.metrics["clearance"]
+    assert c.shape == (traj.n,) and np.all(np.isfinite(c)) and np.all(c > 0)
+    # the camera is ~1 m from the pillar's side at the start
+    assert 0.3 < c[0] < 1.5
+    assert np.array_equal(out.T_wc, traj.T_wc)
+
+
+def test_no_obstacle_no_clearance(tmp_path: Path) -> None:
+    plan = compile_shot(load_shot(DATA / "tiny.yaml"))
+    traj = simulate(plan)
+    assert "clearance" not in measure(traj, plan).trajectory.metrics
+
+
+def test_a_reported_clearance_is_kept(pillar_shot) -> None:
+    plan, traj = pillar_shot
+    mine = np.full(traj.n, 7.0)
+    given = traj.__class__(**{**traj.__dict__, "metrics": {"clearance": mine}})
+    assert measure(given, plan).trajectory.metrics["clearance"] is mine
+    assert (
+        "clearance" not in measure(traj, plan, MeasureOptions(clearance=False)).trajectory.metrics
+    )
+
+
+@pytest.mark.render
+def test_visibility_per_frame_and_per_step(pillar_shot) -> None:
+    plan, traj = pillar_shot
+    m = measure(traj, plan, MeasureOptions(visibility=("board",)))
+    f = m.visibility["board"]
+    assert m.frame_times.shape == f.shape == (6,)  # 0.5 s at 10 fps, both ends
+    assert np.all((f > 0.9) & (f <= 1.0))  # the board is in full view
+    per_step = m.trajectory.metrics["visibility:board"]
+    assert per_step.shape == (traj.n,)
+    assert np.count_nonzero(np.isfinite(per_step)) == f.size
+    assert np.array_equal(per_step[np.isfinite(per_step)], f)
