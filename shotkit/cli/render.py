@@ -29,6 +29,7 @@ from shotkit.api import (
 )
 from shotkit.cli import _common as common
 from shotkit.cli._common import guarded
+from shotkit.compile.plan import Plan
 from shotkit.errors import SpecError, UsageError
 from shotkit.limits import MAX_FRAME_SIDE
 from shotkit.outdir import check_target
@@ -92,12 +93,15 @@ def render(
     limits = common.make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
     console = Console(stderr=True)
     # Load and compile every shot first: a broken one is reported before anything is written.
+    # Each shot is compiled here only: run_shot is given its Plan.
     problems: list[str] = []
     loaded: list[LoadedShot] = []
+    plans: list[Plan] = []
     for s in shots:
         try:
-            loaded.append(load_shot(s, limits))
-            compile_shot(loaded[-1])
+            shot_file = load_shot(s, limits)
+            plans.append(compile_shot(shot_file))
+            loaded.append(shot_file)
         except SpecError as exc:
             problems.extend(exc.lines())
     if problems:
@@ -119,7 +123,7 @@ def render(
     # Every target is checked before any shot runs (refused folders, files, permissions).
     for shot_file, target in zip(loaded, targets, strict=True):
         check_target(target, force=force, inputs=shot_inputs(shot_file))
-    for shot, shot_file, target in zip(shots, loaded, targets, strict=True):
+    for shot, shot_file, plan, target in zip(shots, loaded, plans, targets, strict=True):
         opts = RunOptions(
             out=target,
             size=wh,
@@ -138,7 +142,7 @@ def render(
             transient=True,
             disable=not show,
         ) as bar:
-            folder, data = run_shot(shot_file, opts, _progress_to(bar, shot.name))
+            folder, data = run_shot(shot_file, opts, _progress_to(bar, shot.name), plan=plan)
         if not quiet:
             state = "converged" if data["converged"] else "not converged"
             print(

@@ -418,6 +418,31 @@ def test_internal_error_cleans_up(
     assert list(tmp_path.iterdir()) == []
 
 
+def test_render_compiles_each_shot_once(
+    runner: CliRunner,
+    shot_copy: Callable[..., Path],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The CLI compiles every shot up front (to report every broken one) and hands the
+    Plan to run_shot, which does not compile it again."""
+    import shotkit.cli.render as cli_render
+
+    compiled: list[str] = []
+    real = shotkit.api.compile_shot
+
+    def counting(shot: Any) -> Any:
+        compiled.append(shot.name)
+        return real(shot)
+
+    monkeypatch.setattr(shotkit.api, "compile_shot", counting)
+    monkeypatch.setattr(cli_render, "compile_shot", counting)
+    a, b = shot_copy("a"), shot_copy("b", "name: tiny", "name: other")
+    args = ["render", a, b, "--no-frames", "--no-plots", "-q", "--out", tmp_path / "out"]
+    assert run(runner, *args).exit_code == 0
+    assert sorted(compiled) == ["other", "tiny"]
+
+
 @pytest.mark.render
 def test_render_frames_small(runner: CliRunner, data_dir: Path, tmp_path: Path) -> None:
     from PIL import Image
