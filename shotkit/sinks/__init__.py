@@ -8,6 +8,7 @@ decorated by :func:`register`, imported here.
 from shotkit.sinks import frames, plots, summary, tables  # noqa: F401  (registers the sinks)
 from shotkit.sinks.base import (
     PNG_COMPRESS_LEVEL,
+    BaseSink,
     Progress,
     RenderJob,
     Sink,
@@ -21,6 +22,7 @@ from shotkit.sinks.summary import shot_summary
 
 __all__ = [
     "PNG_COMPRESS_LEVEL",
+    "BaseSink",
     "PngWriter",
     "Progress",
     "RenderJob",

@@ -132,6 +132,14 @@ class Sink(Protocol):
         ...
 
 
+class BaseSink:
+    """Defaults of a :class:`Sink`: stage 0, in this thread (subclasses set ``name``)."""
+
+    name: ClassVar[str]
+    stage: ClassVar[int] = 0
+    background: ClassVar[bool] = False
+
+
 _REGISTRY: dict[str, type[Sink]] = {}
 S = TypeVar("S", bound=type[Sink])
 

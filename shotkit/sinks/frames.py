@@ -13,7 +13,7 @@ from typing import ClassVar
 import numpy as np
 
 from shotkit.errors import UsageError
-from shotkit.sinks.base import PNG_COMPRESS_LEVEL, RenderJob, register
+from shotkit.sinks.base import PNG_COMPRESS_LEVEL, BaseSink, RenderJob, register
 
 #: The folder of the frames in an output folder.
 FRAMES_DIR = "frames"
@@ -48,12 +48,10 @@ class PngWriter:
 
 
 @register
-class FramesSink:
+class FramesSink(BaseSink):
     """Renders every frame of the job (``plan.fps``, ``size``, ``workers``)."""
 
     name: ClassVar[str] = "frames"
-    stage: ClassVar[int] = 0
-    background: ClassVar[bool] = False
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:
         from shotkit import render  # looked up here: tests replace render_frames

@@ -5,15 +5,14 @@ from __future__ import annotations
 from pathlib import Path
 from typing import ClassVar
 
-from shotkit.sinks.base import RenderJob, register
+from shotkit.sinks.base import BaseSink, RenderJob, register
 
 
 @register
-class PlotsSink:
+class PlotsSink(BaseSink):
     """Matplotlib figures of the Trajectory alone; runs beside the frames (CPU, no GL)."""
 
     name: ClassVar[str] = "plots"
-    stage: ClassVar[int] = 0
     background: ClassVar[bool] = True
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:

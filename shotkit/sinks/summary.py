@@ -7,7 +7,7 @@ from typing import Any, ClassVar
 
 from shotkit import __version__
 from shotkit.sim.export import clearance_summary, summary, visibility_summary, write_summary
-from shotkit.sinks.base import RenderJob, register
+from shotkit.sinks.base import BaseSink, RenderJob, register
 from shotkit.sinks.frames import FRAMES_DIR
 
 SUMMARY = "summary.json"
@@ -41,12 +41,11 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
 
 
 @register
-class SummarySink:
+class SummarySink(BaseSink):
     """Runs after the other sinks (stage 1): it lists their files."""
 
     name: ClassVar[str] = "summary"
     stage: ClassVar[int] = 1
-    background: ClassVar[bool] = False
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:
         write_summary(shot_summary(job), folder / SUMMARY)

@@ -7,16 +7,14 @@ from pathlib import Path
 from typing import ClassVar
 
 from shotkit.sim.export import write_csv
-from shotkit.sinks.base import RenderJob, register
+from shotkit.sinks.base import BaseSink, RenderJob, register
 
 
 @register
-class CsvSink:
+class CsvSink(BaseSink):
     """One row per control step, floats that read back bit for bit."""
 
     name: ClassVar[str] = "csv"
-    stage: ClassVar[int] = 0
-    background: ClassVar[bool] = False
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:
         write_csv(job.trajectory, folder / "trajectory.csv")
@@ -24,12 +22,10 @@ class CsvSink:
 
 
 @register
-class NpzSink:
+class NpzSink(BaseSink):
     """The whole Trajectory, deterministic bytes."""
 
     name: ClassVar[str] = "npz"
-    stage: ClassVar[int] = 0
-    background: ClassVar[bool] = False
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:
         job.trajectory.save(folder / "trajectory.npz")
