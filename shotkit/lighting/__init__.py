@@ -5,12 +5,12 @@ The camera moves to where its target is well lit, judged on the rendered image i
 - :class:`MaximizeIntensity` (eq. 14-15): mean linear intensity of the target's pixels;
 - :class:`MaximizeContrast` (eq. 16-18): shading contrast (gradient energy) over them.
 
-Both read an image sensor injected into the simulation (``StepContext.sensor``):
-:class:`RenderSensor` renders the scene with pyrender at a control resolution,
-:class:`FakeSensor` computes a Lambertian sphere in numpy (tests). ``make_sensor(plan)``
-creates the sensor a compiled plan needs. Shot-file entries: ``maximize_intensity``
-and ``maximize_contrast`` (models in :mod:`shotkit.shotfile.lighting`, builders in
-:mod:`shotkit.lighting.build`).
+Both read an image sensor injected into the simulation (``StepContext.sensor``, see
+:mod:`shotkit.render.sensor`): ``RenderSensor`` renders the scene with pyrender at a
+control resolution, ``FakeSensor`` computes a Lambertian sphere in numpy (tests).
+``make_sensor(plan)`` creates the sensor a compiled plan needs. Shot-file entries:
+``maximize_intensity`` and ``maximize_contrast`` (models in
+:mod:`shotkit.shotfile.lighting`, builders in :mod:`shotkit.lighting.build`).
 """
 
 from shotkit.lighting.build import lighting_costs, make_sensor
@@ -20,18 +20,13 @@ from shotkit.lighting.intensity import (
     intensity_gradient,
     light_axis_distance,
 )
-from shotkit.lighting.sensor import FakeSensor, Observation, RenderSensor, linear_gray
 
 __all__ = [
-    "FakeSensor",
     "MaximizeContrast",
     "MaximizeIntensity",
-    "Observation",
-    "RenderSensor",
     "contrast_gradient",
     "intensity_gradient",
     "light_axis_distance",
     "lighting_costs",
-    "linear_gray",
     "make_sensor",
 ]

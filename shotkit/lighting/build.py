@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 from shotkit.errors import EntryProblem
 from shotkit.lighting.contrast import MaximizeContrast
 from shotkit.lighting.intensity import MaximizeIntensity
-from shotkit.lighting.sensor import RenderSensor
+from shotkit.render.sensor import RenderSensor
 from shotkit.scene.world import World
 from shotkit.shotfile.lighting import MaximizeContrastSpec, MaximizeIntensitySpec
 

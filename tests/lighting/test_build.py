@@ -14,7 +14,7 @@ from shotkit.compile.compiler import build_world
 from shotkit.lighting.build import make_sensor
 from shotkit.lighting.contrast import MaximizeContrast
 from shotkit.lighting.intensity import MaximizeIntensity
-from shotkit.lighting.sensor import RenderSensor
+from shotkit.render.sensor import RenderSensor
 from shotkit.shotfile.lighting import MaximizeContrastSpec, MaximizeIntensitySpec
 from shotkit.shotfile.load import load_scene
 from shotkit.shotfile.registry import resolve
