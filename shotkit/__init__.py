@@ -17,6 +17,8 @@ __version__ = "0.2.0"  # the one place the version is written (pyproject reads i
 #: Public name -> the module that defines it.
 _PUBLIC = {
     "load_shot": "shotkit.api",
+    "load_shot_text": "shotkit.api",
+    "load_shot_data": "shotkit.api",
     "compile_shot": "shotkit.api",
     "simulate": "shotkit.api",
     "simulate_with_sensor": "shotkit.api",
@@ -25,6 +27,9 @@ _PUBLIC = {
     "validate_files": "shotkit.api",
     "RunOptions": "shotkit.api",
     "Limits": "shotkit.limits",
+    "FEATURES": "shotkit.shotfile.features",
+    "SECONDARY": "shotkit.shotfile.secondary",
+    "MOVES": "shotkit.shotfile.camera_moves",
     "Trajectory": "shotkit.sim.trajectory",
     "ShotkitError": "shotkit.errors",
     "SpecError": "shotkit.errors",

@@ -20,7 +20,13 @@ from shotkit.geometry import se3
 from shotkit.limits import Limits
 from shotkit.measure import MeasureOptions, measure
 from shotkit.outdir import output_folder, write_marker
-from shotkit.shotfile.load import LoadedShot, load_scene, load_shot
+from shotkit.shotfile.load import (
+    LoadedShot,
+    load_scene,
+    load_shot,
+    load_shot_data,
+    load_shot_text,
+)
 from shotkit.shotfile.yamlio import load_yaml
 from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.stack import evaluate_tasks
@@ -34,6 +40,8 @@ __all__ = [
     "compile_shot",
     "describe",
     "load_shot",
+    "load_shot_data",
+    "load_shot_text",
     "run_shot",
     "simulate",
     "simulate_with_sensor",

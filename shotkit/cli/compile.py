@@ -10,7 +10,6 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from shotkit.api import compile_shot, describe, load_shot
 from shotkit.cli import _common as common
 from shotkit.cli._common import guarded
 
@@ -26,6 +25,8 @@ def compile_(
 ) -> None:
     """Compile a shot and print its task stack without simulating."""
     limits = common.make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
+    from shotkit.api import compile_shot, describe, load_shot
+
     info = describe(compile_shot(load_shot(shot, limits, keep_going=True)))
     if as_json:
         print(json.dumps(info, indent=2, allow_nan=False))

@@ -6,7 +6,7 @@ import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.console import Console
@@ -19,21 +19,15 @@ from rich.progress import (
     TimeRemainingColumn,
 )
 
-from shotkit.api import (
-    RunOptions,
-    compile_shot,
-    load_shot,
-    output_target,
-    run_shot,
-    shot_inputs,
-)
 from shotkit.cli import _common as common
 from shotkit.cli._common import guarded
-from shotkit.compile.plan import Plan
 from shotkit.errors import SpecError, UsageError
 from shotkit.limits import MAX_FRAME_SIDE
 from shotkit.outdir import check_target
-from shotkit.shotfile.load import LoadedShot
+
+if TYPE_CHECKING:  # the API (and all it imports) loads when a command runs
+    from shotkit.compile.plan import Plan
+    from shotkit.shotfile.load import LoadedShot
 
 
 def parse_size(text: str | None) -> tuple[int, int] | None:
@@ -89,6 +83,8 @@ def render(
     max_mesh_mb: common.MaxMeshMb = common.DEFAULT_MAX_MESH_MB,
 ) -> None:
     """Simulate each shot and write out/<shot>/: frames/, trajectory.csv, summary.json, plots/."""
+    from shotkit import api
+
     wh = parse_size(size)
     limits = common.make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
     console = Console(stderr=True)
@@ -99,15 +95,15 @@ def render(
     plans: list[Plan] = []
     for s in shots:
         try:
-            shot_file = load_shot(s, limits, keep_going=True)
-            plans.append(compile_shot(shot_file))
+            shot_file = api.load_shot(s, limits, keep_going=True)
+            plans.append(api.compile_shot(shot_file))
             loaded.append(shot_file)
         except SpecError as exc:
             problems.extend(exc.lines())
     if problems:
         raise SpecError(problems)
     if out is None:
-        targets = [output_target(shot) for shot in loaded]
+        targets = [api.output_target(shot) for shot in loaded]
     elif len(loaded) == 1:
         targets = [out]
     else:
@@ -122,9 +118,9 @@ def render(
         )
     # Every target is checked before any shot runs (refused folders, files, permissions).
     for shot_file, target in zip(loaded, targets, strict=True):
-        check_target(target, force=force, inputs=shot_inputs(shot_file))
+        check_target(target, force=force, inputs=api.shot_inputs(shot_file))
     for shot, shot_file, plan, target in zip(shots, loaded, plans, targets, strict=True):
-        opts = RunOptions(
+        opts = api.RunOptions(
             out=target,
             size=wh,
             frames=False if no_frames else None,
@@ -142,7 +138,7 @@ def render(
             transient=True,
             disable=not show,
         ) as bar:
-            folder, data = run_shot(shot_file, opts, _progress_to(bar, shot.name), plan=plan)
+            folder, data = api.run_shot(shot_file, opts, _progress_to(bar, shot.name), plan=plan)
         if not quiet:
             state = "converged" if data["converged"] else "not converged"
             print(

@@ -11,11 +11,12 @@ import typer
 
 from shotkit.cli._common import guarded
 from shotkit.errors import OutputError
-from shotkit.shotfile.scene import SceneSpec
-from shotkit.shotfile.shot import shot_model
 
 
 def schema_text(scene: bool = False) -> str:
+    from shotkit.shotfile.scene import SceneSpec
+    from shotkit.shotfile.shot import shot_model
+
     model = SceneSpec if scene else shot_model()
     data = model.model_json_schema()
     data["$schema"] = "https://json-schema.org/draft/2020-12/schema"

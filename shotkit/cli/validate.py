@@ -7,7 +7,6 @@ from typing import Annotated
 
 import typer
 
-from shotkit.api import validate_files
 from shotkit.cli import _common as common
 from shotkit.cli._common import guarded, report
 
@@ -21,6 +20,8 @@ def validate(
     max_mesh_mb: common.MaxMeshMb = common.DEFAULT_MAX_MESH_MB,
 ) -> None:
     """Validate files; prints 'ok: FILE' for each good one, located problems otherwise."""
+    from shotkit.api import validate_files
+
     limits = common.make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
     bad = False
     for f in files:

@@ -24,12 +24,13 @@ from shotkit.geometry.types import Index as Index  # re-exported for the constra
 from shotkit.scene.ground import GROUND_HEIGHT as GROUND_HEIGHT  # re-exported
 from shotkit.scene.ground import is_ground as is_ground  # re-exported
 from shotkit.scene.world import World
+from shotkit.shotfile.common import AnchorRef
 
 
-def split_ref(ref: str) -> tuple[str, str | None]:
+def split_ref(ref: str | AnchorRef) -> tuple[str, str | None]:
     """``'object'`` -> ``('object', None)``; ``'object.anchor'`` -> ``('object', 'anchor')``."""
-    obj, _, anchor = ref.partition(".")
-    return obj, (anchor or None)
+    r = ref if isinstance(ref, AnchorRef) else AnchorRef.parse(ref)
+    return r.object, r.anchor
 
 
 def ref_point(world: World, ref: str, t: float) -> Vec3:

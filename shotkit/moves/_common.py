@@ -13,6 +13,7 @@ import numpy as np
 
 from shotkit.geometry.types import Twist, Vec3
 from shotkit.scene.world import World
+from shotkit.shotfile.common import AnchorRef
 from shotkit.tasks.secondary import CostEval
 
 
@@ -37,10 +38,10 @@ class ScenePoint:
     anchor: str | None = None
 
     @classmethod
-    def parse(cls, ref: str) -> ScenePoint:
-        """From a shot-file reference ``'object'`` or ``'object.anchor'``."""
-        name, _, anchor = ref.partition(".")
-        return cls(name, anchor or None)
+    def parse(cls, ref: str | AnchorRef) -> ScenePoint:
+        """From a reference ``'object'`` or ``'object.anchor'`` (text or parsed)."""
+        r = ref if isinstance(ref, AnchorRef) else AnchorRef.parse(ref)
+        return cls(r.object, r.anchor)
 
     def position(self, world: World, t: float) -> Vec3:
         """World position (3,) m at time ``t`` (s)."""

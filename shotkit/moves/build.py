@@ -12,15 +12,8 @@ import math
 import numpy as np
 
 from shotkit.errors import EntryProblem
+from shotkit.moves import curves as cv
 from shotkit.moves._common import ScenePoint
-from shotkit.moves.curves import (
-    CircleCurve,
-    Curve,
-    PlacedCurve,
-    PolylineCurve,
-    SplineCurve,
-    arc_length_times,
-)
 from shotkit.moves.follow import TrajectoryFollowing
 from shotkit.moves.horizon import LevelHorizon
 from shotkit.moves.side import KeepSide
@@ -43,12 +36,12 @@ def _knots(spec: PolylineCurveSpec | SplineCurveSpec) -> tuple[np.ndarray, np.nd
     if spec.times is not None:
         return np.asarray(spec.times, dtype=np.float64), pts
     assert spec.duration is not None
-    return arc_length_times(pts, spec.duration, spec.start or 0.0), pts
+    return cv.arc_length_times(pts, spec.duration, spec.start or 0.0), pts
 
 
-def build_curve(spec: PolylineCurveSpec | SplineCurveSpec | CircleCurveSpec) -> PlacedCurve:
+def build_curve(spec: PolylineCurveSpec | SplineCurveSpec | CircleCurveSpec) -> cv.PlacedCurve:
     """The world-placed curve of a curve entry."""
-    curve: Curve
+    curve: cv.Curve
     if isinstance(spec, CircleCurveSpec):
         k = math.pi / 180.0 if spec.degrees else 1.0
         if spec.angular_speed is not None:
@@ -56,7 +49,7 @@ def build_curve(spec: PolylineCurveSpec | SplineCurveSpec | CircleCurveSpec) -> 
         else:
             assert spec.sweep is not None and spec.duration is not None
             speed = spec.sweep * k / spec.duration
-        curve = CircleCurve(
+        curve = cv.CircleCurve(
             np.asarray(spec.centre, dtype=np.float64),
             spec.radius,
             speed,
@@ -66,11 +59,11 @@ def build_curve(spec: PolylineCurveSpec | SplineCurveSpec | CircleCurveSpec) -> 
             spec.duration,
         )
     elif isinstance(spec, SplineCurveSpec):
-        curve = SplineCurve(*_knots(spec), spec.ends)
+        curve = cv.SplineCurve(*_knots(spec), spec.ends)
     else:
-        curve = PolylineCurve(*_knots(spec))
+        curve = cv.PolylineCurve(*_knots(spec))
     rel = None if spec.relative_to is None else spec.relative_to.object
-    return PlacedCurve(curve, rel, spec.axes)
+    return cv.PlacedCurve(curve, rel, spec.axes)
 
 
 def follow_curve(
@@ -97,7 +90,7 @@ def keep_side(
     EntryProblem
         The two points are vertically aligned at t = 0 (no plane).
     """
-    a, b = (ScenePoint(r.object, r.anchor) for r in entry.line)
+    a, b = (ScenePoint.parse(r) for r in entry.line)
     ab = b.position(world, 0.0) - a.position(world, 0.0)
     if math.hypot(float(ab[0]), float(ab[1])) < 1e-9:
         raise EntryProblem(

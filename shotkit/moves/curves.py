@@ -28,16 +28,19 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal, Protocol
+from typing import TYPE_CHECKING, Literal, Protocol
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from shotkit.geometry.types import Array, Vec3
 from shotkit.moves._common import point_velocity
 from shotkit.scene.world import World
 
 SplineEnds = Literal["natural", "clamped", "periodic"]
+
+
+if TYPE_CHECKING:  # scipy.interpolate is imported when a spline is made (~0.4 s)
+    from scipy.interpolate import CubicSpline
 
 
 class Curve(Protocol):
@@ -158,7 +161,7 @@ class SplineCurve:
             pts[-1] = pts[0]  # CubicSpline wants them exactly equal
         object.__setattr__(self, "points", pts)
         object.__setattr__(self, "times", ts)
-        object.__setattr__(self, "_spline", CubicSpline(ts, pts, bc_type=self.ends))
+        object.__setattr__(self, "_spline", _cubic_spline()(ts, pts, bc_type=self.ends))
 
     @classmethod
     def uniform(
@@ -316,3 +319,9 @@ class PlacedCurve:
             V = R @ V_l + p
             return V, point_velocity(xi, V) + R @ dV_l
         return p + V_l, point_velocity(xi, p) + dV_l
+
+
+def _cubic_spline() -> type[CubicSpline]:
+    from scipy.interpolate import CubicSpline
+
+    return CubicSpline

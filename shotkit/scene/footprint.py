@@ -8,7 +8,6 @@ poses take the convex hull of points bounding the shape (:func:`hull_outline`).
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import ConvexHull
 
 from shotkit.geometry.se3 import transform_points
 from shotkit.geometry.types import Array, Pose
@@ -32,6 +31,8 @@ def hull_outline(points: Array, T_wo: Pose) -> Array:
     """
     xy = transform_points(T_wo, points)[:, :2]
     try:
+        from scipy.spatial import ConvexHull  # imported on use: scipy.spatial costs ~0.2 s
+
         hull = ConvexHull(xy)
     except Exception:  # degenerate (a plane seen edge-on): keep the extreme points
         lo, hi = xy.min(0), xy.max(0)

@@ -9,12 +9,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal, Protocol
+from typing import TYPE_CHECKING, Literal, Protocol
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from shotkit.geometry.types import Array, Vec3
+
+if TYPE_CHECKING:  # scipy.interpolate is imported when a spline is made (~0.4 s)
+    from scipy.interpolate import CubicSpline
 
 
 class Motion(Protocol):
@@ -52,7 +54,7 @@ class Waypoints:
         object.__setattr__(self, "times", times)
         object.__setattr__(self, "positions", pos)
         if self.interp == "smooth":
-            object.__setattr__(self, "_spline", CubicSpline(times, pos, bc_type="natural"))
+            object.__setattr__(self, "_spline", _cubic_spline()(times, pos, bc_type="natural"))
 
     def position(self, t: float) -> Vec3:
         tc = min(max(t, self.times[0]), self.times[-1])
@@ -155,3 +157,9 @@ class CirclePath:
         a = self._angle(t)
         sign = -1.0 if self.clockwise else 1.0
         return sign * self.speed * np.array([-math.sin(a), math.cos(a), 0.0])
+
+
+def _cubic_spline() -> type[CubicSpline]:
+    from scipy.interpolate import CubicSpline
+
+    return CubicSpline

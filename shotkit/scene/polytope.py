@@ -11,7 +11,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import ConvexHull
 
 from shotkit.geometry.types import Array, Index
 
@@ -71,6 +70,8 @@ def polytope_from_points(points: Array) -> Polytope:
             side = np.cross(nrm, vt[0] if sv[0] > 0 else [1.0, 0.0, 0.0])
             side = side / np.linalg.norm(side)
             P = np.vstack([P + THIN * side, P - THIN * side])
+    from scipy.spatial import ConvexHull  # imported on use: scipy.spatial costs ~0.2 s
+
     hull = ConvexHull(P)
     keep = hull.vertices
     remap = -np.ones(P.shape[0], dtype=np.int64)

@@ -125,31 +125,29 @@ def _shape_is(objects: dict[str, Any], ref: AnchorRef, want: str) -> list[tuple[
     return [(("object",), f"object '{ref.object}' is a {got}, not a {want}")]
 
 
-class PointFeatureSpec(_FeatureBase):
+class _PointLike(_FeatureBase):
+    """Features of points: the desired value may be their image positions."""
+
+    def image_form(self) -> ImageForm:
+        return "points"
+
+
+class PointFeatureSpec(_PointLike):
     kind: Literal["point"]
     point: Ref
     builder: ClassVar[str] = "shotkit.features.point:build_point"
 
-    def image_form(self) -> ImageForm:
-        return "points"
 
-
-class PointsFeatureSpec(_FeatureBase):
+class PointsFeatureSpec(_PointLike):
     kind: Literal["points"]
     points: list[Ref] = Field(min_length=1)
     builder: ClassVar[str] = "shotkit.features.point:build_points"
 
-    def image_form(self) -> ImageForm:
-        return "points"
 
-
-class CentroidFeatureSpec(_FeatureBase):
+class CentroidFeatureSpec(_PointLike):
     kind: Literal["centroid"]
     points: list[Ref] = Field(min_length=1)
     builder: ClassVar[str] = "shotkit.features.centroid:build"
-
-    def image_form(self) -> ImageForm:
-        return "points"
 
 
 class SegmentFeatureSpec(_FeatureBase):

@@ -426,7 +426,6 @@ def test_render_compiles_each_shot_once(
 ) -> None:
     """The CLI compiles every shot up front (to report every broken one) and hands the
     Plan to run_shot, which does not compile it again."""
-    import shotkit.cli.render as cli_render
 
     compiled: list[str] = []
     real = shotkit.api.compile_shot
@@ -436,7 +435,6 @@ def test_render_compiles_each_shot_once(
         return real(shot)
 
     monkeypatch.setattr(shotkit.api, "compile_shot", counting)
-    monkeypatch.setattr(cli_render, "compile_shot", counting)
     a, b = shot_copy("a"), shot_copy("b", "name: tiny", "name: other")
     args = ["render", a, b, "--no-frames", "--no-plots", "-q", "--out", tmp_path / "out"]
     assert run(runner, *args).exit_code == 0
