@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -122,6 +123,18 @@ class RiskReport:
         """``n`` (n,) control steps of ``dt`` to each occlusion (``-1`` for none)."""
         t = self.t_occlusion
         return np.where(np.isfinite(t), np.ceil(np.where(np.isfinite(t), t, 0.0) / dt - 1e-9), -1)
+
+
+class Sweep(NamedTuple):
+    """Straight motions over the horizon (world frame, m and m/s): the camera centre
+    ``C0 + tau Vc`` (3,), the target ``T0 + tau Vt`` (3,), the objects ``O0 + tau Vo`` (n, 3)."""
+
+    C0: Array
+    Vc: Array
+    T0: Array
+    Vt: Array
+    O0: Array
+    Vo: Array
 
 
 class OcclusionRisk:
@@ -255,6 +268,7 @@ class OcclusionRisk:
             T0 = ref_point(world, ref, t)
             Vt = ref_velocity(world, ref, t)
             vt = math.sqrt(float(Vt.dot(Vt)))
+            sweep = Sweep(C0, Vc, T0, Vt, O0, Vo)
             v_los = max(vc, vt)
             m = 0.5 * dtau * (v_los + sp_o)  # (n,) inflation
             # cull: the lines of sight stay within H v_los / 2 of the mid-horizon one, the
@@ -268,10 +282,10 @@ class OcclusionRisk:
             reach = 0.5 * H * (v_los + sp_o) + self._radius + 2.0 * m
             cand = np.flatnonzero((Dm * Dm).sum(1) <= reach * reach)
             if cand.size:
-                cand = self._cull_pieces(cand, C0, Vc, T0, Vt, O0, Vo, v_los, sp_o, m)
+                cand = self._cull_pieces(cand, sweep, v_los, sp_o, m)
             if cand.size == 0:
                 continue
-            hit = self._may_hit(cand, C0, Vc, T0, Vt, O0, Vo, self._tau, 0.5 * dtau, sp_o, vc, vt)
+            hit = self._may_hit(cand, sweep, self._tau, 0.5 * dtau, sp_o, vc, vt)
             found = hit.any(1)
             times = np.where(found, self._tau[np.argmax(hit, axis=1)], math.inf)
             t_occ[cand] = np.minimum(t_occ[cand], times)
@@ -280,12 +294,7 @@ class OcclusionRisk:
     def _cull_pieces(
         self,
         cand: Index,
-        C0: Array,
-        Vc: Array,
-        T0: Array,
-        Vt: Array,
-        O0: Array,
-        Vo: Array,
+        sweep: Sweep,
         v_los: float,
         sp_o: Array,
         m: Array,
@@ -301,6 +310,7 @@ class OcclusionRisk:
         its centre; ``grow <= m``). An object that fails on every sub-interval has no hit
         at any sample: :meth:`_may_hit` would return a row of False.
         """
+        C0, Vc, T0, Vt, O0, Vo = sweep
         tm, hw = self._piece_mid, self._piece_half  # (J,)
         Cm = C0 + tm[:, None] * Vc  # (J, 3)
         bm = T0 + tm[:, None] * Vt - Cm
@@ -315,12 +325,7 @@ class OcclusionRisk:
     def _may_hit(
         self,
         cand: Index,
-        C0: Array,
-        Vc: Array,
-        T0: Array,
-        Vt: Array,
-        O0: Array,
-        Vo: Array,
+        sweep: Sweep,
         tau: Array,
         half_dt: float,
         sp_o: Array | None = None,
@@ -334,6 +339,7 @@ class OcclusionRisk:
         segment parameters ``s`` the object spans. ``sp_o`` (n,) ``|V_O|``, ``vc = |V_c|``
         and ``vt = |V_T|`` may be given (computed otherwise). Returns (K, S) bool.
         """
+        C0, Vc, T0, Vt, O0, Vo = sweep
         if tau.ndim > 1:  # the same instants for every object
             tau = tau[0]
         Ct = C0 + tau[:, None] * Vc  # (S, 3), shared by the objects
