@@ -3,6 +3,8 @@ compute, added to its Trajectory before any output is written.
 
 ``measure(traj, plan, options)`` adds
 
+- ``acc_linear``, ``acc_angular``, ``jerk_linear``, ``jerk_angular``: how smoothly the
+  camera moves (``shotkit.sim.motion``);
 - ``clearance`` (m): the distance from the camera centre to the nearest obstacle
   (``shotkit.constraints.clearance``), unless an obstacle cost already reported it;
 - ``visibility:<object>``: the measured visible fraction of each target in the output
@@ -38,12 +40,15 @@ class MeasureOptions:
     ----------
     clearance : bool
         Add the ``clearance`` metric (when the scene has obstacles).
+    motion : bool
+        Add the acceleration and jerk metrics (``shotkit.sim.motion``).
     visibility : tuple of str
         Objects whose visible fraction is measured in the output frames (needs OpenGL
         when not empty).
     """
 
     clearance: bool = True
+    motion: bool = True
     visibility: tuple[str, ...] = ()
 
 
@@ -95,6 +100,10 @@ def measure(
         Visibility is asked for and no OpenGL context can be made.
     """
     metrics = dict(traj.metrics)
+    if options.motion:
+        from shotkit.sim.motion import motion_metrics
+
+        metrics.update(motion_metrics(traj))
     if options.clearance and "clearance" not in metrics:  # the obstacle cost reports its own
         from shotkit.constraints.clearance import clearance
 

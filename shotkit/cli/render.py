@@ -6,7 +6,7 @@ import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.console import Console
@@ -143,6 +143,19 @@ def render(
             state = "converged" if data["converged"] else "not converged"
             print(
                 f"{shot}: {data['steps']} steps, {state} (final error {data['final_error']:.3g}),"
-                f" {data['frames']} frames -> {folder}",
+                f" {data['frames']} frames{_motion_words(data)} -> {folder}",
                 file=sys.stdout,
             )
+
+
+def _motion_words(data: dict[str, Any]) -> str:
+    """``, motion: acceleration <= 18.6 m/s^2, 186 deg/s^2, chatter 0/s, first step
+    4.58 m/s``: the quality figures beside the convergence, which is not a verdict."""
+    m = data.get("motion")
+    if not m or m["acc_linear"]["max"] is None:
+        return ""
+    return (
+        f", motion: acceleration <= {m['acc_linear']['max']:.3g} m/s^2,"
+        f" {m['acc_angular']['max']:.3g} deg/s^2, chatter {m['chatter']['per_s']:.3g}/s,"
+        f" first step {m['first_step_speed']['linear']:.3g} m/s"
+    )

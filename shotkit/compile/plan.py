@@ -62,7 +62,10 @@ class StopSettings:
     error_below : float or None
         Stop early once ``||e|| < error_below`` (None: always run the whole duration).
     converged_below : float
-        ``||e||`` under which the shot counts as converged in the summary.
+        ``||e||`` under which the shot counts as converged in the summary; a run that
+        ``error_below`` stopped also counts as converged (the task met its stop test).
+        Converged says the task was reached, not that the camera moved well: the
+        motion figures (``summary.json``'s ``motion``) say that.
     """
 
     duration: float

@@ -7,7 +7,8 @@ from pathlib import Path
 from shotkit.plots._base import safe_name
 from shotkit.plots.birdseye import birdseye
 from shotkit.plots.image import image_paths
-from shotkit.plots.timeseries import feature_errors, series, velocities
+from shotkit.plots.timeseries import feature_errors, motion, series, velocities
+from shotkit.sim.motion import MOTION_METRICS
 from shotkit.sim.trajectory import VISIBILITY_METRIC, Trajectory
 
 _VISIBILITY_PREFIX = VISIBILITY_METRIC.format("")
@@ -25,7 +26,9 @@ def series_file_names(traj: Trajectory) -> dict[tuple[str, str], str]:
     measured visibility has plots of its own: ``plot_all``)."""
     names: dict[tuple[str, str], str] = {}
     used: set[str] = set()
-    metrics = [k for k in traj.metrics if not k.startswith(_VISIBILITY_PREFIX)]
+    metrics = [
+        k for k in traj.metrics if not k.startswith(_VISIBILITY_PREFIX) and k not in MOTION_METRICS
+    ]
     for kind, keys in (("cost", list(traj.costs)), ("metric", metrics)):
         for key in sorted(keys):
             base = f"{kind}_{safe_name(key)}"
@@ -40,10 +43,12 @@ def series_file_names(traj: Trajectory) -> dict[tuple[str, str], str]:
 def plot_all(traj: Trajectory, out_dir: str | Path) -> list[Path]:
     """Write every plot of ``traj`` into ``out_dir`` (created if needed).
 
-    ``birdseye.png``, ``errors.png``, ``velocities.png``, ``image_paths.png``, then one
+    ``birdseye.png``, ``errors.png``, ``velocities.png``, ``motion.png`` (acceleration
+    and jerk), ``image_paths.png``, then one
     ``cost_<name>.png`` per secondary cost and one ``metric_<name>.png`` per metric
     (sorted by name), then one ``visibility_<object>.png`` per measured visibility
-    (``visibility:<object>`` metrics, from ``shotkit.measure``). Returns the paths
+    (``visibility:<object>`` metrics, from ``shotkit.measure``); the motion metrics
+    are drawn together in ``motion.png``. Returns the paths
     written, in that order.
     """
     out = Path(out_dir)
@@ -52,6 +57,7 @@ def plot_all(traj: Trajectory, out_dir: str | Path) -> list[Path]:
         birdseye(traj, out / "birdseye.png"),
         feature_errors(traj, out / "errors.png"),
         velocities(traj, out / "velocities.png"),
+        motion(traj, out / "motion.png"),
         image_paths(traj, out / "image_paths.png"),
     ]
     for (_, key), name in series_file_names(traj).items():

@@ -20,6 +20,7 @@ from shotkit.plots._base import (
     save_figure,
     style,
 )
+from shotkit.sim.motion import MOTION_METRICS, motion_metrics, motion_summary
 from shotkit.sim.trajectory import Trajectory
 
 
@@ -115,6 +116,43 @@ def velocities(traj: Trajectory, path: str | Path, **kw: object) -> Path:
     """Write the velocity plot of ``traj`` to ``path`` (PNG)."""
     with style():
         return save_figure(velocities_figure(traj, **kw), path)  # type: ignore[arg-type]
+
+
+def motion_figure(
+    traj: Trajectory, *, size: tuple[float, float] = SIZE_SERIES, dpi: int = DPI
+) -> Figure:
+    """Acceleration and jerk of the camera over time: linear above, angular below.
+
+    Read from the trajectory's motion metrics (``shotkit.sim.motion``), computed here
+    when the measure phase did not add them; the chatter count is in the title.
+    """
+    t = _t(traj)
+    have = all(k in traj.metrics for k in MOTION_METRICS)
+    m = {k: traj.metrics[k] for k in MOTION_METRICS} if have else motion_metrics(traj)
+    chatter = motion_summary(traj, m)["chatter"]["per_s"]
+    with style():
+        fig = new_figure(size, dpi)
+        ax1, ax2 = fig.subplots(2, 1, sharex=True)
+        for ax, kind, unit in ((ax1, "linear", "m/s"), (ax2, "angular", "deg/s")):
+            ax.plot(t, m[f"acc_{kind}"], color="C0", lw=1.4, label=f"acceleration ({unit}²)")
+            twin = ax.twinx()
+            twin.plot(t, m[f"jerk_{kind}"], color="C1", lw=0.9, alpha=0.8)
+            twin.set_ylabel(f"jerk ({unit}³)", color="C1")
+            ax.set_ylabel(f"{kind} acc. ({unit}²)", color="C0")
+            ax.set_ylim(bottom=0.0)
+            twin.set_ylim(bottom=0.0)
+        ax1.set_title(
+            f"{traj.name}: camera acceleration and jerk (world frame);"
+            f" chatter {chatter:.2f} reversals/s"
+        )
+        _time_axis(ax2, t)
+    return fig
+
+
+def motion(traj: Trajectory, path: str | Path, **kw: object) -> Path:
+    """Write the motion plot (acceleration, jerk) of ``traj`` to ``path`` (PNG)."""
+    with style():
+        return save_figure(motion_figure(traj, **kw), path)  # type: ignore[arg-type]
 
 
 def series_values(traj: Trajectory, key: str) -> tuple[str, Array]:

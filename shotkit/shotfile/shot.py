@@ -109,7 +109,11 @@ class ControlSpec(Strict):
 
 class StopSpec(Strict):
     error_below: Positive | None = Field(None, description="stop once ||e|| is under this")
-    converged_below: Positive = Field(1e-3, description="||e|| that counts as converged")
+    converged_below: Positive = Field(
+        1e-3,
+        description="||e|| that counts as converged (a run that error_below stopped is"
+        " converged too)",
+    )
 
 
 class OutputSpec(Strict):

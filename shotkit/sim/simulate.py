@@ -130,6 +130,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     star_points = [task.feature.image_points(task.s_star) for task in plan.tasks]
     img_star_row = np.vstack(star_points) if star_points else np.zeros((0, 2))
 
+    stopped = False
     for i in range(n_max):
         t = i * plan.dt
         T_cw = se3.inv(T_wc)
@@ -184,6 +185,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
 
         err = math.sqrt(float(e_all @ e_all))
         if plan.stop.error_below is not None and err < plan.stop.error_below:
+            stopped = True  # the stop test passed: the task converged
             break
         if i + 1 < n_max:
             T_wc = T_wc @ se3.exp(v * plan.dt)
@@ -233,5 +235,5 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         lights=np.array([lt.position for lt in world.lights if lt.kind != "directional"]).reshape(
             -1, 3
         ),
-        converged=bool(final_err < plan.stop.converged_below),
+        converged=stopped or bool(final_err < plan.stop.converged_below),
     )

@@ -6,11 +6,21 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from shotkit import __version__
+from shotkit.geometry.types import Array
 from shotkit.sim.export import clearance_summary, summary, visibility_summary, write_summary
+from shotkit.sim.motion import MOTION_METRICS, motion_summary
+from shotkit.sim.trajectory import Trajectory
 from shotkit.sinks.base import BaseSink, RenderJob, register
 from shotkit.sinks.frames import FRAMES_DIR
 
 SUMMARY = "summary.json"
+
+
+def _motion_metrics(traj: Trajectory) -> dict[str, Array] | None:
+    """The motion metrics the measure phase put in ``traj``, if it did."""
+    if all(k in traj.metrics for k in MOTION_METRICS):
+        return {k: traj.metrics[k] for k in MOTION_METRICS}
+    return None
 
 
 def shot_summary(job: RenderJob) -> dict[str, Any]:
@@ -36,6 +46,7 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
             "files": sorted(files),
             "visibility": visibility_summary(job.visibility, job.visibility_threshold),
             "clearance": clearance_summary(job.trajectory, job.clearance_threshold),
+            "motion": motion_summary(job.trajectory, _motion_metrics(job.trajectory)),
         },
     )
 

@@ -1,7 +1,9 @@
 """The control law of the paper (eq. 6-9) with the practical options of DESIGN.md sec. 3.
 
-    v = -lambda L^+ e1  (+ lambda e1(0) exp(-mu t))  - alpha L^+ (ds/dt)_target
-        - P sum_i w_i grad h_i,          P = I - L^+ L
+    v = -lambda L^+ e1  (+ lambda e1(0) exp(-mu t))  - r(t) alpha L^+ (ds/dt)_target
+        - r(t) P sum_i w_i grad h_i,     P = I - L^+ L,   r(t) = 1 - exp(-mu t)
+
+(r = 1 without a smooth start: the paper's law.)
 
 Locked axes are removed as columns of L before inversion: the free-axis subspace is
 where the pseudo-inverse, the projector and the secondary motion live; locked axes get
@@ -44,7 +46,9 @@ class ControlSettings:
     max_linear, max_angular : float or None
         Limits on ``||(vx, vy, vz)||`` (m/s) and ``||(wx, wy, wz)||`` (rad/s).
     smooth_start : float or None
-        mu (1/s) of the smooth start ``+ lambda e1(0) exp(-mu t)``; None disables it.
+        mu (1/s) of the smooth start: ``+ lambda e1(0) exp(-mu t)`` on the primary task
+        (eq. 9), and the feed-forward and secondary terms scaled by ``1 - exp(-mu t)``,
+        so that the whole twist starts from zero; None disables it.
     feedforward : float
         alpha in [0, 1], weight of the moving-target feed-forward term.
     rtol : float
@@ -160,14 +164,20 @@ def control_law(
     else:
         lam = gain(float(np.abs(e1).max()) if e1.size else 0.0)
     vf = e1 * (-lam)
+    # the smooth start: the primary term starts from zero (eq. 9), and so do the terms
+    # added to it (feed-forward, secondary), ramped in by 1 - exp(-mu t)
+    ramp = 1.0
     if settings.smooth_start is not None:
         e1_0 = e1 if e1_initial is None else e1_initial  # the first step defines e1(0)
-        vf = vf + lam * e1_0 * math.exp(-settings.smooth_start * t)
+        fade = math.exp(-settings.smooth_start * t)
+        vf = vf + lam * e1_0 * fade
+        ramp = 1.0 - fade
     if ds_target is not None and settings.feedforward != 0.0:
-        vf = vf - settings.feedforward * (Lp @ ds_target)
+        vf = vf - (ramp * settings.feedforward) * (Lp @ ds_target)
     P = (_EYE6 if all_free else np.eye(free.size)) - Lp @ Lf
     if secondary is not None:
-        vf = vf - P @ (secondary if all_free else secondary[free])
+        sec = P @ (secondary if all_free else secondary[free])
+        vf = vf - (sec if ramp == 1.0 else ramp * sec)
     if all_free:
         v = vf
     else:

@@ -26,6 +26,7 @@ EXPECTED = {
     "birdseye.png": SIZE_MAP,
     "errors.png": SIZE_SERIES,
     "velocities.png": SIZE_SERIES,
+    "motion.png": SIZE_SERIES,
     "image_paths.png": SIZE_IMAGE,
     "cost_clearance.png": SIZE_SERIES,
     "metric_distance_to_curve.png": SIZE_SERIES,
@@ -190,7 +191,7 @@ def test_series_file_names_are_safe_and_unique(make_traj, tmp_path):
         costs={"a/b c": np.zeros(60), "a_b_c": np.ones(60)},
         metrics={"a/b c": np.zeros(60)},
     )
-    names = [p.name for p in plot_all(tr, tmp_path)][4:]
+    names = [p.name for p in plot_all(tr, tmp_path)][5:]  # after the five fixed plots
     assert names == ["cost_a_b_c.png", "cost_a_b_c_2.png", "metric_a_b_c.png"]
 
 
@@ -213,7 +214,7 @@ def test_measured_visibility_has_its_own_plot(make_traj, tmp_path):
     tr = dataclasses.replace(
         make_traj(), costs={}, metrics={"visibility:walker": frac, "occluded": np.zeros(n)}
     )
-    names = [p.name for p in plot_all(tr, tmp_path)][4:]
+    names = [p.name for p in plot_all(tr, tmp_path)][5:]  # after the five fixed plots
     assert names == ["metric_occluded.png", "visibility_walker.png"]
     ref = series(tr, "visibility:walker", tmp_path / "ref.png", "visible fraction of walker")
     assert (tmp_path / "visibility_walker.png").read_bytes() == ref.read_bytes()

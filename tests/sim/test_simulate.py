@@ -206,7 +206,7 @@ def test_stop_on_error_below(make_positioning_plan):
     en = traj.error_norm
     assert traj.n < plan.n_steps + 1
     assert en[-1] < 1e-2 <= en[-2]
-    assert not traj.converged  # converged_below is 1e-3
+    assert traj.converged  # error_below stopped it: the stop test and "converged" agree
     full = simulate(make_positioning_plan())
     np.testing.assert_array_equal(traj.T_wc, full.T_wc[: traj.n])  # same path, cut short
 

@@ -1,0 +1,147 @@
+"""How smooth a camera moves: acceleration, jerk, chatter and the first step of a run.
+
+Everything is read off the Trajectory alone, in the world frame, by finite differences
+of the camera path (the motion a viewer sees), not from the commanded twist:
+
+- the velocity over step k is ``(p[k+1] - p[k]) / dt`` (m/s), and the angular velocity
+  ``R[k] log(R[k]^T R[k+1]) / dt`` (rad/s, world frame);
+- the acceleration at step k (1 <= k <= n-2) is the change of those velocities over one
+  step, divided by dt; the jerk at step k (2 <= k <= n-2) the change of acceleration.
+  Steps where a difference is not defined are NaN (an empty CSV field). The first
+  step's motion is reported as the *first-step speed* instead: the camera is at rest
+  before the shot starts, so that speed is the jump a viewer sees at the cut;
+- chatter counts the sign reversals, from one step to the next, of each component of
+  the commanded twist (camera frame) while both steps move faster than ``threshold``
+  (0.05 m/s or rad/s by default), per second of the shot. A camera that shakes from
+  step to step has a chatter of about half its control rate; a smooth one has 0.
+
+Linear figures are in m/s^2 and m/s^3; angular ones in deg/s^2 and deg/s^3, the units
+in which camera operators state turn limits.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from shotkit.geometry.so3 import so3_log
+from shotkit.geometry.types import Array
+from shotkit.sim.trajectory import Trajectory
+
+__all__ = ["CHATTER_THRESHOLD", "MOTION_METRICS", "motion_metrics", "motion_summary"]
+
+#: Speed (m/s or rad/s) above which a sign reversal of a twist component counts.
+CHATTER_THRESHOLD = 0.05
+#: The per-step metrics of :func:`motion_metrics`, with their units.
+MOTION_METRICS = {
+    "acc_linear": "m/s^2",
+    "acc_angular": "deg/s^2",
+    "jerk_linear": "m/s^3",
+    "jerk_angular": "deg/s^3",
+}
+_AXES = ("vx", "vy", "vz", "wx", "wy", "wz")
+
+
+def world_velocities(traj: Trajectory) -> tuple[Array, Array]:
+    """Linear (n-1, 3) m/s and angular (n-1, 3) rad/s world-frame velocity over each step."""
+    T = traj.T_wc
+    dt = traj.dt
+    lin = np.diff(T[:, :3, 3], axis=0) / dt
+    R = T[:, :3, :3]
+    ang = np.empty_like(lin)
+    for k in range(R.shape[0] - 1):
+        ang[k] = R[k] @ so3_log(R[k].T @ R[k + 1]) / dt
+    return lin, ang
+
+
+def _per_step(d: Array, n: int, first: int) -> Array:
+    """Norms of the rows of ``d`` placed at steps ``first ..``, NaN elsewhere (n,)."""
+    out = np.full(n, np.nan)
+    if d.shape[0]:
+        out[first : first + d.shape[0]] = np.sqrt((d * d).sum(1))
+    return out
+
+
+def motion_metrics(traj: Trajectory) -> dict[str, Array]:
+    """Per-step acceleration and jerk of the camera, linear and angular.
+
+    Returns
+    -------
+    dict[str, ndarray (n,)]
+        ``acc_linear`` (m/s^2), ``acc_angular`` (deg/s^2), ``jerk_linear`` (m/s^3) and
+        ``jerk_angular`` (deg/s^3); NaN where the finite difference is not defined.
+    """
+    n, dt = traj.n, traj.dt
+    lin, ang = world_velocities(traj)
+    acc_l, acc_a = np.diff(lin, axis=0) / dt, np.diff(ang, axis=0) / dt
+    jerk_l, jerk_a = np.diff(acc_l, axis=0) / dt, np.diff(acc_a, axis=0) / dt
+    deg = 180.0 / math.pi
+    return {
+        "acc_linear": _per_step(acc_l, n, 1),
+        "acc_angular": _per_step(acc_a, n, 1) * deg,
+        "jerk_linear": _per_step(jerk_l, n, 2),
+        "jerk_angular": _per_step(jerk_a, n, 2) * deg,
+    }
+
+
+def reversals(v: Array, threshold: float = CHATTER_THRESHOLD) -> Array:
+    """Sign reversals (6,) of each twist component between consecutive steps, counted
+    when both steps are faster than ``threshold`` (m/s or rad/s)."""
+    v = np.asarray(v, dtype=np.float64)
+    if v.shape[0] < 2:
+        return np.zeros(v.shape[1] if v.ndim == 2 else 6, dtype=np.int64)
+    fast = np.abs(v) > threshold
+    flip = (np.sign(v[1:]) != np.sign(v[:-1])) & fast[1:] & fast[:-1]
+    return flip.sum(axis=0).astype(np.int64)
+
+
+def _peak(values: Array) -> dict[str, float | None]:
+    good = values[np.isfinite(values)]
+    if good.size == 0:
+        return {"max": None, "p99": None}
+    return {"max": float(good.max()), "p99": float(np.percentile(good, 99))}
+
+
+def motion_summary(
+    traj: Trajectory,
+    metrics: dict[str, Array] | None = None,
+    threshold: float = CHATTER_THRESHOLD,
+) -> dict[str, Any]:
+    """The ``motion`` entry of ``summary.json``.
+
+    Parameters
+    ----------
+    traj : Trajectory
+    metrics : dict, optional
+        :func:`motion_metrics` of ``traj`` if already computed.
+    threshold : float
+        Chatter speed threshold (m/s or rad/s).
+
+    Returns
+    -------
+    dict
+        Per metric its ``max`` and ``p99`` (units in ``units``); ``first_step_speed``
+        (``linear`` m/s and ``angular`` deg/s over the first step); ``chatter``: the
+        reversals per twist component, their total per second (``per_s``) and the
+        threshold.
+    """
+    m = motion_metrics(traj) if metrics is None else metrics
+    lin, ang = world_velocities(traj)
+    duration = float(traj.t[-1] - traj.t[0]) if traj.n > 1 else 0.0
+    flips = reversals(traj.v, threshold)
+    first = {
+        "linear": float(np.linalg.norm(lin[0])) if lin.shape[0] else 0.0,
+        "angular": math.degrees(float(np.linalg.norm(ang[0]))) if ang.shape[0] else 0.0,
+    }
+    return {
+        **{k: _peak(m[k]) for k in MOTION_METRICS},
+        "units": dict(MOTION_METRICS),
+        "first_step_speed": first,
+        "chatter": {
+            "per_s": float(flips.sum() / duration) if duration > 0 else 0.0,
+            "reversals": {a: int(c) for a, c in zip(_AXES, flips, strict=True)},
+            "threshold": threshold,
+        },
+    }
