@@ -1,7 +1,7 @@
 # yaml-language-server: $schema=../schemas/shot.schema.json
 # Internal view (reverse): only Alice in frame, from between the two characters, on
-# the same side of the line of interest as the external view; a distance cost holds
-# the camera 1.4 m from her.
+# the same side of the line of interest as the external view, 1.4 m from her (the
+# move's distance keeping; without 'distance' it keeps the start's).
 name: internal_view
 scene: ../scenes/two_characters.yaml
 camera:
@@ -16,10 +16,6 @@ move:
   side: right
   at: [0.5, 0.4]
   margin: 0.4
+  distance: 1.4
 control:
   gain: 1.5
-secondary:
-  - kind: keep_distance
-    target: alice.head
-    distance: 1.4
-    weight: 1.0

@@ -134,3 +134,30 @@ def test_pan_can_hold_a_line(tmp_path: Path) -> None:
     traj = simulate(plan)
     assert np.all(traj.positions == traj.positions[0])
     assert traj.error_norm[0] > 0.1 and traj.error_norm[-1] < 1e-6
+
+
+def test_external_view_keeps_the_start_distance() -> None:
+    """Over the shoulder, the camera-subject distance is held (default: the start's):
+    it drifted 11 % before the move kept it; the feed-forward is on for the subject."""
+    plan, traj = run("external_view")
+    head = plan.world.anchor("alice", "head", 0.0)
+    r = np.linalg.norm(traj.positions - head, axis=1)
+    assert np.abs(r - r[0]).max() / r[0] < 0.07
+    assert plan.control.feedforward == 1.0
+    assert [w.cost.name for w in plan.secondary][-1] == "distance"
+
+
+def test_keep_distance_without_distance_keeps_the_start_one(tmp_path: Path) -> None:
+    text = (SHOTS / "internal_view.yaml").read_text(encoding="utf-8")
+    shot = tmp_path / "iv.yaml"
+    shot.write_text(
+        text.replace("scene: ../scenes/", f"scene: {SHOTS.parent / 'scenes'}/").replace(
+            "  distance: 1.4\n", "  keep_distance: false\n"
+        )
+        + "secondary:\n  - {kind: keep_distance, target: alice.head}\n",
+        encoding="utf-8",
+    )
+    plan = compile_shot(load_shot(shot))
+    cost = next(w.cost for w in plan.secondary if w.cost.name == "keep_distance")
+    start = np.linalg.norm(plan.T_wc0[:3, 3] - plan.world.anchor("alice", "head", 0.0))
+    assert cost.distance == pytest.approx(start)  # type: ignore[attr-defined]

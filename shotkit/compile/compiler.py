@@ -172,7 +172,12 @@ def _control(spec: sh.ControlSpec) -> ControlSettings:
 
 
 def _secondary(
-    shot: LoadedShot, world: World, src: Located, task_objects: tuple[str, ...], problems: list[str]
+    shot: LoadedShot,
+    world: World,
+    src: Located,
+    task_objects: tuple[str, ...],
+    T_wc0: Pose,
+    problems: list[str],
 ) -> tuple[WeightedCost, ...]:
     spec = shot.spec
     out: list[WeightedCost] = []
@@ -187,7 +192,9 @@ def _secondary(
         if loc in shot.broken:
             continue
         try:
-            cost: SecondaryCost = resolve(type(s))(s, world, name=name, task_objects=task_objects)
+            cost: SecondaryCost = resolve(type(s))(
+                s, world, name=name, task_objects=task_objects, start=T_wc0
+            )
         except EntryProblem as p:
             problems.append(src.problem((*loc, *p.loc), p.message))
             continue
@@ -237,7 +244,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
             )
     task_objects = tuple(dict.fromkeys(o for t in tasks if t for o in t.source.objects))
     # the secondary entries are checked too, so that every problem is told at once
-    secondary = _secondary(shot, world, src, task_objects, problems)
+    secondary = _secondary(shot, world, src, task_objects, T_wc0, problems)
     if problems:
         raise SpecError(in_file_order(problems))
     return Plan(

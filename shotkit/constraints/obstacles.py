@@ -38,7 +38,7 @@ import numpy as np
 
 from shotkit.constraints.closest import ShapeSet, closest_on_mesh
 from shotkit.constraints.common import select_objects
-from shotkit.geometry.types import Array
+from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import AvoidObstaclesSpec
 from shotkit.tasks.secondary import CostEval, StepContext
@@ -183,6 +183,7 @@ def build(
     *,
     task_objects: Iterable[str] = (),
     name: str | None = None,
+    start: Pose | None = None,
 ) -> ObstacleAvoidance:
     """The cost described by ``spec`` (its ``weight`` is left to the caller).
 

@@ -32,7 +32,7 @@ from shotkit.constraints.silhouette import (
     depth_rows,
     point_rows,
 )
-from shotkit.geometry.types import Array
+from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import AvoidOcclusionsSpec
 from shotkit.tasks.secondary import CostEval, StepContext
@@ -209,6 +209,7 @@ def build(
     *,
     task_objects: Iterable[str] = (),
     name: str | None = None,
+    start: Pose | None = None,
 ) -> OcclusionAvoidance:
     """The cost described by ``spec`` (its ``weight`` is left to the caller).
 

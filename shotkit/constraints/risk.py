@@ -22,6 +22,7 @@ from shotkit.constraints.sweep import (
     segment_distances,
     smoothstep_amplitude,
 )
+from shotkit.geometry.types import Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import PredictOcclusionsSpec
 from shotkit.tasks.secondary import CostEval, StepContext
@@ -121,6 +122,7 @@ def build(
     *,
     task_objects: Iterable[str] = (),
     name: str | None = None,
+    start: Pose | None = None,
 ) -> PredictiveOcclusionAvoidance:
     """The cost described by ``spec`` (its ``weight`` is left to the caller).
 

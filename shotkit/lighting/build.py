@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from shotkit.errors import EntryProblem
+from shotkit.geometry.types import Pose
 from shotkit.lighting.contrast import MaximizeContrast
 from shotkit.lighting.intensity import MaximizeIntensity
 from shotkit.render.sensor import RenderSensor
@@ -25,7 +26,12 @@ LightingCost = MaximizeIntensity | MaximizeContrast
 
 
 def maximize_intensity(
-    entry: MaximizeIntensitySpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+    entry: MaximizeIntensitySpec,
+    world: World,
+    *,
+    name: str,
+    task_objects: tuple[str, ...] = (),
+    start: Pose | None = None,
 ) -> MaximizeIntensity:
     """Raises ``EntryProblem`` when ``light`` is not a light of the scene."""
     if entry.light is not None and entry.light >= len(world.lights):
@@ -39,7 +45,12 @@ def maximize_intensity(
 
 
 def maximize_contrast(
-    entry: MaximizeContrastSpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+    entry: MaximizeContrastSpec,
+    world: World,
+    *,
+    name: str,
+    task_objects: tuple[str, ...] = (),
+    start: Pose | None = None,
 ) -> MaximizeContrast:
     res = (int(entry.resolution[0]), int(entry.resolution[1]))
     return MaximizeContrast(entry.target.object, name, res, entry.erode, entry.sigma)

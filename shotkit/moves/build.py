@@ -12,6 +12,7 @@ import math
 import numpy as np
 
 from shotkit.errors import EntryProblem
+from shotkit.geometry.types import Pose
 from shotkit.moves import curves as cv
 from shotkit.moves._common import ScenePoint
 from shotkit.moves.follow import TrajectoryFollowing
@@ -67,21 +68,36 @@ def build_curve(spec: PolylineCurveSpec | SplineCurveSpec | CircleCurveSpec) -> 
 
 
 def follow_curve(
-    entry: FollowCurveSpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+    entry: FollowCurveSpec,
+    world: World,
+    *,
+    name: str,
+    task_objects: tuple[str, ...] = (),
+    start: Pose | None = None,
 ) -> TrajectoryFollowing:
     """Trajectory following of the entry's curve."""
     return TrajectoryFollowing(build_curve(entry.curve), name, entry.feedforward)
 
 
 def level_horizon(
-    entry: LevelHorizonSpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+    entry: LevelHorizonSpec,
+    world: World,
+    *,
+    name: str,
+    task_objects: tuple[str, ...] = (),
+    start: Pose | None = None,
 ) -> LevelHorizon:
     """No roll about the optical axis."""
     return LevelHorizon(name)
 
 
 def keep_side(
-    entry: KeepSideSpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+    entry: KeepSideSpec,
+    world: World,
+    *,
+    name: str,
+    task_objects: tuple[str, ...] = (),
+    start: Pose | None = None,
 ) -> KeepSide:
     """The 180-degree rule about the entry's line of interest.
 

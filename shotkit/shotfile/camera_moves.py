@@ -25,7 +25,9 @@ be tuned in the shot's own ``control`` and ``secondary`` sections.
     characters: the camera stays on one side of it (the 180-degree rule). External:
     both subjects in frame (``subject`` and the ``other``'s shoulder); internal: only
     the subject. -> ``points``/``point`` feature, ``keep_side`` (line through the two
-    characters) and ``level_horizon`` secondary costs.
+    characters), ``level_horizon`` and ``keep_distance`` (the subject, at the start's
+    distance unless ``distance`` is given) secondary costs, and the moving-subject
+    feed-forward.
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ from typing import Any, Literal
 
 from pydantic import Field, model_validator
 
-from shotkit.shotfile.common import PoseSpec, Positive, Ref, Unit, Vec2
+from shotkit.shotfile.common import Length, PoseSpec, Positive, Ref, Unit, Vec2
 from shotkit.shotfile.registry import Kinds, MoveEntryBase
 
 Loc = tuple[str | int, ...]
@@ -134,6 +136,13 @@ class ViewMove(MoveEntryBase):
     other_at: Vec2 = Field((0.25, 0.45), description="external view: frame fraction of the other")
     margin: Positive = Field(0.5, description="distance kept from the line's vertical plane (m)")
     side_weight: Positive = 2.0
+    distance: Length | None = Field(
+        None,
+        description="camera-subject distance kept (m); none: the distance at the start",
+    )
+    distance_weight: Positive = Field(2.0, description="gain of the distance keeping (1/s)")
+    keep_distance: bool = Field(True, description="false: leave the distance free")
+    feedforward: Unit = Field(1.0, description="moving-subject feed-forward (control)")
 
     def expand(self) -> Entries:
         task: dict[str, Any]
@@ -159,7 +168,18 @@ class ViewMove(MoveEntryBase):
             "margin": self.margin,
             "weight": self.side_weight,
         }
-        return [task], {}, [side, dict(_LEVEL)]
+        secondary = [side, dict(_LEVEL)]
+        if self.keep_distance:
+            keep: dict[str, Any] = {
+                "kind": "keep_distance",
+                "name": "distance",
+                "target": self.subject,
+                "weight": self.distance_weight,
+            }
+            if self.distance is not None:
+                keep["distance"] = self.distance
+            secondary.append(keep)
+        return [task], {"feedforward": self.feedforward}, secondary
 
 
 #: The named camera moves of ``move:``.

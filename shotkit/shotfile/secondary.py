@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from typing import ClassVar, Literal
 
+from pydantic import Field
+
 from shotkit.shotfile.common import Length, Ref, Vec3
 from shotkit.shotfile.constraints import (
     AvoidObstaclesSpec,
@@ -33,7 +35,9 @@ class KeepDistanceSpec(SecondaryEntry):
 
     kind: Literal["keep_distance"]
     target: Ref
-    distance: Length
+    distance: Length | None = Field(
+        None, description="metres; none: the distance at the start of the shot"
+    )
     builder: ClassVar[str] = "shotkit.tasks.secondary:build_keep_distance"
 
 

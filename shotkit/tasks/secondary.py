@@ -9,7 +9,7 @@ space of the primary task.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any, NamedTuple, Protocol
 
 import numpy as np
@@ -138,14 +138,34 @@ class WeightedCost:
 
 
 def build_move_toward(
-    entry: MoveTowardSpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+    entry: MoveTowardSpec,
+    world: World,
+    *,
+    name: str,
+    task_objects: tuple[str, ...] = (),
+    start: Pose | None = None,
 ) -> MoveToward:
     """A ``move_toward`` entry (its ``weight`` is the caller's to apply)."""
     return MoveToward(np.asarray(entry.position, dtype=np.float64), name)
 
 
 def build_keep_distance(
-    entry: KeepDistanceSpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+    entry: KeepDistanceSpec,
+    world: World,
+    *,
+    name: str,
+    task_objects: tuple[str, ...] = (),
+    start: Pose | None = None,
 ) -> KeepDistance:
-    """A ``keep_distance`` entry (its ``weight`` is the caller's to apply)."""
-    return KeepDistance(entry.target.object, entry.distance, entry.target.anchor, name)
+    """A ``keep_distance`` entry (its ``weight`` is the caller's to apply); without a
+    ``distance``, the camera's distance to the target at the start (``start``: T_wc at
+    t = 0)."""
+    cost = KeepDistance(entry.target.object, 1.0, entry.target.anchor, name)
+    if entry.distance is not None:
+        return replace(cost, distance=entry.distance)
+    if start is None:
+        raise ValueError("keep_distance without a distance needs the camera's start pose")
+    d = float(np.linalg.norm(start[:3, 3] - cost.point(world, 0.0)))
+    if d < 1e-6:
+        raise ValueError("keep_distance: the camera starts at the target (distance 0)")
+    return replace(cost, distance=d)

@@ -23,6 +23,7 @@ from shotkit.api import compile_shot, load_shot, simulate
 from shotkit.cli import make_app
 from shotkit.features.centroid import CentroidFeature
 from shotkit.features.sources import FeatureBuild, points_source
+from shotkit.geometry.types import Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.common import Ref, Vec3
 from shotkit.shotfile.features import FEATURES, _PointLike
@@ -46,7 +47,12 @@ class MidpointSpec(_PointLike):
 
 
 def build_toward_goal(
-    entry: TowardGoalSpec, world: World, *, name: str, task_objects: tuple[str, ...] = ()
+    entry: TowardGoalSpec,
+    world: World,
+    *,
+    name: str,
+    task_objects: tuple[str, ...] = (),
+    start: Pose | None = None,
 ) -> MoveToward:
     return MoveToward(np.asarray(entry.goal, dtype=np.float64), name)
 
