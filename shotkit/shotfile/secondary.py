@@ -19,6 +19,7 @@ from shotkit.shotfile.constraints import (
 )
 from shotkit.shotfile.lighting import MaximizeContrastSpec, MaximizeIntensitySpec
 from shotkit.shotfile.moves import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
+from shotkit.shotfile.planning import FollowPlanSpec
 from shotkit.shotfile.registry import Kinds, SecondaryEntry
 
 
@@ -56,5 +57,6 @@ SECONDARY: Kinds[SecondaryEntry] = Kinds(
         PredictOcclusionsSpec,
         MaximizeIntensitySpec,
         MaximizeContrastSpec,
+        FollowPlanSpec,
     ),
 )

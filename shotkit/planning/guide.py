@@ -1,0 +1,524 @@
+"""The planning pre-pass of ``follow_plan``: a guide path that keeps a target in sight.
+
+Every motion of the scene is a known function of time, so the camera's whole path can
+be chosen before it moves. The search is a dynamic programme (Viterbi) over time layers
+``tau_k = k * step`` (s) and candidate camera positions on rings around the target point
+``p(tau)``: ``rings`` distances ``distance * (1 + tolerance * u)``, ``u`` evenly in
+[-1, 1], times ``angles`` directions, all at the camera ``height`` (world z, m). The
+first layer is the camera's start, alone.
+
+Node cost of a candidate ``c`` at ``tau`` (dimensionless)::
+
+    W_SIGHT * blocked(c, tau) + W_DISTANCE * ((r - distance) / distance)^2
+        + W_CLEAR * (1 + (clearance - clr) / clearance)   if clr < clearance
+
+``blocked`` is the fraction of the sight lines from ``c`` to a 3 x 3 x 3 lattice of the
+target's bound that cross an obstacle's world box grown by ``sight_margin``; ``clr`` is
+the distance from ``c`` to the nearest obstacle box (boxes are the world-axis bounds of
+the shapes: never smaller than the shape, so clearances are under-estimated and sight
+lines over-blocked: the plan errs on the safe side). Moving obstacles are placed at
+``tau``. With a preferred ``bearing`` (behind or ahead of the walking target) a
+candidate pays ``W_BEARING * (1 - cos a) / 2`` for its angle ``a`` off that side. Edge
+cost between consecutive layers: ``W_MOVE * |dO|^2 / dtau`` for the change ``dO`` of the
+camera's offset from the target (m): it pays for orbiting and for changes of distance,
+not for following; a world step faster than ``max_speed`` costs ``W_CLEAR``. All costs
+are finite: the programme always returns a path, and the checks of the smoothed guide
+say where it is not clear.
+
+The chosen positions (world x-y) are smoothed by a penalized cubic spline
+(``scipy.interpolate.make_smoothing_spline``, which minimizes
+``sum w_k |c_k - g(tau_k)|^2 + lam * int |g''|^2``, the acceleration): ``lam`` is the
+smallest of a fixed ladder whose guide stays under ``max_accel`` (else the one of least
+acceleration). Where the smoothed guide loses a sight line or clearance that the search
+had, the layers there are weighted up and the fit repeated. The guide leaves the start
+at rest, blended in over ``ease_in`` seconds with a smootherstep (C2). The result is
+sampled about every :data:`DENSE_STEP` s and interpolated by a C2 spline
+(:class:`~shotkit.moves.curves.SplineCurve`).
+
+Everything is deterministic numpy (no randomness).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from shotkit.geometry.types import Array, Vec3
+from shotkit.moves.curves import SplineCurve
+from shotkit.scene.motion import CirclePath, LinePath, Waypoints
+from shotkit.scene.world import World
+
+__all__ = [
+    "DENSE_STEP",
+    "Guide",
+    "GuideOptions",
+    "ObstacleBoxes",
+    "motion_end",
+    "plan_guide",
+    "sight_and_clearance",
+    "target_lattice",
+]
+
+#: Weights of the node and edge costs (see the module docstring).
+W_SIGHT = 50.0
+W_DISTANCE = 4.0
+W_MOVE = 1.0
+W_CLEAR = 1.0e4
+W_BEARING = 2.0
+#: Time between the samples of the smoothed guide (s).
+DENSE_STEP = 0.05
+#: The smoothing ladder: ``lam`` values tried, smallest first (s^3 scale of the penalty).
+LAMBDAS = tuple(float(x) for x in 10.0 ** np.arange(-4.0, 3.01, 0.25))
+#: Rounds of re-weighting where the smoothed guide is blocked or too close.
+REFITS = 6
+
+
+@dataclass(frozen=True)
+class GuideOptions:
+    """What the pre-pass searches (the fields of ``follow_plan``, resolved).
+
+    Attributes
+    ----------
+    distance : float
+        Set horizontal camera-target distance (m).
+    height : float
+        Camera height (world z, m).
+    horizon : float
+        Planned time (s) from t = 0.
+    tolerance : float
+        Rings span ``distance * (1 +- tolerance)``.
+    clearance : float
+        Distance to every obstacle box the plan keeps (m).
+    sight_margin : float
+        Growth of the obstacle boxes for the sight-line test (m).
+    step : float
+        Time between layers (s).
+    angles, rings : int
+        Candidate directions and distances.
+    max_speed : float
+        World speed bound of the search (m/s).
+    max_accel : float
+        Acceleration bound of the smoothed guide (m/s^2).
+    ease_in : float
+        Blend-in time from the resting start (s); 0: none.
+    bearing : {"any", "behind", "ahead"}
+        Preferred side of the target, along its walking direction.
+    """
+
+    distance: float
+    height: float
+    horizon: float
+    tolerance: float = 0.25
+    clearance: float = 0.5
+    sight_margin: float = 0.15
+    step: float = 0.25
+    angles: int = 72
+    rings: int = 5
+    max_speed: float = 2.0
+    max_accel: float = 1.0
+    ease_in: float = 1.5
+    bearing: Literal["any", "behind", "ahead"] = "any"
+
+
+@dataclass(frozen=True)
+class ObstacleBoxes:
+    """World-axis boxes bounding obstacles, placed at any time.
+
+    Attributes
+    ----------
+    names : tuple of str
+    offset : (m, 3)
+        Box centre minus object origin (world axes, m; constant: motions translate).
+    half : (m, 3)
+        Half sides (m).
+    """
+
+    world: World
+    names: tuple[str, ...]
+    offset: Array
+    half: Array
+
+    @classmethod
+    def of(cls, world: World, names: Sequence[str]) -> ObstacleBoxes:
+        """The boxes of ``names`` (their shapes' bounds, turned into world axes)."""
+        offs, halves = [], []
+        for n in names:
+            b = world.obj(n).shape.bounds()
+            T = world.pose(n, 0.0)
+            R = T[:3, :3]
+            offs.append(R @ b.centre)
+            halves.append(np.full(3, b.half[0]) if b.sphere else np.abs(R) @ b.half)
+        m = len(names)
+        return cls(
+            world,
+            tuple(names),
+            np.array(offs, dtype=np.float64).reshape(m, 3),
+            np.array(halves, dtype=np.float64).reshape(m, 3),
+        )
+
+    def centres(self, ts: Array) -> Array:
+        """Box centres (k, m, 3) at the times ``ts`` (k,) s."""
+        ts = np.asarray(ts, dtype=np.float64)
+        out = np.empty((ts.size, len(self.names), 3))
+        for j, n in enumerate(self.names):
+            out[:, j] = self.world.path(n, ts) + self.offset[j]
+        return out
+
+
+def target_lattice(world: World, name: str) -> Array:
+    """Points (27, 3) of the target's bound, object frame: a 3 x 3 x 3 lattice.
+
+    The box bound's corners are pulled in to 80 % horizontally and 90 % vertically (a
+    cylinder's bound box has its corners outside the cylinder).
+    """
+    b = world.obj(name).shape.bounds()
+    half = np.full(3, b.half[0]) if b.sphere else np.asarray(b.half, dtype=np.float64)
+    u = np.array([-1.0, 0.0, 1.0])
+    g = np.stack(np.meshgrid(u, u, u, indexing="ij"), -1).reshape(-1, 3)
+    return np.asarray(b.centre) + g * half * np.array([0.8, 0.8, 0.9])
+
+
+def sight_and_clearance(
+    cams: Array, points: Array, centres: Array, half: Array, margin: float
+) -> tuple[Array, Array]:
+    """Blocked fraction of the sight lines and the clearance of camera positions.
+
+    Parameters
+    ----------
+    cams : (n, 3)
+        Camera centres (world, m).
+    points : (l, 3)
+        Target points the sight lines end at (world, m).
+    centres, half : (m, 3)
+        Obstacle boxes (world axes, m).
+    margin : float
+        Growth of the boxes for the sight lines (m).
+
+    Returns
+    -------
+    blocked : (n,)
+        Fraction of the ``l`` segments camera -> point that cross a grown box.
+    clearance : (n,)
+        Distance (m) from each camera to the nearest box, negative inside; ``inf``
+        without obstacles.
+    """
+    n = cams.shape[0]
+    if centres.shape[0] == 0:
+        return np.zeros(n), np.full(n, np.inf)
+    q = cams[:, None, :] - centres[None]  # (n, m, 3)
+    out = np.abs(q) - half[None]
+    outside = np.sqrt((np.maximum(out, 0.0) ** 2).sum(-1))
+    clr = np.where(out.max(-1) > 0.0, outside, out.max(-1)).min(1)
+    d = points[None, :, None, :] - cams[:, None, None, :]  # (n, l, 1, 3)
+    d = np.where(np.abs(d) < 1e-12, 1e-12, d)
+    inv = 1.0 / d
+    p0 = q[:, None, :, :]  # (n, 1, m, 3)
+    h = half[None, None] + margin
+    t1 = (-h - p0) * inv
+    t2 = (h - p0) * inv
+    t_in = np.minimum(t1, t2).max(-1)
+    t_out = np.maximum(t1, t2).min(-1)
+    hit = (t_in <= t_out) & (t_out > 0.0) & (t_in < 1.0)  # (n, l, m)
+    return hit.any(-1).mean(-1), clr
+
+
+def motion_end(world: World, name: str) -> float | None:
+    """Time (s) after which object ``name`` (and every parent) is at rest; None: never.
+
+    0 for an object that never moves.
+    """
+    end = 0.0
+    obj: str | None = name
+    while obj is not None:
+        o = world.obj(obj)
+        m = o.motion
+        if isinstance(m, Waypoints):
+            end = max(end, float(m.times[-1]))
+        elif isinstance(m, LinePath):
+            if m.duration is None and m.speed != 0.0:
+                return None
+            end = max(end, m.t_start + (m.duration or 0.0))
+        elif isinstance(m, CirclePath):
+            return None
+        elif m is not None:  # pragma: no cover - every motion kind is listed above
+            return None
+        obj = o.attached_to
+    return end
+
+
+@dataclass(frozen=True)
+class Guide:
+    """The planned guide path and the facts of its planning.
+
+    Attributes
+    ----------
+    curve : SplineCurve
+        The guide ``g(t)`` in the world (m, s), at rest after the horizon.
+    times : (K,)
+        Plan layers (s).
+    layer_points : (K, 3)
+        The programme's chosen positions (world, m; the start first).
+    dense_times : (D,)
+        Samples of the smoothed guide (s), evenly from 0 to the horizon, about every
+        :data:`DENSE_STEP`.
+    dense_points : (D, 3)
+        The guide at ``dense_times`` (world, m).
+    arc : (D,)
+        Arc length of the guide from its start to each sample (m).
+    lam : float
+        Smoothing weight chosen.
+    max_accel : float
+        Largest acceleration of the guide (m/s^2, finite differences of the samples).
+    blocked_samples : int
+        Dense samples whose sight lines are partly blocked.
+    min_clearance : float
+        Smallest planned clearance along the guide (m, to the obstacle boxes).
+    """
+
+    curve: SplineCurve
+    times: Array
+    layer_points: Array
+    dense_times: Array
+    dense_points: Array
+    arc: Array
+    lam: float
+    max_accel: float
+    blocked_samples: int
+    min_clearance: float
+
+    def report(self) -> dict[str, float | int]:
+        """The facts of the plan, for ``summary.json``."""
+        return {
+            "layers": int(self.times.size),
+            "lam": self.lam,
+            "max_accel": self.max_accel,
+            "blocked_samples": self.blocked_samples,
+            "min_clearance": self.min_clearance,
+            "length": float(self.arc[-1]),
+        }
+
+
+class _Scene:
+    """Target and obstacles sampled at given times."""
+
+    def __init__(
+        self, world: World, target: str, anchor: Vec3, boxes: ObstacleBoxes, margin: float
+    ) -> None:
+        self.world, self.target, self.boxes, self.margin = world, target, boxes, margin
+        self.R = world.pose(target, 0.0)[:3, :3]
+        self.anchor = self.R @ anchor
+        self.lattice = target_lattice(world, target) @ self.R.T
+
+    def point(self, ts: Array) -> Array:
+        """Target point (k, 3) at ``ts``."""
+        return self.world.path(self.target, ts) + self.anchor
+
+    def evaluate(self, cams: Array, ts: Array) -> tuple[Array, Array]:
+        """Blocked fraction and clearance of cameras (k, n, 3) at ``ts`` (k,): (k, n) each."""
+        origins = self.world.path(self.target, ts)
+        centres = self.boxes.centres(ts)
+        blocked = np.empty(cams.shape[:2])
+        clr = np.empty(cams.shape[:2])
+        reach = np.linalg.norm(cams - origins[:, None], axis=-1).max(1)  # (k,)
+        for k in range(ts.size):
+            # only boxes that a camera or a sight line of this layer can touch
+            gap = np.abs(centres[k] - origins[k]) - self.boxes.half
+            near = np.sqrt((np.maximum(gap, 0.0) ** 2).sum(-1)) < reach[k] + 2.0 * self.margin
+            blocked[k], c = sight_and_clearance(
+                cams[k],
+                origins[k] + self.lattice,
+                centres[k][near],
+                self.boxes.half[near],
+                self.margin,
+            )
+            clr[k] = c if near.any() else np.full(cams.shape[1], np.inf)
+        return blocked, clr
+
+
+def _node_cost(blocked: Array, clr: Array, radius: Array, opts: GuideOptions) -> Array:
+    close = clr < opts.clearance
+    cost = W_SIGHT * blocked + W_DISTANCE * ((radius - opts.distance) / opts.distance) ** 2
+    return cost + np.where(
+        close,
+        W_CLEAR * (1.0 + (opts.clearance - np.minimum(clr, opts.clearance)) / opts.clearance),
+        0.0,
+    )
+
+
+def _bearing_cost(scene: _Scene, ts: Array, dirs: Array, bearing: str) -> Array:
+    """``W_BEARING * (1 - cos a) / 2`` (k, n): ``a`` the angle between each candidate's
+    direction from the target ``dirs`` (n, 2) and the preferred one (behind: against the
+    target's horizontal velocity; ahead: along it), scaled down below 0.2 m/s."""
+    v = np.array([scene.world.twist(scene.target, float(t))[:2] for t in ts])
+    speed = np.linalg.norm(v, axis=1)
+    u = v / np.maximum(speed, 1e-9)[:, None] * (-1.0 if bearing == "behind" else 1.0)
+    cos = u @ dirs.T
+    return W_BEARING * np.minimum(speed / 0.2, 1.0)[:, None] * (1.0 - cos) / 2.0
+
+
+def _search(scene: _Scene, start: Vec3, taus: Array, opts: GuideOptions) -> Array:
+    """The programme's camera positions (K, 3), the start at ``taus[0] = 0``."""
+    u = np.linspace(-1.0, 1.0, opts.rings) if opts.rings > 1 else np.zeros(1)
+    radii = opts.distance * (1.0 + opts.tolerance * u)
+    a = 2.0 * math.pi * np.arange(opts.angles) / opts.angles
+    r = np.repeat(radii, opts.angles)
+    off = np.stack([r * np.tile(np.cos(a), opts.rings), r * np.tile(np.sin(a), opts.rings)], 1)
+    n = off.shape[0]
+    p = scene.point(taus)
+    cams = np.empty((taus.size - 1, n, 3))
+    cams[..., :2] = p[1:, None, :2] + off[None]
+    cams[..., 2] = opts.height
+    blocked, clr = scene.evaluate(cams, taus[1:])
+    node = _node_cost(blocked, clr, r[None], opts)
+    if opts.bearing != "any":
+        node = node + _bearing_cost(scene, taus[1:], off / r[:, None], opts.bearing)
+    d_off = off[None, :, :] - off[:, None, :]  # (n, n, 2): from i to j
+    rel = (d_off**2).sum(-1)
+    # layer 1 from the start
+    dt = taus[1] - taus[0]
+    o0 = start[:2] - p[0, :2]
+    step0 = cams[0, :, :2] - start[:2]
+    acc = W_MOVE * ((off - o0) ** 2).sum(-1) / dt + node[0]
+    acc = acc + np.where(np.linalg.norm(step0, axis=1) > opts.max_speed * dt, W_CLEAR, 0.0)
+    back = np.zeros((taus.size - 1, n), dtype=np.int64)
+    for k in range(1, taus.size - 1):
+        dt = taus[k + 1] - taus[k]
+        move = p[k + 1, :2] - p[k, :2]
+        world_step = np.linalg.norm(d_off + move, axis=-1)
+        edge = W_MOVE * rel / dt + np.where(world_step > opts.max_speed * dt, W_CLEAR, 0.0)
+        total = acc[:, None] + edge
+        back[k] = np.argmin(total, axis=0)
+        acc = total[back[k], np.arange(n)] + node[k]
+    path = np.empty(taus.size, dtype=np.int64)
+    path[-1] = int(np.argmin(acc))
+    for k in range(taus.size - 2, 0, -1):
+        path[k] = back[k, path[k + 1]]
+    out = np.empty((taus.size, 3))
+    out[0] = start
+    out[1:] = cams[np.arange(taus.size - 1), path[1:]]
+    return out
+
+
+def _smootherstep(x: Array) -> Array:
+    """``6x^5 - 15x^4 + 10x^3`` on [0, 1], clamped: C2, flat (zero slope and curvature)
+    at both ends, so the blend adds no acceleration step."""
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * x * (x * (6.0 * x - 15.0) + 10.0)
+
+
+def _guide_points(
+    taus: Array,
+    points: Array,
+    weights: Array,
+    lam: float,
+    start: Vec3,
+    ts: Array,
+    opts: GuideOptions,
+) -> Array:
+    """The smoothed, eased-in guide (D, 3) at ``ts``, from the layer points (K, 3)."""
+    from scipy.interpolate import make_smoothing_spline
+
+    g = np.empty((ts.size, 3))
+    for c in range(2):
+        g[:, c] = make_smoothing_spline(taus, points[:, c], w=weights, lam=lam)(ts)
+    g[:, 2] = opts.height
+    if opts.ease_in > 0.0:
+        b = _smootherstep(ts / opts.ease_in)[:, None]
+        g = start + b * (g - start)
+    return g
+
+
+def _fit(
+    taus: Array, points: Array, weights: Array, start: Vec3, ts: Array, opts: GuideOptions
+) -> tuple[float, Array, float]:
+    """``(lam, guide (D, 3), its largest acceleration m/s^2)``: the smallest ``lam`` of
+    :data:`LAMBDAS` under ``max_accel``; if none is, the one of least acceleration (past
+    some ``lam`` a stiffer spline is a worse fit of the whole path, not a smoother one)."""
+    best: tuple[float, Array, float] | None = None
+    h = float(ts[1] - ts[0])
+    for lam in LAMBDAS:
+        g = _guide_points(taus, points, weights, lam, start, ts, opts)
+        acc = float((np.linalg.norm(np.diff(g, 2, axis=0), axis=1) / h**2).max())
+        if acc <= opts.max_accel:
+            return lam, g, acc
+        if best is None or acc < best[2]:
+            best = (lam, g, acc)
+    assert best is not None
+    return best
+
+
+def plan_guide(
+    world: World,
+    target: str,
+    anchor: Vec3,
+    obstacles: Sequence[str],
+    start: Vec3,
+    opts: GuideOptions,
+) -> Guide:
+    """Plan the guide path of ``follow_plan`` (see the module docstring).
+
+    Parameters
+    ----------
+    world : World
+    target : str
+        The object followed.
+    anchor : (3,)
+        The point followed, in the target's frame (m).
+    obstacles : sequence of str
+        Objects that block sight lines and must be kept clear of.
+    start : (3,)
+        Camera centre at t = 0 (world, m).
+    opts : GuideOptions
+
+    Returns
+    -------
+    Guide
+    """
+    start = np.asarray(start, dtype=np.float64)
+    scene = _Scene(
+        world,
+        target,
+        np.asarray(anchor, dtype=np.float64),
+        ObstacleBoxes.of(world, obstacles),
+        opts.sight_margin,
+    )
+    n_layers = max(math.ceil(opts.horizon / opts.step - 1e-9), 1)
+    taus = np.minimum(np.arange(n_layers + 1) * opts.step, opts.horizon)
+    layer_points = _search(scene, start, taus, opts)
+    n_dense = max(math.ceil(opts.horizon / DENSE_STEP - 1e-9), 2)
+    ts = np.linspace(0.0, opts.horizon, n_dense + 1)
+    weights = np.ones(taus.size)
+    weights[0] = 1e3  # the guide starts at the camera
+    # what the search itself could not avoid, between layers: not the smoothing's fault
+    b_layer, c_layer = scene.evaluate(layer_points[:, None, :], taus)
+    b_allowed = np.interp(ts, taus, b_layer[:, 0])
+    c_allowed = (
+        np.minimum(np.interp(ts, taus, c_layer[:, 0]), opts.clearance) - 0.5 * opts.clearance
+    )
+    for _ in range(REFITS + 1):
+        lam, g, acc = _fit(taus, layer_points, weights, start, ts, opts)
+        blocked, clr = scene.evaluate(g[:, None, :], ts)
+        bad = (blocked[:, 0] > b_allowed + 1e-9) | (clr[:, 0] < c_allowed)
+        if not bad.any():
+            break
+        # weight up the layers near the bad samples: the fit keeps closer to the search
+        near = np.abs(taus[:, None] - ts[bad][None, :]).min(1) <= opts.step
+        weights = np.where(near, weights * 10.0, weights)
+    curve = SplineCurve(ts, g, "natural")
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(g, axis=0), axis=1))])
+    return Guide(
+        curve=curve,
+        times=taus,
+        layer_points=layer_points,
+        dense_times=ts,
+        dense_points=g,
+        arc=arc,
+        lam=lam,
+        max_accel=acc,
+        blocked_samples=int(np.count_nonzero(blocked[:, 0] > 0.0)),
+        min_clearance=float(clr[:, 0].min()),
+    )
