@@ -139,6 +139,8 @@ def render(
             disable=not show,
         ) as bar:
             folder, data = api.run_shot(shot_file, opts, _progress_to(bar, shot.name), plan=plan)
+        for line in stall_warnings(data):
+            console.print(f"[yellow]warning:[/] {shot}: {line}", highlight=False)
         if not quiet:
             state = "converged" if data["converged"] else "not converged"
             print(
@@ -146,6 +148,22 @@ def render(
                 f" {data['frames']} frames{_motion_words(data)} -> {folder}",
                 file=sys.stdout,
             )
+
+
+def stall_warnings(data: dict[str, Any]) -> list[str]:
+    """One line per planned guide the camera stalled behind (``summary.json``'s ``stall``)."""
+    stall = data.get("stall")
+    if not stall or not stall["stalled"]:
+        return []
+    out = []
+    for name, r in stall["guides"].items():
+        if r["stalled"]:
+            spans = ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in r["intervals"])
+            out.append(
+                f"the camera stalled behind the guide of {name}: more than"
+                f" {r['stall_lag']:g} m behind it at {spans} (max {r['max_lag']:.2f} m)"
+            )
+    return out
 
 
 def _motion_words(data: dict[str, Any]) -> str:

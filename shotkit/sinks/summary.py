@@ -7,6 +7,7 @@ from typing import Any, ClassVar
 
 from shotkit import __version__
 from shotkit.geometry.types import Array
+from shotkit.planning.follow import stall_summary
 from shotkit.sim.export import clearance_summary, summary, visibility_summary, write_summary
 from shotkit.sim.motion import MOTION_METRICS, motion_summary
 from shotkit.sim.trajectory import Trajectory
@@ -25,7 +26,9 @@ def _motion_metrics(traj: Trajectory) -> dict[str, Array] | None:
 
 def shot_summary(job: RenderJob) -> dict[str, Any]:
     """What ``summary.json`` holds for ``job``: ``sim.export.summary`` of the trajectory,
-    the run's facts, the visibility over its measured frames and the clearance.
+    the run's facts, the visibility over its measured frames and the clearance, and,
+    when a cost follows a planned guide (``follow_plan``), ``stall``: whether the camera
+    fell behind it (``planning.follow.stall_summary``).
 
     ``files`` lists ``job.written`` (the frames as one ``frames/`` entry) and the summary
     itself; ``frames`` counts the frames written.
@@ -35,6 +38,10 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
     files = {f for f in job.written if not f.startswith(prefix)} | {SUMMARY}
     if n_frames:
         files.add(prefix)
+    extra: dict[str, Any] = {}
+    stall = stall_summary(job.plan.secondary, job.trajectory)
+    if stall is not None:
+        extra["stall"] = stall
     return summary(
         job.trajectory,
         {
@@ -47,6 +54,7 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
             "visibility": visibility_summary(job.visibility, job.visibility_threshold),
             "clearance": clearance_summary(job.trajectory, job.clearance_threshold),
             "motion": motion_summary(job.trajectory, _motion_metrics(job.trajectory)),
+            **extra,
         },
     )
 
