@@ -29,7 +29,8 @@ The chosen positions (world x-y) are smoothed by a penalized cubic spline
 (``scipy.interpolate.make_smoothing_spline``, which minimizes
 ``sum w_k |c_k - g(tau_k)|^2 + lam * int |g''|^2``, the acceleration): ``lam`` is the
 smallest of a fixed ladder whose guide stays under ``max_accel`` (else the one of least
-acceleration). Where the smoothed guide loses a sight line or clearance that the search
+acceleration among those still within ``tolerance * distance / 2`` of the search).
+Where the smoothed guide loses a sight line or clearance that the search
 had, the layers there are weighted up and the fit repeated. The guide leaves the start
 at rest, blended in over ``ease_in`` seconds with a smootherstep (C2). The result is
 sampled about every :data:`DENSE_STEP` s and interpolated by a C2 spline
@@ -435,17 +436,26 @@ def _guide_points(
 def _fit(
     taus: Array, points: Array, weights: Array, start: Vec3, ts: Array, opts: GuideOptions
 ) -> tuple[float, Array, float]:
-    """``(lam, guide (D, 3), its largest acceleration m/s^2)``: the smallest ``lam`` of
-    :data:`LAMBDAS` under ``max_accel``; if none is, the one of least acceleration (past
-    some ``lam`` a stiffer spline is a worse fit of the whole path, not a smoother one)."""
+    """``(lam, guide (D, 3), its largest acceleration m/s^2)``.
+
+    The smallest ``lam`` of :data:`LAMBDAS` whose guide is under ``max_accel``. If none
+    is, the one of least acceleration among those that stay within
+    ``tolerance * distance / 2`` of every layer point after the ease-in (a stiff
+    enough spline stops following the search at all: it is then no smoother a path,
+    only a worse one).
+    """
     best: tuple[float, Array, float] | None = None
     h = float(ts[1] - ts[0])
+    k = np.rint(taus / h).astype(np.int64)  # the dense sample of each layer
+    late = taus >= opts.ease_in
+    max_dev = 0.5 * opts.tolerance * opts.distance
     for lam in LAMBDAS:
         g = _guide_points(taus, points, weights, lam, start, ts, opts)
         acc = float((np.linalg.norm(np.diff(g, 2, axis=0), axis=1) / h**2).max())
         if acc <= opts.max_accel:
             return lam, g, acc
-        if best is None or acc < best[2]:
+        dev = np.linalg.norm(g[k[late], :2] - points[late, :2], axis=1)
+        if best is None or (acc < best[2] and (dev.size == 0 or dev.max() <= max_dev)):
             best = (lam, g, acc)
     assert best is not None
     return best
