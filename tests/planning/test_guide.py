@@ -143,3 +143,14 @@ def test_an_endless_walk_needs_a_horizon() -> None:
     assert isinstance(cost, GuideFollowing)
     assert cost.plan.dense_times[-1] == 2.0
     assert cost.plan.dense_points[0, 2] == 1.6  # the start's height by default
+
+
+def test_the_cli_warns_of_a_stall() -> None:
+    from shotkit.cli.render import stall_warnings
+
+    report = {"stalled": True, "intervals": [[7.0, 9.5]], "max_lag": 2.1, "stall_lag": 0.5}
+    data = {"stall": {"stalled": True, "guides": {"guide": report}}}
+    (line,) = stall_warnings(data)
+    assert "guide" in line and "7.00-9.50 s" in line and "2.10 m" in line
+    assert stall_warnings({"stall": {"stalled": False, "guides": {}}}) == []
+    assert stall_warnings({}) == []
