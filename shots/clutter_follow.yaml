@@ -6,7 +6,8 @@
 # scored for a clear sight line to her whole body, clearance, the set 3 m and being
 # behind her; the cheapest sequence is smoothed under 1 m/s^2 and followed. She starts
 # in a corner with a wall behind her: the camera starts at her side, eases in over 2.5 s
-# and swings round behind her when there is room. Obstacle avoidance is a safety net.
+# and swings round behind her when there is room. Obstacle avoidance is a safety net;
+# the horizon is kept level.
 name: clutter_follow
 scene: ../scenes/clutter_room.yaml
 camera:
@@ -23,7 +24,6 @@ task:
 control:
   gain: 2.0
   feedforward: 1.0
-  lock: [wz]
   max_linear: 2.0
   max_angular: 90
 secondary:
@@ -38,5 +38,7 @@ secondary:
     weight: 0.5
     influence: 0.3
     targets: [walker, walker_head]
+  - kind: level_horizon
+    weight: 4.0
 output:
   visibility: [walker]
