@@ -23,6 +23,7 @@ from shotkit.tasks.gain import ConstantGain, Gain
 from shotkit.tasks.linalg import DEFAULT_RTOL, pinv
 
 InteractionMode = Literal["current", "desired", "mean"]
+Solver = Literal["projection", "qp"]
 _EYE6 = np.eye(6)
 ALL_FREE: tuple[bool, ...] = (True,) * 6
 TRIPOD: tuple[bool, ...] = (False, False, False, True, True, True)
@@ -49,6 +50,13 @@ class ControlSettings:
         alpha in [0, 1], weight of the moving-target feed-forward term.
     rtol : float
         Relative singular-value threshold of the pseudo-inverse.
+    solver : {"projection", "qp"}
+        ``projection``: this module's gradient-projection law (uniform saturation);
+        ``qp``: the task-priority QP hierarchy of :mod:`shotkit.tasks.qp`, with the
+        bounds as hard inequalities.
+    max_linear_accel, max_angular_accel : float or None
+        Limits on ``||v_lin(k) - v_lin(k-1)|| / dt`` (m/s^2) and on the same of the
+        angular part (rad/s^2); None: unbounded. Only the ``qp`` solver enforces them.
     """
 
     gain: Gain = field(default_factory=lambda: ConstantGain(1.0))
@@ -59,6 +67,9 @@ class ControlSettings:
     smooth_start: float | None = None
     feedforward: float = 0.0
     rtol: float = DEFAULT_RTOL
+    solver: Solver = "projection"
+    max_linear_accel: float | None = None
+    max_angular_accel: float | None = None
 
     @cached_property
     def free_index(self) -> NDArray[np.intp]:

@@ -1,0 +1,572 @@
+"""Task-priority control with inequalities: a hierarchy of small QPs over the twist.
+
+Kanoun, Lamiraux & Wieber (2011) and Escande, Mansard & Wieber (2014): the levels are
+solved in order, each in the set of optimal solutions of the ones before it, under hard
+inequalities that every level keeps::
+
+    hard      lo <= G v <= hi               twist bounds, acceleration bounds (always kept)
+    level 0   G_s v <= h_s + w,  min ||w||^2    soft inequalities (obstacle velocity dampers)
+    level 1   L_1 v = -lambda e_1 - alpha (ds/dt)_1      the primary image task
+    level j   L_j v = -lambda e_j - alpha (ds/dt)_j      further image levels, if any
+    last      v = v_sec = -sum_i w_i grad h_i            the secondary costs (least squares)
+
+Only the free axes are variables (locked axes stay exactly 0). A level's least-squares
+optimum ``L_j v`` is unique, so "keep the optimum of level j" is the linear equality
+``L_j v = L_j v_j*``: each level is solved as ``v = v_prev_level + Z y`` with ``Z`` an
+orthonormal basis of the null space of the levels above (the pseudo-inverse's rank
+threshold), which keeps the QPs small and strictly convex. When the unconstrained
+optimum of a level (the pseudo-inverse one, exactly the gradient-projection law of
+:mod:`shotkit.tasks.control`) satisfies every inequality no QP is solved.
+
+Infeasible inequalities degrade by priority: the soft rows take the least-squares slack
+``w`` first (level 0, reported as sacrificed), then they are dropped, then the previous
+twist is kept; the twist is never NaN. A level whose constrained optimum is worse than
+its unconstrained one is reported as *sacrificed* (the highest-priority such level).
+
+The smooth start term ``lambda e1(0) exp(-mu t)`` is a twist offset applied to the whole
+twist: the levels are written for ``v - v_off`` and the inequalities shifted by it.
+
+Norm bounds (``||v_lin|| <= r``) are inner polyhedral approximations: the 26 planes with
+normals along the nonzero vectors of ``{-1, 0, 1}^3``, pulled in by the circumradius of
+that polytope (1.128...) so that the polytope lies inside the ball.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import TYPE_CHECKING, NamedTuple, Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from shotkit.geometry.types import Array, Interaction, Twist
+from shotkit.tasks.control import ControlSettings
+from shotkit.tasks.gain import ConstantGain
+from shotkit.tasks.linalg import pinv
+
+#: Scale that puts the 26-plane polytope inside the unit ball (1 / its circumradius).
+POLY_SCALE = 0.8864518862828913
+#: Feasibility tolerance of a candidate twist (same units as the rows: m/s, rad/s).
+FEAS_TOL = 1e-9
+#: Proximal damping added to the Hessian of every QP (keeps it positive definite).
+DAMPING = 1e-9
+#: Row categories, reported as the bits of the ``qp_active`` metric.
+VELOCITY, ACCELERATION, DAMPER = 1, 2, 4
+
+if TYPE_CHECKING:
+    from shotkit.tasks.secondary import StepContext
+
+QPSolve = Callable[[Array, Array, Array, Array, Array], "Array | None"]
+
+
+@dataclass(frozen=True)
+class Inequalities:
+    """Rows ``G v <= upper`` over the camera twist, from one constraint.
+
+    Attributes
+    ----------
+    G : (m, 6)
+        Rows over the camera-frame twist ``(v, w)`` (m/s, rad/s).
+    upper : (m,)
+        Right-hand sides (same units as ``G v``).
+    """
+
+    G: Array
+    upper: Array
+
+
+@runtime_checkable
+class InequalitySource(Protocol):
+    """A secondary cost that also gives the ``qp`` solver hard rows (velocity dampers)."""
+
+    def inequalities(self, ctx: StepContext) -> Inequalities: ...
+
+
+class Level(NamedTuple):
+    """One equality level ``A v = b`` (least squares when it cannot hold exactly).
+
+    Attributes
+    ----------
+    A : (k, 6)
+        Rows over the camera twist (an interaction matrix).
+    b : (k,)
+        Desired value (``-lambda e - alpha ds_target``).
+    """
+
+    A: Interaction
+    b: Array
+
+
+class QPOutput(NamedTuple):
+    """One evaluation of the task-priority law.
+
+    Attributes
+    ----------
+    v : Twist (6,)
+        Camera twist (camera frame), locked axes exactly 0.
+    e1 : (nfree,)
+        ``L^+ e`` of the whole stacked primary task (adaptive gain, smooth start).
+    lam : float
+        Gain used.
+    rank, cond : int, float
+        Rank and condition number of the stacked primary task on the free axes.
+    active : int
+        Bits of the row categories active at the solution (1 velocity bound, 2
+        acceleration bound, 4 obstacle damper); 0 when none binds.
+    sacrificed : int
+        Highest-priority level that gave way to the inequalities: 0 the soft
+        inequalities (slack taken), ``1..K`` the image levels, ``K + 1`` the secondary
+        level; -1 none.
+    slack : float
+        Largest slack taken by a soft row (m/s); 0 when they all hold.
+    """
+
+    v: Twist
+    e1: Array
+    lam: float
+    rank: int
+    cond: float
+    active: int
+    sacrificed: int
+    slack: float
+
+
+# ----------------------------------------------------------------------------- backends
+
+
+def solve_daqp(H: Array, f: Array, G: Array, lo: Array, hi: Array) -> Array | None:
+    """``argmin 1/2 y'H y + f'y`` s.t. ``lo <= G y <= hi`` with DAQP; None if infeasible."""
+    import daqp  # lazily: start-up does not load the solver
+
+    y, _, flag, _ = daqp.solve(H, f, G, hi, lo)
+    return np.asarray(y, dtype=np.float64) if flag >= 1 else None
+
+
+def solve_quadprog(H: Array, f: Array, G: Array, lo: Array, hi: Array) -> Array | None:
+    """The same problem with quadprog (Goldfarb-Idnani; the rows are stacked both ways)."""
+    import quadprog
+
+    C = np.vstack([-G, G]).T
+    b = np.concatenate([-hi, lo])
+    fin = np.isfinite(b)
+    try:
+        y = quadprog.solve_qp(H, -f, np.ascontiguousarray(C[:, fin]), b[fin])[0]
+    except ValueError:  # "constraints are inconsistent, no solution"
+        return None
+    return np.asarray(y, dtype=np.float64)
+
+
+def solve_proxsuite(H: Array, f: Array, G: Array, lo: Array, hi: Array) -> Array | None:
+    """The same problem with ProxSuite's dense ProxQP."""
+    import proxsuite
+
+    n, m = H.shape[0], G.shape[0]
+    qp = proxsuite.proxqp.dense.QP(n, 0, m)
+    qp.settings.eps_abs = 1e-10
+    qp.settings.eps_rel = 0.0
+    qp.init(H, f, None, None, G, lo, hi)
+    qp.solve()
+    if qp.results.info.status != proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED:
+        return None
+    return np.asarray(qp.results.x, dtype=np.float64)
+
+
+BACKENDS: dict[str, QPSolve] = {
+    "daqp": solve_daqp,
+    "quadprog": solve_quadprog,
+    "proxsuite": solve_proxsuite,
+}
+#: The backend the loop uses (the fastest robust one in benchmarks/bench_qp.py).
+DEFAULT_BACKEND = "daqp"
+
+
+# ----------------------------------------------------------------------------- bounds
+
+
+@lru_cache(maxsize=64)
+def _block_rows(free: tuple[bool, bool, bool]) -> tuple[Array, Array]:
+    """Polytope rows of one 3-D block restricted to its free axes.
+
+    Returns ``(D, s)``: unit directions (q, nfree_block) and scales (q,): the inner
+    approximation of ``||u|| <= r`` is ``|D u| <= s r``.
+    """
+    idx = [i for i in range(3) if free[i]]
+    rows: dict[tuple[float, ...], tuple[Array, float]] = {}
+    for d in itertools.product((-1.0, 0.0, 1.0), repeat=3):
+        a = np.array(d) / math.sqrt(sum(x * x for x in d)) if any(d) else None
+        if a is None or not (a[0] > 0 or (a[0] == 0 and (a[1] > 0 or (a[1] == 0 and a[2] > 0)))):
+            continue  # one of each +-pair: rows are two-sided
+        af = a[idx]
+        nrm = float(np.linalg.norm(af))
+        if nrm < 1e-12:
+            continue
+        u = af / nrm
+        if u[np.flatnonzero(np.abs(u) > 1e-12)[0]] < 0:
+            u = -u
+        key = tuple(np.round(u, 12))
+        scale = POLY_SCALE / nrm
+        if key not in rows or scale < rows[key][1]:
+            rows[key] = (u, scale)
+    keys = sorted(rows)
+    D = np.array([rows[k][0] for k in keys], dtype=np.float64).reshape(len(keys), len(idx))
+    return D, np.array([rows[k][1] for k in keys], dtype=np.float64)
+
+
+def _all_rows() -> Array:
+    """The 13 unit directions (13, 3) of the 26-plane polytope, one of each +- pair."""
+    D, _ = _block_rows((True, True, True))
+    return D
+
+
+def left_jacobian(phi: Array) -> Array:
+    """``V(phi)`` (3, 3) of SO(3): ``exp((v, phi))`` translates by ``V(phi) v``."""
+    th2 = float(phi @ phi)
+    K = np.array([[0.0, -phi[2], phi[1]], [phi[2], 0.0, -phi[0]], [-phi[1], phi[0], 0.0]])
+    if th2 < 1e-12:
+        return np.eye(3) + 0.5 * K + K @ K / 6.0
+    th = math.sqrt(th2)
+    return np.eye(3) + (1.0 - math.cos(th)) / th2 * K + (th - math.sin(th)) / (th2 * th) * K @ K
+
+
+def bound_rows(
+    settings: ControlSettings, v_prev: Twist | None, dt: float
+) -> tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]]:
+    """Twist and acceleration bounds as two-sided rows over the free axes.
+
+    The velocity bounds hold on the camera-frame twist. The acceleration bounds hold on
+    the *inertial* (world-frame) velocities, what a camera operator feels and what the
+    centre's path shows: over a step the centre moves by ``R_wc V(w dt) v dt``, so with
+    everything expressed in the current camera frame the linear bound is
+    ``||V_p v - V_p^T v_p|| <= a_max dt`` (``V_p = V(w_p dt)`` of the previous angular
+    velocity ``w_p``: exact but for the change of ``V`` within one step, O(dt^2), which
+    is taken off the bound as a margin), and the angular one
+    ``||w - w_p|| <= alpha_max dt`` (exact).
+
+    Parameters
+    ----------
+    settings : ControlSettings
+        ``max_linear`` (m/s), ``max_angular`` (rad/s), ``max_linear_accel`` (m/s^2),
+        ``max_angular_accel`` (rad/s^2); None leaves that bound out.
+    v_prev : Twist (6,) or None
+        Twist of the previous step, camera frame then (None: the camera starts at rest).
+    dt : float
+        Control step (s).
+
+    Returns
+    -------
+    G : (m, nfree)
+    lo, hi : (m,)
+        ``lo <= G v_free <= hi``.
+    cat_lo, cat_hi : (m,) int
+        Which bound (VELOCITY or ACCELERATION) each side comes from.
+    """
+    free = settings.free_axes
+    nfree = int(sum(free))
+    vp = np.zeros(6) if v_prev is None else np.asarray(v_prev, dtype=np.float64)
+    G_parts: list[Array] = []
+    lo_parts: list[Array] = []
+    hi_parts: list[Array] = []
+    clo: list[NDArray[np.int64]] = []
+    chi: list[NDArray[np.int64]] = []
+
+    def add(G: Array, lo: Array, hi: Array, cl: NDArray[np.int64], ch: NDArray[np.int64]) -> None:
+        G_parts.append(G)
+        lo_parts.append(np.minimum(lo, hi))  # a previous twist just outside: still feasible
+        hi_parts.append(hi)
+        clo.append(cl)
+        chi.append(ch)
+
+    nlin = int(sum(free[:3]))
+    lin_idx = [i for i in range(3) if free[i]]
+    ang_idx = [i for i in range(3) if free[3 + i]]
+    # linear speed, camera frame
+    if nlin and settings.max_linear is not None:
+        D, s = _block_rows(tuple(free[:3]))
+        G = np.zeros((D.shape[0], nfree))
+        G[:, :nlin] = D
+        c = np.full(D.shape[0], VELOCITY, dtype=np.int64)
+        add(G, -s * settings.max_linear, s * settings.max_linear, c, c)
+    # linear acceleration, inertial
+    if nlin and settings.max_linear_accel is not None:
+        D = _all_rows()
+        Vp = left_jacobian(vp[3:] * dt)
+        G = np.zeros((D.shape[0], nfree))
+        G[:, :nlin] = (D @ Vp)[:, lin_idx]
+        dp = D @ (Vp.T @ vp[:3])
+        r = POLY_SCALE * settings.max_linear_accel * dt
+        # V changes within the step with w: ||(V(w dt) - V_p) v|| <= ||w - w_p|| dt ||v|| / 2
+        # (to first order); keep that much margin when the angular change is bounded
+        dw = None
+        if settings.max_angular_accel is not None:
+            dw = settings.max_angular_accel * dt
+        elif settings.max_angular is not None:
+            dw = 2.0 * settings.max_angular
+        if dw is not None:
+            vn = float(np.linalg.norm(vp[:3])) + settings.max_linear_accel * dt
+            r = max(0.5 * r, r - 0.505 * dw * dt * vn)
+        c = np.full(D.shape[0], ACCELERATION, dtype=np.int64)
+        keep = np.linalg.norm(G, axis=1) > 1e-12
+        add(G[keep], (dp - r)[keep], (dp + r)[keep], c[keep], c[keep])
+    # angular speed and acceleration share their rows
+    nang = len(ang_idx)
+    vmax, amax = settings.max_angular, settings.max_angular_accel
+    if nang and (vmax is not None or amax is not None):
+        D, s = _block_rows(tuple(free[3:]))
+        G = np.zeros((D.shape[0], nfree))
+        G[:, nlin:] = D
+        hi = np.full(D.shape[0], math.inf)
+        lo = np.full(D.shape[0], -math.inf)
+        ch = np.zeros(D.shape[0], dtype=np.int64)
+        cl = np.zeros(D.shape[0], dtype=np.int64)
+        if vmax is not None:
+            hi, lo = s * vmax, -s * vmax
+            ch[:] = cl[:] = VELOCITY
+        if amax is not None:
+            dp = D @ vp[3:][ang_idx]
+            ah, al = dp + s * amax * dt, dp - s * amax * dt
+            ch = np.where(ah < hi, ACCELERATION, ch)
+            cl = np.where(al > lo, ACCELERATION, cl)
+            hi, lo = np.minimum(hi, ah), np.maximum(lo, al)
+        add(G, lo, hi, cl, ch)
+    if not G_parts:
+        z = np.zeros(0, dtype=np.int64)
+        return np.zeros((0, nfree)), np.zeros(0), np.zeros(0), z, z
+    return (
+        np.vstack(G_parts),
+        np.concatenate(lo_parts),
+        np.concatenate(hi_parts),
+        np.concatenate(clo),
+        np.concatenate(chi),
+    )
+
+
+# ----------------------------------------------------------------------------- hierarchy
+
+
+def _feasible(g: Array, lo: Array, hi: Array) -> bool:
+    return bool(np.all(g <= hi + FEAS_TOL) and np.all(g >= lo - FEAS_TOL))
+
+
+def _null_basis(AZ: Array, rtol: float) -> Array:
+    """Orthonormal basis (p, p - rank) of the null space of ``AZ`` (k, p)."""
+    p = AZ.shape[1]
+    if AZ.shape[0] == 0 or p == 0:
+        return np.eye(p)
+    _, sv, Vt = np.linalg.svd(AZ, full_matrices=True)
+    smax = float(sv[0]) if sv.size else 0.0
+    rank = int(np.count_nonzero(sv > rtol * smax)) if smax > 0.0 else 0
+    return np.ascontiguousarray(Vt[rank:].T)
+
+
+class HierarchyResult(NamedTuple):
+    """Solution ``x`` (n,) of :func:`solve_hierarchy` and the first level that gave way
+    (index into its ``levels``, -1 none); None for ``x`` when the inequalities are
+    infeasible."""
+
+    x: Array | None
+    sacrificed: int
+
+
+def solve_hierarchy(
+    levels: Sequence[Level],
+    G: Array,
+    lo: Array,
+    hi: Array,
+    rtol: float,
+    solve: QPSolve,
+) -> HierarchyResult:
+    """Lexicographic least squares ``levels[0] >> levels[1] >> ...`` under ``lo <= G x <= hi``.
+
+    Parameters
+    ----------
+    levels : sequence of Level
+        ``A`` (k_j, n), ``b`` (k_j,), in priority order.
+    G : (m, n)
+    lo, hi : (m,)
+    rtol : float
+        Relative rank threshold of each level's null space.
+    solve : callable
+        QP backend, see :data:`BACKENDS`.
+    """
+    n = levels[0].A.shape[1] if levels else G.shape[1]
+    x = np.zeros(n)
+    Z = np.eye(n)
+    sacrificed = -1
+    has_rows = G.shape[0] > 0
+    for j, (A, b) in enumerate(levels):
+        if Z.shape[1] == 0:  # no freedom left: the levels below are what the above made them
+            break
+        AZ = A @ Z
+        r = b - A @ x
+        y = pinv(AZ, rtol).pinv @ r
+        xc = x + Z @ y
+        if not has_rows or _feasible(G @ xc, lo, hi):
+            x_new = xc
+        else:
+            Hq = AZ.T @ AZ + DAMPING * np.eye(Z.shape[1])
+            fq = -(AZ.T @ r)
+            Gx = G @ x
+            yq = solve(Hq, fq, G @ Z, lo - Gx, hi - Gx)
+            if yq is None or not np.all(np.isfinite(yq)):
+                return HierarchyResult(None, j)
+            x_new = x + Z @ yq
+            rc, ru = A @ x_new - b, A @ xc - b
+            if sacrificed < 0 and float(rc @ rc) > float(ru @ ru) + 1e-10 * (1.0 + float(b @ b)):
+                sacrificed = j
+        Z = Z @ _null_basis(AZ, rtol)
+        x = x_new
+    return HierarchyResult(x, sacrificed)
+
+
+def _slack(Gh: Array, lo: Array, hi: Array, Gs: Array, hs: Array, solve: QPSolve) -> Array | None:
+    """Least slack ``w`` (ms,) >= 0 with ``Gs x <= hs + w`` and ``lo <= Gh x <= hi``."""
+    n, ms = Gs.shape[1], Gs.shape[0]
+    H = np.diag(np.concatenate([np.full(n, DAMPING), np.ones(ms)]))
+    f = np.zeros(n + ms)
+    G = np.block(
+        [[Gh, np.zeros((Gh.shape[0], ms))], [Gs, -np.eye(ms)], [np.zeros((ms, n)), np.eye(ms)]]
+    )
+    lo_all = np.concatenate([lo, np.full(ms, -math.inf), np.zeros(ms)])
+    hi_all = np.concatenate([hi, hs, np.full(ms, math.inf)])
+    z = solve(H, f, G, lo_all, hi_all)
+    if z is None or not np.all(np.isfinite(z)):
+        return None
+    return np.maximum(z[n:], 0.0)
+
+
+def qp_law(
+    levels: Sequence[tuple[Interaction, Array, Array | None]],
+    settings: ControlSettings,
+    dt: float,
+    t: float = 0.0,
+    e1_initial: Array | None = None,
+    secondary: Twist | None = None,
+    v_prev: Twist | None = None,
+    inequalities: Sequence[Inequalities] = (),
+    backend: str | QPSolve = DEFAULT_BACKEND,
+) -> QPOutput:
+    """Evaluate the task-priority law once.
+
+    Parameters
+    ----------
+    levels : sequence of (L, e, ds_target)
+        The image levels in priority order: interaction matrix (k_j, 6), error (k_j,)
+        and the image motion of the moving targets (k_j,) or None.
+    settings : ControlSettings
+        Gain, locks, bounds (``max_linear``, ``max_angular``, ``max_linear_accel``,
+        ``max_angular_accel``), smooth start, feed-forward, rank threshold.
+    dt : float
+        Control step (s), for the acceleration bounds.
+    t : float
+        Time since the start (s), for the smooth start.
+    e1_initial : (nfree,) or None
+        ``L^+ e`` at t = 0 (None: this is the first step).
+    secondary : Twist (6,) or None
+        ``sum_i w_i grad h_i`` (camera frame): the last level is ``v = -secondary``.
+    v_prev : Twist (6,) or None
+        Twist of the previous step (None: at rest), for the acceleration bounds.
+    inequalities : sequence of Inequalities
+        Soft rows (obstacle dampers...), kept with least slack at level 0.
+    backend : str or callable
+        QP solver: a key of :data:`BACKENDS` or a function of the same form.
+
+    Returns
+    -------
+    QPOutput
+    """
+    solve = BACKENDS[backend] if isinstance(backend, str) else backend
+    free = settings.free_index
+    all_free = settings.all_free
+    Ls = [L if all_free else L[:, free] for L, _, _ in levels]
+    es = [e for _, e, _ in levels]
+    L_all = Ls[0] if len(Ls) == 1 else np.vstack(Ls)
+    e_all = es[0] if len(es) == 1 else np.concatenate(es)
+    Lp, rank, cond = pinv(L_all, settings.rtol)
+    e1 = Lp @ e_all
+    gain = settings.gain
+    if isinstance(gain, ConstantGain):
+        lam = gain.value
+    else:
+        lam = gain(float(np.abs(e1).max()) if e1.size else 0.0)
+
+    nfree = free.size
+    x_off = np.zeros(nfree)
+    if settings.smooth_start is not None:
+        e1_0 = e1 if e1_initial is None else e1_initial
+        x_off = lam * e1_0 * math.exp(-settings.smooth_start * t)
+
+    eq: list[Level] = []
+    for Lf, (_, e, ds) in zip(Ls, levels, strict=True):
+        b = e * (-lam)
+        if ds is not None and settings.feedforward != 0.0:
+            b = b - settings.feedforward * ds
+        eq.append(Level(Lf, b))
+    if secondary is not None:
+        eq.append(Level(np.eye(nfree), -(secondary if all_free else secondary[free])))
+
+    Gh, lo, hi, cat_lo, cat_hi = bound_rows(settings, v_prev, dt)
+    if inequalities:
+        Gs = np.vstack([q.G for q in inequalities])
+        Gs = Gs if all_free else Gs[:, free]
+        hs = np.concatenate([q.upper for q in inequalities])
+    else:
+        Gs, hs = np.zeros((0, nfree)), np.zeros(0)
+    # the levels are written for x = v - x_off: shift the rows by the offset
+    gh_off, gs_off = Gh @ x_off, Gs @ x_off
+    lo_h, hi_h, hs_x = lo - gh_off, hi - gh_off, hs - gs_off
+
+    def attempt(Gs_: Array, hs_: Array) -> HierarchyResult:
+        G = np.vstack([Gh, Gs_])
+        return solve_hierarchy(
+            eq,
+            G,
+            np.concatenate([lo_h, np.full(Gs_.shape[0], -math.inf)]),
+            np.concatenate([hi_h, hs_]),
+            settings.rtol,
+            solve,
+        )
+
+    res = attempt(Gs, hs_x)
+    sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
+    slack = 0.0
+    hs_used = hs_x
+    if res.x is None and Gs.shape[0]:
+        w = _slack(Gh, lo_h, hi_h, Gs, hs_x, solve)
+        if w is not None:
+            hs_used = hs_x + w + 1e-9
+            res = attempt(Gs, hs_used)
+            slack = float(w.max(initial=0.0))
+        if res.x is None:  # the soft rows cannot be honoured: drop them
+            hs_used = np.full(hs_x.shape, math.inf)
+            res = attempt(np.zeros((0, nfree)), np.zeros(0))
+            slack = math.inf
+        sacrificed = 0
+    if res.x is None:  # the hard bounds alone failed (round-off): hold the previous twist
+        vf = np.zeros(nfree) if v_prev is None else np.asarray(v_prev, dtype=np.float64)[free]
+        sacrificed = 0
+    else:
+        vf = res.x + x_off
+        if sacrificed != 0:
+            sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
+
+    active = 0
+    if Gh.shape[0]:
+        g = Gh @ vf
+        tol = 1e-7
+        if np.any(g >= hi - tol):
+            active |= int(np.bitwise_or.reduce(cat_hi[g >= hi - tol]))
+        if np.any(g <= lo + tol):
+            active |= int(np.bitwise_or.reduce(cat_lo[g <= lo + tol]))
+    if Gs.shape[0] and np.any(Gs @ vf >= hs_used + gs_off - 1e-7):
+        active |= DAMPER
+
+    if all_free:
+        v = vf
+    else:
+        v = np.zeros(6)
+        v[free] = vf
+    return QPOutput(v, e1, lam, rank, cond, active, sacrificed, slack)
