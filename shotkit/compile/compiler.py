@@ -168,6 +168,11 @@ def _control(spec: sh.ControlSpec) -> ControlSettings:
         max_angular=None if spec.max_angular is None else math.radians(spec.max_angular),
         smooth_start=spec.smooth_start,
         feedforward=spec.feedforward,
+        solver=spec.solver,
+        max_linear_accel=spec.max_linear_accel,
+        max_angular_accel=None
+        if spec.max_angular_accel is None
+        else math.radians(spec.max_angular_accel),
     )
 
 

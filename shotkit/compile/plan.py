@@ -92,6 +92,10 @@ class Plan:
     stop : StopSettings
     metadata : dict
         Free-form facts carried to the summary (source file, scene file...).
+    levels : tuple of tuple of int
+        Priority levels of the primary task for the ``qp`` solver: indices into
+        ``tasks``, highest priority first, each task on exactly one level. Empty: all
+        tasks on one level (the ``projection`` solver always stacks them all).
     """
 
     name: str
@@ -105,6 +109,7 @@ class Plan:
     fps: float = 25.0
     secondary: tuple[WeightedCost, ...] = ()
     metadata: dict[str, str] = field(default_factory=dict)
+    levels: tuple[tuple[int, ...], ...] = ()
 
     @property
     def dim(self) -> int:
@@ -123,3 +128,27 @@ class Plan:
             rows = range(len(names)) if task.rows is None else task.rows
             out.extend(f"{task.name}.{names[r]}" for r in rows)
         return out
+
+    def level_rows(self) -> list[np.ndarray]:
+        """Rows of the stacked primary task (``e``, ``L``) on each priority level.
+
+        Returns
+        -------
+        list of (k_j,) int arrays
+            One per level of ``levels`` (one holding every row when ``levels`` is
+            empty), highest priority first.
+
+        Raises
+        ------
+        ValueError
+            ``levels`` does not put every task on exactly one level.
+        """
+        if not self.levels:
+            return [np.arange(self.dim)]
+        flat = sorted(i for lv in self.levels for i in lv)
+        if flat != list(range(len(self.tasks))) or any(not lv for lv in self.levels):
+            raise ValueError("levels must put every task on exactly one non-empty level")
+        starts = np.cumsum([0] + [t.dim for t in self.tasks])
+        return [
+            np.concatenate([np.arange(starts[i], starts[i + 1]) for i in lv]) for lv in self.levels
+        ]

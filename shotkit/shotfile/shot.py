@@ -102,6 +102,26 @@ class ControlSpec(Strict):
     max_angular: Positive | None = Field(None, description="degrees/s")
     smooth_start: Positive | None = Field(None, description="mu (1/s) of the smooth start")
     feedforward: Unit = Field(0.0, description="alpha of the moving-target feed-forward")
+    solver: Literal["projection", "qp"] = Field(
+        "projection",
+        description="projection: gradient-projection law with uniform saturation; qp:"
+        " task-priority QPs with the speed and acceleration bounds and the obstacle"
+        " dampers as hard inequalities",
+    )
+    max_linear_accel: Positive | None = Field(
+        None, description="m/s^2, bound on the change of the linear speed (solver qp)"
+    )
+    max_angular_accel: Positive | None = Field(
+        None, description="degrees/s^2, bound on the change of the angular speed (solver qp)"
+    )
+
+    @model_validator(mode="after")
+    def _accel_needs_qp(self) -> ControlSpec:
+        if self.solver != "qp" and (
+            self.max_linear_accel is not None or self.max_angular_accel is not None
+        ):
+            raise ValueError("acceleration bounds need solver: qp")
+        return self
 
 
 # ----------------------------------------------------------------------------- shot

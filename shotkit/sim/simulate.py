@@ -24,6 +24,7 @@ from shotkit.scene.ground import is_floor_plane
 from shotkit.sim.stack import evaluate_tasks
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
 from shotkit.tasks.control import control_law
+from shotkit.tasks.qp import Inequalities, InequalitySource, qp_law
 from shotkit.tasks.secondary import StepContext
 
 ProgressFn = Callable[[int, int], None]
@@ -118,6 +119,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     v_prev: Array | None = None
     moving = any(world.is_moving(o) for task in plan.tasks for o in task.source.objects)
     use_ff = moving and ctrl.feedforward != 0.0
+    ctx: StepContext | None = None
     n_done = 0
     report_every = max(1, n_max // 100)
     where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
@@ -129,6 +131,12 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     ]
     star_points = [task.feature.image_points(task.s_star) for task in plan.tasks]
     img_star_row = np.vstack(star_points) if star_points else np.zeros((0, 2))
+    use_qp = ctrl.solver == "qp"
+    level_rows = plan.level_rows() if use_qp else []
+    one_level = len(level_rows) == 1
+    # costs that also give hard rows to the qp solver (obstacle velocity dampers)
+    ineq_costs = [wc.cost for wc in plan.secondary if isinstance(wc.cost, InequalitySource)]
+    qp_metrics = {key: np.full(n_max, np.nan) for key in ("qp_active", "qp_sacrificed", "qp_slack")}
 
     for i in range(n_max):
         t = i * plan.dt
@@ -144,6 +152,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             ds_target = np.concatenate(ff_parts)
 
         grad = None
+        ctx = None
         if plan.secondary:
             ctx = StepContext(t, T_wc, world, plan.camera, sensor, v_prev)
             grad = np.zeros(6)
@@ -160,10 +169,30 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                             column = by_cost[wc.cost.name, key] = np.full(n_max, np.nan)
                         column[i] = val
 
-        out = control_law(L_all, e_all, ctrl, t, e1_initial, grad, ds_target)
+        if use_qp:
+            rows: list[Inequalities] = []
+            if ctx is not None:
+                for cost in ineq_costs:
+                    q = cost.inequalities(ctx)
+                    if q is not None and q.G.shape[0]:
+                        rows.append(q)
+            if one_level:
+                levels = [(L_all, e_all, ds_target)]
+            else:
+                levels = [
+                    (L_all[r], e_all[r], None if ds_target is None else ds_target[r])
+                    for r in level_rows
+                ]
+            qout = qp_law(levels, ctrl, plan.dt, t, e1_initial, grad, v_prev, rows)
+            qp_metrics["qp_active"][i] = qout.active
+            qp_metrics["qp_sacrificed"][i] = qout.sacrificed
+            qp_metrics["qp_slack"][i] = qout.slack
+            e1, v, lam, rank, cond = qout.e1, qout.v, qout.lam, qout.rank, qout.cond
+        else:
+            out = control_law(L_all, e_all, ctrl, t, e1_initial, grad, ds_target)
+            e1, v, lam, rank, cond = out.e1, out.v, out.lam, out.rank, out.cond
         if e1_initial is None:
-            e1_initial = out.e1
-        v = out.v
+            e1_initial = e1
         v_prev = v
         if not math.isfinite(float(v @ v)):
             raise SolveError(f"{where}: the control law gave a non-finite twist at t={t:.3f}s")
@@ -174,9 +203,9 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         ss_arr[i] = ss_all
         e_arr[i] = e_all
         v_arr[i] = v
-        lam_arr[i] = out.lam
-        rank_arr[i] = out.rank
-        cond_arr[i] = out.cond
+        lam_arr[i] = lam
+        rank_arr[i] = rank
+        cond_arr[i] = cond
         img_rows.append(stack.image_points)
         n_done = i + 1
         if progress is not None and (i % report_every == 0 or i == n_max - 1):
@@ -222,7 +251,8 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         cond=cond_arr[:n].copy(),
         labels=tuple(plan.labels()),
         costs={k2: a[:n].copy() for k2, a in cost_arr.items()},
-        metrics=_metric_columns(by_cost, n),
+        metrics=_metric_columns(by_cost, n)
+        | ({k2: a[:n].copy() for k2, a in qp_metrics.items()} if use_qp else {}),
         image_points=np.array(img_rows[:n]),
         image_points_star=np.broadcast_to(img_star_row, (n, *img_star_row.shape)).copy(),
         image_labels=tuple(image_labels),
