@@ -27,6 +27,19 @@ not move under rotation, so ``g = (R_wc^T dh/dC, 0, 0, 0)`` in the camera frame.
 
 Metric: ``clearance`` = the smallest signed distance (m) from the camera centre to any
 obstacle surface (all obstacles, whatever the influence distance).
+
+Velocity damper (solver ``qp``)
+-------------------------------
+For every obstacle nearer than the damper's reach ``d_i`` (``influence``, 1 m when not
+given) the task-priority solver keeps the hard row (Faverjon & Tournassoud; Kanoun et
+al. 2011)::
+
+    d_dot >= -xi (d - d_s) / (d_i - d_s),     d_dot = n_w . (R_wc v_lin - O_dot)
+
+with ``n_w`` the unit distance gradient at the closest point ``O`` (world), ``O_dot`` the
+obstacle's velocity there, ``d_s`` the safety distance and ``xi`` the approach speed
+allowed at ``d_i``: the camera may approach at most exponentially, and never closer than
+``d_s``. Rotation does not move the centre, so the angular columns are 0.
 """
 
 from __future__ import annotations
@@ -41,6 +54,7 @@ from shotkit.constraints.common import select_objects
 from shotkit.geometry.types import Array
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import AvoidObstaclesSpec
+from shotkit.tasks.qp import Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 
@@ -101,6 +115,10 @@ class ObstacleAvoidance:
         ``rho`` (m): obstacles farther than this are ignored (C^1 cut-off). None: all.
     contact : float
         ``d_c`` (m) under which the barrier continues linearly (default 0.01).
+    safety : float
+        ``d_s`` (m) of the velocity damper (solver ``qp``), default 0.1.
+    damper_speed : float
+        ``xi`` (m/s) of the velocity damper, default 1.
     name : str
         Label of the cost in the trajectory.
     """
@@ -113,6 +131,8 @@ class ObstacleAvoidance:
         exclude: Iterable[str] = (),
         influence: float | None = None,
         contact: float = 0.01,
+        safety: float = 0.1,
+        damper_speed: float = 1.0,
         name: str = "avoid_obstacles",
     ) -> None:
         if contact <= 0.0:
@@ -123,7 +143,13 @@ class ObstacleAvoidance:
         self.shapes = ShapeSet(world, self.obstacles)
         self.influence = influence
         self.contact = contact
+        self.reach = 1.0 if influence is None else influence
+        if not 0.0 <= safety < self.reach:
+            raise ValueError("safety distance must be in [0, influence)")
+        self.safety = safety
+        self.damper_speed = damper_speed
         self.name = name
+        self._moving = [k for k, o in enumerate(self.obstacles) if world.is_moving(o)]
 
     def distances(self, ctx: StepContext) -> tuple[Array, Array]:
         """Signed distances (n,) and unit distance gradients (n, 3), world, per obstacle.
@@ -134,6 +160,49 @@ class ObstacleAvoidance:
         cull = math.inf if self.influence is None else self.influence
         res, _ = self.shapes.closest(ctx.T_wc[:3, 3], ctx.t, ctx.world, cull=cull)
         return res.distance, res.normal
+
+    def distance_rates(self, ctx: StepContext) -> tuple[Array, Array, Array]:
+        """Distances of the obstacles within reach and their rates along the twist.
+
+        Returns
+        -------
+        d : (m,)
+            Signed distances (m) of the obstacles nearer than the reach ``d_i``.
+        J : (m, 6)
+            ``d_dot = J @ v + c`` for a camera-frame twist ``v`` (1; rows
+            ``(R_wc^T n_w, 0)``).
+        c : (m,)
+            The part of ``d_dot`` due to the obstacles' own motion (m/s).
+        """
+        if not self.obstacles:
+            return np.zeros(0), np.zeros((0, 6)), np.zeros(0)
+        C = ctx.T_wc[:3, 3]
+        res, _ = self.shapes.closest(C, ctx.t, ctx.world, cull=self.reach)
+        near = np.flatnonzero(res.distance < self.reach)
+        n_w = res.normal[near]
+        J = np.zeros((near.size, 6))
+        J[:, :3] = n_w @ ctx.T_wc[:3, :3]
+        c = np.zeros(near.size)
+        for k in self._moving:
+            hit = np.flatnonzero(near == k)
+            if hit.size:
+                xi = ctx.world.twist(self.obstacles[k], ctx.t)
+                vel = xi[:3] + np.cross(xi[3:], res.point[k])
+                c[hit[0]] = -float(n_w[hit[0]] @ vel)
+        return res.distance[near], J, c
+
+    def inequalities(self, ctx: StepContext) -> Inequalities:
+        """The velocity dampers ``G v <= upper`` (see the module docstring).
+
+        Returns
+        -------
+        Inequalities
+            One row (1,6) per obstacle within reach: ``-J v <= xi (d - d_s)/(d_i - d_s)
+            + c`` (m/s).
+        """
+        d, J, c = self.distance_rates(ctx)
+        bound = self.damper_speed * (d - self.safety) / (self.reach - self.safety)
+        return Inequalities(-J, bound + c)
 
     def evaluate(self, ctx: StepContext) -> CostEval:
         if not self.obstacles:
@@ -201,5 +270,7 @@ def build(
         exclude=(*(str(r) for r in spec.targets), *task_objects),
         influence=spec.influence,
         contact=spec.contact,
+        safety=spec.safety,
+        damper_speed=spec.damper_speed,
         name=name or spec.name or spec.kind,
     )

@@ -28,12 +28,24 @@ class AvoidObstaclesSpec(SecondaryEntry):
         None, description="ignore obstacles farther than this (m); none: all count"
     )
     contact: Length = Field(0.01, description="distance (m) under which the barrier is linear")
+    safety: Length = Field(
+        0.1,
+        description="solver qp: distance (m) the velocity damper keeps from every obstacle",
+    )
+    damper_speed: Positive = Field(
+        1.0,
+        description="solver qp: approach speed (m/s) the damper allows at the influence"
+        " distance (1 m when influence is not given), falling linearly to 0 at 'safety'",
+    )
     builder: ClassVar[str] = "shotkit.constraints.obstacles:build"
 
     @model_validator(mode="after")
     def _distances(self) -> AvoidObstaclesSpec:
         if self.influence is not None and self.influence <= self.contact:
             raise ValueError("influence must be larger than contact")
+        reach = 1.0 if self.influence is None else self.influence
+        if self.safety >= reach:
+            raise ValueError("safety must be smaller than influence (1 m when not given)")
         return self
 
 
