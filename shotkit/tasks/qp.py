@@ -53,7 +53,7 @@ POLY_SCALE = 0.8864518862828913
 #: Feasibility tolerance of a candidate twist (same units as the rows: m/s, rad/s).
 FEAS_TOL = 1e-9
 #: Proximal damping added to the Hessian of every QP (keeps it positive definite).
-DAMPING = 1e-9
+DAMPING = 1e-6
 #: Row categories, reported as the bits of the ``qp_active`` metric.
 VELOCITY, ACCELERATION, DAMPER = 1, 2, 4
 
@@ -166,9 +166,10 @@ def solve_proxsuite(H: Array, f: Array, G: Array, lo: Array, hi: Array) -> Array
 
     n, m = H.shape[0], G.shape[0]
     qp = proxsuite.proxqp.dense.QP(n, 0, m)
-    qp.settings.eps_abs = 1e-10
+    qp.settings.eps_abs = 1e-9
     qp.settings.eps_rel = 0.0
-    qp.init(H, f, None, None, G, lo, hi)
+    big = 1e9  # ProxQP wants finite sides: an open side is a far one
+    qp.init(H, f, None, None, G, np.maximum(lo, -big), np.minimum(hi, big))
     qp.solve()
     if qp.results.info.status != proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED:
         return None
