@@ -207,3 +207,46 @@ def test_attached_objects_follow_their_parent(cx):
     ev = cost.evaluate(cx.ctx(T_wc, world, 2.0))
     assert ev.metrics["clearance"] == pytest.approx(0.95)
     np.testing.assert_allclose(ev.gradient, cx.fd_gradient(cost, T_wc, world, 2.0), rtol=1e-6)
+
+
+def test_damper_rows_match_finite_differences_of_the_distance(rng, cx):
+    """``d_dot = J v + c`` (qp velocity damper) against ``(d(t + h) - d(t - h)) / 2h`` along
+    a random twist, moving obstacles included (their motion is the ``c`` part)."""
+    world = _scene(rng)
+    cost = ObstacleAvoidance(world, exclude=["target"], influence=1.5)
+    h = 1e-6
+    checked = 0
+    for k in range(40):
+        T_wc = _random_camera(rng)
+        t = 0.37 * k + 0.1  # off t = 0, where the motions start (a kink in time)
+        v = rng.normal(size=6)
+        d, J, c = cost.distance_rates(cx.ctx(T_wc, world, t))
+        if not d.size or d.min() < 0.05:
+            continue
+        near = [n for n in cost.obstacles if _dist(world, n, T_wc, t) < cost.reach]
+        dp = np.array([_dist(world, n, T_wc @ se3.exp(h * v), t + h) for n in near])
+        dm = np.array([_dist(world, n, T_wc @ se3.exp(-h * v), t - h) for n in near])
+        np.testing.assert_allclose(J @ v + c, (dp - dm) / (2 * h), atol=1e-6)
+        np.testing.assert_array_equal(J[:, 3:], 0.0)
+        rows = cost.inequalities(cx.ctx(T_wc, world, t))
+        np.testing.assert_array_equal(rows.G, -J)
+        expect = cost.damper_speed * (d - cost.safety) / (cost.reach - cost.safety) + c
+        np.testing.assert_allclose(rows.upper, expect, rtol=1e-15)
+        checked += d.size
+    assert checked >= 20
+
+
+def _dist(world, name, T_wc, t):
+    return float(closest_point(world.obj(name).shape, world.pose(name, t), T_wc[:3, 3]).distance[0])
+
+
+def test_damper_distances_are_ordered_as_the_obstacles(rng, cx):
+    world = _scene(rng)
+    cost = ObstacleAvoidance(world, exclude=["target"], influence=1.5)
+    with pytest.raises(ValueError, match="safety"):
+        ObstacleAvoidance(world, exclude=["target"], influence=0.5, safety=0.5)
+    T_wc = _random_camera(rng)
+    d, _, _ = cost.distance_rates(cx.ctx(T_wc, world, 0.0))
+    expect = sorted(_dist(world, n, T_wc, 0.0) for n in cost.obstacles)
+    expect = [x for x in expect if x < cost.reach]
+    np.testing.assert_allclose(sorted(d), expect, atol=1e-12)
