@@ -1,6 +1,6 @@
 """QP backends of the task-priority solver, timed on the problems the loop produces.
 
-The ``qp`` shots (``shots/museum_full_qp.yaml``, ``shots/corridor_qp.yaml``) are
+The ``qp`` shots (``shots/museum_full.yaml``, ``shots/corridor.yaml``) are
 simulated once with a recording backend: every QP the hierarchy solves (a level under
 the bounds and dampers: 2-7 variables, 20-60 two-sided rows; the slack problems of
 infeasible dampers) is kept. Each candidate then solves all of them ``--repeats`` times
@@ -33,7 +33,7 @@ from shotkit.api import compile_shot, load_shot, simulate
 from shotkit.tasks import qp
 
 ROOT = Path(__file__).resolve().parents[1]
-SHOTS = ["museum_full_qp", "corridor_qp"]
+SHOTS = ["museum_full", "corridor"]
 Problem = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 

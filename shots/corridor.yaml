@@ -1,4 +1,8 @@
 # yaml-language-server: $schema=../schemas/shot.schema.json
+# With the task-priority solver (control.solver: qp): the speed
+# limits, the acceleration limits (3 m/s^2, 180 deg/s^2) and the obstacle velocity
+# dampers are hard inequalities, so the camera cannot switch direction between steps
+# (the projection law chatters here: see corridor_paper.yaml).
 # Following a walker down an L-shaped corridor (paper, section 5.2, Figure 8). The
 # primary task keeps the walker's chest at the centre of the image (2 dof); three
 # secondary tasks share the 4 dof left: hold the camera 3.5 m from the walker, keep it
@@ -24,6 +28,9 @@ control:
   lock: [vy, wz]
   max_linear: 2.0
   max_angular: 90
+  solver: qp
+  max_linear_accel: 3.0
+  max_angular_accel: 180
 secondary:
   - kind: keep_distance
     target: walker.eyes

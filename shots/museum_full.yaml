@@ -1,4 +1,8 @@
 # yaml-language-server: $schema=../schemas/shot.schema.json
+# With the task-priority solver (control.solver: qp): the speed
+# limits, the acceleration limits (3 m/s^2, 180 deg/s^2) and the obstacle velocity
+# dampers are hard inequalities, so the camera cannot switch direction between steps
+# (the projection law chatters here: see museum_full_paper.yaml).
 # Museum walkthrough (paper, section 5.1, Figures 5-7), strategy (c): the focusing task
 # plus occlusion avoidance of the static scene, predicted occlusion by the moving
 # trolley (paper, section 3.2: the avoidance starts 2.5 s before the trolley reaches the
@@ -24,6 +28,9 @@ control:
   feedforward: 1.0
   max_linear: 2.0
   max_angular: 90
+  solver: qp
+  max_linear_accel: 3.0
+  max_angular_accel: 180
 secondary:
   - kind: avoid_occlusions
     name: static_occluders

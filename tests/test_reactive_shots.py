@@ -197,3 +197,27 @@ def test_compare_distance_matches_the_world(tmp_path: Path) -> None:
     assert main([*args, "--distance-plot", str(dist), "--reference", "3.5"]) == 0
     assert out.stat().st_size > 10_000 and dist.stat().st_size > 10_000
     assert main([str(out), f"camera={tmp_path / 'c.npz'}", "--distance-to", "nobody"]) == 2
+
+
+@pytest.mark.parametrize("shot", ["museum_full", "corridor"])
+def test_the_task_priority_solver_moves_smoothly(shot: str) -> None:
+    """Issue 11: on the shots that chattered under the projection law (kept as
+    ``<shot>_paper``), the qp solver gives no chatter and stays within 3 m/s^2 and
+    180 deg/s^2 with visibility and clearance as good."""
+    from shotkit.sim.motion import motion_summary
+
+    new, paper = run(shot)[1], run(f"{shot}_paper")[1]
+    m, mp = motion_summary(new), motion_summary(paper)
+    assert m["chatter"]["per_s"] == 0.0 and mp["chatter"]["per_s"] > 0.5
+    assert m["acc_linear"]["max"] <= 3.0 and mp["acc_linear"]["max"] > 50.0
+    assert m["acc_angular"]["max"] <= 180.0
+    assert m["first_step_speed"]["linear"] <= 0.061  # one step at 3 m/s^2 from rest
+    assert camera_clearance(shot).min() > 0.3
+
+
+@pytest.mark.render
+@pytest.mark.parametrize(("shot", "target"), [("museum_full", "visitor"), ("corridor", "walker")])
+def test_the_task_priority_solver_sees_as_much(shot: str, target: str) -> None:
+    """The smooth camera sees its target as well as the chattering one, to within 1e-4 of
+    the visible fraction (museum_full: 0.98615 against 0.98618 at 640x480)."""
+    assert visibility(shot, target).min() >= visibility(f"{shot}_paper", target).min() - 1e-4

@@ -103,7 +103,7 @@ class ControlSpec(Strict):
     smooth_start: Positive | None = Field(None, description="mu (1/s) of the smooth start")
     feedforward: Unit = Field(0.0, description="alpha of the moving-target feed-forward")
     solver: Literal["projection", "qp"] = Field(
-        "projection",
+        "qp",
         description="projection: gradient-projection law with uniform saturation; qp:"
         " task-priority QPs with the speed and acceleration bounds and the obstacle"
         " dampers as hard inequalities",

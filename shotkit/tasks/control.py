@@ -132,7 +132,7 @@ def null_space_projector(L: Interaction, rtol: float = DEFAULT_RTOL) -> Array:
     return np.eye(L.shape[1]) - Lp @ L
 
 
-def control_law(
+def unsaturated_law(
     L: Interaction,
     e: Array,
     settings: ControlSettings,
@@ -141,7 +141,7 @@ def control_law(
     secondary: Twist | None = None,
     ds_target: Array | None = None,
 ) -> ControlOutput:
-    """Evaluate the control law once.
+    """The control law before the speed saturation (``control_law`` without ``saturate``).
 
     Parameters
     ----------
@@ -194,5 +194,19 @@ def control_law(
     else:
         v = np.zeros(6)
         v[free] = vf
-    v = saturate(v, settings.max_linear, settings.max_angular)
     return ControlOutput(v, e1, lam, rank, cond, P)
+
+
+def control_law(
+    L: Interaction,
+    e: Array,
+    settings: ControlSettings,
+    t: float = 0.0,
+    e1_initial: Array | None = None,
+    secondary: Twist | None = None,
+    ds_target: Array | None = None,
+) -> ControlOutput:
+    """Evaluate the control law once: :func:`unsaturated_law`, then the uniform speed
+    saturation (same parameters and result)."""
+    out = unsaturated_law(L, e, settings, t, e1_initial, secondary, ds_target)
+    return out._replace(v=saturate(out.v, settings.max_linear, settings.max_angular))

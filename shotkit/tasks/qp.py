@@ -46,7 +46,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shotkit.geometry.types import Array, Interaction, Twist
-from shotkit.tasks.control import ControlSettings
+from shotkit.tasks.control import ControlSettings, unsaturated_law
 from shotkit.tasks.gain import ConstantGain
 from shotkit.tasks.linalg import pinv
 
@@ -522,6 +522,14 @@ def qp_law(
         hs = np.concatenate([q.upper for q in inequalities])
     else:
         Gs, hs = np.zeros((0, nfree)), np.zeros(0)
+    if len(levels) == 1:  # one image level: the projection law, if it breaks no row
+        L0, e0, ds0 = levels[0]
+        ref = unsaturated_law(L0, e0, settings, t, e1_initial, secondary, ds0)
+        x_ref = ref.v if all_free else ref.v[free]
+        if _feasible(Gh @ x_ref, lo, hi) and (
+            Gs.shape[0] == 0 or np.all(Gs @ x_ref <= hs + FEAS_TOL)
+        ):
+            return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
     # the levels are written for x = v - x_off: shift the rows by the offset
     gh_off, gs_off = Gh @ x_off, Gs @ x_off
     lo_h, hi_h, hs_x = lo - gh_off, hi - gh_off, hs - gs_off

@@ -96,7 +96,7 @@ def _reference(traj: Trajectory) -> dict[str, float]:
     }
 
 
-@pytest.mark.parametrize("shot", ["museum_full", "positioning", "corridor"])
+@pytest.mark.parametrize("shot", ["museum_full_paper", "museum_full", "positioning", "corridor"])
 def test_figures_of_the_shots_match_a_reference(shot: str) -> None:
     traj = Trajectory.load(ROOT / "tests" / "golden" / f"{shot}.npz")
     got, ref = motion_summary(traj), _reference(traj)
@@ -108,8 +108,8 @@ def test_figures_of_the_shots_match_a_reference(shot: str) -> None:
 
 
 def test_museum_full_chatter_is_measured() -> None:
-    """The defect issue 11 is about, as the figures show it (projection law)."""
-    m = motion_summary(Trajectory.load(ROOT / "tests" / "golden" / "museum_full.npz"))
+    """The defect issue 11 is about, as the figures show it (the projection law)."""
+    m = motion_summary(Trajectory.load(ROOT / "tests" / "golden" / "museum_full_paper.npz"))
     assert m["chatter"]["per_s"] == pytest.approx(4.556, abs=1e-3)
     assert m["acc_linear"]["max"] == pytest.approx(166.5, abs=0.1)
 

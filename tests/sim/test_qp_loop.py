@@ -29,7 +29,7 @@ def _inertial(traj):
 
 @pytest.mark.slow
 def test_acceleration_bounds_hold_every_step_of_a_shot():
-    loaded = load_shot(ROOT / "shots" / "corridor_qp.yaml")
+    loaded = load_shot(ROOT / "shots" / "corridor.yaml")
     traj = simulate(compile_shot(loaded))
     ctrl = loaded.spec.control
     vel, om = _inertial(traj)
@@ -133,7 +133,9 @@ def test_acceleration_bounds_need_the_qp_solver():
         "camera": {"fov": 60, "position": [0, -1, 1], "look_at": [0, 0, 0]},
         "timing": {"duration": 1.0},
         "task": [{"kind": "point", "point": "board", "desired": {"fraction": [[0.5, 0.5]]}}],
-        "control": {"max_linear_accel": 3.0},
+        "control": {"max_linear_accel": 3.0, "solver": "projection"},
     }
     with pytest.raises(SpecError, match="solver: qp"):
-        load_shot_data(data, base=ROOT / "shots")
+        load_shot_data(data, name="bounds", base=ROOT / "shots")
+    data["control"].pop("solver")  # qp is the default: the bounds are accepted
+    assert load_shot_data(data, name="bounds", base=ROOT / "shots").spec.control.solver == "qp"

@@ -1,15 +1,14 @@
 # yaml-language-server: $schema=../schemas/shot.schema.json
-# The shot of museum_full.yaml with the task-priority solver (control.solver: qp): the speed
-# limits, the acceleration limits (3 m/s^2, 180 deg/s^2) and the obstacle velocity
-# dampers are hard inequalities, so the camera cannot switch direction between steps
-# (issue 11: the projection law chatters here). Otherwise the same shot:
+# The paper-faithful run of museum_full.yaml: the gradient-projection law of eq. 9 with its
+# barrier costs (control.solver: projection), kept to compare with the task-priority
+# solver (README, "The two solvers"). Its velocity chatters near the constraints.
 # Museum walkthrough (paper, section 5.1, Figures 5-7), strategy (c): the focusing task
 # plus occlusion avoidance of the static scene, predicted occlusion by the moving
 # trolley (paper, section 3.2: the avoidance starts 2.5 s before the trolley reaches the
 # line of sight, at full strength when it gets there) and obstacle avoidance: the
 # visitor is at least 95 % visible on every frame and the camera stays clear of every
 # surface.
-name: museum_full_qp
+name: museum_full_paper
 scene: ../scenes/museum.yaml
 camera:
   fov: 60
@@ -24,13 +23,11 @@ task:
     desired:
       from_camera: {position: [-7.2, -1.0, 1.7], look_at: [-6.0, 2.2, 1.1]}
 control:
+  solver: projection
   gain: 2.0
   feedforward: 1.0
   max_linear: 2.0
   max_angular: 90
-  solver: qp
-  max_linear_accel: 3.0
-  max_angular_accel: 180
 secondary:
   - kind: avoid_occlusions
     name: static_occluders

@@ -1,15 +1,14 @@
 # yaml-language-server: $schema=../schemas/shot.schema.json
-# The shot of corridor.yaml with the task-priority solver (control.solver: qp): the speed
-# limits, the acceleration limits (3 m/s^2, 180 deg/s^2) and the obstacle velocity
-# dampers are hard inequalities, so the camera cannot switch direction between steps
-# (issue 11: the projection law chatters here). Otherwise the same shot:
+# The paper-faithful run of corridor.yaml: the gradient-projection law of eq. 9 with its
+# barrier costs (control.solver: projection), kept to compare with the task-priority
+# solver (README, "The two solvers"). Its velocity chatters near the constraints.
 # Following a walker down an L-shaped corridor (paper, section 5.2, Figure 8). The
 # primary task keeps the walker's chest at the centre of the image (2 dof); three
 # secondary tasks share the 4 dof left: hold the camera 3.5 m from the walker, keep it
 # off the walls, and keep the corner of the corridor off the walker. When the walker
 # turns right the corner would hide her from 3.5 m away: the camera closes in on the
 # corner (under 2.5 m from her), swings round it, and falls back to 3.5 m behind her.
-name: corridor_qp
+name: corridor_paper
 scene: ../scenes/corridor.yaml
 camera:
   fov: 60
@@ -23,14 +22,12 @@ task:
     point: walker.shoulders
     desired: {fraction: [[0.5, 0.5]]}
 control:
+  solver: projection
   gain: 2.0
   feedforward: 1.0
   lock: [vy, wz]
   max_linear: 2.0
   max_angular: 90
-  solver: qp
-  max_linear_accel: 3.0
-  max_angular_accel: 180
 secondary:
   - kind: keep_distance
     target: walker.eyes
