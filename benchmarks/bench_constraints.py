@@ -15,6 +15,10 @@ straight line). The same seed gives the same field. Shots go through the shot la
 (YAML written to a temporary folder, then ``load_shot`` / ``compile_shot``), so this is
 what a user's shot costs.
 
+The same shots run under both control laws: the gradient-projection law of the paper
+(``solver: projection``, the baseline) and the task-priority QP (``solver: qp``, its
+obstacle dampers and speed bounds as rows); the qp rows print the ratio to projection.
+
 Figures printed, in microseconds per control step (``simulate(plan)`` wall time / steps,
 median and min over interleaved repeats): for each N, the focusing task alone in the
 same scene (the baseline: same trajectory bookkeeping, no constraint) and with the three
@@ -70,6 +74,7 @@ control:
   gain: 2.0
   feedforward: 1.0
   max_linear: 2.0
+  solver: {solver}
 {secondary}"""
 
 SECONDARY = """\
@@ -118,12 +123,18 @@ def scene_yaml(n: int, rng: np.random.Generator) -> str:
     return "\n".join(lines) + "\n"
 
 
-def make_plan(folder: Path, name: str, scene: str, secondary: bool) -> Plan:
+def make_plan(
+    folder: Path, name: str, scene: str, secondary: bool, solver: str = "projection"
+) -> Plan:
     sub = folder / name
     sub.mkdir()
     (sub / "scene.yaml").write_text(scene, encoding="utf-8")
     text = SHOT.format(
-        name=name, duration=DURATION, dt=DT, secondary=SECONDARY if secondary else ""
+        name=name,
+        duration=DURATION,
+        dt=DT,
+        secondary=SECONDARY if secondary else "",
+        solver=solver,
     )
     (sub / "shot.yaml").write_text(text, encoding="utf-8")
     return compile_shot(load_shot(sub / "shot.yaml"))
@@ -170,6 +181,7 @@ def main(argv: list[str] | None = None) -> int:
         for n in COUNTS:  # the baseline in the same scene: the same trajectory bookkeeping
             plans[f"alone, N={n}"] = make_plan(folder, f"alone{n}", scenes[n], False)
             plans[f"N={n}"] = make_plan(folder, f"n{n}", scenes[n], True)
+            plans[f"qp, N={n}"] = make_plan(folder, f"qp{n}", scenes[n], True, "qp")
         steps = plans[f"N={COUNTS[0]}"].n_steps + 1
         print(
             f"  {DURATION:g} s at dt {DT} s = {steps} steps per run, {repeats} repeats "
@@ -196,6 +208,19 @@ def main(argv: list[str] | None = None) -> int:
             f"  {'+ 3 constraints, ' + k:24s}{med[k]:9.1f}{min(us[k]):9.1f}"
             f"{med[k] - base:9.1f}{med[k] / base:7.2f}x"
         )
+    print("\n  the task-priority solver (control.solver: qp), same shots, against projection:")
+    for n in COUNTS:
+        k, q = f"N={n}", f"qp, N={n}"
+        print(f"  {'qp, ' + k:24s}{med[q]:9.1f}{min(us[q]):9.1f}{'':9s}{med[q] / med[k]:7.2f}x")
+    qtotal = np.array([med[f"qp, N={n}"] for n in COUNTS])
+    qb, qa = np.polyfit(np.array(COUNTS, dtype=np.float64), qtotal, 1)
+    qresid = np.abs(qtotal - (qa + qb * np.array(COUNTS))) / qtotal
+    print(
+        f"  qp straight-line fit: {qa:.1f} us + {qb:.2f} us per box; residuals "
+        + ", ".join(f"{r:.1%}" for r in qresid)
+        + f"; whole step at N={COUNTS[-1]} <= {TARGET_US:.0f} us:"
+        + f" {'PASS' if qtotal[-1] <= TARGET_US else 'MISS'}"
+    )
     print(f"\n  per evaluate at {last} (us, every 5th pose of its trajectory):")
     for name, v in breakdown.items():
         print(f"    {name:22s}{v:9.1f}")

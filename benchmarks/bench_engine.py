@@ -33,6 +33,7 @@ import statistics
 import sys
 import time
 from collections.abc import Callable
+from typing import Any
 
 import matplotlib
 
@@ -68,7 +69,7 @@ CAMERA = PinholeCamera.from_fov(60.0, 640, 480)
 # --------------------------------------------------------------------------- problems
 
 
-def shotkit_plan(secondary: bool = False) -> Plan:
+def shotkit_plan(secondary: bool = False, **control: Any) -> Plan:
     """The 4-point positioning Plan (optionally with three weighted secondary costs)."""
     world = World(
         {"target": SceneObject("target", BoxShape(np.array([0.2, 0.2, 0.01])), np.eye(4))}
@@ -90,7 +91,7 @@ def shotkit_plan(secondary: bool = False) -> Plan:
         DT,
         world,
         (task,),
-        ControlSettings(ConstantGain(GAIN)),
+        ControlSettings(ConstantGain(GAIN), **control),
         StopSettings(DURATION),
     )
     if not secondary:
@@ -211,8 +212,12 @@ def main(argv: list[str] | None = None) -> int:
     s_star_px = (tr.s_star[0].reshape(-1, 2) * CAMERA.fx + [CAMERA.cx, CAMERA.cy]).reshape(-1)
     star_gap = float(np.max(np.abs(p_star_px - s_star_px)))
 
+    plan_qp = shotkit_plan(solver="qp")
+    plan_qp_bound = shotkit_plan(solver="qp", max_linear_accel=0.5, max_angular_accel=0.5)
     cases: dict[str, Callable[[], tuple[float, int]]] = {
         "shotkit, 4 points": lambda: time_shotkit(plan),
+        "shotkit qp, 4 points": lambda: time_shotkit(plan_qp),
+        "shotkit qp, 4 points, acceleration-bound": lambda: time_shotkit(plan_qp_bound),
         "shotkit, 4 points + 3 secondary costs": lambda: time_shotkit(plan_sec),
         "mvtb IBVS, 4 points": lambda: (peer.timed(), n_steps),
     }
@@ -225,6 +230,13 @@ def main(argv: list[str] | None = None) -> int:
     print(f"\n  {'us per control step':44s}{'median':>9s} {'min':>9s}")
     for name, xs in us.items():
         print(f"  {name:44s}{fmt_stats(xs)}")
+    base = statistics.median(us["shotkit, 4 points"])
+    for name in ("shotkit qp, 4 points", "shotkit qp, 4 points, acceleration-bound"):
+        q = statistics.median(us[name])
+        print(
+            f"  {name}: {q / base:.2f}x the projection law;"
+            f" target <= 50 us: {'PASS' if q <= 50.0 else 'MISS'}"
+        )
 
     # ---- honesty checks: same problem, same convergence
     en_sk = tr.error_norm

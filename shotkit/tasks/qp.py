@@ -441,6 +441,16 @@ def _slack(Gh: Array, lo: Array, hi: Array, Gs: Array, hs: Array, solve: QPSolve
     return np.maximum(z[n:], 0.0)
 
 
+def _unbounded(settings: ControlSettings) -> bool:
+    """No speed or acceleration bound: the hard rows are empty."""
+    return (
+        settings.max_linear is None
+        and settings.max_angular is None
+        and settings.max_linear_accel is None
+        and settings.max_angular_accel is None
+    )
+
+
 def qp_law(
     levels: Sequence[tuple[Interaction, Array, Array | None]],
     settings: ControlSettings,
@@ -486,15 +496,23 @@ def qp_law(
     all_free = settings.all_free
     Ls = [L if all_free else L[:, free] for L, _, _ in levels]
     es = [e for _, e, _ in levels]
-    L_all = Ls[0] if len(Ls) == 1 else np.vstack(Ls)
-    e_all = es[0] if len(es) == 1 else np.concatenate(es)
-    Lp, rank, cond = pinv(L_all, settings.rtol)
-    e1 = Lp @ e_all
-    gain = settings.gain
-    if isinstance(gain, ConstantGain):
-        lam = gain.value
+    ref = None
+    if len(levels) == 1:  # one image level: the projection law's twist, kept if it binds no row
+        L0, e0, ds0 = levels[0]
+        ref = unsaturated_law(L0, e0, settings, t, e1_initial, secondary, ds0)
+        if not inequalities and _unbounded(settings):  # no row at all: nothing to solve
+            return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
+        e1, lam, rank, cond = ref.e1, ref.lam, ref.rank, ref.cond
     else:
-        lam = gain(float(np.abs(e1).max()) if e1.size else 0.0)
+        L_all = np.vstack(Ls)
+        e_all = np.concatenate(es)
+        Lp, rank, cond = pinv(L_all, settings.rtol)
+        e1 = Lp @ e_all
+        gain = settings.gain
+        if isinstance(gain, ConstantGain):
+            lam = gain.value
+        else:
+            lam = gain(float(np.abs(e1).max()) if e1.size else 0.0)
 
     nfree = free.size
     x_off = np.zeros(nfree)
@@ -522,9 +540,7 @@ def qp_law(
         hs = np.concatenate([q.upper for q in inequalities])
     else:
         Gs, hs = np.zeros((0, nfree)), np.zeros(0)
-    if len(levels) == 1:  # one image level: the projection law, if it breaks no row
-        L0, e0, ds0 = levels[0]
-        ref = unsaturated_law(L0, e0, settings, t, e1_initial, secondary, ds0)
+    if ref is not None:
         x_ref = ref.v if all_free else ref.v[free]
         if _feasible(Gh @ x_ref, lo, hi) and (
             Gs.shape[0] == 0 or np.all(Gs @ x_ref <= hs + FEAS_TOL)
