@@ -112,6 +112,13 @@ class ControlOutput(NamedTuple):
     P: Array
 
 
+def gain_of(gain: Gain, e1: Array) -> float:
+    """lambda (1/s) for ``e1 = L^+ e``: a constant, or the adaptive law at ``||e1||_inf``."""
+    if isinstance(gain, ConstantGain):
+        return gain.value
+    return gain(float(np.abs(e1).max()) if e1.size else 0.0)
+
+
 def saturate(v: Twist, max_linear: float | None, max_angular: float | None) -> Twist:
     """Scale ``v`` uniformly so its linear and angular norms respect the limits."""
     scale = 1.0
@@ -132,7 +139,7 @@ def null_space_projector(L: Interaction, rtol: float = DEFAULT_RTOL) -> Array:
     return np.eye(L.shape[1]) - Lp @ L
 
 
-def unsaturated_law(
+def control_law(
     L: Interaction,
     e: Array,
     settings: ControlSettings,
@@ -140,8 +147,10 @@ def unsaturated_law(
     e1_initial: Array | None = None,
     secondary: Twist | None = None,
     ds_target: Array | None = None,
+    *,
+    saturated: bool = True,
 ) -> ControlOutput:
-    """The control law before the speed saturation (``control_law`` without ``saturate``).
+    """Evaluate the control law once.
 
     Parameters
     ----------
@@ -159,6 +168,9 @@ def unsaturated_law(
         Weighted sum of secondary-cost gradients ``sum_i w_i dh_i/dr`` (camera frame).
     ds_target : (k,) or None
         Image motion caused by the targets' own motion, for the feed-forward term.
+    saturated : bool
+        Scale the twist to the speed limits (False: the law before saturation, which the
+        qp solver checks against its rows).
 
     Returns
     -------
@@ -169,11 +181,7 @@ def unsaturated_law(
     Lf = L if all_free else L[:, free]
     Lp, rank, cond = pinv(Lf, settings.rtol)
     e1 = Lp @ e
-    gain = settings.gain
-    if isinstance(gain, ConstantGain):
-        lam = gain.value
-    else:
-        lam = gain(float(np.abs(e1).max()) if e1.size else 0.0)
+    lam = gain_of(settings.gain, e1)
     vf = e1 * (-lam)
     # the smooth start: the primary term starts from zero (eq. 9), and so do the terms
     # added to it (feed-forward, secondary), ramped in by 1 - exp(-mu t)
@@ -194,19 +202,6 @@ def unsaturated_law(
     else:
         v = np.zeros(6)
         v[free] = vf
+    if saturated:
+        v = saturate(v, settings.max_linear, settings.max_angular)
     return ControlOutput(v, e1, lam, rank, cond, P)
-
-
-def control_law(
-    L: Interaction,
-    e: Array,
-    settings: ControlSettings,
-    t: float = 0.0,
-    e1_initial: Array | None = None,
-    secondary: Twist | None = None,
-    ds_target: Array | None = None,
-) -> ControlOutput:
-    """Evaluate the control law once: :func:`unsaturated_law`, then the uniform speed
-    saturation (same parameters and result)."""
-    out = unsaturated_law(L, e, settings, t, e1_initial, secondary, ds_target)
-    return out._replace(v=saturate(out.v, settings.max_linear, settings.max_angular))

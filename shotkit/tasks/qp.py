@@ -46,8 +46,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shotkit.geometry.types import Array, Interaction, Twist
-from shotkit.tasks.control import ControlSettings, unsaturated_law
-from shotkit.tasks.gain import ConstantGain
+from shotkit.tasks.control import ControlSettings, control_law, gain_of
 from shotkit.tasks.linalg import pinv
 
 #: Scale that puts the 26-plane polytope inside the unit ball (1 / its circumradius).
@@ -499,7 +498,7 @@ def qp_law(
     ref = None
     if len(levels) == 1:  # one image level: the projection law's twist, kept if it binds no row
         L0, e0, ds0 = levels[0]
-        ref = unsaturated_law(L0, e0, settings, t, e1_initial, secondary, ds0)
+        ref = control_law(L0, e0, settings, t, e1_initial, secondary, ds0, saturated=False)
         if not inequalities and _unbounded(settings):  # no row at all: nothing to solve
             return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
         e1, lam, rank, cond = ref.e1, ref.lam, ref.rank, ref.cond
@@ -508,11 +507,7 @@ def qp_law(
         e_all = np.concatenate(es)
         Lp, rank, cond = pinv(L_all, settings.rtol)
         e1 = Lp @ e_all
-        gain = settings.gain
-        if isinstance(gain, ConstantGain):
-            lam = gain.value
-        else:
-            lam = gain(float(np.abs(e1).max()) if e1.size else 0.0)
+        lam = gain_of(settings.gain, e1)
 
     nfree = free.size
     x_off = np.zeros(nfree)
