@@ -220,3 +220,36 @@ def light_sphere_world() -> World:
         Path(__file__).resolve().parents[1] / "scenes" / "light_sphere.yaml"
     )
     return build_world(scene, meshes)
+
+
+_CLI_DATA = Path(__file__).resolve().parent / "cli" / "data"
+
+#: The CLI's board scene with a pillar beside the board (an obstacle for the clearance).
+_PILLAR_SCENE = (
+    (_CLI_DATA / "board.yaml")
+    .read_text(encoding="utf-8")
+    .replace(
+        "lights:\n",
+        "  - name: pillar\n"
+        "    shape: {kind: box, size: [0.2, 0.2, 2.0]}\n"
+        "    pose: {position: [1.0, -1.0, 1.0]}\n"
+        "lights:\n",
+    )
+)
+
+
+def _tiny_with_pillar(tmp_path: Path, output: str = "") -> Path:
+    """The CLI's tiny shot over the board and the pillar, ``output`` appended."""
+    (tmp_path / "board.yaml").write_text(_PILLAR_SCENE, encoding="utf-8")
+    shot = tmp_path / "tiny.yaml"
+    shot.write_text(
+        (_CLI_DATA / "tiny.yaml").read_text(encoding="utf-8") + output, encoding="utf-8"
+    )
+    return shot
+
+
+@pytest.fixture
+def tiny_with_pillar() -> Callable[..., Path]:
+    """Factory: ``tiny_with_pillar(tmp_path, output="") -> shot path``: the CLI's tiny
+    shot over its board with a pillar beside it (an obstacle), ``output`` appended."""
+    return _tiny_with_pillar

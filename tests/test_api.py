@@ -12,11 +12,9 @@ import shotkit.api
 from shotkit.api import RunOptions, compile_shot, load_shot, run_shot
 from shotkit.sim.trajectory import Trajectory
 
-from .test_measure import tiny_with_pillar
-
 
 @pytest.mark.render
-def test_the_summary_reports_the_measured_trajectory(tmp_path: Path) -> None:
+def test_the_summary_reports_the_measured_trajectory(tmp_path: Path, tiny_with_pillar) -> None:
     """Clearance and visibility are in the Trajectory before any sink runs: the CSV, the
     npz, the plots and the summary all have them, and the summary's numbers are the
     Trajectory's."""

@@ -12,30 +12,9 @@ from shotkit.measure import MeasureOptions, measure
 
 DATA = Path(__file__).resolve().parent / "cli" / "data"
 
-#: The CLI's board scene with a pillar beside the board (an obstacle for the clearance).
-SCENE = (
-    (DATA / "board.yaml")
-    .read_text(encoding="utf-8")
-    .replace(
-        "lights:\n",
-        "  - name: pillar\n"
-        "    shape: {kind: box, size: [0.2, 0.2, 2.0]}\n"
-        "    pose: {position: [1.0, -1.0, 1.0]}\n"
-        "lights:\n",
-    )
-)
-
-
-def tiny_with_pillar(tmp_path: Path, output: str = "") -> Path:
-    """The CLI's tiny shot over the board and the pillar, ``output`` appended."""
-    (tmp_path / "board.yaml").write_text(SCENE, encoding="utf-8")
-    shot = tmp_path / "tiny.yaml"
-    shot.write_text((DATA / "tiny.yaml").read_text(encoding="utf-8") + output, encoding="utf-8")
-    return shot
-
 
 @pytest.fixture
-def pillar_shot(tmp_path: Path):
+def pillar_shot(tmp_path: Path, tiny_with_pillar):
     plan = compile_shot(load_shot(tiny_with_pillar(tmp_path)))
     return plan, simulate(plan)
 

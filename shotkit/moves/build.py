@@ -16,19 +16,21 @@ from shotkit.geometry.types import Pose
 from shotkit.moves import curves as cv
 from shotkit.moves._common import ScenePoint
 from shotkit.moves.follow import TrajectoryFollowing
+from shotkit.moves.height import HeightBand
 from shotkit.moves.horizon import LevelHorizon
 from shotkit.moves.side import KeepSide
 from shotkit.scene.world import World
 from shotkit.shotfile.moves import (
     CircleCurveSpec,
     FollowCurveSpec,
+    HeightBandSpec,
     KeepSideSpec,
     LevelHorizonSpec,
     PolylineCurveSpec,
     SplineCurveSpec,
 )
 
-__all__ = ["build_curve", "follow_curve", "keep_side", "level_horizon"]
+__all__ = ["build_curve", "follow_curve", "height_band", "keep_side", "level_horizon"]
 
 
 def _knots(spec: PolylineCurveSpec | SplineCurveSpec) -> tuple[np.ndarray, np.ndarray]:
@@ -115,3 +117,15 @@ def keep_side(
             " the line of interest defines no side",
         )
     return KeepSide(a, b, entry.side, entry.margin, name, entry.feedforward)
+
+
+def height_band(
+    entry: HeightBandSpec,
+    world: World,
+    *,
+    name: str,
+    task_objects: tuple[str, ...] = (),
+    start: Pose | None = None,
+) -> HeightBand:
+    """The height band (a barrier cost, and hard rows under the qp solver)."""
+    return HeightBand(entry.low, entry.high, entry.margin, name)

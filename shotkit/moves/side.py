@@ -30,13 +30,20 @@ from typing import Literal
 
 import numpy as np
 
-from shotkit.geometry.types import Twist, Vec3
+from shotkit.geometry.types import Array, Twist, Vec3
 from shotkit.moves._common import ScenePoint, cost_eval
+from shotkit.tasks.qp import Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 Side = Literal["left", "right"]
 _Z = np.array([0.0, 0.0, 1.0])
 _MIN_HORIZONTAL = 1e-9  # m, horizontal length of B - A below which the plane is undefined
+
+
+#: Distance (m) beyond ``margin`` at which the side's velocity damper starts (solver qp).
+DAMPER_REACH = 1.0
+#: Approach speed (m/s) toward the plane the damper allows at its reach (solver qp).
+DAMPER_SPEED = 1.0
 
 
 def side_normal(a: Vec3, b: Vec3, side: Side) -> Vec3 | None:
@@ -114,6 +121,36 @@ class KeepSide:
                 dgap = -(float(dn @ CA) - float(n @ dA))
                 rate[:3] = (-self.feedforward) * (R.T @ (dgap * n + gap * dn))
         return 0.5 * gap * gap, g, d, rate
+
+    def side_rate(self, ctx: StepContext) -> tuple[float, Array, float] | None:
+        """``d`` (m), and ``d_dot = J @ v + c`` for a camera-frame twist ``v``: ``J`` (6,)
+        (``(R_wc^T n, 0)``) and ``c`` (m/s, the line's own motion); None when the line
+        is vertical (no plane)."""
+        A, dA = self.a.motion(ctx.world, ctx.t)
+        B, dB = self.b.motion(ctx.world, ctx.t)
+        n = side_normal(A, B, self.side)
+        if n is None:
+            return None
+        CA = ctx.T_wc[:3, 3] - A
+        ab = B - A
+        r = float(np.hypot(ab[0], ab[1]))
+        dnh = np.cross(_Z, dB - dA) * (1.0 if self.side == "left" else -1.0)
+        dn = (dnh - n * float(n @ dnh)) / r
+        J = np.zeros(6)
+        J[:3] = ctx.T_wc[:3, :3].T @ n
+        return float(n @ CA), J, float(dn @ CA) - float(n @ dA)
+
+    def inequalities(self, ctx: StepContext) -> Inequalities:
+        """The 180-degree rule as a hard row for the ``qp`` solver: a velocity damper
+        ``d_dot >= -DAMPER_SPEED d / (margin + DAMPER_REACH)`` while ``d`` is within
+        ``margin + DAMPER_REACH`` of the plane, so that the camera never crosses it
+        (``d >= 0``) whatever the costs below ask. Rows ``G v <= upper`` (1, 6) or none."""
+        got = self.side_rate(ctx)
+        reach = self.margin + DAMPER_REACH
+        if got is None or got[0] >= reach:
+            return Inequalities(np.zeros((0, 6)), np.zeros(0))
+        d, J, c = got
+        return Inequalities(-J[None, :], np.array([DAMPER_SPEED * d / reach + c]))
 
     def evaluate(self, ctx: StepContext) -> CostEval:
         """Value (m^2), gradient (6,) camera frame (m), metric ``side_distance``."""

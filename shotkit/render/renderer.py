@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from types import TracebackType
-from typing import Any, Self
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -59,6 +59,9 @@ def _label_color(label: int) -> tuple[int, int, int]:
     return (label & 0xFF, (label >> 8) & 0xFF, (label >> 16) & 0xFF)
 
 
+_C = TypeVar("_C", bound="Closing")
+
+
 class Closing:
     """``with`` support for an object holding a GL context: leaving the block calls
     ``close()`` (which subclasses define, idempotent)."""
@@ -66,7 +69,7 @@ class Closing:
     def close(self) -> None:
         raise NotImplementedError
 
-    def __enter__(self) -> Self:
+    def __enter__(self: _C) -> _C:
         return self
 
     def __exit__(

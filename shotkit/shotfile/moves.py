@@ -173,3 +173,25 @@ class KeepSideSpec(SecondaryEntry):
         if self.line[0] == self.line[1]:
             raise ValueError("the line of interest needs two different points")
         return self
+
+
+class HeightBandSpec(SecondaryEntry):
+    """Keep the camera centre between a floor and a ceiling height (world z).
+
+    Under ``solver: qp`` the bounds are hard (velocity dampers): the camera never
+    leaves the band; under ``projection`` a barrier inside ``margin`` pushes it back.
+    """
+
+    kind: Literal["height_band"]
+    low: Coord | None = Field(None, description="lowest camera height (m, world z)")
+    high: Coord | None = Field(None, description="highest camera height (m, world z)")
+    margin: NonNegative = Field(0.2, description="distance inside a bound where the push starts")
+    builder: ClassVar[str] = "shotkit.moves.build:height_band"
+
+    @model_validator(mode="after")
+    def _band(self) -> HeightBandSpec:
+        if self.low is None and self.high is None:
+            raise ValueError("give low, high or both")
+        if self.low is not None and self.high is not None and self.high <= self.low:
+            raise ValueError("high must be above low")
+        return self

@@ -62,7 +62,7 @@ class FollowPlanSpec(SecondaryEntry):
     horizon: Positive | None = Field(
         None, description="planned time from t = 0 (s); none: until the target stops"
     )
-    step: Positive = Field(0.25, ge=0.02, le=5.0, description="time between plan layers (s)")
+    step: Float = Field(0.25, ge=0.02, le=5.0, description="time between plan layers (s)")
     angles: Int = Field(72, ge=8, le=720, description="candidate directions per ring")
     rings: Int = Field(5, ge=1, le=21, description="candidate distances")
     max_speed: Positive = Field(2.0, description="camera speed bound of the search (m/s)")

@@ -18,7 +18,12 @@ from shotkit.shotfile.constraints import (
     PredictOcclusionsSpec,
 )
 from shotkit.shotfile.lighting import MaximizeContrastSpec, MaximizeIntensitySpec
-from shotkit.shotfile.moves import FollowCurveSpec, KeepSideSpec, LevelHorizonSpec
+from shotkit.shotfile.moves import (
+    FollowCurveSpec,
+    HeightBandSpec,
+    KeepSideSpec,
+    LevelHorizonSpec,
+)
 from shotkit.shotfile.planning import FollowPlanSpec
 from shotkit.shotfile.registry import Kinds, SecondaryEntry
 
@@ -52,6 +57,7 @@ SECONDARY: Kinds[SecondaryEntry] = Kinds(
         FollowCurveSpec,
         LevelHorizonSpec,
         KeepSideSpec,
+        HeightBandSpec,
         AvoidObstaclesSpec,
         AvoidOcclusionsSpec,
         PredictOcclusionsSpec,

@@ -135,3 +135,52 @@ def test_scene_point_parse_and_motion(rng):
     p, v = ScenePoint("a", "head").motion(world, 1.0)
     np.testing.assert_allclose(p, world.anchor("a", "head", 1.0))
     np.testing.assert_allclose(v, world.twist("a", 1.0)[:3])
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_side_rate_matches_finite_differences(rng, make_random_pose, ctx, side):
+    """d_dot = J v + c of the qp damper against (d(t + h) - d(t - h)) / 2h along a twist,
+    the line moving."""
+    from shotkit.geometry import se3
+
+    world = _moving_world(rng)
+    cost = KeepSide(ScenePoint("a", "head"), ScenePoint("b"), side, margin=0.8)
+    h = 1e-6
+    for _ in range(30):
+        T_wc = make_random_pose(rng, scale=2.0)
+        t = float(rng.uniform(0.01, 5.0))
+        v = rng.normal(size=6)
+        got = cost.side_rate(ctx(T_wc, world, t))
+        assert got is not None
+        d, J, c = got
+
+        def side_at(T: np.ndarray, tw: np.ndarray, t0: float, dt: float) -> float:
+            moved = ctx(T @ se3.exp(tw * dt), world, t0 + dt)
+            return cost.side_rate(moved)[0]  # type: ignore[index]
+
+        fd = (side_at(T_wc, v, t, h) - side_at(T_wc, v, t, -h)) / (2 * h)
+        assert J @ v + c == pytest.approx(fd, rel=1e-5, abs=1e-6)
+        assert d == pytest.approx(cost.evaluate(ctx(T_wc, world, t)).metrics["side_distance"])  # type: ignore[index]
+
+
+def test_the_damper_row_holds_the_camera_on_its_side(tmp_path):
+    """A strong pull across the line of interest: the projection law's barrier gives way
+    and the camera crosses; under the qp solver the side's damper row holds it (d > 0)."""
+    from pathlib import Path
+
+    import yaml
+
+    from shotkit.api import compile_shot, load_shot_data, simulate
+
+    shots = Path(__file__).resolve().parents[2] / "shots"
+    data = yaml.safe_load((shots / "external_view.yaml").read_text(encoding="utf-8"))
+    pull = {"kind": "move_toward", "position": [2.4, 1.5, 1.7], "weight": 2.0}
+    data["secondary"] = [pull]
+    data["timing"]["duration"] = 4.0
+    out = {}
+    for solver in ("projection", "qp"):
+        data.setdefault("control", {})["solver"] = solver
+        traj = simulate(compile_shot(load_shot_data(data, name=solver, base=shots)))
+        out[solver] = traj.metrics["side_distance"]
+    assert out["projection"].min() < 0.0  # the pull wins over the soft barrier
+    assert out["qp"].min() > 0.0
