@@ -17,4 +17,6 @@ move:
   at: [0.4, 0.4]
   other_at: [0.85, 0.6]
 control:
+  max_linear_accel: 3.0  # m/s^2 (solver qp): no jump at the first step
+  max_angular_accel: 180
   gain: 1.5

@@ -17,5 +17,8 @@ move:
   at: [0.5, 0.4]
   margin: 0.4
   distance: 1.4
+  distance_weight: 1.0  # the weight of the keep_distance this shot used to write itself
 control:
+  max_linear_accel: 3.0  # m/s^2 (solver qp): no jump at the first step
+  max_angular_accel: 180
   gain: 1.5

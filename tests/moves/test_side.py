@@ -177,6 +177,8 @@ def test_the_damper_row_holds_the_camera_on_its_side(tmp_path):
     pull = {"kind": "move_toward", "position": [2.4, 1.5, 1.7], "weight": 2.0}
     data["secondary"] = [pull]
     data["timing"]["duration"] = 4.0
+    for bound in ("max_linear_accel", "max_angular_accel"):  # the damper alone holds it
+        data["control"].pop(bound, None)
     out = {}
     for solver in ("projection", "qp"):
         data.setdefault("control", {})["solver"] = solver
