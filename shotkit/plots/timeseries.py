@@ -20,7 +20,7 @@ from shotkit.plots._base import (
     save_figure,
     style,
 )
-from shotkit.sim.motion import MOTION_METRICS, motion_metrics, motion_summary
+from shotkit.sim.motion import MOTION_METRICS, chatter_rate, motion_metrics
 from shotkit.sim.trajectory import Trajectory
 
 
@@ -129,7 +129,7 @@ def motion_figure(
     t = _t(traj)
     have = all(k in traj.metrics for k in MOTION_METRICS)
     m = {k: traj.metrics[k] for k in MOTION_METRICS} if have else motion_metrics(traj)
-    chatter = motion_summary(traj, m)["chatter"]["per_s"]
+    chatter = chatter_rate(traj)
     with style():
         fig = new_figure(size, dpi)
         ax1, ax2 = fig.subplots(2, 1, sharex=True)

@@ -134,7 +134,7 @@ class AnchorRef:
         return cls(name, anchor or None)
 
 
-def _ref_validator(pattern: re.Pattern[str], what: str) -> Any:
+def _ref_validator(pattern: re.Pattern[str]) -> Any:
     def check(value: Any) -> AnchorRef:
         if isinstance(value, AnchorRef):
             value = str(value)
@@ -153,7 +153,7 @@ def _ref_validator(pattern: re.Pattern[str], what: str) -> Any:
 
 Ref = Annotated[
     AnchorRef,
-    PlainValidator(_ref_validator(_REF_RE, "ref")),
+    PlainValidator(_ref_validator(_REF_RE)),
     PlainSerializer(str, return_type=str),
     WithJsonSchema(
         {
@@ -166,7 +166,7 @@ Ref = Annotated[
 """A reference to a point of the scene, parsed into an :class:`AnchorRef`."""
 ObjectRef = Annotated[
     AnchorRef,
-    PlainValidator(_ref_validator(_OBJECT_RE, "object")),
+    PlainValidator(_ref_validator(_OBJECT_RE)),
     PlainSerializer(str, return_type=str),
     WithJsonSchema({"type": "string", "pattern": _OBJECT_RE.pattern, "description": "an object"}),
 ]

@@ -135,9 +135,6 @@ class Kinds(Generic[E]):
     def __iter__(self) -> Iterator[type[E]]:
         return iter(tuple(dict.fromkeys(self._models.values())))
 
-    def get(self, kind: str) -> type[E]:
-        return self._models[kind]
-
     def union(self) -> Any:
         """The discriminated union of the registered models (a type annotation)."""
         models = tuple(self)

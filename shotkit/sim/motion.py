@@ -97,6 +97,12 @@ def reversals(v: Array, threshold: float = CHATTER_THRESHOLD) -> Array:
     return flip.sum(axis=0).astype(np.int64)
 
 
+def chatter_rate(traj: Trajectory, threshold: float = CHATTER_THRESHOLD) -> float:
+    """Twist sign reversals per second of the shot (all components, :func:`reversals`)."""
+    duration = float(traj.t[-1] - traj.t[0]) if traj.n > 1 else 0.0
+    return float(reversals(traj.v, threshold).sum() / duration) if duration > 0 else 0.0
+
+
 def _peak(values: Array) -> dict[str, float | None]:
     good = values[np.isfinite(values)]
     if good.size == 0:
@@ -129,7 +135,6 @@ def motion_summary(
     """
     m = motion_metrics(traj) if metrics is None else metrics
     lin, ang = world_velocities(traj)
-    duration = float(traj.t[-1] - traj.t[0]) if traj.n > 1 else 0.0
     flips = reversals(traj.v, threshold)
     first = {
         "linear": float(np.linalg.norm(lin[0])) if lin.shape[0] else 0.0,
@@ -140,7 +145,7 @@ def motion_summary(
         "units": dict(MOTION_METRICS),
         "first_step_speed": first,
         "chatter": {
-            "per_s": float(flips.sum() / duration) if duration > 0 else 0.0,
+            "per_s": chatter_rate(traj, threshold),
             "reversals": {a: int(c) for a, c in zip(_AXES, flips, strict=True)},
             "threshold": threshold,
         },
