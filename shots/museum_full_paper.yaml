@@ -43,6 +43,7 @@ secondary:
     alpha: 3.0
     beta: 15.0
     horizon: 2.5
+    release: 0  # the paper's law: the amplitude follows the prediction at once
     weight: 4.0
   - kind: avoid_obstacles
     weight: 0.5

@@ -203,12 +203,15 @@ def test_compare_distance_matches_the_world(tmp_path: Path) -> None:
 def test_the_task_priority_solver_moves_smoothly(shot: str) -> None:
     """Issue 11: on the shots that chattered under the projection law (kept as
     ``<shot>_paper``), the qp solver gives no chatter and stays within 3 m/s^2 and
-    180 deg/s^2 with visibility and clearance as good."""
+    180 deg/s^2 with visibility and clearance as good; nor does its acceleration zigzag
+    (museum_full's did for 2 s, 42 steps, while the trolley's predicted occlusion switched
+    on and off every step; the amplitude's release time stopped that)."""
     from shotkit.sim.motion import motion_summary
 
     new, paper = run(shot)[1], run(f"{shot}_paper")[1]
     m, mp = motion_summary(new), motion_summary(paper)
     assert m["chatter"]["per_s"] == 0.0 and mp["chatter"]["per_s"] > 0.5
+    assert m["zigzag"]["linear"] == 0 and m["zigzag"]["angular"] == 0, m["zigzag"]
     assert m["acc_linear"]["max"] <= 3.0 and mp["acc_linear"]["max"] > 50.0
     assert m["acc_angular"]["max"] <= 180.0
     assert m["first_step_speed"]["linear"] <= 0.061  # one step at 3 m/s^2 from rest
@@ -216,8 +219,13 @@ def test_the_task_priority_solver_moves_smoothly(shot: str) -> None:
 
 
 @pytest.mark.render
-@pytest.mark.parametrize(("shot", "target"), [("museum_full", "visitor"), ("corridor", "walker")])
-def test_the_task_priority_solver_sees_as_much(shot: str, target: str) -> None:
-    """The smooth camera sees its target as well as the chattering one, to within 1e-4 of
-    the visible fraction (museum_full: 0.98615 against 0.98618 at 640x480)."""
-    assert visibility(shot, target).min() >= visibility(f"{shot}_paper", target).min() - 1e-4
+@pytest.mark.parametrize(
+    ("shot", "target", "least"), [("museum_full", "visitor", 0.987), ("corridor", "walker", 0.996)]
+)
+def test_the_task_priority_solver_sees_as_much(shot: str, target: str, least: float) -> None:
+    """The smooth camera sees its target at least as well as the chattering one did
+    (issue 11: museum_full min 0.987, corridor 0.996, at 640x480; measured 0.99716 and
+    0.99792, the projection law 0.98618 and 0.99792)."""
+    f = visibility(shot, target).min()
+    assert f >= least, f"min visibility {f:.5f} < {least}"
+    assert f >= visibility(f"{shot}_paper", target).min() - 1e-4

@@ -166,14 +166,20 @@ def stall_warnings(data: dict[str, Any]) -> list[str]:
     return out
 
 
+def _zigzag_words(m: dict[str, Any]) -> str:
+    z = m.get("zigzag")
+    return "" if not z else f" zigzag {z['linear'] + z['angular']} steps,"
+
+
 def _motion_words(data: dict[str, Any]) -> str:
-    """``, motion: acceleration <= 18.6 m/s^2, 186 deg/s^2, chatter 0/s, first step
-    4.58 m/s``: the quality figures beside the convergence, which is not a verdict."""
+    """``, motion: acceleration <= 18.6 m/s^2, 186 deg/s^2, chatter 0/s, zigzag 0 steps,
+    first step 4.58 m/s``: the quality figures beside the convergence, which is not a
+    verdict."""
     m = data.get("motion")
     if not m or m["acc_linear"]["max"] is None:
         return ""
     return (
         f", motion: acceleration <= {m['acc_linear']['max']:.3g} m/s^2,"
         f" {m['acc_angular']['max']:.3g} deg/s^2, chatter {m['chatter']['per_s']:.3g}/s,"
-        f" first step {m['first_step_speed']['linear']:.3g} m/s"
+        f"{_zigzag_words(m)} first step {m['first_step_speed']['linear']:.3g} m/s"
     )

@@ -7,13 +7,19 @@ line of sight; its occlusion-avoidance amplitude rises smoothly as that time app
 
 ``alpha_max`` at ``t_occ = 0``, 0 for ``t_occ >= H`` (or none), C^1 in ``t_occ``; each
 object gets its own amplitude, a gain schedule that is not differentiated (as in the
-paper). See ``docs/risk.md``.
+paper). With a ``release`` time the amplitude may fall no faster than ``alpha_max``
+per ``release`` seconds once the prediction clears, so the camera's own avoiding motion
+(which clears the prediction) does not switch the avoidance off and on every step.
+See ``docs/risk.md``.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 from typing import Any
+
+import numpy as np
 
 from shotkit.constraints.occlusion import OcclusionAvoidance, occlusion_options, refs_of
 from shotkit.constraints.sweep import (
@@ -22,7 +28,7 @@ from shotkit.constraints.sweep import (
     segment_distances,
     smoothstep_amplitude,
 )
-from shotkit.geometry.types import Pose
+from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import PredictOcclusionsSpec
 from shotkit.tasks.secondary import CostEval, StepContext
@@ -63,6 +69,11 @@ class PredictiveOcclusionAvoidance:
         Sample intervals over the horizon.
     camera_radius : float
         Camera body radius (m) for the collision prediction (reported only).
+    release : float
+        Time (s) over which an amplitude may fall from ``alpha_max`` to 0 once its
+        prediction clears (linear release, the amplitudes of the previous step are the
+        cost's ``state``); 0: the paper's law, the amplitude follows the prediction at
+        once.
     name : str
     **occlusion
         ``exclude``, ``alpha``, ``beta``, ``inner``, ``cutoff``, ``behind``, ``margin``: as
@@ -85,9 +96,12 @@ class PredictiveOcclusionAvoidance:
         horizon: float = 2.0,
         samples: int = 40,
         camera_radius: float = 0.1,
+        release: float = 0.0,
         name: str = "predict_occlusions",
         **occlusion: Any,
     ) -> None:
+        if not (release >= 0.0 and math.isfinite(release)):
+            raise ValueError("release must be a finite time >= 0")
         self.occlusion = OcclusionAvoidance(world, targets, occluders, name=name, **occlusion)
         self.risk = OcclusionRisk(
             world,
@@ -98,19 +112,33 @@ class PredictiveOcclusionAvoidance:
             camera_radius=camera_radius,
         )
         self.alpha = self.occlusion.alpha
+        self.release = float(release)
+        self.stateful = self.release > 0.0
         self.name = name
+
+    def released(self, alphas: Array, t: float, state: Any) -> Array:
+        """Amplitudes (n,) after the release law: at least the previous step's minus
+        ``alpha_max (t - t_prev) / release`` (``state`` = ``(t_prev, alphas_prev)``)."""
+        if not self.stateful or state is None:
+            return alphas
+        t_prev, prev = state
+        drop = self.alpha * max(t - t_prev, 0.0) / self.release
+        return np.maximum(alphas, prev - drop)
 
     def evaluate(self, ctx: StepContext) -> CostEval:
         v_prev = getattr(ctx, "v_prev", None)
         report = self.risk.predict(ctx.T_wc, v_prev, ctx.t, ctx.world)
-        alphas = self.risk.amplitudes(report, self.alpha)
+        alphas = self.released(
+            self.risk.amplitudes(report, self.alpha), ctx.t, getattr(ctx, "state", None)
+        )
         ev = self.occlusion.evaluate_with(ctx, alphas)
         H = self.risk.horizon
         metrics = dict(ev.metrics or {})
         metrics["time_to_occlusion"] = min(report.time_to_occlusion, H)
         metrics["time_to_collision"] = min(report.time_to_collision, H)
         metrics["occlusion_alpha"] = float(alphas.max(initial=0.0))
-        return CostEval(ev.value, ev.gradient, metrics)
+        state = (ctx.t, alphas) if self.stateful else None
+        return CostEval(ev.value, ev.gradient, metrics, state=state)
 
 
 # ----------------------------------------------------------------------------- shot file
@@ -137,5 +165,6 @@ def build(
         horizon=spec.horizon,
         samples=spec.samples,
         camera_radius=spec.camera_radius,
+        release=spec.release,
         **occlusion_options(spec, task_objects, name),
     )

@@ -6,7 +6,7 @@ are points (``object`` or ``object.anchor``), ``obstacles``/``occluders`` whole 
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import Annotated, ClassVar, Literal
 
 from pydantic import Field, model_validator
 
@@ -79,4 +79,9 @@ class PredictOcclusionsSpec(AvoidOcclusionsSpec):
     horizon: Positive = Field(2.0, description="prediction horizon (s)")
     samples: Int = Field(40, ge=1, le=10000, description="sample intervals over the horizon")
     camera_radius: NonNegative = Field(0.1, description="camera body radius (m), collisions")
+    release: Annotated[Float, Field(ge=0, le=60)] = Field(
+        0.5,
+        description="time (s) over which an object's amplitude may fall from alpha to 0 once"
+        " its predicted occlusion clears (0: at once, the paper's law)",
+    )
     builder: ClassVar[str] = "shotkit.constraints.risk:build"

@@ -13,7 +13,13 @@ of the camera path (the motion a viewer sees), not from the commanded twist:
 - chatter counts the sign reversals, from one step to the next, of each component of
   the commanded twist (camera frame) while both steps move faster than ``threshold``
   (0.05 m/s or rad/s by default), per second of the shot. A camera that shakes from
-  step to step has a chatter of about half its control rate; a smooth one has 0.
+  step to step has a chatter of about half its control rate; a smooth one has 0;
+- zigzag counts the steps at which the acceleration (world frame, as above) reverses
+  direction twice in a row (``a[k-1] . a[k] < 0`` and ``a[k] . a[k+1] < 0``, all three
+  larger than 0.5 m/s^2, or 20 deg/s^2 for the angular one): a velocity sawtooth, which
+  an acceleration bound alone allows and which chatter (sign reversals of the velocity)
+  does not see while the velocity keeps its sign. One reversal (braking after a push)
+  is not a zigzag.
 
 Linear figures are in m/s^2 and m/s^3; angular ones in deg/s^2 and deg/s^3, the units
 in which camera operators state turn limits.
@@ -30,10 +36,19 @@ from shotkit.geometry.so3 import so3_log
 from shotkit.geometry.types import Array
 from shotkit.sim.trajectory import Trajectory
 
-__all__ = ["CHATTER_THRESHOLD", "MOTION_METRICS", "motion_metrics", "motion_summary"]
+__all__ = [
+    "CHATTER_THRESHOLD",
+    "MOTION_METRICS",
+    "ZIGZAG_THRESHOLDS",
+    "motion_metrics",
+    "motion_summary",
+    "zigzag",
+]
 
 #: Speed (m/s or rad/s) above which a sign reversal of a twist component counts.
 CHATTER_THRESHOLD = 0.05
+#: Accelerations (m/s^2, deg/s^2) above which a reversal counts towards the zigzag.
+ZIGZAG_THRESHOLDS = {"linear": 0.5, "angular": 20.0}
 #: The per-step metrics of :func:`motion_metrics`, with their units.
 MOTION_METRICS = {
     "acc_linear": "m/s^2",
@@ -103,6 +118,31 @@ def chatter_rate(traj: Trajectory, threshold: float = CHATTER_THRESHOLD) -> floa
     return float(reversals(traj.v, threshold).sum() / duration) if duration > 0 else 0.0
 
 
+def _zigzag_steps(acc: Array, threshold: float) -> int:
+    """Steps (int) where the accelerations (m, 3) reverse twice in a row (module doc)."""
+    if acc.shape[0] < 3:
+        return 0
+    big = np.sqrt((acc * acc).sum(1)) > threshold
+    flip = ((acc[1:] * acc[:-1]).sum(1) < 0.0) & big[1:] & big[:-1]
+    return int((flip[1:] & flip[:-1]).sum())
+
+
+def zigzag(traj: Trajectory) -> dict[str, int]:
+    """Steps of the shot at which the linear / angular acceleration zigzags (module doc).
+
+    Returns
+    -------
+    dict
+        ``linear`` and ``angular``: counts of steps (thresholds :data:`ZIGZAG_THRESHOLDS`).
+    """
+    lin, ang = world_velocities(traj)
+    acc_l, acc_a = np.diff(lin, axis=0) / traj.dt, np.diff(ang, axis=0) / traj.dt
+    return {
+        "linear": _zigzag_steps(acc_l, ZIGZAG_THRESHOLDS["linear"]),
+        "angular": _zigzag_steps(acc_a, math.radians(ZIGZAG_THRESHOLDS["angular"])),
+    }
+
+
 def _peak(values: Array) -> dict[str, float | None]:
     good = values[np.isfinite(values)]
     if good.size == 0:
@@ -131,7 +171,8 @@ def motion_summary(
         Per metric its ``max`` and ``p99`` (units in ``units``); ``first_step_speed``
         (``linear`` m/s and ``angular`` deg/s over the first step); ``chatter``: the
         reversals per twist component, their total per second (``per_s``) and the
-        threshold.
+        threshold; ``zigzag``: the steps where the acceleration zigzags (:func:`zigzag`)
+        and their thresholds.
     """
     m = motion_metrics(traj) if metrics is None else metrics
     lin, ang = world_velocities(traj)
@@ -149,4 +190,5 @@ def motion_summary(
             "reversals": {a: int(c) for a, c in zip(_AXES, flips, strict=True)},
             "threshold": threshold,
         },
+        "zigzag": {**zigzag(traj), "thresholds": dict(ZIGZAG_THRESHOLDS)},
     }

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -136,6 +137,9 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     one_level = len(level_rows) == 1
     # costs that also give hard rows to the qp solver (obstacle velocity dampers)
     ineq_costs = [wc.cost for wc in plan.secondary if isinstance(wc.cost, InequalitySource)]
+    # costs that carry a state from step to step (StepContext.state <- CostEval.state)
+    stateful = [bool(getattr(wc.cost, "stateful", False)) for wc in plan.secondary]
+    states: list[object] = [None] * len(plan.secondary)
     qp_metrics = {key: np.full(n_max, np.nan) for key in ("qp_active", "qp_sacrificed", "qp_slack")}
 
     stopped = False
@@ -157,8 +161,12 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         if plan.secondary:
             ctx = StepContext(t, T_wc, world, plan.camera, sensor, v_prev)
             grad = np.zeros(6)
-            for wc in plan.secondary:
-                ev = wc.cost.evaluate(ctx)
+            for j, wc in enumerate(plan.secondary):
+                if stateful[j]:
+                    ev = wc.cost.evaluate(replace(ctx, state=states[j]))
+                    states[j] = ev.state
+                else:
+                    ev = wc.cost.evaluate(ctx)
                 cost_arr[wc.cost.name][i] = ev.value
                 grad += wc.weight * ev.gradient
                 if ev.rate is not None:

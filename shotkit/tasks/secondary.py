@@ -41,6 +41,10 @@ class StepContext:
     v_prev : Twist (6,) or None
         The twist applied over the previous step (after locks and saturation), camera
         frame; None at the first step. Prediction (risk of occlusion) extrapolates it.
+    state : object or None
+        What this cost returned as ``CostEval.state`` at the previous step (None at the
+        first step, and for costs without ``stateful = True``). The loop threads it; a
+        cost never keeps state of its own, so a run never changes its inputs.
     """
 
     t: float
@@ -49,6 +53,7 @@ class StepContext:
     camera: PinholeCamera
     sensor: Any = None
     v_prev: Twist | None = None
+    state: Any = None
 
 
 class CostEval(NamedTuple):
@@ -59,12 +64,15 @@ class CostEval(NamedTuple):
     ``rate`` is the explicit time derivative ``de2/dt`` of the gradient with the camera
     held still (a moving curve or line); the loop adds it unweighted, as in eq. 7:
     ``v = ... - P (w e2 + de2/dt)``.
+    ``state`` is handed back to the cost at the next step as ``StepContext.state`` (costs
+    with ``stateful = True`` only), e.g. amplitudes that are released gradually.
     """
 
     value: float
     gradient: Twist
     metrics: dict[str, float] | None = None
     rate: Twist | None = None
+    state: Any = None
 
 
 class SecondaryCost(Protocol):

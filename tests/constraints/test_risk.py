@@ -249,3 +249,35 @@ def test_predictive_cost_forwards_the_occlusion_options():
     assert cost.alpha == 2.5 and occ.name == cost.name == "predict_occlusions"
     with pytest.raises(TypeError):
         PredictiveOcclusionAvoidance(world, ["hero"], horizon=H, bogus=1.0)
+
+
+def test_release_lets_an_amplitude_fall_no_faster_than_alpha_per_release(cx):
+    """Once a predicted occlusion clears, the amplitude falls linearly over ``release``
+    seconds (the previous amplitudes come back as the step context's state); with
+    ``release: 0`` it drops at once (the paper's law) and the cost keeps no state."""
+    from dataclasses import replace
+
+    start = [0.3, -2.0, 1.0]  # coming toward the line of sight: predicted at 0.2 s
+    coming = _world(start, _line(start, [-1, 0, 0]))
+    going = _world(start, _line(start, [1, 0, 0]))  # moving away: nothing predicted
+    paper = PredictiveOcclusionAvoidance(coming, ["hero"], horizon=H, samples=S)
+    assert not paper.stateful and paper.evaluate(cx.ctx(T_WC, coming)).state is None
+    cost = PredictiveOcclusionAvoidance(coming, ["hero"], horizon=H, samples=S, release=0.5)
+    assert cost.stateful
+    first = cost.evaluate(cx.ctx(T_WC, coming))
+    a0 = first.metrics["occlusion_alpha"]
+    assert a0 > 0.0 and first.state[0] == 0.0
+    # the prediction clears (the object turned away): 0.1 s later the amplitude has
+    # fallen by alpha * 0.1 / 0.5, not to 0; 0.5 s later it is 0
+    later = cost.evaluate(replace(cx.ctx(T_WC, going, 0.1), state=first.state))
+    assert later.metrics["occlusion_alpha"] == pytest.approx(max(a0 - cost.alpha * 0.2, 0.0))
+    assert later.value > 0.0
+    gone = cost.evaluate(replace(cx.ctx(T_WC, going, 0.6), state=first.state))
+    assert gone.metrics["occlusion_alpha"] == 0.0
+    # without a state (the first step) the amplitude is the prediction's
+    assert cost.evaluate(cx.ctx(T_WC, going, 0.1)).metrics["occlusion_alpha"] == 0.0
+    # the same inputs give the same outputs: the cost itself keeps nothing
+    again = cost.evaluate(replace(cx.ctx(T_WC, going, 0.1), state=first.state))
+    assert again.metrics == later.metrics
+    with pytest.raises(ValueError, match="release"):
+        PredictiveOcclusionAvoidance(coming, ["hero"], horizon=H, release=-1.0)

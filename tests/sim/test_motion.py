@@ -16,7 +16,7 @@ from shotkit.api import compile_shot, load_shot, load_shot_data, simulate
 from shotkit.cli import make_app
 from shotkit.geometry.rotations import pose_from
 from shotkit.geometry.so3 import so3_exp
-from shotkit.sim.motion import motion_metrics, motion_summary, reversals
+from shotkit.sim.motion import motion_metrics, motion_summary, reversals, zigzag
 from shotkit.sim.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -69,6 +69,35 @@ def test_first_step_speed_and_chatter(base: Trajectory) -> None:
     assert s["chatter"]["reversals"] == {"vx": 0, "vy": n - 1, "vz": 0, "wx": 0, "wy": 0, "wz": 0}
     assert s["chatter"]["per_s"] == pytest.approx((n - 1) / ((n - 1) * dt))
     assert list(reversals(np.zeros((1, 6)))) == [0] * 6
+
+
+def test_zigzag_counts_a_sawtooth_not_a_push(base: Trajectory) -> None:
+    """A velocity sawtooth (the acceleration flips every step while the velocity keeps its
+    sign: chatter does not see it) is counted step by step; a push then a brake (one
+    reversal) and a small sawtooth under the threshold are not."""
+    n, dt = 30, base.dt
+    # x velocity 1 +- 0.05 m/s alternately: acceleration +-0.1/dt, far above 0.5 m/s^2
+    vel = 1.0 + 0.05 * (-1.0) ** np.arange(n - 1)
+    x = np.concatenate([[0.0], np.cumsum(vel) * dt])
+    T = np.array([pose_from(np.eye(3), np.array([xi, 0.0, 0.0])) for xi in x])
+    v = np.zeros((n, 6))
+    v[:-1, 0] = vel
+    traj = _with_path(base, T, v)
+    # accelerations at the n-2 inner steps, each reversing: n-3 reversals, n-4 zigzags
+    assert zigzag(traj) == {"linear": n - 4, "angular": 0}
+    s = motion_summary(traj)
+    assert s["chatter"]["per_s"] == 0.0 and s["zigzag"]["linear"] == n - 4
+    # push for half the shot then brake at the same rate: one reversal, no zigzag
+    acc = np.where(np.arange(n - 1) < n // 2, 1.0, -1.0)
+    vel2 = np.cumsum(acc) * dt
+    x2 = np.concatenate([[0.0], np.cumsum(vel2) * dt])
+    T2 = np.array([pose_from(np.eye(3), np.array([xi, 0.0, 0.0])) for xi in x2])
+    assert zigzag(_with_path(base, T2)) == {"linear": 0, "angular": 0}
+    # a sawtooth of 0.002 m/s (acceleration 0.2 m/s^2 at dt 0.01): under the threshold
+    small = 1.0 + 0.001 * (-1.0) ** np.arange(n - 1)
+    x3 = np.concatenate([[0.0], np.cumsum(small) * dt])
+    T3 = np.array([pose_from(np.eye(3), np.array([xi, 0.0, 0.0])) for xi in x3])
+    assert zigzag(_with_path(base, T3))["linear"] == 0
 
 
 def _reference(traj: Trajectory) -> dict[str, float]:
