@@ -210,6 +210,37 @@ def _secondary(
     return tuple(out)
 
 
+def _levels(
+    shot: LoadedShot,
+    tasks: list[FeatureTask | None],
+    control: ControlSettings,
+    src: Located,
+    problems: list[str],
+) -> tuple[tuple[int, ...], ...]:
+    """Priority levels (indices into the built tasks), highest first; () when every task
+    has the same priority (one level)."""
+    prio = [
+        (f.priority if isinstance(f, _FeatureBase) else 1, i)
+        for i, f in enumerate(shot.spec.task)
+        if tasks[i] is not None
+    ]
+    if len({p for p, _ in prio}) < 2:
+        return ()
+    if control.solver != "qp":
+        for p, i in prio:
+            if p != 1:
+                problems.append(
+                    src.problem(
+                        (*shot.task_loc(i), "priority"),
+                        "priority levels need control.solver: qp (the projection law"
+                        " stacks every task on one level)",
+                    )
+                )
+        return ()
+    index = {i: k for k, (_, i) in enumerate(sorted(prio, key=lambda pi: pi[1]))}
+    return tuple(tuple(index[i] for q, i in prio if q == p) for p in sorted({p for p, _ in prio}))
+
+
 def compile_shot(shot: LoadedShot) -> Plan:
     """Compile phase: a validated shot becomes a Plan.
 
@@ -247,6 +278,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
             problems.append(
                 src.problem((*shot.task_loc(i), "name"), f"duplicate task name '{t.name}'")
             )
+    levels = _levels(shot, tasks, control, src, problems)
     task_objects = tuple(dict.fromkeys(o for t in tasks if t for o in t.source.objects))
     # the secondary entries are checked too, so that every problem is told at once
     secondary = _secondary(shot, world, src, task_objects, T_wc0, problems)
@@ -263,6 +295,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
         stop=StopSettings(spec.timing.duration, spec.stop.error_below, spec.stop.converged_below),
         fps=spec.timing.fps,
         secondary=secondary,
+        levels=levels,
         metadata={
             "shot": str(shot.path),
             "scene": str(shot.scene_path) if shot.scene_path else "inline",

@@ -11,6 +11,15 @@ the occluder, continued along its tangent inside and cut off C^1 far away, and `
 depth gate on the occluder's nearest vertex. The derivation of ``phi``, of the occluder
 images and of the gradient is in ``docs/occlusion.md``.
 
+Line-of-sight damper (solver ``qp``, ``line_of_sight``): for every occluder in front of
+a target whose image is nearer than ``reach`` to the target's image but does not cover
+it (``0 < delta < reach``), the hard row
+``d(delta)/dt >= -xi (delta - delta_s) / (reach - delta_s)``, with
+``d(delta)/dt = (P - O)^T (L_P - L_O) v / delta + (P - O)^T (dP/dt - dO/dt)_scene / delta``
+(the second term: target and occluder moving with the camera still). A covered target
+gets no row: the way out towards the nearest edge may be the way the occluder goes, and
+the soft cost is better at letting it pass.
+
 Metrics: ``occluded`` (1 when a target point is covered by an occluder in front of it),
 ``occlusion_margin`` (the smallest signed image distance ``P - O_i`` over occluders in
 front of the target, negative when covered, capped at ``d_c``).
@@ -24,7 +33,13 @@ from typing import Any
 
 import numpy as np
 
-from shotkit.constraints.common import check_refs, ref_point, select_objects, split_ref
+from shotkit.constraints.common import (
+    check_refs,
+    ref_point,
+    ref_velocity,
+    select_objects,
+    split_ref,
+)
 from shotkit.constraints.silhouette import (
     Z_NEAR,
     ImageContacts,
@@ -35,6 +50,7 @@ from shotkit.constraints.silhouette import (
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import AvoidOcclusionsSpec
+from shotkit.tasks.qp import Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 
@@ -66,6 +82,10 @@ class OcclusionAvoidance:
         True: occluders behind the target count as well (no depth gate).
     margin : float
         Width (m) of the depth gate.
+    damper : (safety, reach, speed) or None
+        Line-of-sight velocity damper of the ``qp`` solver (normalized image units and
+        units/s, see the module docstring); ``reach`` must not exceed the cost's reach
+        ``d_c`` (occluders farther in the image are culled). None: no rows.
     name : str
     """
 
@@ -82,6 +102,7 @@ class OcclusionAvoidance:
         cutoff: float = 1e-3,
         behind: bool = False,
         margin: float = 0.05,
+        damper: tuple[float, float, float] | None = None,
         name: str = "avoid_occlusions",
     ) -> None:
         if isinstance(targets, str):
@@ -119,6 +140,65 @@ class OcclusionAvoidance:
         self.images = OccluderImages(
             world, self.occluders, d_c=self.d_c, behind=self.behind, margin=self.margin
         )
+        if damper is not None:
+            safety, reach, _speed = damper
+            if not 0.0 <= safety < reach:
+                raise ValueError("line_of_sight: safety must be in [0, reach)")
+            if reach > self.d_c:
+                raise ValueError(
+                    f"line_of_sight: reach {reach:g} is beyond the cost's image reach"
+                    f" {self.d_c:.3g} (raise beta's reach: a smaller beta or cutoff)"
+                )
+        self.damper = damper
+        self._moving = [k for k, o in enumerate(self.occluders) if world.is_moving(o)]
+
+    # -- line-of-sight damper (solver qp)
+
+    def inequalities(self, ctx: StepContext) -> Inequalities:
+        """Rows ``G v <= upper`` (m, 6) of the line-of-sight damper, one per target and
+        occluder in front of it nearer than ``reach`` in the image (none without a
+        ``damper``)."""
+        if self.damper is None or not self.occluders:
+            return Inequalities(np.zeros((0, 6)), np.zeros(0))
+        safety, reach, speed = self.damper
+        T_wc = ctx.T_wc
+        R_cw = T_wc[:3, :3].T
+        placement = (None, self.images.origins(T_wc, ctx.t, ctx.world))
+        rows: list[Array] = []
+        upper: list[float] = []
+        for ref in self.targets:
+            P_w = ref_point(ctx.world, ref, ctx.t)
+            P_c = R_cw @ (P_w - T_wc[:3, 3])
+            c = self.images.contacts(T_wc, ctx.t, P_c, ctx.world, None, placement)
+            if c is None:
+                continue
+            ZP = float(P_c[2])
+            x, y = float(P_c[0]) / ZP, float(P_c[1]) / ZP
+            V_P = R_cw @ ref_velocity(ctx.world, ref, ctx.t)
+            dP = np.array([(V_P[0] - x * V_P[2]) / ZP, (V_P[1] - y * V_P[2]) / ZP])
+            L_P = point_rows(np.array([x]), np.array([y]), np.array([ZP]))[0]
+            for j in range(c.occluder.size):
+                d = float(c.dist[j])
+                if c.gate[j] <= 0.0 or d >= reach or d <= 0.0:
+                    continue
+                ox, oy, Zo = float(c.O[j, 0]), float(c.O[j, 1]), float(c.Z_O[j])
+                q = np.array([x - ox, y - oy]) / d
+                L_O = point_rows(np.array([ox]), np.array([oy]), np.array([Zo]))[0]
+                J = q @ (L_P - L_O)  # d(delta)/dt per twist
+                dO = np.zeros(2)
+                k = int(c.occluder[j])
+                if k in self._moving:
+                    Q_w = T_wc[:3, :3] @ np.array([ox * Zo, oy * Zo, Zo]) + T_wc[:3, 3]
+                    xi = ctx.world.twist(self.occluders[k], ctx.t)
+                    V_O = R_cw @ (xi[:3] + np.cross(xi[3:], Q_w))
+                    dO = np.array([(V_O[0] - ox * V_O[2]) / Zo, (V_O[1] - oy * V_O[2]) / Zo])
+                drift = float(q @ (dP - dO))
+                # -J v - drift <= speed (d - safety) / (reach - safety)
+                rows.append(-J)
+                upper.append(speed * (d - safety) / (reach - safety) + drift)
+        if not rows:
+            return Inequalities(np.zeros((0, 6)), np.zeros(0))
+        return Inequalities(np.array(rows), np.array(upper))
 
     # -- cost
 
@@ -245,6 +325,9 @@ def occlusion_options(
         "cutoff": spec.cutoff,
         "behind": spec.behind,
         "margin": spec.margin,
+        "damper": None
+        if spec.line_of_sight is None
+        else (spec.line_of_sight.safety, spec.line_of_sight.reach, spec.line_of_sight.speed),
         "name": name or spec.name or spec.kind,
     }
 

@@ -31,6 +31,7 @@ from shotkit.constraints.sweep import (
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import PredictOcclusionsSpec
+from shotkit.tasks.qp import Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 __all__ = [
@@ -115,6 +116,11 @@ class PredictiveOcclusionAvoidance:
         self.release = float(release)
         self.stateful = self.release > 0.0
         self.name = name
+
+    def inequalities(self, ctx: StepContext) -> Inequalities:
+        """The line-of-sight damper of the occlusion cost (every occluder, whatever its
+        predicted risk: the row itself accounts for the occluder's motion)."""
+        return self.occlusion.inequalities(ctx)
 
     def released(self, alphas: Array, t: float, state: Any) -> Array:
         """Amplitudes (n,) after the release law: at least the previous step's minus

@@ -10,7 +10,17 @@ from typing import Annotated, ClassVar, Literal
 
 from pydantic import Field, model_validator
 
-from shotkit.shotfile.common import Float, Int, Length, NonNegative, ObjectRef, Positive, Ref
+from shotkit.shotfile.common import (
+    Float,
+    Int,
+    Length,
+    NonNegative,
+    ObjectRef,
+    Positive,
+    Ref,
+    Strict,
+    Unit,
+)
 from shotkit.shotfile.registry import SecondaryEntry
 
 
@@ -49,6 +59,31 @@ class AvoidObstaclesSpec(SecondaryEntry):
         return self
 
 
+class ImageDamperSpec(Strict):
+    """A velocity damper in the image (solver ``qp``): an image distance ``delta``
+    (normalized image units: the image plane at 1 m) may shrink at most exponentially
+    from ``reach`` and never below ``safety``::
+
+        d(delta)/dt >= -speed (delta - safety) / (reach - safety)     when delta < reach
+    """
+
+    safety: NonNegative = Field(
+        0.02, description="least image distance kept (normalized image units)"
+    )
+    reach: Positive = Field(
+        0.15, description="image distance (normalized units) under which the row applies"
+    )
+    speed: Positive = Field(
+        1.0, description="largest closing speed allowed at the reach (normalized units/s)"
+    )
+
+    @model_validator(mode="after")
+    def _order(self) -> ImageDamperSpec:
+        if self.safety >= self.reach:
+            raise ValueError("safety must be smaller than reach")
+        return self
+
+
 class AvoidOcclusionsSpec(SecondaryEntry):
     """Keep occluders off the target's image (paper eq. 12-13)."""
 
@@ -65,6 +100,11 @@ class AvoidOcclusionsSpec(SecondaryEntry):
     cutoff: Float = Field(1e-3, gt=0, lt=1, description="relative level of the cut-off")
     behind: bool = Field(False, description="also react to occluders behind the target")
     margin: Length = Field(0.05, description="width (m) of the depth gate")
+    line_of_sight: ImageDamperSpec | None = Field(
+        None,
+        description="solver qp: hard rows keeping each occluder in front of a target at"
+        " least 'safety' from the target's image (a velocity damper); none by default",
+    )
     builder: ClassVar[str] = "shotkit.constraints.occlusion:build"
 
 
@@ -85,3 +125,36 @@ class PredictOcclusionsSpec(AvoidOcclusionsSpec):
         " its predicted occlusion clears (0: at once, the paper's law)",
     )
     builder: ClassVar[str] = "shotkit.constraints.risk:build"
+
+
+class KeepInFrameSpec(SecondaryEntry):
+    """Keep scene points inside a rectangle of the frame.
+
+    Under ``solver: qp`` each edge is a hard row (a velocity damper in the image): a point
+    never leaves the rectangle while that is feasible. Under both solvers a barrier starts
+    ``margin`` inside each edge and pushes the point back in.
+    """
+
+    kind: Literal["keep_in_frame"]
+    targets: list[Ref] = Field(min_length=1, description="points: object or object.anchor")
+    inside: tuple[Unit, Unit, Unit, Unit] = Field(
+        (0.05, 0.05, 0.95, 0.95),
+        description="[left, top, right, bottom] in fractions of the frame, (0, 0) top-left",
+    )
+    margin: Annotated[Float, Field(gt=0, le=0.5)] = Field(
+        0.1, description="fraction of the frame inside an edge where the push starts"
+    )
+    speed: Positive = Field(
+        0.5, description="solver qp: fastest approach to an edge at 'margin' (frames/s)"
+    )
+    builder: ClassVar[str] = "shotkit.constraints.frame:build"
+
+    @model_validator(mode="after")
+    def _rectangle(self) -> KeepInFrameSpec:
+        left, top, right, bottom = self.inside
+        if right <= left or bottom <= top:
+            raise ValueError(
+                "inside is an empty rectangle: give [left, top, right, bottom] with"
+                " left < right and top < bottom"
+            )
+        return self

@@ -83,6 +83,11 @@ class _FeatureBase(FeatureEntry):
     rows: list[Annotated[Int, Field(ge=0, le=1000)]] | None = Field(
         None, min_length=1, description="keep only these rows (each once)"
     )
+    priority: Annotated[Int, Field(ge=1, le=100)] = Field(
+        1,
+        description="solver qp: priority level, 1 the highest; the tasks of a level are"
+        " solved together, a lower level only in the motion the levels above leave free",
+    )
 
     @model_validator(mode="after")
     def _unique_rows(self) -> _FeatureBase:

@@ -15,6 +15,7 @@ from shotkit.shotfile.common import Length, Ref, Vec3
 from shotkit.shotfile.constraints import (
     AvoidObstaclesSpec,
     AvoidOcclusionsSpec,
+    KeepInFrameSpec,
     PredictOcclusionsSpec,
 )
 from shotkit.shotfile.lighting import MaximizeContrastSpec, MaximizeIntensitySpec
@@ -61,6 +62,7 @@ SECONDARY: Kinds[SecondaryEntry] = Kinds(
         AvoidObstaclesSpec,
         AvoidOcclusionsSpec,
         PredictOcclusionsSpec,
+        KeepInFrameSpec,
         MaximizeIntensitySpec,
         MaximizeContrastSpec,
         FollowPlanSpec,

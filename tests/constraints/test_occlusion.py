@@ -295,3 +295,120 @@ def test_attached_occluder_follows_its_parent(cx):
     assert ev.metrics["occluded"] == 1.0
     fd = cx.fd_gradient(cost, T_wc, world, 2.05)
     np.testing.assert_allclose(ev.gradient, fd, atol=1e-5 * np.abs(fd).max())
+
+
+# ----------------------------------------------------------------------------- line of sight
+
+
+def _delta(cost, T_wc, t, world):
+    """Signed image distance (normalized units) of the one occluder to the target."""
+    P_c = T_wc[:3, :3].T @ (world.pose("hero", t)[:3, 3] - T_wc[:3, 3])
+    c = cost.images.contacts(T_wc, t, P_c, world)
+    assert c is not None and c.occluder.size == 1
+    return float(c.dist[0])
+
+
+@pytest.mark.parametrize("moving", [False, True])
+def test_line_of_sight_rows_are_the_image_distance_rate(moving, rng, cx):
+    """Each damper row is d(delta)/dt = J v + drift (target and occluder moving, the
+    camera still): against central differences of the measured image distance along
+    random twists, at a pose where the occluder is near the target's image."""
+    safety, reach, speed = 0.02, 0.3, 1.5
+    box = BoxShape(np.array([0.3, 0.3, 0.3]))
+    start = np.array([-0.35, -2.0, 0.85])
+    occ = LinePath(start, np.array([1.0, 0.2, 0.1]), 0.6) if moving else None
+    hero = LinePath(TARGET, np.array([0.3, 0.0, 1.0]), 0.4) if moving else None
+    world = _world([(box, pose_from(np.eye(3), start), occ)], target_motion=hero)
+    cost = OcclusionAvoidance(world, ["hero"], beta=20.0, damper=(safety, reach, speed))
+    T_wc = look_at([0.1, -4.0, 0.9], TARGET)
+    t, h = 0.1, 1e-6
+    d = _delta(cost, T_wc, t, world)
+    assert safety < d < reach
+    q = cost.inequalities(cx.ctx(T_wc, world, t))
+    assert q.G.shape == (1, 6)
+    bound = speed * (d - safety) / (reach - safety)
+    drift = float(q.upper[0]) - bound
+    for _ in range(4):
+        v = rng.normal(size=6) * np.r_[0.5, 0.5, 0.5, 0.2, 0.2, 0.2]
+        fd = (
+            _delta(cost, T_wc @ se3.exp(v * h), t + h, world)
+            - _delta(cost, T_wc @ se3.exp(-v * h), t - h, world)
+        ) / (2.0 * h)
+        assert -float(q.G[0] @ v) + drift == pytest.approx(fd, rel=1e-5, abs=1e-7)
+    if not moving:
+        assert drift == 0.0
+
+
+def test_line_of_sight_rows_only_near_and_in_front(cx):
+    box = BoxShape(np.array([0.3, 0.3, 0.3]))
+    T_wc = look_at([0.0, -4.0, 0.8], TARGET)
+    far = _world([(box, pose_from(np.eye(3), [-1.2, -2.0, 0.8]), None)])
+    behind = _world([(box, pose_from(np.eye(3), [0.25, 2.0, 0.8]), None)])
+    for world in (far, behind):
+        cost = OcclusionAvoidance(world, ["hero"], beta=20.0, damper=(0.02, 0.2, 1.0))
+        assert cost.inequalities(cx.ctx(T_wc, world)).G.shape == (0, 6)
+    plain = OcclusionAvoidance(far, ["hero"], beta=20.0)
+    assert plain.inequalities(cx.ctx(T_wc, far)).G.shape == (0, 6)
+    with pytest.raises(ValueError, match="beyond the cost's image reach"):
+        OcclusionAvoidance(far, ["hero"], beta=20.0, damper=(0.02, 5.0, 1.0))
+    with pytest.raises(ValueError, match="safety"):
+        OcclusionAvoidance(far, ["hero"], beta=20.0, damper=(0.3, 0.2, 1.0))
+    with pytest.raises(pydantic.ValidationError, match="safety must be smaller than reach"):
+        AvoidOcclusionsSpec.model_validate(
+            {
+                "kind": "avoid_occlusions",
+                "targets": ["hero"],
+                "line_of_sight": {"safety": 0.3, "reach": 0.2},
+            }
+        )
+
+
+def _crossing_shot(damper: bool, speed: float) -> dict:
+    """A crate crossing between the camera and a ball the camera keeps centred."""
+    sec = {"kind": "avoid_occlusions", "targets": ["hero"], "beta": 20.0, "weight": 0.05}
+    if damper:
+        sec["line_of_sight"] = {"safety": 0.05, "reach": 0.25, "speed": 1.0}
+    crate = {"kind": "line", "direction": [1, 0, 0], "speed": speed}
+    return {
+        "name": "crossing",
+        "scene": {
+            "objects": [
+                {"name": "hero", "shape": {"kind": "sphere", "radius": 0.15},
+                 "pose": {"position": [0, 0, 1.0]}},
+                {"name": "crate", "shape": {"kind": "box", "size": [0.5, 0.5, 0.5]},
+                 "pose": {"position": [-1.5, -2.0, 1.0]}, "motion": crate},
+            ]
+        },
+        "camera": {"fov": 60, "resolution": [320, 240], "position": [0, -4, 1.0],
+                   "look_at": [0, 0, 1.0]},
+        "timing": {"duration": 8.0, "dt": 0.02, "fps": 10},
+        "task": [{"kind": "point", "point": "hero", "desired": {"normalized": [[0.0, 0.0]]}}],
+        "control": {"gain": 2.0, "solver": "qp", "max_linear": 2.0, "max_angular": 90,
+                    "max_linear_accel": 3.0, "max_angular_accel": 180},
+        "secondary": [sec],
+    }  # fmt: skip
+
+
+def test_line_of_sight_damper_keeps_a_crossing_crate_off_the_target():
+    """Closed loop, solver qp: a crate crossing the line of sight at 0.4 m/s hides the ball
+    for 62 steps under the soft cost alone (weight 0.05); with the damper (safety 0.05)
+    the ball's image stays at least 0.05 from the crate's on every step, smoothly. A crate
+    too fast for the acceleration bounds (1 m/s) makes the rows infeasible: they take
+    slack and the run stays finite."""
+    from shotkit.api import compile_shot, load_shot_data, simulate
+    from shotkit.sim.motion import motion_summary
+
+    def run(damper, speed):
+        return simulate(compile_shot(load_shot_data(_crossing_shot(damper, speed))))
+
+    soft = run(False, 0.4)
+    assert np.nansum(soft.metrics["occluded"]) > 30
+    hard = run(True, 0.4)
+    assert np.nansum(hard.metrics["occluded"]) == 0
+    assert np.nanmin(hard.metrics["occlusion_margin"]) >= 0.05 - 1e-3
+    m = motion_summary(hard)
+    assert m["chatter"]["per_s"] == 0.0
+    assert m["zigzag"]["linear"] == m["zigzag"]["angular"] == 0
+    assert m["acc_linear"]["max"] <= 3.0
+    fast = run(True, 1.0)
+    assert np.nanmax(fast.metrics["qp_slack"]) > 0.0 and np.all(np.isfinite(fast.v))
