@@ -25,12 +25,13 @@ from shotkit.geometry.primitives import Primitive
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile import shot as sh
-from shotkit.shotfile.features import _FeatureBase
+from shotkit.shotfile.features import ZoneSpec, _FeatureBase
 from shotkit.shotfile.load import LoadedShot, Located, in_file_order
 from shotkit.shotfile.registry import SecondaryEntry, resolve
 from shotkit.tasks.control import ALL_FREE, TRIPOD, ControlSettings
 from shotkit.tasks.gain import AdaptiveGain, ConstantGain
 from shotkit.tasks.secondary import SecondaryCost, WeightedCost
+from shotkit.tasks.zones import Zones
 
 __all__ = ["build_world", "camera_of", "compile_shot", "pose_of"]
 
@@ -143,8 +144,45 @@ def _feature_task(
             )
             return None
         rows = tuple(f.rows)
+    zones = None
+    if f.zone is not None:
+        zones = _zones(f.zone, feat, rows, camera)
+        if zones is None:
+            problems.append(
+                src.problem(
+                    (*loc, "zone"),
+                    f"a zone needs image positions (x/y rows); a {f.kind} feature"
+                    + (" (rows selected)" if rows is not None else "")
+                    + " has none",
+                )
+            )
     name = f.name or (f"{f.kind}{i}")
-    return FeatureTask(name, feat, source, s_star, depth_star, rows)
+    return FeatureTask(name, feat, source, s_star, depth_star, rows, zones)
+
+
+def _zones(
+    spec: ZoneSpec, feat: Feature, rows: tuple[int, ...] | None, camera: PinholeCamera
+) -> Zones | None:
+    """Per-row zones (normalized units) of a feature's image-position rows (labels ``x*``
+    and ``y*``); None when it has no such row."""
+    labels = feat.labels if rows is None else tuple(feat.labels[r] for r in rows)
+    axis = [lb[0] if lb[:1] in ("x", "y") else None for lb in labels]
+    if not any(axis):
+        return None
+    to_norm = {"x": camera.width / camera.fx, "y": camera.height / camera.fy}
+    soft = spec.soft if spec.soft is not None else spec.dead
+    k = len(labels)
+    dead, sft = np.zeros(k), np.zeros(k)
+    hard, reach, speed = np.full(k, np.inf), np.ones(k), np.ones(k)
+    for j, a in enumerate(axis):
+        if a is None:
+            continue
+        c, ia = to_norm[a], "xy".index(a)
+        dead[j], sft[j] = spec.dead[ia] * c, soft[ia] * c
+        if spec.hard is not None:
+            hard[j] = spec.hard[ia] * c
+        reach[j], speed[j] = spec.reach * c, spec.speed * c
+    return Zones(dead, sft, hard, reach, speed)
 
 
 # ----------------------------------------------------------------------------- control
@@ -279,6 +317,15 @@ def compile_shot(shot: LoadedShot) -> Plan:
                 src.problem((*shot.task_loc(i), "name"), f"duplicate task name '{t.name}'")
             )
     levels = _levels(shot, tasks, control, src, problems)
+    if control.solver != "qp":
+        for i, t in enumerate(tasks):
+            if t is not None and t.zones is not None and t.zones.has_hard:
+                problems.append(
+                    src.problem(
+                        (*shot.task_loc(i), "zone", "hard"),
+                        "hard limits need control.solver: qp (they are inequality rows)",
+                    )
+                )
     task_objects = tuple(dict.fromkeys(o for t in tasks if t for o in t.source.objects))
     # the secondary entries are checked too, so that every problem is told at once
     secondary = _secondary(shot, world, src, task_objects, T_wc0, problems)

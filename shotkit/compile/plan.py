@@ -16,6 +16,7 @@ from shotkit.geometry.types import Array, FeatureVec, Pose
 from shotkit.scene.world import Source, World
 from shotkit.tasks.control import ControlSettings
 from shotkit.tasks.secondary import WeightedCost
+from shotkit.tasks.zones import Zones
 
 
 @dataclass(frozen=True)
@@ -37,6 +38,8 @@ class FeatureTask:
         interaction modes (None when only ``current`` is possible).
     rows : tuple[int, ...] or None
         Row selection within the feature (None: all rows).
+    zones : Zones or None
+        Screen-space zones of the (selected) rows (``shotkit.tasks.zones``).
     """
 
     name: str
@@ -45,6 +48,7 @@ class FeatureTask:
     s_star: FeatureVec
     depth_star: Array | None = None
     rows: tuple[int, ...] | None = None
+    zones: Zones | None = None
 
     @property
     def dim(self) -> int:

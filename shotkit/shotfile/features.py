@@ -27,6 +27,7 @@ from shotkit.shotfile.common import (
     Positive,
     Ref,
     Strict,
+    Unit,
     Vec2,
 )
 from shotkit.shotfile.registry import FeatureEntry, Kinds
@@ -74,6 +75,50 @@ class DesiredSpec(Strict):
         return self
 
 
+class ZoneSpec(Strict):
+    """Screen-space zones around the desired position of each image point of the
+    feature, per axis: half-widths ``[x, y]`` in fractions of the frame (x of its width,
+    y of its height). Inside the dead zone nothing is corrected; across the soft zone
+    the correction rises smoothly to full; the hard limits are never crossed (solver
+    ``qp``: inequality rows)."""
+
+    dead: tuple[Unit, Unit] = Field(
+        (0.0, 0.0), description="half-widths [x, y] of the dead zone (no correction inside)"
+    )
+    soft: tuple[Unit, Unit] | None = Field(
+        None,
+        description="half-widths [x, y] where the correction becomes full, at least the"
+        " dead zone's (default: the dead zone: full correction right outside it)",
+    )
+    hard: tuple[Unit, Unit] | None = Field(
+        None,
+        description="solver qp: half-widths [x, y] of the limits the point never crosses,"
+        " at least the soft zone's",
+    )
+    reach: Annotated[Float, Field(gt=0, le=1)] = Field(
+        0.05, description="solver qp: distance inside a hard limit where its row starts"
+    )
+    speed: Positive = Field(
+        0.5, description="solver qp: fastest approach to a hard limit at 'reach' (frames/s)"
+    )
+
+    @model_validator(mode="after")
+    def _nested(self) -> ZoneSpec:
+        soft = self.soft if self.soft is not None else self.dead
+        for axis, dz, sz in zip("xy", self.dead, soft, strict=True):
+            if dz > sz:
+                raise ValueError(
+                    f"the dead zone is larger than the soft zone on {axis}: {dz:g} > {sz:g}"
+                )
+        if self.hard is not None:
+            for axis, sz, hz in zip("xy", soft, self.hard, strict=True):
+                if sz > hz:
+                    raise ValueError(
+                        f"the soft zone is larger than the hard limits on {axis}: {sz:g} > {hz:g}"
+                    )
+        return self
+
+
 # ----------------------------------------------------------------------------- features
 
 
@@ -82,6 +127,9 @@ class _FeatureBase(FeatureEntry):
     desired: DesiredSpec
     rows: list[Annotated[Int, Field(ge=0, le=1000)]] | None = Field(
         None, min_length=1, description="keep only these rows (each once)"
+    )
+    zone: ZoneSpec | None = Field(
+        None, description="screen-space dead zone, soft zone and hard limits of its points"
     )
     priority: Annotated[Int, Field(ge=1, le=100)] = Field(
         1,

@@ -22,7 +22,7 @@ from shotkit.geometry import se3
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane
-from shotkit.sim.stack import evaluate_tasks
+from shotkit.sim.stack import TaskStack, evaluate_tasks
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
 from shotkit.tasks.control import control_law
 from shotkit.tasks.qp import Inequalities, InequalitySource, qp_law
@@ -34,6 +34,24 @@ _FD_STEP = 1e-5  # s, central-difference step for multi-object feed-forward
 
 def _task_rows(task: FeatureTask, a: Array) -> Array:
     return a if task.rows is None else a[list(task.rows)]
+
+
+def _zone_rows(plan: Plan, stack: TaskStack, ds: Array | None) -> Inequalities:
+    """The hard-limit rows (m, 6) of every task with zones, from the raw errors."""
+    assert stack.e_raw is not None
+    G_parts, up_parts = [], []
+    start = 0
+    for task, L in zip(plan.tasks, stack.L_parts, strict=True):
+        k = task.dim
+        if task.zones is not None and task.zones.has_hard:
+            sl = slice(start, start + k)
+            q = task.zones.rows(stack.e_raw[sl], L, None if ds is None else ds[sl])
+            G_parts.append(q.G)
+            up_parts.append(q.upper)
+        start += k
+    if not G_parts:
+        return Inequalities(np.zeros((0, 6)), np.zeros(0))
+    return Inequalities(np.vstack(G_parts), np.concatenate(up_parts))
 
 
 def _target_motion(
@@ -140,6 +158,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     # costs that carry a state from step to step (StepContext.state <- CostEval.state)
     stateful = [bool(getattr(wc.cost, "stateful", False)) for wc in plan.secondary]
     states: list[object] = [None] * len(plan.secondary)
+    hard_zones = any(t.zones is not None and t.zones.has_hard for t in plan.tasks)
     qp_metrics = {key: np.full(n_max, np.nan) for key in ("qp_active", "qp_sacrificed", "qp_slack")}
 
     stopped = False
@@ -149,12 +168,17 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         stack = evaluate_tasks(plan, T_cw, t, static_prim)
         s_all, ss_all, e_all, L_all = stack.s, stack.s_star, stack.e, stack.L
         ds_target = None
-        if use_ff:
+        if use_ff or (moving and hard_zones):
             ff_parts = []
             for task, L_cur in zip(plan.tasks, stack.L_current, strict=True):
                 ff = _target_motion(plan, task, T_cw, t, L_cur)
                 ff_parts.append(np.zeros(task.dim) if ff is None else ff)
             ds_target = np.concatenate(ff_parts)
+        ds_raw = ds_target  # the hard-limit rows need the targets' motion in any case
+        if not use_ff:
+            ds_target = None
+        elif ds_target is not None and stack.slope is not None:
+            ds_target = ds_target * stack.slope  # no feed-forward inside a dead zone
 
         grad = None
         ctx = None
@@ -185,6 +209,10 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                     q = cost.inequalities(ctx)
                     if q is not None and q.G.shape[0]:
                         rows.append(q)
+            if hard_zones:
+                q = _zone_rows(plan, stack, ds_raw)
+                if q.G.shape[0]:
+                    rows.append(q)
             if one_level:
                 levels = [(L_all, e_all, ds_target)]
             else:

@@ -38,6 +38,12 @@ class TaskStack:
         feed-forward), rows selected.
     image_points : (m, 2)
         Representative image points of the current features (normalized coordinates).
+    e_raw : (k,) or None
+        The errors before the screen-space zones shaped them (``e`` is what the control
+        law sees); None when no task has zones (then ``e`` is the raw error).
+    slope : (k,) or None
+        ``phi'(e_raw)`` per row, the scale of each row's feed-forward (1 for rows
+        without a zone); None when no task has zones.
     """
 
     s: Array
@@ -47,6 +53,8 @@ class TaskStack:
     L_parts: tuple[Array, ...]
     L_current: tuple[Array, ...]
     image_points: Array
+    e_raw: Array | None = None
+    slope: Array | None = None
 
 
 def evaluate_tasks(
@@ -82,6 +90,9 @@ def evaluate_tasks(
     where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
     s_parts, ss_parts, e_parts, L_parts, Lc_parts = [], [], [], [], []
     pts = []
+    zoned = any(task.zones is not None for task in plan.tasks)
+    raw_parts: list[Array] = []
+    slope_parts: list[Array] = []
     for j, task in enumerate(plan.tasks):
         f = task.feature
         prim = prims[j] if prims is not None else None
@@ -111,6 +122,13 @@ def evaluate_tasks(
             ss = task.s_star[rows]
         else:
             ss = task.s_star
+        if zoned:
+            raw_parts.append(e)
+            if task.zones is not None:
+                e, sl = task.zones.shape(e)
+            else:
+                sl = np.ones(e.shape[0])
+            slope_parts.append(sl)
         s_parts.append(s)
         ss_parts.append(ss)
         e_parts.append(e)
@@ -125,4 +143,16 @@ def evaluate_tasks(
         e_all = np.concatenate(e_parts)
         L_all = np.vstack(L_parts)
         img = np.vstack(pts)
+    if zoned:
+        return TaskStack(
+            s_all,
+            ss_all,
+            e_all,
+            L_all,
+            tuple(L_parts),
+            tuple(Lc_parts),
+            img,
+            np.concatenate(raw_parts),
+            np.concatenate(slope_parts),
+        )
     return TaskStack(s_all, ss_all, e_all, L_all, tuple(L_parts), tuple(Lc_parts), img)
