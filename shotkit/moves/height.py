@@ -7,8 +7,9 @@ barrier that starts ``margin`` inside each bound::
       + 1/2 (z - high + margin)^2    if z > high - margin
 
 Its gradient is ``(R_wc^T dh/dz e_z, 0)``. Under the ``qp`` solver each bound is also a
-hard row, a velocity damper: ``z_dot >= -DAMPER_SPEED (z - low) / DAMPER_REACH`` while
-``z`` is within ``DAMPER_REACH`` of ``low`` (and the mirror for ``high``), so the camera
+hard row, a velocity damper: ``z_dot >= -DAMPER_SPEED (z - low) / DAMPER_REACH`` at
+every step (and the mirror for ``high``; a far bound's row does not bind, and one that
+appeared only near the bound would ask a fast camera to brake at once), so the camera
 never goes below the floor or above the ceiling whatever the costs below ask
 (``z_dot = e_z . R_wc v``).
 """
@@ -75,14 +76,14 @@ class HeightBand:
         return CostEval(h, g, {"height": z})
 
     def inequalities(self, ctx: StepContext) -> Inequalities:
-        """The velocity dampers of the bounds within reach: rows ``G v <= upper`` (m, 6)."""
+        """The velocity dampers of the bounds: rows ``G v <= upper`` (m, 6)."""
         z = float(ctx.T_wc[2, 3])
         up = ctx.T_wc[2, :3]  # z_dot = up . v_lin
         rows, upper = [], []
-        if self.low is not None and z - self.low < DAMPER_REACH:
+        if self.low is not None:
             rows.append(np.r_[-up, 0.0, 0.0, 0.0])
             upper.append(DAMPER_SPEED * (z - self.low) / DAMPER_REACH)
-        if self.high is not None and self.high - z < DAMPER_REACH:
+        if self.high is not None:
             rows.append(np.r_[up, 0.0, 0.0, 0.0])
             upper.append(DAMPER_SPEED * (self.high - z) / DAMPER_REACH)
         if not rows:

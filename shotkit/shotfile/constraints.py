@@ -11,6 +11,7 @@ from typing import Annotated, ClassVar, Literal
 from pydantic import Field, model_validator
 
 from shotkit.shotfile.common import (
+    Coord,
     Float,
     Int,
     Length,
@@ -20,6 +21,7 @@ from shotkit.shotfile.common import (
     Ref,
     Strict,
     Unit,
+    Vec3,
 )
 from shotkit.shotfile.registry import SecondaryEntry
 
@@ -157,4 +159,46 @@ class KeepInFrameSpec(SecondaryEntry):
                 "inside is an empty rectangle: give [left, top, right, bottom] with"
                 " left < right and top < bottom"
             )
+        return self
+
+
+class ConfineSpec(SecondaryEntry):
+    """Keep the camera centre inside a region of the world: a box, or a convex polygon
+    on the ground (x, y) between two heights.
+
+    Under ``solver: qp`` every face is a hard row (a velocity damper): the camera never
+    leaves the region. Under both solvers a barrier starts ``margin`` inside each face.
+    """
+
+    kind: Literal["confine"]
+    box: tuple[Vec3, Vec3] | None = Field(
+        None, description="[[xmin, ymin, zmin], [xmax, ymax, zmax]] (m, world)"
+    )
+    polygon: list[tuple[Coord, Coord]] | None = Field(
+        None, min_length=3, description="convex polygon [[x, y], ...] (m, world), in order"
+    )
+    low: Coord | None = Field(None, description="with polygon: lowest camera height (m)")
+    high: Coord | None = Field(None, description="with polygon: highest camera height (m)")
+    margin: NonNegative = Field(0.2, description="distance inside a face where the push starts")
+    reach: Positive = Field(
+        0.5, description="solver qp: distance from a face under which its row applies (m)"
+    )
+    speed: Positive = Field(
+        0.5, description="solver qp: fastest approach to a face allowed at 'reach' (m/s)"
+    )
+    builder: ClassVar[str] = "shotkit.constraints.confine:build"
+
+    @model_validator(mode="after")
+    def _region(self) -> ConfineSpec:
+        if (self.box is None) == (self.polygon is None):
+            raise ValueError("give box or polygon")
+        if self.box is not None:
+            if self.low is not None or self.high is not None:
+                raise ValueError("low and high go with polygon (a box has its own heights)")
+            lo, hi = self.box
+            bad = [a for a, l, h in zip("xyz", lo, hi, strict=True) if h <= l]
+            if bad:
+                raise ValueError(f"the box is empty along {', '.join(bad)}: max must exceed min")
+        if self.low is not None and self.high is not None and self.high <= self.low:
+            raise ValueError("high must be above low")
         return self

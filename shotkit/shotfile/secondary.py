@@ -15,6 +15,7 @@ from shotkit.shotfile.common import Length, Ref, Vec3
 from shotkit.shotfile.constraints import (
     AvoidObstaclesSpec,
     AvoidOcclusionsSpec,
+    ConfineSpec,
     KeepInFrameSpec,
     PredictOcclusionsSpec,
 )
@@ -63,6 +64,7 @@ SECONDARY: Kinds[SecondaryEntry] = Kinds(
         AvoidOcclusionsSpec,
         PredictOcclusionsSpec,
         KeepInFrameSpec,
+        ConfineSpec,
         MaximizeIntensitySpec,
         MaximizeContrastSpec,
         FollowPlanSpec,

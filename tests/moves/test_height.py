@@ -32,15 +32,18 @@ def test_gradient_matches_finite_differences(rng, make_random_pose, ctx, grad_fd
     assert seen > 10
 
 
-def test_rows_only_near_a_bound(make_random_pose, rng, ctx):
+def test_a_row_per_bound_at_every_height(make_random_pose, rng, ctx):
+    """Both rows at every step, so the allowed approach speed falls continuously (a row
+    appearing near a bound would ask a fast camera to brake at once)."""
     band = HeightBand(low=1.0, high=3.0)
     T = make_random_pose(rng)
-    T[2, 3] = 2.0
-    assert band.inequalities(ctx(T, World({}))).G.shape == (0, 6)
     T[2, 3] = 1.2
     q = band.inequalities(ctx(T, World({})))
-    assert q.G.shape == (1, 6) and q.upper[0] == pytest.approx(0.5 * 0.2 / 0.5)
+    assert q.G.shape == (2, 6)
+    np.testing.assert_allclose(q.upper, [0.5 * 0.2 / 0.5, 0.5 * 1.8 / 0.5])
     np.testing.assert_allclose(q.G[0, :3], -T[2, :3])  # -z_dot <= ...
+    np.testing.assert_allclose(q.G[1, :3], T[2, :3])  # z_dot <= ...
+    assert HeightBand(low=1.0).inequalities(ctx(T, World({}))).G.shape == (1, 6)
 
 
 def test_bad_bands_are_refused():
