@@ -15,7 +15,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from shotkit.constraints.common import MotionBatch
+from shotkit.constraints.common import Index, MotionBatch
 from shotkit.geometry.types import Array, Pose, Vec3
 from shotkit.scene.distance import (
     Closest,
@@ -31,6 +31,7 @@ __all__ = [
     "Closest",
     "MeshGeometry",
     "RoundedBox",
+    "ShapeQuery",
     "ShapeSet",
     "closest_on_mesh",
     "closest_on_triangles",
@@ -103,6 +104,10 @@ class ShapeSet:
             None if world.is_moving(o.name) else world.pose(o.name, 0.0)
             for _, o, _, _, _ in self._meshes
         ]
+        # position of each object among the primitives (-1: a mesh) and among the meshes
+        self.row_of = np.full(len(self.names), -1, dtype=np.int64)
+        self.row_of[self._index] = np.arange(m)
+        self.mesh_of = {i: j for j, (i, *_) in enumerate(self._meshes)}
 
     def __len__(self) -> int:
         return len(self.names)
@@ -142,11 +147,36 @@ class ShapeSet:
         centres : (m, 3)
             World centres at ``t``.
         """
-        c, b = self._centres(t, world)
-        m = self.n_primitives
-        ql = (self._RT @ np.asarray(q, dtype=np.float64)).reshape(m, 3) - b
+        ql, c = self.local_queries(q, t, world)
         dist, nrm, base = rounded_box_local(ql, self.half, self.radius, self._radial, want_base)
         return dist, nrm, base, c
+
+    def local_queries(self, q: Vec3, t: float, world: World | None = None) -> tuple[Array, Array]:
+        """The query point in each primitive's frame (m, 3) and their world centres (m, 3)."""
+        c, b = self._centres(t, world)
+        m = self.n_primitives
+        return (self._RT @ np.asarray(q, dtype=np.float64)).reshape(m, 3) - b, c
+
+    def surface_points(self, ql: Array, c: Array, rows: Index) -> Array:
+        """Closest surface points (k, 3) (world) of the primitives ``rows`` (k,).
+
+        ``ql`` and ``c`` are :meth:`local_queries`; row by row the same figures as
+        :meth:`closest`, for these rows only (the kernel works row by row).
+        """
+        order = np.argsort(rows, kind="stable")
+        r = rows[order]  # sorted: the cylinders (the last rows) come last
+        radial = None
+        if self._radial is not None:
+            n_cyl = int(np.count_nonzero(r >= self._radial.start))
+            radial = slice(r.size - n_cyl, r.size) if n_cyl else None
+        _, nrm, base = rounded_box_local(ql[r], self.half[r], self.radius[r], radial)
+        assert base is not None
+        R = self.R[r]
+        nw = np.einsum("nij,nj->ni", R, nrm)
+        P = np.einsum("nij,nj->ni", R, base) + c[r] + self.radius[r][:, None] * nw
+        out = np.empty_like(P)
+        out[order] = P
+        return out
 
     def mesh_poses(self, t: float, world: World | None = None) -> list[Pose]:
         """Poses (4, 4) of the meshes at ``t`` (from ``world`` if given, else the own one)."""
@@ -211,3 +241,76 @@ class ShapeSet:
                 P[i], D[i], N[i] = res.point[0], res.distance[0], res.normal[0]
                 best = min(best, float(D[i]))
         return Closest(P, D, N), exact
+
+
+class ShapeQuery:
+    """The closest points of a :class:`ShapeSet` to one point at one time, computed once.
+
+    Every figure is computed the way :meth:`ShapeSet.closest` and
+    :meth:`ShapeSet.primitive_distances` compute it (the same operations on the same
+    arrays, so the same bits), but only once and only when asked: the primitives' local
+    distances and normals at construction (one :func:`rounded_box_local` pass), the
+    meshes' bounding-sphere lower bounds at construction and their exact closest points
+    on first use, the primitives' surface points on first use. The obstacle cost reads
+    one query for its value and gradient and again for its velocity dampers.
+
+    Parameters
+    ----------
+    shapes : ShapeSet
+    q : (3,)
+        Query point (world).
+    t : float
+        Time (s).
+    world : World, optional
+        Where to read moving objects' poses (default: the set's own world).
+
+    Attributes
+    ----------
+    dist : (m,)
+        Signed distances of the primitives (rows of ``shapes``: object ``shapes._index``).
+    normal_local : (m, 3)
+        Their unit distance gradients, object frames.
+    mesh_lb : list of float
+        Per mesh (order of ``shapes._meshes``), the lower bound of its distance (its
+        bounding sphere's).
+    """
+
+    def __init__(self, shapes: ShapeSet, q: Vec3, t: float, world: World | None = None) -> None:
+        self.shapes = shapes
+        self.q = np.asarray(q, dtype=np.float64)
+        self.dist = np.zeros(0)
+        self.normal_local = np.zeros((0, 3))
+        self._ql = self._c = np.zeros((0, 3))
+        if shapes.n_primitives:
+            self._ql, self._c = shapes.local_queries(self.q, t, world)
+            self.dist, self.normal_local, _ = rounded_box_local(
+                self._ql, shapes.half, shapes.radius, shapes._radial, want_base=False
+            )
+        self.mesh_poses = shapes.mesh_poses(t, world) if shapes._meshes else []
+        self.mesh_lb = [
+            float(np.linalg.norm(T[:3, :3] @ bc + T[:3, 3] - self.q)) - br
+            for (_, _, _, bc, br), T in zip(shapes._meshes, self.mesh_poses, strict=True)
+        ]
+        self._mesh: dict[int, Closest] = {}
+
+    def mesh(self, j: int) -> Closest:
+        """Exact closest point of mesh ``j`` (rows of length 1), computed on first use."""
+        res = self._mesh.get(j)
+        if res is None:
+            _, _, mg, _, _ = self.shapes._meshes[j]
+            T = self.mesh_poses[j]
+            res = self._mesh[j] = closest_on_mesh(self.q, T[:3, :3], T[:3, 3], mg)
+        return res
+
+    def points(self, objs: Index) -> Array:
+        """Closest surface points (k, 3) (world) of the objects ``objs`` (k,) (positions in
+        the set's ``names``)."""
+        ss = self.shapes
+        rows = ss.row_of[objs]
+        out = np.empty((objs.size, 3))
+        prim = rows >= 0
+        if prim.any():
+            out[prim] = ss.surface_points(self._ql, self._c, rows[prim])
+        for a in np.flatnonzero(~prim):
+            out[a] = self.mesh(ss.mesh_of[int(objs[a])]).point[0]
+        return out

@@ -49,13 +49,21 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from shotkit.constraints.closest import ShapeSet, closest_on_mesh
+from shotkit.constraints.closest import ShapeQuery, ShapeSet
 from shotkit.constraints.common import select_objects
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import AvoidObstaclesSpec
 from shotkit.tasks.qp import Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
+
+
+def _cross(a: list[float], b: list[float]) -> Array:
+    """``np.cross(a, b)`` of two 3-vectors, the same operations in Python floats (no
+    array machinery: a few times faster on one pair)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
 
 
 def barrier(d: Array, influence: float | None, contact: float) -> tuple[Array, Array]:
@@ -150,6 +158,18 @@ class ObstacleAvoidance:
         self.damper_speed = damper_speed
         self.name = name
         self._moving = [k for k, o in enumerate(self.obstacles) if world.is_moving(o)]
+        self._is_moving = np.zeros(len(self.obstacles), dtype=bool)
+        self._is_moving[self._moving] = True
+
+    def query(self, ctx: StepContext) -> ShapeQuery:
+        """The closest points of the obstacles to the camera centre at this step.
+
+        Computed once per step context (``ctx.memoized``): :meth:`evaluate` and
+        :meth:`inequalities` (the ``qp`` solver's dampers) read the same query.
+        """
+        return ctx.memoized(
+            self, lambda: ShapeQuery(self.shapes, ctx.T_wc[:3, 3], ctx.t, ctx.world)
+        )
 
     def distances(self, ctx: StepContext) -> tuple[Array, Array]:
         """Signed distances (n,) and unit distance gradients (n, 3), world, per obstacle.
@@ -176,20 +196,35 @@ class ObstacleAvoidance:
         """
         if not self.obstacles:
             return np.zeros(0), np.zeros((0, 6)), np.zeros(0)
-        C = ctx.T_wc[:3, 3]
-        res, _ = self.shapes.closest(C, ctx.t, ctx.world, cull=self.reach)
-        near = np.flatnonzero(res.distance < self.reach)
-        n_w = res.normal[near]
+        sq = self.query(ctx)
+        ss = self.shapes
+        D = np.full(len(self.obstacles), np.inf)
+        if ss.n_primitives:
+            D[ss._index] = sq.dist
+        for j, (i, *_) in enumerate(ss._meshes):
+            if sq.mesh_lb[j] < self.reach:  # farther meshes are out of reach
+                D[i] = sq.mesh(j).distance[0]
+        near = np.flatnonzero(D < self.reach)
+        rows = ss.row_of[near]
+        prim = rows >= 0
+        n_w = np.empty((near.size, 3))
+        if prim.any():
+            r = rows[prim]
+            n_w[prim] = np.einsum("nij,nj->ni", ss.R[r], sq.normal_local[r])
+        for a in np.flatnonzero(~prim):
+            n_w[a] = sq.mesh(ss.mesh_of[int(near[a])]).normal[0]
         J = np.zeros((near.size, 6))
         J[:, :3] = n_w @ ctx.T_wc[:3, :3]
         c = np.zeros(near.size)
-        for k in self._moving:
-            hit = np.flatnonzero(near == k)
-            if hit.size:
-                xi = ctx.world.twist(self.obstacles[k], ctx.t)
-                vel = xi[:3] + np.cross(xi[3:], res.point[k])
-                c[hit[0]] = -float(n_w[hit[0]] @ vel)
-        return res.distance[near], J, c
+        for a in np.flatnonzero(self._is_moving[near]):
+            xi = ctx.world.twist(self.obstacles[int(near[a])], ctx.t)
+            lin, ang = xi[:3], xi[3:]
+            if ang.any() or bool((np.signbit(lin) & (lin == 0.0)).any()):
+                vel = lin + _cross(ang.tolist(), sq.points(near[a : a + 1])[0].tolist())
+            else:  # translating: lin + 0 x p adds signed zeros to lin, which keep its bits
+                vel = lin
+            c[a] = -float(n_w[a] @ vel)
+        return D[near], J, c
 
     def inequalities(self, ctx: StepContext) -> Inequalities:
         """The velocity dampers ``G v <= upper`` (see the module docstring).
@@ -207,13 +242,13 @@ class ObstacleAvoidance:
     def evaluate(self, ctx: StepContext) -> CostEval:
         if not self.obstacles:
             return CostEval(0.0, np.zeros(6))
-        C = ctx.T_wc[:3, 3]
+        sq = self.query(ctx)
         ss = self.shapes
         h = 0.0
         dh_dc = np.zeros(3)
         clearance = math.inf
         if ss.n_primitives:
-            d, n_loc, _, _ = ss.primitive_distances(C, ctx.t, ctx.world, want_base=False)
+            d, n_loc = sq.dist, sq.normal_local
             clearance = float(d.min())
             if self.influence is not None:
                 act = np.flatnonzero(d < self.influence)
@@ -226,13 +261,10 @@ class ObstacleAvoidance:
                 dh_dc += np.einsum("nij,nj->i", R, s[:, None] * n_loc)
         if ss._meshes:
             cull = math.inf if self.influence is None else self.influence
-            for (_, _, mg, bc, br), T in zip(
-                ss._meshes, ss.mesh_poses(ctx.t, ctx.world), strict=True
-            ):
-                lb = float(np.linalg.norm(T[:3, :3] @ bc + T[:3, 3] - C)) - br
+            for j, lb in enumerate(sq.mesh_lb):
                 if lb > cull and lb > clearance:
                     continue
-                r = closest_on_mesh(C, T[:3, :3], T[:3, 3], mg)
+                r = sq.mesh(j)
                 dm = r.distance
                 clearance = min(clearance, float(dm[0]))
                 f, s = barrier(dm, self.influence, self.contact)

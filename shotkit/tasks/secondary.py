@@ -9,8 +9,9 @@ space of the primary task.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any, NamedTuple, Protocol
+from collections.abc import Callable, Hashable
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any, NamedTuple, Protocol, TypeVar, cast
 
 import numpy as np
 
@@ -20,6 +21,8 @@ from shotkit.scene.world import World
 
 if TYPE_CHECKING:
     from shotkit.shotfile.secondary import KeepDistanceSpec, MoveTowardSpec
+
+_T = TypeVar("_T")
 
 
 @dataclass(frozen=True)
@@ -41,6 +44,11 @@ class StepContext:
     v_prev : Twist (6,) or None
         The twist applied over the previous step (after locks and saturation), camera
         frame; None at the first step. Prediction (risk of occlusion) extrapolates it.
+    memo : dict
+        Results computed once in this step and shared between calls that need them
+        (the obstacle cost's closest points serve its ``evaluate`` and, under the
+        ``qp`` solver, its ``inequalities``): see :meth:`memoized`. Not an argument:
+        every context, ``dataclasses.replace`` included, starts with an empty one.
     """
 
     t: float
@@ -49,6 +57,21 @@ class StepContext:
     camera: PinholeCamera
     sensor: Any = None
     v_prev: Twist | None = None
+    memo: dict[Hashable, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def memoized(self, key: Hashable, compute: Callable[[], _T]) -> _T:
+        """``compute()``, evaluated once per context and key (later calls reuse it).
+
+        The entry also records the camera pose it was computed at: a context whose
+        ``T_wc`` was changed in place recomputes instead of returning a stale result.
+        """
+        pose = self.T_wc.tobytes()
+        hit = self.memo.get(key)
+        if hit is not None and hit[0] == pose:
+            return cast("_T", hit[1])
+        value = compute()
+        self.memo[key] = (pose, value)
+        return value
 
 
 class CostEval(NamedTuple):

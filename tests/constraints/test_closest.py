@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from shotkit.constraints.closest import ShapeSet
+from shotkit.constraints.closest import ShapeQuery, ShapeSet
 from shotkit.geometry import se3
 from shotkit.geometry.rotations import pose_from
 from shotkit.scene.motion import LinePath
@@ -87,3 +87,35 @@ def test_shape_set_inside_points_match_single_queries(rng):
             np.testing.assert_allclose(res.normal[k], one.normal[0], atol=1e-9)
             inside += one.distance[0] < 0
     assert inside >= 30
+
+
+def test_shape_query_gives_the_bits_of_closest(rng):
+    """ShapeQuery (the obstacle cost's one query per step) computes every figure with the
+    operations of ShapeSet.closest / primitive_distances: the same bits, any subset."""
+    objs = {}
+    for i in range(16):
+        shape = SHAPES[i % len(SHAPES)]
+        T = _pose(rng)
+        motion = LinePath(T[:3, 3], rng.normal(size=3), 0.5) if i % 3 == 0 else None
+        objs[f"o{i}"] = SceneObject(f"o{i}", shape, T, motion=motion)
+    tm = trimesh.creation.icosphere(subdivisions=2, radius=0.5)
+    objs["mesh"] = SceneObject("mesh", _mesh_shape(tm), _pose(rng))
+    world = World(objs)
+    names = list(objs)[::-1]
+    ss = ShapeSet(world, names)
+    for t in (0.0, 0.7, 1.3):
+        for q in (rng.normal(size=3), world.pose("o1", t)[:3, 3]):  # outside, and inside
+            sq = ShapeQuery(ss, q, t, world)
+            d, n_loc, _, _ = ss.primitive_distances(q, t, world, want_base=False)
+            assert sq.dist.tobytes() == d.tobytes()
+            assert sq.normal_local.tobytes() == n_loc.tobytes()
+            res, exact = ss.closest(q, t, world)
+            assert exact.all()
+            every = np.arange(len(names))
+            assert sq.points(every).tobytes() == res.point.tobytes()
+            j = ss.mesh_of[names.index("mesh")]
+            assert sq.mesh(j) is sq.mesh(j)  # computed once
+            assert sq.mesh(j).distance[0] == res.distance[names.index("mesh")]
+            for _ in range(5):
+                sub = rng.permutation(len(names))[: rng.integers(1, len(names))]
+                assert sq.points(sub).tobytes() == res.point[sub].tobytes()

@@ -11,6 +11,7 @@ from shotkit.constraints.closest import closest_point
 from shotkit.constraints.common import select_objects
 from shotkit.constraints.obstacles import (
     ObstacleAvoidance,
+    _cross,
     barrier,
     build,
 )
@@ -250,3 +251,63 @@ def test_damper_distances_are_ordered_as_the_obstacles(rng, cx):
     expect = sorted(_dist(world, n, T_wc, 0.0) for n in cost.obstacles)
     expect = [x for x in expect if x < cost.reach]
     np.testing.assert_allclose(sorted(d), expect, atol=1e-12)
+
+
+def _damper_rates_unshared(cost, ctx):
+    """``distance_rates`` as it was before the query was shared: its own closest pass."""
+    C = ctx.T_wc[:3, 3]
+    res, _ = cost.shapes.closest(C, ctx.t, ctx.world, cull=cost.reach)
+    near = np.flatnonzero(res.distance < cost.reach)
+    n_w = res.normal[near]
+    J = np.zeros((near.size, 6))
+    J[:, :3] = n_w @ ctx.T_wc[:3, :3]
+    c = np.zeros(near.size)
+    for k in cost._moving:
+        hit = np.flatnonzero(near == k)
+        if hit.size:
+            xi = ctx.world.twist(cost.obstacles[k], ctx.t)
+            vel = xi[:3] + np.cross(xi[3:], res.point[k])
+            c[hit[0]] = -float(n_w[hit[0]] @ vel)
+    return res.distance[near], J, c
+
+
+def test_evaluate_and_dampers_share_one_query_with_the_same_bits(rng, cx, monkeypatch):
+    """One closest-point query per step serves the cost and the qp dampers, and the rows
+    are bit for bit those of a separate query."""
+    from shotkit.constraints import obstacles as mod
+
+    made = []
+    real = mod.ShapeQuery
+
+    def counting(*a, **k):
+        made.append(1)
+        return real(*a, **k)
+
+    monkeypatch.setattr(mod, "ShapeQuery", counting)
+    world = _scene(rng, n=12)
+    cost = ObstacleAvoidance(world, exclude=["target"], influence=1.5)
+    rows = 0
+    for k in range(30):
+        T_wc = _random_camera(rng)
+        ctx = cx.ctx(T_wc, world, 0.29 * k)
+        made.clear()
+        ev = cost.evaluate(ctx)
+        d, J, c = cost.distance_rates(ctx)
+        q = cost.inequalities(ctx)
+        assert len(made) == 1
+        ref = _damper_rates_unshared(cost, cx.ctx(T_wc, world, 0.29 * k))
+        for a, b in zip((d, J, c), ref, strict=True):
+            assert a.tobytes() == b.tobytes()
+        assert q.G.tobytes() == (-J).tobytes()
+        alone = cost.evaluate(cx.ctx(T_wc, world, 0.29 * k))
+        assert ev.value == alone.value and ev.gradient.tobytes() == alone.gradient.tobytes()
+        rows += d.size
+    assert rows >= 20
+
+
+def test_cross_is_numpys_bit_for_bit(rng):
+    vs = [rng.normal(size=3) for _ in range(50)]
+    vs += [np.array([0.0, -0.0, 1.5]), np.array([-0.0, -0.0, -0.0]), np.zeros(3)]
+    for a in vs:
+        for b in vs[:10] + vs[-3:]:
+            assert _cross(a.tolist(), b.tolist()).tobytes() == np.cross(a, b).tobytes()

@@ -129,3 +129,26 @@ def test_weighted_cost_default_weight():
     assert wc.weight == 1.0
     assert wc.cost.name == "move_toward"
     assert KeepDistance("x", 1.0).name == "keep_distance"
+
+
+def test_step_context_memo_is_per_context_and_per_pose():
+    """``memoized`` computes once per context and key; a new context (``replace``
+    included) starts empty, and a pose changed in place is not served a stale value."""
+    from dataclasses import replace
+
+    cam = PinholeCamera.from_fov(60.0, 64, 48)
+    ctx = StepContext(0.0, np.eye(4), World({}), cam)
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return len(calls)
+
+    assert ctx.memoized("k", compute) == 1
+    assert ctx.memoized("k", compute) == 1
+    assert ctx.memoized("other", compute) == 2
+    assert replace(ctx, t=1.0).memoized("k", compute) == 3
+    assert ctx.memoized("k", compute) == 1
+    ctx.T_wc[0, 3] = 1.0
+    assert ctx.memoized("k", compute) == 4
+    assert "memo" not in repr(ctx)
