@@ -346,11 +346,32 @@ def bound_rows(
     )
 
 
+@lru_cache(maxsize=16)
+def _speed_rows(
+    settings: ControlSettings, dt: float
+) -> tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]]:
+    """:func:`bound_rows` without acceleration bounds, which does not depend on the
+    previous twist: built once per settings (read-only arrays)."""
+    out = bound_rows(settings, None, dt)
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
+def _bounds(
+    settings: ControlSettings, v_prev: Twist | None, dt: float
+) -> tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]]:
+    """:func:`bound_rows`, memoized when no acceleration bound makes it vary."""
+    if settings.max_linear_accel is None and settings.max_angular_accel is None:
+        return _speed_rows(settings, dt)
+    return bound_rows(settings, v_prev, dt)
+
+
 # ----------------------------------------------------------------------------- hierarchy
 
 
 def _feasible(g: Array, lo: Array, hi: Array) -> bool:
-    return bool(np.all(g <= hi + FEAS_TOL) and np.all(g >= lo - FEAS_TOL))
+    return bool((g <= hi + FEAS_TOL).all() and (g >= lo - FEAS_TOL).all())
 
 
 def _null_basis(AZ: Array, rtol: float) -> Array:
@@ -528,7 +549,7 @@ def qp_law(
         sec = secondary if all_free else secondary[free]
         eq.append(Level(np.eye(nfree), -(sec if ramp == 1.0 else ramp * sec)))
 
-    Gh, lo, hi, cat_lo, cat_hi = bound_rows(settings, v_prev, dt)
+    Gh, lo, hi, cat_lo, cat_hi = _bounds(settings, v_prev, dt)
     if inequalities:
         Gs = np.vstack([q.G for q in inequalities])
         Gs = Gs if all_free else Gs[:, free]

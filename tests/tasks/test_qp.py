@@ -186,3 +186,20 @@ def test_backends_agree(rng, name):
         x = BACKENDS[name](H, f, G, lo, hi)
         assert ref is not None and x is not None
         np.testing.assert_allclose(x, ref, atol=1e-6)
+
+
+def test_speed_bounds_are_built_once_and_equal_bound_rows(rng):
+    """Without acceleration bounds the rows do not depend on the previous twist: qp_law
+    reuses one read-only copy, bit for bit bound_rows'; with them, they are rebuilt."""
+    from shotkit.tasks.qp import _bounds
+
+    speed = ControlSettings(max_linear=0.7, max_angular=1.1, solver="qp")
+    accel = ControlSettings(max_linear=0.7, max_linear_accel=2.0, solver="qp")
+    v_prev = rng.normal(size=6)
+    first = _bounds(speed, None, 0.02)
+    assert all(a is b for a, b in zip(first, _bounds(speed, v_prev, 0.02), strict=True))
+    for a, b in zip(first, bound_rows(speed, v_prev, 0.02), strict=True):
+        assert a.tobytes() == b.tobytes() and not a.flags.writeable
+    for a, b in zip(_bounds(accel, v_prev, 0.02), bound_rows(accel, v_prev, 0.02), strict=True):
+        assert a.tobytes() == b.tobytes()
+    assert _bounds(accel, v_prev, 0.02)[1].tobytes() != _bounds(accel, None, 0.02)[1].tobytes()
