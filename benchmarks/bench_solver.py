@@ -1,0 +1,146 @@
+"""The task-priority solver (``solver: qp``) against the projection law, in one run.
+
+Issue 11, item 6. Every problem runs under both control laws in the same process,
+interleaved, and each qp figure is printed with its ratio to the projection law:
+
+- the 4-point positioning step of ``bench_engine.py`` (1001 steps; no row binds, so qp
+  returns the projection law's twist): target <= 50 us per step under qp;
+- the same with acceleration bounds (0.5 m/s^2, 0.5 rad/s^2) binding every step (a QP
+  per step; the projection law cannot bound accelerations, its figure is the unbounded
+  step);
+- the focusing task with the three reactive constraints of ``bench_constraints.py``
+  (avoid obstacles, avoid occlusions, predict occlusions) among N = 25, 50, 100, 200
+  boxes (501 steps): target <= 300 us per step under qp at N = 100, growing linearly.
+
+Linear growth: a straight line through the qp step times against N, with every point
+within 5 % of it (its slope, us per object, is printed, and the projection law's). A
+measurement: the script exits 0 whatever the figures; times are medians over the
+interleaved repeats (min printed too); the machine's other load is not controlled.
+
+Run: ``python benchmarks/bench_solver.py`` (``--quick``: 3 repeats; ``--repeats K``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import platform
+import statistics
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import bench_constraints as bc  # the benchmarks folder (not a package)
+import bench_engine as be
+
+from shotkit.compile.plan import Plan
+from shotkit.sim import simulate
+
+COUNTS = (25, 50, 100, 200)
+TARGET_4PT_US = 50.0
+TARGET_N100_US = 300.0
+LINEAR_TOL = 0.05
+
+
+def per_step(plan: Plan) -> float:
+    """Microseconds per control step of one ``simulate(plan)``."""
+    gc.collect()
+    t0 = time.perf_counter()
+    tr = simulate(plan)
+    return (time.perf_counter() - t0) / tr.n * 1e6
+
+
+def verdict(ok: bool) -> str:
+    return "PASS" if ok else "MISS"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="3 repeats instead of 9")
+    ap.add_argument("--repeats", type=int, default=None)
+    args = ap.parse_args(argv)
+    repeats = args.repeats or (3 if args.quick else 9)
+    print("shotkit solver benchmark: task-priority qp against the projection law")
+    print(f"  python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}")
+
+    # (label, projection plan, qp plan)
+    cases: list[tuple[str, Plan, Plan]] = [
+        ("4 points", be.shotkit_plan(), be.shotkit_plan(solver="qp")),
+        (
+            "4 points, accel-bound",
+            be.shotkit_plan(),
+            be.shotkit_plan(solver="qp", max_linear_accel=0.5, max_angular_accel=0.5),
+        ),
+    ]
+    with tempfile.TemporaryDirectory(prefix="bench_solver_") as tmp:
+        folder = Path(tmp)
+        for n in COUNTS:
+            scene = bc.scene_yaml(n, np.random.default_rng(bc.SEED + n))
+            cases.append(
+                (
+                    f"N={n}",
+                    bc.make_plan(folder, f"p{n}", scene, True, "projection"),
+                    bc.make_plan(folder, f"q{n}", scene, True, "qp"),
+                )
+            )
+    runs: dict[str, Callable[[], float]] = {}
+    for label, proj, qpp in cases:
+        for p in (proj, qpp):  # warm-up, and a check that every shot runs to its end
+            tr = simulate(p)
+            assert tr.n == p.n_steps + 1, f"{p.name}: stopped after {tr.n} steps"
+        runs[f"{label}|projection"] = lambda p=proj: per_step(p)
+        runs[f"{label}|qp"] = lambda p=qpp: per_step(p)
+    print(f"  {repeats} interleaved repeats of {len(runs)} runs")
+    us: dict[str, list[float]] = {k: [] for k in runs}
+    for _ in range(repeats):
+        for k, run in runs.items():
+            us[k].append(run())
+    med = {k: statistics.median(v) for k, v in us.items()}
+
+    head = f"{'projection':>11s}{'qp':>9s}{'qp min':>9s}{'ratio':>8s}"
+    print(f"\n  {'us per control step':24s}{head}")
+    for label, _, _ in cases:
+        p, q = med[f"{label}|projection"], med[f"{label}|qp"]
+        print(f"  {label:24s}{p:11.1f}{q:9.1f}{min(us[f'{label}|qp']):9.1f}{q / p:7.2f}x")
+
+    ns = np.array(COUNTS, dtype=np.float64)
+    print("\n  growth with the number of objects (straight-line fit of the medians)")
+    fits = {}
+    for law in ("projection", "qp"):
+        y = np.array([med[f"N={n}|{law}"] for n in COUNTS])
+        slope, icpt = np.polyfit(ns, y, 1)
+        resid = np.abs(y - (icpt + slope * ns)) / y
+        fits[law] = (slope, resid)
+        print(
+            f"  {law:11s} {icpt:7.1f} us + {slope:5.2f} us per object; residuals "
+            + ", ".join(f"{r:.1%}" for r in resid)
+        )
+    q_slope, q_resid = fits["qp"]
+    print(f"  qp slope / projection slope: {q_slope / fits['projection'][0]:.2f}")
+
+    q4, q100 = med["4 points|qp"], med["N=100|qp"]
+    linear = bool(q_resid.max() <= LINEAR_TOL)
+    print("\nverdicts (medians)")
+    print(
+        f"  4-point step under qp <= {TARGET_4PT_US:.0f} us: {q4:7.1f} us"
+        f" ({q4 / med['4 points|projection']:.2f}x projection)   {verdict(q4 <= TARGET_4PT_US)}"
+    )
+    print(
+        f"  focusing + 3 constraints, N=100, under qp <= {TARGET_N100_US:.0f} us: {q100:7.1f} us"
+        f" ({q100 / med['N=100|projection']:.2f}x projection)   {verdict(q100 <= TARGET_N100_US)}"
+    )
+    print(
+        f"  linear in N (every residual within {LINEAR_TOL:.0%}, {q_slope:.2f} us per object):"
+        f" {'yes' if linear else 'no'}   {verdict(linear)}"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
