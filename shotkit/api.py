@@ -109,6 +109,17 @@ def describe(plan: Plan) -> dict[str, Any]:
             "fx": plan.camera.fx,
             "fy": plan.camera.fy,
             "vfov_deg": float(np.degrees(plan.camera.vfov)),
+            **(
+                {}
+                if plan.lens is None
+                else {
+                    "focal_length_mm": plan.lens.focal_mm,
+                    "sensor_mm": list(plan.lens.sensor_mm),
+                    "sensor_fit": plan.lens.fit,
+                    "f_stop": plan.lens.f_stop,
+                }
+            ),
+            **({} if plan.shake is None else {"shake_seed": plan.shake.seed}),
         },
         "tasks": tasks,
         "rows": plan.dim,

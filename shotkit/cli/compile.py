@@ -35,6 +35,14 @@ def compile_(
     console.print(
         f"[bold]{info['shot']}[/]  {info['steps']} steps of {info['dt']} s, {info['fps']} fps"
     )
+    cam = info["camera"]
+    if "focal_length_mm" in cam:
+        w, h = cam["sensor_mm"]
+        stop = f", f/{cam['f_stop']:g}" if cam["f_stop"] is not None else ""
+        console.print(
+            f"lens {cam['focal_length_mm']:.4g} mm on a {w:g}x{h:g} mm sensor"
+            f" ({cam['sensor_fit']}){stop}: vertical fov {cam['vfov_deg']:.4g} degrees"
+        )
     table = Table("task", "kind", "rows", "rank", "objects")
     for t in info["tasks"]:
         table.add_row(t["name"], t["kind"], str(t["rows"]), str(t["rank"]), ", ".join(t["objects"]))

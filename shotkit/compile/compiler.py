@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from shotkit.compile.plan import FeatureTask, Plan, StopSettings
-from shotkit.compile.world import build_world, camera_of, pose_of
+from shotkit.compile.world import build_world, camera_of, lens_of, pose_of, shake_of
 from shotkit.errors import EntryProblem, SpecError
 from shotkit.features.base import Feature, why_unmeasurable
 from shotkit.features.sources import FeatureBuild
@@ -267,4 +267,6 @@ def compile_shot(shot: LoadedShot) -> Plan:
             "shot": str(shot.path),
             "scene": str(shot.scene_path) if shot.scene_path else "inline",
         },
+        lens=lens_of(spec.camera, camera),
+        shake=shake_of(spec.camera),
     )

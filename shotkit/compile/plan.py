@@ -10,6 +10,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from shotkit.camera.lens import Lens
+from shotkit.camera.shake import Shake
 from shotkit.features.base import Feature
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Array, FeatureVec, Pose
@@ -99,6 +101,11 @@ class Plan:
         Priority levels of the primary task for the ``qp`` solver: indices into
         ``tasks``, highest priority first, each task on exactly one level. Empty: all
         tasks on one level (the ``projection`` solver always stacks them all).
+    lens : Lens or None
+        The physical lens the camera was given (``camera`` is its pinhole model);
+        recorded in the outputs, never read by the loop.
+    shake : Shake or None
+        Handheld shake of the rendered camera only: the loop never reads it.
     """
 
     name: str
@@ -113,6 +120,8 @@ class Plan:
     secondary: tuple[WeightedCost, ...] = ()
     metadata: dict[str, str] = field(default_factory=dict)
     levels: tuple[tuple[int, ...], ...] = ()
+    lens: Lens | None = None
+    shake: Shake | None = None
 
     @property
     def dim(self) -> int:

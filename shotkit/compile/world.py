@@ -6,7 +6,10 @@ import math
 
 import numpy as np
 
+from shotkit.camera.lens import Lens
+from shotkit.camera.shake import Impulse, Shake
 from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.lens import pixel_pitch
 from shotkit.geometry.rotations import pose_from
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.motion import CirclePath, LinePath, Motion, Waypoints
@@ -26,7 +29,7 @@ from shotkit.shotfile import scene as sc
 from shotkit.shotfile import shot as sh
 from shotkit.shotfile.common import PoseSpec
 
-__all__ = ["build_world", "camera_of", "pose_of"]
+__all__ = ["build_world", "camera_of", "lens_of", "pose_of", "shake_of"]
 
 _Z_UP = np.array([0.0, 0.0, 1.0])
 
@@ -124,8 +127,66 @@ def build_world(scene: sc.SceneSpec, meshes: dict[str, tuple[Array, Array]] | No
 
 
 def camera_of(spec: sh.CameraSpec) -> PinholeCamera:
+    """The pinhole camera of a camera spec: its intrinsics, the lens's focal length, or
+    its vertical fov (60 degrees by default)."""
     w, h = spec.resolution
     if spec.intrinsics is not None:
         k = spec.intrinsics
         return PinholeCamera(k.fx, k.fy, k.cx, k.cy, w, h)
+    if spec.fov is None and spec.lens is not None and spec.lens.focal_length is not None:
+        lens = lens_of(spec, None)
+        assert lens is not None
+        return lens.camera(w, h)
     return PinholeCamera.from_fov(spec.fov if spec.fov is not None else 60.0, w, h)
+
+
+def lens_of(spec: sh.CameraSpec, camera: PinholeCamera | None) -> Lens | None:
+    """The run-time lens of a camera spec (None without ``lens``).
+
+    Without a ``focal_length`` the lens has the one that gives ``camera`` on its sensor:
+    ``fy`` pixels times the sensor's pixel pitch (``shotkit.geometry.lens``).
+    """
+    ls = spec.lens
+    if ls is None:
+        return None
+    sensor = ls.sensor_mm()
+    focal = ls.focal_length
+    if focal is None:
+        assert camera is not None, "a lens without focal_length takes it from the camera"
+        focal = camera.fy * pixel_pitch(sensor, spec.resolution, ls.fit)
+    focus = ls.focus
+    return Lens(
+        focal_mm=float(focal),
+        sensor_mm=(float(sensor[0]), float(sensor[1])),
+        fit=ls.fit,
+        f_stop=ls.f_stop,
+        focus_distance=None if focus is None else focus.distance,
+        focus_target=None
+        if focus is None or focus.target is None
+        else (focus.target.object, focus.target.anchor),
+        sensor_name=ls.sensor if isinstance(ls.sensor, str) else None,
+    )
+
+
+def shake_of(spec: sh.CameraSpec) -> Shake | None:
+    """The run-time shake of a camera spec, in SI units (None without ``shake``)."""
+    sk = spec.shake
+    if sk is None:
+        return None
+    rms, hz = np.zeros(6), np.ones(6)
+    for part, k, scale in ((sk.translation, 0, 1.0), (sk.rotation, 3, math.pi / 180.0)):
+        if part is not None:
+            amp, freq = part.per_axis()
+            rms[k : k + 3] = np.asarray(amp) * scale
+            hz[k : k + 3] = freq
+    impulses = tuple(
+        Impulse(
+            t=imp.t,
+            translation=np.asarray(imp.translation or (0.0, 0.0, 0.0), dtype=np.float64),
+            rotation=np.radians(np.asarray(imp.rotation or (0.0, 0.0, 0.0), dtype=np.float64)),
+            decay=imp.decay,
+            frequency=imp.frequency,
+        )
+        for imp in sk.impulses
+    )
+    return Shake(sk.seed, rms, hz, impulses)

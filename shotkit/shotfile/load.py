@@ -25,7 +25,7 @@ from shotkit.shotfile.registry import Kinds
 from shotkit.shotfile.report import validate
 from shotkit.shotfile.scene import MeshSpec, ObjectSpec, SceneSpec
 from shotkit.shotfile.secondary import SECONDARY
-from shotkit.shotfile.shot import ControlSpec, OutputSpec, ShotSpec, shot_model
+from shotkit.shotfile.shot import CameraSpec, ControlSpec, OutputSpec, ShotSpec, shot_model
 from shotkit.shotfile.yamlio import LoadedYaml, load_yaml, parse_yaml
 
 Loc = tuple[str | int, ...]
@@ -257,6 +257,7 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> dict[Loc, lis
     entries += [(("secondary", i), s) for i, s in enumerate(spec.secondary)]
     if spec.move is not None:
         entries.append((("move",), spec.move))
+    entries.append((("camera",), spec.camera))
     entries.append((("output",), spec.output))
     for base, entry in entries:
         problems = _ref_problems(entry, base, objs, src)
@@ -360,6 +361,12 @@ def _load(doc: LoadedYaml, base: Path, path: Path, limits: Limits, keep_going: b
         )
     scene, scene_path, scene_src, meshes = _shot_scene(spec, doc, base, shot_src, limits)
     by_entry = _check_refs(spec, scene, shot_src)
+    camera = [
+        shot_src.problem(("camera", *loc), message)
+        for loc, message in spec.camera.problems(spec.timing.duration)
+    ]
+    if camera:
+        by_entry.setdefault(("camera",), []).extend(camera)
     problems = [p for ps in by_entry.values() for p in ps]
     if problems and not keep_going:
         raise SpecError(in_file_order(problems))
@@ -426,11 +433,13 @@ def _salvage(doc: LoadedYaml, base: Path, limits: Limits) -> list[str]:
     move = _valid_alone(MOVES, data.get("move"))
     if move is not None:
         problems += _ref_problems(move, ("move",), objs, src)
-    try:
-        output = OutputSpec.model_validate(data.get("output", {}))
-    except ValidationError:
-        return problems
-    return problems + _ref_problems(output, ("output",), objs, src)
+    for section, model in (("camera", CameraSpec), ("output", OutputSpec)):
+        try:
+            entry = model.model_validate(data.get(section, {}))
+        except ValidationError:
+            continue
+        problems += _ref_problems(entry, (section,), objs, src)
+    return problems
 
 
 def _valid_alone(kinds: Kinds[Any], item: object) -> Strict | None:

@@ -7,17 +7,21 @@ desired positions.
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Any, Literal
 
 from pydantic import Discriminator, Field, Tag, create_model, model_validator
 
+from shotkit.geometry.lens import fov_deg, pixel_pitch
 from shotkit.limits import MAX_FRAME_SIDE
+from shotkit.shotfile.camera import LensSpec, ShakeSpec
 from shotkit.shotfile.camera_moves import MOVES
 from shotkit.shotfile.common import (
     Bounded,
     Coord,
     Float,
     Int,
+    Loc,
     Name,
     ObjectRef,
     PoseSpec,
@@ -35,7 +39,9 @@ from shotkit.shotfile.secondary import SECONDARY
 FrameSide = Annotated[Int, Field(gt=0, le=MAX_FRAME_SIDE, description="pixels")]
 
 
-FocalPixels = Annotated[Float, Field(ge=0.01, le=1e7, description="pixels")]
+#: Smallest and largest focal length in pixels (``intrinsics``, or what a lens gives).
+FOCAL_PIXELS = (0.01, 1e7)
+FocalPixels = Annotated[Float, Field(ge=FOCAL_PIXELS[0], le=FOCAL_PIXELS[1], description="pixels")]
 
 
 class IntrinsicsSpec(Strict):
@@ -46,19 +52,86 @@ class IntrinsicsSpec(Strict):
 
 
 class CameraSpec(PoseSpec):
-    """Intrinsics (``fov`` or ``intrinsics``), resolution, and the initial pose."""
+    """Intrinsics (``fov``, ``intrinsics`` or a lens's focal length), resolution, the
+    initial pose, and the physical camera: its lens and the shake of the hands holding it."""
 
     fov: Annotated[Float, Field(ge=0.01, lt=180)] | None = Field(
         None, description="vertical field of view (degrees)"
     )
     intrinsics: IntrinsicsSpec | None = Field(None, description="pixels, at 'resolution'")
     resolution: tuple[FrameSide, FrameSide] = (640, 480)
+    lens: LensSpec | None = Field(
+        None,
+        description="a physical lens: focal length (mm) on a sensor, f-stop, focus;"
+        " recorded in the outputs for hand-off",
+    )
+    shake: ShakeSpec | None = Field(
+        None,
+        description="handheld shake of the rendered camera (frames and"
+        " camera_rendered.csv); the simulated camera and its control never see it",
+    )
 
     @model_validator(mode="after")
     def _one_intrinsics(self) -> CameraSpec:
         if self.fov is not None and self.intrinsics is not None:
             raise ValueError("give fov or intrinsics, not both")
         return self
+
+    def lens_focal_pixels(self) -> float | None:
+        """Focal length in pixels that ``lens.focal_length`` gives at ``resolution``."""
+        if self.lens is None or self.lens.focal_length is None:
+            return None
+        pitch = pixel_pitch(self.lens.sensor_mm(), self.resolution, self.lens.fit)
+        return self.lens.focal_length / pitch
+
+    def problems(self, duration: float) -> list[tuple[Loc, str]]:
+        """What the camera gets wrong with the rest of the shot: ``(location, message)``.
+
+        A lens's focal length given with ``fov`` or ``intrinsics``, or one whose focal
+        length in pixels is out of range; an impulse after ``duration`` (s).
+        """
+        out: list[tuple[Loc, str]] = []
+        lens = self.lens
+        if lens is not None and lens.focal_length is not None:
+            where: Loc = ("lens", "focal_length")
+            f_px = self.lens_focal_pixels()
+            assert f_px is not None
+            w, h = self.resolution
+            if self.fov is not None:
+                pitch = pixel_pitch(lens.sensor_mm(), self.resolution, lens.fit)
+                f_fov = 0.5 * h / math.tan(math.radians(self.fov) / 2.0) * pitch
+                out.append(
+                    (
+                        where,
+                        f"give the lens's focal_length or the camera's fov, not both (fov"
+                        f" {self.fov:g} is a {f_fov:.4g} mm lens on this sensor, focal_length"
+                        f" {lens.focal_length:g} a fov of {fov_deg(f_px, h):.4g} degrees)",
+                    )
+                )
+            elif self.intrinsics is not None:
+                out.append(
+                    (where, "give the lens's focal_length or the camera's intrinsics, not both")
+                )
+            elif not FOCAL_PIXELS[0] <= f_px <= FOCAL_PIXELS[1]:
+                out.append(
+                    (
+                        where,
+                        f"a {lens.focal_length:g} mm lens on a {lens.sensor_mm()[0]:g}x"
+                        f"{lens.sensor_mm()[1]:g} mm sensor is {f_px:.3g} pixels at"
+                        f" {w}x{h}: focal lengths in pixels are {FOCAL_PIXELS[0]:g} to"
+                        f" {FOCAL_PIXELS[1]:g}",
+                    )
+                )
+        for i, imp in enumerate(self.shake.impulses if self.shake is not None else []):
+            if imp.t > duration:
+                out.append(
+                    (
+                        ("shake", "impulses", i, "t"),
+                        f"the impulse at t = {imp.t:g} s is after the end of the shot"
+                        f" (timing.duration: {duration:g} s)",
+                    )
+                )
+        return out
 
 
 class TimingSpec(Strict):

@@ -289,6 +289,55 @@ EXPECTED: dict[str, Expect] = {
         "the camera inside the sphere it must see",
         one("11:5", r"^task\[0\]: the camera is inside the sphere \(at the start\)$"),
     ),
+    # --- issue 12: the lens and the handheld shake of camera:
+    "lens_negative_f_stop": Expect(
+        "a lens with a negative f-stop",
+        one("4:36", r"^camera\.lens\.f_stop: .*greater than or equal to 0\.5 \(got -2\)$"),
+        lines=1,
+    ),
+    "lens_zero_focal_length": Expect(
+        "a lens with a focal length of 0 mm",
+        one("4:24", r"^camera\.lens\.focal_length: .*greater than 0 \(got 0\)$"),
+        lines=1,
+    ),
+    "lens_focal_length_and_fov": Expect(
+        "a lens focal length and a fov at once",
+        one(
+            "5:24",
+            r"^camera\.lens\.focal_length: give the lens's focal_length or the camera's fov,"
+            r" not both \(fov 40 is a 25\.63 mm lens on this sensor",
+        ),
+        lines=1,
+    ),
+    "lens_unknown_sensor": Expect(
+        "a sensor preset that does not exist",
+        one("4:36", r"^camera\.lens\.sensor: input should be 'full_frame', .* \(got 'imax70'\)$"),
+        lines=1,
+    ),
+    "focus_unknown_target": Expect(
+        "auto-focus on an object the scene lacks",
+        one("6:21", r"^camera\.lens\.focus\.target: unknown object 'ghost'; scene objects: board$"),
+        lines=1,
+    ),
+    "focus_distance_and_target": Expect(
+        "a focus distance and an auto-focus target at once",
+        one("6:12", r"^camera\.lens\.focus: give the focus 'distance' or a 'target', one of them$"),
+        lines=1,
+    ),
+    "shake_impulse_after_end": Expect(
+        "a shake impulse after the end of the shot",
+        one(
+            "9:13",
+            r"^camera\.shake\.impulses\[1\]\.t: the impulse at t = 5 s is after the end of"
+            r" the shot \(timing\.duration: 2 s\)$",
+        ),
+        lines=1,
+    ),
+    "shake_negative_seed": Expect(
+        "a negative shake seed",
+        one("4:17", r"^camera\.shake\.seed: .*greater than or equal to 0 \(got -1\)$"),
+        lines=1,
+    ),
 }
 
 LINE_RE = re.compile(r"^(?P<file>.+?):(?P<line>\d+):(?P<col>\d+): (?P<msg>.+)$")
