@@ -220,6 +220,7 @@ def run_shot(
         *(["plots"] if want_plots else []),
         "npz",
         "csv",
+        *(["camera"] if plan.lens is not None or plan.shake is not None else []),
         "summary",
     )
     final = output_target(loaded, options)

@@ -7,6 +7,8 @@ compute, added to its Trajectory before any output is written.
   camera moves (``shotkit.sim.motion``);
 - ``clearance`` (m): the distance from the camera centre to the nearest obstacle
   (``shotkit.constraints.clearance``), unless an obstacle cost already reported it;
+- ``focal_length_mm`` and ``focus_distance`` (m, along the optical axis) of a shot whose
+  camera has a lens (``shotkit.camera.lens``): the hand-off record of the lens per step;
 - ``visibility:<object>``: the measured visible fraction of each target in the output
   frames (``shotkit.render.visibility``: two segmentation passes per frame, OpenGL),
   spread onto control steps (the smallest fraction among a step's frames, NaN for a
@@ -42,6 +44,8 @@ class MeasureOptions:
         Add the ``clearance`` metric (when the scene has obstacles).
     motion : bool
         Add the acceleration and jerk metrics (``shotkit.sim.motion``).
+    lens : bool
+        Add the lens metrics (when the camera has a lens).
     visibility : tuple of str
         Objects whose visible fraction is measured in the output frames (needs OpenGL
         when not empty).
@@ -49,6 +53,7 @@ class MeasureOptions:
 
     clearance: bool = True
     motion: bool = True
+    lens: bool = True
     visibility: tuple[str, ...] = ()
 
 
@@ -111,6 +116,14 @@ def measure(
         c = clearance(traj.positions, traj.t, plan.world, task_objects)
         if not np.all(np.isnan(c)):
             metrics["clearance"] = c
+    if options.lens and plan.lens is not None:
+        from shotkit.camera.lens import FOCAL_METRIC, FOCUS_METRIC
+
+        if FOCAL_METRIC not in metrics:  # a zoom that the loop controls reports its own
+            metrics[FOCAL_METRIC] = np.full(traj.n, plan.lens.focal_mm)
+        focus = plan.lens.focus(plan.world, traj.T_wc, traj.t)
+        if focus is not None:
+            metrics[FOCUS_METRIC] = focus
     times: Array = np.zeros(0)
     fractions: dict[str, Array] = {}
     if options.visibility:

@@ -294,6 +294,7 @@ def render_frames(
     writer: FrameWriter,
     background: tuple[float, float, float] = DEFAULT_BACKGROUND,
     start_method: str | None = None,
+    poses: np.ndarray | None = None,
 ) -> list[Path]:
     """Render the frames of a trajectory into ``out_dir/frame_00000<suffix>``, ...
 
@@ -323,6 +324,10 @@ def render_frames(
         Clear colour, linear RGB in [0, 1].
     start_method : {"fork", "spawn", "forkserver"}, optional
         Worker start method (default: ``choose_start_method()``).
+    poses : (F, 4, 4), optional
+        The camera pose of each frame, in place of the trajectory's (the rendered
+        camera of a handheld shot: ``shotkit.camera.rendered``); the frame times stay
+        the trajectory's, and there must be one pose per frame.
 
     Returns
     -------
@@ -334,7 +339,8 @@ def render_frames(
     RenderError
         No OpenGL context, or a frame failed (in any worker).
     UsageError
-        ``fps <= 0``, ``workers < 1`` or a size that is not two positive integers.
+        ``fps <= 0``, ``workers < 1``, a size that is not two positive integers, or
+        ``poses`` that are not one (4, 4) pose per frame.
     """
     if not fps > 0:
         raise UsageError(f"fps must be positive, got {fps}")
@@ -349,8 +355,12 @@ def render_frames(
     out.mkdir(parents=True, exist_ok=True)
     for old in out.glob(f"frame_*{writer.suffix}"):
         old.unlink()
-    times, poses = trajectory_frames(traj.t, traj.T_wc, traj.v, fps)
+    times, sampled = trajectory_frames(traj.t, traj.T_wc, traj.v, fps)
     n = times.shape[0]
+    if poses is None:
+        poses = sampled
+    elif np.shape(poses) != (n, 4, 4) or not np.all(np.isfinite(poses)):
+        raise UsageError(f"need {n} finite frame poses (4, 4), got shape {np.shape(poses)}")
     paths = [frame_path(out, k, writer.suffix) for k in range(n)]
     if n == 0:
         return paths

@@ -49,13 +49,19 @@ class PngWriter:
 
 @register
 class FramesSink(BaseSink):
-    """Renders every frame of the job (``plan.fps``, ``size``, ``workers``)."""
+    """Renders every frame of the job (``plan.fps``, ``size``, ``workers``), from the
+    rendered camera: the simulated one, shaken when the plan has a shake."""
 
     name: ClassVar[str] = "frames"
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:
         from shotkit import render  # looked up here: tests replace render_frames
 
+        poses = None
+        if job.plan.shake is not None:  # handheld: the rendered camera, not the simulated
+            from shotkit.camera.rendered import rendered_camera
+
+            poses = rendered_camera(job.trajectory, job.plan).T_wc
         paths = render.render_frames(
             job.trajectory,
             job.plan.world,
@@ -66,5 +72,6 @@ class FramesSink(BaseSink):
             workers=job.workers,
             progress=job.report("render"),
             writer=PngWriter(job.compress_level),
+            poses=poses,
         )
         return [f"{FRAMES_DIR}/{p.name}" for p in paths]

@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from shotkit import __version__
+from shotkit.camera.lens import FOCUS_METRIC
 from shotkit.geometry.types import Array
 from shotkit.planning.follow import stall_summary
 from shotkit.sim.export import clearance_summary, summary, visibility_summary, write_summary
@@ -28,7 +29,10 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
     """What ``summary.json`` holds for ``job``: ``sim.export.summary`` of the trajectory,
     the run's facts, the visibility over its measured frames and the clearance, and,
     when a cost follows a planned guide (``follow_plan``), ``stall``: whether the camera
-    fell behind it (``planning.follow.stall_summary``).
+    fell behind it (``planning.follow.stall_summary``); when the camera has a lens,
+    ``lens`` (``Lens.summary``: focal length, sensor, fit, fields of view, f-stop, focus
+    range over the steps); when it has a shake, ``shake`` (``Shake.summary``: its
+    settings and the RMS and largest offsets over the frames).
 
     ``files`` lists ``job.written`` (the frames as one ``frames/`` entry) and the summary
     itself; ``frames`` counts the frames written.
@@ -42,6 +46,14 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
     stall = stall_summary(job.plan.secondary, job.trajectory)
     if stall is not None:
         extra["stall"] = stall
+    plan = job.plan
+    if plan.lens is not None:
+        focus = job.trajectory.metrics.get(FOCUS_METRIC)
+        extra["lens"] = plan.lens.summary(plan.camera, focus)
+    if plan.shake is not None:
+        from shotkit.camera.rendered import rendered_camera
+
+        extra["shake"] = plan.shake.summary(rendered_camera(job.trajectory, plan).offsets)
     return summary(
         job.trajectory,
         {
