@@ -56,7 +56,7 @@ def test_the_spectrum_is_a_band_around_the_centre_frequency() -> None:
     x = noise(TIMES, np.array([1.0]), np.array([2.0]), phases(3)[:1])[:, 0]
     spec = np.abs(np.fft.rfft(x * np.hanning(x.size))) ** 2
     f = np.fft.rfftfreq(x.size, dt)
-    inside = (f >= 2.0 / 2 ** 1.05) & (f <= 2.0 * 2 ** 1.05)
+    inside = (f >= 2.0 / 2**1.05) & (f <= 2.0 * 2**1.05)
     assert spec[inside].sum() > 0.999 * spec.sum()  # band-limited: no power outside it
 
 
