@@ -234,6 +234,15 @@ def _secondary(
         loc = shot.secondary_loc(i)
         if loc in shot.broken:
             continue
+        if s.needs_qp and spec.control.solver != "qp":
+            problems.append(
+                src.problem(
+                    loc,
+                    f"a {s.kind} is a hard constraint on the camera's motion: it needs"
+                    " control.solver: qp",
+                )
+            )
+            continue
         try:
             cost: SecondaryCost = resolve(type(s))(
                 s, world, name=name, task_objects=task_objects, start=T_wc0

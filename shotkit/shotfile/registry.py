@@ -63,6 +63,9 @@ class SecondaryEntry(Entry):
     name: Name | None = Field(None, description="label in outputs (default: the kind)")
     weight: Positive = Field(1.0, description="gain of the secondary motion (1/s)")
 
+    #: True for kinds that are hard constraints only the ``qp`` solver can keep (rigs).
+    needs_qp: ClassVar[bool] = False
+
 
 class FeatureEntry(Entry):
     """Base of ``task`` entries; their shared fields are in ``shotfile.features``."""

@@ -28,6 +28,7 @@ from shotkit.shotfile.moves import (
 )
 from shotkit.shotfile.planning import FollowPlanSpec
 from shotkit.shotfile.registry import Kinds, SecondaryEntry
+from shotkit.shotfile.rigs import CraneSpec, DollySpec
 
 
 class MoveTowardSpec(SecondaryEntry):
@@ -65,6 +66,8 @@ SECONDARY: Kinds[SecondaryEntry] = Kinds(
         PredictOcclusionsSpec,
         KeepInFrameSpec,
         ConfineSpec,
+        DollySpec,
+        CraneSpec,
         MaximizeIntensitySpec,
         MaximizeContrastSpec,
         FollowPlanSpec,

@@ -1,0 +1,186 @@
+"""Dolly: the camera centre rides a rail (:class:`~shotkit.geometry.track.Track`).
+
+With ``C`` the camera centre, ``s_c`` the arc length of the rail point nearest to it,
+``p(s)`` the rail and ``t(s)`` its unit tangent:
+
+- ``keys`` (positions at times, between which a monotone cubic eases: PCHIP's slopes
+  at the inner keys, 0 at the first and the last, so the dolly starts and stops at
+  rest): the centre is
+  prescribed, ``dC/dt = t(s*) ds*/dt + k (p(s*) - C)`` (three equality rows, ``k`` the
+  ``gain``), so only pan, tilt and roll are left to the image tasks;
+- otherwise the centre may only move along the rail: for two unit normals ``n_j`` of the
+  rail at ``s_c``, ``n_j . dC/dt = k n_j . (p(s_c) - C)`` (two rows), and end stops
+  ``-r s_c <= t . dC/dt <= r (length - s_c)`` (``r = END_RATE``, 1/s: at most 2 m/s^2
+  of braking from 2 m/s); with ``auto`` a cost
+  ``h = 1/2 (s_c - s_T)^2`` (``s_T``: the rail point nearest the target) draws the
+  camera to the target's point, gradient ``(R_wc^T (s_c - s_T) t(s_c), 0)``, with the
+  rate ``-(t(s_T) . V_T) t(s_c)`` of the target's own motion along the rail so that the
+  camera keeps abreast instead of lagging.
+
+``dC/dt = R_wc v_lin``. Metrics: ``rail_position`` (m along the rail), ``rail_offset``
+(m off it).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from shotkit.constraints.common import check_refs, ref_point, ref_velocity
+from shotkit.geometry.track import Track
+from shotkit.geometry.types import Array, Pose, Vec3
+from shotkit.rigs.common import equality_rows, world_linear_rows
+from shotkit.scene.world import World
+from shotkit.shotfile.rigs import DollySpec
+from shotkit.tasks.qp import Inequalities
+from shotkit.tasks.secondary import CostEval, StepContext
+
+#: Rate (1/s) of the end stops: the dolly may approach an end of the rail at most at
+#: this rate times its distance to it.
+END_RATE = 1.0
+
+
+class Dolly:
+    """The dolly rig (cost and qp rows).
+
+    Parameters
+    ----------
+    track : Track
+    keys : ((k,) times, (k,) arc lengths) or None
+        Prescribed positions on the rail (s, m).
+    auto : str or None
+        Target reference whose nearest rail point the camera is drawn to.
+    world : World
+    gain : float
+        ``k`` (1/s), the pull back onto the rail or onto the prescribed point.
+    name : str
+    """
+
+    def __init__(
+        self,
+        track: Track,
+        keys: tuple[Array, Array] | None = None,
+        auto: str | None = None,
+        world: World | None = None,
+        *,
+        gain: float = 5.0,
+        name: str = "dolly",
+    ) -> None:
+        if keys is not None and auto is not None:
+            raise ValueError("a dolly takes keys or auto, not both")
+        if auto is not None:
+            if world is None:
+                raise ValueError("auto needs the world")
+            check_refs(world, [auto], name)
+        self.track = track
+        self.auto = auto
+        self.gain = float(gain)
+        self.name = name
+        self._keys = keys
+        self._interp = None
+        if keys is not None and keys[0].size > 1:
+            from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
+
+            slopes = PchipInterpolator(keys[0], keys[1])(keys[0], 1)
+            slopes[0] = slopes[-1] = 0.0  # from rest, to rest (still monotone)
+            self._interp = CubicHermiteSpline(keys[0], keys[1], slopes, extrapolate=False)
+
+    def prescribed(self, t: float) -> tuple[float, float] | None:
+        """``(s*, ds*/dt)`` (m, m/s) at ``t`` from the keys (held before the first and
+        after the last); None without keys."""
+        if self._keys is None:
+            return None
+        times, s = self._keys
+        if self._interp is None or t <= times[0]:
+            return float(s[0]), 0.0
+        if t >= times[-1]:
+            return float(s[-1]), 0.0
+        return float(self._interp(t)), float(self._interp(t, 1))
+
+    def offset(self, C: Vec3) -> tuple[float, Array]:
+        """Arc length of the rail point nearest ``C`` and ``C``'s offset vector (3,) to it."""
+        s_c = self.track.nearest(C)
+        return s_c, C - self.track.position(s_c)
+
+    def evaluate(self, ctx: StepContext) -> CostEval:
+        C = ctx.T_wc[:3, 3]
+        s_c, off = self.offset(C)
+        metrics = {"rail_position": s_c, "rail_offset": float(np.linalg.norm(off))}
+        g = np.zeros(6)
+        h = 0.0
+        if self.auto is None:
+            return CostEval(h, g, metrics)
+        s_t = self.track.nearest(ref_point(ctx.world, self.auto, ctx.t))
+        tan = self.track.tangent(s_c)
+        h = 0.5 * (s_c - s_t) ** 2
+        g[:3] = ctx.T_wc[:3, :3].T @ ((s_c - s_t) * tan)
+        # the target's own motion along the rail, as a rate (no lag behind a walker)
+        ds_t = float(self.track.tangent(s_t) @ ref_velocity(ctx.world, self.auto, ctx.t))
+        rate = np.zeros(6)
+        rate[:3] = ctx.T_wc[:3, :3].T @ (-ds_t * tan)
+        return CostEval(h, g, metrics, rate)
+
+    def inequalities(self, ctx: StepContext) -> Inequalities:
+        """The rig's equality rows (see the module docstring)."""
+        C = ctx.T_wc[:3, 3]
+        R = ctx.T_wc[:3, :3]
+        pres = self.prescribed(ctx.t)
+        if pres is not None:
+            s_star, ds = pres
+            target = self.track.position(s_star)
+            vel = self.track.tangent(s_star) * ds + self.gain * (target - C)
+            return equality_rows(world_linear_rows(R, np.eye(3)), vel)
+        s_c, off = self.offset(C)
+        n1, n2 = self.track.normals(s_c)
+        N = np.vstack([n1, n2])
+        on = equality_rows(world_linear_rows(R, N), -self.gain * (N @ off))
+        # end stops: ds/dt <= k (length - s) and -ds/dt <= k s, ds/dt = t . dC/dt
+        tan = world_linear_rows(R, self.track.tangent(s_c)[None, :])
+        ends = END_RATE * np.array([self.track.length - s_c, s_c])
+        return Inequalities(np.vstack([on.G, tan, -tan]), np.concatenate([on.upper, ends]))
+
+
+def build(
+    spec: DollySpec,
+    world: World,
+    *,
+    task_objects: Iterable[str] = (),
+    name: str | None = None,
+    start: Pose | None = None,
+) -> Dolly:
+    """The dolly of ``spec``.
+
+    Raises
+    ------
+    ValueError
+        The rail is degenerate, or the camera does not start on it (or at the first key).
+    """
+    track = Track(np.asarray(spec.rail, dtype=np.float64), smooth=spec.smooth)
+    keys = None
+    if spec.keys is not None:
+        scale = track.length if spec.by == "fraction" else 1.0
+        at = np.array([k.at * scale for k in spec.keys])
+        if at.max() > track.length + 1e-9:
+            raise ValueError(
+                f"a key is beyond the end of the rail ({at.max():.3g} m > {track.length:.3g} m)"
+            )
+        keys = (np.array([k.t for k in spec.keys]), at)
+    rig = Dolly(
+        track, keys, None if spec.auto is None else str(spec.auto), world,
+        gain=spec.gain, name=name or spec.name or spec.kind,
+    )  # fmt: skip
+    if start is not None:
+        C = start[:3, 3]
+        _, off = rig.offset(C)
+        gap = float(np.linalg.norm(off))
+        if gap > 1e-3:
+            raise ValueError(f"the camera starts {gap:.3g} m off the rail: put it on the rail")
+        pres = rig.prescribed(0.0)
+        if pres is not None:
+            d = float(np.linalg.norm(track.position(pres[0]) - C))
+            if d > 1e-3:
+                raise ValueError(
+                    f"the camera starts {d:.3g} m from the rail position of the keys at t = 0"
+                )
+    return rig

@@ -1,0 +1,137 @@
+"""Camera rigs: the rail's geometry, a dolly that stays on its rail (auto and keyed), a
+crane that keeps its arm and its limits, and the located errors."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pydantic
+import pytest
+
+from shotkit.api import compile_shot, load_shot_data, simulate
+from shotkit.errors import SpecError
+from shotkit.geometry.track import Track
+from shotkit.shotfile.rigs import CraneSpec, DollySpec
+from shotkit.sim.motion import motion_summary
+
+RAIL = [[-3, -3, 1.5], [0, -3.3, 1.5], [3, -2.8, 1.5]]
+
+
+def test_track_by_arc_length():
+    line = Track(np.array([[0.0, 0, 0], [3, 4, 0]]), smooth=False)
+    assert line.length == pytest.approx(5.0)
+    np.testing.assert_allclose(line.position(2.5), [1.5, 2.0, 0.0])
+    np.testing.assert_allclose(line.tangent(1.0), [0.6, 0.8, 0.0])
+    assert line.nearest(np.array([3.0, 0.0, 7.0])) == pytest.approx(1.8)
+    assert line.nearest(np.array([-5.0, -5.0, 0.0])) == 0.0
+    n1, n2 = line.normals(1.0)
+    assert abs(n1 @ line.tangent(1.0)) < 1e-12 and abs(n2 @ n1) < 1e-12
+    # a smooth rail through points on a circle of radius 2: its length is the arc's
+    a = np.linspace(0.0, math.pi, 7)
+    arc = Track(np.c_[2 * np.cos(a), 2 * np.sin(a), np.zeros(7)])
+    assert arc.length == pytest.approx(2 * math.pi, rel=2e-3)
+    for s in (2.0, 3.14, 4.2):  # inner points (natural ends bend less than a circle)
+        assert np.linalg.norm(arc.position(s)) == pytest.approx(2.0, rel=2e-3)
+    with pytest.raises(ValueError, match="repeats"):
+        Track(np.array([[0.0, 0, 0], [0, 0, 0]]))
+
+
+def _shot(rig: dict, solver: str = "qp", start=(-3, -3, 1.5)) -> dict:
+    return {
+        "name": "rail",
+        "scene": {"objects": [
+            {"name": "walker", "shape": {"kind": "cylinder", "radius": 0.2, "height": 1.7},
+             "pose": {"position": [-3, 0, 0.85]}, "anchors": {"chest": [0, 0, 0.45]},
+             "motion": {"kind": "waypoints", "interp": "smooth", "points": [
+                 {"t": 0, "position": [-3, 0, 0.85]}, {"t": 8, "position": [3, 0.5, 0.85]}]}},
+            {"name": "floor", "shape": {"kind": "plane", "size": [40, 40]},
+             "pose": {"position": [0, 0, 0]}}]},
+        "camera": {"fov": 50, "resolution": [320, 240], "position": list(start),
+                   "look_at": [-3, 0, 1.3]},
+        "timing": {"duration": 8.0, "dt": 0.02, "fps": 10},
+        "task": [{"kind": "point", "point": "walker.chest",
+                  "desired": {"fraction": [[0.5, 0.5]]}}],
+        "control": {"gain": 2.0, "feedforward": 1.0, "max_linear": 2.0, "max_angular": 90,
+                    "solver": solver, "max_linear_accel": 3.0, "max_angular_accel": 180},
+        "secondary": [rig, {"kind": "level_horizon", "weight": 2.0}],
+    }  # fmt: skip
+
+
+def _smooth(traj) -> None:
+    m = motion_summary(traj)
+    assert m["chatter"]["per_s"] == 0.0
+    assert m["zigzag"]["linear"] == m["zigzag"]["angular"] == 0
+    assert m["acc_linear"]["max"] <= 3.0 + 1e-6
+    assert m["first_step_speed"]["linear"] <= 0.061
+
+
+def test_auto_dolly_rides_the_rail_abreast_of_the_walker():
+    traj = simulate(
+        compile_shot(load_shot_data(_shot({"kind": "dolly", "rail": RAIL, "auto": "walker"})))
+    )
+    assert np.nanmax(traj.metrics["rail_offset"]) < 1e-3
+    assert np.abs(traj.e[50:]).max() < 2e-3  # the walker held centred after 1 s
+    # at the end the camera is abreast of her: its rail point is the one nearest her
+    track = Track(np.array(RAIL, dtype=float))
+    walker_end = track.nearest(np.array([3.0, 0.5, 0.85]))
+    assert traj.metrics["rail_position"][-1] == pytest.approx(walker_end, abs=0.15)
+    assert np.nanmax(traj.metrics["qp_slack"]) == 0.0
+    _smooth(traj)
+
+
+def test_keyed_dolly_is_where_its_keys_say():
+    keys = [{"t": 0, "at": 0}, {"t": 4, "at": 0.3}, {"t": 8, "at": 1}]
+    rig = {"kind": "dolly", "rail": RAIL, "keys": keys, "by": "fraction"}
+    traj = simulate(compile_shot(load_shot_data(_shot(rig))))
+    track = Track(np.array(RAIL, dtype=float))
+    for key in keys:
+        k = round(key["t"] / 0.02)
+        assert traj.metrics["rail_position"][k] == pytest.approx(key["at"] * track.length, abs=0.01)
+    off = traj.metrics["rail_offset"]
+    assert np.nanmax(off[:-5]) < 1e-3  # on the rail within 0.26 mm
+    assert np.nanmax(off) < 3e-3  # 2.3 mm past the end of the rail at the last steps
+    assert np.abs(traj.e[50:]).max() < 2e-3
+    _smooth(traj)
+
+
+def test_crane_keeps_its_arm_and_its_limits():
+    """A pull up and to the side: the arm stays 3 m (within 5 mm), the pitch stops at
+    40 degrees and the yaw at 45, the walker centred."""
+    base = [0.0, -4.0, 1.0]
+    c10 = math.radians(10)
+    start = [0.0, -4 + 3 * math.cos(c10), 1.0 + 3 * math.sin(c10)]
+    shot = _shot({"kind": "crane", "base": base, "arm": 3.0, "pitch": [0, 40],
+                  "yaw": [45, 135]}, start=start)  # fmt: skip
+    shot["scene"]["objects"][0]["motion"] = {"kind": "line", "direction": [1, 0, 0], "speed": 0.4}
+    shot["scene"]["objects"][0]["pose"] = {"position": [0, 3, 0.85]}
+    shot["camera"]["look_at"] = [0, 3, 1.2]
+    shot["secondary"].append({"kind": "move_toward", "position": [3, -4, 6], "weight": 1.0})
+    traj = simulate(compile_shot(load_shot_data(shot)))
+    arm = traj.metrics["crane_arm"]
+    assert np.abs(arm - 3.0).max() < 5e-3
+    assert np.nanmax(traj.metrics["crane_pitch"]) <= 40.0 + 0.01
+    assert np.nanmax(traj.metrics["crane_pitch"]) > 39.0  # the pull took it to the limit
+    assert np.nanmin(traj.metrics["crane_yaw"]) >= 45.0 - 0.01
+    assert np.abs(traj.e[50:]).max() < 0.02
+    _smooth(traj)
+
+
+def test_rig_errors_are_located():
+    proj = _shot({"kind": "dolly", "rail": RAIL}, solver="projection")
+    del proj["control"]["max_linear_accel"], proj["control"]["max_angular_accel"]
+    with pytest.raises(SpecError, match=r"secondary\[0\]: a dolly is a hard constraint"):
+        compile_shot(load_shot_data(proj))
+    off_rail = r"secondary\[0\]: the camera starts 0.493 m off the rail: put it on the rail"
+    with pytest.raises(SpecError, match=off_rail):
+        compile_shot(load_shot_data(_shot({"kind": "dolly", "rail": RAIL}, start=(-3, -3.5, 1.5))))
+    with pytest.raises(SpecError, match=r"secondary\[0\]: the camera starts .* crane's base"):
+        compile_shot(load_shot_data(_shot({"kind": "crane", "base": [0, 0, 0], "arm": 1.0})))
+    with pytest.raises(pydantic.ValidationError, match="keys must be in increasing time"):
+        DollySpec.model_validate({"kind": "dolly", "rail": RAIL,
+                                  "keys": [{"t": 1, "at": 0}, {"t": 1, "at": 1}]})  # fmt: skip
+    with pytest.raises(pydantic.ValidationError, match="keys or auto"):
+        DollySpec.model_validate({"kind": "dolly", "rail": RAIL, "auto": "x",
+                                  "keys": [{"t": 0, "at": 0}]})  # fmt: skip
+    with pytest.raises(pydantic.ValidationError, match="pitch: max must exceed min"):
+        CraneSpec.model_validate({"kind": "crane", "base": [0, 0, 0], "arm": 2, "pitch": [30, 10]})
