@@ -10,6 +10,7 @@ problems when it was asked to keep going.
 
 from __future__ import annotations
 
+import inspect
 import math
 
 import numpy as np
@@ -18,6 +19,7 @@ from shotkit.compile.plan import FeatureTask, Plan, StopSettings
 from shotkit.compile.world import build_world, camera_of, lens_of, pose_of, shake_of
 from shotkit.errors import EntryProblem, SpecError
 from shotkit.features.base import Feature, why_unmeasurable
+from shotkit.features.group import GroupFeature, GroupLimits
 from shotkit.features.sources import FeatureBuild
 from shotkit.geometry import se3
 from shotkit.geometry.camera import PinholeCamera
@@ -25,7 +27,7 @@ from shotkit.geometry.primitives import Primitive
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile import shot as sh
-from shotkit.shotfile.features import ZoneSpec, _FeatureBase
+from shotkit.shotfile.features import GroupFeatureSpec, ZoneSpec, _FeatureBase
 from shotkit.shotfile.load import LoadedShot, Located, in_file_order
 from shotkit.shotfile.registry import SecondaryEntry, resolve
 from shotkit.tasks.control import ALL_FREE, TRIPOD, ControlSettings
@@ -118,7 +120,12 @@ def _feature_task(
     problems: list[str],
 ) -> FeatureTask | None:
     """Task ``i`` of the stack; ``loc`` is where it is written in the file."""
-    made: FeatureBuild = resolve(type(f))(f, world)
+    builder = resolve(type(f))
+    # a builder may take the output camera (keyword ``camera``: frame fractions)
+    if "camera" in inspect.signature(builder).parameters:
+        made: FeatureBuild = builder(f, world, camera=camera)
+    else:
+        made = builder(f, world)
     feat, source = made.feature, made.source
     prim = source.at(world, 0.0)
     try:
@@ -156,8 +163,19 @@ def _feature_task(
                     + " has none",
                 )
             )
+    limits = None
+    if isinstance(f, GroupFeatureSpec) and f.policy != "dolly":
+        problems.append(
+            src.problem(
+                (*loc, "policy"),
+                f"policy '{f.policy}' needs the zoom as a controlled degree of freedom,"
+                " which this version does not have yet: use policy: dolly",
+            )
+        )
+    if isinstance(f, GroupFeatureSpec) and isinstance(feat, GroupFeature):
+        limits = GroupLimits(feat, camera, f.margin, f.distance)
     name = f.name or (f"{f.kind}{i}")
-    return FeatureTask(name, feat, source, s_star, depth_star, rows, zones)
+    return FeatureTask(name, feat, source, s_star, depth_star, rows, zones, limits)
 
 
 def _zones(

@@ -7,6 +7,7 @@ tests, by ``compile_shot`` from a validated shot file, or by the benchmarks.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -42,6 +43,9 @@ class FeatureTask:
         Row selection within the feature (None: all rows).
     zones : Zones or None
         Screen-space zones of the (selected) rows (``shotkit.tasks.zones``).
+    limits : object or None
+        The task's own hard rows for the ``qp`` solver, with a method
+        ``rows(T_cw, prim, drift) -> (G, upper)`` (group framing: every target in frame).
     """
 
     name: str
@@ -51,6 +55,7 @@ class FeatureTask:
     depth_star: Array | None = None
     rows: tuple[int, ...] | None = None
     zones: Zones | None = None
+    limits: Any = None
 
     @property
     def dim(self) -> int:

@@ -1,7 +1,7 @@
 """Visual features, one module each, registered by ``kind`` (see ``base.Feature``).
 
 Importing this package registers every feature: ``point``, ``segment``, ``line``,
-``sphere``, ``circle``, ``cylinder``, ``depth``, ``centroid``.
+``sphere``, ``circle``, ``cylinder``, ``depth``, ``centroid``, ``group``.
 """
 
 from shotkit.features import (  # noqa: F401  (importing a module registers its feature)
@@ -9,6 +9,7 @@ from shotkit.features import (  # noqa: F401  (importing a module registers its 
     circle,
     cylinder,
     depth,
+    group,
     line,
     point,
     segment,

@@ -22,6 +22,7 @@ from shotkit.shotfile.common import (
     Int,
     Length,
     Name,
+    NonNegative,
     ObjectRef,
     PoseSpec,
     Positive,
@@ -280,6 +281,53 @@ class DepthFeatureSpec(_FeatureBase):
 
 
 #: The feature kinds of ``task`` entries.
+class GroupTargetSpec(Strict):
+    """A target of a group as a sphere: a scene point and a radius."""
+
+    at: Ref = Field(description="centre: object or object.anchor")
+    radius: NonNegative = Field(0.0, description="radius (m) of the sphere about it")
+
+
+class GroupFeatureSpec(_FeatureBase):
+    """Group framing: the bounding box of N targets' images (``s = (xc, yc, size)``).
+
+    ``desired``: ``fraction: [[x, y]]`` (where the box's centre goes) and ``size`` (the
+    fraction of the frame the box fills: the larger of its width and height). Under
+    ``solver: qp`` every target's image stays inside the frame with ``margin``.
+    """
+
+    kind: Literal["group"]
+    targets: list[Ref | GroupTargetSpec] = Field(
+        min_length=1,
+        description="an object (its bounding sphere), object.anchor (a point) or"
+        " {at: ref, radius: m} (a sphere)",
+    )
+    margin: Annotated[Float, Field(ge=0, lt=0.5)] = Field(
+        0.02, description="solver qp: fraction of the frame kept clear at every edge"
+    )
+    policy: Literal["dolly", "zoom", "dolly_then_zoom"] = Field(
+        "dolly",
+        description="how the framing size is met: moving the camera, the zoom, or moving"
+        " within 'distance' and then zooming",
+    )
+    distance: tuple[Length, Length] | None = Field(
+        None, description="solver qp: [min, max] distance (m) from the group's centroid"
+    )
+    builder: ClassVar[str] = "shotkit.features.group:build"
+
+    def image_form(self) -> ImageForm:
+        return "sphere"
+
+    def what(self) -> str:
+        return "group feature"
+
+    @model_validator(mode="after")
+    def _range(self) -> GroupFeatureSpec:
+        if self.distance is not None and self.distance[1] <= self.distance[0]:
+            raise ValueError("distance: max must exceed min")
+        return self
+
+
 FEATURES: Kinds[FeatureEntry] = Kinds(
     "feature",
     FeatureEntry,
@@ -293,5 +341,6 @@ FEATURES: Kinds[FeatureEntry] = Kinds(
         CircleFeatureSpec,
         CylinderFeatureSpec,
         DepthFeatureSpec,
+        GroupFeatureSpec,
     ),
 )

@@ -54,6 +54,21 @@ def _zone_rows(plan: Plan, stack: TaskStack, ds: Array | None) -> Inequalities:
     return Inequalities(np.vstack(G_parts), np.concatenate(up_parts))
 
 
+def _limit_rows(plan: Plan, task: FeatureTask, T_cw: Pose, t: float) -> Inequalities:
+    """A task's own hard rows (``task.limits``), with its points' velocities (camera
+    frame, the camera still) by a central difference in time."""
+    prim = task.source.at(plan.world, t)
+    assert isinstance(prim, PointSet)
+    drift = None
+    if any(plan.world.is_moving(o) for o in task.source.objects):
+        p1 = task.source.at(plan.world, t + _FD_STEP)
+        p0 = task.source.at(plan.world, t - _FD_STEP)
+        assert isinstance(p1, PointSet) and isinstance(p0, PointSet)
+        drift = (p1.P - p0.P) @ T_cw[:3, :3].T / (2.0 * _FD_STEP)
+    G, upper = task.limits.rows(T_cw, prim, drift)
+    return Inequalities(G, upper)
+
+
 def _target_motion(
     plan: Plan, task: FeatureTask, T_cw: Pose, t: float, L_cur: Array
 ) -> Array | None:
@@ -158,6 +173,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     # costs that carry a state from step to step (StepContext.state <- CostEval.state)
     stateful = [bool(getattr(wc.cost, "stateful", False)) for wc in plan.secondary]
     states: list[object] = [None] * len(plan.secondary)
+    limited = [task for task in plan.tasks if task.limits is not None]
     hard_zones = any(t.zones is not None and t.zones.has_hard for t in plan.tasks)
     qp_metrics = {key: np.full(n_max, np.nan) for key in ("qp_active", "qp_sacrificed", "qp_slack")}
 
@@ -213,6 +229,8 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 q = _zone_rows(plan, stack, ds_raw)
                 if q.G.shape[0]:
                     rows.append(q)
+            for task in limited:
+                rows.append(_limit_rows(plan, task, T_cw, t))
             if one_level:
                 levels = [(L_all, e_all, ds_target)]
             else:

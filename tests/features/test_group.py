@@ -1,0 +1,95 @@
+"""Group framing: exact sphere extents, interaction rows against finite differences,
+and the hard rows' rates."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from shotkit.features.group import GroupFeature, GroupLimits, extent_rows, extents
+from shotkit.geometry import se3
+from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.primitives import PointSet
+from shotkit.geometry.rotations import look_at
+
+CAM = PinholeCamera.from_fov(50.0, 640, 360)
+
+
+def test_extents_are_the_sphere_images_extremes(rng):
+    for _ in range(5):
+        P = rng.uniform([-1, -1, 3], [1, 1, 6], size=(1, 3))
+        r = rng.uniform(0.1, 0.8, size=1)
+        # brute force: X/Z and Y/Z over many points of the sphere
+        u = rng.normal(size=(200000, 3))
+        S = P + r[:, None] * u / np.linalg.norm(u, axis=1, keepdims=True)
+        x, y = S[:, 0] / S[:, 2], S[:, 1] / S[:, 2]
+        xl, xh, yl, yh = extents(P, r)
+        assert xl[0] == pytest.approx(x.min(), abs=2e-4) and xh[0] == pytest.approx(
+            x.max(), abs=2e-4
+        )
+        assert yl[0] == pytest.approx(y.min(), abs=2e-4) and yh[0] == pytest.approx(
+            y.max(), abs=2e-4
+        )
+        assert xl[0] <= x.min() + 1e-12 and xh[0] >= x.max() - 1e-12  # never inside
+
+
+def _group(rng):
+    P = rng.uniform([-2, -1, 0.5], [2, 1, 2.0], size=(3, 3))
+    r = np.array([0.15, 0.0, 0.3])
+    return PointSet(P), r
+
+
+def test_interaction_and_extent_rows_match_finite_differences(rng):
+    for _ in range(6):
+        prim, r = _group(rng)
+        feat = GroupFeature(r, CAM.fx / CAM.width, CAM.fy / CAM.height)
+        T_wc = look_at(rng.uniform([-1, -7, 1], [1, -5, 2]), prim.P.mean(axis=0))
+        T_cw = se3.inv(T_wc)
+        s = feat.measure(T_cw, prim)
+        L = feat.interaction(s, feat.depth(T_cw, prim))
+        h = 1e-6
+        P = feat.depth(T_cw, prim)
+        rows = extent_rows(P, r)
+        for i in range(6):
+            d = np.zeros(6)
+            d[i] = h
+            Tp, Tm = se3.inv(T_wc @ se3.exp(d)), se3.inv(T_wc @ se3.exp(-d))
+            fd = (feat.measure(Tp, prim) - feat.measure(Tm, prim)) / (2 * h)
+            np.testing.assert_allclose(L[:, i], fd, atol=1e-6)
+            ep, em = extents(feat.depth(Tp, prim), r), extents(feat.depth(Tm, prim), r)
+            for k in range(4):
+                np.testing.assert_allclose(rows[k][:, i], (ep[k] - em[k]) / (2 * h), atol=1e-6)
+
+
+def test_limit_rows_are_the_gap_rates(rng):
+    """Each row says ``-d gap/dt <= rate gap``: ``-d gap/dt = G v + c`` with ``c`` the
+    targets' own motion, so ``G v + (rate gap - upper)`` is ``-d gap/dt``: against
+    central differences with the targets and the camera moving."""
+    prim, r = _group(rng)
+    feat = GroupFeature(r, CAM.fx / CAM.width, CAM.fy / CAM.height)
+    lim = GroupLimits(feat, CAM, margin=0.02, distance=(2.0, 9.0), speed=0.5, reach=0.05)
+    T_wc = look_at([0.3, -6.0, 1.5], prim.P.mean(axis=0))
+    vel = rng.normal(size=(3, 3)) * 0.5  # world velocities of the targets
+    v = rng.normal(size=6) * 0.3
+    lo_x, hi_x = ((np.array([0.02, 0.98]) * CAM.width - CAM.cx) / CAM.fx).tolist()
+    lo_y, hi_y = ((np.array([0.02, 0.98]) * CAM.height - CAM.cy) / CAM.fy).tolist()
+
+    def gaps(T_wc_, P_w):
+        T_cw_ = se3.inv(T_wc_)
+        xl, xh, yl, yh = extents(P_w @ T_cw_[:3, :3].T + T_cw_[:3, 3], r)
+        dist = np.linalg.norm(T_wc_[:3, 3] - P_w.mean(axis=0))
+        return np.concatenate(
+            [xl - lo_x, hi_x - xh, yl - lo_y, hi_y - yh, [9.0 - dist, dist - 2.0]]
+        )
+
+    T_cw = se3.inv(T_wc)
+    G, upper = lim.rows(T_cw, prim, vel @ T_cw[:3, :3].T)
+    g0 = gaps(T_wc, prim.P)
+    rx = 0.5 / 0.05  # speed / reach: the same in normalized units on both axes
+    rate = np.concatenate([np.full(6, rx), np.full(6, rx), [2.0, 2.0]])
+    h = 1e-6
+    fd = (
+        gaps(T_wc @ se3.exp(v * h), prim.P + vel * h)
+        - gaps(T_wc @ se3.exp(-v * h), prim.P - vel * h)
+    ) / (2 * h)
+    np.testing.assert_allclose(G @ v + (rate * g0 - upper), -fd, atol=1e-6)
