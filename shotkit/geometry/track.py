@@ -3,7 +3,8 @@
 The curve is a natural cubic spline through the points over their cumulated chord
 length (``smooth``), or the polyline itself. It is sampled once, densely, so that the
 position, the unit tangent and the nearest point at any arc length ``s`` (m) are cheap
-and exact up to the sampling (``samples`` per segment, linear between samples).
+and exact up to the sampling (``samples`` per segment, linear between samples; the
+spline's tangents are interpolated too, so a smooth rail's tangent has no kinks).
 """
 
 from __future__ import annotations
@@ -27,14 +28,16 @@ class Track:
     smooth : bool
         True: a natural cubic spline through them; False: the polyline.
     samples : int
-        Samples per segment between two points.
+        Samples per segment between two points (512: with 64 the camera riding a
+        curved rail felt the sampling as a ripple of 0.7 m/s^2 at 1 m/s).
     """
 
     points: Array
     smooth: bool = True
-    samples: int = 64
+    samples: int = 512
     _P: Array = field(init=False, repr=False, compare=False)
     _s: Array = field(init=False, repr=False, compare=False)
+    _T: Array | None = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         P = np.asarray(self.points, dtype=np.float64)
@@ -49,15 +52,20 @@ class Track:
             u = np.concatenate([[0.0], np.cumsum(chord)])
             pieces = [np.linspace(a, b, self.samples, endpoint=False) for a, b in pairwise(u)]
             fine = np.concatenate([*pieces, u[-1:]])
-            Q = CubicSpline(u, P, bc_type="natural")(fine)
+            spline = CubicSpline(u, P, bc_type="natural")
+            Q = spline(fine)
+            D = spline(fine, 1)
+            tangents: Array | None = D / np.linalg.norm(D, axis=1, keepdims=True)
         else:
             t = np.linspace(0.0, 1.0, self.samples, endpoint=False)
             Q = np.vstack(
                 [P[i] + t[:, None] * (P[i + 1] - P[i]) for i in range(len(chord))] + [P[-1:]]
             )
+            tangents = None  # a polyline's tangent is its segment's
         s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(Q, axis=0), axis=1))])
         object.__setattr__(self, "_P", Q)
         object.__setattr__(self, "_s", s)
+        object.__setattr__(self, "_T", tangents)
 
     @property
     def length(self) -> float:
@@ -77,9 +85,13 @@ class Track:
         return (1.0 - a) * self._P[i] + a * self._P[i + 1]
 
     def tangent(self, s: float) -> Vec3:
-        """Unit tangent (3,) at arc length ``s``."""
-        i, _ = self._locate(s)
-        d = self._P[i + 1] - self._P[i]
+        """Unit tangent (3,) at arc length ``s`` (a smooth rail: the spline's, interpolated
+        between samples, so that it turns continuously)."""
+        i, a = self._locate(s)
+        if self._T is None:
+            d = self._P[i + 1] - self._P[i]
+        else:
+            d = (1.0 - a) * self._T[i] + a * self._T[i + 1]
         return d / np.linalg.norm(d)
 
     def nearest(self, p: Vec3) -> float:

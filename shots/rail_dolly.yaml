@@ -1,0 +1,30 @@
+# yaml-language-server: $schema=../schemas/shot.schema.json
+# A rail-dolly tracking shot: the camera rides a curved rail along the room (solver qp:
+# the rail is a hard constraint) and keeps abreast of the walker (auto), while the
+# image task keeps her head on the left third, looking where she goes.
+name: rail_dolly
+scene: ../scenes/room_walk.yaml
+camera:
+  fov: 50
+  resolution: [640, 360]
+  position: [-3.5, -2.0, 1.5]
+  look_at: [-3.0, 1.0, 1.5]
+timing: {duration: 8.0, dt: 0.02, fps: 25}
+task:
+  - kind: point
+    name: head
+    point: walker.head
+    desired: {fraction: [[0.4, 0.45]]}
+control:
+  gain: 2.0
+  feedforward: 1.0
+  lock: [wz]
+  max_linear: 1.5
+  max_angular: 60
+  max_linear_accel: 2.0
+  max_angular_accel: 120
+secondary:
+  - kind: dolly
+    rail: [[-3.5, -2.0, 1.5], [0.0, -2.4, 1.5], [3.5, -2.0, 1.5]]
+    auto: walker
+    weight: 1.0

@@ -1,0 +1,62 @@
+"""The composition example shots of issue 12, with the figures the README gives."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from shotkit.api import compile_shot, load_shot, simulate
+from shotkit.geometry.track import Track
+from shotkit.sim.motion import motion_summary
+
+SHOTS = Path(__file__).resolve().parents[1] / "shots"
+
+
+def _run(name: str):
+    plan = compile_shot(load_shot(SHOTS / f"{name}.yaml"))
+    return plan, simulate(plan)
+
+
+def _frac_x(plan, traj) -> np.ndarray:
+    cam = plan.camera
+    return (cam.fx * traj.s[:, 0] + cam.cx) / cam.width
+
+
+def _smooth(traj) -> dict:
+    m = motion_summary(traj)
+    assert m["chatter"]["per_s"] == 0.0
+    assert m["zigzag"]["linear"] == m["zigzag"]["angular"] == 0
+    assert np.nanmax(traj.metrics["qp_slack"]) == 0.0
+    return m
+
+
+def test_deadzone_follow():
+    """Still while she shuffles (every twist 0 for the first 5.06 s), then a follow in
+    which the hard limit holds her head within 0.28 of the centre (binding)."""
+    plan, traj = _run("deadzone_follow")
+    moving = np.abs(traj.v).max(axis=1) > 0
+    assert traj.t[np.argmax(moving)] > 5.0
+    assert np.all(traj.T_wc[: int(np.argmax(moving))] == traj.T_wc[0])
+    off = np.abs(_frac_x(plan, traj) - 0.5)
+    assert off.max() <= 0.28 + 1e-9 and off.max() > 0.27
+    assert np.nansum(traj.metrics["qp_active"] >= 4) > 10  # the hard rows bound
+    m = _smooth(traj)
+    assert m["acc_angular"]["max"] <= 120.0 + 1e-6
+
+
+def test_rail_dolly():
+    """On the rail within 0.25 mm, her head held at 0.40-0.42 of the frame width after
+    1 s (0.4 asked), abreast of her within 0.36 m along the rail."""
+    plan, traj = _run("rail_dolly")
+    assert np.nanmax(traj.metrics["rail_offset"]) < 5e-4
+    u = _frac_x(plan, traj)[traj.t >= 1.0]
+    assert u.min() > 0.395 and u.max() < 0.42
+    track = Track(np.array([[-3.5, -2.0, 1.5], [0.0, -2.4, 1.5], [3.5, -2.0, 1.5]]))
+    lag = [
+        abs(traj.metrics["rail_position"][k] - track.nearest(plan.world.pose("walker", t)[:3, 3]))
+        for k, t in enumerate(traj.t)
+    ]
+    assert max(lag) < 0.4
+    m = _smooth(traj)
+    assert m["acc_linear"]["max"] <= 2.0 + 1e-6 and m["first_step_speed"]["linear"] < 0.05
