@@ -66,6 +66,14 @@ class CentroidFeature:
     def labels(self) -> tuple[str, ...]:
         return ("xg", "yg")
 
+    @property
+    def zoom_powers(self) -> tuple[int, ...]:
+        """Zoom exponents ``p`` (k,): ``s(z) = z**p s(1)`` at zoom ``z`` (docs/zoom.md).
+
+        The centroid scales with the image.
+        """
+        return (1, 1)
+
     def measure(self, T_cw: Pose, prim: PointSet) -> FeatureVec:
         """Centroid (2,) of the image points of ``prim`` (world frame) seen from ``T_cw``."""
         Pc = self._camera(T_cw, prim)

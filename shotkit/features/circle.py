@@ -144,6 +144,14 @@ class CircleFeature:
     def labels(self) -> tuple[str, ...]:
         return ELLIPSE_LABELS
 
+    @property
+    def zoom_powers(self) -> tuple[int, ...]:
+        """Zoom exponents ``p`` (k,): ``s(z) = z**p s(1)`` at zoom ``z`` (docs/zoom.md).
+
+        Centre 1, second moments 2 (area-normalized).
+        """
+        return (1, 1, 2, 2, 2)
+
     def measure(self, T_cw: Pose, prim: Circle) -> FeatureVec:
         """Moments (5,) of the image ellipse of ``prim`` (world frame) seen from ``T_cw``."""
         return ellipse_from_conic(circle_conic(*camera_circle(T_cw, prim)))

@@ -87,6 +87,14 @@ class CylinderFeature:
     def labels(self) -> tuple[str, ...]:
         return ("rho1", "theta1", "rho2", "theta2")
 
+    @property
+    def zoom_powers(self) -> tuple[int, ...]:
+        """Zoom exponents ``p`` (k,): ``s(z) = z**p s(1)`` at zoom ``z`` (docs/zoom.md).
+
+        Each limb's rho scales, its theta does not.
+        """
+        return (1, 0, 1, 0)
+
     def measure(self, T_cw: Pose, prim: Cylinder) -> FeatureVec:
         """Limb lines (4,) of ``prim`` (world frame) seen from ``T_cw``.
 

@@ -61,6 +61,14 @@ class DepthFeature:
             raise ValueError(f"a depth feature needs a PointSet of 1 point, got shape {Pc.shape}")
         return Pc[0]
 
+    @property
+    def zoom_powers(self) -> tuple[int, ...]:
+        """Zoom exponents ``p`` (k,): ``s(z) = z**p s(1)`` at zoom ``z`` (docs/zoom.md).
+
+        A depth is 3-D, the focal length leaves it.
+        """
+        return (0,)
+
     def measure(self, T_cw: Pose, prim: PointSet) -> FeatureVec:
         """``(log(Z / z_star),)`` (1,) of the point ``prim`` (world frame) from ``T_cw``."""
         return np.array([np.log(self._point(T_cw, prim)[2] / self.z_star)])

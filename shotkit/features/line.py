@@ -133,6 +133,14 @@ class LineFeature:
     def labels(self) -> tuple[str, ...]:
         return ("rho", "theta")
 
+    @property
+    def zoom_powers(self) -> tuple[int, ...]:
+        """Zoom exponents ``p`` (k,): ``s(z) = z**p s(1)`` at zoom ``z`` (docs/zoom.md).
+
+        Rho scales, theta does not.
+        """
+        return (1, 0)
+
     def measure(self, T_cw: Pose, prim: Line) -> FeatureVec:
         """``(rho, theta)`` (2,) of ``prim`` (world frame) seen from ``T_cw``.
 

@@ -77,6 +77,14 @@ class PointFeature:
             return ("x", "y")
         return tuple(f"{c}{i}" for i in range(self.n) for c in "xy")
 
+    @property
+    def zoom_powers(self) -> tuple[int, ...]:
+        """Zoom exponents ``p`` (k,): ``s(z) = z**p s(1)`` at zoom ``z`` (docs/zoom.md).
+
+        Image coordinates scale with the focal length.
+        """
+        return (1,) * self.dim
+
     def measure(self, T_cw: Pose, prim: PointSet) -> FeatureVec:
         Pc = camera_points(T_cw, prim)
         return (Pc[:, :2] / Pc[:, 2:3]).reshape(-1)

@@ -101,6 +101,14 @@ class SegmentFeature:
             raise ValueError(f"a segment needs a PointSet of 2 points, got shape {Pc.shape}")
         return Pc
 
+    @property
+    def zoom_powers(self) -> tuple[int, ...]:
+        """Zoom exponents ``p`` (k,): ``s(z) = z**p s(1)`` at zoom ``z`` (docs/zoom.md).
+
+        Positions and length scale, the angle does not.
+        """
+        return (1, 1, 1, 1) if self.representation == "endpoints" else (1, 1, 1, 0)
+
     def measure(self, T_cw: Pose, prim: PointSet) -> FeatureVec:
         """Features (4,) of the segment ``prim`` (world frame) seen from ``T_cw``."""
         Pc = self._camera(T_cw, prim)

@@ -84,6 +84,14 @@ class SphereFeature:
     def labels(self) -> tuple[str, ...]:
         return ("x", "y", "a") if self.representation == "centre_size" else ELLIPSE_LABELS
 
+    @property
+    def zoom_powers(self) -> tuple[int, ...]:
+        """Zoom exponents ``p`` (k,): ``s(z) = z**p s(1)`` at zoom ``z`` (docs/zoom.md).
+
+        Centre and size 1; moments: centre 1, second moments 2.
+        """
+        return (1, 1, 1) if self.representation == "centre_size" else (1, 1, 2, 2, 2)
+
     def measure(self, T_cw: Pose, prim: Sphere) -> FeatureVec:
         """Features (3,) or (5,) of ``prim`` (world frame) seen from ``T_cw``."""
         O = camera_centre(T_cw, prim)

@@ -7,6 +7,7 @@ coordinates are ``x = X / Z``, ``y = Y / Z``; pixels are ``u = fx x + cx``,
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -56,6 +57,15 @@ class PinholeCamera:
             self.fx * sx, self.fy * sy, self.cx * sx, self.cy * sy, int(width), int(height)
         )
 
+    def with_vfov(self, vfov_deg: float) -> PinholeCamera:
+        """The same camera zoomed to a vertical field of view (degrees).
+
+        Both focal lengths are scaled by ``tan(vfov / 2) / tan(vfov' / 2)`` (the aspect
+        of the pixels kept); the principal point and the resolution stay.
+        """
+        z = math.tan(0.5 * self.vfov) / math.tan(math.radians(vfov_deg) / 2.0)
+        return PinholeCamera(self.fx * z, self.fy * z, self.cx, self.cy, self.width, self.height)
+
     def to_pixels(self, xy: Array) -> Array:
         """Normalized coordinates (..., 2) to pixel coordinates (..., 2)."""
         xy = np.asarray(xy, dtype=np.float64)
@@ -82,3 +92,23 @@ def project(P_c: Array) -> Array:
     """Normalized coordinates (n, 2) of camera-frame points (n, 3); Z must be non-zero."""
     P_c = np.asarray(P_c, dtype=np.float64)
     return P_c[..., :2] / P_c[..., 2:3]
+
+
+def log_zoom(vfov0_deg: float, vfov_deg: float) -> float:
+    """``ln z`` of the zoom factor ``z = f / f0`` from field of view ``vfov0`` to ``vfov``.
+
+    ``z = tan(vfov0 / 2) / tan(vfov / 2)`` (degrees in, dimensionless out): zooming in
+    (a smaller field of view) is ``ln z > 0``.
+    """
+    return math.log(math.tan(math.radians(vfov0_deg) / 2.0)) - math.log(
+        math.tan(math.radians(vfov_deg) / 2.0)
+    )
+
+
+def zoomed_vfov(vfov0_deg: float, log_z: Array | float) -> Array:
+    """Vertical field of view (degrees) at ``ln z`` from ``vfov0``; the inverse of ``log_zoom``.
+
+    ``vfov = 2 atan(tan(vfov0 / 2) exp(-ln z))``, elementwise on an array of ``ln z``.
+    """
+    t0 = math.tan(math.radians(vfov0_deg) / 2.0)
+    return np.degrees(2.0 * np.arctan(t0 * np.exp(-np.asarray(log_z, dtype=np.float64))))
