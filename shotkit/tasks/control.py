@@ -8,6 +8,11 @@
 Locked axes are removed as columns of L before inversion: the free-axis subspace is
 where the pseudo-inverse, the projector and the secondary motion live; locked axes get
 exactly zero velocity. Velocity saturation scales the whole twist uniformly.
+
+With zoom on (``ControlSettings.zoom``) ``L`` has a seventh column, the focal length's
+``zeta = d(ln f)/dt`` (:mod:`shotkit.tasks.zoom`), always free: the law is the same over
+the 7-vector. Its rate limit joins the uniform saturation; its range is then kept by
+clamping ``zeta`` alone (docs/zoom.md).
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ from numpy.typing import NDArray
 from shotkit.geometry.types import Array, Interaction, Twist
 from shotkit.tasks.gain import ConstantGain, Gain
 from shotkit.tasks.linalg import DEFAULT_RTOL, pinv
+from shotkit.tasks.zoom import ZoomSettings, clamp_rate
 
 InteractionMode = Literal["current", "desired", "mean"]
 Solver = Literal["projection", "qp"]
@@ -61,6 +67,9 @@ class ControlSettings:
     max_linear_accel, max_angular_accel : float or None
         Limits on ``||v_lin(k) - v_lin(k-1)|| / dt`` (m/s^2) and on the same of the
         angular part (rad/s^2); None: unbounded. Only the ``qp`` solver enforces them.
+    zoom : ZoomSettings or None
+        The focal length as a seventh, free axis (its range and rate limit); None: the
+        fixed focal length of the camera, and the 6-axis law.
     """
 
     gain: Gain = field(default_factory=lambda: ConstantGain(1.0))
@@ -74,11 +83,18 @@ class ControlSettings:
     solver: Solver = "projection"
     max_linear_accel: float | None = None
     max_angular_accel: float | None = None
+    zoom: ZoomSettings | None = None
 
     @cached_property
     def free_index(self) -> NDArray[np.intp]:
-        """Indices (nfree,) of the free axes."""
-        return np.flatnonzero(np.asarray(self.free_axes, dtype=bool))
+        """Indices (nfree,) of the free axes (6, the zoom's, is free whenever zoom is on)."""
+        axes = self.free_axes if self.zoom is None else (*self.free_axes, True)
+        return np.flatnonzero(np.asarray(axes, dtype=bool))
+
+    @property
+    def n_axes(self) -> int:
+        """Length of the control vector: 6 (the twist), or 7 with the zoom rate."""
+        return 6 if self.zoom is None else 7
 
     @cached_property
     def all_free(self) -> bool:
@@ -90,8 +106,8 @@ class ControlOutput(NamedTuple):
 
     Attributes
     ----------
-    v : Twist (6,)
-        Camera twist (camera frame), after saturation.
+    v : Twist (6,) or (7,)
+        Camera twist (camera frame), after saturation; with zoom, then ``zeta`` (1/s).
     e1 : (nfree,)
         ``L^+ e``, the quantity the adaptive gain is evaluated on.
     lam : float
@@ -119,8 +135,13 @@ def gain_of(gain: Gain, e1: Array) -> float:
     return gain(float(np.abs(e1).max()) if e1.size else 0.0)
 
 
-def saturate(v: Twist, max_linear: float | None, max_angular: float | None) -> Twist:
-    """Scale ``v`` uniformly so its linear and angular norms respect the limits."""
+def saturate(
+    v: Twist, max_linear: float | None, max_angular: float | None, max_rate: float | None = None
+) -> Twist:
+    """Scale ``v`` uniformly so its linear and angular norms respect the limits.
+
+    ``max_rate`` (1/s) bounds ``|v[6]|``, the zoom rate of a 7-vector, the same way.
+    """
     scale = 1.0
     if max_linear is not None:
         n = math.sqrt(float(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))
@@ -130,6 +151,8 @@ def saturate(v: Twist, max_linear: float | None, max_angular: float | None) -> T
         n = math.sqrt(float(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]))
         if n > max_angular:
             scale = min(scale, max_angular / n)
+    if max_rate is not None and abs(float(v[6])) > max_rate:
+        scale = min(scale, max_rate / abs(float(v[6])))
     return v * scale if scale < 1.0 else v
 
 
@@ -149,13 +172,15 @@ def control_law(
     ds_target: Array | None = None,
     *,
     saturated: bool = True,
+    zoom_bounds: tuple[float, float] | None = None,
 ) -> ControlOutput:
     """Evaluate the control law once.
 
     Parameters
     ----------
-    L : (k, 6)
-        Stacked interaction matrix of the primary task (already in the chosen mode).
+    L : (k, 6) or (k, 7)
+        Stacked interaction matrix of the primary task (already in the chosen mode);
+        7 columns with zoom on, the last one the zoom's.
     e : (k,)
         Primary task error ``s - s*``.
     settings : ControlSettings
@@ -164,13 +189,17 @@ def control_law(
     e1_initial : (nfree,) or None
         ``L^+ e`` at t = 0, for the smooth start (None: this is the first step, and
         its own ``L^+ e`` is used, so the twist starts at exactly zero).
-    secondary : Twist (6,) or None
-        Weighted sum of secondary-cost gradients ``sum_i w_i dh_i/dr`` (camera frame).
+    secondary : Twist (6,) or (7,), or None
+        Weighted sum of secondary-cost gradients ``sum_i w_i dh_i/dr`` (camera frame),
+        one entry per column of ``L``.
     ds_target : (k,) or None
         Image motion caused by the targets' own motion, for the feed-forward term.
     saturated : bool
         Scale the twist to the speed limits (False: the law before saturation, which the
         qp solver checks against its rows).
+    zoom_bounds : (lo, hi) or None
+        Bounds on the zoom rate (1/s) at this step (``tasks.zoom.rate_bounds``): after
+        the saturation, ``zeta`` is clamped to them (only when ``saturated``).
 
     Returns
     -------
@@ -193,15 +222,21 @@ def control_law(
         ramp = 1.0 - fade
     if ds_target is not None and settings.feedforward != 0.0:
         vf = vf - (ramp * settings.feedforward) * (Lp @ ds_target)
-    P = (_EYE6 if all_free else np.eye(free.size)) - Lp @ Lf
+    P = (_EYE6 if all_free and L.shape[1] == 6 else np.eye(free.size)) - Lp @ Lf
     if secondary is not None:
         sec = P @ (secondary if all_free else secondary[free])
         vf = vf - (sec if ramp == 1.0 else ramp * sec)
     if all_free:
         v = vf
     else:
-        v = np.zeros(6)
+        v = np.zeros(L.shape[1])
         v[free] = vf
     if saturated:
-        v = saturate(v, settings.max_linear, settings.max_angular)
+        zoom = settings.zoom
+        v = saturate(
+            v, settings.max_linear, settings.max_angular, None if zoom is None else zoom.max_rate
+        )
+        if zoom_bounds is not None:
+            v = v.copy()
+            v[6] = clamp_rate(float(v[6]), zoom_bounds)
     return ControlOutput(v, e1, lam, rank, cond, P)

@@ -28,6 +28,11 @@ twist: the levels are written for ``v - v_off`` and the inequalities shifted by 
 feed-forward and the secondary level are ramped in by ``1 - exp(-mu t)``, as in
 ``control_law``, so that the whole twist starts from zero.
 
+With zoom on (``ControlSettings.zoom``) the variables are the 7-vector ``(v, w, zeta)``:
+the image levels' matrices have the zoom column, the secondary level and the soft rows
+get 0 in it (no cost acts on the zoom), and ``zoom_bounds`` (the field-of-view range
+and the rate limit of :func:`shotkit.tasks.zoom.rate_bounds`) is one more hard row.
+
 Norm bounds (``||v_lin|| <= r``) are inner polyhedral approximations: the 26 planes with
 normals along the nonzero vectors of ``{-1, 0, 1}^3``, pulled in by the circumradius of
 that polytope (1.128...) so that the polytope lies inside the ball.
@@ -56,7 +61,7 @@ FEAS_TOL = 1e-9
 #: Proximal damping added to the Hessian of every QP (keeps it positive definite).
 DAMPING = 1e-6
 #: Row categories, reported as the bits of the ``qp_active`` metric.
-VELOCITY, ACCELERATION, DAMPER = 1, 2, 4
+VELOCITY, ACCELERATION, DAMPER, ZOOM = 1, 2, 4, 8
 
 if TYPE_CHECKING:
     from shotkit.tasks.secondary import StepContext
@@ -107,8 +112,8 @@ class QPOutput(NamedTuple):
 
     Attributes
     ----------
-    v : Twist (6,)
-        Camera twist (camera frame), locked axes exactly 0.
+    v : Twist (6,) or (7,)
+        Camera twist (camera frame), locked axes exactly 0; with zoom, then ``zeta`` (1/s).
     e1 : (nfree,)
         ``L^+ e`` of the whole stacked primary task (adaptive gain, smooth start).
     lam : float
@@ -117,7 +122,7 @@ class QPOutput(NamedTuple):
         Rank and condition number of the stacked primary task on the free axes.
     active : int
         Bits of the row categories active at the solution (1 velocity bound, 2
-        acceleration bound, 4 obstacle damper); 0 when none binds.
+        acceleration bound, 4 obstacle damper, 8 zoom range or rate); 0 when none binds.
     sacrificed : int
         Highest-priority level that gave way to the inequalities: 0 the soft
         inequalities (slack taken), ``1..K`` the image levels, ``K + 1`` the secondary
@@ -235,7 +240,10 @@ def left_jacobian(phi: Array) -> Array:
 
 
 def bound_rows(
-    settings: ControlSettings, v_prev: Twist | None, dt: float
+    settings: ControlSettings,
+    v_prev: Twist | None,
+    dt: float,
+    zoom_bounds: tuple[float, float] | None = None,
 ) -> tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]]:
     """Twist and acceleration bounds as two-sided rows over the free axes.
 
@@ -253,10 +261,12 @@ def bound_rows(
     settings : ControlSettings
         ``max_linear`` (m/s), ``max_angular`` (rad/s), ``max_linear_accel`` (m/s^2),
         ``max_angular_accel`` (rad/s^2); None leaves that bound out.
-    v_prev : Twist (6,) or None
+    v_prev : Twist (6,) or (7,), or None
         Twist of the previous step, camera frame then (None: the camera starts at rest).
     dt : float
         Control step (s).
+    zoom_bounds : (lo, hi) or None
+        Bounds on the zoom rate (1/s), the last variable (zoom on only): one row, ZOOM.
 
     Returns
     -------
@@ -267,7 +277,7 @@ def bound_rows(
         Which bound (VELOCITY or ACCELERATION) each side comes from.
     """
     free = settings.free_axes
-    nfree = int(sum(free))
+    nfree = settings.free_index.size
     vp = np.zeros(6) if v_prev is None else np.asarray(v_prev, dtype=np.float64)
     G_parts: list[Array] = []
     lo_parts: list[Array] = []
@@ -295,7 +305,7 @@ def bound_rows(
     # linear acceleration, inertial
     if nlin and settings.max_linear_accel is not None:
         D = _all_rows()
-        Vp = left_jacobian(vp[3:] * dt)
+        Vp = left_jacobian(vp[3:6] * dt)
         G = np.zeros((D.shape[0], nfree))
         G[:, :nlin] = (D @ Vp)[:, lin_idx]
         dp = D @ (Vp.T @ vp[:3])
@@ -319,7 +329,7 @@ def bound_rows(
     if nang and (vmax is not None or amax is not None):
         D, s = _block_rows(tuple(free[3:]))
         G = np.zeros((D.shape[0], nfree))
-        G[:, nlin:] = D
+        G[:, nlin : nlin + nang] = D
         hi = np.full(D.shape[0], math.inf)
         lo = np.full(D.shape[0], -math.inf)
         ch = np.zeros(D.shape[0], dtype=np.int64)
@@ -328,12 +338,17 @@ def bound_rows(
             hi, lo = s * vmax, -s * vmax
             ch[:] = cl[:] = VELOCITY
         if amax is not None:
-            dp = D @ vp[3:][ang_idx]
+            dp = D @ vp[3:6][ang_idx]
             ah, al = dp + s * amax * dt, dp - s * amax * dt
             ch = np.where(ah < hi, ACCELERATION, ch)
             cl = np.where(al > lo, ACCELERATION, cl)
             hi, lo = np.minimum(hi, ah), np.maximum(lo, al)
         add(G, lo, hi, cl, ch)
+    if zoom_bounds is not None:
+        G = np.zeros((1, nfree))
+        G[0, -1] = 1.0
+        c = np.full(1, ZOOM, dtype=np.int64)
+        add(G, np.array([zoom_bounds[0]]), np.array([zoom_bounds[1]]), c, c)
     if not G_parts:
         z = np.zeros(0, dtype=np.int64)
         return np.zeros((0, nfree)), np.zeros(0), np.zeros(0), z, z
@@ -460,14 +475,16 @@ def qp_law(
     v_prev: Twist | None = None,
     inequalities: Sequence[Inequalities] = (),
     backend: str | QPSolve = DEFAULT_BACKEND,
+    zoom_bounds: tuple[float, float] | None = None,
 ) -> QPOutput:
     """Evaluate the task-priority law once.
 
     Parameters
     ----------
     levels : sequence of (L, e, ds_target)
-        The image levels in priority order: interaction matrix (k_j, 6), error (k_j,)
-        and the image motion of the moving targets (k_j,) or None.
+        The image levels in priority order: interaction matrix (k_j, 6) (with zoom on
+        (k_j, 7), the zoom column last), error (k_j,) and the image motion of the moving
+        targets (k_j,) or None.
     settings : ControlSettings
         Gain, locks, bounds (``max_linear``, ``max_angular``, ``max_linear_accel``,
         ``max_angular_accel``), smooth start, feed-forward, rank threshold.
@@ -477,14 +494,17 @@ def qp_law(
         Time since the start (s), for the smooth start.
     e1_initial : (nfree,) or None
         ``L^+ e`` at t = 0 (None: this is the first step).
-    secondary : Twist (6,) or None
-        ``sum_i w_i grad h_i`` (camera frame): the last level is ``v = -secondary``.
-    v_prev : Twist (6,) or None
+    secondary : Twist (6,) or (7,), or None
+        ``sum_i w_i grad h_i`` (camera frame): the last level is ``v = -secondary``
+        (one entry per control axis: with zoom on, 7).
+    v_prev : Twist (6,) or (7,), or None
         Twist of the previous step (None: at rest), for the acceleration bounds.
     inequalities : sequence of Inequalities
         Soft rows (obstacle dampers...), kept with least slack at level 0.
     backend : str or callable
         QP solver: a key of :data:`BACKENDS` or a function of the same form.
+    zoom_bounds : (lo, hi) or None
+        Zoom on: the bounds on ``zeta`` (1/s) this step, a hard row.
 
     Returns
     -------
@@ -499,7 +519,7 @@ def qp_law(
     if len(levels) == 1:  # one image level: the projection law's twist, kept if it binds no row
         L0, e0, ds0 = levels[0]
         ref = control_law(L0, e0, settings, t, e1_initial, secondary, ds0, saturated=False)
-        if not inequalities and _unbounded(settings):  # no row at all: nothing to solve
+        if not inequalities and _unbounded(settings) and zoom_bounds is None:  # no row at all
             return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
         e1, lam, rank, cond = ref.e1, ref.lam, ref.rank, ref.cond
     else:
@@ -528,9 +548,11 @@ def qp_law(
         sec = secondary if all_free else secondary[free]
         eq.append(Level(np.eye(nfree), -(sec if ramp == 1.0 else ramp * sec)))
 
-    Gh, lo, hi, cat_lo, cat_hi = bound_rows(settings, v_prev, dt)
+    Gh, lo, hi, cat_lo, cat_hi = bound_rows(settings, v_prev, dt, zoom_bounds)
     if inequalities:
         Gs = np.vstack([q.G for q in inequalities])
+        if settings.zoom is not None:  # the rows are over the twist: 0 on the zoom
+            Gs = np.hstack([Gs, np.zeros((Gs.shape[0], 1))])
         Gs = Gs if all_free else Gs[:, free]
         hs = np.concatenate([q.upper for q in inequalities])
     else:
@@ -593,6 +615,6 @@ def qp_law(
     if all_free:
         v = vf
     else:
-        v = np.zeros(6)
+        v = np.zeros(settings.n_axes)
         v[free] = vf
     return QPOutput(v, e1, lam, rank, cond, active, sacrificed, slack)
