@@ -17,6 +17,7 @@ from shotkit.compile.compiler import compile_shot
 from shotkit.compile.plan import Plan
 from shotkit.errors import SpecError
 from shotkit.geometry import se3
+from shotkit.geometry.camera import zoomed_vfov
 from shotkit.limits import Limits
 from shotkit.measure import MeasureOptions, measure
 from shotkit.outdir import output_folder, write_marker
@@ -33,6 +34,7 @@ from shotkit.sim.stack import evaluate_tasks
 from shotkit.sim.trajectory import Trajectory
 from shotkit.sinks import Progress, RenderJob, shot_summary, write_outputs
 from shotkit.tasks.linalg import pinv
+from shotkit.tasks.zoom import ZoomSettings
 
 __all__ = [
     "Limits",
@@ -82,7 +84,8 @@ def describe(plan: Plan) -> dict[str, Any]:
     """
     from shotkit.tasks.control import control_law
 
-    stack = evaluate_tasks(plan, se3.inv(plan.T_wc0), 0.0)
+    zoom = plan.control.zoom
+    stack = evaluate_tasks(plan, se3.inv(plan.T_wc0), 0.0, None, None if zoom is None else 0.0)
     tasks = [
         {
             "name": task.name,
@@ -95,8 +98,11 @@ def describe(plan: Plan) -> dict[str, Any]:
     ]
     e_all = stack.e
     out = control_law(stack.L, e_all, plan.control)
-    axes = ("vx", "vy", "vz", "wx", "wy", "wz")
+    axes: tuple[str, ...] = ("vx", "vy", "vz", "wx", "wy", "wz")
     free = [a for a, f in zip(axes, plan.control.free_axes, strict=True) if f]
+    if zoom is not None:  # the focal length: a seventh axis, always free
+        axes = (*axes, "zoom")
+        free.append("zoom")
     return {
         "shot": plan.name,
         "dt": plan.dt,
@@ -110,6 +116,7 @@ def describe(plan: Plan) -> dict[str, Any]:
             "fy": plan.camera.fy,
             "vfov_deg": float(np.degrees(plan.camera.vfov)),
         },
+        **({} if zoom is None else {"zoom": _zoom_info(zoom)}),
         "tasks": tasks,
         "rows": plan.dim,
         "rank_at_start": out.rank,
@@ -125,6 +132,12 @@ def describe(plan: Plan) -> dict[str, Any]:
             for w in plan.secondary
         ],
     }
+
+
+def _zoom_info(zoom: ZoomSettings) -> dict[str, Any]:
+    """``describe``'s zoom entry: the fov range (degrees) and the rate bound (1/s)."""
+    narrow, wide = (float(zoomed_vfov(zoom.vfov0, g)) for g in (zoom.log_max, zoom.log_min))
+    return {"fov": [narrow, wide], "max_rate": zoom.max_rate}
 
 
 @dataclass(frozen=True)

@@ -33,8 +33,11 @@ def _fmt(x: float) -> str:
 
 
 def csv_columns(traj: Trajectory) -> list[str]:
-    """Column names: the base columns, then ``s:``/``e:`` per task row, costs, metrics."""
+    """Column names: the base columns (and ``fov`` when the shot zooms), then
+    ``s:``/``e:`` per task row, costs, metrics."""
     cols = list(BASE_COLUMNS)
+    if traj.fov is not None:
+        cols.append("fov")
     cols += [f"s:{lab}" for lab in traj.labels]
     cols += [f"s*:{lab}" for lab in traj.labels]
     cols += [f"e:{lab}" for lab in traj.labels]
@@ -59,6 +62,8 @@ def write_csv(traj: Trajectory, path: str | Path) -> None:
             row.append(_fmt(en[i]))
             row += [_fmt(c) for c in traj.v[i]]
             row += [_fmt(traj.lam[i]), str(int(traj.rank[i])), _fmt(traj.cond[i])]
+            if traj.fov is not None:
+                row.append(_fmt(traj.fov[i]))
             row += [_fmt(c) for c in traj.s[i]]
             row += [_fmt(c) for c in traj.s_star[i]]
             row += [_fmt(c) for c in traj.e[i]]
@@ -124,6 +129,8 @@ def summary(traj: Trajectory, extra: dict[str, Any] | None = None) -> dict[str, 
         "costs": {k: _stat(v) for k, v in sorted(traj.costs.items())},
         "metrics": {k: _stat(v) for k, v in sorted(traj.metrics.items())},
     }
+    if traj.fov is not None:  # a zooming shot: its vertical field of view (degrees)
+        out["fov"] = _stat(traj.fov) | {"initial": float(traj.fov[0])}
     if extra:
         out.update(extra)
     return out

@@ -5,6 +5,10 @@ pose, stack ``s``, ``e`` and ``L`` (current / desired / mean), evaluate the seco
 costs, add the moving-target feed-forward, apply the control law and integrate with the
 exact SE(3) exponential ``T_wc <- T_wc @ exp(v dt)``. No I/O, no randomness; the plan
 is never modified.
+
+With zoom on (``plan.control.zoom``) the loop also carries ``ln z`` of the focal length:
+the features are measured through it, the law returns ``(v, zeta)`` and
+``ln z <- ln z + zeta dt``; the field of view of every step is ``Trajectory.fov``.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ import numpy as np
 from shotkit.compile.plan import FeatureTask, Plan
 from shotkit.errors import SolveError
 from shotkit.geometry import se3
+from shotkit.geometry.camera import zoomed_vfov
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane
@@ -27,6 +32,7 @@ from shotkit.sim.trajectory import ObjectTrack, Trajectory
 from shotkit.tasks.control import control_law
 from shotkit.tasks.qp import Inequalities, InequalitySource, qp_law
 from shotkit.tasks.secondary import StepContext
+from shotkit.tasks.zoom import rate_bounds
 
 ProgressFn = Callable[[int, int], None]
 _FD_STEP = 1e-5  # s, central-difference step for multi-object feed-forward
@@ -37,7 +43,7 @@ def _task_rows(task: FeatureTask, a: Array) -> Array:
 
 
 def _target_motion(
-    plan: Plan, task: FeatureTask, T_cw: Pose, t: float, L_cur: Array
+    plan: Plan, task: FeatureTask, T_cw: Pose, t: float, L_cur: Array, scale: Array | None = None
 ) -> Array | None:
     """Image motion ``(ds/dt)_target`` (rows of the task) caused by the objects' motion.
 
@@ -46,13 +52,14 @@ def _target_motion(
     spread over several objects moves each point with its own object's velocity
     ``v + w x p``; the feature's derivative along those velocities is taken by a central
     difference in space (exact velocities, so no lag at the start or at a kink).
+    With a zoom, ``L_cur`` (k, 7) is the zoomed one and ``scale`` (k,) the rows' ``z**p``.
     """
     objs = task.source.objects
     if not any(plan.world.is_moving(o) for o in objs):
         return None
     if len(objs) == 1:
         xi = plan.world.twist(objs[0], t)
-        return L_cur @ (-(se3.adjoint(T_cw) @ xi))
+        return L_cur[:, :6] @ (-(se3.adjoint(T_cw) @ xi))
     prim = task.source.at(plan.world, t)
     assert isinstance(prim, PointSet)
     vel = np.empty_like(prim.P)
@@ -62,7 +69,8 @@ def _target_motion(
     f = task.feature
     sp = f.measure(T_cw, PointSet(prim.P + _FD_STEP * vel))
     sm = f.measure(T_cw, PointSet(prim.P - _FD_STEP * vel))
-    return _task_rows(task, f.error(sp, sm) / (2.0 * _FD_STEP))
+    ds = _task_rows(task, f.error(sp, sm) / (2.0 * _FD_STEP))
+    return ds if scale is None else scale * ds
 
 
 def _metric_columns(by_cost: dict[tuple[str, str], Array], n: int) -> dict[str, Array]:
@@ -141,25 +149,35 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     stateful = [bool(getattr(wc.cost, "stateful", False)) for wc in plan.secondary]
     states: list[object] = [None] * len(plan.secondary)
     qp_metrics = {key: np.full(n_max, np.nan) for key in ("qp_active", "qp_sacrificed", "qp_slack")}
+    zoom = ctrl.zoom  # the focal length as a seventh axis: its ln z, fov and rate per step
+    log_z = 0.0
+    u_prev: Array | None = None  # the whole control vector of the last step (with zeta)
+    fov_arr = np.empty(n_max) if zoom is not None else None
+    rate_arr = np.empty(n_max) if zoom is not None else None
 
     stopped = False
     for i in range(n_max):
         t = i * plan.dt
         T_cw = se3.inv(T_wc)
-        stack = evaluate_tasks(plan, T_cw, t, static_prim)
+        stack = evaluate_tasks(plan, T_cw, t, static_prim, None if zoom is None else log_z)
         s_all, ss_all, e_all, L_all = stack.s, stack.s_star, stack.e, stack.L
         ds_target = None
         if use_ff:
             ff_parts = []
-            for task, L_cur in zip(plan.tasks, stack.L_current, strict=True):
-                ff = _target_motion(plan, task, T_cw, t, L_cur)
+            for j, (task, L_cur) in enumerate(zip(plan.tasks, stack.L_current, strict=True)):
+                ff = _target_motion(
+                    plan, task, T_cw, t, L_cur, stack.scales[j] if stack.scales else None
+                )
                 ff_parts.append(np.zeros(task.dim) if ff is None else ff)
             ds_target = np.concatenate(ff_parts)
 
         grad = None
         ctx = None
         if plan.secondary:
-            ctx = StepContext(t, T_wc, world, plan.camera, sensor, v_prev)
+            camera = plan.camera
+            if zoom is not None:
+                camera = camera.with_vfov(float(zoomed_vfov(zoom.vfov0, log_z)))
+            ctx = StepContext(t, T_wc, world, camera, sensor, v_prev)
             grad = np.zeros(6)
             for j, wc in enumerate(plan.secondary):
                 if stateful[j]:
@@ -177,7 +195,10 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                         if column is None:  # first report: allocate once, not every step
                             column = by_cost[wc.cost.name, key] = np.full(n_max, np.nan)
                         column[i] = val
+            if zoom is not None:  # no cost acts on the focal length
+                grad = np.append(grad, 0.0)
 
+        zb = None if zoom is None else rate_bounds(zoom, log_z, plan.dt)
         if use_qp:
             rows: list[Inequalities] = []
             if ctx is not None:
@@ -192,19 +213,25 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                     (L_all[r], e_all[r], None if ds_target is None else ds_target[r])
                     for r in level_rows
                 ]
-            qout = qp_law(levels, ctrl, plan.dt, t, e1_initial, grad, v_prev, rows)
+            u_last = v_prev if zoom is None else u_prev
+            qout = qp_law(levels, ctrl, plan.dt, t, e1_initial, grad, u_last, rows, zoom_bounds=zb)
             qp_metrics["qp_active"][i] = qout.active
             qp_metrics["qp_sacrificed"][i] = qout.sacrificed
             qp_metrics["qp_slack"][i] = qout.slack
             e1, v, lam, rank, cond = qout.e1, qout.v, qout.lam, qout.rank, qout.cond
         else:
-            out = control_law(L_all, e_all, ctrl, t, e1_initial, grad, ds_target)
+            out = control_law(L_all, e_all, ctrl, t, e1_initial, grad, ds_target, zoom_bounds=zb)
             e1, v, lam, rank, cond = out.e1, out.v, out.lam, out.rank, out.cond
         if e1_initial is None:
             e1_initial = e1
-        v_prev = v
         if not math.isfinite(float(v @ v)):
             raise SolveError(f"{where}: the control law gave a non-finite twist at t={t:.3f}s")
+        if zoom is not None:
+            assert fov_arr is not None and rate_arr is not None
+            u_prev, v = v, v[:6]
+            fov_arr[i] = zoomed_vfov(zoom.vfov0, log_z)
+            rate_arr[i] = u_prev[6]
+        v_prev = v
 
         t_arr[i] = t
         T_arr[i] = T_wc
@@ -226,6 +253,8 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             break
         if i + 1 < n_max:
             T_wc = T_wc @ se3.exp(v * plan.dt)
+            if u_prev is not None:
+                log_z += float(u_prev[6]) * plan.dt
 
     n = n_done
     t_out = t_arr[:n].copy()
@@ -262,7 +291,8 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         labels=tuple(plan.labels()),
         costs={k2: a[:n].copy() for k2, a in cost_arr.items()},
         metrics=_metric_columns(by_cost, n)
-        | ({k2: a[:n].copy() for k2, a in qp_metrics.items()} if use_qp else {}),
+        | ({k2: a[:n].copy() for k2, a in qp_metrics.items()} if use_qp else {})
+        | ({} if rate_arr is None else {"zoom_rate": rate_arr[:n].copy()}),
         image_points=np.array(img_rows[:n]),
         image_points_star=np.broadcast_to(img_star_row, (n, *img_star_row.shape)).copy(),
         image_labels=tuple(image_labels),
@@ -274,4 +304,5 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             -1, 3
         ),
         converged=stopped or bool(final_err < plan.stop.converged_below),
+        fov=None if fov_arr is None else fov_arr[:n].copy(),
     )

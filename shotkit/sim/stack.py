@@ -5,6 +5,10 @@ interaction matrix as the control settings ask (current, desired or their mean) 
 error, keeps the task's rows, and stacks them. The closed loop (``sim.simulate``) calls
 it at every step and ``api.describe`` at the start pose, so what ``shotkit compile``
 reports is what the first control step sees.
+
+With a zoom (``log_zoom``, the focal length's ``ln z`` from the start's) the features
+are the zoomed ones, ``z**p s`` (``features.zoom``), and every ``L`` has the zoom's
+seventh column.
 """
 
 from __future__ import annotations
@@ -16,7 +20,8 @@ import numpy as np
 
 from shotkit.compile.plan import Plan
 from shotkit.errors import SolveError
-from shotkit.features.base import observe, why_unmeasurable
+from shotkit.features.base import Feature, observe, why_unmeasurable
+from shotkit.features.zoom import zoom_powers, zoom_scale, zoomed_interaction
 from shotkit.geometry.primitives import Primitive
 from shotkit.geometry.types import Array, Pose
 
@@ -29,15 +34,19 @@ class TaskStack:
     ----------
     s, s_star, e : (k,)
         Features, desired features and errors (``k = plan.dim``).
-    L : (k, 6)
-        Interaction matrix the control law uses (``plan.control.interaction``).
-    L_parts : tuple of (k_i, 6)
+    L : (k, 6) or (k, 7)
+        Interaction matrix the control law uses (``plan.control.interaction``); with a
+        zoom, 7 columns (the last ``d s / d ln z``).
+    L_parts : tuple of (k_i, 6) or (k_i, 7)
         The same, one block per task (``L`` is their stack).
-    L_current : tuple of (k_i, 6)
+    L_current : tuple of (k_i, 6) or (k_i, 7)
         Per task, the interaction matrix at the current features (for the moving-target
         feed-forward), rows selected.
     image_points : (m, 2)
         Representative image points of the current features (normalized coordinates).
+    scales : tuple of (k_i,)
+        With a zoom, per task ``z**p`` of its selected rows (zoomed = scale * unzoomed);
+        empty without.
     """
 
     s: Array
@@ -47,6 +56,17 @@ class TaskStack:
     L_parts: tuple[Array, ...]
     L_current: tuple[Array, ...]
     image_points: Array
+    scales: tuple[Array, ...] = ()
+
+
+def _zoomed(
+    f: Feature, s1: Array, depth: Array, log_zoom: float
+) -> tuple[Array, Array, Array, Array]:
+    """``(s, L_cur, scale, powers)``: features ``s1`` (k,) zoomed to ``ln z``, their (k, 7)."""
+    powers = zoom_powers(f)
+    scale = zoom_scale(powers, log_zoom)
+    s = scale * s1
+    return s, zoomed_interaction(f.interaction(s1, depth), s, scale, powers), scale, powers
 
 
 def evaluate_tasks(
@@ -54,6 +74,7 @@ def evaluate_tasks(
     T_cw: Pose,
     t: float,
     prims: Sequence[Primitive | None] | None = None,
+    log_zoom: float | None = None,
 ) -> TaskStack:
     """Evaluate and stack the primary tasks of ``plan`` seen from ``T_cw`` at time ``t``.
 
@@ -67,6 +88,8 @@ def evaluate_tasks(
     prims : sequence of Primitive or None, optional
         Per task, its primitive in the world frame when it does not move (placed once by
         the caller); None entries (or no sequence) are placed at ``t`` here.
+    log_zoom : float or None
+        ``ln z`` of the focal length (zoom on); None: the 6-column stack of a fixed lens.
 
     Returns
     -------
@@ -82,6 +105,7 @@ def evaluate_tasks(
     where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
     s_parts, ss_parts, e_parts, L_parts, Lc_parts = [], [], [], [], []
     pts = []
+    scales: list[Array] = []
     for j, task in enumerate(plan.tasks):
         f = task.feature
         prim = prims[j] if prims is not None else None
@@ -95,13 +119,20 @@ def evaluate_tasks(
                 f" '{task.name}' can no longer be measured: {why}; the task cannot be"
                 " solved from here (try a smaller gain or another start)"
             )
-        L_cur = f.interaction(s, depth)
+        if log_zoom is None:
+            L_cur = f.interaction(s, depth)
+        else:
+            s, L_cur, scale, powers = _zoomed(f, s, depth, log_zoom)
         if mode == "current":
             L = L_cur
         else:
             if task.depth_star is None:
                 raise SolveError(f"{where}: feature '{task.name}' has no desired depth")
-            L_star = f.interaction(task.s_star, task.depth_star)
+            if log_zoom is None:
+                L_star = f.interaction(task.s_star, task.depth_star)
+            else:  # at the desired features, seen through the current zoom
+                L1 = f.interaction(task.s_star / scale, task.depth_star)
+                L_star = zoomed_interaction(L1, task.s_star, scale, powers)
             L = L_star if mode == "desired" else 0.5 * (L_cur + L_star)
         e = f.error(s, task.s_star)
         pts.append(f.image_points(s))
@@ -109,8 +140,12 @@ def evaluate_tasks(
             rows = list(task.rows)
             s, e, L, L_cur = s[rows], e[rows], L[rows], L_cur[rows]
             ss = task.s_star[rows]
+            if log_zoom is not None:
+                scale = scale[rows]
         else:
             ss = task.s_star
+        if log_zoom is not None:
+            scales.append(scale)
         s_parts.append(s)
         ss_parts.append(ss)
         e_parts.append(e)
@@ -125,4 +160,6 @@ def evaluate_tasks(
         e_all = np.concatenate(e_parts)
         L_all = np.vstack(L_parts)
         img = np.vstack(pts)
-    return TaskStack(s_all, ss_all, e_all, L_all, tuple(L_parts), tuple(Lc_parts), img)
+    return TaskStack(
+        s_all, ss_all, e_all, L_all, tuple(L_parts), tuple(Lc_parts), img, tuple(scales)
+    )

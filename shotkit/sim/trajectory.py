@@ -83,6 +83,10 @@ class Trajectory:
         Light positions (world), for plots.
     converged : bool
         ``||e||`` under the shot's convergence threshold at the last step.
+    fov : (N,) or None
+        Vertical field of view (degrees) at each step when the shot zooms (None: the
+        fixed one of ``intrinsics``). The one source of a frame's intrinsics: see
+        ``camera_at``; ``intrinsics`` is then the camera at the start.
     """
 
     name: str
@@ -106,6 +110,7 @@ class Trajectory:
     objects: dict[str, ObjectTrack] = field(default_factory=dict)
     lights: Array = field(default_factory=lambda: np.zeros((0, 3)))
     converged: bool = False
+    fov: Array | None = None
 
     @property
     def n(self) -> int:
@@ -149,7 +154,7 @@ class Trajectory:
                 for k, o in val.items():
                     arrays[f"objects/{k}/footprint"] = o.footprint
                     arrays[f"objects/{k}/path"] = o.path
-            else:
+            elif val is not None:  # an absent optional array (fov) leaves the bytes as they were
                 meta[f.name] = list(val) if isinstance(val, tuple) else val
         with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as zf:
             info = zipfile.ZipInfo("meta.json", date_time=_ZIP_DATE)
