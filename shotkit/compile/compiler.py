@@ -11,6 +11,7 @@ problems when it was asked to keep going.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -31,6 +32,7 @@ from shotkit.shotfile.registry import SecondaryEntry, resolve
 from shotkit.tasks.control import ALL_FREE, TRIPOD, ControlSettings
 from shotkit.tasks.gain import AdaptiveGain, ConstantGain
 from shotkit.tasks.secondary import SecondaryCost, WeightedCost
+from shotkit.tasks.zoom import ZoomSettings
 
 __all__ = ["build_world", "camera_of", "compile_shot", "pose_of"]
 
@@ -176,6 +178,27 @@ def _control(spec: sh.ControlSpec) -> ControlSettings:
     )
 
 
+def _zoom(
+    spec: sh.ShotSpec, camera: PinholeCamera, src: Located, problems: list[str]
+) -> ZoomSettings | None:
+    """``control.zoom`` as settings; a start outside the fov range is a located problem."""
+    z = spec.control.zoom
+    if z is None:
+        return None
+    fov0 = math.degrees(camera.vfov)
+    narrow, wide = z.fov
+    if not narrow <= fov0 <= wide:
+        problems.append(
+            src.problem(
+                ("control", "zoom", "fov"),
+                f"the camera starts at a vertical fov of {fov0:.6g} degrees, outside the"
+                f" zoom range [{narrow:g}, {wide:g}]",
+            )
+        )
+        return None
+    return ZoomSettings.from_fov(fov0, (narrow, wide), z.max_rate)
+
+
 def _secondary(
     shot: LoadedShot,
     world: World,
@@ -262,6 +285,27 @@ def compile_shot(shot: LoadedShot) -> Plan:
         for i, f in enumerate(spec.task)
     ]
     control = _control(spec.control)
+    zoom = _zoom(spec, camera, src, problems)
+    if zoom is not None:
+        control = replace(control, zoom=zoom)
+        for i, t in enumerate(tasks):
+            if t is not None and getattr(t.feature, "zoom_powers", None) is None:
+                problems.append(
+                    src.problem(
+                        shot.task_loc(i),
+                        f"a {t.feature.kind} feature does not say how it scales with the"
+                        " focal length (zoom_powers): it cannot be used with control.zoom",
+                    )
+                )
+        for i, s in enumerate(spec.secondary):
+            if s.kind in ("maximize_intensity", "maximize_contrast"):
+                problems.append(
+                    src.problem(
+                        shot.secondary_loc(i),
+                        "the lighting costs render through the start's lens: they cannot"
+                        " be used with control.zoom yet",
+                    )
+                )
     if control.interaction != "current":
         for i, t in enumerate(tasks):
             if t is not None and t.depth_star is None and t.feature.kind != "depth":

@@ -91,6 +91,30 @@ class AdaptiveGainSpec(Strict):
 
 
 Axis = Literal["vx", "vy", "vz", "wx", "wy", "wz"]
+FovDegrees = Annotated[Float, Field(gt=0.01, lt=179.0, description="degrees")]
+
+
+class ZoomSpec(Strict):
+    """The focal length as a controlled axis: the servo zooms as well as moves."""
+
+    fov: tuple[FovDegrees, FovDegrees] = Field(
+        description="range of the vertical field of view (degrees): [narrowest, widest];"
+        " the camera's own fov (the start) must lie in it"
+    )
+    max_rate: Positive | None = Field(
+        None,
+        description="bound on |d ln f / dt| (1/s), the focal length's relative rate of"
+        " change: 0.5 lets it change by at most 50% per second (to first order)",
+    )
+
+    @model_validator(mode="after")
+    def _order(self) -> ZoomSpec:
+        if self.fov[0] >= self.fov[1]:
+            raise ValueError(
+                f"zoom.fov is [narrowest, widest]: {self.fov[0]:g} must be smaller than"
+                f" {self.fov[1]:g}"
+            )
+        return self
 
 
 class ControlSpec(Strict):
@@ -113,6 +137,11 @@ class ControlSpec(Strict):
     )
     max_angular_accel: Positive | None = Field(
         None, description="degrees/s^2, bound on the change of the angular speed (solver qp)"
+    )
+    zoom: ZoomSpec | None = Field(
+        None,
+        description="the focal length joins the control (range and rate: hard rows under"
+        " solver qp, clamped under projection); absent: a fixed lens",
     )
 
     @model_validator(mode="after")
