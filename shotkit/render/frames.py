@@ -36,7 +36,7 @@ from shotkit.errors import RenderError, ShotkitError, UsageError
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.render import gl
 from shotkit.render.renderer import DEFAULT_BACKGROUND, Renderer
-from shotkit.render.sampling import trajectory_frames
+from shotkit.render.sampling import sample_fovs, trajectory_frames
 from shotkit.scene.world import World
 from shotkit.sim.trajectory import Trajectory
 
@@ -77,8 +77,11 @@ def _render_chunk(
     background: tuple[float, float, float],
     done: Callable[[int], None],
     current: list[int] | None = None,
+    fovs: np.ndarray | None = None,
 ) -> None:
     """Render frames ``indices`` (poses (n, 4, 4), times (n,)) and write them.
+
+    ``fovs`` (n,), degrees: a zooming shot's vertical field of view at each frame.
 
     Encoding runs in one helper thread, overlapped with the next render (Pillow and
     zlib release the GIL); ``done(k)`` is called once frame ``k`` is on disk.
@@ -87,9 +90,11 @@ def _render_chunk(
     with Renderer(world, camera, background=background) as r, ThreadPoolExecutor(1) as pool:
         pending: Future[None] | None = None
         last = -1
-        for k, T, t in zip(indices, poses, times, strict=True):
+        for j, (k, T, t) in enumerate(zip(indices, poses, times, strict=True)):
             if current is not None:
                 current[0] = k
+            if fovs is not None:
+                r.set_fov(float(fovs[j]))
             rgb = r.render(T, float(t))
             if pending is not None:
                 pending.result()
@@ -120,6 +125,7 @@ def _worker(
     lp_threads: int | None,
     q: Any,
     parent_pid: int,
+    fovs: np.ndarray | None = None,
 ) -> None:
     """Entry point of a worker process: render its chunk, report on ``q``.
 
@@ -141,6 +147,7 @@ def _worker(
             background,
             lambda k: _report_done(q, k, parent_pid),
             current,
+            fovs,
         )
     except BaseException as exc:  # report everything, KeyboardInterrupt included
         if isinstance(exc, ShotkitError):
@@ -208,6 +215,7 @@ def _run_workers(
     background: tuple[float, float, float],
     progress: Progress | None,
     start_method: str | None,
+    fovs: np.ndarray | None = None,
 ) -> None:
     method = start_method or choose_start_method()
     if method == "fork" and gl.context_created():
@@ -235,6 +243,7 @@ def _run_workers(
                 lp,
                 q,
                 os.getpid(),
+                None if fovs is None else fovs[a:b],
             ),
             name=f"shotkit-render-{wid}",
             daemon=True,
@@ -302,7 +311,8 @@ def render_frames(
     traj : Trajectory
         Camera poses ``T_wc`` (N, 4, 4) and twists ``v`` (N, 6) at times ``t`` (N,).
         Frame ``k`` is at time ``t[0] <= k / fps <= t[-1]``, its pose exact under the
-        step's constant twist (``shotkit.render.sampling``).
+        step's constant twist (``shotkit.render.sampling``). A zooming trajectory's
+        ``fov`` (N,) gives each frame its field of view (``sample_fovs``).
     world : World
         The scene; moving objects are placed at each frame's time.
     camera : PinholeCamera
@@ -350,6 +360,7 @@ def render_frames(
     for old in out.glob(f"frame_*{writer.suffix}"):
         old.unlink()
     times, poses = trajectory_frames(traj.t, traj.T_wc, traj.v, fps)
+    fovs = None if traj.fov is None else sample_fovs(traj.t, traj.fov, times)
     n = times.shape[0]
     paths = [frame_path(out, k, writer.suffix) for k in range(n)]
     if n == 0:
@@ -363,7 +374,9 @@ def render_frames(
             if progress is not None:
                 progress(count[0], n)
 
-        _render_chunk(world, camera, poses, times, range(n), out, writer, background, done)
+        _render_chunk(
+            world, camera, poses, times, range(n), out, writer, background, done, None, fovs
+        )
     else:
         _run_workers(
             workers,
@@ -376,5 +389,6 @@ def render_frames(
             background,
             progress,
             start_method,
+            fovs,
         )
     return paths

@@ -294,6 +294,12 @@ def build_scene(
     return GLScene(scene, camera_node, nodes, tuple(moving))
 
 
+def set_intrinsics(gs: GLScene, camera: PinholeCamera) -> None:
+    """Give the scene's camera the focal lengths and principal point of ``camera``."""
+    cam = gs.camera_node.camera
+    cam.fx, cam.fy, cam.cx, cam.cy = camera.fx, camera.fy, camera.cx, camera.cy
+
+
 def set_camera(gs: GLScene, T_wc: Pose) -> None:
     """Place the camera at ``T_wc`` (4, 4), CV convention."""
     gs.scene.set_pose(gs.camera_node, cv_to_gl(T_wc))

@@ -131,6 +131,12 @@ class Renderer(Closing):
             del r  # pyrender's __del__ runs here, where an exception would be dropped
         check_interrupt()  # ... so a Ctrl-C or SIGTERM that landed in it is raised now
 
+    def set_fov(self, vfov_deg: float) -> None:
+        """Zoom: render from now on through ``camera.with_vfov(vfov_deg)`` (degrees)."""
+        if self._r is None:
+            raise RenderError("renderer already closed")
+        gl.set_intrinsics(self._gs, self.camera.with_vfov(vfov_deg))
+
     def _place(self, T_wc: Pose, t: float) -> Any:
         if self._r is None:
             raise RenderError("renderer already closed")

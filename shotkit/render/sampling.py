@@ -108,6 +108,22 @@ def sample_poses(t: Array, T_wc: Array, v: Array, times: Array) -> Array:
     return out
 
 
+def sample_fovs(t: Array, fov: Array, times: Array) -> Array:
+    """Vertical fields of view (n,) degrees at ``times`` (n,) of a zooming trajectory.
+
+    The zoom rate is constant over a step, so ``ln tan(fov / 2)`` is linear in time
+    inside it: the value at ``t[i] + tau`` is interpolated exactly between ``fov[i]`` and
+    ``fov[i + 1]`` (``fov`` (N,) at the step times ``t`` (N,)); after the last step it is
+    held.
+    """
+    t = np.asarray(t, dtype=np.float64)
+    g = np.log(np.tan(np.radians(np.asarray(fov, dtype=np.float64)) / 2.0))
+    if t.shape != g.shape or t.shape[0] == 0:
+        raise ValueError(f"need t (N,) and fov (N,), N > 0; got {t.shape} and {g.shape}")
+    times = np.asarray(times, dtype=np.float64)
+    return np.degrees(2.0 * np.arctan(np.exp(np.interp(times, t, g))))
+
+
 def trajectory_frames(t: Array, T_wc: Array, v: Array, fps: float) -> tuple[Array, Array]:
     """Frame times (n,) from ``t[0]`` to ``t[-1]`` at ``fps`` and the poses (n, 4, 4)."""
     t = np.asarray(t, dtype=np.float64)

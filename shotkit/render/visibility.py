@@ -16,7 +16,7 @@ import numpy as np
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Array
 from shotkit.render.renderer import Renderer
-from shotkit.render.sampling import step_index, trajectory_frames
+from shotkit.render.sampling import sample_fovs, step_index, trajectory_frames
 from shotkit.scene.world import World
 from shotkit.sim.trajectory import Trajectory
 
@@ -44,9 +44,12 @@ def measure_visibility(
         Per target, visible pixels / pixels when rendered alone, in [0, 1].
     """
     times, poses = trajectory_frames(traj.t, traj.T_wc, traj.v, fps)
+    fovs = None if traj.fov is None else sample_fovs(traj.t, traj.fov, times)
     out = {name: np.empty(times.shape[0]) for name in targets}
     with Renderer(world, camera.scaled(*size)) as r:
         for k, (tk, T) in enumerate(zip(times, poses, strict=True)):
+            if fovs is not None:  # a zooming shot: each frame's own field of view
+                r.set_fov(float(fovs[k]))
             for name in targets:
                 out[name][k] = r.visibility(name, T, float(tk)).fraction
             if progress is not None:
