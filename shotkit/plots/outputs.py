@@ -7,7 +7,14 @@ from pathlib import Path
 from shotkit.plots._base import safe_name
 from shotkit.plots.birdseye import birdseye
 from shotkit.plots.image import image_paths
-from shotkit.plots.timeseries import feature_errors, motion, series, velocities
+from shotkit.plots.timeseries import (
+    ZOOM_RATE_METRIC,
+    feature_errors,
+    fov,
+    motion,
+    series,
+    velocities,
+)
 from shotkit.sim.motion import MOTION_METRICS
 from shotkit.sim.trajectory import VISIBILITY_METRIC, Trajectory
 
@@ -27,7 +34,11 @@ def series_file_names(traj: Trajectory) -> dict[tuple[str, str], str]:
     names: dict[tuple[str, str], str] = {}
     used: set[str] = set()
     metrics = [
-        k for k in traj.metrics if not k.startswith(_VISIBILITY_PREFIX) and k not in MOTION_METRICS
+        k
+        for k in traj.metrics
+        if not k.startswith(_VISIBILITY_PREFIX)
+        and k not in MOTION_METRICS
+        and not (k == ZOOM_RATE_METRIC and traj.fov is not None)  # drawn in fov.png
     ]
     for kind, keys in (("cost", list(traj.costs)), ("metric", metrics)):
         for key in sorted(keys):
@@ -44,7 +55,8 @@ def plot_all(traj: Trajectory, out_dir: str | Path) -> list[Path]:
     """Write every plot of ``traj`` into ``out_dir`` (created if needed).
 
     ``birdseye.png``, ``errors.png``, ``velocities.png``, ``motion.png`` (acceleration
-    and jerk), ``image_paths.png``, then one
+    and jerk), ``image_paths.png``, ``fov.png`` when the shot zooms (field of view and
+    zoom rate), then one
     ``cost_<name>.png`` per secondary cost and one ``metric_<name>.png`` per metric
     (sorted by name), then one ``visibility_<object>.png`` per measured visibility
     (``visibility:<object>`` metrics, from ``shotkit.measure``); the motion metrics
@@ -60,6 +72,8 @@ def plot_all(traj: Trajectory, out_dir: str | Path) -> list[Path]:
         motion(traj, out / "motion.png"),
         image_paths(traj, out / "image_paths.png"),
     ]
+    if traj.fov is not None:
+        paths.append(fov(traj, out / "fov.png"))
     for (_, key), name in series_file_names(traj).items():
         paths.append(series(traj, key, out / name))
     for n in visibility_targets(traj):

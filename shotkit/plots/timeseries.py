@@ -118,6 +118,46 @@ def velocities(traj: Trajectory, path: str | Path, **kw: object) -> Path:
         return save_figure(velocities_figure(traj, **kw), path)  # type: ignore[arg-type]
 
 
+#: The metric of a zooming run that ``fov.png`` draws (d ln f / dt, 1/s).
+ZOOM_RATE_METRIC = "zoom_rate"
+
+
+def fov_figure(
+    traj: Trajectory, *, size: tuple[float, float] = SIZE_SERIES, dpi: int = DPI
+) -> Figure:
+    """A zooming run's field of view over time (degrees) above, its zoom rate below.
+
+    The rate is ``d ln f / dt`` (1/s; positive zooms in), the ``zoom_rate`` metric; a
+    trajectory without ``fov`` (a fixed lens) gets a note instead of curves.
+    """
+    t = _t(traj)
+    with style():
+        fig = new_figure(size, dpi)
+        ax1, ax2 = fig.subplots(2, 1, sharex=True)
+        m = line_marker(t.size)
+        if traj.fov is None:
+            note(ax1, "fixed lens: no zoom")
+        else:
+            ax1.plot(t, traj.fov, color="C0", marker=m, label="vertical fov")
+            legend_outside(ax1, 1)
+        rate = traj.metrics.get(ZOOM_RATE_METRIC)
+        if rate is not None:
+            ax2.plot(t, rate, color="C1", marker=m, label="d ln f / dt")
+            ax2.axhline(0.0, color="0.5", lw=0.8, zorder=0)
+            legend_outside(ax2, 1)
+        ax1.set_ylabel("fov (degrees)")
+        ax2.set_ylabel("zoom rate (1/s)")
+        ax1.set_title(f"{traj.name}: field of view (zoom)")
+        _time_axis(ax2, t)
+    return fig
+
+
+def fov(traj: Trajectory, path: str | Path, **kw: object) -> Path:
+    """Write the field-of-view plot of ``traj`` to ``path`` (PNG)."""
+    with style():
+        return save_figure(fov_figure(traj, **kw), path)  # type: ignore[arg-type]
+
+
 def motion_figure(
     traj: Trajectory, *, size: tuple[float, float] = SIZE_SERIES, dpi: int = DPI
 ) -> Figure:
