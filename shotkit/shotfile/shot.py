@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import Discriminator, Field, Tag, create_model, model_validator
+from pydantic import Discriminator, Field, Tag, create_model, field_validator, model_validator
 
 from shotkit.limits import MAX_FRAME_SIDE
 from shotkit.shotfile.camera_moves import MOVES
@@ -107,14 +107,14 @@ class ZoomSpec(Strict):
         " change: 0.5 lets it change by at most 50% per second (to first order)",
     )
 
-    @model_validator(mode="after")
-    def _order(self) -> ZoomSpec:
-        if self.fov[0] >= self.fov[1]:
+    @field_validator("fov")
+    @classmethod
+    def _order(cls, fov: tuple[float, float]) -> tuple[float, float]:
+        if fov[0] >= fov[1]:
             raise ValueError(
-                f"zoom.fov is [narrowest, widest]: {self.fov[0]:g} must be smaller than"
-                f" {self.fov[1]:g}"
+                f"fov is [narrowest, widest] (degrees): {fov[0]:g} must be smaller than {fov[1]:g}"
             )
-        return self
+        return fov
 
 
 class ControlSpec(Strict):

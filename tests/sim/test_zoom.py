@@ -149,7 +149,7 @@ def _problems(data: dict) -> str:
 
 def test_inverted_fov_limits_are_a_located_error():
     msg = _problems(_with(zoom={"fov": [70, 20]}))
-    assert "control.zoom" in msg and "narrowest" in msg
+    assert "control.zoom.fov" in msg and "narrowest" in msg
 
 
 def test_a_start_outside_the_fov_range_is_a_located_error():
