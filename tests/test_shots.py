@@ -58,6 +58,7 @@ ROTATION = Quantity("camera rotation (matrix entries)", "", 1e-9)
 FEATURES = Quantity("features s", "normalized", 1e-9)
 DESIRED = Quantity("desired features s*", "normalized", 1e-9)
 TWIST = Quantity("twist v", "m/s, rad/s", 1e-8)
+FOV = Quantity("field of view", "degrees", 1e-9)
 
 
 def needs_gl(path: Path) -> bool:
@@ -124,6 +125,12 @@ def compare(
         (TWIST, new.v, old.v),
     ):
         line = worst_step(replace(q, atol=q.atol * scale, rtol=q.rtol * scale), a, b, new.t)
+        if line:
+            problems.append(line)
+    if (new.fov is None) != (old.fov is None):
+        problems.append(f"zoom {'on' if new.fov is not None else 'off'}, not in the golden")
+    elif new.fov is not None and old.fov is not None:
+        line = worst_step(replace(FOV, atol=FOV.atol * scale), new.fov, old.fov, new.t)
         if line:
             problems.append(line)
     if sorted(new.costs) != sorted(old.costs):
