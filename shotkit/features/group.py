@@ -124,6 +124,12 @@ class GroupFeature:
     def labels(self) -> tuple[str, ...]:
         return ("xc", "yc", "size")
 
+    @property
+    def zoom_powers(self) -> tuple[int, ...]:
+        """Zoom exponents (docs/zoom.md): the box's centre and size scale with the focal
+        length."""
+        return (1, 1, 1)
+
     def _box(self, P: Array) -> list[tuple[float, Array]]:
         """Smooth ``x_min, x_max, y_min, y_max`` with their weights over the targets."""
         xl, xh, yl, yh = extents(P, self.radii)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import Discriminator, Field, Tag, create_model, model_validator
+from pydantic import Discriminator, Field, Tag, create_model, field_validator, model_validator
 
 from shotkit.geometry.lens import fov_deg, pixel_pitch
 from shotkit.limits import MAX_FRAME_SIDE
@@ -164,6 +164,30 @@ class AdaptiveGainSpec(Strict):
 
 
 Axis = Literal["vx", "vy", "vz", "wx", "wy", "wz"]
+FovDegrees = Annotated[Float, Field(gt=0.01, lt=179.0, description="degrees")]
+
+
+class ZoomSpec(Strict):
+    """The focal length as a controlled axis: the servo zooms as well as moves."""
+
+    fov: tuple[FovDegrees, FovDegrees] = Field(
+        description="range of the vertical field of view (degrees): [narrowest, widest];"
+        " the camera's own fov (the start) must lie in it"
+    )
+    max_rate: Positive | None = Field(
+        None,
+        description="bound on |d ln f / dt| (1/s), the focal length's relative rate of"
+        " change: 0.5 lets it change by at most 50% per second (to first order)",
+    )
+
+    @field_validator("fov")
+    @classmethod
+    def _order(cls, fov: tuple[float, float]) -> tuple[float, float]:
+        if fov[0] >= fov[1]:
+            raise ValueError(
+                f"fov is [narrowest, widest] (degrees): {fov[0]:g} must be smaller than {fov[1]:g}"
+            )
+        return fov
 
 
 class ControlSpec(Strict):
@@ -186,6 +210,11 @@ class ControlSpec(Strict):
     )
     max_angular_accel: Positive | None = Field(
         None, description="degrees/s^2, bound on the change of the angular speed (solver qp)"
+    )
+    zoom: ZoomSpec | None = Field(
+        None,
+        description="the focal length joins the control (range and rate: hard rows under"
+        " solver qp, clamped under projection); absent: a fixed lens",
     )
 
     @model_validator(mode="after")
