@@ -119,8 +119,12 @@ def measure(
     if options.lens and plan.lens is not None:
         from shotkit.camera.lens import FOCAL_METRIC, FOCUS_METRIC
 
-        if FOCAL_METRIC not in metrics:  # a zoom that the loop controls reports its own
-            metrics[FOCAL_METRIC] = np.full(traj.n, plan.lens.focal_mm)
+        if FOCAL_METRIC not in metrics:
+            if traj.fov is None:
+                metrics[FOCAL_METRIC] = np.full(traj.n, plan.lens.focal_mm)
+            else:  # a zoom: f = f0 tan(fov0 / 2) / tan(fov / 2), the same filmback
+                half = np.tan(np.radians(traj.fov) / 2.0)
+                metrics[FOCAL_METRIC] = plan.lens.focal_mm * (half[0] / half)
         focus = plan.lens.focus(plan.world, traj.T_wc, traj.t)
         if focus is not None:
             metrics[FOCUS_METRIC] = focus

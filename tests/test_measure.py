@@ -57,3 +57,30 @@ def test_visibility_per_frame_and_per_step(pillar_shot) -> None:
     assert per_step.shape == (traj.n,)
     assert np.count_nonzero(np.isfinite(per_step)) == f.size
     assert np.array_equal(per_step[np.isfinite(per_step)], f)
+
+
+def test_a_lens_that_zooms_reports_its_focal_length_per_step():
+    """35 mm on full frame with a zoom: the focal length follows the fov per step,
+    ``f = f0 tan(fov0 / 2) / tan(fov / 2)`` (the filmback does not change)."""
+    import math
+
+    from shotkit.api import compile_shot, load_shot_data, simulate
+    from shotkit.measure import measure
+
+    data = {
+        "name": "lenszoom",
+        "scene": {"objects": [{"name": "ball", "shape": {"kind": "sphere", "radius": 0.15},
+                               "pose": {"position": [0, 0, 1]}}]},
+        "camera": {"position": [0, -4, 1], "look_at": [0, 0, 1],
+                   "lens": {"focal_length": 35, "sensor": "full_frame"}},
+        "timing": {"duration": 2.0, "dt": 0.02},
+        "task": [{"kind": "sphere", "object": "ball",
+                  "desired": {"fraction": [[0.5, 0.5]], "size": 0.1}}],
+        "control": {"gain": 2.0, "lock": ["vx", "vy", "vz"], "zoom": {"fov": [10, 60]}},
+    }  # fmt: skip
+    plan = compile_shot(load_shot_data(data))
+    traj = measure(simulate(plan), plan).trajectory
+    f = traj.metrics["focal_length_mm"]
+    assert f[0] == 35.0 and f[-1] > 80.0  # it zoomed in
+    half = [math.tan(math.radians(v) / 2) for v in traj.fov]
+    np.testing.assert_allclose(f, 35.0 * half[0] / np.array(half), rtol=1e-12)

@@ -78,7 +78,12 @@ def rendered_camera(traj: Trajectory, plan: Plan) -> RenderedCamera:
     focal = traj.metrics.get(FOCAL_METRIC)
     cam = plan.camera
     if plan.lens is None:
-        vfov = np.full(n, fov_deg(cam.fy, cam.height))
+        if traj.fov is not None:  # a zoom: the fov the frames are rendered with
+            from shotkit.render.sampling import sample_fovs
+
+            vfov = sample_fovs(traj.t, traj.fov, times)
+        else:
+            vfov = np.full(n, fov_deg(cam.fy, cam.height))
         return RenderedCamera(times, T_clean, offsets, T_wc, vfov)
     focal_mm = focal[idx] if focal is not None else np.full(n, plan.lens.focal_mm)
     pitch = plan.lens.pitch(cam.width, cam.height)

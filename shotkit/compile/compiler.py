@@ -120,8 +120,10 @@ def _feature_task(
     T_cw0: Pose,
     src: Located,
     problems: list[str],
+    f_zoom: object = None,
 ) -> FeatureTask | None:
-    """Task ``i`` of the stack; ``loc`` is where it is written in the file."""
+    """Task ``i`` of the stack; ``loc`` is where it is written in the file (``f_zoom``:
+    the shot's ``control.zoom`` entry, None without a zoom)."""
     builder = resolve(type(f))
     # a builder may take the output camera (keyword ``camera``: frame fractions)
     if "camera" in inspect.signature(builder).parameters:
@@ -166,16 +168,22 @@ def _feature_task(
                 )
             )
     limits = None
-    if isinstance(f, GroupFeatureSpec) and f.policy != "dolly":
+    if isinstance(f, GroupFeatureSpec) and f.policy != "dolly" and f_zoom is None:
         problems.append(
             src.problem(
                 (*loc, "policy"),
-                f"policy '{f.policy}' needs the zoom as a controlled degree of freedom,"
-                " which this version does not have yet: use policy: dolly",
+                f"policy '{f.policy}' needs the zoom: give control.zoom (a fov range)",
+            )
+        )
+    if isinstance(f, GroupFeatureSpec) and f.policy == "dolly_then_zoom" and f.distance is None:
+        problems.append(
+            src.problem(
+                (*loc, "distance"),
+                "policy 'dolly_then_zoom' needs a distance range: the zoom takes over at its ends",
             )
         )
     if isinstance(f, GroupFeatureSpec) and isinstance(feat, GroupFeature):
-        limits = GroupLimits(feat, camera, f.margin, f.distance)
+        limits = GroupLimits(feat, camera, f.margin, f.distance, policy=f.policy)
     name = f.name or (f"{f.kind}{i}")
     return FeatureTask(name, feat, source, s_star, depth_star, rows, zones, limits)
 
@@ -346,7 +354,17 @@ def compile_shot(shot: LoadedShot) -> Plan:
     tasks = [
         None
         if shot.task_loc(i) in shot.broken
-        else _feature_task(i, shot.task_loc(i), f, world, camera, T_cw0, src, problems)  # type: ignore[arg-type]
+        else _feature_task(
+            i,
+            shot.task_loc(i),
+            f,  # type: ignore[arg-type]
+            world,
+            camera,
+            T_cw0,
+            src,
+            problems,
+            spec.control.zoom,
+        )
         for i, f in enumerate(spec.task)
     ]
     control = _control(spec.control)

@@ -78,6 +78,9 @@ def extent_rows(P: Array, r: Array) -> tuple[Array, Array, Array, Array]:
 
 #: Temperature (normalized image units) of the smooth extremes over the targets.
 TAU = 0.005
+#: Fraction of the distance range, at either end, over which ``dolly_then_zoom`` hands
+#: the framing size over from the dolly to the zoom.
+BLEND = 0.25
 #: Width (fraction of the frame) of the smooth maximum of the box's width and height.
 DELTA = 0.02
 
@@ -196,17 +199,56 @@ class GroupLimits:
     distance: tuple[float, float] | None = None
     speed: float = 0.5
     reach: float = 0.05
+    policy: str = "dolly"
 
-    def rows(self, T_cw: Pose, prim: PointSet, drift: Array | None) -> tuple[Array, Array]:
-        """``G v <= upper``: rows (m, 6) and bounds (m,).
+    def policy_rows(self, L: Interaction, T_cw: Pose, prim: PointSet) -> Interaction:
+        """The interaction matrix (3, 7) with the zoom the policy allows on the size row.
+
+        ``dolly``: the size row loses its zoom column; ``zoom``: its twist columns (the
+        size is met by the zoom alone); ``dolly_then_zoom``: the zoom column is weighed
+        by ``alpha`` (0 in the middle of the distance range, rising smoothly to 1 over the
+        last ``BLEND`` of the range at either end), so the camera moves until the distance
+        rows stop it and the zoom then takes over.
+        """
+        if L.shape[1] < 7:
+            return L
+        L = L.copy()
+        L[:2, 6] = 0.0  # the box's centre by turning: a zoom scales about the frame centre
+        if self.policy == "dolly":
+            L[2, 6] = 0.0
+        elif self.policy == "zoom":
+            L[2, :6] = 0.0
+        elif self.distance is not None:
+            lo, hi = self.distance
+            C = -T_cw[:3, :3].T @ T_cw[:3, 3]
+            d = float(np.linalg.norm(C - prim.P.mean(axis=0)))
+            w = BLEND * (hi - lo)
+            far = min(max((d - (hi - w)) / w, 0.0), 1.0)
+            near = min(max(((lo + w) - d) / w, 0.0), 1.0)
+            x = max(far, near)
+            L[2, 6] *= x * x * (3.0 - 2.0 * x)
+        return L
+
+    def rows(
+        self, T_cw: Pose, prim: PointSet, drift: Array | None, log_zoom: float | None = None
+    ) -> tuple[Array, Array]:
+        """``G v <= upper``: rows (m, 6) and bounds (m,); (m, 7) with a zoom.
 
         ``drift`` (n, 3): the targets' own velocities in the camera frame (the camera
-        still), or None for still targets.
+        still), or None for still targets. ``log_zoom``: ``ln z`` of the zoom (None: a
+        fixed lens); image positions then scale by ``z`` and move with the zoom rate
+        ``d ln z/dt`` as ``x d ln z/dt``.
         """
         cam, f = self.camera, self.feature
         P = camera_points(T_cw, prim)
         xl, xh, yl, yh = extents(P, f.radii)
         rl, rh, ql, qh = extent_rows(P, f.radii)
+        if log_zoom is not None:
+            z = float(np.exp(log_zoom))
+            xl, xh, yl, yh = z * xl, z * xh, z * yl, z * yh
+            rl, rh, ql, qh = (
+                np.hstack([z * J, v[:, None]]) for J, v in ((rl, xl), (rh, xh), (ql, yl), (qh, yh))
+            )
         # fractions u = (fx x + cx) / W; limits [margin, 1 - margin]
         lo_x = (self.margin * cam.width - cam.cx) / cam.fx
         hi_x = ((1.0 - self.margin) * cam.width - cam.cx) / cam.fx
@@ -236,7 +278,7 @@ class GroupLimits:
             r = C - cw
             dist = float(np.linalg.norm(r))
             u = (r / dist) @ R_wc  # d dist/dt = u . v_lin (still group)
-            row = np.r_[u, 0.0, 0.0, 0.0]
+            row = np.r_[u, np.zeros(3 if log_zoom is None else 4)]
             cv = 0.0
             if drift is not None:
                 cv = -float((r / dist) @ (R_wc @ drift.mean(axis=0)))  # world velocity of cw

@@ -60,9 +60,12 @@ def _zone_rows(plan: Plan, stack: TaskStack, ds: Array | None) -> Inequalities:
     return Inequalities(np.vstack(G_parts), np.concatenate(up_parts))
 
 
-def _limit_rows(plan: Plan, task: FeatureTask, T_cw: Pose, t: float) -> Inequalities:
+def _limit_rows(
+    plan: Plan, task: FeatureTask, T_cw: Pose, t: float, log_z: float | None = None
+) -> Inequalities:
     """A task's own hard rows (``task.limits``), with its points' velocities (camera
-    frame, the camera still) by a central difference in time."""
+    frame, the camera still) by a central difference in time; with a zoom (``log_z``:
+    ``ln z``) the rows have the zoom's column too."""
     prim = task.source.at(plan.world, t)
     assert isinstance(prim, PointSet)
     drift = None
@@ -71,7 +74,7 @@ def _limit_rows(plan: Plan, task: FeatureTask, T_cw: Pose, t: float) -> Inequali
         p0 = task.source.at(plan.world, t - _FD_STEP)
         assert isinstance(p1, PointSet) and isinstance(p0, PointSet)
         drift = (p1.P - p0.P) @ T_cw[:3, :3].T / (2.0 * _FD_STEP)
-    G, upper = task.limits.rows(T_cw, prim, drift)
+    G, upper = task.limits.rows(T_cw, prim, drift, log_z)
     return Inequalities(G, upper)
 
 
@@ -251,7 +254,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 if q.G.shape[0]:
                     rows.append(q)
             for task in limited:
-                rows.append(_limit_rows(plan, task, T_cw, t))
+                rows.append(_limit_rows(plan, task, T_cw, t, None if zoom is None else log_z))
             if one_level:
                 levels = [(L_all, e_all, ds_target)]
             else:

@@ -145,6 +145,10 @@ def evaluate_tasks(
                 L1 = f.interaction(task.s_star / scale, task.depth_star)
                 L_star = zoomed_interaction(L1, task.s_star, scale, powers)
             L = L_star if mode == "desired" else 0.5 * (L_cur + L_star)
+        if log_zoom is not None and task.limits is not None:
+            mask = getattr(task.limits, "policy_rows", None)  # group framing's policy
+            if mask is not None:
+                L = mask(L, T_cw, prim)
         e = f.error(s, task.s_star)
         pts.append(f.image_points(s))
         if task.rows is not None:

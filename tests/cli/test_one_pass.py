@@ -28,7 +28,8 @@ INVALID = [
     "invalid_and_refs.yaml:11:12: task[0].point: object 'board' has no anchor 'nowhere'"
     " (anchors: bl, br, tl, tr)",
     "invalid_and_refs.yaml:13:11: task[1].kind: unknown kind 'pont'; expected one of: point,"
-    " points, centroid, segment, line, sphere, circle, cylinder, depth; did you mean 'point'?",
+    " points, centroid, segment, line, sphere, circle, cylinder, depth, group;"
+    " did you mean 'point'?",
     "invalid_and_refs.yaml:16:35: secondary[0].target: unknown object 'ghost';"
     " scene objects: board",
 ]
