@@ -60,3 +60,23 @@ def test_rail_dolly():
     assert max(lag) < 0.4
     m = _smooth(traj)
     assert m["acc_linear"]["max"] <= 2.0 + 1e-6 and m["first_step_speed"]["linear"] < 0.05
+
+
+def test_walking_dialogue():
+    """Over Bob's shoulder while Alice walks round the table: after 0.5 s her head is
+    at 0.40-0.435 of the frame width (0.4 asked), Bob's shoulder at 0.80-0.85 (0.85);
+    the camera stays on its side of the line (at least 1.3 m) and 3.1-3.73 m from her."""
+    plan, traj = _run("walking_dialogue")
+    cam = plan.camera
+    k = traj.t >= 0.5
+    u = (cam.fx * traj.s[:, 0] + cam.cx) / cam.width
+    u2 = (cam.fx * traj.s[:, 2] + cam.cx) / cam.width
+    assert 0.399 < u[k].min() and u[k].max() < 0.44
+    assert 0.80 < u2[k].min() and u2[k].max() < 0.851
+    assert np.nanmin(traj.metrics["side_distance"]) > 1.3
+    heads = np.array([plan.world.anchor("alice", "head", t) for t in traj.t])
+    d = np.linalg.norm(traj.T_wc[:, :3, 3] - heads, axis=1)
+    assert 3.0 < d.min() and d.max() < 3.75
+    m = _smooth(traj)
+    assert m["acc_linear"]["max"] <= 3.0 + 1e-6 and m["acc_angular"]["max"] <= 180.0 + 1e-6
+    assert m["first_step_speed"]["linear"] <= 0.061
