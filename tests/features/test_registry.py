@@ -10,7 +10,7 @@ import pytest
 from shotkit.features import Feature, feature_class, known_kinds
 from shotkit.geometry import se3
 
-KINDS = ["centroid", "circle", "cylinder", "depth", "line", "point", "segment", "sphere"]
+KINDS = ["centroid", "circle", "cylinder", "depth", "group", "line", "point", "segment", "sphere"]
 
 # (feature, primitive maker, number of image points)
 CASES = {
@@ -22,6 +22,11 @@ CASES = {
     "cylinder": (lambda c: c(), lambda fd, r: fd.camera_cylinder(r), 2),
     "depth": (lambda c: c(z_star=2.0), lambda fd, r: fd.camera_points(r, 1), 0),
     "centroid": (lambda c: c(), lambda fd, r: fd.camera_points(r, 5), 1),
+    "group": (
+        lambda c: c(np.array([0.1, 0.0, 0.05]), 1.0, 1.3),
+        lambda fd, r: fd.camera_points(r, 3),
+        1,
+    ),
 }
 
 
