@@ -259,6 +259,8 @@ def _check_refs(spec: ShotSpec, scene: SceneSpec, src: Located) -> dict[Loc, lis
         entries.append((("move",), spec.move))
     entries.append((("camera",), spec.camera))
     entries.append((("output",), spec.output))
+    if spec.expect is not None:
+        entries.append((("expect",), spec.expect))
     for base, entry in entries:
         problems = _ref_problems(entry, base, objs, src)
         if problems:

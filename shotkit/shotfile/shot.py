@@ -29,6 +29,7 @@ from shotkit.shotfile.common import (
     Strict,
     Unit,
 )
+from shotkit.shotfile.expect import ExpectSpec
 from shotkit.shotfile.features import FEATURES
 from shotkit.shotfile.registry import FeatureEntry, MoveEntryBase, SecondaryEntry
 from shotkit.shotfile.scene import SceneSpec
@@ -292,6 +293,10 @@ class ShotSpec(Strict):
     secondary: list[SecondaryEntry] = Field(default_factory=list)
     stop: StopSpec = StopSpec()
     output: OutputSpec = OutputSpec()
+    expect: ExpectSpec | None = Field(
+        None,
+        description="what a run must show, for shotkit check (default: converged, clearance >= 0)",
+    )
 
     @model_validator(mode="after")
     def _some_task(self) -> ShotSpec:
