@@ -49,7 +49,9 @@ class PanMove(MoveEntryBase):
     """Tripod pan/tilt holding one or two subjects at frame fractions, or a line."""
 
     kind: Literal["pan"]
-    subjects: list[Ref] = Field(default_factory=list, max_length=2)
+    subjects: list[Ref] = Field(
+        default_factory=list, max_length=2, description="one or two points held at 'at'"
+    )
     at: list[Vec2] | None = Field(
         None, description="frame fractions per subject (default: centre, or the thirds)"
     )
@@ -93,7 +95,7 @@ class TrackMove(MoveEntryBase):
     kind: Literal["track"]
     points: list[Ref] = Field(min_length=4, description="four or more points: full rank")
     view: PoseSpec = Field(description="where the camera would see the subject as wanted (t=0)")
-    feedforward: Unit = 1.0
+    feedforward: Unit = Field(1.0, description="control.feedforward: moving-target feed-forward")
 
     def expand(self) -> Entries:
         task = {
@@ -109,7 +111,7 @@ class ApexMove(MoveEntryBase):
     """Two subjects framed together, each at its own screen position."""
 
     kind: Literal["apex"]
-    subjects: tuple[Ref, Ref]
+    subjects: tuple[Ref, Ref] = Field(description="the two points framed")
     at: tuple[Vec2, Vec2] = Field(THIRDS, description="frame fractions of the two subjects")
     level: bool = Field(True, description="also keep the horizon level")
 
@@ -135,7 +137,7 @@ class ViewMove(MoveEntryBase):
     at: Vec2 = Field((2.0 / 3.0, 0.4), description="frame fraction of the subject")
     other_at: Vec2 = Field((0.25, 0.45), description="external view: frame fraction of the other")
     margin: Positive = Field(0.5, description="distance kept from the line's vertical plane (m)")
-    side_weight: Positive = 2.0
+    side_weight: Positive = Field(2.0, description="gain of the 180-degree rule (1/s)")
     distance: Length | None = Field(
         None,
         description="camera-subject distance kept (m); none: the distance at the start",

@@ -226,9 +226,16 @@ class PoseSpec(Strict):
     theta_u: tuple[Angle, Angle, Angle] | None = Field(
         None, description="rotation vector theta * u"
     )
-    euler: tuple[Angle, Angle, Angle] | None = None
-    euler_seq: str = Field("xyz", pattern=r"^([xyz]{3}|[XYZ]{3})$")
-    degrees: bool = True
+    euler: tuple[Angle, Angle, Angle] | None = Field(
+        None, description="Euler angles about the axes of euler_seq, in order (degrees)"
+    )
+    euler_seq: str = Field(
+        "xyz",
+        pattern=r"^([xyz]{3}|[XYZ]{3})$",
+        description="axis order of euler, scipy's convention: lower case extrinsic (fixed"
+        " world axes), upper case intrinsic (moving axes)",
+    )
+    degrees: bool = Field(True, description="theta_u and euler in degrees (false: radians)")
 
     @model_validator(mode="after")
     def _one_orientation(self) -> PoseSpec:

@@ -51,15 +51,35 @@ class DesiredSpec(Strict):
       position, needed by the ``desired``/``mean`` interaction modes.
     """
 
-    normalized: list[Vec2] | None = None
-    pixels: list[Vec2] | None = None
-    fraction: list[Vec2] | None = None
-    from_camera: PoseSpec | None = None
-    values: list[Bounded] | None = None
+    normalized: list[Vec2] | None = Field(
+        None, description="image positions [x, y] = [X/Z, Y/Z], one per point"
+    )
+    pixels: list[Vec2] | None = Field(
+        None,
+        description="image positions [u, v] in pixels at camera.resolution, from the"
+        " top-left corner, one per point",
+    )
+    fraction: list[Vec2] | None = Field(
+        None,
+        description="image positions as frame fractions, (0, 0) top-left to (1, 1)"
+        " bottom-right, one per point",
+    )
+    from_camera: PoseSpec | None = Field(
+        None, description="a reference camera pose: the feature as seen from there"
+    )
+    values: list[Bounded] | None = Field(
+        None,
+        description="the raw feature vector, angles in degrees (line: [rho, theta_deg];"
+        " polar segment: [xc, yc, l, alpha_deg]; depth: [Z*] in m)",
+    )
     size: Annotated[Float, Field(gt=0, lt=1)] | None = Field(
         None, description="sphere: apparent size R/distance, in (0, 1)"
     )
-    depth: Positive | None = None
+    depth: Positive | None = Field(
+        None,
+        description="with image positions: the points' desired depth (m), needed by"
+        " control.interaction desired and mean",
+    )
 
     @model_validator(mode="after")
     def _exactly_one(self) -> DesiredSpec:
@@ -125,7 +145,7 @@ class ZoneSpec(Strict):
 
 class _FeatureBase(FeatureEntry):
     name: Name | None = Field(None, description="label in outputs (default: kind and index)")
-    desired: DesiredSpec
+    desired: DesiredSpec = Field(description="where the feature must end up (one way of giving it)")
     rows: list[Annotated[Int, Field(ge=0, le=1000)]] | None = Field(
         None, min_length=1, description="keep only these rows (each once)"
     )
@@ -194,20 +214,26 @@ class PointFeatureSpec(_PointLike):
 
 class PointsFeatureSpec(_PointLike):
     kind: Literal["points"]
-    points: list[Ref] = Field(min_length=1)
+    points: list[Ref] = Field(min_length=1, description="scene points: 2 rows (x, y) each")
     builder: ClassVar[str] = "shotkit.features.point:build_points"
 
 
 class CentroidFeatureSpec(_PointLike):
     kind: Literal["centroid"]
-    points: list[Ref] = Field(min_length=1)
+    points: list[Ref] = Field(
+        min_length=1, description="scene points whose images' mean (x, y) is the feature"
+    )
     builder: ClassVar[str] = "shotkit.features.centroid:build"
 
 
 class SegmentFeatureSpec(_FeatureBase):
     kind: Literal["segment"]
     ends: tuple[Ref, Ref] = Field(description="the two end points")
-    representation: Literal["endpoints", "polar"] = "endpoints"
+    representation: Literal["endpoints", "polar"] = Field(
+        "endpoints",
+        description="endpoints: s = (x0, y0, x1, y1); polar: s = (xc, yc, length, alpha),"
+        " the centre, length and angle (degrees in the file) of the image segment",
+    )
     builder: ClassVar[str] = "shotkit.features.segment:build"
 
     def image_form(self) -> ImageForm:
@@ -258,7 +284,7 @@ class CircleFeatureSpec(_FeatureBase):
     kind: Literal["circle"]
     centre: Ref
     normal: Direction = Field(description="normal of the circle's plane, in the object's frame")
-    radius: Length
+    radius: Length = Field(description="radius of the 3-D circle (m)")
     builder: ClassVar[str] = "shotkit.features.circle:build"
 
 

@@ -137,7 +137,7 @@ class FollowCurveSpec(SecondaryEntry):
 
     kind: Literal["follow_curve"]
     builder: ClassVar[str] = "shotkit.moves.build:follow_curve"
-    curve: CurveSpec
+    curve: CurveSpec = Field(description="the path V(t): polyline, spline or circle")
     feedforward: FeedForward = Field(
         1.0, description="weight of the curve-motion feed-forward (de2/dt of eq. 7)"
     )

@@ -35,7 +35,7 @@ class MoveTowardSpec(SecondaryEntry):
     """Pull the camera centre toward a fixed point of the world."""
 
     kind: Literal["move_toward"]
-    position: Vec3
+    position: Vec3 = Field(description="the goal (m, world frame)")
     builder: ClassVar[str] = "shotkit.tasks.secondary:build_move_toward"
 
 

@@ -47,8 +47,8 @@ FocalPixels = Annotated[Float, Field(ge=FOCAL_PIXELS[0], le=FOCAL_PIXELS[1], des
 class IntrinsicsSpec(Strict):
     fx: FocalPixels
     fy: FocalPixels
-    cx: Bounded
-    cy: Bounded
+    cx: Bounded = Field(description="principal point x (pixels from the left edge)")
+    cy: Bounded = Field(description="principal point y (pixels from the top edge)")
 
 
 class CameraSpec(PoseSpec):
@@ -59,7 +59,11 @@ class CameraSpec(PoseSpec):
         None, description="vertical field of view (degrees)"
     )
     intrinsics: IntrinsicsSpec | None = Field(None, description="pixels, at 'resolution'")
-    resolution: tuple[FrameSide, FrameSide] = (640, 480)
+    resolution: tuple[FrameSide, FrameSide] = Field(
+        (640, 480),
+        description="[width, height] (pixels) of the simulated image; the frames' size"
+        " unless output.size",
+    )
     lens: LensSpec | None = Field(
         None,
         description="a physical lens: focal length (mm) on a sensor, f-stop, focus;"
@@ -192,7 +196,11 @@ class ZoomSpec(Strict):
 
 class ControlSpec(Strict):
     gain: Positive | AdaptiveGainSpec = Field(1.0, description="lambda (1/s), or adaptive")
-    interaction: Literal["current", "desired", "mean"] = "current"
+    interaction: Literal["current", "desired", "mean"] = Field(
+        "current",
+        description="where the interaction matrix L is evaluated: at the current"
+        " features, the desired ones or the mean of both (these two need the desired depth)",
+    )
     rig: Literal["free", "tripod"] = Field("free", description="tripod: pan and tilt only")
     lock: list[Axis] = Field(default_factory=list, description="further camera axes to lock")
     max_linear: Positive | None = Field(None, description="m/s")
@@ -242,8 +250,8 @@ class OutputSpec(Strict):
     size: tuple[FrameSide, FrameSide] | None = Field(
         None, description="frame size (default: the camera resolution)"
     )
-    frames: bool = True
-    plots: bool = True
+    frames: bool = Field(True, description="render the PNG frames (frames/) at timing.fps")
+    plots: bool = Field(True, description="write the figures (plots/)")
     visibility: list[ObjectRef] | None = Field(
         None,
         description="objects whose visible fraction is measured per frame (default: the"
@@ -271,6 +279,7 @@ SceneRef = Annotated[
 
 _MOVE_DOC = "a named camera move; it adds its features, control and costs"
 _TASK_DOC = "the primary task, stacked in order (after a move's)"
+_SECONDARY_DOC = "secondary tasks: costs, constraints and rigs, by kind"
 
 
 class ShotSpec(Strict):
@@ -284,14 +293,18 @@ class ShotSpec(Strict):
     scene: SceneRef = Field(
         description="path of a scene file (relative to this file), or the scene inline"
     )
-    camera: CameraSpec
-    timing: TimingSpec
+    camera: CameraSpec = Field(
+        description="intrinsics, resolution, initial pose, and optional lens and shake"
+    )
+    timing: TimingSpec = Field(description="duration, control step and frame rate")
     move: MoveEntryBase | None = Field(None, description=_MOVE_DOC)
     task: list[FeatureEntry] = Field(default_factory=list, description=_TASK_DOC)
-    control: ControlSpec = ControlSpec()
-    secondary: list[SecondaryEntry] = Field(default_factory=list)
-    stop: StopSpec = StopSpec()
-    output: OutputSpec = OutputSpec()
+    control: ControlSpec = Field(
+        ControlSpec(), description="the control law: gain, solver, rig, limits, zoom"
+    )
+    secondary: list[SecondaryEntry] = Field(default_factory=list, description=_SECONDARY_DOC)
+    stop: StopSpec = Field(StopSpec(), description="early stop and convergence thresholds")
+    output: OutputSpec = Field(OutputSpec(), description="what a render writes")
 
     @model_validator(mode="after")
     def _some_task(self) -> ShotSpec:
@@ -317,7 +330,7 @@ def shot_model() -> type[ShotSpec]:
             "task": (list[FEATURES.union()], Field(default_factory=list, description=_TASK_DOC)),  # type: ignore[misc]
             "secondary": (
                 list[SECONDARY.union()],  # type: ignore[misc]
-                Field(default_factory=list),
+                Field(default_factory=list, description=_SECONDARY_DOC),
             ),
         }
         model = create_model(

@@ -35,3 +35,31 @@ def test_every_example_file_has_the_schema_modeline() -> None:
         for path in sorted((ROOT / folder).glob("*.yaml")):
             first = path.read_text(encoding="utf-8").splitlines()[0]
             assert first == f"# yaml-language-server: $schema=../schemas/{schema}.schema.json", path
+
+
+def _undescribed(node: object, where: str, out: list[str]) -> list[str]:
+    """Every property (at any depth, ``kind`` aside) that has no ``description``."""
+    if isinstance(node, dict):
+        props = node.get("properties")
+        if isinstance(props, dict):
+            out.extend(
+                f"{where}.{key}"
+                for key, value in props.items()
+                if key != "kind" and not (isinstance(value, dict) and "description" in value)
+            )
+        for key, value in node.items():
+            _undescribed(value, f"{where}.{key}" if key != "properties" else where, out)
+    elif isinstance(node, list):
+        for i, value in enumerate(node):
+            _undescribed(value, f"{where}[{i}]", out)
+    return out
+
+
+@pytest.mark.parametrize("scene", [False, True], ids=["shot", "scene"])
+def test_every_schema_property_has_a_description(scene: bool) -> None:
+    """Editors show a key's description on hover and completion: every field of every
+    model says what it is (units, frame, what its default means)."""
+    data = json.loads(schema_text(scene))
+    missing = _undescribed(data, "", [])
+    assert not missing, f"fields without Field(description=...): {missing}"
+    assert len(data["$defs"]) > (5 if scene else 50)  # the walk saw the models
