@@ -42,3 +42,12 @@ secondary:
     weight: 4.0
 output:
   visibility: [walker]
+expect:
+  converged: true
+  visibility:
+    - {target: walker, below: 0.95, share_below: 0.05}
+  clearance: 0.1
+  motion: {acc_linear: 3.0, chatter: 0, zigzag: 0}
+  distance:
+    - {target: walker, range: [2.1, 3.9], after: 1.0}
+  golden: {metrics: 1.0e-3}

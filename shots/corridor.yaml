@@ -50,3 +50,10 @@ secondary:
     margin: 1.0                      # a wide depth gate: a smooth onset as she passes the corner
 output:
   visibility: [walker]
+expect:
+  converged: true
+  visibility:
+    - {target: walker, min: 0.996}
+  clearance: 0.3
+  motion: {acc_linear: 3.01, acc_angular: 180.01, chatter: 0, zigzag: 0}   # the bounds, to rounding
+  golden: {metrics: 1.0e-3}

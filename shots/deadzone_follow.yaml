@@ -27,3 +27,5 @@ control:
   feedforward: 0.0                 # a lazy operator: the hard limits catch her
   max_angular: 60
   max_angular_accel: 120
+expect:   # not 'converged': she walks on at the end, outside the dead zone
+  motion: {acc_angular: 120, chatter: 0, zigzag: 0}

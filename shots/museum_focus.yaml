@@ -28,3 +28,6 @@ secondary:
     weight: 4.0
 output:
   visibility: [visitor]
+expect:
+  converged: true
+  clearance: -0.2   # the paper's failure: focusing alone drives the camera into the partition

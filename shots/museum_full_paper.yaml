@@ -53,3 +53,9 @@ secondary:
     weight: 4.0
 output:
   visibility: [visitor]
+expect:
+  converged: true
+  visibility:
+    - {target: visitor, min: 0.98}
+  clearance: 0.3
+  golden: {metrics: 1.0e-3}   # visible fractions: another host's renderer may flip pixels

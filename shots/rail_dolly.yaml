@@ -28,3 +28,7 @@ secondary:
     rail: [[-3.5, -2.0, 1.5], [0.0, -2.4, 1.5], [3.5, -2.0, 1.5]]
     auto: walker
     weight: 1.0
+expect:
+  converged: true
+  framing: {after: 1.0, fraction: 0.02}
+  motion: {acc_linear: 2.0, chatter: 0, zigzag: 0}

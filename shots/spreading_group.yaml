@@ -33,3 +33,6 @@ secondary:
   - kind: height_band
     low: 1.2
     high: 2.5
+expect:
+  converged: true
+  motion: {acc_linear: 2.0, acc_angular: 90, chatter: 0, zigzag: 0, first_step: 0.05}

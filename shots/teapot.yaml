@@ -28,3 +28,6 @@ secondary:
     resolution: [160, 120]
   - kind: level_horizon
     weight: 4.0
+expect:
+  converged: true
+  golden: {position: 1.0e-3, angle: 0.05, metrics: 1.0e-3}   # the image is in the loop: another host's renderer may flip pixels

@@ -22,3 +22,7 @@ control:
   gain: 1.5
   max_linear_accel: 3.0
   max_angular_accel: 180
+expect:
+  converged: true
+  side: {line: [alice.head, bob.head], side: right}
+  motion: {acc_linear: 3.01, acc_angular: 180.01, chatter: 0, zigzag: 0}   # the bounds, to rounding

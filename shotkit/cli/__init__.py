@@ -7,6 +7,7 @@ from typing import Annotated
 import typer
 
 from shotkit import __version__
+from shotkit.cli import check as check_cmd
 from shotkit.cli import compile as compile_cmd
 from shotkit.cli import render as render_cmd
 from shotkit.cli import schema as schema_cmd
@@ -45,6 +46,7 @@ def make_app() -> typer.Typer:
 
     app.command("render")(render_cmd.render)
     app.command("validate")(validate_cmd.validate)
+    app.command("check")(check_cmd.check)
     app.command("compile")(compile_cmd.compile_)
     app.command("schema")(schema_cmd.schema)
     return app

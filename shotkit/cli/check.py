@@ -1,0 +1,75 @@
+"""``shotkit check SHOT_OR_DIR...``: shots as CI regression tests.
+
+Exit codes: 0 every check holds; 1 a failed expectation or a regression against a
+golden; 2 bad input (a shot file, an option); 4 rendering is not available.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from shotkit.cli._common import guarded, report
+
+
+@guarded
+def check(
+    paths: Annotated[list[Path], typer.Argument(help="shot files, or folders of them")],
+    golden: Annotated[
+        Path | None,
+        typer.Option(help="folder of the goldens (default: goldens/ beside each shot)"),
+    ] = None,
+    update: Annotated[
+        bool, typer.Option("--update", help="bless these runs: write the goldens that changed")
+    ] = False,
+    fmt: Annotated[
+        str, typer.Option("--format", help="text, json, junit or github (annotations)")
+    ] = "text",
+    out: Annotated[
+        Path, typer.Option("--out", "-o", help="folder of the runs (one folder per shot)")
+    ] = Path("out/check"),
+    junit: Annotated[Path | None, typer.Option(help="also write JUnit XML to this file")] = None,
+) -> None:
+    """Run shots and hold them to their expect: and their goldens."""
+    from shotkit.api import compile_shot, load_shot
+    from shotkit.check.formats import FORMATS, render
+    from shotkit.check.formats import junit as junit_xml
+    from shotkit.check.run import check_shot, find_shots, write_suite
+    from shotkit.errors import ShotkitError, UsageError
+
+    if fmt not in FORMATS:
+        raise UsageError(f"--format: expected one of {', '.join(FORMATS)}, got '{fmt}'")
+    files = find_shots(paths)
+    shots, problems = [], []
+    for f in files:  # every shot is loaded and compiled first: all bad input at once
+        try:
+            loaded = load_shot(f)
+            compile_shot(loaded)
+            shots.append(loaded)
+        except ShotkitError as exc:
+            if exc.exit_code != 2:
+                raise
+            problems.extend(exc.lines())
+    if problems:
+        report(problems)
+        raise typer.Exit(2)
+    names = [s.name for s in shots]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise UsageError(f"two shots are named {dup[0]}: give each its own name")
+    verdicts = []
+    for i, shot in enumerate(shots):
+        print(f"[{i + 1}/{len(shots)}] {shot.path}", file=sys.stderr)
+        folder = golden if golden is not None else shot.path.parent / "goldens"
+        verdicts.append(check_shot(shot, out / shot.name, folder, update=update))
+    write_suite(out, verdicts)
+    sys.stdout.write(render(verdicts, fmt))
+    if junit is not None:
+        tmp = junit.with_name(junit.name + ".tmp")
+        tmp.write_text(junit_xml(verdicts), encoding="utf-8")
+        tmp.replace(junit)
+    if not all(v.passed for v in verdicts):
+        raise typer.Exit(1)
