@@ -21,6 +21,7 @@ from shotkit.geometry.camera import zoomed_vfov
 from shotkit.limits import Limits
 from shotkit.measure import MeasureOptions, measure
 from shotkit.outdir import output_folder, write_marker
+from shotkit.report import build_report
 from shotkit.shotfile.load import (
     LoadedShot,
     load_scene,
@@ -39,6 +40,7 @@ from shotkit.tasks.zoom import ZoomSettings
 __all__ = [
     "Limits",
     "RunOptions",
+    "build_report",
     "compile_shot",
     "describe",
     "load_shot",

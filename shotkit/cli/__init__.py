@@ -9,6 +9,7 @@ import typer
 from shotkit import __version__
 from shotkit.cli import compile as compile_cmd
 from shotkit.cli import render as render_cmd
+from shotkit.cli import report as report_cmd
 from shotkit.cli import schema as schema_cmd
 from shotkit.cli import validate as validate_cmd
 
@@ -47,6 +48,7 @@ def make_app() -> typer.Typer:
     app.command("validate")(validate_cmd.validate)
     app.command("compile")(compile_cmd.compile_)
     app.command("schema")(schema_cmd.schema)
+    app.command("report")(report_cmd.report)
     return app
 
 
