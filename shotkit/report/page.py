@@ -435,7 +435,8 @@ def _suites(suites: list[Suite], base: Path) -> str:
     for suite in suites:
         verdict = "pass" if suite.passed else "fail"
         bad = sum(1 for s in suite.shots if s.get("passed") is not True)
-        label = Path(os.path.relpath(suite.folder, base)).as_posix() + "/"
+        rel = Path(os.path.relpath(suite.folder, base)).as_posix()
+        label = (suite.folder.name if rel == "." else rel) + "/"
         out += (
             f'<p class="suite">suite {escape(label)}: {_badge(verdict)}'
             f" {bad} of {len(suite.shots)} shots failed</p>\n"
