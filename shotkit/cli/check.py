@@ -32,6 +32,9 @@ def check(
         Path, typer.Option("--out", "-o", help="folder of the runs (one folder per shot)")
     ] = Path("out/check"),
     junit: Annotated[Path | None, typer.Option(help="also write JUnit XML to this file")] = None,
+    html: Annotated[
+        bool, typer.Option("--report/--no-report", help="write OUT/report.html (HTML report)")
+    ] = True,
 ) -> None:
     """Run shots and hold them to their expect: and their goldens."""
     from shotkit.api import compile_shot, load_shot
@@ -66,6 +69,11 @@ def check(
         folder = golden if golden is not None else shot.path.parent / "goldens"
         verdicts.append(check_shot(shot, out / shot.name, folder, update=update))
     write_suite(out, verdicts)
+    if html:
+        from shotkit.report import build_report
+
+        page = build_report([out], out / "report.html")
+        print(f"report: {page}", file=sys.stderr)
     sys.stdout.write(render(verdicts, fmt))
     if junit is not None:
         tmp = junit.with_name(junit.name + ".tmp")
