@@ -15,6 +15,7 @@ rendered, so they hide nothing, and they stand for abstract helpers rather than 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 
 import numpy as np
@@ -143,12 +144,23 @@ class MotionBatch:
         self._all_line = not self._others and n > 0
         self._any_line = bool(self._start.shape[0])
         self._end = self._t0 + self._dur
+        # the usual case, all lines starting at t = 0 and never stopping: at t > 0 the
+        # clamped elapsed time is t itself, and every velocity is the line's own
+        self._from_zero = self._all_line and bool(
+            np.all(self._t0 == 0.0) and np.all(np.isinf(self._dur))
+        )
+        self._on_from = float(self._t0.max()) if self._all_line else math.inf
+        self._on_until = float(self._end.min()) if self._all_line else -math.inf
+        self._steady_vel = self._vel.copy() if self._all_line else self._vel[:0]
+        self._steady_vel.flags.writeable = False
 
     def __len__(self) -> int:
         return len(self.names)
 
     def positions(self, t: float) -> Array:
         """Object origins (n, 3) at time ``t``."""
+        if self._from_zero and t > 0.0:  # tau = min(max(t - 0, 0), inf) = t
+            return self._start + t * self._vel
         if self._all_line:  # the common case: no masked assignment
             tau = np.minimum(np.maximum(t - self._t0, 0.0), self._dur)
             return self._start + tau[:, None] * self._vel
@@ -160,8 +172,16 @@ class MotionBatch:
             out[k] = self.world.pose(self.names[k], t)[:3, 3]
         return out
 
+    def steady(self, t: float) -> bool:
+        """True when every object is on its line at ``t``: :meth:`velocities` is then the
+        same (read-only) array at every such time."""
+        return self._on_from <= t <= self._on_until
+
     def velocities(self, t: float) -> Array:
-        """Velocities (n, 3) of the object origins at time ``t``."""
+        """Velocities (n, 3) of the object origins at time ``t`` (read only when
+        :meth:`steady`)."""
+        if self._on_from <= t <= self._on_until:  # every line on: where(True, vel, 0) = vel
+            return self._steady_vel
         if self._all_line:
             on = (t >= self._t0) & (t <= self._end)
             return np.where(on[:, None], self._vel, 0.0)

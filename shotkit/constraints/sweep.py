@@ -22,8 +22,6 @@ from shotkit.constraints.common import (
     Index,
     MotionBatch,
     check_refs,
-    ref_point,
-    ref_velocity,
     select_objects,
     smoothstep,
     split_ref,
@@ -203,6 +201,19 @@ class OcclusionRisk:
         self._v0 = np.zeros((n, 3))
         self._offw_mov = self._offw[self._moving] if self._moving.size else self._offw[:0]
         self._identity = bool(np.all(self._R == np.eye(3)))
+        # per-step constants, computed once (the same operations as in predict, so the
+        # same bits): collision reach, the all-inf report rows, the split target refs
+        self._reach_col = self._radius + self.camera_radius
+        self._inf = np.full(n, math.inf)
+        self._refs = tuple(split_ref(r) for r in self.targets)
+        # velocities while every moving object is on its line (MotionBatch.steady), and
+        # their norms
+        v_st = self._v0.copy()
+        if self._moving.size and self._motions.steady(self._motions._on_from):
+            v_st[self._moving] = self._motions.velocities(self._motions._on_from)
+        self._v_steady = v_st
+        self._sp_steady = np.sqrt((v_st * v_st).sum(1))
+        self._sp_zero = np.sqrt((self._v0 * self._v0).sum(1))
         # sub-intervals of the horizon for the second cull: sample ranges [k_j, k_j+1]
         nj = min(_CULL_PIECES, self.samples)
         kj = np.unique(np.round(np.linspace(0, self.samples, nj + 1)).astype(np.int64))
@@ -210,22 +221,28 @@ class OcclusionRisk:
         self._piece_mid = 0.5 * (lo + hi)
         self._piece_half = 0.5 * (hi - lo)
 
-    def _objects(self, t: float, world: World | None) -> tuple[Array, Array]:
-        """Bound centres (n, 3) and velocities (n, 3) at ``t`` (world)."""
+    def _objects(self, t: float, world: World | None) -> tuple[Array, Array, Array]:
+        """Bound centres (n, 3), velocities (n, 3) and speeds (n,) at ``t`` (world).
+
+        Read only: the rest arrays when nothing moves, the steady velocities and speeds
+        while every moving object is on its line.
+        """
         if not self._moving.size:
-            return self._c0w, self._v0  # read only
+            return self._c0w, self._v0, self._sp_zero
         if world is not None and world is not self.world:
             c = self._c0.copy()
             v = np.zeros_like(c)
             for k in self._moving:
                 c[k] = world.pose(self.names[k], t)[:3, 3]
                 v[k] = world.twist(self.names[k], t)[:3]
-            return c + self._offw, v
+            return c + self._offw, v, np.sqrt((v * v).sum(1))
         c = self._c0w.copy()
-        v = self._v0.copy()
         c[self._moving] = self._motions.positions(t) + self._offw_mov
+        if self._motions.steady(t):
+            return c, self._v_steady, self._sp_steady
+        v = self._v0.copy()
         v[self._moving] = self._motions.velocities(t)
-        return c, v
+        return c, v, np.sqrt((v * v).sum(1))
 
     def predict(
         self, T_wc: Pose, v_cam: Twist | None, t: float, world: World | None = None
@@ -245,32 +262,35 @@ class OcclusionRisk:
         """
         world = self.world if world is None else world
         n = len(self.names)
-        t_occ = np.full(n, math.inf)
-        t_col = np.full(n, math.inf)
+        t_occ = self._inf.copy()
+        t_col = self._inf.copy()
         if n == 0:
             return RiskReport(self.names, t_occ, t_col)
         C0 = T_wc[:3, 3]
         Vc = np.zeros(3) if v_cam is None else T_wc[:3, :3] @ np.asarray(v_cam[:3], dtype=float)
-        O0, Vo = self._objects(t, world)
+        O0, Vo, sp_o = self._objects(t, world)
         H = self.horizon
         # --- collision: relative motion against the bounds inflated by the camera radius
         r0 = C0 - O0
         w = Vc - Vo
-        reach = self._radius + self.camera_radius
-        near = np.flatnonzero((r0 * r0).sum(1) <= (reach + H * np.sqrt((w * w).sum(1))) ** 2)
+        reach = self._reach_col
+        near = ((r0 * r0).sum(1) <= (reach + H * np.sqrt((w * w).sum(1))) ** 2).nonzero()[0]
         if near.size:
             t_col[near] = self._first_contact(near, r0[near], w[near])
         # --- occlusion of each target
         dtau = H / self.samples
-        sp_o = np.sqrt((Vo * Vo).sum(1))
         vc = math.sqrt(float(Vc.dot(Vc)))  # = np.linalg.norm(Vc)
-        for ref in self.targets:
-            T0 = ref_point(world, ref, t)
-            Vt = ref_velocity(world, ref, t)
+        for obj, anchor in self._refs:
+            if anchor is None:
+                T0 = world.pose(obj, t)[:3, 3]
+            else:
+                T0 = world.anchor(obj, anchor, t)
+            Vt = world.twist(obj, t)[:3]
             vt = math.sqrt(float(Vt.dot(Vt)))
             sweep = Sweep(C0, Vc, T0, Vt, O0, Vo)
             v_los = max(vc, vt)
-            m = 0.5 * dtau * (v_los + sp_o)  # (n,) inflation
+            vv = v_los + sp_o
+            m = 0.5 * dtau * vv  # (n,) inflation
             # cull: the lines of sight stay within H v_los / 2 of the mid-horizon one, the
             # object within r + H |V_O| / 2 of its mid-horizon centre
             Cm, Tm = C0 + 0.5 * H * Vc, T0 + 0.5 * H * Vt
@@ -279,8 +299,8 @@ class OcclusionRisk:
             am = Om - Cm
             sm = np.minimum(np.maximum(am @ bm / max(float(bm @ bm), 1e-300), 0.0), 1.0)
             Dm = am - sm[:, None] * bm
-            reach = 0.5 * H * (v_los + sp_o) + self._radius + 2.0 * m
-            cand = np.flatnonzero((Dm * Dm).sum(1) <= reach * reach)
+            reach = 0.5 * H * vv + self._radius + 2.0 * m
+            cand = ((Dm * Dm).sum(1) <= reach * reach).nonzero()[0]
             if cand.size:
                 cand = self._cull_pieces(cand, sweep, v_los, sp_o, m)
             if cand.size == 0:
