@@ -160,6 +160,9 @@ class ObstacleAvoidance:
         self._moving = [k for k, o in enumerate(self.obstacles) if world.is_moving(o)]
         self._is_moving = np.zeros(len(self.obstacles), dtype=bool)
         self._is_moving[self._moving] = True
+        self._inf = np.full(len(self.obstacles), np.inf)
+        # no meshes and the primitives in the objects' order: query rows are objects
+        self._sorted = bool(np.array_equal(self.shapes._index, np.arange(len(self.obstacles))))
 
     def query(self, ctx: StepContext) -> ShapeQuery:
         """The closest points of the obstacles to the camera centre at this step.
@@ -198,25 +201,41 @@ class ObstacleAvoidance:
             return np.zeros(0), np.zeros((0, 6)), np.zeros(0)
         sq = self.query(ctx)
         ss = self.shapes
-        D = np.full(len(self.obstacles), np.inf)
-        if ss.n_primitives:
-            D[ss._index] = sq.dist
-        for j, (i, *_) in enumerate(ss._meshes):
-            if sq.mesh_lb[j] < self.reach:  # farther meshes are out of reach
-                D[i] = sq.mesh(j).distance[0]
-        near = np.flatnonzero(D < self.reach)
-        rows = ss.row_of[near]
-        prim = rows >= 0
+        if ss._meshes:
+            D = self._inf.copy()
+            if ss.n_primitives:
+                D[ss._index] = sq.dist
+            for j, (i, *_) in enumerate(ss._meshes):
+                if sq.mesh_lb[j] < self.reach:  # farther meshes are out of reach
+                    D[i] = sq.mesh(j).distance[0]
+            near = (D < self.reach).nonzero()[0]
+            rows = ss.row_of[near]
+        else:  # primitives only: row r of the query is object ss._index[r]
+            D = sq.dist
+            rows = (D < self.reach).nonzero()[0]
+            if self._sorted:  # ss._index is the identity
+                near = rows
+            else:  # the objects' order, as the general branch gives
+                near = np.sort(ss._index[rows])
+                rows = ss.row_of[near]
+                D = self._inf.copy()
+                D[ss._index] = sq.dist
+        if not near.size:
+            return np.zeros(0), np.zeros((0, 6)), np.zeros(0)
         n_w = np.empty((near.size, 3))
-        if prim.any():
-            r = rows[prim]
-            n_w[prim] = np.einsum("nij,nj->ni", ss.R[r], sq.normal_local[r])
-        for a in np.flatnonzero(~prim):
-            n_w[a] = sq.mesh(ss.mesh_of[int(near[a])]).normal[0]
+        if not ss._meshes:
+            n_w = np.einsum("nij,nj->ni", ss.R[rows], sq.normal_local[rows])
+        else:
+            prim = rows >= 0
+            if prim.any():
+                r = rows[prim]
+                n_w[prim] = np.einsum("nij,nj->ni", ss.R[r], sq.normal_local[r])
+            for a in (~prim).nonzero()[0]:
+                n_w[a] = sq.mesh(ss.mesh_of[int(near[a])]).normal[0]
         J = np.zeros((near.size, 6))
         J[:, :3] = n_w @ ctx.T_wc[:3, :3]
         c = np.zeros(near.size)
-        for a in np.flatnonzero(self._is_moving[near]):
+        for a in self._is_moving[near].nonzero()[0]:
             xi = ctx.world.twist(self.obstacles[int(near[a])], ctx.t)
             lin, ang = xi[:3], xi[3:]
             if ang.any() or bool((np.signbit(lin) & (lin == 0.0)).any()):
@@ -251,7 +270,7 @@ class ObstacleAvoidance:
             d, n_loc = sq.dist, sq.normal_local
             clearance = float(d.min())
             if self.influence is not None:
-                act = np.flatnonzero(d < self.influence)
+                act = (d < self.influence).nonzero()[0]
                 d, n_loc, R = d[act], n_loc[act], ss.R[act]
             else:
                 R = ss.R
