@@ -116,6 +116,8 @@ class PredictiveOcclusionAvoidance:
         self.release = float(release)
         self.stateful = self.release > 0.0
         self.name = name
+        # the shortcut of evaluate when no occlusion is predicted (quiet_release)
+        self._quiet_ok = math.isfinite(self.alpha) and self.alpha >= 0.0
 
     def inequalities(self, ctx: StepContext) -> Inequalities:
         """The line-of-sight damper of the occlusion cost (every occluder, whatever its
@@ -131,14 +133,44 @@ class PredictiveOcclusionAvoidance:
         drop = self.alpha * max(t - t_prev, 0.0) / self.release
         return np.maximum(alphas, prev - drop)
 
+    def quiet_release(self, t: float, state: Any) -> tuple[CostEval, Any] | None:
+        """The step when no occlusion is predicted, if every released amplitude is +0.
+
+        The amplitudes are then ``alpha * 0 = +0`` (``alpha`` finite and >= 0) and the
+        release law keeps them there when the previous ones are at most the drop
+        (``max(+0, prev - drop) = +0``): the occlusion cost skips every occluder. Returns
+        ``(value and gradient, the state to hand on)``, or None (evaluate in full).
+        """
+        n = len(self.occlusion.occluders)
+        if self.stateful and state is not None:
+            t_prev, prev = state
+            drop = self.alpha * max(t - t_prev, 0.0) / self.release
+            if not float(prev.max(initial=0.0)) <= drop:
+                return None
+        new_state = (t, np.zeros(n)) if self.stateful else None
+        return CostEval(0.0, np.zeros(6)), new_state
+
     def evaluate(self, ctx: StepContext) -> CostEval:
         v_prev = getattr(ctx, "v_prev", None)
         report = self.risk.predict(ctx.T_wc, v_prev, ctx.t, ctx.world)
+        H = self.risk.horizon
+        if self._quiet_ok and float(report.t_occlusion.min(initial=math.inf)) == math.inf:
+            quiet = self.quiet_release(ctx.t, getattr(ctx, "state", None))
+            if quiet is not None:
+                return quiet[0]._replace(
+                    metrics={
+                        "occluded": 0.0,
+                        "occlusion_margin": self.occlusion.d_c,
+                        "time_to_occlusion": H,
+                        "time_to_collision": min(report.time_to_collision, H),
+                        "occlusion_alpha": 0.0,
+                    },
+                    state=quiet[1],
+                )
         alphas = self.released(
             self.risk.amplitudes(report, self.alpha), ctx.t, getattr(ctx, "state", None)
         )
         ev = self.occlusion.evaluate_with(ctx, alphas)
-        H = self.risk.horizon
         metrics = dict(ev.metrics or {})
         metrics["time_to_occlusion"] = min(report.time_to_occlusion, H)
         metrics["time_to_collision"] = min(report.time_to_collision, H)
