@@ -311,6 +311,6 @@ class ShapeQuery:
         prim = rows >= 0
         if prim.any():
             out[prim] = ss.surface_points(self._ql, self._c, rows[prim])
-        for a in np.flatnonzero(~prim):
+        for a in (~prim).nonzero()[0]:
             out[a] = self.mesh(ss.mesh_of[int(objs[a])]).point[0]
         return out

@@ -42,6 +42,14 @@ def ref_point(world: World, ref: str, t: float) -> Vec3:
     return world.anchor(obj, anchor, t)
 
 
+def point_of(world: World, obj: str, anchor: str | None, t: float) -> Vec3:
+    """:func:`ref_point` of a reference already split (:func:`split_ref`), without the
+    copy: the array may be the world's own (read only)."""
+    if anchor is None:
+        return world.pose(obj, t)[:3, 3]
+    return world.anchor(obj, anchor, t)
+
+
 def ref_velocity(world: World, ref: str, t: float) -> Vec3:
     """World velocity (3,) of a reference point (objects translate: the object's dp/dt)."""
     obj, _ = split_ref(ref)

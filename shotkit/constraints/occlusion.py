@@ -35,6 +35,7 @@ import numpy as np
 
 from shotkit.constraints.common import (
     check_refs,
+    point_of,
     ref_point,
     ref_velocity,
     select_objects,
@@ -116,6 +117,7 @@ class OcclusionAvoidance:
             raise ValueError("beta and margin must be positive")
         self.world = world
         self.targets = tuple(targets)
+        self._refs = tuple(split_ref(r) for r in self.targets)
         skip = [split_ref(r)[0] for r in self.targets]
         self.occluders = tuple(
             n for n in select_objects(world, occluders, (*skip, *exclude), name) if n not in skip
@@ -233,8 +235,8 @@ class OcclusionAvoidance:
             return CostEval(0.0, np.zeros(6), {"occluded": 0.0, "occlusion_margin": margin})
         placement = (None, self.images.origins(T_wc, ctx.t, ctx.world))
         R_cw = T_wc[:3, :3].T
-        for ref in self.targets:
-            P_c = R_cw @ (ref_point(ctx.world, ref, ctx.t) - T_wc[:3, 3])
+        for obj, anchor in self._refs:
+            P_c = R_cw @ (point_of(ctx.world, obj, anchor, ctx.t) - T_wc[:3, 3])
             c = self.images.contacts(T_wc, ctx.t, P_c, ctx.world, active, placement)
             if c is None:
                 continue

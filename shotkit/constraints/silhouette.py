@@ -209,7 +209,7 @@ class OccluderImages:
         ang = np.arccos(np.minimum(np.maximum(cosang, -1.0), 1.0))
         ang_r = np.arcsin(np.minimum(br / np.maximum(nb, 1e-300), 1.0))
         keep &= (nb <= br) | (ang - ang_r < self.d_c)
-        sel = np.flatnonzero(keep)
+        sel = keep.nonzero()[0]
         if sel.size == 0:
             return None
         R_sel = np.matmul(R_cw, self._R[sel]) if R_co is None else R_co[sel]
@@ -342,7 +342,7 @@ class OccluderImages:
             x = (Z_P - zmin) / self.margin
             gate = smoothstep(x)
             slope = smoothstep_slope(x) / self.margin
-            for j in np.flatnonzero(slope):  # rare: the nearest vertex's X, Y as well
+            for j in slope.nonzero()[0]:  # rare: the nearest vertex's X, Y as well
                 lo = int(sv[grp[j]])
                 hi = lo + int(nv[grp[j]])
                 near[j] = R[grp[j]] @ Vo[lo + int(np.argmin(z[lo:hi]))] + tc[grp[j]]

@@ -22,6 +22,7 @@ from shotkit.constraints.common import (
     Index,
     MotionBatch,
     check_refs,
+    point_of,
     select_objects,
     smoothstep,
     split_ref,
@@ -281,10 +282,7 @@ class OcclusionRisk:
         dtau = H / self.samples
         vc = math.sqrt(float(Vc.dot(Vc)))  # = np.linalg.norm(Vc)
         for obj, anchor in self._refs:
-            if anchor is None:
-                T0 = world.pose(obj, t)[:3, 3]
-            else:
-                T0 = world.anchor(obj, anchor, t)
+            T0 = point_of(world, obj, anchor, t)
             Vt = world.twist(obj, t)[:3]
             vt = math.sqrt(float(Vt.dot(Vt)))
             sweep = Sweep(C0, Vc, T0, Vt, O0, Vo)
