@@ -278,14 +278,15 @@ class ShapeQuery:
     def __init__(self, shapes: ShapeSet, q: Vec3, t: float, world: World | None = None) -> None:
         self.shapes = shapes
         self.q = np.asarray(q, dtype=np.float64)
-        self.dist = np.zeros(0)
-        self.normal_local = np.zeros((0, 3))
-        self._ql = self._c = np.zeros((0, 3))
         if shapes.n_primitives:
             self._ql, self._c = shapes.local_queries(self.q, t, world)
             self.dist, self.normal_local, _ = rounded_box_local(
                 self._ql, shapes.half, shapes.radius, shapes._radial, want_base=False
             )
+        else:
+            self.dist = np.zeros(0)
+            self.normal_local = np.zeros((0, 3))
+            self._ql = self._c = np.zeros((0, 3))
         self.mesh_poses = shapes.mesh_poses(t, world) if shapes._meshes else []
         self.mesh_lb = [
             float(np.linalg.norm(T[:3, :3] @ bc + T[:3, 3] - self.q)) - br

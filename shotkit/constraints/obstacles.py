@@ -238,8 +238,10 @@ class ObstacleAvoidance:
         for a in self._is_moving[near].nonzero()[0]:
             xi = ctx.world.twist(self.obstacles[int(near[a])], ctx.t)
             lin, ang = xi[:3], xi[3:]
-            if ang.any() or bool((np.signbit(lin) & (lin == 0.0)).any()):
-                vel = lin + _cross(ang.tolist(), sq.points(near[a : a + 1])[0].tolist())
+            a3 = ang.tolist()
+            # (np.any(ang), or a -0.0 in lin), in Python floats
+            if any(a3) or any(x == 0.0 and math.copysign(1.0, x) < 0.0 for x in lin.tolist()):
+                vel = lin + _cross(a3, sq.points(near[a : a + 1])[0].tolist())
             else:  # translating: lin + 0 x p adds signed zeros to lin, which keep its bits
                 vel = lin
             c[a] = -float(n_w[a] @ vel)
