@@ -220,6 +220,7 @@ class OcclusionRisk:
         kj = np.unique(np.round(np.linspace(0, self.samples, nj + 1)).astype(np.int64))
         lo, hi = self._tau[kj[:-1]], self._tau[kj[1:]]
         self._piece_mid = 0.5 * (lo + hi)
+        self._piece_tm = self._piece_mid[:, None]
         self._piece_half = 0.5 * (hi - lo)
 
     def _objects(self, t: float, world: World | None) -> tuple[Array, Array, Array]:
@@ -329,14 +330,17 @@ class OcclusionRisk:
         at any sample: :meth:`_may_hit` would return a row of False.
         """
         C0, Vc, T0, Vt, O0, Vo = sweep
-        tm, hw = self._piece_mid, self._piece_half  # (J,)
-        Cm = C0 + tm[:, None] * Vc  # (J, 3)
-        bm = T0 + tm[:, None] * Vt - Cm
-        am = O0[cand, None, :] + tm[:, None] * Vo[cand, None, :] - Cm  # (K, J, 3)
+        tm, hw = self._piece_tm, self._piece_half  # (J, 1), (J,)
+        Cm = C0 + tm * Vc  # (J, 3)
+        bm = T0 + tm * Vt - Cm
+        am = O0.take(cand, 0)[:, None] + tm * Vo.take(cand, 0)[:, None] - Cm  # (K, J, 3)
         bb = np.maximum((bm * bm).sum(-1), 1e-300)
         sm = np.minimum(np.maximum((am * bm).sum(-1) / bb, 0.0), 1.0)
         D = am - sm[..., None] * bm
-        reach = hw * (v_los + sp_o[cand])[:, None] + (self._radius[cand] + 2.0 * m[cand])[:, None]
+        reach = (
+            hw * (v_los + sp_o.take(cand))[:, None]
+            + (self._radius.take(cand) + 2.0 * m.take(cand))[:, None]
+        )
         reach = reach * (1.0 + 1e-9) + 1e-9  # rounding: never cull a borderline object
         return cand[((D * D).sum(-1) <= reach * reach).any(1)]
 
