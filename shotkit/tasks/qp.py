@@ -539,16 +539,6 @@ def qp_law(
         x_off = lam * e1_0 * fade
         ramp = 1.0 - fade
 
-    eq: list[Level] = []
-    for Lf, (_, e, ds) in zip(Ls, levels, strict=True):
-        b = e * (-lam)
-        if ds is not None and settings.feedforward != 0.0:
-            b = b - (ramp * settings.feedforward) * ds
-        eq.append(Level(Lf, b))
-    if secondary is not None:
-        sec = secondary if all_free else secondary[free]
-        eq.append(Level(np.eye(nfree), -(sec if ramp == 1.0 else ramp * sec)))
-
     Gh, lo, hi, cat_lo, cat_hi = _bounds(settings, v_prev, dt)
     if inequalities:
         Gs = np.vstack([q.G for q in inequalities])
@@ -562,6 +552,16 @@ def qp_law(
             Gs.shape[0] == 0 or np.all(Gs @ x_ref <= hs + FEAS_TOL)
         ):
             return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
+    eq: list[Level] = []  # built once the reference twist is known to bind a row
+    for Lf, (_, e, ds) in zip(Ls, levels, strict=True):
+        b = e * (-lam)
+        if ds is not None and settings.feedforward != 0.0:
+            b = b - (ramp * settings.feedforward) * ds
+        eq.append(Level(Lf, b))
+    if secondary is not None:
+        sec = secondary if all_free else secondary[free]
+        eq.append(Level(np.eye(nfree), -(sec if ramp == 1.0 else ramp * sec)))
+
     # the levels are written for x = v - x_off: shift the rows by the offset
     gh_off, gs_off = Gh @ x_off, Gs @ x_off
     lo_h, hi_h, hs_x = lo - gh_off, hi - gh_off, hs - gs_off
