@@ -277,7 +277,7 @@ class OcclusionAvoidance:
                     g[4] += kz * (XP - nx)
             front = c.gate > 0.0
             if front.any():
-                occluded = max(occluded, float(np.any(c.inside & front)))
+                occluded = max(occluded, float((c.inside & front).any()))
                 margin = min(margin, float(c.dist[front].min()))
         return CostEval(h, np.array(g), {"occluded": occluded, "occlusion_margin": margin})
 

@@ -340,8 +340,12 @@ class OccluderImages:
             slope = np.zeros(grp.size)
         else:
             x = (Z_P - zmin) / self.margin
-            gate = smoothstep(x)
-            slope = smoothstep_slope(x) / self.margin
+            if float(x.min(initial=math.inf)) >= 1.0:  # all well in front: s = 1, ds = 0
+                gate = np.ones(grp.size)
+                slope = np.zeros(grp.size)
+            else:
+                gate = smoothstep(x)
+                slope = smoothstep_slope(x) / self.margin
             for j in slope.nonzero()[0]:  # rare: the nearest vertex's X, Y as well
                 lo = int(sv[grp[j]])
                 hi = lo + int(nv[grp[j]])
