@@ -224,7 +224,7 @@ class ObstacleAvoidance:
             return np.zeros(0), np.zeros((0, 6)), np.zeros(0)
         n_w = np.empty((near.size, 3))
         if not ss._meshes:
-            n_w = np.einsum("nij,nj->ni", ss.R[rows], sq.normal_local[rows])
+            n_w = np.einsum("nij,nj->ni", ss.R.take(rows, 0), sq.normal_local.take(rows, 0))
         else:
             prim = rows >= 0
             if prim.any():
@@ -235,7 +235,7 @@ class ObstacleAvoidance:
         J = np.zeros((near.size, 6))
         J[:, :3] = n_w @ ctx.T_wc[:3, :3]
         c = np.zeros(near.size)
-        for a in self._is_moving[near].nonzero()[0]:
+        for a in self._is_moving.take(near).nonzero()[0]:
             xi = ctx.world.twist(self.obstacles[int(near[a])], ctx.t)
             lin, ang = xi[:3], xi[3:]
             a3 = ang.tolist()
@@ -273,7 +273,7 @@ class ObstacleAvoidance:
             clearance = float(d.min())
             if self.influence is not None:
                 act = (d < self.influence).nonzero()[0]
-                d, n_loc, R = d[act], n_loc[act], ss.R[act]
+                d, n_loc, R = d.take(act), n_loc.take(act, 0), ss.R.take(act, 0)
             else:
                 R = ss.R
             if d.size:
