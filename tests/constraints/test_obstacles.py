@@ -311,3 +311,25 @@ def test_cross_is_numpys_bit_for_bit(rng):
     for a in vs:
         for b in vs[:10] + vs[-3:]:
             assert _cross(a.tolist(), b.tolist()).tobytes() == np.cross(a, b).tobytes()
+
+
+@pytest.mark.parametrize("cylinders", [True, False])
+def test_primitive_only_dampers_equal_a_separate_query_bit_for_bit(rng, cx, cylinders):
+    """Without meshes the dampers read the query's rows directly (objects in the set's
+    order when no cylinder reorders the rows, sorted back when one does)."""
+    world = _scene(rng, n=12, mesh=False)
+    if not cylinders:
+        world = World(
+            {n: o for n, o in world.objects.items() if not isinstance(o.shape, CylinderShape)}
+        )
+    cost = ObstacleAvoidance(world, exclude=["target"], influence=1.5)
+    assert not cost.shapes._meshes and cost._sorted == (not cylinders)
+    rows = 0
+    for k in range(30):
+        T_wc = _random_camera(rng)
+        d, J, c = cost.distance_rates(cx.ctx(T_wc, world, 0.29 * k))
+        ref = _damper_rates_unshared(cost, cx.ctx(T_wc, world, 0.29 * k))
+        for a, b in zip((d, J, c), ref, strict=True):
+            assert a.tobytes() == b.tobytes()
+        rows += d.size
+    assert rows >= 20
