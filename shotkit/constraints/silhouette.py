@@ -204,10 +204,11 @@ class OccluderImages:
         if active is not None:
             keep &= active
         nb = np.sqrt((b * b).sum(1))
+        nb_safe = np.maximum(nb, 1e-300)
         pn = P_c / math.sqrt(float(P_c @ P_c))
-        cosang = (b @ pn) / np.maximum(nb, 1e-300)
+        cosang = (b @ pn) / nb_safe
         ang = np.arccos(np.minimum(np.maximum(cosang, -1.0), 1.0))
-        ang_r = np.arcsin(np.minimum(br / np.maximum(nb, 1e-300), 1.0))
+        ang_r = np.arcsin(np.minimum(br / nb_safe, 1.0))
         keep &= (nb <= br) | (ang - ang_r < self.d_c)
         sel = keep.nonzero()[0]
         if sel.size == 0:

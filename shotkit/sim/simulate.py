@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -187,7 +186,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             grad = np.zeros(6)
             for j, wc in enumerate(plan.secondary):
                 if stateful[j]:
-                    ev = wc.cost.evaluate(replace(ctx, state=states[j]))
+                    ev = wc.cost.evaluate(ctx.with_state(states[j]))
                     states[j] = ev.state
                 else:
                     ev = wc.cost.evaluate(ctx)

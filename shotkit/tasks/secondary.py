@@ -64,6 +64,16 @@ class StepContext:
     state: Any = None
     memo: dict[Hashable, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
+    def with_state(self, state: Any) -> StepContext:
+        """``dataclasses.replace(self, state=state)`` (a new context, with an empty memo),
+        without ``replace``'s field-by-field walk: the loop hands every stateful cost
+        its state this way at every step."""
+        if type(self) is not StepContext:  # a subclass may add fields: the general way
+            return replace(self, state=state)
+        return StepContext(
+            self.t, self.T_wc, self.world, self.camera, self.sensor, self.v_prev, state
+        )
+
     def memoized(self, key: Hashable, compute: Callable[[], _T]) -> _T:
         """``compute()``, evaluated once per context and key (later calls reuse it).
 

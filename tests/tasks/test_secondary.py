@@ -152,3 +152,27 @@ def test_step_context_memo_is_per_context_and_per_pose():
     ctx.T_wc[0, 3] = 1.0
     assert ctx.memoized("k", compute) == 4
     assert "memo" not in repr(ctx)
+
+
+def test_with_state_is_replace_with_an_empty_memo():
+    """``ctx.with_state(s)`` is ``replace(ctx, state=s)``: a new context, the same fields,
+    the memo empty (a subclass goes through ``replace`` itself)."""
+    from dataclasses import dataclass, fields, replace
+
+    cam = PinholeCamera.from_fov(60.0, 64, 48)
+    ctx = StepContext(0.5, np.eye(4), World({}), cam, "sensor", np.arange(6.0), "old")
+    ctx.memoized("k", lambda: 1)
+    new = ctx.with_state(("t", 3))
+    ref = replace(ctx, state=("t", 3))
+    assert new is not ctx and type(new) is StepContext
+    for f in fields(StepContext):
+        a, b = getattr(new, f.name), getattr(ref, f.name)
+        assert a is b or a == b, f.name
+    assert new.memo == {} and ctx.memo
+
+    @dataclass(frozen=True)
+    class Sub(StepContext):
+        extra: int = 7
+
+    sub = Sub(0.0, np.eye(4), World({}), cam, extra=9).with_state(1)
+    assert type(sub) is Sub and sub.extra == 9 and sub.state == 1
