@@ -105,6 +105,15 @@ def barrier(d: Array, influence: float | None, contact: float) -> tuple[Array, A
     return f, s
 
 
+def _barrier_between(d: Array, influence: float) -> tuple[Array, Array]:
+    """:func:`barrier` of distances known to lie in ``[contact, influence)``: its usual
+    case, the same operations, without the two range checks."""
+    a, b = -1.5 / influence**2, 1.0 / influence**3
+    inv = 1.0 / d
+    inv2 = inv * inv
+    return 0.5 * inv2 + a + b * d, b - inv2 * inv
+
+
 class ObstacleAvoidance:
     """Secondary cost that keeps the camera centre away from obstacle surfaces.
 
@@ -277,7 +286,10 @@ class ObstacleAvoidance:
             else:
                 R = ss.R
             if d.size:
-                f, s = barrier(d, self.influence, self.contact)
+                if self.influence is not None and clearance >= self.contact:
+                    f, s = _barrier_between(d, self.influence)  # contact <= d < influence
+                else:
+                    f, s = barrier(d, self.influence, self.contact)
                 h += float(f.sum())
                 dh_dc += np.einsum("nij,nj->i", R, s[:, None] * n_loc)
         if ss._meshes:

@@ -333,3 +333,14 @@ def test_primitive_only_dampers_equal_a_separate_query_bit_for_bit(rng, cx, cyli
             assert a.tobytes() == b.tobytes()
         rows += d.size
     assert rows >= 20
+
+
+def test_barrier_between_contact_and_influence_is_barriers_bit_for_bit(rng):
+    from shotkit.constraints.obstacles import _barrier_between
+
+    for influence, contact in ((1.5, 0.01), (0.3, 0.05), (4.0, 0.2)):
+        d = rng.uniform(contact, influence, 200)
+        d[:2] = contact, np.nextafter(influence, 0.0)
+        f, s = barrier(d, influence, contact)
+        g, t = _barrier_between(d, influence)
+        assert f.tobytes() == g.tobytes() and s.tobytes() == t.tobytes()
