@@ -215,6 +215,8 @@ class OcclusionRisk:
         self._v_steady = v_st
         self._sp_steady = np.sqrt((v_st * v_st).sum(1))
         self._sp_zero = np.sqrt((self._v0 * self._v0).sum(1))
+        for a in (self._v_steady, self._sp_steady, self._sp_zero, self._inf):
+            a.flags.writeable = False  # shared from step to step
         # sub-intervals of the horizon for the second cull: sample ranges [k_j, k_j+1]
         nj = min(_CULL_PIECES, self.samples)
         kj = np.unique(np.round(np.linspace(0, self.samples, nj + 1)).astype(np.int64))
