@@ -347,8 +347,8 @@ class OccluderImages:
             else:
                 gate = smoothstep(x)
                 slope = smoothstep_slope(x) / self.margin
-            for j in slope.nonzero()[0]:  # rare: the nearest vertex's X, Y as well
-                lo = int(sv[grp[j]])
-                hi = lo + int(nv[grp[j]])
-                near[j] = R[grp[j]] @ Vo[lo + int(np.argmin(z[lo:hi]))] + tc[grp[j]]
+                for j in slope.nonzero()[0]:  # rare: the nearest vertex's X, Y as well
+                    lo = int(sv[grp[j]])
+                    hi = lo + int(nv[grp[j]])
+                    near[j] = R[grp[j]] @ Vo[lo + int(np.argmin(z[lo:hi]))] + tc[grp[j]]
         return ImageContacts(sel[grp], O, Z_O, inside, dist, gate, slope, near)
