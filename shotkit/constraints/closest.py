@@ -278,14 +278,15 @@ class ShapeQuery:
     def __init__(self, shapes: ShapeSet, q: Vec3, t: float, world: World | None = None) -> None:
         self.shapes = shapes
         self.q = np.asarray(q, dtype=np.float64)
-        self.dist = np.zeros(0)
-        self.normal_local = np.zeros((0, 3))
-        self._ql = self._c = np.zeros((0, 3))
         if shapes.n_primitives:
             self._ql, self._c = shapes.local_queries(self.q, t, world)
             self.dist, self.normal_local, _ = rounded_box_local(
                 self._ql, shapes.half, shapes.radius, shapes._radial, want_base=False
             )
+        else:
+            self.dist = np.zeros(0)
+            self.normal_local = np.zeros((0, 3))
+            self._ql = self._c = np.zeros((0, 3))
         self.mesh_poses = shapes.mesh_poses(t, world) if shapes._meshes else []
         self.mesh_lb = [
             float(np.linalg.norm(T[:3, :3] @ bc + T[:3, 3] - self.q)) - br
@@ -311,6 +312,6 @@ class ShapeQuery:
         prim = rows >= 0
         if prim.any():
             out[prim] = ss.surface_points(self._ql, self._c, rows[prim])
-        for a in np.flatnonzero(~prim):
+        for a in (~prim).nonzero()[0]:
             out[a] = self.mesh(ss.mesh_of[int(objs[a])]).point[0]
         return out

@@ -105,6 +105,15 @@ def barrier(d: Array, influence: float | None, contact: float) -> tuple[Array, A
     return f, s
 
 
+def _barrier_between(d: Array, influence: float) -> tuple[Array, Array]:
+    """:func:`barrier` of distances known to lie in ``[contact, influence)``: its usual
+    case, the same operations, without the two range checks."""
+    a, b = -1.5 / influence**2, 1.0 / influence**3
+    inv = 1.0 / d
+    inv2 = inv * inv
+    return 0.5 * inv2 + a + b * d, b - inv2 * inv
+
+
 class ObstacleAvoidance:
     """Secondary cost that keeps the camera centre away from obstacle surfaces.
 
@@ -160,6 +169,9 @@ class ObstacleAvoidance:
         self._moving = [k for k, o in enumerate(self.obstacles) if world.is_moving(o)]
         self._is_moving = np.zeros(len(self.obstacles), dtype=bool)
         self._is_moving[self._moving] = True
+        self._inf = np.full(len(self.obstacles), np.inf)
+        # no meshes and the primitives in the objects' order: query rows are objects
+        self._sorted = bool(np.array_equal(self.shapes._index, np.arange(len(self.obstacles))))
 
     def query(self, ctx: StepContext) -> ShapeQuery:
         """The closest points of the obstacles to the camera centre at this step.
@@ -198,29 +210,47 @@ class ObstacleAvoidance:
             return np.zeros(0), np.zeros((0, 6)), np.zeros(0)
         sq = self.query(ctx)
         ss = self.shapes
-        D = np.full(len(self.obstacles), np.inf)
-        if ss.n_primitives:
-            D[ss._index] = sq.dist
-        for j, (i, *_) in enumerate(ss._meshes):
-            if sq.mesh_lb[j] < self.reach:  # farther meshes are out of reach
-                D[i] = sq.mesh(j).distance[0]
-        near = np.flatnonzero(D < self.reach)
-        rows = ss.row_of[near]
-        prim = rows >= 0
+        if ss._meshes:
+            D = self._inf.copy()
+            if ss.n_primitives:
+                D[ss._index] = sq.dist
+            for j, (i, *_) in enumerate(ss._meshes):
+                if sq.mesh_lb[j] < self.reach:  # farther meshes are out of reach
+                    D[i] = sq.mesh(j).distance[0]
+            near = (D < self.reach).nonzero()[0]
+            rows = ss.row_of[near]
+        else:  # primitives only: row r of the query is object ss._index[r]
+            D = sq.dist
+            rows = (D < self.reach).nonzero()[0]
+            if self._sorted:  # ss._index is the identity
+                near = rows
+            else:  # the objects' order, as the general branch gives
+                near = np.sort(ss._index[rows])
+                rows = ss.row_of[near]
+                D = self._inf.copy()
+                D[ss._index] = sq.dist
+        if not near.size:
+            return np.zeros(0), np.zeros((0, 6)), np.zeros(0)
         n_w = np.empty((near.size, 3))
-        if prim.any():
-            r = rows[prim]
-            n_w[prim] = np.einsum("nij,nj->ni", ss.R[r], sq.normal_local[r])
-        for a in np.flatnonzero(~prim):
-            n_w[a] = sq.mesh(ss.mesh_of[int(near[a])]).normal[0]
+        if not ss._meshes:
+            n_w = np.einsum("nij,nj->ni", ss.R.take(rows, 0), sq.normal_local.take(rows, 0))
+        else:
+            prim = rows >= 0
+            if prim.any():
+                r = rows[prim]
+                n_w[prim] = np.einsum("nij,nj->ni", ss.R[r], sq.normal_local[r])
+            for a in (~prim).nonzero()[0]:
+                n_w[a] = sq.mesh(ss.mesh_of[int(near[a])]).normal[0]
         J = np.zeros((near.size, 6))
         J[:, :3] = n_w @ ctx.T_wc[:3, :3]
         c = np.zeros(near.size)
-        for a in np.flatnonzero(self._is_moving[near]):
+        for a in self._is_moving.take(near).nonzero()[0]:
             xi = ctx.world.twist(self.obstacles[int(near[a])], ctx.t)
             lin, ang = xi[:3], xi[3:]
-            if ang.any() or bool((np.signbit(lin) & (lin == 0.0)).any()):
-                vel = lin + _cross(ang.tolist(), sq.points(near[a : a + 1])[0].tolist())
+            a3 = ang.tolist()
+            # (np.any(ang), or a -0.0 in lin), in Python floats
+            if any(a3) or any(x == 0.0 and math.copysign(1.0, x) < 0.0 for x in lin.tolist()):
+                vel = lin + _cross(a3, sq.points(near[a : a + 1])[0].tolist())
             else:  # translating: lin + 0 x p adds signed zeros to lin, which keep its bits
                 vel = lin
             c[a] = -float(n_w[a] @ vel)
@@ -251,12 +281,15 @@ class ObstacleAvoidance:
             d, n_loc = sq.dist, sq.normal_local
             clearance = float(d.min())
             if self.influence is not None:
-                act = np.flatnonzero(d < self.influence)
-                d, n_loc, R = d[act], n_loc[act], ss.R[act]
+                act = (d < self.influence).nonzero()[0]
+                d, n_loc, R = d.take(act), n_loc.take(act, 0), ss.R.take(act, 0)
             else:
                 R = ss.R
             if d.size:
-                f, s = barrier(d, self.influence, self.contact)
+                if self.influence is not None and clearance >= self.contact:
+                    f, s = _barrier_between(d, self.influence)  # contact <= d < influence
+                else:
+                    f, s = barrier(d, self.influence, self.contact)
                 h += float(f.sum())
                 dh_dc += np.einsum("nij,nj->i", R, s[:, None] * n_loc)
         if ss._meshes:

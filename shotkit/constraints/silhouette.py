@@ -204,12 +204,13 @@ class OccluderImages:
         if active is not None:
             keep &= active
         nb = np.sqrt((b * b).sum(1))
+        nb_safe = np.maximum(nb, 1e-300)
         pn = P_c / math.sqrt(float(P_c @ P_c))
-        cosang = (b @ pn) / np.maximum(nb, 1e-300)
+        cosang = (b @ pn) / nb_safe
         ang = np.arccos(np.minimum(np.maximum(cosang, -1.0), 1.0))
-        ang_r = np.arcsin(np.minimum(br / np.maximum(nb, 1e-300), 1.0))
+        ang_r = np.arcsin(np.minimum(br / nb_safe, 1.0))
         keep &= (nb <= br) | (ang - ang_r < self.d_c)
-        sel = np.flatnonzero(keep)
+        sel = keep.nonzero()[0]
         if sel.size == 0:
             return None
         R_sel = np.matmul(R_cw, self._R[sel]) if R_co is None else R_co[sel]
@@ -340,10 +341,14 @@ class OccluderImages:
             slope = np.zeros(grp.size)
         else:
             x = (Z_P - zmin) / self.margin
-            gate = smoothstep(x)
-            slope = smoothstep_slope(x) / self.margin
-            for j in np.flatnonzero(slope):  # rare: the nearest vertex's X, Y as well
-                lo = int(sv[grp[j]])
-                hi = lo + int(nv[grp[j]])
-                near[j] = R[grp[j]] @ Vo[lo + int(np.argmin(z[lo:hi]))] + tc[grp[j]]
+            if float(x.min(initial=math.inf)) >= 1.0:  # all well in front: s = 1, ds = 0
+                gate = np.ones(grp.size)
+                slope = np.zeros(grp.size)
+            else:
+                gate = smoothstep(x)
+                slope = smoothstep_slope(x) / self.margin
+                for j in slope.nonzero()[0]:  # rare: the nearest vertex's X, Y as well
+                    lo = int(sv[grp[j]])
+                    hi = lo + int(nv[grp[j]])
+                    near[j] = R[grp[j]] @ Vo[lo + int(np.argmin(z[lo:hi]))] + tc[grp[j]]
         return ImageContacts(sel[grp], O, Z_O, inside, dist, gate, slope, near)
