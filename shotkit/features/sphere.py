@@ -130,6 +130,21 @@ class SphereFeature:
     def error(self, s: FeatureVec, s_star: FeatureVec) -> FeatureVec:
         return s - s_star
 
+    def observe(self, T_cw: Pose, prim: Sphere) -> tuple[FeatureVec, Array, bool]:
+        """``(measure, depth, in_front)`` from one placement of the centre (the loop's
+        call; the same numbers as the three methods)."""
+        O = camera_centre(T_cw, prim)
+        if not O[2] > prim.r + 1e-6:
+            return np.zeros(self.dim), np.zeros(0), False
+        d2 = float(O @ O)
+        if self.representation == "centre_size":
+            return np.array([O[0] / O[2], O[1] / O[2], prim.r / np.sqrt(d2)]), O[2:3].copy(), True
+        s = ellipse_from_conic(np.outer(O, O) - (d2 - prim.r**2) * np.eye(3))
+        k = d2 - prim.r**2
+        if k <= 0.0:
+            raise ValueError("the camera is inside the sphere")
+        return s, O / k, True
+
     def in_front(self, T_cw: Pose, prim: Sphere) -> bool:
         """The whole sphere in front of the camera plane: ``Z0 > R + 1e-6`` (metres)."""
         return bool(camera_centre(T_cw, prim)[2] > prim.r + 1e-6)

@@ -91,3 +91,20 @@ def test_in_front_and_bad_representation():
     with pytest.raises(ValueError, match="representation"):
         SphereFeature("size")  # type: ignore[arg-type]
     assert SphereFeature().dim == 3 and SphereFeature("moments").dim == 5
+
+
+@pytest.mark.parametrize("rep", ["centre_size", "moments"])
+def test_observe_is_the_three_calls_bit_for_bit(fd, rep):
+    """The loop's one-pass ``observe`` gives the very bits of measure, depth, in_front."""
+    rng = np.random.default_rng(7)
+    f = SphereFeature(rep)
+    for _ in range(20):
+        T_wc = fd.random_pose(rng)
+        prim = fd.to_world(T_wc, fd.camera_sphere(rng))
+        T_cw = se3.inv(T_wc)
+        s, depth, ok = f.observe(T_cw, prim)
+        assert ok == f.in_front(T_cw, prim) is True
+        assert s.tobytes() == f.measure(T_cw, prim).tobytes()
+        assert depth.tobytes() == f.depth(T_cw, prim).tobytes()
+    behind = Sphere(np.array([0.0, 0.0, -3.0]), 0.5)
+    assert f.observe(np.eye(4), behind)[2] is False
