@@ -122,10 +122,18 @@ class SphereFeature:
             return ellipse_interaction(s, depth)
         x, y, a = (float(v) for v in s)
         Z0 = float(depth[0])
-        L = np.zeros((3, 6))
-        L[:2] = point_interaction(np.array([x]), np.array([y]), np.array([Z0]))
-        L[2, :3] = a / (Z0 * (1.0 + x * x + y * y)) * np.array([x, y, 1.0])
-        return L
+        # the point rows (``point_interaction``'s, in the same float operations) and the
+        # size row, built at once from Python floats: a few microseconds a step
+        iz = 1.0 / Z0
+        xy = x * y
+        c = a / (Z0 * (1.0 + x * x + y * y))
+        return np.array(
+            [
+                (-iz, 0.0, x * iz, xy, -1.0 - x * x, y),
+                (0.0, -iz, y * iz, 1.0 + y * y, -xy, -x),
+                (c * x, c * y, c, 0.0, 0.0, 0.0),
+            ]
+        )
 
     def error(self, s: FeatureVec, s_star: FeatureVec) -> FeatureVec:
         return s - s_star
