@@ -36,7 +36,6 @@ import numpy as np
 
 from shotkit.features.base import register
 from shotkit.features.circle import ELLIPSE_LABELS, ellipse_from_conic, ellipse_interaction
-from shotkit.features.point import point_interaction
 from shotkit.features.sources import FeatureBuild
 from shotkit.geometry.primitives import Sphere
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
