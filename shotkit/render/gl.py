@@ -37,12 +37,11 @@ import numpy as np
 from shotkit.errors import RenderError
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Array, Pose
+from shotkit.geometry.interchange import camera_to_gl
 from shotkit.render.meshes import shape_mesh
 from shotkit.scene.world import World
 
 PLATFORM_ENV = "PYOPENGL_PLATFORM"
-#: Diagonal that flips the y and z axes: CV camera frame <-> OpenGL camera frame.
-_CV_TO_GL = np.diag([1.0, -1.0, -1.0, 1.0])
 
 _INSTALL_HINT = (
     "install Mesa EGL (Debian/Ubuntu: libegl1 libegl-mesa0) or OSMesa (libosmesa6, and "
@@ -65,7 +64,7 @@ def cv_to_gl(T_wc: Pose) -> Pose:
     ``T_gl = T_wc @ diag(1, -1, -1, 1)``: same centre, y and z axes flipped, so the
     OpenGL camera looks down its -z (= CV +z) with its y up (= CV -y).
     """
-    return np.asarray(T_wc, dtype=np.float64) @ _CV_TO_GL
+    return camera_to_gl(T_wc)
 
 
 # ------------------------------------------------------------------------ platform
