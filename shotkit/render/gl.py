@@ -36,8 +36,8 @@ import numpy as np
 
 from shotkit.errors import RenderError
 from shotkit.geometry.camera import PinholeCamera
-from shotkit.geometry.types import Array, Pose
 from shotkit.geometry.interchange import camera_to_gl
+from shotkit.geometry.types import Array, Pose
 from shotkit.render.meshes import shape_mesh
 from shotkit.scene.world import World
 
