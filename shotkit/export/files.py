@@ -1,0 +1,100 @@
+"""Writing an export file safely, and the optional libraries each format needs.
+
+A file is written to a hidden temporary name beside it (``.NAME.tmp-PID-TOKEN.ext``)
+and renamed into place when complete, so an interrupted export leaves nothing that
+looks complete (the temporary file is removed on any failure). An existing file is
+replaced only when shotkit wrote it (:func:`written_by_shotkit`: the generator recorded
+in the file), or with ``force``; a folder is never replaced.
+"""
+
+from __future__ import annotations
+
+import os
+import secrets
+from collections.abc import Callable
+from pathlib import Path
+from typing import Literal
+
+from shotkit.errors import OutputError, UsageError
+from shotkit.export.scene import ExportScene
+
+__all__ = ["EXPORT_FORMATS", "GENERATOR", "ExportFormat", "require", "write_export"]
+
+ExportFormat = Literal["gltf", "usd"]
+#: The formats, with the module each needs and the file an output folder gets.
+EXPORT_FORMATS: dict[str, tuple[str, str]] = {
+    "gltf": ("pygltflib", "camera.glb"),
+    "usd": ("pxr", "camera.usda"),
+}
+#: What the files record as their generator (glTF ``asset.generator``, USD layer data).
+GENERATOR = "shotkit"
+_HINT = "install shotkit[export] (pip install 'shotkit[export]')"
+
+
+def require(fmt: str) -> None:
+    """Raise ``UsageError`` (exit 2) when the library of ``fmt`` cannot be imported."""
+    module = EXPORT_FORMATS[fmt][0]
+    try:
+        __import__(module)
+    except ImportError:
+        what = "pygltflib" if fmt == "gltf" else "usd-core"
+        raise UsageError(f"{fmt} export needs {what}: {_HINT}") from None
+
+
+def written_by_shotkit(path: Path, fmt: str) -> bool:
+    """Whether the file at ``path`` is an export shotkit wrote (its recorded generator)."""
+    try:
+        if fmt == "gltf":
+            from shotkit.export.gltf import glb_generator
+
+            return glb_generator(path).startswith(GENERATOR)
+        from shotkit.export.usd import usd_generator
+
+        return usd_generator(path).startswith(GENERATOR)
+    except Exception:  # anything unreadable is not ours
+        return False
+
+
+def _suffixes(fmt: str) -> tuple[str, ...]:
+    return (".glb",) if fmt == "gltf" else (".usda", ".usd", ".usdc")
+
+
+def write_export(scene: ExportScene, path: Path, fmt: str, *, force: bool = False) -> Path:
+    """Write ``scene`` to ``path`` in format ``fmt`` (``gltf``: .glb; ``usd``: .usda,
+    .usd or .usdc), through a temporary name.
+
+    Raises
+    ------
+    UsageError
+        The library is missing, or the file name has the wrong extension.
+    OutputError
+        ``path`` is a folder, a file shotkit did not write (without ``force``), or
+        cannot be written.
+    """
+    require(fmt)
+    path = Path(path)
+    if path.suffix.lower() not in _suffixes(fmt):
+        raise UsageError(f"{path}: a {fmt} export is a {' or '.join(_suffixes(fmt))} file")
+    if path.is_dir():
+        raise OutputError(f"{path}: is a folder, not replaced")
+    if path.exists() and not force and not written_by_shotkit(path, fmt):
+        raise OutputError(
+            f"{path}: exists and was not written by shotkit; not replaced (--force replaces it)"
+        )
+    if not path.parent.is_dir():
+        raise OutputError(f"{path}: no folder {path.parent}")
+    writer: Callable[[ExportScene, Path], None]
+    if fmt == "gltf":
+        from shotkit.export.gltf import write_glb as writer
+    else:
+        from shotkit.export.usd import write_usd as writer
+    tmp = path.with_name(f".{path.stem}.tmp-{os.getpid()}-{secrets.token_hex(4)}{path.suffix}")
+    try:
+        writer(scene, tmp)
+        os.replace(tmp, path)
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write: {exc.strerror or exc}") from None
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return path
