@@ -99,7 +99,7 @@ def test_a_fixed_lens_has_no_fov_channel_and_the_shake_is_exported(simulated, sc
 
 
 def test_objects_are_meshes_with_their_colour_and_motion(simulated, scenes, tmp_path):
-    traj, plan = simulated["follow"]
+    _traj, plan = simulated["follow"]
     path = tmp_path / "f.glb"
     write_glb(scenes["follow"], path)
     gltf = pygltflib.GLTF2().load(str(path))

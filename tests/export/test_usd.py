@@ -81,7 +81,7 @@ def test_a_lens_gives_focal_length_sensor_f_stop_and_focus(simulated, scenes, tm
 
 
 def test_objects_carry_their_transforms_meshes_and_colours(simulated, scenes, tmp_path):
-    traj, plan = simulated["follow"]
+    _traj, plan = simulated["follow"]
     path = tmp_path / "o.usda"
     write_usd(scenes["follow"], path)
     stage = Usd.Stage.Open(str(path))
