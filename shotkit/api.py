@@ -236,9 +236,15 @@ def run_shot(
         "npz",
         "csv",
         *(["camera"] if plan.lens is not None or plan.shake is not None else []),
+        *[fmt for fmt in ("gltf", "usd") if getattr(out_spec.export, fmt)],
         "summary",
     )
     final = output_target(loaded, options)
+    for fmt in ("gltf", "usd"):
+        if getattr(out_spec.export, fmt):
+            from shotkit.export.files import require
+
+            require(fmt)  # a missing library is reported before anything runs
 
     # The folder is checked and made first: a refused or unwritable target is reported
     # before any simulating, and nothing is half-written if the run fails.

@@ -9,6 +9,7 @@ import typer
 from shotkit import __version__
 from shotkit.cli import check as check_cmd
 from shotkit.cli import compile as compile_cmd
+from shotkit.cli import export as export_cmd
 from shotkit.cli import render as render_cmd
 from shotkit.cli import report as report_cmd
 from shotkit.cli import schema as schema_cmd
@@ -51,6 +52,7 @@ def make_app() -> typer.Typer:
     app.command("compile")(compile_cmd.compile_)
     app.command("schema")(schema_cmd.schema)
     app.command("report")(report_cmd.report)
+    app.command("export")(export_cmd.export)
     return app
 
 

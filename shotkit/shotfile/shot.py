@@ -247,6 +247,15 @@ class StopSpec(Strict):
     )
 
 
+class ExportSpec(Strict):
+    gltf: bool = Field(
+        False, description="write camera.glb: the camera and the scene, animated (glTF 2.0)"
+    )
+    usd: bool = Field(
+        False, description="write camera.usda: the camera and the scene, time-sampled (USD)"
+    )
+
+
 class OutputSpec(Strict):
     size: tuple[FrameSide, FrameSide] | None = Field(
         None, description="frame size (default: the camera resolution)"
@@ -263,6 +272,10 @@ class OutputSpec(Strict):
     )
     clearance_threshold: Coord = Field(
         0.0, description="summary counts the steps closer than this to an obstacle (m)"
+    )
+    export: ExportSpec = Field(
+        ExportSpec(),
+        description="camera and scene files for DCC tools and engines (needs shotkit[export])",
     )
 
 

@@ -1,0 +1,96 @@
+"""``export_shot``: the export files of a shot file or of an output folder (the CLI's)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from shotkit.errors import SpecError, UsageError
+from shotkit.export.files import require, write_export
+from shotkit.export.scene import export_scene
+
+__all__ = ["export_shot"]
+
+
+def _shot_of_folder(folder: Path, shot: Path | None) -> Path:
+    """The shot file an output folder was made from: ``shot``, else ``summary.json``'s
+    ``source`` (as recorded: absolute, or relative to the folder the run started in)."""
+    if shot is not None:
+        return shot
+    try:
+        source = json.loads((folder / "summary.json").read_text(encoding="utf-8"))["source"]
+    except (OSError, ValueError, KeyError, TypeError):
+        source = ""
+    if not source or not Path(source).is_file():
+        raise UsageError(
+            f"{folder}: cannot find the shot file it was made from"
+            f" ({source or 'no source in summary.json'}); give it with --shot"
+        )
+    return Path(source)
+
+
+def export_shot(
+    source: Path,
+    *,
+    gltf: Path | None = None,
+    usd: Path | None = None,
+    shot: Path | None = None,
+    force: bool = False,
+) -> list[Path]:
+    """Write the glTF and/or USD export of a shot.
+
+    Parameters
+    ----------
+    source : Path
+        A shot file (simulated here), or an output folder of ``shotkit render`` (its
+        ``trajectory.npz``; the world is rebuilt from the shot file).
+    gltf, usd : Path, optional
+        The files to write (.glb; .usda, .usd or .usdc).
+    shot : Path, optional
+        With an output folder: its shot file, when ``summary.json``'s ``source`` is not
+        where it was.
+    force : bool
+        Replace files shotkit did not write.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+
+    Raises
+    ------
+    UsageError
+        Nothing to write, a missing library (``shotkit[export]``), no shot file.
+    SpecError, OutputError
+        A bad shot, a trajectory of another shot, a refused or unwritable file.
+    """
+    from shotkit import api
+    from shotkit.sim.trajectory import Trajectory
+
+    targets = [(fmt, p) for fmt, p in (("gltf", gltf), ("usd", usd)) if p is not None]
+    if not targets:
+        raise UsageError("nothing to export: give --gltf FILE and/or --usd FILE")
+    for fmt, _ in targets:
+        require(fmt)  # before any simulating
+    source = Path(source)
+    if source.is_dir():
+        npz = source / "trajectory.npz"
+        if not npz.is_file():
+            raise UsageError(f"{source}: not an output folder (no trajectory.npz)")
+        shot_path = _shot_of_folder(source, shot)
+        plan = api.compile_shot(api.load_shot(shot_path))
+        try:
+            traj = Trajectory.load(npz)
+        except (OSError, ValueError, KeyError) as exc:
+            raise SpecError(f"{npz}: cannot read: {exc}") from None
+        if traj.name != plan.name:
+            raise SpecError(
+                f"{npz}: a trajectory of shot {traj.name!r}, not of {shot_path} ({plan.name!r})"
+            )
+    elif source.is_file():
+        plan = api.compile_shot(api.load_shot(source))
+        traj = api.simulate(plan)
+    else:
+        raise UsageError(f"{source}: no such shot file or output folder")
+    scene = export_scene(traj, plan)
+    return [write_export(scene, p, fmt, force=force) for fmt, p in targets]

@@ -1,0 +1,56 @@
+"""The ``gltf`` and ``usd`` sinks: ``camera.glb`` and ``camera.usda`` (``output.export``).
+
+The rendered camera of every frame and the scene's objects, animated
+(``shotkit.export``). The output folder is written atomically as a whole, so the files
+are written there directly.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import ClassVar
+
+from shotkit.sinks.base import BaseSink, RenderJob, register
+
+__all__ = ["GLTF_FILE", "USD_FILE", "GltfSink", "UsdSink"]
+
+GLTF_FILE = "camera.glb"
+USD_FILE = "camera.usda"
+
+
+def _write(job: RenderJob, path: Path, fmt: str) -> None:
+    from shotkit.export.files import require
+    from shotkit.export.scene import export_scene
+
+    require(fmt)
+    scene = export_scene(job.trajectory, job.plan)
+    if fmt == "gltf":
+        from shotkit.export.gltf import write_glb
+
+        write_glb(scene, path)
+    else:
+        from shotkit.export.usd import write_usd
+
+        write_usd(scene, path)
+
+
+@register
+class GltfSink(BaseSink):
+    """``camera.glb``: binary glTF 2.0 of the camera and the scene."""
+
+    name: ClassVar[str] = "gltf"
+
+    def write(self, job: RenderJob, folder: Path) -> list[str]:
+        _write(job, folder / GLTF_FILE, "gltf")
+        return [GLTF_FILE]
+
+
+@register
+class UsdSink(BaseSink):
+    """``camera.usda``: a USD stage of the camera and the scene."""
+
+    name: ClassVar[str] = "usd"
+
+    def write(self, job: RenderJob, folder: Path) -> list[str]:
+        _write(job, folder / USD_FILE, "usd")
+        return [USD_FILE]
