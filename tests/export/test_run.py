@@ -1,0 +1,128 @@
+"""``shotkit export`` and ``output.export``: files, refusals, missing libraries."""
+
+from __future__ import annotations
+
+import builtins
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from shotkit.cli import make_app
+
+pytest.importorskip("pygltflib", reason="shotkit[export] (pygltflib) not installed")
+pytest.importorskip("pxr", reason="shotkit[export] (usd-core) not installed")
+
+ROOT = Path(__file__).resolve().parents[2]
+SHOT = ROOT / "shots" / "follow.yaml"
+
+
+def _run(*args: str):
+    return CliRunner().invoke(make_app(), list(args))
+
+
+def test_export_a_shot_file(tmp_path: Path) -> None:
+    glb, usda = tmp_path / "c.glb", tmp_path / "c.usda"
+    r = _run("export", str(SHOT), "--gltf", str(glb), "--usd", str(usda))
+    assert r.exit_code == 0, r.output
+    assert glb.read_bytes()[:4] == b"glTF"
+    assert usda.read_text().startswith("#usda 1.0")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.glb", "c.usda"]  # no temp left
+    # its own file is replaced again
+    assert _run("export", str(SHOT), "--gltf", str(glb)).exit_code == 0
+
+
+def test_never_overwrites_a_file_shotkit_did_not_write(tmp_path: Path) -> None:
+    mine = tmp_path / "mine.glb"
+    mine.write_bytes(b"precious")
+    r = _run("export", str(SHOT), "--gltf", str(mine))
+    assert r.exit_code == 2
+    assert "not written by shotkit" in r.output and "Traceback" not in r.output
+    assert mine.read_bytes() == b"precious"
+    usda = tmp_path / "mine.usda"
+    usda.write_text("#usda 1.0\n")
+    assert _run("export", str(SHOT), "--usd", str(usda)).exit_code == 2
+    assert _run("export", str(SHOT), "--gltf", str(mine), "--force").exit_code == 0
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        ((), "nothing to export"),
+        (("--gltf", "x.gltf"), "a gltf export is a .glb file"),
+        (("--usd", "x.obj"), "a usd export is a"),
+    ],
+)
+def test_bad_requests_are_one_line_exit_2(tmp_path: Path, args, message) -> None:
+    args = tuple(str(tmp_path / a) if a.startswith("x.") else a for a in args)
+    r = _run("export", str(SHOT), *args)
+    assert r.exit_code == 2
+    assert message in r.output
+    assert len(r.output.strip().splitlines()) == 1
+
+
+def test_a_missing_library_says_install_shotkit_export(tmp_path: Path, monkeypatch) -> None:
+    real = builtins.__import__
+
+    def fake(name, *a, **k):
+        if name == "pygltflib" or name.startswith("pygltflib."):
+            raise ImportError("no pygltflib")
+        return real(name, *a, **k)
+
+    monkeypatch.setattr(builtins, "__import__", fake)
+    r = _run("export", str(SHOT), "--gltf", str(tmp_path / "c.glb"))
+    assert r.exit_code == 2
+    assert "install shotkit[export]" in r.output
+    assert "Traceback" not in r.output
+    assert not any(tmp_path.iterdir())
+
+
+def test_an_interrupted_export_leaves_nothing(tmp_path: Path, monkeypatch) -> None:
+    from shotkit.export import gltf
+
+    def broken(scene, path):
+        path.write_bytes(b"half")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(gltf, "write_glb", broken)
+    from shotkit.export.files import write_export
+    from shotkit.export.scene import ExportScene
+
+    with pytest.raises(KeyboardInterrupt):
+        write_export(ExportScene.__new__(ExportScene), tmp_path / "c.glb", "gltf")
+    assert not any(tmp_path.iterdir())
+
+
+def test_export_an_output_folder_and_the_output_export_keys(tmp_path: Path) -> None:
+    import yaml
+
+    data = yaml.safe_load(SHOT.read_text())
+    data["scene"] = str((SHOT.parent / data["scene"]).resolve())
+    data["output"] = {**data.get("output", {}), "frames": False, "plots": False,
+                      "export": {"gltf": True, "usd": True}}  # fmt: skip
+    shot = tmp_path / "follow.yaml"
+    shot.write_text(yaml.safe_dump(data))
+    out = tmp_path / "out"
+    r = _run("render", str(shot), "--out", str(out), "-q")
+    assert r.exit_code == 0, r.output
+    assert (out / "camera.glb").is_file() and (out / "camera.usda").is_file()
+    marker = json.loads((out / ".shotkit-output").read_text())
+    assert {"camera.glb", "camera.usda"} <= set(marker["files"])
+    # the folder: its trajectory, the world of its source shot
+    glb = tmp_path / "again.glb"
+    r = _run("export", str(out), "--gltf", str(glb))
+    assert r.exit_code == 0, r.output
+    import numpy as np
+    import pygltflib
+
+    a = pygltflib.GLTF2().load(str(out / "camera.glb"))
+    b = pygltflib.GLTF2().load(str(glb))
+    assert a.binary_blob() == b.binary_blob()
+    assert np.array_equal(a.nodes[0].translation, b.nodes[0].translation)
+    # an output folder whose source is gone needs --shot
+    moved = tmp_path / "moved.yaml"
+    shot.rename(moved)
+    r = _run("export", str(out), "--gltf", str(glb))
+    assert r.exit_code == 2 and "--shot" in r.output
+    assert _run("export", str(out), "--gltf", str(glb), "--shot", str(moved)).exit_code == 0
