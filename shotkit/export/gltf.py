@@ -193,6 +193,7 @@ def write_glb(scene: ExportScene, path: Path) -> None:
                     roughnessFactor=float(mat.roughness),
                 ),
                 alphaMode="BLEND" if mat.color[3] < 1.0 else "OPAQUE",
+                alphaCutoff=None,  # pygltflib < 1.16.2 writes 0.5: a warning outside MASK
                 doubleSided=False,
             )
         )
