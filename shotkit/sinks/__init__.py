@@ -1,8 +1,9 @@
 """Output sinks: what a run writes, one module per kind, registered by ``name``.
 
 Importing this package registers every sink: ``frames`` (PNG), ``plots``, ``csv``,
-``npz``, ``camera`` (``camera_rendered.csv``), ``gltf``, ``usd``, ``summary``. A new output kind (video,
-glTF...) is one module with a class decorated by :func:`register`, imported here.
+``npz``, ``camera`` (``camera_rendered.csv``), ``gltf``, ``usd``, ``summary``. A new
+output kind (video...) is one module with a class decorated by :func:`register`,
+imported here.
 """
 
 from shotkit.sinks import (  # noqa: F401  (registers the sinks)
