@@ -38,7 +38,7 @@ def toy_registry(monkeypatch: pytest.MonkeyPatch) -> dict[str, type]:
 
 
 def test_the_standard_sinks_are_registered() -> None:
-    assert known_sinks() == ["camera", "csv", "frames", "npz", "plots", "summary"]
+    assert known_sinks() == ["camera", "csv", "frames", "gltf", "npz", "plots", "summary", "usd"]
     assert sink_class("csv").name == "csv"
 
 
