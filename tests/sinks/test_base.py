@@ -43,7 +43,7 @@ def test_the_standard_sinks_are_registered() -> None:
 
 
 def test_an_unknown_sink_names_the_known_ones() -> None:
-    with pytest.raises(KeyError, match="unknown sink 'video'; known: camera, csv, frames, npz"):
+    with pytest.raises(KeyError, match="unknown sink 'video'; known: camera, csv, frames, gltf"):
         sink_class("video")
 
 
