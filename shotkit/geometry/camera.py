@@ -57,6 +57,20 @@ class PinholeCamera:
             self.fx * sx, self.fy * sy, self.cx * sx, self.cy * sy, int(width), int(height)
         )
 
+    def resized(self, width: int, height: int) -> PinholeCamera:
+        """The same camera re-derived at another frame size, pixels kept square.
+
+        The vertical field of view and the pixels' aspect (``fx / fy``) are kept: both
+        focal lengths scale by ``height / self.height``, and the principal point keeps its
+        place as a fraction of the frame. A frame of another aspect ratio therefore sees
+        more (wider) or less (narrower) horizontally, never a stretched image; at the
+        same aspect ratio this is :meth:`scaled` exactly.
+        """
+        sx, sy = width / self.width, height / self.height
+        return PinholeCamera(
+            self.fx * sy, self.fy * sy, self.cx * sx, self.cy * sy, int(width), int(height)
+        )
+
     def with_vfov(self, vfov_deg: float) -> PinholeCamera:
         """The same camera zoomed to a vertical field of view (degrees).
 

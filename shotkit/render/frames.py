@@ -323,7 +323,9 @@ def render_frames(
     fps : float
         Frame rate.
     size : (width, height), optional
-        Frame size; the camera is scaled to it (same field of view).
+        Frame size; the camera is re-derived at it (``PinholeCamera.resized``: same
+        vertical field of view, square pixels stay square; another aspect ratio shows
+        more or less of the scene horizontally, never a stretched image).
     workers : int
         Rendering processes; 1 renders in this process.
     progress : callable, optional
@@ -360,7 +362,7 @@ def render_frames(
         w, h = (int(x) for x in size)
         if w <= 0 or h <= 0:
             raise UsageError(f"frame size must be positive, got {size}")
-        camera = camera.scaled(w, h)
+        camera = camera.resized(w, h)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     for old in out.glob(f"frame_*{writer.suffix}"):

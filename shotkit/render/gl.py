@@ -22,6 +22,13 @@ shotkit's camera frame is x right, y down, z forward; an OpenGL camera looks dow
 -z with y up. ``cv_to_gl`` is the one conversion: ``T_gl = T_wc @ diag(1, -1, -1, 1)``.
 pyrender lights shine along -z of their pose, the convention of ``shotkit`` lights, so
 light poses are used as they are.
+
+Shadows
+-------
+pyrender 0.1.45 computes mesh bounds (for its shadow cameras) with ``np.infty``, which
+NumPy 2 removed. ``numpy_infty`` puts the alias back for the duration of one shadowed
+render only, and removes it again: nothing is patched at import, and renders without
+shadows never see it.
 """
 
 from __future__ import annotations
@@ -29,6 +36,8 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -38,6 +47,7 @@ from shotkit.errors import RenderError
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Array, Pose
 from shotkit.render.meshes import shape_mesh
+from shotkit.render.style import GridLines
 from shotkit.scene.world import World
 
 PLATFORM_ENV = "PYOPENGL_PLATFORM"
@@ -194,7 +204,36 @@ def probe() -> str | None:
     return None
 
 
+# ------------------------------------------------------------------------- shadows
+@contextmanager
+def numpy_infty() -> Iterator[None]:
+    """Within the block, ``np.infty`` is ``np.inf`` (NumPy 2 removed the alias).
+
+    Used around pyrender's shadowed render only (``pyrender.Mesh.bounds``). When the
+    alias exists (NumPy 1), nothing is changed; otherwise it is removed on leaving.
+    """
+    if "infty" in vars(np):
+        yield
+        return
+    np.infty = np.inf  # type: ignore[attr-defined]
+    try:
+        yield
+    finally:
+        del np.infty  # type: ignore[attr-defined]
+
+
 # --------------------------------------------------------------------------- scene
+def grid_lines(grid: GridLines) -> Array:
+    """End points (2 n, 3) of the grid's n line segments, 5 mm above ``grid.z``."""
+    n = int(np.floor(grid.extent / grid.spacing + 1e-9))
+    ticks = np.arange(-n, n + 1) * grid.spacing
+    e, z = grid.extent, grid.z + 1e-3
+    segs = []
+    for c in ticks:
+        segs += [[c, -e, z], [c, e, z], [-e, c, z], [e, c, z]]
+    return np.asarray(segs, dtype=np.float64)
+
+
 @dataclass
 class GLScene:
     """A pyrender scene built from a World.
@@ -254,16 +293,19 @@ def build_scene(
     znear: float,
     zfar: float,
     t: float = 0.0,
+    grid: GridLines | None = None,
 ) -> GLScene:
     """A pyrender scene of ``world`` at time ``t`` seen through ``camera``.
 
-    Objects with ``visible=False`` are left out. The camera is a
+    Objects with ``visible=False`` are left out. ``grid``: a ground grid (not an object:
+    it has no label and is left out of segmentation passes). The camera is a
     ``pyrender.IntrinsicsCamera(fx, fy, cx, cy, znear, zfar)``; its node starts at the
     identity (set it with ``set_camera``).
     """
     ensure_platform()
     import pyrender
     import trimesh
+
 
     scene = pyrender.Scene(
         bg_color=[*(float(c) for c in background), 1.0],
@@ -285,6 +327,15 @@ def build_scene(
         nodes[name] = scene.add(mesh, name=name, pose=world.pose(name, t))
         if world.is_moving(name):
             moving.append(name)
+    if grid is not None:  # GL lines: one pixel wide at any distance, unlit
+        lines = pyrender.MetallicRoughnessMaterial(
+            baseColorFactor=[0.0, 0.0, 0.0, 1.0],
+            emissiveFactor=[float(c) for c in grid.color],
+            metallicFactor=0.0,
+            roughnessFactor=1.0,
+        )
+        prim = pyrender.Primitive(positions=grid_lines(grid), mode=1, material=lines)
+        scene.add(pyrender.Mesh([prim]), name="grid")
     for i, light in enumerate(world.lights):
         scene.add(_light(light), name=f"light{i}", pose=np.asarray(light.T_wl, dtype=np.float64))
     cam = pyrender.IntrinsicsCamera(
@@ -312,12 +363,27 @@ def set_time(gs: GLScene, world: World, t: float) -> None:
 
 
 # -------------------------------------------------------------------------- passes
-def color_pass(r: Any, gs: GLScene) -> np.ndarray:
-    """RGB image (H, W, 3) uint8 of the scene (no shadows: see ``renderer``)."""
+def color_pass(r: Any, gs: GLScene, shadows: bool = False) -> np.ndarray:
+    """RGB image (H, W, 3) uint8 of the scene.
+
+    ``shadows``: directional and spot lights cast shadows (pyrender's shadow maps;
+    point lights never do).
+    """
+    return color_depth_pass(r, gs, shadows)[0]
+
+
+def color_depth_pass(r: Any, gs: GLScene, shadows: bool = False) -> tuple[np.ndarray, Array]:
+    """RGB image (H, W, 3) uint8 and depth (H, W) float32 (0 where empty), one pass."""
     import pyrender
 
-    color, _ = r.render(gs.scene, flags=pyrender.RenderFlags.NONE)
-    return np.ascontiguousarray(color)
+    flags = pyrender.RenderFlags.NONE
+    if not shadows:
+        color, depth = r.render(gs.scene, flags=flags)
+    else:
+        flags |= pyrender.RenderFlags.SHADOWS_DIRECTIONAL | pyrender.RenderFlags.SHADOWS_SPOT
+        with numpy_infty():
+            color, depth = r.render(gs.scene, flags=flags)
+    return np.ascontiguousarray(color), np.asarray(depth)
 
 
 def depth_pass(r: Any, gs: GLScene) -> Array:

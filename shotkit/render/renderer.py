@@ -7,8 +7,8 @@ or alone). The mask pair gives the measured visibility of a target:
 ``visible fraction = visible target pixels / target pixels when rendered alone``.
 
 One Renderer per process (or per worker); release it with ``close()`` or a ``with``
-block. Not thread-safe. No shadows: pyrender 0.1.45's shadow pass calls ``np.infty``,
-which NumPy 2 removed.
+block. Not thread-safe. Shadows, a background gradient and a ground grid are options
+of the colour image (``shotkit.render.style``); the other passes never see them.
 """
 
 from __future__ import annotations
@@ -23,11 +23,11 @@ from shotkit.errors import RenderError
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Array, Pose
 from shotkit.render import gl
+from shotkit.render.style import DEFAULT_BACKGROUND, GridLines
 from shotkit.scene.world import World
 from shotkit.signals import check_interrupt
 
-#: Background colour (linear RGB in [0, 1]) of rendered frames.
-DEFAULT_BACKGROUND = (0.12, 0.12, 0.14)
+__all__ = ["DEFAULT_BACKGROUND", "Renderer", "Visibility"]
 #: Near and far clipping distances (m).
 DEFAULT_ZNEAR = 0.05
 DEFAULT_ZFAR = 500.0
@@ -94,6 +94,13 @@ class Renderer(Closing):
         Clear colour, linear RGB in [0, 1].
     znear, zfar : float
         Clipping distances (m).
+    shadows : bool
+        Directional and spot lights cast shadows in :meth:`render`.
+    gradient : ((3,) float, (3,) float), optional
+        Top and bottom colours of a vertical background gradient in :meth:`render`
+        (pixels where nothing is drawn).
+    grid : GridLines, optional
+        A ground grid in the colour and depth images (never in labels or masks).
 
     Raises
     ------
@@ -109,13 +116,20 @@ class Renderer(Closing):
         background: tuple[float, float, float] = DEFAULT_BACKGROUND,
         znear: float = DEFAULT_ZNEAR,
         zfar: float = DEFAULT_ZFAR,
+        shadows: bool = False,
+        gradient: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None,
+        grid: GridLines | None = None,
     ) -> None:
         self.world = world
         self.camera = camera
+        self.shadows = shadows
+        self.gradient = gradient
         # context first: a platform fallback must happen before scene objects exist
         self._r: Any = gl.offscreen(camera.width, camera.height)
         try:
-            self._gs = gl.build_scene(world, camera, background=background, znear=znear, zfar=zfar)
+            self._gs = gl.build_scene(
+                world, camera, background=background, znear=znear, zfar=zfar, grid=grid
+            )
         except Exception:
             self.close()
             raise
@@ -147,7 +161,17 @@ class Renderer(Closing):
     # --------------------------------------------------------------------- passes
     def render(self, T_wc: Pose, t: float = 0.0) -> np.ndarray:
         """Colour image (H, W, 3) uint8 from camera pose ``T_wc`` (4, 4) at time ``t``."""
-        return gl.color_pass(self._place(T_wc, t), self._gs)
+        r = self._place(T_wc, t)
+        if self.gradient is None:
+            return gl.color_pass(r, self._gs, self.shadows)
+        rgb, depth = gl.color_depth_pass(r, self._gs, self.shadows)
+        top, bottom = (np.asarray(c, dtype=np.float64) for c in self.gradient)
+        h = rgb.shape[0]
+        a = ((np.arange(h) + 0.5) / h)[:, None]
+        rows = np.clip(np.round(((1.0 - a) * top + a * bottom) * 255.0), 0, 255).astype(np.uint8)
+        empty = depth <= 0
+        rgb[empty] = np.broadcast_to(rows[:, None, :], rgb.shape)[empty]
+        return rgb
 
     def render_depth(self, T_wc: Pose, t: float = 0.0) -> Array:
         """Depth (H, W) float32: camera-frame Z (m) per pixel, 0 where nothing is seen."""
