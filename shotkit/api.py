@@ -6,7 +6,7 @@ output folder atomically (a failed or interrupted run leaves nothing behind).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -21,6 +21,7 @@ from shotkit.geometry.camera import zoomed_vfov
 from shotkit.limits import Limits
 from shotkit.measure import MeasureOptions, measure
 from shotkit.outdir import output_folder, write_marker
+from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle, GridLines
 from shotkit.report import build_report
 from shotkit.shotfile.load import (
     LoadedShot,
@@ -29,6 +30,7 @@ from shotkit.shotfile.load import (
     load_shot_data,
     load_shot_text,
 )
+from shotkit.shotfile.shot import GradientSpec, OutputSpec
 from shotkit.shotfile.yamlio import load_yaml
 from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.stack import evaluate_tasks
@@ -170,6 +172,9 @@ class RunOptions:
     force : bool
         Replace an existing ``out`` folder even if shotkit did not write it
         (``shotkit.outdir``: a protected folder is never replaced).
+    overlays : tuple of str or None
+        Overlays of the frames (``shotkit.render.style.OVERLAYS``) in place of the shot
+        file's ``output.overlays`` (None: as the shot file says; ``()``: none).
     """
 
     out: Path | None = None
@@ -178,6 +183,7 @@ class RunOptions:
     plots: bool | None = None
     workers: int = 1
     force: bool = False
+    overlays: tuple[str, ...] | None = None
 
 
 def output_target(shot: LoadedShot, options: RunOptions = RunOptions()) -> Path:
@@ -262,10 +268,30 @@ def run_shot(
             source=str(loaded.path),
             workers=options.workers,
             progress=progress,
+            style=frame_style(out_spec, options.overlays),
         )
         done = write_outputs(job, tmp)
         write_marker(tmp, plan.name, done.written)
     return final, shot_summary(done)
+
+
+def frame_style(out_spec: OutputSpec, overlays: Sequence[str] | None = None) -> FrameStyle | None:
+    """The frames' look from a shot's ``output`` section; None when it is the default.
+
+    ``overlays`` replaces ``output.overlays`` when given (``render --overlay``).
+    """
+    bg = out_spec.background
+    grid = None
+    if out_spec.grid is not None:
+        g = out_spec.grid
+        grid = GridLines(g.spacing, g.extent, g.color, g.z)
+    chosen = tuple(out_spec.overlays if overlays is None else overlays)
+    kw: dict[str, Any] = {"shadows": out_spec.shadows, "grid": grid, "overlays": chosen}
+    if isinstance(bg, GradientSpec):
+        style = FrameStyle.with_gradient(bg.top, bg.bottom, **kw)
+    else:
+        style = FrameStyle(background=bg or DEFAULT_BACKGROUND, **kw)
+    return None if style == FrameStyle() else style
 
 
 def _phase(progress: Progress | None, phase: str) -> Callable[[int, int], None] | None:

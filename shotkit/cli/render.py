@@ -45,6 +45,24 @@ def parse_size(text: str | None) -> tuple[int, int] | None:
     return int(m[1]), int(m[2])
 
 
+def parse_overlays(text: str | None) -> tuple[str, ...] | None:
+    """``"thirds,burn_in"`` -> ("thirds", "burn_in"); ``"none"`` -> (); None stays None."""
+    from shotkit.render.style import OVERLAYS
+
+    if text is None:
+        return None
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if names == ["none"]:
+        return ()
+    bad = [n for n in names if n not in OVERLAYS]
+    if bad or not names:
+        raise UsageError(
+            f"--overlay {text!r}: expected a comma-separated list of {', '.join(OVERLAYS)}"
+            " (or none)"
+        )
+    return tuple(dict.fromkeys(names))
+
+
 def _progress_to(bar: Progress, label: str) -> Callable[[str, int, int], None]:
     """A progress callback that keeps one bar per phase (simulate, render)."""
     ids: dict[str, TaskID] = {}
@@ -68,6 +86,13 @@ def render(
     no_frames: Annotated[bool, typer.Option("--no-frames", help="skip rendering frames")] = False,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="skip plots")] = False,
     workers: Annotated[int, typer.Option(min=1, max=64, help="frame-rendering processes")] = 1,
+    overlay: Annotated[
+        str | None,
+        typer.Option(
+            help="overlays on the frames, comma-separated, in place of output.overlays:"
+            " thirds, safe_frame, desired, burn_in (none: no overlay)"
+        ),
+    ] = None,
     force: Annotated[
         bool,
         typer.Option(
@@ -86,6 +111,7 @@ def render(
     from shotkit import api
 
     wh = parse_size(size)
+    overlays = parse_overlays(overlay)
     limits = common.make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
     console = Console(stderr=True)
     # Load and compile every shot first: a broken one is reported before anything is written.
@@ -127,6 +153,7 @@ def render(
             plots=False if no_plots else None,
             workers=workers,
             force=force,
+            overlays=overlays,
         )
         show = not quiet and console.is_terminal
         with Progress(

@@ -27,6 +27,7 @@ import sys
 import traceback
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -35,8 +36,10 @@ import numpy as np
 from shotkit.errors import RenderError, ShotkitError, UsageError
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.render import gl
+from shotkit.render.overlays import burn_in_text, draw_overlays
 from shotkit.render.renderer import DEFAULT_BACKGROUND, Renderer
-from shotkit.render.sampling import sample_fovs, trajectory_frames
+from shotkit.render.sampling import sample_fovs, step_index, trajectory_frames
+from shotkit.render.style import FrameStyle
 from shotkit.scene.world import World
 from shotkit.sim.trajectory import Trajectory
 
@@ -61,6 +64,23 @@ class FrameWriter(Protocol):
         ...
 
 
+@dataclass(frozen=True)
+class _Look:
+    """A chunk's frame style and what its overlays need (pickled to workers).
+
+    ``desired_px`` (n, m, 2): pixel coordinates of the desired feature positions at each
+    frame of the chunk; ``name``: the burn-in's shot name.
+    """
+
+    style: FrameStyle
+    name: str = ""
+    desired_px: np.ndarray | None = None
+
+    def chunk(self, a: int, b: int) -> _Look:
+        d = None if self.desired_px is None else self.desired_px[a:b]
+        return _Look(self.style, self.name, d)
+
+
 def frame_path(out_dir: Path, k: int, suffix: str) -> Path:
     """Path of frame ``k``: ``out_dir / frame_{k:05d}<suffix>``."""
     return out_dir / (FRAME_STEM.format(k) + suffix)
@@ -78,16 +98,29 @@ def _render_chunk(
     done: Callable[[int], None],
     current: list[int] | None = None,
     fovs: np.ndarray | None = None,
+    look: _Look | None = None,
 ) -> None:
     """Render frames ``indices`` (poses (n, 4, 4), times (n,)) and write them.
 
     ``fovs`` (n,), degrees: a zooming shot's vertical field of view at each frame.
+    ``look``: shadows, gradient, grid and overlays (None: the default style).
 
     Encoding runs in one helper thread, overlapped with the next render (Pillow and
     zlib release the GIL); ``done(k)`` is called once frame ``k`` is on disk.
     ``current[0]``, if given, holds the frame being rendered (for error reports).
     """
-    with Renderer(world, camera, background=background) as r, ThreadPoolExecutor(1) as pool:
+    st = look.style if look is not None else FrameStyle(background=background)
+    with (
+        Renderer(
+            world,
+            camera,
+            background=background,
+            shadows=st.shadows,
+            gradient=st.gradient,
+            grid=st.grid,
+        ) as r,
+        ThreadPoolExecutor(1) as pool,
+    ):
         pending: Future[None] | None = None
         last = -1
         for j, (k, T, t) in enumerate(zip(indices, poses, times, strict=True)):
@@ -96,6 +129,13 @@ def _render_chunk(
             if fovs is not None:
                 r.set_fov(float(fovs[j]))
             rgb = r.render(T, float(t))
+            if look is not None and st.overlays:
+                rgb = draw_overlays(
+                    rgb,
+                    st.overlays,
+                    desired_px=None if look.desired_px is None else look.desired_px[j],
+                    text=burn_in_text(look.name, k, float(t)),
+                )
             if pending is not None:
                 pending.result()
                 done(last)
@@ -126,6 +166,7 @@ def _worker(
     q: Any,
     parent_pid: int,
     fovs: np.ndarray | None = None,
+    look: _Look | None = None,
 ) -> None:
     """Entry point of a worker process: render its chunk, report on ``q``.
 
@@ -148,6 +189,7 @@ def _worker(
             lambda k: _report_done(q, k, parent_pid),
             current,
             fovs,
+            look,
         )
     except BaseException as exc:  # report everything, KeyboardInterrupt included
         if isinstance(exc, ShotkitError):
@@ -216,6 +258,7 @@ def _run_workers(
     progress: Progress | None,
     start_method: str | None,
     fovs: np.ndarray | None = None,
+    look: _Look | None = None,
 ) -> None:
     method = start_method or choose_start_method()
     if method == "fork" and gl.context_created():
@@ -244,6 +287,7 @@ def _run_workers(
                 q,
                 os.getpid(),
                 None if fovs is None else fovs[a:b],
+                None if look is None else look.chunk(a, b),
             ),
             name=f"shotkit-render-{wid}",
             daemon=True,
@@ -304,6 +348,7 @@ def render_frames(
     background: tuple[float, float, float] = DEFAULT_BACKGROUND,
     start_method: str | None = None,
     poses: np.ndarray | None = None,
+    style: FrameStyle | None = None,
 ) -> list[Path]:
     """Render the frames of a trajectory into ``out_dir/frame_00000<suffix>``, ...
 
@@ -340,6 +385,12 @@ def render_frames(
         The camera pose of each frame, in place of the trajectory's (the rendered
         camera of a handheld shot: ``shotkit.camera.rendered``); the frame times stay
         the trajectory's, and there must be one pose per frame.
+    style : FrameStyle, optional
+        Shadows, background gradient, ground grid and overlays
+        (``shotkit.render.style``); its ``background`` replaces ``background``. The
+        ``desired`` overlay marks the trajectory's desired image points (at the step
+        of each frame, through that frame's camera); ``burn_in`` writes ``traj.name``,
+        the frame number and its time.
 
     Returns
     -------
@@ -377,6 +428,10 @@ def render_frames(
     paths = [frame_path(out, k, writer.suffix) for k in range(n)]
     if n == 0:
         return paths
+    look = None
+    if style is not None:
+        background = style.background
+        look = _Look(style, traj.name, _desired_px(traj, camera, times, fovs, style))
     workers = min(workers, n)
     if workers == 1:
         count = [0]
@@ -387,7 +442,7 @@ def render_frames(
                 progress(count[0], n)
 
         _render_chunk(
-            world, camera, poses, times, range(n), out, writer, background, done, None, fovs
+            world, camera, poses, times, range(n), out, writer, background, done, None, fovs, look
         )
     else:
         _run_workers(
@@ -402,5 +457,24 @@ def render_frames(
             progress,
             start_method,
             fovs,
+            look,
         )
     return paths
+
+
+def _desired_px(
+    traj: Trajectory,
+    camera: PinholeCamera,
+    times: np.ndarray,
+    fovs: np.ndarray | None,
+    style: FrameStyle,
+) -> np.ndarray | None:
+    """Pixels (F, m, 2) of the desired image points at each frame (``desired`` overlay)."""
+    if "desired" not in style.overlays or traj.image_points_star.shape[1] == 0:
+        return None
+    xy = traj.image_points_star[step_index(traj.t, times)]
+    if fovs is None:
+        return camera.to_pixels(xy)
+    return np.stack(
+        [camera.with_vfov(float(f)).to_pixels(p) for f, p in zip(fovs, xy, strict=True)]
+    )

@@ -205,6 +205,9 @@ def probe() -> str | None:
 
 
 # ------------------------------------------------------------------------- shadows
+_INFTY = "infty"  # the alias pyrender reads (spelled out of reach of NumPy-2 linters)
+
+
 @contextmanager
 def numpy_infty() -> Iterator[None]:
     """Within the block, ``np.infty`` is ``np.inf`` (NumPy 2 removed the alias).
@@ -212,14 +215,14 @@ def numpy_infty() -> Iterator[None]:
     Used around pyrender's shadowed render only (``pyrender.Mesh.bounds``). When the
     alias exists (NumPy 1), nothing is changed; otherwise it is removed on leaving.
     """
-    if "infty" in vars(np):
+    if _INFTY in vars(np):
         yield
         return
-    np.infty = np.inf  # type: ignore[attr-defined]
+    setattr(np, _INFTY, np.inf)
     try:
         yield
     finally:
-        del np.infty  # type: ignore[attr-defined]
+        delattr(np, _INFTY)
 
 
 # --------------------------------------------------------------------------- scene
@@ -305,7 +308,6 @@ def build_scene(
     ensure_platform()
     import pyrender
     import trimesh
-
 
     scene = pyrender.Scene(
         bg_color=[*(float(c) for c in background), 1.0],

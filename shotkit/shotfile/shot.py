@@ -17,10 +17,12 @@ from shotkit.limits import MAX_FRAME_SIDE
 from shotkit.shotfile.camera import LensSpec, ShakeSpec
 from shotkit.shotfile.camera_moves import MOVES
 from shotkit.shotfile.common import (
+    RGB,
     Bounded,
     Coord,
     Float,
     Int,
+    Length,
     Loc,
     Name,
     ObjectRef,
@@ -247,6 +249,38 @@ class StopSpec(Strict):
     )
 
 
+#: Most grid lines along each axis (``2 extent / spacing + 1``).
+MAX_GRID_LINES = 401
+
+
+class GradientSpec(Strict):
+    """A vertical background gradient."""
+
+    top: RGB = Field(description="colour of the top row, RGB each in [0, 1]")
+    bottom: RGB = Field(description="colour of the bottom row, RGB each in [0, 1]")
+
+
+class GridSpec(Strict):
+    """A ground grid in the frames (``grid: {}`` for the defaults)."""
+
+    spacing: Length = Field(1.0, description="distance between lines (m)")
+    extent: Length = Field(10.0, description="half side of the grid around the origin (m)")
+    z: Coord = Field(0.0, description="height of the grid's plane (m)")
+    color: RGB = Field((0.45, 0.45, 0.5), description="line colour (unlit), RGB each in [0, 1]")
+
+    @model_validator(mode="after")
+    def _lines(self) -> GridSpec:
+        n = 2 * int(self.extent / self.spacing) + 1
+        if n > MAX_GRID_LINES:
+            raise ValueError(
+                f"{n} lines per axis (2 extent / spacing + 1): at most {MAX_GRID_LINES}"
+            )
+        return self
+
+
+Overlay = Literal["thirds", "safe_frame", "desired", "burn_in"]
+
+
 class OutputSpec(Strict):
     size: tuple[FrameSide, FrameSide] | None = Field(
         None, description="frame size (default: the camera resolution)"
@@ -263,6 +297,23 @@ class OutputSpec(Strict):
     )
     clearance_threshold: Coord = Field(
         0.0, description="summary counts the steps closer than this to an obstacle (m)"
+    )
+    shadows: bool = Field(
+        False,
+        description="directional and spot lights cast shadows in the frames (point lights"
+        " never do; images in the loop never have shadows)",
+    )
+    background: RGB | GradientSpec | None = Field(
+        None,
+        description="frame background: an RGB colour, or a gradient {top, bottom}"
+        " (default: dark grey [0.12, 0.12, 0.14])",
+    )
+    grid: GridSpec | None = Field(None, description="a ground grid in the frames")
+    overlays: list[Overlay] = Field(
+        default_factory=list,
+        description="guides drawn on the written frames: thirds (rule of thirds),"
+        " safe_frame (action 90% and title 80%), desired (desired feature positions),"
+        " burn_in (shot name, frame, time)",
     )
 
 

@@ -26,6 +26,7 @@ import numpy as np
 
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
+from shotkit.render.style import FrameStyle
 from shotkit.sim.trajectory import Trajectory
 
 __all__ = [
@@ -75,6 +76,9 @@ class RenderJob:
         PNG zlib level 0-9 of the frames.
     progress : callable, optional
         ``progress(phase, done, total)``.
+    style : FrameStyle or None
+        The look of the frames (``output``'s shadows, background, grid, overlays);
+        None: the default style.
     written : tuple of str
         Files the sinks of earlier stages wrote (filled by :func:`write_outputs`).
     """
@@ -92,6 +96,7 @@ class RenderJob:
     compress_level: int = PNG_COMPRESS_LEVEL
     progress: Progress | None = None
     written: tuple[str, ...] = ()
+    style: FrameStyle | None = None
 
     @property
     def forks(self) -> bool:

@@ -73,5 +73,6 @@ class FramesSink(BaseSink):
             progress=job.report("render"),
             writer=PngWriter(job.compress_level),
             poses=poses,
+            style=job.style,
         )
         return [f"{FRAMES_DIR}/{p.name}" for p in paths]
