@@ -84,7 +84,7 @@ def worst_frames(
 
     out: list[Path] = []
     try:
-        with Renderer(plan.world, plan.camera) as r:
+        with Renderer(plan.world, plan.camera, smooth_meshes=True) as r:
             for res in wanted:
                 assert res.worst_time is not None
                 T = pose_at(traj.t, traj.T_wc, traj.v, res.worst_time)
