@@ -34,6 +34,7 @@ from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.stack import evaluate_tasks
 from shotkit.sim.trajectory import Trajectory
 from shotkit.sinks import Progress, RenderJob, shot_summary, write_outputs
+from shotkit.sinks.video import require_video
 from shotkit.tasks.linalg import pinv
 from shotkit.tasks.zoom import ZoomSettings
 
@@ -170,6 +171,12 @@ class RunOptions:
     force : bool
         Replace an existing ``out`` folder even if shotkit did not write it
         (``shotkit.outdir``: a protected folder is never replaced).
+    frames_every : int or None
+        Write every N-th frame as PNG (None: as the shot file says).
+    video : {"mp4", "gif"} or None
+        Also write ``video.mp4`` / ``video.gif`` (None: as the shot file says).
+    contact_sheet : bool or None
+        Write ``contact_sheet.png`` (None: as the shot file says, else with a video).
     """
 
     out: Path | None = None
@@ -178,6 +185,9 @@ class RunOptions:
     plots: bool | None = None
     workers: int = 1
     force: bool = False
+    frames_every: int | None = None
+    video: str | None = None
+    contact_sheet: bool | None = None
 
 
 def output_target(shot: LoadedShot, options: RunOptions = RunOptions()) -> Path:
@@ -203,8 +213,8 @@ def run_shot(
     """Load, compile, simulate, measure, then write the output folder of one shot.
 
     The phases: ``load_shot`` -> ``compile_shot`` (once) -> ``simulate`` -> ``measure``
-    (clearance, visibility) -> the sinks (``shotkit.sinks``: frames, plots, CSV, npz,
-    summary), into a temporary folder renamed into place at the end (``outdir``).
+    (clearance, visibility) -> the sinks (``shotkit.sinks``: frames, video, contact sheet,
+    plots, CSV, npz, summary), into a temporary folder renamed into place at the end (``outdir``).
 
     Parameters
     ----------
@@ -230,8 +240,17 @@ def run_shot(
     size = options.size or out_spec.size or (plan.camera.width, plan.camera.height)
     want_frames = out_spec.frames if options.frames is None else options.frames
     want_plots = out_spec.plots if options.plots is None else options.plots
+    video = options.video or out_spec.video
+    if video is not None:
+        require_video(video, plan.fps)  # before any work: a missing extra is one line, exit 2
+    sheet = options.contact_sheet
+    if sheet is None:
+        sheet = out_spec.contact_sheet if out_spec.contact_sheet is not None else bool(video)
+    every = options.frames_every or out_spec.frames_every
     outputs = (
-        *(["frames"] if want_frames else []),
+        *(["frames"] if want_frames or video or sheet else []),
+        *(["video"] if video else []),
+        *(["contact_sheet"] if sheet else []),
         *(["plots"] if want_plots else []),
         "npz",
         "csv",
@@ -262,6 +281,8 @@ def run_shot(
             source=str(loaded.path),
             workers=options.workers,
             progress=progress,
+            frame_every=every if want_frames else 0,
+            video=video,
         )
         done = write_outputs(job, tmp)
         write_marker(tmp, plan.name, done.written)

@@ -45,6 +45,16 @@ def parse_size(text: str | None) -> tuple[int, int] | None:
     return int(m[1]), int(m[2])
 
 
+def parse_every(text: str | None) -> int | None:
+    """``"every:5"`` -> 5 (``--frames``); None stays None."""
+    if text is None:
+        return None
+    m = re.fullmatch(r"\s*every\s*:\s*(\d+)\s*", text)
+    if not m or int(m[1]) == 0:
+        raise UsageError(f"--frames: expected every:N with N >= 1 such as every:10, got {text!r}")
+    return int(m[1])
+
+
 def _progress_to(bar: Progress, label: str) -> Callable[[str, int, int], None]:
     """A progress callback that keeps one bar per phase (simulate, render)."""
     ids: dict[str, TaskID] = {}
@@ -65,7 +75,25 @@ def render(
         typer.Option("--out", "-o", help="output folder (several shots: one sub-folder each)"),
     ] = None,
     size: Annotated[str | None, typer.Option(help="frame size WIDTHxHEIGHT")] = None,
-    no_frames: Annotated[bool, typer.Option("--no-frames", help="skip rendering frames")] = False,
+    no_frames: Annotated[
+        bool,
+        typer.Option("--no-frames", help="write no PNG frames (with --video: the video only)"),
+    ] = False,
+    frames: Annotated[
+        str | None,
+        typer.Option("--frames", help="every:N writes every N-th frame as PNG", metavar="every:N"),
+    ] = None,
+    video: Annotated[
+        str | None,
+        typer.Option("--video", help="also write video.mp4 (needs shotkit[video]) or video.gif"),
+    ] = None,
+    contact_sheet: Annotated[
+        bool | None,
+        typer.Option(
+            "--contact-sheet/--no-contact-sheet",
+            help="contact_sheet.png (default: with a video)",
+        ),
+    ] = None,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="skip plots")] = False,
     workers: Annotated[int, typer.Option(min=1, max=64, help="frame-rendering processes")] = 1,
     force: Annotated[
@@ -86,6 +114,14 @@ def render(
     from shotkit import api
 
     wh = parse_size(size)
+    every = parse_every(frames)
+    if every is not None and no_frames:
+        raise UsageError("--frames every:N and --no-frames: give one of them")
+    if video is not None:
+        from shotkit.sinks.video import require_video
+
+        require_video(video.strip().lower())
+        video = video.strip().lower()
     limits = common.make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
     console = Console(stderr=True)
     # Load and compile every shot first: a broken one is reported before anything is written.
@@ -127,6 +163,9 @@ def render(
             plots=False if no_plots else None,
             workers=workers,
             force=force,
+            frames_every=every,
+            video=video,
+            contact_sheet=contact_sheet,
         )
         show = not quiet and console.is_terminal
         with Progress(

@@ -252,6 +252,21 @@ class OutputSpec(Strict):
         None, description="frame size (default: the camera resolution)"
     )
     frames: bool = Field(True, description="render the PNG frames (frames/) at timing.fps")
+    frames_every: Annotated[Int, Field(ge=1)] = Field(
+        1,
+        description="write every N-th frame as PNG (frame_00000, frame_0000N, ...; videos and"
+        " the contact sheet still have every frame)",
+    )
+    video: Literal["mp4", "gif"] | None = Field(
+        None,
+        description="also write the frames as video.mp4 (H.264; needs the shotkit[video] extra)"
+        " or video.gif; with frames: false the frames are rendered for the video only",
+    )
+    contact_sheet: bool | None = Field(
+        None,
+        description="write contact_sheet.png: 12 frames spread over the shot on a grid, with"
+        " their times (default: when a video is written)",
+    )
     plots: bool = Field(True, description="write the figures (plots/)")
     visibility: list[ObjectRef] | None = Field(
         None,

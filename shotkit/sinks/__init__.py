@@ -1,11 +1,19 @@
 """Output sinks: what a run writes, one module per kind, registered by ``name``.
 
 Importing this package registers every sink: ``frames`` (PNG), ``plots``, ``csv``,
-``npz``, ``camera`` (``camera_rendered.csv``), ``summary``. A new output kind (video,
+``npz``, ``camera`` (``camera_rendered.csv``), ``summary``, and the frame sinks fed by
+``frames``: ``video`` (MP4, GIF) and ``contact_sheet``. A new output kind (video,
 glTF...) is one module with a class decorated by :func:`register`, imported here.
 """
 
-from shotkit.sinks import camera, frames, plots, summary, tables  # noqa: F401  (registers the sinks)
+from shotkit.sinks import (  # noqa: F401  (registers the sinks)
+    camera,
+    frames,
+    plots,
+    summary,
+    tables,
+    video,
+)
 from shotkit.sinks.base import (
     PNG_COMPRESS_LEVEL,
     BaseSink,

@@ -77,6 +77,11 @@ class RenderJob:
         ``progress(phase, done, total)``.
     written : tuple of str
         Files the sinks of earlier stages wrote (filled by :func:`write_outputs`).
+    frame_every : int
+        The frames sink writes every ``frame_every``-th frame as PNG (0: none, the
+        frames are rendered for the frame sinks only).
+    video : {"mp4", "gif"} or None
+        Format of the ``video`` sink.
     """
 
     trajectory: Trajectory
@@ -92,11 +97,19 @@ class RenderJob:
     compress_level: int = PNG_COMPRESS_LEVEL
     progress: Progress | None = None
     written: tuple[str, ...] = ()
+    frame_every: int = 1
+    video: str | None = None
 
     @property
     def forks(self) -> bool:
         """Whether the frames are rendered in forked worker processes."""
-        return self.workers > 1 and "frames" in self.outputs
+        return self.workers > 1 and "frames" in self.outputs and not self.frame_sinks
+
+    @property
+    def frame_sinks(self) -> tuple[str, ...]:
+        """The sinks of ``outputs`` fed by the frames sink (``consumes_frames``): with
+        them the frames render in this process, in order."""
+        return tuple(n for n in self.outputs if getattr(sink_class(n), "consumes_frames", False))
 
     def report(self, phase: str) -> Callable[[int, int], None]:
         """A ``progress(done, total)`` callback that reports ``phase`` to ``progress``."""
@@ -138,6 +151,8 @@ class BaseSink:
     name: ClassVar[str]
     stage: ClassVar[int] = 0
     background: ClassVar[bool] = False
+    #: Fed the rendered frames by the frames sink instead of run by ``write_outputs``.
+    consumes_frames: ClassVar[bool] = False
 
 
 _REGISTRY: dict[str, type[Sink]] = {}
@@ -183,7 +198,7 @@ def write_outputs(job: RenderJob, folder: Path) -> RenderJob:
         Whatever a sink raised; every sink already started has finished by then (nothing
         writes into ``folder`` any more).
     """
-    sinks = [sink_class(name)() for name in job.outputs]
+    sinks = [sink_class(name)() for name in job.outputs if name not in job.frame_sinks]
     for stage in sorted({s.stage for s in sinks}):
         here = [s for s in sinks if s.stage == stage and not s.background]
         beside = [s for s in sinks if s.stage == stage and s.background]

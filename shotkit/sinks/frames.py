@@ -50,28 +50,36 @@ class PngWriter:
 @register
 class FramesSink(BaseSink):
     """Renders every frame of the job (``plan.fps``, ``size``, ``workers``), from the
-    rendered camera: the simulated one, shaken when the plan has a shake."""
+    rendered camera: the simulated one, shaken when the plan has a shake; writes every
+    ``job.frame_every``-th as PNG (0: none) and feeds the job's frame sinks (video,
+    contact sheet: ``shotkit.sinks.stream``)."""
 
     name: ClassVar[str] = "frames"
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:
         from shotkit import render  # looked up here: tests replace render_frames
+        from shotkit.sinks.stream import FrameStream  # PNGs (every N-th), video, sheet
 
         poses = None
         if job.plan.shake is not None:  # handheld: the rendered camera, not the simulated
             from shotkit.camera.rendered import rendered_camera
 
             poses = rendered_camera(job.trajectory, job.plan).T_wc
-        paths = render.render_frames(
-            job.trajectory,
-            job.plan.world,
-            job.plan.camera,
-            folder / FRAMES_DIR,
-            job.plan.fps,
-            size=job.size,
-            workers=job.workers,
-            progress=job.report("render"),
-            writer=PngWriter(job.compress_level),
-            poses=poses,
-        )
-        return [f"{FRAMES_DIR}/{p.name}" for p in paths]
+        stream = FrameStream(job, folder)
+        try:
+            paths = render.render_frames(
+                job.trajectory,
+                job.plan.world,
+                job.plan.camera,
+                stream.out_dir,
+                job.plan.fps,
+                size=job.size,
+                workers=stream.workers,
+                progress=job.report("render"),
+                writer=stream,
+                poses=poses,
+            )
+        except BaseException:
+            stream.abort()
+            raise
+        return stream.finish(paths)
