@@ -38,13 +38,22 @@ def toy_registry(monkeypatch: pytest.MonkeyPatch) -> dict[str, type]:
 
 
 def test_the_standard_sinks_are_registered() -> None:
-    assert known_sinks() == ["camera", "csv", "frames", "npz", "plots", "summary"]
+    assert known_sinks() == [
+        "camera",
+        "contact_sheet",
+        "csv",
+        "frames",
+        "npz",
+        "plots",
+        "summary",
+        "video",
+    ]
     assert sink_class("csv").name == "csv"
 
 
 def test_an_unknown_sink_names_the_known_ones() -> None:
-    with pytest.raises(KeyError, match="unknown sink 'video'; known: camera, csv, frames, npz"):
-        sink_class("video")
+    with pytest.raises(KeyError, match="unknown sink 'gltf'; known: camera, contact_sheet, csv"):
+        sink_class("gltf")
 
 
 def test_a_name_is_registered_once(toy_registry) -> None:
