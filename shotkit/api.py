@@ -36,6 +36,7 @@ from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.stack import evaluate_tasks
 from shotkit.sim.trajectory import Trajectory
 from shotkit.sinks import Progress, RenderJob, shot_summary, write_outputs
+from shotkit.sinks.video import require_video
 from shotkit.tasks.linalg import pinv
 from shotkit.tasks.zoom import ZoomSettings
 
@@ -175,6 +176,12 @@ class RunOptions:
     overlays : tuple of str or None
         Overlays of the frames (``shotkit.render.style.OVERLAYS``) in place of the shot
         file's ``output.overlays`` (None: as the shot file says; ``()``: none).
+    frames_every : int or None
+        Write every N-th frame as PNG (None: as the shot file says).
+    video : {"mp4", "gif"} or None
+        Also write ``video.mp4`` / ``video.gif`` (None: as the shot file says).
+    contact_sheet : bool or None
+        Write ``contact_sheet.png`` (None: as the shot file says, else with a video).
     """
 
     out: Path | None = None
@@ -184,6 +191,9 @@ class RunOptions:
     workers: int = 1
     force: bool = False
     overlays: tuple[str, ...] | None = None
+    frames_every: int | None = None
+    video: str | None = None
+    contact_sheet: bool | None = None
 
 
 def output_target(shot: LoadedShot, options: RunOptions = RunOptions()) -> Path:
@@ -209,8 +219,8 @@ def run_shot(
     """Load, compile, simulate, measure, then write the output folder of one shot.
 
     The phases: ``load_shot`` -> ``compile_shot`` (once) -> ``simulate`` -> ``measure``
-    (clearance, visibility) -> the sinks (``shotkit.sinks``: frames, plots, CSV, npz,
-    summary), into a temporary folder renamed into place at the end (``outdir``).
+    (clearance, visibility) -> the sinks (``shotkit.sinks``: frames, video, contact sheet,
+    plots, CSV, npz, summary), into a temporary folder renamed into place at the end (``outdir``).
 
     Parameters
     ----------
@@ -236,8 +246,17 @@ def run_shot(
     size = options.size or out_spec.size or (plan.camera.width, plan.camera.height)
     want_frames = out_spec.frames if options.frames is None else options.frames
     want_plots = out_spec.plots if options.plots is None else options.plots
+    video = options.video or out_spec.video
+    if video is not None:
+        require_video(video, plan.fps)  # before any work: a missing extra is one line, exit 2
+    sheet = options.contact_sheet
+    if sheet is None:
+        sheet = out_spec.contact_sheet if out_spec.contact_sheet is not None else bool(video)
+    every = options.frames_every or out_spec.frames_every
     outputs = (
-        *(["frames"] if want_frames else []),
+        *(["frames"] if want_frames or video or sheet else []),
+        *(["video"] if video else []),
+        *(["contact_sheet"] if sheet else []),
         *(["plots"] if want_plots else []),
         "npz",
         "csv",
@@ -275,6 +294,8 @@ def run_shot(
             workers=options.workers,
             progress=progress,
             style=frame_style(out_spec, options.overlays),
+            frame_every=every if want_frames else 0,
+            video=video,
         )
         done = write_outputs(job, tmp)
         write_marker(tmp, plan.name, done.written)

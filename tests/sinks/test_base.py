@@ -38,13 +38,24 @@ def toy_registry(monkeypatch: pytest.MonkeyPatch) -> dict[str, type]:
 
 
 def test_the_standard_sinks_are_registered() -> None:
-    assert known_sinks() == ["camera", "csv", "frames", "gltf", "npz", "plots", "summary", "usd"]
+    assert known_sinks() == [
+        "camera",
+        "contact_sheet",
+        "csv",
+        "frames",
+        "gltf",
+        "npz",
+        "plots",
+        "summary",
+        "usd",
+        "video",
+    ]
     assert sink_class("csv").name == "csv"
 
 
 def test_an_unknown_sink_names_the_known_ones() -> None:
-    with pytest.raises(KeyError, match="unknown sink 'video'; known: camera, csv, frames, gltf"):
-        sink_class("video")
+    with pytest.raises(KeyError, match="unknown sink 'mpeg'; known: camera, contact_sheet, csv"):
+        sink_class("mpeg")
 
 
 def test_a_name_is_registered_once(toy_registry) -> None:
