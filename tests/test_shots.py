@@ -101,6 +101,13 @@ def worst_step(q: Quantity, new: np.ndarray, old: np.ndarray, t: np.ndarray) -> 
 #: trajectory by ~1e-5; a millimetre still catches any real change (a gain in its third
 #: digit moves them by centimetres).
 RENDERED_SCALE = 1e6
+#: Shots whose path amplifies the last-bit noise of another BLAS more than the others, by
+#: shot, measured: museum_full's released occlusion amplitudes and pinned acceleration
+#: bound (6.2-7 s, while it dodges the trolley) carry numpy 1.23's and 2.4's last-bit
+#: differences up to 1.8e-9 m (the CI floors run, 2026-12-15; the other shots stay under
+#: 1e-9). Ten times the tolerance (1e-8 m) is still far below any real change (a gain in
+#: its fifth digit moves these paths by 5e-7 m and more).
+SENSITIVE = {"museum_full": 10.0}
 
 
 def compare(
@@ -167,7 +174,7 @@ def test_shot_matches_its_golden(path: Path, update_goldens: bool) -> None:
             f"run {REGENERATE}, check the new trajectory, and commit the file",
             pytrace=False,
         )
-    scale = RENDERED_SCALE if needs_gl(path) else 1.0
+    scale = RENDERED_SCALE if needs_gl(path) else SENSITIVE.get(path.stem, 1.0)
     problems = compare(path.stem, traj, Trajectory.load(golden), golden, scale)
     if problems:
         pytest.fail(

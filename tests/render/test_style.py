@@ -113,6 +113,7 @@ def test_shadows_darken_the_floor_under_the_character():
     with Renderer(world, CAM) as r:
         plain = r.render(T)
         floor = r.mask("floor", T)
+    had_infty = "infty" in vars(np)  # numpy < 2 has it; 2 removed it
     with Renderer(world, CAM, shadows=True) as r:
         shadowed = r.render(T)
     # the shadow falls toward -x +y: the floor just left of and behind the box
@@ -123,7 +124,8 @@ def test_shadows_darken_the_floor_under_the_character():
     assert after < 0.7 * before, (before, after)
     lit = (slice(200, 230), slice(20, 60))  # open floor, foreground left: unchanged
     assert abs(int(plain[lit].mean()) - int(shadowed[lit].mean())) <= 2
-    assert "infty" not in vars(np)  # the alias lives only inside the shadowed render
+    # the alias lives only inside the shadowed render: numpy is left as it was
+    assert ("infty" in vars(np)) == had_infty
 
 
 def _project(T: np.ndarray, P: np.ndarray) -> tuple[int, int]:
