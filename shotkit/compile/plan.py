@@ -7,6 +7,7 @@ tests, by ``compile_shot`` from a validated shot file, or by the benchmarks.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -135,6 +136,11 @@ class Plan:
     @property
     def dim(self) -> int:
         return sum(t.dim for t in self.tasks)
+
+    @cached_property
+    def has_zones(self) -> bool:
+        """Some task has screen-space zones (its errors are shaped)."""
+        return any(t.zones is not None for t in self.tasks)
 
     @property
     def n_steps(self) -> int:

@@ -23,7 +23,7 @@ from shotkit.compile.plan import FeatureTask, Plan
 from shotkit.errors import SolveError
 from shotkit.geometry import se3
 from shotkit.geometry.camera import zoomed_vfov
-from shotkit.geometry.primitives import PointSet
+from shotkit.geometry.primitives import PointSet, Primitive
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane
 from shotkit.sim.stack import TaskStack, evaluate_tasks
@@ -59,26 +59,47 @@ def _zone_rows(plan: Plan, stack: TaskStack, ds: Array | None) -> Inequalities:
     return Inequalities(np.vstack(G_parts), np.concatenate(up_parts))
 
 
+def _point_velocities(plan: Plan, task: FeatureTask, prim: PointSet, t: float) -> Array:
+    """World velocities (n, 3) of the points of a task's point set: each point moves
+    with its own object, ``v + w x p`` (exact, from the objects' twists)."""
+    parts = task.source.parts
+    if len(parts) == 1:
+        xi = plan.world.twist(parts[0][0], t)
+        return xi[:3] + np.cross(xi[3:], prim.P)
+    vel = np.empty_like(prim.P)
+    for j, (name, _) in enumerate(parts):
+        xi = plan.world.twist(name, t)
+        vel[j] = xi[:3] + np.cross(xi[3:], prim.P[j])
+    return vel
+
+
 def _limit_rows(
-    plan: Plan, task: FeatureTask, T_cw: Pose, t: float, log_z: float | None = None
+    plan: Plan,
+    task: FeatureTask,
+    prim: Primitive,
+    T_cw: Pose,
+    t: float,
+    log_z: float | None = None,
 ) -> Inequalities:
-    """A task's own hard rows (``task.limits``), with its points' velocities (camera
-    frame, the camera still) by a central difference in time; with a zoom (``log_z``:
-    ``ln z``) the rows have the zoom's column too."""
-    prim = task.source.at(plan.world, t)
+    """A task's own hard rows (``task.limits``) at its primitive ``prim`` of this step,
+    with its points' own velocities (camera frame, the camera still); with a zoom
+    (``log_z``: ``ln z``) the rows have the zoom's column too."""
     assert isinstance(prim, PointSet)
     drift = None
     if any(plan.world.is_moving(o) for o in task.source.objects):
-        p1 = task.source.at(plan.world, t + _FD_STEP)
-        p0 = task.source.at(plan.world, t - _FD_STEP)
-        assert isinstance(p1, PointSet) and isinstance(p0, PointSet)
-        drift = (p1.P - p0.P) @ T_cw[:3, :3].T / (2.0 * _FD_STEP)
+        drift = _point_velocities(plan, task, prim, t) @ T_cw[:3, :3].T
     G, upper = task.limits.rows(T_cw, prim, drift, log_z)
     return Inequalities(G, upper)
 
 
 def _target_motion(
-    plan: Plan, task: FeatureTask, T_cw: Pose, t: float, L_cur: Array, scale: Array | None = None
+    plan: Plan,
+    task: FeatureTask,
+    prim: Primitive,
+    T_cw: Pose,
+    t: float,
+    L_cur: Array,
+    scale: Array | None = None,
 ) -> Array | None:
     """Image motion ``(ds/dt)_target`` (rows of the task) caused by the objects' motion.
 
@@ -95,12 +116,8 @@ def _target_motion(
     if len(objs) == 1:
         xi = plan.world.twist(objs[0], t)
         return L_cur[:, :6] @ (-(se3.adjoint(T_cw) @ xi))
-    prim = task.source.at(plan.world, t)
-    assert isinstance(prim, PointSet)
-    vel = np.empty_like(prim.P)
-    for j, (name, _) in enumerate(task.source.parts):
-        xi = plan.world.twist(name, t)
-        vel[j] = xi[:3] + np.cross(xi[3:], prim.P[j])
+    assert isinstance(prim, PointSet)  # the task's primitive at t (evaluate_tasks placed it)
+    vel = _point_velocities(plan, task, prim, t)
     f = task.feature
     sp = f.measure(T_cw, PointSet(prim.P + _FD_STEP * vel))
     sm = f.measure(T_cw, PointSet(prim.P - _FD_STEP * vel))
@@ -183,7 +200,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     # costs that carry a state from step to step (StepContext.state <- CostEval.state)
     stateful = [bool(getattr(wc.cost, "stateful", False)) for wc in plan.secondary]
     states: list[object] = [None] * len(plan.secondary)
-    limited = [task for task in plan.tasks if task.limits is not None]
+    limited = [j for j, task in enumerate(plan.tasks) if task.limits is not None]
     hard_zones = any(t.zones is not None and t.zones.has_hard for t in plan.tasks)
     qp_metrics = {key: np.full(n_max, np.nan) for key in ("qp_active", "qp_sacrificed", "qp_slack")}
     zoom = ctrl.zoom  # the focal length as a seventh axis: its ln z, fov and rate per step
@@ -203,7 +220,13 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             ff_parts = []
             for j, (task, L_cur) in enumerate(zip(plan.tasks, stack.L_current, strict=True)):
                 ff = _target_motion(
-                    plan, task, T_cw, t, L_cur, stack.scales[j] if stack.scales else None
+                    plan,
+                    task,
+                    stack.primitives[j],
+                    T_cw,
+                    t,
+                    L_cur,
+                    stack.scales[j] if stack.scales else None,
                 )
                 ff_parts.append(np.zeros(task.dim) if ff is None else ff)
             ds_target = np.concatenate(ff_parts)
@@ -252,8 +275,17 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 q = _zone_rows(plan, stack, ds_raw)
                 if q.G.shape[0]:
                     rows.append(q)
-            for task in limited:
-                rows.append(_limit_rows(plan, task, T_cw, t, None if zoom is None else log_z))
+            for j in limited:
+                rows.append(
+                    _limit_rows(
+                        plan,
+                        plan.tasks[j],
+                        stack.primitives[j],
+                        T_cw,
+                        t,
+                        None if zoom is None else log_z,
+                    )
+                )
             if one_level:
                 levels = [(L_all, e_all, ds_target)]
             else:

@@ -53,6 +53,9 @@ class TaskStack:
     scales : tuple of (k_i,)
         With a zoom, per task ``z**p`` of its selected rows (zoomed = scale * unzoomed);
         empty without.
+    primitives : tuple of Primitive
+        Per task, its primitive in the world frame at this time (placed once per step:
+        the feed-forward and the task's own rows read it too).
     """
 
     s: Array
@@ -65,6 +68,7 @@ class TaskStack:
     e_raw: Array | None = None
     slope: Array | None = None
     scales: tuple[Array, ...] = ()
+    primitives: tuple[Primitive, ...] = ()
 
 
 def _zoomed(
@@ -113,7 +117,8 @@ def evaluate_tasks(
     where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
     s_parts, ss_parts, e_parts, L_parts, Lc_parts = [], [], [], [], []
     pts = []
-    zoned = any(task.zones is not None for task in plan.tasks)
+    zoned = plan.has_zones
+    placed: list[Primitive] = []
     raw_parts: list[Array] = []
     slope_parts: list[Array] = []
     scales: list[Array] = []
@@ -122,6 +127,7 @@ def evaluate_tasks(
         prim = prims[j] if prims is not None else None
         if prim is None:
             prim = task.source.at(world, t)
+        placed.append(prim)
         s, depth, ok = observe(f, T_cw, prim)
         if not ok:
             why = why_unmeasurable(f, T_cw, prim)
@@ -194,7 +200,16 @@ def evaluate_tasks(
             np.concatenate(raw_parts),
             np.concatenate(slope_parts),
             tuple(scales),
+            tuple(placed),
         )
     return TaskStack(
-        s_all, ss_all, e_all, L_all, tuple(L_parts), tuple(Lc_parts), img, scales=tuple(scales)
+        s_all,
+        ss_all,
+        e_all,
+        L_all,
+        tuple(L_parts),
+        tuple(Lc_parts),
+        img,
+        scales=tuple(scales),
+        primitives=tuple(placed),
     )
