@@ -249,11 +249,9 @@ class GroupLimits:
             rl, rh, ql, qh = (
                 np.hstack([z * J, v[:, None]]) for J, v in ((rl, xl), (rh, xh), (ql, yl), (qh, yh))
             )
-        # fractions u = (fx x + cx) / W; limits [margin, 1 - margin]
-        lo_x = (self.margin * cam.width - cam.cx) / cam.fx
-        hi_x = ((1.0 - self.margin) * cam.width - cam.cx) / cam.fx
-        lo_y = (self.margin * cam.height - cam.cy) / cam.fy
-        hi_y = ((1.0 - self.margin) * cam.height - cam.cy) / cam.fy
+        # the limits [margin, 1 - margin] of the frame, in normalized coordinates
+        m = self.margin
+        (lo_x, lo_y), (hi_x, hi_y) = cam.fraction_to_normalized(np.array([[m, m], [1 - m, 1 - m]]))
         reach_x, reach_y = self.reach * cam.width / cam.fx, self.reach * cam.height / cam.fy
         spd_x, spd_y = self.speed * cam.width / cam.fx, self.speed * cam.height / cam.fy
         G: list[Array] = []
