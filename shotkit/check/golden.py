@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from shotkit.check.expectations import CheckResult
+from shotkit.errors import OutputError
 from shotkit.geometry.so3 import quat_from_matrix
 from shotkit.geometry.types import Array
 from shotkit.render.sampling import sample_fovs, trajectory_frames
@@ -117,8 +118,39 @@ def read_golden(folder: Path, shot: str) -> Golden | None:
     return Golden(read_path(p_csv.read_text(encoding="utf-8")), meta["figures"], meta["tolerance"])
 
 
+def _is_golden(p: Path, shot: str) -> bool:
+    """Whether the existing file ``p`` is a golden of ``shot`` that shotkit wrote."""
+    if p.is_symlink() or not p.is_file():
+        return False
+    try:
+        text = p.read_text(encoding="utf-8")
+        if p.name.endswith(".path.csv"):
+            return text.split("\n", 1)[0] == ",".join(PATH_COLUMNS)
+        meta = json.loads(text)
+    except (OSError, UnicodeDecodeError, ValueError):
+        return False
+    return (
+        isinstance(meta, dict)
+        and meta.get("shot") == shot
+        and {"figures", "tolerance"} <= set(meta)
+    )
+
+
 def write_golden(folder: Path, shot: str, texts: tuple[str, str]) -> bool:
-    """Write the golden's files when they differ from what is there; True if written."""
+    """Write the golden's files when they differ from what is there; True if written.
+
+    Raises
+    ------
+    OutputError
+        A file of that name exists and is not a golden of ``shot`` (shotkit never
+        writes over a file it did not write); then neither file is written.
+    """
+    for p in golden_files(folder, shot):
+        if (p.exists() or p.is_symlink()) and not _is_golden(p, shot):
+            raise OutputError(
+                f"{p}: exists and is not a shotkit golden of {shot}; not overwriting it"
+                " (move it, or give another --golden folder)"
+            )
     folder.mkdir(parents=True, exist_ok=True)
     changed = False
     for p, text in zip(golden_files(folder, shot), texts, strict=True):

@@ -166,3 +166,16 @@ def test_visibility_expectations_render_and_name_the_worst_frame(tmp_path: Path)
     shot = _write(tmp_path / "shots", data)
     res = _run([shot, "--update", "--out", tmp_path / "o"])
     assert "visibility.board.min" in res.stdout
+
+
+def test_update_never_writes_over_a_file_shotkit_did_not_write(tmp_path: Path) -> None:
+    shot = _write(tmp_path / "shots", _shot())
+    mine = tmp_path / "shots" / "goldens" / "tinycheck.path.csv"
+    mine.parent.mkdir(parents=True)
+    mine.write_text("my own notes\n", encoding="utf-8")
+    res = _run([shot, "--update", "--out", tmp_path / "o"])
+    assert res.exit_code == 2
+    assert "is not a shotkit golden" in res.stderr and "Traceback" not in res.stderr
+    assert mine.read_text(encoding="utf-8") == "my own notes\n"
+    assert not (tmp_path / "shots" / "goldens" / "tinycheck.metrics.json").exists()
+    assert not (tmp_path / "o" / "tinycheck").exists()  # nothing half-written
