@@ -16,6 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from shotkit.constraints.common import Index, MotionBatch
+from shotkit.geometry.broadphase import SphereIndex
 from shotkit.geometry.types import Array, Pose, Vec3
 from shotkit.scene.distance import (
     Closest,
@@ -40,6 +41,11 @@ __all__ = [
 ]
 
 
+#: From this many static primitives on, a k-d tree over their bounding spheres picks the
+#: rows a culled :class:`ShapeQuery` computes (benchmarks/bench_scale.py).
+INDEX_FROM = 256
+
+
 def closest_point(shape: Shape, T_wo: Pose, q: Vec3) -> Closest:
     """Closest point of one shape placed at ``T_wo`` (4, 4) to ``q`` (3,): rows of length 1.
 
@@ -58,6 +64,9 @@ class ShapeSet:
         The scene; shapes, static poses and motions are read once here.
     names : sequence of str
         The objects, in the order results are returned.
+    index_from : int, optional
+        Number of static primitives from which a :class:`SphereIndex` (k-d tree) over
+        their bounding spheres serves culled queries (:meth:`candidate_rows`).
 
     Notes
     -----
@@ -68,7 +77,7 @@ class ShapeSet:
     refreshed at each query (motions translate only: rotations stay those at t = 0).
     """
 
-    def __init__(self, world: World, names: Sequence[str]) -> None:
+    def __init__(self, world: World, names: Sequence[str], index_from: int | None = None) -> None:
         self.world = world
         self.names = tuple(names)
         boxes: list[tuple[int, SceneObject, RoundedBox]] = []
@@ -108,6 +117,17 @@ class ShapeSet:
         self.row_of = np.full(len(self.names), -1, dtype=np.int64)
         self.row_of[self._index] = np.arange(m)
         self.mesh_of = {i: j for j, (i, *_) in enumerate(self._meshes)}
+        # broad phase: bounding spheres of the static primitives (a cylinder row's half
+        # sides are (R, unused, H/2))
+        static = np.setdiff1d(np.arange(m), self._moving).astype(np.int64)
+        self._static = static
+        self._broad: SphereIndex | None = None
+        if static.size >= (INDEX_FROM if index_from is None else index_from):
+            h = self.half.copy()
+            if self._radial is not None:
+                h[self._radial, 1] = 0.0
+            bound = np.sqrt((h * h).sum(1)) + self.radius
+            self._broad = SphereIndex(self.c[static], bound[static])
 
     def __len__(self) -> int:
         return len(self.names)
@@ -129,6 +149,51 @@ class ShapeSet:
         c[mov] = pos
         b[mov] = pos if self._mov_identity else np.einsum("nji,nj->ni", self.R[mov], pos)
         return c, b
+
+    def candidate_rows(self, q: Vec3, reach: float) -> Index | None:
+        """Primitive rows (sorted) that hold every primitive nearer to ``q`` than
+        ``reach`` and the nearest one; None without a tree (then: all rows).
+
+        The static rows are the tree's spheres within ``max(reach, u)`` of ``q`` (plus
+        their radius), ``u`` the distance to the nearest static centre: a centre lies in
+        its shape, so the nearest shape is no farther than ``u``, and a shape farther
+        than its bounding sphere's reach is farther than ``reach``. Moving rows are
+        always in.
+        """
+        index = self._broad
+        if index is None or not math.isfinite(reach):
+            return None
+        u = index.nearest_distance(q)
+        rows = self._static[index.near_point(q, max(reach, u))]
+        if self._moving.size:
+            rows = np.concatenate([rows, self._moving])
+        return np.sort(rows)
+
+    def _local_rows(
+        self, rows: Index, q: Vec3, t: float, world: World | None
+    ) -> tuple[Array, Array]:
+        """:meth:`local_queries` for the primitive ``rows`` (sorted, every moving row
+        among them): the query point in their frames (k, 3) and their centres (k, 3)."""
+        c, b = self.c[rows], self._b[rows]
+        mov = self._moving
+        if mov.size:
+            at = np.searchsorted(rows, mov)
+            if world is not None and world is not self.world:
+                pos = np.array([world.pose(self._objs[k].name, t)[:3, 3] for k in mov])
+            else:
+                pos = self._motions.positions(t)
+            c[at] = pos
+            b[at] = pos if self._mov_identity else np.einsum("nji,nj->ni", self.R[mov], pos)
+        k = rows.size
+        RT = self._RT.reshape(-1, 3, 3)[rows].reshape(3 * k, 3)
+        return (RT @ np.asarray(q, dtype=np.float64)).reshape(k, 3) - b, c
+
+    def radial_of(self, rows: Index) -> slice | None:
+        """The cylinder rows among sorted primitive ``rows``, as a slice of them."""
+        if self._radial is None:
+            return None
+        n_cyl = int(np.count_nonzero(rows >= self._radial.start))
+        return slice(rows.size - n_cyl, rows.size) if n_cyl else None
 
     def primitive_distances(
         self, q: Vec3, t: float, world: World | None = None, want_base: bool = True
@@ -157,23 +222,21 @@ class ShapeSet:
         m = self.n_primitives
         return (self._RT @ np.asarray(q, dtype=np.float64)).reshape(m, 3) - b, c
 
-    def surface_points(self, ql: Array, c: Array, rows: Index) -> Array:
+    def surface_points(self, ql: Array, c: Array, rows: Index, at: Index | None = None) -> Array:
         """Closest surface points (k, 3) (world) of the primitives ``rows`` (k,).
 
-        ``ql`` and ``c`` are :meth:`local_queries`; row by row the same figures as
+        ``ql`` and ``c`` are :meth:`local_queries` (all rows), or those of some rows, the
+        positions of ``rows`` in them being ``at``; row by row the same figures as
         :meth:`closest`, for these rows only (the kernel works row by row).
         """
         order = np.argsort(rows, kind="stable")
         r = rows[order]  # sorted: the cylinders (the last rows) come last
-        radial = None
-        if self._radial is not None:
-            n_cyl = int(np.count_nonzero(r >= self._radial.start))
-            radial = slice(r.size - n_cyl, r.size) if n_cyl else None
-        _, nrm, base = rounded_box_local(ql[r], self.half[r], self.radius[r], radial)
+        lr = r if at is None else at[order]
+        _, nrm, base = rounded_box_local(ql[lr], self.half[r], self.radius[r], self.radial_of(r))
         assert base is not None
         R = self.R[r]
         nw = np.einsum("nij,nj->ni", R, nrm)
-        P = np.einsum("nij,nj->ni", R, base) + c[r] + self.radius[r][:, None] * nw
+        P = np.einsum("nij,nj->ni", R, base) + c[lr] + self.radius[r][:, None] * nw
         out = np.empty_like(P)
         out[order] = P
         return out
@@ -263,22 +326,44 @@ class ShapeQuery:
         Time (s).
     world : World, optional
         Where to read moving objects' poses (default: the set's own world).
+    reach : float, optional
+        Only the primitives that can be nearer than this matter, and the nearest one:
+        with a tree (:meth:`ShapeSet.candidate_rows`) only those rows are computed.
 
     Attributes
     ----------
-    dist : (m,)
-        Signed distances of the primitives (rows of ``shapes``: object ``shapes._index``).
-    normal_local : (m, 3)
+    rows : (k,) int or None
+        The primitive rows computed (sorted); None: all of them, in order.
+    dist : (k,)
+        Signed distances of those primitives (primitive row ``r``: object
+        ``shapes._index[r]``).
+    normal_local : (k, 3)
         Their unit distance gradients, object frames.
     mesh_lb : list of float
         Per mesh (order of ``shapes._meshes``), the lower bound of its distance (its
         bounding sphere's).
     """
 
-    def __init__(self, shapes: ShapeSet, q: Vec3, t: float, world: World | None = None) -> None:
+    def __init__(
+        self,
+        shapes: ShapeSet,
+        q: Vec3,
+        t: float,
+        world: World | None = None,
+        reach: float | None = None,
+    ) -> None:
         self.shapes = shapes
         self.q = np.asarray(q, dtype=np.float64)
-        if shapes.n_primitives:
+        self.rows: Index | None = None
+        if shapes.n_primitives and reach is not None:
+            self.rows = shapes.candidate_rows(self.q, reach)
+        if self.rows is not None:
+            r = self.rows
+            self._ql, self._c = shapes._local_rows(r, self.q, t, world)
+            self.dist, self.normal_local, _ = rounded_box_local(
+                self._ql, shapes.half[r], shapes.radius[r], shapes.radial_of(r), want_base=False
+            )
+        elif shapes.n_primitives:
             self._ql, self._c = shapes.local_queries(self.q, t, world)
             self.dist, self.normal_local, _ = rounded_box_local(
                 self._ql, shapes.half, shapes.radius, shapes._radial, want_base=False
@@ -311,7 +396,8 @@ class ShapeQuery:
         out = np.empty((objs.size, 3))
         prim = rows >= 0
         if prim.any():
-            out[prim] = ss.surface_points(self._ql, self._c, rows[prim])
+            at = None if self.rows is None else np.searchsorted(self.rows, rows[prim])
+            out[prim] = ss.surface_points(self._ql, self._c, rows[prim], at)
         for a in (~prim).nonzero()[0]:
             out[a] = self.mesh(ss.mesh_of[int(objs[a])]).point[0]
         return out

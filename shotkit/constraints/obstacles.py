@@ -180,7 +180,10 @@ class ObstacleAvoidance:
         :meth:`inequalities` (the ``qp`` solver's dampers) read the same query.
         """
         return ctx.memoized(
-            self, lambda: ShapeQuery(self.shapes, ctx.T_wc[:3, 3], ctx.t, ctx.world)
+            self,
+            lambda: ShapeQuery(
+                self.shapes, ctx.T_wc[:3, 3], ctx.t, ctx.world, reach=self.influence
+            ),
         )
 
     def distances(self, ctx: StepContext) -> tuple[Array, Array]:
@@ -210,10 +213,10 @@ class ObstacleAvoidance:
             return np.zeros(0), np.zeros((0, 6)), np.zeros(0)
         sq = self.query(ctx)
         ss = self.shapes
-        if ss._meshes:
+        if ss._meshes or sq.rows is not None:
             D = self._inf.copy()
             if ss.n_primitives:
-                D[ss._index] = sq.dist
+                D[ss._index if sq.rows is None else ss._index[sq.rows]] = sq.dist
             for j, (i, *_) in enumerate(ss._meshes):
                 if sq.mesh_lb[j] < self.reach:  # farther meshes are out of reach
                     D[i] = sq.mesh(j).distance[0]
@@ -232,13 +235,14 @@ class ObstacleAvoidance:
         if not near.size:
             return np.zeros(0), np.zeros((0, 6)), np.zeros(0)
         n_w = np.empty((near.size, 3))
-        if not ss._meshes:
+        if not ss._meshes and sq.rows is None:
             n_w = np.einsum("nij,nj->ni", ss.R.take(rows, 0), sq.normal_local.take(rows, 0))
         else:
             prim = rows >= 0
             if prim.any():
                 r = rows[prim]
-                n_w[prim] = np.einsum("nij,nj->ni", ss.R[r], sq.normal_local[r])
+                at = r if sq.rows is None else np.searchsorted(sq.rows, r)
+                n_w[prim] = np.einsum("nij,nj->ni", ss.R[r], sq.normal_local[at])
             for a in (~prim).nonzero()[0]:
                 n_w[a] = sq.mesh(ss.mesh_of[int(near[a])]).normal[0]
         J = np.zeros((near.size, 6))
@@ -282,7 +286,8 @@ class ObstacleAvoidance:
             clearance = float(d.min())
             if self.influence is not None:
                 act = (d < self.influence).nonzero()[0]
-                d, n_loc, R = d.take(act), n_loc.take(act, 0), ss.R.take(act, 0)
+                rows = act if sq.rows is None else sq.rows[act]
+                d, n_loc, R = d.take(act), n_loc.take(act, 0), ss.R.take(rows, 0)
             else:
                 R = ss.R
             if d.size:

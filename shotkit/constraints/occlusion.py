@@ -165,7 +165,10 @@ class OcclusionAvoidance:
         safety, reach, speed = self.damper
         T_wc = ctx.T_wc
         R_cw = T_wc[:3, :3].T
-        placement = (None, self.images.origins(T_wc, ctx.t, ctx.world))
+        # every occluder placed once for all targets, unless a tree picks the candidates
+        placement = (
+            None if self.images.indexed else (None, self.images.origins(T_wc, ctx.t, ctx.world))
+        )
         rows: list[Array] = []
         upper: list[float] = []
         for ref in self.targets:
@@ -233,7 +236,10 @@ class OcclusionAvoidance:
         active = None if alphas is None else alphas > 0.0
         if not self.occluders or (active is not None and not active.any()):
             return CostEval(0.0, np.zeros(6), {"occluded": 0.0, "occlusion_margin": margin})
-        placement = (None, self.images.origins(T_wc, ctx.t, ctx.world))
+        # every occluder placed once for all targets, unless a tree picks the candidates
+        placement = (
+            None if self.images.indexed else (None, self.images.origins(T_wc, ctx.t, ctx.world))
+        )
         R_cw = T_wc[:3, :3].T
         for obj, anchor in self._refs:
             P_c = R_cw @ (point_of(ctx.world, obj, anchor, ctx.t) - T_wc[:3, 3])

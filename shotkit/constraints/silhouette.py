@@ -25,11 +25,21 @@ import numpy as np
 
 from shotkit.constraints.common import MotionBatch, smoothstep, smoothstep_slope
 from shotkit.features.point import point_interaction
+from shotkit.geometry.broadphase import SphereIndex
 from shotkit.geometry.types import Array, Index, Pose
 from shotkit.scene.world import World
 
 #: Near plane (m): occluder parts closer to the camera plane than this are clipped.
 Z_NEAR = 0.01
+#: From this many static occluders on, a k-d tree over their bounding spheres picks the
+#: candidates of the bounding-sphere cull (below it one pass over all is cheaper;
+#: benchmarks/bench_scale.py). The same occluders pass the same test either way.
+INDEX_FROM = 256
+#: The tree is used only for image reaches ``d_c`` below this (rad): the cone of the cull
+#: must stay narrower than a half space.
+_INDEX_MAX_DC = 1.4
+#: Balls covering the cone of the cull, one per piece of its axis.
+_CONE_PIECES = 8
 
 
 def point_rows(x: Array, y: Array, Z: Array) -> Array:
@@ -109,10 +119,20 @@ class OccluderImages:
         True: occluders behind the target count as well (no depth gate).
     margin : float
         Width (m) of the depth gate.
+    index_from : int, optional
+        Number of static occluders from which a :class:`SphereIndex` (k-d tree) picks the
+        candidates of the cull (never with ``behind``: the cull then has no depth bound).
     """
 
     def __init__(
-        self, world: World, occluders: Sequence[str], *, d_c: float, behind: bool, margin: float
+        self,
+        world: World,
+        occluders: Sequence[str],
+        *,
+        d_c: float,
+        behind: bool,
+        margin: float,
+        index_from: int | None = None,
     ) -> None:
         self.world = world
         self.occluders = tuple(occluders)
@@ -149,6 +169,26 @@ class OccluderImages:
         self._EF = cat([p.edge_faces for p in polys]) if n else np.zeros((0, 2), dtype=np.int64)
         self._gather_key: bytes | None = None
         self._gathered: tuple = (None, None, ())
+        # broad phase over the static occluders' bounding spheres (world), see _cone_rows
+        static = np.setdiff1d(np.arange(n), self._moving).astype(np.int64)
+        self._static = static
+        self._broad: SphereIndex | None = None
+        if (
+            static.size >= (INDEX_FROM if index_from is None else index_from)
+            and not self.behind
+            and self.d_c < _INDEX_MAX_DC
+        ):
+            self._broad = SphereIndex(
+                self._c[static] + self._bc[static],
+                self._br[static],
+                1.0 / (1.0 - math.sin(self.d_c)),
+            )
+
+    @property
+    def indexed(self) -> bool:
+        """True when a k-d tree picks the cull's candidates (callers then need not place
+        every occluder: :meth:`contacts` places the candidates itself)."""
+        return self._broad is not None
 
     # -- geometry at one step
 
@@ -156,6 +196,57 @@ class OccluderImages:
         """Occluder rotations ``R_co`` (n, 3, 3) and origins ``t_co`` (n, 3), camera frame."""
         R_cw = T_wc[:3, :3].T
         return np.matmul(R_cw, self._R), self.origins(T_wc, t, world)
+
+    def _cone_rows(self, T_wc: Pose, P_c: Array) -> Index | None:
+        """Occluders (sorted) that may pass the cull of :meth:`contacts` for ``P_c``: the
+        static ones the tree returns and every moving one; None when no bound holds.
+
+        A sphere (centre ``b``, radius ``r``, camera frame) passes when it is in front of
+        ``Z_P + r`` in depth and within ``d_c + asin(r / |b|)`` of the ray ``u`` to ``P``.
+        Its distance ``p`` to the ray's line is then at most ``|b| sin d_c + r``, so
+        ``p <= s tan d_c + r / (1 - sin d_c)`` with ``s`` its abscissa along ``u``
+        (``0 <= s <= |b|``; nearer than ``r / cos d_c`` to the camera otherwise, which the
+        same bound covers). A centre farther than ``K`` lies within ``theta_P + d_c +
+        asin(r_max / K)`` of the optical axis (``r <= r_max``: the tree's spheres, larger
+        ones are always returned), hence ``|b| < D`` (see the code). The cone ``s in [0,
+        D]`` is covered by balls, one per piece of the axis. Derivation: docs/occlusion.md.
+        """
+        index = self._broad
+        assert index is not None
+        Z_P = float(P_c[2])
+        norm_p = math.sqrt(float(P_c @ P_c))
+        sin_dc = math.sin(self.d_c)
+        r_max = index._r_max * (1.0 - sin_dc)  # the radii, without the factor
+        base = math.acos(min(1.0, Z_P / norm_p)) + self.d_c
+        if base >= 0.5 * math.pi:
+            return None
+        K = (Z_P + r_max) / math.cos(base)
+        gamma = base + math.asin(min(1.0, r_max / K))
+        if gamma >= 0.5 * math.pi:
+            return None
+        D = (Z_P + r_max) / math.cos(gamma)  # >= K: beyond D no centre passes
+        pieces = _CONE_PIECES
+        h = 0.5 * D / pieces
+        s_mid: Array = (2.0 * np.arange(pieces, dtype=np.float64) + 1.0) * h
+        radii: Array = h + (s_mid + h) * math.tan(self.d_c)
+        u_w = T_wc[:3, :3] @ (P_c / norm_p)
+        found = self._static[index.near_balls(T_wc[:3, 3] + s_mid[:, None] * u_w, radii)]
+        if self._moving.size:
+            found = np.concatenate([found, self._moving])
+        return np.sort(found)
+
+    def _origins_of(self, rows: Index, T_wc: Pose, t: float, world: World | None) -> Array:
+        """Origins ``t_co`` (k, 3) (camera frame) of the occluders ``rows`` (sorted, every
+        moving occluder among them)."""
+        c = self._c[rows]
+        if self._moving.size:
+            at = np.searchsorted(rows, self._moving)
+            if world is not None and world is not self.world:
+                c[at] = [world.pose(self.occluders[k], t)[:3, 3] for k in self._moving]
+            else:
+                c[at] = self._motions.positions(t)
+        R_cw = T_wc[:3, :3].T
+        return (c - T_wc[:3, 3]) @ R_cw.T
 
     def origins(self, T_wc: Pose, t: float, world: World | None) -> Array:
         """Occluder origins ``t_co`` (n, 3), camera frame."""
@@ -191,18 +282,24 @@ class OccluderImages:
         Z_P = float(P_c[2])
         if n == 0 or Z_P <= Z_NEAR:
             return None
-        if placement is None:
-            R_co, t_co = None, self.origins(T_wc, t, world)
-        else:
-            R_co, t_co = placement
+        rows = None if self._broad is None else self._cone_rows(T_wc, P_c)
         R_cw = T_wc[:3, :3].T
-        b = t_co + self._bc @ R_cw.T  # bounding-sphere centres, camera frame
-        br = self._br
+        if rows is not None:  # the tree's candidates only
+            R_co, t_co = None, self._origins_of(rows, T_wc, t, world)
+            b = t_co + self._bc[rows] @ R_cw.T
+            br = self._br[rows]
+        else:
+            if placement is None:
+                R_co, t_co = None, self.origins(T_wc, t, world)
+            else:
+                R_co, t_co = placement
+            b = t_co + self._bc @ R_cw.T  # bounding-sphere centres, camera frame
+            br = self._br
         keep = b[:, 2] + br > Z_NEAR
         if not self.behind:
             keep &= b[:, 2] - br < Z_P
         if active is not None:
-            keep &= active
+            keep &= active if rows is None else active[rows]
         nb = np.sqrt((b * b).sum(1))
         nb_safe = np.maximum(nb, 1e-300)
         pn = P_c / math.sqrt(float(P_c @ P_c))
@@ -210,11 +307,12 @@ class OccluderImages:
         ang = np.arccos(np.minimum(np.maximum(cosang, -1.0), 1.0))
         ang_r = np.arcsin(np.minimum(br / nb_safe, 1.0))
         keep &= (nb <= br) | (ang - ang_r < self.d_c)
-        sel = keep.nonzero()[0]
-        if sel.size == 0:
+        at = keep.nonzero()[0]
+        if at.size == 0:
             return None
+        sel = at if rows is None else rows[at]
         R_sel = np.matmul(R_cw, self._R[sel]) if R_co is None else R_co[sel]
-        return self._contacts_of(sel, R_sel, t_co[sel], P_c)
+        return self._contacts_of(sel, R_sel, t_co[at], P_c)
 
     def _gather(self, sel: Index) -> tuple[Any, ...]:
         """Index structures of the occluders ``sel`` (k > 1), memoized for the last ``sel``.

@@ -27,10 +27,15 @@ from shotkit.constraints.common import (
     smoothstep,
     split_ref,
 )
+from shotkit.geometry.broadphase import SphereIndex
 from shotkit.geometry.types import Array, Pose, Twist
 from shotkit.scene.world import World
 
 _CULL_PIECES = 10  # sub-intervals of the horizon in the second occlusion cull
+#: From this many static objects on, a k-d tree over their bounds picks the candidates of
+#: both culls (below it one vectorized pass over all objects is cheaper; measured in
+#: benchmarks/bench_scale.py). Either way the same objects pass the same tests.
+INDEX_FROM = 256
 
 
 def segment_distances(P0: Array, P1: Array, Q0: Array, Q1: Array) -> Array:
@@ -154,6 +159,9 @@ class OcclusionRisk:
         Sample intervals over the horizon.
     camera_radius : float
         Radius (m) of the camera body for collisions.
+    index_from : int, optional
+        Number of static objects from which a :class:`SphereIndex` (k-d tree) picks the
+        candidates of the culls (the same objects pass; only fewer are looked at).
     """
 
     def __init__(
@@ -166,6 +174,7 @@ class OcclusionRisk:
         horizon: float = 2.0,
         samples: int = 40,
         camera_radius: float = 0.1,
+        index_from: int | None = None,
     ) -> None:
         if isinstance(targets, str):
             targets = (targets,)
@@ -224,6 +233,13 @@ class OcclusionRisk:
         self._piece_mid = 0.5 * (lo + hi)
         self._piece_tm = self._piece_mid[:, None]
         self._piece_half = 0.5 * (hi - lo)
+        # broad phase over the static objects (the moving ones are always candidates)
+        static = np.setdiff1d(np.arange(n), self._moving).astype(np.int64)
+        self._static = static
+        self._moving_idx = np.asarray(self._moving, dtype=np.int64)
+        self._broad: SphereIndex | None = None
+        if static.size >= (INDEX_FROM if index_from is None else index_from):
+            self._broad = SphereIndex(self._c0w[static], self._radius[static])
 
     def _objects(self, t: float, world: World | None) -> tuple[Array, Array, Array]:
         """Bound centres (n, 3), velocities (n, 3) and speeds (n,) at ``t`` (world).
@@ -275,12 +291,20 @@ class OcclusionRisk:
         O0, Vo, sp_o = self._objects(t, world)
         H = self.horizon
         # --- collision: relative motion against the bounds inflated by the camera radius
-        r0 = C0 - O0
-        w = Vc - Vo
         reach = self._reach_col
-        near = ((r0 * r0).sum(1) <= (reach + H * np.sqrt((w * w).sum(1))) ** 2).nonzero()[0]
-        if near.size:
-            t_col[near] = self._first_contact(near, r0[near], w[near])
+        if self._broad is None:
+            r0 = C0 - O0
+            w = Vc - Vo
+            near = ((r0 * r0).sum(1) <= (reach + H * np.sqrt((w * w).sum(1))) ** 2).nonzero()[0]
+            if near.size:
+                t_col[near] = self._first_contact(near, r0[near], w[near])
+        else:  # static objects: w = Vc, so within camera_radius + H |Vc| of C0 (plus r)
+            vc0 = math.sqrt(float(Vc.dot(Vc)))
+            idx = self._candidates(self._broad.near_point(C0, self.camera_radius + H * vc0))
+            r0, w = C0 - O0[idx], Vc - Vo[idx]
+            hit = (r0 * r0).sum(1) <= (reach[idx] + H * np.sqrt((w * w).sum(1))) ** 2
+            if hit.any():
+                t_col[idx[hit]] = self._first_contact(idx[hit], r0[hit], w[hit])
         # --- occlusion of each target
         dtau = H / self.samples
         vc = math.sqrt(float(Vc.dot(Vc)))  # = np.linalg.norm(Vc)
@@ -295,13 +319,20 @@ class OcclusionRisk:
             # cull: the lines of sight stay within H v_los / 2 of the mid-horizon one, the
             # object within r + H |V_O| / 2 of its mid-horizon centre
             Cm, Tm = C0 + 0.5 * H * Vc, T0 + 0.5 * H * Vt
-            Om = O0 + 0.5 * H * Vo
             bm = Tm - Cm
-            am = Om - Cm
-            sm = np.minimum(np.maximum(am @ bm / max(float(bm @ bm), 1e-300), 0.0), 1.0)
-            Dm = am - sm[:, None] * bm
-            reach = 0.5 * H * vv + self._radius + 2.0 * m
-            cand = ((Dm * Dm).sum(1) <= reach * reach).nonzero()[0]
+            if self._broad is None:
+                am = O0 + 0.5 * H * Vo - Cm
+                sm = np.minimum(np.maximum(am @ bm / max(float(bm @ bm), 1e-300), 0.0), 1.0)
+                Dm = am - sm[:, None] * bm
+                reach = 0.5 * H * vv + self._radius + 2.0 * m
+                cand = ((Dm * Dm).sum(1) <= reach * reach).nonzero()[0]
+            else:  # static objects (V_O = 0): within (H/2 + dtau) v_los + r of [Cm, Tm]
+                idx = self._candidates(self._broad.near_segment(Cm, Tm, (0.5 * H + dtau) * v_los))
+                am = O0[idx] + 0.5 * H * Vo[idx] - Cm
+                sm = np.minimum(np.maximum(am @ bm / max(float(bm @ bm), 1e-300), 0.0), 1.0)
+                Dm = am - sm[:, None] * bm
+                reach = 0.5 * H * vv[idx] + self._radius[idx] + 2.0 * m[idx]
+                cand = idx[(Dm * Dm).sum(1) <= reach * reach]
             if cand.size:
                 cand = self._cull_pieces(cand, sweep, v_los, sp_o, m)
             if cand.size == 0:
@@ -311,6 +342,19 @@ class OcclusionRisk:
             times = np.where(found, self._tau[np.argmax(hit, axis=1)], math.inf)
             t_occ[cand] = np.minimum(t_occ[cand], times)
         return RiskReport(self.names, t_occ, t_col)
+
+    @property
+    def indexed(self) -> bool:
+        """True when a k-d tree picks the candidates of the culls."""
+        return self._broad is not None
+
+    def _candidates(self, static_rows: Index) -> Index:
+        """Object indices: the static ones the index returned (rows of ``self._static``)
+        and every moving one. Unordered: every later step is per object."""
+        found = self._static[static_rows]
+        if not self._moving_idx.size:
+            return found
+        return np.concatenate([found, self._moving_idx])
 
     def _cull_pieces(
         self,
