@@ -44,6 +44,82 @@ class Polytope:
     radius: float
 
 
+# The box [-1, 1]^3 as polytope_from_points gives it (qhull's order of vertices, faces
+# and edges): box_polytope scales it, so that a box costs no hull.
+_BOX_VERTICES = np.array(
+    [[sx, sy, sz] for sx in (-1.0, 1.0) for sy in (-1.0, 1.0) for sz in (-1.0, 1.0)]
+)
+_BOX_EDGES = np.array(
+    [
+        [2, 6],
+        [0, 2],
+        [4, 6],
+        [0, 4],
+        [4, 5],
+        [1, 5],
+        [0, 1],
+        [6, 7],
+        [5, 7],
+        [2, 3],
+        [1, 3],
+        [3, 7],
+    ],
+    dtype=np.int64,
+)
+_BOX_EDGE_FACES = np.array(
+    [
+        [0, 4],
+        [0, 3],
+        [0, 2],
+        [0, 1],
+        [1, 2],
+        [1, 5],
+        [1, 3],
+        [2, 4],
+        [2, 5],
+        [3, 4],
+        [3, 5],
+        [4, 5],
+    ],
+    dtype=np.int64,
+)
+_BOX_NORMALS = np.array(
+    [
+        [-0.0, -0.0, -1.0],
+        [0.0, -1.0, 0.0],
+        [1.0, -0.0, -0.0],
+        [-1.0, -0.0, -0.0],
+        [0.0, 1.0, -0.0],
+        [-0.0, -0.0, 1.0],
+    ]
+)
+_BOX_AXIS = np.array([2, 1, 0, 0, 1, 2])
+
+
+def box_polytope(half: Array) -> Polytope:
+    """The box of half sides ``half`` (3,) (all > 0) as a :class:`Polytope`, without a hull.
+
+    The arrays of :func:`polytope_from_points` on its 8 corners, in the same order
+    (``tests/scene/test_polytope.py`` compares them); a flat box (a zero side) goes
+    through the hull, which gives it its 1 mm thickness.
+    """
+    half = np.asarray(half, dtype=np.float64).reshape(3)
+    if not (half > 0.0).all():
+        return polytope_from_points(_BOX_VERTICES * half)
+    V = _BOX_VERTICES * half
+    centre = 0.5 * (V.min(0) + V.max(0))
+    radius = float(np.sqrt(((V - centre) ** 2).sum(1).max()))
+    return Polytope(
+        V,
+        _BOX_EDGES.copy(),
+        _BOX_EDGE_FACES.copy(),
+        _BOX_NORMALS.copy(),
+        half[_BOX_AXIS],
+        centre,
+        radius,
+    )
+
+
 def fibonacci_sphere(n: int) -> Array:
     """Unit vectors (n, 3) spread evenly over the sphere (Fibonacci lattice)."""
     k = np.arange(n) + 0.5

@@ -35,7 +35,13 @@ from shotkit.scene.distance import (
     closest_on_rounded_box,
 )
 from shotkit.scene.footprint import circle_outline, hull_outline, is_upright
-from shotkit.scene.polytope import THIN, Polytope, fibonacci_sphere, polytope_from_points
+from shotkit.scene.polytope import (
+    THIN,
+    Polytope,
+    box_polytope,
+    fibonacci_sphere,
+    polytope_from_points,
+)
 
 #: Subdivision level of sphere meshes (level 4: 2562 vertices, 5120 faces).
 SPHERE_SUBDIVISIONS = 4
@@ -120,8 +126,8 @@ class BoxShape:
         return Bounds(np.zeros(3), 0.5 * np.asarray(self.extents, dtype=np.float64), False)
 
     def polytope(self) -> Polytope:
-        """The box itself."""
-        return polytope_from_points(_corners(0.5 * np.asarray(self.extents, dtype=np.float64)))
+        """The box itself (:func:`~shotkit.scene.polytope.box_polytope`: no hull)."""
+        return box_polytope(0.5 * np.asarray(self.extents, dtype=np.float64))
 
     def distance_kernel(self) -> RoundedBox:
         return RoundedBox(0.5 * np.asarray(self.extents, dtype=np.float64), 0.0)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shotkit.scene.polytope import polytope_from_points
+from shotkit.scene.polytope import THIN, box_polytope, polytope_from_points
 from shotkit.scene.world import BoxShape, CylinderShape, PlaneShape, SphereShape
 
 SHAPES = [
@@ -57,3 +57,34 @@ def test_degenerate_point_sets_still_give_a_polytope_that_contains_them(points):
     poly = polytope_from_points(P)
     # every input point is inside every face plane (N p <= e, up to rounding)
     assert np.all(P @ poly.normals.T <= poly.offsets + 1e-9)
+
+
+def _planes(p) -> set:
+    return {(*n.tolist(), o) for n, o in zip(p.normals + 0.0, p.offsets.tolist(), strict=True)}
+
+
+def _edges(p) -> set:
+    """Each edge by its two vertices and the normals of its two faces."""
+    return {
+        (tuple(sorted(e)), frozenset(map(tuple, (p.normals[f] + 0.0).tolist())))
+        for e, f in zip(p.edges.tolist(), p.edge_faces.tolist(), strict=True)
+    }
+
+
+def test_a_box_polytope_is_the_hull_of_its_corners(rng):
+    """box_polytope (no hull) gives what polytope_from_points gives on the 8 corners: the
+    same vertices in the same order, the same face planes and the same edges with their
+    faces (as sets, so another qhull's order would still pass), the same bound."""
+    for k in range(200):
+        half = rng.uniform(0.001, 20.0, 3) if k % 2 else np.round(rng.uniform(0.05, 2.0, 3), 3)
+        corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * half
+        fast, hull = box_polytope(half), polytope_from_points(corners)
+        assert fast.vertices.tobytes() == hull.vertices.tobytes()
+        assert _planes(fast) == _planes(hull)
+        assert _edges(fast) == _edges(hull)
+        assert fast.centre.tobytes() == hull.centre.tobytes() and fast.radius == hull.radius
+
+
+def test_a_flat_box_polytope_gets_the_hulls_thickness():
+    flat = box_polytope(np.array([1.0, 0.5, 0.0]))
+    assert flat.vertices[:, 2].max() == pytest.approx(THIN)
