@@ -348,3 +348,59 @@ def test_parse_yaml_names_the_source() -> None:
     doc = parse_yaml("a: [1, 2]\n", "inline.yaml")
     assert doc.path == Path("inline.yaml")
     assert doc.where(("a", 1)) == "inline.yaml:1:8"
+
+
+# ----------------------------------------------------------------------------- libyaml
+
+TRICKY = [
+    "a: &x {b: 1, c: [1, 2]}\nd: *x\ne: {<<: *x, f: 3}\n",
+    "s: |\n  two\n  lines\nt: >-\n  folded\n  text\nu: 'it''s'\nv: \"\\u00e9\\t\"\n",
+    "n: ~\nb: yes\no: 0o17\nh: 0x1F\nf: 1e3\ng: .inf\ndate: 2026-12-15\nk: 1_000\n",
+    "# comment\nlist:\n- 1   # trailing\n-   - nested\n    - deeper\n- {flow: [a, {b: c}]}\n",
+    "\ufeffbom: true\n",
+    "crlf: 1\r\nnext:\r\n  - x\r\n",
+    "tagged: !!str 12\nset: !!set {a, b}\nbin: !!binary aGk=\n",
+    'é: ünïcode\n"quoted key": 1\n? complex\n: value\n',
+    "a: 1\n---\nb: 2\n",  # two documents: refused by both
+    "a: [1, 2\n",  # unclosed: refused by both
+    "a:\n\tb: 1\n",  # a tab: refused by both
+    "a: *nowhere\n",
+    "a: \x07\n",  # a control character
+]
+
+
+def _parsed(text: str):
+    try:
+        y = parse_yaml(text, "t.yaml")
+    except SpecError as err:
+        return ("error", str(err))
+    return (y.data, dict(y._values), dict(y._keys))
+
+
+@pytest.mark.parametrize("text", TRICKY)
+def test_libyaml_and_pyyaml_give_the_same_document(text, monkeypatch) -> None:
+    """The fast path (libyaml's parser under the same composer) and PyYAML's own give the
+    same data, the same positions, or the same message."""
+    from shotkit.shotfile import yamlio
+
+    assert yamlio._CParser is not None  # PyYAML's wheels ship libyaml
+    fast = _parsed(text)
+    if fast[0] != "error":  # the fast parser itself took it (no fall-back)
+        loader = yamlio._FastLoader(text)
+        assert loader.get_single_node() is not None
+        loader.dispose()
+    monkeypatch.setattr(yamlio, "_CParser", None)
+    assert fast == _parsed(text)
+
+
+def test_every_yaml_file_of_the_project_parses_the_same_both_ways(monkeypatch) -> None:
+    from shotkit.shotfile import yamlio
+
+    root = Path(__file__).resolve().parents[2]
+    files = sorted(root.glob("shots/**/*.yaml")) + sorted(root.glob("scenes/**/*.yaml"))
+    assert len(files) > 20
+    texts = [f.read_text(encoding="utf-8") for f in files]
+    fast = [_parsed(t) for t in texts]
+    monkeypatch.setattr(yamlio, "_CParser", None)
+    for f, t, got in zip(files, texts, fast, strict=True):
+        assert got == _parsed(t), f
