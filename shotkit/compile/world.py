@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -12,7 +13,8 @@ from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.lens import pixel_pitch
 from shotkit.geometry.rotations import pose_from
 from shotkit.geometry.types import Array, Pose
-from shotkit.scene.motion import CirclePath, LinePath, Motion, Waypoints
+from shotkit.scene.motion import CirclePath, LinePath, Motion, NodePath, Waypoints
+from shotkit.scene.shapes import CapsuleShape, ProxiedShape
 from shotkit.scene.world import (
     BoxShape,
     CylinderShape,
@@ -53,21 +55,34 @@ def pose_of(p: PoseSpec) -> Pose:
 
 
 def _shape(obj: sc.ObjectSpec, meshes: dict[str, tuple[Array, Array]]) -> Shape:
+    """The run-time shape; an object of a glTF file with a mesh of its own (in ``meshes``)
+    but another shape renders as its mesh (``ProxiedShape``)."""
     s = obj.shape
+    if isinstance(s, sc.MeshSpec):
+        v, f = meshes[obj.name]
+        return MeshShape(s.path, v, f)
+    proxy: BoxShape | SphereShape | CylinderShape | CapsuleShape | PlaneShape
     if isinstance(s, sc.BoxSpec):
-        return BoxShape(np.asarray(s.size, dtype=np.float64))
-    if isinstance(s, sc.SphereShapeSpec):
-        return SphereShape(s.radius)
-    if isinstance(s, sc.CylinderShapeSpec):
-        return CylinderShape(s.radius, s.height)
-    if isinstance(s, sc.PlaneSpec):
-        return PlaneShape(np.asarray(s.size, dtype=np.float64))
-    v, f = meshes[obj.name]
-    return MeshShape(s.path, v, f)
+        proxy = BoxShape(np.asarray(s.size, dtype=np.float64))
+    elif isinstance(s, sc.SphereShapeSpec):
+        proxy = SphereShape(s.radius)
+    elif isinstance(s, sc.CylinderShapeSpec):
+        proxy = CylinderShape(s.radius, s.height)
+    elif isinstance(s, sc.CapsuleShapeSpec):
+        proxy = CapsuleShape(s.radius, s.height)
+    else:
+        proxy = PlaneShape(np.asarray(s.size, dtype=np.float64))
+    if obj.name in meshes:
+        v, f = meshes[obj.name]
+        return ProxiedShape(proxy, MeshShape(f"{obj.name} (glTF mesh)", v, f))
+    return proxy
 
 
-def _motion(obj: sc.ObjectSpec) -> Motion | None:
+def _motion(obj: sc.ObjectSpec, tracks: dict[str, Any]) -> Motion | None:
     m, p0 = obj.motion, np.asarray(obj.pose.position, dtype=np.float64)
+    if obj.name in tracks:  # a glTF node's animation
+        tr = tracks[obj.name]
+        return NodePath(tr.chain, tr.point, tr.base)
     if m is None:
         return None
     if isinstance(m, sc.WaypointsMotion):
@@ -118,10 +133,12 @@ def build_world(scene: sc.SceneSpec, meshes: dict[str, tuple[Array, Array]] | No
             shape=_shape(o, meshes),
             T_wo=pose_of(o.pose),
             material=Material(color, o.material.metallic, o.material.roughness),  # type: ignore[arg-type]
-            motion=_motion(o),
+            motion=_motion(o, scene.tracks),
             anchors={k: np.asarray(v, dtype=np.float64) for k, v in o.anchors.items()},
             visible=o.visible,
             attached_to=o.attached_to,
+            obstacle=o.obstacle,
+            occluder=o.occluder,
         )
     return World(objects, tuple(_light(lt) for lt in scene.lights), tuple(scene.ambient))  # type: ignore[arg-type]
 

@@ -16,7 +16,7 @@ def clearance(positions: Array, t: Array, world: World, exclude: Iterable[str] =
     """Signed distance (N,) from each camera centre ``positions`` (N, 3) at times ``t``
     (N,) to the nearest surface of every visible, non-ground object not in ``exclude``
     (negative inside an object). NaN when there is no such object."""
-    names = select_objects(world, None, exclude, "obstacles")
+    names = select_objects(world, None, exclude, "obstacles", role="obstacle")
     if not names:
         return np.full(positions.shape[0], np.nan)
     shapes = ShapeSet(world, names)

@@ -9,6 +9,9 @@ lying flat on z = 0, which neither block nor hide anything in the sense of these
 Objects attached to a parent are placed through ``World.pose`` (composed with the
 parent's pose); motions translate, so every object keeps its initial world rotation.
 
+Objects with ``obstacle: false`` (``occluder: false``) are left out of the default
+obstacles (occluders): decoration the camera may pass through (see through).
+
 Objects with ``visible: false`` (geometry for tasks only) are left out too: they are never
 rendered, so they hide nothing, and they stand for abstract helpers rather than bodies.
 """
@@ -17,6 +20,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
+from typing import Literal
 
 import numpy as np
 
@@ -69,7 +73,12 @@ def check_refs(world: World, refs: Iterable[str], what: str) -> None:
 
 
 def select_objects(
-    world: World, names: Sequence[str] | None, exclude: Iterable[str] = (), what: str = "objects"
+    world: World,
+    names: Sequence[str] | None,
+    exclude: Iterable[str] = (),
+    what: str = "objects",
+    *,
+    role: Literal["obstacle", "occluder"] | None = None,
 ) -> tuple[str, ...]:
     """The object names a constraint acts on.
 
@@ -83,6 +92,9 @@ def select_objects(
         Object names (or ``object.anchor`` references) to leave out of the default.
     what : str
         Label for error messages.
+    role : "obstacle", "occluder" or None
+        The default leaves out the objects whose flag of that name is false (a scene
+        object's ``obstacle: false`` or ``occluder: false``).
 
     Raises
     ------
@@ -96,7 +108,10 @@ def select_objects(
     return tuple(
         n
         for n, o in world.objects.items()
-        if n not in skip and o.visible and not is_ground(world, n)
+        if n not in skip
+        and o.visible
+        and (role is None or getattr(o, role))
+        and not is_ground(world, n)
     )
 
 

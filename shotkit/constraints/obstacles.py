@@ -156,7 +156,9 @@ class ObstacleAvoidance:
             raise ValueError("contact distance must be positive")
         if influence is not None and influence <= contact:
             raise ValueError("influence distance must be larger than the contact distance")
-        self.obstacles = select_objects(world, obstacles, exclude, "avoid_obstacles")
+        self.obstacles = select_objects(
+            world, obstacles, exclude, "avoid_obstacles", role="obstacle"
+        )
         self.shapes = ShapeSet(world, self.obstacles)
         self.influence = influence
         self.contact = contact

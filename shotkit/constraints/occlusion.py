@@ -120,7 +120,9 @@ class OcclusionAvoidance:
         self._refs = tuple(split_ref(r) for r in self.targets)
         skip = [split_ref(r)[0] for r in self.targets]
         self.occluders = tuple(
-            n for n in select_objects(world, occluders, (*skip, *exclude), name) if n not in skip
+            n
+            for n in select_objects(world, occluders, (*skip, *exclude), name, role="occluder")
+            if n not in skip
         )
         self.alpha = float(alpha)
         self.beta = float(beta)

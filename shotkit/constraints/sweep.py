@@ -176,7 +176,9 @@ class OcclusionRisk:
         self.targets = tuple(targets)
         skip = [split_ref(r)[0] for r in self.targets]
         self.names = tuple(
-            n for n in select_objects(world, objects, (*skip, *exclude), "risk") if n not in skip
+            n
+            for n in select_objects(world, objects, (*skip, *exclude), "risk", role="occluder")
+            if n not in skip
         )
         self.horizon = float(horizon)
         self.samples = int(samples)

@@ -87,7 +87,11 @@ def follow_plan(
         horizon = max(end, entry.step)
     names = None if entry.obstacles is None else [r.object for r in entry.obstacles]
     obstacles = select_objects(
-        world, names, (*_attached(world, target), *task_objects), "follow_plan obstacles"
+        world,
+        names,
+        (*_attached(world, target), *task_objects),
+        "follow_plan obstacles",
+        role="obstacle",
     )
     opts = GuideOptions(
         distance=distance,

@@ -1,7 +1,8 @@
 """Object motions over time: the object's position ``p(t)`` and velocity ``dp/dt``.
 
 Motions translate an object (its orientation stays the one of its pose); the object's
-spatial twist in the world is therefore ``(dp/dt, 0)``. Before the first time and after
+spatial twist in the world is therefore ``(dp/dt, 0)``. :class:`NodePath` is the path
+of a point of an animated glTF node (``shotkit.shotfile.gltf``). Before the first time and after
 the last one an object rests where the motion puts it.
 """
 
@@ -13,6 +14,7 @@ from typing import TYPE_CHECKING, Literal, Protocol
 
 import numpy as np
 
+from shotkit.geometry.animation import Chain
 from shotkit.geometry.types import Array, Vec3
 
 if TYPE_CHECKING:  # scipy.interpolate is imported when a spline is made (~0.4 s)
@@ -163,3 +165,50 @@ def _cubic_spline() -> type[CubicSpline]:
     from scipy.interpolate import CubicSpline
 
     return CubicSpline
+
+
+@dataclass(frozen=True)
+class NodePath:
+    """The path of a point fixed in an animated node (a glTF scene's node animation).
+
+    ``position(t) = (base @ chain.matrices(t) @ [point, 1])[:3]``: ``chain`` the local
+    transforms from the root node down (``shotkit.geometry.animation``), so that every
+    ancestor's animation moves the point; ``point`` (3,) in the last node's frame;
+    ``base`` (4, 4) a fixed transform on the left (the y-up to z-up change of a glTF
+    world). Before the first key and after the last the point rests. The velocity is
+    the central difference over ``VELOCITY_STEP`` seconds (one-sided at the ends of the
+    animation, 0 outside it).
+    """
+
+    chain: Chain
+    point: Array
+    base: Array = field(default_factory=lambda: np.eye(4))
+
+    #: Time step (s) of the velocity's finite difference.
+    VELOCITY_STEP = 1e-6
+
+    @property
+    def start(self) -> float:
+        return self.chain.start
+
+    @property
+    def end(self) -> float:
+        """Time (s) after which the point is at rest."""
+        return self.chain.end
+
+    def positions_at(self, ts: Array) -> Array:
+        M = self.base @ self.chain.matrices(np.asarray(ts, dtype=np.float64).reshape(-1))
+        p = np.asarray(self.point, dtype=np.float64)
+        return np.asarray(M[:, :3, :3] @ p + M[:, :3, 3], dtype=np.float64)
+
+    def position(self, t: float) -> Vec3:
+        return self.positions_at(np.array([t]))[0]
+
+    def velocity(self, t: float) -> Vec3:
+        t0, t1 = self.start, self.end
+        if t < t0 or t > t1 or t1 <= t0:
+            return np.zeros(3)
+        h = self.VELOCITY_STEP
+        lo, hi = max(t - h, t0), min(t + h, t1)
+        p = self.positions_at(np.array([lo, hi]))
+        return (p[1] - p[0]) / (hi - lo)

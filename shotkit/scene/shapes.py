@@ -8,7 +8,7 @@ and a plane's normal along the object's z). Every kind answers, in one place:
 - ``polytope()``: a convex :class:`~shotkit.scene.polytope.Polytope` containing it, for
   image silhouettes;
 - ``distance_kernel()``: what the distance kernels of :mod:`shotkit.scene.distance` need:
-  a :class:`~shotkit.scene.distance.RoundedBox` (box, sphere, cylinder, plane) or a
+  a :class:`~shotkit.scene.distance.RoundedBox` (box, sphere, cylinder, capsule, plane) or a
   :class:`~shotkit.scene.distance.MeshGeometry` (mesh);
 - ``closest_point(T_wo, q)``: closest surface point, signed distance and normal
   (:class:`~shotkit.scene.distance.Closest`, one row);
@@ -271,6 +271,80 @@ class CylinderShape:
 
 
 @dataclass(frozen=True)
+class CapsuleShape:
+    """Capsule of ``radius`` and ``height`` (m, tip to tip, at least ``2 radius``), axis
+    along the object's z: the points within ``radius`` of the segment ``|z| <= height/2 -
+    radius`` (a rounded box of zero width, exact in the distance kernels)."""
+
+    radius: float
+    height: float
+
+    @property
+    def half_segment(self) -> float:
+        return max(0.5 * float(self.height) - float(self.radius), 0.0)
+
+    def hull_points(self, n_circle: int = 32) -> Array:
+        """Rings of ``n_circle`` points at the segment's ends, widened to contain the
+        caps (the circumscribed prism), and the two tips (2 n_circle + 2, 3)."""
+        ring = _ring(n_circle) * (self.radius / math.cos(math.pi / n_circle))
+        h, r = self.half_segment, float(self.radius)
+        top, bottom = ring.copy(), ring.copy()
+        top[:, 2], bottom[:, 2] = h + r, -h - r
+        return np.vstack([top, bottom])
+
+    def bounds(self) -> Bounds:
+        r = float(self.radius)
+        return Bounds(np.zeros(3), np.array([r, r, self.half_segment + r]), False)
+
+    def polytope(self, sides: int = PRISM_SIDES) -> Polytope:
+        """The circumscribed prism of ``sides`` sides over the full height."""
+        return CylinderShape(self.radius, self.half_segment * 2.0 + 2.0 * self.radius).polytope(
+            sides
+        )
+
+    def distance_kernel(self) -> RoundedBox:
+        """The segment ``|z| <= half_segment`` rounded by the radius."""
+        return RoundedBox(np.array([0.0, 0.0, self.half_segment]), float(self.radius))
+
+    def closest_point(self, T_wo: Pose, q: Vec3) -> Closest:
+        """Closest surface point to ``q`` (3,) of the capsule placed at ``T_wo`` (4, 4)."""
+        return closest_on_rounded_box(self.distance_kernel(), T_wo, q)
+
+    def footprint(self, T_wo: Pose) -> Array:
+        """A circle when upright, else the hull of its bounding points."""
+        if not is_upright(T_wo):
+            return hull_outline(self.hull_points(), T_wo)
+        return circle_outline(T_wo[:3, 3], self.radius)
+
+    def mesh(self) -> TriMesh:
+        """A UV capsule (two hemispheres and a side), shaded smooth."""
+        n, m = CYLINDER_SECTIONS, CYLINDER_SECTIONS // 4
+        r, h = float(self.radius), self.half_segment
+        a = 2.0 * np.pi * np.arange(n) / n
+        # latitude rings from the bottom pole to the top pole; the equator doubled (-h, +h)
+        lat = np.concatenate(
+            [np.linspace(-0.5 * np.pi, 0.0, m + 1), np.linspace(0.0, 0.5 * np.pi, m + 1)]
+        )
+        shift = np.concatenate([np.full(m + 1, -h), np.full(m + 1, h)])
+        rings = lat.size
+        cl, sl = np.cos(lat)[:, None], np.sin(lat)[:, None]
+        normals = np.stack(
+            [cl * np.cos(a)[None, :], cl * np.sin(a)[None, :], np.broadcast_to(sl, (rings, n))],
+            -1,
+        ).reshape(-1, 3)
+        verts = normals * r
+        verts[:, 2] += np.repeat(shift, n)
+        i = np.arange(n)
+        j = (i + 1) % n
+        faces = []
+        for k in range(rings - 1):
+            lo, hi = k * n, (k + 1) * n
+            faces.append(np.stack([lo + i, lo + j, hi + j], 1))
+            faces.append(np.stack([lo + i, hi + j, hi + i], 1))
+        return TriMesh(verts, np.vstack(faces).astype(np.int64), normals)
+
+
+@dataclass(frozen=True)
 class PlaneShape:
     """Rectangle ``size`` (2,) (m) in the object's xy plane, normal +z."""
 
@@ -360,4 +434,38 @@ class MeshShape:
         )
 
 
-Shape = BoxShape | SphereShape | CylinderShape | PlaneShape | MeshShape
+@dataclass(frozen=True)
+class ProxiedShape:
+    """A shape for the constraints (``proxy``) that renders as another mesh (``visual``):
+    a glTF node seen as its mesh, avoided and hidden behind as its bounding box or
+    capsule. Everything but :meth:`mesh` is the proxy's."""
+
+    proxy: BoxShape | SphereShape | CylinderShape | CapsuleShape | PlaneShape
+    visual: MeshShape
+
+    def hull_points(self, n_circle: int = 32) -> Array:
+        return self.proxy.hull_points(n_circle)
+
+    def bounds(self) -> Bounds:
+        return self.proxy.bounds()
+
+    def polytope(self) -> Polytope:
+        return self.proxy.polytope()
+
+    def distance_kernel(self) -> RoundedBox:
+        return self.proxy.distance_kernel()
+
+    def closest_point(self, T_wo: Pose, q: Vec3) -> Closest:
+        return self.proxy.closest_point(T_wo, q)
+
+    def footprint(self, T_wo: Pose) -> Array:
+        return self.proxy.footprint(T_wo)
+
+    def mesh(self) -> TriMesh:
+        """The visual mesh, shaded flat."""
+        return self.visual.mesh()
+
+
+Shape = (
+    BoxShape | SphereShape | CylinderShape | CapsuleShape | PlaneShape | MeshShape | ProxiedShape
+)

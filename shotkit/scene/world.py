@@ -55,7 +55,8 @@ class SceneObject:
 
     ``anchors`` maps a name to a point (3,) in the object's frame. An object
     ``attached_to`` another one moves with it: its ``T_wo`` and motion are then
-    relative to the parent's frame (``World.pose`` composes them).
+    relative to the parent's frame (``World.pose`` composes them). ``obstacle`` and
+    ``occluder`` false leave it out of the constraints' default selections.
     """
 
     name: str
@@ -66,6 +67,8 @@ class SceneObject:
     anchors: dict[str, Array] = field(default_factory=dict)
     visible: bool = True
     attached_to: str | None = None
+    obstacle: bool = True
+    occluder: bool = True
 
     def pose(self, t: float) -> Pose:
         """``T_wo(t)``: the motion replaces the position, the orientation stays."""

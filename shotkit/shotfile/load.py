@@ -21,6 +21,7 @@ from shotkit.limits import Limits
 from shotkit.shotfile.camera_moves import MOVES
 from shotkit.shotfile.common import MAX_LENGTH, MIN_LENGTH, AnchorRef, Strict
 from shotkit.shotfile.features import FEATURES
+from shotkit.shotfile.gltf import GltfScene
 from shotkit.shotfile.registry import Kinds
 from shotkit.shotfile.report import validate
 from shotkit.shotfile.scene import MeshSpec, ObjectSpec, SceneSpec
@@ -145,21 +146,43 @@ def _load_mesh(path: Path, scale: float, limits: Limits) -> tuple[np.ndarray, np
 def load_scene(
     path: Path, limits: Limits | None = None
 ) -> tuple[SceneSpec, Located, dict[str, tuple[np.ndarray, np.ndarray]]]:
-    """Read and check a scene file on its own (``shotkit validate scene.yaml``)."""
+    """Read and check a scene file on its own (``shotkit validate scene.yaml``).
+
+    A scene with a ``gltf:`` file comes back with the file's objects after its own, its
+    meshes among the others and the node tracks in ``scene.tracks``.
+    """
     limits = limits or Limits()
     doc = load_yaml(path, max_bytes=limits.max_yaml_bytes)
     src = Located(doc)
     scene = validate(SceneSpec, doc)
-    meshes = _check_scene(scene, src, path.parent, limits)
+    scene, meshes = _check_scene(scene, src, path.parent, limits)
     return scene, src, meshes
 
 
 def _check_scene(
     scene: SceneSpec, src: Located, base: Path, limits: Limits
-) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+) -> tuple[SceneSpec, dict[str, tuple[np.ndarray, np.ndarray]]]:
+    """The scene's problems (raised together); the scene with its glTF objects, and the
+    meshes by object name."""
     problems: list[str] = []
     meshes: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     seen: dict[str, int] = {}
+    gltf = GltfScene()
+    if scene.gltf is not None:
+        from shotkit.shotfile.gltf import read_gltf
+
+        gltf, found = read_gltf(scene.gltf, base, limits)
+        problems += [src.problem(p.loc, p.message) for p in found]
+        own = {o.name: i for i, o in enumerate(scene.objects)}
+        for o in gltf.objects:
+            if o.name in own:
+                problems.append(
+                    src.problem(
+                        ("objects", own[o.name], "name"),
+                        f"object name '{o.name}' is also a node of {scene.gltf.path}",
+                    )
+                )
+    names = {o.name for o in scene.objects} | {o.name for o in gltf.objects}
     for i, obj in enumerate(scene.objects):
         if obj.name in seen:
             problems.append(
@@ -195,12 +218,12 @@ def _check_scene(
                         )
                     )
         if obj.attached_to is not None:
-            names = {o.name for o in scene.objects}
+            parents = {o.name: o.attached_to for o in scene.objects}
             chain: list[str] = [obj.name]
             cur: str | None = obj.attached_to
             while cur is not None and cur in names and cur not in chain:
                 chain.append(cur)
-                cur = next(o.attached_to for o in scene.objects if o.name == cur)
+                cur = parents.get(cur)  # a glTF object is attached to nothing
             if obj.attached_to not in names:
                 problems.append(
                     src.problem(
@@ -224,8 +247,13 @@ def _check_scene(
                     )
                 )
     if problems:
-        raise SpecError(problems)
-    return meshes
+        raise SpecError(in_file_order(problems))
+    if scene.gltf is None:
+        return scene, meshes
+    meshes.update(gltf.meshes)
+    full = scene.model_copy(update={"objects": [*scene.objects, *gltf.objects]})
+    full._tracks = dict(gltf.tracks)
+    return full, meshes
 
 
 def _ref_problems(entry: Strict, base: Loc, objs: dict[str, ObjectSpec], src: Located) -> list[str]:
@@ -396,7 +424,8 @@ def _shot_scene(
     """The shot's scene (inline or a file), its path, locations and meshes."""
     if isinstance(spec.scene, SceneSpec):
         scene_src = Located(doc, ("scene",))
-        return spec.scene, None, scene_src, _check_scene(spec.scene, scene_src, base, limits)
+        scene, meshes = _check_scene(spec.scene, scene_src, base, limits)
+        return scene, None, scene_src, meshes
     scene_path = base / spec.scene
     if scene_path.exists() and not scene_path.is_file():
         raise SpecError(shot_src.problem(("scene",), f"scene is not a regular file: {spec.scene}"))
@@ -416,7 +445,7 @@ def _salvage(doc: LoadedYaml, base: Path, limits: Limits) -> list[str]:
     try:
         if isinstance(raw, str) and (base / raw).is_file():
             scene = load_scene(base / raw, limits)[0]
-        elif isinstance(raw, dict):
+        elif isinstance(raw, dict) and "gltf" not in raw:  # a glTF scene is read, not salvaged
             scene = SceneSpec.model_validate(raw)
     except SpecError as exc:  # the scene file's own problems belong to this report
         return exc.problems

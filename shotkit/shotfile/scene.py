@@ -1,12 +1,12 @@
-"""Scene files: objects (shape, pose, material, motion, anchors), lights, ambient."""
+"""Scene files: objects (shape, pose, material, motion, anchors), a glTF file, lights, ambient."""
 
 from __future__ import annotations
 
 import math
 from itertools import pairwise
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, PrivateAttr, model_validator
 
 from shotkit.shotfile.common import (
     MIN_LENGTH,
@@ -45,6 +45,24 @@ class CylinderShapeSpec(Strict):
     height: Length = Field(description="along the object's z axis, centred on its origin")
 
 
+class CapsuleShapeSpec(Strict):
+    kind: Literal["capsule"]
+    radius: Length = Field(description="m, about the object's z axis")
+    height: Length = Field(
+        description="tip to tip along the object's z axis (m), centred on its origin; at"
+        " least 2 radius"
+    )
+
+    @model_validator(mode="after")
+    def _tall_enough(self) -> CapsuleShapeSpec:
+        if self.height < 2.0 * self.radius:
+            raise ValueError(
+                f"a capsule's height ({self.height:g} m) is at least twice its radius"
+                f" ({self.radius:g} m)"
+            )
+        return self
+
+
 class PlaneSpec(Strict):
     kind: Literal["plane"]
     size: tuple[Length, Length] = Field(description="x, y extent (m); normal +z")
@@ -57,9 +75,14 @@ class MeshSpec(Strict):
 
 
 ShapeSpec = Annotated[
-    BoxSpec | SphereShapeSpec | CylinderShapeSpec | PlaneSpec | MeshSpec,
+    BoxSpec | SphereShapeSpec | CylinderShapeSpec | CapsuleShapeSpec | PlaneSpec | MeshSpec,
     Field(discriminator="kind"),
 ]
+ProxySpec = Annotated[
+    BoxSpec | SphereShapeSpec | CylinderShapeSpec | CapsuleShapeSpec | PlaneSpec,
+    Field(discriminator="kind"),
+]
+"""A shape that stands for a glTF node's mesh in the constraints (no mesh file)."""
 
 # ----------------------------------------------------------------------------- motions
 
@@ -132,7 +155,7 @@ class ObjectSpec(Strict):
     """A named object of the scene."""
 
     name: Name = Field(description="unique in the scene; shots refer to it (and its anchors)")
-    shape: ShapeSpec = Field(description="box, sphere, cylinder, plane or mesh (by kind)")
+    shape: ShapeSpec = Field(description="box, sphere, cylinder, capsule, plane or mesh (by kind)")
     pose: PoseSpec = Field(description="object frame in the world (look_at aims the object's z)")
     material: MaterialSpec = Field(MaterialSpec(), description="how it is rendered")
     motion: MotionSpec | None = Field(
@@ -144,6 +167,14 @@ class ObjectSpec(Strict):
     visible: bool = Field(True, description="false: geometry for tasks only, not rendered")
     attached_to: Name | None = Field(
         None, description="move with this object: pose and motion are relative to its frame"
+    )
+    obstacle: bool = Field(
+        True, description="false: left out of the default obstacles (avoid_obstacles, clearance)"
+    )
+    occluder: bool = Field(
+        True,
+        description="false: left out of the default occluders (avoid_occlusions,"
+        " predict_occlusions)",
     )
 
 
@@ -190,10 +221,79 @@ LightSpec = Annotated[
 ]
 
 
+# ----------------------------------------------------------------------------- glTF
+
+GltfShape = Literal["box", "capsule", "mesh"]
+GltfAnimation = Literal["full", "path", "static"]
+
+
+class GltfNodeSpec(Strict):
+    """Overrides for the glTF nodes a key names (a node name, or a pattern with * ? [])."""
+
+    shape: GltfShape | ProxySpec | None = Field(
+        None,
+        description="box or capsule: bounds of the node's mesh; mesh: its triangles; or a"
+        " proxy shape {kind: box|sphere|cylinder|capsule|plane, ...} centred on the bounds"
+        " (none: gltf.shape)",
+    )
+    obstacle: bool | None = Field(
+        None, description="false: left out of the default obstacles (none: true)"
+    )
+    occluder: bool | None = Field(
+        None, description="false: left out of the default occluders (none: true)"
+    )
+    visible: bool | None = Field(None, description="false: not rendered (none: true)")
+    material: MaterialSpec | None = Field(
+        None, description="replaces the glTF material (none: its base colour factors)"
+    )
+    animation: GltfAnimation | None = Field(
+        None,
+        description="full: follow the node's animation, which must only translate the"
+        " object; path: its bounds centre follows the animated path, its orientation and"
+        " size stay those at t = 0; static: the pose at t = 0 (none: full)",
+    )
+
+
+class GltfSpec(Strict):
+    """A glTF 2.0 file (.glb or .gltf) whose nodes become the scene's objects."""
+
+    path: str = Field(description=".glb or .gltf file, relative to the scene file")
+    shape: GltfShape = Field(
+        "box",
+        description="shape of every mesh node for the constraints: box or capsule around"
+        " its mesh, or mesh (the triangles themselves)",
+    )
+    ignore: list[str] = Field(
+        default_factory=list,
+        description="node names or patterns (* ? []): these nodes and everything under them"
+        " are left out",
+    )
+    nodes: dict[str, GltfNodeSpec] = Field(
+        default_factory=dict,
+        description="overrides by node name or pattern; patterns apply in file order, exact"
+        " names last",
+    )
+    animations: list[str] | None = Field(
+        None,
+        description="names of the glTF animations to play, all from t = 0 (none: all of"
+        " them; []: none)",
+    )
+    marker_radius: Length = Field(
+        0.05,
+        description="radius (m) of the invisible sphere of an empty that becomes an object",
+    )
+
+
 class SceneSpec(Strict):
     """A scene file."""
 
-    objects: list[ObjectSpec] = Field(min_length=1, description="one or more, names unique")
+    objects: list[ObjectSpec] = Field(
+        default_factory=list,
+        description="names unique (with the glTF file's); one or more when there is no gltf",
+    )
+    gltf: GltfSpec | None = Field(
+        None, description="a glTF/GLB file whose nodes become objects and anchors"
+    )
     lights: list[LightSpec] = Field(
         default_factory=list,
         description="point, directional and spot lights (none: the ambient light only)",
@@ -201,3 +301,19 @@ class SceneSpec(Strict):
     ambient: RGB = Field(
         (0.15, 0.15, 0.15), description="ambient light of the renders, RGB each in [0, 1]"
     )
+
+    #: The node tracks of a read glTF file, by object name (``shotfile.gltf.PointTrack``),
+    #: set by the load phase on the scene it returns, whose ``objects`` then include the
+    #: file's.
+    _tracks: dict[str, Any] = PrivateAttr(default_factory=dict)
+
+    @property
+    def tracks(self) -> dict[str, Any]:
+        """The animated glTF objects' tracks, by name (empty before loading)."""
+        return self._tracks
+
+    @model_validator(mode="after")
+    def _some_objects(self) -> SceneSpec:
+        if not self.objects and self.gltf is None:
+            raise ValueError("a scene needs objects or a gltf file")
+        return self
