@@ -10,7 +10,7 @@ shelf) and a ``Label`` empty (an anchor of its shelf); a forklift driving down t
 aisle (a LINEAR translation animation) with its ``Fork`` (a child mesh), a ``Seat``
 empty (an anchor) and a ``Beacon`` empty bobbing up and down in STEPs (an empty moving in
 its object: it becomes a marker object); a turntable (an empty turning about y, LINEAR
-rotation) carrying a ``Display`` mesh round a circle. 216 nodes.
+rotation) carrying a ``Display`` mesh round a circle. 210 nodes.
 
 :class:`GlbWriter` is the small pygltflib writer the tests use for their own files.
 Deterministic: the same bytes every run (``tests/tools/test_gltf_layout.py``).
@@ -182,7 +182,7 @@ def layout() -> GlbWriter:
             for c in range(6):
                 kw: dict[str, Any] = {
                     "mesh": crate,
-                    "translation": [-0.6 + 0.6 * (c % 3), 0.2 + 1.0 * (c // 3) + 0.175, 0.0],
+                    "translation": [-0.6 + 0.6 * (c % 3), 0.2 + 1.0 * (c // 3) + 0.175, 0.55],
                 }
                 if c == 5:
                     kw["scale"] = [1.0, 1.0, 1.2]

@@ -50,7 +50,7 @@ import numpy as np
 
 from shotkit.geometry.types import Array, Vec3
 from shotkit.moves.curves import SplineCurve
-from shotkit.scene.motion import CirclePath, LinePath, Waypoints
+from shotkit.scene.motion import CirclePath, LinePath, NodePath, Waypoints
 from shotkit.scene.world import World
 
 __all__ = [
@@ -245,6 +245,8 @@ def motion_end(world: World, name: str) -> float | None:
             end = max(end, m.t_start + (m.duration or 0.0))
         elif isinstance(m, CirclePath):
             return None
+        elif isinstance(m, NodePath):
+            end = max(end, m.end)
         elif m is not None:  # pragma: no cover - every motion kind is listed above
             return None
         obj = o.attached_to
