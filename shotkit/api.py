@@ -59,7 +59,7 @@ __all__ = [
 def validate_files(paths: list[Path], limits: Limits | None = None) -> list[str]:
     """Validate shot or scene files; returns every problem found (empty: all good).
 
-    A file with a top-level ``objects`` key is a scene, anything else a shot. Shots are
+    A file with a top-level ``objects`` or ``gltf`` key is a scene, anything else a shot. Shots are
     also compiled (semantic checks that need the geometry).
     """
     limits = limits or Limits()
@@ -67,7 +67,10 @@ def validate_files(paths: list[Path], limits: Limits | None = None) -> list[str]
     for p in paths:
         try:
             doc = load_yaml(p, max_bytes=limits.max_yaml_bytes)
-            if isinstance(doc.data, dict) and "objects" in doc.data and "camera" not in doc.data:
+            scene_keys = isinstance(doc.data, dict) and (
+                "objects" in doc.data or "gltf" in doc.data
+            )
+            if scene_keys and "camera" not in doc.data:
                 load_scene(p, limits)
             else:
                 compile_shot(load_shot(p, limits, keep_going=True))

@@ -586,7 +586,10 @@ def _add_mesh_object(
     problems: list[GltfProblem],
     loc: Loc,
 ) -> None:
-    Wz = _world_z(me.W0)  # maps the node's (glTF) local coordinates to shotkit's world
+    # the node's frame and its mesh with the same axis change: an unturned node has an
+    # unturned object (``world_from_yup``), the world points are the same
+    Wz = _YZ @ me.W0 @ _ZY
+    V = V @ _YZ[:3, :3].T
     L, t = Wz[:3, :3], Wz[:3, 3]
     R, mirrored = _polar(L)
     shape = ov.shape or spec.shape
@@ -628,7 +631,7 @@ def _add_mesh_object(
 
 
 def _add_marker(out: GltfScene, me: _Node, ov: GltfNodeSpec, spec: GltfSpec) -> None:
-    Wz = _world_z(me.W0)
+    Wz = _YZ @ me.W0 @ _ZY
     T = np.eye(4)
     T[:3, :3], _ = _polar(Wz[:3, :3])
     T[:3, 3] = Wz[:3, 3]
