@@ -121,9 +121,11 @@ def _bases() -> list[Base]:
         shot["scene"] = "scene.yaml"
         files = tuple(
             (scene_path.parent / o["shape"]["path"]).resolve()
-            for o in scene["objects"]
+            for o in scene.get("objects", [])
             if o["shape"]["kind"] == "mesh"
         )
+        if "gltf" in scene:  # a glTF scene's file goes with it
+            files += ((scene_path.parent / scene["gltf"]["path"]).resolve(),)
         out.append(Base(p.stem, shot, scene, files))
     return out
 
