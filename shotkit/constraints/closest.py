@@ -42,8 +42,9 @@ __all__ = [
 
 
 #: From this many static primitives on, a k-d tree over their bounding spheres picks the
-#: rows a culled :class:`ShapeQuery` computes (benchmarks/bench_scale.py).
-INDEX_FROM = 256
+#: rows a culled :class:`ShapeQuery` computes. Measured (benchmarks/bench_scale.py, a
+#: layout at 17 boxes per 100 m^2): one vectorized pass is cheaper up to a few thousand.
+INDEX_FROM = 5000
 
 
 def closest_point(shape: Shape, T_wo: Pose, q: Vec3) -> Closest:
@@ -151,23 +152,28 @@ class ShapeSet:
         return c, b
 
     def candidate_rows(self, q: Vec3, reach: float) -> Index | None:
-        """Primitive rows (sorted) that hold every primitive nearer to ``q`` than
-        ``reach`` and the nearest one; None without a tree (then: all rows).
+        """Static primitive rows (sorted) the tree returns within ``R`` of ``q``, with
+        every moving row; None without a tree (then: all rows).
 
-        The static rows are the tree's spheres within ``max(reach, u)`` of ``q`` (plus
-        their radius), ``u`` the distance to the nearest static centre: a centre lies in
-        its shape, so the nearest shape is no farther than ``u``, and a shape farther
-        than its bounding sphere's reach is farther than ``reach``. Moving rows are
-        always in.
+        ``R = reach``: every primitive nearer than ``reach`` is among them (a shape
+        farther than its bounding sphere's reach is farther than ``reach``).
+        :class:`ShapeQuery` widens the query to ``u``, the distance to the nearest static
+        centre, when none of them is nearer than ``reach``: a centre lies in its shape,
+        so the nearest shape is no farther than ``u`` and is then among them too.
         """
         index = self._broad
         if index is None or not math.isfinite(reach):
             return None
-        u = index.nearest_distance(q)
-        rows = self._static[index.near_point(q, max(reach, u))]
+        rows = self._static[index.near_point(q, reach)]
         if self._moving.size:
             rows = np.concatenate([rows, self._moving])
         return np.sort(rows)
+
+    def nearest_rows(self, q: Vec3, reach: float) -> Index:
+        """:meth:`candidate_rows` widened to the nearest static centre's distance."""
+        index = self._broad
+        assert index is not None
+        return self.candidate_rows(q, max(reach, index.nearest_distance(q)))  # type: ignore[return-value]
 
     def _local_rows(
         self, rows: Index, q: Vec3, t: float, world: World | None
@@ -358,11 +364,12 @@ class ShapeQuery:
         if shapes.n_primitives and reach is not None:
             self.rows = shapes.candidate_rows(self.q, reach)
         if self.rows is not None:
-            r = self.rows
-            self._ql, self._c = shapes._local_rows(r, self.q, t, world)
-            self.dist, self.normal_local, _ = rounded_box_local(
-                self._ql, shapes.half[r], shapes.radius[r], shapes.radial_of(r), want_base=False
-            )
+            assert reach is not None
+            self._ql, self._c, self.dist, self.normal_local = self._of_rows(self.rows, t, world)
+            if not (self.dist.size and float(self.dist.min()) < reach):
+                # nothing within reach: the nearest primitive too, for the clearance
+                self.rows = shapes.nearest_rows(self.q, reach)
+                self._ql, self._c, self.dist, self.normal_local = self._of_rows(self.rows, t, world)
         elif shapes.n_primitives:
             self._ql, self._c = shapes.local_queries(self.q, t, world)
             self.dist, self.normal_local, _ = rounded_box_local(
@@ -378,6 +385,17 @@ class ShapeQuery:
             for (_, _, _, bc, br), T in zip(shapes._meshes, self.mesh_poses, strict=True)
         ]
         self._mesh: dict[int, Closest] = {}
+
+    def _of_rows(
+        self, rows: Index, t: float, world: World | None
+    ) -> tuple[Array, Array, Array, Array]:
+        """Local queries, centres, distances and normals of the primitives ``rows``."""
+        shapes = self.shapes
+        ql, c = shapes._local_rows(rows, self.q, t, world)
+        dist, nrm, _ = rounded_box_local(
+            ql, shapes.half[rows], shapes.radius[rows], shapes.radial_of(rows), want_base=False
+        )
+        return ql, c, dist, nrm
 
     def mesh(self, j: int) -> Closest:
         """Exact closest point of mesh ``j`` (rows of length 1), computed on first use."""

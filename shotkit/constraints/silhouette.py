@@ -34,7 +34,7 @@ Z_NEAR = 0.01
 #: From this many static occluders on, a k-d tree over their bounding spheres picks the
 #: candidates of the bounding-sphere cull (below it one pass over all is cheaper;
 #: benchmarks/bench_scale.py). The same occluders pass the same test either way.
-INDEX_FROM = 256
+INDEX_FROM = 3000
 #: The tree is used only for image reaches ``d_c`` below this (rad): the cone of the cull
 #: must stay narrower than a half space.
 _INDEX_MAX_DC = 1.4

@@ -35,7 +35,7 @@ _CULL_PIECES = 10  # sub-intervals of the horizon in the second occlusion cull
 #: From this many static objects on, a k-d tree over their bounds picks the candidates of
 #: both culls (below it one vectorized pass over all objects is cheaper; measured in
 #: benchmarks/bench_scale.py). Either way the same objects pass the same tests.
-INDEX_FROM = 256
+INDEX_FROM = 1000
 
 
 def segment_distances(P0: Array, P1: Array, Q0: Array, Q1: Array) -> Array:
