@@ -23,6 +23,8 @@ control:
   gain: 2.0
   feedforward: 1.0
   max_linear: 3.0
+  max_linear_accel: 3.0     # m/s^2 (solver qp): no jump at the first step nor at the
+  max_angular_accel: 90     # deg/s^2  forklift's corners (its path turns at t = 4 and 6 s)
 secondary:
   - kind: avoid_obstacles
     weight: 0.5
@@ -32,3 +34,5 @@ secondary:
     weight: 4.0
 expect:
   converged: true
+  clearance: 0.3
+  motion: {acc_linear: 3.01, acc_angular: 115.0, chatter: 0, zigzag: 0, first_step: 0.07}
