@@ -35,6 +35,7 @@ from shotkit.features.line import line_error, line_feet, line_from_normal, line_
 from shotkit.features.sources import FeatureBuild
 from shotkit.geometry.primitives import Cylinder
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
+from shotkit.scene.shapes import geometric
 from shotkit.scene.world import CylinderShape, Source
 
 if TYPE_CHECKING:
@@ -151,7 +152,7 @@ class CylinderFeature:
 
 def build(entry: CylinderFeatureSpec, world: World) -> FeatureBuild:
     """A ``cylinder`` entry: an object whose shape is a cylinder, along its z axis."""
-    shape = world.obj(entry.object.object).shape
+    shape = geometric(world.obj(entry.object.object).shape)  # a glTF node: its proxy
     assert isinstance(shape, CylinderShape)  # checked at load (CylinderFeatureSpec.check)
     prim = Cylinder(np.zeros(3), np.array([0.0, 0.0, 1.0]), shape.radius)
     return FeatureBuild(CylinderFeature(), Source(((entry.object.object, prim),)))

@@ -39,6 +39,7 @@ from shotkit.features.circle import ELLIPSE_LABELS, ellipse_from_conic, ellipse_
 from shotkit.features.sources import FeatureBuild
 from shotkit.geometry.primitives import Sphere
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
+from shotkit.scene.shapes import geometric
 from shotkit.scene.world import Source, SphereShape
 
 if TYPE_CHECKING:
@@ -171,7 +172,7 @@ class SphereFeature:
 
 def build(entry: SphereFeatureSpec, world: World) -> FeatureBuild:
     """A ``sphere`` entry: an object whose shape is a sphere, about its origin."""
-    shape = world.obj(entry.object.object).shape
+    shape = geometric(world.obj(entry.object.object).shape)  # a glTF node: its proxy
     assert isinstance(shape, SphereShape)  # checked at load (SphereFeatureSpec.check)
     prim = Sphere(np.zeros(3), shape.radius)
     return FeatureBuild(SphereFeature(), Source(((entry.object.object, prim),)))

@@ -475,3 +475,8 @@ class ProxiedShape:
 Shape = (
     BoxShape | SphereShape | CylinderShape | CapsuleShape | PlaneShape | MeshShape | ProxiedShape
 )
+
+
+def geometric(shape: Shape) -> Shape:
+    """The shape the geometry sees: a :class:`ProxiedShape`'s proxy, else ``shape``."""
+    return shape.proxy if isinstance(shape, ProxiedShape) else shape

@@ -334,3 +334,41 @@ def test_cubic_spline_is_refused_with_the_reason(tmp_path: Path) -> None:
     w.save(tmp_path / "cubic.glb")
     with pytest.raises(SpecError, match="CUBICSPLINE interpolation is not supported"):
         load_scene(_scene(tmp_path, "gltf: {path: cubic.glb}\n"))
+
+
+@pytest.mark.parametrize(
+    ("kind", "proxy"),
+    [
+        ("sphere", {"kind": "sphere", "radius": 0.4}),
+        ("cylinder", {"kind": "cylinder", "radius": 0.3, "height": 1.0}),
+    ],
+)
+def test_a_sphere_or_cylinder_feature_on_a_node_with_that_proxy(
+    tmp_path: Path, big_glb: Path, kind: str, proxy: dict
+) -> None:
+    """A node whose proxy is a sphere (cylinder) is one for the sphere (cylinder) feature:
+    the shot compiles and runs (the feature's primitive is the proxy's)."""
+    import yaml
+
+    _scene(
+        tmp_path,
+        f"gltf:\n  path: {big_glb.name}\n  nodes:\n    Pillar: {{shape: {yaml.safe_dump(proxy, default_flow_style=True).strip()}}}\n",
+    )
+    shot = {
+        "name": f"{kind}_proxy",
+        "scene": "scene.yaml",
+        "camera": {"fov": 60, "resolution": [64, 48], "position": [1, -6, 3], "look_at": [1, 0, 2]},
+        "timing": {"duration": 0.5, "dt": 0.05, "fps": 5},
+        "task": [
+            {
+                "kind": kind,
+                "name": "pillar",
+                "object": "Pillar",
+                "desired": {"from_camera": {"position": [1, -5, 3], "look_at": [1, 0, 2]}},
+            }
+        ],
+        "control": {"gain": 2.0},
+    }
+    traj = simulate(compile_shot(load_shot_data(shot, base=tmp_path)))
+    assert traj.n == 11 and np.all(np.isfinite(traj.T_wc))
+    assert np.linalg.norm(traj.e[-1]) < np.linalg.norm(traj.e[0])
