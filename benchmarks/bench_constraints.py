@@ -85,8 +85,9 @@ secondary:
 """
 
 
-def scene_yaml(n: int, rng: np.random.Generator) -> str:
-    """A scene with the moving ball and ``n`` random boxes (every tenth one moving)."""
+def scene_yaml(n: int, rng: np.random.Generator, half: float = 12.0) -> str:
+    """A scene with the moving ball and ``n`` random boxes (every tenth one moving) over
+    ``[-half, half]^2`` (m)."""
     lines = [
         "objects:",
         "  - name: ball",
@@ -96,7 +97,7 @@ def scene_yaml(n: int, rng: np.random.Generator) -> str:
     ]
     k = 0
     while k < n:
-        x, y = rng.uniform(-12.0, 12.0, size=2)
+        x, y = rng.uniform(-half, half, size=2)
         if -6.0 < x < 0.0 and -5.5 < y < -2.5:  # clear of the camera's start
             continue
         if abs(y) < 1.0 and x < 4.0:  # clear of the ball's path
@@ -115,8 +116,10 @@ def scene_yaml(n: int, rng: np.random.Generator) -> str:
             )
         lines.append(box + "}")
         k += 1
+    side = f"{2 * half + 6:.1f}"
     lines += [
-        "  - {name: floor, shape: {kind: plane, size: [30.0, 30.0]}, pose: {position: [0, 0, 0]}}",
+        f"  - {{name: floor, shape: {{kind: plane, size: [{side}, {side}]}}, "
+        "pose: {position: [0, 0, 0]}}",
         "lights:",
         "  - {kind: directional, direction: [0.3, 0.5, -1.0], intensity: 3.0}",
     ]

@@ -59,41 +59,8 @@ DENSITY = 100 / 24.0**2  # boxes per square metre
 
 
 def layout_yaml(n: int, rng: np.random.Generator) -> str:
-    """The ball and ``n`` random boxes at :data:`DENSITY` (every tenth one moving)."""
-    half = max(12.0, 0.5 * math.sqrt(n / DENSITY))
-    lines = [
-        "objects:",
-        "  - name: ball",
-        "    shape: {kind: sphere, radius: 0.5}",
-        "    pose: {position: [-3.0, 0.0, 1.0]}",
-        "    motion: {kind: line, direction: [1.0, 0.0, 0.0], speed: 0.5}",
-    ]
-    k = 0
-    while k < n:
-        x, y = rng.uniform(-half, half, size=2)
-        if -6.0 < x < 0.0 and -5.5 < y < -2.5:  # clear of the camera's start
-            continue
-        if abs(y) < 1.0 and -4.0 < x < 4.0:  # clear of the ball's path
-            continue
-        sx, sy, sz = rng.uniform(0.3, 0.9, size=3)
-        box = (
-            f"  - {{name: box{k:05d}, shape: {{kind: box, size: [{sx:.3f}, {sy:.3f}, {sz:.3f}]}}, "
-            f"pose: {{position: [{x:.3f}, {y:.3f}, {sz / 2:.3f}]}}"
-        )
-        if k % 10 == 0:
-            a = rng.uniform(0.0, 2.0 * np.pi)
-            box += (
-                f", motion: {{kind: line, direction: [{np.cos(a):.4f}, {np.sin(a):.4f}, 0.0], "
-                f"speed: {rng.uniform(0.3, 0.8):.3f}}}"
-            )
-        lines.append(box + "}")
-        k += 1
-    side = 2.0 * half + 6.0
-    lines.append(
-        f"  - {{name: floor, shape: {{kind: plane, size: [{side:.1f}, {side:.1f}]}}, "
-        "pose: {position: [0, 0, 0]}}"
-    )
-    return "\n".join(lines) + "\n"
+    """bench_constraints' scene of ``n`` boxes over a floor grown to :data:`DENSITY`."""
+    return bc.scene_yaml(n, rng, half=max(12.0, 0.5 * math.sqrt(n / DENSITY)))
 
 
 @contextmanager

@@ -143,13 +143,17 @@ class ShapeSet:
         if not mov.size:
             return self.c, self._b
         c, b = self.c.copy(), self._b.copy()
+        c[mov], b[mov] = self._moving_centres(t, world)
+        return c, b
+
+    def _moving_centres(self, t: float, world: World | None) -> tuple[Array, Array]:
+        """Centres (k, 3) and ``R^T c`` (k, 3) of the moving primitives at ``t``."""
+        mov = self._moving
         if world is not None and world is not self.world:
             pos = np.array([world.pose(self._objs[k].name, t)[:3, 3] for k in mov])
         else:
             pos = self._motions.positions(t)
-        c[mov] = pos
-        b[mov] = pos if self._mov_identity else np.einsum("nji,nj->ni", self.R[mov], pos)
-        return c, b
+        return pos, pos if self._mov_identity else np.einsum("nji,nj->ni", self.R[mov], pos)
 
     def candidate_rows(self, q: Vec3, reach: float) -> Index | None:
         """Static primitive rows (sorted) the tree returns within ``R`` of ``q``, with
@@ -181,15 +185,9 @@ class ShapeSet:
         """:meth:`local_queries` for the primitive ``rows`` (sorted, every moving row
         among them): the query point in their frames (k, 3) and their centres (k, 3)."""
         c, b = self.c[rows], self._b[rows]
-        mov = self._moving
-        if mov.size:
-            at = np.searchsorted(rows, mov)
-            if world is not None and world is not self.world:
-                pos = np.array([world.pose(self._objs[k].name, t)[:3, 3] for k in mov])
-            else:
-                pos = self._motions.positions(t)
-            c[at] = pos
-            b[at] = pos if self._mov_identity else np.einsum("nji,nj->ni", self.R[mov], pos)
+        if self._moving.size:
+            at = np.searchsorted(rows, self._moving)
+            c[at], b[at] = self._moving_centres(t, world)
         k = rows.size
         RT = self._RT.reshape(-1, 3, 3)[rows].reshape(3 * k, 3)
         return (RT @ np.asarray(q, dtype=np.float64)).reshape(k, 3) - b, c
