@@ -7,7 +7,9 @@ Exit codes
 2  bad input (shot or scene file, command-line option)
 3  the shot cannot be solved (task singular from the start, camera diverged, ...)
 4  rendering is not available or failed (no OpenGL context could be made)
-130 interrupted by the user
+5  a worker process or the cluster failed (a worker died, a task failed twice on a
+   Dask cluster, the scheduler cannot be reached)
+130 interrupted by the user (143: terminated)
 """
 
 from __future__ import annotations
@@ -41,6 +43,10 @@ class SpecError(ShotkitError):
     def lines(self) -> list[str]:
         return list(self.problems)
 
+    def __reduce__(self) -> tuple[type[SpecError], tuple[list[str]]]:
+        # pickled back from a worker process with its problems, one line each
+        return (type(self), (self.problems,))
+
 
 class UsageError(ShotkitError):
     """Bad command-line usage (an option value that makes no sense)."""
@@ -64,6 +70,14 @@ class RenderError(ShotkitError):
     """No OpenGL context could be created, or rendering failed."""
 
     exit_code = 4
+
+
+class EngineError(ShotkitError):
+    """A worker process or the cluster failed: a worker died (``BrokenProcessPool``), a
+    task failed in a worker (on Dask: after its retry), or the scheduler cannot be
+    reached. The message names the shot (and frame chunk) whose task it was."""
+
+    exit_code = 5
 
 
 class EntryProblem(ValueError):

@@ -20,28 +20,26 @@ a second of imports). llvmpipe rasterizes with several threads of its own
 
 from __future__ import annotations
 
-import multiprocessing as mp
-import os
-import queue as queue_mod
-import sys
-import traceback
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
 from shotkit.errors import RenderError, ShotkitError, UsageError
 from shotkit.geometry.camera import PinholeCamera
-from shotkit.render import gl
+from shotkit.parallel.base import Task, describe_exception, run_tasks, tick
 from shotkit.render.overlays import burn_in_text, draw_overlays
 from shotkit.render.renderer import DEFAULT_BACKGROUND, Renderer
 from shotkit.render.sampling import sample_fovs, step_index, trajectory_frames
 from shotkit.render.style import FrameStyle
 from shotkit.scene.world import World
 from shotkit.sim.trajectory import Trajectory
+
+if TYPE_CHECKING:
+    from shotkit.parallel.base import Engine
 
 FRAME_STEM = "frame_{:05d}"
 
@@ -147,108 +145,48 @@ def _render_chunk(
             done(last)
 
 
-def _report_done(q: Any, k: int, parent_pid: int) -> None:
-    if os.getppid() != parent_pid:  # orphaned (where PR_SET_PDEATHSIG is not available)
-        os._exit(1)
-    q.put(("done", k))
-
-
-def _worker(
-    wid: int,
-    world: World,
-    camera: PinholeCamera,
-    poses: np.ndarray,
-    times: np.ndarray,
-    indices: list[int],
-    out_dir: Path,
-    writer: FrameWriter,
-    background: tuple[float, float, float],
-    lp_threads: int | None,
-    q: Any,
-    parent_pid: int,
-    fovs: np.ndarray | None = None,
-    look: _Look | None = None,
-) -> None:
-    """Entry point of a worker process: render its chunk, report on ``q``.
-
-    Messages: ``("done", k)`` per frame, ``("error", wid, message)``, ``("exit", wid)``.
-    """
-    _die_with_parent(parent_pid)
-    if lp_threads is not None:
-        os.environ.setdefault("LP_NUM_THREADS", str(lp_threads))
-    current = [-1]
-    try:
-        _render_chunk(
-            world,
-            camera,
-            poses,
-            times,
-            indices,
-            out_dir,
-            writer,
-            background,
-            lambda k: _report_done(q, k, parent_pid),
-            current,
-            fovs,
-            look,
-        )
-    except BaseException as exc:  # report everything, KeyboardInterrupt included
-        if isinstance(exc, ShotkitError):
-            msg = str(exc)
-        else:
-            tb = traceback.extract_tb(exc.__traceback__)
-            where = f" ({tb[-1].filename}:{tb[-1].lineno})" if tb else ""
-            msg = f"{type(exc).__name__}: {exc}{where}"
-        if current[0] >= 0:
-            msg = f"frame {current[0]}: {msg}"
-        q.put(("error", wid, msg))
-    else:
-        q.put(("exit", wid))
-    finally:
-        q.close()
-        q.join_thread()
-
-
-def _die_with_parent(parent_pid: int) -> None:
-    """Make this worker end with its parent, however the parent ends (SIGKILL included).
-
-    The parent stops its workers itself on an error, Ctrl-C or SIGTERM; these signals are
-    therefore left to it (SIGINT ignored here, SIGTERM back to its default action). On
-    Linux the kernel also kills the worker when the parent dies (``PR_SET_PDEATHSIG``);
-    elsewhere a worker finds out at its next frame (``os.getppid``).
-    """
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    if sys.platform.startswith("linux"):
-        import ctypes
-
-        try:
-            libc = ctypes.CDLL(None, use_errno=True)
-            libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
-        except (OSError, AttributeError):
-            pass
-    if os.getppid() != parent_pid:  # the parent died before the line above
-        os._exit(1)
-
-
-def choose_start_method() -> str:
-    """``fork`` when safe (POSIX, no GL context in this process), else ``spawn``."""
-    if "fork" in mp.get_all_start_methods() and sys.platform != "darwin":
-        if not gl.context_created():
-            return "fork"
-    return "spawn"
-
-
 def _split(n: int, parts: int) -> list[list[int]]:
     """Contiguous chunks of ``range(n)``, sizes differing by at most one."""
     bounds = np.linspace(0, n, parts + 1).round().astype(int)
     return [list(range(bounds[i], bounds[i + 1])) for i in range(parts)]
 
 
-def _run_workers(
-    workers: int,
+def render_chunk_task(
+    label: str,
+    world: World,
+    camera: PinholeCamera,
+    poses: np.ndarray,
+    times: np.ndarray,
+    indices: list[int],
+    writer: FrameWriter,
+    background: tuple[float, float, float],
+    fovs: np.ndarray | None,
+    look: _Look | None,
+    folder: Path,
+) -> int:
+    """A frame chunk's task (``shotkit.parallel``): render ``indices`` into ``folder``.
+
+    Any failure becomes a :class:`RenderError` naming the chunk and its frame (exit 4,
+    as in this process). Returns the number of frames written.
+    """
+    current = [-1]
+    try:
+        _render_chunk(
+            world, camera, poses, times, indices, folder, writer, background,
+            lambda k: tick(), current, fovs, look,
+        )  # fmt: skip
+    except ShotkitError as exc:
+        where = f"frame {current[0]}: " if current[0] >= 0 else ""
+        raise RenderError(f"{label}: {where}{exc}") from None
+    except Exception as exc:
+        where = f"frame {current[0]}: " if current[0] >= 0 else ""
+        raise RenderError(f"{label}: {where}{describe_exception(exc)}") from None
+    return len(indices)
+
+
+def _render_on(
+    engine: Engine,
+    name: str,
     world: World,
     camera: PinholeCamera,
     poses: np.ndarray,
@@ -257,82 +195,47 @@ def _run_workers(
     writer: FrameWriter,
     background: tuple[float, float, float],
     progress: Progress | None,
-    start_method: str | None,
     fovs: np.ndarray | None = None,
     look: _Look | None = None,
 ) -> None:
-    method = start_method or choose_start_method()
-    if method == "fork" and gl.context_created():
-        raise RenderError("cannot fork render workers after an OpenGL context was made")
-    gl.ensure_platform()  # children inherit the choice (no GL is loaded here)
-    ctx: Any = mp.get_context(method)
+    """The frames in ``engine.slots`` contiguous chunks, one task each (``run_tasks``)."""
     n = poses.shape[0]
-    lp = None if "LP_NUM_THREADS" in os.environ else max(1, (os.cpu_count() or 1) // workers)
-    q = ctx.Queue()
-    procs = []
-    for wid, idx in enumerate(_split(n, workers)):
+    chunks = _split(n, min(engine.slots, n))
+    done = [0]  # frames on disk: by ticks (local workers), else by whole chunks
+    ticked: dict[int, int] = {}
+
+    def on_tick(a: int) -> None:
+        ticked[a] = ticked.get(a, 0) + 1
+        done[0] += 1
+        if progress is not None:
+            progress(done[0], n)
+
+    def start(idx: list[int]) -> Task:
         a, b = idx[0], idx[-1] + 1
-        p = ctx.Process(
-            target=_worker,
-            args=(
-                wid,
-                world,
-                camera,
-                poses[a:b],
-                times[a:b],
-                idx,
-                out_dir,
-                writer,
-                background,
-                lp,
-                q,
-                os.getpid(),
-                None if fovs is None else fovs[a:b],
-                None if look is None else look.chunk(a, b),
-            ),
-            name=f"shotkit-render-{wid}",
-            daemon=True,
+        label = f"shot {name or '?'} frames {a}-{b - 1}"
+        args = (
+            label,
+            world,
+            camera,
+            poses[a:b],
+            times[a:b],
+            idx,
+            writer,
+            background,
+            None if fovs is None else fovs[a:b],
+            None if look is None else look.chunk(a, b),
         )
-        procs.append(p)
-    try:
-        for p in procs:
-            p.start()
-        done, exited, silent = 0, 0, 0
-        while exited < len(procs):
-            try:
-                msg = q.get(timeout=0.25)
-            except queue_mod.Empty:
-                for wid, p in enumerate(procs):
-                    if p.exitcode not in (None, 0):
-                        raise RenderError(
-                            f"render worker {wid} died (exit code {p.exitcode}) "
-                            f"before finishing its frames"
-                        ) from None
-                if all(p.exitcode is not None for p in procs):
-                    silent += 1
-                    if silent > 8:  # 2 s with every worker gone and nothing queued
-                        raise RenderError("render workers ended without reporting") from None
-                continue
-            if msg[0] == "done":
-                done += 1
-                if progress is not None:
-                    progress(done, n)
-            elif msg[0] == "exit":
-                exited += 1
-            else:
-                _, wid, text = msg
-                raise RenderError(f"render worker {wid} failed: {text}")
-        for p in procs:
-            p.join()
-    finally:
-        for p in procs:
-            if p.is_alive():
-                p.terminate()
-        for p in procs:
-            if p.pid is not None:
-                p.join(timeout=5.0)
-        q.close()
-        q.cancel_join_thread()
+        return Task(label, render_chunk_task, args, out_dir, lambda: on_tick(a))
+
+    def finish(idx: list[int], count: int) -> None:
+        done[0] += count - ticked.get(idx[0], 0)
+        if progress is not None and count > ticked.get(idx[0], 0):
+            progress(done[0], n)
+
+    def abort(idx: list[int], error: BaseException | None) -> None:
+        pass  # the frames go with the output folder (render_frames' caller removes it)
+
+    run_tasks(engine, chunks, start, finish, abort)
 
 
 def render_frames(
@@ -350,6 +253,7 @@ def render_frames(
     start_method: str | None = None,
     poses: np.ndarray | None = None,
     style: FrameStyle | None = None,
+    engine: Engine | None = None,
 ) -> list[Path]:
     """Render the frames of a trajectory into ``out_dir/frame_00000<suffix>``, ...
 
@@ -373,7 +277,8 @@ def render_frames(
         vertical field of view, square pixels stay square; another aspect ratio shows
         more or less of the scene horizontally, never a stretched image).
     workers : int
-        Rendering processes; 1 renders in this process.
+        Rendering processes (a ``LocalEngine`` made for this call); 1 renders in this
+        process. Ignored when ``engine`` is given.
     progress : callable, optional
         ``progress(done, total)`` after each frame is written.
     writer : FrameWriter
@@ -381,7 +286,8 @@ def render_frames(
     background : (3,) float
         Clear colour, linear RGB in [0, 1].
     start_method : {"fork", "spawn", "forkserver"}, optional
-        Worker start method (default: ``choose_start_method()``).
+        Worker start method of ``workers`` (default:
+        ``shotkit.parallel.local.choose_start_method()``).
     poses : (F, 4, 4), optional
         The camera pose of each frame, in place of the trajectory's (the rendered
         camera of a handheld shot: ``shotkit.camera.rendered``); the frame times stay
@@ -392,6 +298,9 @@ def render_frames(
         ``desired`` overlay marks the trajectory's desired image points (at the step
         of each frame, through that frame's camera); ``burn_in`` writes ``traj.name``,
         the frame number and its time.
+    engine : shotkit.parallel.Engine, optional
+        Render the frames as ``engine.slots`` chunks on its workers (``--jobs``,
+        ``--scheduler``); progress is then reported per chunk.
 
     Returns
     -------
@@ -401,7 +310,10 @@ def render_frames(
     Raises
     ------
     RenderError
-        No OpenGL context, or a frame failed (in any worker).
+        No OpenGL context, or a frame failed (in any worker: the message names its
+        chunk and frame).
+    EngineError
+        A worker died (``BrokenProcessPool``), or the cluster failed.
     UsageError
         ``fps <= 0``, ``workers < 1``, a size that is not two positive integers, or
         ``poses`` that are not one (4, 4) pose per frame.
@@ -433,8 +345,20 @@ def render_frames(
     if style is not None:
         background = style.background
         look = _Look(style, traj.name, _desired_px(traj, camera, times, fovs, style))
-    workers = min(workers, n)
-    if workers == 1:
+    if engine is None and min(workers, n) > 1:
+        from shotkit.parallel.local import LocalEngine
+
+        with LocalEngine(min(workers, n), start_method) as local:
+            _render_on(
+                local, traj.name, world, camera, poses, times, out, writer, background,
+                progress, fovs, look,
+            )  # fmt: skip
+    elif engine is not None:
+        _render_on(
+            engine, traj.name, world, camera, poses, times, out, writer, background,
+            progress, fovs, look,
+        )  # fmt: skip
+    else:
         count = [0]
 
         def done(_k: int) -> None:
@@ -444,21 +368,6 @@ def render_frames(
 
         _render_chunk(
             world, camera, poses, times, range(n), out, writer, background, done, None, fovs, look
-        )
-    else:
-        _run_workers(
-            workers,
-            world,
-            camera,
-            poses,
-            times,
-            out,
-            writer,
-            background,
-            progress,
-            start_method,
-            fovs,
-            look,
         )
     return paths
 

@@ -17,7 +17,7 @@ from shotkit.errors import RenderError, UsageError
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.rotations import look_at
 from shotkit.render import render_frames as render_with
-from shotkit.render.frames import choose_start_method
+from shotkit.parallel.local import choose_start_method
 from shotkit.scene.motion import Waypoints
 from shotkit.scene.world import BoxShape, Light, Material, SceneObject, SphereShape, World
 from shotkit.sinks.frames import PngWriter
@@ -132,12 +132,15 @@ def test_worker_errors_become_render_errors(tmp_path, make_pose, make_trajectory
     world = _world(make_pose, motion=FailingMotion())
     with pytest.raises(ValueError, match="motion exploded"):
         render_frames(traj, world, CAM, tmp_path / "a", fps=10, size=(32, 24))
+    # in a worker: the chunk and the frame are named, the exit code stays rendering's
     with pytest.raises(
-        RenderError, match=r"render worker \d failed: frame \d+: ValueError: motion exploded"
+        RenderError,
+        match=r"^shot \S+ frames \d+-\d+: frame \d+: ValueError: motion exploded"
+        r" \(failing_motion\.py:\d+\)$",
     ):
         render_frames(traj, world, CAM, tmp_path / "b", fps=10, size=(32, 24), workers=2)
     bad = World(world.objects, (Light("laser", np.eye(4)),))
-    with pytest.raises(RenderError, match=r"render worker \d failed: unknown light kind 'laser'"):
+    with pytest.raises(RenderError, match=r"^shot \S+ frames \d+-\d+: unknown light kind 'laser'"):
         render_frames(traj, bad, CAM, tmp_path / "c", fps=10, size=(32, 24), workers=2)
 
 
@@ -162,7 +165,7 @@ _FRESH = textwrap.dedent(
     from conftest import integrated_trajectory, pose
     from test_frames import _orbit, _world, CAM, render_frames
     from shotkit.render import gl
-    from shotkit.render.frames import choose_start_method
+    from shotkit.parallel.local import choose_start_method
     assert choose_start_method() == "fork", choose_start_method()
     traj = _orbit(lambda *a: integrated_trajectory(*a))
     render_frames(traj, _world(pose), CAM, Path({out!r}), fps=10, size=(64, 48), workers=2)

@@ -1,0 +1,135 @@
+"""A ``dask.distributed`` cluster: ``--scheduler tcp://HOST:PORT`` (or ``SHOTKIT_SCHEDULER``).
+
+Tasks go to the cluster with ``client.submit(..., retries=1, pure=False)``: a task whose
+function raised (other than a shot's own ``ShotkitError``, returned as a value:
+``base.call_task``) runs once more, then is reported with its label. A worker that dies
+mid-task is the scheduler's business: it runs the task again on another worker (up to
+``distributed.scheduler.allowed-failures`` times, then ``KilledWorker``, reported here).
+
+The workers need not see this machine's folders: every task writes into a scratch folder
+of its worker and sends the files back (``base.Files``); they land in the temporary
+output folder here, which this process renames into place. Each worker must have the same
+shotkit (and the files of nothing: shots travel as compiled Plans, meshes included).
+llvmpipe's threads are the worker's: start it with ``LP_NUM_THREADS`` set (one or two
+threads per worker on a small machine; ``benchmarks/bench_suite.py``).
+"""
+
+from __future__ import annotations
+
+import secrets
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+from shotkit.errors import EngineError, UsageError
+from shotkit.parallel.base import Engine, Failed, Task, call_task, describe_exception, unpack
+
+__all__ = ["DaskEngine", "require_dask"]
+
+#: How long to wait for the scheduler, and for its first worker (seconds).
+CONNECT_TIMEOUT = 30.0
+
+
+def require_dask() -> Any:
+    """The ``distributed`` module, or a one-line UsageError naming the extra (exit 2)."""
+    try:
+        import distributed
+    except ImportError:
+        raise UsageError(
+            "--scheduler needs Dask's distributed package: pip install 'shotkit[dask]'"
+        ) from None
+    return distributed
+
+
+class DaskEngine(Engine):
+    """The cluster whose scheduler is at ``address`` (``tcp://HOST:PORT``).
+
+    Parameters
+    ----------
+    address : str
+        The scheduler's address.
+    slots : int, optional
+        Tasks kept in flight (default: the cluster's worker threads when it connects).
+    """
+
+    shares_files = False
+
+    def __init__(self, address: str, slots: int | None = None) -> None:
+        distributed = require_dask()
+        self.name = address
+        self._distributed = distributed
+        try:
+            self._client = distributed.Client(
+                address, timeout=CONNECT_TIMEOUT, set_as_default=False
+            )
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise EngineError(
+                f"--scheduler {address}: cannot reach the Dask scheduler: {exc}"
+            ) from None
+        try:
+            self._client.wait_for_workers(1, timeout=CONNECT_TIMEOUT)
+        except (TimeoutError, OSError) as exc:
+            self._client.close()
+            raise EngineError(
+                f"--scheduler {address}: no worker joined within {CONNECT_TIMEOUT:g} s ({exc})"
+            ) from None
+        threads = sum(self._client.nthreads().values())
+        self.slots = slots or max(1, threads)
+        self._run_id = secrets.token_hex(4)
+        self._n = 0
+
+    @property
+    def client(self) -> Any:
+        """The ``distributed.Client``."""
+        return self._client
+
+    def submit(self, task: Task) -> Any:
+        self._n += 1
+        key = f"shotkit-{self._run_id}-{self._n}-{task.label}"
+        return self._client.submit(
+            call_task, task.fn, task.args, None, True, key=key, retries=1, pure=False
+        )
+
+    def wait(self, handles: Sequence[Any]) -> list[Any]:
+        try:
+            done, _ = self._distributed.wait(
+                list(handles), timeout=0.5, return_when="FIRST_COMPLETED"
+            )
+        except TimeoutError:
+            return []
+        return list(done)
+
+    def outcome(self, handle: Any, task: Task) -> Any:
+        if handle.status == "error":
+            exc = handle.exception()
+            if type(exc).__name__ == "KilledWorker":
+                raise EngineError(
+                    f"{task.label}: its workers died while running it ({exc}); nothing of"
+                    " it was written"
+                ) from None
+            raise EngineError(
+                f"{task.label}: failed on the cluster, and again on its retry:"
+                f" {describe_exception(exc)}"
+            ) from None
+        if handle.status == "cancelled":
+            raise EngineError(f"{task.label}: cancelled by the cluster (was it restarted?)")
+        try:
+            result = handle.result()
+        except Exception as exc:  # lost on the way back (a connection drop)
+            raise EngineError(f"{task.label}: no result from the cluster: {exc}") from None
+        if isinstance(result, Failed):
+            raise result.error
+        return unpack(result, task.folder)
+
+    def cancel(self, handles: Iterable[Any]) -> None:
+        handles = list(handles)
+        if handles:
+            try:
+                self._client.cancel(handles)
+            except Exception:  # the connection may be gone already
+                pass
+
+    def close(self, *, kill: bool = False) -> None:
+        try:
+            self._client.close()
+        except Exception:  # never hide the error that made us close
+            pass
