@@ -7,9 +7,9 @@ output folder atomically (a failed or interrupted run leaves nothing behind).
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -40,9 +40,13 @@ from shotkit.sinks.video import require_video
 from shotkit.tasks.linalg import pinv
 from shotkit.tasks.zoom import ZoomSettings
 
+if TYPE_CHECKING:
+    from shotkit.parallel import Engine
+
 __all__ = [
     "Limits",
     "RunOptions",
+    "ShotRun",
     "build_report",
     "compile_shot",
     "describe",
@@ -50,6 +54,7 @@ __all__ = [
     "load_shot_data",
     "load_shot_text",
     "run_shot",
+    "run_shots",
     "simulate",
     "simulate_with_sensor",
     "validate_files",
@@ -209,40 +214,56 @@ def shot_inputs(shot: LoadedShot) -> list[Path]:
     return paths
 
 
-def run_shot(
-    shot: str | Path | LoadedShot,
-    options: RunOptions = RunOptions(),
-    progress: Progress | None = None,
-    *,
-    plan: Plan | None = None,
-) -> tuple[Path, dict[str, Any]]:
-    """Load, compile, simulate, measure, then write the output folder of one shot.
+@dataclass(frozen=True)
+class ShotRun:
+    """One shot's run once loaded and compiled: all a worker needs (it pickles: the
+    ``LoadedShot`` does not travel, its Plan does). Made by :func:`prepare_run`.
 
-    The phases: ``load_shot`` -> ``compile_shot`` (once) -> ``simulate`` -> ``measure``
-    (clearance, visibility) -> the sinks (``shotkit.sinks``: frames, video, contact sheet,
-    plots, CSV, npz, summary), into a temporary folder renamed into place at the end (``outdir``).
-
-    Parameters
+    Attributes
     ----------
-    shot : path or LoadedShot
-        The shot file, or the shot already loaded (the CLI loads and compiles every
-        shot first, to report every broken one before anything runs).
-    options : RunOptions
-    progress : callable, optional
-        ``progress(phase, done, total)``; phases ``simulate``, ``visibility``, ``render``.
-    plan : Plan, optional
-        ``compile_shot(shot)`` when the caller already has it (it is not compiled again).
-
-    Returns
-    -------
-    out_dir : Path
-    summary : dict
-        What ``summary.json`` holds.
+    plan : Plan
+    size : (width, height)
+    outputs : tuple of str
+        The sinks to run (``shotkit.sinks``).
+    visibility : tuple of str
+        Objects whose visibility is measured.
+    visibility_threshold, clearance_threshold : float
+    source : str
+        The shot file (for the summary).
+    style : FrameStyle or None
+    frame_every : int
+        Every N-th frame as PNG (0: none).
+    video : str or None
+    workers : int
+        Frame-rendering processes when the frames render here without an engine.
     """
-    loaded = shot if isinstance(shot, LoadedShot) else load_shot(shot)
+
+    plan: Plan
+    size: tuple[int, int]
+    outputs: tuple[str, ...]
+    visibility: tuple[str, ...]
+    visibility_threshold: float
+    clearance_threshold: float
+    source: str
+    style: FrameStyle | None
+    frame_every: int
+    video: str | None
+    workers: int = 1
+
+
+def prepare_run(
+    shot: LoadedShot, options: RunOptions = RunOptions(), plan: Plan | None = None
+) -> ShotRun:
+    """What ``run_shot`` runs for ``shot`` (CLI flags over the shot's ``output``).
+
+    Raises
+    ------
+    UsageError
+        A video or export format whose optional library is missing (before any work).
+    """
     if plan is None:
-        plan = compile_shot(loaded)
-    out_spec = loaded.spec.output
+        plan = compile_shot(shot)
+    out_spec = shot.spec.output
     size = options.size or out_spec.size or (plan.camera.width, plan.camera.height)
     want_frames = out_spec.frames if options.frames is None else options.frames
     want_plots = out_spec.plots if options.plots is None else options.plots
@@ -264,42 +285,201 @@ def run_shot(
         *[fmt for fmt in ("gltf", "usd") if getattr(out_spec.export, fmt)],
         "summary",
     )
-    final = output_target(loaded, options)
     for fmt in ("gltf", "usd"):
         if getattr(out_spec.export, fmt):
             from shotkit.export.files import require
 
             require(fmt)  # a missing library is reported before anything runs
+    return ShotRun(
+        plan=plan,
+        size=size,
+        outputs=outputs,
+        visibility=tuple(visibility_targets(shot)),
+        visibility_threshold=out_spec.visibility_threshold,
+        clearance_threshold=out_spec.clearance_threshold,
+        source=str(shot.path),
+        style=frame_style(out_spec, options.overlays),
+        frame_every=every if want_frames else 0,
+        video=video,
+        workers=options.workers,
+    )
 
+
+def execute_run(
+    run: ShotRun,
+    folder: Path,
+    progress: Progress | None = None,
+    engine: Engine | None = None,
+) -> tuple[tuple[str, ...], dict[str, Any]]:
+    """Simulate, measure and write the sinks of ``run`` into ``folder`` (no marker).
+
+    ``engine``: render the frames as chunks on its workers (``render_frames``).
+
+    Returns
+    -------
+    written : tuple of str
+        The files written (relative POSIX paths): what the marker lists.
+    summary : dict
+        What ``summary.json`` holds.
+    """
+    plan = run.plan
+    traj = simulate(plan, progress=_phase(progress, "simulate"))
+    measured = measure(
+        traj,
+        plan,
+        MeasureOptions(visibility=run.visibility),
+        progress=_phase(progress, "visibility"),
+    )
+    job = RenderJob(
+        trajectory=measured.trajectory,
+        plan=plan,
+        size=run.size,
+        outputs=run.outputs,
+        visibility_threshold=run.visibility_threshold,
+        clearance_threshold=run.clearance_threshold,
+        frame_times=measured.frame_times,
+        visibility=measured.visibility,
+        source=run.source,
+        workers=run.workers,
+        progress=progress,
+        style=run.style,
+        frame_every=run.frame_every,
+        video=run.video,
+        engine=engine,
+    )
+    done = write_outputs(job, folder)
+    return done.written, shot_summary(done)
+
+
+def shot_task(run: ShotRun, folder: Path) -> tuple[tuple[str, ...], dict[str, Any]]:
+    """A whole shot as one task of an engine (``shotkit.parallel``): ``execute_run``
+    into ``folder``, its frames rendered in the worker."""
+    return execute_run(replace(run, workers=1), folder)
+
+
+def run_shot(
+    shot: str | Path | LoadedShot,
+    options: RunOptions = RunOptions(),
+    progress: Progress | None = None,
+    *,
+    plan: Plan | None = None,
+    engine: Engine | None = None,
+) -> tuple[Path, dict[str, Any]]:
+    """Load, compile, simulate, measure, then write the output folder of one shot.
+
+    The phases: ``load_shot`` -> ``compile_shot`` (once) -> ``simulate`` -> ``measure``
+    (clearance, visibility) -> the sinks (``shotkit.sinks``: frames, video, contact sheet,
+    plots, CSV, npz, summary), into a temporary folder renamed into place at the end (``outdir``).
+
+    Parameters
+    ----------
+    shot : path or LoadedShot
+        The shot file, or the shot already loaded (the CLI loads and compiles every
+        shot first, to report every broken one before anything runs).
+    options : RunOptions
+    progress : callable, optional
+        ``progress(phase, done, total)``; phases ``simulate``, ``visibility``, ``render``.
+    plan : Plan, optional
+        ``compile_shot(shot)`` when the caller already has it (it is not compiled again).
+    engine : shotkit.parallel.Engine, optional
+        Where the frames render, as chunks (``--jobs``, ``--scheduler``); the rest of
+        the shot runs here.
+
+    Returns
+    -------
+    out_dir : Path
+    summary : dict
+        What ``summary.json`` holds.
+    """
+    loaded = shot if isinstance(shot, LoadedShot) else load_shot(shot)
+    run = prepare_run(loaded, options, plan)
+    final = output_target(loaded, options)
     # The folder is checked and made first: a refused or unwritable target is reported
     # before any simulating, and nothing is half-written if the run fails.
-    with output_folder(final, plan.name, force=options.force, inputs=shot_inputs(loaded)) as tmp:
-        traj = simulate(plan, progress=_phase(progress, "simulate"))
-        measured = measure(
-            traj,
-            plan,
-            MeasureOptions(visibility=tuple(visibility_targets(loaded))),
-            progress=_phase(progress, "visibility"),
+    with output_folder(
+        final, run.plan.name, force=options.force, inputs=shot_inputs(loaded)
+    ) as tmp:
+        written, summary = execute_run(run, tmp, progress, engine)
+        write_marker(tmp, run.plan.name, written)
+    return final, summary
+
+
+def shots_in_parallel(n_shots: int, engine: Engine | None) -> bool:
+    """Whether :func:`run_shots` runs whole shots as tasks: with an engine and at least
+    as many shots as its slots (else each shot runs here, its frames in chunks there)."""
+    return engine is not None and n_shots > 1 and n_shots >= engine.slots
+
+
+def run_shots(
+    shots: Sequence[tuple[LoadedShot, Plan, RunOptions]],
+    engine: Engine,
+    on_done: Callable[[int, Path, dict[str, Any]], None] | None = None,
+) -> None:
+    """Run whole shots on ``engine``, each into its own atomic output folder.
+
+    Every shot is prepared here first (a missing extra: nothing runs). A shot's folder is
+    opened here when its task starts (``output_folder``: checked, a temporary sibling),
+    the task writes into it (or sends its files back from a cluster), and this process
+    writes the marker and renames it into place when the task is done. A failed or
+    interrupted shot leaves nothing behind; the shots finished before stay.
+
+    Parameters
+    ----------
+    shots : sequence of (LoadedShot, Plan, RunOptions)
+    engine : shotkit.parallel.Engine
+    on_done : callable, optional
+        ``on_done(index, folder, summary)`` as each shot lands, in completion order.
+
+    Raises
+    ------
+    ShotkitError
+        The first shot that failed (the shots running then are finished first), or
+        ``EngineError`` (a dead worker, a cluster failure) naming the shot.
+    """
+    import contextlib
+    import sys
+
+    from shotkit.parallel import Task, run_tasks
+
+    runs = [prepare_run(loaded, opts, plan) for loaded, plan, opts in shots]
+    opened: dict[int, tuple[contextlib.AbstractContextManager[Path], Path]] = {}
+
+    def start(i: int) -> Task:
+        loaded, _, opts = shots[i]
+        cm = output_folder(
+            output_target(loaded, opts),
+            runs[i].plan.name,
+            force=opts.force,
+            inputs=shot_inputs(loaded),
         )
-        job = RenderJob(
-            trajectory=measured.trajectory,
-            plan=plan,
-            size=size,
-            outputs=outputs,
-            visibility_threshold=out_spec.visibility_threshold,
-            clearance_threshold=out_spec.clearance_threshold,
-            frame_times=measured.frame_times,
-            visibility=measured.visibility,
-            source=str(loaded.path),
-            workers=options.workers,
-            progress=progress,
-            style=frame_style(out_spec, options.overlays),
-            frame_every=every if want_frames else 0,
-            video=video,
-        )
-        done = write_outputs(job, tmp)
-        write_marker(tmp, plan.name, done.written)
-    return final, shot_summary(done)
+        tmp = cm.__enter__()
+        opened[i] = (cm, tmp)
+        return Task(f"shot {runs[i].plan.name} ({loaded.path})", shot_task, (runs[i],), tmp)
+
+    def finish(i: int, value: tuple[tuple[str, ...], dict[str, Any]]) -> None:
+        cm, tmp = opened.pop(i)
+        written, summary = value
+        try:
+            write_marker(tmp, runs[i].plan.name, written)
+        except BaseException:
+            cm.__exit__(*sys.exc_info())
+            raise
+        cm.__exit__(None, None, None)  # renamed into place
+        if on_done is not None:
+            on_done(i, output_target(shots[i][0], shots[i][2]), summary)
+
+    def abort(i: int, error: BaseException | None) -> None:
+        entry = opened.pop(i, None)
+        if entry is not None:
+            err = error if error is not None else _Cancelled()
+            with contextlib.suppress(BaseException):  # the folder is removed
+                entry[0].__exit__(type(err), err, err.__traceback__)
+
+    run_tasks(engine, range(len(shots)), start, finish, abort)
+
+
+class _Cancelled(Exception):
+    """A shot that never ran (an earlier one failed)."""
 
 
 def frame_style(out_spec: OutputSpec, overlays: Sequence[str] | None = None) -> FrameStyle | None:

@@ -2,17 +2,21 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import sys
 import warnings
-from collections.abc import Callable
-from typing import Annotated, Any, TypeVar
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING, Annotated, Any, TypeVar
 
 import typer
 
 from shotkit.errors import ShotkitError
 from shotkit.limits import Limits
 from shotkit.signals import Interrupted, check_interrupt, handle_signals
+
+if TYPE_CHECKING:
+    from shotkit.parallel import Engine
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -71,6 +75,20 @@ DEFAULT_MAX_YAML_MB = _DEFAULT.max_yaml_bytes / 2**20
 DEFAULT_MAX_MESH_MB = _DEFAULT.max_mesh_bytes / 2**20
 
 
+@contextlib.contextmanager
+def engine(jobs: int | None, scheduler: str | None) -> Iterator[Engine | None]:
+    """The engine of ``--jobs`` / ``--scheduler`` for the block (None: this process);
+    its workers are stopped on leaving (at once on an error or a signal)."""
+    from shotkit.parallel import make_engine
+
+    made = make_engine(jobs, scheduler)
+    if made is None:
+        yield None
+        return
+    with made:
+        yield made
+
+
 def make_limits(steps: int, frames: int, yaml_mb: float, mesh_mb: float) -> Limits:
     """The ``Limits`` of the ``--max-*`` options."""
     return Limits(
@@ -79,3 +97,25 @@ def make_limits(steps: int, frames: int, yaml_mb: float, mesh_mb: float) -> Limi
         max_yaml_bytes=round(yaml_mb * 2**20),
         max_mesh_bytes=round(mesh_mb * 2**20),
     )
+
+
+Jobs = Annotated[
+    int | None,
+    typer.Option(
+        "--jobs",
+        "-j",
+        min=1,
+        max=64,
+        help="worker processes: several shots run side by side, one shot's frames in chunks",
+    ),
+]
+Scheduler = Annotated[
+    str | None,
+    typer.Option(
+        "--scheduler",
+        envvar="SHOTKIT_SCHEDULER",
+        help="run on a Dask cluster: its scheduler's address, tcp://HOST:PORT"
+        " (needs shotkit[dask])",
+        metavar="tcp://HOST:PORT",
+    ),
+]

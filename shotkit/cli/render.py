@@ -113,7 +113,12 @@ def render(
         ),
     ] = None,
     no_plots: Annotated[bool, typer.Option("--no-plots", help="skip plots")] = False,
-    workers: Annotated[int, typer.Option(min=1, max=64, help="frame-rendering processes")] = 1,
+    jobs: common.Jobs = None,
+    workers: Annotated[
+        int | None,
+        typer.Option(min=1, max=64, help="the same as --jobs (its name before --jobs)"),
+    ] = None,
+    scheduler: common.Scheduler = None,
     overlay: Annotated[
         str | None,
         typer.Option(
@@ -148,6 +153,9 @@ def render(
 
         require_video(video.strip().lower())
         video = video.strip().lower()
+    if jobs is not None and workers is not None and jobs != workers:
+        raise UsageError(f"--jobs {jobs} and --workers {workers}: give one of them")
+    jobs = jobs if jobs is not None else workers
     limits = common.make_limits(max_steps, max_frames, max_yaml_mb, max_mesh_mb)
     console = Console(stderr=True)
     # Load and compile every shot first: a broken one is reported before anything is written.
@@ -181,39 +189,67 @@ def render(
     # Every target is checked before any shot runs (refused folders, files, permissions).
     for shot_file, target in zip(loaded, targets, strict=True):
         check_target(target, force=force, inputs=api.shot_inputs(shot_file))
-    for shot, shot_file, plan, target in zip(shots, loaded, plans, targets, strict=True):
-        opts = api.RunOptions(
+    options = [
+        api.RunOptions(
             out=target,
             size=wh,
             frames=False if no_frames else None,
             plots=False if no_plots else None,
-            workers=workers,
             force=force,
             overlays=overlays,
             frames_every=every,
             video=video,
             contact_sheet=contact_sheet,
         )
-        show = not quiet and console.is_terminal
-        with Progress(
-            TextColumn("{task.description}"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeRemainingColumn(),
-            console=console,
-            transient=True,
-            disable=not show,
-        ) as bar:
-            folder, data = api.run_shot(shot_file, opts, _progress_to(bar, shot.name), plan=plan)
+        for target in targets
+    ]
+    show = not quiet and console.is_terminal
+
+    def done(i: int, folder: Path, data: dict[str, Any]) -> None:
         for line in stall_warnings(data):
-            console.print(f"[yellow]warning:[/] {shot}: {line}", highlight=False)
+            console.print(f"[yellow]warning:[/] {shots[i]}: {line}", highlight=False)
         if not quiet:
             state = "converged" if data["converged"] else "not converged"
             print(
-                f"{shot}: {data['steps']} steps, {state} (final error {data['final_error']:.3g}),"
-                f" {data['frames']} frames{_motion_words(data)} -> {folder}",
+                f"{shots[i]}: {data['steps']} steps, {state} (final error"
+                f" {data['final_error']:.3g}), {data['frames']} frames{_motion_words(data)}"
+                f" -> {folder}",
                 file=sys.stdout,
+                flush=True,
             )
+
+    with common.engine(jobs, scheduler) as engine:
+        if api.shots_in_parallel(len(loaded), engine):
+            assert engine is not None
+            with _bar(console, show) as bar:
+                task = bar.add_task(f"{len(loaded)} shots on {engine.name}", total=len(loaded))
+
+                def landed(i: int, folder: Path, data: dict[str, Any]) -> None:
+                    bar.advance(task)
+                    done(i, folder, data)
+
+                api.run_shots(list(zip(loaded, plans, options, strict=True)), engine, landed)
+            return
+        for i, (shot, shot_file, plan, opts) in enumerate(
+            zip(shots, loaded, plans, options, strict=True)
+        ):
+            with _bar(console, show) as bar:
+                folder, data = api.run_shot(
+                    shot_file, opts, _progress_to(bar, shot.name), plan=plan, engine=engine
+                )
+            done(i, folder, data)
+
+
+def _bar(console: Console, show: bool) -> Progress:
+    return Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=console,
+        transient=True,
+        disable=not show,
+    )
 
 
 def stall_warnings(data: dict[str, Any]) -> list[str]:

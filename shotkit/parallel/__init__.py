@@ -10,8 +10,6 @@ chunks to the same engine.
 
 from __future__ import annotations
 
-import os
-
 from shotkit.errors import UsageError
 from shotkit.parallel.base import Engine, Task, run_tasks
 
@@ -53,9 +51,3 @@ def make_engine(jobs: int | None, scheduler: str | None = None) -> Engine | None
 
     return LocalEngine(jobs)
 
-
-def scheduler_from_env(option: str | None) -> str | None:
-    """``--scheduler``, else ``$SHOTKIT_SCHEDULER`` (empty: none)."""
-    if option is not None:
-        return option
-    return os.environ.get(SCHEDULER_ENV) or None

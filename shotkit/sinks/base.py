@@ -20,7 +20,7 @@ from collections.abc import Callable, Mapping
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import ClassVar, Protocol, TypeVar
+from typing import TYPE_CHECKING, ClassVar, Protocol, TypeVar
 
 import numpy as np
 
@@ -28,6 +28,9 @@ from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
 from shotkit.render.style import FrameStyle
 from shotkit.sim.trajectory import Trajectory
+
+if TYPE_CHECKING:
+    from shotkit.parallel import Engine
 
 __all__ = [
     "Progress",
@@ -86,6 +89,8 @@ class RenderJob:
         frames are rendered for the frame sinks only).
     video : {"mp4", "gif"} or None
         Format of the ``video`` sink.
+    engine : shotkit.parallel.Engine or None
+        Where the frames sink renders its frames, as chunks (None: ``workers``).
     """
 
     trajectory: Trajectory
@@ -104,11 +109,18 @@ class RenderJob:
     style: FrameStyle | None = None
     frame_every: int = 1
     video: str | None = None
+    engine: Engine | None = field(default=None, compare=False)
 
     @property
     def forks(self) -> bool:
-        """Whether the frames are rendered in forked worker processes."""
-        return self.workers > 1 and "frames" in self.outputs and not self.frame_sinks
+        """Whether the frames sink may fork worker processes (``workers``; an engine's
+        processes were started before)."""
+        return (
+            self.engine is None
+            and self.workers > 1
+            and "frames" in self.outputs
+            and not self.frame_sinks
+        )
 
     @property
     def frame_sinks(self) -> tuple[str, ...]:

@@ -79,6 +79,7 @@ class FramesSink(BaseSink):
                 writer=stream,
                 poses=poses,
                 style=job.style,
+                engine=None if stream.consumers else job.engine,  # frame sinks: here
             )
         except BaseException:
             stream.abort()
