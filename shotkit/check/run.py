@@ -6,10 +6,11 @@ import json
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from shotkit.check.expectations import CheckResult, evaluate, visibility_targets
 from shotkit.check.golden import (
+    Golden,
     compare,
     figures,
     golden_texts,
@@ -19,8 +20,12 @@ from shotkit.check.golden import (
 )
 from shotkit.errors import SolveError, UsageError
 from shotkit.geometry.lens import fov_deg
-from shotkit.shotfile.expect import GoldenTolerance
+from shotkit.shotfile.expect import ExpectSpec, GoldenTolerance
 from shotkit.shotfile.load import LoadedShot
+
+if TYPE_CHECKING:
+    from shotkit.compile.plan import Plan
+    from shotkit.parallel import Engine
 
 #: Written into ``check.json`` and ``check-suite.json``: a file shotkit check wrote.
 GENERATOR = "shotkit check"
@@ -104,6 +109,141 @@ def _line(shot: LoadedShot, loc: tuple[Any, ...]) -> int:
     return int(line)
 
 
+@dataclass(frozen=True)
+class CheckRun:
+    """One shot's check once loaded and compiled: all a worker needs (it pickles)."""
+
+    plan: Plan
+    expect: ExpectSpec | None
+    visibility_threshold: float
+    clearance_threshold: float
+    source: str
+    golden: Golden | None
+    golden_dir: str
+    update: bool
+
+
+@dataclass(frozen=True)
+class CheckOutcome:
+    """What a check task sends back: its checks (without shot-file lines), the
+    artifacts it wrote, and with ``update`` the golden texts to write here."""
+
+    checks: list[CheckResult]
+    artifacts: list[str]
+    golden_texts: tuple[str, str] | None
+    solved: bool = True
+
+
+def prepare_check(shot: LoadedShot, golden_dir: Path, *, update: bool = False) -> CheckRun:
+    """The :class:`CheckRun` of ``shot`` (its golden read here, from ``golden_dir``)."""
+    from shotkit.api import compile_shot
+
+    plan = compile_shot(shot)
+    return CheckRun(
+        plan=plan,
+        expect=shot.spec.expect,
+        visibility_threshold=shot.spec.output.visibility_threshold,
+        clearance_threshold=shot.spec.output.clearance_threshold,
+        source=str(shot.path),
+        golden=read_golden(golden_dir, plan.name),
+        golden_dir=str(golden_dir),
+        update=update,
+    )
+
+
+def check_task(run: CheckRun, folder: Path) -> CheckOutcome:
+    """Simulate, measure, write the sinks without frames and check, into ``folder``
+    (no golden, ``check.json`` or marker: those are written by :func:`finish_check`,
+    where the shot and its goldens are). The task of ``check --jobs``."""
+    from shotkit.api import simulate
+    from shotkit.check.artifacts import diff_plot, worst_frames
+    from shotkit.measure import MeasureOptions, measure
+    from shotkit.sinks import RenderJob, shot_summary, write_outputs
+
+    plan, expect = run.plan, run.expect
+    tol = expect.golden if expect is not None else GoldenTolerance()
+    try:
+        traj = simulate(plan)
+    except SolveError as exc:
+        unsolved = CheckResult("solved", None, "solved", False, str(exc).splitlines()[0])
+        return CheckOutcome([unsolved], [], None, solved=False)
+    measured = measure(traj, plan, MeasureOptions(visibility=tuple(visibility_targets(expect))))
+    job = RenderJob(
+        trajectory=measured.trajectory,
+        plan=plan,
+        size=(plan.camera.width, plan.camera.height),
+        outputs=("plots", "csv", "summary"),
+        visibility_threshold=run.visibility_threshold,
+        clearance_threshold=run.clearance_threshold,
+        frame_times=measured.frame_times,
+        visibility=measured.visibility,
+        source=run.source,
+    )
+    done = write_outputs(job, folder)
+    summary = shot_summary(done)
+    mtraj = measured.trajectory
+    checks = evaluate(expect, plan, mtraj, summary)
+    path = sampled_path(mtraj, plan.fps, fov_deg(plan.camera.fy, plan.camera.height))
+    figs = figures(summary)
+    texts = None
+    golden = run.golden
+    if run.update:
+        texts = golden_texts(plan.name, path, figs, tol)
+    elif golden is None:
+        checks.append(
+            CheckResult(
+                "golden",
+                None,
+                "a golden",
+                False,
+                f"no golden in {run.golden_dir}: bless this run with --update",
+                ("expect", "golden"),
+            )
+        )
+    else:
+        checks.extend(compare(golden, path, figs, tol))
+    artifacts: list[str] = []
+    failed = [c for c in checks if not c.passed]
+    if failed:
+        sub = folder / "check"
+        diff_plot(sub / "diff.png", path, None if golden is None else golden.path, mtraj, plan.name)
+        artifacts.append("check/diff.png")
+        for p in worst_frames(sub, failed, plan, mtraj):
+            artifacts.append(f"check/{p.name}")
+    return CheckOutcome(checks, artifacts, texts)
+
+
+def finish_check(
+    shot: LoadedShot, run: CheckRun, outcome: CheckOutcome, out: Path, golden_dir: Path, tmp: Path
+) -> ShotVerdict:
+    """Here, after the task: write the golden (``--update``), ``check.json`` and the
+    marker into ``tmp``; the verdict."""
+    name = run.plan.name
+    checks = outcome.checks
+    updated = None
+    if outcome.golden_texts is not None:
+        updated = write_golden(golden_dir, name, outcome.golden_texts)
+    if not outcome.solved:
+        verdict = ShotVerdict(name, shot.path, out, checks)
+    else:
+        verdict = ShotVerdict(
+            name,
+            shot.path,
+            out,
+            checks,
+            {c.name: _line(shot, c.loc) for c in checks},
+            updated,
+            outcome.artifacts,
+        )
+    (tmp / "check.json").write_text(
+        json.dumps(verdict.as_dict(), indent=1, sort_keys=True) + "\n", encoding="utf-8"
+    )
+    from shotkit.outdir import write_marker
+
+    write_marker(tmp, name)
+    return verdict
+
+
 def check_shot(
     shot: LoadedShot,
     out: Path,
@@ -124,92 +264,70 @@ def check_shot(
     update : bool
         Bless this run: write its golden when it differs (the golden checks are then
         not made).
+    progress : callable, optional
+        Not used (kept for callers of the earlier signature).
     """
-    from shotkit.api import compile_shot, shot_inputs, simulate
-    from shotkit.check.artifacts import diff_plot, worst_frames
-    from shotkit.measure import MeasureOptions, measure
-    from shotkit.outdir import output_folder, write_marker
-    from shotkit.sinks import RenderJob, shot_summary, write_outputs
+    from shotkit.api import shot_inputs
+    from shotkit.outdir import output_folder
 
-    plan = compile_shot(shot)
-    expect = shot.spec.expect
-    tol = expect.golden if expect is not None else GoldenTolerance()
-    with output_folder(out, plan.name, inputs=shot_inputs(shot)) as tmp:
-        try:
-            traj = simulate(
-                plan, progress=None if progress is None else lambda d, t: progress("simulate", d, t)
-            )
-        except SolveError as exc:
-            unsolved = ShotVerdict(
-                plan.name,
-                shot.path,
-                out,
-                [CheckResult("solved", None, "solved", False, str(exc).splitlines()[0])],
-            )
-            (tmp / "check.json").write_text(
-                json.dumps(unsolved.as_dict(), indent=1, sort_keys=True) + "\n", encoding="utf-8"
-            )
-            write_marker(tmp, plan.name)
-            return unsolved
-        measured = measure(traj, plan, MeasureOptions(visibility=tuple(visibility_targets(expect))))
-        job = RenderJob(
-            trajectory=measured.trajectory,
-            plan=plan,
-            size=(plan.camera.width, plan.camera.height),
-            outputs=("plots", "csv", "summary"),
-            visibility_threshold=shot.spec.output.visibility_threshold,
-            clearance_threshold=shot.spec.output.clearance_threshold,
-            frame_times=measured.frame_times,
-            visibility=measured.visibility,
-            source=str(shot.path),
-        )
-        done = write_outputs(job, tmp)
-        summary = shot_summary(done)
-        mtraj = measured.trajectory
-        checks = evaluate(expect, plan, mtraj, summary)
-        path = sampled_path(mtraj, plan.fps, fov_deg(plan.camera.fy, plan.camera.height))
-        figs = figures(summary)
-        updated = None
-        golden = read_golden(golden_dir, plan.name)
-        if update:
-            updated = write_golden(golden_dir, plan.name, golden_texts(plan.name, path, figs, tol))
-        elif golden is None:
-            checks.append(
-                CheckResult(
-                    "golden",
-                    None,
-                    "a golden",
-                    False,
-                    f"no golden in {golden_dir}: bless this run with --update",
-                    ("expect", "golden"),
-                )
-            )
-        else:
-            checks.extend(compare(golden, path, figs, tol))
-        artifacts: list[str] = []
-        failed = [c for c in checks if not c.passed]
-        if failed:
-            folder = tmp / "check"
-            diff_plot(
-                folder / "diff.png", path, None if golden is None else golden.path, mtraj, plan.name
-            )
-            artifacts.append("check/diff.png")
-            for p in worst_frames(folder, failed, plan, mtraj):
-                artifacts.append(f"check/{p.name}")
-        verdict = ShotVerdict(
-            plan.name,
-            shot.path,
-            out,
-            checks,
-            {c.name: _line(shot, c.loc) for c in checks},
-            updated,
-            artifacts,
-        )
-        (tmp / "check.json").write_text(
-            json.dumps(verdict.as_dict(), indent=1, sort_keys=True) + "\n", encoding="utf-8"
-        )
-        write_marker(tmp, plan.name)
+    run = prepare_check(shot, golden_dir, update=update)
+    with output_folder(out, run.plan.name, inputs=shot_inputs(shot)) as tmp:
+        outcome = check_task(run, tmp)
+        verdict = finish_check(shot, run, outcome, out, golden_dir, tmp)
     return verdict
+
+
+def check_shots(
+    shots: Sequence[LoadedShot],
+    out: Path,
+    golden_dir: Callable[[LoadedShot], Path],
+    engine: Engine,
+    *,
+    update: bool = False,
+    on_done: Callable[[int, ShotVerdict], None] | None = None,
+) -> list[ShotVerdict]:
+    """:func:`check_shot` of every shot, as tasks of ``engine`` (``check --jobs``,
+    ``--scheduler``); the verdicts in the shots' order, each folder atomic as in
+    ``api.run_shots``. Goldens are read and written here, never in a worker."""
+    import contextlib
+    import sys
+
+    from shotkit.api import shot_inputs
+    from shotkit.outdir import output_folder
+    from shotkit.parallel import Task, run_tasks
+
+    runs = [prepare_check(s, golden_dir(s), update=update) for s in shots]
+    verdicts: dict[int, ShotVerdict] = {}
+    opened: dict[int, tuple[contextlib.AbstractContextManager[Path], Path]] = {}
+
+    def start(i: int) -> Task:
+        cm = output_folder(out / shots[i].name, runs[i].plan.name, inputs=shot_inputs(shots[i]))
+        tmp = cm.__enter__()
+        opened[i] = (cm, tmp)
+        return Task(f"shot {runs[i].plan.name} ({shots[i].path})", check_task, (runs[i],), tmp)
+
+    def finish(i: int, outcome: CheckOutcome) -> None:
+        cm, tmp = opened.pop(i)
+        try:
+            verdicts[i] = finish_check(
+                shots[i], runs[i], outcome, out / shots[i].name, golden_dir(shots[i]), tmp
+            )
+        except BaseException:
+            cm.__exit__(*sys.exc_info())
+            raise
+        cm.__exit__(None, None, None)
+        if on_done is not None:
+            on_done(i, verdicts[i])
+
+    def abort(i: int, error: BaseException | None) -> None:
+        entry = opened.pop(i, None)
+        if entry is not None:
+            err = error if error is not None else RuntimeError("cancelled")
+            with contextlib.suppress(BaseException):  # the folder is removed
+                entry[0].__exit__(type(err), err, err.__traceback__)
+
+    run_tasks(engine, range(len(shots)), start, finish, abort)
+    return [verdicts[i] for i in range(len(shots))]
 
 
 def write_suite(root: Path, verdicts: Sequence[ShotVerdict]) -> Path | None:

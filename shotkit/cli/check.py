@@ -8,11 +8,16 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
+from shotkit.cli import _common as common
 from shotkit.cli._common import guarded, report
+
+if TYPE_CHECKING:
+    from shotkit.check.run import ShotVerdict
+    from shotkit.shotfile.load import LoadedShot
 
 
 @guarded
@@ -35,12 +40,14 @@ def check(
     html: Annotated[
         bool, typer.Option("--report/--no-report", help="write OUT/report.html (HTML report)")
     ] = True,
+    jobs: common.Jobs = None,
+    scheduler: common.Scheduler = None,
 ) -> None:
     """Run shots and hold them to their expect: and their goldens."""
     from shotkit.api import compile_shot, load_shot
     from shotkit.check.formats import FORMATS, render
     from shotkit.check.formats import junit as junit_xml
-    from shotkit.check.run import check_shot, find_shots, write_suite
+    from shotkit.check.run import check_shot, check_shots, find_shots, write_suite
     from shotkit.errors import ShotkitError, UsageError
 
     if fmt not in FORMATS:
@@ -63,11 +70,30 @@ def check(
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         raise UsageError(f"two shots are named {dup[0]}: give each its own name")
-    verdicts = []
-    for i, shot in enumerate(shots):
-        print(f"[{i + 1}/{len(shots)}] {shot.path}", file=sys.stderr)
-        folder = golden if golden is not None else shot.path.parent / "goldens"
-        verdicts.append(check_shot(shot, out / shot.name, folder, update=update))
+
+    def golden_dir(shot: LoadedShot) -> Path:
+        return golden if golden is not None else shot.path.parent / "goldens"
+
+    with common.engine(jobs, scheduler) as engine:
+        if engine is not None and len(shots) > 1:
+            landed = [0]
+
+            def done(i: int, verdict: ShotVerdict) -> None:
+                landed[0] += 1
+                state = "passed" if verdict.passed else "FAILED"
+                print(
+                    f"[{landed[0]}/{len(shots)}] {shots[i].path}: {state}",
+                    file=sys.stderr,
+                    flush=True,
+                )
+
+            print(f"{len(shots)} shots on {engine.name}", file=sys.stderr, flush=True)
+            verdicts = check_shots(shots, out, golden_dir, engine, update=update, on_done=done)
+        else:
+            verdicts = []
+            for i, shot in enumerate(shots):
+                print(f"[{i + 1}/{len(shots)}] {shot.path}", file=sys.stderr)
+                verdicts.append(check_shot(shot, out / shot.name, golden_dir(shot), update=update))
     write_suite(out, verdicts)
     if html:
         from shotkit.report import build_report

@@ -50,4 +50,3 @@ def make_engine(jobs: int | None, scheduler: str | None = None) -> Engine | None
     from shotkit.parallel.local import LocalEngine
 
     return LocalEngine(jobs)
-
