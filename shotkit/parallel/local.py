@@ -158,9 +158,11 @@ class LocalEngine(Engine):
             self._on_tick[self._next_id] = task.on_tick
         try:
             fut = self._pool.submit(_run, self._next_id, task.fn, task.args, folder)
-        except BrokenProcessPool:
+        except BrokenProcessPool:  # a worker died since the last task was collected
             self._broken = True
-            raise EngineError(self._death([task.label])) from None
+            running = [*self._labels.values(), task.label]
+            self._labels.clear()
+            raise EngineError(self._death(running)) from None
         self._labels[fut] = task.label
         return fut
 
