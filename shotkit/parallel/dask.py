@@ -17,6 +17,7 @@ threads per worker on a small machine; ``benchmarks/bench_suite.py``).
 from __future__ import annotations
 
 import secrets
+import time
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -38,6 +39,15 @@ def require_dask() -> Any:
             "--scheduler needs Dask's distributed package: pip install 'shotkit[dask]'"
         ) from None
     return distributed
+
+
+def _worker_version() -> str:
+    """Run on each worker: its shotkit's version (or why it has none)."""
+    try:
+        from shotkit import __version__
+    except ImportError as exc:
+        return f"no shotkit: {exc}"
+    return str(__version__)
 
 
 class DaskEngine(Engine):
@@ -72,10 +82,31 @@ class DaskEngine(Engine):
             raise EngineError(
                 f"--scheduler {address}: no worker joined within {CONNECT_TIMEOUT:g} s ({exc})"
             ) from None
+        self._check_workers(address)
         threads = sum(self._client.nthreads().values())
         self.slots = slots or max(1, threads)
         self._run_id = secrets.token_hex(4)
         self._n = 0
+
+    def _check_workers(self, address: str) -> None:
+        """Every worker must import this shotkit: a task it cannot unpickle would
+        otherwise wait for ever."""
+        from shotkit import __version__
+
+        try:
+            found = self._client.run(_worker_version)
+        except Exception as exc:
+            self._client.close()
+            raise EngineError(
+                f"--scheduler {address}: a worker cannot run shotkit: {describe_exception(exc)}"
+            ) from None
+        bad = sorted(f"{w} ({v})" for w, v in found.items() if v != __version__)
+        if bad:
+            self._client.close()
+            raise EngineError(
+                f"--scheduler {address}: these workers do not have shotkit {__version__}:"
+                f" {', '.join(bad)}; install the same shotkit on every worker"
+            )
 
     @property
     def client(self) -> Any:
@@ -90,13 +121,12 @@ class DaskEngine(Engine):
         )
 
     def wait(self, handles: Sequence[Any]) -> list[Any]:
-        try:
-            done, _ = self._distributed.wait(
-                list(handles), timeout=0.5, return_when="FIRST_COMPLETED"
-            )
-        except TimeoutError:
-            return []
-        return list(done)
+        deadline = time.monotonic() + 0.5
+        while True:  # short sleeps: a signal (Ctrl-C) is seen at once
+            done = [h for h in handles if h.done()]
+            if done or time.monotonic() > deadline:
+                return done
+            time.sleep(0.02)
 
     def outcome(self, handle: Any, task: Task) -> Any:
         if handle.status == "error":

@@ -1,0 +1,187 @@
+"""The Dask engine on a real cluster: a scheduler and two worker processes on the loopback
+address (``LocalCluster``). Shots and frame chunks come back byte-identical to a run in
+this process, a worker killed mid-run does not stop the suite, and a failing task is
+retried once, then reported with its shot."""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from shotkit.errors import EngineError
+
+distributed = pytest.importorskip("distributed")
+
+from shotkit.api import RunOptions, compile_shot, load_shot, run_shot, run_shots  # noqa: E402
+from shotkit.outdir import MARKER  # noqa: E402
+from shotkit.parallel import Task, run_tasks  # noqa: E402
+from shotkit.parallel.dask import DaskEngine  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+TINY = HERE.parent / "cli" / "data"
+
+pytestmark = [pytest.mark.render, pytest.mark.slow]
+
+
+@pytest.fixture(scope="module")
+def cluster() -> Any:
+    from distributed import LocalCluster
+
+    with LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+        worker_dashboard_address=None,
+    ) as c:
+        yield c
+
+
+@pytest.fixture
+def tasks(monkeypatch: pytest.MonkeyPatch) -> Any:
+    monkeypatch.syspath_prepend(str(HERE))
+    import worker_tasks
+
+    return worker_tasks
+
+
+def _shots(tmp_path: Path, n: int) -> list[Path]:
+    """``n`` tiny shots (tests/cli/data/tiny.yaml), each from its own start."""
+    folder = tmp_path / "shots"
+    folder.mkdir()
+    (folder / "board.yaml").write_bytes((TINY / "board.yaml").read_bytes())
+    text = (TINY / "tiny.yaml").read_text(encoding="utf-8")
+    paths = []
+    for i in range(n):
+        shot = text.replace("name: tiny", f"name: tiny{i}").replace(
+            "position: [0.3, -1.6, 1.2]", f"position: [{0.1 * i:.1f}, -1.6, 1.2]"
+        )
+        shot = shot.replace("duration: 0.5", "duration: 1.5")
+        paths.append(folder / f"tiny{i}.yaml")
+        paths[-1].write_text(shot, encoding="utf-8")
+    return paths
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {
+        p.relative_to(folder).as_posix(): p.read_bytes()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file() and p.name != MARKER
+    }
+
+
+def _assert_same(a: Path, b: Path) -> None:
+    fa, fb = _files(a), _files(b)
+    assert sorted(fa) == sorted(fb)
+    assert any(k.startswith("frames/") for k in fa)
+    for name in fa:
+        assert fa[name] == fb[name], f"{a.name}/{name} differs"
+
+
+def test_shots_on_the_cluster_survive_a_killed_worker(tmp_path: Path, cluster: Any) -> None:
+    paths = _shots(tmp_path, 4)
+    loaded = [load_shot(p) for p in paths]
+    plans = [compile_shot(s) for s in loaded]
+    for s, plan in zip(loaded, plans, strict=True):  # the sequential reference, here
+        run_shot(s, RunOptions(out=tmp_path / "seq" / s.name, size=(64, 48)), plan=plan)
+
+    engine = DaskEngine(cluster.scheduler_address)
+    assert engine.slots == 2 and not engine.shares_files
+    client = engine.client
+    killed: list[str] = []
+    over = threading.Event()
+
+    def kill_a_busy_worker() -> None:  # SIGKILL a worker while it runs a shot
+        while not over.is_set():
+            busy = [a for a, keys in client.processing().items() if keys]
+            if busy:
+                pids = client.run(os.getpid, workers=busy[:1])
+                os.kill(pids[busy[0]], signal.SIGKILL)
+                killed.append(busy[0])
+                return
+            time.sleep(0.02)
+
+    killer = threading.Thread(target=kill_a_busy_worker, daemon=True)
+    landed: list[str] = []
+    opts = [RunOptions(out=tmp_path / "dask" / s.name, size=(64, 48)) for s in loaded]
+    with engine:
+        killer.start()
+        run_shots(
+            list(zip(loaded, plans, opts, strict=True)),
+            engine,
+            lambda i, folder, data: landed.append(loaded[i].name),
+        )
+        over.set()
+        killer.join(timeout=5)
+    assert killed, "no worker was running a shot to be killed"
+    assert sorted(landed) == [s.name for s in loaded]
+    for s in loaded:
+        _assert_same(tmp_path / "seq" / s.name, tmp_path / "dask" / s.name)
+    assert not list((tmp_path / "dask").glob(".*"))  # no temporary folder left
+
+
+def test_frame_chunks_on_the_cluster(tmp_path: Path, cluster: Any) -> None:
+    """One shot here, its frames in chunks on the workers, sent back into the folder."""
+    (path,) = _shots(tmp_path, 1)
+    shot = load_shot(path)
+    run_shot(shot, RunOptions(out=tmp_path / "seq", size=(64, 48)))
+    progress: list[tuple[str, int, int]] = []
+    with DaskEngine(cluster.scheduler_address) as engine:
+        run_shot(
+            shot,
+            RunOptions(out=tmp_path / "dask", size=(64, 48)),
+            lambda phase, d, n: progress.append((phase, d, n)),
+            engine=engine,
+        )
+    _assert_same(tmp_path / "seq", tmp_path / "dask")
+    render = [d for phase, d, n in progress if phase == "render"]
+    assert render and render[-1] == 16 and len(render) <= 2  # per chunk, two chunks
+
+
+def test_a_failing_task_is_retried_once_then_named(
+    tmp_path: Path, cluster: Any, tasks: Any
+) -> None:
+    log = tmp_path / "attempts.txt"
+    aborted: list[str] = []
+    with DaskEngine(cluster.scheduler_address) as engine, pytest.raises(EngineError) as info:
+        engine.client.upload_file(str(HERE / "worker_tasks.py"))  # the workers import it
+        run_tasks(
+            engine,
+            ["flaky"],
+            lambda name: Task("shot flaky (flaky.yaml)", tasks.flaky, (str(log),), tmp_path),
+            lambda name, value: None,
+            lambda name, error: aborted.append(name),
+        )
+    assert log.read_text().splitlines() == ["attempt", "attempt"]
+    msg = str(info.value)
+    lines = (HERE / "worker_tasks.py").read_text().splitlines()
+    line = next(i for i, t in enumerate(lines, 1) if "raise RuntimeError" in t)
+    assert msg == (
+        "shot flaky (flaky.yaml): failed on the cluster, and again on its retry:"
+        f" RuntimeError: the task broke (worker_tasks.py:{line})"
+    )
+    assert aborted == ["flaky"] and info.value.exit_code == 5
+
+
+def test_an_unreachable_scheduler_is_one_line() -> None:
+    import socket
+
+    with socket.socket() as s:  # a port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    from shotkit.parallel import dask as dask_engine
+
+    old = dask_engine.CONNECT_TIMEOUT
+    dask_engine.CONNECT_TIMEOUT = 2.0
+    try:
+        with pytest.raises(EngineError, match=r"^--scheduler tcp://127\.0\.0\.1:\d+: cannot reach"):
+            DaskEngine(f"tcp://127.0.0.1:{port}")
+    finally:
+        dask_engine.CONNECT_TIMEOUT = old
