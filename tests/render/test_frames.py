@@ -16,8 +16,8 @@ from PIL import Image
 from shotkit.errors import RenderError, UsageError
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.rotations import look_at
-from shotkit.render import render_frames as render_with
 from shotkit.parallel.local import choose_start_method
+from shotkit.render import render_frames as render_with
 from shotkit.scene.motion import Waypoints
 from shotkit.scene.world import BoxShape, Light, Material, SceneObject, SphereShape, World
 from shotkit.sinks.frames import PngWriter
