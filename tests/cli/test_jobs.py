@@ -93,7 +93,9 @@ def test_check_jobs_gives_the_sequential_bytes(
 ) -> None:
     shots = _suite(shot_copy, 3)
     folder = shots[0].parent
-    bless = run(runner, "check", *shots, "--update", "--out", tmp_path / "bless", "--no-report")
+    bless = run(
+        runner, "check", *shots, "--update", "-j", "2", "--out", tmp_path / "b", "--no-report"
+    )
     assert bless.exit_code == 1, bless.output  # 0.5 s: not converged, a failed check
     goldens = _files(folder / "goldens")
     assert len(goldens) == 6  # written by the parent: path and metrics of each shot
@@ -107,8 +109,7 @@ def test_check_jobs_gives_the_sequential_bytes(
     for name in a:
         if name != "report.html":  # it names the suite's folder
             assert a[name] == b[name], name
-    again = run(runner, "check", *shots, "--update", "-j", "2", "--out", tmp_path / "b2")
-    assert again.exit_code == 1 and _files(folder / "goldens") == goldens
+    assert "golden" in seq.stdout and _files(folder / "goldens") == goldens
 
 
 def test_scheduler_without_dask_is_one_line(

@@ -1,0 +1,259 @@
+"""Suite benchmark: every shot of ``shots/`` in one ``shotkit render`` run, three ways.
+
+Run: ``python benchmarks/bench_suite.py [--size 320x240] [--rounds 1] [--quick]
+[--shots 'shots/*.yaml'] [--settle 30]``. Needs the ``dask`` extra for the cluster cases.
+
+Each timed run is a fresh process, ``shotkit render SHOTS... --size WxH --out TMP -q``,
+timed wall-clock from outside (start-up, imports, load and compile of every shot,
+simulation, measure, plots, CSV, npz, frames, summary), in the variants:
+
+- **sequential**: one process (the baseline, ``LP_NUM_THREADS`` as the user has it:
+  unset, llvmpipe uses a thread per CPU);
+- **sequential LP=1**: the same with one llvmpipe thread (what a worker gets by default);
+- **--jobs 2**: two local worker processes, whole shots side by side
+  (``LP_NUM_THREADS`` = cpus // 2 per worker, shotkit's default);
+- **--jobs 2 LP=2**: the same with two llvmpipe threads per worker;
+- **dask 2w**: ``--scheduler`` on a cluster of this machine, ``dask scheduler`` and two
+  ``dask worker --nthreads 1`` processes on 127.0.0.1, started before the timed runs (their
+  start-up is printed, not counted: the user points shotkit at an existing cluster),
+  workers started with ``LP_NUM_THREADS=1``;
+- **dask 2w LP=2**: a second cluster whose workers have ``LP_NUM_THREADS=2``.
+
+Runs are interleaved (the order rotates every round), each figure is the median over
+``--rounds``. Printed per variant: wall seconds, the ratio to the sequential run
+(speed-up), the cores the whole machine kept busy during it (``/proc/stat``; the
+cluster's workers are not children of the run, so its CPU is counted there), the
+1-minute load average after it, and whether its output is byte-identical to the
+sequential run (every file but ``.shotkit-output``, whose pid differs between any two
+runs). The ceiling: the sequential run keeps ``c`` cores busy (llvmpipe's own threads
+included), so on ``n`` cores no schedule of the same work can finish faster than
+``n / c`` times the sequential wall time, nor faster than its longest shot.
+Nothing is asserted; the script always exits 0.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import signal
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SHOTKIT = Path(sys.executable).with_name("shotkit")
+DASK = Path(sys.executable).with_name("dask")
+
+
+def machine_busy() -> float:
+    """CPU seconds the whole machine has been busy (``/proc/stat``; NaN elsewhere)."""
+    try:
+        with open("/proc/stat") as f:
+            fields = [int(x) for x in f.readline().split()[1:]]
+    except (OSError, ValueError):
+        return float("nan")
+    user, nice, system, _idle, _iowait, irq, softirq, steal = (fields + [0] * 8)[:8]
+    return (user + nice + system + irq + softirq + steal) / os.sysconf("SC_CLK_TCK")
+
+
+def wait_idle(max_wait: float, threshold: float = 0.2, sample: float = 0.5) -> float:
+    """Wait (at most ``max_wait`` s) until the machine keeps < ``threshold`` cores busy."""
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < max_wait:
+        b0 = machine_busy()
+        time.sleep(sample)
+        if not (machine_busy() - b0) / sample >= threshold:
+            break
+    return time.perf_counter() - t0
+
+
+@dataclass
+class Variant:
+    name: str
+    args: list[str]
+    env: dict[str, str] = field(default_factory=dict)
+    walls: list[float] = field(default_factory=list)
+    cores: list[float] = field(default_factory=list)
+    loads: list[float] = field(default_factory=list)
+    out: Path | None = None
+    failed: str = ""
+
+
+class Cluster:
+    """``dask scheduler`` and ``workers`` x ``dask worker`` on 127.0.0.1."""
+
+    def __init__(self, workers: int, lp: str, tmp: Path) -> None:
+        self.procs: list[subprocess.Popen[bytes]] = []
+        self.file = tmp / f"scheduler-lp{lp}.json"
+        env = {**os.environ, "LP_NUM_THREADS": lp}
+        t0 = time.perf_counter()
+        quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+        self.procs.append(
+            subprocess.Popen(
+                [
+                    str(DASK),
+                    "scheduler",
+                    "--host",
+                    "127.0.0.1",
+                    "--port",
+                    "0",
+                    "--no-dashboard",
+                    "--scheduler-file",
+                    str(self.file),
+                ],
+                env=env,
+                **quiet,
+            )
+        )
+        while not self.file.exists():
+            time.sleep(0.1)
+            if time.perf_counter() - t0 > 60:
+                raise RuntimeError("dask scheduler did not start")
+        for _ in range(workers):
+            self.procs.append(
+                subprocess.Popen(
+                    [
+                        str(DASK),
+                        "worker",
+                        "--scheduler-file",
+                        str(self.file),
+                        "--nthreads",
+                        "1",
+                        "--nworkers",
+                        "1",
+                        "--no-dashboard",
+                        "--host",
+                        "127.0.0.1",
+                    ],
+                    env=env,
+                    **quiet,
+                )
+            )
+        from distributed import Client
+
+        with Client(scheduler_file=str(self.file), timeout=60) as c:
+            c.wait_for_workers(workers, timeout=120)
+            self.address = c.scheduler.address
+            c.run(lambda: __import__("shotkit.api"))  # the workers' imports, done
+        self.startup = time.perf_counter() - t0
+
+    def close(self) -> None:
+        for p in reversed(self.procs):
+            p.send_signal(signal.SIGTERM)
+        for p in self.procs:
+            try:
+                p.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                p.kill()
+
+
+def files(folder: Path) -> dict[str, bytes]:
+    return {
+        p.relative_to(folder).as_posix(): p.read_bytes()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file() and p.name != ".shotkit-output"
+    }
+
+
+def execute(v: Variant, shots: list[str], size: str, out: Path, settle: float) -> None:
+    shutil.rmtree(out, ignore_errors=True)
+    wait_idle(settle)
+    argv = [str(SHOTKIT), "render", *shots, "--size", size, "--out", str(out), "-q", *v.args]
+    env = {**os.environ, **v.env}
+    b0 = machine_busy()
+    t0 = time.perf_counter()
+    res = subprocess.run(argv, env=env, capture_output=True, text=True, check=False)
+    wall = time.perf_counter() - t0
+    busy = machine_busy() - b0
+    if res.returncode != 0:
+        v.failed = f"exit {res.returncode}: {res.stderr.strip()[-300:]}"
+        return
+    v.walls.append(wall)
+    v.cores.append(busy / wall)
+    v.loads.append(os.getloadavg()[0])
+    v.out = out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--size", default="320x240")
+    ap.add_argument("--rounds", type=int, default=1)
+    ap.add_argument("--shots", default="shots/*.yaml", help="glob, from the repository root")
+    ap.add_argument("--quick", action="store_true", help="sequential, --jobs 2, dask 2w only")
+    ap.add_argument("--settle", type=float, default=30.0, help="wait up to this for idle")
+    args = ap.parse_args()
+
+    shots = sorted(str(p) for p in ROOT.glob(args.shots))
+    ncpu = os.cpu_count() or 1
+    tmp = Path(tempfile.mkdtemp(prefix="shotkit-bench-suite-"))
+    lp_env = {k: v for k, v in os.environ.items() if k == "LP_NUM_THREADS"}
+    print(
+        f"# suite: {len(shots)} shots ({args.shots}), frames {args.size}, {ncpu} CPUs,"
+        f" {args.rounds} round(s), LP_NUM_THREADS {lp_env.get('LP_NUM_THREADS', 'unset')}"
+        f" for the sequential run; load average before: {os.getloadavg()[0]:.2f}"
+    )
+    variants = [
+        Variant("sequential", []),
+        Variant("--jobs 2", ["--jobs", "2"]),
+    ]
+    if not args.quick:
+        variants.insert(1, Variant("sequential LP=1", [], {"LP_NUM_THREADS": "1"}))
+        variants.append(Variant("--jobs 2 LP=2", ["--jobs", "2"], {"LP_NUM_THREADS": "2"}))
+    clusters: list[Cluster] = []
+    try:
+        try:
+            lps = ["1"] if args.quick else ["1", "2"]
+            for lp in lps:
+                c = Cluster(2, lp, tmp)
+                clusters.append(c)
+                print(f"# dask cluster LP={lp}: {c.address}, up in {c.startup:.1f} s (not timed)")
+                name = "dask 2w" if lp == "1" else f"dask 2w LP={lp}"
+                variants.append(Variant(name, ["--scheduler", c.address]))
+        except (ImportError, OSError, RuntimeError) as exc:
+            print(f"# no dask cluster: {exc}")
+        for r in range(args.rounds):
+            order = variants[r % len(variants) :] + variants[: r % len(variants)]
+            for v in order:
+                execute(v, shots, args.size, tmp / f"{v.name.replace(' ', '_')}-{r}", args.settle)
+                shown = f"{v.walls[-1]:.1f} s" if not v.failed else v.failed
+                print(f"#   round {r + 1}: {v.name}: {shown}", flush=True)
+    finally:
+        for c in clusters:
+            c.close()
+
+    base = variants[0]
+    if not base.walls:
+        print(f"the sequential run failed: {base.failed}")
+        return
+    ref = files(base.out) if base.out else {}
+    seq_wall = statistics.median(base.walls)
+    seq_cores = statistics.median(base.cores)
+    print()
+    print("| variant | wall (s) | speed-up vs sequential | cores busy | load avg 1 min | bytes |")
+    print("|---|---|---|---|---|---|")
+    for v in variants:
+        if not v.walls:
+            print(f"| {v.name} | failed: {v.failed} | | | | |")
+            continue
+        w = statistics.median(v.walls)
+        same = "identical" if v.out is not None and files(v.out) == ref else "DIFFER"
+        print(
+            f"| {v.name} | {w:.1f} | {seq_wall / w:.2f}x | {statistics.median(v.cores):.2f}"
+            f" | {statistics.median(v.loads):.2f} | {same} |"
+        )
+    ceiling = ncpu / seq_cores if seq_cores > 0 else float("nan")
+    print()
+    print(
+        f"ceiling on {ncpu} cores: the sequential run keeps {seq_cores:.2f} cores busy, so"
+        f" no schedule beats {ceiling:.2f}x ({seq_wall / ceiling:.1f} s)"
+    )
+    shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
