@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import shutil
 import signal
 import statistics
@@ -61,6 +62,12 @@ def machine_busy() -> float:
     return (user + nice + system + irq + softirq + steal) / os.sysconf("SC_CLK_TCK")
 
 
+def children_cpu() -> float:
+    """User + system seconds of the finished child processes (their workers included)."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def wait_idle(max_wait: float, threshold: float = 0.2, sample: float = 0.5) -> float:
     """Wait (at most ``max_wait`` s) until the machine keeps < ``threshold`` cores busy."""
     t0 = time.perf_counter()
@@ -78,6 +85,8 @@ class Variant:
     args: list[str]
     env: dict[str, str] = field(default_factory=dict)
     walls: list[float] = field(default_factory=list)
+    cpus: list[float] = field(default_factory=list)  # the run's own CPU seconds
+    others: list[float] = field(default_factory=list)  # cores other processes kept busy
     cores: list[float] = field(default_factory=list)
     loads: list[float] = field(default_factory=list)
     out: Path | None = None
@@ -165,16 +174,19 @@ def execute(v: Variant, shots: list[str], size: str, out: Path, settle: float) -
     wait_idle(settle)
     argv = [str(SHOTKIT), "render", *shots, "--size", size, "--out", str(out), "-q", *v.args]
     env = {**os.environ, **v.env}
-    b0 = machine_busy()
+    b0, c0 = machine_busy(), children_cpu()
     t0 = time.perf_counter()
     res = subprocess.run(argv, env=env, capture_output=True, text=True, check=False)
     wall = time.perf_counter() - t0
-    busy = machine_busy() - b0
+    busy, cpu = machine_busy() - b0, children_cpu() - c0
     if res.returncode != 0:
         v.failed = f"exit {res.returncode}: {res.stderr.strip()[-300:]}"
         return
     v.walls.append(wall)
+    v.cpus.append(cpu)
     v.cores.append(busy / wall)
+    if not v.args or v.args[0] != "--scheduler":  # a cluster's workers are not children
+        v.others.append(max(0.0, busy - cpu) / wall)
     v.loads.append(os.getloadavg()[0])
     v.out = out
 
@@ -232,25 +244,36 @@ def main() -> None:
         return
     ref = files(base.out) if base.out else {}
     seq_wall = statistics.median(base.walls)
-    seq_cores = statistics.median(base.cores)
     print()
-    print("| variant | wall (s) | speed-up vs sequential | cores busy | load avg 1 min | bytes |")
-    print("|---|---|---|---|---|---|")
+    print(
+        "| variant | wall (s) | speed-up vs sequential | CPU (s) | cores busy (all) |"
+        " others' cores | load avg 1 min | bytes |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
     for v in variants:
         if not v.walls:
-            print(f"| {v.name} | failed: {v.failed} | | | | |")
+            print(f"| {v.name} | failed: {v.failed} | | | | | | |")
             continue
         w = statistics.median(v.walls)
         same = "identical" if v.out is not None and files(v.out) == ref else "DIFFER"
+        cpu = f"{statistics.median(v.cpus):.1f}" if v.others else "-"
+        others = f"{statistics.median(v.others):.2f}" if v.others else "-"
         print(
-            f"| {v.name} | {w:.1f} | {seq_wall / w:.2f}x | {statistics.median(v.cores):.2f}"
+            f"| {v.name} | {w:.1f} | {seq_wall / w:.2f}x | {cpu}"
+            f" | {statistics.median(v.cores):.2f} | {others}"
             f" | {statistics.median(v.loads):.2f} | {same} |"
         )
-    ceiling = ncpu / seq_cores if seq_cores > 0 else float("nan")
+    # The work: the CPU seconds of the leanest sequential run (llvmpipe's extra threads
+    # cost CPU without shortening a frame much); on ncpu cores nothing beats work / ncpu.
+    lean = [v for v in variants[:2] if v.walls and not v.args]
+    work = min(statistics.median(v.cpus) for v in lean)
+    best = work / ncpu
     print()
     print(
-        f"ceiling on {ncpu} cores: the sequential run keeps {seq_cores:.2f} cores busy, so"
-        f" no schedule beats {ceiling:.2f}x ({seq_wall / ceiling:.1f} s)"
+        f"ceiling on {ncpu} cores: the sequential run keeps"
+        f" {statistics.median(base.cpus) / seq_wall:.2f} cores busy (llvmpipe's threads"
+        f" included); the leanest sequential run's work is {work:.1f} CPU s, so no schedule"
+        f" finishes under {best:.1f} s: at most {seq_wall / best:.2f}x the sequential run"
     )
     shutil.rmtree(tmp, ignore_errors=True)
 
