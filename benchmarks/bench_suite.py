@@ -250,12 +250,17 @@ def main() -> None:
         " others' cores | load avg 1 min | bytes |"
     )
     print("|---|---|---|---|---|---|---|---|")
+    differing: dict[str, list[str]] = {}
     for v in variants:
         if not v.walls:
             print(f"| {v.name} | failed: {v.failed} | | | | | | |")
             continue
         w = statistics.median(v.walls)
-        same = "identical" if v.out is not None and files(v.out) == ref else "DIFFER"
+        got = files(v.out) if v.out is not None else {}
+        diff = sorted(k for k in set(ref) | set(got) if ref.get(k) != got.get(k))
+        same = "identical" if not diff else f"{len(diff)} files differ"
+        if diff:
+            differing[v.name] = diff
         cpu = f"{statistics.median(v.cpus):.1f}" if v.others else "-"
         others = f"{statistics.median(v.others):.2f}" if v.others else "-"
         print(
@@ -263,6 +268,9 @@ def main() -> None:
             f" | {statistics.median(v.cores):.2f} | {others}"
             f" | {statistics.median(v.loads):.2f} | {same} |"
         )
+    for name, diff in differing.items():
+        shown = ", ".join(diff[:8]) + (f" and {len(diff) - 8} more" if len(diff) > 8 else "")
+        print(f"- {name}: differs from the sequential run in {shown}")
     # The work: the CPU seconds of the leanest sequential run (llvmpipe's extra threads
     # cost CPU without shortening a frame much); on ncpu cores nothing beats work / ncpu.
     lean = [v for v in variants[:2] if v.walls and not v.args]
