@@ -350,10 +350,8 @@ def test_a_sphere_or_cylinder_feature_on_a_node_with_that_proxy(
     the shot compiles and runs (the feature's primitive is the proxy's)."""
     import yaml
 
-    _scene(
-        tmp_path,
-        f"gltf:\n  path: {big_glb.name}\n  nodes:\n    Pillar: {{shape: {yaml.safe_dump(proxy, default_flow_style=True).strip()}}}\n",
-    )
+    flow = yaml.safe_dump(proxy, default_flow_style=True).strip()
+    _scene(tmp_path, f"gltf:\n  path: {big_glb.name}\n  nodes:\n    Pillar: {{shape: {flow}}}\n")
     shot = {
         "name": f"{kind}_proxy",
         "scene": "scene.yaml",
