@@ -310,7 +310,9 @@ def build_scene(
     import pyrender
     import trimesh
 
-    scene = pyrender.Scene(
+    from shotkit.render.ordered import OrderedScene  # imports pyrender: after the platform
+
+    scene = OrderedScene(
         bg_color=[*(float(c) for c in background), 1.0],
         ambient_light=[float(c) for c in world.ambient],
     )
