@@ -47,7 +47,12 @@ def box_mesh(size: tuple[float, float, float], centre: tuple[float, float, float
 class GlbWriter:
     """Nodes, meshes and animations into one GLB (one buffer, tightly packed)."""
 
-    gltf: g.GLTF2 = field(default_factory=lambda: g.GLTF2(asset=g.Asset(version="2.0")))
+    # the generator named, not pygltflib's default (its version would change the bytes)
+    gltf: g.GLTF2 = field(
+        default_factory=lambda: g.GLTF2(
+            asset=g.Asset(version="2.0", generator="shotkit tools/gltf_layout.py")
+        )
+    )
     blob: bytearray = field(default_factory=bytearray)
     roots: list[int] = field(default_factory=list)
 
@@ -78,7 +83,8 @@ class GlbWriter:
             g.Material(
                 pbrMetallicRoughness=g.PbrMetallicRoughness(
                     baseColorFactor=[*color, 1.0], metallicFactor=0.0, roughnessFactor=roughness
-                )
+                ),
+                alphaCutoff=None,  # pygltflib < 1.16.2 writes its 0.5 default: other bytes
             )
         )
         return len(self.gltf.materials) - 1
