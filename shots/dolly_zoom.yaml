@@ -21,9 +21,13 @@ control:
   gain: 2.0
   smooth_start: 3.0
   max_linear: 2.0
+  max_linear_accel: 2.0     # m/s^2 (solver qp): the dolly eases in and out
   zoom: {fov: [15, 55], max_rate: 0.6}
 secondary:
   - kind: move_toward
     name: dolly
     position: [0.0, -7.0, 1.3]
     weight: 0.8
+expect:
+  converged: true
+  motion: {acc_linear: 2.01, chatter: 0, zigzag: 0, first_step: 0.01}
