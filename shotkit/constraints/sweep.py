@@ -38,6 +38,11 @@ _CULL_PIECES = 10  # sub-intervals of the horizon in the second occlusion cull
 INDEX_FROM = 1000
 
 
+def _pick(a: Array, rows: Index | None) -> Array:
+    """``a`` itself (every object) or its ``rows``."""
+    return a if rows is None else a[rows]
+
+
 def segment_distances(P0: Array, P1: Array, Q0: Array, Q1: Array) -> Array:
     """Distances (n,) between segments ``[P0, P1]`` and ``[Q0, Q1]`` (n, 3), row by row.
 
@@ -293,20 +298,19 @@ class OcclusionRisk:
         O0, Vo, sp_o = self._objects(t, world)
         H = self.horizon
         # --- collision: relative motion against the bounds inflated by the camera radius
-        reach = self._reach_col
-        if self._broad is None:
-            r0 = C0 - O0
-            w = Vc - Vo
-            near = ((r0 * r0).sum(1) <= (reach + H * np.sqrt((w * w).sum(1))) ** 2).nonzero()[0]
-            if near.size:
-                t_col[near] = self._first_contact(near, r0[near], w[near])
-        else:  # static objects: w = Vc, so within camera_radius + H |Vc| of C0 (plus r)
+        # the candidates of each cull: every object, or the tree's (static ones within
+        # reach, as static objects have w = Vc and V_O = 0) and every moving one
+        index = self._broad
+        rows = None
+        if index is not None:  # within camera_radius + H |Vc| (plus r) of C0
             vc0 = math.sqrt(float(Vc.dot(Vc)))
-            idx = self._candidates(self._broad.near_point(C0, self.camera_radius + H * vc0))
-            r0, w = C0 - O0[idx], Vc - Vo[idx]
-            hit = (r0 * r0).sum(1) <= (reach[idx] + H * np.sqrt((w * w).sum(1))) ** 2
-            if hit.any():
-                t_col[idx[hit]] = self._first_contact(idx[hit], r0[hit], w[hit])
+            rows = self._candidates(index.near_point(C0, self.camera_radius + H * vc0))
+        r0, w = C0 - _pick(O0, rows), Vc - _pick(Vo, rows)
+        reach = _pick(self._reach_col, rows)
+        near = ((r0 * r0).sum(1) <= (reach + H * np.sqrt((w * w).sum(1))) ** 2).nonzero()[0]
+        if near.size:
+            hit = near if rows is None else rows[near]
+            t_col[hit] = self._first_contact(hit, r0[near], w[near])
         # --- occlusion of each target
         dtau = H / self.samples
         vc = math.sqrt(float(Vc.dot(Vc)))  # = np.linalg.norm(Vc)
@@ -322,19 +326,16 @@ class OcclusionRisk:
             # object within r + H |V_O| / 2 of its mid-horizon centre
             Cm, Tm = C0 + 0.5 * H * Vc, T0 + 0.5 * H * Vt
             bm = Tm - Cm
-            if self._broad is None:
-                am = O0 + 0.5 * H * Vo - Cm
-                sm = np.minimum(np.maximum(am @ bm / max(float(bm @ bm), 1e-300), 0.0), 1.0)
-                Dm = am - sm[:, None] * bm
-                reach = 0.5 * H * vv + self._radius + 2.0 * m
-                cand = ((Dm * Dm).sum(1) <= reach * reach).nonzero()[0]
-            else:  # static objects (V_O = 0): within (H/2 + dtau) v_los + r of [Cm, Tm]
-                idx = self._candidates(self._broad.near_segment(Cm, Tm, (0.5 * H + dtau) * v_los))
-                am = O0[idx] + 0.5 * H * Vo[idx] - Cm
-                sm = np.minimum(np.maximum(am @ bm / max(float(bm @ bm), 1e-300), 0.0), 1.0)
-                Dm = am - sm[:, None] * bm
-                reach = 0.5 * H * vv[idx] + self._radius[idx] + 2.0 * m[idx]
-                cand = idx[(Dm * Dm).sum(1) <= reach * reach]
+            rows = None
+            if index is not None:  # within (H/2 + dtau) v_los + r of [Cm, Tm]
+                rows = self._candidates(index.near_segment(Cm, Tm, (0.5 * H + dtau) * v_los))
+            am = _pick(O0, rows) + 0.5 * H * _pick(Vo, rows) - Cm
+            sm = np.minimum(np.maximum(am @ bm / max(float(bm @ bm), 1e-300), 0.0), 1.0)
+            Dm = am - sm[:, None] * bm
+            reach = 0.5 * H * _pick(vv, rows) + _pick(self._radius, rows) + 2.0 * _pick(m, rows)
+            cand = ((Dm * Dm).sum(1) <= reach * reach).nonzero()[0]
+            if rows is not None:
+                cand = rows[cand]
             if cand.size:
                 cand = self._cull_pieces(cand, sweep, v_los, sp_o, m)
             if cand.size == 0:

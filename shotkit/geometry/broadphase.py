@@ -124,13 +124,5 @@ class SphereIndex:
         length = math.sqrt(float(ab @ ab))
         reach = R + self._r_max
         pieces = min(16, max(1, math.ceil(length / (8.0 * reach)))) if reach > 0.0 else 16
-        half = 0.5 * length / pieces
-        if pieces == 1:
-            hit = self._tree.query_ball_point(a + 0.5 * ab, half + reach, return_sorted=False)
-            found = self._small[hit] if hit else self._small[:0]
-        else:
-            mids = a + ((np.arange(pieces) + 0.5) / pieces)[:, None] * ab
-            hits = self._tree.query_ball_point(mids, half + reach, return_sorted=False)
-            rows = [h for h in hits if h]
-            found = self._small[np.unique(np.concatenate(rows))] if rows else self._small[:0]
-        return found if not self._big.size else np.concatenate([self._big, found])
+        mids = a + ((np.arange(pieces) + 0.5) / pieces)[:, None] * ab
+        return self.near_balls(mids, np.full(pieces, 0.5 * length / pieces + R))
