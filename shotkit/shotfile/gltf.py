@@ -59,6 +59,7 @@ from shotkit.shotfile.scene import (
     ObjectSpec,
     SphereShapeSpec,
 )
+from shotkit.shotfile.yamlio import path_exists, path_is_file
 
 __all__ = ["GltfProblem", "GltfScene", "PointTrack", "object_name", "read_gltf"]
 
@@ -177,7 +178,7 @@ class _Buffers:
                 data = base64.b64decode(uri.split(",", 1)[1])
             else:
                 target = (self.folder / uri).resolve()
-                if not target.is_file():
+                if not path_is_file(target):
                     raise _Bad(f"buffer file not found: {uri}")
                 data = target.read_bytes()
             if len(data) < int(spec.get("byteLength", 0)):
@@ -442,9 +443,9 @@ def read_gltf(spec: GltfSpec, base: Path, limits: Limits) -> tuple[GltfScene, li
     """
     path = (base / spec.path).resolve()
     at_path: Loc = ("gltf", "path")
-    if path.exists() and not path.is_file():
+    if path_exists(path) and not path_is_file(path):
         return GltfScene(), [GltfProblem(at_path, f"not a regular file: {spec.path}")]
-    if not path.is_file():
+    if not path_is_file(path):
         return GltfScene(), [GltfProblem(at_path, f"glTF file not found: {spec.path}")]
     size = path.stat().st_size
     if size > limits.max_mesh_bytes:

@@ -27,7 +27,7 @@ from shotkit.shotfile.report import validate
 from shotkit.shotfile.scene import MeshSpec, ObjectSpec, SceneSpec
 from shotkit.shotfile.secondary import SECONDARY
 from shotkit.shotfile.shot import CameraSpec, ControlSpec, OutputSpec, ShotSpec, shot_model
-from shotkit.shotfile.yamlio import LoadedYaml, load_yaml, parse_yaml
+from shotkit.shotfile.yamlio import LoadedYaml, load_yaml, parse_yaml, path_exists, path_is_file
 
 Loc = tuple[str | int, ...]
 
@@ -194,14 +194,14 @@ def _check_scene(
         seen.setdefault(obj.name, i)
         if isinstance(obj.shape, MeshSpec):
             mpath = (base / obj.shape.path).resolve()
-            if mpath.exists() and not mpath.is_file():
+            if path_exists(mpath) and not path_is_file(mpath):
                 problems.append(
                     src.problem(
                         ("objects", i, "shape", "path"),
                         f"not a regular file: {obj.shape.path}",
                     )
                 )
-            elif not mpath.is_file():
+            elif not path_is_file(mpath):
                 problems.append(
                     src.problem(
                         ("objects", i, "shape", "path"), f"mesh file not found: {obj.shape.path}"
@@ -427,9 +427,9 @@ def _shot_scene(
         scene, meshes = _check_scene(spec.scene, scene_src, base, limits)
         return scene, None, scene_src, meshes
     scene_path = base / spec.scene
-    if scene_path.exists() and not scene_path.is_file():
+    if path_exists(scene_path) and not path_is_file(scene_path):
         raise SpecError(shot_src.problem(("scene",), f"scene is not a regular file: {spec.scene}"))
-    if not scene_path.is_file():
+    if not path_is_file(scene_path):
         raise SpecError(shot_src.problem(("scene",), f"scene file not found: {spec.scene}"))
     scene, scene_src, meshes = load_scene(scene_path, limits)
     return scene, scene_path, scene_src, meshes
@@ -443,7 +443,7 @@ def _salvage(doc: LoadedYaml, base: Path, limits: Limits) -> list[str]:
     raw = data.get("scene")
     scene: SceneSpec | None = None
     try:
-        if isinstance(raw, str) and (base / raw).is_file():
+        if isinstance(raw, str) and path_is_file(base / raw):
             scene = load_scene(base / raw, limits)[0]
         elif isinstance(raw, dict) and "gltf" not in raw:  # a glTF scene is read, not salvaged
             scene = SceneSpec.model_validate(raw)

@@ -687,6 +687,23 @@ def _syntax_message(err: yaml.MarkedYAMLError, text: str) -> tuple[tuple[int, in
     return pos, f"{problem} ({context})" if context else (problem or "invalid YAML")
 
 
+def path_exists(path: Path) -> bool:
+    """``path.exists()``, False for a name the system refuses (too long, a NUL...): a
+    file named in a shot that cannot be there (Python < 3.12 raises OSError)."""
+    try:
+        return path.exists()
+    except (OSError, ValueError):
+        return False
+
+
+def path_is_file(path: Path) -> bool:
+    """``path.is_file()``, False for a name the system refuses (see :func:`path_exists`)."""
+    try:
+        return path.is_file()
+    except (OSError, ValueError):
+        return False
+
+
 def parse_yaml(
     text: str, path: str | Path = "<string>", *, max_alias_nodes: int = DEFAULT_MAX_ALIAS_NODES
 ) -> LoadedYaml:

@@ -101,3 +101,20 @@ def test_references_are_parsed_once() -> None:
     assert str(AnchorRef("board")) == "board"
     # a model dumps them back to the file's spelling
     assert shot.spec.model_dump(mode="json")["task"][0]["points"][0] == str(refs[0])
+
+
+def test_a_scene_name_the_system_refuses_is_a_located_error(tmp_path) -> None:
+    """A scene path too long for the file system (OSError ENAMETOOLONG on Python < 3.12
+    when asked whether it exists) is 'scene file not found', not a crash."""
+    from shotkit.errors import SpecError
+    from shotkit.shotfile.load import load_shot
+
+    shot = tmp_path / "s.yaml"
+    shot.write_text(
+        "name: x\nscene: '" + "a" * 300 + "'\ntiming: {duration: 1, dt: 0.1, fps: 5}\n"
+        "camera: {fov: 60, resolution: [64, 48], position: [0, -3, 1], look_at: [0, 0, 1]}\n"
+        "task: [{kind: point, name: p, point: ball, desired: {fraction: [[0.5, 0.5]]}}]\n",
+        encoding="utf-8",
+    )
+    with pytest.raises(SpecError, match="scene file not found"):
+        load_shot(shot)
