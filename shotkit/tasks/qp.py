@@ -394,7 +394,7 @@ def _bounds(
 
 
 def _feasible(g: Array, lo: Array, hi: Array) -> bool:
-    return bool((g <= hi + FEAS_TOL).all() and (g >= lo - FEAS_TOL).all())
+    return bool(((g <= hi + FEAS_TOL) & (g >= lo - FEAS_TOL)).all())
 
 
 def _null_basis(AZ: Array, rtol: float) -> Array:
@@ -494,6 +494,48 @@ def _unbounded(settings: ControlSettings) -> bool:
     )
 
 
+def _soft_rows(
+    inequalities: Sequence[Inequalities], settings: ControlSettings
+) -> tuple[Array, Array]:
+    """The soft rows stacked over the free axes (rows over the twist alone get 0 on the
+    zoom; image rows may bring its column)."""
+    free = settings.free_index
+    if not inequalities:
+        return np.zeros((0, free.size)), np.zeros(0)
+    n_axes = settings.n_axes
+    Gs = np.vstack(
+        [
+            q.G
+            if q.G.shape[1] == n_axes
+            else np.hstack([q.G, np.zeros((q.G.shape[0], n_axes - q.G.shape[1]))])
+            for q in inequalities
+        ]
+    )
+    return (Gs if settings.all_free else Gs[:, free]), np.concatenate(
+        [q.upper for q in inequalities]
+    )
+
+
+def _holds(inequalities: Sequence[Inequalities], x: Array, settings: ControlSettings) -> bool:
+    """Does the twist ``x`` (free axes) satisfy every soft row (within ``FEAS_TOL``)?
+
+    Row by row, without stacking them: a row's columns beyond its own are the zoom's, 0.
+    """
+    free, all_free = settings.free_index, settings.all_free
+    for q in inequalities:
+        G = q.G
+        if not G.shape[0]:
+            continue
+        if all_free:
+            g = G @ x[: G.shape[1]]
+        else:
+            cols = free[free < G.shape[1]]
+            g = G[:, cols] @ x[: cols.size]
+        if not bool((g <= q.upper + FEAS_TOL).all()):
+            return False
+    return True
+
+
 def qp_law(
     levels: Sequence[tuple[Interaction, Array, Array | None]],
     settings: ControlSettings,
@@ -542,18 +584,22 @@ def qp_law(
     solve = BACKENDS[backend] if isinstance(backend, str) else backend
     free = settings.free_index
     all_free = settings.all_free
-    Ls = [L if all_free else L[:, free] for L, _, _ in levels]
-    es = [e for _, e, _ in levels]
     ref = None
     if len(levels) == 1:  # one image level: the projection law's twist, kept if it binds no row
         L0, e0, ds0 = levels[0]
         ref = control_law(L0, e0, settings, t, e1_initial, secondary, ds0, saturated=False)
         if not inequalities and _unbounded(settings) and zoom_bounds is None:  # no row at all
             return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
+    Gh, lo, hi, cat_lo, cat_hi = _bounds(settings, v_prev, dt, zoom_bounds)
+    if ref is not None:
+        x_ref = ref.v if all_free else ref.v[free]
+        if _feasible(Gh @ x_ref, lo, hi) and _holds(inequalities, x_ref, settings):
+            return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
         e1, lam, rank, cond = ref.e1, ref.lam, ref.rank, ref.cond
-    else:
+    Ls = [L if all_free else L[:, free] for L, _, _ in levels]
+    if ref is None:
         L_all = np.vstack(Ls)
-        e_all = np.concatenate(es)
+        e_all = np.concatenate([e for _, e, _ in levels])
         Lp, rank, cond = pinv(L_all, settings.rtol)
         e1 = Lp @ e_all
         lam = gain_of(settings.gain, e1)
@@ -567,28 +613,7 @@ def qp_law(
         x_off = lam * e1_0 * fade
         ramp = 1.0 - fade
 
-    Gh, lo, hi, cat_lo, cat_hi = _bounds(settings, v_prev, dt, zoom_bounds)
-    if inequalities:
-        n_axes = settings.n_axes
-        # rows over the twist alone get 0 on the zoom; image rows may bring its column
-        Gs = np.vstack(
-            [
-                q.G
-                if q.G.shape[1] == n_axes
-                else np.hstack([q.G, np.zeros((q.G.shape[0], n_axes - q.G.shape[1]))])
-                for q in inequalities
-            ]
-        )
-        Gs = Gs if all_free else Gs[:, free]
-        hs = np.concatenate([q.upper for q in inequalities])
-    else:
-        Gs, hs = np.zeros((0, nfree)), np.zeros(0)
-    if ref is not None:
-        x_ref = ref.v if all_free else ref.v[free]
-        if _feasible(Gh @ x_ref, lo, hi) and (
-            Gs.shape[0] == 0 or np.all(Gs @ x_ref <= hs + FEAS_TOL)
-        ):
-            return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
+    Gs, hs = _soft_rows(inequalities, settings)
     eq: list[Level] = []  # built once the reference twist is known to bind a row
     for Lf, (_, e, ds) in zip(Ls, levels, strict=True):
         b = e * (-lam)

@@ -203,3 +203,35 @@ def test_speed_bounds_are_built_once_and_equal_bound_rows(rng):
     for a, b in zip(_bounds(accel, v_prev, 0.02), bound_rows(accel, v_prev, 0.02), strict=True):
         assert a.tobytes() == b.tobytes()
     assert _bounds(accel, v_prev, 0.02)[1].tobytes() != _bounds(accel, None, 0.02)[1].tobytes()
+
+
+@pytest.mark.parametrize("zoom", [False, True])
+def test_the_row_by_row_check_is_the_stacked_one(rng, zoom):
+    """``qp_law`` keeps the projection law's twist when it satisfies every soft row: the
+    check goes row block by row block (``_holds``, no stacking) and must decide as the
+    stacked rows over the free axes do (``_soft_rows``), whatever the locks, with rows
+    over the twist alone (6 columns) and rows with the zoom's column (7)."""
+    from shotkit.tasks.qp import FEAS_TOL, _holds, _soft_rows
+    from shotkit.tasks.zoom import ZoomSettings
+
+    decided = {True: 0, False: 0}
+    for free in itertools.product([True, False], repeat=6):
+        if not any(free):
+            continue
+        z = ZoomSettings(50.0, -1.0, 1.0) if zoom else None
+        s = ControlSettings(gain=ConstantGain(1.0), free_axes=free, solver="qp", zoom=z)
+        for _ in range(4):
+            blocks = [
+                Inequalities(rng.normal(size=(int(m), c)), rng.normal(scale=0.5, size=int(m)))
+                for m, c in zip(
+                    rng.integers(0, 4, size=3),
+                    [6, 7 if zoom else 6, 6],
+                    strict=True,
+                )
+            ]
+            x = rng.normal(scale=0.3, size=s.free_index.size)
+            Gs, hs = _soft_rows(blocks, s)
+            stacked = bool(np.all(Gs @ x <= hs + FEAS_TOL))
+            assert _holds(blocks, x, s) == stacked
+            decided[stacked] += 1
+    assert min(decided.values()) > 20
