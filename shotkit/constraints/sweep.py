@@ -32,6 +32,8 @@ from shotkit.geometry.types import Array, Pose, Twist
 from shotkit.scene.world import World
 
 _CULL_PIECES = 10  # sub-intervals of the horizon in the second occlusion cull
+#: Up to this many candidates the second cull runs object by object in Python floats.
+_SCALAR_CULL = 4
 #: From this many static objects on, a k-d tree over their bounds picks the candidates of
 #: both culls (below it one vectorized pass over all objects is cheaper; measured in
 #: benchmarks/bench_scale.py). Either way the same objects pass the same tests.
@@ -240,6 +242,7 @@ class OcclusionRisk:
         self._piece_mid = 0.5 * (lo + hi)
         self._piece_tm = self._piece_mid[:, None]
         self._piece_half = 0.5 * (hi - lo)
+        self._pieces = tuple(zip(self._piece_mid.tolist(), self._piece_half.tolist(), strict=True))
         # broad phase over the static objects (the moving ones are always candidates)
         static = np.setdiff1d(np.arange(n), self._moving).astype(np.int64)
         self._static = static
@@ -360,6 +363,68 @@ class OcclusionRisk:
         return np.concatenate([found, self._moving_idx])
 
     def _cull_pieces(
+        self,
+        cand: Index,
+        sweep: Sweep,
+        v_los: float,
+        sp_o: Array,
+        m: Array,
+    ) -> Index:
+        """The candidates ``cand`` that may meet a line of sight at some sample: the cull
+        of :meth:`_cull_pieces_array`, object by object in Python floats for a few
+        candidates (:meth:`_piece_passes`: a handful of array operations on one object
+        cost more than the loop), at once for more.
+        """
+        if cand.size > _SCALAR_CULL:
+            return self._cull_pieces_array(cand, sweep, v_los, sp_o, m)
+        C0, Vc, T0, Vt, O0, Vo = sweep
+        camera = (*C0.tolist(), *Vc.tolist(), *T0.tolist(), *Vt.tolist())
+        keep = [
+            self._piece_passes(
+                camera,
+                O0[k].tolist(),
+                Vo[k].tolist(),
+                v_los + float(sp_o[k]),
+                float(self._radius[k]) + 2.0 * float(m[k]),
+            )
+            for k in cand.tolist()
+        ]
+        return cand[np.array(keep, dtype=bool)]
+
+    def _piece_passes(
+        self,
+        camera: tuple[float, ...],
+        O: list[float],
+        V: list[float],
+        vv: float,
+        base: float,
+    ) -> bool:
+        """Does one object pass the cull of :meth:`_cull_pieces_array` on some piece?
+
+        ``camera`` is ``(C0, Vc, T0, Vt)`` as 12 floats, ``O`` and ``V`` the object's
+        centre and velocity, ``vv = v_los + |V_O|`` and ``base = r + 2 m``. The same
+        test in coordinates relative to the camera centre (``O - C`` and ``T - C`` at the
+        piece's mid-time): the two forms differ by rounding only, far inside the cull's
+        margin.
+        """
+        cx, cy, cz, vcx, vcy, vcz, tx, ty, tz, vtx, vty, vtz = camera
+        a0x, a0y, a0z = O[0] - cx, O[1] - cy, O[2] - cz
+        dax, day, daz = V[0] - vcx, V[1] - vcy, V[2] - vcz
+        b0x, b0y, b0z = tx - cx, ty - cy, tz - cz
+        dbx, dby, dbz = vtx - vcx, vty - vcy, vtz - vcz
+        for tau, hw in self._pieces:
+            ax, ay, az = a0x + tau * dax, a0y + tau * day, a0z + tau * daz
+            bx, by, bz = b0x + tau * dbx, b0y + tau * dby, b0z + tau * dbz
+            bb = bx * bx + by * by + bz * bz
+            sm = (ax * bx + ay * by + az * bz) / (bb if bb > 1e-300 else 1e-300)
+            sm = 0.0 if sm < 0.0 else (1.0 if sm > 1.0 else sm)
+            dx, dy, dz = ax - sm * bx, ay - sm * by, az - sm * bz
+            reach = (hw * vv + base) * (1.0 + 1e-9) + 1e-9
+            if dx * dx + dy * dy + dz * dz <= reach * reach:
+                return True
+        return False
+
+    def _cull_pieces_array(
         self,
         cand: Index,
         sweep: Sweep,

@@ -146,3 +146,82 @@ def test_a_quiet_prediction_step_equals_the_full_evaluation(rng, cx, release):
             predicted += a.metrics["occlusion_alpha"] > 0.0
             s_fast, s_slow = a.state, b.state
     assert quiet_steps > 10 and predicted > 10
+
+
+def test_the_scalar_piece_cull_is_the_array_one(rng):
+    """The second occlusion cull of the prediction, object by object in Python floats
+    (up to ``_SCALAR_CULL`` candidates), keeps the objects its array form keeps: for
+    spheres, static and moving, put at ``1 +- 1e-6`` times a piece's reach from that
+    piece's line of sight (half of them; the others 1.2 to 2 times farther); neither
+    drops an object with a sample hit (``_may_hit``)."""
+    from shotkit.constraints import sweep
+
+    H, samples = 2.0, 40
+    dtau = H / samples
+    kept = dropped = hits = 0
+    for _ in range(6):
+        C0 = rng.uniform(-1.0, 1.0, 3)
+        T0 = C0 + np.array([rng.uniform(4.0, 8.0), rng.uniform(-1.0, 1.0), 0.3])
+        Vt = rng.normal(scale=0.6, size=3)
+        v_cam = rng.normal(scale=0.6, size=6)
+        T_wc = look_at(C0, T0)
+        Vc = T_wc[:3, :3] @ v_cam[:3]
+        v_los = max(np.linalg.norm(Vc), np.linalg.norm(Vt))
+        hero = LinePath(T0, Vt / np.linalg.norm(Vt), float(np.linalg.norm(Vt)))
+        objs = {
+            "hero": SceneObject("hero", SphereShape(0.2), pose_from(np.eye(3), T0), motion=hero)
+        }
+        mid = np.linspace(0.0, H, 11)
+        for k in range(120):
+            r = float(rng.uniform(0.05, 0.6))
+            Vo = rng.normal(scale=0.5, size=3) if k % 2 else np.zeros(3)
+            j = int(rng.integers(10))
+            tm, hw = 0.5 * (mid[j] + mid[j + 1]), 0.5 * (mid[j + 1] - mid[j])
+            C, T = C0 + tm * Vc, T0 + tm * Vt
+            axis = (T - C) / np.linalg.norm(T - C)
+            side = np.cross(axis, rng.normal(size=3))
+            side /= np.linalg.norm(side)
+            vv = v_los + np.linalg.norm(Vo)
+            reach = hw * vv + r + 2.0 * (0.5 * dtau * vv)
+            scale = 1.0 + rng.choice([-1e-6, 1e-6]) if k % 4 < 2 else rng.uniform(1.2, 2.0)
+            at = C + rng.uniform(0.05, 0.95) * (T - C) + reach * scale * side
+            start = at - tm * Vo
+            motion = (
+                LinePath(start, Vo / np.linalg.norm(Vo), float(np.linalg.norm(Vo)))
+                if k % 2
+                else None
+            )
+            objs[f"s{k}"] = SceneObject(
+                f"s{k}", SphereShape(r), pose_from(np.eye(3), start), motion=motion
+            )
+        world = World(objs)
+        risk = sweep.OcclusionRisk(world, ["hero"], horizon=H, samples=samples)
+        calls: list = []
+        real = risk._cull_pieces
+
+        def spy(cand, *a, _c=calls, _f=real):
+            _c.append(a)
+            return _f(cand, *a)
+
+        risk._cull_pieces = spy  # type: ignore[method-assign]
+        risk.predict(T_wc, v_cam, 0.0)
+        assert calls
+        swp, vl, sp_o, m = calls[0]
+        vc, vt = float(np.linalg.norm(swp.Vc)), float(np.linalg.norm(swp.Vt))
+        for k in range(len(risk.names)):
+            one = np.array([k])
+            scalar = real(one, swp, vl, sp_o, m)
+            array = risk._cull_pieces_array(one, swp, vl, sp_o, m)
+            assert scalar.tolist() == array.tolist()
+            hit = bool(risk._may_hit(one, swp, risk._tau, 0.5 * dtau, sp_o, vc, vt).any())
+            assert scalar.size or not hit
+            kept += scalar.size
+            dropped += 1 - scalar.size
+            hits += hit
+        for size in (2, 3, sweep._SCALAR_CULL):
+            group = rng.choice(len(risk.names), size, replace=False)
+            assert (
+                real(group, swp, vl, sp_o, m).tolist()
+                == risk._cull_pieces_array(group, swp, vl, sp_o, m).tolist()
+            )
+    assert kept > 100 and dropped > 100 and hits > 20
