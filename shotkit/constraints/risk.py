@@ -116,8 +116,11 @@ class PredictiveOcclusionAvoidance:
         self.release = float(release)
         self.stateful = self.release > 0.0
         self.name = name
-        # the shortcut of evaluate when no occlusion is predicted (quiet_release)
+        # the shortcut of evaluate when no occlusion is predicted (quiet_release), and the
+        # amplitudes it hands on (+0 each, shared from step to step: read only)
         self._quiet_ok = math.isfinite(self.alpha) and self.alpha >= 0.0
+        self._rest = np.zeros(len(self.occlusion.occluders))
+        self._rest.flags.writeable = False
 
     def inequalities(self, ctx: StepContext) -> Inequalities:
         """The line-of-sight damper of the occlusion cost (every occluder, whatever its
@@ -141,13 +144,14 @@ class PredictiveOcclusionAvoidance:
         (``max(+0, prev - drop) = +0``): the occlusion cost skips every occluder. Returns
         ``(value and gradient, the state to hand on)``, or None (evaluate in full).
         """
-        n = len(self.occlusion.occluders)
         if self.stateful and state is not None:
             t_prev, prev = state
-            drop = self.alpha * max(t - t_prev, 0.0) / self.release
-            if not float(prev.max(initial=0.0)) <= drop:
-                return None
-        new_state = (t, np.zeros(n)) if self.stateful else None
+            # the amplitudes this shortcut handed on are +0, at most any drop (>= +0)
+            if not (self._quiet_ok and prev is self._rest):
+                drop = self.alpha * max(t - t_prev, 0.0) / self.release
+                if not float(prev.max(initial=0.0)) <= drop:
+                    return None
+        new_state = (t, self._rest) if self.stateful else None
         return CostEval(0.0, np.zeros(6)), new_state
 
     def evaluate(self, ctx: StepContext) -> CostEval:

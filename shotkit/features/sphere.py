@@ -120,7 +120,7 @@ class SphereFeature:
         """Interaction matrix (3, 6) or (5, 6) at ``s`` (``depth`` as returned above)."""
         if self.representation == "moments":
             return ellipse_interaction(s, depth)
-        x, y, a = (float(v) for v in s)
+        x, y, a = np.asarray(s, dtype=np.float64).tolist()
         Z0 = float(depth[0])
         # the point rows (``point_interaction``'s, in the same float operations) and the
         # size row, built at once from Python floats: a few microseconds a step

@@ -9,6 +9,7 @@ this anchor, at time t" and "how fast does it move" (its spatial twist in the wo
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -173,8 +174,10 @@ class Source:
 
     parts: tuple[tuple[str, Primitive], ...]
 
-    @property
+    @cached_property
     def objects(self) -> tuple[str, ...]:
+        """The objects of the parts, each once, in order (computed once: the loop asks at
+        every step)."""
         return tuple(dict.fromkeys(o for o, _ in self.parts))
 
     def at(self, world: World, t: float) -> Primitive:

@@ -80,13 +80,15 @@ def _limit_rows(
     T_cw: Pose,
     t: float,
     log_z: float | None = None,
+    moving: bool = True,
 ) -> Inequalities:
     """A task's own hard rows (``task.limits``) at its primitive ``prim`` of this step,
     with its points' own velocities (camera frame, the camera still); with a zoom
-    (``log_z``: ``ln z``) the rows have the zoom's column too."""
+    (``log_z``: ``ln z``) the rows have the zoom's column too. ``moving``: whether an
+    object of the task moves (False: no drift)."""
     assert isinstance(prim, PointSet)
     drift = None
-    if any(plan.world.is_moving(o) for o in task.source.objects):
+    if moving:
         drift = _point_velocities(plan, task, prim, t) @ T_cw[:3, :3].T
     G, upper = task.limits.rows(T_cw, prim, drift, log_z)
     return Inequalities(G, upper)
@@ -100,8 +102,9 @@ def _target_motion(
     t: float,
     L_cur: Array,
     scale: Array | None = None,
-) -> Array | None:
-    """Image motion ``(ds/dt)_target`` (rows of the task) caused by the objects' motion.
+) -> Array:
+    """Image motion ``(ds/dt)_target`` (rows of the task) caused by the objects' motion
+    (the caller asks only for a task on a moving object).
 
     A primitive on one rigid object moving with spatial twist ``xi_w`` is seen as if the
     camera moved with ``-Ad(T_cw) xi_w``: exactly ``L @ (-Ad(T_cw) xi_w)``. A point set
@@ -111,8 +114,6 @@ def _target_motion(
     With a zoom, ``L_cur`` (k, 7) is the zoomed one and ``scale`` (k,) the rows' ``z**p``.
     """
     objs = task.source.objects
-    if not any(plan.world.is_moving(o) for o in objs):
-        return None
     if len(objs) == 1:
         xi = plan.world.twist(objs[0], t)
         return L_cur[:, :6] @ (-(se3.adjoint(T_cw) @ xi))
@@ -173,6 +174,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     cond_arr = np.empty(n_max)
     cost_arr = {n: np.empty(n_max) for n in names}
     by_cost: dict[tuple[str, str], Array] = {}  # (cost name, metric) -> per-step values
+    cost_columns: list[dict[str, Array]] = [{} for _ in plan.secondary]  # the same, per cost
     img_rows: list[Array] = []
 
     T_wc = np.array(plan.T_wc0, dtype=np.float64, copy=True)
@@ -186,9 +188,10 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
 
     # Primitives of tasks on static objects do not change: place them once.
+    task_moving = [any(world.is_moving(o) for o in task.source.objects) for task in plan.tasks]
     static_prim = [
-        None if any(world.is_moving(o) for o in task.source.objects) else task.source.at(world, 0.0)
-        for task in plan.tasks
+        None if mov else task.source.at(world, 0.0)
+        for task, mov in zip(plan.tasks, task_moving, strict=True)
     ]
     star_points = [task.feature.image_points(task.s_star) for task in plan.tasks]
     img_star_row = np.vstack(star_points) if star_points else np.zeros((0, 2))
@@ -219,16 +222,20 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         if use_ff or (moving and hard_zones):
             ff_parts = []
             for j, (task, L_cur) in enumerate(zip(plan.tasks, stack.L_current, strict=True)):
-                ff = _target_motion(
-                    plan,
-                    task,
-                    stack.primitives[j],
-                    T_cw,
-                    t,
-                    L_cur,
-                    stack.scales[j] if stack.scales else None,
+                if not task_moving[j]:
+                    ff_parts.append(np.zeros(task.dim))
+                    continue
+                ff_parts.append(
+                    _target_motion(
+                        plan,
+                        task,
+                        stack.primitives[j],
+                        T_cw,
+                        t,
+                        L_cur,
+                        stack.scales[j] if stack.scales else None,
+                    )
                 )
-                ff_parts.append(np.zeros(task.dim) if ff is None else ff)
             ds_target = np.concatenate(ff_parts)
         ds_raw = ds_target  # the hard-limit rows need the targets' motion in any case
         if not use_ff:
@@ -255,10 +262,14 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 if ev.rate is not None:
                     grad += ev.rate
                 if ev.metrics:
+                    columns = cost_columns[j]
                     for key, val in ev.metrics.items():
-                        column = by_cost.get((wc.cost.name, key))
+                        column = columns.get(key)
                         if column is None:  # first report: allocate once, not every step
-                            column = by_cost[wc.cost.name, key] = np.full(n_max, np.nan)
+                            column = by_cost.get((wc.cost.name, key))
+                            if column is None:
+                                column = by_cost[wc.cost.name, key] = np.full(n_max, np.nan)
+                            columns[key] = column
                         column[i] = val
             if zoom is not None:  # no cost acts on the focal length
                 grad = np.append(grad, 0.0)
@@ -284,6 +295,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                         T_cw,
                         t,
                         None if zoom is None else log_z,
+                        task_moving[j],
                     )
                 )
             if one_level:
