@@ -54,7 +54,7 @@ from shotkit.constraints.common import select_objects
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import AvoidObstaclesSpec
-from shotkit.tasks.qp import Inequalities
+from shotkit.tasks.qp import NO_ROWS, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 
@@ -272,6 +272,8 @@ class ObstacleAvoidance:
             + c`` (m/s).
         """
         d, J, c = self.distance_rates(ctx)
+        if not d.size:
+            return NO_ROWS
         bound = self.damper_speed * (d - self.safety) / (self.reach - self.safety)
         return Inequalities(-J, bound + c)
 

@@ -51,17 +51,8 @@ from shotkit.constraints.silhouette import (
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import AvoidOcclusionsSpec
-from shotkit.tasks.qp import Inequalities
+from shotkit.tasks.qp import NO_ROWS, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
-
-
-def _read_only(a: Array) -> Array:
-    a.flags.writeable = False
-    return a
-
-
-#: No rows (no damper): one shared, read-only value, asked for at every step.
-_NO_ROWS = Inequalities(_read_only(np.zeros((0, 6))), _read_only(np.zeros(0)))
 
 
 class OcclusionAvoidance:
@@ -172,7 +163,7 @@ class OcclusionAvoidance:
         occluder in front of it nearer than ``reach`` in the image (none without a
         ``damper``)."""
         if self.damper is None or not self.occluders:
-            return _NO_ROWS
+            return NO_ROWS
         safety, reach, speed = self.damper
         T_wc = ctx.T_wc
         R_cw = T_wc[:3, :3].T

@@ -85,6 +85,16 @@ class Inequalities:
     upper: Array
 
 
+def _read_only(a: Array) -> Array:
+    a.flags.writeable = False
+    return a
+
+
+#: No rows: one shared, read-only value, for a constraint with none at a step (asked for
+#: at every step: no allocation).
+NO_ROWS = Inequalities(_read_only(np.zeros((0, 6))), _read_only(np.zeros(0)))
+
+
 @runtime_checkable
 class InequalitySource(Protocol):
     """A secondary cost that also gives the ``qp`` solver hard rows (velocity dampers)."""
