@@ -81,9 +81,10 @@ class SceneObject:
 
     def twist(self, t: float) -> Twist:
         """Spatial twist (6,) of the object in the world: ``(dp/dt, 0)``."""
-        if self.motion is None:
-            return np.zeros(6)
-        return np.concatenate([self.motion.velocity(t), np.zeros(3)])
+        xi = np.zeros(6)
+        if self.motion is not None:
+            xi[:3] = self.motion.velocity(t)
+        return xi
 
 
 @dataclass(frozen=True)
