@@ -24,7 +24,9 @@ from shotkit.scene.distance import (
     RoundedBox,
     closest_on_mesh,
     closest_on_triangles,
+    outside_normals,
     rounded_box_local,
+    rounded_box_outside,
 )
 from shotkit.scene.world import SceneObject, Shape, World
 
@@ -361,21 +363,32 @@ class ShapeQuery:
         self.rows: Index | None = None
         if shapes.n_primitives and reach is not None:
             self.rows = shapes.candidate_rows(self.q, reach)
+        self._normals: Array | None = None  # computed on first use when _outside is set
+        self._outside: tuple[Array, Array] | None = None  # (ex, d_out) of every row
         if self.rows is not None:
             assert reach is not None
-            self._ql, self._c, self.dist, self.normal_local = self._of_rows(self.rows, t, world)
+            self._ql, self._c, self.dist, self._normals = self._of_rows(self.rows, t, world)
             if not (self.dist.size and float(self.dist.min()) < reach):
                 # nothing within reach: the nearest primitive too, for the clearance
                 self.rows = shapes.nearest_rows(self.q, reach)
-                self._ql, self._c, self.dist, self.normal_local = self._of_rows(self.rows, t, world)
+                self._ql, self._c, self.dist, self._normals = self._of_rows(self.rows, t, world)
         elif shapes.n_primitives:
             self._ql, self._c = shapes.local_queries(self.q, t, world)
-            self.dist, self.normal_local, _ = rounded_box_local(
-                self._ql, shapes.half, shapes.radius, shapes._radial, want_base=False
+            fast = (
+                rounded_box_outside(self._ql, shapes.half, shapes.radius)
+                if shapes._radial is None
+                else None
             )
+            if fast is None:
+                self.dist, self._normals, _ = rounded_box_local(
+                    self._ql, shapes.half, shapes.radius, shapes._radial, want_base=False
+                )
+            else:  # every query outside: the normals of the rows asked for only
+                self.dist, ex, d_out = fast
+                self._outside = (ex, d_out)
         else:
             self.dist = np.zeros(0)
-            self.normal_local = np.zeros((0, 3))
+            self._normals = np.zeros((0, 3))
             self._ql = self._c = np.zeros((0, 3))
         self.mesh_poses = shapes.mesh_poses(t, world) if shapes._meshes else []
         self.mesh_lb = [
@@ -383,6 +396,22 @@ class ShapeQuery:
             for (_, _, _, bc, br), T in zip(shapes._meshes, self.mesh_poses, strict=True)
         ]
         self._mesh: dict[int, Closest] = {}
+
+    @property
+    def normal_local(self) -> Array:
+        """Unit distance gradients (k, 3) of the rows computed, object frames."""
+        if self._normals is None:
+            assert self._outside is not None
+            ex, d_out = self._outside
+            self._normals = outside_normals(self._ql, ex, d_out)
+        return self._normals
+
+    def normals(self, at: Index) -> Array:
+        """``normal_local[at]`` (k, 3), computed for those rows only when not yet for all."""
+        if self._normals is not None or self._outside is None:
+            return self.normal_local.take(at, 0)
+        ex, d_out = self._outside
+        return outside_normals(self._ql.take(at, 0), ex.take(at, 0), d_out.take(at))
 
     def _of_rows(
         self, rows: Index, t: float, world: World | None

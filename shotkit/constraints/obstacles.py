@@ -238,13 +238,13 @@ class ObstacleAvoidance:
             return np.zeros(0), np.zeros((0, 6)), np.zeros(0)
         n_w = np.empty((near.size, 3))
         if not ss._meshes and sq.rows is None:
-            n_w = np.einsum("nij,nj->ni", ss.R.take(rows, 0), sq.normal_local.take(rows, 0))
+            n_w = np.einsum("nij,nj->ni", ss.R.take(rows, 0), sq.normals(rows))
         else:
             prim = rows >= 0
             if prim.any():
                 r = rows[prim]
                 at = r if sq.rows is None else np.searchsorted(sq.rows, r)
-                n_w[prim] = np.einsum("nij,nj->ni", ss.R[r], sq.normal_local[at])
+                n_w[prim] = np.einsum("nij,nj->ni", ss.R[r], sq.normals(at))
             for a in (~prim).nonzero()[0]:
                 n_w[a] = sq.mesh(ss.mesh_of[int(near[a])]).normal[0]
         J = np.zeros((near.size, 6))
@@ -286,14 +286,14 @@ class ObstacleAvoidance:
         dh_dc = np.zeros(3)
         clearance = math.inf
         if ss.n_primitives:
-            d, n_loc = sq.dist, sq.normal_local
+            d = sq.dist
             clearance = float(d.min())
             if self.influence is not None:
                 act = (d < self.influence).nonzero()[0]
                 rows = act if sq.rows is None else sq.rows[act]
-                d, n_loc, R = d.take(act), n_loc.take(act, 0), ss.R.take(rows, 0)
+                d, n_loc, R = d.take(act), sq.normals(act), ss.R.take(rows, 0)
             else:
-                R = ss.R
+                n_loc, R = sq.normal_local, ss.R
             if d.size:
                 if self.influence is not None and clearance >= self.contact:
                     f, s = _barrier_between(d, self.influence)  # contact <= d < influence

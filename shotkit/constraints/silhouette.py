@@ -149,6 +149,7 @@ class OccluderImages:
         self._bc = np.einsum(
             "nij,nj->ni", self._R, np.array([p.centre for p in polys]).reshape(n, 3)
         )
+        self._bc_zero = not bool(self._bc.any())
         self._br = np.array([p.radius for p in polys], dtype=np.float64)
         self._moving = np.array(
             [k for k, o in enumerate(objs) if self.world.is_moving(o.name)], dtype=np.int64
@@ -293,7 +294,10 @@ class OccluderImages:
                 R_co, t_co = None, self.origins(T_wc, t, world)
             else:
                 R_co, t_co = placement
-            b = t_co + self._bc @ R_cw.T  # bounding-sphere centres, camera frame
+            # bounding-sphere centres, camera frame (the origins when every centre is:
+            # adding zeros could only turn a -0 coordinate into +0, which no comparison,
+            # norm or angle below tells apart)
+            b = t_co if self._bc_zero else t_co + self._bc @ R_cw.T
             br = self._br
         keep = b[:, 2] + br > Z_NEAR
         if not self.behind:

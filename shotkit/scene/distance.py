@@ -73,6 +73,29 @@ UNBOUNDED = 1e30
 _AXES3 = np.arange(3)
 
 
+def rounded_box_outside(ql: Array, half: Array, radius: Array) -> tuple[Array, Array, Array] | None:
+    """:func:`rounded_box_local`'s usual case with the normals left for later: every
+    query outside its box (no cylinder rows).
+
+    Returns ``(dist, ex, d_out)``: distances (n,), the queries' excess over their boxes
+    per axis (n, 3) and their distances to the un-rounded boxes (n,); None when a query
+    is inside (then :func:`rounded_box_local`). The normals of rows ``r`` are
+    ``outside_normals(ql[r], ex[r], d_out[r])``: the bits of ``rounded_box_local``'s.
+    """
+    gap = half - np.abs(ql)
+    ex = np.maximum(-gap, 0.0)
+    d_out = np.sqrt(np.einsum("ij,ij->i", ex, ex))
+    if not (d_out > 0.0).all():
+        return None
+    return d_out - radius, ex, d_out
+
+
+def outside_normals(ql: Array, ex: Array, d_out: Array) -> Array:
+    """Unit distance gradients (k, 3), object frames, of queries ``ql`` (k, 3) outside
+    their boxes by ``ex`` (k, 3), at distances ``d_out`` (k,) from the un-rounded boxes."""
+    return ex * (1.0 / d_out)[:, None] * np.copysign(1.0, ql)
+
+
 def rounded_box_local(
     ql: Array, half: Array, radius: Array, radial: slice | None = None, want_base: bool = True
 ) -> tuple[Array, Array, Array | None]:

@@ -119,3 +119,37 @@ def test_shape_query_gives_the_bits_of_closest(rng):
             for _ in range(5):
                 sub = rng.permutation(len(names))[: rng.integers(1, len(names))]
                 assert sq.points(sub).tobytes() == res.point[sub].tobytes()
+
+
+def test_the_normals_of_some_rows_are_those_rows_of_every_normal(rng):
+    """Without cylinders and with every query outside, a ShapeQuery computes normals only
+    for the rows asked for (the obstacle cost needs those within its influence): the
+    same bits as the rows of ``rounded_box_local``'s normals, for any subset; a query
+    inside a box goes the general way and still answers."""
+    from shotkit.scene.distance import rounded_box_local
+
+    objs = {}
+    for i in range(24):
+        shape = SHAPES[i % 3] if i % 2 else BoxShape(rng.uniform(0.1, 1.0, 3))
+        if isinstance(shape, CylinderShape):
+            shape = SphereShape(0.3)
+        T = _pose(rng)
+        motion = LinePath(T[:3, 3], rng.normal(size=3), 0.5) if i % 4 == 0 else None
+        objs[f"o{i}"] = SceneObject(f"o{i}", shape, T, motion=motion)
+    world = World(objs)
+    ss = ShapeSet(world, list(objs))
+    assert ss._radial is None
+    lazy = 0
+    for t in (0.0, 0.9):
+        for q in (rng.normal(scale=6.0, size=3), world.pose("o2", t)[:3, 3]):
+            sq = ShapeQuery(ss, q, t, world)
+            ql, _ = ss.local_queries(q, t, world)
+            d, n_loc, _ = rounded_box_local(ql, ss.half, ss.radius, None, want_base=False)
+            lazy += sq._normals is None
+            for _ in range(5):
+                at = np.sort(rng.choice(d.size, int(rng.integers(0, d.size)), replace=False))
+                assert sq.normals(at).tobytes() == n_loc[at].tobytes()
+            assert sq.dist.tobytes() == d.tobytes()
+            assert sq.normal_local.tobytes() == n_loc.tobytes()
+            assert sq.normals(np.arange(d.size)).tobytes() == n_loc.tobytes()
+    assert lazy == 2  # the outside queries took the lazy way, the inside ones did not
