@@ -13,8 +13,18 @@ interleaved, and each qp figure is printed with its ratio to the projection law:
   boxes (501 steps): target <= 300 us per step under qp at N = 100, growing linearly.
 
 Linear growth: a straight line through the qp step times against N, with every point
-within 5 % of it (its slope, us per object, is printed, and the projection law's). A
-measurement: the script exits 0 whatever the figures; times are medians over the
+within 5 % of it (its slope, us per object, is printed, and the projection law's), on
+two series:
+
+- a new random field per N (the rows above): what the constraints do changes with the
+  field (at N <= 50 no box comes near the line of sight), so this series measures where
+  the boxes fall as much as the cost per object; the projection law itself misses the 5 %
+  on these fields;
+- one field, padded (``far N``): the N = 25 field plus N - 25 boxes 40 to 60 m away
+  (every tenth moving, as in the field), which every constraint looks at and none acts
+  on: the same interactions at every N, so the growth is the cost per object alone.
+
+A measurement: the script exits 0 whatever the figures; times are medians over the
 interleaved repeats (min printed too); the machine's other load is not controlled.
 
 Run: ``python benchmarks/bench_solver.py`` (``--quick``: 3 repeats; ``--repeats K``).
@@ -40,6 +50,7 @@ import bench_constraints as bc  # the benchmarks folder (not a package)
 import bench_engine as be
 
 from shotkit.compile.plan import Plan
+from shotkit.geometry.types import Array
 from shotkit.sim import simulate
 
 COUNTS = (25, 50, 100, 200)
@@ -58,6 +69,37 @@ def per_step(plan: Plan) -> float:
 
 def verdict(ok: bool) -> str:
     return "PASS" if ok else "MISS"
+
+
+def padded_scene_yaml(n: int, base: int = COUNTS[0]) -> str:
+    """The field of ``bench_constraints.scene_yaml(base)`` plus ``n - base`` boxes 40 to
+    60 m from its centre (every tenth moving on a tangent, 0.3 to 0.8 m/s: 8 m at most
+    in the 10 s shot), beyond the reach of every constraint."""
+    text = bc.scene_yaml(base, np.random.default_rng(bc.SEED + base))
+    rng = np.random.default_rng(bc.SEED + 7 * n)
+    far = []
+    for k in range(n - base):
+        a, r = rng.uniform(0.0, 2.0 * np.pi), rng.uniform(40.0, 60.0)
+        sx, sy, sz = rng.uniform(0.3, 0.9, size=3)
+        box = (
+            f"  - {{name: far{k:04d}, shape: {{kind: box, size: [{sx:.3f}, {sy:.3f}, {sz:.3f}]}}, "
+            f"pose: {{position: [{r * np.cos(a):.3f}, {r * np.sin(a):.3f}, {sz / 2:.3f}]}}"
+        )
+        if k % 10 == 0:
+            box += (
+                f", motion: {{kind: line, direction: [{-np.sin(a):.4f}, {np.cos(a):.4f}, 0.0], "
+                f"speed: {rng.uniform(0.3, 0.8):.3f}}}"
+            )
+        far.append(box + "}")
+    at = text.index("  - {name: floor")
+    return text[:at] + "".join(line + "\n" for line in far) + text[at:]
+
+
+def line_fit(ns: Array, y: Array) -> tuple[float, float, Array]:
+    """Slope, intercept and relative residuals (every point) of a straight line through
+    ``y`` against ``ns``."""
+    slope, icpt = np.polyfit(ns, y, 1)
+    return float(slope), float(icpt), np.abs(y - (icpt + slope * ns)) / y
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -89,6 +131,15 @@ def main(argv: list[str] | None = None) -> int:
                     bc.make_plan(folder, f"q{n}", scene, True, "qp"),
                 )
             )
+        for n in COUNTS[1:]:  # far 25 is the N = 25 field itself
+            scene = padded_scene_yaml(n)
+            cases.append(
+                (
+                    f"far N={n}",
+                    bc.make_plan(folder, f"fp{n}", scene, True, "projection"),
+                    bc.make_plan(folder, f"fq{n}", scene, True, "qp"),
+                )
+            )
     runs: dict[str, Callable[[], float]] = {}
     for label, proj, qpp in cases:
         for p in (proj, qpp):  # warm-up, and a check that every shot runs to its end
@@ -110,22 +161,24 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {label:24s}{p:11.1f}{q:9.1f}{min(us[f'{label}|qp']):9.1f}{q / p:7.2f}x")
 
     ns = np.array(COUNTS, dtype=np.float64)
-    print("\n  growth with the number of objects (straight-line fit of the medians)")
-    fits = {}
-    for law in ("projection", "qp"):
-        y = np.array([med[f"N={n}|{law}"] for n in COUNTS])
-        slope, icpt = np.polyfit(ns, y, 1)
-        resid = np.abs(y - (icpt + slope * ns)) / y
-        fits[law] = (slope, resid)
-        print(
-            f"  {law:11s} {icpt:7.1f} us + {slope:5.2f} us per object; residuals "
-            + ", ".join(f"{r:.1%}" for r in resid)
-        )
-    q_slope, q_resid = fits["qp"]
-    print(f"  qp slope / projection slope: {q_slope / fits['projection'][0]:.2f}")
+    series = {
+        "a new random field per N": {n: f"N={n}" for n in COUNTS},
+        "one field + far boxes": {n: f"far N={n}" if n > COUNTS[0] else f"N={n}" for n in COUNTS},
+    }
+    fits: dict[tuple[str, str], tuple[float, float, Array]] = {}
+    for name, rows in series.items():
+        print(f"\n  growth with the number of objects, {name} (straight-line fit of the medians)")
+        for law in ("projection", "qp"):
+            y = np.array([med[f"{rows[n]}|{law}"] for n in COUNTS])
+            fits[name, law] = slope, icpt, resid = line_fit(ns, y)
+            print(
+                f"  {law:11s} {icpt:7.1f} us + {slope:5.2f} us per object; residuals "
+                + ", ".join(f"{r:.1%}" for r in resid)
+            )
+        ratio = fits[name, "qp"][0] / fits[name, "projection"][0]
+        print(f"  qp slope / projection slope: {ratio:.2f}")
 
     q4, q100 = med["4 points|qp"], med["N=100|qp"]
-    linear = bool(q_resid.max() <= LINEAR_TOL)
     print("\nverdicts (medians)")
     print(
         f"  4-point step under qp <= {TARGET_4PT_US:.0f} us: {q4:7.1f} us"
@@ -135,10 +188,13 @@ def main(argv: list[str] | None = None) -> int:
         f"  focusing + 3 constraints, N=100, under qp <= {TARGET_N100_US:.0f} us: {q100:7.1f} us"
         f" ({q100 / med['N=100|projection']:.2f}x projection)   {verdict(q100 <= TARGET_N100_US)}"
     )
-    print(
-        f"  linear in N (every residual within {LINEAR_TOL:.0%}, {q_slope:.2f} us per object):"
-        f" {'yes' if linear else 'no'}   {verdict(linear)}"
-    )
+    for name in series:
+        slope, _, resid = fits[name, "qp"]
+        ok = bool(resid.max() <= LINEAR_TOL)
+        print(
+            f"  linear in N under qp, {name} (every residual within {LINEAR_TOL:.0%},"
+            f" {slope:.2f} us per object): {'yes' if ok else 'no'}   {verdict(ok)}"
+        )
     return 0
 
 
