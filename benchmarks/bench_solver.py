@@ -22,7 +22,8 @@ two series:
   on these fields;
 - one field, padded (``far N``): the N = 25 field plus N - 25 boxes 40 to 60 m away
   (every tenth moving, as in the field), which every constraint looks at and none acts
-  on: the same interactions at every N, so the growth is the cost per object alone.
+  on (the script checks that the camera path is N = 25's bit for bit): the same
+  interactions at every N, so the growth is the cost per object alone.
 
 A measurement: the script exits 0 whatever the figures; times are medians over the
 interleaved repeats (min printed too); the machine's other load is not controlled.
@@ -141,13 +142,21 @@ def main(argv: list[str] | None = None) -> int:
                 )
             )
     runs: dict[str, Callable[[], float]] = {}
+    paths: dict[str, bytes] = {}
     for label, proj, qpp in cases:
-        for p in (proj, qpp):  # warm-up, and a check that every shot runs to its end
-            tr = simulate(p)
+        for law, p in (("projection", proj), ("qp", qpp)):
+            tr = simulate(p)  # warm-up, and a check that every shot runs to its end
             assert tr.n == p.n_steps + 1, f"{p.name}: stopped after {tr.n} steps"
+            paths[f"{label}|{law}"] = tr.T_wc.tobytes()
         runs[f"{label}|projection"] = lambda p=proj: per_step(p)
         runs[f"{label}|qp"] = lambda p=qpp: per_step(p)
+    for label, _, _ in cases:  # the far boxes change nothing the camera does
+        if label.startswith("far "):
+            for law in ("projection", "qp"):
+                same = paths[f"{label}|{law}"] == paths[f"N={COUNTS[0]}|{law}"]
+                assert same, f"{label} ({law}): the far boxes moved the camera"
     print(f"  {repeats} interleaved repeats of {len(runs)} runs")
+    print(f"  far N: the camera path of N={COUNTS[0]} bit for bit (checked)")
     us: dict[str, list[float]] = {k: [] for k in runs}
     for _ in range(repeats):
         for k, run in runs.items():
