@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import resource
 import shutil
 import signal
 import statistics
@@ -50,33 +49,8 @@ ROOT = Path(__file__).resolve().parent.parent
 SHOTKIT = Path(sys.executable).with_name("shotkit")
 DASK = Path(sys.executable).with_name("dask")
 
-
-def machine_busy() -> float:
-    """CPU seconds the whole machine has been busy (``/proc/stat``; NaN elsewhere)."""
-    try:
-        with open("/proc/stat") as f:
-            fields = [int(x) for x in f.readline().split()[1:]]
-    except (OSError, ValueError):
-        return float("nan")
-    user, nice, system, _idle, _iowait, irq, softirq, steal = (fields + [0] * 8)[:8]
-    return (user + nice + system + irq + softirq + steal) / os.sysconf("SC_CLK_TCK")
-
-
-def children_cpu() -> float:
-    """User + system seconds of the finished child processes (their workers included)."""
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
-
-
-def wait_idle(max_wait: float, threshold: float = 0.2, sample: float = 0.5) -> float:
-    """Wait (at most ``max_wait`` s) until the machine keeps < ``threshold`` cores busy."""
-    t0 = time.perf_counter()
-    while time.perf_counter() - t0 < max_wait:
-        b0 = machine_busy()
-        time.sleep(sample)
-        if not (machine_busy() - b0) / sample >= threshold:
-            break
-    return time.perf_counter() - t0
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_render import children_cpu, machine_busy, wait_idle  # noqa: E402  (this folder)
 
 
 @dataclass
@@ -171,7 +145,7 @@ def files(folder: Path) -> dict[str, bytes]:
 
 def execute(v: Variant, shots: list[str], size: str, out: Path, settle: float) -> None:
     shutil.rmtree(out, ignore_errors=True)
-    wait_idle(settle)
+    wait_idle(settle, threshold=0.2)
     argv = [str(SHOTKIT), "render", *shots, "--size", size, "--out", str(out), "-q", *v.args]
     env = {**os.environ, **v.env}
     b0, c0 = machine_busy(), children_cpu()
