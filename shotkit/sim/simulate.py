@@ -180,7 +180,8 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     T_wc = np.array(plan.T_wc0, dtype=np.float64, copy=True)
     e1_initial: Array | None = None
     v_prev: Array | None = None
-    moving = any(world.is_moving(o) for task in plan.tasks for o in task.source.objects)
+    task_moving = [any(world.is_moving(o) for o in task.source.objects) for task in plan.tasks]
+    moving = any(task_moving)
     use_ff = moving and ctrl.feedforward != 0.0
     ctx: StepContext | None = None
     n_done = 0
@@ -188,7 +189,6 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
 
     # Primitives of tasks on static objects do not change: place them once.
-    task_moving = [any(world.is_moving(o) for o in task.source.objects) for task in plan.tasks]
     static_prim = [
         None if mov else task.source.at(world, 0.0)
         for task, mov in zip(plan.tasks, task_moving, strict=True)
