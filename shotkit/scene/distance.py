@@ -82,12 +82,18 @@ def rounded_box_outside(ql: Array, half: Array, radius: Array) -> tuple[Array, A
     is inside (then :func:`rounded_box_local`). The normals of rows ``r`` are
     ``outside_normals(ql[r], ex[r], d_out[r])``: the bits of ``rounded_box_local``'s.
     """
-    gap = half - np.abs(ql)
-    ex = np.maximum(-gap, 0.0)
-    d_out = np.sqrt(np.einsum("ij,ij->i", ex, ex))
+    _, ex, d_out = _excess(ql, half)
     if not (d_out > 0.0).all():
         return None
     return d_out - radius, ex, d_out
+
+
+def _excess(q: Array, half: Array) -> tuple[Array, Array, Array]:
+    """``(gap, ex, d_out)``: per axis the room left inside the box ``half - |q|`` and the
+    excess over it ``max(-gap, 0)`` (n, 3), and the distance (n,) to the un-rounded box."""
+    gap = half - np.abs(q)
+    ex = np.maximum(-gap, 0.0)
+    return gap, ex, np.sqrt(np.einsum("ij,ij->i", ex, ex))
 
 
 def outside_normals(ql: Array, ex: Array, d_out: Array) -> Array:
@@ -139,13 +145,11 @@ def rounded_box_local(
         q2[radial, 1] = 0.0
     else:
         q2 = ql
-    sgn = np.copysign(1.0, q2)
-    gap = half - np.abs(q2)
-    ex = np.maximum(-gap, 0.0)
-    d_out = np.sqrt(np.einsum("ij,ij->i", ex, ex))
+    gap, ex, d_out = _excess(q2, half)
     outside = d_out > 0.0
     if radial is None and not want_base and outside.all():  # the usual case: all outside
-        return d_out - radius, ex * (1.0 / d_out)[:, None] * sgn, None
+        return d_out - radius, outside_normals(q2, ex, d_out), None
+    sgn = np.copysign(1.0, q2)
     k = np.argmin(gap, axis=1)
     gmin = gap.min(axis=1)
     onehot = k[:, None] == _AXES3
