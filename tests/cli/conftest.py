@@ -1,4 +1,5 @@
-"""Fixtures of the CLI tests: paths, a runner, and the OpenGL probe for ``render`` tests."""
+"""Fixtures of the CLI tests: paths, a runner, and the OpenGL probe for ``render`` tests;
+and two helpers other test modules import: a run's files, a process's children."""
 
 from __future__ import annotations
 
@@ -9,8 +10,29 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from shotkit.outdir import MARKER
+
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
+
+
+def output_files(folder: Path) -> dict[str, bytes]:
+    """The bytes of every file under ``folder`` by relative path, shotkit's output
+    markers left out (they name the writing process: two equal runs differ only there)."""
+    return {
+        p.relative_to(folder).as_posix(): p.read_bytes()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file() and p.name != MARKER
+    }
+
+
+def child_pids(pid: int) -> list[int]:
+    """The child processes of ``pid`` (Linux ``/proc``; none elsewhere)."""
+    try:
+        text = Path(f"/proc/{pid}/task/{pid}/children").read_text()
+    except OSError:
+        return []
+    return [int(x) for x in text.split()]
 
 
 @pytest.fixture

@@ -20,6 +20,8 @@ from typer.testing import CliRunner
 from shotkit.cli import make_app
 from shotkit.outdir import MARKER
 
+from .conftest import child_pids, output_files
+
 SHOTKIT = Path(sys.executable).with_name("shotkit")
 
 pytestmark = pytest.mark.render
@@ -42,16 +44,8 @@ def _suite(shot_copy: Callable[..., Path], n: int, duration: float = 0.5) -> lis
     return paths
 
 
-def _files(folder: Path) -> dict[str, bytes]:
-    return {
-        p.relative_to(folder).as_posix(): p.read_bytes()
-        for p in sorted(folder.rglob("*"))
-        if p.is_file() and p.name != MARKER
-    }
-
-
 def _assert_same_outputs(a: Path, b: Path) -> None:
-    fa, fb = _files(a), _files(b)
+    fa, fb = output_files(a), output_files(b)
     assert sorted(fa) == sorted(fb), (sorted(fa), sorted(fb))
     for name in fa:
         assert fa[name] == fb[name], f"{name} differs"
@@ -69,7 +63,7 @@ def test_render_jobs_gives_the_sequential_bytes(
     par = run(runner, "render", *shots, "--out", tmp_path / "par", "--jobs", "2")
     assert par.exit_code == 0, par.output
     _assert_same_outputs(tmp_path / "seq", tmp_path / "par")
-    assert any("frames/" in f for f in _files(tmp_path / "par"))
+    assert any("frames/" in f for f in output_files(tmp_path / "par"))
     # a completion line per shot, as it lands
     lines = sorted(par.stdout.replace(str(tmp_path / "par"), "OUT").splitlines())
     assert lines == sorted(seq.stdout.replace(str(tmp_path / "seq"), "OUT").splitlines())
@@ -97,19 +91,19 @@ def test_check_jobs_gives_the_sequential_bytes(
         runner, "check", *shots, "--update", "-j", "2", "--out", tmp_path / "b", "--no-report"
     )
     assert bless.exit_code == 1, bless.output  # 0.5 s: not converged, a failed check
-    goldens = _files(folder / "goldens")
+    goldens = output_files(folder / "goldens")
     assert len(goldens) == 6  # written by the parent: path and metrics of each shot
     seq = run(runner, "check", *shots, "--out", tmp_path / "seq")
     par = run(runner, "check", *shots, "--out", tmp_path / "par", "-j", "2")
     assert seq.exit_code == par.exit_code == 1, par.output
     assert seq.stdout == par.stdout  # the same verdicts, in the shots' order
-    assert "check/diff.png" in _files(tmp_path / "par" / "s0")  # a failed check's artifact
-    a, b = _files(tmp_path / "seq"), _files(tmp_path / "par")
+    assert "check/diff.png" in output_files(tmp_path / "par" / "s0")  # a failed check's artifact
+    a, b = output_files(tmp_path / "seq"), output_files(tmp_path / "par")
     assert sorted(a) == sorted(b)
     for name in a:
         if name != "report.html":  # it names the suite's folder
             assert a[name] == b[name], name
-    assert "golden" in seq.stdout and _files(folder / "goldens") == goldens
+    assert "golden" in seq.stdout and output_files(folder / "goldens") == goldens
 
 
 def test_scheduler_without_dask_is_one_line(
@@ -129,14 +123,6 @@ def test_scheduler_without_dask_is_one_line(
     assert not (tmp_path / "c").exists()
 
 
-def _children(pid: int) -> list[int]:
-    try:
-        text = Path(f"/proc/{pid}/task/{pid}/children").read_text()
-    except OSError:
-        return []
-    return [int(x) for x in text.split()]
-
-
 @pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 def test_a_killed_worker_is_reported_with_its_shot(
@@ -151,7 +137,7 @@ def test_a_killed_worker_is_reported_with_its_shot(
     while time.monotonic() < deadline and victim is None:
         assert proc.poll() is None, proc.stderr.read() if proc.stderr else ""
         busy = list(out.glob(".s*.tmp-*/frames/*.png")) if out.exists() else []
-        workers = [p for p in _children(proc.pid) if "resource_tracker" not in _cmd(p)]
+        workers = [p for p in child_pids(proc.pid) if "resource_tracker" not in _cmd(p)]
         if busy and len(workers) >= 2:
             victim = workers[0]
         time.sleep(0.05)

@@ -26,6 +26,8 @@ from shotkit.cli import make_app
 from shotkit.outdir import MARKER
 from shotkit.signals import Interrupted, check_interrupt, handle_signals
 
+from .conftest import child_pids
+
 SHOTKIT = Path(sys.executable).parent / "shotkit"
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -306,14 +308,6 @@ def test_ctrl_c_inside_the_renderers_finalizer_is_not_swallowed(
     assert list(tmp_path.iterdir()) == []
 
 
-def _children(pid: int) -> list[int]:
-    try:
-        text = Path(f"/proc/{pid}/task/{pid}/children").read_text()
-    except OSError:
-        return []
-    return [int(x) for x in text.split()]
-
-
 def _gone(pid: int) -> bool:
     try:
         state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
@@ -335,7 +329,7 @@ def _wait_for_frames(tmp_path: Path, proc: subprocess.Popen[str], n: int = 5) ->
     while time.monotonic() < deadline:
         assert proc.poll() is None, proc.stderr.read() if proc.stderr else ""
         frames = [f for d in tmp_path.glob(".out.tmp-*") for f in d.glob("frames/*.png")]
-        workers = _children(proc.pid)
+        workers = child_pids(proc.pid)
         if len(frames) >= n and len(workers) >= 2:
             return workers
         time.sleep(0.1)

@@ -19,9 +19,10 @@ from shotkit.errors import EngineError
 distributed = pytest.importorskip("distributed")
 
 from shotkit.api import RunOptions, compile_shot, load_shot, run_shot, run_shots  # noqa: E402
-from shotkit.outdir import MARKER  # noqa: E402
 from shotkit.parallel import Task, run_tasks  # noqa: E402
 from shotkit.parallel.dask import DaskEngine  # noqa: E402
+
+from ..cli.conftest import output_files  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 TINY = HERE.parent / "cli" / "data"
@@ -69,16 +70,8 @@ def _shots(tmp_path: Path, n: int) -> list[Path]:
     return paths
 
 
-def _files(folder: Path) -> dict[str, bytes]:
-    return {
-        p.relative_to(folder).as_posix(): p.read_bytes()
-        for p in sorted(folder.rglob("*"))
-        if p.is_file() and p.name != MARKER
-    }
-
-
 def _assert_same(a: Path, b: Path) -> None:
-    fa, fb = _files(a), _files(b)
+    fa, fb = output_files(a), output_files(b)
     assert sorted(fa) == sorted(fb)
     assert any(k.startswith("frames/") for k in fa)
     for name in fa:
