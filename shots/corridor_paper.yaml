@@ -22,7 +22,7 @@ task:
     point: walker.shoulders
     desired: {fraction: [[0.5, 0.5]]}
 control:
-  solver: projection
+  profile: paper  # the GI 2000 law: gradient projection, no motion limits
   gain: 2.0
   feedforward: 1.0
   lock: [vy, wz]

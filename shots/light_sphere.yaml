@@ -21,7 +21,7 @@ task:
     object: ball
     desired: {fraction: [[0.5, 0.5]], size: 0.12}   # centred, R / distance = 0.12 (2.5 m)
 control:
-  solver: projection  # Figure 10 as the paper computes it (uniform speed saturation)
+  profile: paper  # Figure 10 as the paper computes it (uniform speed saturation)
   gain: 2.0
   max_linear: 1.0
 secondary:

@@ -23,7 +23,7 @@ task:
     desired:
       from_camera: {position: [-7.2, -1.0, 1.7], look_at: [-6.0, 2.2, 1.1]}
 control:
-  solver: projection
+  profile: paper  # the GI 2000 law: gradient projection, no motion limits
   gain: 2.0
   feedforward: 1.0
   max_linear: 2.0

@@ -17,6 +17,7 @@ task:
     desired:
       from_camera: {position: [0.0, -1.2, 1.0], look_at: [0.0, 0.0, 1.0]}
 control:
+  profile: paper  # the GI 2000 law: gradient projection, no motion limits
   gain: 1.2
 stop:
   converged_below: 1.0e-3

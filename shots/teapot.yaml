@@ -17,7 +17,7 @@ task:
     object: bounds
     desired: {fraction: [[0.5, 0.5]], size: 0.3}   # centred, R / distance = 0.3 (1.67 m)
 control:
-  solver: projection  # Figure 10 as the paper computes it (uniform speed saturation)
+  profile: paper  # Figure 10 as the paper computes it (uniform speed saturation)
   gain: 2.0
   max_linear: 1.0
 secondary:

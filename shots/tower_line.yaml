@@ -15,6 +15,7 @@ task:
     through: [tower.bottom, tower.top]
     desired: {values: [0.0, 0.0]}     # rho = 0, theta = 0 degrees: the vertical centre line
 control:
+  profile: paper  # the GI 2000 law: gradient projection, no motion limits
   gain: 2.0
 secondary:
   - kind: follow_curve

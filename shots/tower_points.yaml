@@ -16,6 +16,7 @@ task:
     desired:                          # the tower as seen from the start of the curve
       from_camera: {position: [9.0, -9.0, 2.0], look_at: [0.0, 0.0, 4.0]}
 control:
+  profile: paper  # the GI 2000 law: gradient projection, no motion limits
   gain: 2.0
 secondary:
   - kind: follow_curve

@@ -239,7 +239,21 @@ def _control(spec: sh.ControlSpec) -> ControlSettings:
         max_angular_accel=None
         if spec.max_angular_accel is None
         else math.radians(spec.max_angular_accel),
+        max_linear_jerk=spec.max_linear_jerk,
+        max_angular_jerk=None
+        if spec.max_angular_jerk is None
+        else math.radians(spec.max_angular_jerk),
+        horizon=_horizon(spec.horizon),
+        distance_band=spec.distance_band,
+        plan_auto=spec.plan == "auto",
     )
+
+
+def _horizon(value: str | float) -> float | None:
+    """``control.horizon`` as a roll target (rad), None for ``free``."""
+    if value == "free":
+        return None
+    return 0.0 if value == "level" else math.radians(float(value))
 
 
 def _zoom(

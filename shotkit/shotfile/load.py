@@ -24,11 +24,12 @@ from shotkit.shotfile.constraints import PredictOcclusionsSpec
 from shotkit.shotfile.features import FEATURES
 from shotkit.shotfile.gltf import GltfScene
 from shotkit.shotfile.planning import DENSE_STEP, MIN_LAYERS, FollowPlanSpec
+from shotkit.shotfile.profiles import resolve_control
 from shotkit.shotfile.registry import Kinds
 from shotkit.shotfile.report import validate
 from shotkit.shotfile.scene import MeshSpec, ObjectSpec, SceneSpec
 from shotkit.shotfile.secondary import SECONDARY
-from shotkit.shotfile.shot import CameraSpec, ControlSpec, OutputSpec, ShotSpec, shot_model
+from shotkit.shotfile.shot import CameraSpec, OutputSpec, ShotSpec, shot_model
 from shotkit.shotfile.yamlio import LoadedYaml, load_yaml, parse_yaml, path_exists, path_is_file
 
 Loc = tuple[str | int, ...]
@@ -87,6 +88,9 @@ class LoadedShot:
     broken : frozenset of Loc
         The entries (``("task", i)``, ``("secondary", i)``, ``("move",)``) those problems
         are about; the compiler leaves them out.
+    control_sources : tuple of (str, str)
+        Where each resolved ``spec.control`` key comes from (``"shot"``, ``"move
+        <kind>"``, ``"profile <name>"``, ``"default"``): see :mod:`shotkit.shotfile.profiles`.
     """
 
     path: Path
@@ -100,6 +104,7 @@ class LoadedShot:
     n_user_secondary: int | None = None
     problems: tuple[str, ...] = ()
     broken: frozenset[Loc] = frozenset()
+    control_sources: tuple[tuple[str, str], ...] = ()
 
     @property
     def name(self) -> str:
@@ -438,14 +443,16 @@ def _load(doc: LoadedYaml, base: Path, path: Path, limits: Limits, keep_going: b
     if problems and not keep_going:
         raise SpecError(in_file_order(problems))
     n_move, n_user_sec = 0, len(spec.secondary)
+    move_control: dict[str, Any] = {}
     if spec.move is not None and ("move",) not in by_entry:
-        spec, n_move = _expanded(spec, shot_src)
+        spec, n_move, move_control = _expanded(spec, shot_src)
         moved = _move_problems(spec, n_move, n_user_sec, scene, shot_src)
         if moved and not keep_going:
             raise SpecError(in_file_order(moved))
         if moved:
             by_entry[("move",)] = moved
             problems += moved
+    spec, sources = _resolved(spec, move_control, shot_src)
     return LoadedShot(
         path,
         spec,
@@ -458,6 +465,7 @@ def _load(doc: LoadedYaml, base: Path, path: Path, limits: Limits, keep_going: b
         n_user_sec,
         tuple(problems),
         frozenset(by_entry),
+        sources,
     )
 
 
@@ -733,25 +741,33 @@ def _move_problems(
     return out
 
 
-def _expanded(spec: ShotSpec, src: Located) -> tuple[ShotSpec, int]:
-    """The shot with its move turned into features, control settings and costs.
+def _expanded(spec: ShotSpec, src: Located) -> tuple[ShotSpec, int, dict[str, Any]]:
+    """The shot with its move turned into features and costs, and the move's control keys.
 
-    The shot's own ``control`` fields win over the move's: a move sets defaults.
+    The control keys are merged by :func:`_resolved` (the shot's own keys win: a move
+    sets defaults).
     """
     assert spec.move is not None
     tasks, control, secondary = spec.move.expand()
     try:
         new_tasks = [TypeAdapter(FEATURES.union()).validate_python(t) for t in tasks]
         new_sec = [TypeAdapter(SECONDARY.union()).validate_python(s) for s in secondary]
-        own = spec.control.model_dump(include=spec.control.model_fields_set)
-        new_control = ControlSpec.model_validate({**control, **own})
+        resolve_control(spec.control, control, spec.move.kind)
     except ValidationError as exc:  # a move that cannot be expanded is a bug, but say where
         raise SpecError(src.problem(("move",), f"cannot expand this move: {exc}")) from None
     spec = spec.model_copy(
-        update={
-            "task": new_tasks + list(spec.task),
-            "control": new_control,
-            "secondary": list(spec.secondary) + new_sec,
-        }
+        update={"task": new_tasks + list(spec.task), "secondary": list(spec.secondary) + new_sec}
     )
-    return spec, len(new_tasks)
+    return spec, len(new_tasks), control
+
+
+def _resolved(
+    spec: ShotSpec, move_control: dict[str, Any], src: Located
+) -> tuple[ShotSpec, tuple[tuple[str, str], ...]]:
+    """The shot with its control keys resolved: profile, then move, then the shot's own."""
+    kind = spec.move.kind if spec.move is not None and move_control else None
+    try:
+        control, sources = resolve_control(spec.control, move_control, kind)
+    except ValidationError as exc:  # a profile that does not validate is a bug: say where
+        raise SpecError(src.problem(("control",), f"cannot resolve the profile: {exc}")) from None
+    return spec.model_copy(update={"control": control}), sources

@@ -29,6 +29,7 @@ from shotkit.shotfile.common import (
     PoseSpec,
     Positive,
     Strict,
+    StrictNumber,
     Unit,
 )
 from shotkit.shotfile.expect import ExpectSpec
@@ -197,6 +198,10 @@ class ZoomSpec(Strict):
         return fov
 
 
+#: A Dutch angle (degrees): the roll held about the optical axis.
+DutchAngle = Annotated[float, StrictNumber(), Field(gt=-90, lt=90)]
+
+
 class ControlSpec(Strict):
     gain: Positive | AdaptiveGainSpec = Field(1.0, description="lambda (1/s), or adaptive")
     interaction: Literal["current", "desired", "mean"] = Field(
@@ -227,14 +232,53 @@ class ControlSpec(Strict):
         description="the focal length joins the control (range and rate: hard rows under"
         " solver qp, clamped under projection); absent: a fixed lens",
     )
+    profile: Literal["cinematic", "paper"] = Field(
+        "cinematic",
+        description="the defaults of every other control key: cinematic (motion limits,"
+        " level horizon, distance band, automatic guide) or paper (the GI 2000 law);"
+        " an explicit key wins over its profile",
+    )
+    max_linear_jerk: Positive | None = Field(
+        None, description="m/s^3, bound on the change of the linear acceleration (solver qp)"
+    )
+    max_angular_jerk: Positive | None = Field(
+        None,
+        description="degrees/s^3, bound on the change of the angular acceleration (solver qp)",
+    )
+    horizon: Literal["level", "free"] | DutchAngle = Field(
+        "free",
+        description="level: the camera's x axis stays horizontal (hard rows, solver qp);"
+        " free: any roll; a number: a Dutch angle held, in degrees",
+    )
+    distance_band: Unit | None = Field(
+        None,
+        description="fraction: a distance a move or keep_distance sets is held within"
+        " +- this share, as hard rows (solver qp); null: a cost only",
+    )
+    plan: Literal["auto", "off"] = Field(
+        "off",
+        description="auto: a follow of a moving target among obstacles or occluders plans"
+        " a guide path offline (as follow_plan); off: the reactive camera only",
+    )
 
     @model_validator(mode="after")
     def _accel_needs_qp(self) -> ControlSpec:
-        if self.solver != "qp" and (
-            self.max_linear_accel is not None or self.max_angular_accel is not None
-        ):
-            raise ValueError("acceleration bounds need solver: qp")
+        if self.solver != "qp":
+            asked = [key for key in QP_ONLY if getattr(self, key) not in (None, "free")]
+            if asked:
+                raise ValueError(f"{', '.join(asked)} need solver: qp")
         return self
+
+
+#: Control keys only the ``qp`` solver can honour (hard rows).
+QP_ONLY = (
+    "max_linear_accel",
+    "max_angular_accel",
+    "max_linear_jerk",
+    "max_angular_jerk",
+    "horizon",
+    "distance_band",
+)
 
 
 # ----------------------------------------------------------------------------- shot

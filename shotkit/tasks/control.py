@@ -70,6 +70,21 @@ class ControlSettings:
     zoom : ZoomSettings or None
         The focal length as a seventh, free axis (its range and rate limit); None: the
         fixed focal length of the camera, and the 6-axis law.
+    max_linear_jerk, max_angular_jerk : float or None
+        Limits on the change of the linear (m/s^3) and angular (rad/s^3) acceleration
+        from one step to the next; None: unbounded. Only the ``qp`` solver enforces them.
+    horizon : float or None
+        The roll (rad) about the optical axis the camera holds relative to world up, as
+        hard rows (0: level, else a Dutch angle); None: free.
+    distance_band : float or None
+        Share (0..1) of a set camera-subject distance the camera keeps within, as hard
+        rows; None: the distance is a cost only.
+    safety_first : bool
+        Order of the ``qp`` solver's hard rows when they conflict: True gives way in the
+        order framing, jerk, acceleration, safety (the cinematic tiers); False keeps the
+        older order (every constraint row soft at level 0, the motion bounds hard).
+    plan_auto : bool
+        Whether the compiler plans a guide path for a moving target among obstacles.
     """
 
     gain: Gain = field(default_factory=lambda: ConstantGain(1.0))
@@ -84,6 +99,12 @@ class ControlSettings:
     max_linear_accel: float | None = None
     max_angular_accel: float | None = None
     zoom: ZoomSettings | None = None
+    max_linear_jerk: float | None = None
+    max_angular_jerk: float | None = None
+    horizon: float | None = None
+    distance_band: float | None = None
+    safety_first: bool = False
+    plan_auto: bool = False
 
     @cached_property
     def free_index(self) -> NDArray[np.intp]:

@@ -60,8 +60,21 @@ POLY_SCALE = 0.8864518862828913
 FEAS_TOL = 1e-9
 #: Proximal damping added to the Hessian of every QP (keeps it positive definite).
 DAMPING = 1e-6
-#: Row categories, reported as the bits of the ``qp_active`` metric.
+#: Row categories, reported as the bits of the ``qp_active`` metric (and of what gave
+#: way): the motion bounds, the safety rows (obstacle dampers, the 180-degree line, the
+#: confiner, height bands), the zoom's range and rate, the jerk bound, the horizon band,
+#: the distance band, the other framing rows (keep in frame, occlusion, zone and task
+#: limits), and rig equalities.
 VELOCITY, ACCELERATION, DAMPER, ZOOM = 1, 2, 4, 8
+JERK, HORIZON, DISTANCE, FRAMING, RIG = 16, 32, 64, 128, 256
+#: Bit of what gave way when even the physical rows could not hold: the previous twist.
+HELD = 512
+#: The tiers of the ``safety_first`` order, highest first (never relaxed, then safety,
+#: then comfort, then framing).
+PHYSICAL_TIER = VELOCITY | ZOOM | RIG
+SAFETY_TIER = DAMPER
+COMFORT_TIERS = (ACCELERATION, JERK)
+FRAMING_TIER = HORIZON | DISTANCE | FRAMING
 
 if TYPE_CHECKING:
     from shotkit.tasks.secondary import StepContext
@@ -79,10 +92,14 @@ class Inequalities:
         Rows over the camera-frame twist ``(v, w)`` (m/s, rad/s).
     upper : (m,)
         Right-hand sides (same units as ``G v``).
+    category : int
+        What the rows are for, one of the category bits (default ``DAMPER``: a safety
+        row); it decides which rows give way first under ``safety_first``.
     """
 
     G: Array
     upper: Array
+    category: int = DAMPER
 
 
 def _read_only(a: Array) -> Array:

@@ -1,0 +1,77 @@
+"""Control profiles: the defaults of the ``control`` keys, resolved in the load phase.
+
+Precedence, lowest first: the profile, then the shot's move, then the shot's own keys
+(an explicit ``null`` is explicit too). See ``docs/`` for what each profile is for.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from shotkit.shotfile.shot import QP_ONLY, ControlSpec
+
+#: The control keys each profile sets (file units: m, s, degrees).
+PROFILES: dict[str, dict[str, Any]] = {
+    # the camera a director expects from a shot written with the defaults
+    "cinematic": {
+        "solver": "qp",
+    },
+    # Marchand & Courty's law as the paper runs it (and ViSP's iteration counts)
+    "paper": {
+        "solver": "projection",
+    },
+}
+
+
+def resolve_control(
+    spec: ControlSpec, move: dict[str, Any] | None = None, move_kind: str | None = None
+) -> tuple[ControlSpec, tuple[tuple[str, str], ...]]:
+    """The control keys with their profile and move defaults filled in.
+
+    Parameters
+    ----------
+    spec : ControlSpec
+        The shot's ``control`` as validated from the file (``model_fields_set`` says
+        which keys the file wrote).
+    move : dict or None
+        The control keys the shot's move sets (``Move.expand``), file units.
+    move_kind : str or None
+        The move's ``kind``, for the sources.
+
+    Returns
+    -------
+    ControlSpec
+        Every key resolved.
+    sources : tuple of (key, source)
+        Where each key's value comes from: ``"shot"``, ``"move <kind>"``,
+        ``"profile <name>"`` or ``"default"``, in the model's field order.
+
+    Notes
+    -----
+    Under ``solver: projection`` the keys only the ``qp`` solver can honour are dropped
+    when they came from the profile or the move (an explicit one is an error, raised by
+    :class:`ControlSpec`).
+    """
+    own = spec.model_dump(include=spec.model_fields_set)
+    name = own.get("profile", "cinematic")
+    profile = PROFILES[name]
+    moved = dict(move or {})
+    merged = {**profile, **moved, **own}
+    sources: dict[str, str] = {}
+    for key in ControlSpec.model_fields:
+        if key in own:
+            sources[key] = "shot"
+        elif key in moved:
+            sources[key] = f"move {move_kind}" if move_kind else "move"
+        elif key in profile:
+            sources[key] = f"profile {name}"
+        else:
+            sources[key] = "default"
+    if merged.get("solver", "qp") != "qp":
+        for key in QP_ONLY:
+            if key in merged and sources[key] != "shot":
+                merged.pop(key)
+                sources[key] = "default"
+    merged["profile"] = name
+    resolved = ControlSpec.model_validate(merged)
+    return resolved, tuple(sources.items())
