@@ -156,6 +156,12 @@ def describe(plan: Plan) -> dict[str, Any]:
             {"name": w.cost.name, "kind": type(w.cost).__name__, "weight": w.weight}
             for w in plan.secondary
         ],
+        "profile": plan.profile,
+        "control": {
+            k.key: {"value": k.value, "unit": k.unit, "from": k.source}
+            for k in plan.control_keys
+            if k.key != "profile"
+        },
     }
 
 

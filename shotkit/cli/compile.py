@@ -63,7 +63,20 @@ def compile_(
         f"gain {info['gain']}, interaction matrix: {info['interaction']},"
         f" feed-forward {info['feedforward']}"
     )
+    control = Table("key", "value", "unit", "from", title=f"control (profile {info['profile']})")
+    for key, entry in info["control"].items():
+        control.add_row(key, _shown(entry["value"]), entry["unit"], entry["from"])
+    console.print(control)
     for s in info["secondary"]:
         console.print(f"secondary: {s['name']} ({s['kind']}), weight {s['weight']}")
     if not info["secondary"]:
         console.print("secondary: none")
+
+
+def _shown(value: object) -> str:
+    """A control value as the shot file would write it (``null`` when off)."""
+    if value is None:
+        return "null"
+    if isinstance(value, float):
+        return f"{value:g}"
+    return json.dumps(value) if isinstance(value, dict | list) else str(value)

@@ -30,6 +30,7 @@ from shotkit.scene.world import World
 from shotkit.shotfile import shot as sh
 from shotkit.shotfile.features import GroupFeatureSpec, ZoneSpec, _FeatureBase
 from shotkit.shotfile.load import LoadedShot, Located, in_file_order
+from shotkit.shotfile.profiles import control_keys
 from shotkit.shotfile.registry import SecondaryEntry, resolve
 from shotkit.tasks.control import ALL_FREE, TRIPOD, ControlSettings
 from shotkit.tasks.gain import AdaptiveGain, ConstantGain
@@ -452,4 +453,5 @@ def compile_shot(shot: LoadedShot) -> Plan:
         },
         lens=lens_of(spec.camera, camera),
         shake=shake_of(spec.camera),
+        control_keys=control_keys(spec.control, shot.control_sources),
     )

@@ -18,6 +18,7 @@ from shotkit.features.base import Feature
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Array, FeatureVec, Pose
 from shotkit.scene.world import Source, World
+from shotkit.shotfile.profiles import ControlKey
 from shotkit.tasks.control import ControlSettings
 from shotkit.tasks.secondary import WeightedCost
 from shotkit.tasks.zones import Zones
@@ -116,6 +117,10 @@ class Plan:
         recorded in the outputs, never read by the loop.
     shake : Shake or None
         Handheld shake of the rendered camera only: the loop never reads it.
+    control_keys : tuple of ControlKey
+        The shot's resolved ``control`` keys in file units, with where each came from
+        (profile, move or shot): what ``shotkit compile`` prints; the loop reads
+        ``control``.
     """
 
     name: str
@@ -132,6 +137,13 @@ class Plan:
     levels: tuple[tuple[int, ...], ...] = ()
     lens: Lens | None = None
     shake: Shake | None = None
+    control_keys: tuple[ControlKey, ...] = ()
+
+    @property
+    def profile(self) -> str:
+        """The control profile the shot resolved (``cinematic`` when not recorded)."""
+        keys = {k.key: k.value for k in self.control_keys}
+        return str(keys.get("profile", "cinematic"))
 
     @property
     def dim(self) -> int:

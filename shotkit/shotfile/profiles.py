@@ -6,7 +6,7 @@ Precedence, lowest first: the profile, then the shot's move, then the shot's own
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, NamedTuple
 
 from shotkit.shotfile.shot import QP_ONLY, ControlSpec
 
@@ -75,3 +75,51 @@ def resolve_control(
     merged["profile"] = name
     resolved = ControlSpec.model_validate(merged)
     return resolved, tuple(sources.items())
+
+
+#: File units of the control keys (``shotkit compile`` prints them).
+UNITS: dict[str, str] = {
+    "gain": "1/s",
+    "max_linear": "m/s",
+    "max_angular": "deg/s",
+    "smooth_start": "1/s",
+    "max_linear_accel": "m/s^2",
+    "max_angular_accel": "deg/s^2",
+    "max_linear_jerk": "m/s^3",
+    "max_angular_jerk": "deg/s^3",
+    "horizon": "deg",
+    "distance_band": "share",
+}
+
+
+class ControlKey(NamedTuple):
+    """One resolved control key, as ``shotkit compile`` shows it.
+
+    Attributes
+    ----------
+    key : str
+    value : object
+        JSON-ready, in file units (``None`` when off).
+    unit : str
+        File unit ("" for a choice or a dimensionless number).
+    source : str
+        ``"shot"``, ``"move <kind>"``, ``"profile <name>"`` or ``"default"``.
+    """
+
+    key: str
+    value: Any
+    unit: str
+    source: str
+
+
+def control_keys(spec: ControlSpec, sources: tuple[tuple[str, str], ...]) -> tuple[ControlKey, ...]:
+    """The resolved control keys with their units and sources, in the model's order."""
+    where = dict(sources)
+    values = spec.model_dump(mode="json")
+    unit = dict(UNITS)
+    if isinstance(spec.horizon, str):
+        unit["horizon"] = ""
+    return tuple(
+        ControlKey(key, values[key], unit.get(key, ""), where.get(key, "default"))
+        for key in ControlSpec.model_fields
+    )
