@@ -1974,6 +1974,11 @@ def _extra_bases() -> list[Base]:
     for model, (name, edit) in [*ADDITIONS.items(), *FORMS.items()]:
         b = by_name[name]
         docs = {"shot": copy.deepcopy(b.shot), "scene": copy.deepcopy(b.scene)}
+        # an addition drives its own model on the example's scene and camera, under the
+        # default profile: the paper profile (positioning's) refuses the qp-only kinds
+        control = docs["shot"].get("control")
+        if isinstance(control, dict):
+            control.pop("profile", None)
         edit(docs)
         t = docs["shot"]["timing"]
         t["duration"] = min(float(t["duration"]), EXTRA_STEPS * float(t.get("dt", 0.01)))
