@@ -180,6 +180,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     T_wc = np.array(plan.T_wc0, dtype=np.float64, copy=True)
     e1_initial: Array | None = None
     v_prev: Array | None = None
+    v_prev2: Array | None = None  # the twist before v_prev, for the jerk bounds (rest: None)
     task_moving = [any(world.is_moving(o) for o in task.source.objects) for task in plan.tasks]
     moving = any(task_moving)
     use_ff = moving and ctrl.feedforward != 0.0
@@ -209,6 +210,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     zoom = ctrl.zoom  # the focal length as a seventh axis: its ln z, fov and rate per step
     log_z = 0.0
     u_prev: Array | None = None  # the whole control vector of the last step (with zeta)
+    u_prev2: Array | None = None  # and of the step before
     fov_arr = np.empty(n_max) if zoom is not None else None
     rate_arr = np.empty(n_max) if zoom is not None else None
 
@@ -305,8 +307,19 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                     (L_all[r], e_all[r], None if ds_target is None else ds_target[r])
                     for r in level_rows
                 ]
-            u_last = v_prev if zoom is None else u_prev
-            qout = qp_law(levels, ctrl, plan.dt, t, e1_initial, grad, u_last, rows, zoom_bounds=zb)
+            u_last, u_last2 = (v_prev, v_prev2) if zoom is None else (u_prev, u_prev2)
+            qout = qp_law(
+                levels,
+                ctrl,
+                plan.dt,
+                t,
+                e1_initial,
+                grad,
+                u_last,
+                rows,
+                zoom_bounds=zb,
+                v_prev2=u_last2,
+            )
             qp_metrics["qp_active"][i] = qout.active
             qp_metrics["qp_sacrificed"][i] = qout.sacrificed
             qp_metrics["qp_slack"][i] = qout.slack
@@ -320,10 +333,10 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             raise SolveError(f"{where}: the control law gave a non-finite twist at t={t:.3f}s")
         if zoom is not None:
             assert fov_arr is not None and rate_arr is not None
-            u_prev, v = v, v[:6]
+            u_prev2, u_prev, v = u_prev, v, v[:6]
             fov_arr[i] = zoomed_vfov(zoom.vfov0, log_z)
             rate_arr[i] = u_prev[6]
-        v_prev = v
+        v_prev2, v_prev = v_prev, v
 
         t_arr[i] = t
         T_arr[i] = T_wc

@@ -4,7 +4,7 @@ Kanoun, Lamiraux & Wieber (2011) and Escande, Mansard & Wieber (2014): the level
 solved in order, each in the set of optimal solutions of the ones before it, under hard
 inequalities that every level keeps::
 
-    hard      lo <= G v <= hi               twist bounds, acceleration bounds (always kept)
+    hard      lo <= G v <= hi               twist, acceleration, jerk bounds (always kept)
     level 0   G_s v <= h_s + w,  min ||w||^2    soft inequalities (obstacle velocity dampers)
     level 1   L_1 v = -lambda e_1 - alpha (ds/dt)_1      the primary image task
     level j   L_j v = -lambda e_j - alpha (ds/dt)_j      further image levels, if any
@@ -50,6 +50,7 @@ from typing import TYPE_CHECKING, NamedTuple, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import NDArray
 
+from shotkit.geometry.so3 import so3_exp
 from shotkit.geometry.types import Array, Interaction, Twist
 from shotkit.tasks.control import ControlSettings, control_law, gain_of
 from shotkit.tasks.linalg import pinv
@@ -60,6 +61,10 @@ POLY_SCALE = 0.8864518862828913
 FEAS_TOL = 1e-9
 #: Proximal damping added to the Hessian of every QP (keeps it positive definite).
 DAMPING = 1e-6
+#: Share of a jerk bound that the viable speed rows count on for braking (below the
+#: jerk polytope's inradius, POLY_SCALE: the camera frame's own rotation changes the
+#: acceleration seen along its directions).
+BRAKING_SHARE = 0.75
 #: Row categories, reported as the bits of the ``qp_active`` metric (and of what gave
 #: way): the motion bounds, the safety rows (obstacle dampers, the 180-degree line, the
 #: confiner, height bands), the zoom's range and rate, the jerk bound, the horizon band,
@@ -271,8 +276,9 @@ def bound_rows(
     v_prev: Twist | None,
     dt: float,
     zoom_bounds: tuple[float, float] | None = None,
+    v_prev2: Twist | None = None,
 ) -> tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]]:
-    """Twist and acceleration bounds as two-sided rows over the free axes.
+    """Twist, acceleration and jerk bounds as two-sided rows over the free axes.
 
     The velocity bounds hold on the camera-frame twist. The acceleration bounds hold on
     the *inertial* (world-frame) velocities, what a camera operator feels and what the
@@ -283,17 +289,36 @@ def bound_rows(
     is taken off the bound as a margin), and the angular one
     ``||w - w_p|| <= alpha_max dt`` (exact).
 
+    The jerk bounds hold on the second difference of the same inertial velocities, with
+    ``v1 = v_prev``, ``v2 = v_prev2`` and their angular parts ``w1``, ``w2``, all in
+    the current camera frame (``E = exp(-w1 dt)`` takes the frame of two steps back to
+    it): ``||w - w_hat|| <= j_ang dt^2`` around the constant-acceleration continuation
+    ``w_hat = 2 w1 - E w2`` (exact; built at ``(1 - 1e-6)`` of the limit), and
+    ``||V(w_hat dt) v - c_j|| <= j_lin dt^2`` with
+    ``c_j = 2 V(w1 dt)^T v1 - E V(w2 dt)^T v2``, less the margin
+    ``0.505 j_ang dt^3 (||v1|| + a_max dt)`` for the change of ``V`` the row cannot see.
+    With a linear jerk bound the acceleration rows use the same ``V(w_hat dt)``, and both
+    are one two-sided set (the tighter side wins, and names its category); so are the
+    angular speed, acceleration and jerk rows. With a jerk bound the speed rows are
+    *viable*: along each polytope direction ``d``, the speed may grow only as far as it
+    can still be braked to the limit at that jerk, ``d v <= min(cap, d v1 + dt a)`` with
+    ``a = -j dt + sqrt((j dt)^2 + 2 j max(0, cap - d v1))`` (and the same below).
+
     Parameters
     ----------
     settings : ControlSettings
         ``max_linear`` (m/s), ``max_angular`` (rad/s), ``max_linear_accel`` (m/s^2),
-        ``max_angular_accel`` (rad/s^2); None leaves that bound out.
+        ``max_angular_accel`` (rad/s^2), ``max_linear_jerk`` (m/s^3),
+        ``max_angular_jerk`` (rad/s^3); None leaves that bound out.
     v_prev : Twist (6,) or (7,), or None
         Twist of the previous step, camera frame then (None: the camera starts at rest).
     dt : float
         Control step (s).
     zoom_bounds : (lo, hi) or None
         Bounds on the zoom rate (1/s), the last variable (zoom on only): one row, ZOOM.
+    v_prev2 : Twist (6,) or (7,), or None
+        Twist of the step before ``v_prev``, camera frame then (None: at rest), for the
+        jerk bounds only.
 
     Returns
     -------
@@ -301,7 +326,7 @@ def bound_rows(
     lo, hi : (m,)
         ``lo <= G v_free <= hi``.
     cat_lo, cat_hi : (m,) int
-        Which bound (VELOCITY or ACCELERATION) each side comes from.
+        Which bound (VELOCITY, ACCELERATION or JERK) each side comes from.
     """
     free = settings.free_axes
     nfree = settings.free_index.size
@@ -322,15 +347,28 @@ def bound_rows(
     nlin = int(sum(free[:3]))
     lin_idx = [i for i in range(3) if free[i]]
     ang_idx = [i for i in range(3) if free[3 + i]]
-    # linear speed, camera frame
+    jerk_lin, jerk_ang = settings.max_linear_jerk, settings.max_angular_jerk
+    vp2 = np.zeros(6) if v_prev2 is None else np.asarray(v_prev2, dtype=np.float64)
+    # linear speed, camera frame (viable under a linear jerk bound)
     if nlin and settings.max_linear is not None:
         D, s = _block_rows(tuple(free[:3]))
         G = np.zeros((D.shape[0], nfree))
         G[:, :nlin] = D
         c = np.full(D.shape[0], VELOCITY, dtype=np.int64)
-        add(G, -s * settings.max_linear, s * settings.max_linear, c, c)
-    # linear acceleration, inertial
-    if nlin and settings.max_linear_accel is not None:
+        if jerk_lin is None:
+            add(G, -s * settings.max_linear, s * settings.max_linear, c, c)
+        else:
+            brake = _braking_jerk(jerk_lin)
+            lo, hi = _viable_speed(D @ vp[:3][lin_idx], s * settings.max_linear, brake, dt)
+            add(G, lo, hi, c, c)
+    # linear acceleration and jerk, inertial
+    if nlin and jerk_lin is not None:
+        G, lo, hi, cl, ch = _linear_jerk_rows(settings, vp, vp2, dt)
+        G_full = np.zeros((G.shape[0], nfree))
+        G_full[:, :nlin] = G[:, lin_idx]
+        keep = np.linalg.norm(G_full, axis=1) > 1e-12
+        add(G_full[keep], lo[keep], hi[keep], cl[keep], ch[keep])
+    elif nlin and settings.max_linear_accel is not None:
         D = _all_rows()
         Vp = left_jacobian(vp[3:6] * dt)
         G = np.zeros((D.shape[0], nfree))
@@ -339,21 +377,17 @@ def bound_rows(
         r = POLY_SCALE * settings.max_linear_accel * dt
         # V changes within the step with w: ||(V(w dt) - V_p) v|| <= ||w - w_p|| dt ||v|| / 2
         # (to first order); keep that much margin when the angular change is bounded
-        dw = None
-        if settings.max_angular_accel is not None:
-            dw = settings.max_angular_accel * dt
-        elif settings.max_angular is not None:
-            dw = 2.0 * settings.max_angular
+        dw = _angular_change(settings, dt)
         if dw is not None:
             vn = float(np.linalg.norm(vp[:3])) + settings.max_linear_accel * dt
             r = max(0.5 * r, r - 0.505 * dw * dt * vn)
         c = np.full(D.shape[0], ACCELERATION, dtype=np.int64)
         keep = np.linalg.norm(G, axis=1) > 1e-12
         add(G[keep], (dp - r)[keep], (dp + r)[keep], c[keep], c[keep])
-    # angular speed and acceleration share their rows
+    # angular speed, acceleration and jerk share their rows
     nang = len(ang_idx)
     vmax, amax = settings.max_angular, settings.max_angular_accel
-    if nang and (vmax is not None or amax is not None):
+    if nang and (vmax is not None or amax is not None or jerk_ang is not None):
         D, s = _block_rows(tuple(free[3:]))
         G = np.zeros((D.shape[0], nfree))
         G[:, nlin : nlin + nang] = D
@@ -362,7 +396,11 @@ def bound_rows(
         ch = np.zeros(D.shape[0], dtype=np.int64)
         cl = np.zeros(D.shape[0], dtype=np.int64)
         if vmax is not None:
-            hi, lo = s * vmax, -s * vmax
+            if jerk_ang is None:
+                hi, lo = s * vmax, -s * vmax
+            else:
+                brake = _braking_jerk(jerk_ang)
+                lo, hi = _viable_speed(D @ vp[3:6][ang_idx], s * vmax, brake, dt)
             ch[:] = cl[:] = VELOCITY
         if amax is not None:
             dp = D @ vp[3:6][ang_idx]
@@ -370,6 +408,14 @@ def bound_rows(
             ch = np.where(ah < hi, ACCELERATION, ch)
             cl = np.where(al > lo, ACCELERATION, cl)
             hi, lo = np.minimum(hi, ah), np.maximum(lo, al)
+        if jerk_ang is not None:
+            w_1, w_2 = vp[3:6], vp2[3:6]
+            dj = D @ (2.0 * w_1 - so3_exp(-w_1 * dt) @ w_2)[ang_idx]
+            rj = s * (jerk_ang * dt * dt * (1.0 - 1e-6))
+            jh, jl = dj + rj, dj - rj
+            ch = np.where(jh < hi, JERK, ch)
+            cl = np.where(jl > lo, JERK, cl)
+            hi, lo = np.minimum(hi, jh), np.maximum(lo, jl)
         add(G, lo, hi, cl, ch)
     if zoom_bounds is not None:
         G = np.zeros((1, nfree))
@@ -388,12 +434,99 @@ def bound_rows(
     )
 
 
+def _angular_change(settings: ControlSettings, dt: float) -> float | None:
+    """A bound (rad/s) on ``||w - w_p||`` over one step, from the angular acceleration or
+    speed bound (None: unbounded)."""
+    if settings.max_angular_accel is not None:
+        return settings.max_angular_accel * dt
+    if settings.max_angular is not None:
+        return 2.0 * settings.max_angular
+    return None
+
+
+def _braking_jerk(jerk: float) -> float:
+    """The jerk (m/s^3 or rad/s^3) a viable speed row counts on for braking along one
+    direction of the camera frame: ``BRAKING_SHARE`` of the bound, below what the jerk
+    rows allow along any direction (their polytope's inradius, ``POLY_SCALE`` of it), for
+    the camera frame turns: a constant inertial velocity has a changing acceleration
+    there, which the braking cannot count on."""
+    return BRAKING_SHARE * jerk
+
+
+def _viable_speed(vd: Array, cap: Array, jerk: float, dt: float) -> tuple[Array, Array]:
+    """Speed rows ``lo <= d v <= hi`` (q,) that stay brakeable at a jerk bound.
+
+    ``vd`` (q,) is ``d v_prev`` along each direction, ``cap`` (q,) the speed bound there
+    (m/s or rad/s), ``jerk`` the bound (m/s^3 or rad/s^3): from ``d v`` the speed can be
+    held under ``cap`` with the acceleration brought back to 0 at that jerk (Del Prete
+    2018, viability of bounds in discrete time).
+    """
+    jd = jerk * dt
+    a_hi = -jd + np.sqrt(jd * jd + 2.0 * jerk * np.maximum(0.0, cap - vd))
+    a_lo = -jd + np.sqrt(jd * jd + 2.0 * jerk * np.maximum(0.0, cap + vd))
+    return np.maximum(-cap, vd - dt * a_lo), np.minimum(cap, vd + dt * a_hi)
+
+
+def _linear_jerk_rows(
+    settings: ControlSettings, v1: Array, v2: Array, dt: float
+) -> tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]]:
+    """The linear acceleration and jerk rows over all three linear axes, merged.
+
+    Returns ``G`` (13, 3) ``= D V(w_hat dt)`` and ``lo``, ``hi`` (13,) with their
+    categories (ACCELERATION or JERK, the tighter side), for :func:`bound_rows` (which
+    restricts them to the free axes); ``v1``, ``v2`` (6,) are the two previous twists.
+    """
+    jerk = settings.max_linear_jerk
+    assert jerk is not None
+    accel = settings.max_linear_accel
+    D = _all_rows()
+    w1, w2 = v1[3:6], v2[3:6]
+    E = so3_exp(-w1 * dt)
+    c_a = left_jacobian(w1 * dt).T @ v1[:3]  # the previous inertial velocity, this frame
+    c_2 = E @ (left_jacobian(w2 * dt).T @ v2[:3])  # the one before
+    c_j = 2.0 * c_a - c_2
+    w_hat = 2.0 * w1 - E @ w2
+    G = D @ left_jacobian(w_hat * dt)
+    # ||(V(w dt) - V(w_hat dt)) v|| <= ||w - w_hat|| dt ||v|| / 2 (first order): a margin
+    # from a bound on ||w - w_hat||, when the angular motion is bounded
+    dw: float | None = None
+    if settings.max_angular_jerk is not None:
+        dw = settings.max_angular_jerk * dt * dt
+    elif settings.max_angular_accel is not None:
+        dw = settings.max_angular_accel * dt + float(np.linalg.norm(w1 - E @ w2))
+    elif settings.max_angular is not None:
+        dw = settings.max_angular + float(np.linalg.norm(w_hat))
+    v1n = float(np.linalg.norm(v1[:3]))
+    n = D.shape[0]
+    lo, hi = np.full(n, -math.inf), np.full(n, math.inf)
+    cl, ch = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64)
+    if accel is not None:
+        r = POLY_SCALE * accel * dt
+        dw_a = _angular_change(settings, dt)  # today's margin, or more if w_hat needs it
+        if dw is not None:
+            dw_a = dw if dw_a is None else max(dw_a, dw)
+        if dw_a is not None:
+            r = max(0.5 * r, r - 0.505 * dw_a * dt * (v1n + accel * dt))
+        dp = D @ c_a
+        lo, hi = dp - r, dp + r
+        cl[:] = ch[:] = ACCELERATION
+    rj = POLY_SCALE * jerk * dt * dt
+    if dw is not None:
+        vn = v1n + accel * dt if accel is not None else float(np.linalg.norm(c_j)) + jerk * dt * dt
+        rj = max(0.5 * rj, rj - 0.505 * dw * dt * vn)
+    dj = D @ c_j
+    jh, jl = dj + rj, dj - rj
+    ch = np.where(jh < hi, JERK, ch)
+    cl = np.where(jl > lo, JERK, cl)
+    return G, np.maximum(lo, jl), np.minimum(hi, jh), cl, ch
+
+
 @lru_cache(maxsize=16)
 def _speed_rows(
     settings: ControlSettings, dt: float
 ) -> tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]]:
-    """:func:`bound_rows` without acceleration bounds, which does not depend on the
-    previous twist: built once per settings (read-only arrays)."""
+    """:func:`bound_rows` without acceleration or jerk bounds, which does not depend on
+    the previous twists: built once per settings (read-only arrays)."""
     out = bound_rows(settings, None, dt)
     for a in out:
         a.flags.writeable = False
@@ -405,16 +538,19 @@ def _bounds(
     v_prev: Twist | None,
     dt: float,
     zoom_bounds: tuple[float, float] | None = None,
+    v_prev2: Twist | None = None,
 ) -> tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]]:
-    """:func:`bound_rows`, memoized when neither an acceleration bound nor the zoom's
-    range (which moves every step) makes it vary."""
+    """:func:`bound_rows`, memoized when no acceleration or jerk bound and no zoom range
+    (which moves every step) makes it vary."""
     if (
         zoom_bounds is None
         and settings.max_linear_accel is None
         and settings.max_angular_accel is None
+        and settings.max_linear_jerk is None
+        and settings.max_angular_jerk is None
     ):
         return _speed_rows(settings, dt)
-    return bound_rows(settings, v_prev, dt, zoom_bounds)
+    return bound_rows(settings, v_prev, dt, zoom_bounds, v_prev2)
 
 
 # ----------------------------------------------------------------------------- hierarchy
@@ -512,12 +648,14 @@ def _slack(Gh: Array, lo: Array, hi: Array, Gs: Array, hs: Array, solve: QPSolve
 
 
 def _unbounded(settings: ControlSettings) -> bool:
-    """No speed or acceleration bound: the hard rows are empty."""
+    """No speed, acceleration or jerk bound: the hard rows are empty."""
     return (
         settings.max_linear is None
         and settings.max_angular is None
         and settings.max_linear_accel is None
         and settings.max_angular_accel is None
+        and settings.max_linear_jerk is None
+        and settings.max_angular_jerk is None
     )
 
 
@@ -574,6 +712,7 @@ def qp_law(
     inequalities: Sequence[Inequalities] = (),
     backend: str | QPSolve = DEFAULT_BACKEND,
     zoom_bounds: tuple[float, float] | None = None,
+    v_prev2: Twist | None = None,
 ) -> QPOutput:
     """Evaluate the task-priority law once.
 
@@ -585,9 +724,10 @@ def qp_law(
         targets (k_j,) or None.
     settings : ControlSettings
         Gain, locks, bounds (``max_linear``, ``max_angular``, ``max_linear_accel``,
-        ``max_angular_accel``), smooth start, feed-forward, rank threshold.
+        ``max_angular_accel``, ``max_linear_jerk``, ``max_angular_jerk``), smooth start,
+        feed-forward, rank threshold.
     dt : float
-        Control step (s), for the acceleration bounds.
+        Control step (s), for the acceleration and jerk bounds.
     t : float
         Time since the start (s), for the smooth start.
     e1_initial : (nfree,) or None
@@ -603,6 +743,8 @@ def qp_law(
         QP solver: a key of :data:`BACKENDS` or a function of the same form.
     zoom_bounds : (lo, hi) or None
         Zoom on: the bounds on ``zeta`` (1/s) this step, a hard row.
+    v_prev2 : Twist (6,) or (7,), or None
+        Twist of the step before ``v_prev`` (None: at rest), for the jerk bounds.
 
     Returns
     -------
@@ -617,7 +759,7 @@ def qp_law(
         ref = control_law(L0, e0, settings, t, e1_initial, secondary, ds0, saturated=False)
         if not inequalities and _unbounded(settings) and zoom_bounds is None:  # no row at all
             return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
-    Gh, lo, hi, cat_lo, cat_hi = _bounds(settings, v_prev, dt, zoom_bounds)
+    Gh, lo, hi, cat_lo, cat_hi = _bounds(settings, v_prev, dt, zoom_bounds, v_prev2)
     if ref is not None:
         x_ref = ref.v if all_free else ref.v[free]
         if _feasible(Gh @ x_ref, lo, hi) and _holds(inequalities, x_ref, settings):
