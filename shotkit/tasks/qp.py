@@ -65,6 +65,9 @@ DAMPING = 1e-6
 #: jerk polytope's inradius, POLY_SCALE: the camera frame's own rotation changes the
 #: acceleration seen along its directions).
 BRAKING_SHARE = 0.75
+#: What a QP solution may break a row by (DAQP's default primal feasibility tolerance,
+#: m/s or rad/s): the jerk rows, narrow (``J dt^2``), are built that much tighter.
+SOLVER_TOL = 1e-6
 #: Row categories, reported as the bits of the ``qp_active`` metric (and of what gave
 #: way): the motion bounds, the safety rows (obstacle dampers, the 180-degree line, the
 #: confiner, height bands), the zoom's range and rate, the jerk bound, the horizon band,
@@ -412,6 +415,7 @@ def bound_rows(
             w_1, w_2 = vp[3:6], vp2[3:6]
             dj = D @ (2.0 * w_1 - so3_exp(-w_1 * dt) @ w_2)[ang_idx]
             rj = s * (jerk_ang * dt * dt * (1.0 - 1e-6))
+            rj = np.maximum(0.5 * rj, rj - SOLVER_TOL)
             jh, jl = dj + rj, dj - rj
             ch = np.where(jh < hi, JERK, ch)
             cl = np.where(jl > lo, JERK, cl)
@@ -514,6 +518,7 @@ def _linear_jerk_rows(
     if dw is not None:
         vn = v1n + accel * dt if accel is not None else float(np.linalg.norm(c_j)) + jerk * dt * dt
         rj = max(0.5 * rj, rj - 0.505 * dw * dt * vn)
+    rj = max(0.5 * rj, rj - SOLVER_TOL)
     dj = D @ c_j
     jh, jl = dj + rj, dj - rj
     ch = np.where(jh < hi, JERK, ch)
