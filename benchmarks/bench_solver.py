@@ -8,6 +8,9 @@ interleaved, and each qp figure is printed with its ratio to the projection law:
 - the same with acceleration bounds (0.5 m/s^2, 0.5 rad/s^2) binding every step (a QP
   per step; the projection law cannot bound accelerations, its figure is the unbounded
   step);
+- the same with jerk bounds too (2 m/s^3, 2 rad/s^3: the rows are rebuilt around the
+  constant-acceleration continuation every step; same row count), printed also against
+  the acceleration-bound case, with the steps where a jerk row binds;
 - the focusing task with the three reactive constraints of ``bench_constraints.py``
   (avoid obstacles, avoid occlusions, predict occlusions) among N = 25, 50, 100, 200
   boxes (501 steps): target <= 300 us per step under qp at N = 100, growing linearly.
@@ -44,6 +47,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import NDArray
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
@@ -53,11 +57,14 @@ import bench_engine as be
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
 from shotkit.sim import simulate
+from shotkit.sim.trajectory import Trajectory
+from shotkit.tasks.qp import JERK
 
 COUNTS = (25, 50, 100, 200)
 TARGET_4PT_US = 50.0
 TARGET_N100_US = 300.0
 LINEAR_TOL = 0.05
+JERK_BOUND = 2.0  # m/s^3 and rad/s^3, with the 0.5 acceleration bounds: binds most steps
 
 
 def per_step(plan: Plan) -> float:
@@ -66,6 +73,11 @@ def per_step(plan: Plan) -> float:
     t0 = time.perf_counter()
     tr = simulate(plan)
     return (time.perf_counter() - t0) / tr.n * 1e6
+
+
+def traj_active(tr: Trajectory) -> NDArray[np.int64]:
+    """The ``qp_active`` bits (categories of the rows that bound) of every step."""
+    return np.asarray(tr.metrics["qp_active"], dtype=np.int64)
 
 
 def verdict(ok: bool) -> str:
@@ -120,6 +132,17 @@ def main(argv: list[str] | None = None) -> int:
             be.shotkit_plan(),
             be.shotkit_plan(solver="qp", max_linear_accel=0.5, max_angular_accel=0.5),
         ),
+        (
+            "4 points, accel+jerk",
+            be.shotkit_plan(),
+            be.shotkit_plan(
+                solver="qp",
+                max_linear_accel=0.5,
+                max_angular_accel=0.5,
+                max_linear_jerk=JERK_BOUND,
+                max_angular_jerk=JERK_BOUND,
+            ),
+        ),
     ]
     with tempfile.TemporaryDirectory(prefix="bench_solver_") as tmp:
         folder = Path(tmp)
@@ -143,11 +166,15 @@ def main(argv: list[str] | None = None) -> int:
             )
     runs: dict[str, Callable[[], float]] = {}
     paths: dict[str, bytes] = {}
+    jerk_binds = ""
     for label, proj, qpp in cases:
         for law, p in (("projection", proj), ("qp", qpp)):
             tr = simulate(p)  # warm-up, and a check that every shot runs to its end
             assert tr.n == p.n_steps + 1, f"{p.name}: stopped after {tr.n} steps"
             paths[f"{label}|{law}"] = tr.T_wc.tobytes()
+            if law == "qp" and p.control.max_linear_jerk is not None:
+                active = traj_active(tr)
+                jerk_binds = f"{int(np.count_nonzero(active & JERK))} of {tr.n} steps"
         runs[f"{label}|projection"] = lambda p=proj: per_step(p)
         runs[f"{label}|qp"] = lambda p=qpp: per_step(p)
     for label, _, _ in cases:  # the far boxes change nothing the camera does
@@ -168,6 +195,8 @@ def main(argv: list[str] | None = None) -> int:
     for label, _, _ in cases:
         p, q = med[f"{label}|projection"], med[f"{label}|qp"]
         print(f"  {label:24s}{p:11.1f}{q:9.1f}{min(us[f'{label}|qp']):9.1f}{q / p:7.2f}x")
+    jq, aq = med["4 points, accel+jerk|qp"], med["4 points, accel-bound|qp"]
+    print(f"  accel+jerk / accel-bound under qp: {jq / aq:.2f}x (a jerk row binds on {jerk_binds})")
 
     ns = np.array(COUNTS, dtype=np.float64)
     series = {
