@@ -339,3 +339,16 @@ def test_the_zoom_keeps_its_history_and_no_jerk_row():
     assert traj.fov is not None and np.ptp(traj.fov) > 1.0  # the lens did work
     assert f["jerk"] <= J_LIN and f["angjerk"] <= J_ANG
     assert f["v0"] <= J_LIN * 0.02**2 + 1e-12
+
+
+@pytest.mark.parametrize("dt", [0.01, 0.02])
+def test_the_first_step_from_rest_moves_at_most_j_dt_squared(rng, dt):
+    """From rest (no previous twist: v_{-1} = v_{-2} = 0), whatever the error asks."""
+    s = replace(_control(True, None), smooth_start=None)
+    L = rng.normal(size=(8, 6))
+    e = rng.normal(size=8) * 5.0  # a large error: the unbounded law would jump
+    out = qp.qp_law([(L, e, None)], s, dt)
+    assert np.all(np.isfinite(out.v))
+    assert np.linalg.norm(out.v[:3]) <= J_LIN * dt * dt + 1e-12
+    assert np.linalg.norm(out.v[3:]) <= J_ANG * dt * dt + 1e-12
+    assert out.active & JERK
