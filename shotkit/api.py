@@ -86,7 +86,8 @@ def validate_files(paths: list[Path], limits: Limits | None = None) -> list[str]
 
 
 def describe(plan: Plan) -> dict[str, Any]:
-    """What a shot became: tasks, dimensions, rank at the start, free axes, secondary tasks.
+    """What a shot became: tasks, dimensions, rank at the start, free axes, secondary tasks
+    and the row sources that are no cost (``Plan.rows``: the horizon band...).
 
     The task stack is evaluated as the first control step of ``simulate`` evaluates it
     (``shotkit.sim.stack.evaluate_tasks``: the same interaction matrix mode and rows).
@@ -162,6 +163,10 @@ def describe(plan: Plan) -> dict[str, Any]:
             for k in plan.control_keys
             if k.key != "profile"
         },
+        "row_sources": [
+            {"name": str(getattr(r, "name", type(r).__name__)), "kind": type(r).__name__}
+            for r in plan.rows
+        ],
     }
 
 

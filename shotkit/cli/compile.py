@@ -71,6 +71,8 @@ def compile_(
         console.print(f"secondary: {s['name']} ({s['kind']}), weight {s['weight']}")
     if not info["secondary"]:
         console.print("secondary: none")
+    for r in info["row_sources"]:
+        console.print(f"hard rows: {r['name']} ({r['kind']})")
 
 
 def _shown(value: object) -> str:

@@ -26,14 +26,17 @@ from shotkit.geometry import se3
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.primitives import Primitive
 from shotkit.geometry.types import Array, Pose
+from shotkit.moves.horizon import HorizonBand
 from shotkit.scene.world import World
 from shotkit.shotfile import shot as sh
 from shotkit.shotfile.features import GroupFeatureSpec, ZoneSpec, _FeatureBase
 from shotkit.shotfile.load import LoadedShot, Located, in_file_order
+from shotkit.shotfile.planning import FollowPlanSpec
 from shotkit.shotfile.profiles import control_keys
 from shotkit.shotfile.registry import SecondaryEntry, resolve
 from shotkit.tasks.control import ALL_FREE, TRIPOD, ControlSettings
 from shotkit.tasks.gain import AdaptiveGain, ConstantGain
+from shotkit.tasks.qp import InequalitySource
 from shotkit.tasks.secondary import SecondaryCost, WeightedCost
 from shotkit.tasks.zones import Zones
 from shotkit.tasks.zoom import ZoomSettings
@@ -285,9 +288,18 @@ def _secondary(
     task_objects: tuple[str, ...],
     T_wc0: Pose,
     problems: list[str],
-) -> tuple[WeightedCost, ...]:
+    control: ControlSettings,
+) -> tuple[tuple[WeightedCost, ...], tuple[InequalitySource, ...]]:
+    """The secondary costs, and the row sources of ``rows_only`` entries.
+
+    ``control.distance_band`` is the default ``band`` of a built cost that has one
+    (``keep_distance``, ``follow_plan``) and the default ``tolerance`` of a
+    ``follow_plan``'s rings.
+    """
     spec = shot.spec
     out: list[WeightedCost] = []
+    rows: list[InequalitySource] = []
+    band = control.distance_band
     used: set[str] = set()
     for i, s in enumerate(spec.secondary):
         assert isinstance(s, SecondaryEntry)
@@ -307,6 +319,15 @@ def _secondary(
                 )
             )
             continue
+        if getattr(s, "band", None) is not None and spec.control.solver != "qp":
+            problems.append(
+                src.problem(
+                    (*loc, "band"), "a distance band is hard rows: it needs control.solver: qp"
+                )
+            )
+            continue
+        if band is not None and isinstance(s, FollowPlanSpec) and s.tolerance is None:
+            s = s.model_copy(update={"tolerance": band})  # the rings inside the band
         try:
             cost: SecondaryCost = resolve(type(s))(
                 s, world, name=name, task_objects=task_objects, start=T_wc0
@@ -317,8 +338,22 @@ def _secondary(
         except ValueError as exc:  # a builder's geometric check, located at the entry
             problems.append(src.problem(loc, str(exc)))
             continue
+        if band is not None and getattr(cost, "band", False) is None:
+            cost = replace(cost, band=band)  # type: ignore[type-var]
+        if getattr(s, "rows_only", False):
+            if isinstance(cost, InequalitySource) and getattr(cost, "band", None) is not None:
+                rows.append(cost)
+            continue
         out.append(WeightedCost(cost, s.weight))
-    return tuple(out)
+    return tuple(out), tuple(rows)
+
+
+def _implicit_rows(control: ControlSettings) -> tuple[InequalitySource, ...]:
+    """The row sources the control settings imply (no entry of the shot names them):
+    ``control.horizon``'s :class:`~shotkit.moves.horizon.HorizonBand`."""
+    if control.solver != "qp" or control.horizon is None:
+        return ()
+    return (HorizonBand(control.horizon, free_axes=control.free_axes),)
 
 
 def _levels(
@@ -432,7 +467,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
                 )
     task_objects = tuple(dict.fromkeys(o for t in tasks if t for o in t.source.objects))
     # the secondary entries are checked too, so that every problem is told at once
-    secondary = _secondary(shot, world, src, task_objects, T_wc0, problems)
+    secondary, entry_rows = _secondary(shot, world, src, task_objects, T_wc0, problems, control)
     if problems:
         raise SpecError(in_file_order(problems))
     return Plan(
@@ -446,6 +481,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
         stop=StopSettings(spec.timing.duration, spec.stop.error_below, spec.stop.converged_below),
         fps=spec.timing.fps,
         secondary=secondary,
+        rows=(*_implicit_rows(control), *entry_rows),
         levels=levels,
         metadata={
             "shot": str(shot.path),

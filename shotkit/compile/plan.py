@@ -20,6 +20,7 @@ from shotkit.geometry.types import Array, FeatureVec, Pose
 from shotkit.scene.world import Source, World
 from shotkit.shotfile.profiles import ControlKey
 from shotkit.tasks.control import ControlSettings
+from shotkit.tasks.qp import InequalitySource
 from shotkit.tasks.secondary import WeightedCost
 from shotkit.tasks.zones import Zones
 
@@ -105,6 +106,11 @@ class Plan:
         The primary task, stacked in this order.
     control : ControlSettings
     secondary : tuple[WeightedCost, ...]
+    rows : tuple[InequalitySource, ...]
+        Row sources that are not costs (no gradient, no cost column): the ``qp`` solver
+        gets their ``inequalities(ctx)`` at every step, and their ``metrics(ctx)`` (if
+        any) become per-step metrics under their ``name``. The compiler builds them from
+        the control settings (``control.horizon``) and from ``rows_only`` entries.
     stop : StopSettings
     metadata : dict
         Free-form facts carried to the summary (source file, scene file...).
@@ -133,6 +139,7 @@ class Plan:
     stop: StopSettings
     fps: float = 25.0
     secondary: tuple[WeightedCost, ...] = ()
+    rows: tuple[InequalitySource, ...] = ()
     metadata: dict[str, str] = field(default_factory=dict)
     levels: tuple[tuple[int, ...], ...] = ()
     lens: Lens | None = None

@@ -13,10 +13,11 @@ import numpy as np
 from shotkit.constraints.common import select_objects
 from shotkit.errors import EntryProblem
 from shotkit.geometry.types import Pose
+from shotkit.moves._common import ScenePoint
 from shotkit.planning.follow import GuideFollowing
 from shotkit.planning.guide import GuideOptions, motion_end, plan_guide
 from shotkit.scene.world import World
-from shotkit.shotfile.planning import MIN_LAYERS, FollowPlanSpec
+from shotkit.shotfile.planning import DEFAULT_TOLERANCE, MIN_LAYERS, FollowPlanSpec
 
 __all__ = ["follow_plan"]
 
@@ -97,7 +98,7 @@ def follow_plan(
         distance=distance,
         height=float(c0[2]) if entry.height is None else entry.height,
         horizon=horizon,
-        tolerance=entry.tolerance,
+        tolerance=DEFAULT_TOLERANCE if entry.tolerance is None else entry.tolerance,
         clearance=entry.clearance,
         sight_margin=entry.sight_margin,
         step=entry.step,
@@ -116,4 +117,6 @@ def follow_plan(
         guide=guide,
         stall_lag=entry.stall_lag,
         stall_time=entry.stall_time,
+        target=ScenePoint(target, anchor_name),
+        distance=distance,
     )

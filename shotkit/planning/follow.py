@@ -13,16 +13,18 @@ those intervals in a simulated trajectory.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from shotkit.moves._common import cost_eval
+from shotkit.moves._common import ScenePoint, cost_eval
 from shotkit.moves.follow import TrajectoryFollowing
 from shotkit.planning.guide import Guide
 from shotkit.sim.trajectory import Trajectory
-from shotkit.tasks.secondary import CostEval, StepContext
+from shotkit.tasks.qp import NO_ROWS, Inequalities
+from shotkit.tasks.secondary import CostEval, StepContext, distance_band_rows
 
 __all__ = ["LAG_WINDOW", "GuideFollowing", "lag_column", "stall_intervals", "stall_summary"]
 
@@ -42,6 +44,14 @@ class GuideFollowing(TrajectoryFollowing):
         Lag (m) above which the camera counts as held back.
     stall_time : float
         How long (s) the lag must stay above ``stall_lag`` to be a stall.
+    target : ScenePoint or None
+        The point followed (the planner's target).
+    distance : float or None
+        The planner's set horizontal camera-target distance (m).
+    band : float or None
+        With ``target`` and ``distance``: hard rows (solver ``qp``) that hold the
+        horizontal distance within ``distance * (1 +- band)``
+        (:func:`~shotkit.tasks.secondary.distance_band_rows`); None: no rows.
 
     Metrics
     -------
@@ -49,11 +59,16 @@ class GuideFollowing(TrajectoryFollowing):
         ``||C - g(t)||`` (m).
     guide_lag
         Arc length (m) by which the camera trails the guide (see the module docstring).
+    distance_error
+        With a band: ``(r_h - distance) / distance``, ``r_h`` the horizontal distance.
     """
 
     guide: Guide | None = None
     stall_lag: float = 0.5
     stall_time: float = 0.5
+    target: ScenePoint | None = None
+    distance: float | None = None
+    band: float | None = None
 
     @property
     def plan(self) -> Guide:
@@ -74,7 +89,19 @@ class GuideFollowing(TrajectoryFollowing):
         """Value, gradient (6,) camera frame, metrics ``curve_distance`` and ``guide_lag``."""
         h, g, dist, rate = self._terms(ctx)
         lag = self.lag(ctx.T_wc[:3, 3], ctx.t)
-        return cost_eval(h, g, {"curve_distance": dist, "guide_lag": lag}, rate)
+        metrics = {"curve_distance": dist, "guide_lag": lag}
+        if self.band is not None and self.target is not None and self.distance is not None:
+            o = self.target.position(ctx.world, ctx.t)
+            r = math.hypot(float(ctx.T_wc[0, 3] - o[0]), float(ctx.T_wc[1, 3] - o[1]))
+            metrics["distance_error"] = (r - self.distance) / self.distance
+        return cost_eval(h, g, metrics, rate)
+
+    def inequalities(self, ctx: StepContext) -> Inequalities:
+        """The band's rows on the horizontal distance (none without a band)."""
+        if self.band is None or self.target is None or self.distance is None:
+            return NO_ROWS
+        o, o_dot = self.target.motion(ctx.world, ctx.t)
+        return distance_band_rows(ctx.T_wc, o, o_dot, self.distance, self.band, horizontal=True)
 
     def stall_report(self, traj: Trajectory) -> dict[str, Any]:
         """Where the camera of ``traj`` stalled behind this guide.

@@ -27,7 +27,9 @@ be tuned in the shot's own ``control`` and ``secondary`` sections.
     the subject. -> ``points``/``point`` feature, ``keep_side`` (line through the two
     characters), ``level_horizon`` and ``keep_distance`` (the subject, at the start's
     distance unless ``distance`` is given) secondary costs, and the moving-subject
-    feed-forward.
+    feed-forward. External: under ``control.distance_band`` also a floor on the
+    distance to the ``other`` (``keep_distance`` with ``near_only`` and ``rows_only``),
+    so that the camera never closes on the foreground shoulder.
 """
 
 from __future__ import annotations
@@ -144,6 +146,11 @@ class ViewMove(MoveEntryBase):
     )
     distance_weight: Positive = Field(2.0, description="gain of the distance keeping (1/s)")
     keep_distance: bool = Field(True, description="false: leave the distance free")
+    other_floor: bool = Field(
+        True,
+        description="external view, under a distance band: the camera never closes on the"
+        " other (hard rows only: at least (1 - band) x its start distance)",
+    )
     feedforward: Unit = Field(1.0, description="moving-subject feed-forward (control)")
 
     def expand(self) -> Entries:
@@ -181,6 +188,18 @@ class ViewMove(MoveEntryBase):
             if self.distance is not None:
                 keep["distance"] = self.distance
             secondary.append(keep)
+        if self.kind == "external_view" and self.other_floor:
+            # the foreground shoulder: a floor on its distance, rows only (no cost, and
+            # nothing at all without control.distance_band)
+            secondary.append(
+                {
+                    "kind": "keep_distance",
+                    "name": "other_floor",
+                    "target": self.other,
+                    "near_only": True,
+                    "rows_only": True,
+                }
+            )
         return [task], {"feedforward": self.feedforward}, secondary
 
 

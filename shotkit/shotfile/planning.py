@@ -30,6 +30,9 @@ from shotkit.shotfile.registry import SecondaryEntry
 
 #: Time between the samples of a planned guide (s): ``shotkit.planning.guide``.
 DENSE_STEP = 0.05
+#: The rings' share of the set distance when neither ``tolerance`` nor
+#: ``control.distance_band`` says.
+DEFAULT_TOLERANCE = 0.25
 #: Fewest plan layers: the guide is a smoothing spline through the start and the layer
 #: points, which needs five of them.
 MIN_LAYERS = 4
@@ -53,8 +56,12 @@ class FollowPlanSpec(SecondaryEntry):
     distance: Length | None = Field(
         None, description="set camera-target distance (m, horizontal); none: the start's"
     )
-    tolerance: Float = Field(
-        0.25, ge=0.0, lt=1.0, description="the rings span distance x (1 +- tolerance)"
+    tolerance: Float | None = Field(
+        None,
+        ge=0.0,
+        lt=1.0,
+        description="the rings span distance x (1 +- tolerance); none: control.distance_band"
+        " when set (the camera is then held in that band), else 0.25",
     )
     height: Coord | None = Field(None, description="camera height (m); none: the start's")
     clearance: Length = Field(0.5, description="planned distance to every obstacle (m)")

@@ -11,7 +11,7 @@ from typing import ClassVar, Literal
 
 from pydantic import Field
 
-from shotkit.shotfile.common import Length, Ref, Vec3
+from shotkit.shotfile.common import Length, Ref, Unit, Vec3
 from shotkit.shotfile.constraints import (
     AvoidObstaclesSpec,
     AvoidOcclusionsSpec,
@@ -46,6 +46,18 @@ class KeepDistanceSpec(SecondaryEntry):
     target: Ref
     distance: Length | None = Field(
         None, description="metres; none: the distance at the start of the shot"
+    )
+    band: Unit | None = Field(
+        None,
+        description="share: the distance is held within distance x (1 +- band) by hard rows"
+        " (solver qp); none: control.distance_band (no rows when that is null too)",
+    )
+    near_only: bool = Field(
+        False, description="the band is a floor only: the camera may go farther, not closer"
+    )
+    rows_only: bool = Field(
+        False,
+        description="no cost: only the band's hard rows (nothing at all without a band)",
     )
     builder: ClassVar[str] = "shotkit.tasks.secondary:build_keep_distance"
 

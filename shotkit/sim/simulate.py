@@ -22,7 +22,7 @@ import numpy as np
 from shotkit.compile.plan import FeatureTask, Plan
 from shotkit.errors import SolveError
 from shotkit.geometry import se3
-from shotkit.geometry.camera import zoomed_vfov
+from shotkit.geometry.camera import PinholeCamera, zoomed_vfov
 from shotkit.geometry.primitives import PointSet, Primitive
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane
@@ -138,6 +138,45 @@ def _metric_columns(by_cost: dict[tuple[str, str], Array], n: int) -> dict[str, 
     }
 
 
+def _step_camera(plan: Plan, log_z: float) -> PinholeCamera:
+    """The output camera of a step: with a zoom, at its focal length ``ln z``."""
+    zoom = plan.control.zoom
+    if zoom is None:
+        return plan.camera
+    return plan.camera.with_vfov(float(zoomed_vfov(zoom.vfov0, log_z)))
+
+
+def _record(
+    by_cost: dict[tuple[str, str], Array],
+    columns: dict[str, Array],
+    name: str,
+    metrics: dict[str, float] | None,
+    i: int,
+    n_max: int,
+) -> None:
+    """Step ``i``'s ``metrics`` of the cost or row source ``name`` into its columns."""
+    if not metrics:
+        return
+    for key, val in metrics.items():
+        column = columns.get(key)
+        if column is None:  # first report: allocate once, not every step
+            column = by_cost.get((name, key))
+            if column is None:
+                column = by_cost[name, key] = np.full(n_max, np.nan)
+            columns[key] = column
+        column[i] = val
+
+
+def _name_of(source: InequalitySource) -> str:
+    return str(getattr(source, "name", type(source).__name__))
+
+
+def _metrics_of(source: InequalitySource, ctx: StepContext) -> dict[str, float] | None:
+    """A row source's per-step metrics (None: it reports none)."""
+    metrics = getattr(source, "metrics", None)
+    return None if metrics is None else metrics(ctx)
+
+
 def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None) -> Trajectory:
     """Run the closed loop of ``plan``.
 
@@ -200,6 +239,9 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     one_level = len(level_rows) == 1
     # costs that also give hard rows to the qp solver (obstacle velocity dampers)
     ineq_costs = [wc.cost for wc in plan.secondary if isinstance(wc.cost, InequalitySource)]
+    # row sources that are no cost (Plan.rows): rows and metrics, never a gradient
+    row_sources = plan.rows if use_qp else ()
+    row_columns: list[dict[str, Array]] = [{} for _ in row_sources]
     # costs that carry a state from step to step (StepContext.state <- CostEval.state)
     stateful = [bool(getattr(wc.cost, "stateful", False)) for wc in plan.secondary]
     states: list[object] = [None] * len(plan.secondary)
@@ -246,10 +288,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         grad = None
         ctx = None
         if plan.secondary:
-            camera = plan.camera
-            if zoom is not None:
-                camera = camera.with_vfov(float(zoomed_vfov(zoom.vfov0, log_z)))
-            ctx = StepContext(t, T_wc, world, camera, sensor, v_prev)
+            ctx = StepContext(t, T_wc, world, _step_camera(plan, log_z), sensor, v_prev)
             grad = np.zeros(6)
             for j, wc in enumerate(plan.secondary):
                 if stateful[j]:
@@ -262,15 +301,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 if ev.rate is not None:
                     grad += ev.rate
                 if ev.metrics:
-                    columns = cost_columns[j]
-                    for key, val in ev.metrics.items():
-                        column = columns.get(key)
-                        if column is None:  # first report: allocate once, not every step
-                            column = by_cost.get((wc.cost.name, key))
-                            if column is None:
-                                column = by_cost[wc.cost.name, key] = np.full(n_max, np.nan)
-                            columns[key] = column
-                        column[i] = val
+                    _record(by_cost, cost_columns[j], wc.cost.name, ev.metrics, i, n_max)
             if zoom is not None:  # no cost acts on the focal length
                 grad = np.append(grad, 0.0)
 
@@ -282,6 +313,22 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                     q = cost.inequalities(ctx)
                     if q is not None and q.G.shape[0]:
                         rows.append(q)
+            if row_sources:
+                rctx = ctx
+                if rctx is None:
+                    rctx = StepContext(t, T_wc, world, _step_camera(plan, log_z), sensor, v_prev)
+                for j, source in enumerate(row_sources):
+                    q = source.inequalities(rctx)
+                    if q is not None and q.G.shape[0]:
+                        rows.append(q)
+                    _record(
+                        by_cost,
+                        row_columns[j],
+                        _name_of(source),
+                        _metrics_of(source, rctx),
+                        i,
+                        n_max,
+                    )
             if hard_zones:
                 q = _zone_rows(plan, stack, ds_raw)
                 if q.G.shape[0]:

@@ -18,11 +18,15 @@ import numpy as np
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Pose, Twist, Vec3
 from shotkit.scene.world import World
+from shotkit.tasks.qp import DISTANCE, NO_ROWS, Inequalities
 
 if TYPE_CHECKING:
     from shotkit.shotfile.secondary import KeepDistanceSpec, MoveTowardSpec
 
 _T = TypeVar("_T")
+
+#: Gain (1/s) of the distance band's velocity damper.
+DISTANCE_GAIN = 2.0
 
 
 @dataclass(frozen=True)
@@ -139,34 +143,131 @@ class MoveToward:
         return CostEval(0.5 * float(d @ d), _translation_gradient(ctx.T_wc, d))
 
 
+def distance_band_rows(
+    T_wc: Pose,
+    o: Vec3,
+    o_dot: Vec3,
+    distance: float,
+    band: float,
+    *,
+    near_only: bool = False,
+    horizontal: bool = False,
+    gain: float = DISTANCE_GAIN,
+) -> Inequalities:
+    """Velocity-damper rows holding ``r = ||c - o||`` in ``[d (1 - band), d (1 + band)]``.
+
+    With ``n = (c - o) / r`` (world) and the centre moving as ``dc/dt = R_wc v_lin``,
+    ``dr/dt = (R_wc^T n) . v_lin - n . do/dt``, hence::
+
+        -(R^T n) . v_lin <= k (r - d (1 - band)) - n . do/dt
+         (R^T n) . v_lin <= k (d (1 + band) - r) + n . do/dt
+
+    Parameters
+    ----------
+    T_wc : Pose (4, 4)
+        Camera pose in the world.
+    o, o_dot : (3,)
+        The target point (world, m) and its velocity (m/s), exact (from the object's
+        twist).
+    distance : float
+        The set distance ``d`` (m).
+    band : float
+        Share (0..1) of ``d`` the distance may move by.
+    near_only : bool
+        Only the floor ``r >= d (1 - band)`` (the camera may go farther).
+    horizontal : bool
+        On the horizontal distance (world x-y; the vertical parts of ``c - o`` and
+        ``do/dt`` left out).
+    gain : float
+        ``k`` (1/s).
+
+    Returns
+    -------
+    Inequalities
+        One or two rows (6 columns, m/s), category ``DISTANCE``; none when the camera
+        is at the target.
+    """
+    diff = T_wc[:3, 3] - o
+    vel = np.asarray(o_dot, dtype=np.float64)
+    if horizontal:
+        diff = np.array([diff[0], diff[1], 0.0])
+        vel = np.array([vel[0], vel[1], 0.0])
+    r = math.sqrt(float(diff @ diff))
+    if r < 1e-9:
+        return NO_ROWS
+    n = diff / r
+    a = T_wc[:3, :3].T @ n
+    nv = float(n @ vel)
+    G = np.zeros((1 if near_only else 2, 6))
+    G[0, :3] = -a
+    upper = [gain * (r - distance * (1.0 - band)) - nv]
+    if not near_only:
+        G[1, :3] = a
+        upper.append(gain * (distance * (1.0 + band) - r) + nv)
+    return Inequalities(G, np.array(upper), DISTANCE)
+
+
 @dataclass(frozen=True)
 class KeepDistance:
     """``h = 1/2 (||c - o(t)|| - distance)^2``: hold the camera at a distance from a point.
 
     ``target`` is an object name, ``anchor`` an optional anchor on it (default: the
-    object's origin). Reports the metric ``target_distance`` = ``||c - o(t)||``.
+    object's origin). With a ``band`` (a share of ``distance``) it also gives the ``qp``
+    solver hard rows that hold the distance within ``distance * (1 +- band)``
+    (:func:`distance_band_rows`; ``near_only``: only the floor). A plan may carry one in
+    ``Plan.rows`` for its rows alone (no cost).
+
+    Metrics
+    -------
+    target_distance
+        ``||c - o(t)||`` (m).
+    distance_error
+        With a band: ``(r - distance) / distance``, signed.
     """
 
     target: str
     distance: float
     anchor: str | None = None
     name: str = "keep_distance"
+    band: float | None = None
+    near_only: bool = False
 
     def point(self, world: World, t: float) -> Vec3:
         if self.anchor is None:
             return world.pose(self.target, t)[:3, 3]
         return world.anchor(self.target, self.anchor, t)
 
+    def metrics(self, ctx: StepContext) -> dict[str, float]:
+        """``target_distance`` (m), and ``distance_error`` with a band."""
+        d = ctx.T_wc[:3, 3] - self.point(ctx.world, ctx.t)
+        return self._metrics(math.sqrt(float(d @ d)))
+
+    def _metrics(self, r: float) -> dict[str, float]:
+        if self.band is None:
+            return {"target_distance": r}
+        return {"target_distance": r, "distance_error": (r - self.distance) / self.distance}
+
     def evaluate(self, ctx: StepContext) -> CostEval:
         d = ctx.T_wc[:3, 3] - self.point(ctx.world, ctx.t)
         r = math.sqrt(float(d @ d))
         if r < 1e-12:
-            return CostEval(0.5 * self.distance**2, np.zeros(6), {"target_distance": r})
+            return CostEval(0.5 * self.distance**2, np.zeros(6), self._metrics(r))
         gap = r - self.distance
         return CostEval(
             0.5 * gap * gap,
             _translation_gradient(ctx.T_wc, gap * d / r),
-            {"target_distance": r},
+            self._metrics(r),
+        )
+
+    def inequalities(self, ctx: StepContext) -> Inequalities:
+        """The band's rows (none without a band)."""
+        if self.band is None:
+            return NO_ROWS
+        o = self.point(ctx.world, ctx.t)
+        xi = ctx.world.twist(self.target, ctx.t)
+        o_dot = xi[:3] + np.cross(xi[3:], o)
+        return distance_band_rows(
+            ctx.T_wc, o, o_dot, self.distance, self.band, near_only=self.near_only
         )
 
 
@@ -200,8 +301,11 @@ def build_keep_distance(
 ) -> KeepDistance:
     """A ``keep_distance`` entry (its ``weight`` is the caller's to apply); without a
     ``distance``, the camera's distance to the target at the start (``start``: T_wc at
-    t = 0)."""
-    cost = KeepDistance(entry.target.object, 1.0, entry.target.anchor, name)
+    t = 0). The entry's ``band`` (None: the compiler fills in ``control.distance_band``)
+    and ``near_only`` carry over."""
+    cost = KeepDistance(
+        entry.target.object, 1.0, entry.target.anchor, name, entry.band, entry.near_only
+    )
     if entry.distance is not None:
         return replace(cost, distance=entry.distance)
     if start is None:
