@@ -238,9 +238,12 @@ class KeepDistance:
         return world.anchor(self.target, self.anchor, t)
 
     def metrics(self, ctx: StepContext) -> dict[str, float]:
-        """``target_distance`` (m), and ``distance_error`` with a band."""
+        """The metrics of a rows-only band (``Plan.rows``): ``distance_error`` alone (a
+        cost's ``target_distance`` keeps its column name), none without a band."""
+        if self.band is None:
+            return {}
         d = ctx.T_wc[:3, 3] - self.point(ctx.world, ctx.t)
-        return self._metrics(math.sqrt(float(d @ d)))
+        return {"distance_error": (math.sqrt(float(d @ d)) - self.distance) / self.distance}
 
     def _metrics(self, r: float) -> dict[str, float]:
         if self.band is None:

@@ -198,6 +198,7 @@ def test_over_the_shoulder_never_closes_on_the_foreground_character():
         traj.metrics["other_floor.distance_error"], r_bob / r_bob[0] - 1.0, atol=1e-12
     )
     assert "distance.distance_error" in traj.metrics  # the subject's band, named apart
+    assert "target_distance" in traj.metrics  # the subject cost's column keeps its name
 
 
 def _follow_plan(control: dict[str, Any], **entry: Any) -> dict[str, Any]:
