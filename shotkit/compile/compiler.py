@@ -31,7 +31,7 @@ from shotkit.scene.world import World
 from shotkit.shotfile import shot as sh
 from shotkit.shotfile.features import GroupFeatureSpec, ZoneSpec, _FeatureBase
 from shotkit.shotfile.load import LoadedShot, Located, in_file_order
-from shotkit.shotfile.planning import FollowPlanSpec
+from shotkit.shotfile.planning import MAX_BAND_TOLERANCE, FollowPlanSpec
 from shotkit.shotfile.profiles import control_keys
 from shotkit.shotfile.registry import SecondaryEntry, resolve
 from shotkit.tasks.control import ALL_FREE, TRIPOD, ControlSettings
@@ -327,7 +327,8 @@ def _secondary(
             )
             continue
         if band is not None and isinstance(s, FollowPlanSpec) and s.tolerance is None:
-            s = s.model_copy(update={"tolerance": band})  # the rings inside the band
+            # the rings inside the band
+            s = s.model_copy(update={"tolerance": min(band, MAX_BAND_TOLERANCE)})
         try:
             cost: SecondaryCost = resolve(type(s))(
                 s, world, name=name, task_objects=task_objects, start=T_wc0

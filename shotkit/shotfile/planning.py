@@ -33,6 +33,9 @@ DENSE_STEP = 0.05
 #: The rings' share of the set distance when neither ``tolerance`` nor
 #: ``control.distance_band`` says.
 DEFAULT_TOLERANCE = 0.25
+#: The largest rings' share taken from ``control.distance_band`` (a band of 1, a floor
+#: at 0, would put the inner ring on the target).
+MAX_BAND_TOLERANCE = 0.9
 #: Fewest plan layers: the guide is a smoothing spline through the start and the layer
 #: points, which needs five of them.
 MIN_LAYERS = 4
