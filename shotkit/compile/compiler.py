@@ -326,6 +326,8 @@ def _secondary(
                 )
             )
             continue
+        if getattr(s, "rows_only", False) and getattr(s, "band", None) is None and band is None:
+            continue  # rows only, and no band: nothing to build
         if band is not None and isinstance(s, FollowPlanSpec) and s.tolerance is None:
             # the rings inside the band
             s = s.model_copy(update={"tolerance": min(band, MAX_BAND_TOLERANCE)})
