@@ -44,7 +44,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, Protocol
 
 import numpy as np
 
@@ -56,11 +56,17 @@ from shotkit.shotfile.planning import DENSE_STEP
 
 __all__ = [
     "DENSE_STEP",
+    "DialogueTarget",
+    "GroupTarget",
     "Guide",
     "GuideOptions",
+    "GuideTarget",
     "ObstacleBoxes",
+    "OneTarget",
+    "clear_position_exists",
     "motion_end",
     "plan_guide",
+    "plan_guide_for",
     "sight_and_clearance",
     "target_lattice",
 ]
@@ -107,6 +113,9 @@ class GuideOptions:
         Blend-in time from the resting start (s); 0: none.
     bearing : {"any", "behind", "ahead"}
         Preferred side of the target, along its walking direction.
+    height_offset : float or None
+        None: the rings are at ``height``; else at the target point's height plus this
+        (m): the camera keeps its start's height above the target.
     """
 
     distance: float
@@ -122,6 +131,7 @@ class GuideOptions:
     max_accel: float = 1.0
     ease_in: float = 1.5
     bearing: Literal["any", "behind", "ahead"] = "any"
+    height_offset: float | None = None
 
 
 @dataclass(frozen=True)
@@ -183,7 +193,12 @@ def target_lattice(world: World, name: str) -> Array:
 
 
 def sight_and_clearance(
-    cams: Array, points: Array, centres: Array, half: Array, margin: float
+    cams: Array,
+    points: Array,
+    centres: Array,
+    half: Array,
+    margin: float,
+    solid: Array | None = None,
 ) -> tuple[Array, Array]:
     """Blocked fraction of the sight lines and the clearance of camera positions.
 
@@ -197,22 +212,32 @@ def sight_and_clearance(
         Obstacle boxes (world axes, m).
     margin : float
         Growth of the boxes for the sight lines (m).
+    solid : (m,) bool, optional
+        The boxes the clearance is measured to (obstacles); the others (occluders) only
+        block sight lines. None: every box.
 
     Returns
     -------
     blocked : (n,)
         Fraction of the ``l`` segments camera -> point that cross a grown box.
     clearance : (n,)
-        Distance (m) from each camera to the nearest box, negative inside; ``inf``
-        without obstacles.
+        Distance (m) from each camera to the nearest solid box, negative inside;
+        ``inf`` without solid boxes.
     """
     n = cams.shape[0]
     if centres.shape[0] == 0:
         return np.zeros(n), np.full(n, np.inf)
     q = cams[:, None, :] - centres[None]  # (n, m, 3)
-    out = np.abs(q) - half[None]
-    outside = np.sqrt((np.maximum(out, 0.0) ** 2).sum(-1))
-    clr = np.where(out.max(-1) > 0.0, outside, out.max(-1)).min(1)
+    if solid is None:
+        out = np.abs(q) - half[None]
+        outside = np.sqrt((np.maximum(out, 0.0) ** 2).sum(-1))
+        clr = np.where(out.max(-1) > 0.0, outside, out.max(-1)).min(1)
+    elif solid.any():
+        out = np.abs(q[:, solid]) - half[solid][None]
+        outside = np.sqrt((np.maximum(out, 0.0) ** 2).sum(-1))
+        clr = np.where(out.max(-1) > 0.0, outside, out.max(-1)).min(1)
+    else:
+        clr = np.full(n, np.inf)
     d = points[None, :, None, :] - cams[:, None, None, :]  # (n, l, 1, 3)
     d = np.where(np.abs(d) < 1e-12, 1e-12, d)
     inv = 1.0 / d
@@ -304,46 +329,212 @@ class Guide:
         }
 
 
+class GuideTarget(Protocol):
+    """What the pre-pass keeps in sight and at a distance (world frame, m; times s)."""
+
+    def point(self, ts: Array) -> Array:
+        """The point the rings are centred on (k, 3) at ``ts`` (k,)."""
+        ...
+
+    def origin(self, ts: Array) -> Array:
+        """Centre (k, 3) of the region the obstacle boxes are looked for around."""
+        ...
+
+    def lattice(self, ts: Array) -> Array:
+        """Points (k, l, 3) the sight lines end at."""
+        ...
+
+    def velocity(self, ts: Array) -> Array:
+        """Velocity (k, 3) m/s of the point at ``ts``."""
+        ...
+
+    def distance(self, ts: Array, d0: float) -> Array:
+        """Set horizontal camera distance (k,) m, from the set distance ``d0``."""
+        ...
+
+    def admissible(self, cams: Array, ts: Array) -> Array:
+        """Which candidates (k, n, 3) may be chosen at ``ts`` (k,): (k, n) bool."""
+        ...
+
+
+class OneTarget:
+    """One object's point: the rings centre on it, the sight lines end at its bound's
+    lattice (:func:`target_lattice`)."""
+
+    def __init__(self, world: World, name: str, anchor: Vec3) -> None:
+        self.world, self.name = world, name
+        R = world.pose(name, 0.0)[:3, :3]
+        self.anchor = R @ np.asarray(anchor, dtype=np.float64)
+        self.lat = target_lattice(world, name) @ R.T
+
+    def point(self, ts: Array) -> Array:
+        return self.world.path(self.name, ts) + self.anchor
+
+    def origin(self, ts: Array) -> Array:
+        return self.world.path(self.name, ts)
+
+    def velocity(self, ts: Array) -> Array:
+        return np.array([self.world.twist(self.name, float(t))[:3] for t in ts]).reshape(-1, 3)
+
+    def lattice(self, ts: Array) -> Array:
+        return self.world.path(self.name, ts)[:, None, :] + self.lat[None]
+
+    def distance(self, ts: Array, d0: float) -> Array:
+        return np.full(np.asarray(ts).shape[0], d0)
+
+    def admissible(self, cams: Array, ts: Array) -> Array:
+        return np.ones(cams.shape[:2], dtype=bool)
+
+
+class _Union:
+    """Sight-line lattice: the union of several targets' lattices."""
+
+    members: tuple[OneTarget, ...]
+
+    def lattice(self, ts: Array) -> Array:
+        return np.concatenate([m.lattice(ts) for m in self.members], axis=1)
+
+
+class DialogueTarget(_Union):
+    """A dialogue across a line of interest (``keep_side``, external/internal views).
+
+    The rings centre on the subject; the sight lines end at both characters' lattices;
+    a candidate is admissible on the kept side of the line's vertical plane, at least
+    ``margin`` from it, and no nearer than ``0.9 r0`` to the other character (``r0``:
+    the set distance).
+
+    Parameters
+    ----------
+    subject, other : OneTarget
+    side : {"left", "right"}
+        Seen from above walking from the subject to the other: left is ``z x (B - A)``.
+    margin : float
+        Distance from the plane kept free (m).
+    """
+
+    def __init__(
+        self, subject: OneTarget, other: OneTarget, side: str, margin: float, r0: float
+    ) -> None:
+        self.subject, self.other = subject, other
+        self.members = (subject, other)
+        self.sign = 1.0 if side == "left" else -1.0
+        self.margin, self.r0 = margin, r0
+
+    def point(self, ts: Array) -> Array:
+        return self.subject.point(ts)
+
+    def origin(self, ts: Array) -> Array:
+        return self.subject.origin(ts)
+
+    def velocity(self, ts: Array) -> Array:
+        return self.subject.velocity(ts)
+
+    def distance(self, ts: Array, d0: float) -> Array:
+        return self.subject.distance(ts, d0)
+
+    def side_distance(self, cams: Array, ts: Array) -> Array:
+        """Signed horizontal distance (k, n) m of cameras (k, n, 3) from the line's
+        vertical plane, positive on the kept side."""
+        a, b = self.subject.point(ts), self.other.point(ts)
+        d = b[:, :2] - a[:, :2]
+        nrm = np.stack([-d[:, 1], d[:, 0]], 1) / np.maximum(
+            np.linalg.norm(d, axis=1), 1e-9
+        )[:, None]
+        rel = cams[..., :2] - a[:, None, :2]
+        return self.sign * np.einsum("knj,kj->kn", rel, nrm)
+
+    def admissible(self, cams: Array, ts: Array) -> Array:
+        b = self.other.point(ts)
+        near = np.linalg.norm(cams[..., :2] - b[:, None, :2], axis=-1) < 0.9 * self.r0
+        return (self.side_distance(cams, ts) >= self.margin) & ~near
+
+
+class GroupTarget(_Union):
+    """A group of targets: the rings centre on their centroid, the sight lines end at
+    every member's lattice, and the set distance follows the group's horizontal spread
+    (``d0 * spread(t) / spread(0)``, the RMS distance of the members from the centroid),
+    clamped to ``limits`` (m) when given."""
+
+    def __init__(
+        self, members: Sequence[OneTarget], limits: tuple[float, float] | None = None
+    ) -> None:
+        self.members = tuple(members)
+        self.limits = limits
+
+    def point(self, ts: Array) -> Array:
+        return np.mean([m.point(ts) for m in self.members], axis=0)
+
+    def origin(self, ts: Array) -> Array:
+        return self.point(ts)
+
+    def velocity(self, ts: Array) -> Array:
+        return np.mean([m.velocity(ts) for m in self.members], axis=0)
+
+    def spread(self, ts: Array) -> Array:
+        """RMS horizontal distance (k,) m of the members' points from their centroid."""
+        pts = np.stack([m.point(ts) for m in self.members], 1)  # (k, g, 3)
+        c = pts.mean(1, keepdims=True)
+        return np.sqrt(((pts - c)[..., :2] ** 2).sum(-1).mean(1))
+
+    def distance(self, ts: Array, d0: float) -> Array:
+        s0 = float(self.spread(np.zeros(1))[0])
+        if s0 < 1e-6:
+            d = np.full(np.asarray(ts).shape[0], d0)
+        else:
+            d = d0 * self.spread(ts) / s0
+        if self.limits is not None:
+            d = np.clip(d, *self.limits)
+        return np.asarray(d, dtype=np.float64)
+
+    def admissible(self, cams: Array, ts: Array) -> Array:
+        return np.ones(cams.shape[:2], dtype=bool)
+
+
 class _Scene:
     """Target and obstacles sampled at given times."""
 
     def __init__(
-        self, world: World, target: str, anchor: Vec3, boxes: ObstacleBoxes, margin: float
+        self, target: GuideTarget, boxes: ObstacleBoxes, margin: float, solid: Array | None
     ) -> None:
-        self.world, self.target, self.boxes, self.margin = world, target, boxes, margin
-        self.R = world.pose(target, 0.0)[:3, :3]
-        self.anchor = self.R @ anchor
-        self.lattice = target_lattice(world, target) @ self.R.T
+        self.target, self.boxes, self.margin = target, boxes, margin
+        self.solid = solid
 
     def point(self, ts: Array) -> Array:
         """Target point (k, 3) at ``ts``."""
-        return self.world.path(self.target, ts) + self.anchor
+        return self.target.point(ts)
 
     def evaluate(self, cams: Array, ts: Array) -> tuple[Array, Array]:
         """Blocked fraction and clearance of cameras (k, n, 3) at ``ts`` (k,): (k, n) each."""
-        origins = self.world.path(self.target, ts)
+        origins = self.target.origin(ts)
+        lattice = self.target.lattice(ts)
         centres = self.boxes.centres(ts)
         blocked = np.empty(cams.shape[:2])
         clr = np.empty(cams.shape[:2])
         reach = np.linalg.norm(cams - origins[:, None], axis=-1).max(1)  # (k,)
+        reach = np.maximum(reach, np.linalg.norm(lattice - origins[:, None], axis=-1).max(1))
         for k in range(ts.size):
             # only boxes that a camera or a sight line of this layer can touch
             gap = np.abs(centres[k] - origins[k]) - self.boxes.half
             near = np.sqrt((np.maximum(gap, 0.0) ** 2).sum(-1)) < reach[k] + 2.0 * self.margin
+            solid = None if self.solid is None else self.solid[near]
             blocked[k], c = sight_and_clearance(
                 cams[k],
-                origins[k] + self.lattice,
+                lattice[k],
                 centres[k][near],
                 self.boxes.half[near],
                 self.margin,
+                solid,
             )
-            clr[k] = c if near.any() else np.full(cams.shape[1], np.inf)
+            any_solid = near.any() if self.solid is None else (near & self.solid).any()
+            clr[k] = c if any_solid else np.full(cams.shape[1], np.inf)
         return blocked, clr
 
 
-def _node_cost(blocked: Array, clr: Array, radius: Array, opts: GuideOptions) -> Array:
+def _node_cost(
+    blocked: Array, clr: Array, radius: Array, distance: Array | float, opts: GuideOptions
+) -> Array:
     close = clr < opts.clearance
-    cost = W_SIGHT * blocked + W_DISTANCE * ((radius - opts.distance) / opts.distance) ** 2
+    cost = W_SIGHT * blocked + W_DISTANCE * ((radius - distance) / distance) ** 2
     return cost + np.where(
         close,
         W_CLEAR * (1.0 + (opts.clearance - np.minimum(clr, opts.clearance)) / opts.clearance),
@@ -355,29 +546,54 @@ def _bearing_cost(scene: _Scene, ts: Array, dirs: Array, bearing: str) -> Array:
     """``W_BEARING * (1 - cos a) / 2`` (k, n): ``a`` the angle between each candidate's
     direction from the target ``dirs`` (n, 2) and the preferred one (behind: against the
     target's horizontal velocity; ahead: along it), scaled down below 0.2 m/s."""
-    v = np.array([scene.world.twist(scene.target, float(t))[:2] for t in ts])
+    v = scene.target.velocity(ts)[:, :2]
     speed = np.linalg.norm(v, axis=1)
     u = v / np.maximum(speed, 1e-9)[:, None] * (-1.0 if bearing == "behind" else 1.0)
     cos = u @ dirs.T
     return W_BEARING * np.minimum(speed / 0.2, 1.0)[:, None] * (1.0 - cos) / 2.0
 
 
+def _rings(opts: GuideOptions, d: Array) -> tuple[Array, Array]:
+    """Candidate offsets from the target (k, n, 2) m and their radii (k, n), for the set
+    distances ``d`` (k,) of the layers (``rings`` radii times ``angles`` directions)."""
+    u = np.linspace(-1.0, 1.0, opts.rings) if opts.rings > 1 else np.zeros(1)
+    a = 2.0 * math.pi * np.arange(opts.angles) / opts.angles
+    ca, sa = np.tile(np.cos(a), opts.rings), np.tile(np.sin(a), opts.rings)
+    k = d.shape[0]
+    offs = np.empty((k, opts.rings * opts.angles, 2))
+    rs = np.empty((k, opts.rings * opts.angles))
+    for i in range(k):
+        radii = float(d[i]) * (1.0 + opts.tolerance * u)
+        r = np.repeat(radii, opts.angles)
+        offs[i] = np.stack([r * ca, r * sa], 1)
+        rs[i] = r
+    return offs, rs
+
+
+def _heights(scene: _Scene, ts: Array, opts: GuideOptions) -> Array:
+    """Camera heights (k,) world z m of the rings at ``ts`` (k,)."""
+    if opts.height_offset is None:
+        return np.full(ts.shape[0], opts.height)
+    return scene.point(ts)[:, 2] + opts.height_offset
+
+
 def _search(scene: _Scene, start: Vec3, taus: Array, opts: GuideOptions) -> Array:
     """The programme's camera positions (K, 3), the start at ``taus[0] = 0``."""
-    u = np.linspace(-1.0, 1.0, opts.rings) if opts.rings > 1 else np.zeros(1)
-    radii = opts.distance * (1.0 + opts.tolerance * u)
-    a = 2.0 * math.pi * np.arange(opts.angles) / opts.angles
-    r = np.repeat(radii, opts.angles)
-    off = np.stack([r * np.tile(np.cos(a), opts.rings), r * np.tile(np.sin(a), opts.rings)], 1)
-    n = off.shape[0]
+    d = scene.target.distance(taus[1:], opts.distance)
+    offs, rs = _rings(opts, d)
+    constant = bool(np.all(d == d[0]))
+    n = offs.shape[1]
     p = scene.point(taus)
     cams = np.empty((taus.size - 1, n, 3))
-    cams[..., :2] = p[1:, None, :2] + off[None]
-    cams[..., 2] = opts.height
+    cams[..., :2] = p[1:, None, :2] + offs
+    cams[..., 2] = _heights(scene, taus[1:], opts)[:, None]
     blocked, clr = scene.evaluate(cams, taus[1:])
-    node = _node_cost(blocked, clr, r[None], opts)
+    node = _node_cost(blocked, clr, rs, d[:, None], opts)
+    node = node + np.where(scene.target.admissible(cams, taus[1:]), 0.0, W_CLEAR)
     if opts.bearing != "any":
-        node = node + _bearing_cost(scene, taus[1:], off / r[:, None], opts.bearing)
+        # every layer has the same directions (only the radii follow the distance)
+        node = node + _bearing_cost(scene, taus[1:], offs[0] / rs[0][:, None], opts.bearing)
+    off = offs[0]
     d_off = off[None, :, :] - off[:, None, :]  # (n, n, 2): from i to j
     rel = (d_off**2).sum(-1)
     # layer 1 from the start
@@ -388,6 +604,9 @@ def _search(scene: _Scene, start: Vec3, taus: Array, opts: GuideOptions) -> Arra
     acc = acc + np.where(np.linalg.norm(step0, axis=1) > opts.max_speed * dt, W_CLEAR, 0.0)
     back = np.zeros((taus.size - 1, n), dtype=np.int64)
     for k in range(1, taus.size - 1):
+        if not constant:
+            d_off = offs[k][None, :, :] - offs[k - 1][:, None, :]
+            rel = (d_off**2).sum(-1)
         dt = taus[k + 1] - taus[k]
         move = p[k + 1, :2] - p[k, :2]
         world_step = np.linalg.norm(d_off + move, axis=-1)
@@ -420,14 +639,16 @@ def _guide_points(
     start: Vec3,
     ts: Array,
     opts: GuideOptions,
+    z: Array | float,
 ) -> Array:
-    """The smoothed, eased-in guide (D, 3) at ``ts``, from the layer points (K, 3)."""
+    """The smoothed, eased-in guide (D, 3) at ``ts``, from the layer points (K, 3), at
+    the heights ``z`` (D,) or one height."""
     from scipy.interpolate import make_smoothing_spline
 
     g = np.empty((ts.size, 3))
     for c in range(2):
         g[:, c] = make_smoothing_spline(taus, points[:, c], w=weights, lam=lam)(ts)
-    g[:, 2] = opts.height
+    g[:, 2] = z
     if opts.ease_in > 0.0:
         b = _smootherstep(ts / opts.ease_in)[:, None]
         g = start + b * (g - start)
@@ -435,7 +656,13 @@ def _guide_points(
 
 
 def _fit(
-    taus: Array, points: Array, weights: Array, start: Vec3, ts: Array, opts: GuideOptions
+    taus: Array,
+    points: Array,
+    weights: Array,
+    start: Vec3,
+    ts: Array,
+    opts: GuideOptions,
+    z: Array | float,
 ) -> tuple[float, Array, float]:
     """``(lam, guide (D, 3), its largest acceleration m/s^2)``.
 
@@ -451,7 +678,7 @@ def _fit(
     late = taus >= opts.ease_in
     max_dev = 0.5 * opts.tolerance * opts.distance
     for lam in LAMBDAS:
-        g = _guide_points(taus, points, weights, lam, start, ts, opts)
+        g = _guide_points(taus, points, weights, lam, start, ts, opts, z)
         acc = float((np.linalg.norm(np.diff(g, 2, axis=0), axis=1) / h**2).max())
         if acc <= opts.max_accel:
             return lam, g, acc
@@ -470,7 +697,7 @@ def plan_guide(
     start: Vec3,
     opts: GuideOptions,
 ) -> Guide:
-    """Plan the guide path of ``follow_plan`` (see the module docstring).
+    """Plan the guide path of ``follow_plan`` around one target (see the module docstring).
 
     Parameters
     ----------
@@ -489,19 +716,60 @@ def plan_guide(
     -------
     Guide
     """
+    gt = OneTarget(world, target, np.asarray(anchor, dtype=np.float64))
+    return plan_guide_for(world, gt, obstacles, start, opts)
+
+
+def _scene(
+    world: World,
+    target: GuideTarget,
+    obstacles: Sequence[str],
+    occluders: Sequence[str],
+    margin: float,
+) -> _Scene:
+    """The pre-pass's scene: sight lines against obstacles and occluders, clearance
+    against the obstacles only."""
+    extra = [n for n in occluders if n not in obstacles]
+    boxes = ObstacleBoxes.of(world, [*obstacles, *extra])
+    solid = None if not extra else np.arange(len(boxes.names)) < len(obstacles)
+    return _Scene(target, boxes, margin, solid)
+
+
+def plan_guide_for(
+    world: World,
+    target: GuideTarget,
+    obstacles: Sequence[str],
+    start: Vec3,
+    opts: GuideOptions,
+    occluders: Sequence[str] = (),
+) -> Guide:
+    """Plan a guide path that keeps ``target`` in sight (see the module docstring).
+
+    Parameters
+    ----------
+    world : World
+    target : GuideTarget
+        One target, a dialogue or a group.
+    obstacles : sequence of str
+        Objects that block sight lines and must be kept clear of.
+    start : (3,)
+        Camera centre at t = 0 (world, m).
+    opts : GuideOptions
+    occluders : sequence of str
+        Objects that only block sight lines (those not among ``obstacles``).
+
+    Returns
+    -------
+    Guide
+    """
     start = np.asarray(start, dtype=np.float64)
-    scene = _Scene(
-        world,
-        target,
-        np.asarray(anchor, dtype=np.float64),
-        ObstacleBoxes.of(world, obstacles),
-        opts.sight_margin,
-    )
+    scene = _scene(world, target, obstacles, occluders, opts.sight_margin)
     n_layers = max(math.ceil(opts.horizon / opts.step - 1e-9), 1)
     taus = np.minimum(np.arange(n_layers + 1) * opts.step, opts.horizon)
     layer_points = _search(scene, start, taus, opts)
     n_dense = max(math.ceil(opts.horizon / DENSE_STEP - 1e-9), 2)
     ts = np.linspace(0.0, opts.horizon, n_dense + 1)
+    z: Array | float = opts.height if opts.height_offset is None else _heights(scene, ts, opts)
     weights = np.ones(taus.size)
     weights[0] = 1e3  # the guide starts at the camera
     # what the search itself could not avoid, between layers: not the smoothing's fault
@@ -511,7 +779,7 @@ def plan_guide(
         np.minimum(np.interp(ts, taus, c_layer[:, 0]), opts.clearance) - 0.5 * opts.clearance
     )
     for _ in range(REFITS + 1):
-        lam, g, acc = _fit(taus, layer_points, weights, start, ts, opts)
+        lam, g, acc = _fit(taus, layer_points, weights, start, ts, opts, z)
         blocked, clr = scene.evaluate(g[:, None, :], ts)
         bad = (blocked[:, 0] > b_allowed + 1e-9) | (clr[:, 0] < c_allowed)
         if not bad.any():
@@ -533,3 +801,34 @@ def plan_guide(
         blocked_samples=int(np.count_nonzero(blocked[:, 0] > 0.0)),
         min_clearance=float(clr[:, 0].min()),
     )
+
+
+def clear_position_exists(
+    world: World,
+    target: GuideTarget,
+    obstacles: Sequence[str],
+    ts: Array,
+    opts: GuideOptions,
+    occluders: Sequence[str] = (),
+) -> Array:
+    """Whether a camera position with a clear sight line existed at each time.
+
+    The pre-pass's candidate scan at ``ts`` (k,) s alone (no path, no speed bound): the
+    rings of ``opts`` around the target, at least ``opts.clearance`` from every obstacle
+    box, admissible, with none of the sight lines blocked.
+
+    Returns
+    -------
+    (k,) bool
+    """
+    ts = np.asarray(ts, dtype=np.float64).reshape(-1)
+    if ts.size == 0:
+        return np.zeros(0, dtype=bool)
+    scene = _scene(world, target, obstacles, occluders, opts.sight_margin)
+    offs, _ = _rings(opts, target.distance(ts, opts.distance))
+    cams = np.empty((ts.size, offs.shape[1], 3))
+    cams[..., :2] = scene.point(ts)[:, None, :2] + offs
+    cams[..., 2] = _heights(scene, ts, opts)[:, None]
+    blocked, clr = scene.evaluate(cams, ts)
+    ok = (blocked == 0.0) & (clr >= opts.clearance) & target.admissible(cams, ts)
+    return np.asarray(ok.any(1), dtype=bool)
