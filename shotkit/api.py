@@ -156,6 +156,7 @@ def describe(plan: Plan) -> dict[str, Any]:
             {"name": w.cost.name, "kind": type(w.cost).__name__, "weight": w.weight}
             for w in plan.secondary
         ],
+        **({"guide": plan.metadata["guide"]} if "guide" in plan.metadata else {}),
     }
 
 

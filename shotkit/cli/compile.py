@@ -67,3 +67,5 @@ def compile_(
         console.print(f"secondary: {s['name']} ({s['kind']}), weight {s['weight']}")
     if not info["secondary"]:
         console.print("secondary: none")
+    if "guide" in info:
+        console.print(f"guide: {info['guide']}")

@@ -262,9 +262,10 @@ def _bar(console: Console, show: bool) -> Progress:
 
 
 def stall_warnings(data: dict[str, Any]) -> list[str]:
-    """One line per planned guide the camera stalled behind (``summary.json``'s ``stall``)."""
+    """One line per planned guide the camera stalled behind, per reactive stall and per
+    span of lost sight while a clear position existed (``summary.json``'s ``stall``)."""
     stall = data.get("stall")
-    if not stall or not stall["stalled"]:
+    if not stall:
         return []
     out = []
     for name, r in stall["guides"].items():
@@ -273,6 +274,17 @@ def stall_warnings(data: dict[str, Any]) -> list[str]:
             out.append(
                 f"the camera stalled behind the guide of {name}: more than"
                 f" {r['stall_lag']:g} m behind it at {spans} (max {r['max_lag']:.2f} m)"
+            )
+    reactive = stall.get("reactive") or []
+    if reactive:
+        spans = ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in reactive)
+        out.append(f"the camera stood still while its task error did not fall: {spans}")
+    for s in stall.get("lost_sight") or []:
+        if s["clear_position"]:
+            out.append(
+                f"{s['target']} was partly hidden at {s['from']:.2f}-{s['to']:.2f} s"
+                f" (visible {s['min_visibility']:.0%} at worst, {s['source']}) while a"
+                " clear camera position existed"
             )
     return out
 

@@ -351,6 +351,67 @@ def _levels(
     return tuple(tuple(index[i] for q, i in prio if q == p) for p in sorted({p for p, _ in prio}))
 
 
+#: Secondary kinds that already drive the camera's position: no automatic guide beside them.
+_POSITION_DRIVERS = frozenset({"dolly", "crane", "follow_curve", "follow_plan", "move_toward"})
+
+
+def _ref_point(world: World, ref: object) -> tuple[str, Array]:
+    """``(object, anchor (3,) object frame m)`` of a file reference (``object.anchor``)."""
+    name, anchor = ref.object, ref.anchor  # type: ignore[attr-defined]
+    return name, (np.zeros(3) if anchor is None else np.asarray(world.obj(name).anchors[anchor]))
+
+
+def _auto_plan(
+    spec: sh.ShotSpec,
+    world: World,
+    tasks: list[FeatureTask],
+    control: ControlSettings,
+    secondary: tuple[WeightedCost, ...],
+    T_wc0: Pose,
+) -> WeightedCost | None:
+    """The guide of ``control.plan: auto`` (``shotkit.planning.build.auto_guide``), or
+    None: when the camera position is not free (a tripod, vx vy vz all locked, or a
+    secondary that drives the position), when no target moves, or when nothing lies in
+    the region the camera may sweep."""
+    from shotkit.planning.build import AUTO_WEIGHT, auto_guide
+
+    if spec.control.rig == "tripod" or not any(control.free_axes[:3]):
+        return None
+    if any(s.kind in _POSITION_DRIVERS for s in spec.secondary):
+        return None
+    anchors: dict[str, list[Array]] = {}
+    for t in tasks:
+        for obj, prim in t.source.parts:
+            P = getattr(prim, "P", None)
+            anchors.setdefault(obj, []).append(
+                np.zeros(3) if P is None else np.asarray(P, dtype=np.float64).mean(0)
+            )
+    members = [(o, np.mean(a, axis=0)) for o, a in anchors.items()]
+    dialogue = None
+    side = next((s for s in spec.secondary if s.kind == "keep_side"), None)
+    if side is not None:
+        members = [_ref_point(world, side.line[0])]  # type: ignore[attr-defined]
+        other = _ref_point(world, side.line[1])  # type: ignore[attr-defined]
+        dialogue = (other, str(side.side), float(side.margin))  # type: ignore[attr-defined]
+    limits = next(
+        (t.limits.distance for t in tasks if getattr(t.limits, "distance", None) is not None),
+        None,
+    )
+    used = {w.cost.name for w in secondary}
+    name = "guide" if "guide" not in used else "auto_guide"
+    auto = auto_guide(
+        world,
+        members,
+        T_wc0,
+        spec.timing.duration,
+        dialogue=dialogue,
+        group_limits=limits,
+        task_objects=tuple(anchors),
+        name=name,
+    )
+    return None if auto is None else WeightedCost(auto.cost, AUTO_WEIGHT)
+
+
 def compile_shot(shot: LoadedShot) -> Plan:
     """Compile phase: a validated shot becomes a Plan.
 
@@ -434,6 +495,16 @@ def compile_shot(shot: LoadedShot) -> Plan:
     secondary = _secondary(shot, world, src, task_objects, T_wc0, problems)
     if problems:
         raise SpecError(in_file_order(problems))
+    metadata = {
+        "shot": str(shot.path),
+        "scene": str(shot.scene_path) if shot.scene_path else "inline",
+    }
+    if control.plan_auto:
+        built = [t for t in tasks if t is not None]
+        auto = _auto_plan(spec, world, built, control, secondary, T_wc0)
+        if auto is not None:
+            secondary = (*secondary, auto)
+            metadata["guide"] = "auto"
     return Plan(
         name=shot.name,
         camera=camera,
@@ -446,10 +517,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
         fps=spec.timing.fps,
         secondary=secondary,
         levels=levels,
-        metadata={
-            "shot": str(shot.path),
-            "scene": str(shot.scene_path) if shot.scene_path else "inline",
-        },
+        metadata=metadata,
         lens=lens_of(spec.camera, camera),
         shake=shake_of(spec.camera),
     )

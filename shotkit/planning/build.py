@@ -1,12 +1,16 @@
 """Builder of ``follow_plan`` entries: resolve the entry, run the pre-pass, follow it.
 
 Called by the compiler as ``build(entry, world, name=..., task_objects=..., start=...)``;
-the entry's ``weight`` is the caller's to apply.
+the entry's ``weight`` is the caller's to apply. :func:`auto_guide` is the same guide
+planned without an entry (``control.plan: auto``), when the targets move and something
+lies in the region the camera may sweep.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -14,11 +18,25 @@ from shotkit.constraints.common import select_objects
 from shotkit.errors import EntryProblem
 from shotkit.geometry.types import Pose
 from shotkit.planning.follow import GuideFollowing
-from shotkit.planning.guide import GuideOptions, motion_end, plan_guide
+from shotkit.planning.guide import (
+    DialogueTarget,
+    GroupTarget,
+    GuideOptions,
+    GuideTarget,
+    ObstacleBoxes,
+    OneTarget,
+    motion_end,
+    plan_guide,
+    plan_guide_for,
+)
 from shotkit.scene.world import World
 from shotkit.shotfile.planning import MIN_LAYERS, FollowPlanSpec
 
-__all__ = ["follow_plan"]
+__all__ = ["AUTO_WEIGHT", "AutoGuide", "auto_guide", "auto_obstacles", "follow_plan"]
+
+#: Weight (1/s) of the automatic guide's following cost (the shipped ``follow_plan``
+#: examples use 3).
+AUTO_WEIGHT = 3.0
 
 
 def _attached(world: World, name: str) -> list[str]:
@@ -117,3 +135,163 @@ def follow_plan(
         stall_lag=entry.stall_lag,
         stall_time=entry.stall_time,
     )
+
+
+@dataclass(frozen=True)
+class AutoGuide:
+    """What :func:`auto_guide` planned.
+
+    Attributes
+    ----------
+    cost : GuideFollowing
+    target : GuideTarget
+    obstacles, occluders : tuple of str
+        Boxes the guide keeps clear of / only keeps sight past.
+    options : GuideOptions
+    kind : {"one", "dialogue", "group"}
+    """
+
+    cost: GuideFollowing
+    target: GuideTarget
+    obstacles: tuple[str, ...]
+    occluders: tuple[str, ...]
+    options: GuideOptions
+    kind: str
+
+
+class _Defaults:
+    """The ``follow_plan`` entry's default numbers (``FollowPlanSpec``'s fields)."""
+
+    def __getattr__(self, key: str) -> float:
+        return float(FollowPlanSpec.model_fields[key].default)
+
+
+def auto_obstacles(
+    world: World, members: Sequence[str], task_objects: Sequence[str] = ()
+) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """The obstacles and the occluders (those not obstacles) an automatic guide regards:
+    every visible object but the ground, the members and what is attached to them, and
+    the task's objects."""
+    skip = tuple(dict.fromkeys(a for m in members for a in _attached(world, m)))
+    skip = (*skip, *task_objects)
+    obstacles = select_objects(world, None, skip, "auto plan", role="obstacle")
+    occluders = tuple(
+        n
+        for n in select_objects(world, None, skip, "auto plan", role="occluder")
+        if n not in obstacles
+    )
+    return obstacles, occluders
+
+
+def _in_swept_region(
+    world: World, target: GuideTarget, names: Sequence[str], ts: np.ndarray, grow: float
+) -> bool:
+    """Whether a box of ``names`` meets the box of the target's path over ``ts`` grown
+    by ``grow`` (m) on every side, at any of the times (moving boxes placed at each)."""
+    if not names:
+        return False
+    p = target.point(ts)
+    lo, hi = p.min(0) - grow, p.max(0) + grow
+    boxes = ObstacleBoxes.of(world, names)
+    c = boxes.centres(ts)  # (k, m, 3)
+    meets = (c + boxes.half >= lo) & (c - boxes.half <= hi)
+    return bool(meets.all(-1).any())
+
+
+def auto_guide(
+    world: World,
+    members: Sequence[tuple[str, np.ndarray]],
+    start: Pose,
+    duration: float,
+    *,
+    dialogue: tuple[tuple[str, np.ndarray], str, float] | None = None,
+    group_limits: tuple[float, float] | None = None,
+    task_objects: Sequence[str] = (),
+    name: str = "guide",
+) -> AutoGuide | None:
+    """The guide of ``control.plan: auto``, or None when none is needed.
+
+    None when no member moves (a), or when no obstacle or occluder other than the
+    members (and what is attached to them) and the task's objects lies within the
+    region the camera may sweep (c): the members' path box grown by
+    ``distance * (1 + tolerance) + clearance`` (the ``follow_plan`` defaults). Whether
+    the camera position is free (b) is the caller's to tell.
+
+    Parameters
+    ----------
+    world : World
+    members : sequence of (object, anchor (3,) object frame m)
+        The targets of the primary task; one: a single target, several: a group.
+    start : Pose (4, 4)
+        Camera pose ``T_wc`` at t = 0.
+    duration : float
+        The shot's duration (s): the horizon of a target that never stops.
+    dialogue : ((object, anchor), side, margin) or None
+        The other end of a line of interest whose first end is ``members[0]``, the side
+        kept and the margin (m) (``keep_side``, external and internal views).
+    group_limits : (min, max) or None
+        Distance range (m) of a group's framing limits.
+    task_objects : sequence of str
+    name : str
+        Label of the cost.
+    """
+    if not members:
+        return None
+    moving = {m for m, _ in members} | set(task_objects)
+    if not any(world.is_moving(m) for m in moving if m in world.objects):
+        return None
+    spec = _Defaults()
+    ones = [OneTarget(world, m, a) for m, a in members]
+    c0 = np.asarray(start[:3, 3], dtype=np.float64)
+    target: GuideTarget
+    kind = "one"
+    if dialogue is not None:
+        (other, o_anchor), side, margin = dialogue
+        p0 = ones[0].point(np.zeros(1))[0]
+        r0 = math.hypot(float(c0[0] - p0[0]), float(c0[1] - p0[1]))
+        target = DialogueTarget(ones[0], OneTarget(world, other, o_anchor), side, margin, r0)
+        kind = "dialogue"
+    elif len(ones) > 1:
+        target = GroupTarget(ones, group_limits)
+        kind = "group"
+    else:
+        target = ones[0]
+    p0 = target.point(np.zeros(1))[0]
+    distance = math.hypot(float(c0[0] - p0[0]), float(c0[1] - p0[1]))
+    if distance < 1e-6:
+        return None
+    ends = [motion_end(world, m) for m in moving if m in world.objects]
+    end = duration if any(e is None for e in ends) else max(e or 0.0 for e in ends)
+    horizon = max(min(end, duration), MIN_LAYERS * spec.step)
+    layers = max(math.ceil(horizon / spec.step - 1e-9), 1)
+    taus = np.minimum(np.arange(layers + 1) * spec.step, horizon)
+    names = [m for m, _ in members] + ([dialogue[0][0]] if dialogue is not None else [])
+    obstacles, occluders = auto_obstacles(world, names, task_objects)
+    grow = distance * (1.0 + spec.tolerance) + spec.clearance
+    if not _in_swept_region(world, target, (*obstacles, *occluders), taus, grow):
+        return None
+    opts = GuideOptions(
+        distance=distance,
+        height=float(c0[2]),
+        horizon=horizon,
+        tolerance=spec.tolerance,
+        clearance=spec.clearance,
+        sight_margin=spec.sight_margin,
+        step=spec.step,
+        angles=int(spec.angles),
+        rings=int(spec.rings),
+        max_speed=spec.max_speed,
+        max_accel=spec.max_accel,
+        ease_in=spec.ease_in,
+        height_offset=float(c0[2] - p0[2]),
+    )
+    guide = plan_guide_for(world, target, obstacles, c0, opts, occluders)
+    cost = GuideFollowing(
+        guide.curve,
+        name,
+        spec.feedforward,
+        guide=guide,
+        stall_lag=spec.stall_lag,
+        stall_time=spec.stall_time,
+    )
+    return AutoGuide(cost, target, obstacles, occluders, opts, kind)

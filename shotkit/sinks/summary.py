@@ -29,7 +29,9 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
     """What ``summary.json`` holds for ``job``: ``sim.export.summary`` of the trajectory,
     the run's facts, the visibility over its measured frames and the clearance, and,
     when a cost follows a planned guide (``follow_plan``), ``stall``: whether the camera
-    fell behind it (``planning.follow.stall_summary``); when the camera has a lens,
+    fell behind it (``planning.follow.stall_summary``), and under ``control.plan: auto``
+    the reactive stalls and the spans of lost sight (``sim.stall.stall_extras``); when
+    the camera has a lens,
     ``lens`` (``Lens.summary``: focal length, sensor, fit, fields of view, f-stop, focus
     range over the steps); when it has a shake, ``shake`` (``Shake.summary``: its
     settings and the RMS and largest offsets over the frames).
@@ -44,6 +46,19 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
         files.add(prefix)
     extra: dict[str, Any] = {}
     stall = stall_summary(job.plan.secondary, job.trajectory)
+    if job.plan.control.plan_auto:  # the reactive and lost-sight reports (opt-in)
+        from shotkit.sim.stall import stall_extras
+
+        stall = {"stalled": False, "guides": {}} if stall is None else stall
+        stall.update(
+            stall_extras(
+                job.plan,
+                job.trajectory,
+                job.frame_times,
+                job.visibility,
+                job.visibility_threshold,
+            )
+        )
     if stall is not None:
         extra["stall"] = stall
     plan = job.plan
