@@ -248,8 +248,13 @@ def auto_guide(
     if dialogue is not None:
         (other, o_anchor), side, margin = dialogue
         p0 = ones[0].point(np.zeros(1))[0]
+        o = OneTarget(world, other, o_anchor)
+        q0 = o.point(np.zeros(1))[0]
         r0 = math.hypot(float(c0[0] - p0[0]), float(c0[1] - p0[1]))
-        target = DialogueTarget(ones[0], OneTarget(world, other, o_anchor), side, margin, r0)
+        # never nearer to the other than 0.9 x the start's distance to either (an
+        # over-the-shoulder view starts close to the other character)
+        r0 = min(r0, math.hypot(float(c0[0] - q0[0]), float(c0[1] - q0[1])))
+        target = DialogueTarget(ones[0], o, side, margin, r0)
         kind = "dialogue"
     elif len(ones) > 1:
         target = GroupTarget(ones, group_limits)

@@ -47,6 +47,7 @@ from dataclasses import dataclass
 from typing import Literal, Protocol
 
 import numpy as np
+from numpy.typing import NDArray
 
 from shotkit.geometry.types import Array, Vec3
 from shotkit.moves.curves import SplineCurve
@@ -198,7 +199,7 @@ def sight_and_clearance(
     centres: Array,
     half: Array,
     margin: float,
-    solid: Array | None = None,
+    solid: NDArray[np.bool_] | None = None,
 ) -> tuple[Array, Array]:
     """Blocked fraction of the sight lines and the clearance of camera positions.
 
@@ -401,7 +402,8 @@ class DialogueTarget(_Union):
     The rings centre on the subject; the sight lines end at both characters' lattices;
     a candidate is admissible on the kept side of the line's vertical plane, at least
     ``margin`` from it, and no nearer than ``0.9 r0`` to the other character (``r0``:
-    the set distance).
+    the given distance; an over-the-shoulder start passes the start's own horizontal
+    distance to the other, so that the view it frames stays admissible).
 
     Parameters
     ----------
@@ -437,9 +439,9 @@ class DialogueTarget(_Union):
         vertical plane, positive on the kept side."""
         a, b = self.subject.point(ts), self.other.point(ts)
         d = b[:, :2] - a[:, :2]
-        nrm = np.stack([-d[:, 1], d[:, 0]], 1) / np.maximum(
-            np.linalg.norm(d, axis=1), 1e-9
-        )[:, None]
+        nrm = (
+            np.stack([-d[:, 1], d[:, 0]], 1) / np.maximum(np.linalg.norm(d, axis=1), 1e-9)[:, None]
+        )
         rel = cams[..., :2] - a[:, None, :2]
         return self.sign * np.einsum("knj,kj->kn", rel, nrm)
 
@@ -494,7 +496,11 @@ class _Scene:
     """Target and obstacles sampled at given times."""
 
     def __init__(
-        self, target: GuideTarget, boxes: ObstacleBoxes, margin: float, solid: Array | None
+        self,
+        target: GuideTarget,
+        boxes: ObstacleBoxes,
+        margin: float,
+        solid: NDArray[np.bool_] | None,
     ) -> None:
         self.target, self.boxes, self.margin = target, boxes, margin
         self.solid = solid

@@ -281,7 +281,9 @@ def stall_extras(
     lost: list[dict[str, Any]] = []
     pos = np.asarray(traj.positions)
     for name in targets:
-        obstacles, occluders = auto_obstacles(world, [name], task_objects)
+        # the task's objects and what is attached to them are no obstacles to each other
+        # (an over-the-shoulder view looks past the other character on purpose)
+        obstacles, occluders = auto_obstacles(world, (name, *task_objects), task_objects)
         if name in visibility and np.asarray(frame_times).size:
             ft = np.asarray(frame_times, dtype=np.float64)
             at = np.clip(np.searchsorted(traj.t, ft - 1e-9), 0, traj.t.size - 1)

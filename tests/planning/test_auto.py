@@ -31,9 +31,7 @@ def person(name: str, x: float, y: float, motion: LinePath | None = None) -> Sce
     return SceneObject(name, CylinderShape(0.2, 1.5), pose(x, y, 0.75), motion=motion)
 
 
-def box(
-    name: str, x: float, y: float, size: tuple[float, float, float], **kw: Any
-) -> SceneObject:
+def box(name: str, x: float, y: float, size: tuple[float, float, float], **kw: Any) -> SceneObject:
     return SceneObject(name, BoxShape(np.array(size)), pose(x, y, size[2] / 2), **kw)
 
 
@@ -167,7 +165,9 @@ def test_a_dialogue_guide_keeps_the_side_of_the_line() -> None:
         motion=LinePath(np.array([0.0, 1.5, 0.75]), np.array([1.0, 0.0, 0.0]), 0.5, 0.0, 4.0),
     )
     w = world(a, b, box("wall", -1.6, -1.0, (0.3, 1.2, 2.5)))
-    gt = DialogueTarget(OneTarget(w, "a", np.zeros(3)), OneTarget(w, "b", np.zeros(3)), "left", 0.5, 3.0)
+    gt = DialogueTarget(
+        OneTarget(w, "a", np.zeros(3)), OneTarget(w, "b", np.zeros(3)), "left", 0.5, 3.0
+    )
     start = np.array([-3.0, -0.5, 1.6])
     opts = GuideOptions(3.0, 1.6, 4.0, height_offset=1.6 - 0.75)
     g = plan_guide_for(w, gt, ["wall"], start, opts)
@@ -182,8 +182,18 @@ def test_a_dialogue_guide_keeps_the_side_of_the_line() -> None:
 def test_a_group_guide_scales_its_distance_with_the_spread() -> None:
     """Two people walking apart (spread 1 m -> 3 m): the set distance triples, within the
     group limits' range; the planned layers follow it."""
-    a = person("a", 0.0, -1.0, LinePath(np.array([0.0, -1.0, 0.75]), np.array([0.0, -1.0, 0.0]), 0.5, 0.0, 4.0))
-    b = person("b", 0.0, 1.0, LinePath(np.array([0.0, 1.0, 0.75]), np.array([0.0, 1.0, 0.0]), 0.5, 0.0, 4.0))
+    a = person(
+        "a",
+        0.0,
+        -1.0,
+        LinePath(np.array([0.0, -1.0, 0.75]), np.array([0.0, -1.0, 0.0]), 0.5, 0.0, 4.0),
+    )
+    b = person(
+        "b",
+        0.0,
+        1.0,
+        LinePath(np.array([0.0, 1.0, 0.75]), np.array([0.0, 1.0, 0.0]), 0.5, 0.0, 4.0),
+    )
     w = world(a, b)
     members = [OneTarget(w, "a", np.zeros(3)), OneTarget(w, "b", np.zeros(3))]
     ts = np.array([0.0, 2.0, 4.0])
@@ -192,7 +202,7 @@ def test_a_group_guide_scales_its_distance_with_the_spread() -> None:
     np.testing.assert_allclose(free.distance(ts, 2.0), [2.0, 4.0, 6.0])
     clamped = GroupTarget(members, (1.5, 5.0))
     np.testing.assert_allclose(clamped.distance(ts, 2.0), [2.0, 4.0, 5.0])
-    np.testing.assert_allclose(free.point(ts), np.zeros((3, 3)) + [0.0, 0.0, 0.75])
+    np.testing.assert_allclose(free.point(ts), np.tile([0.0, 0.0, 0.75], (3, 1)))
     assert free.lattice(ts).shape == (3, 54, 3)  # both lattices
     opts = GuideOptions(2.0, 1.6, 4.0, ease_in=0.0, height_offset=0.85)
     g = plan_guide_for(w, clamped, [], np.array([-2.0, 0.0, 1.6]), opts)

@@ -68,6 +68,7 @@ def test_lost_sight_while_a_clear_position_existed() -> None:
     assert span["min_visibility"] == 0.0
     assert span["from"] < 2.0 < 4.0 < span["to"]
     assert span["clear_position"] is True
+
     # a closed pen 2 m wide that she carries along (walls attached to her, taller than
     # the camera): no clear position on the rings 2.25-3.75 m from her
     def wall_at(name: str, x: float, y: float, size: tuple[float, float]) -> SceneObject:
