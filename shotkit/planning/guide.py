@@ -36,6 +36,15 @@ at rest, blended in over ``ease_in`` seconds with a smootherstep (C2). The resul
 sampled about every :data:`DENSE_STEP` s and interpolated by a C2 spline
 (:class:`~shotkit.moves.curves.SplineCurve`).
 
+The target is a :class:`GuideTarget`: :class:`OneTarget` (the above),
+:class:`DialogueTarget` (rings round the subject, sight lines to both characters, only
+candidates on the kept side of the line of interest) or :class:`GroupTarget` (rings round
+the centroid at a distance that follows the group's spread). With
+``GuideOptions.height_offset`` the rings follow the target's height plus that offset.
+Occluders (``plan_guide_for(..., occluders=...)``) block sight lines but do not count
+for the clearance. :func:`clear_position_exists` is the candidate scan alone, at given
+times: whether a clear camera position existed.
+
 Everything is deterministic numpy (no randomness).
 """
 

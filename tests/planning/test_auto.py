@@ -210,3 +210,35 @@ def test_a_group_guide_scales_its_distance_with_the_spread() -> None:
     want = clamped.distance(g.times[1:], 2.0)
     assert np.all(np.abs(r - want) <= 0.25 * want + 1e-9)  # on the rings of each layer
     assert r[-1] > 4.0  # it moved out with them
+
+
+def test_the_summary_reports_stalls_and_lost_sight_only_under_plan_auto() -> None:
+    """The inline shot simulated with and without ``plan: auto``: the summary's ``stall``
+    gains ``reactive`` and ``lost_sight`` (geometric without frames) only when it is on,
+    and a run without a guide has no ``stall`` at all, as before."""
+    from shotkit.sim.simulate import simulate
+    from shotkit.sinks import RenderJob
+    from shotkit.sinks.summary import shot_summary
+
+    def summary_of(data: dict[str, Any]) -> dict[str, Any]:
+        plan = compile_shot(load_shot_data(data))
+        job = RenderJob(
+            trajectory=simulate(plan),
+            plan=plan,
+            size=(64, 48),
+            outputs=("summary",),
+            visibility_threshold=0.95,
+            clearance_threshold=0.3,
+        )
+        return shot_summary(job)
+
+    on = summary_of(shot())
+    stall = on["stall"]
+    assert set(stall) == {"stalled", "guides", "reactive", "lost_sight"}
+    assert list(stall["guides"]) == ["guide"]
+    assert isinstance(stall["reactive"], list) and isinstance(stall["lost_sight"], list)
+    for s in stall["lost_sight"]:
+        assert s["source"] == "geometric" and 0.0 <= s["min_visibility"] < 0.95
+    data = shot()
+    del data["control"]["plan"]
+    assert "stall" not in summary_of(data)

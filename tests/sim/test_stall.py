@@ -85,3 +85,24 @@ def test_lost_sight_while_a_clear_position_existed() -> None:
     b2 = sight_blocked(w2, "walker", list(pen), cams, t)
     spans = lost_sight(w2, "walker", t, 1.0 - b2, cams, list(pen))
     assert spans and not any(s["clear_position"] for s in spans)
+
+
+def test_the_cli_warns_of_reactive_stalls_and_of_sight_lost_with_a_clear_position() -> None:
+    from shotkit.cli.render import stall_warnings
+
+    lost = {"target": "walker", "from": 7.72, "to": 9.36, "min_visibility": 0.0}
+    data = {
+        "stall": {
+            "stalled": False,
+            "guides": {},
+            "reactive": [[2.0, 3.5]],
+            "lost_sight": [
+                {**lost, "clear_position": True, "source": "frames"},
+                {**lost, "clear_position": False, "source": "geometric"},  # unavoidable
+            ],
+        }
+    }
+    stood, hidden = stall_warnings(data)
+    assert "2.00-3.50 s" in stood
+    assert "walker" in hidden and "7.72-9.36 s" in hidden and "frames" in hidden
+    assert stall_warnings({"stall": {"stalled": False, "guides": {}}}) == []
