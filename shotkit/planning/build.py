@@ -170,9 +170,9 @@ def auto_obstacles(
     world: World, members: Sequence[str], task_objects: Sequence[str] = ()
 ) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """The obstacles and the occluders (those not obstacles) an automatic guide regards:
-    every visible object but the ground, the members and what is attached to them, and
-    the task's objects."""
-    skip = tuple(dict.fromkeys(a for m in members for a in _attached(world, m)))
+    every visible object but the ground, the members with every object of their
+    attachment trees (a person, her head, her framing sphere), and the task's objects."""
+    skip = tuple(dict.fromkeys(a for m in members for a in _attached(world, _root(world, m))))
     skip = (*skip, *task_objects)
     obstacles = select_objects(world, None, skip, "auto plan", role="obstacle")
     occluders = tuple(
@@ -181,6 +181,25 @@ def auto_obstacles(
         if n not in obstacles
     )
     return obstacles, occluders
+
+
+def _root(world: World, name: str) -> str:
+    """The object ``name`` is attached to at the top (``name`` itself if free)."""
+    while world.obj(name).attached_to is not None:
+        name = str(world.obj(name).attached_to)
+    return name
+
+
+def _seen(world: World, name: str) -> str:
+    """The object whose bound the sight lines to ``name`` end at: ``name`` if visible,
+    else the nearest visible object it is attached to (an invisible framing sphere on a
+    person: the person), else ``name``."""
+    obj: str | None = name
+    while obj is not None:
+        if world.obj(obj).visible:
+            return obj
+        obj = world.obj(obj).attached_to
+    return name
 
 
 def _in_swept_region(
@@ -241,14 +260,14 @@ def auto_guide(
     if not any(world.is_moving(m) for m in moving if m in world.objects):
         return None
     spec = _Defaults()
-    ones = [OneTarget(world, m, a) for m, a in members]
+    ones = [OneTarget(world, m, a, _seen(world, m)) for m, a in members]
     c0 = np.asarray(start[:3, 3], dtype=np.float64)
     target: GuideTarget
     kind = "one"
     if dialogue is not None:
         (other, o_anchor), side, margin = dialogue
         p0 = ones[0].point(np.zeros(1))[0]
-        o = OneTarget(world, other, o_anchor)
+        o = OneTarget(world, other, o_anchor, _seen(world, other))
         q0 = o.point(np.zeros(1))[0]
         r0 = math.hypot(float(c0[0] - p0[0]), float(c0[1] - p0[1]))
         # never nearer to the other than 0.9 x the start's distance to either (an

@@ -369,13 +369,19 @@ class GuideTarget(Protocol):
 
 class OneTarget:
     """One object's point: the rings centre on it, the sight lines end at its bound's
-    lattice (:func:`target_lattice`)."""
+    lattice (:func:`target_lattice`), or at the lattice of ``seen`` (another object,
+    e.g. the visible body an invisible framing sphere is attached to)."""
 
-    def __init__(self, world: World, name: str, anchor: Vec3) -> None:
+    def __init__(self, world: World, name: str, anchor: Vec3, seen: str | None = None) -> None:
         self.world, self.name = world, name
         R = world.pose(name, 0.0)[:3, :3]
         self.anchor = R @ np.asarray(anchor, dtype=np.float64)
-        self.lat = target_lattice(world, name) @ R.T
+        if seen is None or seen == name:
+            self.lat = target_lattice(world, name) @ R.T
+        else:  # the other object's lattice, relative to this one's origin (motions translate)
+            Rs = world.pose(seen, 0.0)[:3, :3]
+            shift = world.pose(seen, 0.0)[:3, 3] - world.pose(name, 0.0)[:3, 3]
+            self.lat = target_lattice(world, seen) @ Rs.T + shift
 
     def point(self, ts: Array) -> Array:
         return self.world.path(self.name, ts) + self.anchor
