@@ -154,23 +154,44 @@ def sight_blocked(
     obstacles: Sequence[str],
     positions: Array,
     ts: Array,
+    frame: tuple[Array, Any] | None = None,
 ) -> Array:
     """Share (N,) of the sight lines from camera centres ``positions`` (N, 3) world m at
     ``ts`` (N,) s to the target's lattice (``planning.guide.target_lattice``) that cross
     a box of ``obstacles`` (world-axis bounds, not grown): a geometric estimate of the
     hidden share of the target, without frames (boxes bound the shapes, so it errs
-    towards hidden)."""
+    towards hidden).
+
+    ``frame = (T_wc (N, 4, 4), PinholeCamera)`` counts only the lattice points inside
+    the image (the framed part of the target: legs hidden under a table do not count in
+    a close-up); a step with none inside counts as hidden (1).
+    """
     from shotkit.planning.guide import ObstacleBoxes, OneTarget, sight_and_clearance
 
     ts = np.asarray(ts, dtype=np.float64)
     out = np.zeros(ts.size)
-    if not obstacles or ts.size == 0:
+    if ts.size == 0 or (not obstacles and frame is None):
         return out
     lattice = OneTarget(world, target, np.zeros(3)).lattice(ts)
     boxes = ObstacleBoxes.of(world, obstacles)
     centres = boxes.centres(ts)
     for k in range(ts.size):
-        b, _ = sight_and_clearance(positions[k : k + 1], lattice[k], centres[k], boxes.half, 0.0)
+        pts = lattice[k]
+        if frame is not None:
+            T, cam = frame
+            R, c = T[k, :3, :3], T[k, :3, 3]
+            q = (pts - c) @ R  # camera frame (z forward)
+            z = np.where(q[:, 2] > 1e-6, q[:, 2], np.inf)
+            u = cam.fx * q[:, 0] / z + cam.cx
+            v = cam.fy * q[:, 1] / z + cam.cy
+            inside = np.isfinite(z) & (u >= 0) & (u <= cam.width) & (v >= 0) & (v <= cam.height)
+            if not inside.any():
+                out[k] = 1.0
+                continue
+            pts = pts[inside]
+        if not obstacles:
+            continue
+        b, _ = sight_and_clearance(positions[k : k + 1], pts, centres[k], boxes.half, 0.0)
         out[k] = b[0]
     return out
 
@@ -264,8 +285,9 @@ def stall_extras(
     frame_times : (F,)
         Times (s) of the measured frames.
     visibility : dict of str -> (F,)
-        Measured visible fractions per target; a target of the primary task without a
-        measurement is estimated geometrically (:func:`sight_blocked`) at every step.
+        Measured visible fractions per target; without measurements the moving objects
+        of the primary task are estimated geometrically at every step
+        (:func:`sight_blocked`, over the part of their bound inside the image).
     gate : float
         Visible fraction under which sight counts as lost.
     """
@@ -291,7 +313,8 @@ def stall_extras(
                 world, name, ft, visibility[name], pos[at], obstacles, occluders, gate=gate
             )
         else:
-            vis = 1.0 - sight_blocked(world, name, (*obstacles, *occluders), pos, traj.t)
+            frame = (np.asarray(traj.T_wc), plan.camera)
+            vis = 1.0 - sight_blocked(world, name, (*obstacles, *occluders), pos, traj.t, frame)
             lost += lost_sight(
                 world,
                 name,

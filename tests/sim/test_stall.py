@@ -106,3 +106,27 @@ def test_the_cli_warns_of_reactive_stalls_and_of_sight_lost_with_a_clear_positio
     assert "2.00-3.50 s" in stood
     assert "walker" in hidden and "7.72-9.36 s" in hidden and "frames" in hidden
     assert stall_warnings({"stall": {"stalled": False, "guides": {}}}) == []
+
+
+def test_the_geometric_estimate_counts_only_the_framed_part() -> None:
+    """A low table hides a standing person's legs from a camera 3 m away: the whole-body
+    estimate says a third hidden; a close-up that frames her head and chest alone says
+    none; a camera looking away from her counts her as hidden."""
+    from shotkit.geometry.camera import PinholeCamera
+
+    person = SceneObject("p", CylinderShape(0.2, 1.5), pose(0.0, 0.0, 0.75))
+    table = SceneObject("table", BoxShape(np.array([0.6, 1.2, 0.5])), pose(-1.0, 0.0, 0.25))
+    w = World({"p": person, "table": table})
+    cam = np.array([[-3.0, 0.0, 1.3]])
+    t = np.zeros(1)
+    whole = sight_blocked(w, "p", ["table"], cam, t)
+    assert abs(whole[0] - 1.0 / 3.0) < 1e-9  # the bottom layer of the 3 x 3 x 3 lattice
+    T = np.eye(4)
+    T[:3, :3] = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])  # look +x
+    T[:3, 3] = cam[0]
+    close_up = PinholeCamera.from_fov(12.0, 640, 480)  # about 0.63 m tall at 3 m
+    framed = sight_blocked(w, "p", ["table"], cam, t, (T[None], close_up))
+    assert framed[0] == 0.0
+    away = T.copy()
+    away[:3, :3] = T[:3, :3] @ np.diag([-1.0, 1.0, -1.0])  # turned round (about y)
+    assert sight_blocked(w, "p", ["table"], cam, t, (away[None], close_up))[0] == 1.0
