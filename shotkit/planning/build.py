@@ -32,7 +32,14 @@ from shotkit.planning.guide import (
 from shotkit.scene.world import World
 from shotkit.shotfile.planning import MIN_LAYERS, FollowPlanSpec
 
-__all__ = ["AUTO_WEIGHT", "AutoGuide", "auto_guide", "auto_obstacles", "follow_plan"]
+__all__ = [
+    "AUTO_WEIGHT",
+    "AutoGuide",
+    "auto_guide",
+    "auto_obstacles",
+    "follow_plan",
+    "seen_object",
+]
 
 #: Weight (1/s) of the automatic guide's following cost (the shipped ``follow_plan``
 #: examples use 3).
@@ -190,7 +197,7 @@ def _root(world: World, name: str) -> str:
     return name
 
 
-def _seen(world: World, name: str) -> str:
+def seen_object(world: World, name: str) -> str:
     """The object whose bound the sight lines to ``name`` end at: ``name`` if visible,
     else the nearest visible object it is attached to (an invisible framing sphere on a
     person: the person), else ``name``."""
@@ -260,14 +267,14 @@ def auto_guide(
     if not any(world.is_moving(m) for m in moving if m in world.objects):
         return None
     spec = _Defaults()
-    ones = [OneTarget(world, m, a, _seen(world, m)) for m, a in members]
+    ones = [OneTarget(world, m, a, seen_object(world, m)) for m, a in members]
     c0 = np.asarray(start[:3, 3], dtype=np.float64)
     target: GuideTarget
     kind = "one"
     if dialogue is not None:
         (other, o_anchor), side, margin = dialogue
         p0 = ones[0].point(np.zeros(1))[0]
-        o = OneTarget(world, other, o_anchor, _seen(world, other))
+        o = OneTarget(world, other, o_anchor, seen_object(world, other))
         q0 = o.point(np.zeros(1))[0]
         r0 = math.hypot(float(c0[0] - p0[0]), float(c0[1] - p0[1]))
         # never nearer to the other than 0.9 x the start's distance to either (an

@@ -291,15 +291,17 @@ def stall_extras(
     gate : float
         Visible fraction under which sight counts as lost.
     """
-    from shotkit.planning.build import auto_obstacles
+    from shotkit.planning.build import auto_obstacles, seen_object
 
     speed = np.linalg.norm(np.asarray(traj.v)[:, :3], axis=1)
     reactive = reactive_stalls(traj.t, traj.error_norm, speed, plan.stop.converged_below)
     world = plan.world
     task_objects = tuple(dict.fromkeys(o for t in plan.tasks for o in t.source.objects))
-    targets = [n for n in visibility if n in world.objects] or [
-        o for o in task_objects if world.is_moving(o)
-    ]
+    # measured targets, else the moving task objects (an invisible framing object: the
+    # visible body it is attached to)
+    targets = [n for n in visibility if n in world.objects] or list(
+        dict.fromkeys(seen_object(world, o) for o in task_objects if world.is_moving(o))
+    )
     lost: list[dict[str, Any]] = []
     pos = np.asarray(traj.positions)
     for name in targets:

@@ -247,7 +247,7 @@ def test_the_summary_reports_stalls_and_lost_sight_only_under_plan_auto() -> Non
 def test_an_invisible_framing_sphere_plans_with_its_person() -> None:
     """A task on an invisible sphere attached to a walker: the walker (and her head) are
     no obstacles of the guide, and its sight lines end at the walker's body."""
-    from shotkit.planning.build import _seen, auto_obstacles
+    from shotkit.planning.build import auto_obstacles, seen_object
     from shotkit.scene.world import SphereShape
 
     w = world(
@@ -263,7 +263,7 @@ def test_an_invisible_framing_sphere_plans_with_its_person() -> None:
         box("crate", 1.0, -1.5, (0.6, 0.6, 1.2)),
     )
     assert auto_obstacles(w, ["focus"], ["focus"]) == (("crate",), ())
-    assert _seen(w, "focus") == "walker"
+    assert seen_object(w, "focus") == "walker"
     seen = OneTarget(w, "focus", np.zeros(3), "walker").lattice(np.array([2.0]))[0]
     body = OneTarget(w, "walker", np.zeros(3)).lattice(np.array([2.0]))[0]
     np.testing.assert_allclose(seen, body)
