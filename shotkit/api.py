@@ -167,6 +167,7 @@ def describe(plan: Plan) -> dict[str, Any]:
             {"name": str(getattr(r, "name", type(r).__name__)), "kind": type(r).__name__}
             for r in plan.rows
         ],
+        **({"guide": plan.metadata["guide"]} if "guide" in plan.metadata else {}),
     }
 
 

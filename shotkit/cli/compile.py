@@ -74,6 +74,9 @@ def compile_(
     for r in info["row_sources"]:
         console.print(f"hard rows: {r['name']} ({r['kind']})")
 
+    if "guide" in info:
+        console.print(f"guide: {info['guide']}")
+
 
 def _shown(value: object) -> str:
     """A control value as the shot file would write it (``null`` when off)."""
