@@ -447,6 +447,7 @@ def _auto_plan(
         group_limits=limits,
         task_objects=tuple(anchors),
         name=name,
+        band=control.distance_band,
     )
     return None if auto is None else WeightedCost(auto.cost, AUTO_WEIGHT)
 

@@ -31,7 +31,12 @@ from shotkit.planning.guide import (
     plan_guide_for,
 )
 from shotkit.scene.world import World
-from shotkit.shotfile.planning import DEFAULT_TOLERANCE, MIN_LAYERS, FollowPlanSpec
+from shotkit.shotfile.planning import (
+    DEFAULT_TOLERANCE,
+    MAX_BAND_TOLERANCE,
+    MIN_LAYERS,
+    FollowPlanSpec,
+)
 
 __all__ = [
     "AUTO_WEIGHT",
@@ -237,6 +242,7 @@ def auto_guide(
     group_limits: tuple[float, float] | None = None,
     task_objects: Sequence[str] = (),
     name: str = "guide",
+    band: float | None = None,
 ) -> AutoGuide | None:
     """The guide of ``control.plan: auto``, or None when none is needed.
 
@@ -263,6 +269,9 @@ def auto_guide(
     task_objects : sequence of str
     name : str
         Label of the cost.
+    band : float or None
+        ``control.distance_band``: the rings lie within it (else the ``follow_plan``
+        default tolerance).
     """
     if not members:
         return None
@@ -301,14 +310,15 @@ def auto_guide(
     taus = np.minimum(np.arange(layers + 1) * spec.step, horizon)
     names = [m for m, _ in members] + ([dialogue[0][0]] if dialogue is not None else [])
     obstacles, occluders = auto_obstacles(world, names, task_objects)
-    grow = distance * (1.0 + spec.tolerance) + spec.clearance
+    tolerance = DEFAULT_TOLERANCE if band is None else min(band, MAX_BAND_TOLERANCE)
+    grow = distance * (1.0 + tolerance) + spec.clearance
     if not _in_swept_region(world, target, (*obstacles, *occluders), taus, grow):
         return None
     opts = GuideOptions(
         distance=distance,
         height=float(c0[2]),
         horizon=horizon,
-        tolerance=spec.tolerance,
+        tolerance=tolerance,
         clearance=spec.clearance,
         sight_margin=spec.sight_margin,
         step=spec.step,
