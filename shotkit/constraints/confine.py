@@ -27,7 +27,7 @@ import numpy as np
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import ConfineSpec
-from shotkit.tasks.qp import Inequalities
+from shotkit.tasks.qp import DAMPER, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 
@@ -126,7 +126,7 @@ class Confine:
         g = self.gaps(ctx.T_wc[:3, 3])
         G = np.zeros((g.size, 6))
         G[:, :3] = self.N @ ctx.T_wc[:3, :3]
-        return Inequalities(G, self.speed * g / self.reach)
+        return Inequalities(G, self.speed * g / self.reach, DAMPER)
 
 
 def build(

@@ -32,7 +32,7 @@ from shotkit.features.point import point_interaction
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import KeepInFrameSpec
-from shotkit.tasks.qp import Inequalities
+from shotkit.tasks.qp import FRAMING, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 
@@ -125,7 +125,7 @@ class KeepInFrame:
                 upper.append(self.speed * d[near] / self.margin + c[near])
         if not rows:
             return Inequalities(np.zeros((0, 6)), np.zeros(0))
-        return Inequalities(np.vstack(rows), np.concatenate(upper))
+        return Inequalities(np.vstack(rows), np.concatenate(upper), FRAMING)
 
 
 def build(

@@ -54,7 +54,7 @@ from shotkit.constraints.common import select_objects
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import AvoidObstaclesSpec
-from shotkit.tasks.qp import NO_ROWS, Inequalities
+from shotkit.tasks.qp import DAMPER, NO_ROWS, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 
@@ -275,7 +275,7 @@ class ObstacleAvoidance:
         if not d.size:
             return NO_ROWS
         bound = self.damper_speed * (d - self.safety) / (self.reach - self.safety)
-        return Inequalities(-J, bound + c)
+        return Inequalities(-J, bound + c, DAMPER)
 
     def evaluate(self, ctx: StepContext) -> CostEval:
         if not self.obstacles:

@@ -51,7 +51,7 @@ from shotkit.constraints.silhouette import (
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import AvoidOcclusionsSpec
-from shotkit.tasks.qp import NO_ROWS, Inequalities
+from shotkit.tasks.qp import FRAMING, NO_ROWS, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 
@@ -205,7 +205,7 @@ class OcclusionAvoidance:
                 upper.append(speed * (d - safety) / (reach - safety) + drift)
         if not rows:
             return Inequalities(np.zeros((0, 6)), np.zeros(0))
-        return Inequalities(np.array(rows), np.array(upper))
+        return Inequalities(np.array(rows), np.array(upper), FRAMING)
 
     # -- cost
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shotkit.tasks.qp import Inequalities
+from shotkit.tasks.qp import DAMPER, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 #: Distance (m) from a bound at which its velocity damper starts (solver qp).
@@ -88,4 +88,4 @@ class HeightBand:
             upper.append(DAMPER_SPEED * (self.high - z) / DAMPER_REACH)
         if not rows:
             return Inequalities(np.zeros((0, 6)), np.zeros(0))
-        return Inequalities(np.array(rows), np.array(upper))
+        return Inequalities(np.array(rows), np.array(upper), DAMPER)

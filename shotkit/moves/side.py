@@ -32,7 +32,7 @@ import numpy as np
 
 from shotkit.geometry.types import Array, Twist, Vec3
 from shotkit.moves._common import ScenePoint, cost_eval
-from shotkit.tasks.qp import Inequalities
+from shotkit.tasks.qp import DAMPER, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 Side = Literal["left", "right"]
@@ -150,7 +150,7 @@ class KeepSide:
         if got is None or got[0] >= reach:
             return Inequalities(np.zeros((0, 6)), np.zeros(0))
         d, J, c = got
-        return Inequalities(-J[None, :], np.array([DAMPER_SPEED * d / reach + c]))
+        return Inequalities(-J[None, :], np.array([DAMPER_SPEED * d / reach + c]), DAMPER)
 
     def evaluate(self, ctx: StepContext) -> CostEval:
         """Value (m^2), gradient (6,) camera frame (m), metric ``side_distance``."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from shotkit.geometry.types import Array
-from shotkit.tasks.qp import Inequalities
+from shotkit.tasks.qp import RIG, Inequalities
 
 #: Half-width (m/s or rad/s) of the band an equality row is kept in.
 EQUALITY_TOL = 1e-7
@@ -13,7 +13,9 @@ EQUALITY_TOL = 1e-7
 
 def equality_rows(G: Array, b: Array) -> Inequalities:
     """``G v = b`` (m, 6) as the two-sided rows ``|G v - b| <= EQUALITY_TOL``."""
-    return Inequalities(np.vstack([G, -G]), np.concatenate([b + EQUALITY_TOL, EQUALITY_TOL - b]))
+    return Inequalities(
+        np.vstack([G, -G]), np.concatenate([b + EQUALITY_TOL, EQUALITY_TOL - b]), RIG
+    )
 
 
 def world_linear_rows(R_wc: Array, directions: Array) -> Array:

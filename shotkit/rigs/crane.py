@@ -26,7 +26,7 @@ from shotkit.geometry.types import Array, Pose, Vec3
 from shotkit.rigs.common import equality_rows, world_linear_rows
 from shotkit.scene.world import World
 from shotkit.shotfile.rigs import CraneSpec
-from shotkit.tasks.qp import Inequalities
+from shotkit.tasks.qp import RIG, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 #: Angle (rad) from a yaw or pitch limit at which the approach speed is ``speed``.
@@ -106,6 +106,7 @@ class Crane:
                 Inequalities(
                     np.vstack([radial, -radial]),
                     np.array([self.gain * (hi - L), -self.gain * (lo - L)]),
+                    RIG,
                 )
             )
         rho2 = float(r[0] ** 2 + r[1] ** 2)
@@ -127,9 +128,9 @@ class Crane:
                 rows.append(sign * d_pitch)
                 upper.append(self.speed * gap / REACH)
         if rows:
-            parts.append(Inequalities(world_linear_rows(R, np.array(rows)), np.array(upper)))
+            parts.append(Inequalities(world_linear_rows(R, np.array(rows)), np.array(upper), RIG))
         return Inequalities(
-            np.vstack([p.G for p in parts]), np.concatenate([p.upper for p in parts])
+            np.vstack([p.G for p in parts]), np.concatenate([p.upper for p in parts]), RIG
         )
 
 

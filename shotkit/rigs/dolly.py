@@ -33,7 +33,7 @@ from shotkit.geometry.types import Array, Pose, Vec3
 from shotkit.rigs.common import equality_rows, world_linear_rows
 from shotkit.scene.world import World
 from shotkit.shotfile.rigs import DollySpec
-from shotkit.tasks.qp import Inequalities
+from shotkit.tasks.qp import RIG, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 #: Rate (1/s) of the end stops: the dolly may approach an end of the rail at most at
@@ -138,7 +138,7 @@ class Dolly:
         # end stops: ds/dt <= k (length - s) and -ds/dt <= k s, ds/dt = t . dC/dt
         tan = world_linear_rows(R, self.track.tangent(s_c)[None, :])
         ends = END_RATE * np.array([self.track.length - s_c, s_c])
-        return Inequalities(np.vstack([on.G, tan, -tan]), np.concatenate([on.upper, ends]))
+        return Inequalities(np.vstack([on.G, tan, -tan]), np.concatenate([on.upper, ends]), RIG)
 
 
 def build(

@@ -29,7 +29,7 @@ from shotkit.scene.ground import is_floor_plane
 from shotkit.sim.stack import TaskStack, evaluate_tasks
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
 from shotkit.tasks.control import control_law
-from shotkit.tasks.qp import Inequalities, InequalitySource, qp_law
+from shotkit.tasks.qp import FRAMING, Inequalities, InequalitySource, qp_law
 from shotkit.tasks.secondary import StepContext
 from shotkit.tasks.zoom import rate_bounds
 
@@ -56,7 +56,7 @@ def _zone_rows(plan: Plan, stack: TaskStack, ds: Array | None) -> Inequalities:
         start += k
     if not G_parts:
         return Inequalities(np.zeros((0, 6)), np.zeros(0))
-    return Inequalities(np.vstack(G_parts), np.concatenate(up_parts))
+    return Inequalities(np.vstack(G_parts), np.concatenate(up_parts), FRAMING)
 
 
 def _point_velocities(plan: Plan, task: FeatureTask, prim: PointSet, t: float) -> Array:
@@ -91,7 +91,7 @@ def _limit_rows(
     if moving:
         drift = _point_velocities(plan, task, prim, t) @ T_cw[:3, :3].T
     G, upper = task.limits.rows(T_cw, prim, drift, log_z)
-    return Inequalities(G, upper)
+    return Inequalities(G, upper, FRAMING)
 
 
 def _target_motion(
