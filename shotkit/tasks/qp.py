@@ -43,7 +43,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import TYPE_CHECKING, NamedTuple, Protocol, runtime_checkable
 
@@ -156,6 +156,13 @@ class QPOutput(NamedTuple):
         level; -1 none.
     slack : float
         Largest slack taken by a soft row (m/s); 0 when they all hold.
+    gave_way : int
+        ``safety_first`` only: bits of the row categories that gave way (slack above
+        ``GAVE_WAY_TOL``), ``HELD`` when even the physical rows failed; 0 otherwise.
+    slack_safety, slack_comfort, slack_framing : float
+        ``safety_first`` only: largest slack (m/s or rad/s, as the rows) taken by the
+        safety tier, the comfort tiers (acceleration and jerk) and the framing tier; 0
+        when nothing gave way.
     """
 
     v: Twist
@@ -166,6 +173,10 @@ class QPOutput(NamedTuple):
     active: int
     sacrificed: int
     slack: float
+    gave_way: int = 0
+    slack_safety: float = 0.0
+    slack_comfort: float = 0.0
+    slack_framing: float = 0.0
 
 
 # ----------------------------------------------------------------------------- backends
@@ -511,6 +522,137 @@ def _slack(Gh: Array, lo: Array, hi: Array, Gs: Array, hs: Array, solve: QPSolve
     return np.maximum(z[n:], 0.0)
 
 
+#: Slack (m/s, rad/s) above which a row is reported as having given way.
+GAVE_WAY_TOL = 1e-9
+#: The tiers of the cascade, by index: 0 physical (never relaxed), 1 safety, 2 comfort
+#: (acceleration), 3 comfort (jerk), 4 framing; relaxed in this order.
+_N_TIERS = 5
+
+
+def _tier_of(cat: NDArray[np.int64]) -> NDArray[np.int64]:
+    """Tier index (m,) of rows of categories ``cat`` (m,): a row with a physical bit is
+    physical, else safety (``DAMPER``), else acceleration, else jerk; anything else is
+    framing."""
+    tier = np.full(cat.shape, 4, dtype=np.int64)
+    tier[(cat & JERK) != 0] = 3
+    tier[(cat & ACCELERATION) != 0] = 2
+    tier[(cat & SAFETY_TIER) != 0] = 1
+    tier[(cat & PHYSICAL_TIER) != 0] = 0
+    return tier
+
+
+@lru_cache(maxsize=16)
+def _velocity_rows(settings: ControlSettings, dt: float) -> tuple[Array, Array, Array]:
+    """The speed bounds alone (``bound_rows`` without acceleration or jerk bounds):
+    ``(G (m, nfree), lo, hi)``, read-only. The physical tier keeps them even where a
+    shared angular row's tighter side (acceleration) gives way."""
+    bare = replace(
+        settings,
+        max_linear_accel=None,
+        max_angular_accel=None,
+        max_linear_jerk=None,
+        max_angular_jerk=None,
+    )
+    G, lo, hi, _, _ = bound_rows(bare, None, dt)
+    for a in (G, lo, hi):
+        a.flags.writeable = False
+    return G, lo, hi
+
+
+def _one_sided(
+    Gh: Array,
+    lo: Array,
+    hi: Array,
+    cat_lo: NDArray[np.int64],
+    cat_hi: NDArray[np.int64],
+    Gs: Array,
+    hs: Array,
+    cat_s: NDArray[np.int64],
+) -> tuple[Array, Array, NDArray[np.int64]]:
+    """Every row as ``G x <= h`` (m, n), (m,), with its category (m,): the finite sides
+    of the two-sided bounds, then the soft rows."""
+    up, dn = np.isfinite(hi), np.isfinite(lo)
+    return (
+        np.vstack([Gh[up], -Gh[dn], Gs]),
+        np.concatenate([hi[up], -lo[dn], hs]),
+        np.concatenate([cat_hi[up], cat_lo[dn], cat_s]),
+    )
+
+
+class CascadeResult(NamedTuple):
+    """What :func:`slack_cascade` found.
+
+    Attributes
+    ----------
+    upper : (m,)
+        The right-hand sides widened by the slacks (``inf``: a tier that could not be
+        solved for, dropped); the physical rows' are unchanged.
+    slack : (m,)
+        The slack of every row (0 for the physical rows and the dropped ones).
+    dropped : (5,) bool
+        Which tiers were dropped.
+    """
+
+    upper: Array
+    slack: Array
+    dropped: NDArray[np.bool_]
+
+
+def slack_cascade(G: Array, h: Array, tier: NDArray[np.int64], solve: QPSolve) -> CascadeResult:
+    """Lexicographic least slack over the tiers of the rows ``G x <= h`` (m, n).
+
+    For each tier ``t = 1..4`` in turn: ``min ||w_t||^2`` subject to the physical rows
+    (tier 0, never relaxed), the tiers above at their slack (+ ``GAVE_WAY_TOL``), tier
+    ``t`` with slack ``w_t >= 0``, the tiers below dropped (the generalised
+    :func:`_slack`; Kanoun et al. 2011, the slack variables of a hierarchy of
+    inequalities). A tier whose QP fails is dropped (its rows do not bind the later
+    tiers nor the final solve).
+
+    Parameters
+    ----------
+    G : (m, n)
+    h : (m,)
+    tier : (m,) int
+        Tier index of each row (see :func:`_tier_of`).
+    solve : callable
+        QP backend.
+    """
+    upper = h.copy()
+    slack = np.zeros(h.shape)
+    dropped = np.zeros(_N_TIERS, dtype=bool)
+    fixed = tier == 0
+    for k in range(1, _N_TIERS):
+        rows = tier == k
+        if not rows.any():
+            continue
+        w = _slack(
+            G[fixed],
+            np.full(int(fixed.sum()), -math.inf),
+            upper[fixed],
+            G[rows],
+            h[rows],
+            solve,
+        )
+        if w is None:
+            upper[rows] = math.inf
+            dropped[k] = True
+        else:
+            slack[rows] = w
+            upper[rows] = h[rows] + w + GAVE_WAY_TOL
+            fixed = fixed | rows
+    return CascadeResult(upper, slack, dropped)
+
+
+def _project(x: Array, G: Array, lo: Array, hi: Array, solve: QPSolve) -> Array:
+    """The point of ``lo <= G y <= hi`` nearest to ``x`` (n,); 0 when that fails."""
+    if not G.shape[0] or _feasible(G @ x, lo, hi):
+        return x
+    y = solve(np.eye(x.size), -x, G, lo, hi)
+    if y is None or not np.all(np.isfinite(y)):
+        return np.zeros(x.size)
+    return y
+
+
 def _unbounded(settings: ControlSettings) -> bool:
     """No speed or acceleration bound: the hard rows are empty."""
     return (
@@ -667,6 +809,18 @@ def qp_law(
         )
 
     res = attempt(Gs, hs_x)
+    if settings.safety_first and res.x is None:  # the rows conflict: the tiers decide
+        return _safety_first(
+            eq,
+            settings,
+            dt,
+            (Gh, lo_h, hi_h, cat_lo, cat_hi),
+            (Gs, hs_x, _row_categories(inequalities)),
+            x_off,
+            v_prev,
+            solve,
+            (e1, lam, rank, cond),
+        )
     sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
     slack = 0.0
     hs_used = hs_x
@@ -706,3 +860,115 @@ def qp_law(
         v = np.zeros(settings.n_axes)
         v[free] = vf
     return QPOutput(v, e1, lam, rank, cond, active, sacrificed, slack)
+
+
+def _row_categories(inequalities: Sequence[Inequalities]) -> NDArray[np.int64]:
+    """The category (m,) of every soft row, stacked as :func:`_soft_rows` stacks them."""
+    if not inequalities:
+        return np.zeros(0, dtype=np.int64)
+    return np.concatenate([np.full(q.G.shape[0], q.category, dtype=np.int64) for q in inequalities])
+
+
+def _safety_first(
+    eq: Sequence[Level],
+    settings: ControlSettings,
+    dt: float,
+    bounds: tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]],
+    soft: tuple[Array, Array, NDArray[np.int64]],
+    x_off: Array,
+    v_prev: Twist | None,
+    solve: QPSolve,
+    primary: tuple[Array, float, int, float],
+) -> QPOutput:
+    """Steps (b)-(d) of the ``safety_first`` order, once the rows all hard are infeasible.
+
+    (b) the slack cascade over the tiers (:func:`slack_cascade`), (c) the hierarchy under
+    the rows widened by the slacks, (d) the report: which categories gave way and the
+    largest slack of each tier. When (c) fails the hierarchy is solved under the physical
+    rows alone (every other tier dropped); when that fails too the previous twist,
+    projected onto the speed bounds, is kept (bit ``HELD``). Never NaN.
+
+    Parameters
+    ----------
+    eq : sequence of Level
+        The levels over ``x = v - x_off`` (free axes).
+    bounds : (Gh, lo, hi, cat_lo, cat_hi)
+        The motion bounds, shifted by the offset, and the category of each side.
+    soft : (Gs, hs, cat_s)
+        The other rows, shifted by the offset, and their categories.
+    x_off : (nfree,)
+        The smooth start's offset.
+    primary : (e1, lam, rank, cond)
+        Reported as they are.
+    """
+    Gh, lo_h, hi_h, cat_lo, cat_hi = bounds
+    Gs, hs, cat_s = soft
+    free = settings.free_index
+    Gv, lo_v, hi_v = _velocity_rows(settings, dt)
+    gv_off = Gv @ x_off
+    cv = np.full(Gv.shape[0], VELOCITY, dtype=np.int64)
+    G, h, cat = _one_sided(
+        np.vstack([Gh, Gv]),
+        np.concatenate([lo_h, lo_v - gv_off]),
+        np.concatenate([hi_h, hi_v - gv_off]),
+        np.concatenate([cat_lo, cv]),
+        np.concatenate([cat_hi, cv]),
+        Gs,
+        hs,
+        cat_s,
+    )
+    tier = _tier_of(cat)
+    cas = slack_cascade(G, h, tier, solve)
+    upper, dropped = cas.upper, cas.dropped
+    res = solve_hierarchy(eq, G, np.full(h.size, -math.inf), upper, settings.rtol, solve)
+    if res.x is None:  # round-off between the cascade and the hierarchy: physical alone
+        phys = tier == 0
+        upper = np.where(phys, h, math.inf)
+        dropped = np.ones(_N_TIERS, dtype=bool)
+        dropped[0] = False
+        res = solve_hierarchy(
+            eq, G[phys], np.full(int(phys.sum()), -math.inf), h[phys], settings.rtol, solve
+        )
+    gave_way = 0
+    if res.x is None:  # even the physical rows fail: the previous twist, within the speeds
+        vp = np.zeros(free.size) if v_prev is None else np.asarray(v_prev, np.float64)[free]
+        vf = _project(vp, Gv, lo_v, hi_v, solve)
+        gave_way = HELD
+        dropped = np.ones(_N_TIERS, dtype=bool)
+        sacrificed = 0
+    else:
+        vf = res.x + x_off
+        sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
+    g = G @ (vf - x_off)
+    over = np.maximum(g - h, 0.0)  # how far each row is violated at the twist
+    row_slack = np.where(dropped[tier], over, np.maximum(cas.slack, 0.0))
+    row_slack[tier == 0] = 0.0
+    gave = row_slack > GAVE_WAY_TOL
+    if gave.any():
+        gave_way |= int(np.bitwise_or.reduce(cat[gave]))
+        sacrificed = 0
+    tier_slack = np.zeros(_N_TIERS)
+    np.maximum.at(tier_slack, tier, row_slack)
+    fin = np.isfinite(upper)
+    hit = fin & (g >= np.where(fin, upper, 0.0) - 1e-7)
+    active = int(np.bitwise_or.reduce(cat[hit])) if hit.any() else 0
+    if settings.all_free:
+        v = vf
+    else:
+        v = np.zeros(settings.n_axes)
+        v[free] = vf
+    e1, lam, rank, cond = primary
+    return QPOutput(
+        v,
+        e1,
+        lam,
+        rank,
+        cond,
+        active,
+        sacrificed,
+        float(row_slack.max(initial=0.0)),
+        gave_way,
+        float(tier_slack[1]),
+        float(max(tier_slack[2], tier_slack[3])),
+        float(tier_slack[4]),
+    )
