@@ -215,7 +215,7 @@ def render(
     show = not quiet and console.is_terminal
 
     def done(i: int, folder: Path, data: dict[str, Any]) -> None:
-        for line in stall_warnings(data):
+        for line in stall_warnings(data) + gave_way_warnings(data):
             console.print(f"[yellow]warning:[/] {shots[i]}: {line}", highlight=False)
         if not quiet:
             state = "converged" if data["converged"] else "not converged"
@@ -274,6 +274,19 @@ def stall_warnings(data: dict[str, Any]) -> list[str]:
                 f"the camera stalled behind the guide of {name}: more than"
                 f" {r['stall_lag']:g} m behind it at {spans} (max {r['max_lag']:.2f} m)"
             )
+    return out
+
+
+def gave_way_warnings(data: dict[str, Any]) -> list[str]:
+    """One line per row category that gave way (``summary.json``'s ``gave_way``, a
+    ``safety_first`` run's)."""
+    out = []
+    for name, r in (data.get("gave_way") or {}).items():
+        spans = ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in r["spans"])
+        out.append(
+            f"the {name} rows gave way on {r['steps']} steps at {spans}"
+            f" (max slack {r['max_slack']:.3g})"
+        )
     return out
 
 

@@ -96,6 +96,49 @@ def clearance_summary(traj: Trajectory, threshold: float) -> dict[str, Any] | No
     }
 
 
+def _runs(t: Array, on: Array) -> list[list[float]]:
+    """The spans ``[t0, t1]`` (s, first and last step) of the runs of ``on`` (n,) bool."""
+    out: list[list[float]] = []
+    k, n = 0, on.size
+    while k < n:
+        if not on[k]:
+            k += 1
+            continue
+        j = k
+        while j + 1 < n and on[j + 1]:
+            j += 1
+        out.append([float(t[k]), float(t[j])])
+        k = j + 1
+    return out
+
+
+def gave_way_summary(traj: Trajectory) -> dict[str, Any] | None:
+    """The ``gave_way`` entry of ``summary.json`` (``safety_first`` runs only, else None):
+    per row category that gave way on some step, ``steps`` (how many), ``spans`` (the
+    ``[t0, t1]`` s of each run of such steps) and ``max_slack`` (m/s or rad/s: the
+    largest slack of its tier over those steps)."""
+    from shotkit.sim.simulate import GAVE_WAY_METRICS
+    from shotkit.tasks.qp import CATEGORY_NAMES, tier_slack_metric
+
+    if not all(k in traj.metrics for k in GAVE_WAY_METRICS):
+        return None
+    bits = np.nan_to_num(traj.metrics["qp_gave_way"], nan=0.0).astype(np.int64)
+    out: dict[str, Any] = {}
+    for bit, name in CATEGORY_NAMES.items():
+        on = (bits & bit) != 0
+        if not on.any():
+            continue
+        col = tier_slack_metric(bit)
+        cols = GAVE_WAY_METRICS[1:] if col is None else (col,)
+        slack = np.nan_to_num(np.vstack([traj.metrics[c][on] for c in cols]), nan=0.0, posinf=0.0)
+        out[name] = {
+            "steps": int(on.sum()),
+            "spans": _runs(traj.t, on),
+            "max_slack": float(slack.max(initial=0.0)),
+        }
+    return out
+
+
 def visibility_summary(fractions: Mapping[str, Array], threshold: float) -> dict[str, Any]:
     """The visibility entry of ``summary.json``: per target, over its measured frames
     (``fractions[name]`` (F,) in [0, 1]), their number, minimum, mean and how many are

@@ -35,6 +35,9 @@ from shotkit.tasks.zoom import rate_bounds
 
 ProgressFn = Callable[[int, int], None]
 _FD_STEP = 1e-5  # s, central-difference step for multi-object feed-forward
+#: The per-step metrics of a ``safety_first`` run: the bits of the row categories that
+#: gave way (``QPOutput.gave_way``) and the largest slack of each tier (m/s or rad/s).
+GAVE_WAY_METRICS = ("qp_gave_way", "qp_slack_safety", "qp_slack_comfort", "qp_slack_framing")
 
 
 def _task_rows(task: FeatureTask, a: Array) -> Array:
@@ -205,7 +208,10 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     states: list[object] = [None] * len(plan.secondary)
     limited = [j for j, task in enumerate(plan.tasks) if task.limits is not None]
     hard_zones = any(t.zones is not None and t.zones.has_hard for t in plan.tasks)
-    qp_metrics = {key: np.full(n_max, np.nan) for key in ("qp_active", "qp_sacrificed", "qp_slack")}
+    qp_keys: tuple[str, ...] = ("qp_active", "qp_sacrificed", "qp_slack")
+    if ctrl.safety_first:  # what gave way, and the largest slack of each tier
+        qp_keys += GAVE_WAY_METRICS
+    qp_metrics = {key: np.full(n_max, np.nan) for key in qp_keys}
     zoom = ctrl.zoom  # the focal length as a seventh axis: its ln z, fov and rate per step
     log_z = 0.0
     u_prev: Array | None = None  # the whole control vector of the last step (with zeta)
@@ -310,6 +316,11 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             qp_metrics["qp_active"][i] = qout.active
             qp_metrics["qp_sacrificed"][i] = qout.sacrificed
             qp_metrics["qp_slack"][i] = qout.slack
+            if ctrl.safety_first:
+                qp_metrics["qp_gave_way"][i] = qout.gave_way
+                qp_metrics["qp_slack_safety"][i] = qout.slack_safety
+                qp_metrics["qp_slack_comfort"][i] = qout.slack_comfort
+                qp_metrics["qp_slack_framing"][i] = qout.slack_framing
             e1, v, lam, rank, cond = qout.e1, qout.v, qout.lam, qout.rank, qout.cond
         else:
             out = control_law(L_all, e_all, ctrl, t, e1_initial, grad, ds_target, zoom_bounds=zb)

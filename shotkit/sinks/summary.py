@@ -9,7 +9,13 @@ from shotkit import __version__
 from shotkit.camera.lens import FOCUS_METRIC
 from shotkit.geometry.types import Array
 from shotkit.planning.follow import stall_summary
-from shotkit.sim.export import clearance_summary, summary, visibility_summary, write_summary
+from shotkit.sim.export import (
+    clearance_summary,
+    gave_way_summary,
+    summary,
+    visibility_summary,
+    write_summary,
+)
 from shotkit.sim.motion import MOTION_METRICS, motion_summary
 from shotkit.sim.trajectory import Trajectory
 from shotkit.sinks.base import BaseSink, RenderJob, register
@@ -31,8 +37,10 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
     when a cost follows a planned guide (``follow_plan``), ``stall``: whether the camera
     fell behind it (``planning.follow.stall_summary``); when the camera has a lens,
     ``lens`` (``Lens.summary``: focal length, sensor, fit, fields of view, f-stop, focus
-    range over the steps); when it has a shake, ``shake`` (``Shake.summary``: its
-    settings and the RMS and largest offsets over the frames).
+    range over the steps); under ``control.safety_first``, ``gave_way``: which row
+    categories gave way where (``sim.export.gave_way_summary``); when it has a shake,
+    ``shake`` (``Shake.summary``: its settings and the RMS and largest offsets over the
+    frames).
 
     ``files`` lists ``job.written`` (the frames as one ``frames/`` entry) and the summary
     itself; ``frames`` counts the frames written.
@@ -46,6 +54,9 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
     stall = stall_summary(job.plan.secondary, job.trajectory)
     if stall is not None:
         extra["stall"] = stall
+    gave_way = gave_way_summary(job.trajectory)
+    if gave_way is not None:
+        extra["gave_way"] = gave_way
     plan = job.plan
     if plan.lens is not None:
         focus = job.trajectory.metrics.get(FOCUS_METRIC)

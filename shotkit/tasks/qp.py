@@ -69,6 +69,19 @@ VELOCITY, ACCELERATION, DAMPER, ZOOM = 1, 2, 4, 8
 JERK, HORIZON, DISTANCE, FRAMING, RIG = 16, 32, 64, 128, 256
 #: Bit of what gave way when even the physical rows could not hold: the previous twist.
 HELD = 512
+#: Names of the category bits (``summary.json``'s ``gave_way``, the CLI's warnings).
+CATEGORY_NAMES = {
+    VELOCITY: "velocity",
+    ACCELERATION: "acceleration",
+    DAMPER: "safety",
+    ZOOM: "zoom",
+    JERK: "jerk",
+    HORIZON: "horizon",
+    DISTANCE: "distance",
+    FRAMING: "framing",
+    RIG: "rig",
+    HELD: "held",
+}
 #: The tiers of the ``safety_first`` order, highest first (never relaxed, then safety,
 #: then comfort, then framing).
 PHYSICAL_TIER = VELOCITY | ZOOM | RIG
@@ -557,6 +570,19 @@ def _velocity_rows(settings: ControlSettings, dt: float) -> tuple[Array, Array, 
     for a in (G, lo, hi):
         a.flags.writeable = False
     return G, lo, hi
+
+
+def tier_slack_metric(category: int) -> str | None:
+    """The per-step metric of the largest slack of the tier of ``category`` (one bit):
+    ``qp_slack_safety``, ``qp_slack_comfort`` or ``qp_slack_framing``; None for the
+    physical categories and ``HELD``, which take no slack."""
+    if category & (PHYSICAL_TIER | HELD):
+        return None
+    if category & SAFETY_TIER:
+        return "qp_slack_safety"
+    if category & (ACCELERATION | JERK):
+        return "qp_slack_comfort"
+    return "qp_slack_framing"
 
 
 def _one_sided(
