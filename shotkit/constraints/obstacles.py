@@ -54,6 +54,7 @@ from shotkit.constraints.common import select_objects
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import AvoidObstaclesSpec
+from shotkit.tasks.braking import brake_distance, brake_speed
 from shotkit.tasks.qp import DAMPER, NO_ROWS, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
@@ -175,17 +176,27 @@ class ObstacleAvoidance:
         # no meshes and the primitives in the objects' order: query rows are objects
         self._sorted = bool(np.array_equal(self.shapes._index, np.arange(len(self.obstacles))))
 
+    def damper_reach(self, ctx: StepContext) -> float:
+        """The reach (m) of the velocity dampers at this step: ``d_i``, raised under a
+        braking curve (``ctx.brake``) to at least ``d_s + s_brake(max_speed)``, so that
+        no row asks for more braking than the curve allows when it starts."""
+        b = ctx.brake
+        if b is None or b.max_speed is None:
+            return self.reach
+        return max(self.reach, self.safety + brake_distance(b.max_speed, b.accel, b.jerk))
+
     def query(self, ctx: StepContext) -> ShapeQuery:
         """The closest points of the obstacles to the camera centre at this step.
 
         Computed once per step context (``ctx.memoized``): :meth:`evaluate` and
         :meth:`inequalities` (the ``qp`` solver's dampers) read the same query.
         """
+        reach = self.influence
+        if reach is not None and ctx.brake is not None:
+            reach = max(reach, self.damper_reach(ctx))
         return ctx.memoized(
             self,
-            lambda: ShapeQuery(
-                self.shapes, ctx.T_wc[:3, 3], ctx.t, ctx.world, reach=self.influence
-            ),
+            lambda: ShapeQuery(self.shapes, ctx.T_wc[:3, 3], ctx.t, ctx.world, reach=reach),
         )
 
     def distances(self, ctx: StepContext) -> tuple[Array, Array]:
@@ -213,6 +224,7 @@ class ObstacleAvoidance:
         """
         if not self.obstacles:
             return np.zeros(0), np.zeros((0, 6)), np.zeros(0)
+        reach = self.damper_reach(ctx)
         sq = self.query(ctx)
         ss = self.shapes
         if ss._meshes or sq.rows is not None:
@@ -220,13 +232,13 @@ class ObstacleAvoidance:
             if ss.n_primitives:
                 D[ss._index if sq.rows is None else ss._index[sq.rows]] = sq.dist
             for j, (i, *_) in enumerate(ss._meshes):
-                if sq.mesh_lb[j] < self.reach:  # farther meshes are out of reach
+                if sq.mesh_lb[j] < reach:  # farther meshes are out of reach
                     D[i] = sq.mesh(j).distance[0]
-            near = (D < self.reach).nonzero()[0]
+            near = (D < reach).nonzero()[0]
             rows = ss.row_of[near]
         else:  # primitives only: row r of the query is object ss._index[r]
             D = sq.dist
-            rows = (D < self.reach).nonzero()[0]
+            rows = (D < reach).nonzero()[0]
             if self._sorted:  # ss._index is the identity
                 near = rows
             else:  # the objects' order, as the general branch gives
@@ -265,6 +277,10 @@ class ObstacleAvoidance:
     def inequalities(self, ctx: StepContext) -> Inequalities:
         """The velocity dampers ``G v <= upper`` (see the module docstring).
 
+        Under a braking curve (``ctx.brake``: ``safety_first`` with acceleration
+        bounds) the rows are ``-J v <= v_brake(d - d_s) + c`` instead, within the raised
+        reach (:meth:`damper_reach`; :mod:`shotkit.tasks.braking`).
+
         Returns
         -------
         Inequalities
@@ -274,6 +290,9 @@ class ObstacleAvoidance:
         d, J, c = self.distance_rates(ctx)
         if not d.size:
             return NO_ROWS
+        b = ctx.brake
+        if b is not None:
+            return Inequalities(-J, brake_speed(d - self.safety, b.accel, b.jerk) + c, DAMPER)
         bound = self.damper_speed * (d - self.safety) / (self.reach - self.safety)
         return Inequalities(-J, bound + c, DAMPER)
 

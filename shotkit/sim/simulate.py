@@ -28,7 +28,8 @@ from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane
 from shotkit.sim.stack import TaskStack, evaluate_tasks
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
-from shotkit.tasks.control import control_law
+from shotkit.tasks.braking import Braking
+from shotkit.tasks.control import ControlSettings, control_law
 from shotkit.tasks.qp import FRAMING, Inequalities, InequalitySource, qp_law
 from shotkit.tasks.secondary import StepContext
 from shotkit.tasks.zoom import rate_bounds
@@ -38,6 +39,18 @@ _FD_STEP = 1e-5  # s, central-difference step for multi-object feed-forward
 #: The per-step metrics of a ``safety_first`` run: the bits of the row categories that
 #: gave way (``QPOutput.gave_way``) and the largest slack of each tier (m/s or rad/s).
 GAVE_WAY_METRICS = ("qp_gave_way", "qp_slack_safety", "qp_slack_comfort", "qp_slack_framing")
+
+
+def braking_of(ctrl: ControlSettings, dt: float) -> Braking | None:
+    """The braking the dampers assume (``StepContext.brake``): ``safety_first`` with a
+    linear acceleration bound ``A`` only, else None. The jerk is ``max_linear_jerk``;
+    without one ``A / (2 dt)``, the steepest braking curve one step resolves (its slope
+    at the stop, ``2 J / A``, is ``1 / dt``)."""
+    if not ctrl.safety_first or ctrl.max_linear_accel is None:
+        return None
+    a = ctrl.max_linear_accel
+    j = ctrl.max_linear_jerk if ctrl.max_linear_jerk is not None else a / (2.0 * dt)
+    return Braking(a, j, ctrl.max_linear)
 
 
 def _task_rows(task: FeatureTask, a: Array) -> Array:
@@ -218,6 +231,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     fov_arr = np.empty(n_max) if zoom is not None else None
     rate_arr = np.empty(n_max) if zoom is not None else None
 
+    brake = braking_of(ctrl, plan.dt)
     stopped = False
     for i in range(n_max):
         t = i * plan.dt
@@ -255,7 +269,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             camera = plan.camera
             if zoom is not None:
                 camera = camera.with_vfov(float(zoomed_vfov(zoom.vfov0, log_z)))
-            ctx = StepContext(t, T_wc, world, camera, sensor, v_prev)
+            ctx = StepContext(t, T_wc, world, camera, sensor, v_prev, brake=brake)
             grad = np.zeros(6)
             for j, wc in enumerate(plan.secondary):
                 if stateful[j]:

@@ -18,6 +18,7 @@ import numpy as np
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Pose, Twist, Vec3
 from shotkit.scene.world import World
+from shotkit.tasks.braking import Braking
 
 if TYPE_CHECKING:
     from shotkit.shotfile.secondary import KeepDistanceSpec, MoveTowardSpec
@@ -48,6 +49,10 @@ class StepContext:
         What this cost returned as ``CostEval.state`` at the previous step (None at the
         first step, and for costs without ``stateful = True``). The loop threads it; a
         cost never keeps state of its own, so a run never changes its inputs.
+    brake : Braking or None
+        The braking the velocity dampers assume (``safety_first`` runs with an
+        acceleration bound: the dampers follow the braking curve of
+        :mod:`shotkit.tasks.braking`); None: the dampers as they are.
     memo : dict
         Results computed once in this step and shared between calls that need them
         (the obstacle cost's closest points serve its ``evaluate`` and, under the
@@ -62,6 +67,7 @@ class StepContext:
     sensor: Any = None
     v_prev: Twist | None = None
     state: Any = None
+    brake: Braking | None = None
     memo: dict[Hashable, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def with_state(self, state: Any) -> StepContext:
@@ -71,7 +77,7 @@ class StepContext:
         if type(self) is not StepContext:  # a subclass may add fields: the general way
             return replace(self, state=state)
         return StepContext(
-            self.t, self.T_wc, self.world, self.camera, self.sensor, self.v_prev, state
+            self.t, self.T_wc, self.world, self.camera, self.sensor, self.v_prev, state, self.brake
         )
 
     def memoized(self, key: Hashable, compute: Callable[[], _T]) -> _T:
