@@ -27,6 +27,7 @@ import numpy as np
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import ConfineSpec
+from shotkit.tasks.braking import brake_speed
 from shotkit.tasks.qp import DAMPER, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
@@ -122,10 +123,14 @@ class Confine:
         return CostEval(h, grad, {"confine_margin": float(g.min())})
 
     def inequalities(self, ctx: StepContext) -> Inequalities:
-        """The dampers of every face: rows ``G v <= upper`` (m, 6)."""
+        """The dampers of every face: rows ``G v <= upper`` (m, 6); under a braking
+        curve (``ctx.brake``) ``v_brake`` of the gap (:mod:`shotkit.tasks.braking`)."""
         g = self.gaps(ctx.T_wc[:3, 3])
         G = np.zeros((g.size, 6))
         G[:, :3] = self.N @ ctx.T_wc[:3, :3]
+        b = ctx.brake
+        if b is not None:
+            return Inequalities(G, brake_speed(g, b.accel, b.jerk), DAMPER)
         return Inequalities(G, self.speed * g / self.reach, DAMPER)
 
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from shotkit.tasks.braking import brake_speed
 from shotkit.tasks.qp import DAMPER, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
@@ -76,16 +77,22 @@ class HeightBand:
         return CostEval(h, g, {"height": z})
 
     def inequalities(self, ctx: StepContext) -> Inequalities:
-        """The velocity dampers of the bounds: rows ``G v <= upper`` (m, 6)."""
+        """The velocity dampers of the bounds: rows ``G v <= upper`` (m, 6); under a
+        braking curve (``ctx.brake``) ``v_brake`` of the gap (:mod:`shotkit.tasks.braking`)."""
         z = float(ctx.T_wc[2, 3])
         up = ctx.T_wc[2, :3]  # z_dot = up . v_lin
-        rows, upper = [], []
+        rows, gaps = [], []
         if self.low is not None:
             rows.append(np.r_[-up, 0.0, 0.0, 0.0])
-            upper.append(DAMPER_SPEED * (z - self.low) / DAMPER_REACH)
+            gaps.append(z - self.low)
         if self.high is not None:
             rows.append(np.r_[up, 0.0, 0.0, 0.0])
-            upper.append(DAMPER_SPEED * (self.high - z) / DAMPER_REACH)
+            gaps.append(self.high - z)
         if not rows:
             return Inequalities(np.zeros((0, 6)), np.zeros(0))
-        return Inequalities(np.array(rows), np.array(upper), DAMPER)
+        b = ctx.brake
+        if b is not None:
+            upper = brake_speed(np.array(gaps), b.accel, b.jerk)
+        else:
+            upper = np.array([DAMPER_SPEED * g / DAMPER_REACH for g in gaps])
+        return Inequalities(np.array(rows), upper, DAMPER)

@@ -32,6 +32,7 @@ import numpy as np
 
 from shotkit.geometry.types import Array, Twist, Vec3
 from shotkit.moves._common import ScenePoint, cost_eval
+from shotkit.tasks.braking import brake_distance, brake_speed
 from shotkit.tasks.qp import DAMPER, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
@@ -144,12 +145,22 @@ class KeepSide:
         """The 180-degree rule as a hard row for the ``qp`` solver: a velocity damper
         ``d_dot >= -DAMPER_SPEED d / (margin + DAMPER_REACH)`` while ``d`` is within
         ``margin + DAMPER_REACH`` of the plane, so that the camera never crosses it
-        (``d >= 0``) whatever the costs below ask. Rows ``G v <= upper`` (1, 6) or none."""
+        (``d >= 0``) whatever the costs below ask. Rows ``G v <= upper`` (1, 6) or none.
+
+        Under a braking curve (``ctx.brake``) the row is ``d_dot >= -v_brake(d)``
+        (:mod:`shotkit.tasks.braking`), within a reach of at least ``s_brake(max_speed)``.
+        """
         got = self.side_rate(ctx)
         reach = self.margin + DAMPER_REACH
+        b = ctx.brake
+        if b is not None and b.max_speed is not None:
+            reach = max(reach, brake_distance(b.max_speed, b.accel, b.jerk))
         if got is None or got[0] >= reach:
             return Inequalities(np.zeros((0, 6)), np.zeros(0))
         d, J, c = got
+        if b is not None:
+            v = float(brake_speed(np.array([d]), b.accel, b.jerk)[0])
+            return Inequalities(-J[None, :], np.array([v + c]), DAMPER)
         return Inequalities(-J[None, :], np.array([DAMPER_SPEED * d / reach + c]), DAMPER)
 
     def evaluate(self, ctx: StepContext) -> CostEval:
