@@ -30,7 +30,7 @@ from shotkit.sim.stack import TaskStack, evaluate_tasks
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
 from shotkit.tasks.braking import Braking
 from shotkit.tasks.control import ControlSettings, control_law
-from shotkit.tasks.qp import FRAMING, Inequalities, InequalitySource, qp_law
+from shotkit.tasks.qp import FRAMING, POLY_SCALE, Inequalities, InequalitySource, qp_law
 from shotkit.tasks.secondary import StepContext
 from shotkit.tasks.zoom import rate_bounds
 
@@ -43,13 +43,18 @@ GAVE_WAY_METRICS = ("qp_gave_way", "qp_slack_safety", "qp_slack_comfort", "qp_sl
 
 def braking_of(ctrl: ControlSettings, dt: float) -> Braking | None:
     """The braking the dampers assume (``StepContext.brake``): ``safety_first`` with a
-    linear acceleration bound ``A`` only, else None. The jerk is ``max_linear_jerk``;
-    without one ``A / (2 dt)``, the steepest braking curve one step resolves (its slope
-    at the stop, ``2 J / A``, is ``1 / dt``)."""
+    linear acceleration bound only, else None.
+
+    The deceleration is ``POLY_SCALE max_linear_accel``, what the inner polytope of the
+    acceleration bound allows in every direction (its faces sit at that radius); the jerk
+    ``POLY_SCALE max_linear_jerk`` likewise, and without a jerk bound ``A / (2 dt)``, the
+    steepest braking curve one step resolves (its slope at the stop, ``2 J / A``, is
+    ``1 / dt``).
+    """
     if not ctrl.safety_first or ctrl.max_linear_accel is None:
         return None
-    a = ctrl.max_linear_accel
-    j = ctrl.max_linear_jerk if ctrl.max_linear_jerk is not None else a / (2.0 * dt)
+    a = POLY_SCALE * ctrl.max_linear_accel
+    j = a / (2.0 * dt) if ctrl.max_linear_jerk is None else POLY_SCALE * ctrl.max_linear_jerk
     return Braking(a, j, ctrl.max_linear)
 
 

@@ -540,6 +540,8 @@ GAVE_WAY_TOL = 1e-9
 #: The tiers of the cascade, by index: 0 physical (never relaxed), 1 safety, 2 comfort
 #: (acceleration), 3 comfort (jerk), 4 framing; relaxed in this order.
 _N_TIERS = 5
+#: Slacks (m/s) this small may be the slack QP's damping alone: checked without slack.
+_SMALL_SLACK = 1e-5
 
 
 def _tier_of(cat: NDArray[np.int64]) -> NDArray[np.int64]:
@@ -659,6 +661,17 @@ def slack_cascade(G: Array, h: Array, tier: NDArray[np.int64], solve: QPSolve) -
             h[rows],
             solve,
         )
+        if w is not None and 0.0 < float(w.max(initial=0.0)) <= _SMALL_SLACK:
+            # the proximal damping of the slack QP trades a little slack for a smaller
+            # twist (~ DAMPING |x|): when the rows hold without any, say so exactly
+            Gk = np.vstack([G[fixed], G[rows]])
+            hk = np.concatenate([upper[fixed], h[rows]])
+            n = G.shape[1]
+            if (
+                solve(DAMPING * np.eye(n), np.zeros(n), Gk, np.full(hk.size, -math.inf), hk)
+                is not None
+            ):
+                w = np.zeros(int(rows.sum()))
         if w is None:
             upper[rows] = math.inf
             dropped[k] = True
@@ -673,7 +686,7 @@ def _project(x: Array, G: Array, lo: Array, hi: Array, solve: QPSolve) -> Array:
     """The point of ``lo <= G y <= hi`` nearest to ``x`` (n,); 0 when that fails."""
     if not G.shape[0] or _feasible(G @ x, lo, hi):
         return x
-    y = solve(np.eye(x.size), -x, G, lo, hi)
+    y = solve(np.eye(x.size), -x, G.copy(), lo.copy(), hi.copy())  # G may be read-only
     if y is None or not np.all(np.isfinite(y)):
         return np.zeros(x.size)
     return y

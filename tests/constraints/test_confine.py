@@ -11,6 +11,7 @@ from shotkit.constraints.confine import Confine, box_planes, polygon_planes
 from shotkit.errors import SpecError
 from shotkit.geometry.rotations import look_at
 from shotkit.shotfile.constraints import ConfineSpec
+from shotkit.tasks.qp import DAMPER
 
 
 def test_planes_of_a_box_and_a_polygon():
@@ -37,6 +38,7 @@ def test_barrier_gradient_and_rows(cx):
     np.testing.assert_allclose(ev.gradient, fd, atol=1e-7)
     q = cost.inequalities(cx.ctx(T, None))
     assert q.G.shape == (6, 6)  # every face, the far ones not binding
+    assert q.category == DAMPER  # a safety row
     np.testing.assert_allclose(q.upper, 0.5 * cost.gaps(T[:3, 3]) / 0.5)
     np.testing.assert_allclose(q.G[:, :3], N @ T[:3, :3])
 

@@ -14,6 +14,7 @@ from shotkit.geometry.rotations import look_at, pose_from
 from shotkit.scene.motion import LinePath
 from shotkit.scene.world import SceneObject, SphereShape, World
 from shotkit.shotfile.constraints import KeepInFrameSpec
+from shotkit.tasks.qp import FRAMING
 
 BALL = np.array([0.0, 0.0, 1.0])
 
@@ -40,6 +41,7 @@ def test_edge_rates_match_finite_differences(moving, rng, cx):
     ctx = cx.ctx(T_wc, world, t)
     ((d, J, c),) = cost._edges(ctx)
     q = cost.inequalities(ctx)
+    assert q.category == FRAMING  # gives way last under safety_first
     near = d < cost.margin
     assert 0 < near.sum() < 4 and q.G.shape == (near.sum(), 6)
     for _ in range(4):

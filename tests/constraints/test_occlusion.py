@@ -28,6 +28,7 @@ from shotkit.scene.world import (
     World,
 )
 from shotkit.shotfile.constraints import AvoidOcclusionsSpec
+from shotkit.tasks.qp import FRAMING
 
 TARGET = np.array([0.0, 0.0, 0.8])
 
@@ -326,6 +327,7 @@ def test_line_of_sight_rows_are_the_image_distance_rate(moving, rng, cx):
     assert safety < d < reach
     q = cost.inequalities(cx.ctx(T_wc, world, t))
     assert q.G.shape == (1, 6)
+    assert q.category == FRAMING  # gives way last under safety_first
     bound = speed * (d - safety) / (reach - safety)
     drift = float(q.upper[0]) - bound
     for _ in range(4):

@@ -12,6 +12,7 @@ from shotkit.api import compile_shot, load_shot_data, simulate
 from shotkit.errors import SpecError
 from shotkit.moves.height import HeightBand
 from shotkit.scene.world import World
+from shotkit.tasks.qp import DAMPER
 
 SHOTS = Path(__file__).resolve().parents[2] / "shots"
 
@@ -40,6 +41,7 @@ def test_a_row_per_bound_at_every_height(make_random_pose, rng, ctx):
     T[2, 3] = 1.2
     q = band.inequalities(ctx(T, World({})))
     assert q.G.shape == (2, 6)
+    assert q.category == DAMPER  # a safety row
     np.testing.assert_allclose(q.upper, [0.5 * 0.2 / 0.5, 0.5 * 1.8 / 0.5])
     np.testing.assert_allclose(q.G[0, :3], -T[2, :3])  # -z_dot <= ...
     np.testing.assert_allclose(q.G[1, :3], T[2, :3])  # z_dot <= ...

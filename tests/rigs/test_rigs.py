@@ -117,6 +117,28 @@ def test_crane_keeps_its_arm_and_its_limits():
     _smooth(traj)
 
 
+def test_rig_rows_are_physical():
+    """Every row a rig gives the qp solver is of category RIG: never relaxed under
+    ``safety_first`` (the dolly on its rail, the crane's arm and its limits)."""
+    from shotkit.tasks.qp import RIG, InequalitySource
+    from shotkit.tasks.secondary import StepContext
+
+    keys = [{"t": 0, "at": 0}, {"t": 8, "at": 1}]
+    for rig in (
+        {"kind": "dolly", "rail": RAIL, "auto": "walker"},
+        {"kind": "dolly", "rail": RAIL, "keys": keys, "by": "fraction"},
+        {"kind": "crane", "base": [0.0, -4.0, 1.0], "arm": 3.0, "pitch": [0, 40]},
+    ):
+        start = (-3, -3, 1.5) if rig["kind"] == "dolly" else (0.0, -1.0, 1.0)
+        plan = compile_shot(load_shot_data(_shot(rig, start=start)))
+        sources = [wc.cost for wc in plan.secondary if isinstance(wc.cost, InequalitySource)]
+        assert sources
+        ctx = StepContext(0.5, plan.T_wc0, plan.world, plan.camera)
+        for src in sources:
+            q = src.inequalities(ctx)
+            assert q.G.shape[0] > 0 and q.category == RIG
+
+
 def test_rig_errors_are_located():
     proj = _shot({"kind": "dolly", "rail": RAIL}, solver="projection")
     del proj["control"]["max_linear_accel"], proj["control"]["max_angular_accel"]
