@@ -943,6 +943,12 @@ def _safety_first(
     Gh, lo_h, hi_h, cat_lo, cat_hi = bounds
     Gs, hs, cat_s = soft
     free = settings.free_index
+    if settings.max_linear_jerk is not None or settings.max_angular_jerk is not None:
+        # under a jerk bound the speed rows are viable ones (brakeable at that jerk):
+        # tighter than the speed caps by a jerk comfort, which gives way with the jerk;
+        # the caps themselves stay physical (the plain speed rows below)
+        cat_lo = np.where(cat_lo == VELOCITY, JERK, cat_lo)
+        cat_hi = np.where(cat_hi == VELOCITY, JERK, cat_hi)
     Gv, lo_v, hi_v = _velocity_rows(settings, dt)
     gv_off = Gv @ x_off
     cv = np.full(Gv.shape[0], VELOCITY, dtype=np.int64)
