@@ -574,6 +574,34 @@ def _velocity_rows(settings: ControlSettings, dt: float) -> tuple[Array, Array, 
     return G, lo, hi
 
 
+@lru_cache(maxsize=16)
+def _without_jerk(settings: ControlSettings) -> ControlSettings:
+    """``settings`` without its jerk bounds."""
+    return replace(settings, max_linear_jerk=None, max_angular_jerk=None)
+
+
+def _plain_rows(
+    settings: ControlSettings, v_prev: Twist | None, dt: float
+) -> tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]]:
+    """The rows the cascade adds to the motion bounds, so that each bound holds in its
+    own tier: the plain speed caps (physical, also where a shared angular row's tighter
+    side gives way) and, under a jerk bound, the acceleration bounds alone (the jerk
+    rows merge them into one row whose side is named by the tighter bound: when that
+    side gives way with the jerk, the acceleration must still hold at its own tier)."""
+    G, lo, hi = _velocity_rows(settings, dt)
+    c = np.full(G.shape[0], VELOCITY, dtype=np.int64)
+    if settings.max_linear_jerk is None and settings.max_angular_jerk is None:
+        return G, lo, hi, c, c
+    Ga, lo_a, hi_a, cl_a, ch_a = bound_rows(_without_jerk(settings), v_prev, dt)
+    return (
+        np.vstack([G, Ga]),
+        np.concatenate([lo, lo_a]),
+        np.concatenate([hi, hi_a]),
+        np.concatenate([c, cl_a]),
+        np.concatenate([c, ch_a]),
+    )
+
+
 def tier_slack_metric(category: int) -> str | None:
     """The per-step metric of the largest slack of the tier of ``category`` (one bit):
     ``qp_slack_safety``, ``qp_slack_comfort`` or ``qp_slack_framing``; None for the
@@ -950,14 +978,14 @@ def _safety_first(
         cat_lo = np.where(cat_lo == VELOCITY, JERK, cat_lo)
         cat_hi = np.where(cat_hi == VELOCITY, JERK, cat_hi)
     Gv, lo_v, hi_v = _velocity_rows(settings, dt)
-    gv_off = Gv @ x_off
-    cv = np.full(Gv.shape[0], VELOCITY, dtype=np.int64)
+    Ge, lo_e, hi_e, cl_e, ch_e = _plain_rows(settings, v_prev, dt)
+    ge_off = Ge @ x_off
     G, h, cat = _one_sided(
-        np.vstack([Gh, Gv]),
-        np.concatenate([lo_h, lo_v - gv_off]),
-        np.concatenate([hi_h, hi_v - gv_off]),
-        np.concatenate([cat_lo, cv]),
-        np.concatenate([cat_hi, cv]),
+        np.vstack([Gh, Ge]),
+        np.concatenate([lo_h, lo_e - ge_off]),
+        np.concatenate([hi_h, hi_e - ge_off]),
+        np.concatenate([cat_lo, cl_e]),
+        np.concatenate([cat_hi, ch_e]),
         Gs,
         hs,
         cat_s,
