@@ -23,6 +23,16 @@ Infeasible inequalities degrade by priority: the soft rows take the least-square
 twist is kept; the twist is never NaN. A level whose constrained optimum is worse than
 its unconstrained one is reported as *sacrificed* (the highest-priority such level).
 
+Under ``ControlSettings.safety_first`` every row counts by its category instead (the
+cinematic order, issue 24): (a) all rows hard; when they conflict, (b) a lexicographic
+slack cascade over the tiers (:func:`slack_cascade`): the physical rows (speed caps,
+zoom, rigs) never give way, then the least slack of the safety rows (dampers), of the
+acceleration bounds, of the jerk bounds, of the framing rows, each under the slacks of
+the tiers above; (c) the hierarchy under the rows widened by those slacks; (d) the report
+(``QPOutput.gave_way``: the categories that took slack, and the largest slack per tier).
+When even the physical rows fail the previous twist, projected onto the speed caps, is
+kept (``HELD``).
+
 The smooth start term ``lambda e1(0) exp(-mu t)`` is a twist offset applied to the whole
 twist: the levels are written for ``v - v_off`` and the inequalities shifted by it; the
 feed-forward and the secondary level are ramped in by ``1 - exp(-mu t)``, as in
