@@ -22,7 +22,7 @@ import numpy as np
 from shotkit.compile.plan import FeatureTask, Plan
 from shotkit.errors import SolveError
 from shotkit.geometry import se3
-from shotkit.geometry.camera import zoomed_vfov
+from shotkit.geometry.camera import PinholeCamera, zoomed_vfov
 from shotkit.geometry.primitives import PointSet, Primitive
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane
@@ -159,6 +159,45 @@ def _metric_columns(by_cost: dict[tuple[str, str], Array], n: int) -> dict[str, 
     }
 
 
+def _step_camera(plan: Plan, log_z: float) -> PinholeCamera:
+    """The output camera of a step: with a zoom, at its focal length ``ln z``."""
+    zoom = plan.control.zoom
+    if zoom is None:
+        return plan.camera
+    return plan.camera.with_vfov(float(zoomed_vfov(zoom.vfov0, log_z)))
+
+
+def _record(
+    by_cost: dict[tuple[str, str], Array],
+    columns: dict[str, Array],
+    name: str,
+    metrics: dict[str, float] | None,
+    i: int,
+    n_max: int,
+) -> None:
+    """Step ``i``'s ``metrics`` of the cost or row source ``name`` into its columns."""
+    if not metrics:
+        return
+    for key, val in metrics.items():
+        column = columns.get(key)
+        if column is None:  # first report: allocate once, not every step
+            column = by_cost.get((name, key))
+            if column is None:
+                column = by_cost[name, key] = np.full(n_max, np.nan)
+            columns[key] = column
+        column[i] = val
+
+
+def _name_of(source: InequalitySource) -> str:
+    return str(getattr(source, "name", type(source).__name__))
+
+
+def _metrics_of(source: InequalitySource, ctx: StepContext) -> dict[str, float] | None:
+    """A row source's per-step metrics (None: it reports none)."""
+    metrics = getattr(source, "metrics", None)
+    return None if metrics is None else metrics(ctx)
+
+
 def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None) -> Trajectory:
     """Run the closed loop of ``plan``.
 
@@ -201,6 +240,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     T_wc = np.array(plan.T_wc0, dtype=np.float64, copy=True)
     e1_initial: Array | None = None
     v_prev: Array | None = None
+    v_prev2: Array | None = None  # the twist before v_prev, for the jerk bounds (rest: None)
     task_moving = [any(world.is_moving(o) for o in task.source.objects) for task in plan.tasks]
     moving = any(task_moving)
     use_ff = moving and ctrl.feedforward != 0.0
@@ -221,6 +261,9 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     one_level = len(level_rows) == 1
     # costs that also give hard rows to the qp solver (obstacle velocity dampers)
     ineq_costs = [wc.cost for wc in plan.secondary if isinstance(wc.cost, InequalitySource)]
+    # row sources that are no cost (Plan.rows): rows and metrics, never a gradient
+    row_sources = plan.rows if use_qp else ()
+    row_columns: list[dict[str, Array]] = [{} for _ in row_sources]
     # costs that carry a state from step to step (StepContext.state <- CostEval.state)
     stateful = [bool(getattr(wc.cost, "stateful", False)) for wc in plan.secondary]
     states: list[object] = [None] * len(plan.secondary)
@@ -233,6 +276,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     zoom = ctrl.zoom  # the focal length as a seventh axis: its ln z, fov and rate per step
     log_z = 0.0
     u_prev: Array | None = None  # the whole control vector of the last step (with zeta)
+    u_prev2: Array | None = None  # and of the step before
     fov_arr = np.empty(n_max) if zoom is not None else None
     rate_arr = np.empty(n_max) if zoom is not None else None
 
@@ -271,10 +315,9 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         grad = None
         ctx = None
         if plan.secondary:
-            camera = plan.camera
-            if zoom is not None:
-                camera = camera.with_vfov(float(zoomed_vfov(zoom.vfov0, log_z)))
-            ctx = StepContext(t, T_wc, world, camera, sensor, v_prev, brake=brake)
+            ctx = StepContext(
+                t, T_wc, world, _step_camera(plan, log_z), sensor, v_prev, brake=brake
+            )
             grad = np.zeros(6)
             for j, wc in enumerate(plan.secondary):
                 if stateful[j]:
@@ -287,15 +330,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 if ev.rate is not None:
                     grad += ev.rate
                 if ev.metrics:
-                    columns = cost_columns[j]
-                    for key, val in ev.metrics.items():
-                        column = columns.get(key)
-                        if column is None:  # first report: allocate once, not every step
-                            column = by_cost.get((wc.cost.name, key))
-                            if column is None:
-                                column = by_cost[wc.cost.name, key] = np.full(n_max, np.nan)
-                            columns[key] = column
-                        column[i] = val
+                    _record(by_cost, cost_columns[j], wc.cost.name, ev.metrics, i, n_max)
             if zoom is not None:  # no cost acts on the focal length
                 grad = np.append(grad, 0.0)
 
@@ -307,6 +342,22 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                     q = cost.inequalities(ctx)
                     if q is not None and q.G.shape[0]:
                         rows.append(q)
+            if row_sources:
+                rctx = ctx
+                if rctx is None:
+                    rctx = StepContext(t, T_wc, world, _step_camera(plan, log_z), sensor, v_prev)
+                for j, source in enumerate(row_sources):
+                    q = source.inequalities(rctx)
+                    if q is not None and q.G.shape[0]:
+                        rows.append(q)
+                    _record(
+                        by_cost,
+                        row_columns[j],
+                        _name_of(source),
+                        _metrics_of(source, rctx),
+                        i,
+                        n_max,
+                    )
             if hard_zones:
                 q = _zone_rows(plan, stack, ds_raw)
                 if q.G.shape[0]:
@@ -330,8 +381,19 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                     (L_all[r], e_all[r], None if ds_target is None else ds_target[r])
                     for r in level_rows
                 ]
-            u_last = v_prev if zoom is None else u_prev
-            qout = qp_law(levels, ctrl, plan.dt, t, e1_initial, grad, u_last, rows, zoom_bounds=zb)
+            u_last, u_last2 = (v_prev, v_prev2) if zoom is None else (u_prev, u_prev2)
+            qout = qp_law(
+                levels,
+                ctrl,
+                plan.dt,
+                t,
+                e1_initial,
+                grad,
+                u_last,
+                rows,
+                zoom_bounds=zb,
+                v_prev2=u_last2,
+            )
             qp_metrics["qp_active"][i] = qout.active
             qp_metrics["qp_sacrificed"][i] = qout.sacrificed
             qp_metrics["qp_slack"][i] = qout.slack
@@ -350,10 +412,10 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             raise SolveError(f"{where}: the control law gave a non-finite twist at t={t:.3f}s")
         if zoom is not None:
             assert fov_arr is not None and rate_arr is not None
-            u_prev, v = v, v[:6]
+            u_prev2, u_prev, v = u_prev, v, v[:6]
             fov_arr[i] = zoomed_vfov(zoom.vfov0, log_z)
             rate_arr[i] = u_prev[6]
-        v_prev = v
+        v_prev2, v_prev = v_prev, v
 
         t_arr[i] = t
         T_arr[i] = T_wc
