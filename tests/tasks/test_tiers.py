@@ -3,6 +3,7 @@ what gave way reported, the HELD fallback, and the braking-curve dampers."""
 
 from __future__ import annotations
 
+import importlib
 import math
 from dataclasses import replace
 from pathlib import Path
@@ -351,3 +352,30 @@ def test_gave_way_summary_spans_and_names():
         "held": {"steps": 1, "spans": [[t[7], t[7]]], "max_slack": 0.0},
     }
     assert gave_way_warnings({}) == []
+
+
+def test_zone_hard_limits_are_framing_rows(monkeypatch):
+    """The hard limits of a screen-space zone reach the qp solver as FRAMING rows."""
+    sim = importlib.import_module("shotkit.sim.simulate")
+    seen: set[int] = set()
+    real = sim.qp_law
+
+    def spy(*args, **kw):
+        seen.update(q.category for q in args[7])
+        return real(*args, **kw)
+
+    monkeypatch.setattr(sim, "qp_law", spy)
+    data = {
+        "name": "zones",
+        "scene": {"objects": [{"name": "walker", "shape": {"kind": "sphere", "radius": 0.1},
+                               "pose": {"position": [0, 0, 1.0]},
+                               "motion": {"kind": "line", "direction": [1, 0, 0], "speed": 1.5}}]},
+        "camera": {"fov": 60, "resolution": [320, 240], "position": [0, -4, 1.0],
+                   "look_at": [0, 0, 1.0]},
+        "timing": {"duration": 3.0, "dt": 0.02, "fps": 10},
+        "task": [{"kind": "point", "point": "walker", "desired": {"fraction": [[0.5, 0.5]]},
+                  "zone": {"dead": [0.1, 0.1], "soft": [0.25, 0.25], "hard": [0.3, 0.3]}}],
+        "control": {"gain": 0.5, "solver": "qp", "max_linear": 2.0, "max_angular": 90},
+    }  # fmt: skip
+    simulate(compile_shot(load_shot_data(data)))
+    assert seen == {FRAMING}
