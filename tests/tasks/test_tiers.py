@@ -95,6 +95,7 @@ def test_safety_first_off_keeps_the_older_order(rng):
 def test_safety_first_changes_nothing_when_the_rows_agree(rng):
     """Feasible rows: the same twist, bit for bit, with and without the flag."""
     s = _settings()
+    compared = bound = 0
     for _ in range(20):
         L, e = rng.normal(size=(4, 6)), rng.normal(size=4)
         v_prev = rng.normal(size=6) * 0.3
@@ -106,6 +107,9 @@ def test_safety_first_changes_nothing_when_the_rows_agree(rng):
         if a.sacrificed == 0:  # infeasible: the two orders differ by design
             continue
         assert a.v.tobytes() == b.v.tobytes() and b.gave_way == 0
+        compared += 1
+        bound += a.active != 0
+    assert compared >= 15 and bound >= 5  # most cases, many with a row binding
 
 
 def test_framing_gives_way_before_safety(rng):
