@@ -28,13 +28,34 @@ from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane
 from shotkit.sim.stack import TaskStack, evaluate_tasks
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
-from shotkit.tasks.control import control_law
-from shotkit.tasks.qp import Inequalities, InequalitySource, qp_law
+from shotkit.tasks.braking import Braking
+from shotkit.tasks.control import ControlSettings, control_law
+from shotkit.tasks.qp import FRAMING, POLY_SCALE, Inequalities, InequalitySource, qp_law
 from shotkit.tasks.secondary import StepContext
 from shotkit.tasks.zoom import rate_bounds
 
 ProgressFn = Callable[[int, int], None]
 _FD_STEP = 1e-5  # s, central-difference step for multi-object feed-forward
+#: The per-step metrics of a ``safety_first`` run: the bits of the row categories that
+#: gave way (``QPOutput.gave_way``) and the largest slack of each tier (m/s or rad/s).
+GAVE_WAY_METRICS = ("qp_gave_way", "qp_slack_safety", "qp_slack_comfort", "qp_slack_framing")
+
+
+def braking_of(ctrl: ControlSettings, dt: float) -> Braking | None:
+    """The braking the dampers assume (``StepContext.brake``): ``safety_first`` with a
+    linear acceleration bound only, else None.
+
+    The deceleration is ``POLY_SCALE max_linear_accel``, what the inner polytope of the
+    acceleration bound allows in every direction (its faces sit at that radius); the jerk
+    ``POLY_SCALE max_linear_jerk`` likewise, and without a jerk bound ``A / (2 dt)``, the
+    steepest braking curve one step resolves (its slope at the stop, ``2 J / A``, is
+    ``1 / dt``).
+    """
+    if not ctrl.safety_first or ctrl.max_linear_accel is None:
+        return None
+    a = POLY_SCALE * ctrl.max_linear_accel
+    j = a / (2.0 * dt) if ctrl.max_linear_jerk is None else POLY_SCALE * ctrl.max_linear_jerk
+    return Braking(a, j, ctrl.max_linear)
 
 
 def _task_rows(task: FeatureTask, a: Array) -> Array:
@@ -56,7 +77,7 @@ def _zone_rows(plan: Plan, stack: TaskStack, ds: Array | None) -> Inequalities:
         start += k
     if not G_parts:
         return Inequalities(np.zeros((0, 6)), np.zeros(0))
-    return Inequalities(np.vstack(G_parts), np.concatenate(up_parts))
+    return Inequalities(np.vstack(G_parts), np.concatenate(up_parts), FRAMING)
 
 
 def _point_velocities(plan: Plan, task: FeatureTask, prim: PointSet, t: float) -> Array:
@@ -91,7 +112,7 @@ def _limit_rows(
     if moving:
         drift = _point_velocities(plan, task, prim, t) @ T_cw[:3, :3].T
     G, upper = task.limits.rows(T_cw, prim, drift, log_z)
-    return Inequalities(G, upper)
+    return Inequalities(G, upper, FRAMING)
 
 
 def _target_motion(
@@ -248,7 +269,10 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     states: list[object] = [None] * len(plan.secondary)
     limited = [j for j, task in enumerate(plan.tasks) if task.limits is not None]
     hard_zones = any(t.zones is not None and t.zones.has_hard for t in plan.tasks)
-    qp_metrics = {key: np.full(n_max, np.nan) for key in ("qp_active", "qp_sacrificed", "qp_slack")}
+    qp_keys: tuple[str, ...] = ("qp_active", "qp_sacrificed", "qp_slack")
+    if ctrl.safety_first:  # what gave way, and the largest slack of each tier
+        qp_keys += GAVE_WAY_METRICS
+    qp_metrics = {key: np.full(n_max, np.nan) for key in qp_keys}
     zoom = ctrl.zoom  # the focal length as a seventh axis: its ln z, fov and rate per step
     log_z = 0.0
     u_prev: Array | None = None  # the whole control vector of the last step (with zeta)
@@ -256,6 +280,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     fov_arr = np.empty(n_max) if zoom is not None else None
     rate_arr = np.empty(n_max) if zoom is not None else None
 
+    brake = braking_of(ctrl, plan.dt)
     stopped = False
     for i in range(n_max):
         t = i * plan.dt
@@ -290,7 +315,9 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         grad = None
         ctx = None
         if plan.secondary:
-            ctx = StepContext(t, T_wc, world, _step_camera(plan, log_z), sensor, v_prev)
+            ctx = StepContext(
+                t, T_wc, world, _step_camera(plan, log_z), sensor, v_prev, brake=brake
+            )
             grad = np.zeros(6)
             for j, wc in enumerate(plan.secondary):
                 if stateful[j]:
@@ -370,6 +397,11 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             qp_metrics["qp_active"][i] = qout.active
             qp_metrics["qp_sacrificed"][i] = qout.sacrificed
             qp_metrics["qp_slack"][i] = qout.slack
+            if ctrl.safety_first:
+                qp_metrics["qp_gave_way"][i] = qout.gave_way
+                qp_metrics["qp_slack_safety"][i] = qout.slack_safety
+                qp_metrics["qp_slack_comfort"][i] = qout.slack_comfort
+                qp_metrics["qp_slack_framing"][i] = qout.slack_framing
             e1, v, lam, rank, cond = qout.e1, qout.v, qout.lam, qout.rank, qout.cond
         else:
             out = control_law(L_all, e_all, ctrl, t, e1_initial, grad, ds_target, zoom_bounds=zb)
