@@ -1,4 +1,14 @@
-"""The checks of a shot's ``expect:`` (or of the defaults), on a measured run."""
+"""The checks of a shot's ``expect:`` (or of the defaults), on a measured run.
+
+With :data:`DEFAULT_GATES` on, every shot is held to its profile's default gates
+(:func:`default_gates`): a ``paper`` shot to :data:`~shotkit.shotfile.expect.DEFAULTS`,
+a ``cinematic`` one to the motion limits it is given, a level horizon, its task objects
+in sight, its clearance and distance band (README, "Default gates"). An ``expect:`` key
+replaces the default gate of the same name (``motion`` and ``visibility`` key by key:
+``motion.acc_linear``, one target's ``visibility``) and the other defaults still apply;
+``expect: {defaults: false}`` keeps only what the file writes. With it off (today's
+behaviour) ``expect:`` replaces every default.
+"""
 
 from __future__ import annotations
 
@@ -11,9 +21,38 @@ import numpy as np
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array, Index
 from shotkit.shotfile.common import Loc
-from shotkit.shotfile.expect import ExpectSpec
-from shotkit.sim.motion import world_velocities
+from shotkit.shotfile.expect import (
+    DEFAULTS,
+    ExpectSpec,
+    HorizonExpect,
+    MotionExpect,
+    VisibilityExpect,
+)
+from shotkit.sim.motion import (
+    JERK_SETTLE,
+    jerk_after,
+    motion_metrics,
+    roll_error,
+    roll_metrics,
+    world_velocities,
+)
 from shotkit.sim.trajectory import Trajectory
+
+#: Whether ``check`` and ``render`` hold shots to their profile's default gates
+#: (:func:`default_gates`, merged with ``expect:``). Off until the cinematic profile's
+#: limits are on (issue 24): today's cinematic shots do not meet them yet.
+DEFAULT_GATES = False
+#: The gates' figures a cinematic run is held to.
+FIRST_STEP = 0.05  # m/s
+HORIZON = 1.0  # deg
+VISIBLE = 0.95  # visible fraction under which a frame is poor ...
+POOR_SHARE = 0.05  # ... and the largest share of poor frames
+#: A measured peak may exceed the limit it was commanded to by this share: the figures are
+#: finite differences of the integrated path (SE(3) exponential), the bounds are on twists.
+ROUNDING = 0.005
+#: The per-step metric ``simulate`` records for a task with a dead zone: 1 while every
+#: zoned row of the task is inside it, else 0.
+ZONE_INSIDE = "zone_inside:{}"
 
 
 @dataclass(frozen=True)
@@ -96,11 +135,158 @@ def _at_least(
     )
 
 
-def visibility_targets(expect: ExpectSpec | None) -> list[str]:
-    """Objects whose visibility the checks need (rendered segmentation)."""
-    if expect is None or not expect.visibility:
+def visibility_targets(expect: ExpectSpec | None, plan: Plan | None = None) -> list[str]:
+    """Objects whose visibility the checks need (rendered segmentation): the ``expect``
+    block's, and with :data:`DEFAULT_GATES` on and ``plan`` given, the default gates'."""
+    spec = expect if plan is None else gates(expect, plan)[0]
+    if spec is None or not spec.visibility:
         return []
-    return list(dict.fromkeys(v.target.object for v in expect.visibility))
+    return list(dict.fromkeys(v.target.object for v in spec.visibility))
+
+
+@dataclass(frozen=True)
+class DefaultGates:
+    """The gates a shot is held to where its ``expect:`` says nothing.
+
+    Attributes
+    ----------
+    expect : ExpectSpec
+        The gates that are ``expect:`` keys.
+    band : float or None
+        The distance band (share of the set distance): every ``distance_error`` metric
+        (signed ``(r - d) / d`` per step) within +-band; None: no band gate.
+    """
+
+    expect: ExpectSpec
+    band: float | None = None
+
+
+def _task_objects(plan: Plan) -> list[str]:
+    """The rendered objects of the primary task (each member of a group), once each."""
+    names = dict.fromkeys(o for t in plan.tasks for o in t.source.objects)
+    return [n for n in names if n in plan.world.objects and plan.world.objects[n].visible]
+
+
+def _safety(plan: Plan) -> float:
+    """The largest ``safety`` (m) of the shot's obstacle costs, 0 with none."""
+    from shotkit.constraints.obstacles import ObstacleAvoidance
+
+    found = [
+        float(wc.cost.safety) for wc in plan.secondary if isinstance(wc.cost, ObstacleAvoidance)
+    ]
+    return max(found, default=0.0)
+
+
+def default_gates(plan: Plan) -> DefaultGates:
+    """The gates of ``plan``'s profile, from its resolved settings (README, "Default gates").
+
+    ``paper``: :data:`~shotkit.shotfile.expect.DEFAULTS` (converged, clearance >= 0).
+    ``cinematic``: the acceleration and jerk limits the control is given (jerk after
+    :data:`~shotkit.sim.motion.JERK_SETTLE` s; each limit only when set, within
+    :data:`ROUNDING`), chatter 0, zigzag 0, first step <= :data:`FIRST_STEP` m/s; the
+    horizon within :data:`HORIZON` deg of its target unless ``horizon: free``; every task
+    object at least :data:`VISIBLE` visible in all but :data:`POOR_SHARE` of the frames;
+    clearance >= the largest obstacle ``safety``; the distance band when the control sets
+    one; converged only when no task object moves (a moving target is followed, not
+    reached).
+    """
+    if plan.profile != "cinematic":
+        return DefaultGates(ExpectSpec.model_validate(DEFAULTS))
+    c = plan.control
+    slack = 1.0 + ROUNDING
+
+    def limit(x: float | None, deg: bool = False) -> float | None:
+        if x is None:
+            return None
+        return (math.degrees(x) if deg else x) * slack
+
+    motion = MotionExpect(
+        acc_linear=limit(c.max_linear_accel),
+        acc_angular=limit(c.max_angular_accel, deg=True),
+        jerk_linear=limit(c.max_linear_jerk),
+        jerk_angular=limit(c.max_angular_jerk, deg=True),
+        chatter=0.0,
+        zigzag=0.0,
+        first_step=FIRST_STEP,
+        jerk_after=JERK_SETTLE,
+    )
+    moving = any(plan.world.is_moving(o) for t in plan.tasks for o in t.source.objects)
+    visibility = [
+        VisibilityExpect.model_validate({"target": o, "below": VISIBLE, "share_below": POOR_SHARE})
+        for o in _task_objects(plan)
+    ]
+    spec = ExpectSpec(
+        converged=None if moving else True,
+        visibility=visibility or None,
+        clearance=_safety(plan),
+        motion=motion,
+        horizon=None if c.horizon is None else HorizonExpect(max=HORIZON, after=0.0),
+    )
+    return DefaultGates(spec, c.distance_band)
+
+
+#: The ``expect:`` keys that are gates (not ``golden`` nor ``defaults``).
+_GATE_KEYS = tuple(k for k in ExpectSpec.model_fields if k not in ("golden", "defaults"))
+
+
+def gates(
+    expect: ExpectSpec | None, plan: Plan
+) -> tuple[ExpectSpec | None, frozenset[str], float | None]:
+    """What a run of ``plan`` is held to: ``expect`` merged over the default gates.
+
+    Returns
+    -------
+    spec : ExpectSpec or None
+        The merged gates (None: no expect and, default gates off, today's defaults).
+    default : frozenset of str
+        The gates of ``spec`` that are defaults, not written in the file: ``converged``,
+        ``motion.acc_linear``, ``visibility.<object>``... (their checks are located at
+        ``()`` and left out when they have no figure).
+    band : float or None
+        The default distance band gate (None: none).
+    """
+    if not DEFAULT_GATES:
+        return expect, frozenset(), None
+    if expect is not None and not expect.defaults:
+        return expect, frozenset(), None
+    d = default_gates(plan)
+    if expect is None:
+        spec = d.expect
+        own: set[str] = set()
+    else:
+        own = {k for k in expect.model_fields_set if k in _GATE_KEYS}
+        spec = expect
+    dflt = d.expect
+    update: dict[str, Any] = {}
+    default: set[str] = set()
+    for key in _GATE_KEYS:
+        value = getattr(dflt, key)
+        if value is None:
+            continue
+        if key == "motion":
+            mine = expect.motion if expect is not None else None
+            written = set() if mine is None else mine.model_fields_set
+            keep = {
+                k: getattr(value, k)
+                for k in MotionExpect.model_fields
+                if k != "jerk_after" and k not in written and getattr(value, k) is not None
+            }
+            merged = (mine or MotionExpect(jerk_after=value.jerk_after)).model_copy(update=keep)
+            update["motion"] = merged
+            default |= {f"motion.{k}" for k in keep}
+        elif key == "visibility":
+            mine_v = list(expect.visibility or []) if expect is not None else []
+            seen = {v.target.object for v in mine_v}
+            extra = [v for v in value if v.target.object not in seen]
+            update["visibility"] = mine_v + extra
+            default |= {f"visibility.{v.target.object}" for v in extra}
+        elif key not in own:
+            update[key] = value
+            default.add(key)
+    band = d.band if "distance" not in own else None
+    if band is not None:
+        default.add("distance_band")
+    return spec.model_copy(update=update), frozenset(default), band
 
 
 def _image_rows(plan: Plan) -> tuple[Index, Array]:
@@ -137,10 +323,22 @@ def _point(plan: Plan, ref: Any, t: float) -> Array:
     return plan.world.anchor(ref.object, ref.anchor, t)
 
 
+def _gate_of(name: str) -> str:
+    """The gate (:func:`gates`' names) a check named ``name`` belongs to."""
+    parts = name.split(".")
+    if parts[0] in ("motion", "visibility") and len(parts) > 1:
+        return f"{parts[0]}.{parts[1]}"
+    return parts[0]
+
+
 def evaluate(
     expect: ExpectSpec | None, plan: Plan, traj: Trajectory, summary: dict[str, Any]
 ) -> list[CheckResult]:
     """The checks of ``expect`` (None: the defaults) on a measured run.
+
+    With :data:`DEFAULT_GATES` on, ``expect`` merged over the default gates
+    (:func:`gates`); a default gate without a figure (visibility not measured, no
+    clearance metric) is left out, not failed.
 
     Parameters
     ----------
@@ -154,25 +352,46 @@ def evaluate(
     Returns
     -------
     list of CheckResult
-        In the order the shot file writes them.
+        The file's keys first, then the default gates.
     """
+    spec, default, band = gates(expect, plan)
+    if spec is None:
+        return _legacy_defaults(traj)
+    checks = _checks(spec, plan, traj, summary)
+    if band is not None:
+        checks += _band_checks(traj, band)
+    out: list[CheckResult] = []
+    late: list[CheckResult] = []
+    for c in checks:
+        if _gate_of(c.name) not in default:
+            out.append(c)
+        elif c.figure is not None:
+            late.append(
+                CheckResult(c.name, c.figure, c.threshold, c.passed, c.message, (), c.worst_time)
+            )
+    return out + late
+
+
+def _legacy_defaults(traj: Trajectory) -> list[CheckResult]:
+    """Today's :data:`~shotkit.shotfile.expect.DEFAULTS` of a shot without ``expect:``."""
+    ok = bool(traj.converged)
+    out = [
+        CheckResult(
+            "converged", float(ok), "true", ok, "converged" if ok else "did not converge", ()
+        )
+    ]
+    c = traj.metrics.get("clearance")
+    if c is not None and np.isfinite(c).any():
+        out.append(_at_least("clearance", float(np.nanmin(c)), 0.0, (), "least clearance (m)"))
+    return out
+
+
+def _checks(
+    expect: ExpectSpec, plan: Plan, traj: Trajectory, summary: dict[str, Any]
+) -> list[CheckResult]:
+    """The checks of every key of ``expect``, located in the file's ``expect:``."""
     out: list[CheckResult] = []
     base: Loc = ("expect",)
-    if expect is None:
-        out.append(
-            CheckResult(
-                "converged",
-                float(traj.converged),
-                "true",
-                bool(traj.converged),
-                "converged" if traj.converged else "did not converge",
-                (),
-            )
-        )
-        c = traj.metrics.get("clearance")
-        if c is not None and np.isfinite(c).any():
-            out.append(_at_least("clearance", float(np.nanmin(c)), 0.0, (), "least clearance (m)"))
-        return out
     if expect.converged is not None:
         ok = bool(traj.converged) == expect.converged
         word = "converged" if traj.converged else "did not converge"
@@ -302,19 +521,24 @@ def evaluate(
         mo = summary.get("motion") or {}
         loc = (*base, "motion")
         spec = expect.motion
+        per_step: dict[str, Array] | None = None
         for key in ("acc_linear", "acc_angular", "jerk_linear", "jerk_angular"):
             limit = getattr(spec, key)
-            if limit is not None:
+            if limit is None:
+                continue
+            units = mo.get("units", {}).get(key, "")
+            what = f"largest {key.replace('_', ' ')}"
+            if key.startswith("jerk"):
+                jerk = traj.metrics.get(key)
+                if jerk is None:
+                    per_step = motion_metrics(traj) if per_step is None else per_step
+                    jerk = per_step[key]
+                fig = jerk_after(jerk, traj.t, spec.jerk_after)
+                if spec.jerk_after > 0:
+                    what += f" after {_fmt(spec.jerk_after)} s"
+            else:
                 fig = (mo.get(key) or {}).get("max")
-                out.append(
-                    _at_most(
-                        f"motion.{key}",
-                        fig,
-                        limit,
-                        (*loc, key),
-                        f"largest {key.replace('_', ' ')} ({mo.get('units', {}).get(key, '')})",
-                    )
-                )
+            out.append(_at_most(f"motion.{key}", fig, limit, (*loc, key), f"{what} ({units})"))
         if spec.chatter is not None:
             fig = (mo.get("chatter") or {}).get("per_s")
             out.append(
@@ -387,6 +611,10 @@ def evaluate(
                 float(times[bad]),
             )
         )
+    if expect.horizon is not None:
+        out.append(_horizon_check(expect.horizon, plan, traj, (*base, "horizon")))
+    if expect.hold is not None:
+        out.extend(_hold_checks(expect.hold, traj, (*base, "hold")))
     if expect.side is not None:
         a, b = expect.side.line
         sd = _side_distance(plan, traj, a, b)
@@ -403,3 +631,168 @@ def evaluate(
             )
         )
     return out
+
+
+def _horizon_check(h: HorizonExpect, plan: Plan, traj: Trajectory, loc: Loc) -> CheckResult:
+    """``|wrap(roll - target)| <= max`` (deg) from ``after`` on, once the roll first came
+    within ``max`` (the target: ``control.horizon``, 0 when free)."""
+    target = 0.0 if plan.control.horizon is None else math.degrees(plan.control.horizon)
+    err = roll_error(roll_metrics(traj), target)
+    cond = f"<= {_fmt(h.max)}"
+    after = np.flatnonzero(traj.t >= h.after - 1e-9)
+    if after.size == 0:
+        return CheckResult(
+            "horizon", None, cond, False, "horizon: no step after the settle time", loc
+        )
+    inside = after[err[after] <= h.max]
+    if inside.size == 0:
+        k = int(after[np.argmin(err[after])])
+        return CheckResult(
+            "horizon",
+            float(err[k]),
+            cond,
+            False,
+            f"the roll never came within {_fmt(h.max)} deg of {_fmt(target)} deg"
+            f" (closest {_fmt(float(err[k]))} deg)",
+            loc,
+            float(traj.t[k]),
+        )
+    steps = np.arange(int(inside[0]), traj.n)
+    k = int(steps[np.argmax(err[steps])])
+    return _at_most(
+        "horizon",
+        float(err[k]),
+        h.max,
+        loc,
+        f"largest roll off {_fmt(target)} deg once level (deg)",
+        worst_time=float(traj.t[k]),
+    )
+
+
+def held_steps(inside: Array, dt: float, after: float) -> Index:
+    """Steps (bool (n,)) at which ``inside`` (n,) has been true for at least ``after`` s
+    (``round(after / dt)`` steps before, and this one)."""
+    flag = np.asarray(inside, dtype=np.float64) > 0.5
+    need = round(after / dt)
+    run = np.zeros(flag.shape[0], dtype=np.int64)
+    count = 0
+    for k, f in enumerate(flag):
+        count = count + 1 if f else 0
+        run[k] = count
+    return run > need
+
+
+def _hold_checks(h: Any, traj: Trajectory, loc: Loc) -> list[CheckResult]:
+    """The camera's speed (m/s) and turn rate (deg/s) over the steps its subject has been
+    inside the task's dead zone for ``after`` s (``zone_inside:<task>``)."""
+    inside = traj.metrics.get(ZONE_INSIDE.format(h.task))
+    names = ("hold.speed", "hold.angular")
+    if inside is None:
+        why = f"hold: task {h.task!r} has no dead zone (zone.dead) to hold in"
+        return [CheckResult(n, None, "", False, why, (*loc, "task")) for n in names]
+    held = held_steps(inside, traj.dt, h.after)[:-1]  # the last step has no motion
+    lin, ang = world_velocities(traj)
+    out = []
+    for name, v, limit, key, what in (
+        (names[0], np.linalg.norm(lin, axis=1), h.speed, "speed", "camera speed (m/s)"),
+        (
+            names[1],
+            np.degrees(np.linalg.norm(ang, axis=1)),
+            h.angular,
+            "angular",
+            "turn rate (deg/s)",
+        ),
+    ):
+        if not held.any():
+            out.append(
+                CheckResult(
+                    name,
+                    0.0,
+                    f"<= {_fmt(limit)}",
+                    True,
+                    f"{h.task} was never inside its dead zone for {_fmt(h.after)} s: nothing held",
+                    (*loc, key),
+                )
+            )
+            continue
+        idx = np.flatnonzero(held)
+        k = int(idx[np.argmax(v[idx])])
+        out.append(
+            _at_most(
+                name,
+                float(v[k]),
+                limit,
+                (*loc, key),
+                f"largest {what} while {h.task} is held",
+                worst_time=float(traj.t[k]),
+            )
+        )
+    return out
+
+
+def _band_checks(traj: Trajectory, band: float) -> list[CheckResult]:
+    """``|distance_error| <= band`` for every ``distance_error`` metric of the run."""
+    out = []
+    for key in sorted(traj.metrics):
+        if key != "distance_error" and not key.endswith(".distance_error"):
+            continue
+        a = np.abs(traj.metrics[key])
+        if not np.isfinite(a).any():
+            continue
+        k = int(np.nanargmax(a))
+        out.append(
+            _at_most(
+                f"distance_band.{key}",
+                float(a[k]),
+                band * (1.0 + ROUNDING),
+                (),
+                f"largest distance error {key} (share of the set distance)",
+                worst_time=float(traj.t[k]),
+            )
+        )
+    return out
+
+
+#: Units of the gates' figures in ``render``'s warning line, by gate.
+_UNITS = {
+    "motion.acc_linear": " m/s^2",
+    "motion.acc_angular": " deg/s^2",
+    "motion.jerk_linear": " m/s^3",
+    "motion.jerk_angular": " deg/s^3",
+    "motion.chatter": "/s",
+    "motion.zigzag": " steps",
+    "motion.first_step": " m/s",
+    "motion.speed": " m/s",
+    "horizon": " deg",
+    "clearance": " m",
+    "hold": "",
+}
+
+
+def gate_label(c: CheckResult) -> str:
+    """``jerk_linear (41.2 > 20 m/s^3)``: a failed check in a few words (``render``)."""
+    name = c.name.removeprefix("motion.")
+    if c.figure is None:
+        return f"{name} (not measured)"
+    if c.threshold in ("true", "false"):
+        return f"{name} ({'no' if c.threshold == 'true' else 'yes'})"
+    op, _, limit = c.threshold.partition(" ")
+    rel = {"<=": ">", ">=": "<"}.get(op, "outside")
+    units = _UNITS.get(_gate_of(c.name), _UNITS.get(c.name.split(".")[0], ""))
+    return f"{name} ({c.figure:.3g} {rel} {float(limit):.3g}{units})"
+
+
+def gate_warning(
+    expect: ExpectSpec | None, plan: Plan, traj: Trajectory, summary: dict[str, Any]
+) -> str | None:
+    """``fails gates jerk_linear (41.2 > 20 m/s^3), horizon (3.1 > 1 deg)``: the gates of a
+    run (:func:`evaluate`) it fails among those it has a figure for; None when it fails
+    none, or the default gates are off (:data:`DEFAULT_GATES`)."""
+    if not DEFAULT_GATES:
+        return None
+    failed = [
+        c for c in evaluate(expect, plan, traj, summary) if not c.passed and c.figure is not None
+    ]
+    if not failed:
+        return None
+    return "fails gates " + ", ".join(gate_label(c) for c in failed)

@@ -144,7 +144,8 @@ def prepare_check(shot: LoadedShot, golden_dir: Path, *, update: bool = False) -
     plan = compile_shot(shot)
     # what the checks need, and what `render` measures of this shot: a check's folder
     # holds the render's outputs but the frames
-    seen = (*visibility_targets(shot.spec.expect), *output_targets(shot))
+    # (with the default gates on, a cinematic shot's task objects too)
+    seen = (*visibility_targets(shot.spec.expect, plan), *output_targets(shot))
     return CheckRun(
         plan=plan,
         expect=shot.spec.expect,

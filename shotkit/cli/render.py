@@ -217,6 +217,9 @@ def render(
     def done(i: int, folder: Path, data: dict[str, Any]) -> None:
         for line in stall_warnings(data):
             console.print(f"[yellow]warning:[/] {shots[i]}: {line}", highlight=False)
+        gate_line = _gate_line(loaded[i], plans[i], folder, data)
+        if gate_line is not None:
+            console.print(f"[yellow]warning:[/] {shots[i]}: {gate_line}", highlight=False)
         if not quiet:
             state = "converged" if data["converged"] else "not converged"
             print(
@@ -275,6 +278,19 @@ def stall_warnings(data: dict[str, Any]) -> list[str]:
                 f" {r['stall_lag']:g} m behind it at {spans} (max {r['max_lag']:.2f} m)"
             )
     return out
+
+
+def _gate_line(shot: LoadedShot, plan: Plan, folder: Path, data: dict[str, Any]) -> str | None:
+    """The gates the run in ``folder`` fails (``check.expectations.gate_warning``), those
+    it has figures for (no visibility unless measured); None with the gates off."""
+    from shotkit.check import expectations
+
+    if not expectations.DEFAULT_GATES:
+        return None
+    from shotkit.sim.trajectory import Trajectory
+
+    traj = Trajectory.load(folder / "trajectory.npz")
+    return expectations.gate_warning(shot.spec.expect, plan, traj, data)
 
 
 def _zigzag_words(m: dict[str, Any]) -> str:

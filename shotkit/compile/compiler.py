@@ -452,4 +452,5 @@ def compile_shot(shot: LoadedShot) -> Plan:
         },
         lens=lens_of(spec.camera, camera),
         shake=shake_of(spec.camera),
+        profile=spec.control.profile,
     )

@@ -116,6 +116,9 @@ class Plan:
         recorded in the outputs, never read by the loop.
     shake : Shake or None
         Handheld shake of the rendered camera only: the loop never reads it.
+    profile : str
+        The shot's resolved control profile (``cinematic`` or ``paper``): which default
+        gates ``shotkit check`` holds it to; the loop never reads it.
     """
 
     name: str
@@ -132,6 +135,7 @@ class Plan:
     levels: tuple[tuple[int, ...], ...] = ()
     lens: Lens | None = None
     shake: Shake | None = None
+    profile: str = "cinematic"
 
     @property
     def dim(self) -> int:

@@ -1,8 +1,10 @@
 """``expect:``: what a run must show, for ``shotkit check`` (CI regression shots).
 
 Each key is a threshold on a figure the run measures (the summary's, or the
-trajectory's); a shot without ``expect:`` is held to :data:`DEFAULTS`. ``golden`` sets
-the tolerances of the comparison with the shot's golden.
+trajectory's); a shot without ``expect:`` is held to :data:`DEFAULTS` (with the default
+gates on, ``check.expectations.default_gates``: its profile's gates, which an ``expect:``
+key replaces one by one). ``golden`` sets the tolerances of the comparison with the
+shot's golden.
 """
 
 from __future__ import annotations
@@ -74,6 +76,39 @@ class MotionExpect(Strict):
     )
     speed: NonNegative | None = Field(None, description="largest camera speed (m/s)")
     first_step: NonNegative | None = Field(None, description="largest first-step speed (m/s)")
+    jerk_after: NonNegative = Field(
+        0.2,
+        description="the jerk is checked on the poses from this time (s) on: the start's"
+        " ramp is left out",
+    )
+
+
+class HorizonExpect(Strict):
+    """The camera's roll about its optical axis stays near the shot's horizon target."""
+
+    max: NonNegative = Field(
+        1.0,
+        description="largest |roll - target| (degrees), the target being control.horizon"
+        " (0 when level or free)",
+    )
+    after: NonNegative = Field(
+        0.0,
+        description="settle time (s); the check also starts only once the roll first comes"
+        " within max (a rolled start is brought back, not failed)",
+    )
+
+
+class HoldExpect(Strict):
+    """No camera motion while a task's subject stays inside the task's dead zone."""
+
+    task: str = Field(description="the task (by name) whose zone.dead is watched")
+    speed: NonNegative = Field(0.01, description="largest camera speed (m/s) while held")
+    angular: NonNegative = Field(0.5, description="largest camera turn rate (deg/s) while held")
+    after: NonNegative = Field(
+        0.3,
+        description="time (s) the subject must have been inside the dead zone before the"
+        " camera must be still (a jerk-limited camera cannot stop at once)",
+    )
 
 
 class DistanceExpect(Strict):
@@ -123,6 +158,17 @@ class ExpectSpec(Strict):
         None, min_length=1, description="distances to scene points in ranges"
     )
     side: SideExpect | None = Field(None, description="stay on one side of a line")
+    horizon: HorizonExpect | None = Field(
+        None, description="roll about the optical axis (degrees) against the horizon target"
+    )
+    hold: HoldExpect | None = Field(
+        None, description="no camera motion while a task's subject is inside its dead zone"
+    )
+    defaults: bool = Field(
+        True,
+        description="false: no default gate applies, only the keys written here (with the"
+        " default gates on, each key written here replaces the default of the same name)",
+    )
     golden: GoldenTolerance = Field(
         default_factory=GoldenTolerance, description="tolerances of the golden comparison"
     )

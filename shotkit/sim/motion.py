@@ -19,7 +19,17 @@ of the camera path (the motion a viewer sees), not from the commanded twist:
   larger than 0.5 m/s^2, or 20 deg/s^2 for the angular one): a velocity sawtooth, which
   an acceleration bound alone allows and which chatter (sign reversals of the velocity)
   does not see while the velocity keeps its sign. One reversal (braking after a push)
-  is not a zigzag.
+  is not a zigzag;
+- the jerk *after the start* leaves out the first :data:`JERK_SETTLE` s: its largest value
+  over the steps whose finite difference reads only poses at ``t >= JERK_SETTLE`` (the
+  start's ramp, however smooth, is a change of acceleration a viewer does not see as a
+  bump); the same rule as ``motion_figures.py``'s ``jerk_max``;
+- the *roll* is the camera's rotation about its optical axis relative to world up,
+  ``psi = atan2(-R20, -R21)`` of ``R_wc`` (``moves.horizon.horizon_roll``; 0 when the
+  camera's x axis is horizontal and its y axis points down), in degrees; against a target
+  ``psi*`` (0: level, or a Dutch angle) the figure is ``|wrap(psi - psi*)|``. While the
+  optical axis is within :data:`ROLL_VERTICAL` degrees of vertical the roll is not
+  defined and counts as on target (0).
 
 Linear figures are in m/s^2 and m/s^3; angular ones in deg/s^2 and deg/s^3, the units
 in which camera operators state turn limits.
@@ -38,10 +48,15 @@ from shotkit.sim.trajectory import Trajectory
 
 __all__ = [
     "CHATTER_THRESHOLD",
+    "JERK_SETTLE",
     "MOTION_METRICS",
+    "ROLL_VERTICAL",
     "ZIGZAG_THRESHOLDS",
+    "jerk_after",
     "motion_metrics",
     "motion_summary",
+    "roll_error",
+    "roll_metrics",
     "zigzag",
 ]
 
@@ -56,6 +71,10 @@ MOTION_METRICS = {
     "jerk_linear": "m/s^3",
     "jerk_angular": "deg/s^3",
 }
+#: Time (s) at the start of a shot whose jerk the "after start" figures leave out.
+JERK_SETTLE = 0.2
+#: Angle (deg) of the optical axis to the vertical under which the roll is not defined.
+ROLL_VERTICAL = 5.0
 _AXES = ("vx", "vy", "vz", "wx", "wy", "wz")
 
 
@@ -99,6 +118,47 @@ def motion_metrics(traj: Trajectory) -> dict[str, Array]:
         "jerk_linear": _per_step(jerk_l, n, 2),
         "jerk_angular": _per_step(jerk_a, n, 2) * deg,
     }
+
+
+def jerk_after(jerk: Array, t: Array, after: float = JERK_SETTLE) -> float | None:
+    """Largest finite jerk (units of ``jerk``) whose finite difference reads only poses at
+    ``t >= after`` (the jerk of step k reads the poses k-2 .. k+1); None when there is none.
+
+    Parameters
+    ----------
+    jerk : (n,)
+        Per-step jerk (:func:`motion_metrics`), NaN where not defined.
+    t : (n,)
+        Step times (s).
+    after : float
+        Settle time (s).
+    """
+    n = jerk.shape[0]
+    if n < 3:
+        return None
+    first = int(np.searchsorted(t, after - 1e-9)) + 2
+    tail = jerk[first:]
+    good = tail[np.isfinite(tail)]
+    return float(good.max()) if good.size else None
+
+
+def roll_metrics(traj: Trajectory) -> Array:
+    """Roll ``psi`` (n,) of the camera about its optical axis (deg, in (-180, 180]; module
+    doc), 0 where the optical axis is within :data:`ROLL_VERTICAL` deg of vertical."""
+    R = traj.T_wc[:, :3, :3]
+    ux, uy = R[:, 2, 0], R[:, 2, 1]
+    defined = ux * ux + uy * uy >= math.sin(math.radians(ROLL_VERTICAL)) ** 2
+    psi = np.degrees(np.arctan2(-ux, -uy))
+    return np.where(defined, psi, 0.0)
+
+
+def roll_error(roll: Array, target: float | None) -> Array:
+    """``|wrap(psi - psi*)|`` (n,) deg of the per-step roll ``roll`` (deg) against the
+    target ``target`` (deg); ``|psi|`` with no target."""
+    if target is None:
+        return np.abs(roll)
+    d = np.mod(roll - target + 180.0, 360.0) - 180.0
+    return np.abs(d)
 
 
 def reversals(v: Array, threshold: float = CHATTER_THRESHOLD) -> Array:
@@ -154,6 +214,7 @@ def motion_summary(
     traj: Trajectory,
     metrics: dict[str, Array] | None = None,
     threshold: float = CHATTER_THRESHOLD,
+    horizon: float | None = None,
 ) -> dict[str, Any]:
     """The ``motion`` entry of ``summary.json``.
 
@@ -164,11 +225,16 @@ def motion_summary(
         :func:`motion_metrics` of ``traj`` if already computed.
     threshold : float
         Chatter speed threshold (m/s or rad/s).
+    horizon : float or None
+        The roll target (deg) the shot holds (``control.horizon``); None: free.
 
     Returns
     -------
     dict
-        Per metric its ``max`` and ``p99`` (units in ``units``); ``first_step_speed``
+        Per metric its ``max`` and ``p99`` (units in ``units``), the jerk ones also
+        ``max_after_start`` (:func:`jerk_after` after :data:`JERK_SETTLE`); ``roll``: the
+        largest roll error ``max`` (deg, :func:`roll_error`, against ``target``: the
+        horizon's target in degrees, or null and the raw roll when free); ``first_step_speed``
         (``linear`` m/s and ``angular`` deg/s over the first step); ``chatter``: the
         reversals per twist component, their total per second (``per_s``) and the
         threshold; ``zigzag``: the steps where the acceleration zigzags (:func:`zigzag`)
@@ -181,9 +247,14 @@ def motion_summary(
         "linear": float(np.linalg.norm(lin[0])) if lin.shape[0] else 0.0,
         "angular": math.degrees(float(np.linalg.norm(ang[0]))) if ang.shape[0] else 0.0,
     }
+    peaks = {k: _peak(m[k]) for k in MOTION_METRICS}
+    for k in ("jerk_linear", "jerk_angular"):
+        peaks[k]["max_after_start"] = jerk_after(m[k], traj.t)
+    roll = roll_error(roll_metrics(traj), horizon)
     return {
-        **{k: _peak(m[k]) for k in MOTION_METRICS},
+        **peaks,
         "units": dict(MOTION_METRICS),
+        "roll": {"max": float(roll.max()), "target": horizon, "units": "deg"},
         "first_step_speed": first,
         "chatter": {
             "per_s": chatter_rate(traj, threshold),

@@ -18,6 +18,7 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from shotkit.compile.plan import FeatureTask, Plan
 from shotkit.errors import SolveError
@@ -57,6 +58,21 @@ def _zone_rows(plan: Plan, stack: TaskStack, ds: Array | None) -> Inequalities:
     if not G_parts:
         return Inequalities(np.zeros((0, 6)), np.zeros(0))
     return Inequalities(np.vstack(G_parts), np.concatenate(up_parts))
+
+
+def _zone_slices(plan: Plan) -> list[tuple[str, NDArray[np.intp]]]:
+    """Per task with a dead or soft zone: its name and the stacked rows (indices) the
+    zone shapes (rows of zero width are not zoned)."""
+    out: list[tuple[str, NDArray[np.intp]]] = []
+    start = 0
+    for task in plan.tasks:
+        z = task.zones
+        if z is not None:
+            rows = np.flatnonzero((z.dead > 0.0) | (z.soft > 0.0))
+            if rows.size:
+                out.append((task.name, start + rows))
+        start += task.dim
+    return out
 
 
 def _point_velocities(plan: Plan, task: FeatureTask, prim: PointSet, t: float) -> Array:
@@ -211,6 +227,10 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     u_prev: Array | None = None  # the whole control vector of the last step (with zeta)
     fov_arr = np.empty(n_max) if zoom is not None else None
     rate_arr = np.empty(n_max) if zoom is not None else None
+    # per task with a zone: 1 while each of its zoned rows is inside the dead zone
+    # (the shaping's slope is 0 there), for expect.hold
+    zoned = _zone_slices(plan)
+    inside_arr = {f"zone_inside:{name}": np.empty(n_max) for name, _ in zoned}
 
     stopped = False
     for i in range(n_max):
@@ -218,6 +238,9 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         T_cw = se3.inv(T_wc)
         stack = evaluate_tasks(plan, T_cw, t, static_prim, None if zoom is None else log_z)
         s_all, ss_all, e_all, L_all = stack.s, stack.s_star, stack.e, stack.L
+        if zoned and stack.slope is not None:
+            for name, zone_rows in zoned:
+                inside_arr[f"zone_inside:{name}"][i] = float(not stack.slope[zone_rows].any())
         ds_target = None
         if use_ff or (moving and hard_zones):
             ff_parts = []
@@ -384,7 +407,8 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         costs={k2: a[:n].copy() for k2, a in cost_arr.items()},
         metrics=_metric_columns(by_cost, n)
         | ({k2: a[:n].copy() for k2, a in qp_metrics.items()} if use_qp else {})
-        | ({} if rate_arr is None else {"zoom_rate": rate_arr[:n].copy()}),
+        | ({} if rate_arr is None else {"zoom_rate": rate_arr[:n].copy()})
+        | {k2: a[:n].copy() for k2, a in inside_arr.items()},
         image_points=np.array(img_rows[:n]),
         image_points_star=np.broadcast_to(img_star_row, (n, *img_star_row.shape)).copy(),
         image_labels=tuple(image_labels),

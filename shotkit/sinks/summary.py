@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -32,7 +33,8 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
     fell behind it (``planning.follow.stall_summary``); when the camera has a lens,
     ``lens`` (``Lens.summary``: focal length, sensor, fit, fields of view, f-stop, focus
     range over the steps); when it has a shake, ``shake`` (``Shake.summary``: its
-    settings and the RMS and largest offsets over the frames).
+    settings and the RMS and largest offsets over the frames). ``profile`` is the shot's
+    resolved control profile (``cinematic`` or ``paper``).
 
     ``files`` lists ``job.written`` (the frames as one ``frames/`` entry) and the summary
     itself; ``frames`` counts the frames written.
@@ -54,6 +56,7 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
         from shotkit.camera.rendered import rendered_camera
 
         extra["shake"] = plan.shake.summary(rendered_camera(job.trajectory, plan).offsets)
+    horizon = plan.control.horizon
     return summary(
         job.trajectory,
         {
@@ -65,7 +68,12 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
             "files": sorted(files),
             "visibility": visibility_summary(job.visibility, job.visibility_threshold),
             "clearance": clearance_summary(job.trajectory, job.clearance_threshold),
-            "motion": motion_summary(job.trajectory, _motion_metrics(job.trajectory)),
+            "profile": plan.profile,
+            "motion": motion_summary(
+                job.trajectory,
+                _motion_metrics(job.trajectory),
+                horizon=None if horizon is None else math.degrees(horizon),
+            ),
             **extra,
         },
     )
