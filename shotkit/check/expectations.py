@@ -49,7 +49,7 @@ VISIBLE = 0.95  # visible fraction under which a frame is poor ...
 POOR_SHARE = 0.05  # ... and the largest share of poor frames
 #: A measured peak may exceed the limit it was commanded to by this share: the figures are
 #: finite differences of the integrated path (SE(3) exponential), the bounds are on twists.
-ROUNDING = 0.005
+ROUNDING = 0.001
 #: The per-step metric ``simulate`` records for a task with a dead zone: 1 while every
 #: zoned row of the task is inside it, else 0.
 ZONE_INSIDE = "zone_inside:{}"
@@ -777,9 +777,15 @@ def gate_label(c: CheckResult) -> str:
     if c.threshold in ("true", "false"):
         return f"{name} ({'no' if c.threshold == 'true' else 'yes'})"
     op, _, limit = c.threshold.partition(" ")
-    rel = {"<=": ">", ">=": "<"}.get(op, "outside")
+    rel = {"<=": ">", ">=": "<"}.get(op)
     units = _UNITS.get(_gate_of(c.name), _UNITS.get(c.name.split(".")[0], ""))
-    return f"{name} ({c.figure:.3g} {rel} {float(limit):.3g}{units})"
+    try:
+        bound = float(limit)
+    except ValueError:
+        rel = None
+    if rel is None:  # a range (distance), or no threshold
+        return f"{name} ({c.figure:.3g}{units}, not {c.threshold})".replace(", not )", ")")
+    return f"{name} ({c.figure:.3g} {rel} {bound:.3g}{units})"
 
 
 def gate_warning(

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import (
     BarColumn,
     MofNCompleteColumn,
@@ -219,7 +220,12 @@ def render(
             console.print(f"[yellow]warning:[/] {shots[i]}: {line}", highlight=False)
         gate_line = _gate_line(loaded[i], plans[i], folder, data)
         if gate_line is not None:
-            console.print(f"[yellow]warning:[/] {shots[i]}: {gate_line}", highlight=False)
+            # one line whatever the terminal's width
+            console.print(
+                f"[yellow]warning:[/] {escape(f'{shots[i]}: {gate_line}')}",
+                highlight=False,
+                soft_wrap=True,
+            )
         if not quiet:
             state = "converged" if data["converged"] else "not converged"
             print(

@@ -240,6 +240,30 @@ def test_render_no_frames(runner: CliRunner, data_dir: Path, tmp_path: Path) -> 
     assert leftovers(tmp_path) == []
 
 
+def test_render_warns_of_the_failed_default_gates(
+    runner: CliRunner, data_dir: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """With the default gates on, one warning line names the gates the run fails (tiny's
+    first step is far above 0.05 m/s; no visibility measured: not named); off, none."""
+    from shotkit.check import expectations
+
+    out = tmp_path / "out"
+    result = run(runner, "render", data_dir / "tiny.yaml", "--no-frames", "--no-plots", "-o", out)
+    assert result.exit_code == 0, result.output
+    assert "fails gates" not in result.stderr
+    monkeypatch.setattr(expectations, "DEFAULT_GATES", True)
+    result = run(
+        runner, "render", data_dir / "tiny.yaml", "--no-frames", "--no-plots", "-o", out, "--force"
+    )
+    assert result.exit_code == 0, result.output
+    lines = [ln for ln in result.stderr.splitlines() if "fails gates" in ln]
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith(f"warning: {data_dir / 'tiny.yaml'}: fails gates ")
+    assert "first_step (" in lines[0] and "m/s)" in lines[0]
+    assert "visibility" not in lines[0]
+    assert json.loads((out / "summary.json").read_text(encoding="utf-8"))["profile"] == "cinematic"
+
+
 def test_render_no_plots_quiet(runner: CliRunner, data_dir: Path, tmp_path: Path) -> None:
     out = tmp_path / "out"
     result = run(

@@ -17,7 +17,16 @@ from shotkit.api import compile_shot, load_shot, load_shot_data, simulate
 from shotkit.cli import make_app
 from shotkit.geometry.rotations import pose_from
 from shotkit.geometry.so3 import so3_exp
-from shotkit.sim.motion import motion_metrics, motion_summary, reversals, zigzag
+from shotkit.sim.motion import (
+    JERK_SETTLE,
+    jerk_after,
+    motion_metrics,
+    motion_summary,
+    reversals,
+    roll_error,
+    roll_metrics,
+    zigzag,
+)
 from shotkit.sim.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -192,3 +201,66 @@ def test_a_run_stopped_by_error_below_is_converged() -> None:
     final = float(np.linalg.norm(traj.e[-1]))
     assert 1e-6 < final < 0.05 and traj.n < 601
     assert traj.converged
+
+
+def test_jerk_after_start_leaves_out_the_first_fifth_of_a_second(base: Trajectory) -> None:
+    """A jolt at 0.1 s (the acceleration jumps 0 -> 2 m/s^2) and a constant acceleration
+    after it: the whole-shot jerk sees the jolt (2 / dt m/s^3), the jerk after 0.2 s none;
+    a second jolt at 0.5 s is seen by both, at the same size."""
+    n, dt = 80, base.dt
+    t = np.arange(n) * dt
+    acc = np.where(t >= 0.1 - 1e-9, 2.0, 0.0) + np.where(t >= 0.5 - 1e-9, 1.0, 0.0)
+    vel = np.concatenate([[0.0], np.cumsum(acc[:-1]) * dt])
+    x = np.concatenate([[0.0], np.cumsum(vel[:-1]) * dt])
+    T = np.array([pose_from(np.eye(3), np.array([xi, 0.0, 0.0])) for xi in x])
+    s = motion_summary(_with_path(base, T))
+    assert s["jerk_linear"]["max"] == pytest.approx(2.0 / dt, rel=1e-6)
+    assert s["jerk_linear"]["max_after_start"] == pytest.approx(1.0 / dt, rel=1e-6)
+    # without the second jolt nothing is left after the start
+    acc1 = np.where(t >= 0.1 - 1e-9, 2.0, 0.0)
+    vel1 = np.concatenate([[0.0], np.cumsum(acc1[:-1]) * dt])
+    x1 = np.concatenate([[0.0], np.cumsum(vel1[:-1]) * dt])
+    T1 = np.array([pose_from(np.eye(3), np.array([xi, 0.0, 0.0])) for xi in x1])
+    m = motion_metrics(_with_path(base, T1))
+    assert jerk_after(m["jerk_linear"], t) == pytest.approx(0.0, abs=1e-6)
+    assert jerk_after(m["jerk_linear"], t, 0.0) == pytest.approx(2.0 / dt, rel=1e-6)
+    # the rule: a step's jerk reads the poses k-2 .. k+1, all of them at t >= 0.2
+    spike = np.zeros(n)
+    k = round(JERK_SETTLE / dt)
+    spike[k + 1] = 5.0
+    assert jerk_after(spike, t) == 0.0
+    spike[k + 2] = 7.0
+    assert jerk_after(spike, t) == 7.0
+    assert jerk_after(np.full(2, np.nan), t[:2]) is None
+
+
+def _rolled(psi_deg: np.ndarray, pitch_deg: float = 0.0) -> np.ndarray:
+    """Poses (n, 4, 4) of a camera looking along +y (x right, y down), pitched up by
+    ``pitch_deg`` then rolled by ``psi_deg`` about its optical axis."""
+    level = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])  # columns x, y, z
+    pitch = so3_exp(np.array([math.radians(pitch_deg), 0.0, 0.0]))
+    out = []
+    for p in psi_deg:
+        roll = so3_exp(np.array([0.0, 0.0, math.radians(p)]))  # about the camera's z
+        out.append(pose_from(pitch @ level @ roll, np.zeros(3)))
+    return np.array(out)
+
+
+def test_roll_is_the_rotation_about_the_optical_axis_in_degrees(base: Trajectory) -> None:
+    """A camera rolled by a known angle (looking level, and pitched 40 degrees up) reads
+    that angle; against a target the figure is the wrapped difference; near vertical the
+    roll is not defined and reads 0."""
+    psi = np.array([0.0, 3.0, -12.5, 45.0, 170.0, -179.0])
+    for pitch in (0.0, 40.0, -30.0):
+        r = roll_metrics(_with_path(base, _rolled(psi, pitch)))
+        np.testing.assert_allclose(r, psi, atol=1e-9)
+    np.testing.assert_allclose(
+        roll_error(psi, 178.0), [178.0, 175.0, 169.5, 133.0, 8.0, 3.0], atol=1e-9
+    )
+    np.testing.assert_allclose(roll_error(psi, None), np.abs(psi))
+    looking_up = roll_metrics(_with_path(base, _rolled(np.array([30.0]), 87.0)))
+    assert looking_up[0] == 0.0
+    s = motion_summary(_with_path(base, _rolled(np.linspace(0.0, 3.0, 20))), horizon=0.0)
+    assert s["roll"] == {"max": pytest.approx(3.0), "target": 0.0, "units": "deg"}
+    dutch = motion_summary(_with_path(base, _rolled(np.full(20, 12.0))), horizon=10.0)
+    assert dutch["roll"]["max"] == pytest.approx(2.0)

@@ -395,3 +395,41 @@ def test_secondary_cost_column_recorded(make_positioning_plan):
     assert h[-1] < 0.1 * h[0]  # the camera went toward the goal
     assert traj.error_norm[-1] < 1e-3 * traj.error_norm[0]  # without spoiling the point
     assert np.all(traj.rank == 2)
+
+
+def test_zone_inside_records_the_steps_inside_the_dead_zone() -> None:
+    """``zone_inside:<task>`` is 1 exactly where every zoned row's shaped error is 0 (the
+    subject inside the dead zone), for a walker that leaves it; no metric without zones."""
+    from shotkit.api import compile_shot, load_shot_data
+    from shotkit.sim.simulate import simulate as run
+
+    walker = {
+        "name": "walker",
+        "shape": {"kind": "sphere", "radius": 0.1},
+        "pose": {"position": [0, 0, 1.0]},
+        "motion": {"kind": "line", "direction": [1, 0, 0], "speed": 0.8},
+    }
+    task = {
+        "kind": "point",
+        "name": "subject",
+        "point": "walker",
+        "desired": {"fraction": [[0.5, 0.5]]},
+        "zone": {"dead": [0.05, 0.05], "soft": [0.15, 0.15]},
+    }
+    data = {
+        "name": "zones",
+        "scene": {"objects": [walker]},
+        "camera": {"fov": 60, "resolution": [320, 240], "position": [0, -4, 1.0],
+                   "look_at": [0, 0, 1.0]},
+        "timing": {"duration": 2.0, "dt": 0.02, "fps": 10},
+        "task": [task],
+        "control": {"gain": 2.0, "solver": "projection", "max_linear": 2.0, "max_angular": 90},
+    }  # fmt: skip
+    traj = run(compile_shot(load_shot_data(data)))
+    inside = traj.metrics["zone_inside:subject"]
+    expected = np.all(traj.e == 0.0, axis=1).astype(float)
+    assert np.array_equal(inside, expected)
+    assert inside[0] == 1.0 and 0.0 in inside  # it starts inside and leaves
+    del task["zone"]
+    bare = run(compile_shot(load_shot_data(data)))
+    assert not any(k.startswith("zone_inside") for k in bare.metrics)

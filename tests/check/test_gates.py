@@ -1,0 +1,399 @@
+"""Default gates (issue 24): each gate passes and fails on constructed figures, the merge
+with ``expect:``, ``defaults: false``, the ``horizon`` and ``hold`` expects, render's
+warning line, and the golden figures they add; all behind ``DEFAULT_GATES``."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import numpy as np
+import pytest
+
+from shotkit.api import compile_shot, load_shot_data, simulate
+from shotkit.check import expectations as ex
+from shotkit.check.expectations import (
+    CheckResult,
+    default_gates,
+    evaluate,
+    gate_label,
+    gate_warning,
+    gates,
+    held_steps,
+    visibility_targets,
+)
+from shotkit.check.golden import figures
+from shotkit.compile.plan import Plan
+from shotkit.geometry.rotations import pose_from
+from shotkit.geometry.so3 import so3_exp
+from shotkit.shotfile.expect import ExpectSpec
+from shotkit.sim.motion import motion_summary
+from shotkit.sim.trajectory import Trajectory
+
+BOARD = {
+    "name": "board",
+    "shape": {"kind": "box", "size": [0.6, 0.02, 0.6]},
+    "pose": {"position": [0.0, 0.0, 1.0]},
+    "anchors": {
+        "tl": [-0.2, -0.011, 0.2],
+        "tr": [0.2, -0.011, 0.2],
+        "br": [0.2, -0.011, -0.2],
+        "bl": [-0.2, -0.011, -0.2],
+    },
+}
+PILLAR = {
+    "name": "pillar",
+    "shape": {"kind": "box", "size": [0.2, 0.2, 2.0]},
+    "pose": {"position": [1.5, -1.0, 1.0]},
+}
+
+
+def _shot(moving: bool = False, control: dict[str, Any] | None = None, obstacle: bool = True):
+    board = dict(BOARD)
+    if moving:
+        board["motion"] = {"kind": "line", "direction": [1, 0, 0], "speed": 0.1}
+    data: dict[str, Any] = {
+        "name": "gates",
+        "scene": {"objects": [board, *([PILLAR] if obstacle else [])]},
+        "camera": {
+            "fov": 60,
+            "resolution": [64, 48],
+            "position": [0.3, -1.6, 1.2],
+            "look_at": [0.0, 0.0, 1.0],
+        },
+        "timing": {"duration": 0.6, "dt": 0.02, "fps": 10},
+        "task": [
+            {
+                "kind": "points",
+                "name": "corners",
+                "points": ["board.tl", "board.tr", "board.br", "board.bl"],
+                "desired": {"from_camera": {"position": [0.0, -1.2, 1.0], "look_at": [0, 0, 1]}},
+            }
+        ],
+        "control": {"gain": 2.0, **(control or {})},
+    }
+    if obstacle:
+        data["secondary"] = [
+            {"kind": "avoid_obstacles", "obstacles": ["pillar"], "safety": 0.15, "weight": 0.1}
+        ]
+    return load_shot_data(data)
+
+
+@pytest.fixture(scope="module")
+def plan() -> Plan:
+    """A cinematic plan with motion limits, a level horizon and a distance band."""
+    control = {
+        "max_linear_accel": 3.0,
+        "max_angular_accel": 180,
+        "max_linear_jerk": 20,
+        "max_angular_jerk": 1500,
+        "horizon": "level",
+        "distance_band": 0.1,
+    }
+    return compile_shot(_shot(control=control))
+
+
+@pytest.fixture(scope="module")
+def traj(plan: Plan) -> Trajectory:
+    return simulate(dataclasses.replace(plan, control=compile_shot(_shot()).control))
+
+
+@pytest.fixture
+def gates_on(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(ex, "DEFAULT_GATES", True)
+
+
+def _still(traj: Trajectory, roll_deg: np.ndarray | None = None) -> Trajectory:
+    """``traj`` with the camera at rest, looking level along +y (rolled by ``roll_deg``)."""
+    n = traj.n
+    level = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
+    psi = np.zeros(n) if roll_deg is None else roll_deg
+    T = np.array(
+        [
+            pose_from(
+                level @ so3_exp(np.array([0.0, 0.0, math.radians(p)])), np.array([0, -2.0, 1])
+            )
+            for p in psi
+        ]
+    )
+    return dataclasses.replace(traj, T_wc=T, v=np.zeros((n, 6)), converged=True)
+
+
+def _summary(traj: Trajectory, **motion: Any) -> dict[str, Any]:
+    """A summary of ``traj`` with its motion figures, some of them replaced."""
+    mo = motion_summary(traj)
+    for key, value in motion.items():
+        if key in ("acc_linear", "acc_angular"):
+            mo[key] = {"max": value, "p99": value}
+        elif key == "chatter":
+            mo["chatter"]["per_s"] = value
+        elif key == "zigzag":
+            mo["zigzag"]["linear"] = value
+        elif key == "first_step":
+            mo["first_step_speed"]["linear"] = value
+    return {"converged": traj.converged, "final_error": 0.0, "motion": mo, "profile": "cinematic"}
+
+
+def _by_name(checks: list[CheckResult]) -> dict[str, CheckResult]:
+    return {c.name: c for c in checks}
+
+
+def test_the_gates_are_off_by_default(plan: Plan, traj: Trajectory) -> None:
+    """Today's behaviour: no expect -> converged and clearance >= 0; an expect block
+    replaces them; no warning line; no new golden figure."""
+    assert ex.DEFAULT_GATES is False
+    names = [c.name for c in evaluate(None, plan, traj, _summary(traj))]
+    assert names[0] == "converged" and set(names) <= {"converged", "clearance"}
+    exp = ExpectSpec.model_validate({"final_error": 1.0})
+    assert [c.name for c in evaluate(exp, plan, traj, _summary(traj))] == ["final_error"]
+    assert gate_warning(None, plan, _still(traj, np.full(traj.n, 5.0)), _summary(traj)) is None
+    assert "motion.roll.max" not in figures(
+        {"steps": 3, "converged": True, "initial_error": 1, "final_error": 0, **_summary(traj)}
+    )
+
+
+def test_default_gates_come_from_the_resolved_settings(plan: Plan) -> None:
+    g = default_gates(plan)
+    mo = g.expect.motion
+    assert mo is not None
+    assert mo.acc_linear == pytest.approx(3.0 * 1.001)
+    assert mo.acc_angular == pytest.approx(180.0 * 1.001)
+    assert mo.jerk_linear == pytest.approx(20.0 * 1.001)
+    assert mo.jerk_angular == pytest.approx(1500.0 * 1.001)
+    assert (mo.chatter, mo.zigzag, mo.first_step, mo.jerk_after) == (0.0, 0.0, 0.05, 0.2)
+    assert g.expect.horizon is not None and g.expect.horizon.max == 1.0
+    assert [v.target.object for v in g.expect.visibility or []] == ["board"]
+    assert g.expect.clearance == 0.15  # the obstacle cost's safety
+    assert g.expect.converged is True  # the board does not move
+    assert g.band == 0.1
+    # the cinematic profile's values today: no limit, horizon free, no band; a moving
+    # target is not held to converge; no obstacle cost: clearance >= 0
+    bare = default_gates(compile_shot(_shot(moving=True, obstacle=False)))
+    assert bare.expect.motion is not None
+    assert bare.expect.motion.acc_linear is None and bare.expect.motion.jerk_linear is None
+    assert bare.expect.horizon is None and bare.band is None
+    assert bare.expect.converged is None and bare.expect.clearance == 0.0
+    paper = default_gates(compile_shot(_shot(control={"profile": "paper"})))
+    assert paper.expect.converged is True and paper.expect.clearance == 0.0
+    assert paper.expect.motion is None and paper.expect.visibility is None
+
+
+@pytest.mark.usefixtures("gates_on")
+def test_each_motion_gate_passes_and_fails(plan: Plan, traj: Trajectory) -> None:
+    still = _still(traj)
+    ok = _by_name(evaluate(None, plan, still, _summary(still, acc_linear=2.9, acc_angular=100)))
+    for name in (
+        "motion.acc_linear",
+        "motion.acc_angular",
+        "motion.jerk_linear",
+        "motion.jerk_angular",
+        "motion.chatter",
+        "motion.zigzag",
+        "motion.first_step",
+        "horizon",
+        "converged",
+    ):
+        assert ok[name].passed, ok[name].message
+        assert ok[name].loc == ()  # a default: not in the file
+    bad = _summary(still, acc_linear=3.2, acc_angular=200, chatter=0.5, zigzag=2, first_step=0.2)
+    res = _by_name(evaluate(None, plan, still, bad))
+    for name in ("acc_linear", "acc_angular", "chatter", "zigzag", "first_step"):
+        assert not res[f"motion.{name}"].passed
+    # the jerk gate reads the per-step jerk after 0.2 s: a jolt at 0.1 s passes, one at
+    # 0.4 s fails
+    n = traj.n
+    for t_jolt, passes in ((0.1, True), (0.4, False)):
+        x = np.where(traj.t >= t_jolt, 0.5 * 2.0 * (traj.t - t_jolt) ** 2, 0.0)
+        T = still.T_wc.copy()
+        T[:, 0, 3] += x
+        moved = dataclasses.replace(still, T_wc=T)
+        got = _by_name(evaluate(None, plan, moved, _summary(moved)))["motion.jerk_linear"]
+        assert got.passed is passes, got.message
+        # the sampled parabola's acceleration steps 0 -> 1 -> 2 m/s^2: jerk 1 / dt twice
+        assert got.figure == pytest.approx(0.0 if passes else 1.0 / traj.dt, abs=1e-6)
+    assert n > 20
+
+
+@pytest.mark.usefixtures("gates_on")
+def test_horizon_gate_after_the_roll_first_comes_level(plan: Plan, traj: Trajectory) -> None:
+    """A start rolled 8 degrees brought level is not a failure; a roll of 3 degrees later
+    is; a Dutch target is the reference; a free horizon has no gate."""
+    n = traj.n
+    back = np.maximum(8.0 - 40.0 * traj.t, 0.0)  # within 1 degree from 0.18 s, level at 0.2
+    got = _by_name(evaluate(None, plan, _still(traj, back), _summary(traj)))["horizon"]
+    assert got.passed and got.figure == pytest.approx(0.8)
+    assert got.worst_time == pytest.approx(0.18)
+    later = back + np.where(traj.t > 0.4, 3.0, 0.0)
+    got = _by_name(evaluate(None, plan, _still(traj, later), _summary(traj)))["horizon"]
+    assert not got.passed and got.figure == pytest.approx(3.0)
+    assert got.worst_time is not None and got.worst_time > 0.4
+    never = _by_name(evaluate(None, plan, _still(traj, np.full(n, 5.0)), _summary(traj)))
+    assert not never["horizon"].passed and "never came within" in never["horizon"].message
+    dutch = dataclasses.replace(plan, control=dataclasses.replace(plan.control, horizon=0.2))
+    rolled = _still(traj, np.full(n, math.degrees(0.2) + 0.5))
+    assert _by_name(evaluate(None, dutch, rolled, _summary(traj)))["horizon"].passed
+    free = dataclasses.replace(plan, control=dataclasses.replace(plan.control, horizon=None))
+    assert "horizon" not in _by_name(evaluate(None, free, rolled, _summary(traj)))
+
+
+@pytest.mark.usefixtures("gates_on")
+def test_visibility_clearance_band_and_converged_gates(plan: Plan, traj: Trajectory) -> None:
+    still = _still(traj)
+    n = traj.n
+    # not measured: the visibility gate is left out, not failed
+    assert not any(c.name.startswith("visibility") for c in evaluate(None, plan, still, {}))
+    assert visibility_targets(None, plan) == ["board"]
+    vis = np.ones(n)
+    vis[: n // 10] = 0.5  # 10 % of the steps poorly visible
+    metrics = {
+        "visibility:board": vis,
+        "clearance": np.full(n, 0.1),
+        "distance_error": np.full(n, 0.05),
+    }
+    res = _by_name(evaluate(None, plan, dataclasses.replace(still, metrics=metrics), {}))
+    assert not res["visibility.board.share_below"].passed
+    assert not res["clearance"].passed  # 0.1 < safety 0.15
+    assert res["distance_band.distance_error"].passed
+    metrics = {
+        "visibility:board": np.r_[np.ones(n - 1), 0.9],  # 1 step of n poor: under 5 %
+        "clearance": np.full(n, 0.2),
+        "guide.distance_error": np.r_[np.zeros(n - 1), -0.12],
+    }
+    res = _by_name(
+        evaluate(None, plan, dataclasses.replace(still, metrics=metrics, converged=False), {})
+    )
+    assert res["visibility.board.share_below"].passed and res["clearance"].passed
+    assert not res["distance_band.guide.distance_error"].passed
+    assert not res["converged"].passed
+    moving = compile_shot(_shot(moving=True))
+    assert "converged" not in _by_name(
+        evaluate(None, moving, dataclasses.replace(still, converged=False), {})
+    )
+
+
+@pytest.mark.usefixtures("gates_on")
+def test_an_expect_key_replaces_the_default_of_its_name(plan: Plan, traj: Trajectory) -> None:
+    still = _still(traj)
+    exp = ExpectSpec.model_validate(
+        {
+            "motion": {"acc_linear": 10.0},
+            "converged": False,
+            "visibility": [{"target": "board", "min": 0.2}],
+        }
+    )
+    spec, default, band = gates(exp, plan)
+    assert spec is not None and spec.motion is not None
+    assert spec.motion.acc_linear == 10.0 and spec.motion.chatter == 0.0
+    assert "motion.acc_linear" not in default and "motion.chatter" in default
+    assert "converged" not in default and "visibility.board" not in default and band == 0.1
+    res = _by_name(evaluate(exp, plan, still, _summary(still, acc_linear=5.0, chatter=1.0)))
+    assert res["motion.acc_linear"].passed and res["motion.acc_linear"].loc == (
+        "expect",
+        "motion",
+        "acc_linear",
+    )
+    assert not res["motion.chatter"].passed and res["motion.chatter"].loc == ()
+    assert not res["converged"].passed  # the file says: must not converge
+    assert "visibility.board.share_below" not in res  # the file's entry replaced it
+    # distance: replaces the band gate
+    with_distance = ExpectSpec.model_validate({"distance": [{"target": "board", "range": [0, 9]}]})
+    assert gates(with_distance, plan)[2] is None
+
+
+@pytest.mark.usefixtures("gates_on")
+def test_defaults_false_keeps_only_the_file_s_keys(plan: Plan, traj: Trajectory) -> None:
+    exp = ExpectSpec.model_validate({"defaults": False, "final_error": 1.0})
+    still = _still(traj, np.full(traj.n, 5.0))
+    names = [c.name for c in evaluate(exp, plan, still, _summary(still, chatter=3.0))]
+    assert names == ["final_error"]
+    assert gates(exp, plan)[1] == frozenset()
+
+
+@pytest.mark.usefixtures("gates_on")
+def test_the_paper_profile_keeps_today_s_defaults(traj: Trajectory) -> None:
+    paper = compile_shot(_shot(control={"profile": "paper"}))
+    assert paper.profile == "paper"
+    still = _still(traj, np.full(traj.n, 5.0))
+    names = {c.name for c in evaluate(None, paper, still, _summary(still, chatter=3.0))}
+    assert names <= {"converged", "clearance"} and "converged" in names
+
+
+def test_the_horizon_expect_checks_the_roll_without_the_gates(plan: Plan, traj: Trajectory) -> None:
+    exp = ExpectSpec.model_validate({"horizon": {"max": 2.0, "after": 0.3}})
+    roll = np.where(traj.t < 0.3, 10.0, 1.5)
+    got = _by_name(evaluate(exp, plan, _still(traj, roll), {}))["horizon"]
+    assert got.passed and got.figure == pytest.approx(1.5) and got.loc == ("expect", "horizon")
+    got = _by_name(evaluate(exp, plan, _still(traj, roll + 1.0), {}))["horizon"]
+    assert not got.passed
+
+
+def test_held_steps_count_the_time_inside() -> None:
+    inside = np.array([0, 1, 1, 1, 1, 0, 1, 1, 1, 1, 1], dtype=float)
+    held = held_steps(inside, 0.1, 0.2)  # two steps in before, then held
+    assert held.tolist() == [False, False, False, True, True, False, False, False, True, True, True]
+    assert held_steps(inside, 0.1, 0.0).tolist() == (inside > 0).tolist()
+
+
+def test_the_hold_expect(plan: Plan, traj: Trajectory) -> None:
+    """Still while inside passes; moving 0.05 m/s while held fails, at the held steps
+    only; moving before the subject has been inside for 'after' s passes; a task with no
+    dead zone is a located failure."""
+    n, dt = traj.n, traj.dt
+    exp = ExpectSpec.model_validate({"hold": {"task": "corners", "after": 0.1}})
+    missing = _by_name(evaluate(exp, plan, _still(traj), {}))
+    assert not missing["hold.speed"].passed and "no dead zone" in missing["hold.speed"].message
+    assert missing["hold.speed"].loc == ("expect", "hold", "task")
+    inside = (traj.t >= 0.3).astype(float)
+    still = _still(traj)
+    still = dataclasses.replace(still, metrics={"zone_inside:corners": inside})
+    res = _by_name(evaluate(exp, plan, still, {}))
+    assert res["hold.speed"].passed and res["hold.angular"].passed
+    T = still.T_wc.copy()
+    T[:, 0, 3] += 0.05 * traj.t  # 0.05 m/s throughout
+    res = _by_name(evaluate(exp, plan, dataclasses.replace(still, T_wc=T), {}))
+    assert not res["hold.speed"].passed and res["hold.speed"].figure == pytest.approx(0.05)
+    assert res["hold.speed"].worst_time is not None and res["hold.speed"].worst_time >= 0.4 - 1e-9
+    # moving only until 0.38 s (inside from 0.3 s, held from 0.4 s on): passes
+    T = still.T_wc.copy()
+    T[:, 0, 3] += 0.05 * np.minimum(traj.t, 0.38)
+    res = _by_name(evaluate(exp, plan, dataclasses.replace(still, T_wc=T), {}))
+    assert res["hold.speed"].passed, res["hold.speed"].message
+    # turning while held: the angular figure (deg/s)
+    spin = _still(traj, np.degrees(0.1) * traj.t)  # 0.1 rad/s about the optical axis
+    spin = dataclasses.replace(spin, metrics={"zone_inside:corners": inside})
+    res = _by_name(evaluate(exp, plan, spin, {}))
+    assert not res["hold.angular"].passed
+    assert res["hold.angular"].figure == pytest.approx(math.degrees(0.1), rel=1e-6)
+    assert n * dt > 0.5
+
+
+@pytest.mark.usefixtures("gates_on")
+def test_render_s_warning_line_names_each_failed_gate(plan: Plan, traj: Trajectory) -> None:
+    still = _still(traj, np.full(traj.n, 3.1))
+    line = gate_warning(None, plan, still, _summary(still, acc_linear=4.0, chatter=0.0))
+    assert line == "fails gates acc_linear (4 > 3 m/s^2), horizon (3.1 > 1 deg)"
+    # no visibility measured (render --no-frames): not named
+    assert "visibility" not in line
+    assert gate_warning(None, plan, _still(traj), _summary(_still(traj))) is None
+    c = CheckResult("clearance", 0.05, ">= 0.15", False, "", ())
+    assert gate_label(c) == "clearance (0.05 < 0.15 m)"
+    c = CheckResult("distance.walker", 5.0, "in [2.5, 4]", False, "", ())
+    assert gate_label(c) == "distance.walker (5, not in [2.5, 4])"
+    assert gate_label(CheckResult("converged", 0.0, "true", False, "", ())) == "converged (no)"
+
+
+@pytest.mark.usefixtures("gates_on")
+def test_golden_figures_of_a_cinematic_run_gain_jerk_and_roll(traj: Trajectory) -> None:
+    base = {"steps": 3, "converged": True, "initial_error": 1.0, "final_error": 0.0}
+    cine = figures({**base, **_summary(traj)})
+    for key in (
+        "motion.jerk_linear.max_after_start",
+        "motion.jerk_angular.max_after_start",
+        "motion.roll.max",
+    ):
+        assert key in cine
+    paper = figures({**base, **_summary(traj), "profile": "paper"})
+    assert "motion.roll.max" not in paper
+    old = figures({**base, **{k: v for k, v in _summary(traj).items() if k != "profile"}})
+    assert "motion.roll.max" not in old
