@@ -249,6 +249,30 @@ def _control(spec: sh.ControlSpec) -> ControlSettings:
     )
 
 
+def _hold_task(
+    spec: sh.ShotSpec, tasks: list[FeatureTask | None], src: Located, problems: list[str]
+) -> None:
+    """``expect.hold`` names a task with a dead zone (its ``zone_inside`` metric)."""
+    hold = spec.expect.hold if spec.expect is not None else None
+    if hold is None:
+        return
+    found = [t for t in tasks if t is not None and t.name == hold.task]
+    if not found:
+        names = ", ".join(t.name for t in tasks if t is not None)
+        problems.append(
+            src.problem(
+                ("expect", "hold", "task"), f"no task named {hold.task!r} (the tasks: {names})"
+            )
+        )
+    elif found[0].zones is None or not bool((found[0].zones.dead > 0.0).any()):
+        problems.append(
+            src.problem(
+                ("expect", "hold", "task"),
+                f"task {hold.task!r} has no dead zone to hold in: give it zone.dead",
+            )
+        )
+
+
 def _horizon(value: str | float) -> float | None:
     """``control.horizon`` as a roll target (rad), None for ``free``."""
     if value == "free":
@@ -420,6 +444,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
                 src.problem((*shot.task_loc(i), "name"), f"duplicate task name '{t.name}'")
             )
     levels = _levels(shot, tasks, control, src, problems)
+    _hold_task(spec, tasks, src, problems)
     if control.solver != "qp":
         for i, t in enumerate(tasks):
             if t is not None and t.zones is not None and t.zones.has_hard:

@@ -257,3 +257,50 @@ def test_problems_in_three_sections_are_reported_in_one_pass(tmp_path):
     assert lines[0].startswith(f"{shot}:5:")  # the move
     assert lines[1].startswith(f"{shot}:12:") and "task[0].desired" in lines[1]
     assert lines[2].startswith(f"{shot}:14:") and "secondary[0]" in lines[2]
+
+
+def test_expect_hold_must_name_a_task_with_a_dead_zone(tmp_path):
+    """``expect.hold.task``: an unknown task, or one without a dead zone, is located at
+    the key; a task with one compiles, and its plan carries the shot's profile."""
+    from shotkit.api import compile_shot, load_shot
+    from shotkit.errors import SpecError
+
+    (tmp_path / "scene.yaml").write_text(
+        "objects:\n  - {name: walker, shape: {kind: sphere, radius: 0.1},"
+        " pose: {position: [0, 0, 1.0]}}\n",
+        encoding="utf-8",
+    )
+
+    def shot(zone: str, task: str) -> Path:
+        p = tmp_path / "hold.yaml"
+        p.write_text(
+            "\n".join(
+                [
+                    "scene: scene.yaml",
+                    "camera: {fov: 60, position: [0, -4, 1.0], look_at: [0, 0, 1.0]}",
+                    "timing: {duration: 0.2}",
+                    "task:",
+                    "  - kind: point",
+                    "    name: subject",
+                    "    point: walker",
+                    "    desired: {fraction: [[0.5, 0.5]]}",
+                    f"    {zone}",
+                    "expect:",
+                    f"  hold: {{task: {task}}}",
+                    "",
+                ]
+            ),
+            encoding="utf-8",
+        )
+        return p
+
+    for zone, task, words in (
+        ("zone: {dead: [0.1, 0.1]}", "nobody", "no task named 'nobody' (the tasks: subject)"),
+        ("# no zone", "subject", "task 'subject' has no dead zone"),
+    ):
+        with pytest.raises(SpecError) as info:
+            compile_shot(load_shot(shot(zone, task)))
+        (line,) = info.value.lines()
+        assert line.startswith(f"{tmp_path / 'hold.yaml'}:11:") and words in line, line
+    plan = compile_shot(load_shot(shot("zone: {dead: [0.1, 0.1]}", "subject")))
+    assert plan.profile == "cinematic"
