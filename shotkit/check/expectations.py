@@ -275,6 +275,8 @@ def gates(
             update["motion"] = merged
             default |= {f"motion.{k}" for k in keep}
         elif key == "visibility":
+            if key in own and expect is not None and expect.visibility is None:
+                continue  # ``visibility: null``: no visibility gate
             mine_v = list(expect.visibility or []) if expect is not None else []
             seen = {v.target.object for v in mine_v}
             extra = [v for v in value if v.target.object not in seen]

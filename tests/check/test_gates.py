@@ -302,6 +302,18 @@ def test_an_expect_key_replaces_the_default_of_its_name(plan: Plan, traj: Trajec
 
 
 @pytest.mark.usefixtures("gates_on")
+def test_a_key_written_null_drops_its_gate(plan: Plan, traj: Trajectory) -> None:
+    exp = ExpectSpec.model_validate(
+        {"motion": {"first_step": None}, "horizon": None, "visibility": None, "clearance": None}
+    )
+    spec, default, _ = gates(exp, plan)
+    assert spec is not None and spec.motion is not None
+    assert spec.motion.first_step is None and spec.motion.chatter == 0.0
+    assert spec.horizon is None and spec.visibility is None and spec.clearance is None
+    assert not {"horizon", "clearance", "visibility.board", "motion.first_step"} & default
+
+
+@pytest.mark.usefixtures("gates_on")
 def test_defaults_false_keeps_only_the_file_s_keys(plan: Plan, traj: Trajectory) -> None:
     exp = ExpectSpec.model_validate({"defaults": False, "final_error": 1.0})
     still = _still(traj, np.full(traj.n, 5.0))
