@@ -18,7 +18,9 @@ from shotkit.features.base import Feature
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Array, FeatureVec, Pose
 from shotkit.scene.world import Source, World
+from shotkit.shotfile.profiles import ControlKey
 from shotkit.tasks.control import ControlSettings
+from shotkit.tasks.qp import InequalitySource
 from shotkit.tasks.secondary import WeightedCost
 from shotkit.tasks.zones import Zones
 
@@ -104,6 +106,11 @@ class Plan:
         The primary task, stacked in this order.
     control : ControlSettings
     secondary : tuple[WeightedCost, ...]
+    rows : tuple[InequalitySource, ...]
+        Row sources that are not costs (no gradient, no cost column): the ``qp`` solver
+        gets their ``inequalities(ctx)`` at every step, and their ``metrics(ctx)`` (if
+        any) become per-step metrics under their ``name``. The compiler builds them from
+        the control settings (``control.horizon``) and from ``rows_only`` entries.
     stop : StopSettings
     metadata : dict
         Free-form facts carried to the summary (source file, scene file...).
@@ -116,9 +123,10 @@ class Plan:
         recorded in the outputs, never read by the loop.
     shake : Shake or None
         Handheld shake of the rendered camera only: the loop never reads it.
-    profile : str
-        The shot's resolved control profile (``cinematic`` or ``paper``): which default
-        gates ``shotkit check`` holds it to; the loop never reads it.
+    control_keys : tuple of ControlKey
+        The shot's resolved ``control`` keys in file units, with where each came from
+        (profile, move or shot): what ``shotkit compile`` prints; the loop reads
+        ``control``.
     """
 
     name: str
@@ -131,11 +139,18 @@ class Plan:
     stop: StopSettings
     fps: float = 25.0
     secondary: tuple[WeightedCost, ...] = ()
+    rows: tuple[InequalitySource, ...] = ()
     metadata: dict[str, str] = field(default_factory=dict)
     levels: tuple[tuple[int, ...], ...] = ()
     lens: Lens | None = None
     shake: Shake | None = None
-    profile: str = "cinematic"
+    control_keys: tuple[ControlKey, ...] = ()
+
+    @property
+    def profile(self) -> str:
+        """The control profile the shot resolved (``cinematic`` when not recorded)."""
+        keys = {k.key: k.value for k in self.control_keys}
+        return str(keys.get("profile", "cinematic"))
 
     @property
     def dim(self) -> int:
