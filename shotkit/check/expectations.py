@@ -153,8 +153,10 @@ class DefaultGates:
     expect : ExpectSpec
         The gates that are ``expect:`` keys.
     band : float or None
-        The distance band (share of the set distance): every ``distance_error`` metric
-        (signed ``(r - d) / d`` per step) within +-band; None: no band gate.
+        The control's distance band (share of the set distance): every
+        ``distance_error`` metric (signed ``(r - d) / d`` per step) within its source's
+        band, this one when its source is not found; the gate also applies without it
+        when a cost or row source has a band.
     """
 
     expect: ExpectSpec
@@ -243,7 +245,8 @@ def gates(
         ``motion.acc_linear``, ``visibility.<object>``... (their checks are located at
         ``()`` and left out when they have no figure).
     band : float or None
-        The default distance band gate (None: none).
+        The control's distance band (the band gate, ``distance_band`` in ``default``,
+        reads each source's own).
     """
     if not DEFAULT_GATES:
         return expect, frozenset(), None
@@ -286,7 +289,7 @@ def gates(
             update[key] = value
             default.add(key)
     band = d.band if "distance" not in own else None
-    if band is not None:
+    if "distance" not in own and (band is not None or _band_sources(plan)):
         default.add("distance_band")
     return spec.model_copy(update=update), frozenset(default), band
 
@@ -360,8 +363,8 @@ def evaluate(
     if spec is None:
         return _legacy_defaults(traj)
     checks = _checks(spec, plan, traj, summary)
-    if band is not None:
-        checks += _band_checks(traj, band)
+    if band is not None or "distance_band" in default:
+        checks += _band_checks(plan, traj, band)
     out: list[CheckResult] = []
     late: list[CheckResult] = []
     for c in checks:
@@ -732,23 +735,49 @@ def _hold_checks(h: Any, traj: Trajectory, loc: Loc) -> list[CheckResult]:
     return out
 
 
-def _band_checks(traj: Trajectory, band: float) -> list[CheckResult]:
-    """``|distance_error| <= band`` for every ``distance_error`` metric of the run."""
+def _band_sources(plan: Plan) -> dict[str, tuple[float, bool]]:
+    """The distance bands of the plan's costs and row sources, by name: ``(band,
+    near_only)`` (a share of the set distance; ``near_only``: only the floor)."""
+    out: dict[str, tuple[float, bool]] = {}
+    for source in (*(wc.cost for wc in plan.secondary), *plan.rows):
+        band = getattr(source, "band", None)
+        if band is not None and getattr(source, "distance", None) is not None:  # not a roll's
+            name = str(getattr(source, "name", type(source).__name__))
+            out[name] = (float(band), bool(getattr(source, "near_only", False)))
+    return out
+
+
+def _band_checks(plan: Plan, traj: Trajectory, band: float | None) -> list[CheckResult]:
+    """Every ``distance_error`` metric (signed ``(r - d) / d``) within its source's band
+    (``near_only``: only ``>= -band``), or ``band`` (the control's) when the source is not
+    found; none without a band."""
+    sources = _band_sources(plan)
     out = []
     for key in sorted(traj.metrics):
         if key != "distance_error" and not key.endswith(".distance_error"):
             continue
-        a = np.abs(traj.metrics[key])
+        owner = key.removesuffix(".distance_error") if key != "distance_error" else None
+        if owner is None and len(sources) == 1:
+            b, near = next(iter(sources.values()))
+        elif owner is not None and owner in sources:
+            b, near = sources[owner]
+        elif band is not None:
+            b, near = band, False
+        else:
+            continue
+        err = np.asarray(traj.metrics[key], dtype=np.float64)
+        a = np.maximum(-err, 0.0) if near else np.abs(err)
         if not np.isfinite(a).any():
             continue
         k = int(np.nanargmax(a))
+        what = "closest approach" if near else "largest distance error"
         out.append(
             _at_most(
                 f"distance_band.{key}",
                 float(a[k]),
-                band * (1.0 + ROUNDING),
+                b * (1.0 + ROUNDING),
                 (),
-                f"largest distance error {key} (share of the set distance)",
+                f"{what} {key} (share of the set distance)",
                 worst_time=float(traj.t[k]),
             )
         )

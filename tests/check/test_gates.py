@@ -273,6 +273,32 @@ def test_visibility_clearance_band_and_converged_gates(plan: Plan, traj: Traject
 
 
 @pytest.mark.usefixtures("gates_on")
+def test_the_band_gate_reads_each_source_s_band(plan: Plan, traj: Trajectory) -> None:
+    """A one-sided band (``near_only``, the over-the-shoulder floor) allows any distance
+    beyond it and fails under it; a named source's own band wins over the control's."""
+    from shotkit.tasks.secondary import KeepDistance
+
+    floor = KeepDistance(target="board", distance=2.0, band=0.2, near_only=True, name="other")
+    banded = dataclasses.replace(plan, rows=(floor,))
+    n = traj.n
+    far = dataclasses.replace(_still(traj), metrics={"distance_error": np.full(n, 0.5)})
+    res = _by_name(evaluate(None, banded, far, {}))
+    assert res["distance_band.distance_error"].passed
+    near = dataclasses.replace(_still(traj), metrics={"distance_error": np.full(n, -0.25)})
+    got = _by_name(evaluate(None, banded, near, {}))["distance_band.distance_error"]
+    assert not got.passed and got.figure == pytest.approx(0.25)
+    two = KeepDistance(target="board", distance=2.0, band=0.3, name="subject")
+    both = dataclasses.replace(plan, rows=(floor, two))
+    m = {"subject.distance_error": np.full(n, -0.25), "other.distance_error": np.full(n, 0.9)}
+    res = _by_name(evaluate(None, both, dataclasses.replace(_still(traj), metrics=m), {}))
+    assert res["distance_band.subject.distance_error"].passed  # 0.25 <= its 0.3
+    assert res["distance_band.other.distance_error"].passed
+    # no band anywhere: no gate
+    free = dataclasses.replace(plan, control=dataclasses.replace(plan.control, distance_band=None))
+    assert not any(c.name.startswith("distance_band") for c in evaluate(None, free, near, {}))
+
+
+@pytest.mark.usefixtures("gates_on")
 def test_an_expect_key_replaces_the_default_of_its_name(plan: Plan, traj: Trajectory) -> None:
     still = _still(traj)
     exp = ExpectSpec.model_validate(
