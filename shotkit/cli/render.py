@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import (
     BarColumn,
     MofNCompleteColumn,
@@ -217,6 +218,14 @@ def render(
     def done(i: int, folder: Path, data: dict[str, Any]) -> None:
         for line in stall_warnings(data) + gave_way_warnings(data):
             console.print(f"[yellow]warning:[/] {shots[i]}: {line}", highlight=False)
+        gate_line = _gate_line(loaded[i], plans[i], folder, data)
+        if gate_line is not None:
+            # one line whatever the terminal's width
+            console.print(
+                f"[yellow]warning:[/] {escape(f'{shots[i]}: {gate_line}')}",
+                highlight=False,
+                soft_wrap=True,
+            )
         if not quiet:
             state = "converged" if data["converged"] else "not converged"
             print(
@@ -300,6 +309,19 @@ def gave_way_warnings(data: dict[str, Any]) -> list[str]:
             f" (max slack {r['max_slack']:.3g})"
         )
     return out
+
+
+def _gate_line(shot: LoadedShot, plan: Plan, folder: Path, data: dict[str, Any]) -> str | None:
+    """The gates the run in ``folder`` fails (``check.expectations.gate_warning``), those
+    it has figures for (no visibility unless measured); None with the gates off."""
+    from shotkit.check import expectations
+
+    if not expectations.DEFAULT_GATES:
+        return None
+    from shotkit.sim.trajectory import Trajectory
+
+    traj = Trajectory.load(folder / "trajectory.npz")
+    return expectations.gate_warning(shot.spec.expect, plan, traj, data)
 
 
 def _zigzag_words(m: dict[str, Any]) -> str:
