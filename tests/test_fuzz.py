@@ -1743,6 +1743,8 @@ ADDITIONS: dict[str, tuple[str, Edit]] = {
         ),
     ),
     "GridSpec": ("positioning", _put(("shot", "output", "grid"), {})),
+    "HorizonExpect": ("positioning", _put(("shot", "expect", "horizon"), {"max": 1.0})),
+    "HoldExpect": ("deadzone_follow", _put(("shot", "expect", "hold"), {"task": "head"})),
     "GradientSpec": (
         "positioning",
         _put(("shot", "output", "background"), {"top": [0.2, 0.3, 0.5], "bottom": [0.9, 0.9, 0.9]}),
