@@ -22,6 +22,7 @@ import numpy as np
 from shotkit.moves._common import ScenePoint, cost_eval
 from shotkit.moves.follow import TrajectoryFollowing
 from shotkit.planning.guide import Guide
+from shotkit.sim.runs import true_runs
 from shotkit.sim.trajectory import Trajectory
 from shotkit.tasks.qp import NO_ROWS, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext, distance_band_rows
@@ -144,20 +145,11 @@ def stall_intervals(
 ) -> list[list[float]]:
     """Intervals ``[t0, t1]`` (s) where ``lag`` (n,) stays above ``threshold`` (m) for at
     least ``min_time`` (s); ``t`` (n,) the step times."""
-    over = np.asarray(lag) > threshold
-    out: list[list[float]] = []
-    k, n = 0, over.size
-    while k < n:
-        if not over[k]:
-            k += 1
-            continue
-        j = k
-        while j + 1 < n and over[j + 1]:
-            j += 1
-        if float(t[j] - t[k]) >= min_time - 1e-9:
-            out.append([float(t[k]), float(t[j])])
-        k = j + 1
-    return out
+    return [
+        [float(t[a]), float(t[b])]
+        for a, b in true_runs(np.asarray(lag) > threshold)
+        if float(t[b] - t[a]) >= min_time - 1e-9
+    ]
 
 
 def stall_summary(costs: Any, traj: Trajectory) -> dict[str, Any] | None:

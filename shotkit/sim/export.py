@@ -17,6 +17,7 @@ import numpy as np
 
 from shotkit.geometry.rotations import quat_from_matrix
 from shotkit.geometry.types import Array
+from shotkit.sim.runs import run_spans
 from shotkit.sim.trajectory import Trajectory
 
 BASE_COLUMNS = (
@@ -96,22 +97,6 @@ def clearance_summary(traj: Trajectory, threshold: float) -> dict[str, Any] | No
     }
 
 
-def _runs(t: Array, on: Array) -> list[list[float]]:
-    """The spans ``[t0, t1]`` (s, first and last step) of the runs of ``on`` (n,) bool."""
-    out: list[list[float]] = []
-    k, n = 0, on.size
-    while k < n:
-        if not on[k]:
-            k += 1
-            continue
-        j = k
-        while j + 1 < n and on[j + 1]:
-            j += 1
-        out.append([float(t[k]), float(t[j])])
-        k = j + 1
-    return out
-
-
 def gave_way_summary(traj: Trajectory) -> dict[str, Any] | None:
     """The ``gave_way`` entry of ``summary.json`` (``safety_first`` runs only, else None):
     per row category that gave way on some step, ``steps`` (how many), ``spans`` (the
@@ -133,7 +118,7 @@ def gave_way_summary(traj: Trajectory) -> dict[str, Any] | None:
         slack = np.nan_to_num(np.vstack([traj.metrics[c][on] for c in cols]), nan=0.0, posinf=0.0)
         out[name] = {
             "steps": int(on.sum()),
-            "spans": _runs(traj.t, on),
+            "spans": run_spans(traj.t, on),
             "max_slack": float(slack.max(initial=0.0)),
         }
     return out

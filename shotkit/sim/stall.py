@@ -28,6 +28,7 @@ import numpy as np
 
 from shotkit.geometry.types import Array
 from shotkit.scene.world import World
+from shotkit.sim.runs import run_spans, true_runs
 
 __all__ = [
     "SIGHT_GATE",
@@ -110,42 +111,14 @@ def reactive_stalls(
             if float(e[a : b + 1].min()) >= (1.0 - drop) * float(e[a]):
                 covered[a : b + 1] = True
         k = j + 1
-    return _runs(t, covered)
-
-
-def _runs(t: Array, mask: Array) -> list[list[float]]:
-    """``[t0, t1]`` of each run of true steps of ``mask``."""
-    out: list[list[float]] = []
-    k, n = 0, mask.size
-    while k < n:
-        if not mask[k]:
-            k += 1
-            continue
-        j = k
-        while j + 1 < n and mask[j + 1]:
-            j += 1
-        out.append([float(t[k]), float(t[j])])
-        k = j + 1
-    return out
+    return run_spans(t, covered)
 
 
 def spans_below(t: Array, values: Array, gate: float) -> list[tuple[int, int]]:
     """Index ranges ``(i0, i1)`` (inclusive) of the runs of finite ``values`` (n,) under
     ``gate``; ``t`` (n,) their times (s), in increasing order."""
     v = np.asarray(values, dtype=np.float64)
-    under = np.isfinite(v) & (v < gate)
-    out: list[tuple[int, int]] = []
-    k, n = 0, under.size
-    while k < n:
-        if not under[k]:
-            k += 1
-            continue
-        j = k
-        while j + 1 < n and under[j + 1]:
-            j += 1
-        out.append((k, j))
-        k = j + 1
-    return out
+    return true_runs(np.isfinite(v) & (v < gate))
 
 
 def sight_blocked(
