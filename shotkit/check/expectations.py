@@ -41,7 +41,7 @@ from shotkit.sim.trajectory import Trajectory
 #: Whether ``check`` and ``render`` hold shots to their profile's default gates
 #: (:func:`default_gates`, merged with ``expect:``). Off until the cinematic profile's
 #: limits are on (issue 24): today's cinematic shots do not meet them yet.
-DEFAULT_GATES = False
+DEFAULT_GATES = True
 #: The gates' figures a cinematic run is held to.
 FIRST_STEP = 0.05  # m/s
 HORIZON = 1.0  # deg

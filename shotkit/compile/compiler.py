@@ -250,6 +250,7 @@ def _control(spec: sh.ControlSpec) -> ControlSettings:
         horizon=_horizon(spec.horizon),
         distance_band=spec.distance_band,
         plan_auto=spec.plan == "auto",
+        safety_first=spec.profile == "cinematic" and spec.solver == "qp",
     )
 
 

@@ -15,6 +15,14 @@ PROFILES: dict[str, dict[str, Any]] = {
     # the camera a director expects from a shot written with the defaults
     "cinematic": {
         "solver": "qp",
+        "max_linear_accel": 3.0,
+        "max_angular_accel": 180.0,
+        "max_linear_jerk": 20.0,
+        "max_angular_jerk": 1500.0,
+        "smooth_start": 3.0,
+        "horizon": "level",
+        "distance_band": 0.1,
+        "plan": "auto",
     },
     # Marchand & Courty's law as the paper runs it (and ViSP's iteration counts)
     "paper": {

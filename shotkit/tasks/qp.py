@@ -690,16 +690,18 @@ def _slack(Gh: Array, lo: Array, hi: Array, Gs: Array, hs: Array, solve: QPSolve
 GAVE_WAY_TOL = 1e-9
 #: The tiers of the cascade, by index: 0 physical (never relaxed), 1 safety, 2 comfort
 #: (acceleration), 3 comfort (jerk), 4 framing; relaxed in this order.
-_N_TIERS = 5
+_N_TIERS = 6
 #: Slacks (m/s) this small may be the slack QP's damping alone: checked without slack.
 _SMALL_SLACK = 1e-5
 
 
 def _tier_of(cat: NDArray[np.int64]) -> NDArray[np.int64]:
     """Tier index (m,) of rows of categories ``cat`` (m,): a row with a physical bit is
-    physical, else safety (``DAMPER``), else acceleration, else jerk; anything else is
-    framing."""
-    tier = np.full(cat.shape, 4, dtype=np.int64)
+    physical, else safety (``DAMPER``), else acceleration, else jerk, else the horizon;
+    anything else is framing (the distance band, keep-in-frame, occlusion, zone and task
+    limits): a level horizon gives way to comfort only, never to the framing."""
+    tier = np.full(cat.shape, 5, dtype=np.int64)
+    tier[(cat & HORIZON) != 0] = 4
     tier[(cat & JERK) != 0] = 3
     tier[(cat & ACCELERATION) != 0] = 2
     tier[(cat & SAFETY_TIER) != 0] = 1
@@ -796,7 +798,7 @@ class CascadeResult(NamedTuple):
         solved for, dropped); the physical rows' are unchanged.
     slack : (m,)
         The slack of every row (0 for the physical rows and the dropped ones).
-    dropped : (5,) bool
+    dropped : (6,) bool
         Which tiers were dropped.
     """
 
@@ -808,7 +810,7 @@ class CascadeResult(NamedTuple):
 def slack_cascade(G: Array, h: Array, tier: NDArray[np.int64], solve: QPSolve) -> CascadeResult:
     """Lexicographic least slack over the tiers of the rows ``G x <= h`` (m, n).
 
-    For each tier ``t = 1..4`` in turn: ``min ||w_t||^2`` subject to the physical rows
+    For each tier ``t = 1..5`` in turn: ``min ||w_t||^2`` subject to the physical rows
     (tier 0, never relaxed), the tiers above at their slack (+ ``GAVE_WAY_TOL``), tier
     ``t`` with slack ``w_t >= 0``, the tiers below dropped (the generalised
     :func:`_slack`; Kanoun et al. 2011, the slack variables of a hierarchy of
@@ -1200,5 +1202,5 @@ def _safety_first(
         gave_way,
         float(tier_slack[1]),
         float(max(tier_slack[2], tier_slack[3])),
-        float(tier_slack[4]),
+        float(max(tier_slack[4], tier_slack[5])),
     )
