@@ -750,7 +750,7 @@ def _band_sources(plan: Plan) -> dict[str, tuple[float, bool]]:
 def _band_checks(plan: Plan, traj: Trajectory, band: float | None) -> list[CheckResult]:
     """Every ``distance_error`` metric (signed ``(r - d) / d``) within its source's band
     (``near_only``: only ``>= -band``), or ``band`` (the control's) when the source is not
-    found; none without a band."""
+    found, from the first step inside the band on; none without a band."""
     sources = _band_sources(plan)
     out = []
     for key in sorted(traj.metrics):
@@ -769,6 +769,25 @@ def _band_checks(plan: Plan, traj: Trajectory, band: float | None) -> list[Check
         a = np.maximum(-err, 0.0) if near else np.abs(err)
         if not np.isfinite(a).any():
             continue
+        # a start outside the band is brought into it (at the comfort limits): the band
+        # holds from the first step inside it on, as the horizon from its first level step
+        inside = np.flatnonzero(a <= b)
+        if inside.size == 0:
+            k = int(np.nanargmin(a))
+            out.append(
+                CheckResult(
+                    f"distance_band.{key}",
+                    float(a[k]),
+                    f"<= {_fmt(b)}",
+                    False,
+                    f"{key} never came within the band of {_fmt(b)} (closest"
+                    f" {_fmt(float(a[k]))})",
+                    (),
+                    float(traj.t[k]),
+                )
+            )
+            continue
+        a = np.where(np.arange(a.size) >= inside[0], a, 0.0)
         k = int(np.nanargmax(a))
         what = "closest approach" if near else "largest distance error"
         out.append(

@@ -26,7 +26,9 @@ from shotkit.geometry import se3
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.primitives import Primitive
 from shotkit.geometry.types import Array, Pose
+from shotkit.moves.height import HeightBand
 from shotkit.moves.horizon import HorizonBand
+from shotkit.scene.shapes import PlaneShape
 from shotkit.scene.world import World
 from shotkit.shotfile import shot as sh
 from shotkit.shotfile.features import GroupFeatureSpec, ZoneSpec, _FeatureBase
@@ -376,12 +378,43 @@ def _secondary(
     return tuple(out), tuple(rows)
 
 
-def _implicit_rows(control: ControlSettings) -> tuple[InequalitySource, ...]:
+#: Height (m) above a ground plane the cinematic camera's centre never goes under.
+GROUND_CLEARANCE = 0.1
+
+
+def _implicit_rows(
+    control: ControlSettings, world: World, T_wc0: Pose
+) -> tuple[InequalitySource, ...]:
     """The row sources the control settings imply (no entry of the shot names them):
-    ``control.horizon``'s :class:`~shotkit.moves.horizon.HorizonBand`."""
-    if control.solver != "qp" or control.horizon is None:
+    ``control.horizon``'s :class:`~shotkit.moves.horizon.HorizonBand`, and under
+    ``safety_first`` a floor :data:`GROUND_CLEARANCE` above the ground (a static,
+    horizontal plane under the camera's start): a camera never dives through the floor,
+    where a planar target's mirror image can trap it."""
+    if control.solver != "qp":
         return ()
-    return (HorizonBand(control.horizon, free_axes=control.free_axes),)
+    rows: list[InequalitySource] = []
+    if control.horizon is not None:
+        rows.append(HorizonBand(control.horizon, free_axes=control.free_axes))
+    ground = _ground_height(world, float(T_wc0[2, 3]))
+    if control.safety_first and ground is not None:
+        rows.append(HeightBand(low=ground + GROUND_CLEARANCE, margin=0.0, name="ground"))
+    return tuple(rows)
+
+
+def _ground_height(world: World, z0: float) -> float | None:
+    """Height (m) of the highest static horizontal plane object below ``z0`` (the ground),
+    None when the scene has none at least :data:`GROUND_CLEARANCE` under the camera."""
+    best: float | None = None
+    for name, obj in world.objects.items():
+        if not isinstance(obj.shape, PlaneShape) or world.is_moving(name):
+            continue
+        T = world.pose(name, 0.0)
+        if abs(float(T[2, 2])) < 1.0 - 1e-9:  # the plane's normal is its frame's z
+            continue
+        z = float(T[2, 3])
+        if z + GROUND_CLEARANCE < z0 and (best is None or z > best):
+            best = z
+    return best
 
 
 def _levels(
@@ -582,7 +615,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
         stop=StopSettings(spec.timing.duration, spec.stop.error_below, spec.stop.converged_below),
         fps=spec.timing.fps,
         secondary=secondary,
-        rows=(*_implicit_rows(control), *entry_rows),
+        rows=(*_implicit_rows(control, world, T_wc0), *entry_rows),
         levels=levels,
         metadata=metadata,
         lens=lens_of(spec.camera, camera),
