@@ -47,9 +47,6 @@ FIRST_STEP = 0.05  # m/s
 HORIZON = 1.0  # deg
 VISIBLE = 0.95  # visible fraction under which a frame is poor ...
 POOR_SHARE = 0.05  # ... and the largest share of poor frames
-#: A measured peak may exceed the limit it was commanded to by this share: the figures are
-#: finite differences of the integrated path (SE(3) exponential), the bounds are on twists.
-ROUNDING = 0.001
 #: The per-step metric ``simulate`` records for a task with a dead zone: 1 while every
 #: zoned row of the task is inside it, else 0.
 ZONE_INSIDE = "zone_inside:{}"
@@ -184,8 +181,8 @@ def default_gates(plan: Plan) -> DefaultGates:
 
     ``paper``: :data:`~shotkit.shotfile.expect.DEFAULTS` (converged, clearance >= 0).
     ``cinematic``: the acceleration and jerk limits the control is given (jerk after
-    :data:`~shotkit.sim.motion.JERK_SETTLE` s; each limit only when set, within
-    :data:`ROUNDING`), chatter 0, zigzag 0, first step <= :data:`FIRST_STEP` m/s; the
+    :data:`~shotkit.sim.motion.JERK_SETTLE` s; each limit only when set, exactly: the rows
+    are built inside it), chatter 0, zigzag 0, first step <= :data:`FIRST_STEP` m/s; the
     horizon within :data:`HORIZON` deg of its target unless ``horizon: free``; every task
     object at least :data:`VISIBLE` visible in all but :data:`POOR_SHARE` of the frames;
     clearance >= the largest obstacle ``safety``; the distance band when the control sets
@@ -195,12 +192,11 @@ def default_gates(plan: Plan) -> DefaultGates:
     if plan.profile != "cinematic":
         return DefaultGates(ExpectSpec.model_validate(DEFAULTS))
     c = plan.control
-    slack = 1.0 + ROUNDING
 
     def limit(x: float | None, deg: bool = False) -> float | None:
         if x is None:
             return None
-        return (math.degrees(x) if deg else x) * slack
+        return math.degrees(x) if deg else x
 
     motion = MotionExpect(
         acc_linear=limit(c.max_linear_accel),
@@ -794,7 +790,7 @@ def _band_checks(plan: Plan, traj: Trajectory, band: float | None) -> list[Check
             _at_most(
                 f"distance_band.{key}",
                 float(a[k]),
-                b * (1.0 + ROUNDING),
+                b,
                 (),
                 f"{what} {key} (share of the set distance)",
                 worst_time=float(traj.t[k]),
