@@ -74,7 +74,7 @@ def measure_shot(
     """
     from shotkit.api import compile_shot, load_shot_data, simulate
     from shotkit.api import visibility_targets as output_targets
-    from shotkit.check.expectations import evaluate
+    from shotkit.check.expectations import counted_frames, evaluate
     from shotkit.check.expectations import visibility_targets as expect_targets
     from shotkit.constraints.obstacles import ObstacleAvoidance
     from shotkit.errors import SolveError
@@ -125,8 +125,17 @@ def measure_shot(
     m = motion_metrics(traj)
     first = round(JERK_SETTLE / plan.dt) + 2  # motion_figures' jerk[k:] (jerk j at step j+2)
     share, vmin = None, None
-    for f in measured.visibility.values():
+    gated = set(expect_targets(loaded.spec.expect, plan))  # the gate's targets only
+    for o, f in measured.visibility.items():
+        if o not in gated:
+            continue
         f = np.asarray(f)[np.isfinite(f)]
+        keep = counted_frames(f, VIS_BELOW)  # the gate's frames (a reveal left out)
+        if f.size and keep is None:  # never in sight: every frame is poor
+            share = 1.0
+            vmin = float(f.min()) if vmin is None else min(vmin, float(f.min()))
+            continue
+        f = f[keep] if keep is not None else f
         if f.size:
             s = float(np.mean(f < VIS_BELOW))
             share = s if share is None else max(share, s)

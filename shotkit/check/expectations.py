@@ -135,6 +135,49 @@ def _at_least(
     )
 
 
+def first_seen(frames: Array, below: float) -> int | None:
+    """The index of the first frame at least ``below`` visible (None: none is).
+
+    Parameters
+    ----------
+    frames : array (n,)
+        A target's visible fraction (0-1) per measured frame, in time order.
+    below : float
+        The visible fraction (0-1) from which the target counts as in sight.
+    """
+    seen = np.flatnonzero(np.asarray(frames) >= below)
+    return int(seen[0]) if seen.size else None
+
+
+def counted_frames(frames: Array, below: float) -> Index | None:
+    """The frames a ``since: seen`` visibility gate counts (None: never in sight).
+
+    A reveal is not a loss: the frames before the first one at least ``below`` visible
+    are left out from the least visible of them on (the reveal's start, its first
+    occurrence); those before it, where the target was getting more hidden, count.
+
+    Parameters
+    ----------
+    frames : array (n,)
+        A target's visible fraction (0-1) per measured frame, in time order.
+    below : float
+        The visible fraction (0-1) from which the target counts as in sight.
+
+    Returns
+    -------
+    array of int or None
+        Indices into ``frames``: every frame but the reveal's, those from the least
+        visible frame before the first one in sight (its first occurrence) up to that
+        one; None when no frame is at least ``below`` visible.
+    """
+    f = np.asarray(frames, dtype=float)
+    k0 = first_seen(f, below)
+    if k0 is None:
+        return None
+    k = int(np.argmin(f[:k0])) if k0 > 0 else 0
+    return np.concatenate([np.arange(k), np.arange(k0, f.size)])
+
+
 def visibility_targets(expect: ExpectSpec | None, plan: Plan | None = None) -> list[str]:
     """Objects whose visibility the checks need (rendered segmentation): the ``expect``
     block's, and with :data:`DEFAULT_GATES` on and ``plan`` given, the default gates'."""
@@ -187,7 +230,11 @@ def default_gates(plan: Plan) -> DefaultGates:
     :data:`~shotkit.sim.motion.JERK_SETTLE` s; each limit only when set, within
     :data:`ROUNDING`), chatter 0, zigzag 0, first step <= :data:`FIRST_STEP` m/s; the
     horizon within :data:`HORIZON` deg of its target unless ``horizon: free``; every task
-    object at least :data:`VISIBLE` visible in all but :data:`POOR_SHARE` of the frames;
+    object at least :data:`VISIBLE` visible in all but :data:`POOR_SHARE` of the frames,
+    its reveal left out (``since: seen``, :func:`counted_frames`: a subject hidden at the
+    start is not lost before it is revealed; one never in sight fails), but for the
+    plan's ``foreground`` (an external view's over-the-shoulder character, framed at the
+    edge by design);
     clearance >= the largest obstacle ``safety``; the distance band when the control sets
     one; converged only when no task object moves (a moving target is followed, not
     reached).
@@ -214,8 +261,11 @@ def default_gates(plan: Plan) -> DefaultGates:
     )
     moving = any(plan.world.is_moving(o) for t in plan.tasks for o in t.source.objects)
     visibility = [
-        VisibilityExpect.model_validate({"target": o, "below": VISIBLE, "share_below": POOR_SHARE})
+        VisibilityExpect.model_validate(
+            {"target": o, "below": VISIBLE, "share_below": POOR_SHARE, "since": "seen"}
+        )
         for o in _task_objects(plan)
+        if o not in plan.foreground
     ]
     spec = ExpectSpec(
         converged=None if moving else True,
@@ -427,6 +477,24 @@ def _checks(
         loc = (*base, "visibility", i)
         frames = f[np.isfinite(f)] if f is not None else np.zeros(0)
         times = traj.t[np.isfinite(f)] if f is not None else np.zeros(0)
+        if v.since == "seen" and frames.size:
+            keep = counted_frames(frames, v.below)
+            if keep is None:  # never in sight: every frame is poor
+                out.append(
+                    CheckResult(
+                        f"visibility.{name}.share_below"
+                        if v.share_below is not None
+                        else f"visibility.{name}.min",
+                        float(frames.max()),
+                        f">= {_fmt(v.below)} on some frame",
+                        False,
+                        f"{name} never {_fmt(v.below)} visible (at most {_fmt(frames.max())})",
+                        (*loc, "since"),
+                        worst_time=float(times[int(np.argmin(frames))]),
+                    )
+                )
+                continue
+            frames, times = frames[keep], times[keep]
         if v.min is not None:
             if frames.size == 0:
                 out.append(

@@ -29,6 +29,7 @@ from shotkit.geometry.types import Array, Pose
 from shotkit.moves.horizon import HorizonBand
 from shotkit.scene.world import World
 from shotkit.shotfile import shot as sh
+from shotkit.shotfile.camera_moves import ViewMove
 from shotkit.shotfile.features import GroupFeatureSpec, ZoneSpec, _FeatureBase
 from shotkit.shotfile.load import LoadedShot, Located, in_file_order
 from shotkit.shotfile.planning import MAX_BAND_TOLERANCE, FollowPlanSpec
@@ -252,6 +253,16 @@ def _control(spec: sh.ControlSpec) -> ControlSettings:
         plan_auto=spec.plan == "auto",
         safety_first=spec.profile == "cinematic" and spec.solver == "qp",
     )
+
+
+def _foreground(spec: sh.ShotSpec) -> tuple[str, ...]:
+    """The objects the shot frames at the edge by design: an ``external_view``'s
+    ``other`` (the over-the-shoulder foreground), unless it is the subject too."""
+    move = spec.move
+    if not isinstance(move, ViewMove) or move.kind != "external_view":
+        return ()
+    other, subject = move.other.object, move.subject.object
+    return () if other == subject else (other,)
 
 
 def _hold_task(
@@ -588,4 +599,5 @@ def compile_shot(shot: LoadedShot) -> Plan:
         lens=lens_of(spec.camera, camera),
         shake=shake_of(spec.camera),
         control_keys=control_keys(spec.control, shot.control_sources),
+        foreground=_foreground(spec),
     )

@@ -127,6 +127,10 @@ class Plan:
         The shot's resolved ``control`` keys in file units, with where each came from
         (profile, move or shot): what ``shotkit compile`` prints; the loop reads
         ``control``.
+    foreground : tuple of str
+        Task objects framed at the frame's edge by design, partly out of it (an
+        ``external_view``'s over-the-shoulder ``other``): the cinematic default gate does
+        not hold them to being in sight (README, "Default gates"); the loop never reads it.
     """
 
     name: str
@@ -145,6 +149,7 @@ class Plan:
     lens: Lens | None = None
     shake: Shake | None = None
     control_keys: tuple[ControlKey, ...] = ()
+    foreground: tuple[str, ...] = ()
 
     @property
     def profile(self) -> str:

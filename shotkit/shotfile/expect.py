@@ -37,6 +37,12 @@ class VisibilityExpect(Strict):
     share_below: Unit | None = Field(
         None, description="largest share of frames (0-1) more hidden than 'below'"
     )
+    since: Literal["start", "seen"] = Field(
+        "start",
+        description="the frames counted: all ('start'), or all but a reveal's ('seen': those"
+        " from the least visible frame before the first at least 'below' visible up to it;"
+        " a target never that visible fails)",
+    )
 
     @model_validator(mode="after")
     def _something(self) -> VisibilityExpect:

@@ -15,6 +15,7 @@ from shotkit.api import compile_shot, load_shot_data, simulate
 from shotkit.check import expectations as ex
 from shotkit.check.expectations import (
     CheckResult,
+    counted_frames,
     default_gates,
     evaluate,
     gate_label,
@@ -245,7 +246,7 @@ def test_visibility_clearance_band_and_converged_gates(plan: Plan, traj: Traject
     assert not any(c.name.startswith("visibility") for c in evaluate(None, plan, still, {}))
     assert visibility_targets(None, plan) == ["board"]
     vis = np.ones(n)
-    vis[: n // 10] = 0.5  # 10 % of the steps poorly visible
+    vis[n // 2 : n // 2 + n // 10] = 0.5  # 10 % of the steps poorly visible, once in sight
     metrics = {
         "visibility:board": vis,
         "clearance": np.full(n, 0.1),
@@ -435,3 +436,77 @@ def test_golden_figures_of_a_cinematic_run_gain_jerk_and_roll(traj: Trajectory) 
     assert "motion.roll.max" not in paper
     old = figures({**base, **{k: v for k, v in _summary(traj).items() if k != "profile"}})
     assert "motion.roll.max" not in old
+
+
+def test_counted_frames_leave_a_reveal_out() -> None:
+    # hidden, then revealed: only the frames from the first in sight count
+    f = np.r_[0.0, 0.0, 0.3, 0.7, 0.96, 1.0, 0.5]
+    assert counted_frames(f, 0.95).tolist() == [4, 5, 6]
+    # getting more hidden first (0.9 -> 0.6), then revealed: the loss counts
+    f = np.r_[0.9, 0.8, 0.6, 0.8, 0.97, 1.0]
+    assert counted_frames(f, 0.95).tolist() == [0, 1, 4, 5]
+    assert counted_frames(np.r_[0.96, 0.5, 0.99], 0.95).tolist() == [0, 1, 2]
+    assert counted_frames(np.r_[0.2, 0.94], 0.95) is None
+
+
+@pytest.mark.usefixtures("gates_on")
+def test_the_visibility_gate_starts_at_the_reveal(plan: Plan, traj: Trajectory) -> None:
+    still = _still(traj)
+    n = traj.n
+    (v,) = default_gates(plan).expect.visibility or []
+    assert v.since == "seen"
+
+    def share(vis: np.ndarray) -> CheckResult:
+        mt = dataclasses.replace(still, metrics={"visibility:board": vis})
+        return _by_name(evaluate(None, plan, mt, {}))["visibility.board.share_below"]
+
+    k = n // 2  # hidden for half the shot, then in sight: a reveal, not a loss
+    revealed = np.r_[np.zeros(k), np.linspace(0.0, 1.0, 5), np.ones(n - k - 5)]
+    res = share(revealed)
+    assert res.passed and res.figure == 0.0
+    lost = np.r_[np.full(k, 0.9), np.ones(n - k)]  # 0.9 is not lost, but getting worse is
+    lost[: k // 2] = np.linspace(0.9, 0.2, k // 2)
+    res = share(lost)
+    assert not res.passed and res.figure is not None and res.figure > 0.05
+    res = share(np.full(n, 0.94))  # never 0.95 visible: fails, with its best frame
+    assert not res.passed and res.figure == pytest.approx(0.94) and "never" in res.message
+    # the file's own entry counts every frame unless it says since: seen
+    own = ExpectSpec.model_validate({"visibility": [{"target": "board", "share_below": 0.05}]})
+    mt = dataclasses.replace(still, metrics={"visibility:board": revealed})
+    assert not _by_name(evaluate(own, plan, mt, {}))["visibility.board.share_below"].passed
+
+
+def _dialogue(subject: str, other: str) -> Plan:
+    def person(name: str, x: float) -> dict[str, Any]:
+        return {
+            "name": name,
+            "shape": {"kind": "capsule", "radius": 0.22, "height": 1.75},
+            "pose": {"position": [x, 2.0, 0.875]},
+            "anchors": {"head": [0, 0, 0.72], "chest": [0, 0, 0.4]},
+        }
+
+    data: dict[str, Any] = {
+        "name": "dialogue",
+        "scene": {"objects": [person("alice", -0.4), person("bob", 0.9)]},
+        "camera": {
+            "fov": 50,
+            "resolution": [64, 36],
+            "position": [-0.9, -0.5, 1.7],
+            "look_at": [0.4, 2.0, 1.5],
+        },
+        "timing": {"duration": 0.2, "dt": 0.02, "fps": 10},
+        "move": {"kind": "external_view", "subject": subject, "other": other, "side": "left"},
+    }
+    return compile_shot(load_shot_data(data))
+
+
+@pytest.mark.usefixtures("gates_on")
+def test_the_over_the_shoulder_character_is_not_gated() -> None:
+    plan = _dialogue("bob.head", "alice.chest")
+    assert plan.profile == "cinematic" and plan.foreground == ("alice",)
+    assert {o for t in plan.tasks for o in t.source.objects} == {"alice", "bob"}
+    assert [v.target.object for v in default_gates(plan).expect.visibility or []] == ["bob"]
+    assert visibility_targets(None, plan) == ["bob"]
+    # an expect: entry of the foreground's own still holds it
+    own = ExpectSpec.model_validate({"visibility": [{"target": "alice", "min": 0.5}]})
+    assert visibility_targets(own, plan) == ["alice", "bob"]
