@@ -15,8 +15,10 @@ Prints, per kind, the worst of its shots:
   0.2 s (``/work/shared/tools/motion_figures.py``'s figures, from ``sim.motion``);
 - ``roll`` deg: the camera x axis against the world horizontal (``asin |x_z|``);
 - ``chat`` reversals/s, ``zz`` zigzag steps (linear + angular), ``v0`` first-step m/s;
-- ``vis<`` the largest share of frames in which a measured object is under 0.95
-  visible, ``vmin`` its least visible fraction;
+- ``vis<`` the largest share of frames in which an object the visibility gate holds is
+  under 0.95 visible, ``vmin`` its least visible fraction, both on the frames the gate
+  counts (``check.expectations.counted_frames``: a reveal left out; an object never
+  0.95 visible counts 1);
 - ``clr-s`` m: the least clearance minus the largest ``avoid_obstacles`` safety (0.1 by
   default; 0 without one);
 - ``dist%``: the largest ``|r / d - 1|`` over the steps, for every ``keep_distance``
