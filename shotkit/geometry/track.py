@@ -84,6 +84,12 @@ class Track:
         i, a = self._locate(s)
         return (1.0 - a) * self._P[i] + a * self._P[i + 1]
 
+    def positions(self, s: Array) -> Array:
+        """Points (n, 3) at arc lengths ``s`` (n,) (m, clamped to ``[0, length]``): the
+        vectorized :meth:`position`."""
+        s = np.clip(np.asarray(s, dtype=np.float64), 0.0, self.length)
+        return np.stack([np.interp(s, self._s, self._P[:, j]) for j in range(3)], axis=1)
+
     def tangent(self, s: float) -> Vec3:
         """Unit tangent (3,) at arc length ``s`` (a smooth rail: the spline's, interpolated
         between samples, so that it turns continuously)."""

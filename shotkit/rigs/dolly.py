@@ -7,7 +7,19 @@ With ``C`` the camera centre, ``s_c`` the arc length of the rail point nearest t
   at the inner keys, 0 at the first and the last, so the dolly starts and stops at
   rest): the centre is
   prescribed, ``dC/dt = t(s*) ds*/dt + k (p(s*) - C)`` (three equality rows, ``k`` the
-  ``gain``), so only pan, tilt and roll are left to the image tasks;
+  ``gain``), so only pan, tilt and roll are left to the image tasks. Under a braking
+  (``StepContext.brake``: ``safety_first`` with an acceleration bound, the cinematic
+  profile) the prescribed point is eased instead (:meth:`Dolly.eased`):
+  ``C*(t) = (B_W * p(s*))(t)``, the keyed path smoothed in time by ``B_W``, three box
+  filters of width ``W`` (s) in a row (a quadratic B-spline kernel, support ``3 W``),
+  ``W`` the narrowest of ``EASE_WIDTHS`` whose ``C*`` keeps within ``EASE_SHARE`` of the
+  braking's acceleration and jerk; ``dC/dt = dC*/dt + k (C* - C)``. A rail's kink turns
+  the keyed velocity at once (an acceleration impulse ``|dv| / dt``: 19.7 m/s^2 at a
+  14-degree kink crossed at 1.4 m/s), and the first key starts it with a step of
+  acceleration: ``B_W`` spreads the turn over ``3 W`` (``|dv| 3 / (4 W)`` of
+  acceleration, ``|dv| / W^2`` of jerk), cutting the kink's corner by about
+  ``|dv| W / 8`` (m), and a smooth rail's keyed path moves by
+  ``W^2 / 8 |d^2C/dt^2|`` (m; sub-millimetre at the first widths);
 - otherwise the centre may only move along the rail: for two unit normals ``n_j`` of the
   rail at ``s_c``, ``n_j . dC/dt = k n_j . (p(s_c) - C)`` (two rows), and end stops
   ``-r s_c <= t . dC/dt <= r (length - s_c)`` (``r = END_RATE``, 1/s: at most 2 m/s^2
@@ -23,7 +35,9 @@ With ``C`` the camera centre, ``s_c`` the arc length of the rail point nearest t
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 
@@ -33,12 +47,20 @@ from shotkit.geometry.types import Array, Pose, Vec3
 from shotkit.rigs.common import equality_rows, world_linear_rows
 from shotkit.scene.world import World
 from shotkit.shotfile.rigs import DollySpec
+from shotkit.tasks.braking import Braking
 from shotkit.tasks.qp import RIG, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 #: Rate (1/s) of the end stops: the dolly may approach an end of the rail at most at
 #: this rate times its distance to it.
 END_RATE = 1.0
+#: Time step (s) of the eased keyed path's samples (linear between them).
+EASE_STEP = 1e-3
+#: Candidate widths ``W`` (s) of the eased keyed path's box filters, narrowest first.
+EASE_WIDTHS = tuple(0.04 * 1.25**i for i in range(15))
+#: Share of the braking's acceleration and jerk the eased keyed path may use (the rest:
+#: the camera frame's turning, the solver's tolerance, the image tasks' pan and tilt).
+EASE_SHARE = 0.6
 
 
 class Dolly:
@@ -79,12 +101,10 @@ class Dolly:
         self.name = name
         self._keys = keys
         self._interp = None
+        # the eased keyed paths by (accel, jerk): computed once, a pure function of them
+        self._eased: dict[tuple[float, float], tuple[Array, Array, Array, float]] = {}
         if keys is not None and keys[0].size > 1:
-            from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
-
-            slopes = PchipInterpolator(keys[0], keys[1])(keys[0], 1)
-            slopes[0] = slopes[-1] = 0.0  # from rest, to rest (still monotone)
-            self._interp = CubicHermiteSpline(keys[0], keys[1], slopes, extrapolate=False)
+            self._interp = _easing(*keys)
 
     def prescribed(self, t: float) -> tuple[float, float] | None:
         """``(s*, ds*/dt)`` (m, m/s) at ``t`` from the keys (held before the first and
@@ -97,6 +117,72 @@ class Dolly:
         if t >= times[-1]:
             return float(s[-1]), 0.0
         return float(self._interp(t)), float(self._interp(t, 1))
+
+    def eased(self, brake: Braking) -> tuple[Array, Array, Array, float]:
+        """The keyed path eased under ``brake`` (see the module docstring).
+
+        Parameters
+        ----------
+        brake : Braking
+            Its ``accel`` (m/s^2) and ``jerk`` (m/s^3) bound the eased path's, at
+            ``EASE_SHARE`` of them.
+
+        Returns
+        -------
+        times : (n,)
+            Sample times (s), ``EASE_STEP`` apart.
+        C : (n, 3)
+            The eased centre ``C*`` (m, world).
+        V : (n, 3)
+            Its velocity ``dC*/dt`` (m/s, world).
+        width : float
+            ``W`` (s): the narrowest of ``EASE_WIDTHS`` within the bounds, or, when none
+            is, the one with the least excess (the keys ask more than the bounds give:
+            the rig wins).
+        """
+        key = (float(brake.accel), float(brake.jerk))
+        hit = self._eased.get(key)
+        if hit is not None:
+            return hit
+        assert self._keys is not None
+        times, at = self._keys
+        h = EASE_STEP
+        pad = 2.0 * EASE_WIDTHS[-1]
+        n = int(math.ceil((times[-1] - times[0] + 2.0 * pad) / h)) + 1
+        ts = times[0] - pad + h * np.arange(n)
+        best: tuple[Array, Array, Array, float] | None = None
+        best_excess = math.inf
+        a_lim, j_lim = EASE_SHARE * brake.accel, EASE_SHARE * brake.jerk
+        for width in EASE_WIDTHS:
+            m = max(1, int(round(width / h)))
+            m += 1 - m % 2  # as _box3 makes it
+            # the filter reaches 3 (m - 1) / 2 samples either way: the first key is left
+            # and the last reached that much later and earlier, so that the eased path
+            # rests at the first and the last key's times as the keyed one does
+            shift = min(1.5 * m * h, 0.25 * float(np.min(np.diff(times), initial=np.inf)))
+            s = np.full(n, float(at[0]))
+            if times.size > 1:
+                t_k = times.copy()
+                t_k[0] += shift
+                t_k[-1] -= shift
+                inner = (ts > t_k[0]) & (ts < t_k[-1])
+                s[inner] = _easing(t_k, at)(ts[inner])
+                s[ts >= t_k[-1]] = float(at[-1])
+            C = _box3(self.track.positions(s), m)
+            V = np.gradient(C, h, axis=0)
+            A = np.diff(V, axis=0) / h
+            J = np.diff(A, axis=0) / h
+            excess = max(
+                float(np.linalg.norm(A, axis=1).max()) / a_lim,
+                float(np.linalg.norm(J, axis=1).max()) / j_lim,
+            )
+            if excess < best_excess:
+                best, best_excess = (ts, C, V, width), excess
+            if excess <= 1.0:
+                break
+        assert best is not None
+        self._eased[key] = best
+        return best
 
     def offset(self, C: Vec3) -> tuple[float, Array]:
         """Arc length of the rail point nearest ``C`` and ``C``'s offset vector (3,) to it."""
@@ -125,6 +211,13 @@ class Dolly:
         """The rig's equality rows (see the module docstring)."""
         C = ctx.T_wc[:3, 3]
         R = ctx.T_wc[:3, :3]
+        if self._keys is not None and ctx.brake is not None:
+            ts, Cs, Vs, _ = self.eased(ctx.brake)
+            t = min(max(ctx.t, float(ts[0])), float(ts[-1]))
+            target = np.array([np.interp(t, ts, Cs[:, j]) for j in range(3)])
+            vel = np.array([np.interp(t, ts, Vs[:, j]) for j in range(3)])
+            vel = vel + self.gain * (target - C)
+            return equality_rows(world_linear_rows(R, np.eye(3)), vel)
         pres = self.prescribed(ctx.t)
         if pres is not None:
             s_star, ds = pres
@@ -139,6 +232,30 @@ class Dolly:
         tan = world_linear_rows(R, self.track.tangent(s_c)[None, :])
         ends = END_RATE * np.array([self.track.length - s_c, s_c])
         return Inequalities(np.vstack([on.G, tan, -tan]), np.concatenate([on.upper, ends]), RIG)
+
+
+def _easing(times: Array, at: Array) -> Any:
+    """The keyed arc length ``s*(t)`` (m) between the first and the last key (``times``,
+    ``at``, (k,), k >= 2): a monotone cubic, PCHIP's slopes at the inner keys and 0 at the
+    ends (from rest, to rest)."""
+    from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
+
+    slopes = PchipInterpolator(times, at)(times, 1)
+    slopes[0] = slopes[-1] = 0.0  # from rest, to rest (still monotone)
+    return CubicHermiteSpline(times, at, slopes, extrapolate=False)
+
+
+def _box3(x: Array, m: int) -> Array:
+    """``x`` (n, 3) (samples in time) filtered three times by a centred box of ``m``
+    samples (made odd, so that it is centred), its ends held (the keyed path rests
+    there)."""
+    m += 1 - m % 2
+    half = m // 2
+    for _ in range(3):
+        xp = np.concatenate([np.repeat(x[:1], half + 1, axis=0), x, np.repeat(x[-1:], half, axis=0)])
+        c = np.cumsum(xp, axis=0)
+        x = (c[m:] - c[:-m]) / m
+    return x
 
 
 def build(
