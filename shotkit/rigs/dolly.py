@@ -54,6 +54,9 @@ from shotkit.tasks.secondary import CostEval, StepContext
 #: Rate (1/s) of the end stops: the dolly may approach an end of the rail at most at
 #: this rate times its distance to it.
 END_RATE = 1.0
+#: Share of the braking's acceleration and jerk the end stops of a dolly without keys
+#: count on (under a braking; the rest: the camera frame's turning, the time step).
+ENDS_SHARE = 0.6
 #: Time step (s) of the eased keyed path's samples (linear between them).
 EASE_STEP = 1e-3
 #: Candidate widths ``W`` (s) of the eased keyed path's box filters, narrowest first.
@@ -101,6 +104,9 @@ class Dolly:
         self.name = name
         self._keys = keys
         self._interp = None
+        #: Without keys it carries the camera centres of the last two steps (the end
+        #: stops under a braking need the speed and the acceleration along the rail).
+        self.stateful = keys is None
         # the eased keyed paths by (accel, jerk): computed once, a pure function of them
         self._eased: dict[tuple[float, float], tuple[Array, Array, Array, float]] = {}
         if keys is not None and keys[0].size > 1:
@@ -184,6 +190,52 @@ class Dolly:
         self._eased[key] = best
         return best
 
+    def _viable_ends(self, ctx: StepContext, s_c: float, brake: Braking) -> Array:
+        """The end stops under ``brake``: the largest speeds (2,) (m/s) towards the far
+        and the near end of the rail from which the dolly still stops before it with
+        its acceleration and jerk within ``ENDS_SHARE`` of ``brake``'s.
+
+        The tangential speed and acceleration of the last step come from the camera
+        centres of the last three steps (``ctx.state``: ``(t1, C1, t2, C2)``, the
+        previous and the one before); the speed ``u`` of this step leaves the
+        acceleration ``(u - v1) / dt``, and ``u`` is the largest for which the stop
+        distance of :func:`stop_distance` from there fits in what is left of the rail
+        after this step (bisection). With no stop possible the bound is the least
+        such speed (the jerk rows give way, the rail does not).
+        """
+        t1, C1, t2, C2 = ctx.state
+        dt1, dt2 = ctx.t - t1, t1 - t2
+        C = ctx.T_wc[:3, 3]
+        tan = self.track.tangent(s_c)
+        u1 = (C - C1) / dt1
+        u2 = (C1 - C2) / dt2
+        v1 = float(tan @ u1)
+        a1 = float(tan @ (u1 - u2)) / dt1
+        acc, jerk = ENDS_SHARE * brake.accel, ENDS_SHARE * brake.jerk
+        out = np.empty(2)
+        for k, (sign, left) in enumerate(((1.0, self.track.length - s_c), (-1.0, s_c))):
+            v, a = sign * v1, sign * a1
+            # this step's speed within the acceleration bound
+            lo, hi = v - brake.accel * dt1, v + brake.accel * dt1
+
+            def fits(u: float, v: float = v, left: float = left) -> bool:
+                return stop_distance(u, (u - v) / dt1, acc, jerk) <= left - max(u, 0.0) * dt1
+
+            if fits(hi):  # far from the end: no bound beyond the acceleration rows'
+                out[k] = hi
+                continue
+            if not fits(lo):  # the rail's end wins
+                out[k] = min(lo, END_RATE * left)
+                continue
+            for _ in range(40):
+                u = 0.5 * (lo + hi)
+                if fits(u):
+                    lo = u
+                else:
+                    hi = u
+            out[k] = lo
+        return out
+
     def offset(self, C: Vec3) -> tuple[float, Array]:
         """Arc length of the rail point nearest ``C`` and ``C``'s offset vector (3,) to it."""
         s_c = self.track.nearest(C)
@@ -195,8 +247,13 @@ class Dolly:
         metrics = {"rail_position": s_c, "rail_offset": float(np.linalg.norm(off))}
         g = np.zeros(6)
         h = 0.0
+        # the camera centres of the last two steps, for the end stops under a braking
+        state = None
+        if self.stateful:
+            prev = ctx.state if isinstance(ctx.state, tuple) else ()
+            state = (ctx.t, C.copy(), *prev[:2])
         if self.auto is None:
-            return CostEval(h, g, metrics)
+            return CostEval(h, g, metrics, state=state)
         s_t = self.track.nearest(ref_point(ctx.world, self.auto, ctx.t))
         tan = self.track.tangent(s_c)
         h = 0.5 * (s_c - s_t) ** 2
@@ -205,7 +262,7 @@ class Dolly:
         ds_t = float(self.track.tangent(s_t) @ ref_velocity(ctx.world, self.auto, ctx.t))
         rate = np.zeros(6)
         rate[:3] = ctx.T_wc[:3, :3].T @ (-ds_t * tan)
-        return CostEval(h, g, metrics, rate)
+        return CostEval(h, g, metrics, rate, state)
 
     def inequalities(self, ctx: StepContext) -> Inequalities:
         """The rig's equality rows (see the module docstring)."""
@@ -231,7 +288,45 @@ class Dolly:
         # end stops: ds/dt <= k (length - s) and -ds/dt <= k s, ds/dt = t . dC/dt
         tan = world_linear_rows(R, self.track.tangent(s_c)[None, :])
         ends = END_RATE * np.array([self.track.length - s_c, s_c])
+        if ctx.brake is not None and isinstance(ctx.state, tuple) and len(ctx.state) == 4:
+            ends = self._viable_ends(ctx, s_c, ctx.brake)
         return Inequalities(np.vstack([on.G, tan, -tan]), np.concatenate([on.upper, ends]), RIG)
+
+
+def stop_distance(v: float, a: float, accel: float, jerk: float) -> float:
+    """Distance (m) a body at speed ``v`` (m/s) and acceleration ``a`` (m/s^2), both
+    along its way, covers before it rests, braking with jerk at most ``jerk`` (m/s^3)
+    and deceleration at most ``accel`` (m/s^2), with no acceleration left at the stop.
+
+    The acceleration goes (at ``jerk``) to ``a_min = -sqrt(jerk v + a^2 / 2)`` (or to
+    ``-accel``, held until the last ramp fits), then up to 0 as the speed reaches 0;
+    braking already harder than that (``a^2 >= 2 jerk v``) only ramps up, and stops
+    with deceleration left. Moving away, not coming back: 0.
+    """
+    if v <= 0.0 and a <= 0.0:
+        return 0.0
+    if a < 0.0 and a * a >= 2.0 * jerk * v:
+        t = (-a - math.sqrt(a * a - 2.0 * jerk * v)) / jerk
+        return max(0.0, v * t + 0.5 * a * t * t + jerk * t**3 / 6.0)
+    q = jerk * v + 0.5 * a * a
+    if q <= 0.0:
+        return 0.0
+    a_min = -math.sqrt(q)
+    phases: list[tuple[float, float]]
+    if a_min >= -accel:
+        phases = [(-jerk, (a - a_min) / jerk), (jerk, -a_min / jerk)]
+    else:
+        j1 = -jerk if a > -accel else jerk
+        t1 = abs(a + accel) / jerk
+        v1 = v + a * t1 + 0.5 * j1 * t1 * t1
+        t2 = max(0.0, (v1 - 0.5 * accel * accel / jerk) / accel)
+        phases = [(j1, t1), (0.0, t2), (jerk, accel / jerk)]
+    x = 0.0
+    for j_k, t_k in phases:
+        x += v * t_k + 0.5 * a * t_k * t_k + j_k * t_k**3 / 6.0
+        v += a * t_k + 0.5 * j_k * t_k * t_k
+        a += j_k * t_k
+    return max(x, 0.0)
 
 
 def _easing(times: Array, at: Array) -> Any:

@@ -283,6 +283,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     # costs that carry a state from step to step (StepContext.state <- CostEval.state)
     stateful = [bool(getattr(wc.cost, "stateful", False)) for wc in plan.secondary]
     states: list[object] = [None] * len(plan.secondary)
+    seen: dict[int, StepContext] = {}  # this step's context of each stateful cost
     limited = [j for j, task in enumerate(plan.tasks) if task.limits is not None]
     hard_zones = any(t.zones is not None and t.zones.has_hard for t in plan.tasks)
     qp_keys: tuple[str, ...] = ("qp_active", "qp_sacrificed", "qp_slack")
@@ -342,9 +343,12 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 t, T_wc, world, _step_camera(plan, log_z), sensor, v_prev, brake=brake
             )
             grad = np.zeros(6)
+            seen.clear()
             for j, wc in enumerate(plan.secondary):
                 if stateful[j]:
-                    ev = wc.cost.evaluate(ctx.with_state(states[j]))
+                    # its rows see the state its evaluation saw (the previous step's)
+                    seen[id(wc.cost)] = sctx = ctx.with_state(states[j])
+                    ev = wc.cost.evaluate(sctx)
                     states[j] = ev.state
                 else:
                     ev = wc.cost.evaluate(ctx)
@@ -362,7 +366,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             rows: list[Inequalities] = []
             if ctx is not None:
                 for cost in ineq_costs:
-                    q = cost.inequalities(ctx)
+                    q = cost.inequalities(seen.get(id(cost), ctx))
                     if q is not None and q.G.shape[0]:
                         rows.append(q)
             if row_sources:
