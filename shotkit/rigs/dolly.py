@@ -104,9 +104,10 @@ class Dolly:
         self.name = name
         self._keys = keys
         self._interp = None
-        #: Without keys it carries the camera centres of the last two steps (the end
-        #: stops under a braking need the speed and the acceleration along the rail).
-        self.stateful = keys is None
+        #: It carries the times and camera centres of the last two steps (the end stops
+        #: under a braking need the speed and the acceleration along the rail, the eased
+        #: keys the time step).
+        self.stateful = True
         # the eased keyed paths by (accel, jerk): computed once, a pure function of them
         self._eased: dict[tuple[float, float], tuple[Array, Array, Array, float]] = {}
         if keys is not None and keys[0].size > 1:
@@ -247,7 +248,7 @@ class Dolly:
         metrics = {"rail_position": s_c, "rail_offset": float(np.linalg.norm(off))}
         g = np.zeros(6)
         h = 0.0
-        # the camera centres of the last two steps, for the end stops under a braking
+        # the times and camera centres of the last two steps (see ``stateful``)
         state = None
         if self.stateful:
             prev = ctx.state if isinstance(ctx.state, tuple) else ()
@@ -270,9 +271,20 @@ class Dolly:
         R = ctx.T_wc[:3, :3]
         if self._keys is not None and ctx.brake is not None:
             ts, Cs, Vs, _ = self.eased(ctx.brake)
-            t = min(max(ctx.t, float(ts[0])), float(ts[-1]))
-            target = np.array([np.interp(t, ts, Cs[:, j]) for j in range(3)])
-            vel = np.array([np.interp(t, ts, Vs[:, j]) for j in range(3)])
+
+            def at(t: float, X: Array) -> Array:
+                t = min(max(t, float(ts[0])), float(ts[-1]))
+                return np.array([np.interp(t, ts, X[:, j]) for j in range(3)])
+
+            target = at(ctx.t, Cs)
+            if isinstance(ctx.state, tuple) and ctx.state:
+                # the mean velocity over the step (of the last one's length), so that a
+                # step lands on C*(t + dt) (d^2C*/dt^2 dt / 2 ahead of it otherwise,
+                # millimetres while it brakes)
+                dt = ctx.t - float(ctx.state[0])
+                vel = (at(ctx.t + dt, Cs) - target) / dt
+            else:
+                vel = at(ctx.t, Vs)
             vel = vel + self.gain * (target - C)
             return equality_rows(world_linear_rows(R, np.eye(3)), vel)
         pres = self.prescribed(ctx.t)
