@@ -104,9 +104,8 @@ class Dolly:
         self.name = name
         self._keys = keys
         self._interp = None
-        #: It carries the times and camera centres of the last two steps (the end stops
-        #: under a braking need the speed and the acceleration along the rail, the eased
-        #: keys the time step).
+        #: It carries the last step's time and camera centre, ``(t1, C1)`` (the end stops
+        #: under a braking need the speed along the rail, the eased keys the time step).
         self.stateful = True
         # the eased keyed paths by (accel, jerk): computed once, a pure function of them
         self._eased: dict[tuple[float, float], tuple[Array, Array, Array, float]] = {}
@@ -155,13 +154,13 @@ class Dolly:
         times, at = self._keys
         h = EASE_STEP
         pad = 2.0 * EASE_WIDTHS[-1]
-        n = int(math.ceil((times[-1] - times[0] + 2.0 * pad) / h)) + 1
+        n = math.ceil((times[-1] - times[0] + 2.0 * pad) / h) + 1
         ts = times[0] - pad + h * np.arange(n)
         best: tuple[Array, Array, Array, float] | None = None
         best_excess = math.inf
         a_lim, j_lim = EASE_SHARE * brake.accel, EASE_SHARE * brake.jerk
         for width in EASE_WIDTHS:
-            m = max(1, int(round(width / h)))
+            m = max(1, round(width / h))
             m += 1 - m % 2  # as _box3 makes it
             # the filter reaches 3 (m - 1) / 2 samples either way: the first key is left
             # and the last reached that much later and earlier, so that the eased path
@@ -196,26 +195,24 @@ class Dolly:
         and the near end of the rail from which the dolly still stops before it with
         its acceleration and jerk within ``ENDS_SHARE`` of ``brake``'s.
 
-        The tangential speed and acceleration of the last step come from the camera
-        centres of the last three steps (``ctx.state``: ``(t1, C1, t2, C2)``, the
-        previous and the one before); the speed ``u`` of this step leaves the
-        acceleration ``(u - v1) / dt``, and ``u`` is the largest for which the stop
-        distance of :func:`stop_distance` from there fits in what is left of the rail
-        after this step (bisection). With no stop possible the bound is the least
-        such speed (the jerk rows give way, the rail does not).
+        The speed ``v1`` along the rail over the last step comes from its camera centre
+        (``ctx.state``: ``(t1, C1)``); the speed ``u`` of this step leaves the
+        acceleration ``(u - v1) / dt``, and ``u`` is the largest (within the
+        acceleration bound of ``v1``) for which the stop distance of
+        :func:`stop_distance` from there fits in what is left of the rail after this
+        step (bisection). Far from the end the bound is ``v1 + accel dt`` (no tighter
+        than the acceleration rows); with no stop possible it is the least speed, or
+        the rate stop ``END_RATE`` times the distance left if lower (the rail's end is
+        physical: the jerk rows give way).
         """
-        t1, C1, t2, C2 = ctx.state
-        dt1, dt2 = ctx.t - t1, t1 - t2
+        t1, C1 = ctx.state
+        dt1 = ctx.t - t1
         C = ctx.T_wc[:3, 3]
-        tan = self.track.tangent(s_c)
-        u1 = (C - C1) / dt1
-        u2 = (C1 - C2) / dt2
-        v1 = float(tan @ u1)
-        a1 = float(tan @ (u1 - u2)) / dt1
+        v1 = float(self.track.tangent(s_c) @ (C - C1)) / dt1
         acc, jerk = ENDS_SHARE * brake.accel, ENDS_SHARE * brake.jerk
         out = np.empty(2)
         for k, (sign, left) in enumerate(((1.0, self.track.length - s_c), (-1.0, s_c))):
-            v, a = sign * v1, sign * a1
+            v = sign * v1
             # this step's speed within the acceleration bound
             lo, hi = v - brake.accel * dt1, v + brake.accel * dt1
 
@@ -248,11 +245,7 @@ class Dolly:
         metrics = {"rail_position": s_c, "rail_offset": float(np.linalg.norm(off))}
         g = np.zeros(6)
         h = 0.0
-        # the times and camera centres of the last two steps (see ``stateful``)
-        state = None
-        if self.stateful:
-            prev = ctx.state if isinstance(ctx.state, tuple) else ()
-            state = (ctx.t, C.copy(), *prev[:2])
+        state = (ctx.t, C.copy())  # see ``stateful``
         if self.auto is None:
             return CostEval(h, g, metrics, state=state)
         s_t = self.track.nearest(ref_point(ctx.world, self.auto, ctx.t))
@@ -300,7 +293,7 @@ class Dolly:
         # end stops: ds/dt <= k (length - s) and -ds/dt <= k s, ds/dt = t . dC/dt
         tan = world_linear_rows(R, self.track.tangent(s_c)[None, :])
         ends = END_RATE * np.array([self.track.length - s_c, s_c])
-        if ctx.brake is not None and isinstance(ctx.state, tuple) and len(ctx.state) == 4:
+        if ctx.brake is not None and isinstance(ctx.state, tuple):
             ends = self._viable_ends(ctx, s_c, ctx.brake)
         return Inequalities(np.vstack([on.G, tan, -tan]), np.concatenate([on.upper, ends]), RIG)
 
@@ -359,7 +352,9 @@ def _box3(x: Array, m: int) -> Array:
     m += 1 - m % 2
     half = m // 2
     for _ in range(3):
-        xp = np.concatenate([np.repeat(x[:1], half + 1, axis=0), x, np.repeat(x[-1:], half, axis=0)])
+        xp = np.concatenate(
+            [np.repeat(x[:1], half + 1, axis=0), x, np.repeat(x[-1:], half, axis=0)]
+        )
         c = np.cumsum(xp, axis=0)
         x = (c[m:] - c[:-m]) / m
     return x
