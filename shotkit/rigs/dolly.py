@@ -13,7 +13,10 @@ With ``C`` the camera centre, ``s_c`` the arc length of the rail point nearest t
   ``C*(t) = (B_W * p(s*))(t)``, the keyed path smoothed in time by ``B_W``, three box
   filters of width ``W`` (s) in a row (a quadratic B-spline kernel, support ``3 W``),
   ``W`` the narrowest of ``EASE_WIDTHS`` whose ``C*`` keeps within ``EASE_SHARE`` of the
-  braking's acceleration and jerk; ``dC/dt = dC*/dt + k (C* - C)``. A rail's kink turns
+  braking's acceleration and jerk (the first key left and the last reached ``1.5 W``
+  later and earlier, so that ``C*`` rests at their times);
+  ``dC/dt = (C*(t + dt) - C*(t)) / dt + k (C* - C)`` (the mean velocity over the step,
+  ``dt`` the last step's). A rail's kink turns
   the keyed velocity at once (an acceleration impulse ``|dv| / dt``: 19.7 m/s^2 at a
   14-degree kink crossed at 1.4 m/s), and the first key starts it with a step of
   acceleration: ``B_W`` spreads the turn over ``3 W`` (``|dv| 3 / (4 W)`` of
@@ -23,7 +26,10 @@ With ``C`` the camera centre, ``s_c`` the arc length of the rail point nearest t
 - otherwise the centre may only move along the rail: for two unit normals ``n_j`` of the
   rail at ``s_c``, ``n_j . dC/dt = k n_j . (p(s_c) - C)`` (two rows), and end stops
   ``-r s_c <= t . dC/dt <= r (length - s_c)`` (``r = END_RATE``, 1/s: at most 2 m/s^2
-  of braking from 2 m/s); with ``auto`` a cost
+  of braking from 2 m/s; under a braking, the largest speeds from which the dolly still
+  stops before the end within ``ENDS_SHARE`` of its acceleration and jerk, see
+  :meth:`Dolly._viable_ends`: the rate stop asked for ``r v`` of deceleration at once,
+  a jerk of ``r v / dt``); with ``auto`` a cost
   ``h = 1/2 (s_c - s_T)^2`` (``s_T``: the rail point nearest the target) draws the
   camera to the target's point, gradient ``(R_wc^T (s_c - s_T) t(s_c), 0)``, with the
   rate ``-(t(s_T) . V_T) t(s_c)`` of the target's own motion along the rail so that the
