@@ -51,8 +51,9 @@ class StepContext:
         frame; None at the first step. Prediction (risk of occlusion) extrapolates it.
     state : object or None
         What this cost returned as ``CostEval.state`` at the previous step (None at the
-        first step, and for costs without ``stateful = True``). The loop threads it; a
-        cost never keeps state of its own, so a run never changes its inputs.
+        first step, and for costs without ``stateful = True``). The loop threads it (a
+        stateful cost's ``inequalities`` get the context its ``evaluate`` got, the same
+        state); a cost never keeps state of its own, so a run never changes its inputs.
     brake : Braking or None
         The braking the velocity dampers assume (``safety_first`` runs with an
         acceleration bound: the dampers follow the braking curve of
