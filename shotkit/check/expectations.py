@@ -1,13 +1,12 @@
 """The checks of a shot's ``expect:`` (or of the defaults), on a measured run.
 
-With :data:`DEFAULT_GATES` on, every shot is held to its profile's default gates
+Every shot is held to its profile's default gates
 (:func:`default_gates`): a ``paper`` shot to :data:`~shotkit.shotfile.expect.DEFAULTS`,
 a ``cinematic`` one to the motion limits it is given, a level horizon, its task objects
 in sight, its clearance and distance band (README, "Default gates"). An ``expect:`` key
 replaces the default gate of the same name (``motion`` and ``visibility`` key by key:
 ``motion.acc_linear``, one target's ``visibility``) and the other defaults still apply;
-``expect: {defaults: false}`` keeps only what the file writes. With it off (today's
-behaviour) ``expect:`` replaces every default.
+``expect: {defaults: false}`` keeps only what the file writes.
 """
 
 from __future__ import annotations
@@ -38,10 +37,6 @@ from shotkit.sim.motion import (
 )
 from shotkit.sim.trajectory import Trajectory
 
-#: Whether ``check`` and ``render`` hold shots to their profile's default gates
-#: (:func:`default_gates`, merged with ``expect:``). Off until the cinematic profile's
-#: limits are on (issue 24): today's cinematic shots do not meet them yet.
-DEFAULT_GATES = True
 #: The gates' figures a cinematic run is held to.
 FIRST_STEP = 0.05  # m/s
 HORIZON = 1.0  # deg
@@ -177,7 +172,7 @@ def counted_frames(frames: Array, below: float) -> Index | None:
 
 def visibility_targets(expect: ExpectSpec | None, plan: Plan | None = None) -> list[str]:
     """Objects whose visibility the checks need (rendered segmentation): the ``expect``
-    block's, and with :data:`DEFAULT_GATES` on and ``plan`` given, the default gates'."""
+    block's, and with ``plan`` given, the default gates'."""
     spec = expect if plan is None else gates(expect, plan)[0]
     if spec is None or not spec.visibility:
         return []
@@ -294,8 +289,6 @@ def gates(
         The control's distance band (the band gate, ``distance_band`` in ``default``,
         reads each source's own).
     """
-    if not DEFAULT_GATES:
-        return expect, frozenset(), None
     if expect is not None and not expect.defaults:
         return expect, frozenset(), None
     d = default_gates(plan)
@@ -387,7 +380,7 @@ def evaluate(
 ) -> list[CheckResult]:
     """The checks of ``expect`` (None: the defaults) on a measured run.
 
-    With :data:`DEFAULT_GATES` on, ``expect`` merged over the default gates
+    ``expect`` merged over the default gates
     (:func:`gates`); a default gate without a figure (visibility not measured, no
     clearance metric) is left out, not failed.
 
@@ -844,8 +837,7 @@ def _band_checks(plan: Plan, traj: Trajectory, band: float | None) -> list[Check
                     float(a[k]),
                     f"<= {_fmt(b)}",
                     False,
-                    f"{key} never came within the band of {_fmt(b)} (closest"
-                    f" {_fmt(float(a[k]))})",
+                    f"{key} never came within the band of {_fmt(b)} (closest {_fmt(float(a[k]))})",
                     (),
                     float(traj.t[k]),
                 )
@@ -907,9 +899,7 @@ def gate_warning(
 ) -> str | None:
     """``fails gates jerk_linear (41.2 > 20 m/s^3), horizon (3.1 > 1 deg)``: the gates of a
     run (:func:`evaluate`) it fails among those it has a figure for; None when it fails
-    none, or the default gates are off (:data:`DEFAULT_GATES`)."""
-    if not DEFAULT_GATES:
-        return None
+    none."""
     failed = [
         c for c in evaluate(expect, plan, traj, summary) if not c.passed and c.figure is not None
     ]

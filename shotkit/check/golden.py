@@ -116,8 +116,8 @@ def _sig(x: float) -> float:
 
 def figures(summary: dict[str, Any]) -> dict[str, float | int | bool | None]:
     """The figures of a summary a golden keeps (flat names, 9 significant digits); a
-    cinematic run's (``summary["profile"]``) also its jerk after the start and its roll
-    when the default gates are on (``expectations.DEFAULT_GATES``)."""
+    cinematic run's (``summary["profile"]``) also its jerk after the start and its
+    roll."""
     out: dict[str, float | int | bool | None] = {
         "steps": int(summary["steps"]),
         "converged": bool(summary["converged"]),
@@ -137,21 +137,13 @@ def figures(summary: dict[str, Any]) -> dict[str, float | int | bool | None]:
     c = summary.get("clearance")
     if c and c.get("min") is not None:
         out["clearance.min"] = _sig(c["min"])
-    if mo and summary.get("profile") == "cinematic" and _gates_on():
-        # the cinematic gates' figures (with the default gates on: the paper goldens,
-        # blessed without them, keep their keys)
+    if mo and summary.get("profile") == "cinematic":  # the cinematic gates' figures
         for key in ("jerk_linear", "jerk_angular"):
             v = (mo.get(key) or {}).get("max_after_start")
             out[f"motion.{key}.max_after_start"] = None if v is None else _sig(v)
         roll = (mo.get("roll") or {}).get("max")
         out["motion.roll.max"] = None if roll is None else _sig(roll)
     return out
-
-
-def _gates_on() -> bool:
-    from shotkit.check import expectations
-
-    return expectations.DEFAULT_GATES
 
 
 @dataclass(frozen=True)

@@ -313,11 +313,8 @@ def gave_way_warnings(data: dict[str, Any]) -> list[str]:
 
 def _gate_line(shot: LoadedShot, plan: Plan, folder: Path, data: dict[str, Any]) -> str | None:
     """The gates the run in ``folder`` fails (``check.expectations.gate_warning``), those
-    it has figures for (no visibility unless measured); None with the gates off."""
+    it has figures for (no visibility unless measured); None when it fails none."""
     from shotkit.check import expectations
-
-    if not expectations.DEFAULT_GATES:
-        return None
     from shotkit.sim.trajectory import Trajectory
 
     traj = Trajectory.load(folder / "trajectory.npz")

@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 from shotkit.api import compile_shot, load_shot_data, simulate
-from shotkit.check import expectations as ex
 from shotkit.check.expectations import (
     CheckResult,
     counted_frames,
@@ -100,11 +99,6 @@ def traj(plan: Plan) -> Trajectory:
     return simulate(dataclasses.replace(plan, control=compile_shot(_shot()).control))
 
 
-@pytest.fixture
-def gates_on(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(ex, "DEFAULT_GATES", True)
-
-
 def _still(traj: Trajectory, roll_deg: np.ndarray | None = None) -> Trajectory:
     """``traj`` with the camera at rest, looking level along +y (rolled by ``roll_deg``)."""
     n = traj.n
@@ -140,47 +134,50 @@ def _by_name(checks: list[CheckResult]) -> dict[str, CheckResult]:
     return {c.name: c for c in checks}
 
 
-def test_the_gates_are_off_by_default(plan: Plan, traj: Trajectory) -> None:
-    """Today's behaviour: no expect -> converged and clearance >= 0; an expect block
-    replaces them; no warning line; no new golden figure."""
-    assert ex.DEFAULT_GATES is False
-    names = [c.name for c in evaluate(None, plan, traj, _summary(traj))]
+def test_a_paper_shot_keeps_the_old_defaults_and_its_golden_figures(
+    plan: Plan, traj: Trajectory
+) -> None:
+    """A paper shot without expect: converged and clearance >= 0; no roll or jerk-after
+    figure joins its golden (its goldens were blessed without them)."""
+    paper = compile_shot(_shot(control={"profile": "paper"}))
+    names = [c.name for c in evaluate(None, paper, traj, _summary(traj))]
     assert names[0] == "converged" and set(names) <= {"converged", "clearance"}
-    exp = ExpectSpec.model_validate({"final_error": 1.0})
-    assert [c.name for c in evaluate(exp, plan, traj, _summary(traj))] == ["final_error"]
-    assert gate_warning(None, plan, _still(traj, np.full(traj.n, 5.0)), _summary(traj)) is None
-    assert "motion.roll.max" not in figures(
-        {"steps": 3, "converged": True, "initial_error": 1, "final_error": 0, **_summary(traj)}
-    )
+    summary = {"steps": 3, "converged": True, "initial_error": 1, "final_error": 0}
+    assert "motion.roll.max" not in figures({**summary, **_summary(traj), "profile": "paper"})
+    assert "motion.roll.max" in figures({**summary, **_summary(traj)})
 
 
 def test_default_gates_come_from_the_resolved_settings(plan: Plan) -> None:
     g = default_gates(plan)
     mo = g.expect.motion
     assert mo is not None
-    assert mo.acc_linear == pytest.approx(3.0 * 1.001)
-    assert mo.acc_angular == pytest.approx(180.0 * 1.001)
-    assert mo.jerk_linear == pytest.approx(20.0 * 1.001)
-    assert mo.jerk_angular == pytest.approx(1500.0 * 1.001)
+    assert mo.acc_linear == pytest.approx(3.0)
+    assert mo.acc_angular == pytest.approx(180.0)
+    assert mo.jerk_linear == pytest.approx(20.0)
+    assert mo.jerk_angular == pytest.approx(1500.0)
     assert (mo.chatter, mo.zigzag, mo.first_step, mo.jerk_after) == (0.0, 0.0, 0.05, 0.2)
     assert g.expect.horizon is not None and g.expect.horizon.max == 1.0
     assert [v.target.object for v in g.expect.visibility or []] == ["board"]
     assert g.expect.clearance == 0.15  # the obstacle cost's safety
     assert g.expect.converged is True  # the board does not move
     assert g.band == 0.1
-    # the cinematic profile's values today: no limit, horizon free, no band; a moving
-    # target is not held to converge; no obstacle cost: clearance >= 0
+    # the cinematic profile's own values; a moving target is not held to converge; no
+    # obstacle cost: clearance >= 0; limits turned off: no gate for them
     bare = default_gates(compile_shot(_shot(moving=True, obstacle=False)))
     assert bare.expect.motion is not None
-    assert bare.expect.motion.acc_linear is None and bare.expect.motion.jerk_linear is None
-    assert bare.expect.horizon is None and bare.band is None
+    assert bare.expect.motion.acc_linear == pytest.approx(3.0)
+    assert bare.expect.motion.jerk_angular == pytest.approx(1500.0)
+    assert bare.expect.horizon is not None and bare.band == 0.1
     assert bare.expect.converged is None and bare.expect.clearance == 0.0
+    off = {"max_linear_jerk": None, "max_angular_jerk": None, "horizon": "free"}
+    loose = default_gates(compile_shot(_shot(control=off)))
+    assert loose.expect.motion is not None and loose.expect.motion.jerk_linear is None
+    assert loose.expect.horizon is None
     paper = default_gates(compile_shot(_shot(control={"profile": "paper"})))
     assert paper.expect.converged is True and paper.expect.clearance == 0.0
     assert paper.expect.motion is None and paper.expect.visibility is None
 
 
-@pytest.mark.usefixtures("gates_on")
 def test_each_motion_gate_passes_and_fails(plan: Plan, traj: Trajectory) -> None:
     still = _still(traj)
     ok = _by_name(evaluate(None, plan, still, _summary(still, acc_linear=2.9, acc_angular=100)))
@@ -216,7 +213,6 @@ def test_each_motion_gate_passes_and_fails(plan: Plan, traj: Trajectory) -> None
     assert n > 20
 
 
-@pytest.mark.usefixtures("gates_on")
 def test_horizon_gate_after_the_roll_first_comes_level(plan: Plan, traj: Trajectory) -> None:
     """A start rolled 8 degrees brought level is not a failure; a roll of 3 degrees later
     is; a Dutch target is the reference; a free horizon has no gate."""
@@ -238,7 +234,6 @@ def test_horizon_gate_after_the_roll_first_comes_level(plan: Plan, traj: Traject
     assert "horizon" not in _by_name(evaluate(None, free, rolled, _summary(traj)))
 
 
-@pytest.mark.usefixtures("gates_on")
 def test_visibility_clearance_band_and_converged_gates(plan: Plan, traj: Trajectory) -> None:
     still = _still(traj)
     n = traj.n
@@ -273,7 +268,6 @@ def test_visibility_clearance_band_and_converged_gates(plan: Plan, traj: Traject
     )
 
 
-@pytest.mark.usefixtures("gates_on")
 def test_the_band_gate_reads_each_source_s_band(plan: Plan, traj: Trajectory) -> None:
     """A one-sided band (``near_only``, the over-the-shoulder floor) allows any distance
     beyond it and fails under it; a named source's own band wins over the control's."""
@@ -299,7 +293,6 @@ def test_the_band_gate_reads_each_source_s_band(plan: Plan, traj: Trajectory) ->
     assert not any(c.name.startswith("distance_band") for c in evaluate(None, free, near, {}))
 
 
-@pytest.mark.usefixtures("gates_on")
 def test_an_expect_key_replaces_the_default_of_its_name(plan: Plan, traj: Trajectory) -> None:
     still = _still(traj)
     exp = ExpectSpec.model_validate(
@@ -328,7 +321,6 @@ def test_an_expect_key_replaces_the_default_of_its_name(plan: Plan, traj: Trajec
     assert gates(with_distance, plan)[2] is None
 
 
-@pytest.mark.usefixtures("gates_on")
 def test_a_key_written_null_drops_its_gate(plan: Plan, traj: Trajectory) -> None:
     exp = ExpectSpec.model_validate(
         {"motion": {"first_step": None}, "horizon": None, "visibility": None, "clearance": None}
@@ -340,7 +332,6 @@ def test_a_key_written_null_drops_its_gate(plan: Plan, traj: Trajectory) -> None
     assert not {"horizon", "clearance", "visibility.board", "motion.first_step"} & default
 
 
-@pytest.mark.usefixtures("gates_on")
 def test_defaults_false_keeps_only_the_file_s_keys(plan: Plan, traj: Trajectory) -> None:
     exp = ExpectSpec.model_validate({"defaults": False, "final_error": 1.0})
     still = _still(traj, np.full(traj.n, 5.0))
@@ -349,7 +340,6 @@ def test_defaults_false_keeps_only_the_file_s_keys(plan: Plan, traj: Trajectory)
     assert gates(exp, plan)[1] == frozenset()
 
 
-@pytest.mark.usefixtures("gates_on")
 def test_the_paper_profile_keeps_today_s_defaults(traj: Trajectory) -> None:
     paper = compile_shot(_shot(control={"profile": "paper"}))
     assert paper.profile == "paper"
@@ -407,7 +397,6 @@ def test_the_hold_expect(plan: Plan, traj: Trajectory) -> None:
     assert n * dt > 0.5
 
 
-@pytest.mark.usefixtures("gates_on")
 def test_render_s_warning_line_names_each_failed_gate(plan: Plan, traj: Trajectory) -> None:
     still = _still(traj, np.full(traj.n, 3.1))
     line = gate_warning(None, plan, still, _summary(still, acc_linear=4.0, chatter=0.0))
@@ -422,7 +411,6 @@ def test_render_s_warning_line_names_each_failed_gate(plan: Plan, traj: Trajecto
     assert gate_label(CheckResult("converged", 0.0, "true", False, "", ())) == "converged (no)"
 
 
-@pytest.mark.usefixtures("gates_on")
 def test_golden_figures_of_a_cinematic_run_gain_jerk_and_roll(traj: Trajectory) -> None:
     base = {"steps": 3, "converged": True, "initial_error": 1.0, "final_error": 0.0}
     cine = figures({**base, **_summary(traj)})
@@ -449,7 +437,6 @@ def test_counted_frames_leave_a_reveal_out() -> None:
     assert counted_frames(np.r_[0.2, 0.94], 0.95) is None
 
 
-@pytest.mark.usefixtures("gates_on")
 def test_the_visibility_gate_starts_at_the_reveal(plan: Plan, traj: Trajectory) -> None:
     still = _still(traj)
     n = traj.n
@@ -500,7 +487,6 @@ def _dialogue(subject: str, other: str) -> Plan:
     return compile_shot(load_shot_data(data))
 
 
-@pytest.mark.usefixtures("gates_on")
 def test_the_over_the_shoulder_character_is_not_gated() -> None:
     plan = _dialogue("bob.head", "alice.chest")
     assert plan.profile == "cinematic" and plan.foreground == ("alice",)

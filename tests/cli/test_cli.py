@@ -241,27 +241,33 @@ def test_render_no_frames(runner: CliRunner, data_dir: Path, tmp_path: Path) -> 
 
 
 def test_render_warns_of_the_failed_default_gates(
-    runner: CliRunner, data_dir: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    runner: CliRunner, data_dir: Path, tmp_path: Path
 ) -> None:
-    """With the default gates on, one warning line names the gates the run fails (tiny's
-    first step is far above 0.05 m/s; no visibility measured: not named); off, none."""
-    from shotkit.check import expectations
-
+    """One warning line names the gates a run fails among those it has figures for: tiny
+    with its motion limits and smooth start turned off starts far above 0.05 m/s (no
+    visibility measured: not named); under the defaults its motion passes (0.5 s is too
+    short to converge at the comfort limits: that is all it fails)."""
     out = tmp_path / "out"
     result = run(runner, "render", data_dir / "tiny.yaml", "--no-frames", "--no-plots", "-o", out)
     assert result.exit_code == 0, result.output
-    assert "fails gates" not in result.stderr
-    monkeypatch.setattr(expectations, "DEFAULT_GATES", True)
-    result = run(
-        runner, "render", data_dir / "tiny.yaml", "--no-frames", "--no-plots", "-o", out, "--force"
+    assert "fails gates converged (no)" in result.stderr, result.stderr
+    assert "first_step" not in result.stderr
+    assert json.loads((out / "summary.json").read_text(encoding="utf-8"))["profile"] == "cinematic"
+    shot = yaml.safe_load((data_dir / "tiny.yaml").read_text(encoding="utf-8"))
+    shot["scene"] = str(data_dir / shot["scene"])
+    shot["control"].update(
+        {k: None for k in ("max_linear_accel", "max_angular_accel", "smooth_start")}
+        | {"max_linear_jerk": None, "max_angular_jerk": None}
     )
+    loose = tmp_path / "loose.yaml"
+    loose.write_text(yaml.safe_dump(shot), encoding="utf-8")
+    result = run(runner, "render", loose, "--no-frames", "--no-plots", "-o", tmp_path / "o2")
     assert result.exit_code == 0, result.output
     lines = [ln for ln in result.stderr.splitlines() if "fails gates" in ln]
     assert len(lines) == 1, result.stderr
-    assert lines[0].startswith(f"warning: {data_dir / 'tiny.yaml'}: fails gates ")
+    assert lines[0].startswith(f"warning: {loose}: fails gates ")
     assert "first_step (" in lines[0] and "m/s)" in lines[0]
-    assert "visibility" not in lines[0]
-    assert json.loads((out / "summary.json").read_text(encoding="utf-8"))["profile"] == "cinematic"
+    assert "visibility" not in lines[0] and "acc_linear" not in lines[0]
 
 
 def test_render_no_plots_quiet(runner: CliRunner, data_dir: Path, tmp_path: Path) -> None:
