@@ -1088,6 +1088,73 @@ def qp_law(
     return QPOutput(v, e1, lam, rank, cond, active, sacrificed, slack)
 
 
+#: Widenings (m/s, rad/s) of the non-physical rows tried, in turn, when the hierarchy
+#: fails under the slack cascade's rows: the cascade's slack QP meets its rows only to the
+#: solver's tolerance (``SOLVER_TOL``), so the set it leaves, held at ``GAVE_WAY_TOL``
+#: above its slacks, can be empty by that much (a tier that took slack pins it thin).
+CASCADE_MARGINS = (SOLVER_TOL, 10.0 * SOLVER_TOL, 100.0 * SOLVER_TOL)
+
+
+def _after_cascade(
+    eq: Sequence[Level],
+    G: Array,
+    h: Array,
+    tier: NDArray[np.int64],
+    upper: Array,
+    dropped: NDArray[np.bool_],
+    settings: ControlSettings,
+    solve: QPSolve,
+) -> tuple[HierarchyResult, Array, NDArray[np.bool_], float]:
+    """Step (c) of ``safety_first``: the hierarchy under the slack cascade's rows.
+
+    When it fails, the cascade's rows are retried widened by each of
+    :data:`CASCADE_MARGINS` (the physical rows never), then the tiers are dropped one at
+    a time from the lowest (the framing first, the safety last), the physical rows alone
+    last of all: a round-off between the cascade and the hierarchy costs the least tier
+    it can, not every tier at once (which, without speed caps, left the twist free).
+
+    Parameters
+    ----------
+    eq : sequence of Level
+    G : (m, n)
+        Every row, ``G x <= h``.
+    h : (m,)
+    tier : (m,) int
+    upper : (m,)
+        The cascade's right-hand sides (widened by its slacks).
+    dropped : (6,) bool
+        The tiers the cascade dropped.
+    settings : ControlSettings
+    solve : callable
+
+    Returns
+    -------
+    (HierarchyResult, upper (m,), dropped (6,), margin)
+        The result (``x`` None when even the physical rows failed), the right-hand sides
+        and dropped tiers it was solved under, and the widening used (m/s, rad/s; 0 none).
+    """
+    lo = np.full(h.size, -math.inf)
+    res = solve_hierarchy(eq, G, lo, upper, settings.rtol, solve)
+    if res.x is not None:
+        return res, upper, dropped, 0.0
+    phys = tier == 0
+    for m in CASCADE_MARGINS:
+        wide = np.where(phys, upper, upper + m)
+        res = solve_hierarchy(eq, G, lo, wide, settings.rtol, solve)
+        if res.x is not None:
+            return res, wide, dropped, m
+    m = CASCADE_MARGINS[-1]
+    wide = np.where(phys, upper, upper + m)
+    drop = dropped.copy()
+    for k in range(_N_TIERS - 1, 0, -1):
+        drop[k] = True
+        keep = ~drop[tier]
+        res = solve_hierarchy(eq, G[keep], lo[keep], wide[keep], settings.rtol, solve)
+        if res.x is not None:
+            return res, np.where(keep, wide, math.inf), drop, m
+    return res, np.where(phys, h, math.inf), drop, m
+
+
 def _row_categories(inequalities: Sequence[Inequalities]) -> NDArray[np.int64]:
     """The category (m,) of every soft row, stacked as :func:`_soft_rows` stacks them."""
     if not inequalities:
@@ -1110,9 +1177,10 @@ def _safety_first(
 
     (b) the slack cascade over the tiers (:func:`slack_cascade`), (c) the hierarchy under
     the rows widened by the slacks, (d) the report: which categories gave way and the
-    largest slack of each tier. When (c) fails the hierarchy is solved under the physical
-    rows alone (every other tier dropped); when that fails too the previous twist,
-    projected onto the speed bounds, is kept (bit ``HELD``). Never NaN.
+    largest slack of each tier. When (c) fails (round-off: the cascade's rows meet only to
+    the solver's tolerance) the rows are retried a little wider, then with the tiers
+    dropped from the lowest up (:func:`_after_cascade`); when even the physical rows fail
+    the previous twist, projected onto the speed bounds, is kept (bit ``HELD``). Never NaN.
 
     Parameters
     ----------
@@ -1152,15 +1220,7 @@ def _safety_first(
     tier = _tier_of(cat)
     cas = slack_cascade(G, h, tier, solve)
     upper, dropped = cas.upper, cas.dropped
-    res = solve_hierarchy(eq, G, np.full(h.size, -math.inf), upper, settings.rtol, solve)
-    if res.x is None:  # round-off between the cascade and the hierarchy: physical alone
-        phys = tier == 0
-        upper = np.where(phys, h, math.inf)
-        dropped = np.ones(_N_TIERS, dtype=bool)
-        dropped[0] = False
-        res = solve_hierarchy(
-            eq, G[phys], np.full(int(phys.sum()), -math.inf), h[phys], settings.rtol, solve
-        )
+    res, upper, dropped, margin = _after_cascade(eq, G, h, tier, upper, dropped, settings, solve)
     gave_way = 0
     if res.x is None:  # even the physical rows fail: the previous twist, within the speeds
         vp = np.zeros(free.size) if v_prev is None else np.asarray(v_prev, np.float64)[free]
@@ -1173,7 +1233,10 @@ def _safety_first(
         sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
     g = G @ (vf - x_off)
     over = np.maximum(g - h, 0.0)  # how far each row is violated at the twist
-    row_slack = np.where(dropped[tier], over, np.maximum(cas.slack, 0.0))
+    kept = np.maximum(cas.slack, 0.0)
+    if margin > 0.0:  # the kept tiers were widened: what exceeds the solver's tolerance
+        kept = np.maximum(kept, over - cas.slack - (GAVE_WAY_TOL + SOLVER_TOL))
+    row_slack = np.where(dropped[tier], over, kept)
     row_slack[tier == 0] = 0.0
     gave = row_slack > GAVE_WAY_TOL
     if gave.any():
