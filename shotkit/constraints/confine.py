@@ -27,7 +27,7 @@ import numpy as np
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import ConfineSpec
-from shotkit.tasks.braking import brake_speed
+from shotkit.tasks.braking import damper_upper
 from shotkit.tasks.qp import DAMPER, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
@@ -130,7 +130,7 @@ class Confine:
         G[:, :3] = self.N @ ctx.T_wc[:3, :3]
         b = ctx.brake
         if b is not None:
-            return Inequalities(G, brake_speed(g, b.accel, b.jerk), DAMPER)
+            return Inequalities(G, damper_upper(G, g, 0.0, b, ctx.v_prev), DAMPER)
         return Inequalities(G, self.speed * g / self.reach, DAMPER)
 
 

@@ -54,7 +54,7 @@ from shotkit.constraints.common import select_objects
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import AvoidObstaclesSpec
-from shotkit.tasks.braking import brake_distance, brake_speed
+from shotkit.tasks.braking import brake_distance, damper_upper, stop_distance
 from shotkit.tasks.qp import DAMPER, NO_ROWS, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
@@ -181,9 +181,19 @@ class ObstacleAvoidance:
         braking curve (``ctx.brake``) to at least ``d_s + s_brake(max_speed)``, so that
         no row asks for more braking than the curve allows when it starts."""
         b = ctx.brake
-        if b is None or b.max_speed is None:
+        if b is None:
             return self.reach
-        return max(self.reach, self.safety + brake_distance(b.max_speed, b.accel, b.jerk))
+        reach = self.reach
+        if b.max_speed is not None:
+            reach = max(reach, self.safety + brake_distance(b.max_speed, b.accel, b.jerk))
+        if b.dt is not None and ctx.v_prev is not None:
+            # under a jerk bound: where the camera, as fast as it goes and accelerating
+            # toward the obstacle as much as it may, still stops
+            u = float(np.linalg.norm(np.asarray(ctx.v_prev, dtype=np.float64)[:3]))
+            s = stop_distance(np.array([u + b.accel * b.dt]), np.array([b.accel]),
+                              b.accel, b.jerk)  # fmt: skip
+            reach = max(reach, self.safety + float(s[0]))
+        return reach
 
     def query(self, ctx: StepContext) -> ShapeQuery:
         """The closest points of the obstacles to the camera centre at this step.
@@ -279,7 +289,8 @@ class ObstacleAvoidance:
 
         Under a braking curve (``ctx.brake``: ``safety_first`` with acceleration
         bounds) the rows are ``-J v <= v_brake(d - d_s) + c`` instead, within the raised
-        reach (:meth:`damper_reach`; :mod:`shotkit.tasks.braking`).
+        reach (:meth:`damper_reach`; :mod:`shotkit.tasks.braking`); under a jerk bound
+        the acceleration-aware rows of :func:`~shotkit.tasks.braking.damper_upper`.
 
         Returns
         -------
@@ -292,7 +303,7 @@ class ObstacleAvoidance:
             return NO_ROWS
         b = ctx.brake
         if b is not None:
-            return Inequalities(-J, brake_speed(d - self.safety, b.accel, b.jerk) + c, DAMPER)
+            return Inequalities(-J, damper_upper(-J, d - self.safety, c, b, ctx.v_prev), DAMPER)
         bound = self.damper_speed * (d - self.safety) / (self.reach - self.safety)
         return Inequalities(-J, bound + c, DAMPER)
 

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shotkit.tasks.braking import brake_speed
+from shotkit.tasks.braking import damper_upper
 from shotkit.tasks.qp import DAMPER, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
@@ -91,8 +91,9 @@ class HeightBand:
         if not rows:
             return Inequalities(np.zeros((0, 6)), np.zeros(0))
         b = ctx.brake
+        G = np.array(rows)
         if b is not None:
-            upper = brake_speed(np.array(gaps), b.accel, b.jerk)
+            upper = damper_upper(G, np.array(gaps), 0.0, b, ctx.v_prev)
         else:
             upper = np.array([DAMPER_SPEED * g / DAMPER_REACH for g in gaps])
-        return Inequalities(np.array(rows), upper, DAMPER)
+        return Inequalities(G, upper, DAMPER)

@@ -32,7 +32,7 @@ import numpy as np
 
 from shotkit.geometry.types import Array, Twist, Vec3
 from shotkit.moves._common import ScenePoint, cost_eval
-from shotkit.tasks.braking import brake_distance, brake_speed
+from shotkit.tasks.braking import brake_distance, damper_upper, stop_distance
 from shotkit.tasks.qp import DAMPER, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
@@ -148,19 +148,29 @@ class KeepSide:
         (``d >= 0``) whatever the costs below ask. Rows ``G v <= upper`` (1, 6) or none.
 
         Under a braking curve (``ctx.brake``) the row is ``d_dot >= -v_brake(d)``
-        (:mod:`shotkit.tasks.braking`), within a reach of at least ``s_brake(max_speed)``.
+        (:mod:`shotkit.tasks.braking`), within a reach of at least ``s_brake(max_speed)``;
+        under a jerk bound (``ctx.brake.dt``) the acceleration-aware row of
+        :func:`~shotkit.tasks.braking.damper_upper`, within a reach where the camera, as
+        fast as it approaches and accelerating toward the line, still stops.
         """
         got = self.side_rate(ctx)
         reach = self.margin + DAMPER_REACH
         b = ctx.brake
         if b is not None and b.max_speed is not None:
             reach = max(reach, brake_distance(b.max_speed, b.accel, b.jerk))
+        if got is not None and b is not None and b.dt is not None and ctx.v_prev is not None:
+            # the row starts where a camera approaching as it does, and accelerating
+            # toward the line as much as it may, still stops
+            u = -float(got[1] @ np.asarray(ctx.v_prev, dtype=np.float64)[:6]) - got[2]
+            s = stop_distance(np.array([max(u, 0.0) + b.accel * b.dt]), np.array([b.accel]),
+                              b.accel, b.jerk)  # fmt: skip
+            reach = max(reach, float(s[0]))
         if got is None or got[0] >= reach:
             return Inequalities(np.zeros((0, 6)), np.zeros(0))
         d, J, c = got
         if b is not None:
-            v = float(brake_speed(np.array([d]), b.accel, b.jerk)[0])
-            return Inequalities(-J[None, :], np.array([v + c]), DAMPER)
+            G = -J[None, :]
+            return Inequalities(G, damper_upper(G, np.array([d]), c, b, ctx.v_prev), DAMPER)
         return Inequalities(-J[None, :], np.array([DAMPER_SPEED * d / reach + c]), DAMPER)
 
     def evaluate(self, ctx: StepContext) -> CostEval:

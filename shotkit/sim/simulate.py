@@ -31,7 +31,14 @@ from shotkit.sim.stack import TaskStack, evaluate_tasks
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
 from shotkit.tasks.braking import Braking
 from shotkit.tasks.control import ControlSettings, control_law
-from shotkit.tasks.qp import FRAMING, POLY_SCALE, Inequalities, InequalitySource, qp_law
+from shotkit.tasks.qp import (
+    BRAKING_SHARE,
+    FRAMING,
+    POLY_SCALE,
+    Inequalities,
+    InequalitySource,
+    qp_law,
+)
 from shotkit.tasks.secondary import StepContext
 from shotkit.tasks.zoom import rate_bounds
 
@@ -46,17 +53,29 @@ def braking_of(ctrl: ControlSettings, dt: float) -> Braking | None:
     """The braking the dampers assume (``StepContext.brake``): ``safety_first`` with a
     linear acceleration bound only, else None.
 
-    The deceleration is ``POLY_SCALE max_linear_accel``, what the inner polytope of the
-    acceleration bound allows in every direction (its faces sit at that radius); the jerk
-    ``POLY_SCALE max_linear_jerk`` likewise, and without a jerk bound ``A / (2 dt)``, the
-    steepest braking curve one step resolves (its slope at the stop, ``2 J / A``, is
-    ``1 / dt``).
+    Without a jerk bound the deceleration is ``POLY_SCALE max_linear_accel``, what the
+    inner polytope of the acceleration bound allows in every direction (its faces sit at
+    that radius), and the jerk ``A / (2 dt)``, the steepest braking curve one step
+    resolves (its slope at the stop, ``2 J / A``, is ``1 / dt``).
+
+    Under a jerk bound both are ``BRAKING_SHARE`` of the bounds (what the viable speed
+    rows count on too), and the step ``dt`` is given: the dampers then count on the
+    approach acceleration (:func:`shotkit.tasks.braking.damper_upper`). Braking at the
+    polytope's inradius would leave nothing for the camera's other axes: a damper that
+    binds there asks any lateral acceleration to vanish at once, which the jerk bound
+    forbids (walking_dialogue_0 at 6.76 s: 27 m/s^3); and the camera frame turns.
     """
     if not ctrl.safety_first or ctrl.max_linear_accel is None:
         return None
-    a = POLY_SCALE * ctrl.max_linear_accel
-    j = a / (2.0 * dt) if ctrl.max_linear_jerk is None else POLY_SCALE * ctrl.max_linear_jerk
-    return Braking(a, j, ctrl.max_linear)
+    if ctrl.max_linear_jerk is None:
+        a = POLY_SCALE * ctrl.max_linear_accel
+        return Braking(a, a / (2.0 * dt), ctrl.max_linear)
+    return Braking(
+        BRAKING_SHARE * ctrl.max_linear_accel,
+        BRAKING_SHARE * ctrl.max_linear_jerk,
+        ctrl.max_linear,
+        dt,
+    )
 
 
 def _task_rows(task: FeatureTask, a: Array) -> Array:

@@ -16,6 +16,17 @@ damper ``d_dot >= -v_brake(d - d_s)`` is then *viable* under the acceleration an
 bounds: the camera can always brake as the row asks (issue 24, plan section 2). Past
 the safety distance (``x < 0``) the curve is continued oddly, ``-v_brake(-x)``: the row
 pushes the camera back out.
+
+That curve counts on a camera that starts braking with no acceleration. Under a jerk
+bound a camera that meets it still accelerating toward the stop (or merely not yet
+braking) cannot follow it: on the curve the deceleration must be ``A v / (v + A^2/(2J))``
+at once, a jump the jerk bound forbids (walking_dialogue_0 at 6.6 s: 2 m/s toward the
+line at 0.9 m, the jerk gave way, 77 m/s^3). :func:`viable_speed` is the row that counts
+on the acceleration the camera has when it takes the speed: the largest approach speed
+``u`` from which, with the approach acceleration ``a = (u - u_prev) / dt`` this step
+gives, a braking at most at ``A`` with jerk at most ``J`` (:func:`stop_distance`) still
+stops within what is left of ``x`` after the step. A state on that surface brakes
+along it, so the row stays viable.
 """
 
 from __future__ import annotations
@@ -40,11 +51,15 @@ class Braking(NamedTuple):
     max_speed : float or None
         The speed bound (m/s): a damper reaches at least ``d_s + s_brake(max_speed)``;
         None leaves the reach as it is.
+    dt : float or None
+        The control step (s) under a jerk bound: the dampers are then the
+        acceleration-aware rows of :func:`damper_upper`; None: ``v_brake`` alone.
     """
 
     accel: float
     jerk: float
     max_speed: float | None = None
+    dt: float | None = None
 
 
 def brake_distance(v: float, accel: float, jerk: float) -> float:
@@ -77,3 +92,108 @@ def brake_speed(x: Array, accel: float, jerk: float) -> Array:
         c = accel * accel / (2.0 * jerk)
         v = np.sqrt(c * c + 2.0 * accel * ax) - c
     return np.where(x < 0.0, -v, v)
+
+
+def stop_distance(u: Array, a: Array, accel: float, jerk: float) -> Array:
+    """The shortest distance (m) to stop from approach speed ``u`` (n,) (m/s, may be < 0:
+    moving away) with approach acceleration ``a`` (n,) (m/s^2, > 0: toward the stop),
+    under a deceleration at most ``accel`` (m/s^2) and a jerk at most ``jerk`` (m/s^3,
+    finite) and stopping with no acceleration left.
+
+    The acceleration ramps from ``a`` down to ``-A_p`` at ``-J``, holds, then ramps back
+    to 0 at ``+J`` (``A_p = min(A, sqrt(J E))``, ``E = u + a^2 / (2 J)``); a camera
+    already braking harder than it needs (``a < 0``, ``u <= a^2 / (2 J)``) releases at
+    ``+J`` and stops on the way. 0 when the camera never comes closer. With ``a = 0`` it
+    is :func:`brake_distance`.
+    """
+    u = np.asarray(u, dtype=np.float64)
+    a = np.asarray(a, dtype=np.float64)
+    J, A = jerk, accel
+    out = np.zeros(np.broadcast(u, a).shape)
+    u, a = np.broadcast_to(u, out.shape), np.broadcast_to(a, out.shape)
+    over = (a < 0.0) & (u <= a * a / (2.0 * J))
+    # braking harder than needed: release at +J, u + a t + J t^2 / 2 = 0 at the first root
+    m = over & (u > 0.0)
+    if m.any():
+        am, um = a[m], u[m]
+        ts = (-am - np.sqrt(np.maximum(am * am - 2.0 * J * um, 0.0))) / J
+        out[m] = um * ts + am * ts * ts / 2.0 + J * ts**3 / 6.0
+    E = u + a * a / (2.0 * J)
+    m = ~over & (E > 0.0) & ~((a >= 0.0) & (u <= -a * a / (2.0 * J)))
+    if m.any():
+        am, um, Em = a[m], u[m], E[m]
+        ap = np.minimum(A, np.sqrt(J * Em))
+        t1 = np.maximum(am + ap, 0.0) / J
+        t2 = np.maximum(Em - ap * ap / J, 0.0) / ap
+        t3 = ap / J
+        s1 = um * t1 + am * t1 * t1 / 2.0 - J * t1**3 / 6.0
+        u1 = um + am * t1 - J * t1 * t1 / 2.0
+        s2 = u1 * t2 - ap * t2 * t2 / 2.0
+        u2 = u1 - ap * t2
+        s3 = u2 * t3 - ap * t3 * t3 / 2.0 + J * t3**3 / 6.0
+        out[m] = np.maximum(s1 + s2 + s3, 0.0)
+    return out
+
+
+#: Bisection steps of :func:`viable_speed` (the bracket, a few m/s, to ~1e-13 m/s).
+_BISECT = 48
+
+
+def viable_speed(x: Array, u_prev: Array, accel: float, jerk: float, dt: float) -> Array:
+    """The largest approach speed (n,) (m/s) this step that still stops within ``x`` (n,)
+    (m), counting the approach acceleration it gives and the step it is held for:
+    ``max u`` with ``u dt + stop_distance(u, clip((u - u_prev) / dt, -A, A)) <= x`` (the
+    camera covers ``u dt`` before the next step measures it; the acceleration bound
+    keeps ``a`` within ``A``). Below 0 (past the stop) the odd ``v_brake`` continuation,
+    as :func:`brake_speed`.
+
+    Parameters
+    ----------
+    x : (n,)
+        Distance left before the stop (m).
+    u_prev : (n,)
+        The approach speed of the previous step (m/s, > 0 toward the stop).
+    accel, jerk : float
+        ``A`` (m/s^2) and ``J`` (m/s^3, finite).
+    dt : float
+        Control step (s).
+    """
+    x = np.asarray(x, dtype=np.float64)
+    u_prev = np.broadcast_to(np.asarray(u_prev, dtype=np.float64), x.shape)
+    past = brake_speed(x, accel, jerk)
+    xs = np.maximum(x, 0.0)
+    step = accel * dt
+    lo = np.minimum(u_prev, 0.0) - step - 1.0  # a = -A, moving away: never comes closer
+    hi = np.maximum(u_prev, 0.0) + step + brake_speed(xs, accel, jerk) + 1.0  # a = A
+    for _ in range(_BISECT):
+        mid = 0.5 * (lo + hi)
+        a = np.clip((mid - u_prev) / dt, -accel, accel)
+        ok = stop_distance(mid, a, accel, jerk) + mid * dt <= xs
+        lo = np.where(ok, mid, lo)
+        hi = np.where(ok, hi, mid)
+    return np.where(x < 0.0, past, lo)
+
+
+def damper_upper(
+    G: Array, x: Array, c: Array | float, brake: Braking, v_prev: Array | None
+) -> Array:
+    """The right-hand sides (m,) of braking dampers ``G v <= upper`` whose approach speed
+    is ``u = G v - c`` (m/s) and distance left ``x`` (m,) (m): ``v_brake(x) + c``, or,
+    with ``brake.dt`` and a previous twist ``v_prev`` (6,) (camera frame; more entries
+    are ignored), ``viable_speed(x, G v_prev - c) + c``.
+
+    Parameters
+    ----------
+    G : (m, 6)
+        Rows over the camera-frame twist.
+    x : (m,)
+    c : (m,) or float
+        The rows' own term (m/s): the obstacle's or the line's motion.
+    brake : Braking
+    v_prev : (6,) or None
+    """
+    x = np.asarray(x, dtype=np.float64)
+    if brake.dt is None or v_prev is None or math.isinf(brake.jerk):
+        return brake_speed(x, brake.accel, brake.jerk) + c
+    u_prev = G[:, :6] @ np.asarray(v_prev, dtype=np.float64)[:6] - c
+    return viable_speed(x, u_prev, brake.accel, brake.jerk, brake.dt) + c

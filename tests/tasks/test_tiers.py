@@ -26,6 +26,7 @@ from shotkit.tasks.control import ControlSettings
 from shotkit.tasks.gain import ConstantGain
 from shotkit.tasks.qp import (
     ACCELERATION,
+    BRAKING_SHARE,
     DAMPER,
     FRAMING,
     HELD,
@@ -225,7 +226,10 @@ def test_braking_only_under_safety_first_with_an_acceleration_bound():
     a = POLY_SCALE * 3.0  # what the acceleration polytope allows in every direction
     assert braking_of(replace(s, safety_first=True), CAMERA_DT) == Braking(a, a / 0.04, 3.0)
     jerk = replace(s, safety_first=True, max_linear_jerk=20.0)
-    assert braking_of(jerk, CAMERA_DT) == Braking(a, POLY_SCALE * 20.0, 3.0)
+    # under a jerk bound: BRAKING_SHARE of both bounds, and the step (acceleration-aware)
+    assert braking_of(jerk, CAMERA_DT) == Braking(
+        BRAKING_SHARE * 3.0, BRAKING_SHARE * 20.0, 3.0, CAMERA_DT
+    )
 
 
 def _wall_world():
