@@ -137,6 +137,49 @@ def stop_distance(u: Array, a: Array, accel: float, jerk: float) -> Array:
 
 #: Bisection steps of :func:`viable_speed` (the bracket, a few m/s, to ~1e-13 m/s).
 _BISECT = 48
+#: Up to this many rows :func:`viable_speed` runs on Python floats (faster than arrays).
+_SCALAR_ROWS = 4
+
+
+def _stop_one(u: float, a: float, accel: float, jerk: float) -> float:
+    """:func:`stop_distance` of one ``(u, a)``, in floats (the same formulas)."""
+    J, A = jerk, accel
+    if a < 0.0 and u <= a * a / (2.0 * J):
+        if u <= 0.0:
+            return 0.0
+        ts = (-a - math.sqrt(max(a * a - 2.0 * J * u, 0.0))) / J
+        return u * ts + a * ts * ts / 2.0 + J * ts**3 / 6.0
+    E = u + a * a / (2.0 * J)
+    if E <= 0.0 or (a >= 0.0 and u <= -a * a / (2.0 * J)):
+        return 0.0
+    ap = min(A, math.sqrt(J * E))
+    t1 = max(a + ap, 0.0) / J
+    t2 = max(E - ap * ap / J, 0.0) / ap
+    t3 = ap / J
+    s1 = u * t1 + a * t1 * t1 / 2.0 - J * t1**3 / 6.0
+    u1 = u + a * t1 - J * t1 * t1 / 2.0
+    s2 = u1 * t2 - ap * t2 * t2 / 2.0
+    u2 = u1 - ap * t2
+    s3 = u2 * t3 - ap * t3 * t3 / 2.0 + J * t3**3 / 6.0
+    return max(s1 + s2 + s3, 0.0)
+
+
+def _viable_one(x: float, u_prev: float, accel: float, jerk: float, dt: float) -> float:
+    """:func:`viable_speed` of one row, in floats (the same bisection)."""
+    if x < 0.0:
+        return float(brake_speed(np.array([x]), accel, jerk)[0])
+    step = accel * dt
+    c = accel * accel / (2.0 * jerk)
+    lo = min(u_prev, 0.0) - step - 1.0
+    hi = max(u_prev, 0.0) + step + (math.sqrt(c * c + 2.0 * accel * x) - c) + 1.0
+    for _ in range(_BISECT):
+        mid = 0.5 * (lo + hi)
+        a = min(max((mid - u_prev) / dt, -accel), accel)
+        if _stop_one(mid, a, accel, jerk) + mid * dt <= x:
+            lo = mid
+        else:
+            hi = mid
+    return lo
 
 
 def viable_speed(x: Array, u_prev: Array, accel: float, jerk: float, dt: float) -> Array:
@@ -160,6 +203,13 @@ def viable_speed(x: Array, u_prev: Array, accel: float, jerk: float, dt: float) 
     """
     x = np.asarray(x, dtype=np.float64)
     u_prev = np.broadcast_to(np.asarray(u_prev, dtype=np.float64), x.shape)
+    if x.size <= _SCALAR_ROWS:  # a few rows (the line, a height band): plain floats
+        return np.array(
+            [
+                _viable_one(float(xi), float(ui), accel, jerk, dt)
+                for xi, ui in zip(x.ravel(), u_prev.ravel(), strict=True)
+            ]
+        ).reshape(x.shape)
     past = brake_speed(x, accel, jerk)
     xs = np.maximum(x, 0.0)
     step = accel * dt

@@ -121,3 +121,17 @@ def test_keep_side_row_under_a_jerk_bound_is_the_acceleration_aware_one():
     # without the step (no jerk bound) the row is v_brake, as before
     q0 = cost.inequalities(StepContext(0.0, T, world, None, v_prev=v_prev, brake=Braking(A, J)))
     np.testing.assert_allclose(q0.upper, brake_speed(np.array([d]), A, J) + c, rtol=1e-12)
+
+
+def test_the_few_rows_path_is_the_array_path():
+    """A few rows run on floats, more on arrays: the same speeds."""
+    from shotkit.tasks import braking
+
+    rng = np.random.default_rng(3)
+    x, u = rng.uniform(-0.5, 3.0, 50), rng.uniform(-2.0, 3.0, 50)
+    many = viable_speed(x, u, A, J, DT)
+    few = np.concatenate(
+        [viable_speed(x[i : i + 2], u[i : i + 2], A, J, DT) for i in range(0, 50, 2)]
+    )
+    assert x.size > braking._SCALAR_ROWS >= 2
+    np.testing.assert_allclose(few, many, rtol=0, atol=1e-12)
