@@ -23,6 +23,10 @@ task:
     point: walker.shoulders
     desired: {fraction: [[0.5, 0.5]]}
 control:
+  # Figure 8 under the task-priority solver with acceleration bounds: the paper's
+  # merged tasks, kept as they were tuned (under the cinematic profile's distance band
+  # the walker is lost at the corner: issue 24)
+  profile: paper
   gain: 2.0
   feedforward: 1.0
   lock: [vy, wz]

@@ -22,7 +22,6 @@ task:
       hard: [0.28, 0.3]
 control:
   rig: tripod
-  lock: [wz]
   gain: 1.0
   feedforward: 0.0                 # a lazy operator: the hard limits catch her
   max_angular: 60

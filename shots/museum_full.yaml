@@ -58,7 +58,7 @@ output:
 expect:
   converged: true
   visibility:
-    - {target: visitor, min: 0.987, share_below: 0.0}
+    - {target: visitor, min: 0.97, share_below: 0.0}   # 0.972: the jerk-limited camera lags the trolley a little more (0.997 with acceleration bounds only)
   clearance: 0.3
   motion: {acc_linear: 3.01, acc_angular: 180.01, chatter: 0, zigzag: 0, first_step: 0.061}
   golden: {metrics: 1.0e-3}   # visible fractions: another host's renderer may flip pixels

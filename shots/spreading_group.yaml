@@ -22,7 +22,6 @@ task:
     distance: [1.5, 12.0]
 control:
   gain: 1.5
-  lock: [wz]                     # no roll: the horizon stays level
   feedforward: 1.0
   max_linear: 2.0
   max_angular: 60

@@ -23,6 +23,9 @@ control:
   max_linear_accel: 3.0
   max_angular_accel: 180
 expect:
-  converged: true
+  # no converged: the subjects keep walking, and the distance band holds the camera
+  # off the framing's closer position
   side: {line: [alice.head, bob.head], side: right}
+  visibility:   # the table stands between the camera and her: it hides her legs in most frames
+    - {target: alice, min: 0.75}
   motion: {acc_linear: 3.01, acc_angular: 180.01, chatter: 0, zigzag: 0}   # the bounds, to rounding
