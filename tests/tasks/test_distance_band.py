@@ -116,7 +116,8 @@ def test_a_subject_walking_away_stays_within_the_band():
     err = (r - d) / d
     assert np.abs(err).max() <= 0.1 + 2e-3, np.abs(err).max()
     np.testing.assert_allclose(traj.metrics["distance_error"], err, atol=1e-12)
-    free = simulate(compile_shot(load_shot_data(_walk_away({}))))
+    # The comparison run needs the band off explicitly: the cinematic profile's default is 0.1.
+    free = simulate(compile_shot(load_shot_data(_walk_away({"distance_band": None}))))
     assert "distance_error" not in free.metrics
     r_free = _distances(plan, free, "walker")
     assert np.abs(r_free - d).max() / d > 0.2
@@ -145,9 +146,14 @@ def test_a_band_needs_the_qp_solver():
 
 
 def test_rows_only_is_nothing_without_a_band():
-    plan = compile_shot(load_shot_data(_walk_away({}, rows_only=True)))
+    # Band and horizon off explicitly: the cinematic profile adds a 0.1 band and level rows.
+    plan = compile_shot(
+        load_shot_data(_walk_away({"distance_band": None, "horizon": "free"}, rows_only=True))
+    )
     assert plan.secondary == () and plan.rows == ()
-    plan = compile_shot(load_shot_data(_walk_away({"distance_band": 0.2}, rows_only=True)))
+    plan = compile_shot(
+        load_shot_data(_walk_away({"distance_band": 0.2, "horizon": "free"}, rows_only=True))
+    )
     assert plan.secondary == ()
     (rows,) = plan.rows
     assert isinstance(rows, KeepDistance) and rows.band == 0.2
@@ -178,7 +184,10 @@ def test_over_the_shoulder_never_closes_on_the_foreground_character():
     """Under a band of 0.1 the distance to Bob stays at least 0.9 of the start's on
     every step (measured) and Alice's within +-10 %; without the band the camera ends
     up closing to a fifth of its distance to Bob. Nothing of the floor without a band."""
-    free_plan = compile_shot(load_shot_data(_over_the_shoulder({})))
+    # Band and horizon off explicitly: the cinematic profile's defaults would add rows.
+    free_plan = compile_shot(
+        load_shot_data(_over_the_shoulder({"distance_band": None, "horizon": "free"}))
+    )
     assert free_plan.rows == ()
     free = simulate(free_plan)
     r_bob = _distances(free_plan, free, "bob")
@@ -186,7 +195,7 @@ def test_over_the_shoulder_never_closes_on_the_foreground_character():
     assert not any(k.endswith("distance_error") for k in free.metrics)
 
     plan = compile_shot(load_shot_data(_over_the_shoulder({"distance_band": 0.1})))
-    (floor,) = plan.rows
+    (floor,) = [r for r in plan.rows if isinstance(r, KeepDistance)]  # and the level rows
     assert isinstance(floor, KeepDistance) and floor.near_only and floor.band == 0.1
     assert floor.name == "other_floor" and floor.target == "bob"
     traj = simulate(plan)
@@ -232,7 +241,8 @@ def test_a_planned_follow_keeps_its_horizontal_distance_in_the_band():
     r_h = np.hypot(*(traj.positions[:, :2] - walker[:, :2]).T)
     assert np.abs(r_h / 3.0 - 1.0).max() <= 0.1 + 2e-3
     np.testing.assert_allclose(traj.metrics["distance_error"], r_h / 3.0 - 1.0, atol=1e-12)
-    unbanded = compile_shot(load_shot_data(_follow_plan({}))).secondary[0].cost
+    # Band off explicitly: the cinematic profile's default is 0.1.
+    unbanded = compile_shot(load_shot_data(_follow_plan({"distance_band": None}))).secondary[0].cost
     assert unbanded.band is None  # type: ignore[attr-defined]
     given = compile_shot(load_shot_data(_follow_plan({"distance_band": 0.1}, tolerance=0.25)))
     assert math.isclose(given.secondary[0].cost.band, 0.1)  # type: ignore[attr-defined]
