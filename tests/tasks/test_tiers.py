@@ -139,8 +139,10 @@ def test_rig_rows_are_never_relaxed(rng):
 
 
 def test_the_tiers_of_the_categories():
+    # The horizon (32) has its own tier above the other framing rows (FRAMING, the
+    # distance band 64): a level horizon gives way to comfort only, never to the framing.
     cats = np.array([VELOCITY, RIG, DAMPER, ACCELERATION, JERK, FRAMING, 32, 64])
-    np.testing.assert_array_equal(_tier_of(cats), [0, 0, 1, 2, 3, 4, 4, 4])
+    np.testing.assert_array_equal(_tier_of(cats), [0, 0, 1, 2, 3, 5, 4, 5])
 
 
 def test_held_when_even_the_physical_rows_fail(rng):
@@ -305,7 +307,9 @@ def _oncoming_wall(speed: float = 2.0, duration: float = 0.7, **control):
         "camera": {"fov": 60, "position": [0.0, 0.0, 1.5], "look_at": [8.0, 0.0, 1.5]},
         "timing": {"duration": 2.5, "dt": 0.02},
         "task": [{"kind": "point", "point": "target", "desired": {"fraction": [[0.5, 0.5]]}}],
-        "control": {"gain": 2.0, "max_linear": 2.0, "solver": "qp",
+        # The paper profile: the test compares the older order (safety_first off, no jerk
+        # rows) with safety_first on the same rows; the cinematic profile has it on already.
+        "control": {"profile": "paper", "gain": 2.0, "max_linear": 2.0, "solver": "qp",
                     "max_linear_accel": 3.0, **control},
         "secondary": [
             {"kind": "move_toward", "position": [5.0, 0.0, 1.5], "weight": 2.0},
@@ -383,7 +387,9 @@ def test_zone_hard_limits_are_framing_rows(monkeypatch):
         "timing": {"duration": 3.0, "dt": 0.02, "fps": 10},
         "task": [{"kind": "point", "point": "walker", "desired": {"fraction": [[0.5, 0.5]]},
                   "zone": {"dead": [0.1, 0.1], "soft": [0.25, 0.25], "hard": [0.3, 0.3]}}],
-        "control": {"gain": 0.5, "solver": "qp", "max_linear": 2.0, "max_angular": 90},
+        # Horizon free: the cinematic profile's level horizon would add its own rows (32).
+        "control": {"gain": 0.5, "solver": "qp", "max_linear": 2.0, "max_angular": 90,
+                    "horizon": "free"},
     }  # fmt: skip
     simulate(compile_shot(load_shot_data(data)))
     assert seen == {FRAMING}
