@@ -123,7 +123,9 @@ def test_a_ball_pushed_towards_the_edge_never_crosses_it():
     qp = simulate(compile_shot(load_shot_data(_push_shot("qp"))))
     m = qp.metrics["frame_margin"]
     assert np.nanmin(m) >= -1e-6, np.nanmin(m)
-    assert np.abs(qp.e).max() < 1e-3  # the marker stays centred
+    # The marker stays centred within a pixel (fx 277 px): under the cinematic jerk rows
+    # it lags up to 2.3e-3 (0.65 px) at 4.4 s while the camera backs off (1.3e-4 without).
+    assert np.abs(qp.e).max() < 1.0 / 277.0
     assert np.linalg.norm(qp.T_wc[-1][:3, 3] - [0, 0, 1]) > 4.5  # by backing away
     assert np.nanmax(qp.metrics["qp_sacrificed"]) == 2  # the secondary level gave way
     ms = motion_summary(qp)
