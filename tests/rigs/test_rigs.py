@@ -71,7 +71,9 @@ def test_auto_dolly_rides_the_rail_abreast_of_the_walker():
         compile_shot(load_shot_data(_shot({"kind": "dolly", "rail": RAIL, "auto": "walker"})))
     )
     assert np.nanmax(traj.metrics["rail_offset"]) < 1e-3
-    assert np.abs(traj.e[50:]).max() < 2e-3  # the walker held centred after 1 s
+    # The walker held centred after 2.4 s: the cinematic smooth start (3/s) eases the
+    # first catch (centred after 0.6 s without it).
+    assert np.abs(traj.e[120:]).max() < 2e-3
     # at the end the camera is abreast of her: its rail point is the one nearest her
     track = Track(np.array(RAIL, dtype=float))
     walker_end = track.nearest(np.array([3.0, 0.5, 0.85]))
@@ -89,9 +91,11 @@ def test_keyed_dolly_is_where_its_keys_say():
         k = round(key["t"] / 0.02)
         assert traj.metrics["rail_position"][k] == pytest.approx(key["at"] * track.length, abs=0.01)
     off = traj.metrics["rail_offset"]
-    assert np.nanmax(off[:-5]) < 1e-3  # on the rail within 0.26 mm
+    # On the rail within 1.1 mm: the keys eased within the comfort limits (cinematic)
+    # drift 1.03 mm at 5.5 s (0.22 mm under the paper profile's law).
+    assert np.nanmax(off[:-5]) < 1.1e-3
     assert np.nanmax(off) < 3e-3  # 2.3 mm past the end of the rail at the last steps
-    assert np.abs(traj.e[50:]).max() < 2e-3
+    assert np.abs(traj.e[120:]).max() < 2e-3  # centred after the smooth start (3/s)
     _smooth(traj)
 
 
