@@ -10,7 +10,10 @@ With ``r = C - B`` (``C`` the camera centre, ``B`` the base), the arm length
   ``d psi/dt = (r_x dy - r_y dx) / rho^2``,
   ``d theta/dt = (rho dz - r_z d rho) / L^2``, ``d rho = (r_x dx + r_y dy) / rho``, and
   each limit keeps ``d(angle - limit)/dt >= -speed (angle - limit) / REACH`` (so the arm
-  may approach a limit at ``speed`` rad/s when ``REACH`` = 10 degrees away from it).
+  may approach a limit at ``speed`` rad/s when ``REACH`` = 10 degrees away from it);
+  under a braking curve (``StepContext.brake``) they are the braking dampers of
+  :func:`shotkit.tasks.braking.damper_upper` on the arc (m) left to each limit (the
+  lever ``rho`` for the yaw, ``L`` for the pitch).
 
 Metrics: ``crane_arm`` (m), ``crane_yaw`` and ``crane_pitch`` (degrees).
 """
@@ -26,6 +29,7 @@ from shotkit.geometry.types import Array, Pose, Vec3
 from shotkit.rigs.common import equality_rows, world_linear_rows
 from shotkit.scene.world import World
 from shotkit.shotfile.rigs import CraneSpec
+from shotkit.tasks.braking import damper_upper
 from shotkit.tasks.qp import RIG, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
@@ -112,6 +116,7 @@ class Crane:
         rho2 = float(r[0] ** 2 + r[1] ** 2)
         rows: list[Array] = []
         upper: list[float] = []
+        lever: list[float] = []
         if self.yaw is not None and rho2 > 1e-12:
             d_yaw = np.array([-r[1], r[0], 0.0]) / rho2  # d psi / dC
             mid = 0.5 * (self.yaw[0] + self.yaw[1])
@@ -120,6 +125,7 @@ class Crane:
                 # d gap/dt = -sign d psi/dt >= -speed gap / REACH
                 rows.append(sign * d_yaw)
                 upper.append(self.speed * gap / REACH)
+                lever.append(math.sqrt(rho2))
         if self.pitch is not None and rho2 > 1e-12:
             rho = math.sqrt(rho2)
             d_rho = np.array([r[0], r[1], 0.0]) / rho
@@ -127,7 +133,17 @@ class Crane:
             for sign, gap in ((1.0, self.pitch[1] - pitch), (-1.0, pitch - self.pitch[0])):
                 rows.append(sign * d_pitch)
                 upper.append(self.speed * gap / REACH)
-        if rows:
+                lever.append(L)
+        if rows and ctx.brake is not None:
+            # Under a braking curve (safety_first with an acceleration bound): the limits
+            # are dampers on the arc (m) the camera centre has left to each limit, its
+            # speed along the arc (m/s) braked within the acceleration and jerk bounds
+            # (the rate damper asked for the deceleration at once: the comfort gave way).
+            arm = np.array(lever)
+            G = world_linear_rows(R, np.array(rows) * arm[:, None])
+            x = np.array(upper) * REACH / self.speed * arm
+            parts.append(Inequalities(G, damper_upper(G, x, 0.0, ctx.brake, ctx.v_prev), RIG))
+        elif rows:
             parts.append(Inequalities(world_linear_rows(R, np.array(rows)), np.array(upper), RIG))
         return Inequalities(
             np.vstack([p.G for p in parts]), np.concatenate([p.upper for p in parts]), RIG

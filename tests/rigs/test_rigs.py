@@ -118,6 +118,9 @@ def test_crane_keeps_its_arm_and_its_limits():
     assert np.nanmax(traj.metrics["crane_pitch"]) > 39.0  # the pull took it to the limit
     assert np.nanmin(traj.metrics["crane_yaw"]) >= 45.0 - 0.01
     assert np.abs(traj.e[50:]).max() < 0.02
+    # The limits brake on the braking curve: no comfort row gave way (the rate dampers
+    # made the acceleration and jerk rows give way at 0.7 and 1.26-1.3 s, 3.07 m/s^2).
+    assert not np.any(traj.metrics["qp_gave_way"])
     _smooth(traj)
 
 
