@@ -141,7 +141,8 @@ def test_a_rolled_start_comes_back_within_the_band_and_stays():
     np.testing.assert_allclose(
         traj.metrics["roll_deg"], [math.degrees(horizon_roll(T)) for T in traj.T_wc]
     )
-    free = simulate(compile_shot(load_shot_data(_shot({}, up=_tilted_up(10)))))
+    # Without the band: horizon free explicitly (the cinematic profile's default is level).
+    free = simulate(compile_shot(load_shot_data(_shot({"horizon": "free"}, up=_tilted_up(10)))))
     assert np.abs(_roll_deg(free)[free.t > 6.0]).max() > BAND_DEG + 1.0
     assert "roll_deg" not in free.metrics
 
@@ -153,7 +154,10 @@ def test_a_dutch_angle_is_held():
     assert _roll_deg(held, 12.0)[0] == pytest.approx(0.0, abs=0.1)
     assert np.abs(_roll_deg(held, 12.0)).max() <= BAND_DEG + 1e-3
     assert np.abs(held.error_norm[-1]) < 1e-2  # and the walker is still framed
-    drift = simulate(compile_shot(load_shot_data(_shot({}, up=_tilted_up(12)))))
+    # Without the band: horizon free explicitly (the cinematic profile's default is level).
+    drift = simulate(
+        compile_shot(load_shot_data(_shot({"horizon": "free"}, up=_tilted_up(12))))
+    )
     assert np.abs(_roll_deg(drift, 12.0)).max() > BAND_DEG + 0.2
 
 
@@ -190,5 +194,8 @@ def test_the_band_is_a_row_source_not_a_cost():
     (band,) = plan.rows
     assert isinstance(band, HorizonBand) and band.target == pytest.approx(math.radians(-5.0))
     assert describe(plan)["row_sources"] == [{"name": "horizon", "kind": "HorizonBand"}]
-    assert compile_shot(load_shot_data(_shot({}))).rows == ()
+    # The cinematic profile's default is a level band; the paper profile has none.
+    (level,) = compile_shot(load_shot_data(_shot({}))).rows
+    assert isinstance(level, HorizonBand) and level.target == 0.0
+    assert compile_shot(load_shot_data(_shot({"profile": "paper", "solver": "qp"}))).rows == ()
     assert compile_shot(load_shot_data(_shot({"horizon": "free"}))).rows == ()
