@@ -113,11 +113,14 @@ def test_no_auto_guide_when_a_condition_fails() -> None:
     curve = {"kind": "move_toward", "position": [0.0, -3.0, 1.6]}
     assert [g.name for g in guides(shot(secondary=[curve]))] == []  # (b) driven position
     assert guides(shot(clutter=False)) == []  # (c) nothing in the swept region
-    # and off by default: the same shot without plan: auto
+    # plan: off turns it off; the cinematic profile's default is auto (the same shot
+    # without the key gets its guide)
     data = shot()
-    del data["control"]["plan"]
+    data["control"]["plan"] = "off"
     assert guides(data) == []
     assert "guide" not in describe(compile_shot(load_shot_data(data)))
+    del data["control"]["plan"]
+    assert [g.name for g in guides(data)] == [g.name for g in guides(shot())] != []
 
 
 def test_an_occluder_blocks_sight_lines_but_not_the_clearance() -> None:
@@ -240,7 +243,7 @@ def test_the_summary_reports_stalls_and_lost_sight_only_under_plan_auto() -> Non
     for s in stall["lost_sight"]:
         assert s["source"] == "geometric" and 0.0 <= s["min_visibility"] < 0.95
     data = shot()
-    del data["control"]["plan"]
+    data["control"]["plan"] = "off"  # explicitly: the cinematic profile's default is auto
     assert "stall" not in summary_of(data)
 
 
