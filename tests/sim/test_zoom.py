@@ -58,7 +58,9 @@ def test_pure_zoom_in_keeps_the_camera_still_and_grows_the_ball(solver):
     a = traj.s[:, traj.labels.index("ball.a")]
     assert a[0] == pytest.approx(0.075, abs=1e-12)
     assert abs(a[-1] - 0.15) < 1e-4  # the size reached by the lens alone
-    assert np.all(np.diff(a) > 0.0)  # and grew monotonically
+    # and grew monotonically from the first step on (the cinematic smooth start, 3/s,
+    # holds the zoom at rest on step 0)
+    assert np.diff(a)[0] == 0.0 and np.all(np.diff(a)[1:] > 0.0)
     # the focal length doubled: tan(fov/2) halved
     assert traj.fov is not None
     assert math.tan(math.radians(traj.fov[-1]) / 2) == pytest.approx(
