@@ -257,8 +257,10 @@ def test_a_shot_follows_an_animated_node(tmp_path: Path, animated_glb: Path) -> 
     traj = simulate(compile_shot(load_shot_data(shot, base=tmp_path)))
     assert traj.n == 21 and np.all(np.isfinite(traj.T_wc))
     # the camera turned with the cart (2 m/s along shotkit x), the anchor held on screen
-    # by the feed-forward of the node's velocity
-    assert np.linalg.norm(traj.e[-1]) < 0.2 * np.linalg.norm(traj.e[0])
+    # by the feed-forward of the node's velocity: the error down to 0.36 of the start's
+    # in the 1 s shot under the cinematic smooth start (3/s; 0.14 without it, 0.92
+    # without the feed-forward)
+    assert np.linalg.norm(traj.e[-1]) < 0.5 * np.linalg.norm(traj.e[0])
     assert traj.objects["Cart"].moving
     np.testing.assert_allclose(traj.objects["Cart"].path[-1], [2.0, 0.0, 0.0], atol=1e-6)
 
