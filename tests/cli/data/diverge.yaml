@@ -15,4 +15,7 @@ task:
     desired:
       from_camera: {position: [0.0, -1.2, 1.0], look_at: [0.0, 0.0, 1.0]}
 control:
+  # The paper law: under the cinematic profile's acceleration and jerk bounds the huge
+  # gain no longer overshoots (the run completes, not converged in 0.5 s).
+  profile: paper
   gain: 1000.0
