@@ -39,15 +39,18 @@ def _shot(gain: float = 2.0, crate_x: float = 0.9, expect: dict | None = None) -
         "scene": scene,
         "camera": {"fov": 60, "resolution": [64, 48], "position": [0.3, -1.6, 1.2],
                    "look_at": [0.0, 0.0, 1.0]},
-        "timing": {"duration": 3.0, "dt": 0.02, "fps": 4},
+        # 5 s: under the cinematic comfort limits gain 2 converges after 3.5 s (final
+        # error 1.1e-3 at 3 s, 2e-5 at 5 s); the checks' default gates ask it to converge.
+        "timing": {"duration": 5.0, "dt": 0.02, "fps": 4},
         "task": [{"kind": "points", "name": "corners",
                   "points": ["board.tl", "board.tr", "board.br", "board.bl"],
                   "desired": {"from_camera": {"position": [0.0, -1.2, 1.0],
                                               "look_at": [0.0, 0.0, 1.0]}}}],
         "control": {"gain": gain},
     }  # fmt: skip
-    if expect is not None:
-        data["expect"] = expect
+    # The default gates stay on, but the visibility one: it renders the task objects'
+    # segmentation (an OpenGL context, the render tier); these tests check the goldens.
+    data["expect"] = {"visibility": None, **(expect or {})}
     return data
 
 
@@ -68,7 +71,7 @@ def test_bless_then_hold_deterministically(tmp_path: Path) -> None:
     assert first.exit_code == 0, first.stdout + first.stderr
     goldens = tmp_path / "shots" / "goldens"
     csv = (goldens / "tinycheck.path.csv").read_text()
-    assert csv.splitlines()[0] == "t,x,y,z,qx,qy,qz,qw,fov" and len(csv.splitlines()) == 14
+    assert csv.splitlines()[0] == "t,x,y,z,qx,qy,qz,qw,fov" and len(csv.splitlines()) == 22
     again = _run([shot, "--update", "--out", tmp_path / "o1"])
     assert "unchanged" in again.stdout  # --update writes only the goldens that changed
     runs = [_run([shot, "--out", tmp_path / f"r{i}", "--format", "json"]) for i in (1, 2)]
