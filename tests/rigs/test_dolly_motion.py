@@ -46,10 +46,8 @@ def test_keyed_dolly_eases_round_the_rail_kinks():
     off = traj.metrics["rail_offset"]
     track = Track(np.array(KINKED, dtype=float), smooth=False)
     pos = traj.metrics["rail_position"]
-    # the kinks' corners are cut (by 4.3 cm at 1.1 m/s: the ease is EASE_SHARE of the
-    # dampers' braking, BRAKING_SHARE 0.75 of the bounds since the dlg merge, 0.886
-    # before: 3.2 cm), on the rail away from them
-    assert np.nanmax(off) < 0.045
+    # the kinks' corners are cut (by 3.2 cm at 1.1 m/s), on the rail away from them
+    assert np.nanmax(off) < 0.04
     kinks = np.cumsum(np.linalg.norm(np.diff(np.array(KINKED, dtype=float), axis=0), axis=1))[:-1]
     far = np.min(np.abs(pos[:, None] - kinks[None, :]), axis=1) > 0.4
     assert np.nanmax(off[far]) < 1e-3
