@@ -155,9 +155,7 @@ def test_a_dutch_angle_is_held():
     assert np.abs(_roll_deg(held, 12.0)).max() <= BAND_DEG + 1e-3
     assert np.abs(held.error_norm[-1]) < 1e-2  # and the walker is still framed
     # Without the band: horizon free explicitly (the cinematic profile's default is level).
-    drift = simulate(
-        compile_shot(load_shot_data(_shot({"horizon": "free"}, up=_tilted_up(12))))
-    )
+    drift = simulate(compile_shot(load_shot_data(_shot({"horizon": "free"}, up=_tilted_up(12)))))
     assert np.abs(_roll_deg(drift, 12.0)).max() > BAND_DEG + 0.2
 
 
