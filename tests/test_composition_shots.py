@@ -10,6 +10,7 @@ import pytest
 
 from shotkit.geometry.track import Track
 from shotkit.sim.motion import motion_summary
+from shotkit.tasks.qp import ACCELERATION, DAMPER, HELD, JERK
 
 SHOTS = Path(__file__).resolve().parents[1] / "shots"
 
@@ -35,11 +36,17 @@ def _frac_x(plan, traj) -> np.ndarray:
     return (cam.fx * traj.s[:, 0] + cam.cx) / cam.width
 
 
-def _smooth(traj) -> dict:
+def _smooth(traj, framing_slack: bool = False) -> dict:
+    """The motion summary, with chatter 0, zigzag 0 and no row that took slack (or, with
+    ``framing_slack``, none but the framing tier's)."""
     m = motion_summary(traj)
     assert m["chatter"]["per_s"] == 0.0
     assert m["zigzag"]["linear"] == m["zigzag"]["angular"] == 0
-    assert np.nanmax(traj.metrics["qp_slack"]) == 0.0
+    if framing_slack:  # no safety, acceleration or jerk row gave way, nothing was held
+        bits = np.nan_to_num(traj.metrics["qp_gave_way"]).astype(np.int64)
+        assert not np.any(bits & (DAMPER | ACCELERATION | JERK | HELD))
+    else:
+        assert np.nanmax(traj.metrics["qp_slack"]) == 0.0
     return m
 
 
@@ -59,10 +66,11 @@ def test_deadzone_follow():
 
 def test_rail_dolly():
     """On the rail within 0.25 mm, her head held at 0.40-0.42 of the frame width after
-    1 s (0.4 asked), abreast of her within 0.36 m along the rail."""
+    1.5 s (0.4 asked; the jerk-limited start), abreast of her within 0.37 m along the
+    rail."""
     plan, traj = _run("rail_dolly")
-    assert np.nanmax(traj.metrics["rail_offset"]) < 5e-4
-    u = _frac_x(plan, traj)[traj.t >= 1.0]
+    assert np.nanmax(traj.metrics["rail_offset"]) < 2.5e-4
+    u = _frac_x(plan, traj)[traj.t >= 1.5]
     assert u.min() > 0.395 and u.max() < 0.42
     track = Track(np.array([[-3.5, -2.0, 1.5], [0.0, -2.4, 1.5], [3.5, -2.0, 1.5]]))
     lag = [
@@ -72,23 +80,28 @@ def test_rail_dolly():
     assert max(lag) < 0.4
     m = _smooth(traj)
     assert m["acc_linear"]["max"] <= 2.0 + 1e-6 and m["first_step_speed"]["linear"] < 0.05
+    assert m["jerk_linear"]["max_after_start"] <= 20.0
 
 
 def test_walking_dialogue():
     """Over Bob's shoulder while Alice walks round the table: after 0.5 s her head is
-    at 0.40-0.435 of the frame width (0.4 asked), Bob's shoulder at 0.80-0.85 (0.85);
-    the camera stays on its side of the line (at least 1.3 m) and 3.1-3.73 m from her."""
+    at 0.40-0.445 of the frame width (0.4 asked), Bob's shoulder at 0.79-0.845 (0.85);
+    the camera stays on its side of the line (at least 1.3 m) and within the distance
+    band of the start's 3.73 m from her (3.35-3.73 m); only the band gives way."""
     plan, traj = _run("walking_dialogue")
     cam = plan.camera
     k = traj.t >= 0.5
     u = (cam.fx * traj.s[:, 0] + cam.cx) / cam.width
     u2 = (cam.fx * traj.s[:, 2] + cam.cx) / cam.width
-    assert 0.399 < u[k].min() and u[k].max() < 0.44
-    assert 0.80 < u2[k].min() and u2[k].max() < 0.851
+    assert 0.399 < u[k].min() and u[k].max() < 0.445
+    assert 0.79 < u2[k].min() and u2[k].max() < 0.851
     assert np.nanmin(traj.metrics["side_distance"]) > 1.3
     heads = np.array([plan.world.anchor("alice", "head", t) for t in traj.t])
     d = np.linalg.norm(traj.T_wc[:, :3, 3] - heads, axis=1)
     assert 3.0 < d.min() and d.max() < 3.75
-    m = _smooth(traj)
+    assert 0.9 * d[0] - 1e-3 <= d.min() and d.max() <= 1.1 * d[0] + 1e-3
+    # only framing-tier rows give way: the distance band and the horizon
+    assert set(np.unique(traj.metrics["qp_gave_way"])) <= {0.0, 32.0, 64.0, 96.0}
+    m = _smooth(traj, framing_slack=True)
     assert m["acc_linear"]["max"] <= 3.0 + 1e-6 and m["acc_angular"]["max"] <= 180.0 + 1e-6
     assert m["first_step_speed"]["linear"] <= 0.061

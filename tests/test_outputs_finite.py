@@ -95,4 +95,4 @@ def test_visibility_is_empty_on_rows_without_a_frame_and_the_npz_round_trips(
     vis = traj.metrics["visibility:visitor"]
     assert int(np.count_nonzero(np.isnan(vis))) == len(rows) - len(filled)
     summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
-    assert summary["visibility"]["visitor"]["min"] >= 0.98
+    assert summary["visibility"]["visitor"]["min"] >= 0.97  # the shot's expect
