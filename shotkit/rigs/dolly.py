@@ -54,7 +54,7 @@ from shotkit.rigs.common import equality_rows, world_linear_rows
 from shotkit.scene.world import World
 from shotkit.shotfile.rigs import DollySpec
 from shotkit.tasks.braking import Braking
-from shotkit.tasks.qp import RIG, Inequalities
+from shotkit.tasks.qp import BRAKING_SHARE, POLY_SCALE, RIG, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 #: Rate (1/s) of the end stops: the dolly may approach an end of the rail at most at
@@ -69,7 +69,27 @@ EASE_STEP = 1e-3
 EASE_WIDTHS = tuple(0.04 * 1.25**i for i in range(15))
 #: Share of the braking's acceleration and jerk the eased keyed path may use (the rest:
 #: the camera frame's turning, the solver's tolerance, the image tasks' pan and tilt).
+#: Under a jerk bound it is a share of ``POLY_SCALE`` of the control bounds (the inner
+#: polytope's inradius), not of the dampers' own ``BRAKING_SHARE``: see
+#: :func:`ease_limits`.
 EASE_SHARE = 0.6
+
+
+def ease_limits(brake: Braking) -> tuple[float, float]:
+    """The acceleration (m/s^2) and jerk (m/s^3) the eased keyed path may use under
+    ``brake``.
+
+    ``EASE_SHARE`` of the control bounds' inner polytope (``POLY_SCALE`` of them), the
+    easing's own share: under a jerk bound (``brake.dt`` given) the dampers brake at
+    ``BRAKING_SHARE`` of the bounds (:func:`shotkit.sim.simulate.braking_of`), a share
+    of their own the easing does not follow (at 0.75 the kinks' corners were cut by
+    4.3 cm, not 3.2, and the rail left by 1.5 mm away from them); without one the
+    braking is ``POLY_SCALE`` of the acceleration bound already.
+    """
+    if brake.dt is None:
+        return EASE_SHARE * brake.accel, EASE_SHARE * brake.jerk
+    share = EASE_SHARE * POLY_SCALE / BRAKING_SHARE
+    return share * brake.accel, share * brake.jerk
 
 
 class Dolly:
@@ -136,8 +156,8 @@ class Dolly:
         Parameters
         ----------
         brake : Braking
-            Its ``accel`` (m/s^2) and ``jerk`` (m/s^3) bound the eased path's, at
-            ``EASE_SHARE`` of them.
+            Its ``accel`` (m/s^2) and ``jerk`` (m/s^3) bound the eased path's, see
+            :func:`ease_limits`.
 
         Returns
         -------
@@ -164,7 +184,7 @@ class Dolly:
         ts = times[0] - pad + h * np.arange(n)
         best: tuple[Array, Array, Array, float] | None = None
         best_excess = math.inf
-        a_lim, j_lim = EASE_SHARE * brake.accel, EASE_SHARE * brake.jerk
+        a_lim, j_lim = ease_limits(brake)
         for width in EASE_WIDTHS:
             m = max(1, round(width / h))
             m += 1 - m % 2  # as _box3 makes it
