@@ -479,11 +479,14 @@ def _auto_plan(
 ) -> WeightedCost | None:
     """The guide of ``control.plan: auto`` (``shotkit.planning.build.auto_guide``), or
     None: when the camera position is not free (a tripod, vx vy vz all locked, or a
-    secondary that drives the position), when no target moves, or when nothing lies in
-    the region the camera may sweep."""
+    secondary that drives the position, or a group framed with ``policy: zoom``, the
+    lens alone: a guide drew that camera 11.2 m back from the spreading group), when no
+    target moves, or when nothing lies in the region the camera may sweep."""
     from shotkit.planning.build import AUTO_WEIGHT, auto_guide
 
     if spec.control.rig == "tripod" or not any(control.free_axes[:3]):
+        return None
+    if any(getattr(t, "policy", None) == "zoom" for t in spec.task):
         return None
     if any(s.kind in _POSITION_DRIVERS for s in spec.secondary):
         return None
