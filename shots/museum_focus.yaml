@@ -23,6 +23,9 @@ control:
   feedforward: 1.0
   max_linear: 2.0
   max_angular: 90
+  # the paper's strategy alone: under the automatic guide (plan: auto) neither failure
+  # shows (clearance 0.31 m, the visitor at least 0.997 visible on every frame)
+  plan: "off"
 secondary:
   - kind: level_horizon
     weight: 4.0

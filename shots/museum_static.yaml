@@ -24,6 +24,9 @@ control:
   feedforward: 1.0
   max_linear: 2.0
   max_angular: 90
+  # the paper's strategy alone: under the automatic guide (plan: auto) neither failure
+  # shows (clearance 0.31 m, the visitor at least 0.997 visible on every frame)
+  plan: "off"
 secondary:
   - kind: avoid_occlusions
     name: static_occluders

@@ -120,7 +120,14 @@ def test_museum_shots_share_the_start_and_the_task() -> None:
         np.testing.assert_array_equal(p.T_wc0, plans[0].T_wc0)
         np.testing.assert_array_equal(p.tasks[0].s_star, plans[0].tasks[0].s_star)
         assert p.n_steps == plans[0].n_steps
-    assert [len(p.secondary) for p in plans] == [1, 2, 4]
+    # museum_full has the automatic guide too (plan: auto, the cinematic default); the
+    # other two run the paper's strategies alone (plan: off: the guide spares them both
+    # failures)
+    names = [[wc.cost.name for wc in p.secondary] for p in plans]
+    assert names[0] == ["level_horizon"]
+    assert names[1] == ["static_occluders", *names[0]]
+    own = ["static_occluders", "moving_occluders", "avoid_obstacles"]
+    assert names[2] == [*own, *names[0], "guide"]
     for shot in ("museum_focus", "museum_static", "museum_full"):
         traj = run(shot)[1]
         assert np.abs(traj.e).max() < 0.05, f"{shot}: the focusing task was not held"
