@@ -40,6 +40,7 @@ from shotkit.tasks.qp import (
     qp_law,
 )
 from shotkit.tasks.secondary import StepContext
+from shotkit.tasks.zones import ImageBraking
 from shotkit.tasks.zoom import rate_bounds
 
 ProgressFn = Callable[[int, int], None]
@@ -82,16 +83,43 @@ def _task_rows(task: FeatureTask, a: Array) -> Array:
     return a if task.rows is None else a[list(task.rows)]
 
 
-def _zone_rows(plan: Plan, stack: TaskStack, ds: Array | None) -> Inequalities:
-    """The hard-limit rows (m, 6) of every task with zones, from the raw errors."""
+def image_braking_of(ctrl: ControlSettings, dt: float) -> ImageBraking | None:
+    """The image-space braking of the zones' hard-limit rows: under ``safety_first`` with
+    linear and angular acceleration and jerk bounds, ``BRAKING_SHARE`` of each (what the
+    viable speed rows count on); else None (the linear dampers)."""
+    if not ctrl.safety_first:
+        return None
+    bounds = (
+        ctrl.max_linear_accel,
+        ctrl.max_angular_accel,
+        ctrl.max_linear_jerk,
+        ctrl.max_angular_jerk,
+    )
+    if any(b is None for b in bounds):
+        return None
+    la, aa, lj, aj = (BRAKING_SHARE * float(b) for b in bounds)  # type: ignore[arg-type]
+    return ImageBraking(la, aa, lj, aj, dt)
+
+
+def _zone_rows(
+    plan: Plan,
+    stack: TaskStack,
+    ds: Array | None,
+    brake: ImageBraking | None = None,
+    v_prev: Array | None = None,
+) -> Inequalities:
+    """The hard-limit rows (m, 6) of every task with zones, from the raw errors (braking
+    curves with ``brake`` and a previous twist ``v_prev``)."""
     assert stack.e_raw is not None
+    if brake is not None and v_prev is None:
+        v_prev = np.zeros(6)  # the first step: the camera at rest
     G_parts, up_parts = [], []
     start = 0
     for task, L in zip(plan.tasks, stack.L_parts, strict=True):
         k = task.dim
         if task.zones is not None and task.zones.has_hard:
             sl = slice(start, start + k)
-            q = task.zones.rows(stack.e_raw[sl], L, None if ds is None else ds[sl])
+            q = task.zones.rows(stack.e_raw[sl], L, None if ds is None else ds[sl], brake, v_prev)
             G_parts.append(q.G)
             up_parts.append(q.upper)
         start += k
@@ -321,6 +349,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     inside_arr = {f"zone_inside:{name}": np.empty(n_max) for name, _ in zoned}
 
     brake = braking_of(ctrl, plan.dt)
+    zone_brake = image_braking_of(ctrl, plan.dt)
     stopped = False
     for i in range(n_max):
         t = i * plan.dt
@@ -405,7 +434,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                         n_max,
                     )
             if hard_zones:
-                q = _zone_rows(plan, stack, ds_raw)
+                q = _zone_rows(plan, stack, ds_raw, zone_brake, v_prev)
                 if q.G.shape[0]:
                     rows.append(q)
             for j in limited:

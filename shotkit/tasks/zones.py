@@ -17,6 +17,15 @@ the dead zone moves the camera not at all.
 Hard limits ``|e| <= h`` are rows for the ``qp`` solver, velocity dampers: with the gap
 ``g = h - |e|`` and its rate ``g_dot = -sign(e) (L v + ds)``, each row within ``reach``
 of its limit keeps ``g_dot >= -speed g / reach``.
+
+Under a jerk bound (``safety_first`` with accel and jerk bounds: :class:`ImageBraking`)
+that linear damper is not viable: it asks the approach rate to decay at ``speed /
+reach`` from wherever it is when the row comes into reach, a deceleration (and a jerk)
+the camera may not have. The row is then an image-space braking curve
+(:mod:`shotkit.tasks.braking`): the approach rate ``u = sgn (L v + ds)`` at most the
+:func:`~shotkit.tasks.braking.viable_speed` of the gap, under the image-rate
+acceleration and jerk the camera's bounds give along the row (``|L_v| A_v + |L_w| A_w``,
+a share of it), within a reach where the camera, approaching as it does, still stops.
 """
 
 from __future__ import annotations
@@ -26,7 +35,38 @@ from dataclasses import dataclass
 import numpy as np
 
 from shotkit.geometry.types import Array, Interaction
+from shotkit.tasks.braking import stop_distance, viable_speed
 from shotkit.tasks.qp import Inequalities
+
+
+@dataclass(frozen=True)
+class ImageBraking:
+    """The camera's braking in image space, for hard-limit rows under a jerk bound.
+
+    Attributes
+    ----------
+    linear_accel, angular_accel : float
+        The share of the acceleration bounds braking counts on (m/s^2, rad/s^2).
+    linear_jerk, angular_jerk : float
+        The share of the jerk bounds (m/s^3, rad/s^3).
+    dt : float
+        Control step (s).
+    """
+
+    linear_accel: float
+    angular_accel: float
+    linear_jerk: float
+    angular_jerk: float
+    dt: float
+
+    def along(self, G: Array) -> tuple[Array, Array]:
+        """The image-rate acceleration (m,) (normalized units/s^2) and jerk (m,) (/s^3)
+        the camera can give rows ``G`` (m, 6) over its twist: ``|G_v| A_v + |G_w| A_w``."""
+        nv = np.linalg.norm(G[:, :3], axis=1)
+        nw = np.linalg.norm(G[:, 3:6], axis=1)
+        acc = nv * self.linear_accel + nw * self.angular_accel
+        jerk = nv * self.linear_jerk + nw * self.angular_jerk
+        return acc, jerk
 
 
 @dataclass(frozen=True)
@@ -70,7 +110,14 @@ class Zones:
         slope = np.where(beyond, 1.0, qs)
         return phi, slope
 
-    def rows(self, e: Array, L: Interaction, ds: Array | None) -> Inequalities:
+    def rows(
+        self,
+        e: Array,
+        L: Interaction,
+        ds: Array | None,
+        brake: ImageBraking | None = None,
+        v_prev: Array | None = None,
+    ) -> Inequalities:
         """The damper rows ``G v <= upper`` (m, 6) of the hard limits within reach.
 
         Parameters
@@ -81,7 +128,13 @@ class Zones:
             Their interaction matrix (what the control law uses).
         ds : (k,) or None
             Their own image motion (moving targets, camera still).
+        brake : ImageBraking or None
+            Under a jerk bound: the rows are braking curves (module docstring).
+        v_prev : (6,) or None
+            The previous twist (camera frame), with ``brake``.
         """
+        if brake is not None and v_prev is not None:
+            return self._braking_rows(e, L, ds, brake, np.asarray(v_prev, dtype=np.float64))
         gap = self.hard - np.abs(e)
         near = gap < self.reach
         if not near.any():
@@ -92,3 +145,39 @@ class Zones:
         G = sgn[:, None] * L[near]
         upper = self.speed[near] * gap[near] / self.reach[near] - sgn * drift
         return Inequalities(G, upper)
+
+    def _braking_rows(
+        self, e: Array, L: Interaction, ds: Array | None, brake: ImageBraking, v_prev: Array
+    ) -> Inequalities:
+        """The hard-limit rows as image-space braking curves (module docstring)."""
+        hard = np.isfinite(self.hard)
+        if not hard.any():
+            return Inequalities(np.zeros((0, L.shape[1])), np.zeros(0))
+        idx = np.flatnonzero(hard)
+        sgn = np.where(e[idx] >= 0.0, 1.0, -1.0)
+        drift = np.zeros(idx.size) if ds is None else ds[idx]
+        G = sgn[:, None] * L[idx]
+        gap = self.hard[idx] - np.abs(e[idx])
+        acc, jerk = brake.along(G)
+        u_prev = G[:, :6] @ v_prev[:6] + sgn * drift  # approach rate toward the limit
+        keep, uppers = [], []
+        for j in range(idx.size):
+            if acc[j] <= 0.0 or jerk[j] <= 0.0:
+                continue
+            # the row starts where the image, approaching as it does and accelerating
+            # toward the limit as much as it may, still stops
+            s = stop_distance(
+                np.array([max(u_prev[j], 0.0) + acc[j] * brake.dt]),
+                np.array([acc[j]]),
+                float(acc[j]),
+                float(jerk[j]),
+            )
+            if gap[j] >= max(float(self.reach[idx[j]]), float(s[0])):
+                continue
+            v = viable_speed(gap[j : j + 1], u_prev[j : j + 1], float(acc[j]), float(jerk[j]),
+                             brake.dt)  # fmt: skip
+            keep.append(j)
+            uppers.append(float(v[0]) - sgn[j] * drift[j])
+        if not keep:
+            return Inequalities(np.zeros((0, L.shape[1])), np.zeros(0))
+        return Inequalities(G[keep], np.array(uppers))
