@@ -51,6 +51,7 @@ from shotkit.constraints.silhouette import (
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import AvoidOcclusionsSpec
+from shotkit.tasks.braking import stop_distance, viable_speed
 from shotkit.tasks.qp import FRAMING, NO_ROWS, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
@@ -165,6 +166,14 @@ class OcclusionAvoidance:
         if self.damper is None or not self.occluders:
             return NO_ROWS
         safety, reach, speed = self.damper
+        ib = None if ctx.brake is None else ctx.brake.image
+        v_prev = None
+        if ib is not None:
+            v_prev = np.zeros(6) if ctx.v_prev is None else np.asarray(ctx.v_prev, float)[:6]
+            # the rows reach as far as the cost sees: where each applies is below
+            reach_rows = self.d_c
+        else:
+            reach_rows = reach
         T_wc = ctx.T_wc
         R_cw = T_wc[:3, :3].T
         # every occluder placed once for all targets, unless a tree picks the candidates
@@ -186,7 +195,7 @@ class OcclusionAvoidance:
             L_P = point_rows(np.array([x]), np.array([y]), np.array([ZP]))[0]
             for j in range(c.occluder.size):
                 d = float(c.dist[j])
-                if c.gate[j] <= 0.0 or d >= reach or d <= 0.0:
+                if c.gate[j] <= 0.0 or d >= reach_rows or d <= 0.0:
                     continue
                 ox, oy, Zo = float(c.O[j, 0]), float(c.O[j, 1]), float(c.Z_O[j])
                 q = np.array([x - ox, y - oy]) / d
@@ -200,6 +209,29 @@ class OcclusionAvoidance:
                     V_O = R_cw @ (xi[:3] + np.cross(xi[3:], Q_w))
                     dO = np.array([(V_O[0] - ox * V_O[2]) / Zo, (V_O[1] - oy * V_O[2]) / Zo])
                 drift = float(q @ (dP - dO))
+                if ib is not None and v_prev is not None:
+                    # an image-space braking curve: the closing rate u = -J v - drift at
+                    # most the viable speed of d - safety, within a reach where the
+                    # image, closing as it does and accelerating, still stops
+                    acc, jerk = ib.along(-J[None, :])
+                    if acc[0] <= 0.0 or jerk[0] <= 0.0:
+                        continue
+                    u = -float(J @ v_prev) - drift
+                    s_stop = stop_distance(np.array([max(u, 0.0) + acc[0] * ib.dt]),
+                                           acc, float(acc[0]), float(jerk[0]))  # fmt: skip
+                    if d >= max(reach, safety + float(s_stop[0])):
+                        continue
+                    vs = viable_speed(np.array([d - safety]), np.array([u]), float(acc[0]),
+                                      float(jerk[0]), ib.dt)  # fmt: skip
+                    up = float(vs[0])
+                    if up < u - float(acc[0]) * ib.dt:
+                        # no braking the camera has reaches the curve this step (a crate
+                        # too fast): the linear damper, as without a jerk bound; the row
+                        # gives way either way, and chasing the curve runs the camera off
+                        up = speed * (d - safety) / (reach - safety)
+                    rows.append(-J)
+                    upper.append(up + drift)
+                    continue
                 # -J v - drift <= speed (d - safety) / (reach - safety)
                 rows.append(-J)
                 upper.append(speed * (d - safety) / (reach - safety) + drift)

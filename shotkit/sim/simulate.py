@@ -29,7 +29,7 @@ from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane
 from shotkit.sim.stack import TaskStack, evaluate_tasks
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
-from shotkit.tasks.braking import Braking
+from shotkit.tasks.braking import Braking, ImageBraking
 from shotkit.tasks.control import ControlSettings, control_law
 from shotkit.tasks.qp import (
     BRAKING_SHARE,
@@ -40,7 +40,6 @@ from shotkit.tasks.qp import (
     qp_law,
 )
 from shotkit.tasks.secondary import StepContext
-from shotkit.tasks.zones import ImageBraking
 from shotkit.tasks.zoom import rate_bounds
 
 ProgressFn = Callable[[int, int], None]
@@ -71,34 +70,26 @@ def braking_of(ctrl: ControlSettings, dt: float) -> Braking | None:
     if ctrl.max_linear_jerk is None:
         a = POLY_SCALE * ctrl.max_linear_accel
         return Braking(a, a / (2.0 * dt), ctrl.max_linear)
+    image = None
+    if ctrl.max_angular_accel is not None and ctrl.max_angular_jerk is not None:
+        image = ImageBraking(
+            BRAKING_SHARE * ctrl.max_linear_accel,
+            BRAKING_SHARE * ctrl.max_angular_accel,
+            BRAKING_SHARE * ctrl.max_linear_jerk,
+            BRAKING_SHARE * ctrl.max_angular_jerk,
+            dt,
+        )
     return Braking(
         BRAKING_SHARE * ctrl.max_linear_accel,
         BRAKING_SHARE * ctrl.max_linear_jerk,
         ctrl.max_linear,
         dt,
+        image,
     )
 
 
 def _task_rows(task: FeatureTask, a: Array) -> Array:
     return a if task.rows is None else a[list(task.rows)]
-
-
-def image_braking_of(ctrl: ControlSettings, dt: float) -> ImageBraking | None:
-    """The image-space braking of the zones' hard-limit rows: under ``safety_first`` with
-    linear and angular acceleration and jerk bounds, ``BRAKING_SHARE`` of each (what the
-    viable speed rows count on); else None (the linear dampers)."""
-    if not ctrl.safety_first:
-        return None
-    bounds = (
-        ctrl.max_linear_accel,
-        ctrl.max_angular_accel,
-        ctrl.max_linear_jerk,
-        ctrl.max_angular_jerk,
-    )
-    if any(b is None for b in bounds):
-        return None
-    la, aa, lj, aj = (BRAKING_SHARE * float(b) for b in bounds)  # type: ignore[arg-type]
-    return ImageBraking(la, aa, lj, aj, dt)
 
 
 def _zone_rows(
@@ -349,7 +340,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     inside_arr = {f"zone_inside:{name}": np.empty(n_max) for name, _ in zoned}
 
     brake = braking_of(ctrl, plan.dt)
-    zone_brake = image_braking_of(ctrl, plan.dt)
+    zone_brake = None if brake is None else brake.image
     stopped = False
     for i in range(n_max):
         t = i * plan.dt

@@ -39,6 +39,35 @@ import numpy as np
 from shotkit.geometry.types import Array
 
 
+class ImageBraking(NamedTuple):
+    """The camera's braking in image space, for hard-limit rows under a jerk bound.
+
+    Attributes
+    ----------
+    linear_accel, angular_accel : float
+        The share of the acceleration bounds braking counts on (m/s^2, rad/s^2).
+    linear_jerk, angular_jerk : float
+        The share of the jerk bounds (m/s^3, rad/s^3).
+    dt : float
+        Control step (s).
+    """
+
+    linear_accel: float
+    angular_accel: float
+    linear_jerk: float
+    angular_jerk: float
+    dt: float
+
+    def along(self, G: Array) -> tuple[Array, Array]:
+        """The image-rate acceleration (m,) (normalized units/s^2) and jerk (m,) (/s^3)
+        the camera can give rows ``G`` (m, 6) over its twist: ``|G_v| A_v + |G_w| A_w``."""
+        nv = np.linalg.norm(G[:, :3], axis=1)
+        nw = np.linalg.norm(G[:, 3:6], axis=1)
+        acc = nv * self.linear_accel + nw * self.angular_accel
+        jerk = nv * self.linear_jerk + nw * self.angular_jerk
+        return acc, jerk
+
+
 class Braking(NamedTuple):
     """The braking a ``safety_first`` run's velocity dampers assume.
 
@@ -54,12 +83,16 @@ class Braking(NamedTuple):
     dt : float or None
         The control step (s) under a jerk bound: the dampers are then the
         acceleration-aware rows of :func:`damper_upper`; None: ``v_brake`` alone.
+    image : ImageBraking or None
+        Under linear and angular jerk bounds: the braking of image-space dampers (zone
+        hard limits, the line of sight); None: their linear dampers.
     """
 
     accel: float
     jerk: float
     max_speed: float | None = None
     dt: float | None = None
+    image: ImageBraking | None = None
 
 
 def brake_distance(v: float, accel: float, jerk: float) -> float:

@@ -35,38 +35,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from shotkit.geometry.types import Array, Interaction
-from shotkit.tasks.braking import stop_distance, viable_speed
+from shotkit.tasks.braking import ImageBraking, stop_distance, viable_speed
 from shotkit.tasks.qp import Inequalities
-
-
-@dataclass(frozen=True)
-class ImageBraking:
-    """The camera's braking in image space, for hard-limit rows under a jerk bound.
-
-    Attributes
-    ----------
-    linear_accel, angular_accel : float
-        The share of the acceleration bounds braking counts on (m/s^2, rad/s^2).
-    linear_jerk, angular_jerk : float
-        The share of the jerk bounds (m/s^3, rad/s^3).
-    dt : float
-        Control step (s).
-    """
-
-    linear_accel: float
-    angular_accel: float
-    linear_jerk: float
-    angular_jerk: float
-    dt: float
-
-    def along(self, G: Array) -> tuple[Array, Array]:
-        """The image-rate acceleration (m,) (normalized units/s^2) and jerk (m,) (/s^3)
-        the camera can give rows ``G`` (m, 6) over its twist: ``|G_v| A_v + |G_w| A_w``."""
-        nv = np.linalg.norm(G[:, :3], axis=1)
-        nw = np.linalg.norm(G[:, 3:6], axis=1)
-        acc = nv * self.linear_accel + nw * self.angular_accel
-        jerk = nv * self.linear_jerk + nw * self.angular_jerk
-        return acc, jerk
 
 
 @dataclass(frozen=True)
@@ -176,8 +146,14 @@ class Zones:
                 continue
             v = viable_speed(gap[j : j + 1], u_prev[j : j + 1], float(acc[j]), float(jerk[j]),
                              brake.dt)  # fmt: skip
+            up = float(v[0])
+            if up < u_prev[j] - acc[j] * brake.dt:
+                # no braking the camera has reaches the curve this step (a subject too
+                # fast): the linear damper, as without a jerk bound (the row gives way)
+                k = idx[j]
+                up = float(self.speed[k] * gap[j] / self.reach[k])
             keep.append(j)
-            uppers.append(float(v[0]) - sgn[j] * drift[j])
+            uppers.append(up - sgn[j] * drift[j])
         if not keep:
             return Inequalities(np.zeros((0, L.shape[1])), np.zeros(0))
         return Inequalities(G[keep], np.array(uppers))
