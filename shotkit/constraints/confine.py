@@ -15,6 +15,18 @@ only within ``reach``, so the allowed approach speed falls continuously as the c
 nears a face and the acceleration bound can follow it (a row that appeared at ``reach``
 would ask a fast camera to brake at once).
 
+Under a braking curve (``ctx.brake``) each face's row is the viable speed of its gap
+(:mod:`shotkit.tasks.braking`), the faces sharing the braking budget: in a corner the
+camera brakes toward up to three faces at once and their decelerations (along the
+normals) add up (the corner of test_confine's box at 3.50 m/s^2 and 34.7 m/s^3 under
+3 and 20 when each braked at the whole budget), so each face counts on ``A / sqrt(k)``
+and ``J / sqrt(k)``, ``k = min(3, m)`` (three orthogonal faces then ask at most ``A``
+and ``J`` in all). The share is the same at every step: a share that fell as faces
+came into reach would lower a face's curve under a camera already on it (the jerk gave
+way). The approach acceleration each row counts on is clipped at the whole bound
+(``A / BRAKING_SHARE``), not at the face's share: a camera pulled along a diagonal
+accelerates toward a face at more than its share (2.67 m/s^2 against 1.3).
+
 Metric ``confine_margin``: the smallest gap (m, negative outside).
 """
 
@@ -27,8 +39,8 @@ import numpy as np
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import ConfineSpec
-from shotkit.tasks.braking import damper_upper
-from shotkit.tasks.qp import DAMPER, Inequalities
+from shotkit.tasks.braking import damper_upper, viable_speed
+from shotkit.tasks.qp import BRAKING_SHARE, DAMPER, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 
@@ -122,6 +134,13 @@ class Confine:
             grad[:3] = ctx.T_wc[:3, :3].T @ (gap @ self.N)
         return CostEval(h, grad, {"confine_margin": float(g.min())})
 
+    def braking_shares(self, g: Array) -> Array:
+        """The share (m,) of the braking budget each face counts on: ``1 / sqrt(k)``,
+        ``k = min(3, m)`` the faces that meet at a vertex (module docstring), the same at
+        every step. ``g`` (m,): the gaps (m)."""
+        k = min(3, int(g.size))
+        return np.full(g.size, 1.0 / np.sqrt(max(k, 1)))
+
     def inequalities(self, ctx: StepContext) -> Inequalities:
         """The dampers of every face: rows ``G v <= upper`` (m, 6); under a braking
         curve (``ctx.brake``) ``v_brake`` of the gap (:mod:`shotkit.tasks.braking`)."""
@@ -130,7 +149,37 @@ class Confine:
         G[:, :3] = self.N @ ctx.T_wc[:3, :3]
         b = ctx.brake
         if b is not None:
-            return Inequalities(G, damper_upper(G, g, 0.0, b, ctx.v_prev), DAMPER)
+            share = self.braking_shares(g)
+            if b.dt is None or ctx.v_prev is None or np.isinf(b.jerk):
+                upper = np.array(
+                    [
+                        damper_upper(
+                            G[i : i + 1],
+                            g[i : i + 1],
+                            0.0,
+                            b._replace(accel=b.accel * share[i], jerk=b.jerk * share[i]),
+                            ctx.v_prev,
+                        )[0]
+                        for i in range(g.size)
+                    ]
+                )
+            else:
+                # each face brakes at its share, its approach accelerating at the whole
+                u_prev = G @ np.asarray(ctx.v_prev, dtype=np.float64)[:6]
+                upper = np.array(
+                    [
+                        viable_speed(
+                            g[i : i + 1],
+                            u_prev[i : i + 1],
+                            b.accel * share[i],
+                            b.jerk * share[i],
+                            b.dt,
+                            clip=b.accel / BRAKING_SHARE,
+                        )[0]
+                        for i in range(g.size)
+                    ]
+                )
+            return Inequalities(G, upper, DAMPER)
         return Inequalities(G, self.speed * g / self.reach, DAMPER)
 
 

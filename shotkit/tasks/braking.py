@@ -197,17 +197,20 @@ def _stop_one(u: float, a: float, accel: float, jerk: float) -> float:
     return max(s1 + s2 + s3, 0.0)
 
 
-def _viable_one(x: float, u_prev: float, accel: float, jerk: float, dt: float) -> float:
+def _viable_one(
+    x: float, u_prev: float, accel: float, jerk: float, dt: float, clip: float | None = None
+) -> float:
     """:func:`viable_speed` of one row, in floats (the same bisection)."""
+    top = accel if clip is None else clip
     if x < 0.0:
         return float(brake_speed(np.array([x]), accel, jerk)[0])
-    step = accel * dt
+    step = top * dt
     c = accel * accel / (2.0 * jerk)
     lo = min(u_prev, 0.0) - step - 1.0
     hi = max(u_prev, 0.0) + step + (math.sqrt(c * c + 2.0 * accel * x) - c) + 1.0
     for _ in range(_BISECT):
         mid = 0.5 * (lo + hi)
-        a = min(max((mid - u_prev) / dt, -accel), accel)
+        a = min(max((mid - u_prev) / dt, -top), top)
         if _stop_one(mid, a, accel, jerk) + mid * dt <= x:
             lo = mid
         else:
@@ -215,7 +218,9 @@ def _viable_one(x: float, u_prev: float, accel: float, jerk: float, dt: float) -
     return lo
 
 
-def viable_speed(x: Array, u_prev: Array, accel: float, jerk: float, dt: float) -> Array:
+def viable_speed(
+    x: Array, u_prev: Array, accel: float, jerk: float, dt: float, clip: float | None = None
+) -> Array:
     """The largest approach speed (n,) (m/s) this step that still stops within ``x`` (n,)
     (m), counting the approach acceleration it gives and the step it is held for:
     ``max u`` with ``u dt + stop_distance(u, clip((u - u_prev) / dt, -A, A)) <= x`` (the
@@ -233,24 +238,29 @@ def viable_speed(x: Array, u_prev: Array, accel: float, jerk: float, dt: float) 
         ``A`` (m/s^2) and ``J`` (m/s^3, finite).
     dt : float
         Control step (s).
+    clip : float or None
+        The largest approach acceleration (m/s^2) the camera may have this step, when
+        above ``accel`` (a row braking at a share of the budget: its camera may still
+        accelerate at the whole of it); None: ``accel``.
     """
+    top = accel if clip is None else clip
     x = np.asarray(x, dtype=np.float64)
     u_prev = np.broadcast_to(np.asarray(u_prev, dtype=np.float64), x.shape)
     if x.size <= _SCALAR_ROWS:  # a few rows (the line, a height band): plain floats
         return np.array(
             [
-                _viable_one(float(xi), float(ui), accel, jerk, dt)
+                _viable_one(float(xi), float(ui), accel, jerk, dt, clip)
                 for xi, ui in zip(x.ravel(), u_prev.ravel(), strict=True)
             ]
         ).reshape(x.shape)
     past = brake_speed(x, accel, jerk)
     xs = np.maximum(x, 0.0)
-    step = accel * dt
+    step = top * dt
     lo = np.minimum(u_prev, 0.0) - step - 1.0  # a = -A, moving away: never comes closer
     hi = np.maximum(u_prev, 0.0) + step + brake_speed(xs, accel, jerk) + 1.0  # a = A
     for _ in range(_BISECT):
         mid = 0.5 * (lo + hi)
-        a = np.clip((mid - u_prev) / dt, -accel, accel)
+        a = np.clip((mid - u_prev) / dt, -top, top)
         ok = stop_distance(mid, a, accel, jerk) + mid * dt <= xs
         lo = np.where(ok, mid, lo)
         hi = np.where(ok, hi, mid)
