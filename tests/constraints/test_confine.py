@@ -75,6 +75,22 @@ def test_the_camera_never_leaves_the_region(region):
     assert np.nanmax(traj.metrics["qp_slack"]) == 0.0
 
 
+@pytest.mark.parametrize(
+    "region",
+    [
+        {"box": [[-1, -1, 0.8], [1, 1, 2.0]]},
+        {"polygon": [[-1, -1], [1, -1], [1.5, 0.5], [-1, 1]], "low": 0.8, "high": 2.0},
+    ],
+)
+def test_pulled_into_a_corner_the_faces_share_the_braking(region):
+    """Pulled into a corner (three faces at once) nothing gives way: the faces brake at
+    ``1/sqrt(3)`` of the budget each (at the whole of it the acceleration reached 3.50
+    m/s^2 and the jerk 34.7 m/s^3 against 3 and 20, steps 37-65)."""
+    traj = simulate(compile_shot(load_shot_data(_pull(region))))
+    assert np.all(traj.metrics["qp_gave_way"] == 0)
+    assert np.nanmin(traj.metrics["confine_margin"]) < 0.05
+
+
 def test_outside_at_the_start_and_bad_regions_are_located():
     bad = _pull({"box": [[1, 1, 0.8], [2, 2, 2.0]]})
     with pytest.raises(SpecError, match=r"secondary\[1\]: the camera starts outside the region"):

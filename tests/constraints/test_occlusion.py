@@ -414,3 +414,15 @@ def test_line_of_sight_damper_keeps_a_crossing_crate_off_the_target():
     assert m["acc_linear"]["max"] <= 3.0
     fast = run(True, 1.0)
     assert np.nanmax(fast.metrics["qp_slack"]) > 0.0 and np.all(np.isfinite(fast.v))
+
+
+def test_line_of_sight_is_a_braking_curve_under_the_jerk_bound():
+    """Under the cinematic profile's jerk bound the line-of-sight row is an image-space
+    braking curve: the crossing crate is kept off the ball with nothing giving way (the
+    linear damper gave way on steps 133-150 and 172-193, slack 5.15)."""
+    from shotkit.api import compile_shot, load_shot_data, simulate
+
+    hard = simulate(compile_shot(load_shot_data(_crossing_shot(True, 0.4))))
+    assert np.all(hard.metrics["qp_gave_way"] == 0)
+    assert np.nanmax(hard.metrics["qp_slack"]) == 0.0
+    assert np.nanmin(hard.metrics["occlusion_margin"]) >= 0.05 - 1e-3

@@ -135,3 +135,20 @@ def test_the_few_rows_path_is_the_array_path():
     )
     assert x.size > braking._SCALAR_ROWS >= 2
     np.testing.assert_allclose(few, many, rtol=0, atol=1e-12)
+
+
+def test_viable_speed_with_the_whole_acceleration_clipped_higher():
+    """``clip``: a row braking at a share of the budget whose camera may accelerate at the
+    whole of it. None is ``accel``; a higher clip counts a camera accelerating toward the
+    stop at more than ``accel`` (it needs more room), so it allows no more speed, and
+    strictly less where what it allows is more than ``accel dt`` above the last speed."""
+    x = np.array([0.5, 0.2, 0.05, 0.5])
+    u_prev = np.array([0.9, 0.6, 0.3, 0.0])
+    base = viable_speed(x, u_prev, 1.3, 8.7, 0.02)
+    np.testing.assert_array_equal(viable_speed(x, u_prev, 1.3, 8.7, 0.02, clip=1.3), base)
+    high = viable_speed(x, u_prev, 1.3, 8.7, 0.02, clip=3.0)
+    assert np.all(high <= base + 1e-12)
+    assert high[3] < base[3] - 1e-3  # from rest: it would take 0.9 m/s at once
+    # the stop counted on the whole acceleration still fits in the gap
+    a = np.clip((high - u_prev) / 0.02, -3.0, 3.0)
+    assert np.all(stop_distance(high, a, 1.3, 8.7) + high * 0.02 <= x + 1e-9)

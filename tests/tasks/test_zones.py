@@ -180,3 +180,32 @@ def test_a_zone_on_a_feature_without_image_positions_is_located():
         "bad:11:11: task[0].zone: a zone needs image positions (x/y rows);"
         " a depth feature has none" in str(err.value)
     )
+
+
+def test_the_hard_limit_is_a_braking_curve_the_camera_can_follow():
+    """Under the cinematic profile's jerk bound the hard limit is an image-space braking
+    curve: the walker pushed towards the edge is held at the limit with nothing giving
+    way (the linear damper ``speed gap / reach`` gave way on steps 62-119 and let it to
+    0.3266); under the paper profile the rows are the linear damper, as they were."""
+    lazy = {"gain": 0.5, "feedforward": 0.0}
+    zone = {"dead": [0.1, 0.1], "soft": [0.25, 0.25], "hard": [0.3, 0.3]}
+    traj = simulate(compile_shot(load_shot_data(_follow(zone, 1.5, **lazy))))
+    assert np.all(traj.metrics["qp_gave_way"] == 0)
+    assert np.nanmax(traj.metrics["qp_slack"]) == 0.0
+    assert np.abs(_frac_x(traj) - 0.5).max() > 0.299  # held at the limit, not short of it
+
+
+def test_braking_rows_of_a_hard_limit():
+    """The braking rows: none beyond the reach where the image still stops, within it the
+    viable speed of the gap (less the drift); without a braking, the linear damper."""
+    from shotkit.tasks.braking import ImageBraking, viable_speed
+
+    z = Zones(np.zeros(1), np.zeros(1), np.full(1, 0.3), np.full(1, 0.1), np.ones(1))
+    L = np.array([[0.0, 0.0, 0.0, 0.0, -1.0, 0.0]])  # x_dot = -w_y
+    ib = ImageBraking(2.25, 2.0, 15.0, 20.0, 0.02)
+    assert z.rows(np.array([0.0]), L, None, ib, np.zeros(6)).G.shape[0] == 0
+    q = z.rows(np.array([0.25]), L, np.array([0.1]), ib, np.array([0, 0, 0, 0, -0.2, 0.0]))
+    want = viable_speed(np.array([0.05]), np.array([0.3]), 2.0, 20.0, 0.02)[0] - 0.1
+    assert q.upper[0] == pytest.approx(want)
+    lin = z.rows(np.array([0.25]), L, np.array([0.1]))
+    assert lin.upper[0] == pytest.approx(1.0 * 0.05 / 0.1 - 0.1)
