@@ -29,7 +29,7 @@ from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane
 from shotkit.sim.stack import TaskStack, evaluate_tasks
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
-from shotkit.tasks.braking import Braking
+from shotkit.tasks.braking import Braking, ImageBraking
 from shotkit.tasks.control import ControlSettings, control_law
 from shotkit.tasks.qp import (
     BRAKING_SHARE,
@@ -70,11 +70,21 @@ def braking_of(ctrl: ControlSettings, dt: float) -> Braking | None:
     if ctrl.max_linear_jerk is None:
         a = POLY_SCALE * ctrl.max_linear_accel
         return Braking(a, a / (2.0 * dt), ctrl.max_linear)
+    image = None
+    if ctrl.max_angular_accel is not None and ctrl.max_angular_jerk is not None:
+        image = ImageBraking(
+            BRAKING_SHARE * ctrl.max_linear_accel,
+            BRAKING_SHARE * ctrl.max_angular_accel,
+            BRAKING_SHARE * ctrl.max_linear_jerk,
+            BRAKING_SHARE * ctrl.max_angular_jerk,
+            dt,
+        )
     return Braking(
         BRAKING_SHARE * ctrl.max_linear_accel,
         BRAKING_SHARE * ctrl.max_linear_jerk,
         ctrl.max_linear,
         dt,
+        image,
     )
 
 
@@ -82,16 +92,25 @@ def _task_rows(task: FeatureTask, a: Array) -> Array:
     return a if task.rows is None else a[list(task.rows)]
 
 
-def _zone_rows(plan: Plan, stack: TaskStack, ds: Array | None) -> Inequalities:
-    """The hard-limit rows (m, 6) of every task with zones, from the raw errors."""
+def _zone_rows(
+    plan: Plan,
+    stack: TaskStack,
+    ds: Array | None,
+    brake: ImageBraking | None = None,
+    v_prev: Array | None = None,
+) -> Inequalities:
+    """The hard-limit rows (m, 6) of every task with zones, from the raw errors (braking
+    curves with ``brake`` and a previous twist ``v_prev``)."""
     assert stack.e_raw is not None
+    if brake is not None and v_prev is None:
+        v_prev = np.zeros(6)  # the first step: the camera at rest
     G_parts, up_parts = [], []
     start = 0
     for task, L in zip(plan.tasks, stack.L_parts, strict=True):
         k = task.dim
         if task.zones is not None and task.zones.has_hard:
             sl = slice(start, start + k)
-            q = task.zones.rows(stack.e_raw[sl], L, None if ds is None else ds[sl])
+            q = task.zones.rows(stack.e_raw[sl], L, None if ds is None else ds[sl], brake, v_prev)
             G_parts.append(q.G)
             up_parts.append(q.upper)
         start += k
@@ -321,6 +340,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     inside_arr = {f"zone_inside:{name}": np.empty(n_max) for name, _ in zoned}
 
     brake = braking_of(ctrl, plan.dt)
+    zone_brake = None if brake is None else brake.image
     stopped = False
     for i in range(n_max):
         t = i * plan.dt
@@ -405,7 +425,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                         n_max,
                     )
             if hard_zones:
-                q = _zone_rows(plan, stack, ds_raw)
+                q = _zone_rows(plan, stack, ds_raw, zone_brake, v_prev)
                 if q.G.shape[0]:
                     rows.append(q)
             for j in limited:

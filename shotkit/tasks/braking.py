@@ -39,6 +39,35 @@ import numpy as np
 from shotkit.geometry.types import Array
 
 
+class ImageBraking(NamedTuple):
+    """The camera's braking in image space, for hard-limit rows under a jerk bound.
+
+    Attributes
+    ----------
+    linear_accel, angular_accel : float
+        The share of the acceleration bounds braking counts on (m/s^2, rad/s^2).
+    linear_jerk, angular_jerk : float
+        The share of the jerk bounds (m/s^3, rad/s^3).
+    dt : float
+        Control step (s).
+    """
+
+    linear_accel: float
+    angular_accel: float
+    linear_jerk: float
+    angular_jerk: float
+    dt: float
+
+    def along(self, G: Array) -> tuple[Array, Array]:
+        """The image-rate acceleration (m,) (normalized units/s^2) and jerk (m,) (/s^3)
+        the camera can give rows ``G`` (m, 6) over its twist: ``|G_v| A_v + |G_w| A_w``."""
+        nv = np.linalg.norm(G[:, :3], axis=1)
+        nw = np.linalg.norm(G[:, 3:6], axis=1)
+        acc = nv * self.linear_accel + nw * self.angular_accel
+        jerk = nv * self.linear_jerk + nw * self.angular_jerk
+        return acc, jerk
+
+
 class Braking(NamedTuple):
     """The braking a ``safety_first`` run's velocity dampers assume.
 
@@ -54,12 +83,16 @@ class Braking(NamedTuple):
     dt : float or None
         The control step (s) under a jerk bound: the dampers are then the
         acceleration-aware rows of :func:`damper_upper`; None: ``v_brake`` alone.
+    image : ImageBraking or None
+        Under linear and angular jerk bounds: the braking of image-space dampers (zone
+        hard limits, the line of sight); None: their linear dampers.
     """
 
     accel: float
     jerk: float
     max_speed: float | None = None
     dt: float | None = None
+    image: ImageBraking | None = None
 
 
 def brake_distance(v: float, accel: float, jerk: float) -> float:
@@ -164,17 +197,20 @@ def _stop_one(u: float, a: float, accel: float, jerk: float) -> float:
     return max(s1 + s2 + s3, 0.0)
 
 
-def _viable_one(x: float, u_prev: float, accel: float, jerk: float, dt: float) -> float:
+def _viable_one(
+    x: float, u_prev: float, accel: float, jerk: float, dt: float, clip: float | None = None
+) -> float:
     """:func:`viable_speed` of one row, in floats (the same bisection)."""
+    top = accel if clip is None else clip
     if x < 0.0:
         return float(brake_speed(np.array([x]), accel, jerk)[0])
-    step = accel * dt
+    step = top * dt
     c = accel * accel / (2.0 * jerk)
     lo = min(u_prev, 0.0) - step - 1.0
     hi = max(u_prev, 0.0) + step + (math.sqrt(c * c + 2.0 * accel * x) - c) + 1.0
     for _ in range(_BISECT):
         mid = 0.5 * (lo + hi)
-        a = min(max((mid - u_prev) / dt, -accel), accel)
+        a = min(max((mid - u_prev) / dt, -top), top)
         if _stop_one(mid, a, accel, jerk) + mid * dt <= x:
             lo = mid
         else:
@@ -182,7 +218,9 @@ def _viable_one(x: float, u_prev: float, accel: float, jerk: float, dt: float) -
     return lo
 
 
-def viable_speed(x: Array, u_prev: Array, accel: float, jerk: float, dt: float) -> Array:
+def viable_speed(
+    x: Array, u_prev: Array, accel: float, jerk: float, dt: float, clip: float | None = None
+) -> Array:
     """The largest approach speed (n,) (m/s) this step that still stops within ``x`` (n,)
     (m), counting the approach acceleration it gives and the step it is held for:
     ``max u`` with ``u dt + stop_distance(u, clip((u - u_prev) / dt, -A, A)) <= x`` (the
@@ -200,24 +238,29 @@ def viable_speed(x: Array, u_prev: Array, accel: float, jerk: float, dt: float) 
         ``A`` (m/s^2) and ``J`` (m/s^3, finite).
     dt : float
         Control step (s).
+    clip : float or None
+        The largest approach acceleration (m/s^2) the camera may have this step, when
+        above ``accel`` (a row braking at a share of the budget: its camera may still
+        accelerate at the whole of it); None: ``accel``.
     """
+    top = accel if clip is None else clip
     x = np.asarray(x, dtype=np.float64)
     u_prev = np.broadcast_to(np.asarray(u_prev, dtype=np.float64), x.shape)
     if x.size <= _SCALAR_ROWS:  # a few rows (the line, a height band): plain floats
         return np.array(
             [
-                _viable_one(float(xi), float(ui), accel, jerk, dt)
+                _viable_one(float(xi), float(ui), accel, jerk, dt, clip)
                 for xi, ui in zip(x.ravel(), u_prev.ravel(), strict=True)
             ]
         ).reshape(x.shape)
     past = brake_speed(x, accel, jerk)
     xs = np.maximum(x, 0.0)
-    step = accel * dt
+    step = top * dt
     lo = np.minimum(u_prev, 0.0) - step - 1.0  # a = -A, moving away: never comes closer
     hi = np.maximum(u_prev, 0.0) + step + brake_speed(xs, accel, jerk) + 1.0  # a = A
     for _ in range(_BISECT):
         mid = 0.5 * (lo + hi)
-        a = np.clip((mid - u_prev) / dt, -accel, accel)
+        a = np.clip((mid - u_prev) / dt, -top, top)
         ok = stop_distance(mid, a, accel, jerk) + mid * dt <= xs
         lo = np.where(ok, mid, lo)
         hi = np.where(ok, hi, mid)
