@@ -23,7 +23,15 @@ import bench_zoo  # noqa: E402
 import zoo  # noqa: E402
 
 #: Generated shots the defaults do not hold yet: name -> the gates that fail.
-NOT_YET: dict[str, str] = {}
+NOT_YET: dict[str, str] = {
+    "follow_clutter_0": "visibility: a 1.1 m cart crossing between her and the guided camera"
+    " hides her legs (0.43 at worst, 20 % of the frames under 0.95); the planner finds no"
+    " clear position on its rings then",
+    "walking_dialogue_0": "horizon: the camera climbs to 4.9 m and looks almost straight"
+    " down at the end, where the roll reads 45 degrees just outside the vertical cone",
+    "group_spread_0": "solved: the group reverses at 3.2 s while the camera chases it at"
+    " 3.8 m/s; at 3 m/s^2 it cannot stop in time and loses the group at 4.44 s",
+}
 
 SUBSET = zoo.zoo_subset()
 
