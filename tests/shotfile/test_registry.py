@@ -79,7 +79,7 @@ task:
     name: middle
     ends: [board.tl, {far}]
     desired: {{fraction: [[0.35, 0.6]]}}
-control: {{gain: 4.0, profile: paper, solver: qp}}  # unlimited: 0.5 s is short at the comfort limits
+control: {{gain: 4.0, profile: paper, solver: qp}}  # unlimited: 0.5 s at the limits is short
 secondary:
   - kind: toward_goal
     goal: [0.0, -1.4, 1.0]
