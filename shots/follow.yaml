@@ -18,8 +18,3 @@ task:
 control:
   gain: 1.5
   feedforward: 1.0
-  # the jerk rows off: under them the 4-point follow swings back and loses the framing for
-  # 2 s after the van drives off (error 0.03 -> 0.17; a known defect of the jerk-limited
-  # law on 4-point tracking, issue 24)
-  max_linear_jerk: null
-  max_angular_jerk: null

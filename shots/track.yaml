@@ -15,7 +15,3 @@ move:
   view: {position: [-2.2, -3.6, 1.3], look_at: [-3.0, 0.0, 0.5]}
 control:
   gain: 2.0
-  # the jerk rows off: under them this 4-point track swings low to the ground (a known
-  # defect of the jerk-limited law on a planar target, issue 24)
-  max_linear_jerk: null
-  max_angular_jerk: null

@@ -295,6 +295,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     e1_initial: Array | None = None
     v_prev: Array | None = None
     v_prev2: Array | None = None  # the twist before v_prev, for the jerk bounds (rest: None)
+    desired_prev: Array | None = None  # the shaped law's previous desired twist (free axes)
     task_moving = [any(world.is_moving(o) for o in task.source.objects) for task in plan.tasks]
     moving = any(task_moving)
     use_ff = moving and ctrl.feedforward != 0.0
@@ -459,7 +460,9 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 rows,
                 zoom_bounds=zb,
                 v_prev2=u_last2,
+                desired_prev=desired_prev,
             )
+            desired_prev = qout.desired
             qp_metrics["qp_active"][i] = qout.active
             qp_metrics["qp_sacrificed"][i] = qout.sacrificed
             qp_metrics["qp_slack"][i] = qout.slack

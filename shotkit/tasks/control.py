@@ -85,6 +85,10 @@ class ControlSettings:
         older order (every constraint row soft at level 0, the motion bounds hard).
     plan_auto : bool
         Whether the compiler plans a guide path for a moving target among obstacles.
+    shaping : bool
+        Under a jerk bound, whether the ``qp`` solver follows the levels' answer through
+        a jerk-limited second-order filter (:mod:`shotkit.tasks.shaping`) rather than
+        greedily, which rings at the bound.
     """
 
     gain: Gain = field(default_factory=lambda: ConstantGain(1.0))
@@ -105,6 +109,7 @@ class ControlSettings:
     distance_band: float | None = None
     safety_first: bool = False
     plan_auto: bool = False
+    shaping: bool = True
 
     @cached_property
     def free_index(self) -> NDArray[np.intp]:

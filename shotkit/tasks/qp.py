@@ -64,6 +64,7 @@ from shotkit.geometry.so3 import so3_exp
 from shotkit.geometry.types import Array, Interaction, Twist
 from shotkit.tasks.control import ControlSettings, control_law, gain_of
 from shotkit.tasks.linalg import pinv
+from shotkit.tasks.shaping import shaped
 
 #: Scale that puts the 26-plane polytope inside the unit ball (1 / its circumradius).
 POLY_SCALE = 0.8864518862828913
@@ -194,6 +195,9 @@ class QPOutput(NamedTuple):
         ``safety_first`` only: largest slack (m/s or rad/s, as the rows) taken by the
         safety tier, the comfort tiers (acceleration and jerk) and the framing tier; 0
         when nothing gave way.
+    desired : (nfree,) or None
+        Under command shaping, the desired twist the shaped one follows (free axes, camera
+        frame): the next step's ``desired_prev``; None without shaping.
     """
 
     v: Twist
@@ -208,6 +212,7 @@ class QPOutput(NamedTuple):
     slack_safety: float = 0.0
     slack_comfort: float = 0.0
     slack_framing: float = 0.0
+    desired: Array | None = None
 
 
 # ----------------------------------------------------------------------------- backends
@@ -939,6 +944,7 @@ def qp_law(
     backend: str | QPSolve = DEFAULT_BACKEND,
     zoom_bounds: tuple[float, float] | None = None,
     v_prev2: Twist | None = None,
+    desired_prev: Array | None = None,
 ) -> QPOutput:
     """Evaluate the task-priority law once.
 
@@ -971,6 +977,9 @@ def qp_law(
         Zoom on: the bounds on ``zeta`` (1/s) this step, a hard row.
     v_prev2 : Twist (6,) or (7,), or None
         Twist of the step before ``v_prev`` (None: at rest), for the jerk bounds.
+    desired_prev : (nfree,) or None
+        The previous step's ``QPOutput.desired`` (None: the first step), whose change
+        the shaped law feeds forward.
 
     Returns
     -------
@@ -980,6 +989,7 @@ def qp_law(
     free = settings.free_index
     all_free = settings.all_free
     ref = None
+    shape = _shapes(settings)
     if len(levels) == 1:  # one image level: the projection law's twist, kept if it binds no row
         L0, e0, ds0 = levels[0]
         ref = control_law(L0, e0, settings, t, e1_initial, secondary, ds0, saturated=False)
@@ -988,7 +998,7 @@ def qp_law(
     Gh, lo, hi, cat_lo, cat_hi = _bounds(settings, v_prev, dt, zoom_bounds, v_prev2)
     if ref is not None:
         x_ref = ref.v if all_free else ref.v[free]
-        if _feasible(Gh @ x_ref, lo, hi) and _holds(inequalities, x_ref, settings):
+        if not shape and _feasible(Gh @ x_ref, lo, hi) and _holds(inequalities, x_ref, settings):
             return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
         e1, lam, rank, cond = ref.e1, ref.lam, ref.rank, ref.cond
     Ls = [L if all_free else L[:, free] for L, _, _ in levels]
@@ -1023,6 +1033,15 @@ def qp_law(
     gh_off, gs_off = Gh @ x_off, Gs @ x_off
     lo_h, hi_h, hs_x = lo - gh_off, hi - gh_off, hs - gs_off
 
+    desired = None
+    if shape:  # the levels' answer under the speed and constraint rows, then shaped
+        x_des = _desired(eq, settings, dt, Gs, hs_x, x_off, solve)
+        v1 = None if v_prev is None else np.asarray(v_prev, dtype=np.float64)[free]
+        v2 = None if v_prev2 is None else np.asarray(v_prev2, dtype=np.float64)[free]
+        desired = x_des + x_off
+        target = shaped(desired, v1, v2, settings, dt, desired_prev)
+        eq = [Level(np.eye(nfree), target - x_off)]
+
     def attempt(Gs_: Array, hs_: Array) -> HierarchyResult:
         G = np.vstack([Gh, Gs_])
         return solve_hierarchy(
@@ -1046,7 +1065,7 @@ def qp_law(
             v_prev,
             solve,
             (e1, lam, rank, cond),
-        )
+        )._replace(desired=desired)
     sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
     slack = 0.0
     hs_used = hs_x
@@ -1085,7 +1104,41 @@ def qp_law(
     else:
         v = np.zeros(settings.n_axes)
         v[free] = vf
-    return QPOutput(v, e1, lam, rank, cond, active, sacrificed, slack)
+    return QPOutput(v, e1, lam, rank, cond, active, sacrificed, slack, desired=desired)
+
+
+def _shapes(settings: ControlSettings) -> bool:
+    """Whether the law shapes its target (:mod:`shotkit.tasks.shaping`): under a jerk bound."""
+    return settings.shaping and (
+        settings.max_linear_jerk is not None or settings.max_angular_jerk is not None
+    )
+
+
+def _desired(
+    eq: Sequence[Level],
+    settings: ControlSettings,
+    dt: float,
+    Gs: Array,
+    hs: Array,
+    x_off: Array,
+    solve: QPSolve,
+) -> Array:
+    """The levels' answer ``x`` (nfree,) (over ``x = v - x_off``) under the speed caps and
+    the constraint rows ``Gs x <= hs``, without the acceleration and jerk bounds: what the
+    shaped law follows. When the constraint rows conflict, the speed caps alone; when
+    those fail too (round-off), no row."""
+    Gv, lo_v, hi_v = _velocity_rows(settings, dt)
+    gv = Gv @ x_off
+    G = np.vstack([Gv, Gs])
+    lo = np.concatenate([lo_v - gv, np.full(Gs.shape[0], -math.inf)])
+    hi = np.concatenate([hi_v - gv, hs])
+    res = solve_hierarchy(eq, G, lo, hi, settings.rtol, solve)
+    if res.x is None:
+        res = solve_hierarchy(eq, Gv, lo_v - gv, hi_v - gv, settings.rtol, solve)
+    if res.x is None:
+        res = solve_hierarchy(eq, np.zeros((0, x_off.size)), np.zeros(0), np.zeros(0), settings.rtol, solve)
+    assert res.x is not None  # no row: a least-squares solution always exists
+    return res.x
 
 
 #: Widenings (m/s, rad/s) of the non-physical rows tried, in turn, when the hierarchy

@@ -1,0 +1,106 @@
+"""Command shaping under a jerk bound: the twist a smooth follower of the desired one reaches.
+
+A greedy one-step law under jerk rows tracks its target bang-bang: the acceleration ramps
+at the jerk bound, cannot come back to zero in time, overshoots and rings (2-5 Hz). The
+follower here is a critically damped second-order filter of the desired twist, the jerk
+and acceleration clamped below their bounds, whose time constant is the bounds' own ramp
+time ``A / J``: it turns a step in the desired twist into an S-curve, and the hard rows
+of the QP that projects its output then rarely bind. See docs/maths.md, "Command shaping".
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from shotkit.geometry.types import Array
+from shotkit.tasks.control import ControlSettings
+
+#: Share of each bound the follower uses: the rows the QP projects onto sit at the bound
+#: (the jerk rows' polytope at ``POLY_SCALE`` of it), so the follower keeps inside them.
+SHARE = 0.85
+
+
+def _clamp(x: Array, cap: float | None) -> Array:
+    if cap is None:
+        return x
+    n = float(np.linalg.norm(x))
+    return x * (cap / n) if n > cap else x
+
+
+def _block(
+    v_des: Array,
+    v1: Array,
+    v2: Array,
+    dt: float,
+    accel: float | None,
+    jerk: float,
+    d_prev: Array | None,
+) -> Array:
+    """One block (linear or angular, (k,)) of :func:`shaped`."""
+    a1 = (v1 - v2) / dt
+    amax = None if accel is None else SHARE * accel
+    jmax = SHARE * jerk
+    # the desired twist's own rate, fed forward (so a ramp is followed without lag),
+    # within the acceleration the follower may use
+    a_ref = np.zeros_like(a1) if d_prev is None else _clamp((v_des - d_prev) / dt, amax)
+    # the ramp time of the bounds sets the follower's bandwidth; without an acceleration
+    # bound, the ramp to a unit acceleration (1 m/s^2 or 1 rad/s^2)
+    omega = jmax / (amax if amax is not None else 1.0)
+    omega = min(omega, 0.5 / dt)  # the discrete filter stays critically damped
+    j = _clamp(omega * omega * (v_des - v1) + 2.0 * omega * (a_ref - a1), jmax)
+    a = _clamp(a1 + dt * j, amax)
+    return v1 + dt * a
+
+
+def shaped(
+    v_des: Array,
+    v_prev: Array | None,
+    v_prev2: Array | None,
+    settings: ControlSettings,
+    dt: float,
+    desired_prev: Array | None = None,
+) -> Array:
+    """The twist (nfree,) a jerk-limited follower of ``v_des`` reaches this step.
+
+    Parameters
+    ----------
+    v_des : (nfree,)
+        The desired twist over the free axes (camera frame): the task hierarchy's answer
+        under the speed and constraint rows alone.
+    v_prev, v_prev2 : (nfree,) or None
+        The twists of the two previous steps over the same axes (None: at rest).
+    settings : ControlSettings
+        Its free axes and bounds: a block (the linear axes, the angular ones) is shaped
+        only under its jerk bound, else it is ``v_des`` as it is; the zoom rate never.
+    dt : float
+        Control step (s).
+    desired_prev : (nfree,) or None
+        The previous step's ``v_des`` (None: no feed-forward).
+
+    Returns
+    -------
+    (nfree,)
+        ``v_prev + dt a`` with ``a = a_prev + dt j`` and ``j = w^2 (v_des - v_prev) +
+        2 w (a_ref - a_prev)`` (``w = J / A``), ``||j|| <= SHARE J`` and
+        ``||a|| <= SHARE A``; ``a_prev = (v_prev - v_prev2) / dt`` and ``a_ref =
+        (v_des - desired_prev) / dt`` (within ``SHARE A``).
+    """
+    out = np.array(v_des, dtype=np.float64)
+    n = out.size
+    v1 = np.zeros(n) if v_prev is None else np.asarray(v_prev, dtype=np.float64)
+    v2 = np.zeros(n) if v_prev2 is None else np.asarray(v_prev2, dtype=np.float64)
+    dp = None if desired_prev is None else np.asarray(desired_prev, dtype=np.float64)
+    free = settings.free_axes
+    nlin = int(sum(free[:3]))
+    nang = int(sum(free[3:6]))
+    blocks = (
+        (slice(0, nlin), settings.max_linear_accel, settings.max_linear_jerk),
+        (slice(nlin, nlin + nang), settings.max_angular_accel, settings.max_angular_jerk),
+    )
+    for sl, accel, jerk in blocks:
+        if jerk is None or sl.stop == sl.start or not math.isfinite(jerk):
+            continue
+        out[sl] = _block(out[sl], v1[sl], v2[sl], dt, accel, jerk, None if dp is None else dp[sl])
+    return out
