@@ -1034,13 +1034,10 @@ def qp_law(
     lo_h, hi_h, hs_x = lo - gh_off, hi - gh_off, hs - gs_off
 
     desired = None
-    if shape:  # the levels' answer under the speed and constraint rows, then shaped
-        x_des = _desired(eq, settings, dt, Gs, hs_x, x_off, solve)
-        v1 = None if v_prev is None else np.asarray(v_prev, dtype=np.float64)[free]
-        v2 = None if v_prev2 is None else np.asarray(v_prev2, dtype=np.float64)[free]
-        desired = x_des + x_off
-        target = shaped(desired, v1, v2, settings, dt, desired_prev)
-        eq = [Level(np.eye(nfree), target - x_off)]
+    if shape:
+        eq, desired = _shaped_levels(
+            eq, settings, dt, (Gs, hs_x), x_off, (v_prev, v_prev2), desired_prev, solve
+        )
 
     def attempt(Gs_: Array, hs_: Array) -> HierarchyResult:
         G = np.vstack([Gh, Gs_])
@@ -1114,6 +1111,51 @@ def _shapes(settings: ControlSettings) -> bool:
     )
 
 
+def _shaped_levels(
+    eq: Sequence[Level],
+    settings: ControlSettings,
+    dt: float,
+    soft: tuple[Array, Array],
+    x_off: Array,
+    previous: tuple[Twist | None, Twist | None],
+    desired_prev: Array | None,
+    solve: QPSolve,
+) -> tuple[list[Level], Array]:
+    """The one level ``x = target`` of the shaped law, and the desired twist it follows.
+
+    In two passes, as an operator dollies and pans: the translation follows the levels'
+    answer through :func:`~shotkit.tasks.shaping.shaped`; then the levels are solved again
+    with the translation held at that shaped one, so that the rotation keeps the framing
+    from where the camera will really be (not from where the unshaped answer would have
+    put it), and the rotation of that answer is shaped in turn.
+
+    Returns
+    -------
+    (levels, desired)
+        ``[Level(I, target - x_off)]`` over ``x = v - x_off``, and the desired twist
+        (nfree,) (its translation from the first pass, its rotation from the second): the
+        next step's ``desired_prev``.
+    """
+    Gs, hs = soft
+    free = settings.free_index
+    nfree = free.size
+    v1 = None if previous[0] is None else np.asarray(previous[0], dtype=np.float64)[free]
+    v2 = None if previous[1] is None else np.asarray(previous[1], dtype=np.float64)[free]
+    desired = _desired(eq, settings, dt, Gs, hs, x_off, solve) + x_off
+    target = shaped(desired, v1, v2, settings, dt, desired_prev)
+    nlin = int(sum(settings.free_axes[:3]))
+    if 0 < nlin < nfree and settings.max_linear_jerk is not None:
+        S = np.eye(nfree)[:nlin]
+        held = [Level(S, (target - x_off)[:nlin]), *eq]
+        desired = np.concatenate(
+            [desired[:nlin], (_desired(held, settings, dt, Gs, hs, x_off, solve) + x_off)[nlin:]]
+        )
+        target = np.concatenate(
+            [target[:nlin], shaped(desired, v1, v2, settings, dt, desired_prev)[nlin:]]
+        )
+    return [Level(np.eye(nfree), target - x_off)], desired
+
+
 def _desired(
     eq: Sequence[Level],
     settings: ControlSettings,
@@ -1136,7 +1178,9 @@ def _desired(
     if res.x is None:
         res = solve_hierarchy(eq, Gv, lo_v - gv, hi_v - gv, settings.rtol, solve)
     if res.x is None:
-        res = solve_hierarchy(eq, np.zeros((0, x_off.size)), np.zeros(0), np.zeros(0), settings.rtol, solve)
+        res = solve_hierarchy(
+            eq, np.zeros((0, x_off.size)), np.zeros(0), np.zeros(0), settings.rtol, solve
+        )
     assert res.x is not None  # no row: a least-squares solution always exists
     return res.x
 

@@ -3,8 +3,8 @@
 A greedy one-step law under jerk rows tracks its target bang-bang: the acceleration ramps
 at the jerk bound, cannot come back to zero in time, overshoots and rings (2-5 Hz). The
 follower here is a critically damped second-order filter of the desired twist, the jerk
-and acceleration clamped below their bounds, whose time constant is the bounds' own ramp
-time ``A / J``: it turns a step in the desired twist into an S-curve, and the hard rows
+and acceleration clamped below their bounds, whose bandwidth is twice the bounds' own ramp
+rate ``J / A``: it turns a step in the desired twist into an S-curve, and the hard rows
 of the QP that projects its output then rarely bind. See docs/maths.md, "Command shaping".
 """
 
@@ -20,6 +20,11 @@ from shotkit.tasks.control import ControlSettings
 #: Share of each bound the follower uses: the rows the QP projects onto sit at the bound
 #: (the jerk rows' polytope at ``POLY_SCALE`` of it), so the follower keeps inside them.
 SHARE = 0.85
+#: The follower's bandwidth in units of the bounds' ramp rate ``J / A`` (1/s): at 1 the
+#: rotation lagged the framing so far that a reveal's subject drifted 8 px off its mark
+#: when the camera braked at the end of its path (the zoo's reveals missed their
+#: convergence); at 2 they hold it, and the rings of the greedy law stay gone.
+RESPONSE = 2.0
 
 
 def _clamp(x: Array, cap: float | None) -> Array:
@@ -47,7 +52,7 @@ def _block(
     a_ref = np.zeros_like(a1) if d_prev is None else _clamp((v_des - d_prev) / dt, amax)
     # the ramp time of the bounds sets the follower's bandwidth; without an acceleration
     # bound, the ramp to a unit acceleration (1 m/s^2 or 1 rad/s^2)
-    omega = jmax / (amax if amax is not None else 1.0)
+    omega = RESPONSE * jmax / (amax if amax is not None else 1.0)
     omega = min(omega, 0.5 / dt)  # the discrete filter stays critically damped
     j = _clamp(omega * omega * (v_des - v1) + 2.0 * omega * (a_ref - a1), jmax)
     a = _clamp(a1 + dt * j, amax)
@@ -83,7 +88,7 @@ def shaped(
     -------
     (nfree,)
         ``v_prev + dt a`` with ``a = a_prev + dt j`` and ``j = w^2 (v_des - v_prev) +
-        2 w (a_ref - a_prev)`` (``w = J / A``), ``||j|| <= SHARE J`` and
+        2 w (a_ref - a_prev)`` (``w = RESPONSE J / A``), ``||j|| <= SHARE J`` and
         ``||a|| <= SHARE A``; ``a_prev = (v_prev - v_prev2) / dt`` and ``a_ref =
         (v_des - desired_prev) / dt`` (within ``SHARE A``).
     """
