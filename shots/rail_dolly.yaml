@@ -28,6 +28,8 @@ secondary:
     auto: walker
     weight: 1.0
 expect:
-  converged: true
-  framing: {after: 1.0, fraction: 0.045}   # 0.042: the jerk-limited start reaches the framing later (0.002 with acceleration bounds only)
+  # no 'converged': the walker is still walking when the shot ends, and the dolly brakes
+  # for the rail's end in its last 0.4 s (the head drifts to 0.0017 off its mark, shaped
+  # law); the framing gate holds the whole shot
+  framing: {after: 1.0, fraction: 0.045}
   motion: {acc_linear: 2.0, chatter: 0, zigzag: 0}

@@ -1036,7 +1036,7 @@ def qp_law(
     desired = None
     if shape:
         eq, desired = _shaped_levels(
-            eq, settings, dt, (Gs, hs_x), x_off, (v_prev, v_prev2), desired_prev, solve
+            eq, len(levels), settings, dt, (Gs, hs_x), x_off, (v_prev, v_prev2), desired_prev, solve
         )
 
     def attempt(Gs_: Array, hs_: Array) -> HierarchyResult:
@@ -1113,6 +1113,7 @@ def _shapes(settings: ControlSettings) -> bool:
 
 def _shaped_levels(
     eq: Sequence[Level],
+    n_image: int,
     settings: ControlSettings,
     dt: float,
     soft: tuple[Array, Array],
@@ -1121,20 +1122,23 @@ def _shaped_levels(
     desired_prev: Array | None,
     solve: QPSolve,
 ) -> tuple[list[Level], Array]:
-    """The one level ``x = target`` of the shaped law, and the desired twist it follows.
+    """The levels of the shaped law over ``x = v - x_off``, and the desired twist.
 
     In two passes, as an operator dollies and pans: the translation follows the levels'
-    answer through :func:`~shotkit.tasks.shaping.shaped`; then the levels are solved again
-    with the translation held at that shaped one, so that the rotation keeps the framing
-    from where the camera will really be (not from where the unshaped answer would have
-    put it), and the rotation of that answer is shaped in turn.
+    answer (the first ``n_image`` of ``eq`` are image levels, the rest the secondary)
+    through :func:`~shotkit.tasks.shaping.shaped`; then the levels are solved again with
+    the translation held at that shaped one, so that the rotation keeps the framing from
+    where the camera will really be, and the rotation of that answer is shaped in turn.
+    The levels returned ask, in order: the shaped translation; the image motion of each
+    image level that the shaped twist gives (so that where a hard row stops the
+    translation short of it, at a rail's end, the rotation makes up for it in the
+    image); the shaped twist.
 
     Returns
     -------
     (levels, desired)
-        ``[Level(I, target - x_off)]`` over ``x = v - x_off``, and the desired twist
-        (nfree,) (its translation from the first pass, its rotation from the second): the
-        next step's ``desired_prev``.
+        The levels, and the desired twist (nfree,) (its translation from the first pass,
+        its rotation from the second): the next step's ``desired_prev``.
     """
     Gs, hs = soft
     free = settings.free_index
@@ -1153,6 +1157,9 @@ def _shaped_levels(
         target = np.concatenate(
             [target[:nlin], shaped(desired, v1, v2, settings, dt, desired_prev)[nlin:]]
         )
+        x_t = target - x_off
+        image = [Level(lv.A, lv.A @ x_t) for lv in eq[:n_image]]
+        return [Level(S, x_t[:nlin]), *image, Level(np.eye(nfree), x_t)], desired
     return [Level(np.eye(nfree), target - x_off)], desired
 
 
