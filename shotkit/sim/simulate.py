@@ -296,6 +296,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     v_prev: Array | None = None
     v_prev2: Array | None = None  # the twist before v_prev, for the jerk bounds (rest: None)
     desired_prev: Array | None = None  # the shaped law's previous desired twist (free axes)
+    desired_prev2: Array | None = None  # and the one before
     task_moving = [any(world.is_moving(o) for o in task.source.objects) for task in plan.tasks]
     moving = any(task_moving)
     use_ff = moving and ctrl.feedforward != 0.0
@@ -461,8 +462,9 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 zoom_bounds=zb,
                 v_prev2=u_last2,
                 desired_prev=desired_prev,
+                desired_prev2=desired_prev2,
             )
-            desired_prev = qout.desired
+            desired_prev2, desired_prev = desired_prev, qout.desired
             qp_metrics["qp_active"][i] = qout.active
             qp_metrics["qp_sacrificed"][i] = qout.sacrificed
             qp_metrics["qp_slack"][i] = qout.slack

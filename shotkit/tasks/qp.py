@@ -945,6 +945,7 @@ def qp_law(
     zoom_bounds: tuple[float, float] | None = None,
     v_prev2: Twist | None = None,
     desired_prev: Array | None = None,
+    desired_prev2: Array | None = None,
 ) -> QPOutput:
     """Evaluate the task-priority law once.
 
@@ -980,6 +981,8 @@ def qp_law(
     desired_prev : (nfree,) or None
         The previous step's ``QPOutput.desired`` (None: the first step), whose change
         the shaped law feeds forward.
+    desired_prev2 : (nfree,) or None
+        The one before it (None: fewer than two steps yet), for the change of that rate.
 
     Returns
     -------
@@ -1036,7 +1039,15 @@ def qp_law(
     desired = None
     if shape:
         eq, desired = _shaped_levels(
-            eq, len(levels), settings, dt, (Gs, hs_x), x_off, (v_prev, v_prev2), desired_prev, solve
+            eq,
+            len(levels),
+            settings,
+            dt,
+            (Gs, hs_x),
+            x_off,
+            (v_prev, v_prev2),
+            (desired_prev, desired_prev2),
+            solve,
         )
 
     def attempt(Gs_: Array, hs_: Array) -> HierarchyResult:
@@ -1119,7 +1130,7 @@ def _shaped_levels(
     soft: tuple[Array, Array],
     x_off: Array,
     previous: tuple[Twist | None, Twist | None],
-    desired_prev: Array | None,
+    desired_previous: tuple[Array | None, Array | None],
     solve: QPSolve,
 ) -> tuple[list[Level], Array]:
     """The levels of the shaped law over ``x = v - x_off``, and the desired twist.
@@ -1141,12 +1152,13 @@ def _shaped_levels(
         its rotation from the second): the next step's ``desired_prev``.
     """
     Gs, hs = soft
+    dp1, dp2 = desired_previous
     free = settings.free_index
     nfree = free.size
     v1 = None if previous[0] is None else np.asarray(previous[0], dtype=np.float64)[free]
     v2 = None if previous[1] is None else np.asarray(previous[1], dtype=np.float64)[free]
     desired = _desired(eq, settings, dt, Gs, hs, x_off, solve) + x_off
-    target = shaped(desired, v1, v2, settings, dt, desired_prev)
+    target = shaped(desired, v1, v2, settings, dt, dp1, dp2)
     nlin = int(sum(settings.free_axes[:3]))
     if 0 < nlin < nfree and settings.max_linear_jerk is not None:
         S = np.eye(nfree)[:nlin]
@@ -1155,7 +1167,7 @@ def _shaped_levels(
             [desired[:nlin], (_desired(held, settings, dt, Gs, hs, x_off, solve) + x_off)[nlin:]]
         )
         target = np.concatenate(
-            [target[:nlin], shaped(desired, v1, v2, settings, dt, desired_prev)[nlin:]]
+            [target[:nlin], shaped(desired, v1, v2, settings, dt, dp1, dp2)[nlin:]]
         )
         x_t = target - x_off
         image = [Level(lv.A, lv.A @ x_t) for lv in eq[:n_image]]

@@ -5,7 +5,7 @@ at the jerk bound, cannot come back to zero in time, overshoots and rings (2-5 H
 follower here is a critically damped second-order filter of the desired twist, the jerk
 and acceleration clamped below their bounds, whose bandwidth is twice the bounds' own ramp
 rate ``J / A``: it turns a step in the desired twist into an S-curve, and the hard rows
-of the QP that projects its output then rarely bind. See docs/maths.md, "Command shaping".
+of the QP that projects its output then rarely bind. See docs/shaping.md.
 """
 
 from __future__ import annotations
@@ -34,6 +34,16 @@ def _clamp(x: Array, cap: float | None) -> Array:
     return x * (cap / n) if n > cap else x
 
 
+def _followable(x: Array, x_prev: Array | None, dt: float, cap: float | None) -> Array:
+    """``(x - x_prev) / dt`` when its norm is within ``cap``, else 0 (a jump)."""
+    if x_prev is None:
+        return np.zeros_like(x)
+    r = (x - x_prev) / dt
+    if cap is not None and float(np.linalg.norm(r)) > cap:
+        return np.zeros_like(x)
+    return r
+
+
 def _block(
     v_des: Array,
     v1: Array,
@@ -42,19 +52,27 @@ def _block(
     accel: float | None,
     jerk: float,
     d_prev: Array | None,
+    d_prev2: Array | None = None,
 ) -> Array:
     """One block (linear or angular, (k,)) of :func:`shaped`."""
     a1 = (v1 - v2) / dt
     amax = None if accel is None else SHARE * accel
     jmax = SHARE * jerk
-    # the desired twist's own rate, fed forward (so a ramp is followed without lag),
-    # within the acceleration the follower may use
-    a_ref = np.zeros_like(a1) if d_prev is None else _clamp((v_des - d_prev) / dt, amax)
+    # the desired twist's own rate and its change, fed forward (so that a ramp or an
+    # S-curve is followed without lag); only what the follower can follow: a jump (a
+    # rate above the acceleration bound, a change of rate above the jerk bound: a row
+    # that starts or stops binding) is followed as a step, not fed forward
+    a_ref = _followable(v_des, d_prev, dt, amax)
+    j_ref = np.zeros_like(a1)
+    if d_prev is not None and d_prev2 is not None and a_ref.any():
+        a_old = _followable(d_prev, d_prev2, dt, amax)
+        if a_old.any():
+            j_ref = _followable(a_ref, a_old, dt, jmax)
     # the ramp time of the bounds sets the follower's bandwidth; without an acceleration
     # bound, the ramp to a unit acceleration (1 m/s^2 or 1 rad/s^2)
     omega = RESPONSE * jmax / (amax if amax is not None else 1.0)
     omega = min(omega, 0.5 / dt)  # the discrete filter stays critically damped
-    j = _clamp(omega * omega * (v_des - v1) + 2.0 * omega * (a_ref - a1), jmax)
+    j = _clamp(omega * omega * (v_des - v1) + 2.0 * omega * (a_ref - a1) + j_ref, jmax)
     a = _clamp(a1 + dt * j, amax)
     return v1 + dt * a
 
@@ -66,6 +84,7 @@ def shaped(
     settings: ControlSettings,
     dt: float,
     desired_prev: Array | None = None,
+    desired_prev2: Array | None = None,
 ) -> Array:
     """The twist (nfree,) a jerk-limited follower of ``v_des`` reaches this step.
 
@@ -88,15 +107,17 @@ def shaped(
     -------
     (nfree,)
         ``v_prev + dt a`` with ``a = a_prev + dt j`` and ``j = w^2 (v_des - v_prev) +
-        2 w (a_ref - a_prev)`` (``w = RESPONSE J / A``), ``||j|| <= SHARE J`` and
+        2 w (a_ref - a_prev) + j_ref`` (``w = RESPONSE J / A``), ``||j|| <= SHARE J`` and
         ``||a|| <= SHARE A``; ``a_prev = (v_prev - v_prev2) / dt`` and ``a_ref =
-        (v_des - desired_prev) / dt`` (within ``SHARE A``).
+        (v_des - desired_prev) / dt`` and ``j_ref``, its change, fed forward where they
+        are within ``SHARE A`` and ``SHARE J`` (else 0: a jump is followed as a step).
     """
     out = np.array(v_des, dtype=np.float64)
     n = out.size
     v1 = np.zeros(n) if v_prev is None else np.asarray(v_prev, dtype=np.float64)
     v2 = np.zeros(n) if v_prev2 is None else np.asarray(v_prev2, dtype=np.float64)
     dp = None if desired_prev is None else np.asarray(desired_prev, dtype=np.float64)
+    dp2 = None if desired_prev2 is None else np.asarray(desired_prev2, dtype=np.float64)
     free = settings.free_axes
     nlin = int(sum(free[:3]))
     nang = int(sum(free[3:6]))
@@ -107,5 +128,14 @@ def shaped(
     for sl, accel, jerk in blocks:
         if jerk is None or sl.stop == sl.start or not math.isfinite(jerk):
             continue
-        out[sl] = _block(out[sl], v1[sl], v2[sl], dt, accel, jerk, None if dp is None else dp[sl])
+        out[sl] = _block(
+            out[sl],
+            v1[sl],
+            v2[sl],
+            dt,
+            accel,
+            jerk,
+            None if dp is None else dp[sl],
+            None if dp2 is None else dp2[sl],
+        )
     return out
