@@ -39,7 +39,7 @@ import numpy as np
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.world import World
 from shotkit.shotfile.constraints import ConfineSpec
-from shotkit.tasks.braking import damper_upper, viable_speed
+from shotkit.tasks.braking import centre_rows, damper_upper, viable_speed
 from shotkit.tasks.qp import BRAKING_SHARE, DAMPER, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
@@ -148,6 +148,8 @@ class Confine:
         G = np.zeros((g.size, 6))
         G[:, :3] = self.N @ ctx.T_wc[:3, :3]
         b = ctx.brake
+        if b is not None:
+            G[:, :3] = centre_rows(G[:, :3], ctx.v_prev, b.dt)
         if b is not None:
             share = self.braking_shares(g)
             if b.dt is None or ctx.v_prev is None or np.isinf(b.jerk):

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shotkit.tasks.braking import damper_upper
+from shotkit.tasks.braking import centre_rows, damper_upper
 from shotkit.tasks.qp import DAMPER, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
@@ -93,6 +93,7 @@ class HeightBand:
         b = ctx.brake
         G = np.array(rows)
         if b is not None:
+            G[:, :3] = centre_rows(G[:, :3], ctx.v_prev, b.dt)
             upper = damper_upper(G, np.array(gaps), 0.0, b, ctx.v_prev)
         else:
             upper = np.array([DAMPER_SPEED * g / DAMPER_REACH for g in gaps])

@@ -290,3 +290,21 @@ def damper_upper(
         return brake_speed(x, brake.accel, brake.jerk) + c
     u_prev = G[:, :6] @ np.asarray(v_prev, dtype=np.float64)[:6] - c
     return viable_speed(x, u_prev, brake.accel, brake.jerk, brake.dt) + c
+
+
+def centre_rows(G_lin: Array, v_prev: Array | None, dt: float | None) -> Array:
+    """Rows ``G_lin`` (m, 3) on the camera-frame linear velocity, made rows on the step's
+    displacement of the centre: ``G_lin V(w dt)`` (m, 3).
+
+    Over a step the centre moves by ``R V(w dt) v dt`` (the exponential map), not by
+    ``R v dt``; a row on ``v`` alone misses ``O(|w| |v| dt^2)``, 2.3e-6 m a step for a
+    camera at 1.6 m/s turning at 0.25 rad/s, through a height band's floor. ``w`` is the
+    previous step's angular velocity (``v_prev[3:6]``, its change within a step is left:
+    5e-8 m there), as for the acceleration rows. Without ``v_prev`` or ``dt``, ``G_lin``.
+    """
+    if v_prev is None or dt is None:
+        return G_lin
+    from shotkit.tasks.qp import left_jacobian  # qp imports this module's constants
+
+    w = np.asarray(v_prev, dtype=np.float64)[3:6]
+    return np.asarray(G_lin @ left_jacobian(w * dt), dtype=np.float64)

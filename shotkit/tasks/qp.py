@@ -79,6 +79,10 @@ BRAKING_SHARE = 0.75
 #: What a QP solution may break a row by (DAQP's default primal feasibility tolerance,
 #: m/s or rad/s): the jerk rows, narrow (``J dt^2``), are built that much tighter.
 SOLVER_TOL = 1e-6
+#: The primal feasibility tolerance DAQP is run at (m/s or rad/s, as the rows): its default
+#: (1e-6, ``SOLVER_TOL``) let a shaped twist, which sits close to its rows, through a
+#: safety row by up to 1e-6 m/s (5e-8 m over a confiner's face in a run).
+PRIMAL_TOL = 1e-9
 #: Row categories, reported as the bits of the ``qp_active`` metric (and of what gave
 #: way): the motion bounds, the safety rows (obstacle dampers, the 180-degree line, the
 #: confiner, height bands), the zoom's range and rate, the jerk bound, the horizon band,
@@ -222,7 +226,7 @@ def solve_daqp(H: Array, f: Array, G: Array, lo: Array, hi: Array) -> Array | No
     """``argmin 1/2 y'H y + f'y`` s.t. ``lo <= G y <= hi`` with DAQP; None if infeasible."""
     import daqp  # lazily: start-up does not load the solver
 
-    y, _, flag, _ = daqp.solve(H, f, G, hi, lo)
+    y, _, flag, _ = daqp.solve(H, f, G, hi, lo, primal_tol=PRIMAL_TOL)
     return np.asarray(y, dtype=np.float64) if flag >= 1 else None
 
 
@@ -1037,8 +1041,9 @@ def qp_law(
     lo_h, hi_h, hs_x = lo - gh_off, hi - gh_off, hs - gs_off
 
     desired = None
+    shaped_sacrificed = -1
     if shape:
-        eq, desired = _shaped_levels(
+        eq, desired, shaped_sacrificed = _shaped_levels(
             eq,
             len(levels),
             settings,
@@ -1063,7 +1068,7 @@ def qp_law(
 
     res = attempt(Gs, hs_x)
     if settings.safety_first and res.x is None:  # the rows conflict: the tiers decide
-        return _safety_first(
+        out = _safety_first(
             eq,
             settings,
             dt,
@@ -1073,7 +1078,10 @@ def qp_law(
             v_prev,
             solve,
             (e1, lam, rank, cond),
-        )._replace(desired=desired)
+        )
+        if shape and out.sacrificed != 0:
+            out = out._replace(sacrificed=shaped_sacrificed)
+        return out._replace(desired=desired)
     sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
     slack = 0.0
     hs_used = hs_x
@@ -1112,6 +1120,8 @@ def qp_law(
     else:
         v = np.zeros(settings.n_axes)
         v[free] = vf
+    if shape and sacrificed != 0:  # the shaped levels are the law's own: report the tasks'
+        sacrificed = shaped_sacrificed
     return QPOutput(v, e1, lam, rank, cond, active, sacrificed, slack, desired=desired)
 
 
@@ -1132,7 +1142,7 @@ def _shaped_levels(
     previous: tuple[Twist | None, Twist | None],
     desired_previous: tuple[Array | None, Array | None],
     solve: QPSolve,
-) -> tuple[list[Level], Array]:
+) -> tuple[list[Level], Array, int]:
     """The levels of the shaped law over ``x = v - x_off``, and the desired twist.
 
     In two passes, as an operator dollies and pans: the translation follows the levels'
@@ -1147,9 +1157,12 @@ def _shaped_levels(
 
     Returns
     -------
-    (levels, desired)
-        The levels, and the desired twist (nfree,) (its translation from the first pass,
-        its rotation from the second): the next step's ``desired_prev``.
+    (levels, desired, sacrificed)
+        The levels, the desired twist (nfree,) (its translation from the first pass, its
+        rotation from the second): the next step's ``desired_prev``, and the level of
+        ``eq`` that gave way to the constraint rows in the first pass (as
+        ``QPOutput.sacrificed``): what the run reports, the final levels being the
+        shaped law's own.
     """
     Gs, hs = soft
     dp1, dp2 = desired_previous
@@ -1157,22 +1170,23 @@ def _shaped_levels(
     nfree = free.size
     v1 = None if previous[0] is None else np.asarray(previous[0], dtype=np.float64)[free]
     v2 = None if previous[1] is None else np.asarray(previous[1], dtype=np.float64)[free]
-    desired = _desired(eq, settings, dt, Gs, hs, x_off, solve) + x_off
+    x_des, sacrificed = _desired(eq, settings, dt, Gs, hs, x_off, solve)
+    desired = x_des + x_off
     target = shaped(desired, v1, v2, settings, dt, dp1, dp2)
     nlin = int(sum(settings.free_axes[:3]))
     if 0 < nlin < nfree and settings.max_linear_jerk is not None:
         S = np.eye(nfree)[:nlin]
         held = [Level(S, (target - x_off)[:nlin]), *eq]
         desired = np.concatenate(
-            [desired[:nlin], (_desired(held, settings, dt, Gs, hs, x_off, solve) + x_off)[nlin:]]
+            [desired[:nlin], (_desired(held, settings, dt, Gs, hs, x_off, solve)[0] + x_off)[nlin:]]
         )
         target = np.concatenate(
             [target[:nlin], shaped(desired, v1, v2, settings, dt, dp1, dp2)[nlin:]]
         )
         x_t = target - x_off
         image = [Level(lv.A, lv.A @ x_t) for lv in eq[:n_image]]
-        return [Level(S, x_t[:nlin]), *image, Level(np.eye(nfree), x_t)], desired
-    return [Level(np.eye(nfree), target - x_off)], desired
+        return [Level(S, x_t[:nlin]), *image, Level(np.eye(nfree), x_t)], desired, sacrificed
+    return [Level(np.eye(nfree), target - x_off)], desired, sacrificed
 
 
 def _desired(
@@ -1183,25 +1197,28 @@ def _desired(
     hs: Array,
     x_off: Array,
     solve: QPSolve,
-) -> Array:
+) -> tuple[Array, int]:
     """The levels' answer ``x`` (nfree,) (over ``x = v - x_off``) under the speed caps and
     the constraint rows ``Gs x <= hs``, without the acceleration and jerk bounds: what the
     shaped law follows. When the constraint rows conflict, the speed caps alone; when
-    those fail too (round-off), no row."""
+    those fail too (round-off), no row. Also the level that gave way to the rows, as
+    ``QPOutput.sacrificed`` counts it (-1 none, 0 the constraint rows, ``j + 1`` level
+    ``j``)."""
     Gv, lo_v, hi_v = _velocity_rows(settings, dt)
     gv = Gv @ x_off
     G = np.vstack([Gv, Gs])
     lo = np.concatenate([lo_v - gv, np.full(Gs.shape[0], -math.inf)])
     hi = np.concatenate([hi_v - gv, hs])
     res = solve_hierarchy(eq, G, lo, hi, settings.rtol, solve)
-    if res.x is None:
-        res = solve_hierarchy(eq, Gv, lo_v - gv, hi_v - gv, settings.rtol, solve)
+    if res.x is not None:
+        return res.x, (-1 if res.sacrificed < 0 else res.sacrificed + 1)
+    res = solve_hierarchy(eq, Gv, lo_v - gv, hi_v - gv, settings.rtol, solve)
     if res.x is None:
         res = solve_hierarchy(
             eq, np.zeros((0, x_off.size)), np.zeros(0), np.zeros(0), settings.rtol, solve
         )
     assert res.x is not None  # no row: a least-squares solution always exists
-    return res.x
+    return res.x, 0
 
 
 #: Widenings (m/s, rad/s) of the non-physical rows tried, in turn, when the hierarchy

@@ -34,16 +34,6 @@ def _clamp(x: Array, cap: float | None) -> Array:
     return x * (cap / n) if n > cap else x
 
 
-def _followable(x: Array, x_prev: Array | None, dt: float, cap: float | None) -> Array:
-    """``(x - x_prev) / dt`` when its norm is within ``cap``, else 0 (a jump)."""
-    if x_prev is None:
-        return np.zeros_like(x)
-    r = (x - x_prev) / dt
-    if cap is not None and float(np.linalg.norm(r)) > cap:
-        return np.zeros_like(x)
-    return r
-
-
 def _block(
     v_des: Array,
     v1: Array,
@@ -59,15 +49,12 @@ def _block(
     amax = None if accel is None else SHARE * accel
     jmax = SHARE * jerk
     # the desired twist's own rate and its change, fed forward (so that a ramp or an
-    # S-curve is followed without lag); only what the follower can follow: a jump (a
-    # rate above the acceleration bound, a change of rate above the jerk bound: a row
-    # that starts or stops binding) is followed as a step, not fed forward
-    a_ref = _followable(v_des, d_prev, dt, amax)
+    # S-curve is followed without lag), within the bounds the follower may use: a jump
+    # (a row that starts or stops binding) is followed at the bounds, as fast as allowed
+    a_ref = np.zeros_like(a1) if d_prev is None else _clamp((v_des - d_prev) / dt, amax)
     j_ref = np.zeros_like(a1)
-    if d_prev is not None and d_prev2 is not None and a_ref.any():
-        a_old = _followable(d_prev, d_prev2, dt, amax)
-        if a_old.any():
-            j_ref = _followable(a_ref, a_old, dt, jmax)
+    if d_prev is not None and d_prev2 is not None:
+        j_ref = _clamp((a_ref - _clamp((d_prev - d_prev2) / dt, amax)) / dt, jmax)
     # the ramp time of the bounds sets the follower's bandwidth; without an acceleration
     # bound, the ramp to a unit acceleration (1 m/s^2 or 1 rad/s^2)
     omega = RESPONSE * jmax / (amax if amax is not None else 1.0)
@@ -109,8 +96,8 @@ def shaped(
         ``v_prev + dt a`` with ``a = a_prev + dt j`` and ``j = w^2 (v_des - v_prev) +
         2 w (a_ref - a_prev) + j_ref`` (``w = RESPONSE J / A``), ``||j|| <= SHARE J`` and
         ``||a|| <= SHARE A``; ``a_prev = (v_prev - v_prev2) / dt`` and ``a_ref =
-        (v_des - desired_prev) / dt`` and ``j_ref``, its change, fed forward where they
-        are within ``SHARE A`` and ``SHARE J`` (else 0: a jump is followed as a step).
+        (v_des - desired_prev) / dt`` and ``j_ref``, its change, fed forward, each
+        within ``SHARE A`` and ``SHARE J``.
     """
     out = np.array(v_des, dtype=np.float64)
     n = out.size
