@@ -64,7 +64,7 @@ from shotkit.geometry.so3 import so3_exp
 from shotkit.geometry.types import Array, Interaction, Twist
 from shotkit.tasks.control import ControlSettings, control_law, gain_of
 from shotkit.tasks.linalg import pinv
-from shotkit.tasks.shaping import shaped
+from shotkit.tasks.shaping import shaped, shaped_blocks
 
 #: Scale that puts the 26-plane polytope inside the unit ball (1 / its circumradius).
 POLY_SCALE = 0.8864518862828913
@@ -1126,10 +1126,9 @@ def qp_law(
 
 
 def _shapes(settings: ControlSettings) -> bool:
-    """Whether the law shapes its target (:mod:`shotkit.tasks.shaping`): under a jerk bound."""
-    return settings.shaping and (
-        settings.max_linear_jerk is not None or settings.max_angular_jerk is not None
-    )
+    """Whether the law shapes its target (:mod:`shotkit.tasks.shaping`): a block under
+    its jerk and acceleration bounds."""
+    return any(shaped_blocks(settings))
 
 
 def _shaped_levels(
@@ -1174,7 +1173,7 @@ def _shaped_levels(
     desired = x_des + x_off
     target = shaped(desired, v1, v2, settings, dt, dp1, dp2)
     nlin = int(sum(settings.free_axes[:3]))
-    if 0 < nlin < nfree and settings.max_linear_jerk is not None:
+    if 0 < nlin < nfree and shaped_blocks(settings)[0]:
         S = np.eye(nfree)[:nlin]
         held = [Level(S, (target - x_off)[:nlin]), *eq]
         desired = np.concatenate(

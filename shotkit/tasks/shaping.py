@@ -27,9 +27,7 @@ SHARE = 0.85
 RESPONSE = 2.0
 
 
-def _clamp(x: Array, cap: float | None) -> Array:
-    if cap is None:
-        return x
+def _clamp(x: Array, cap: float) -> Array:
     n = float(np.linalg.norm(x))
     return x * (cap / n) if n > cap else x
 
@@ -39,14 +37,14 @@ def _block(
     v1: Array,
     v2: Array,
     dt: float,
-    accel: float | None,
+    accel: float,
     jerk: float,
     d_prev: Array | None,
     d_prev2: Array | None = None,
 ) -> Array:
     """One block (linear or angular, (k,)) of :func:`shaped`."""
     a1 = (v1 - v2) / dt
-    amax = None if accel is None else SHARE * accel
+    amax = SHARE * accel
     jmax = SHARE * jerk
     # the desired twist's own rate and its change, fed forward (so that a ramp or an
     # S-curve is followed without lag), within the bounds the follower may use: a jump
@@ -55,13 +53,30 @@ def _block(
     j_ref = np.zeros_like(a1)
     if d_prev is not None and d_prev2 is not None:
         j_ref = _clamp((a_ref - _clamp((d_prev - d_prev2) / dt, amax)) / dt, jmax)
-    # the ramp time of the bounds sets the follower's bandwidth; without an acceleration
-    # bound, the ramp to a unit acceleration (1 m/s^2 or 1 rad/s^2)
-    omega = RESPONSE * jmax / (amax if amax is not None else 1.0)
+    # the ramp time of the bounds sets the follower's bandwidth
+    omega = RESPONSE * jmax / amax
     omega = min(omega, 0.5 / dt)  # the discrete filter stays critically damped
     j = _clamp(omega * omega * (v_des - v1) + 2.0 * omega * (a_ref - a1) + j_ref, jmax)
     a = _clamp(a1 + dt * j, amax)
     return v1 + dt * a
+
+
+def shaped_blocks(settings: ControlSettings) -> tuple[bool, bool]:
+    """Whether the translation and the rotation are shaped: under ``settings.shaping``,
+    a block whose jerk *and* acceleration bounds are both set (finite). Under a jerk bound
+    alone there is no ramp time to set the follower's bandwidth by, and a jerk-limited
+    filter with no acceleration cap winds up and overshoots: such a block keeps the
+    greedy law under its jerk rows."""
+    if not settings.shaping:
+        return False, False
+
+    def on(accel: float | None, jerk: float | None) -> bool:
+        return accel is not None and jerk is not None and math.isfinite(accel * jerk)
+
+    return (
+        on(settings.max_linear_accel, settings.max_linear_jerk),
+        on(settings.max_angular_accel, settings.max_angular_jerk),
+    )
 
 
 def shaped(
@@ -84,7 +99,8 @@ def shaped(
         The twists of the two previous steps over the same axes (None: at rest).
     settings : ControlSettings
         Its free axes and bounds: a block (the linear axes, the angular ones) is shaped
-        only under its jerk bound, else it is ``v_des`` as it is; the zoom rate never.
+        only under its jerk and acceleration bounds (:func:`shaped_blocks`), else it is
+        ``v_des`` as it is; the zoom rate never.
     dt : float
         Control step (s).
     desired_prev : (nfree,) or None
@@ -112,9 +128,11 @@ def shaped(
         (slice(0, nlin), settings.max_linear_accel, settings.max_linear_jerk),
         (slice(nlin, nlin + nang), settings.max_angular_accel, settings.max_angular_jerk),
     )
-    for sl, accel, jerk in blocks:
-        if jerk is None or sl.stop == sl.start or not math.isfinite(jerk):
+    lin, ang = shaped_blocks(settings)
+    for (sl, accel, jerk), on in zip(blocks, (lin, ang), strict=True):
+        if not on or sl.stop == sl.start:
             continue
+        assert accel is not None and jerk is not None  # shaped_blocks
         out[sl] = _block(
             out[sl],
             v1[sl],

@@ -126,9 +126,11 @@ def test_a_subject_walking_away_stays_within_the_band():
 def test_an_explicit_band_and_distance():
     """``band`` on the entry wins over the control's; ``distance`` sets the band's centre
     (the camera starts 4.1 m away: outside [2.7, 3.3], it is brought in and kept)."""
-    # no acceleration bound: the rows alone bring it in (with one, the older row order's
-    # slack between them depends on the QP backend's version)
-    control = {"distance_band": 0.3, "max_linear_accel": None, "max_angular_accel": None}
+    # no acceleration or jerk bound: the rows alone bring it in (with an acceleration
+    # bound, the older row order's slack between them depends on the QP backend's version;
+    # under the profile's jerk bound alone a greedy loop overshoots far, test_jerk.py)
+    control = {"distance_band": 0.3, "max_linear_accel": None, "max_angular_accel": None,
+               "max_linear_jerk": None, "max_angular_jerk": None}  # fmt: skip
     plan = compile_shot(load_shot_data(_walk_away(control, weight=0.1, band=0.1, distance=3.0)))
     assert plan.secondary[0].cost.band == 0.1  # type: ignore[attr-defined]
     traj = simulate(plan)
