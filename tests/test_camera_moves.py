@@ -67,14 +67,14 @@ def test_pan_is_a_tripod_shot() -> None:
 def test_track_holds_the_framing_and_moves_with_the_van() -> None:
     plan, traj = run("track")
     assert plan.control.feedforward == 1.0
-    late = traj.t > 3.0  # the jerk-limited camera catches the van's start by 3 s
+    late = traj.t > 4.0  # the shaped, jerk-limited camera catches the van's start by 4 s (0.7 px)
     err_px = np.linalg.norm(
         plan.camera.to_pixels(traj.image_points[late]) - pixels(plan, traj, -1)[1], axis=-1
     ).max()
     assert err_px < 1.0, f"framing error {err_px:.2f} px while tracking"
     # camera velocity in the world equals the van's (0.8 m/s along +x)
     dt = traj.dt
-    steady = traj.t > 4.5  # the link is established: the camera only follows
+    steady = traj.t > 6.0  # the link is established: the camera only follows (by 6 s shaped)
     vel = np.diff(traj.positions[steady], axis=0) / dt
     np.testing.assert_allclose(vel.mean(axis=0), [0.8, 0.0, 0.0], atol=1e-3)
 

@@ -85,20 +85,25 @@ def test_rail_dolly():
 
 def test_walking_dialogue():
     """Over Bob's shoulder while Alice walks round the table: after 0.5 s her head is
-    at 0.40-0.445 of the frame width (0.4 asked), Bob's shoulder at 0.79-0.845 (0.85);
-    the camera stays on its side of the line (at least 1.3 m) and within the distance
-    band of the start's 3.73 m from her (3.35-3.73 m); only the band gives way."""
+    at 0.40-0.465 of the frame width (0.4 asked), within 0.41 from 2 s to 5.2 s; the
+    0.465, at the end, where the shaped camera lags her turn round the table's corner
+    (the greedy law held 0.405-0.445 throughout, never within 0.41); Bob's shoulder at
+    0.785-0.854 (0.85); the camera stays on its side of the line (at least 1.3 m) and
+    within the distance band of the start's 3.73 m from her (3.37-3.79 m); nothing gives
+    way."""
     plan, traj = _run("walking_dialogue")
     cam = plan.camera
     k = traj.t >= 0.5
     u = (cam.fx * traj.s[:, 0] + cam.cx) / cam.width
     u2 = (cam.fx * traj.s[:, 2] + cam.cx) / cam.width
-    assert 0.399 < u[k].min() and u[k].max() < 0.445
-    assert 0.79 < u2[k].min() and u2[k].max() < 0.851
+    assert 0.399 < u[k].min() and u[k].max() < 0.465
+    mid = (traj.t >= 2.0) & (traj.t <= 5.2)
+    assert u[mid].max() < 0.41
+    assert 0.78 < u2[k].min() and u2[k].max() < 0.855
     assert np.nanmin(traj.metrics["side_distance"]) > 1.3
     heads = np.array([plan.world.anchor("alice", "head", t) for t in traj.t])
     d = np.linalg.norm(traj.T_wc[:, :3, 3] - heads, axis=1)
-    assert 3.0 < d.min() and d.max() < 3.75
+    assert 3.0 < d.min() and d.max() < 3.8
     assert 0.9 * d[0] - 1e-3 <= d.min() and d.max() <= 1.1 * d[0] + 1e-3
     # only framing-tier rows give way: the distance band and the horizon
     assert set(np.unique(traj.metrics["qp_gave_way"])) <= {0.0, 32.0, 64.0, 96.0}

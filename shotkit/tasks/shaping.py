@@ -56,7 +56,10 @@ def _block(
     # the ramp time of the bounds sets the follower's bandwidth
     omega = RESPONSE * jmax / amax
     omega = min(omega, 0.5 / dt)  # the discrete filter stays critically damped
-    j = _clamp(omega * omega * (v_des - v1) + 2.0 * omega * (a_ref - a1) + j_ref, jmax)
+    # against where the camera gets this step if it keeps its acceleration (against v1,
+    # a ramp would be followed one step ahead)
+    ahead = v1 + dt * a1
+    j = _clamp(omega * omega * (v_des - ahead) + 2.0 * omega * (a_ref - a1) + j_ref, jmax)
     a = _clamp(a1 + dt * j, amax)
     return v1 + dt * a
 
@@ -109,8 +112,8 @@ def shaped(
     Returns
     -------
     (nfree,)
-        ``v_prev + dt a`` with ``a = a_prev + dt j`` and ``j = w^2 (v_des - v_prev) +
-        2 w (a_ref - a_prev) + j_ref`` (``w = RESPONSE J / A``), ``||j|| <= SHARE J`` and
+        ``v_prev + dt a`` with ``a = a_prev + dt j`` and ``j = w^2 (v_des - v_prev - dt a_prev)
+        + 2 w (a_ref - a_prev) + j_ref`` (``w = RESPONSE J / A``), ``||j|| <= SHARE J`` and
         ``||a|| <= SHARE A``; ``a_prev = (v_prev - v_prev2) / dt`` and ``a_ref =
         (v_des - desired_prev) / dt`` and ``j_ref``, its change, fed forward, each
         within ``SHARE A`` and ``SHARE J``.

@@ -30,7 +30,11 @@ def _shot(p_marker: int, p_ball: int, solver: str = "qp") -> dict:
             {"kind": "points", "name": "pose", "points": ["a", "b", "c"], "priority": p_ball,
              "desired": {"from_camera": {"position": [1.5, -2.5, 1.6], "look_at": [0.6, 0, 0.9]}}},
         ],
-        "control": {"gain": 2.0, "solver": solver},
+        # the jerk bounds off: the shaped law under them holds a higher level only up to
+        # its follower's lag while the camera accelerates (docs/shaping.md), and this
+        # over-determined pair never settles (the camera swings at up to 2.6 m/s)
+        "control": {"gain": 2.0, "solver": solver, "max_linear_jerk": None,
+                    "max_angular_jerk": None},
     }  # fmt: skip
 
 

@@ -14,8 +14,9 @@ from shotkit.errors import SpecError
 from shotkit.geometry.track import Track
 from shotkit.rigs.dolly import Dolly, stop_distance
 from shotkit.shotfile.rigs import CraneSpec, DollySpec
-from shotkit.sim.motion import motion_summary
+from shotkit.sim.motion import motion_summary, roll_metrics
 from shotkit.tasks.braking import Braking, brake_distance
+from shotkit.tasks.qp import HORIZON, JERK
 
 RAIL = [[-3, -3, 1.5], [0, -3.3, 1.5], [3, -2.8, 1.5]]
 
@@ -73,9 +74,11 @@ def test_auto_dolly_rides_the_rail_abreast_of_the_walker():
         compile_shot(load_shot_data(_shot({"kind": "dolly", "rail": RAIL, "auto": "walker"})))
     )
     assert np.nanmax(traj.metrics["rail_offset"]) < 1e-3
-    # The walker held centred after 2.4 s: the cinematic smooth start (3/s) eases the
-    # first catch (centred after 0.6 s without it).
-    assert np.abs(traj.e[120:]).max() < 2e-3
+    # The walker held centred after 2.4 s, within a pixel (fx 343 px): the cinematic
+    # smooth start (3/s) eases the first catch (centred after 0.6 s without it); the
+    # largest, 2.8e-3, at 7.4 s, where the dolly brakes for the rail's end and the shaped
+    # rotation takes the framing over (1.9e-3 under the greedy law)
+    assert np.abs(traj.e[120:]).max() < 1.0 / 343.0
     # at the end the camera is abreast of her: its rail point is the one nearest her
     track = Track(np.array(RAIL, dtype=float))
     walker_end = track.nearest(np.array([3.0, 0.5, 0.85]))
@@ -97,7 +100,8 @@ def test_keyed_dolly_is_where_its_keys_say():
     # drift 1.03 mm at 5.5 s (0.22 mm under the paper profile's law).
     assert np.nanmax(off[:-5]) < 1.1e-3
     assert np.nanmax(off) < 3e-3  # 2.3 mm past the end of the rail at the last steps
-    assert np.abs(traj.e[120:]).max() < 2e-3  # centred after the smooth start (3/s)
+    # centred within a pixel after the smooth start (3/s): 2.1e-3 (shaped law)
+    assert np.abs(traj.e[120:]).max() < 1.0 / 343.0
     _smooth(traj)
 
 
@@ -120,9 +124,16 @@ def test_crane_keeps_its_arm_and_its_limits():
     assert np.nanmax(traj.metrics["crane_pitch"]) > 39.0  # the pull took it to the limit
     assert np.nanmin(traj.metrics["crane_yaw"]) >= 45.0 - 0.01
     assert np.abs(traj.e[50:]).max() < 0.02
-    # The limits brake on the braking curve: no comfort row gave way (the rate dampers
+    # The limits brake on the braking curve: no safety row gave way (the rate dampers
     # made the acceleration and jerk rows give way at 0.7 and 1.26-1.3 s, 3.07 m/s^2).
-    assert not np.any(traj.metrics["qp_gave_way"])
+    # Under the shaped law the jerk rows give way on 2 steps by 1.4 mm/s (1.64 s, the
+    # pitch limit braking) and the horizon's band for 1.6 s while the arm sweeps at its
+    # limits, the roll staying within 0.65 degrees (the gate: 1).
+    gave = traj.metrics["qp_gave_way"].astype(int)
+    assert not np.any(gave & ~(JERK | HORIZON))
+    assert np.count_nonzero(gave & JERK) <= 2
+    assert np.nanmax(traj.metrics["qp_slack_comfort"]) < 2e-3
+    assert np.abs(roll_metrics(traj)).max() < 1.0
     _smooth(traj)
 
 

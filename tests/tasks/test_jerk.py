@@ -19,6 +19,7 @@ import pytest
 from shotkit.api import compile_shot, load_shot_data
 from shotkit.geometry.so3 import so3_exp, so3_log
 from shotkit.scene.motion import LinePath
+from shotkit.sim.motion import motion_summary
 from shotkit.sim.simulate import simulate
 from shotkit.sim.trajectory import Trajectory
 from shotkit.tasks import qp
@@ -33,6 +34,7 @@ from shotkit.tasks.qp import (
     bound_rows,
     left_jacobian,
 )
+from shotkit.tasks.shaping import SHARE
 from shotkit.tasks.zoom import ZoomSettings
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -227,13 +229,13 @@ def hard_row_check(monkeypatch):
     law = sim.qp_law
     count = {"infeasible": 0, "jerk": 0}
 
-    def checked(levels, settings, dt, *args, zoom_bounds=None, v_prev2=None):
+    def checked(levels, settings, dt, *args, zoom_bounds=None, v_prev2=None, **kw):
         v_prev = args[3]
         G, lo, hi, _, _ = bound_rows(settings, v_prev, dt, zoom_bounds, v_prev2)
         n = G.shape[1]
         if G.shape[0] and BACKENDS["daqp"](np.eye(n), np.zeros(n), G, lo, hi) is None:
             count["infeasible"] += 1
-        out = law(levels, settings, dt, *args, zoom_bounds=zoom_bounds, v_prev2=v_prev2)
+        out = law(levels, settings, dt, *args, zoom_bounds=zoom_bounds, v_prev2=v_prev2, **kw)
         count["jerk"] += bool(out.active & JERK)
         return out
 
@@ -258,16 +260,20 @@ def _control(accel: bool, speed: float | None = SPEED) -> ControlSettings:
 WALK = LinePath(np.zeros(3), np.array([1.0, 0.3, 0.0]), 0.5, t_start=0.5)
 
 
+@pytest.mark.parametrize("shaping", [False, True], ids=["greedy", "shaped"])
 @pytest.mark.parametrize("dt", [0.01, 0.02])
 @pytest.mark.parametrize("target", ["step", "walking"])
 def test_a_chasing_camera_keeps_jerk_accel_and_speed(
-    make_positioning_plan, T_desired, hard_row_check, dt, target
+    make_positioning_plan, T_desired, hard_row_check, dt, target, shaping
 ):
     """A step (the classic 0.8 m displacement, up to the speed bound) and a target that
-    starts walking: measured jerk, acceleration and speed within the bounds, from rest."""
+    starts walking: measured jerk, acceleration and speed within the bounds, from rest;
+    the greedy law against its jerk rows (which bind), the shaped law (the default) inside
+    them, with no velocity reversal."""
     kw: dict[str, Any] = {"T_wc0": T_desired, "motion": WALK} if target == "walking" else {}
     speed = 1.0 if target == "walking" else SPEED  # faster than the target
-    plan = make_positioning_plan(dt=dt, duration=6.0, control=_control(True, speed), **kw)
+    control = replace(_control(True, speed), shaping=shaping)
+    plan = make_positioning_plan(dt=dt, duration=6.0, control=control, **kw)
     traj = simulate(plan)
     assert np.all(np.isfinite(traj.v)) and np.all(np.isfinite(traj.T_wc))
     f = _figures(traj)
@@ -278,7 +284,11 @@ def test_a_chasing_camera_keeps_jerk_accel_and_speed(
     assert f["speed"] <= speed * (1 + 1e-12)
     assert f["v0"] <= J_LIN * dt * dt + 1e-12  # from rest: v_{-1} = v_{-2} = 0
     assert hard_row_check["infeasible"] == 0
-    assert hard_row_check["jerk"] > 0.1 * traj.n  # the rows did bind
+    if shaping:  # the follower keeps inside the rows: they bind on a few steps at most
+        assert hard_row_check["jerk"] < 0.02 * traj.n
+        assert motion_summary(traj)["chatter"]["per_s"] == 0.0
+    else:
+        assert hard_row_check["jerk"] > 0.1 * traj.n  # the rows did bind
     # and the camera still does its job
     e = np.linalg.norm(traj.e, axis=1)
     assert e[-1] < 0.2 * e.max()
@@ -342,13 +352,16 @@ def test_the_zoom_keeps_its_history_and_no_jerk_row():
 
 
 @pytest.mark.parametrize("dt", [0.01, 0.02])
-def test_the_first_step_from_rest_moves_at_most_j_dt_squared(rng, dt):
-    """From rest (no previous twist: v_{-1} = v_{-2} = 0), whatever the error asks."""
-    s = replace(_control(True, None), smooth_start=None)
+@pytest.mark.parametrize("shaping", [False, True], ids=["greedy", "shaped"])
+def test_the_first_step_from_rest_moves_at_most_j_dt_squared(rng, dt, shaping):
+    """From rest (no previous twist: v_{-1} = v_{-2} = 0), whatever the error asks:
+    against the jerk rows (greedy), or inside them (shaped: ``SHARE`` of the bound)."""
+    s = replace(_control(True, None), smooth_start=None, shaping=shaping)
     L = rng.normal(size=(8, 6))
     e = rng.normal(size=8) * 5.0  # a large error: the unbounded law would jump
     out = qp.qp_law([(L, e, None)], s, dt)
     assert np.all(np.isfinite(out.v))
-    assert np.linalg.norm(out.v[:3]) <= J_LIN * dt * dt + 1e-12
-    assert np.linalg.norm(out.v[3:]) <= J_ANG * dt * dt + 1e-12
-    assert out.active & JERK
+    share = SHARE if shaping else 1.0
+    assert np.linalg.norm(out.v[:3]) <= share * J_LIN * dt * dt + 1e-12
+    assert np.linalg.norm(out.v[3:]) <= share * J_ANG * dt * dt + 1e-12
+    assert bool(out.active & JERK) != shaping
