@@ -27,10 +27,9 @@ NOT_YET: dict[str, str] = {
     "follow_clutter_0": "visibility: a 1.1 m cart crossing between her and the guided camera"
     " hides her legs (0.43 at worst, 20 % of the frames under 0.95); the planner finds no"
     " clear position on its rings then",
-    "walking_dialogue_0": "horizon: the camera climbs to 4.9 m and looks almost straight"
-    " down at the end, where the roll reads 45 degrees just outside the vertical cone",
-    "group_spread_0": "solved: the group reverses at 3.2 s while the camera chases it at"
-    " 3.8 m/s; at 3 m/s^2 it cannot stop in time and loses the group at 4.44 s",
+    "group_spread_0": "visibility: ann and ben are under 0.95 visible in 74 % of the frames"
+    " (0.005 at worst) while the group spreads and reverses at 3.2 s; the shaped camera no"
+    " longer loses the whole group (the greedy one did, at 4.44 s)",
 }
 
 SUBSET = zoo.zoo_subset()
