@@ -94,10 +94,11 @@ def test_policy_dolly_then_zoom_moves_first_then_zooms():
     assert opened.any() and traj.fov.max() > 80.0
     first = int(np.argmax(opened))
     assert dist[first] > 1.5 + 0.75 * 3.5  # the zoom takes over near the far end
-    # before: the lens hardly moves (it narrows to 47.8 degrees, 0.8-1.34 s, while the
-    # camera is near the 1.5 m end of the range, where the zoom may help too; 48.2
-    # before the cinematic profile)
-    assert np.all((traj.fov[:first] > 47.6) & (traj.fov[:first] <= 50.5))
+    # before: the lens hardly moves (it narrows to 45.7 degrees at 1 s, while the camera
+    # is near the 1.5 m end of the range, where the zoom may help too, and makes up for
+    # the shaped dolly's ramp; 47.8 under the greedy law, 48.2 before the cinematic
+    # profile)
+    assert np.all((traj.fov[:first] > 45.5) & (traj.fov[:first] <= 50.5))
     assert dist.max() <= 5.0 + 0.01
     size = traj.s[traj.t >= SETTLE, 2]
     assert np.all(np.abs(size / 0.45 - 1.0) <= 0.10), (size.min(), size.max())

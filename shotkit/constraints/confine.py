@@ -148,8 +148,9 @@ class Confine:
         G = np.zeros((g.size, 6))
         G[:, :3] = self.N @ ctx.T_wc[:3, :3]
         b = ctx.brake
+        margin = 0.0
         if b is not None:
-            G[:, :3] = centre_rows(G[:, :3], ctx.v_prev, b.dt)
+            G[:, :3], margin = centre_rows(G[:, :3], ctx.v_prev, b)
         if b is not None:
             share = self.braking_shares(g)
             if b.dt is None or ctx.v_prev is None or np.isinf(b.jerk):
@@ -181,7 +182,7 @@ class Confine:
                         for i in range(g.size)
                     ]
                 )
-            return Inequalities(G, upper, DAMPER)
+            return Inequalities(G, upper - margin, DAMPER)
         return Inequalities(G, self.speed * g / self.reach, DAMPER)
 
 

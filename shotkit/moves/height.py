@@ -93,8 +93,8 @@ class HeightBand:
         b = ctx.brake
         G = np.array(rows)
         if b is not None:
-            G[:, :3] = centre_rows(G[:, :3], ctx.v_prev, b.dt)
-            upper = damper_upper(G, np.array(gaps), 0.0, b, ctx.v_prev)
+            G[:, :3], margin = centre_rows(G[:, :3], ctx.v_prev, b)
+            upper = damper_upper(G, np.array(gaps), 0.0, b, ctx.v_prev) - margin
         else:
             upper = np.array([DAMPER_SPEED * g / DAMPER_REACH for g in gaps])
         return Inequalities(G, upper, DAMPER)

@@ -292,19 +292,31 @@ def damper_upper(
     return viable_speed(x, u_prev, brake.accel, brake.jerk, brake.dt) + c
 
 
-def centre_rows(G_lin: Array, v_prev: Array | None, dt: float | None) -> Array:
+def centre_rows(
+    G_lin: Array, v_prev: Array | None, brake: Braking | None
+) -> tuple[Array, float]:
     """Rows ``G_lin`` (m, 3) on the camera-frame linear velocity, made rows on the step's
-    displacement of the centre: ``G_lin V(w dt)`` (m, 3).
+    displacement of the centre: ``G_lin V(w dt)`` (m, 3), and the margin (m/s) their
+    right-hand sides keep.
 
     Over a step the centre moves by ``R V(w dt) v dt`` (the exponential map), not by
     ``R v dt``; a row on ``v`` alone misses ``O(|w| |v| dt^2)``, 2.3e-6 m a step for a
     camera at 1.6 m/s turning at 0.25 rad/s, through a height band's floor. ``w`` is the
-    previous step's angular velocity (``v_prev[3:6]``, its change within a step is left:
-    5e-8 m there), as for the acceleration rows. Without ``v_prev`` or ``dt``, ``G_lin``.
+    previous step's angular velocity (``v_prev[3:6]``); its change within the step, at
+    most ``alpha dt`` (the angular acceleration the braking counts on, ``brake.image``),
+    moves the centre by at most ``|V(w dt) - V(w_p dt)| |v| dt <= alpha dt^2 |v| dt / 2``
+    more: the margin is ``0.505 alpha dt^2 (|v_p| + a dt)`` (as the acceleration rows
+    keep). Without ``v_prev`` or a step (``brake.dt``), ``G_lin`` and 0.
     """
-    if v_prev is None or dt is None:
-        return G_lin
-    from shotkit.tasks.qp import left_jacobian  # qp imports this module's constants
+    if v_prev is None or brake is None or brake.dt is None:
+        return G_lin, 0.0
+    from shotkit.tasks.qp import BRAKING_SHARE, left_jacobian  # qp imports this module
 
-    w = np.asarray(v_prev, dtype=np.float64)[3:6]
-    return np.asarray(G_lin @ left_jacobian(w * dt), dtype=np.float64)
+    dt = brake.dt
+    vp = np.asarray(v_prev, dtype=np.float64)
+    G = np.asarray(G_lin @ left_jacobian(vp[3:6] * dt), dtype=np.float64)
+    if brake.image is None:
+        return G, 0.0
+    alpha = brake.image.angular_accel / BRAKING_SHARE  # the whole bound
+    speed = float(np.linalg.norm(vp[:3])) + brake.accel * dt
+    return G, 0.505 * alpha * dt * dt * speed

@@ -1176,15 +1176,14 @@ def _shaped_levels(
     if 0 < nlin < nfree and shaped_blocks(settings)[0]:
         S = np.eye(nfree)[:nlin]
         held = [Level(S, (target - x_off)[:nlin]), *eq]
-        # the rotation from the second pass; the zoom rate (last, with zoom on) from the
-        # first: a lens that made up for the translation's lag would breathe (8 degrees
-        # in and out under dolly_then_zoom while the camera got up to speed)
-        rot = slice(nlin, nlin + int(sum(settings.free_axes[3:6])))
+        # the rotation (and the zoom rate, with zoom on) from the second pass: the lens of
+        # a dolly zoom makes up for the translation's lag too (the subject's size held
+        # within 0.2 %)
         second = _desired(held, settings, dt, Gs, hs, x_off, solve)[0] + x_off
-        desired = desired.copy()
-        desired[rot] = second[rot]
-        target = target.copy()
-        target[rot] = shaped(desired, v1, v2, settings, dt, dp1, dp2)[rot]
+        desired = np.concatenate([desired[:nlin], second[nlin:]])
+        target = np.concatenate(
+            [target[:nlin], shaped(desired, v1, v2, settings, dt, dp1, dp2)[nlin:]]
+        )
         x_t = target - x_off
         image = [Level(lv.A, lv.A @ x_t) for lv in eq[:n_image]]
         return [Level(S, x_t[:nlin]), *image, Level(np.eye(nfree), x_t)], desired, sacrificed

@@ -16,7 +16,7 @@ from shotkit.rigs.dolly import Dolly, stop_distance
 from shotkit.shotfile.rigs import CraneSpec, DollySpec
 from shotkit.sim.motion import motion_summary, roll_metrics
 from shotkit.tasks.braking import Braking, brake_distance
-from shotkit.tasks.qp import HORIZON, JERK
+from shotkit.tasks.qp import ACCELERATION, HORIZON, JERK
 
 RAIL = [[-3, -3, 1.5], [0, -3.3, 1.5], [3, -2.8, 1.5]]
 
@@ -83,7 +83,11 @@ def test_auto_dolly_rides_the_rail_abreast_of_the_walker():
     track = Track(np.array(RAIL, dtype=float))
     walker_end = track.nearest(np.array([3.0, 0.5, 0.85]))
     assert traj.metrics["rail_position"][-1] == pytest.approx(walker_end, abs=0.15)
-    assert np.nanmax(traj.metrics["qp_slack"]) == 0.0
+    # nothing gives way but the horizon's band, on one step at the rail's end (7.86 s) by
+    # 1.5 mrad/s, where the shaped rotation takes the framing over from the braking dolly
+    gave = traj.metrics["qp_gave_way"].astype(int)
+    assert not np.any(gave & ~HORIZON) and np.count_nonzero(gave) <= 1
+    assert np.nanmax(traj.metrics["qp_slack"]) < 2e-3
     _smooth(traj)
 
 
@@ -126,13 +130,14 @@ def test_crane_keeps_its_arm_and_its_limits():
     assert np.abs(traj.e[50:]).max() < 0.02
     # The limits brake on the braking curve: no safety row gave way (the rate dampers
     # made the acceleration and jerk rows give way at 0.7 and 1.26-1.3 s, 3.07 m/s^2).
-    # Under the shaped law the jerk rows give way on 2 steps by 1.4 mm/s (1.64 s, the
-    # pitch limit braking) and the horizon's band for 1.6 s while the arm sweeps at its
-    # limits, the roll staying within 0.65 degrees (the gate: 1).
+    # Under the shaped law the comfort rows give way on 7 steps by up to 2.3 mm/s (from
+    # 1.64 s, the pitch limit braking the shaped twist's momentum) and the horizon's band
+    # on 29 steps while the arm sweeps at its limits, the roll staying within 1 degree
+    # (the gate). A known cost of shaping near a rig's limits (issue 24's note).
     gave = traj.metrics["qp_gave_way"].astype(int)
-    assert not np.any(gave & ~(JERK | HORIZON))
-    assert np.count_nonzero(gave & JERK) <= 2
-    assert np.nanmax(traj.metrics["qp_slack_comfort"]) < 2e-3
+    assert not np.any(gave & ~(ACCELERATION | JERK | HORIZON))
+    assert np.count_nonzero(gave & (ACCELERATION | JERK)) <= 8
+    assert np.nanmax(traj.metrics["qp_slack_comfort"]) < 3e-3
     assert np.abs(roll_metrics(traj)).max() < 1.0
     _smooth(traj)
 
