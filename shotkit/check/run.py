@@ -136,12 +136,17 @@ class CheckOutcome:
     solved: bool = True
 
 
-def prepare_check(shot: LoadedShot, golden_dir: Path, *, update: bool = False) -> CheckRun:
-    """The :class:`CheckRun` of ``shot`` (its golden read here, from ``golden_dir``)."""
+def prepare_check(
+    shot: LoadedShot, golden_dir: Path, *, update: bool = False, plan: Plan | None = None
+) -> CheckRun:
+    """The :class:`CheckRun` of ``shot`` (its golden read here, from ``golden_dir``);
+    ``plan``: ``compile_shot(shot)`` when the caller already has it (not compiled again:
+    an automatic guide's search is seconds of a shot's compile)."""
     from shotkit.api import compile_shot
     from shotkit.api import visibility_targets as output_targets
 
-    plan = compile_shot(shot)
+    if plan is None:
+        plan = compile_shot(shot)
     # what the checks need, and what `render` measures of this shot: a check's folder
     # holds the render's outputs but the frames
     # (with the default gates on, a cinematic shot's task objects too)
@@ -283,6 +288,7 @@ def check_shot(
     *,
     update: bool = False,
     progress: Callable[[str, int, int], None] | None = None,
+    plan: Plan | None = None,
 ) -> ShotVerdict:
     """Run one shot into ``out`` and check it against its expectations and golden.
 
@@ -298,11 +304,13 @@ def check_shot(
         not made).
     progress : callable, optional
         Not used (kept for callers of the earlier signature).
+    plan : Plan, optional
+        ``compile_shot(shot)`` when the caller already has it (not compiled again).
     """
     from shotkit.api import shot_inputs
     from shotkit.outdir import output_folder
 
-    run = prepare_check(shot, golden_dir, update=update)
+    run = prepare_check(shot, golden_dir, update=update, plan=plan)
     with output_folder(out, run.plan.name, inputs=shot_inputs(shot)) as tmp:
         outcome = check_task(run, tmp)
         verdict = finish_check(shot, run, outcome, out, golden_dir, tmp)
@@ -317,17 +325,24 @@ def check_shots(
     *,
     update: bool = False,
     on_done: Callable[[int, ShotVerdict], None] | None = None,
+    plans: Sequence[Plan] | None = None,
 ) -> list[ShotVerdict]:
     """:func:`check_shot` of every shot, as tasks of ``engine`` (``check --jobs``,
     ``--scheduler``); the verdicts in the shots' order, each folder atomic as in
-    ``api.run_shots``. Goldens are read and written here, never in a worker."""
+    ``api.run_shots``. Goldens are read and written here, never in a worker.
+    ``plans``: the shots' compiled plans when the caller already has them."""
     import sys
 
     from shotkit.api import shot_inputs
     from shotkit.outdir import TaskFolders, output_folder
     from shotkit.parallel import Task, run_tasks
 
-    runs = [prepare_check(s, golden_dir(s), update=update) for s in shots]
+    if plans is not None and len(plans) != len(shots):
+        raise ValueError(f"{len(plans)} plans for {len(shots)} shots")
+    runs = [
+        prepare_check(s, golden_dir(s), update=update, plan=None if plans is None else plans[i])
+        for i, s in enumerate(shots)
+    ]
     verdicts: dict[int, ShotVerdict] = {}
     folders = TaskFolders(RuntimeError("cancelled"))
     opened = folders.opened

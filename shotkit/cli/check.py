@@ -20,6 +20,7 @@ from shotkit.errors import ShotkitError
 
 if TYPE_CHECKING:
     from shotkit.check.run import ShotVerdict
+    from shotkit.compile.plan import Plan
     from shotkit.shotfile.load import LoadedShot
 
 
@@ -92,12 +93,14 @@ def check(
         refuse_non_regular(junit, "--junit")  # a FIFO or device is not replaced
     files = find_shots(paths)
     shots: list[LoadedShot] = []
+    plans: list[Plan] = []  # compiled once: the runs below take these
     problems: list[str] = []
     for f in files:  # every shot is loaded and compiled first: all bad input at once
         with _bad_input_to(problems):
             loaded = load_shot(f)
-            compile_shot(loaded)
+            plan = compile_shot(loaded)
             shots.append(loaded)
+            plans.append(plan)
     _stop_on(problems)
     names = [s.name for s in shots]
     dup = sorted({n for n in names if names.count(n) > 1})
@@ -136,12 +139,18 @@ def check(
                 )
 
             print(f"{len(shots)} shots on {engine.name}", file=sys.stderr, flush=True)
-            verdicts = check_shots(shots, out, golden_dir, engine, update=update, on_done=done)
+            verdicts = check_shots(
+                shots, out, golden_dir, engine, update=update, on_done=done, plans=plans
+            )
         else:
             verdicts = []
             for i, shot in enumerate(shots):
                 print(f"[{i + 1}/{len(shots)}] {shot.path}", file=sys.stderr)
-                verdicts.append(check_shot(shot, out / shot.name, golden_dir(shot), update=update))
+                verdicts.append(
+                    check_shot(
+                        shot, out / shot.name, golden_dir(shot), update=update, plan=plans[i]
+                    )
+                )
     write_suite(out, verdicts)
     if html:
         from shotkit.report import build_report
