@@ -13,6 +13,7 @@ of the colour image (``shotkit.render.style``); the other passes never see them.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from types import TracebackType
 from typing import Any, TypeVar
@@ -218,6 +219,23 @@ class Renderer(Closing):
         vis = int(np.count_nonzero(self.mask(name, T_wc, t)))
         tot = int(np.count_nonzero(self.mask(name, T_wc, t, alone=True)))
         return Visibility(vis, tot)
+
+    def visible_fractions(
+        self, names: Sequence[str], T_wc: Pose, t: float = 0.0
+    ) -> dict[str, float]:
+        """:meth:`visible_fraction` of each of ``names`` in one view: one label pass for
+        all of them, then the alone pass of each one that shows (a target with no visible
+        pixel is 0.0 whatever its total: its alone pass is not made)."""
+        labels = self.render_labels(T_wc, t)
+        out: dict[str, float] = {}
+        for name in names:
+            vis = int(np.count_nonzero(labels == self.label(name)))
+            if vis == 0:
+                out[name] = 0.0
+                continue
+            tot = int(np.count_nonzero(self.mask(name, T_wc, t, alone=True)))
+            out[name] = Visibility(vis, tot).fraction
+        return out
 
     def visible_fraction(self, name: str, T_wc: Pose, t: float = 0.0) -> float:
         """Visible pixels of ``name`` over its pixels when rendered alone (0 if unseen)."""

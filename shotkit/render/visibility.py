@@ -1,8 +1,9 @@
 """Measured visibility: the fraction of a target's pixels seen in each output frame.
 
-For every frame (the same times and poses as the PNG sequence), two segmentation passes:
-the scene, and the target rendered alone; the visible fraction is the target's pixels
-in the first over its pixels in the second (0 when it is out of the frame). This is
+For every frame (the same times and poses as the PNG sequence), segmentation passes:
+the scene (one for all targets), and each target rendered alone; the visible fraction
+is the target's pixels in the first over its pixels in the second (0 when it is out of
+the frame or hidden: then its alone pass is not made). This is
 the honest way to report occlusion: it measures the rendered image, not the model the
 control law reasons with.
 """
@@ -50,8 +51,8 @@ def measure_visibility(
         for k, (tk, T) in enumerate(zip(times, poses, strict=True)):
             if fovs is not None:  # a zooming shot: each frame's own field of view
                 r.set_fov(float(fovs[k]))
-            for name in targets:
-                out[name][k] = r.visibility(name, T, float(tk)).fraction
+            for name, f in r.visible_fractions(targets, T, float(tk)).items():
+                out[name][k] = f
             if progress is not None:
                 progress(k + 1, times.shape[0])
     return times, out
