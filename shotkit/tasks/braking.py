@@ -292,9 +292,7 @@ def damper_upper(
     return viable_speed(x, u_prev, brake.accel, brake.jerk, brake.dt) + c
 
 
-def centre_rows(
-    G_lin: Array, v_prev: Array | None, brake: Braking | None
-) -> tuple[Array, float]:
+def centre_rows(G_lin: Array, v_prev: Array | None, brake: Braking | None) -> tuple[Array, float]:
     """Rows ``G_lin`` (m, 3) on the camera-frame linear velocity, made rows on the step's
     displacement of the centre: ``G_lin V(w dt)`` (m, 3), and the margin (m/s) their
     right-hand sides keep.
