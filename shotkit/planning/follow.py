@@ -25,7 +25,7 @@ from shotkit.planning.guide import Guide
 from shotkit.sim.runs import true_runs
 from shotkit.sim.trajectory import Trajectory
 from shotkit.tasks.qp import NO_ROWS, Inequalities
-from shotkit.tasks.secondary import CostEval, StepContext, distance_band_rows
+from shotkit.tasks.secondary import CostEval, StepContext, band_reach, distance_band_rows
 
 __all__ = ["LAG_WINDOW", "GuideFollowing", "lag_column", "stall_intervals", "stall_summary"]
 
@@ -102,7 +102,9 @@ class GuideFollowing(TrajectoryFollowing):
         if self.band is None or self.target is None or self.distance is None:
             return NO_ROWS
         o, o_dot = self.target.motion(ctx.world, ctx.t)
-        return distance_band_rows(ctx.T_wc, o, o_dot, self.distance, self.band, horizontal=True)
+        return distance_band_rows(
+            ctx.T_wc, o, o_dot, self.distance, self.band, horizontal=True, reach=band_reach(ctx)
+        )
 
     def stall_report(self, traj: Trajectory) -> dict[str, Any]:
         """Where the camera of ``traj`` stalled behind this guide.

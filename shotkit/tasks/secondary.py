@@ -160,6 +160,7 @@ def distance_band_rows(
     near_only: bool = False,
     horizontal: bool = False,
     gain: float = DISTANCE_GAIN,
+    reach: tuple[Twist, float] | None = None,
 ) -> Inequalities:
     """Velocity-damper rows holding ``r = ||c - o||`` in ``[d (1 - band), d (1 + band)]``.
 
@@ -187,6 +188,13 @@ def distance_band_rows(
         ``do/dt`` left out).
     gain : float
         ``k`` (1/s).
+    reach : (v_prev (6,), dv) or None
+        The previous twist and a change of approach speed (m/s) the camera can always
+        make in one step: a camera outside its band is brought back no faster than it
+        can speed up (each side at least ``G v_prev - dv``), not asked at once for what
+        its acceleration and jerk bounds forbid (``internal_view`` started 0.7 m out and
+        its band gave way by 1.7 m/s, a run that then depended on the QP solver's
+        version).
 
     Returns
     -------
@@ -211,7 +219,24 @@ def distance_band_rows(
     if not near_only:
         G[1, :3] = a
         upper.append(gain * (distance * (1.0 + band) - r) + nv)
-    return Inequalities(G, np.array(upper), DISTANCE)
+    up = np.array(upper)
+    if reach is not None:
+        v_prev, dv = reach
+        up = np.maximum(up, G @ np.asarray(v_prev, dtype=np.float64)[:6] - dv)
+    return Inequalities(G, up, DISTANCE)
+
+
+def band_reach(ctx: StepContext) -> tuple[Twist, float] | None:
+    """``(v_prev, dv)`` for :func:`distance_band_rows` under a braking budget (a jerk
+    bound: ``ctx.brake.dt``): ``dv = brake.jerk dt^2``, what one step of the jerk the
+    braking counts on changes the approach speed by from a steady one (the previous
+    acceleration is not known here: a camera outside its band speeds back up at least
+    linearly, never asked for a jump); the first step from rest. None without one."""
+    b = ctx.brake
+    if b is None or b.dt is None or math.isinf(b.jerk):
+        return None
+    v_prev = np.zeros(6) if ctx.v_prev is None else ctx.v_prev
+    return v_prev, b.jerk * b.dt * b.dt
 
 
 @dataclass(frozen=True)
@@ -277,7 +302,13 @@ class KeepDistance:
         xi = ctx.world.twist(self.target, ctx.t)
         o_dot = xi[:3] + np.cross(xi[3:], o)
         return distance_band_rows(
-            ctx.T_wc, o, o_dot, self.distance, self.band, near_only=self.near_only
+            ctx.T_wc,
+            o,
+            o_dot,
+            self.distance,
+            self.band,
+            near_only=self.near_only,
+            reach=band_reach(ctx),
         )
 
 
