@@ -191,10 +191,10 @@ def distance_band_rows(
     reach : (v_prev (6,), dv) or None
         The previous twist and a change of approach speed (m/s) the camera can always
         make in one step: a camera outside its band is brought back no faster than it
-        can speed up (each side at least ``G v_prev - dv``), not asked at once for what
-        its acceleration and jerk bounds forbid (``internal_view`` started 0.7 m out and
-        its band gave way by 1.7 m/s, a run that then depended on the QP solver's
-        version).
+        can speed up (each side it is outside of at least ``G v_prev - dv``), not asked
+        at once for what its acceleration and jerk bounds forbid (``internal_view``
+        started 0.7 m out and its band gave way by 1.7 m/s, a run that then depended on
+        the QP solver's version).
 
     Returns
     -------
@@ -215,14 +215,17 @@ def distance_band_rows(
     nv = float(n @ vel)
     G = np.zeros((1 if near_only else 2, 6))
     G[0, :3] = -a
-    upper = [gain * (r - distance * (1.0 - band)) - nv]
+    gaps = [r - distance * (1.0 - band)]
+    upper = [gain * gaps[0] - nv]
     if not near_only:
         G[1, :3] = a
-        upper.append(gain * (distance * (1.0 + band) - r) + nv)
+        gaps.append(distance * (1.0 + band) - r)
+        upper.append(gain * gaps[1] + nv)
     up = np.array(upper)
-    if reach is not None:
+    if reach is not None:  # only a side the camera is outside of: inside, the band holds
         v_prev, dv = reach
-        up = np.maximum(up, G @ np.asarray(v_prev, dtype=np.float64)[:6] - dv)
+        out = np.array(gaps) < 0.0
+        up = np.where(out, np.maximum(up, G @ np.asarray(v_prev, dtype=np.float64)[:6] - dv), up)
     return Inequalities(G, up, DISTANCE)
 
 
