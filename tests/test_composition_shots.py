@@ -89,8 +89,8 @@ def test_walking_dialogue():
     0.465, at the end, where the shaped camera lags her turn round the table's corner
     (the greedy law held 0.405-0.445 throughout, never within 0.41); Bob's shoulder at
     0.785-0.854 (0.85); the camera stays on its side of the line (at least 1.3 m) and
-    within the distance band of the start's 3.73 m from her (3.37-3.79 m); nothing gives
-    way."""
+    within the distance band of the start's 3.73 m from her (3.37-3.79 m); only the band
+    gives way."""
     plan, traj = _run("walking_dialogue")
     cam = plan.camera
     k = traj.t >= 0.5
