@@ -214,9 +214,13 @@ class Renderer(Closing):
             return seg[..., 0] > 0
         return self.render_labels(T_wc, t) == k
 
-    def visibility(self, name: str, T_wc: Pose, t: float = 0.0) -> Visibility:
-        """Visible and total (alone) pixel counts of object ``name`` (two SEG passes)."""
-        vis = int(np.count_nonzero(self.mask(name, T_wc, t)))
+    def visibility(
+        self, name: str, T_wc: Pose, t: float = 0.0, *, labels: np.ndarray | None = None
+    ) -> Visibility:
+        """Visible and total (alone) pixel counts of object ``name`` (two SEG passes;
+        one, the alone pass, given ``labels``: :meth:`render_labels` of this view)."""
+        seen = self.mask(name, T_wc, t) if labels is None else labels == self.label(name)
+        vis = int(np.count_nonzero(seen))
         tot = int(np.count_nonzero(self.mask(name, T_wc, t, alone=True)))
         return Visibility(vis, tot)
 
@@ -229,12 +233,10 @@ class Renderer(Closing):
         labels = self.render_labels(T_wc, t)
         out: dict[str, float] = {}
         for name in names:
-            vis = int(np.count_nonzero(labels == self.label(name)))
-            if vis == 0:
+            if not np.any(labels == self.label(name)):
                 out[name] = 0.0
-                continue
-            tot = int(np.count_nonzero(self.mask(name, T_wc, t, alone=True)))
-            out[name] = Visibility(vis, tot).fraction
+            else:
+                out[name] = self.visibility(name, T_wc, t, labels=labels).fraction
         return out
 
     def visible_fraction(self, name: str, T_wc: Pose, t: float = 0.0) -> float:
