@@ -15,8 +15,10 @@ Prints, per kind, the worst of its shots:
   0.2 s (``/work/shared/tools/motion_figures.py``'s figures, from ``sim.motion``);
 - ``roll`` deg: the camera x axis against the world horizontal (``asin |x_z|``);
 - ``chat`` reversals/s, ``zz`` zigzag steps (linear + angular), ``v0`` first-step m/s;
-- ``vis<`` the largest share of frames in which a measured object is under 0.95
-  visible, ``vmin`` its least visible fraction;
+- ``vis<`` the largest share of frames in which an object the visibility gate holds is
+  under 0.95 visible, ``vmin`` its least visible fraction, both on the frames the gate
+  counts (``check.expectations.counted_frames``: a reveal left out; an object never
+  0.95 visible counts 1);
 - ``clr-s`` m: the least clearance minus the largest ``avoid_obstacles`` safety (0.1 by
   default; 0 without one);
 - ``dist%``: the largest ``|r / d - 1|`` over the steps, for every ``keep_distance``
@@ -74,7 +76,7 @@ def measure_shot(
     """
     from shotkit.api import compile_shot, load_shot_data, simulate
     from shotkit.api import visibility_targets as output_targets
-    from shotkit.check.expectations import evaluate
+    from shotkit.check.expectations import counted_frames, evaluate
     from shotkit.check.expectations import visibility_targets as expect_targets
     from shotkit.constraints.obstacles import ObstacleAvoidance
     from shotkit.errors import SolveError
@@ -125,8 +127,17 @@ def measure_shot(
     m = motion_metrics(traj)
     first = round(JERK_SETTLE / plan.dt) + 2  # motion_figures' jerk[k:] (jerk j at step j+2)
     share, vmin = None, None
-    for f in measured.visibility.values():
+    gated = set(expect_targets(loaded.spec.expect, plan))  # the gate's targets only
+    for o, f in measured.visibility.items():
+        if o not in gated:
+            continue
         f = np.asarray(f)[np.isfinite(f)]
+        keep = counted_frames(f, VIS_BELOW)  # the gate's frames (a reveal left out)
+        if f.size and keep is None:  # never in sight: every frame is poor
+            share = 1.0
+            vmin = float(f.min()) if vmin is None else min(vmin, float(f.min()))
+            continue
+        f = f[keep] if keep is not None else f
         if f.size:
             s = float(np.mean(f < VIS_BELOW))
             share = s if share is None else max(share, s)

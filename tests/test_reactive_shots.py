@@ -120,7 +120,14 @@ def test_museum_shots_share_the_start_and_the_task() -> None:
         np.testing.assert_array_equal(p.T_wc0, plans[0].T_wc0)
         np.testing.assert_array_equal(p.tasks[0].s_star, plans[0].tasks[0].s_star)
         assert p.n_steps == plans[0].n_steps
-    assert [len(p.secondary) for p in plans] == [1, 2, 4]
+    # museum_full has the automatic guide too (plan: auto, the cinematic default); the
+    # other two run the paper's strategies alone (plan: off: the guide spares them both
+    # failures)
+    names = [[wc.cost.name for wc in p.secondary] for p in plans]
+    assert names[0] == ["level_horizon"]
+    assert names[1] == ["static_occluders", *names[0]]
+    own = ["static_occluders", "moving_occluders", "avoid_obstacles"]
+    assert names[2] == [*own, *names[0], "guide"]
     for shot in ("museum_focus", "museum_static", "museum_full"):
         traj = run(shot)[1]
         assert np.abs(traj.e).max() < 0.05, f"{shot}: the focusing task was not held"
@@ -237,12 +244,19 @@ def test_the_task_priority_solver_moves_smoothly(shot: str) -> None:
 
 @pytest.mark.render
 @pytest.mark.parametrize(
-    ("shot", "target", "least"), [("museum_full", "visitor", 0.987), ("corridor", "walker", 0.996)]
+    ("shot", "target", "least", "as_well"),
+    [("museum_full", "visitor", 0.95, False), ("corridor", "walker", 0.996, True)],
 )
-def test_the_task_priority_solver_sees_as_much(shot: str, target: str, least: float) -> None:
-    """The smooth camera sees its target at least as well as the chattering one did
-    (issue 11: museum_full min 0.987, corridor 0.996, at 640x480; measured 0.99716 and
-    0.99792, the projection law 0.98618 and 0.99792)."""
+def test_the_task_priority_solver_sees_as_much(
+    shot: str, target: str, least: float, as_well: bool
+) -> None:
+    """The smooth camera keeps its target in sight. corridor (the qp solver with
+    acceleration bounds, paper profile) sees it at least as well as the chattering
+    projection law (issue 11: 0.996, measured 0.99792 both). museum_full under the
+    cinematic profile does not any more: its jerk-limited camera lags the trolley (min
+    0.957 here, 0.972 at 640x480, against the projection law's 0.986; 0.997 with
+    acceleration bounds only): it holds the default gate's 0.95 (issue 24)."""
     f = visibility(shot, target).min()
     assert f >= least, f"min visibility {f:.5f} < {least}"
-    assert f >= visibility(f"{shot}_paper", target).min() - 1e-4
+    if as_well:
+        assert f >= visibility(f"{shot}_paper", target).min() - 1e-4

@@ -1,13 +1,12 @@
 """The checks of a shot's ``expect:`` (or of the defaults), on a measured run.
 
-With :data:`DEFAULT_GATES` on, every shot is held to its profile's default gates
+Every shot is held to its profile's default gates
 (:func:`default_gates`): a ``paper`` shot to :data:`~shotkit.shotfile.expect.DEFAULTS`,
 a ``cinematic`` one to the motion limits it is given, a level horizon, its task objects
 in sight, its clearance and distance band (README, "Default gates"). An ``expect:`` key
 replaces the default gate of the same name (``motion`` and ``visibility`` key by key:
 ``motion.acc_linear``, one target's ``visibility``) and the other defaults still apply;
-``expect: {defaults: false}`` keeps only what the file writes. With it off (today's
-behaviour) ``expect:`` replaces every default.
+``expect: {defaults: false}`` keeps only what the file writes.
 """
 
 from __future__ import annotations
@@ -38,18 +37,11 @@ from shotkit.sim.motion import (
 )
 from shotkit.sim.trajectory import Trajectory
 
-#: Whether ``check`` and ``render`` hold shots to their profile's default gates
-#: (:func:`default_gates`, merged with ``expect:``). Off until the cinematic profile's
-#: limits are on (issue 24): today's cinematic shots do not meet them yet.
-DEFAULT_GATES = False
 #: The gates' figures a cinematic run is held to.
 FIRST_STEP = 0.05  # m/s
 HORIZON = 1.0  # deg
 VISIBLE = 0.95  # visible fraction under which a frame is poor ...
 POOR_SHARE = 0.05  # ... and the largest share of poor frames
-#: A measured peak may exceed the limit it was commanded to by this share: the figures are
-#: finite differences of the integrated path (SE(3) exponential), the bounds are on twists.
-ROUNDING = 0.001
 #: The per-step metric ``simulate`` records for a task with a dead zone: 1 while every
 #: zoned row of the task is inside it, else 0.
 ZONE_INSIDE = "zone_inside:{}"
@@ -135,9 +127,52 @@ def _at_least(
     )
 
 
+def first_seen(frames: Array, below: float) -> int | None:
+    """The index of the first frame at least ``below`` visible (None: none is).
+
+    Parameters
+    ----------
+    frames : array (n,)
+        A target's visible fraction (0-1) per measured frame, in time order.
+    below : float
+        The visible fraction (0-1) from which the target counts as in sight.
+    """
+    seen = np.flatnonzero(np.asarray(frames) >= below)
+    return int(seen[0]) if seen.size else None
+
+
+def counted_frames(frames: Array, below: float) -> Index | None:
+    """The frames a ``since: seen`` visibility gate counts (None: never in sight).
+
+    A reveal is not a loss: the frames before the first one at least ``below`` visible
+    are left out from the least visible of them on (the reveal's start, its first
+    occurrence); those before it, where the target was getting more hidden, count.
+
+    Parameters
+    ----------
+    frames : array (n,)
+        A target's visible fraction (0-1) per measured frame, in time order.
+    below : float
+        The visible fraction (0-1) from which the target counts as in sight.
+
+    Returns
+    -------
+    array of int or None
+        Indices into ``frames``: every frame but the reveal's, those from the least
+        visible frame before the first one in sight (its first occurrence) up to that
+        one; None when no frame is at least ``below`` visible.
+    """
+    f = np.asarray(frames, dtype=float)
+    k0 = first_seen(f, below)
+    if k0 is None:
+        return None
+    k = int(np.argmin(f[:k0])) if k0 > 0 else 0
+    return np.concatenate([np.arange(k), np.arange(k0, f.size)])
+
+
 def visibility_targets(expect: ExpectSpec | None, plan: Plan | None = None) -> list[str]:
     """Objects whose visibility the checks need (rendered segmentation): the ``expect``
-    block's, and with :data:`DEFAULT_GATES` on and ``plan`` given, the default gates'."""
+    block's, and with ``plan`` given, the default gates'."""
     spec = expect if plan is None else gates(expect, plan)[0]
     if spec is None or not spec.visibility:
         return []
@@ -184,10 +219,14 @@ def default_gates(plan: Plan) -> DefaultGates:
 
     ``paper``: :data:`~shotkit.shotfile.expect.DEFAULTS` (converged, clearance >= 0).
     ``cinematic``: the acceleration and jerk limits the control is given (jerk after
-    :data:`~shotkit.sim.motion.JERK_SETTLE` s; each limit only when set, within
-    :data:`ROUNDING`), chatter 0, zigzag 0, first step <= :data:`FIRST_STEP` m/s; the
+    :data:`~shotkit.sim.motion.JERK_SETTLE` s; each limit only when set, exactly: the rows
+    are built inside it), chatter 0, zigzag 0, first step <= :data:`FIRST_STEP` m/s; the
     horizon within :data:`HORIZON` deg of its target unless ``horizon: free``; every task
-    object at least :data:`VISIBLE` visible in all but :data:`POOR_SHARE` of the frames;
+    object at least :data:`VISIBLE` visible in all but :data:`POOR_SHARE` of the frames,
+    its reveal left out (``since: seen``, :func:`counted_frames`: a subject hidden at the
+    start is not lost before it is revealed; one never in sight fails), but for the
+    plan's ``foreground`` (an external view's over-the-shoulder character, framed at the
+    edge by design);
     clearance >= the largest obstacle ``safety``; the distance band when the control sets
     one; converged only when no task object moves (a moving target is followed, not
     reached).
@@ -195,12 +234,11 @@ def default_gates(plan: Plan) -> DefaultGates:
     if plan.profile != "cinematic":
         return DefaultGates(ExpectSpec.model_validate(DEFAULTS))
     c = plan.control
-    slack = 1.0 + ROUNDING
 
     def limit(x: float | None, deg: bool = False) -> float | None:
         if x is None:
             return None
-        return (math.degrees(x) if deg else x) * slack
+        return math.degrees(x) if deg else x
 
     motion = MotionExpect(
         acc_linear=limit(c.max_linear_accel),
@@ -214,8 +252,11 @@ def default_gates(plan: Plan) -> DefaultGates:
     )
     moving = any(plan.world.is_moving(o) for t in plan.tasks for o in t.source.objects)
     visibility = [
-        VisibilityExpect.model_validate({"target": o, "below": VISIBLE, "share_below": POOR_SHARE})
+        VisibilityExpect.model_validate(
+            {"target": o, "below": VISIBLE, "share_below": POOR_SHARE, "since": "seen"}
+        )
         for o in _task_objects(plan)
+        if o not in plan.foreground
     ]
     spec = ExpectSpec(
         converged=None if moving else True,
@@ -248,8 +289,6 @@ def gates(
         The control's distance band (the band gate, ``distance_band`` in ``default``,
         reads each source's own).
     """
-    if not DEFAULT_GATES:
-        return expect, frozenset(), None
     if expect is not None and not expect.defaults:
         return expect, frozenset(), None
     d = default_gates(plan)
@@ -341,7 +380,7 @@ def evaluate(
 ) -> list[CheckResult]:
     """The checks of ``expect`` (None: the defaults) on a measured run.
 
-    With :data:`DEFAULT_GATES` on, ``expect`` merged over the default gates
+    ``expect`` merged over the default gates
     (:func:`gates`); a default gate without a figure (visibility not measured, no
     clearance metric) is left out, not failed.
 
@@ -427,6 +466,24 @@ def _checks(
         loc = (*base, "visibility", i)
         frames = f[np.isfinite(f)] if f is not None else np.zeros(0)
         times = traj.t[np.isfinite(f)] if f is not None else np.zeros(0)
+        if v.since == "seen" and frames.size:
+            keep = counted_frames(frames, v.below)
+            if keep is None:  # never in sight: every frame is poor
+                out.append(
+                    CheckResult(
+                        f"visibility.{name}.share_below"
+                        if v.share_below is not None
+                        else f"visibility.{name}.min",
+                        float(frames.max()),
+                        f">= {_fmt(v.below)} on some frame",
+                        False,
+                        f"{name} never {_fmt(v.below)} visible (at most {_fmt(frames.max())})",
+                        (*loc, "since"),
+                        worst_time=float(times[int(np.argmin(frames))]),
+                    )
+                )
+                continue
+            frames, times = frames[keep], times[keep]
         if v.min is not None:
             if frames.size == 0:
                 out.append(
@@ -750,7 +807,7 @@ def _band_sources(plan: Plan) -> dict[str, tuple[float, bool]]:
 def _band_checks(plan: Plan, traj: Trajectory, band: float | None) -> list[CheckResult]:
     """Every ``distance_error`` metric (signed ``(r - d) / d``) within its source's band
     (``near_only``: only ``>= -band``), or ``band`` (the control's) when the source is not
-    found; none without a band."""
+    found, from the first step inside the band on; none without a band."""
     sources = _band_sources(plan)
     out = []
     for key in sorted(traj.metrics):
@@ -769,13 +826,31 @@ def _band_checks(plan: Plan, traj: Trajectory, band: float | None) -> list[Check
         a = np.maximum(-err, 0.0) if near else np.abs(err)
         if not np.isfinite(a).any():
             continue
+        # a start outside the band is brought into it (at the comfort limits): the band
+        # holds from the first step inside it on, as the horizon from its first level step
+        inside = np.flatnonzero(a <= b)
+        if inside.size == 0:
+            k = int(np.nanargmin(a))
+            out.append(
+                CheckResult(
+                    f"distance_band.{key}",
+                    float(a[k]),
+                    f"<= {_fmt(b)}",
+                    False,
+                    f"{key} never came within the band of {_fmt(b)} (closest {_fmt(float(a[k]))})",
+                    (),
+                    float(traj.t[k]),
+                )
+            )
+            continue
+        a = np.where(np.arange(a.size) >= inside[0], a, 0.0)
         k = int(np.nanargmax(a))
         what = "closest approach" if near else "largest distance error"
         out.append(
             _at_most(
                 f"distance_band.{key}",
                 float(a[k]),
-                b * (1.0 + ROUNDING),
+                b,
                 (),
                 f"{what} {key} (share of the set distance)",
                 worst_time=float(traj.t[k]),
@@ -824,9 +899,7 @@ def gate_warning(
 ) -> str | None:
     """``fails gates jerk_linear (41.2 > 20 m/s^3), horizon (3.1 > 1 deg)``: the gates of a
     run (:func:`evaluate`) it fails among those it has a figure for; None when it fails
-    none, or the default gates are off (:data:`DEFAULT_GATES`)."""
-    if not DEFAULT_GATES:
-        return None
+    none."""
     failed = [
         c for c in evaluate(expect, plan, traj, summary) if not c.passed and c.figure is not None
     ]

@@ -26,9 +26,12 @@ from shotkit.geometry import se3
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.primitives import Primitive
 from shotkit.geometry.types import Array, Pose
+from shotkit.moves.height import HeightBand
 from shotkit.moves.horizon import HorizonBand
+from shotkit.scene.shapes import PlaneShape
 from shotkit.scene.world import World
 from shotkit.shotfile import shot as sh
+from shotkit.shotfile.camera_moves import ViewMove
 from shotkit.shotfile.features import GroupFeatureSpec, ZoneSpec, _FeatureBase
 from shotkit.shotfile.load import LoadedShot, Located, in_file_order
 from shotkit.shotfile.planning import MAX_BAND_TOLERANCE, FollowPlanSpec
@@ -250,7 +253,18 @@ def _control(spec: sh.ControlSpec) -> ControlSettings:
         horizon=_horizon(spec.horizon),
         distance_band=spec.distance_band,
         plan_auto=spec.plan == "auto",
+        safety_first=spec.profile == "cinematic" and spec.solver == "qp",
     )
+
+
+def _foreground(spec: sh.ShotSpec) -> tuple[str, ...]:
+    """The objects the shot frames at the edge by design: an ``external_view``'s
+    ``other`` (the over-the-shoulder foreground), unless it is the subject too."""
+    move = spec.move
+    if not isinstance(move, ViewMove) or move.kind != "external_view":
+        return ()
+    other, subject = move.other.object, move.subject.object
+    return () if other == subject else (other,)
 
 
 def _hold_task(
@@ -375,12 +389,43 @@ def _secondary(
     return tuple(out), tuple(rows)
 
 
-def _implicit_rows(control: ControlSettings) -> tuple[InequalitySource, ...]:
+#: Height (m) above a ground plane the cinematic camera's centre never goes under.
+GROUND_CLEARANCE = 0.1
+
+
+def _implicit_rows(
+    control: ControlSettings, world: World, T_wc0: Pose
+) -> tuple[InequalitySource, ...]:
     """The row sources the control settings imply (no entry of the shot names them):
-    ``control.horizon``'s :class:`~shotkit.moves.horizon.HorizonBand`."""
-    if control.solver != "qp" or control.horizon is None:
+    ``control.horizon``'s :class:`~shotkit.moves.horizon.HorizonBand`, and under
+    ``safety_first`` a floor :data:`GROUND_CLEARANCE` above the ground (a static,
+    horizontal plane under the camera's start): a camera never dives through the floor,
+    where a planar target's mirror image can trap it."""
+    if control.solver != "qp":
         return ()
-    return (HorizonBand(control.horizon, free_axes=control.free_axes),)
+    rows: list[InequalitySource] = []
+    if control.horizon is not None:
+        rows.append(HorizonBand(control.horizon, free_axes=control.free_axes))
+    ground = _ground_height(world, float(T_wc0[2, 3]))
+    if control.safety_first and ground is not None:
+        rows.append(HeightBand(low=ground + GROUND_CLEARANCE, margin=0.0, name="ground"))
+    return tuple(rows)
+
+
+def _ground_height(world: World, z0: float) -> float | None:
+    """Height (m) of the highest static horizontal plane object below ``z0`` (the ground),
+    None when the scene has none at least :data:`GROUND_CLEARANCE` under the camera."""
+    best: float | None = None
+    for name, obj in world.objects.items():
+        if not isinstance(obj.shape, PlaneShape) or world.is_moving(name):
+            continue
+        T = world.pose(name, 0.0)
+        if abs(float(T[2, 2])) < 1.0 - 1e-9:  # the plane's normal is its frame's z
+            continue
+        z = float(T[2, 3])
+        if z + GROUND_CLEARANCE < z0 and (best is None or z > best):
+            best = z
+    return best
 
 
 def _levels(
@@ -434,11 +479,14 @@ def _auto_plan(
 ) -> WeightedCost | None:
     """The guide of ``control.plan: auto`` (``shotkit.planning.build.auto_guide``), or
     None: when the camera position is not free (a tripod, vx vy vz all locked, or a
-    secondary that drives the position), when no target moves, or when nothing lies in
-    the region the camera may sweep."""
+    secondary that drives the position, or a group framed with ``policy: zoom``, the
+    lens alone: a guide drew that camera 11.2 m back from the spreading group), when no
+    target moves, or when nothing lies in the region the camera may sweep."""
     from shotkit.planning.build import AUTO_WEIGHT, auto_guide
 
     if spec.control.rig == "tripod" or not any(control.free_axes[:3]):
+        return None
+    if any(getattr(t, "policy", None) == "zoom" for t in spec.task):
         return None
     if any(s.kind in _POSITION_DRIVERS for s in spec.secondary):
         return None
@@ -581,10 +629,11 @@ def compile_shot(shot: LoadedShot) -> Plan:
         stop=StopSettings(spec.timing.duration, spec.stop.error_below, spec.stop.converged_below),
         fps=spec.timing.fps,
         secondary=secondary,
-        rows=(*_implicit_rows(control), *entry_rows),
+        rows=(*_implicit_rows(control, world, T_wc0), *entry_rows),
         levels=levels,
         metadata=metadata,
         lens=lens_of(spec.camera, camera),
         shake=shake_of(spec.camera),
         control_keys=control_keys(spec.control, shot.control_sources),
+        foreground=_foreground(spec),
     )

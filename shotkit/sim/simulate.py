@@ -29,9 +29,16 @@ from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane
 from shotkit.sim.stack import TaskStack, evaluate_tasks
 from shotkit.sim.trajectory import ObjectTrack, Trajectory
-from shotkit.tasks.braking import Braking
+from shotkit.tasks.braking import Braking, ImageBraking
 from shotkit.tasks.control import ControlSettings, control_law
-from shotkit.tasks.qp import FRAMING, POLY_SCALE, Inequalities, InequalitySource, qp_law
+from shotkit.tasks.qp import (
+    BRAKING_SHARE,
+    FRAMING,
+    POLY_SCALE,
+    Inequalities,
+    InequalitySource,
+    qp_law,
+)
 from shotkit.tasks.secondary import StepContext
 from shotkit.tasks.zoom import rate_bounds
 
@@ -46,33 +53,64 @@ def braking_of(ctrl: ControlSettings, dt: float) -> Braking | None:
     """The braking the dampers assume (``StepContext.brake``): ``safety_first`` with a
     linear acceleration bound only, else None.
 
-    The deceleration is ``POLY_SCALE max_linear_accel``, what the inner polytope of the
-    acceleration bound allows in every direction (its faces sit at that radius); the jerk
-    ``POLY_SCALE max_linear_jerk`` likewise, and without a jerk bound ``A / (2 dt)``, the
-    steepest braking curve one step resolves (its slope at the stop, ``2 J / A``, is
-    ``1 / dt``).
+    Without a jerk bound the deceleration is ``POLY_SCALE max_linear_accel``, what the
+    inner polytope of the acceleration bound allows in every direction (its faces sit at
+    that radius), and the jerk ``A / (2 dt)``, the steepest braking curve one step
+    resolves (its slope at the stop, ``2 J / A``, is ``1 / dt``).
+
+    Under a jerk bound both are ``BRAKING_SHARE`` of the bounds (what the viable speed
+    rows count on too), and the step ``dt`` is given: the dampers then count on the
+    approach acceleration (:func:`shotkit.tasks.braking.damper_upper`). Braking at the
+    polytope's inradius would leave nothing for the camera's other axes: a damper that
+    binds there asks any lateral acceleration to vanish at once, which the jerk bound
+    forbids (walking_dialogue_0 at 6.76 s: 27 m/s^3); and the camera frame turns.
     """
     if not ctrl.safety_first or ctrl.max_linear_accel is None:
         return None
-    a = POLY_SCALE * ctrl.max_linear_accel
-    j = a / (2.0 * dt) if ctrl.max_linear_jerk is None else POLY_SCALE * ctrl.max_linear_jerk
-    return Braking(a, j, ctrl.max_linear)
+    if ctrl.max_linear_jerk is None:
+        a = POLY_SCALE * ctrl.max_linear_accel
+        return Braking(a, a / (2.0 * dt), ctrl.max_linear)
+    image = None
+    if ctrl.max_angular_accel is not None and ctrl.max_angular_jerk is not None:
+        image = ImageBraking(
+            BRAKING_SHARE * ctrl.max_linear_accel,
+            BRAKING_SHARE * ctrl.max_angular_accel,
+            BRAKING_SHARE * ctrl.max_linear_jerk,
+            BRAKING_SHARE * ctrl.max_angular_jerk,
+            dt,
+        )
+    return Braking(
+        BRAKING_SHARE * ctrl.max_linear_accel,
+        BRAKING_SHARE * ctrl.max_linear_jerk,
+        ctrl.max_linear,
+        dt,
+        image,
+    )
 
 
 def _task_rows(task: FeatureTask, a: Array) -> Array:
     return a if task.rows is None else a[list(task.rows)]
 
 
-def _zone_rows(plan: Plan, stack: TaskStack, ds: Array | None) -> Inequalities:
-    """The hard-limit rows (m, 6) of every task with zones, from the raw errors."""
+def _zone_rows(
+    plan: Plan,
+    stack: TaskStack,
+    ds: Array | None,
+    brake: ImageBraking | None = None,
+    v_prev: Array | None = None,
+) -> Inequalities:
+    """The hard-limit rows (m, 6) of every task with zones, from the raw errors (braking
+    curves with ``brake`` and a previous twist ``v_prev``)."""
     assert stack.e_raw is not None
+    if brake is not None and v_prev is None:
+        v_prev = np.zeros(6)  # the first step: the camera at rest
     G_parts, up_parts = [], []
     start = 0
     for task, L in zip(plan.tasks, stack.L_parts, strict=True):
         k = task.dim
         if task.zones is not None and task.zones.has_hard:
             sl = slice(start, start + k)
-            q = task.zones.rows(stack.e_raw[sl], L, None if ds is None else ds[sl])
+            q = task.zones.rows(stack.e_raw[sl], L, None if ds is None else ds[sl], brake, v_prev)
             G_parts.append(q.G)
             up_parts.append(q.upper)
         start += k
@@ -257,6 +295,8 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     e1_initial: Array | None = None
     v_prev: Array | None = None
     v_prev2: Array | None = None  # the twist before v_prev, for the jerk bounds (rest: None)
+    desired_prev: Array | None = None  # the shaped law's previous desired twist (free axes)
+    desired_prev2: Array | None = None  # and the one before
     task_moving = [any(world.is_moving(o) for o in task.source.objects) for task in plan.tasks]
     moving = any(task_moving)
     use_ff = moving and ctrl.feedforward != 0.0
@@ -283,6 +323,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     # costs that carry a state from step to step (StepContext.state <- CostEval.state)
     stateful = [bool(getattr(wc.cost, "stateful", False)) for wc in plan.secondary]
     states: list[object] = [None] * len(plan.secondary)
+    seen: dict[int, StepContext] = {}  # this step's context of each stateful cost
     limited = [j for j, task in enumerate(plan.tasks) if task.limits is not None]
     hard_zones = any(t.zones is not None and t.zones.has_hard for t in plan.tasks)
     qp_keys: tuple[str, ...] = ("qp_active", "qp_sacrificed", "qp_slack")
@@ -301,6 +342,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     inside_arr = {f"zone_inside:{name}": np.empty(n_max) for name, _ in zoned}
 
     brake = braking_of(ctrl, plan.dt)
+    zone_brake = None if brake is None else brake.image
     stopped = False
     for i in range(n_max):
         t = i * plan.dt
@@ -342,9 +384,12 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 t, T_wc, world, _step_camera(plan, log_z), sensor, v_prev, brake=brake
             )
             grad = np.zeros(6)
+            seen.clear()
             for j, wc in enumerate(plan.secondary):
                 if stateful[j]:
-                    ev = wc.cost.evaluate(ctx.with_state(states[j]))
+                    # its rows see the state its evaluation saw (the previous step's)
+                    seen[id(wc.cost)] = sctx = ctx.with_state(states[j])
+                    ev = wc.cost.evaluate(sctx)
                     states[j] = ev.state
                 else:
                     ev = wc.cost.evaluate(ctx)
@@ -362,7 +407,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             rows: list[Inequalities] = []
             if ctx is not None:
                 for cost in ineq_costs:
-                    q = cost.inequalities(ctx)
+                    q = cost.inequalities(seen.get(id(cost), ctx))
                     if q is not None and q.G.shape[0]:
                         rows.append(q)
             if row_sources:
@@ -382,7 +427,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                         n_max,
                     )
             if hard_zones:
-                q = _zone_rows(plan, stack, ds_raw)
+                q = _zone_rows(plan, stack, ds_raw, zone_brake, v_prev)
                 if q.G.shape[0]:
                     rows.append(q)
             for j in limited:
@@ -416,7 +461,10 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 rows,
                 zoom_bounds=zb,
                 v_prev2=u_last2,
+                desired_prev=desired_prev,
+                desired_prev2=desired_prev2,
             )
+            desired_prev2, desired_prev = desired_prev, qout.desired
             qp_metrics["qp_active"][i] = qout.active
             qp_metrics["qp_sacrificed"][i] = qout.sacrificed
             qp_metrics["qp_slack"][i] = qout.slack

@@ -64,6 +64,7 @@ from shotkit.geometry.so3 import so3_exp
 from shotkit.geometry.types import Array, Interaction, Twist
 from shotkit.tasks.control import ControlSettings, control_law, gain_of
 from shotkit.tasks.linalg import pinv
+from shotkit.tasks.shaping import shaped, shaped_blocks
 
 #: Scale that puts the 26-plane polytope inside the unit ball (1 / its circumradius).
 POLY_SCALE = 0.8864518862828913
@@ -78,6 +79,10 @@ BRAKING_SHARE = 0.75
 #: What a QP solution may break a row by (DAQP's default primal feasibility tolerance,
 #: m/s or rad/s): the jerk rows, narrow (``J dt^2``), are built that much tighter.
 SOLVER_TOL = 1e-6
+#: The primal feasibility tolerance DAQP is run at (m/s or rad/s, as the rows): its default
+#: (1e-6, ``SOLVER_TOL``) let a shaped twist, which sits close to its rows, through a
+#: safety row by up to 1e-6 m/s (5e-8 m over a confiner's face in a run).
+PRIMAL_TOL = 1e-9
 #: Row categories, reported as the bits of the ``qp_active`` metric (and of what gave
 #: way): the motion bounds, the safety rows (obstacle dampers, the 180-degree line, the
 #: confiner, height bands), the zoom's range and rate, the jerk bound, the horizon band,
@@ -194,6 +199,9 @@ class QPOutput(NamedTuple):
         ``safety_first`` only: largest slack (m/s or rad/s, as the rows) taken by the
         safety tier, the comfort tiers (acceleration and jerk) and the framing tier; 0
         when nothing gave way.
+    desired : (nfree,) or None
+        Under command shaping, the desired twist the shaped one follows (free axes, camera
+        frame): the next step's ``desired_prev``; None without shaping.
     """
 
     v: Twist
@@ -208,6 +216,7 @@ class QPOutput(NamedTuple):
     slack_safety: float = 0.0
     slack_comfort: float = 0.0
     slack_framing: float = 0.0
+    desired: Array | None = None
 
 
 # ----------------------------------------------------------------------------- backends
@@ -217,7 +226,7 @@ def solve_daqp(H: Array, f: Array, G: Array, lo: Array, hi: Array) -> Array | No
     """``argmin 1/2 y'H y + f'y`` s.t. ``lo <= G y <= hi`` with DAQP; None if infeasible."""
     import daqp  # lazily: start-up does not load the solver
 
-    y, _, flag, _ = daqp.solve(H, f, G, hi, lo)
+    y, _, flag, _ = daqp.solve(H, f, G, hi, lo, primal_tol=PRIMAL_TOL)
     return np.asarray(y, dtype=np.float64) if flag >= 1 else None
 
 
@@ -690,16 +699,18 @@ def _slack(Gh: Array, lo: Array, hi: Array, Gs: Array, hs: Array, solve: QPSolve
 GAVE_WAY_TOL = 1e-9
 #: The tiers of the cascade, by index: 0 physical (never relaxed), 1 safety, 2 comfort
 #: (acceleration), 3 comfort (jerk), 4 framing; relaxed in this order.
-_N_TIERS = 5
+_N_TIERS = 6
 #: Slacks (m/s) this small may be the slack QP's damping alone: checked without slack.
 _SMALL_SLACK = 1e-5
 
 
 def _tier_of(cat: NDArray[np.int64]) -> NDArray[np.int64]:
     """Tier index (m,) of rows of categories ``cat`` (m,): a row with a physical bit is
-    physical, else safety (``DAMPER``), else acceleration, else jerk; anything else is
-    framing."""
-    tier = np.full(cat.shape, 4, dtype=np.int64)
+    physical, else safety (``DAMPER``), else acceleration, else jerk, else the horizon;
+    anything else is framing (the distance band, keep-in-frame, occlusion, zone and task
+    limits): a level horizon gives way to comfort only, never to the framing."""
+    tier = np.full(cat.shape, 5, dtype=np.int64)
+    tier[(cat & HORIZON) != 0] = 4
     tier[(cat & JERK) != 0] = 3
     tier[(cat & ACCELERATION) != 0] = 2
     tier[(cat & SAFETY_TIER) != 0] = 1
@@ -796,7 +807,7 @@ class CascadeResult(NamedTuple):
         solved for, dropped); the physical rows' are unchanged.
     slack : (m,)
         The slack of every row (0 for the physical rows and the dropped ones).
-    dropped : (5,) bool
+    dropped : (6,) bool
         Which tiers were dropped.
     """
 
@@ -808,7 +819,7 @@ class CascadeResult(NamedTuple):
 def slack_cascade(G: Array, h: Array, tier: NDArray[np.int64], solve: QPSolve) -> CascadeResult:
     """Lexicographic least slack over the tiers of the rows ``G x <= h`` (m, n).
 
-    For each tier ``t = 1..4`` in turn: ``min ||w_t||^2`` subject to the physical rows
+    For each tier ``t = 1..5`` in turn: ``min ||w_t||^2`` subject to the physical rows
     (tier 0, never relaxed), the tiers above at their slack (+ ``GAVE_WAY_TOL``), tier
     ``t`` with slack ``w_t >= 0``, the tiers below dropped (the generalised
     :func:`_slack`; Kanoun et al. 2011, the slack variables of a hierarchy of
@@ -937,6 +948,8 @@ def qp_law(
     backend: str | QPSolve = DEFAULT_BACKEND,
     zoom_bounds: tuple[float, float] | None = None,
     v_prev2: Twist | None = None,
+    desired_prev: Array | None = None,
+    desired_prev2: Array | None = None,
 ) -> QPOutput:
     """Evaluate the task-priority law once.
 
@@ -969,6 +982,11 @@ def qp_law(
         Zoom on: the bounds on ``zeta`` (1/s) this step, a hard row.
     v_prev2 : Twist (6,) or (7,), or None
         Twist of the step before ``v_prev`` (None: at rest), for the jerk bounds.
+    desired_prev : (nfree,) or None
+        The previous step's ``QPOutput.desired`` (None: the first step), whose change
+        the shaped law feeds forward.
+    desired_prev2 : (nfree,) or None
+        The one before it (None: fewer than two steps yet), for the change of that rate.
 
     Returns
     -------
@@ -978,6 +996,7 @@ def qp_law(
     free = settings.free_index
     all_free = settings.all_free
     ref = None
+    shape = _shapes(settings)
     if len(levels) == 1:  # one image level: the projection law's twist, kept if it binds no row
         L0, e0, ds0 = levels[0]
         ref = control_law(L0, e0, settings, t, e1_initial, secondary, ds0, saturated=False)
@@ -986,7 +1005,7 @@ def qp_law(
     Gh, lo, hi, cat_lo, cat_hi = _bounds(settings, v_prev, dt, zoom_bounds, v_prev2)
     if ref is not None:
         x_ref = ref.v if all_free else ref.v[free]
-        if _feasible(Gh @ x_ref, lo, hi) and _holds(inequalities, x_ref, settings):
+        if not shape and _feasible(Gh @ x_ref, lo, hi) and _holds(inequalities, x_ref, settings):
             return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
         e1, lam, rank, cond = ref.e1, ref.lam, ref.rank, ref.cond
     Ls = [L if all_free else L[:, free] for L, _, _ in levels]
@@ -1021,6 +1040,21 @@ def qp_law(
     gh_off, gs_off = Gh @ x_off, Gs @ x_off
     lo_h, hi_h, hs_x = lo - gh_off, hi - gh_off, hs - gs_off
 
+    desired = None
+    shaped_sacrificed = -1
+    if shape:
+        eq, desired, shaped_sacrificed = _shaped_levels(
+            eq,
+            len(levels),
+            settings,
+            dt,
+            (Gs, hs_x),
+            x_off,
+            (v_prev, v_prev2),
+            (desired_prev, desired_prev2),
+            solve,
+        )
+
     def attempt(Gs_: Array, hs_: Array) -> HierarchyResult:
         G = np.vstack([Gh, Gs_])
         return solve_hierarchy(
@@ -1034,7 +1068,7 @@ def qp_law(
 
     res = attempt(Gs, hs_x)
     if settings.safety_first and res.x is None:  # the rows conflict: the tiers decide
-        return _safety_first(
+        out = _safety_first(
             eq,
             settings,
             dt,
@@ -1045,6 +1079,9 @@ def qp_law(
             solve,
             (e1, lam, rank, cond),
         )
+        if shape and out.sacrificed != 0:
+            out = out._replace(sacrificed=shaped_sacrificed)
+        return out._replace(desired=desired)
     sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
     slack = 0.0
     hs_used = hs_x
@@ -1083,7 +1120,173 @@ def qp_law(
     else:
         v = np.zeros(settings.n_axes)
         v[free] = vf
-    return QPOutput(v, e1, lam, rank, cond, active, sacrificed, slack)
+    if shape and sacrificed != 0:  # the shaped levels are the law's own: report the tasks'
+        sacrificed = shaped_sacrificed
+    return QPOutput(v, e1, lam, rank, cond, active, sacrificed, slack, desired=desired)
+
+
+def _shapes(settings: ControlSettings) -> bool:
+    """Whether the law shapes its target (:mod:`shotkit.tasks.shaping`): a block under
+    its jerk and acceleration bounds."""
+    return any(shaped_blocks(settings))
+
+
+def _shaped_levels(
+    eq: Sequence[Level],
+    n_image: int,
+    settings: ControlSettings,
+    dt: float,
+    soft: tuple[Array, Array],
+    x_off: Array,
+    previous: tuple[Twist | None, Twist | None],
+    desired_previous: tuple[Array | None, Array | None],
+    solve: QPSolve,
+) -> tuple[list[Level], Array, int]:
+    """The levels of the shaped law over ``x = v - x_off``, and the desired twist.
+
+    In two passes, as an operator dollies and pans: the translation follows the levels'
+    answer (the first ``n_image`` of ``eq`` are image levels, the rest the secondary)
+    through :func:`~shotkit.tasks.shaping.shaped`; then the levels are solved again with
+    the translation held at that shaped one, so that the rotation keeps the framing from
+    where the camera will really be, and the rotation of that answer is shaped in turn.
+    The levels returned ask, in order: the shaped translation; the image motion of each
+    image level that the shaped twist gives (so that where a hard row stops the
+    translation short of it, at a rail's end, the rotation makes up for it in the
+    image); the shaped twist.
+
+    Returns
+    -------
+    (levels, desired, sacrificed)
+        The levels, the desired twist (nfree,) (its translation from the first pass, its
+        rotation from the second): the next step's ``desired_prev``, and the level of
+        ``eq`` that gave way to the constraint rows in the first pass (as
+        ``QPOutput.sacrificed``): what the run reports, the final levels being the
+        shaped law's own.
+    """
+    Gs, hs = soft
+    dp1, dp2 = desired_previous
+    free = settings.free_index
+    nfree = free.size
+    v1 = None if previous[0] is None else np.asarray(previous[0], dtype=np.float64)[free]
+    v2 = None if previous[1] is None else np.asarray(previous[1], dtype=np.float64)[free]
+    x_des, sacrificed = _desired(eq, settings, dt, Gs, hs, x_off, solve)
+    desired = x_des + x_off
+    target = shaped(desired, v1, v2, settings, dt, dp1, dp2)
+    nlin = int(sum(settings.free_axes[:3]))
+    if 0 < nlin < nfree and shaped_blocks(settings)[0]:
+        S = np.eye(nfree)[:nlin]
+        held = [Level(S, (target - x_off)[:nlin]), *eq]
+        # the rotation (and the zoom rate, with zoom on) from the second pass: the lens of
+        # a dolly zoom makes up for the translation's lag too (the subject's size held
+        # within 0.2 %)
+        second = _desired(held, settings, dt, Gs, hs, x_off, solve)[0] + x_off
+        desired = np.concatenate([desired[:nlin], second[nlin:]])
+        target = np.concatenate(
+            [target[:nlin], shaped(desired, v1, v2, settings, dt, dp1, dp2)[nlin:]]
+        )
+        x_t = target - x_off
+        image = [Level(lv.A, lv.A @ x_t) for lv in eq[:n_image]]
+        return [Level(S, x_t[:nlin]), *image, Level(np.eye(nfree), x_t)], desired, sacrificed
+    return [Level(np.eye(nfree), target - x_off)], desired, sacrificed
+
+
+def _desired(
+    eq: Sequence[Level],
+    settings: ControlSettings,
+    dt: float,
+    Gs: Array,
+    hs: Array,
+    x_off: Array,
+    solve: QPSolve,
+) -> tuple[Array, int]:
+    """The levels' answer ``x`` (nfree,) (over ``x = v - x_off``) under the speed caps and
+    the constraint rows ``Gs x <= hs``, without the acceleration and jerk bounds: what the
+    shaped law follows. When the constraint rows conflict, the speed caps alone; when
+    those fail too (round-off), no row. Also the level that gave way to the rows, as
+    ``QPOutput.sacrificed`` counts it (-1 none, 0 the constraint rows, ``j + 1`` level
+    ``j``)."""
+    Gv, lo_v, hi_v = _velocity_rows(settings, dt)
+    gv = Gv @ x_off
+    G = np.vstack([Gv, Gs])
+    lo = np.concatenate([lo_v - gv, np.full(Gs.shape[0], -math.inf)])
+    hi = np.concatenate([hi_v - gv, hs])
+    res = solve_hierarchy(eq, G, lo, hi, settings.rtol, solve)
+    if res.x is not None:
+        return res.x, (-1 if res.sacrificed < 0 else res.sacrificed + 1)
+    res = solve_hierarchy(eq, Gv, lo_v - gv, hi_v - gv, settings.rtol, solve)
+    if res.x is None:
+        res = solve_hierarchy(
+            eq, np.zeros((0, x_off.size)), np.zeros(0), np.zeros(0), settings.rtol, solve
+        )
+    assert res.x is not None  # no row: a least-squares solution always exists
+    return res.x, 0
+
+
+#: Widenings (m/s, rad/s) of the non-physical rows tried, in turn, when the hierarchy
+#: fails under the slack cascade's rows: the cascade's slack QP meets its rows only to the
+#: solver's tolerance (``SOLVER_TOL``), so the set it leaves, held at ``GAVE_WAY_TOL``
+#: above its slacks, can be empty by that much (a tier that took slack pins it thin).
+CASCADE_MARGINS = (SOLVER_TOL, 10.0 * SOLVER_TOL, 100.0 * SOLVER_TOL)
+
+
+def _after_cascade(
+    eq: Sequence[Level],
+    G: Array,
+    h: Array,
+    tier: NDArray[np.int64],
+    upper: Array,
+    dropped: NDArray[np.bool_],
+    settings: ControlSettings,
+    solve: QPSolve,
+) -> tuple[HierarchyResult, Array, NDArray[np.bool_], float]:
+    """Step (c) of ``safety_first``: the hierarchy under the slack cascade's rows.
+
+    When it fails, the cascade's rows are retried widened by each of
+    :data:`CASCADE_MARGINS` (the physical rows never), then the tiers are dropped one at
+    a time from the lowest (the framing first, the safety last), the physical rows alone
+    last of all: a round-off between the cascade and the hierarchy costs the least tier
+    it can, not every tier at once (which, without speed caps, left the twist free).
+
+    Parameters
+    ----------
+    eq : sequence of Level
+    G : (m, n)
+        Every row, ``G x <= h``.
+    h : (m,)
+    tier : (m,) int
+    upper : (m,)
+        The cascade's right-hand sides (widened by its slacks).
+    dropped : (6,) bool
+        The tiers the cascade dropped.
+    settings : ControlSettings
+    solve : callable
+
+    Returns
+    -------
+    (HierarchyResult, upper (m,), dropped (6,), margin)
+        The result (``x`` None when even the physical rows failed), the right-hand sides
+        and dropped tiers it was solved under, and the widening used (m/s, rad/s; 0 none).
+    """
+    lo = np.full(h.size, -math.inf)
+    res = solve_hierarchy(eq, G, lo, upper, settings.rtol, solve)
+    if res.x is not None:
+        return res, upper, dropped, 0.0
+    phys = tier == 0
+    for m in CASCADE_MARGINS:
+        wide = np.where(phys, upper, upper + m)
+        res = solve_hierarchy(eq, G, lo, wide, settings.rtol, solve)
+        if res.x is not None:
+            return res, wide, dropped, m
+    m = CASCADE_MARGINS[-1]
+    wide = np.where(phys, upper, upper + m)
+    drop = dropped.copy()
+    for k in range(_N_TIERS - 1, 0, -1):
+        drop[k] = True
+        keep = ~drop[tier]
+        res = solve_hierarchy(eq, G[keep], lo[keep], wide[keep], settings.rtol, solve)
+        if res.x is not None:
+            return res, np.where(keep, wide, math.inf), drop, m
+    return res, np.where(phys, h, math.inf), drop, m
 
 
 def _row_categories(inequalities: Sequence[Inequalities]) -> NDArray[np.int64]:
@@ -1108,9 +1311,10 @@ def _safety_first(
 
     (b) the slack cascade over the tiers (:func:`slack_cascade`), (c) the hierarchy under
     the rows widened by the slacks, (d) the report: which categories gave way and the
-    largest slack of each tier. When (c) fails the hierarchy is solved under the physical
-    rows alone (every other tier dropped); when that fails too the previous twist,
-    projected onto the speed bounds, is kept (bit ``HELD``). Never NaN.
+    largest slack of each tier. When (c) fails (round-off: the cascade's rows meet only to
+    the solver's tolerance) the rows are retried a little wider, then with the tiers
+    dropped from the lowest up (:func:`_after_cascade`); when even the physical rows fail
+    the previous twist, projected onto the speed bounds, is kept (bit ``HELD``). Never NaN.
 
     Parameters
     ----------
@@ -1150,15 +1354,7 @@ def _safety_first(
     tier = _tier_of(cat)
     cas = slack_cascade(G, h, tier, solve)
     upper, dropped = cas.upper, cas.dropped
-    res = solve_hierarchy(eq, G, np.full(h.size, -math.inf), upper, settings.rtol, solve)
-    if res.x is None:  # round-off between the cascade and the hierarchy: physical alone
-        phys = tier == 0
-        upper = np.where(phys, h, math.inf)
-        dropped = np.ones(_N_TIERS, dtype=bool)
-        dropped[0] = False
-        res = solve_hierarchy(
-            eq, G[phys], np.full(int(phys.sum()), -math.inf), h[phys], settings.rtol, solve
-        )
+    res, upper, dropped, margin = _after_cascade(eq, G, h, tier, upper, dropped, settings, solve)
     gave_way = 0
     if res.x is None:  # even the physical rows fail: the previous twist, within the speeds
         vp = np.zeros(free.size) if v_prev is None else np.asarray(v_prev, np.float64)[free]
@@ -1171,7 +1367,10 @@ def _safety_first(
         sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
     g = G @ (vf - x_off)
     over = np.maximum(g - h, 0.0)  # how far each row is violated at the twist
-    row_slack = np.where(dropped[tier], over, np.maximum(cas.slack, 0.0))
+    kept = np.maximum(cas.slack, 0.0)
+    if margin > 0.0:  # the kept tiers were widened: what exceeds the solver's tolerance
+        kept = np.maximum(kept, over - cas.slack - (GAVE_WAY_TOL + SOLVER_TOL))
+    row_slack = np.where(dropped[tier], over, kept)
     row_slack[tier == 0] = 0.0
     gave = row_slack > GAVE_WAY_TOL
     if gave.any():
@@ -1200,5 +1399,5 @@ def _safety_first(
         gave_way,
         float(tier_slack[1]),
         float(max(tier_slack[2], tier_slack[3])),
-        float(tier_slack[4]),
+        float(max(tier_slack[4], tier_slack[5])),
     )

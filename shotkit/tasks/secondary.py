@@ -51,8 +51,9 @@ class StepContext:
         frame; None at the first step. Prediction (risk of occlusion) extrapolates it.
     state : object or None
         What this cost returned as ``CostEval.state`` at the previous step (None at the
-        first step, and for costs without ``stateful = True``). The loop threads it; a
-        cost never keeps state of its own, so a run never changes its inputs.
+        first step, and for costs without ``stateful = True``). The loop threads it (a
+        stateful cost's ``inequalities`` get the context its ``evaluate`` got, the same
+        state); a cost never keeps state of its own, so a run never changes its inputs.
     brake : Braking or None
         The braking the velocity dampers assume (``safety_first`` runs with an
         acceleration bound: the dampers follow the braking curve of
@@ -159,6 +160,7 @@ def distance_band_rows(
     near_only: bool = False,
     horizontal: bool = False,
     gain: float = DISTANCE_GAIN,
+    reach: tuple[Twist, float] | None = None,
 ) -> Inequalities:
     """Velocity-damper rows holding ``r = ||c - o||`` in ``[d (1 - band), d (1 + band)]``.
 
@@ -186,6 +188,13 @@ def distance_band_rows(
         ``do/dt`` left out).
     gain : float
         ``k`` (1/s).
+    reach : (v_prev (6,), dv) or None
+        The previous twist and a change of approach speed (m/s) the camera can always
+        make in one step: a camera outside its band is brought back no faster than it
+        can speed up (each side it is outside of at least ``G v_prev - dv``), not asked
+        at once for what its acceleration and jerk bounds forbid (``internal_view``
+        started 0.7 m out and its band gave way by 1.7 m/s, a run that then depended on
+        the QP solver's version).
 
     Returns
     -------
@@ -206,11 +215,31 @@ def distance_band_rows(
     nv = float(n @ vel)
     G = np.zeros((1 if near_only else 2, 6))
     G[0, :3] = -a
-    upper = [gain * (r - distance * (1.0 - band)) - nv]
+    gaps = [r - distance * (1.0 - band)]
+    upper = [gain * gaps[0] - nv]
     if not near_only:
         G[1, :3] = a
-        upper.append(gain * (distance * (1.0 + band) - r) + nv)
-    return Inequalities(G, np.array(upper), DISTANCE)
+        gaps.append(distance * (1.0 + band) - r)
+        upper.append(gain * gaps[1] + nv)
+    up = np.array(upper)
+    if reach is not None:  # only a side the camera is outside of: inside, the band holds
+        v_prev, dv = reach
+        out = np.array(gaps) < 0.0
+        up = np.where(out, np.maximum(up, G @ np.asarray(v_prev, dtype=np.float64)[:6] - dv), up)
+    return Inequalities(G, up, DISTANCE)
+
+
+def band_reach(ctx: StepContext) -> tuple[Twist, float] | None:
+    """``(v_prev, dv)`` for :func:`distance_band_rows` under a braking budget (a jerk
+    bound: ``ctx.brake.dt``): ``dv = brake.jerk dt^2``, what one step of the jerk the
+    braking counts on changes the approach speed by from a steady one (the previous
+    acceleration is not known here: a camera outside its band speeds back up at least
+    linearly, never asked for a jump); the first step from rest. None without one."""
+    b = ctx.brake
+    if b is None or b.dt is None or math.isinf(b.jerk):
+        return None
+    v_prev = np.zeros(6) if ctx.v_prev is None else ctx.v_prev
+    return v_prev, b.jerk * b.dt * b.dt
 
 
 @dataclass(frozen=True)
@@ -276,7 +305,13 @@ class KeepDistance:
         xi = ctx.world.twist(self.target, ctx.t)
         o_dot = xi[:3] + np.cross(xi[3:], o)
         return distance_band_rows(
-            ctx.T_wc, o, o_dot, self.distance, self.band, near_only=self.near_only
+            ctx.T_wc,
+            o,
+            o_dot,
+            self.distance,
+            self.band,
+            near_only=self.near_only,
+            reach=band_reach(ctx),
         )
 
 
