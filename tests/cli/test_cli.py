@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import subprocess
 import sys
 from collections.abc import Callable
@@ -554,8 +555,12 @@ def test_license_is_spdx_and_shipped() -> None:
 
 @pytest.mark.slow
 def test_shell_completion_script() -> None:
+    # typer finds the user's shell among the parent processes (shellingham): a test run
+    # started by a process that is no shell (a CI agent, an IDE) has none, so the shell
+    # is named here, by typer's own switch for that
+    env = {**os.environ, "_TYPER_COMPLETE_TEST_DISABLE_SHELL_DETECTION": "1"}
     result = subprocess.run(
-        [str(SHOTKIT), "--show-completion", "bash"], capture_output=True, text=True
+        [str(SHOTKIT), "--show-completion", "bash"], capture_output=True, text=True, env=env
     )
     assert result.returncode == 0, result.stderr
     assert "_shotkit_completion" in result.stdout
