@@ -1204,8 +1204,13 @@ class Case:
         return f"{self.base} ({self.mode} scene): " + ("; ".join(self.steps) or "unmutated")
 
 
+#: libyaml's emitter where PyYAML has it (the same text for the examples, 4 times faster:
+#: a fifth of the field-ends sweep went to the pure-Python one)
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+
+
 def _dump(data: Any) -> str:
-    return yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=4096)
+    return yaml.dump(data, Dumper=_DUMPER, sort_keys=False, default_flow_style=None, width=4096)
 
 
 @st.composite
