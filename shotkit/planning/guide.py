@@ -313,7 +313,8 @@ class Guide:
     blocked_samples : int
         Dense samples whose sight lines are partly blocked.
     min_clearance : float
-        Smallest planned clearance along the guide (m, to the obstacle boxes).
+        Smallest planned clearance along the guide (m, to the obstacle boxes; ``inf``
+        without one).
     """
 
     curve: SplineCurve
@@ -327,14 +328,15 @@ class Guide:
     blocked_samples: int
     min_clearance: float
 
-    def report(self) -> dict[str, float | int]:
-        """The facts of the plan, for ``summary.json``."""
+    def report(self) -> dict[str, float | int | None]:
+        """The facts of the plan, for ``summary.json`` (``min_clearance`` None where
+        nothing was kept clear of: only occluders, which block no camera)."""
         return {
             "layers": int(self.times.size),
             "lam": self.lam,
             "max_accel": self.max_accel,
             "blocked_samples": self.blocked_samples,
-            "min_clearance": self.min_clearance,
+            "min_clearance": self.min_clearance if math.isfinite(self.min_clearance) else None,
             "length": float(self.arc[-1]),
         }
 

@@ -270,3 +270,29 @@ def test_an_invisible_framing_sphere_plans_with_its_person() -> None:
     seen = OneTarget(w, "focus", np.zeros(3), "walker").lattice(np.array([2.0]))[0]
     body = OneTarget(w, "walker", np.zeros(3)).lattice(np.array([2.0]))[0]
     np.testing.assert_allclose(seen, body)
+
+
+def test_a_guide_past_occluders_alone_writes_a_strict_summary() -> None:
+    """The crate is an occluder but no obstacle: the guide has nothing to keep clear
+    of (clearance inf), and ``summary.json`` says no clearance (it raised on the inf)."""
+    import json
+
+    from shotkit.sim.simulate import simulate
+    from shotkit.sinks import RenderJob
+    from shotkit.sinks.summary import shot_summary
+
+    data = shot()
+    data["scene"]["objects"][1]["obstacle"] = False
+    plan = compile_shot(load_shot_data(data))
+    (guide,) = [wc.cost for wc in plan.secondary if isinstance(wc.cost, GuideFollowing)]
+    assert guide.plan.min_clearance == np.inf
+    job = RenderJob(
+        trajectory=simulate(plan),
+        plan=plan,
+        size=(64, 48),
+        outputs=("summary",),
+        visibility_threshold=0.95,
+        clearance_threshold=0.3,
+    )
+    text = json.dumps(shot_summary(job), allow_nan=False)
+    assert json.loads(text)["stall"]["guides"]["guide"]["plan"]["min_clearance"] is None
