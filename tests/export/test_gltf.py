@@ -36,6 +36,7 @@ def _channels(gltf, node: int) -> dict[str, np.ndarray]:
 
 
 @pytest.mark.slow
+@pytest.mark.floors
 @pytest.mark.parametrize("name", ["dolly_zoom", "handheld_lens", "follow"])
 def test_the_validator_finds_no_error_and_no_warning(scenes, gltf_validator, tmp_path, name):
     path = tmp_path / f"{name}.glb"

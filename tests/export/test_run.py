@@ -23,6 +23,7 @@ def _run(*args: str):
 
 
 @pytest.mark.slow
+@pytest.mark.floors
 def test_export_a_shot_file(tmp_path: Path) -> None:
     glb, usda = tmp_path / "c.glb", tmp_path / "c.usda"
     r = _run("export", str(SHOT), "--gltf", str(glb), "--usd", str(usda))
@@ -35,6 +36,7 @@ def test_export_a_shot_file(tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.floors
 def test_never_overwrites_a_file_shotkit_did_not_write(tmp_path: Path) -> None:
     mine = tmp_path / "mine.glb"
     mine.write_bytes(b"precious")
@@ -82,6 +84,7 @@ def test_force_never_replaces_a_file_the_shot_reads(tmp_path: Path) -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.floors
 @pytest.mark.parametrize(
     ("args", "message"),
     [
@@ -131,6 +134,7 @@ def test_an_interrupted_export_leaves_nothing(tmp_path: Path, monkeypatch) -> No
 
 
 @pytest.mark.slow
+@pytest.mark.floors
 def test_export_an_output_folder_and_the_output_export_keys(tmp_path: Path) -> None:
     import yaml
 

@@ -136,6 +136,7 @@ def full_disk(tmpfs):
 
 
 @pytest.mark.slow
+@pytest.mark.floors
 @pytest.mark.parametrize("name", ["c.usda", "c.usdc", "c.glb"])
 def test_export_onto_a_full_disk_is_one_line(full_disk, name, capfd):
     from typer.testing import CliRunner

@@ -57,6 +57,7 @@ def cluster() -> Any:
         yield c
 
 
+@pytest.mark.floors
 def test_a_second_cluster_takes_other_free_ports(cluster: Any) -> None:
     """Two test runs on one machine: no port is taken twice, none is the default."""
     import warnings
@@ -144,6 +145,7 @@ def test_shots_on_the_cluster_survive_a_killed_worker(tmp_path: Path, cluster: A
     assert not list((tmp_path / "dask").glob(".*"))  # no temporary folder left
 
 
+@pytest.mark.floors
 def test_frame_chunks_on_the_cluster(tmp_path: Path, cluster: Any) -> None:
     """One shot here, its frames in chunks on the workers, sent back into the folder."""
     (path,) = _shots(tmp_path, 1)
@@ -162,6 +164,7 @@ def test_frame_chunks_on_the_cluster(tmp_path: Path, cluster: Any) -> None:
     assert render and render[-1] == 16 and len(render) <= 2  # per chunk, two chunks
 
 
+@pytest.mark.floors
 def test_a_failing_task_is_retried_once_then_named(
     tmp_path: Path, cluster: Any, tasks: Any
 ) -> None:
@@ -187,6 +190,7 @@ def test_a_failing_task_is_retried_once_then_named(
     assert aborted == ["flaky"] and info.value.exit_code == 5
 
 
+@pytest.mark.floors
 def test_an_unreachable_scheduler_is_one_line() -> None:
     import socket
 
@@ -259,6 +263,7 @@ def test_a_lost_scheduler_is_one_line(tmp_path: Path) -> None:
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.floors
 def test_distributed_is_quiet_while_an_engine_is_open(cluster: Any, capsys: Any) -> None:
     import logging
 

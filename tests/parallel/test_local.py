@@ -54,6 +54,7 @@ class Recorder:
 
 
 @pytest.mark.slow
+@pytest.mark.floors
 def test_tasks_write_into_their_folders_and_results_come_back(tmp_path: Path, tasks: Any) -> None:
     rec = Recorder(tmp_path, tasks.work)
     with LocalEngine(2) as engine:
@@ -76,6 +77,7 @@ def test_a_shot_error_keeps_its_class() -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.floors
 def test_a_full_disk_in_a_worker_is_the_parents_oserror(tmp_path: Path, tasks: Any) -> None:
     """ENOSPC in a worker comes back as the OSError it is (the output folder reports it
     as with --jobs 1, exit 2), not as a failed worker (exit 5) or a render error (4)."""
@@ -98,6 +100,7 @@ def test_other_oserrors_stay_worker_failures(tasks: Any) -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.floors
 @pytest.mark.parametrize("how", ["os._exit", "SIGKILL"])
 def test_a_dead_worker_is_reported_not_a_hang(tmp_path: Path, tasks: Any, how: str) -> None:
     victim = "die" if how == "os._exit" else "sleep"
