@@ -347,8 +347,9 @@ class ExampleRuns:
     ``shotkit check`` runs the shots the selected tests name (their ``shots`` marks),
     once per session (shared by pytest-xdist's workers), in a subprocess, as CI and
     users run it: each shot's folder holds what
-    ``render`` writes but the frames (``trajectory.npz``, ``.csv``, ``summary.json``,
-    plots, the rendered camera) and ``check.json``; ``OUT/check-suite.json`` the suite.
+    ``render`` writes but the frames and the plots (``--no-plots``: no test reads them)
+    (``trajectory.npz``, ``.csv``, ``summary.json``, the rendered camera) and
+    ``check.json``; ``OUT/check-suite.json`` the suite.
 
     Attributes
     ----------
@@ -389,6 +390,7 @@ class ExampleRuns:
                 args = [str(Path(sys.executable).parent / "shotkit"), "check"]
                 args += [str(EXAMPLES[n]) for n in names]
                 args += ["--out", str(out), "--jobs", str(min(2, os.cpu_count() or 1))]
+                args += ["--no-plots"]
                 args += ["--update"] if update else []
                 res = subprocess.run(args, capture_output=True, text=True, check=False)
                 result = {

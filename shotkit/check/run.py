@@ -123,6 +123,7 @@ class CheckRun:
     golden: Golden | None
     golden_dir: str
     update: bool
+    plots: bool = True
 
 
 @dataclass(frozen=True)
@@ -137,11 +138,17 @@ class CheckOutcome:
 
 
 def prepare_check(
-    shot: LoadedShot, golden_dir: Path, *, update: bool = False, plan: Plan | None = None
+    shot: LoadedShot,
+    golden_dir: Path,
+    *,
+    update: bool = False,
+    plan: Plan | None = None,
+    plots: bool = True,
 ) -> CheckRun:
     """The :class:`CheckRun` of ``shot`` (its golden read here, from ``golden_dir``);
     ``plan``: ``compile_shot(shot)`` when the caller already has it (not compiled again:
-    an automatic guide's search is seconds of a shot's compile)."""
+    an automatic guide's search is seconds of a shot's compile); ``plots``: False to
+    write no ``plots/`` (``check --no-plots``)."""
     from shotkit.api import compile_shot
     from shotkit.api import visibility_targets as output_targets
 
@@ -161,6 +168,7 @@ def prepare_check(
         golden=golden_before(golden_dir, plan.name, update=update),
         golden_dir=str(golden_dir),
         update=update,
+        plots=plots,
     )
 
 
@@ -209,7 +217,7 @@ def check_task(run: CheckRun, folder: Path) -> CheckOutcome:
         trajectory=measured.trajectory,
         plan=plan,
         size=(plan.camera.width, plan.camera.height),
-        outputs=("plots", "npz", "csv", *camera, "summary"),
+        outputs=(*(("plots",) if run.plots else ()), "npz", "csv", *camera, "summary"),
         visibility_threshold=run.visibility_threshold,
         clearance_threshold=run.clearance_threshold,
         frame_times=measured.frame_times,
@@ -289,6 +297,7 @@ def check_shot(
     update: bool = False,
     progress: Callable[[str, int, int], None] | None = None,
     plan: Plan | None = None,
+    plots: bool = True,
 ) -> ShotVerdict:
     """Run one shot into ``out`` and check it against its expectations and golden.
 
@@ -306,11 +315,13 @@ def check_shot(
         Not used (kept for callers of the earlier signature).
     plan : Plan, optional
         ``compile_shot(shot)`` when the caller already has it (not compiled again).
+    plots : bool
+        False: no ``plots/`` in ``out`` (the checks are the same).
     """
     from shotkit.api import shot_inputs
     from shotkit.outdir import output_folder
 
-    run = prepare_check(shot, golden_dir, update=update, plan=plan)
+    run = prepare_check(shot, golden_dir, update=update, plan=plan, plots=plots)
     with output_folder(out, run.plan.name, inputs=shot_inputs(shot)) as tmp:
         outcome = check_task(run, tmp)
         verdict = finish_check(shot, run, outcome, out, golden_dir, tmp)
@@ -326,11 +337,13 @@ def check_shots(
     update: bool = False,
     on_done: Callable[[int, ShotVerdict], None] | None = None,
     plans: Sequence[Plan] | None = None,
+    plots: bool = True,
 ) -> list[ShotVerdict]:
     """:func:`check_shot` of every shot, as tasks of ``engine`` (``check --jobs``,
     ``--scheduler``); the verdicts in the shots' order, each folder atomic as in
     ``api.run_shots``. Goldens are read and written here, never in a worker.
-    ``plans``: the shots' compiled plans when the caller already has them."""
+    ``plans``: the shots' compiled plans when the caller already has them; ``plots``
+    False: no ``plots/``."""
     import sys
 
     from shotkit.api import shot_inputs
@@ -340,7 +353,13 @@ def check_shots(
     if plans is not None and len(plans) != len(shots):
         raise ValueError(f"{len(plans)} plans for {len(shots)} shots")
     runs = [
-        prepare_check(s, golden_dir(s), update=update, plan=None if plans is None else plans[i])
+        prepare_check(
+            s,
+            golden_dir(s),
+            update=update,
+            plan=None if plans is None else plans[i],
+            plots=plots,
+        )
         for i, s in enumerate(shots)
     ]
     verdicts: dict[int, ShotVerdict] = {}

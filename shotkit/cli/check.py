@@ -63,6 +63,12 @@ def check(
     html: Annotated[
         bool, typer.Option("--report/--no-report", help="write OUT/report.html (HTML report)")
     ] = True,
+    no_plots: Annotated[
+        bool,
+        typer.Option(
+            "--no-plots", help="write no plots/ (the checks are the same; 2-7 s a shot less)"
+        ),
+    ] = False,
     jobs: common.Jobs = None,
     scheduler: common.Scheduler = None,
 ) -> None:
@@ -140,7 +146,14 @@ def check(
 
             print(f"{len(shots)} shots on {engine.name}", file=sys.stderr, flush=True)
             verdicts = check_shots(
-                shots, out, golden_dir, engine, update=update, on_done=done, plans=plans
+                shots,
+                out,
+                golden_dir,
+                engine,
+                update=update,
+                on_done=done,
+                plans=plans,
+                plots=not no_plots,
             )
         else:
             verdicts = []
@@ -148,7 +161,12 @@ def check(
                 print(f"[{i + 1}/{len(shots)}] {shot.path}", file=sys.stderr)
                 verdicts.append(
                     check_shot(
-                        shot, out / shot.name, golden_dir(shot), update=update, plan=plans[i]
+                        shot,
+                        out / shot.name,
+                        golden_dir(shot),
+                        update=update,
+                        plan=plans[i],
+                        plots=not no_plots,
                     )
                 )
     write_suite(out, verdicts)

@@ -65,6 +65,23 @@ def _run(args: list[str]):
     return CliRunner().invoke(make_app(), ["check", *[str(a) for a in args]])
 
 
+@pytest.mark.slow
+def test_no_plots_gives_the_same_verdicts_and_no_plots_folder(tmp_path: Path) -> None:
+    """``--no-plots`` (CI runs that only want the verdicts): the same checks and the same
+    trajectory bytes, and no ``plots/`` in the shot's folder nor in the report."""
+    shot = _write(tmp_path / "shots", _shot())
+    assert _run([shot, "--update", "--out", tmp_path / "b"]).exit_code == 0
+    full = _run([shot, "--out", tmp_path / "full", "--format", "json"])
+    bare = _run([shot, "--out", tmp_path / "bare", "--format", "json", "--no-plots"])
+    assert full.exit_code == bare.exit_code == 0, bare.stdout + bare.stderr
+    assert full.stdout == bare.stdout
+    a, b = tmp_path / "full" / "tinycheck", tmp_path / "bare" / "tinycheck"
+    assert list((a / "plots").glob("*.png")) and not (b / "plots").exists()
+    for name in ("trajectory.csv", "trajectory.npz", "check.json"):
+        assert (a / name).read_bytes() == (b / name).read_bytes(), name
+    assert "plots/" not in (tmp_path / "bare" / "report.html").read_text(encoding="utf-8")
+
+
 def test_bless_then_hold_deterministically(tmp_path: Path) -> None:
     shot = _write(tmp_path / "shots", _shot())
     first = _run([shot, "--update", "--out", tmp_path / "o1"])
