@@ -91,6 +91,23 @@ def shot(
     }
 
 
+def summary_of(plan: Any) -> dict[str, Any]:
+    """The ``summary.json`` content of ``plan`` simulated (no frames: geometric figures)."""
+    from shotkit.sim.simulate import simulate
+    from shotkit.sinks import RenderJob
+    from shotkit.sinks.summary import shot_summary
+
+    job = RenderJob(
+        trajectory=simulate(plan),
+        plan=plan,
+        size=(64, 48),
+        outputs=("summary",),
+        visibility_threshold=0.95,
+        clearance_threshold=0.3,
+    )
+    return shot_summary(job)
+
+
 def guides(data: dict[str, Any]) -> list[GuideFollowing]:
     plan = compile_shot(load_shot_data(data))
     return [wc.cost for wc in plan.secondary if isinstance(wc.cost, GuideFollowing)]
@@ -219,23 +236,7 @@ def test_the_summary_reports_stalls_and_lost_sight_only_under_plan_auto() -> Non
     """The inline shot simulated with and without ``plan: auto``: the summary's ``stall``
     gains ``reactive`` and ``lost_sight`` (geometric without frames) only when it is on,
     and a run without a guide has no ``stall`` at all, as before."""
-    from shotkit.sim.simulate import simulate
-    from shotkit.sinks import RenderJob
-    from shotkit.sinks.summary import shot_summary
-
-    def summary_of(data: dict[str, Any]) -> dict[str, Any]:
-        plan = compile_shot(load_shot_data(data))
-        job = RenderJob(
-            trajectory=simulate(plan),
-            plan=plan,
-            size=(64, 48),
-            outputs=("summary",),
-            visibility_threshold=0.95,
-            clearance_threshold=0.3,
-        )
-        return shot_summary(job)
-
-    on = summary_of(shot())
+    on = summary_of(compile_shot(load_shot_data(shot())))
     stall = on["stall"]
     assert set(stall) == {"stalled", "guides", "reactive", "lost_sight"}
     assert list(stall["guides"]) == ["guide"]
@@ -244,7 +245,7 @@ def test_the_summary_reports_stalls_and_lost_sight_only_under_plan_auto() -> Non
         assert s["source"] == "geometric" and 0.0 <= s["min_visibility"] < 0.95
     data = shot()
     data["control"]["plan"] = "off"  # explicitly: the cinematic profile's default is auto
-    assert "stall" not in summary_of(data)
+    assert "stall" not in summary_of(compile_shot(load_shot_data(data)))
 
 
 def test_an_invisible_framing_sphere_plans_with_its_person() -> None:
@@ -277,22 +278,10 @@ def test_a_guide_past_occluders_alone_writes_a_strict_summary() -> None:
     of (clearance inf), and ``summary.json`` says no clearance (it raised on the inf)."""
     import json
 
-    from shotkit.sim.simulate import simulate
-    from shotkit.sinks import RenderJob
-    from shotkit.sinks.summary import shot_summary
-
     data = shot()
     data["scene"]["objects"][1]["obstacle"] = False
     plan = compile_shot(load_shot_data(data))
     (guide,) = [wc.cost for wc in plan.secondary if isinstance(wc.cost, GuideFollowing)]
     assert guide.plan.min_clearance == np.inf
-    job = RenderJob(
-        trajectory=simulate(plan),
-        plan=plan,
-        size=(64, 48),
-        outputs=("summary",),
-        visibility_threshold=0.95,
-        clearance_threshold=0.3,
-    )
-    text = json.dumps(shot_summary(job), allow_nan=False)
+    text = json.dumps(summary_of(plan), allow_nan=False)
     assert json.loads(text)["stall"]["guides"]["guide"]["plan"]["min_clearance"] is None
