@@ -24,7 +24,7 @@ from shotkit.shotfile.constraints import PredictOcclusionsSpec
 from shotkit.shotfile.features import FEATURES
 from shotkit.shotfile.gltf import GltfScene
 from shotkit.shotfile.planning import DENSE_STEP, MIN_LAYERS, FollowPlanSpec
-from shotkit.shotfile.profiles import resolve_control
+from shotkit.shotfile.profiles import ProfileConflict, resolve_control
 from shotkit.shotfile.registry import Kinds
 from shotkit.shotfile.report import validate
 from shotkit.shotfile.scene import MeshSpec, ObjectSpec, SceneSpec
@@ -753,12 +753,24 @@ def _expanded(spec: ShotSpec, src: Located) -> tuple[ShotSpec, int, dict[str, An
         new_tasks = [TypeAdapter(FEATURES.union()).validate_python(t) for t in tasks]
         new_sec = [TypeAdapter(SECONDARY.union()).validate_python(s) for s in secondary]
         resolve_control(spec.control, control, spec.move.kind)
+    except ProfileConflict as exc:  # the shot's own keys against its move's solver
+        raise SpecError([src.problem(("control", k), exc.message(k)) for k in exc.keys]) from None
     except ValidationError as exc:  # a move that cannot be expanded is a bug, but say where
-        raise SpecError(src.problem(("move",), f"cannot expand this move: {exc}")) from None
+        raise SpecError(
+            src.problem(("move",), f"cannot expand this move: {_one_line(exc)}")
+        ) from None
     spec = spec.model_copy(
         update={"task": new_tasks + list(spec.task), "secondary": list(spec.secondary) + new_sec}
     )
     return spec, len(new_tasks), control
+
+
+def _one_line(exc: ValidationError) -> str:
+    """A validation error's messages on one line (its own text spans several)."""
+    return "; ".join(
+        ".".join(str(p) for p in e["loc"]) + (": " if e["loc"] else "") + e["msg"]
+        for e in exc.errors()
+    )
 
 
 def _resolved(
@@ -768,6 +780,10 @@ def _resolved(
     kind = spec.move.kind if spec.move is not None and move_control else None
     try:
         control, sources = resolve_control(spec.control, move_control, kind)
+    except ProfileConflict as exc:  # the shot's own keys against its profile's solver
+        raise SpecError([src.problem(("control", k), exc.message(k)) for k in exc.keys]) from None
     except ValidationError as exc:  # a profile that does not validate is a bug: say where
-        raise SpecError(src.problem(("control",), f"cannot resolve the profile: {exc}")) from None
+        raise SpecError(
+            src.problem(("control",), f"cannot resolve the profile: {_one_line(exc)}")
+        ) from None
     return spec.model_copy(update={"control": control}), sources

@@ -10,6 +10,32 @@ from typing import Any, NamedTuple
 
 from shotkit.shotfile.shot import QP_ONLY, ControlSpec
 
+
+class ProfileConflict(ValueError):
+    """Control keys a shot writes that the solver its profile or move sets cannot honour.
+
+    Attributes
+    ----------
+    keys : tuple of str
+        The shot's keys only the ``qp`` solver honours.
+    solver : str
+        The solver set.
+    source : str
+        Who set it: ``profile <name>`` or ``move <kind>``.
+    """
+
+    def __init__(self, keys: tuple[str, ...], solver: str, source: str) -> None:
+        self.keys, self.solver, self.source = keys, solver, source
+        super().__init__(f"{', '.join(keys)}: {self.message(keys[0])}")
+
+    def message(self, key: str) -> str:
+        """The one-line problem of ``key``."""
+        return (
+            f"{key} needs solver: qp, and {self.source} sets solver: {self.solver}"
+            f" (write solver: qp, or leave {key} out)"
+        )
+
+
 #: The control keys each profile sets (file units: m, s, degrees).
 PROFILES: dict[str, dict[str, Any]] = {
     # the camera a director expects from a shot written with the defaults
@@ -54,11 +80,18 @@ def resolve_control(
         Where each key's value comes from: ``"shot"``, ``"move <kind>"``,
         ``"profile <name>"`` or ``"default"``, in the model's field order.
 
+    Raises
+    ------
+    ProfileConflict
+        The shot writes a key only the ``qp`` solver can honour while its profile or
+        move sets another solver (``profile: paper`` with ``horizon: level``).
+
     Notes
     -----
     Under ``solver: projection`` the keys only the ``qp`` solver can honour are dropped
-    when they came from the profile or the move (an explicit one is an error, raised by
-    :class:`ControlSpec`).
+    when they came from the profile or the move (one the shot writes is an error:
+    :class:`ProfileConflict`, or :class:`ControlSpec`'s when the shot writes the solver
+    too).
     """
     own = spec.model_dump(include=spec.model_fields_set)
     name = own.get("profile", "cinematic")
@@ -80,6 +113,9 @@ def resolve_control(
             if key in merged and sources[key] != "shot":
                 merged.pop(key)
                 sources[key] = "default"
+        asked = [k for k in QP_ONLY if sources[k] == "shot" and merged[k] not in (None, "free")]
+        if asked:
+            raise ProfileConflict(tuple(asked), str(merged["solver"]), sources["solver"])
     merged["profile"] = name
     resolved = ControlSpec.model_validate(merged)
     return resolved, tuple(sources.items())

@@ -266,7 +266,8 @@ class ControlSpec(Strict):
         if self.solver != "qp":
             asked = [key for key in QP_ONLY if getattr(self, key) not in (None, "free")]
             if asked:
-                raise ValueError(f"{', '.join(asked)} need solver: qp")
+                verb = "needs" if len(asked) == 1 else "need"
+                raise ValueError(f"{', '.join(asked)} {verb} solver: qp")
         return self
 
 

@@ -77,8 +77,19 @@ def test_projection_drops_what_the_profile_set_but_refuses_what_the_shot_set(
     control, sources = _control(_dialogue(solver="projection"))
     assert control.max_linear_accel is None and sources["max_linear_accel"] == "default"
     assert control.horizon == "free" and control.feedforward == 1.0
-    with pytest.raises(SpecError, match="max_linear_jerk need solver: qp"):
+    with pytest.raises(SpecError, match="max_linear_jerk needs solver: qp"):
         _control(_dialogue(solver="projection", max_linear_jerk=20.0))
+
+
+def test_a_qp_key_under_the_paper_profile_is_one_located_line_per_key() -> None:
+    # found by test_fuzz: the profile's solver against the shot's own key was a
+    # multi-line pydantic report located at `control`
+    with pytest.raises(SpecError) as info:
+        _control(_dialogue(profile="paper", horizon=-45.0, distance_band=0.1))
+    lines = info.value.problems
+    assert len(lines) == 2 and all("\n" not in line for line in lines)
+    assert "control.horizon: horizon needs solver: qp, and profile paper sets" in lines[0]
+    assert "control.distance_band: distance_band needs solver: qp" in lines[1]
 
 
 def test_the_paper_profile_is_the_projection_law() -> None:
