@@ -5,8 +5,9 @@
 
 Runs every shot of ``tools/zoo.py`` in process, as ``shotkit check`` does but without
 writing anything: ``load_shot_data -> compile_shot -> simulate -> measure`` (clearance,
-motion, and the visible fraction of the task's objects and of what ``check`` measures,
-segmented on the frames at the shot's fps), then the summary (``sinks.summary``) and the
+motion, and the visible fraction of what ``check`` measures, the task targets, and of the
+shot's own ``output.visibility``, segmented on the frames at the shot's fps), then the
+summary (``sinks.summary``) and the
 gates ``shotkit check`` applies to a shot without ``expect:``
 (``check.expectations.evaluate(None, ...)``: whatever the defaults are when this runs).
 Prints, per kind, the worst of its shots:
@@ -15,9 +16,9 @@ Prints, per kind, the worst of its shots:
   0.2 s (``/work/shared/tools/motion_figures.py``'s figures, from ``sim.motion``);
 - ``roll`` deg: the camera x axis against the world horizontal (``asin |x_z|``);
 - ``chat`` reversals/s, ``zz`` zigzag steps (linear + angular), ``v0`` first-step m/s;
-- ``vis<`` the largest share of frames in which an object the visibility gate holds is
+- ``vis<`` the largest share of frames in which a target the visibility gate holds is
   under 0.95 visible, ``vmin`` its least visible fraction, both on the frames the gate
-  counts (``check.expectations.counted_frames``: a reveal left out; an object never
+  counts (``check.expectations.counted_frames``: a reveal left out; a target never
   0.95 visible counts 1);
 - ``clr-s`` m: the least clearance minus the largest ``avoid_obstacles`` safety (0.1 by
   default; 0 without one);
@@ -81,6 +82,7 @@ def measure_shot(
     from shotkit.constraints.obstacles import ObstacleAvoidance
     from shotkit.errors import SolveError
     from shotkit.measure import MeasureOptions, measure
+    from shotkit.scene.regions import Region
     from shotkit.sim.motion import motion_metrics
     from shotkit.sinks import RenderJob, shot_summary
     from shotkit.tasks.secondary import KeepDistance
@@ -103,9 +105,12 @@ def measure_shot(
             "seconds": time.perf_counter() - t0,
         }
     t_sim = time.perf_counter() - t0
-    task_objects = [o for task in plan.tasks for o in task.source.objects]
-    seen = (*expect_targets(loaded.spec.expect), *output_targets(loaded), *task_objects)
-    targets = tuple(dict.fromkeys(seen)) if visibility else ()
+    gate_targets = expect_targets(loaded.spec.expect, plan)  # what the gates measure
+    seen: dict[str, Region] = {}
+    for target in (*gate_targets, *output_targets(loaded)):
+        reg = Region.of(target)
+        seen.setdefault(reg.name, reg)
+    targets = tuple(seen.values()) if visibility else ()
     out = loaded.spec.output
     measured = measure(traj, plan, MeasureOptions(visibility=targets))
     mt = measured.trajectory
@@ -127,7 +132,7 @@ def measure_shot(
     m = motion_metrics(traj)
     first = round(JERK_SETTLE / plan.dt) + 2  # motion_figures' jerk[k:] (jerk j at step j+2)
     share, vmin = None, None
-    gated = set(expect_targets(loaded.spec.expect, plan))  # the gate's targets only
+    gated = {reg.name for reg in gate_targets}  # the gate's targets only
     for o, f in measured.visibility.items():
         if o not in gated:
             continue

@@ -9,7 +9,8 @@ compute, added to its Trajectory before any output is written.
   (``shotkit.constraints.clearance``), unless an obstacle cost already reported it;
 - ``focal_length_mm`` and ``focus_distance`` (m, along the optical axis) of a shot whose
   camera has a lens (``shotkit.camera.lens``): the hand-off record of the lens per step;
-- ``visibility:<object>``: the measured visible fraction of each target in the output
+- ``visibility:<name>``: the measured visible fraction of each target (an object, or
+  an anchor's part of it: ``object.anchor``) in the output
   frames (``shotkit.render.visibility``: two segmentation passes per frame, OpenGL),
   spread onto control steps (the smallest fraction among a step's frames, NaN for a
   step without a frame).
@@ -29,6 +30,7 @@ import numpy as np
 
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
+from shotkit.scene.regions import Region
 from shotkit.sim.trajectory import VISIBILITY_METRIC, Trajectory
 
 __all__ = ["MeasureOptions", "Measured", "measure"]
@@ -46,15 +48,16 @@ class MeasureOptions:
         Add the acceleration and jerk metrics (``shotkit.sim.motion``).
     lens : bool
         Add the lens metrics (when the camera has a lens).
-    visibility : tuple of str
-        Objects whose visible fraction is measured in the output frames (needs OpenGL
-        when not empty).
+    visibility : tuple of str or Region
+        Objects (a string) or parts of them (:class:`~shotkit.scene.regions.Region`)
+        whose visible fraction is measured in the output frames (needs OpenGL when not
+        empty); the metric is ``visibility:<name>``.
     """
 
     clearance: bool = True
     motion: bool = True
     lens: bool = True
-    visibility: tuple[str, ...] = ()
+    visibility: tuple[str | Region, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -24,10 +24,6 @@ import zoo  # noqa: E402
 
 #: Generated shots the defaults do not hold yet: name -> the gates that fail.
 NOT_YET: dict[str, str] = {
-    "follow_clutter_0": "visibility: a 1.1 m cart crossing between her and the guided camera"
-    " hides her legs (0.43 at worst, 20 % of the frames under 0.95); the planner finds no"
-    " clear position on its rings then. The task frames walker.head, which stays in sight:"
-    " the gate measures the whole body's pixels, not the framed target",
     "group_spread_0": "visibility: ann and ben are under 0.95 visible in 74 % of the frames"
     " (0.005 at worst) while the group spreads and reverses at 3.2 s; they start 0.1 m"
     " apart (capsules of 0.22 m: the generator stands them inside each other), behind cal"

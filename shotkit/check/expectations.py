@@ -2,7 +2,7 @@
 
 Every shot is held to its profile's default gates
 (:func:`default_gates`): a ``paper`` shot to :data:`~shotkit.shotfile.expect.DEFAULTS`,
-a ``cinematic`` one to the motion limits it is given, a level horizon, its task objects
+a ``cinematic`` one to the motion limits it is given, a level horizon, its task targets
 in sight, its clearance and distance band (README, "Default gates"). An ``expect:`` key
 replaces the default gate of the same name (``motion`` and ``visibility`` key by key:
 ``motion.acc_linear``, one target's ``visibility``) and the other defaults still apply;
@@ -19,6 +19,7 @@ import numpy as np
 
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array, Index
+from shotkit.scene.regions import Region
 from shotkit.shotfile.common import Loc
 from shotkit.shotfile.expect import (
     DEFAULTS,
@@ -170,13 +171,20 @@ def counted_frames(frames: Array, below: float) -> Index | None:
     return np.concatenate([np.arange(k), np.arange(k0, f.size)])
 
 
-def visibility_targets(expect: ExpectSpec | None, plan: Plan | None = None) -> list[str]:
-    """Objects whose visibility the checks need (rendered segmentation): the ``expect``
-    block's, and with ``plan`` given, the default gates'."""
+def visibility_targets(expect: ExpectSpec | None, plan: Plan | None = None) -> list[Region]:
+    """What the checks need measured (rendered segmentation): the ``expect`` block's
+    targets, and with ``plan`` given, the default gates'; each once, by name."""
     spec = expect if plan is None else gates(expect, plan)[0]
     if spec is None or not spec.visibility:
         return []
-    return list(dict.fromkeys(v.target.object for v in spec.visibility))
+    out: dict[str, Region] = {}
+    for v in spec.visibility:
+        out.setdefault(v.name, _region(v))
+    return list(out.values())
+
+
+def _region(v: VisibilityExpect) -> Region:
+    return Region(v.target.object, v.target.anchor, v.radius or 0.0)
 
 
 @dataclass(frozen=True)
@@ -198,10 +206,45 @@ class DefaultGates:
     band: float | None = None
 
 
-def _task_objects(plan: Plan) -> list[str]:
-    """The rendered objects of the primary task (each member of a group), once each."""
-    names = dict.fromkeys(o for t in plan.tasks for o in t.source.objects)
-    return [n for n in names if n in plan.world.objects and plan.world.objects[n].visible]
+def _task_regions(plan: Plan) -> list[Region]:
+    """What the primary tasks frame, once each, rendered objects only: a group's members
+    each by the sphere about its anchor (the group's radius); an object one point of a
+    task names, by that anchor (its pixel); an object framed by several points, another
+    primitive or its origin, whole."""
+    from shotkit.features.group import GroupFeature
+    from shotkit.geometry.primitives import PointSet
+
+    out: dict[str, Region] = {}
+
+    def add(reg: Region) -> None:
+        obj = plan.world.objects.get(reg.object)
+        if obj is not None and obj.visible:
+            out.setdefault(reg.name, reg)
+
+    for task in plan.tasks:
+        radii = task.feature.radii if isinstance(task.feature, GroupFeature) else None
+        points: dict[str, list[tuple[str | None, float]]] = {}
+        k = 0  # the point's index in the task's point set (a group's radii)
+        for name, prim in task.source.parts:
+            if not isinstance(prim, PointSet):
+                points.setdefault(name, []).append((None, 0.0))
+                continue
+            anchors = plan.world.objects[name].anchors
+            for p in prim.P:
+                anchor = next((a for a, q in anchors.items() if np.array_equal(q, p)), None)
+                points.setdefault(name, []).append(
+                    (anchor, 0.0 if radii is None else float(radii[k]))
+                )
+                k += 1
+        for name, found in points.items():
+            if radii is not None:  # a group: every member's sphere
+                for anchor, r in found:
+                    add(Region(name) if anchor is None else Region(name, anchor, r))
+            elif len(found) == 1 and found[0][0] is not None:
+                add(Region(name, found[0][0]))
+            else:
+                add(Region(name))
+    return list(out.values())
 
 
 def _safety(plan: Plan) -> float:
@@ -222,7 +265,9 @@ def default_gates(plan: Plan) -> DefaultGates:
     :data:`~shotkit.sim.motion.JERK_SETTLE` s; each limit only when set, exactly: the rows
     are built inside it), chatter 0, zigzag 0, first step <= :data:`FIRST_STEP` m/s; the
     horizon within :data:`HORIZON` deg of its target unless ``horizon: free``; every task
-    object at least :data:`VISIBLE` visible in all but :data:`POOR_SHARE` of the frames,
+    target (:func:`_task_regions`: the one anchor a task frames of an object, a group
+    member's sphere, else the whole object) at least :data:`VISIBLE` visible in all but
+    :data:`POOR_SHARE` of the frames,
     its reveal left out (``since: seen``, :func:`counted_frames`: a subject hidden at the
     start is not lost before it is revealed; one never in sight fails), but for the
     plan's ``foreground`` (an external view's over-the-shoulder character, framed at the
@@ -253,10 +298,16 @@ def default_gates(plan: Plan) -> DefaultGates:
     moving = any(plan.world.is_moving(o) for t in plan.tasks for o in t.source.objects)
     visibility = [
         VisibilityExpect.model_validate(
-            {"target": o, "below": VISIBLE, "share_below": POOR_SHARE, "since": "seen"}
+            {
+                "target": reg.name,
+                **({"radius": reg.radius} if reg.radius > 0 else {}),
+                "below": VISIBLE,
+                "share_below": POOR_SHARE,
+                "since": "seen",
+            }
         )
-        for o in _task_objects(plan)
-        if o not in plan.foreground
+        for reg in _task_regions(plan)
+        if reg.object not in plan.foreground
     ]
     spec = ExpectSpec(
         converged=None if moving else True,
@@ -320,10 +371,12 @@ def gates(
             if key in own and expect is not None and expect.visibility is None:
                 continue  # ``visibility: null``: no visibility gate
             mine_v = list(expect.visibility or []) if expect is not None else []
-            seen = {v.target.object for v in mine_v}
-            extra = [v for v in value if v.target.object not in seen]
+            # a file's gate on an object replaces the defaults on it and its anchors
+            whole = {v.name for v in mine_v if v.target.anchor is None}
+            seen = {v.name for v in mine_v}
+            extra = [v for v in value if v.name not in seen and v.target.object not in whole]
             update["visibility"] = mine_v + extra
-            default |= {f"visibility.{v.target.object}" for v in extra}
+            default |= {f"visibility.{v.name}" for v in extra}
         elif key not in own:
             update[key] = value
             default.add(key)
@@ -370,6 +423,8 @@ def _point(plan: Plan, ref: Any, t: float) -> Array:
 def _gate_of(name: str) -> str:
     """The gate (:func:`gates`' names) a check named ``name`` belongs to."""
     parts = name.split(".")
+    if parts[0] == "visibility" and len(parts) > 2:  # visibility.<target>.<figure>
+        return name.rsplit(".", 1)[0]
     if parts[0] in ("motion", "visibility") and len(parts) > 1:
         return f"{parts[0]}.{parts[1]}"
     return parts[0]
@@ -461,7 +516,7 @@ def _checks(
             )
         )
     for i, v in enumerate(expect.visibility or []):
-        name = v.target.object
+        name = v.name
         f = traj.metrics.get(f"visibility:{name}")
         loc = (*base, "visibility", i)
         frames = f[np.isfinite(f)] if f is not None else np.zeros(0)

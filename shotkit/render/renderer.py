@@ -13,6 +13,7 @@ of the colour image (``shotkit.render.style``); the other passes never see them.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from types import TracebackType
@@ -25,6 +26,7 @@ from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.types import Array, Pose
 from shotkit.render import gl
 from shotkit.render.style import DEFAULT_BACKGROUND, GridLines
+from shotkit.scene.regions import Region
 from shotkit.scene.world import World
 from shotkit.signals import check_interrupt
 
@@ -126,6 +128,8 @@ class Renderer(Closing):
     ) -> None:
         self.world = world
         self.camera = camera
+        self._znear = znear
+        self._view = camera  # the intrinsics rendered through (a zoom changes them)
         self.shadows = shadows
         self.gradient = gradient
         # context first: a platform fallback must happen before scene objects exist
@@ -159,7 +163,8 @@ class Renderer(Closing):
         """Zoom: render from now on through ``camera.with_vfov(vfov_deg)`` (degrees)."""
         if self._r is None:
             raise RenderError("renderer already closed")
-        gl.set_intrinsics(self._gs, self.camera.with_vfov(vfov_deg))
+        self._view = self.camera.with_vfov(vfov_deg)
+        gl.set_intrinsics(self._gs, self._view)
 
     def _place(self, T_wc: Pose, t: float) -> Any:
         if self._r is None:
@@ -225,19 +230,100 @@ class Renderer(Closing):
         return Visibility(vis, tot)
 
     def visible_fractions(
-        self, names: Sequence[str], T_wc: Pose, t: float = 0.0
+        self, names: Sequence[str | Region], T_wc: Pose, t: float = 0.0
     ) -> dict[str, float]:
-        """:meth:`visible_fraction` of each of ``names`` in one view: one label pass for
-        all of them, then the alone pass of each one that shows (a target with no visible
-        pixel is 0.0 whatever its total: its alone pass is not made)."""
+        """The visible fraction (0-1) of each of ``names`` in one view, keyed by
+        :attr:`~shotkit.scene.regions.Region.name` (a plain string: a whole object).
+
+        One label pass for all of them, then the alone pass of each object that needs it,
+        once (a target with no visible pixel is 0.0 whatever its total: its alone pass is
+        not made). A whole object: :meth:`visible_fraction`. An anchor's region: the
+        pixels of the object and of its attached parts (``World.parts_of``: a head on
+        a body) in the anchor's disc (:meth:`region_pixels`) that are seen, over those
+        they cover there alone; 1.0 without the alone pass when every pixel of the
+        disc is theirs; 0.0 when the disc is out of the frame or behind the camera;
+        the whole object's fraction when they cover none of the disc alone (an anchor
+        off the surface, where there is nothing of it to be seen).
+        """
         labels = self.render_labels(T_wc, t)
+        alone: dict[tuple[str, ...], np.ndarray] = {}
+
+        def own(names: tuple[str, ...]) -> np.ndarray:
+            if names not in alone:
+                colors = {n: (255, 255, 255) for n in names}
+                alone[names] = gl.seg_pass(self._place(T_wc, t), self._gs, colors)[..., 0] > 0
+            return alone[names]
+
         out: dict[str, float] = {}
-        for name in names:
-            if not np.any(labels == self.label(name)):
-                out[name] = 0.0
-            else:
-                out[name] = self.visibility(name, T_wc, t, labels=labels).fraction
+        for target in names:
+            reg = Region.of(target)
+            shown = labels == self.label(reg.object)
+            if reg.anchor is not None:
+                # a region is the object's and its attached parts' (a head on a body)
+                body = tuple(n for n in self.world.parts_of(reg.object) if n in self._labels)
+                shown = np.isin(labels, [self._labels[n] for n in body])
+            if not np.any(shown):
+                out[reg.name] = 0.0
+                continue
+            if reg.anchor is not None:
+                disc = self.region_pixels(reg, T_wc, t)
+                if disc is None:
+                    out[reg.name] = 0.0
+                    continue
+                seen = shown[disc]
+                if np.all(seen):
+                    out[reg.name] = 1.0
+                    continue
+                mine = own(body)[disc]
+                if np.any(mine):
+                    out[reg.name] = Visibility(
+                        int(np.count_nonzero(seen & mine)), int(np.count_nonzero(mine))
+                    ).fraction
+                    continue
+                shown = labels == self.label(reg.object)  # off its surface: the object
+            out[reg.name] = Visibility(
+                int(np.count_nonzero(shown)), int(np.count_nonzero(own((reg.object,))))
+            ).fraction
         return out
+
+    def region_pixels(
+        self, region: Region, T_wc: Pose, t: float = 0.0
+    ) -> tuple[np.ndarray, np.ndarray] | None:
+        """The pixels (rows, columns) of ``region``'s disc in this view, None when it
+        has none in the frame (out of it, or the anchor behind the near plane).
+
+        The anchor projects to ``(u, v)`` (pixels, through the current intrinsics, a
+        zoom's included); the disc holds the pixels whose centres lie within
+        ``radius fx / Z`` horizontally and ``radius fy / Z`` vertically of it, and always
+        the pixel ``(u, v)`` falls in (a radius of 0: that pixel alone).
+        """
+        cam = self._view
+        T_cw = np.linalg.inv(T_wc)
+        P = T_cw[:3, :3] @ region.centre(self.world, t) + T_cw[:3, 3]
+        z = float(P[2])
+        if not z > self._znear:
+            return None
+        u = cam.fx * P[0] / z + cam.cx
+        v = cam.fy * P[1] / z + cam.cy
+        if not (np.isfinite(u) and np.isfinite(v)):
+            return None
+        ru = region.radius * cam.fx / z
+        rv = region.radius * cam.fy / z
+        i0, i1 = math.floor(u - ru), math.floor(u + ru)
+        j0, j1 = math.floor(v - rv), math.floor(v + rv)
+        cols = np.arange(max(i0, 0), min(i1, cam.width - 1) + 1)
+        rows = np.arange(max(j0, 0), min(j1, cam.height - 1) + 1)
+        if cols.size == 0 or rows.size == 0:
+            return None
+        jj, ii = np.meshgrid(rows, cols, indexing="ij")
+        if ru > 0 and rv > 0:
+            inside = ((ii + 0.5 - u) / ru) ** 2 + ((jj + 0.5 - v) / rv) ** 2 <= 1.0
+        else:
+            inside = np.zeros(ii.shape, dtype=bool)
+        inside |= (ii == math.floor(u)) & (jj == math.floor(v))
+        if not inside.any():
+            return None
+        return jj[inside], ii[inside]
 
     def visible_fraction(self, name: str, T_wc: Pose, t: float = 0.0) -> float:
         """Visible pixels of ``name`` over its pixels when rendered alone (0 if unseen)."""

@@ -118,6 +118,18 @@ class World:
     def obj(self, name: str) -> SceneObject:
         return self.objects[name]
 
+    def parts_of(self, name: str) -> tuple[str, ...]:
+        """``name`` and every object attached to it, at any depth (a character's head
+        on its body), in scene order after ``name``."""
+        out = [name]
+        for other, obj in self.objects.items():
+            parent = obj.attached_to
+            while parent is not None and parent != name:
+                parent = self.objects[parent].attached_to
+            if parent == name and other != name:
+                out.append(other)
+        return tuple(out)
+
     def pose(self, name: str, t: float) -> Pose:
         """``T_wo(t)`` (4, 4) of object ``name``, through its parents if attached."""
         obj = self.objects[name]

@@ -17,7 +17,6 @@ from shotkit.shotfile.common import (
     Coord,
     Float,
     NonNegative,
-    ObjectRef,
     Positive,
     Ref,
     Strict,
@@ -29,9 +28,19 @@ DEFAULTS: dict[str, object] = {"converged": True, "clearance": 0.0}
 
 
 class VisibilityExpect(Strict):
-    """The visible fraction of one target over the output frames."""
+    """The visible fraction of one target over the output frames: a whole object, or
+    the part of it about one of its anchors (``object.anchor``: the anchor's pixel, or
+    with ``radius`` the disc of that sphere)."""
 
-    target: ObjectRef = Field(description="the object whose visible fraction is measured")
+    target: Ref = Field(
+        description="the object whose visible fraction is measured, or 'object.anchor': its"
+        " pixels about that anchor"
+    )
+    radius: NonNegative | None = Field(
+        None,
+        description="with an 'object.anchor' target: the radius (m) of the sphere about the"
+        " anchor whose image is measured (none: the anchor's one pixel)",
+    )
     min: Unit | None = Field(None, description="least visible fraction on any frame")
     below: Unit = Field(0.95, description="the fraction under which a frame counts as poor")
     share_below: Unit | None = Field(
@@ -48,7 +57,14 @@ class VisibilityExpect(Strict):
     def _something(self) -> VisibilityExpect:
         if self.min is None and self.share_below is None:
             raise ValueError("give min, share_below or both")
+        if self.radius is not None and self.target.anchor is None:
+            raise ValueError("radius needs an 'object.anchor' target")
         return self
+
+    @property
+    def name(self) -> str:
+        """The target as the file writes it: the metric is ``visibility:<name>``."""
+        return str(self.target)
 
 
 class FramingExpect(Strict):

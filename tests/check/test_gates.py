@@ -27,6 +27,7 @@ from shotkit.check.golden import figures
 from shotkit.compile.plan import Plan
 from shotkit.geometry.rotations import pose_from
 from shotkit.geometry.so3 import so3_exp
+from shotkit.scene.regions import Region
 from shotkit.shotfile.expect import ExpectSpec
 from shotkit.sim.motion import motion_summary
 from shotkit.sim.trajectory import Trajectory
@@ -239,7 +240,7 @@ def test_visibility_clearance_band_and_converged_gates(plan: Plan, traj: Traject
     n = traj.n
     # not measured: the visibility gate is left out, not failed
     assert not any(c.name.startswith("visibility") for c in evaluate(None, plan, still, {}))
-    assert visibility_targets(None, plan) == ["board"]
+    assert [r.name for r in visibility_targets(None, plan)] == ["board"]
     vis = np.ones(n)
     vis[n // 2 : n // 2 + n // 10] = 0.5  # 10 % of the steps poorly visible, once in sight
     metrics = {
@@ -491,8 +492,86 @@ def test_the_over_the_shoulder_character_is_not_gated() -> None:
     plan = _dialogue("bob.head", "alice.chest")
     assert plan.profile == "cinematic" and plan.foreground == ("alice",)
     assert {o for t in plan.tasks for o in t.source.objects} == {"alice", "bob"}
-    assert [v.target.object for v in default_gates(plan).expect.visibility or []] == ["bob"]
-    assert visibility_targets(None, plan) == ["bob"]
+    # the task frames bob's head: the gate measures the head's pixel, not his body
+    assert [v.name for v in default_gates(plan).expect.visibility or []] == ["bob.head"]
+    assert visibility_targets(None, plan) == [Region("bob", "head")]
     # an expect: entry of the foreground's own still holds it
     own = ExpectSpec.model_validate({"visibility": [{"target": "alice", "min": 0.5}]})
-    assert visibility_targets(own, plan) == ["alice", "bob"]
+    assert [r.name for r in visibility_targets(own, plan)] == ["alice", "bob.head"]
+
+
+def test_a_file_s_gate_on_the_object_replaces_the_default_on_its_anchor() -> None:
+    plan = _dialogue("bob.head", "alice.chest")
+    # on the same anchor: replaced; on the whole object: replaced too (it is the file's)
+    for target in ("bob.head", "bob"):
+        own = ExpectSpec.model_validate({"visibility": [{"target": target, "min": 0.5}]})
+        spec, default, _ = gates(own, plan)
+        assert [v.name for v in spec.visibility or []] == [target]
+        assert not any(d.startswith("visibility") for d in default)
+    # a file's gate on another anchor of the same object leaves the default in place
+    own = ExpectSpec.model_validate({"visibility": [{"target": "bob.chest", "min": 0.5}]})
+    spec, default, _ = gates(own, plan)
+    assert [v.name for v in spec.visibility or []] == ["bob.chest", "bob.head"]
+    assert "visibility.bob.head" in default
+
+
+def test_an_anchor_s_gate_reads_its_own_metric_and_names_it(plan: Plan, traj: Trajectory) -> None:
+    dialogue = _dialogue("bob.head", "alice.chest")
+    n = traj.n
+    poor = np.r_[np.ones(n - n // 5), np.zeros(n // 5)]  # the head hidden in 20 % of steps
+    mt = dataclasses.replace(
+        _still(traj), metrics={"visibility:bob.head": poor, "visibility:bob": np.ones(n)}
+    )
+    res = _by_name(evaluate(None, dialogue, mt, {}))
+    check = res["visibility.bob.head.share_below"]
+    assert not check.passed and check.figure == pytest.approx((n // 5) / n)
+    assert "visibility.bob.share_below" not in res  # the body is not what the task frames
+    line = gate_warning(None, dialogue, mt, {})
+    assert line is not None and "visibility.bob.head" in line
+
+
+def test_a_group_gates_each_member_s_sphere() -> None:
+    def person(name: str, x: float) -> dict[str, Any]:
+        return {
+            "name": name,
+            "shape": {"kind": "capsule", "radius": 0.22, "height": 1.75},
+            "pose": {"position": [x, 3.0, 0.875]},
+            "anchors": {"head": [0, 0, 0.72]},
+        }
+
+    data: dict[str, Any] = {
+        "name": "group",
+        "scene": {"objects": [person("ann", -0.5), person("ben", 0.5), person("cal", 0.0)]},
+        "camera": {
+            "fov": 50,
+            "resolution": [64, 36],
+            "position": [0, -2, 1.7],
+            "look_at": [0, 3, 1.5],
+        },
+        "timing": {"duration": 0.2, "dt": 0.02, "fps": 10},
+        "task": [
+            {
+                "kind": "group",
+                "name": "three",
+                "targets": [
+                    {"at": "ann.head", "radius": 0.15},
+                    {"at": "ben.head", "radius": 0.2},
+                    {"at": "cal"},
+                ],
+                "desired": {"fraction": [[0.5, 0.45]], "size": 0.5},
+            }
+        ],
+    }
+    plan = compile_shot(load_shot_data(data))
+    regions = visibility_targets(None, plan)
+    assert [(r.name, r.radius) for r in regions[:2]] == [("ann.head", 0.15), ("ben.head", 0.2)]
+    assert regions[2].name == "cal" and regions[2].anchor is None  # a whole member: whole
+
+
+def test_a_radius_needs_an_anchor() -> None:
+    with pytest.raises(ValueError, match=r"radius needs an 'object\.anchor' target"):
+        ExpectSpec.model_validate({"visibility": [{"target": "bob", "radius": 0.1, "min": 1}]})
+    v = ExpectSpec.model_validate(
+        {"visibility": [{"target": "bob.head", "radius": 0.1, "min": 1}]}
+    ).visibility
+    assert v is not None and v[0].name == "bob.head" and v[0].radius == 0.1

@@ -10,6 +10,7 @@ from shotkit.geometry.camera import PinholeCamera, project, to_camera
 from shotkit.geometry.rotations import look_at
 from shotkit.render import Renderer
 from shotkit.scene.motion import Waypoints
+from shotkit.scene.regions import Region
 from shotkit.scene.world import (
     BoxShape,
     CylinderShape,
@@ -177,3 +178,103 @@ def test_visible_fraction_of_half_hidden_target(make_pose):
         away = look_at([0.0, 0.0, 3.0], [10.0, 0.0, 3.0])
         assert r.visibility("target", away).total_px == 0
         assert r.visible_fraction("target", away) == 0.0
+
+
+def _half_hidden(make_pose, anchors=None):
+    """The half-hidden target (below): a 1 m square at z = 0, a slab over x > 0."""
+    return World(
+        {
+            "target": SceneObject(
+                "target",
+                BoxShape(np.array([1.0, 1.0, 0.02])),
+                make_pose((0, 0, 0)),
+                RED,
+                anchors={k: np.asarray(v, dtype=float) for k, v in (anchors or {}).items()},
+            ),
+            "slab": SceneObject(
+                "slab", BoxShape(np.array([1.0, 3.0, 0.05])), make_pose((0.5, 0, 0.5))
+            ),
+        },
+        (SUN,),
+    )
+
+
+def test_an_anchor_s_region_is_measured_where_it_projects(make_pose):
+    # the target is half hidden; the gate of a task that frames one point of it asks
+    # about that point: hidden under the slab, seen beside it, half of a disc on the edge
+    anchors = {
+        "under": (0.25, 0.1, 0.011),
+        "beside": (-0.25, -0.1, 0.011),
+        "edge": (0.0, 0.0, 0.011),
+        "off": (0.0, 0.8, 0.011),  # beyond the square: not on the target's surface
+        "away": (6.0, 0.0, 0.0),  # out of the frame
+    }
+    world = _half_hidden(make_pose, anchors)
+    cam = PinholeCamera.from_fov(40.0, 96, 96)
+    T_wc = look_at([0.0, 0.0, 3.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+    with Renderer(world, cam) as r:
+        whole = r.visibility("target", T_wc).fraction
+        got = r.visible_fractions(
+            [
+                "target",
+                Region("target", "under"),
+                Region("target", "beside"),
+                Region("target", "edge", 0.2),
+                Region("target", "off"),
+                Region("target", "away", 0.3),
+            ],
+            T_wc,
+        )
+        assert got["target"] == whole == pytest.approx(0.5, abs=0.03)
+        assert got["target.under"] == 0.0 and got["target.beside"] == 1.0
+        assert got["target.edge"] == pytest.approx(0.5, abs=0.08)  # a disc cut in half
+        assert got["target.off"] == whole  # off the surface: the whole object
+        assert got["target.away"] == 0.0
+        # the disc: pixels within radius f / Z of the anchor's projection
+        rows, cols = r.region_pixels(Region("target", "edge", 0.2), T_wc)
+        u, v = _expected_px(cam, T_wc, world.anchor("target", "edge", 0.0))
+        rho = 0.2 * cam.fx / (3.0 - 0.011)
+        assert np.all(np.hypot(cols + 0.5 - u, rows + 0.5 - v) <= rho + 1e-9)
+        assert rows.size == pytest.approx(np.pi * rho**2, rel=0.1)
+        # a zoom projects through its own intrinsics
+        r.set_fov(20.0)
+        (row,), (col,) = r.region_pixels(Region("target", "beside"), T_wc)
+        u, v = _expected_px(cam.with_vfov(20.0), T_wc, world.anchor("target", "beside", 0.0))
+        assert (col, row) == (int(np.floor(u)), int(np.floor(v)))
+        # behind the camera: no pixel
+        assert r.region_pixels(Region("target", "beside"), _turned(T_wc)) is None
+
+
+def _turned(T_wc: np.ndarray) -> np.ndarray:
+    """``T_wc`` turned to look the other way (the scene behind it)."""
+    return T_wc @ np.diag([1.0, -1.0, -1.0, 1.0])
+
+
+@pytest.mark.parametrize("hidden", [False, True])
+def test_an_anchor_s_region_counts_the_parts_attached_to_its_object(make_pose, hidden):
+    # a character made of parts: a body with a head attached; the task frames body.head,
+    # which is the head sphere's centre (off the body's own surface)
+    objects = {
+        "body": SceneObject(
+            "body",
+            BoxShape(np.array([0.4, 0.4, 1.0])),
+            make_pose((0, 0, 0)),
+            RED,
+            anchors={"head": np.array([0.0, 0.0, 0.7])},
+        ),
+        "face": SceneObject(
+            "face", SphereShape(0.15), make_pose((0, 0, 0.7)), attached_to="body"
+        ),
+    }
+    if hidden:  # a panel in front of the head alone
+        objects["panel"] = SceneObject(
+            "panel", BoxShape(np.array([0.6, 0.02, 0.34])), make_pose((0, -1.0, 0.72))
+        )
+    world = World(objects, (SUN,))
+    assert world.parts_of("body") == ("body", "face") and world.parts_of("face") == ("face",)
+    cam = PinholeCamera.from_fov(40.0, 96, 96)
+    T_wc = look_at([0.0, -3.0, 0.5], [0.0, 0.0, 0.5])
+    with Renderer(world, cam) as r:
+        got = r.visible_fractions(["body", Region("body", "head", 0.1)], T_wc)
+        assert got["body"] > 0.9  # the body is seen either way
+        assert got["body.head"] == (0.0 if hidden else 1.0)
