@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import inspect
 import math
+from collections.abc import Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -393,8 +394,16 @@ def _secondary(
 GROUND_CLEARANCE = 0.1
 
 
+#: Least distance (m) from the cinematic camera's centre to the surface of a group's
+#: member: a group framed by its size draws the camera in, and people walk into it.
+SUBJECT_CLEARANCE = 0.5
+
+
 def _implicit_rows(
-    control: ControlSettings, world: World, T_wc0: Pose
+    control: ControlSettings,
+    world: World,
+    T_wc0: Pose,
+    tasks: Sequence[FeatureTask] = (),
 ) -> tuple[InequalitySource, ...]:
     """The row sources the control settings imply (no entry of the shot names them):
     ``control.horizon``'s :class:`~shotkit.moves.horizon.HorizonBand`, and under
@@ -409,6 +418,15 @@ def _implicit_rows(
     ground = _ground_height(world, float(T_wc0[2, 3]))
     if control.safety_first and ground is not None:
         rows.append(HeightBand(low=ground + GROUND_CLEARANCE, margin=0.0, name="ground"))
+    members = tuple(
+        dict.fromkeys(
+            o for t in tasks if isinstance(t.feature, GroupFeature) for o in t.source.objects
+        )
+    )
+    if control.safety_first and members:
+        from shotkit.constraints.obstacles import ObstacleAvoidance
+
+        rows.append(ObstacleAvoidance(world, members, safety=SUBJECT_CLEARANCE, name="subjects"))
     return tuple(rows)
 
 
@@ -629,7 +647,10 @@ def compile_shot(shot: LoadedShot) -> Plan:
         stop=StopSettings(spec.timing.duration, spec.stop.error_below, spec.stop.converged_below),
         fps=spec.timing.fps,
         secondary=secondary,
-        rows=(*_implicit_rows(control, world, T_wc0), *entry_rows),
+        rows=(
+            *_implicit_rows(control, world, T_wc0, [t for t in tasks if t is not None]),
+            *entry_rows,
+        ),
         levels=levels,
         metadata=metadata,
         lens=lens_of(spec.camera, camera),

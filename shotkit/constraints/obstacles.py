@@ -178,18 +178,27 @@ class ObstacleAvoidance:
 
     def damper_reach(self, ctx: StepContext) -> float:
         """The reach (m) of the velocity dampers at this step: ``d_i``, raised under a
-        braking curve (``ctx.brake``) to at least ``d_s + s_brake(max_speed)``, so that
-        no row asks for more braking than the curve allows when it starts."""
+        braking curve (``ctx.brake``) to at least ``d_s + s_brake(max_speed + u_o)``
+        (``u_o`` the fastest moving obstacle's speed), so that no row asks for more
+        braking than the curve allows when it starts."""
         b = ctx.brake
         if b is None:
             return self.reach
         reach = self.reach
+        # an obstacle coming at the camera closes the distance at its own speed too: the
+        # fastest moving obstacle's speed, whatever its direction (a person walking at the
+        # camera showed up inside the static reach, too late to brake for: 24 m/s^2)
+        speeds = [
+            np.linalg.norm(ctx.world.twist(self.obstacles[k], ctx.t)[:3]) for k in self._moving
+        ]
+        closing = float(max(speeds, default=0.0))
         if b.max_speed is not None:
-            reach = max(reach, self.safety + brake_distance(b.max_speed, b.accel, b.jerk))
+            reach = max(reach, self.safety + brake_distance(b.max_speed + closing, b.accel, b.jerk))
         if b.dt is not None and ctx.v_prev is not None:
             # under a jerk bound: where the camera, as fast as it goes and accelerating
-            # toward the obstacle as much as it may, still stops
-            u = float(np.linalg.norm(np.asarray(ctx.v_prev, dtype=np.float64)[:3]))
+            # toward the obstacle as much as it may, still stops (relative to the fastest
+            # obstacle coming at it)
+            u = float(np.linalg.norm(np.asarray(ctx.v_prev, dtype=np.float64)[:3])) + closing
             s = stop_distance(np.array([u + b.accel * b.dt]), np.array([b.accel]),
                               b.accel, b.jerk)  # fmt: skip
             reach = max(reach, self.safety + float(s[0]))

@@ -413,7 +413,9 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
             if row_sources:
                 rctx = ctx
                 if rctx is None:
-                    rctx = StepContext(t, T_wc, world, _step_camera(plan, log_z), sensor, v_prev)
+                    rctx = StepContext(
+                        t, T_wc, world, _step_camera(plan, log_z), sensor, v_prev, brake=brake
+                    )
                 for j, source in enumerate(row_sources):
                     q = source.inequalities(rctx)
                     if q is not None and q.G.shape[0]:

@@ -262,9 +262,7 @@ def test_an_anchor_s_region_counts_the_parts_attached_to_its_object(make_pose, h
             RED,
             anchors={"head": np.array([0.0, 0.0, 0.7])},
         ),
-        "face": SceneObject(
-            "face", SphereShape(0.15), make_pose((0, 0, 0.7)), attached_to="body"
-        ),
+        "face": SceneObject("face", SphereShape(0.15), make_pose((0, 0, 0.7)), attached_to="body"),
     }
     if hidden:  # a panel in front of the head alone
         objects["panel"] = SceneObject(

@@ -1,0 +1,123 @@
+"""The rows a cinematic plan implies for a group: its members are obstacles to the camera
+(``compile.compiler.SUBJECT_CLEARANCE``), and row sources see the braking curve even when
+the shot has no secondary cost."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+import numpy as np
+import pytest
+
+from shotkit.api import compile_shot, load_shot_data, simulate
+from shotkit.errors import SolveError
+from shotkit.sim.motion import motion_metrics
+from shotkit.sim.trajectory import Trajectory
+
+
+def _walked_into(profile: str | None = None) -> dict[str, Any]:
+    """Three people framed as a group; cal walks straight at the camera (1.2 m/s)."""
+
+    def person(name: str, x: float, y: float, to: tuple[float, float] | None = None):
+        obj: dict[str, Any] = {
+            "name": name,
+            "shape": {"kind": "capsule", "radius": 0.22, "height": 1.75},
+            "pose": {"position": [x, y, 0.875]},
+            "anchors": {"head": [0, 0, 0.72]},
+        }
+        if to is not None:
+            obj["motion"] = {
+                "kind": "waypoints",
+                "points": [
+                    {"t": 0.0, "position": [x, y, 0.875]},
+                    {"t": 3.0, "position": [to[0], to[1], 0.875]},
+                ],
+            }
+        return obj
+
+    data: dict[str, Any] = {
+        "name": "walked_into",
+        "scene": {
+            "objects": [
+                person("ann", -0.7, 3.0),
+                person("ben", 0.7, 3.0),
+                person("cal", 0.0, 2.4, (0.0, -1.2)),
+            ]
+        },
+        "camera": {
+            "fov": 50,
+            "resolution": [64, 36],
+            "position": [0.0, 0.0, 1.7],
+            "look_at": [0.0, 3.0, 1.5],
+        },
+        "timing": {"duration": 3.0, "dt": 0.02},
+        "task": [
+            {
+                "kind": "group",
+                "name": "three",
+                "targets": [{"at": f"{n}.head", "radius": 0.12} for n in ("ann", "ben", "cal")],
+                "desired": {"fraction": [[0.5, 0.45]], "size": 0.5},
+                "margin": 0.02,
+            }
+        ],
+    }
+    if profile is not None:
+        data["control"] = {"profile": profile}
+    return data
+
+
+def test_a_cinematic_group_keeps_the_camera_off_its_members() -> None:
+    from shotkit.compile.compiler import SUBJECT_CLEARANCE
+    from shotkit.constraints.obstacles import ObstacleAvoidance
+
+    plan = compile_shot(load_shot_data(_walked_into()))
+    (rows,) = [r for r in plan.rows if getattr(r, "name", "") == "subjects"]
+    assert isinstance(rows, ObstacleAvoidance) and rows.obstacles == ("ann", "ben", "cal")
+    assert rows.safety == SUBJECT_CLEARANCE
+    paper = compile_shot(load_shot_data(_walked_into("paper")))
+    assert not any(getattr(r, "name", "") == "subjects" for r in paper.rows)
+
+    # cal walks into the camera: it backs away and keeps her at arm's length
+    def least_gap(traj: Trajectory) -> float:
+        """The least distance (m) of the camera centre to cal's surface (her capsule:
+        the segment 0.655 m either side of its centre, radius 0.22)."""
+        out = np.inf
+        for k, t in enumerate(traj.t):
+            p = plan.world.pose("cal", t)[:3, 3]
+            c = traj.T_wc[k, :3, 3]
+            z = np.clip(c[2], p[2] - 0.655, p[2] + 0.655)
+            out = min(out, float(np.linalg.norm(c - np.array([p[0], p[1], z]))) - 0.22)
+        return out
+
+    traj = simulate(plan)
+    assert least_gap(traj) >= SUBJECT_CLEARANCE - 1e-3
+    assert np.nanmax(motion_metrics(traj)["acc_linear"]) <= 3.0 + 1e-6
+    # without the rows the framing holds the camera where she walks through it, and
+    # the run dies with her behind the camera
+    bare = dataclasses.replace(plan, rows=tuple(r for r in plan.rows if r is not rows))
+    with pytest.raises(SolveError, match="the group is behind the camera"):
+        simulate(bare)
+
+
+def test_row_sources_see_the_braking_curve_without_a_secondary_cost() -> None:
+    # the horizon, ground and subject rows are row sources; a shot with no secondary
+    # cost gave them a step context without the braking curve, so their dampers
+    # braked at the static 1 m reach (the subject rows forced 24 m/s^2 here)
+    from shotkit.tasks.qp import NO_ROWS
+
+    seen: list[object] = []
+
+    class Recorder:
+        name = "recorder"
+
+        def inequalities(self, ctx: Any) -> Any:
+            seen.append(ctx.brake)
+            return NO_ROWS
+
+    data = _walked_into()
+    data["timing"] = {"duration": 0.1, "dt": 0.02}
+    plan = compile_shot(load_shot_data(data))
+    assert not plan.secondary
+    simulate(dataclasses.replace(plan, rows=(*plan.rows, Recorder())))
+    assert seen and all(b is not None for b in seen)
