@@ -24,10 +24,11 @@ import zoo  # noqa: E402
 
 #: Generated shots the defaults do not hold yet: name -> the gates that fail.
 NOT_YET: dict[str, str] = {
-    "group_spread_0": "visibility: ann and ben are under 0.95 visible in 74 % of the frames"
-    " (0.005 at worst) while the group spreads and reverses at 3.2 s; they start 0.1 m"
-    " apart (capsules of 0.22 m: the generator stands them inside each other), behind cal"
-    " from the start, and the guide never plans a group in an open scene",
+    "group_spread_0": "visibility: ann and cal under 0.95 visible in 23 % of the frames (0 at"
+    " worst: out of the frame) and jerk 66 m/s^3: framed at size 0.5 from their huddle the"
+    " camera stands 1.5 m off, and when they scatter a reactive camera under 3 m/s^2 cannot"
+    " back away as fast as they spread (the framing rows give way for 2 s); the guide does"
+    " not plan a group in an open scene",
 }
 
 SUBSET = zoo.zoo_subset()

@@ -356,19 +356,60 @@ def reverse_dialogue(rng: np.random.Generator, name: str) -> Shot:
     return shot
 
 
+#: Radius (m) of a group's huddle, and the least distance (m) between two people's axes
+#: (capsules of radius 0.22 m: 0.2 m between their shoulders).
+HUDDLE_RADIUS, PERSON_GAP = 0.6, 0.64
+
+
+def _apart(angles: np.ndarray, radius: float, gap: float) -> np.ndarray:
+    """Sorted angles (rad) on a circle of ``radius`` moved toward even spacing, by the
+    least of ten steps, until neighbours are ``gap`` (m) apart: people drawn at random
+    on a huddle's circle stood inside each other. No draw of the generator is used."""
+    n = angles.size
+    least = 2.0 * math.asin(min(gap / (2.0 * radius), 1.0))
+    even = angles[0] + 2.0 * math.pi * np.arange(n) / n
+    for w in np.linspace(0.0, 1.0, 11):
+        a = (1.0 - w) * angles + w * even
+        gaps = np.diff(np.append(a, a[0] + 2.0 * math.pi))
+        if gaps.min() >= least - 1e-12:
+            return np.asarray(a)
+    return np.asarray(even)
+
+
+def _separated(points: list[np.ndarray], gap: float) -> list[np.ndarray]:
+    """Points (2,) m pushed apart in pairs, symmetrically, until every two are ``gap``
+    apart (a few sweeps: the pairs are few and far from each other)."""
+    pts = [np.asarray(p, dtype=np.float64).copy() for p in points]
+    for _ in range(20):
+        moved = False
+        for i in range(len(pts)):
+            for j in range(i + 1, len(pts)):
+                d = pts[j] - pts[i]
+                r = float(np.linalg.norm(d))
+                if r < gap:
+                    u = d / r if r > 1e-9 else np.array([1.0, 0.0])
+                    push = 0.5 * (gap - r) * u
+                    pts[i], pts[j] = pts[i] - push, pts[j] + push
+                    moved = True
+        if not moved:
+            break
+    return pts
+
+
 def group_spread(rng: np.random.Generator, name: str) -> Shot:
     """3-4 people spread out from a huddle and regroup, framed as a group."""
     dur = _duration(rng)
     n = int(rng.integers(3, 5))
     centre = np.zeros(2)
-    angles = np.sort(rng.uniform(0, 2 * math.pi, n))
-    near = [centre + 0.6 * np.array([math.cos(a), math.sin(a)]) for a in angles]
+    angles = _apart(np.sort(rng.uniform(0, 2 * math.pi, n)), HUDDLE_RADIUS, PERSON_GAP)
+    near = [centre + HUDDLE_RADIUS * np.array([math.cos(a), math.sin(a)]) for a in angles]
     far = [
         centre
         + _u(rng, 1.5, 3.0) * np.array([math.cos(a), math.sin(a)])
         + rng.uniform(-0.5, 0.5, 2)
         for a in angles
     ]
+    far = _separated(far, PERSON_GAP)
     t_out, t_back = _u(rng, 0.3, 0.45) * dur, _u(rng, 0.6, 0.75) * dur
     objects: list[dict[str, Any]] = [_floor()]
     names = ["ann", "ben", "cal", "dee"][:n]
