@@ -288,10 +288,11 @@ def test_keep_side_is_a_damper_and_follows_the_braking_curve():
 # ----------------------------------------------------------------------------- closed loop
 
 
-def _oncoming_wall(speed: float = 2.0, duration: float = 0.7, **control):
-    """A camera pulled forward (move_toward) while a wall drives at it at 2 m/s for 0.7 s:
-    the approach (up to 4 m/s) is faster than the dampers' reach was sized for, so the
-    damper asks for more braking than 3 m/s^2 gives."""
+def _oncoming_wall(speed: float = 2.0, duration: float = 0.7, start: float = 0.0, **control):
+    """A camera pulled forward (move_toward) while a wall, standing until ``start``,
+    drives at it at 2 m/s for 0.7 s. The dampers' reach counts a moving obstacle's speed
+    (``ObstacleAvoidance.damper_reach``) from when it moves: a wall that sets off near
+    the approaching camera asks for more braking than 3 m/s^2 gives."""
     data = {
         "name": "oncoming",
         "scene": {
@@ -301,7 +302,7 @@ def _oncoming_wall(speed: float = 2.0, duration: float = 0.7, **control):
                 {"name": "wall", "shape": {"kind": "box", "size": [0.2, 4.0, 4.0]},
                  "pose": {"position": [3.0, 0.0, 1.5]},
                  "motion": {"kind": "line", "direction": [-1, 0, 0], "speed": speed,
-                            "duration": duration}},
+                            "start": start, "duration": duration}},
             ]
         },
         "camera": {"fov": 60, "position": [0.0, 0.0, 1.5], "look_at": [8.0, 0.0, 1.5]},
@@ -322,7 +323,7 @@ def _oncoming_wall(speed: float = 2.0, duration: float = 0.7, **control):
 
 
 def test_an_oncoming_wall_keeps_the_clearance_and_reports_the_acceleration():
-    plan = _oncoming_wall(1.5, 1.3)
+    plan = _oncoming_wall(1.5, 1.3, start=0.8)
     old = simulate(plan)
     safe = simulate(replace(plan, control=replace(plan.control, safety_first=True)))
     assert "qp_gave_way" not in old.metrics  # the columns of safety_first runs only
@@ -338,7 +339,8 @@ def test_an_oncoming_wall_keeps_the_clearance_and_reports_the_acceleration():
     assert summary is not None and gave_way_summary(old) is None
     acc = summary["acceleration"]
     assert acc["steps"] == int(np.count_nonzero(bits & ACCELERATION))
-    assert acc["spans"] and all(0.0 <= a <= b <= 0.8 for a, b in acc["spans"])
+    # when the wall sets off, 0.3-0.5 m from the camera that stopped before it
+    assert acc["spans"] and all(0.8 - 1e-9 <= a <= b <= 0.9 for a, b in acc["spans"])
     assert acc["max_slack"] == pytest.approx(float(safe.metrics["qp_slack_comfort"].max()))
     (line,) = gave_way_warnings({"gave_way": summary})
     assert line.startswith(f"the acceleration rows gave way on {acc['steps']} steps at ")
