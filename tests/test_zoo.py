@@ -24,11 +24,11 @@ import zoo  # noqa: E402
 
 #: Generated shots the defaults do not hold yet: name -> the gates that fail.
 NOT_YET: dict[str, str] = {
-    "group_spread_0": "visibility: ann and cal under 0.95 visible in 23 % of the frames (0 at"
-    " worst: out of the frame) and jerk 66 m/s^3: framed at size 0.5 from their huddle the"
-    " camera stands 1.5 m off, and when they scatter a reactive camera under 3 m/s^2 cannot"
-    " back away as fast as they spread (the framing rows give way for 2 s); the guide does"
-    " not plan a group in an open scene",
+    "group_spread_0": "visibility: ann and cal under 0.95 visible in 13 % of the frames (0 at"
+    " worst): ben hides ann's head from the camera's start until 1.5 s, and at 2.3-3.0 s"
+    " they scatter from the huddle faster than a camera under 3 m/s^2 backs away from the"
+    " 1.5 m its framing asks of the huddle (the framing rows give way on 65 steps); the guide"
+    " does not plan a group in an open scene",
 }
 
 SUBSET = zoo.zoo_subset()

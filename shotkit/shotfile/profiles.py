@@ -46,6 +46,7 @@ PROFILES: dict[str, dict[str, Any]] = {
         "max_linear_jerk": 20.0,
         "max_angular_jerk": 1500.0,
         "smooth_start": 3.0,
+        "feedforward": 1.0,
         "horizon": "level",
         "distance_band": 0.1,
         "plan": "auto",

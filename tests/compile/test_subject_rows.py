@@ -93,11 +93,15 @@ def test_a_cinematic_group_keeps_the_camera_off_its_members() -> None:
     traj = simulate(plan)
     assert least_gap(traj) >= SUBJECT_CLEARANCE - 1e-3
     assert np.nanmax(motion_metrics(traj)["acc_linear"]) <= 3.0 + 1e-6
-    # without the rows the framing holds the camera where she walks through it, and
-    # the run dies with her behind the camera
+    # without the rows the framing holds the camera where she walks at it: 0.10 m off
+    # her (without the feed-forward, the run died with the group behind the camera)
     bare = dataclasses.replace(plan, rows=tuple(r for r in plan.rows if r is not rows))
+    assert least_gap(simulate(bare)) < SUBJECT_CLEARANCE - 0.3
+    lazy = dataclasses.replace(
+        bare, control=dataclasses.replace(bare.control, feedforward=0.0)
+    )
     with pytest.raises(SolveError, match="the group is behind the camera"):
-        simulate(bare)
+        simulate(lazy)
 
 
 def test_row_sources_see_the_braking_curve_without_a_secondary_cost() -> None:

@@ -389,9 +389,10 @@ def test_zone_hard_limits_are_framing_rows(monkeypatch):
         "timing": {"duration": 3.0, "dt": 0.02, "fps": 10},
         "task": [{"kind": "point", "point": "walker", "desired": {"fraction": [[0.5, 0.5]]},
                   "zone": {"dead": [0.1, 0.1], "soft": [0.25, 0.25], "hard": [0.3, 0.3]}}],
-        # Horizon free: the cinematic profile's level horizon would add its own rows (32).
+        # Horizon free: the cinematic profile's level horizon would add its own rows (32);
+        # no feed-forward: a lagging camera, so that the walker reaches the hard limits.
         "control": {"gain": 0.5, "solver": "qp", "max_linear": 2.0, "max_angular": 90,
-                    "horizon": "free"},
+                    "horizon": "free", "feedforward": 0.0},
     }  # fmt: skip
     simulate(compile_shot(load_shot_data(data)))
     assert seen == {FRAMING}
