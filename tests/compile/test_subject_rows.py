@@ -97,9 +97,7 @@ def test_a_cinematic_group_keeps_the_camera_off_its_members() -> None:
     # her (without the feed-forward, the run died with the group behind the camera)
     bare = dataclasses.replace(plan, rows=tuple(r for r in plan.rows if r is not rows))
     assert least_gap(simulate(bare)) < SUBJECT_CLEARANCE - 0.3
-    lazy = dataclasses.replace(
-        bare, control=dataclasses.replace(bare.control, feedforward=0.0)
-    )
+    lazy = dataclasses.replace(bare, control=dataclasses.replace(bare.control, feedforward=0.0))
     with pytest.raises(SolveError, match="the group is behind the camera"):
         simulate(lazy)
 
