@@ -381,7 +381,14 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
         ctx = None
         if plan.secondary:
             ctx = StepContext(
-                t, T_wc, world, _step_camera(plan, log_z), sensor, v_prev, brake=brake
+                t,
+                T_wc,
+                world,
+                _step_camera(plan, log_z),
+                sensor,
+                v_prev,
+                brake=brake,
+                v_prev2=v_prev2,
             )
             grad = np.zeros(6)
             seen.clear()
@@ -414,7 +421,14 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 rctx = ctx
                 if rctx is None:
                     rctx = StepContext(
-                        t, T_wc, world, _step_camera(plan, log_z), sensor, v_prev, brake=brake
+                        t,
+                        T_wc,
+                        world,
+                        _step_camera(plan, log_z),
+                        sensor,
+                        v_prev,
+                        brake=brake,
+                        v_prev2=v_prev2,
                     )
                 for j, source in enumerate(row_sources):
                     q = source.inequalities(rctx)

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple, Protocol, TypeVar, cast
 import numpy as np
 
 from shotkit.geometry.camera import PinholeCamera
-from shotkit.geometry.types import Pose, Twist, Vec3
+from shotkit.geometry.types import Array, Pose, Twist, Vec3
 from shotkit.scene.world import World
 from shotkit.tasks.braking import Braking
 from shotkit.tasks.qp import DISTANCE, NO_ROWS, Inequalities
@@ -58,6 +58,9 @@ class StepContext:
         The braking the velocity dampers assume (``safety_first`` runs with an
         acceleration bound: the dampers follow the braking curve of
         :mod:`shotkit.tasks.braking`); None: the dampers as they are.
+    v_prev2 : Twist (6,) or None
+        The twist applied over the step before ``v_prev`` (camera frame); None before
+        the second step. ``(v_prev - v_prev2) / dt`` is the acceleration the camera has.
     memo : dict
         Results computed once in this step and shared between calls that need them
         (the obstacle cost's closest points serve its ``evaluate`` and, under the
@@ -73,6 +76,7 @@ class StepContext:
     v_prev: Twist | None = None
     state: Any = None
     brake: Braking | None = None
+    v_prev2: Twist | None = None
     memo: dict[Hashable, Any] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def with_state(self, state: Any) -> StepContext:
@@ -82,7 +86,15 @@ class StepContext:
         if type(self) is not StepContext:  # a subclass may add fields: the general way
             return replace(self, state=state)
         return StepContext(
-            self.t, self.T_wc, self.world, self.camera, self.sensor, self.v_prev, state, self.brake
+            self.t,
+            self.T_wc,
+            self.world,
+            self.camera,
+            self.sensor,
+            self.v_prev,
+            state,
+            self.brake,
+            self.v_prev2,
         )
 
     def memoized(self, key: Hashable, compute: Callable[[], _T]) -> _T:
@@ -160,7 +172,7 @@ def distance_band_rows(
     near_only: bool = False,
     horizontal: bool = False,
     gain: float = DISTANCE_GAIN,
-    reach: tuple[Twist, float] | None = None,
+    reach: BandReach | None = None,
 ) -> Inequalities:
     """Velocity-damper rows holding ``r = ||c - o||`` in ``[d (1 - band), d (1 + band)]``.
 
@@ -188,13 +200,12 @@ def distance_band_rows(
         ``do/dt`` left out).
     gain : float
         ``k`` (1/s).
-    reach : (v_prev (6,), dv) or None
-        The previous twist and a change of approach speed (m/s) the camera can always
-        make in one step: a camera outside its band is brought back no faster than it
-        can speed up (each side it is outside of at least ``G v_prev - dv``), not asked
-        at once for what its acceleration and jerk bounds forbid (``internal_view``
-        started 0.7 m out and its band gave way by 1.7 m/s, a run that then depended on
-        the QP solver's version).
+    reach : BandReach or None
+        How fast the camera can turn back: a camera outside its band is brought back
+        no faster than its jerk and acceleration allow (each side it is outside of at
+        least :meth:`BandReach.bound`), not asked at once for what its bounds forbid
+        (``internal_view`` started 0.7 m out and its band gave way by 1.7 m/s, a run
+        that then depended on the QP solver's version).
 
     Returns
     -------
@@ -223,23 +234,66 @@ def distance_band_rows(
         upper.append(gain * gaps[1] + nv)
     up = np.array(upper)
     if reach is not None:  # only a side the camera is outside of: inside, the band holds
-        v_prev, dv = reach
         out = np.array(gaps) < 0.0
-        up = np.where(out, np.maximum(up, G @ np.asarray(v_prev, dtype=np.float64)[:6] - dv), up)
+        up = np.where(out, np.maximum(up, reach.bound(G)), up)
     return Inequalities(G, up, DISTANCE)
 
 
-def band_reach(ctx: StepContext) -> tuple[Twist, float] | None:
-    """``(v_prev, dv)`` for :func:`distance_band_rows` under a braking budget (a jerk
-    bound: ``ctx.brake.dt``): ``dv = brake.jerk dt^2``, what one step of the jerk the
-    braking counts on changes the approach speed by from a steady one (the previous
-    acceleration is not known here: a camera outside its band speeds back up at least
-    linearly, never asked for a jump); the first step from rest. None without one."""
+@dataclass(frozen=True)
+class BandReach:
+    """How fast a camera outside its distance band can turn back (a jerk bound).
+
+    Attributes
+    ----------
+    v_prev : Twist (6,)
+        The previous twist (camera frame; zeros at the first step, from rest).
+    a_prev : Twist (6,)
+        The acceleration the camera has: ``(v_prev - v_prev2) / dt`` (zeros until two
+        twists are known).
+    jerk, accel : float
+        The jerk (m/s^3) and acceleration (m/s^2) the braking counts on.
+    dt : float
+        The control step (s).
+    """
+
+    v_prev: Twist
+    a_prev: Twist
+    jerk: float
+    accel: float
+    dt: float
+
+    def bound(self, G: Array) -> Array:
+        """The least each row's approach speed ``G v`` (m/s) can be asked to be at this
+        step, from its previous one ``u = G v_prev``.
+
+        Still drifting out (``u > 0``): ``u`` less the most the camera can slow it by,
+        its acceleration along the row ``alpha = G a_prev`` changed by one step of jerk
+        and capped by the acceleration, ``u + max(alpha - jerk dt, -accel) dt``: the
+        drift is stopped along the jerk-limited curve, at the full braking once it has
+        built up (``jerk dt^2`` a step alone let an over-the-shoulder walk drift to
+        1.44 times its distance). Coming back (``u <= 0``): ``u - jerk dt^2``, a return
+        that speeds up no faster than linearly from where it is (a faster one arrives
+        at the band's other side too fast to stop: ``internal_view``'s band then gave
+        way, and its run depended on the solver's version).
+        """
+        u = G @ self.v_prev[:6]
+        alpha = G @ self.a_prev[:6]
+        drift = u + np.maximum(alpha - self.jerk * self.dt, -self.accel) * self.dt
+        back = u - self.jerk * self.dt * self.dt
+        return np.asarray(np.where(u > 0.0, drift, back), dtype=np.float64)
+
+
+def band_reach(ctx: StepContext) -> BandReach | None:
+    """The :class:`BandReach` of this step under a braking budget with a jerk bound
+    (``ctx.brake.dt``); None without one."""
     b = ctx.brake
     if b is None or b.dt is None or math.isinf(b.jerk):
         return None
-    v_prev = np.zeros(6) if ctx.v_prev is None else ctx.v_prev
-    return v_prev, b.jerk * b.dt * b.dt
+    v_prev = np.zeros(6) if ctx.v_prev is None else np.asarray(ctx.v_prev, dtype=np.float64)
+    a_prev = np.zeros(6)
+    if ctx.v_prev is not None and ctx.v_prev2 is not None:
+        a_prev = (v_prev[:6] - np.asarray(ctx.v_prev2, dtype=np.float64)[:6]) / b.dt
+    return BandReach(v_prev, a_prev, b.jerk, b.accel, b.dt)
 
 
 @dataclass(frozen=True)

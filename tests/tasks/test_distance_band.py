@@ -249,3 +249,80 @@ def test_a_planned_follow_keeps_its_horizontal_distance_in_the_band():
     assert unbanded.band is None  # type: ignore[attr-defined]
     given = compile_shot(load_shot_data(_follow_plan({"distance_band": 0.1}, tolerance=0.25)))
     assert math.isclose(given.secondary[0].cost.band, 0.1)  # type: ignore[attr-defined]
+
+
+def test_a_camera_out_of_its_band_turns_back_along_the_jerk_limited_curve() -> None:
+    """BandReach.bound: while the camera drifts out, the least approach speed a row can
+    ask at this step is the last one changed by a step of the acceleration the camera
+    can reach (its acceleration along the row less a step of jerk, capped by the
+    acceleration); coming back, the last one less a step of jerk at rest."""
+    from shotkit.tasks.secondary import BandReach
+
+    G = np.array([[1.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0, 0.0, 0.0]])
+    v = np.array([2.0, -0.5, 0.0, 0.0, 0.0, 0.0])  # moving out along both rows
+    j, a, dt = 16.0, 2.4, 0.02
+    steady = BandReach(v, np.zeros(6), j, a, dt)
+    np.testing.assert_allclose(steady.bound(G), [2.0 - j * dt * dt, 0.5 - j * dt * dt])
+    # already slowing at 1 m/s^2 along the first row: one more step of jerk on top
+    braking = BandReach(v, np.array([-1.0, 0.0, 0.0, 0.0, 0.0, 0.0]), j, a, dt)
+    assert braking.bound(G)[0] == pytest.approx(2.0 - (1.0 + j * dt) * dt)
+    # slowing at the braking's acceleration already: no more than it
+    full = BandReach(v, np.array([-3.0, 0.0, 0.0, 0.0, 0.0, 0.0]), j, a, dt)
+    assert full.bound(G)[0] == pytest.approx(2.0 - a * dt)
+    # speeding out at 1 m/s^2: the least it can do is to speed out a little less
+    out = BandReach(v, np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]), j, a, dt)
+    assert out.bound(G)[0] == pytest.approx(2.0 + (1.0 - j * dt) * dt)
+    # coming back already: a return that speeds up no faster than linearly, whatever
+    # the acceleration (a harder one overshoots to the band's other side)
+    back = BandReach(-v, np.array([-3.0, 0.0, 0.0, 0.0, 0.0, 0.0]), j, a, dt)
+    np.testing.assert_allclose(back.bound(G), [-2.0 - j * dt * dt, -0.5 - j * dt * dt])
+
+
+def test_an_over_the_shoulder_walk_is_brought_back_to_its_band() -> None:
+    """A newcomer's shot, from the README (two people walking side by side, the camera
+    started ahead of them): the framing drives the camera away from Alice, and the band
+    could only slow its drift by jerk dt^2 a step (0.16 m/s^2 at dt 0.02): 1.44 times
+    the set distance at 7 s, 0.75 at 4 s, no row giving way. Now the camera turns back
+    as its jerk and acceleration allow: within 0.51 of the distance (the framing rows
+    still push, and the band gives way, reported) and the jerk within the gate."""
+
+    def person(name: str, y: float, r: float, h: float, anchors: dict) -> dict[str, Any]:
+        return {
+            "name": name,
+            "shape": {"kind": "capsule", "radius": r, "height": h},
+            "pose": {"position": [-3.0, y, h / 2]},
+            "anchors": anchors,
+            "motion": {"kind": "line", "direction": [1, 0, 0], "speed": 0.8},
+        }
+
+    data = {
+        "name": "ots_walk",
+        "scene": {
+            "objects": [
+                person("alice", 0.0, 0.22, 1.65, {"head": [0, 0, 0.68]}),
+                person("bob", 1.0, 0.25, 1.8, {"head": [0, 0, 0.72], "shoulder": [0, 0.05, 0.5]}),
+            ]
+        },
+        "camera": {
+            "fov": 50,
+            "resolution": [640, 480],
+            "position": [-1.8, 3.0, 1.75],
+            "look_at": [-3, 0, 1.5],
+        },
+        "timing": {"duration": 4.0, "dt": 0.02},
+        "move": {
+            "kind": "external_view",
+            "subject": "alice.head",
+            "other": "bob.shoulder",
+            "side": "right",
+            "at": [0.4, 0.4],
+            "other_at": [0.8, 0.6],
+        },
+    }
+    traj = simulate(compile_shot(load_shot_data(data)))
+    error = traj.metrics["distance.distance_error"]
+    assert np.nanmax(np.abs(error)) < 0.55
+    from shotkit.sim.motion import jerk_after, motion_metrics
+
+    jerk = jerk_after(motion_metrics(traj)["jerk_linear"], traj.t)
+    assert jerk is not None and jerk <= 20.0 + 1e-6
