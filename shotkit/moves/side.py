@@ -34,7 +34,7 @@ from shotkit.geometry.types import Array, Twist, Vec3
 from shotkit.moves._common import ScenePoint, cost_eval
 from shotkit.tasks.braking import brake_distance, damper_upper, stop_distance
 from shotkit.tasks.qp import DAMPER, Inequalities
-from shotkit.tasks.secondary import CostEval, StepContext
+from shotkit.tasks.secondary import CostEval, StepContext, band_reach
 
 Side = Literal["left", "right"]
 _Z = np.array([0.0, 0.0, 1.0])
@@ -151,7 +151,9 @@ class KeepSide:
         (:mod:`shotkit.tasks.braking`), within a reach of at least ``s_brake(max_speed)``;
         under a jerk bound (``ctx.brake.dt``) the acceleration-aware row of
         :func:`~shotkit.tasks.braking.damper_upper`, within a reach where the camera, as
-        fast as it approaches and accelerating toward the line, still stops.
+        fast as it approaches and accelerating toward the line, still stops; and a camera
+        already across the line (``d < 0``) is brought back no faster than its jerk allows
+        (:class:`~shotkit.tasks.secondary.BandReach`).
         """
         got = self.side_rate(ctx)
         reach = self.margin + DAMPER_REACH
@@ -170,7 +172,14 @@ class KeepSide:
         d, J, c = got
         if b is not None:
             G = -J[None, :]
-            return Inequalities(G, damper_upper(G, np.array([d]), c, b, ctx.v_prev), DAMPER)
+            up = damper_upper(G, np.array([d]), c, b, ctx.v_prev)
+            back = band_reach(ctx) if d < 0.0 else None
+            if back is not None:
+                # across the line already (a camera started on the wrong side): brought
+                # back as its jerk allows, not asked for a jump (0.94 m/s at the first
+                # step of an over-the-shoulder walk started on the other side)
+                up = np.maximum(up, back.bound(G))
+            return Inequalities(G, up, DAMPER)
         return Inequalities(-J[None, :], np.array([DAMPER_SPEED * d / reach + c]), DAMPER)
 
     def evaluate(self, ctx: StepContext) -> CostEval:

@@ -187,3 +187,48 @@ def test_the_damper_row_holds_the_camera_on_its_side(tmp_path):
         out[solver] = traj.metrics["side_distance"]
     assert out["projection"].min() < 0.0  # the pull wins over the soft barrier
     assert out["qp"].min() > 0.0
+
+
+def test_a_camera_started_across_the_line_is_brought_back_from_rest():
+    """A newcomer's over-the-shoulder walk with ``side: left`` while the camera stands
+    0.8 m on the right: the side's damper (a safety row, above the comfort rows) asked
+    for the whole way back at once, a first step of 0.94 m/s. Now the camera is brought
+    back as its jerk allows: from rest, within the motion limits, across in 1.5 s."""
+    from shotkit.api import compile_shot, load_shot_data, simulate
+    from shotkit.sim.motion import motion_metrics
+
+    def person(name, y, r, h, anchors):
+        return {
+            "name": name,
+            "shape": {"kind": "capsule", "radius": r, "height": h},
+            "pose": {"position": [-3.0, y, h / 2]},
+            "anchors": anchors,
+            "motion": {"kind": "line", "direction": [1, 0, 0], "speed": 0.8},
+        }
+
+    data = {
+        "name": "wrong_side",
+        "scene": {
+            "objects": [
+                person("alice", 0.0, 0.22, 1.65, {"head": [0, 0, 0.68]}),
+                person("bob", 1.0, 0.25, 1.8, {"shoulder": [0, 0.05, 0.5]}),
+            ]
+        },
+        "camera": {"fov": 50, "position": [-2.2, 2.8, 1.7], "look_at": [-3.0, 0.0, 1.4]},
+        "timing": {"duration": 2.0, "dt": 0.01},
+        "move": {
+            "kind": "external_view",
+            "subject": "alice.head",
+            "other": "bob.shoulder",
+            "side": "left",
+            "at": [0.4, 0.4],
+            "other_at": [0.8, 0.6],
+        },
+    }
+    traj = simulate(compile_shot(load_shot_data(data)))
+    side = traj.metrics["side_distance"]
+    assert side[0] < -0.5  # it starts across the line
+    assert np.linalg.norm(traj.v[0, :3]) <= 0.05  # the first step from rest
+    m = motion_metrics(traj)
+    assert np.nanmax(m["acc_linear"]) <= 3.0 + 1e-6
+    assert side[int(1.5 / 0.01)] >= -1e-6  # on its side by 1.5 s
