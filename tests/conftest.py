@@ -490,3 +490,40 @@ def tmpfs(tmp_path: Path) -> Callable[[str], Path]:
     yield mount
     for disk in mounted:
         subprocess.run(["umount", "-l", str(disk)], check=False)
+
+
+def walking_pair_shot(
+    name: str, camera: dict[str, Any], side: str, duration: float, dt: float
+) -> dict[str, Any]:
+    """A newcomer's over-the-shoulder walk (README only, defaults): Alice and Bob walking
+    side by side along +x at 0.8 m/s, an ``external_view`` of Alice over Bob's shoulder
+    kept on ``side``, the camera as ``camera`` gives it."""
+
+    def person(who: str, y: float, r: float, h: float, anchors: dict) -> dict[str, Any]:
+        return {
+            "name": who,
+            "shape": {"kind": "capsule", "radius": r, "height": h},
+            "pose": {"position": [-3.0, y, h / 2]},
+            "anchors": anchors,
+            "motion": {"kind": "line", "direction": [1, 0, 0], "speed": 0.8},
+        }
+
+    return {
+        "name": name,
+        "scene": {
+            "objects": [
+                person("alice", 0.0, 0.22, 1.65, {"head": [0, 0, 0.68]}),
+                person("bob", 1.0, 0.25, 1.8, {"head": [0, 0, 0.72], "shoulder": [0, 0.05, 0.5]}),
+            ]
+        },
+        "camera": camera,
+        "timing": {"duration": duration, "dt": dt},
+        "move": {
+            "kind": "external_view",
+            "subject": "alice.head",
+            "other": "bob.shoulder",
+            "side": side,
+            "at": [0.4, 0.4],
+            "other_at": [0.8, 0.6],
+        },
+    }

@@ -464,18 +464,20 @@ def test_the_visibility_gate_starts_at_the_reveal(plan: Plan, traj: Trajectory) 
     assert not _by_name(evaluate(own, plan, mt, {}))["visibility.board.share_below"].passed
 
 
-def _dialogue(subject: str, other: str) -> Plan:
-    def person(name: str, x: float) -> dict[str, Any]:
-        return {
-            "name": name,
-            "shape": {"kind": "capsule", "radius": 0.22, "height": 1.75},
-            "pose": {"position": [x, 2.0, 0.875]},
-            "anchors": {"head": [0, 0, 0.72], "chest": [0, 0, 0.4]},
-        }
+def _person(name: str, x: float, y: float) -> dict[str, Any]:
+    """A person standing at ``(x, y)``: a capsule with head and chest anchors."""
+    return {
+        "name": name,
+        "shape": {"kind": "capsule", "radius": 0.22, "height": 1.75},
+        "pose": {"position": [x, y, 0.875]},
+        "anchors": {"head": [0, 0, 0.72], "chest": [0, 0, 0.4]},
+    }
 
+
+def _dialogue(subject: str, other: str) -> Plan:
     data: dict[str, Any] = {
         "name": "dialogue",
-        "scene": {"objects": [person("alice", -0.4), person("bob", 0.9)]},
+        "scene": {"objects": [_person("alice", -0.4, 2.0), _person("bob", 0.9, 2.0)]},
         "camera": {
             "fov": 50,
             "resolution": [64, 36],
@@ -531,17 +533,15 @@ def test_an_anchor_s_gate_reads_its_own_metric_and_names_it(plan: Plan, traj: Tr
 
 
 def test_a_group_gates_each_member_s_sphere() -> None:
-    def person(name: str, x: float) -> dict[str, Any]:
-        return {
-            "name": name,
-            "shape": {"kind": "capsule", "radius": 0.22, "height": 1.75},
-            "pose": {"position": [x, 3.0, 0.875]},
-            "anchors": {"head": [0, 0, 0.72]},
-        }
-
     data: dict[str, Any] = {
         "name": "group",
-        "scene": {"objects": [person("ann", -0.5), person("ben", 0.5), person("cal", 0.0)]},
+        "scene": {
+            "objects": [
+                _person("ann", -0.5, 3.0),
+                _person("ben", 0.5, 3.0),
+                _person("cal", 0.0, 3.0),
+            ]
+        },
         "camera": {
             "fov": 50,
             "resolution": [64, 36],

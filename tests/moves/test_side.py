@@ -12,6 +12,7 @@ from shotkit.moves._common import ScenePoint
 from shotkit.moves.side import KeepSide, side_normal
 from shotkit.scene.motion import CirclePath, LinePath
 from shotkit.scene.world import BoxShape, SceneObject, World
+from tests.conftest import walking_pair_shot
 
 
 def _obj(name: str, p, motion=None, anchors=None) -> SceneObject:
@@ -197,34 +198,8 @@ def test_a_camera_started_across_the_line_is_brought_back_from_rest():
     from shotkit.api import compile_shot, load_shot_data, simulate
     from shotkit.sim.motion import motion_metrics
 
-    def person(name, y, r, h, anchors):
-        return {
-            "name": name,
-            "shape": {"kind": "capsule", "radius": r, "height": h},
-            "pose": {"position": [-3.0, y, h / 2]},
-            "anchors": anchors,
-            "motion": {"kind": "line", "direction": [1, 0, 0], "speed": 0.8},
-        }
-
-    data = {
-        "name": "wrong_side",
-        "scene": {
-            "objects": [
-                person("alice", 0.0, 0.22, 1.65, {"head": [0, 0, 0.68]}),
-                person("bob", 1.0, 0.25, 1.8, {"shoulder": [0, 0.05, 0.5]}),
-            ]
-        },
-        "camera": {"fov": 50, "position": [-2.2, 2.8, 1.7], "look_at": [-3.0, 0.0, 1.4]},
-        "timing": {"duration": 2.0, "dt": 0.01},
-        "move": {
-            "kind": "external_view",
-            "subject": "alice.head",
-            "other": "bob.shoulder",
-            "side": "left",
-            "at": [0.4, 0.4],
-            "other_at": [0.8, 0.6],
-        },
-    }
+    camera = {"fov": 50, "position": [-2.2, 2.8, 1.7], "look_at": [-3.0, 0.0, 1.4]}
+    data = walking_pair_shot("wrong_side", camera, "left", 2.0, 0.01)
     traj = simulate(compile_shot(load_shot_data(data)))
     side = traj.metrics["side_distance"]
     assert side[0] < -0.5  # it starts across the line

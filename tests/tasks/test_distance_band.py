@@ -20,6 +20,7 @@ from shotkit.scene.shapes import SphereShape
 from shotkit.scene.world import SceneObject, World
 from shotkit.tasks.qp import DISTANCE
 from shotkit.tasks.secondary import DISTANCE_GAIN, KeepDistance, StepContext, distance_band_rows
+from tests.conftest import walking_pair_shot
 
 CAMERA = PinholeCamera.from_fov(60.0, 640, 480)
 
@@ -286,39 +287,13 @@ def test_an_over_the_shoulder_walk_is_brought_back_to_its_band() -> None:
     as its jerk and acceleration allow: within 0.51 of the distance (the framing rows
     still push, and the band gives way, reported) and the jerk within the gate."""
 
-    def person(name: str, y: float, r: float, h: float, anchors: dict) -> dict[str, Any]:
-        return {
-            "name": name,
-            "shape": {"kind": "capsule", "radius": r, "height": h},
-            "pose": {"position": [-3.0, y, h / 2]},
-            "anchors": anchors,
-            "motion": {"kind": "line", "direction": [1, 0, 0], "speed": 0.8},
-        }
-
-    data = {
-        "name": "ots_walk",
-        "scene": {
-            "objects": [
-                person("alice", 0.0, 0.22, 1.65, {"head": [0, 0, 0.68]}),
-                person("bob", 1.0, 0.25, 1.8, {"head": [0, 0, 0.72], "shoulder": [0, 0.05, 0.5]}),
-            ]
-        },
-        "camera": {
-            "fov": 50,
-            "resolution": [640, 480],
-            "position": [-1.8, 3.0, 1.75],
-            "look_at": [-3, 0, 1.5],
-        },
-        "timing": {"duration": 4.0, "dt": 0.02},
-        "move": {
-            "kind": "external_view",
-            "subject": "alice.head",
-            "other": "bob.shoulder",
-            "side": "right",
-            "at": [0.4, 0.4],
-            "other_at": [0.8, 0.6],
-        },
+    camera = {
+        "fov": 50,
+        "resolution": [640, 480],
+        "position": [-1.8, 3.0, 1.75],
+        "look_at": [-3, 0, 1.5],
     }
+    data = walking_pair_shot("ots_walk", camera, "right", 4.0, 0.02)
     traj = simulate(compile_shot(load_shot_data(data)))
     error = traj.metrics["distance.distance_error"]
     assert np.nanmax(np.abs(error)) < 0.55
