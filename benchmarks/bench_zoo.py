@@ -82,7 +82,7 @@ def measure_shot(
     from shotkit.constraints.obstacles import ObstacleAvoidance
     from shotkit.errors import SolveError
     from shotkit.measure import MeasureOptions, measure
-    from shotkit.scene.regions import Region
+    from shotkit.scene.regions import unique
     from shotkit.sim.motion import motion_metrics
     from shotkit.sinks import RenderJob, shot_summary
     from shotkit.tasks.secondary import KeepDistance
@@ -106,11 +106,7 @@ def measure_shot(
         }
     t_sim = time.perf_counter() - t0
     gate_targets = expect_targets(loaded.spec.expect, plan)  # what the gates measure
-    seen: dict[str, Region] = {}
-    for target in (*gate_targets, *output_targets(loaded)):
-        reg = Region.of(target)
-        seen.setdefault(reg.name, reg)
-    targets = tuple(seen.values()) if visibility else ()
+    targets = unique([*gate_targets, *output_targets(loaded)]) if visibility else ()
     out = loaded.spec.output
     measured = measure(traj, plan, MeasureOptions(visibility=targets))
     mt = measured.trajectory

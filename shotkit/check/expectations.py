@@ -19,7 +19,7 @@ import numpy as np
 
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array, Index
-from shotkit.scene.regions import Region
+from shotkit.scene.regions import Region, unique
 from shotkit.shotfile.common import Loc
 from shotkit.shotfile.expect import (
     DEFAULTS,
@@ -177,10 +177,7 @@ def visibility_targets(expect: ExpectSpec | None, plan: Plan | None = None) -> l
     spec = expect if plan is None else gates(expect, plan)[0]
     if spec is None or not spec.visibility:
         return []
-    out: dict[str, Region] = {}
-    for v in spec.visibility:
-        out.setdefault(v.name, _region(v))
-    return list(out.values())
+    return list(unique(_region(v) for v in spec.visibility))
 
 
 def _region(v: VisibilityExpect) -> Region:

@@ -21,7 +21,7 @@ from shotkit.check.golden import (
 )
 from shotkit.errors import GoldenError, OutputError, SolveError, UsageError
 from shotkit.geometry.lens import fov_deg
-from shotkit.scene.regions import Region
+from shotkit.scene.regions import Region, unique
 from shotkit.shotfile.expect import ExpectSpec, GoldenTolerance
 from shotkit.shotfile.load import LoadedShot
 
@@ -158,15 +158,11 @@ def prepare_check(
     # what the checks need, and what `render` measures of this shot: a check's folder
     # holds the render's outputs but the frames
     # (with the default gates on, a cinematic shot's task targets too)
-    seen: dict[str, Region] = {}
-    targets: list[str | Region] = [*visibility_targets(shot.spec.expect, plan)]
-    for target in [*targets, *output_targets(shot)]:
-        reg = Region.of(target)
-        seen.setdefault(reg.name, reg)
+    seen = unique([*visibility_targets(shot.spec.expect, plan), *output_targets(shot)])
     return CheckRun(
         plan=plan,
         expect=shot.spec.expect,
-        visibility=tuple(seen.values()),
+        visibility=seen,
         visibility_threshold=shot.spec.output.visibility_threshold,
         clearance_threshold=shot.spec.output.clearance_threshold,
         source=str(Path(shot.path).absolute()),  # export OUT reads it from any folder

@@ -149,6 +149,7 @@ class Renderer(Closing):
             raise
         self.names: tuple[str, ...] = tuple(self._gs.nodes)
         self._labels = {name: i + 1 for i, name in enumerate(self.names)}
+        self._bodies: dict[str, tuple[str, ...]] = {}  # an object and its parts (_body)
 
     # ------------------------------------------------------------------ lifecycle
     def close(self) -> None:
@@ -260,7 +261,7 @@ class Renderer(Closing):
             shown = labels == self.label(reg.object)
             if reg.anchor is not None:
                 # a region is the object's and its attached parts' (a head on a body)
-                body = tuple(n for n in self.world.parts_of(reg.object) if n in self._labels)
+                body = self._body(reg.object)
                 shown = np.isin(labels, [self._labels[n] for n in body])
             if not np.any(shown):
                 out[reg.name] = 0.0
@@ -285,6 +286,12 @@ class Renderer(Closing):
                 int(np.count_nonzero(shown)), int(np.count_nonzero(own((reg.object,))))
             ).fraction
         return out
+
+    def _body(self, name: str) -> tuple[str, ...]:
+        """``name`` and its rendered attached parts (``World.parts_of``), found once."""
+        if name not in self._bodies:
+            self._bodies[name] = tuple(n for n in self.world.parts_of(name) if n in self._labels)
+        return self._bodies[name]
 
     def region_pixels(
         self, region: Region, T_wc: Pose, t: float = 0.0

@@ -10,12 +10,13 @@ and the gates that read it (``shotkit.check``) agree on it.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 from shotkit.geometry.types import Vec3
 from shotkit.scene.world import World
 
-__all__ = ["Region"]
+__all__ = ["Region", "unique"]
 
 
 @dataclass(frozen=True)
@@ -57,3 +58,12 @@ class Region:
     def of(cls, target: str | Region) -> Region:
         """``target`` as a Region: a plain string is a whole object."""
         return target if isinstance(target, Region) else cls(target)
+
+
+def unique(targets: Iterable[str | Region]) -> tuple[Region, ...]:
+    """``targets`` as Regions, each name once (its first occurrence), in order."""
+    out: dict[str, Region] = {}
+    for target in targets:
+        reg = Region.of(target)
+        out.setdefault(reg.name, reg)
+    return tuple(out.values())

@@ -379,7 +379,7 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
 
         grad = None
         ctx = None
-        if plan.secondary:
+        if plan.secondary or row_sources:  # one context for the costs and the row sources
             ctx = StepContext(
                 t,
                 T_wc,
@@ -390,6 +390,8 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                 brake=brake,
                 v_prev2=v_prev2,
             )
+        if plan.secondary:
+            assert ctx is not None
             grad = np.zeros(6)
             seen.clear()
             for j, wc in enumerate(plan.secondary):
@@ -418,18 +420,8 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
                     if q is not None and q.G.shape[0]:
                         rows.append(q)
             if row_sources:
+                assert ctx is not None
                 rctx = ctx
-                if rctx is None:
-                    rctx = StepContext(
-                        t,
-                        T_wc,
-                        world,
-                        _step_camera(plan, log_z),
-                        sensor,
-                        v_prev,
-                        brake=brake,
-                        v_prev2=v_prev2,
-                    )
                 for j, source in enumerate(row_sources):
                     q = source.inequalities(rctx)
                     if q is not None and q.G.shape[0]:
