@@ -211,13 +211,8 @@ def _task_regions(plan: Plan) -> list[Region]:
     from shotkit.features.group import GroupFeature
     from shotkit.geometry.primitives import PointSet
 
-    out: dict[str, Region] = {}
-
-    def add(reg: Region) -> None:
-        obj = plan.world.objects.get(reg.object)
-        if obj is not None and obj.visible:
-            out.setdefault(reg.name, reg)
-
+    found_all: list[Region] = []
+    add = found_all.append
     for task in plan.tasks:
         radii = task.feature.radii if isinstance(task.feature, GroupFeature) else None
         points: dict[str, list[tuple[str | None, float]]] = {}
@@ -241,7 +236,8 @@ def _task_regions(plan: Plan) -> list[Region]:
                 add(Region(name, found[0][0]))
             else:
                 add(Region(name))
-    return list(out.values())
+    objects = plan.world.objects
+    return [r for r in unique(found_all) if r.object in objects and objects[r.object].visible]
 
 
 def _safety(plan: Plan) -> float:
