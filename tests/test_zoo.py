@@ -24,11 +24,11 @@ import zoo  # noqa: E402
 
 #: Generated shots the defaults do not hold yet: name -> the gates that fail.
 NOT_YET: dict[str, str] = {
-    "group_spread_0": "visibility: ann and cal under 0.95 visible in 13 % of the frames (0 at"
-    " worst): ben hides ann's head from the camera's start until 1.5 s, and at 2.3-3.0 s"
-    " they scatter from the huddle faster than a camera under 3 m/s^2 backs away from the"
-    " 1.5 m its framing asks of the huddle (the framing rows give way on 65 steps); the guide"
-    " does not plan a group in an open scene",
+    "group_spread_0": "visibility: ann under 0.95 visible in 11 % of the counted frames"
+    " (0.12 at worst): ben hides her head from the camera's start (0.90 visible at t = 0)"
+    " until 1.6 s, and nothing in the defaults keeps a group's members from hiding each"
+    " other (avoid_occlusions per member, with or without line-of-sight rows, was tried:"
+    " mixed); the scatter no longer cuts anyone out of the frame (the group's preview)",
 }
 
 SUBSET = zoo.zoo_subset()

@@ -24,10 +24,12 @@ matching blends of the targets' rows: ``d x_hi = (dx_hi/dX) dX + (dx_hi/dZ) dZ``
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
+from numpy.typing import NDArray
 
 from shotkit.features.base import register
 from shotkit.features.point import camera_points
@@ -191,6 +193,13 @@ class GroupLimits:
         Fastest approach to an edge at ``reach`` (frames/s); distances: m/s at 0.5 m.
     reach : float
         Fraction of the frame from an edge limit where its row starts.
+    policy : str
+        How the size is met (``policy_rows``).
+    preview : float
+        Seconds ahead (s) whose target images are kept inside the frame too (0: only
+        now). Each of ``preview_times`` adds the edge rows of the targets where they will
+        be, with a damper of that time constant: the camera makes room before a group
+        spreads, at its limits, instead of after (``rows``).
     """
 
     feature: GroupFeature
@@ -200,6 +209,13 @@ class GroupLimits:
     speed: float = 0.5
     reach: float = 0.05
     policy: str = "dolly"
+    preview: float = 0.0
+
+    def preview_times(self) -> tuple[float, ...]:
+        """The look-ahead times (s) of the preview rows: half the preview and all of it."""
+        if self.preview <= 0.0:
+            return ()
+        return (0.5 * self.preview, self.preview)
 
     def policy_rows(self, L: Interaction, T_cw: Pose, prim: PointSet) -> Interaction:
         """The interaction matrix (3, 7) with the zoom the policy allows on the size row.
@@ -230,45 +246,33 @@ class GroupLimits:
         return L
 
     def rows(
-        self, T_cw: Pose, prim: PointSet, drift: Array | None, log_zoom: float | None = None
+        self,
+        T_cw: Pose,
+        prim: PointSet,
+        drift: Array | None,
+        log_zoom: float | None = None,
+        ahead: Sequence[tuple[float, PointSet]] = (),
     ) -> tuple[Array, Array]:
         """``G v <= upper``: rows (m, 6) and bounds (m,); (m, 7) with a zoom.
 
         ``drift`` (n, 3): the targets' own velocities in the camera frame (the camera
         still), or None for still targets. ``log_zoom``: ``ln z`` of the zoom (None: a
         fixed lens); image positions then scale by ``z`` and move with the zoom rate
-        ``d ln z/dt`` as ``x d ln z/dt``.
+        ``d ln z/dt`` as ``x d ln z/dt``. ``ahead``: ``(tau, prim)``, the targets ``tau``
+        seconds from now (``preview_times``). Their edge rows ask that the camera, going
+        on at ``v``, frame them then: ``gap + tau d gap/dt >= 0`` to first order, with the
+        camera's part of ``d gap/dt`` only (their motion up to then is in ``prim``). A
+        target then behind the camera has no row.
         """
-        cam, f = self.camera, self.feature
-        P = camera_points(T_cw, prim)
-        xl, xh, yl, yh = extents(P, f.radii)
-        rl, rh, ql, qh = extent_rows(P, f.radii)
-        if log_zoom is not None:
-            z = float(np.exp(log_zoom))
-            xl, xh, yl, yh = z * xl, z * xh, z * yl, z * yh
-            rl, rh, ql, qh = (
-                np.hstack([z * J, v[:, None]]) for J, v in ((rl, xl), (rh, xh), (ql, yl), (qh, yh))
-            )
-        # the limits [margin, 1 - margin] of the frame, in normalized coordinates
-        m = self.margin
-        (lo_x, lo_y), (hi_x, hi_y) = cam.fraction_to_normalized(np.array([[m, m], [1 - m, 1 - m]]))
-        reach_x, reach_y = self.reach * cam.width / cam.fx, self.reach * cam.height / cam.fy
-        spd_x, spd_y = self.speed * cam.width / cam.fx, self.speed * cam.height / cam.fy
         G: list[Array] = []
         up: list[Array] = []
-        # a target moving with the camera still: dP/dt = drift, the extent moves as the
-        # twist rows' position part with v = -drift (dP/dt = -v for a translation)
-        for val, J, lim, sign, reach, spd in (
-            (xl, rl, lo_x, -1.0, reach_x, spd_x),
-            (xh, rh, hi_x, 1.0, reach_x, spd_x),
-            (yl, ql, lo_y, -1.0, reach_y, spd_y),
-            (yh, qh, hi_y, 1.0, reach_y, spd_y),
-        ):
-            gap = sign * (lim - val)  # >= 0 inside
-            c = np.zeros(val.shape) if drift is None else -(J[:, :3] * drift).sum(1)
-            # d gap/dt = -sign (J v + c) >= -spd gap / reach
-            G.append(sign * J)
-            up.append(spd * gap / reach - sign * c)
+        P = camera_points(T_cw, prim)
+        self._edge_rows(P, drift, log_zoom, None, G, up)
+        for tau, prim_f in ahead:
+            P_f = camera_points(T_cw, prim_f)
+            front = P_f[:, 2] - self.feature.radii > 1e-3
+            if front.any():
+                self._edge_rows(P_f[front], None, log_zoom, tau, G, up, front)
         if self.distance is not None:
             C = -T_cw[:3, :3].T @ T_cw[:3, 3]  # camera centre (world)
             R_wc = T_cw[:3, :3].T
@@ -284,6 +288,53 @@ class GroupLimits:
             G.append(np.vstack([row, -row]))
             up.append(np.array([2.0 * (hi - dist) - cv, 2.0 * (dist - lo) + cv]))
         return np.vstack(G), np.concatenate(up)
+
+    def _edge_rows(
+        self,
+        P: Array,
+        drift: Array | None,
+        log_zoom: float | None,
+        tau: float | None,
+        G: list[Array],
+        up: list[Array],
+        which: NDArray[np.bool_] | None = None,
+    ) -> None:
+        """Append the rows keeping the spheres (centres ``P`` (n, 3), camera frame; the
+        radii of ``which`` of the feature's targets, all by default) inside the frame's
+        margin, ``gap`` the distance to each edge: ``d gap/dt >= -gap / tau`` (s), or with
+        ``tau`` None the approach of ``speed`` at ``reach`` (``-speed gap / reach``)."""
+        cam, f = self.camera, self.feature
+        radii = f.radii if which is None else f.radii[which]
+        xl, xh, yl, yh = extents(P, radii)
+        rl, rh, ql, qh = extent_rows(P, radii)
+        if log_zoom is not None:
+            z = float(np.exp(log_zoom))
+            xl, xh, yl, yh = z * xl, z * xh, z * yl, z * yh
+            rl, rh, ql, qh = (
+                np.hstack([z * J, v[:, None]]) for J, v in ((rl, xl), (rh, xh), (ql, yl), (qh, yh))
+            )
+        # the limits [margin, 1 - margin] of the frame, in normalized coordinates
+        m = self.margin
+        (lo_x, lo_y), (hi_x, hi_y) = cam.fraction_to_normalized(np.array([[m, m], [1 - m, 1 - m]]))
+        if tau is None:
+            reach_x, reach_y = self.reach * cam.width / cam.fx, self.reach * cam.height / cam.fy
+            spd_x, spd_y = self.speed * cam.width / cam.fx, self.speed * cam.height / cam.fy
+        else:
+            reach_x = reach_y = tau
+            spd_x = spd_y = 1.0
+        # a target moving with the camera still: dP/dt = drift, the extent moves as the
+        # twist rows' position part with v = -drift (dP/dt = -v for a translation)
+        for val, J, lim, sign, reach, spd in (
+            (xl, rl, lo_x, -1.0, reach_x, spd_x),
+            (xh, rh, hi_x, 1.0, reach_x, spd_x),
+            (yl, ql, lo_y, -1.0, reach_y, spd_y),
+            (yh, qh, hi_y, 1.0, reach_y, spd_y),
+        ):
+            gap = sign * (lim - val)  # >= 0 inside
+            c = np.zeros(val.shape) if drift is None else -(J[:, :3] * drift).sum(1)
+            # d gap/dt = -sign (J v + c) >= -spd gap / reach
+            G.append(sign * J)
+            up.append(spd * gap / reach - sign * c)
 
 
 def target_sphere(target: AnchorRef | GroupTargetSpec, world: World) -> tuple[AnchorRef, float]:

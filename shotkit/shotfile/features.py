@@ -341,6 +341,11 @@ class GroupFeatureSpec(_FeatureBase):
     distance: tuple[Length, Length] | None = Field(
         None, description="solver qp: [min, max] distance (m) from the group's centroid"
     )
+    preview: Annotated[Float, Field(ge=0, le=10)] = Field(
+        2.0,
+        description="solver qp: seconds (s) ahead whose target images are kept inside the"
+        " frame too, so the camera makes room before the group spreads (0: only now)",
+    )
     builder: ClassVar[str] = "shotkit.features.group:build"
 
     def image_form(self) -> ImageForm:

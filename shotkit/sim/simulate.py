@@ -163,9 +163,17 @@ def _limit_rows(
     object of the task moves (False: no drift)."""
     assert isinstance(prim, PointSet)
     drift = None
+    ahead: list[tuple[float, PointSet]] = []
     if moving:
         drift = _point_velocities(plan, task, prim, t) @ T_cw[:3, :3].T
-    G, upper = task.limits.rows(T_cw, prim, drift, log_z)
+        end = plan.stop.duration
+        for tau in task.limits.preview_times():
+            t_f = min(t + tau, end)  # the targets hold their last pose after the shot
+            if t_f - t > 1e-9:
+                prim_f = task.source.at(plan.world, t_f)
+                assert isinstance(prim_f, PointSet)
+                ahead.append((t_f - t, prim_f))
+    G, upper = task.limits.rows(T_cw, prim, drift, log_z, ahead)
     return Inequalities(G, upper, FRAMING)
 
 

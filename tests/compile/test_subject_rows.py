@@ -93,13 +93,25 @@ def test_a_cinematic_group_keeps_the_camera_off_its_members() -> None:
     traj = simulate(plan)
     assert least_gap(traj) >= SUBJECT_CLEARANCE - 1e-3
     assert np.nanmax(motion_metrics(traj)["acc_linear"]) <= 3.0 + 1e-6
-    # without the rows the framing holds the camera where she walks at it: 0.10 m off
-    # her (without the feed-forward, the run died with the group behind the camera)
+    # without the rows nothing keeps her off: the framing holds the camera where she
+    # walks at it (0.10 m off her), or she walks past it and the group ends behind the
+    # camera (which of the two is a matter of the last digits: under the floors the first,
+    # under the newest dependencies the second)
     bare = dataclasses.replace(plan, rows=tuple(r for r in plan.rows if r is not rows))
-    assert least_gap(simulate(bare)) < SUBJECT_CLEARANCE - 0.3
+    try:
+        assert least_gap(simulate(bare)) < SUBJECT_CLEARANCE - 0.3
+    except SolveError as exc:
+        assert "the group is behind the camera" in str(exc)
+    # without the feed-forward and the group's preview as well, the run dies so in any
+    # case
     lazy = dataclasses.replace(bare, control=dataclasses.replace(bare.control, feedforward=0.0))
+    (task,) = lazy.tasks
+    blind = dataclasses.replace(
+        lazy,
+        tasks=(dataclasses.replace(task, limits=dataclasses.replace(task.limits, preview=0.0)),),
+    )
     with pytest.raises(SolveError, match="the group is behind the camera"):
-        simulate(lazy)
+        simulate(blind)
 
 
 def test_row_sources_see_the_braking_curve_without_a_secondary_cost() -> None:

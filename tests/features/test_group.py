@@ -93,3 +93,43 @@ def test_limit_rows_are_the_gap_rates(rng):
         - gaps(T_wc @ se3.exp(-v * h), prim.P - vel * h)
     ) / (2 * h)
     np.testing.assert_allclose(G @ v + (rate * g0 - upper), -fd, atol=1e-6)
+
+
+def test_preview_rows_frame_the_targets_ahead_to_first_order(rng):
+    """A preview row of the targets ``tau`` s ahead says ``gap + tau d gap/dt >= 0``
+    with the camera's part of ``d gap/dt`` only: ``G v - upper`` is
+    ``-(gap / tau + d gap/dt)``, against central differences of the gaps of those
+    targets with the camera moving along ``v``. The present rows come first, unchanged,
+    and a target that will be behind the camera has no row."""
+    prim, r = _group(rng)
+    feat = GroupFeature(r, CAM.fx / CAM.width, CAM.fy / CAM.height)
+    lim = GroupLimits(feat, CAM, margin=0.02, preview=2.0)
+    assert lim.preview_times() == (1.0, 2.0)
+    assert GroupLimits(feat, CAM).preview_times() == ()
+    T_wc = look_at([0.3, -6.0, 1.5], prim.P.mean(axis=0))
+    T_cw = se3.inv(T_wc)
+    ahead_P = prim.P + np.array([[6.0, 0.0, 0.0], [-1.0, 0.0, 0.3], [0.0, 1.0, 0.0]])
+    v = rng.normal(size=6) * 0.3
+    lo_x, hi_x = ((np.array([0.02, 0.98]) * CAM.width - CAM.cx) / CAM.fx).tolist()
+    lo_y, hi_y = ((np.array([0.02, 0.98]) * CAM.height - CAM.cy) / CAM.fy).tolist()
+
+    def gaps(T_wc_, P_w):
+        T_cw_ = se3.inv(T_wc_)
+        xl, xh, yl, yh = extents(P_w @ T_cw_[:3, :3].T + T_cw_[:3, 3], r)
+        return np.concatenate([xl - lo_x, hi_x - xh, yl - lo_y, hi_y - yh])
+
+    G_now, up_now = lim.rows(T_cw, prim, None)
+    G, upper = lim.rows(T_cw, prim, None, ahead=[(1.5, PointSet(ahead_P))])
+    n = G_now.shape[0]
+    np.testing.assert_array_equal(G[:n], G_now)
+    np.testing.assert_array_equal(upper[:n], up_now)
+    g0 = gaps(T_wc, ahead_P)
+    assert (g0 < 0).any()  # the first target will be outside the frame the camera has now
+    h = 1e-6
+    fd = (gaps(T_wc @ se3.exp(v * h), ahead_P) - gaps(T_wc @ se3.exp(-v * h), ahead_P)) / (2 * h)
+    np.testing.assert_allclose(G[n:] @ v - upper[n:], -(g0 / 1.5 + fd), atol=1e-6)
+    # a target behind the camera then: rows for the two others only
+    behind = ahead_P.copy()
+    behind[1] = T_wc[:3, 3] - 2.0 * T_wc[:3, 2]
+    G_b, _ = lim.rows(T_cw, prim, None, ahead=[(1.5, PointSet(behind))])
+    assert G_b.shape[0] == n + 4 * 2
