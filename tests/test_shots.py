@@ -78,15 +78,27 @@ def needs_gl(path: Path) -> bool:
     return "kind: maximize_" in path.read_text(encoding="utf-8")
 
 
+#: The shots whose goldens CI's floors leg holds too (``floors``): the paper's law with
+#: ViSP's iteration counts (positioning, the towers), the cinematic QP with its safety
+#: rows (apex) and the zoom (dolly_zoom), 16 s of the example run of 190 s (one process
+#: a shot): the lowest declared numpy and scipy give the same trajectories within the
+#: goldens' tolerances. The newest leg holds every golden.
+FLOORS_SHOTS = ("positioning", "tower_points", "tower_line", "apex", "dolly_zoom")
+
+
 def shot_params(names: list[str] | None = None) -> list[object]:
     """One parameter per shot, each marked to be in the shared run (``shots``);
-    image-in-the-loop shots carry the ``render`` mark."""
+    image-in-the-loop shots carry the ``render`` mark, :data:`FLOORS_SHOTS` ``floors``."""
     paths = SHOTS if names is None else [ROOT / "shots" / f"{n}.yaml" for n in names]
     return [
         pytest.param(
             p.stem,
             id=p.stem,
-            marks=[pytest.mark.shots(p.stem), *([pytest.mark.render] if needs_gl(p) else [])],
+            marks=[
+                pytest.mark.shots(p.stem),
+                *([pytest.mark.render] if needs_gl(p) else []),
+                *([pytest.mark.floors] if p.stem in FLOORS_SHOTS else []),
+            ],
         )
         for p in paths
     ]
