@@ -198,8 +198,9 @@ class GroupLimits:
     preview : float
         Seconds ahead (s) whose target images are kept inside the frame too (0: only
         now). Each of ``preview_times`` adds the edge rows of the targets where they will
-        be, with a damper of that time constant: the camera makes room before a group
-        spreads, at its limits, instead of after (``rows``).
+        be then, asking that the camera, going on at its velocity, frame them then (to
+        first order): it makes room before a group spreads, at its limits, instead of
+        after (``rows``).
     """
 
     feature: GroupFeature
