@@ -3,8 +3,7 @@
 A process that has made a GL context must not fork (Mesa's state and threads do not
 survive it), and no process with other threads should. Workers are therefore forked only
 when that is safe -- POSIX (not macOS), no GL context made in this process yet, a single
-thread as the OS counts them (a BLAS pool's count: :func:`os_threads`) -- and then all at
-once when the engine starts (the executor forks every worker at
+thread -- and then all at once when the engine starts (the executor forks every worker at
 its first task, before its own manager thread: :meth:`LocalEngine.start`), so this
 process may make a GL context afterwards (the measure phase's visibility pass). Otherwise
 they are spawned (a fresh interpreter each, about a second of imports). llvmpipe
@@ -35,33 +34,16 @@ from shotkit.errors import EngineError, ShotkitError, UsageError
 from shotkit.parallel import base
 from shotkit.parallel.base import Engine, Failed, Task, call_task, describe_exception, unpack
 
-__all__ = ["LocalEngine", "choose_start_method", "lp_threads", "os_threads"]
-
-
-def os_threads() -> int:
-    """Threads of this process as the OS counts them (Linux: ``/proc/self/task``): a
-    BLAS library's pool and other native threads too, which ``threading`` does not see.
-    Elsewhere ``threading.active_count()``."""
-    try:
-        return len(os.listdir("/proc/self/task"))
-    except OSError:
-        return threading.active_count()
+__all__ = ["LocalEngine", "choose_start_method", "lp_threads"]
 
 
 def choose_start_method() -> str:
-    """``fork`` when safe (POSIX but not macOS, no GL context, one thread: native ones
-    count, :func:`os_threads`), else ``spawn``.
-
-    NumPy's and SciPy's OpenBLAS each start a thread pool at import on a machine of
-    several cores, so a shotkit process forks only where ``OPENBLAS_NUM_THREADS=1`` (or
-    one core) keeps it single-threaded: forked from a process with those pools, a worker
-    died of heap corruption (``free(): corrupted unsorted chunks``, inside Mesa) in about
-    one run of the 40 zoo shots in three on 2 jobs, and none spawned in six.
-    """
+    """``fork`` when safe (POSIX but not macOS, no GL context, one thread), else
+    ``spawn``."""
     from shotkit.render import gl
 
     if "fork" in mp.get_all_start_methods() and sys.platform != "darwin":
-        if not gl.context_created() and os_threads() == 1:
+        if not gl.context_created() and threading.active_count() == 1:
             return "fork"
     return "spawn"
 

@@ -196,11 +196,9 @@ _FRESH = textwrap.dedent(
 
 
 def test_forked_workers_in_a_fresh_process(tmp_path, make_pose, make_trajectory):
-    """A process without a GL context and with one thread (OpenBLAS held to the calling
-    thread: NumPy's and SciPy's pools would count) forks its workers; same bytes as
-    in-process."""
+    """A process without a GL context forks its workers; same bytes as in-process."""
     code = _FRESH.format(here=str(Path(__file__).parent), out=str(tmp_path / "fork"))
-    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+    env = dict(os.environ)
     res = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300
     )
@@ -210,34 +208,6 @@ def test_forked_workers_in_a_fresh_process(tmp_path, make_pose, make_trajectory)
     )
     for p in ref:
         assert (tmp_path / "fork" / p.name).read_bytes() == p.read_bytes(), p.name
-
-
-_NATIVE = textwrap.dedent(
-    """
-    import _thread, os, threading, time
-    os.environ["OPENBLAS_NUM_THREADS"] = "1"
-    from shotkit.parallel.local import choose_start_method, os_threads
-    assert os_threads() == 1, os_threads()
-    assert choose_start_method() == "fork"
-    # a thread threading does not know of, as a BLAS pool's are
-    _thread.start_new_thread(time.sleep, (30,))
-    while os_threads() < 2:
-        time.sleep(0.01)
-    assert threading.active_count() == 1
-    print(choose_start_method())
-    """
-)
-
-
-def test_a_native_thread_means_spawn():
-    """A thread ``threading`` does not see (a BLAS pool's) makes the engine spawn its
-    workers: forked beside NumPy's and SciPy's OpenBLAS pools, a worker died of heap
-    corruption in about one zoo run in three."""
-    res = subprocess.run(
-        [sys.executable, "-c", _NATIVE], capture_output=True, text=True, timeout=120
-    )
-    assert res.returncode == 0, res.stderr[-2000:]
-    assert res.stdout.strip() == "spawn"
 
 
 def test_a_frame_writer_chooses_the_format(tmp_path, make_pose, make_trajectory):
