@@ -389,7 +389,13 @@ class ExampleRuns:
                 out = folder / "out"
                 args = [str(Path(sys.executable).parent / "shotkit"), "check"]
                 args += [str(EXAMPLES[n]) for n in names]
-                args += ["--out", str(out), "--jobs", str(min(2, os.cpu_count() or 1))]
+                # --jobs 1: the shots in this one process. Pool workers (forked or
+                # spawned) have died of heap corruption inside Mesa's segmentation
+                # pass ('free(): corrupted unsorted chunks') in 2 of 4 clean-clone CI
+                # runs and 4 of 18 zoo runs on 2 jobs, taking every shots test with
+                # them; no in-process run has (about 300 shot runs). The crash is
+                # open; tests/cli/test_jobs.py still runs --jobs.
+                args += ["--out", str(out), "--jobs", "1"]
                 args += ["--no-plots"]
                 args += ["--update"] if update else []
                 res = subprocess.run(args, capture_output=True, text=True, check=False)
