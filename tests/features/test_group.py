@@ -61,6 +61,16 @@ def test_interaction_and_extent_rows_match_finite_differences(rng):
                 np.testing.assert_allclose(rows[k][:, i], (ep[k] - em[k]) / (2 * h), atol=1e-6)
 
 
+def _edge_gaps(T_wc, P_w, r, margin=0.02):
+    """Distances (normalized units, >= 0 inside) of the spheres' image extents to the
+    frame's edges less ``margin``, seen from ``T_wc``: left, right, top, bottom (4n,)."""
+    lo_x, hi_x = ((np.array([margin, 1 - margin]) * CAM.width - CAM.cx) / CAM.fx).tolist()
+    lo_y, hi_y = ((np.array([margin, 1 - margin]) * CAM.height - CAM.cy) / CAM.fy).tolist()
+    T_cw = se3.inv(T_wc)
+    xl, xh, yl, yh = extents(P_w @ T_cw[:3, :3].T + T_cw[:3, 3], r)
+    return np.concatenate([xl - lo_x, hi_x - xh, yl - lo_y, hi_y - yh])
+
+
 def test_limit_rows_are_the_gap_rates(rng):
     """Each row says ``-d gap/dt <= rate gap``: ``-d gap/dt = G v + c`` with ``c`` the
     targets' own motion, so ``G v + (rate gap - upper)`` is ``-d gap/dt``: against
@@ -71,16 +81,10 @@ def test_limit_rows_are_the_gap_rates(rng):
     T_wc = look_at([0.3, -6.0, 1.5], prim.P.mean(axis=0))
     vel = rng.normal(size=(3, 3)) * 0.5  # world velocities of the targets
     v = rng.normal(size=6) * 0.3
-    lo_x, hi_x = ((np.array([0.02, 0.98]) * CAM.width - CAM.cx) / CAM.fx).tolist()
-    lo_y, hi_y = ((np.array([0.02, 0.98]) * CAM.height - CAM.cy) / CAM.fy).tolist()
 
     def gaps(T_wc_, P_w):
-        T_cw_ = se3.inv(T_wc_)
-        xl, xh, yl, yh = extents(P_w @ T_cw_[:3, :3].T + T_cw_[:3, 3], r)
         dist = np.linalg.norm(T_wc_[:3, 3] - P_w.mean(axis=0))
-        return np.concatenate(
-            [xl - lo_x, hi_x - xh, yl - lo_y, hi_y - yh, [9.0 - dist, dist - 2.0]]
-        )
+        return np.concatenate([_edge_gaps(T_wc_, P_w, r), [9.0 - dist, dist - 2.0]])
 
     T_cw = se3.inv(T_wc)
     G, upper = lim.rows(T_cw, prim, vel @ T_cw[:3, :3].T)
@@ -110,13 +114,9 @@ def test_preview_rows_frame_the_targets_ahead_to_first_order(rng):
     T_cw = se3.inv(T_wc)
     ahead_P = prim.P + np.array([[6.0, 0.0, 0.0], [-1.0, 0.0, 0.3], [0.0, 1.0, 0.0]])
     v = rng.normal(size=6) * 0.3
-    lo_x, hi_x = ((np.array([0.02, 0.98]) * CAM.width - CAM.cx) / CAM.fx).tolist()
-    lo_y, hi_y = ((np.array([0.02, 0.98]) * CAM.height - CAM.cy) / CAM.fy).tolist()
 
     def gaps(T_wc_, P_w):
-        T_cw_ = se3.inv(T_wc_)
-        xl, xh, yl, yh = extents(P_w @ T_cw_[:3, :3].T + T_cw_[:3, 3], r)
-        return np.concatenate([xl - lo_x, hi_x - xh, yl - lo_y, hi_y - yh])
+        return _edge_gaps(T_wc_, P_w, r)
 
     G_now, up_now = lim.rows(T_cw, prim, None)
     G, upper = lim.rows(T_cw, prim, None, ahead=[(1.5, PointSet(ahead_P))])
