@@ -29,7 +29,6 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
-from numpy.typing import NDArray
 
 from shotkit.features.base import register
 from shotkit.features.point import camera_points
@@ -265,15 +264,15 @@ class GroupLimits:
         camera's part of ``d gap/dt`` only (their motion up to then is in ``prim``). A
         target then behind the camera has no row.
         """
-        G: list[Array] = []
-        up: list[Array] = []
-        P = camera_points(T_cw, prim)
-        self._edge_rows(P, drift, log_zoom, None, G, up)
+        radii = self.feature.radii
+        G, up = self._edge_rows(camera_points(T_cw, prim), radii, drift, log_zoom, None)
         for tau, prim_f in ahead:
             P_f = camera_points(T_cw, prim_f)
-            front = P_f[:, 2] - self.feature.radii > 1e-3
+            front = P_f[:, 2] - radii > 1e-3
             if front.any():
-                self._edge_rows(P_f[front], None, log_zoom, tau, G, up, front)
+                G_f, up_f = self._edge_rows(P_f[front], radii[front], None, log_zoom, tau)
+                G += G_f
+                up += up_f
         if self.distance is not None:
             C = -T_cw[:3, :3].T @ T_cw[:3, 3]  # camera centre (world)
             R_wc = T_cw[:3, :3].T
@@ -293,19 +292,16 @@ class GroupLimits:
     def _edge_rows(
         self,
         P: Array,
+        radii: Array,
         drift: Array | None,
         log_zoom: float | None,
         tau: float | None,
-        G: list[Array],
-        up: list[Array],
-        which: NDArray[np.bool_] | None = None,
-    ) -> None:
-        """Append the rows keeping the spheres (centres ``P`` (n, 3), camera frame; the
-        radii of ``which`` of the feature's targets, all by default) inside the frame's
-        margin, ``gap`` the distance to each edge: ``d gap/dt >= -gap / tau`` (s), or with
-        ``tau`` None the approach of ``speed`` at ``reach`` (``-speed gap / reach``)."""
-        cam, f = self.camera, self.feature
-        radii = f.radii if which is None else f.radii[which]
+    ) -> tuple[list[Array], list[Array]]:
+        """Rows and bounds (one block per edge) keeping the spheres (centres ``P`` (n, 3),
+        camera frame, ``radii`` (n,)) inside the frame's margin, ``gap`` the distance to
+        each edge: ``d gap/dt >= -gap / tau`` (s), or with ``tau`` None the approach of
+        ``speed`` at ``reach`` (``-speed gap / reach``)."""
+        cam = self.camera
         xl, xh, yl, yh = extents(P, radii)
         rl, rh, ql, qh = extent_rows(P, radii)
         if log_zoom is not None:
@@ -323,6 +319,8 @@ class GroupLimits:
         else:
             reach_x = reach_y = tau
             spd_x = spd_y = 1.0
+        G: list[Array] = []
+        up: list[Array] = []
         # a target moving with the camera still: dP/dt = drift, the extent moves as the
         # twist rows' position part with v = -drift (dP/dt = -v for a translation)
         for val, J, lim, sign, reach, spd in (
@@ -336,6 +334,7 @@ class GroupLimits:
             # d gap/dt = -sign (J v + c) >= -spd gap / reach
             G.append(sign * J)
             up.append(spd * gap / reach - sign * c)
+        return G, up
 
 
 def target_sphere(target: AnchorRef | GroupTargetSpec, world: World) -> tuple[AnchorRef, float]:
