@@ -85,18 +85,19 @@ def test_rail_dolly():
 
 def test_walking_dialogue():
     """Over Bob's shoulder while Alice walks round the table: after 0.5 s her head is
-    at 0.40-0.465 of the frame width (0.4 asked), within 0.41 from 2 s to 5.2 s; the
-    0.465, at the end, where the shaped camera lags her turn round the table's corner
-    (the greedy law held 0.405-0.445 throughout, never within 0.41); Bob's shoulder at
-    0.785-0.854 (0.85); the camera stays on its side of the line (at least 1.3 m) and
-    within the distance band of the start's 3.73 m from her (3.37-3.79 m); only the band
-    gives way."""
+    at 0.3987-0.461 of the frame width (0.4 asked: under a pixel left of it at 2.9 s),
+    within 0.41 from 2 s to 5.2 s; the 0.461, at the end, where the shaped camera lags
+    her turn round the table's corner (the greedy law held 0.405-0.445 throughout, never
+    within 0.41); Bob's shoulder at 0.787-0.851 (0.85); the camera stays on its side of
+    the line (at least 1.3 m) and within the distance band of the start's 3.73 m from her
+    (3.37-3.79 m); only the band gives way. (Before her first second's hold was a hold,
+    the spline swung her out and back: 0.40-0.465.)"""
     plan, traj = _run("walking_dialogue")
     cam = plan.camera
     k = traj.t >= 0.5
     u = (cam.fx * traj.s[:, 0] + cam.cx) / cam.width
     u2 = (cam.fx * traj.s[:, 2] + cam.cx) / cam.width
-    assert 0.399 < u[k].min() and u[k].max() < 0.465
+    assert 0.398 < u[k].min() and u[k].max() < 0.465
     mid = (traj.t >= 2.0) & (traj.t <= 5.2)
     assert u[mid].max() < 0.41
     assert 0.78 < u2[k].min() and u2[k].max() < 0.855

@@ -18,7 +18,7 @@ from shotkit.geometry.animation import Chain
 from shotkit.geometry.types import Array, Vec3
 
 if TYPE_CHECKING:  # scipy.interpolate is imported when a spline is made (~0.4 s)
-    from scipy.interpolate import CubicSpline
+    from scipy.interpolate import CubicSpline, PPoly
 
 
 class Motion(Protocol):
@@ -38,13 +38,18 @@ class Waypoints:
     """Timed waypoints ``times`` (m,) strictly increasing, ``positions`` (m, 3).
 
     ``interp="linear"`` moves at constant speed between waypoints; ``"smooth"`` follows a
-    natural cubic spline through them (continuous velocity and acceleration).
+    natural cubic spline through them (continuous velocity and acceleration). A position
+    repeated at consecutive times is a hold under both: the object stands still between
+    the two times, and under ``"smooth"`` the spline pieces on either side come to and
+    leave it at rest (velocity 0; the acceleration may jump there). One spline through
+    a hold would swing the object out and back while it should stand (0.3 m for a
+    1.5 s hold before a 3 m walk).
     """
 
     times: Array
     positions: Array
     interp: Literal["linear", "smooth"] = "linear"
-    _spline: CubicSpline | None = field(default=None, init=False, repr=False, compare=False)
+    _spline: PPoly | None = field(default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         times = np.asarray(self.times, dtype=np.float64)
@@ -56,7 +61,7 @@ class Waypoints:
         object.__setattr__(self, "times", times)
         object.__setattr__(self, "positions", pos)
         if self.interp == "smooth":
-            object.__setattr__(self, "_spline", _cubic_spline()(times, pos, bc_type="natural"))
+            object.__setattr__(self, "_spline", _smooth_path(times, pos))
 
     def position(self, t: float) -> Vec3:
         tc = min(max(t, self.times[0]), self.times[-1])
@@ -165,6 +170,35 @@ def _cubic_spline() -> type[CubicSpline]:
     from scipy.interpolate import CubicSpline
 
     return CubicSpline
+
+
+def _smooth_path(times: Array, pos: Array) -> PPoly:
+    """The piecewise cubic of ``interp: smooth`` through ``pos`` (m, 3) at ``times`` (m,):
+    one natural spline when no position repeats (exactly ``CubicSpline(...,
+    bc_type="natural")``), else constant over each hold and, between holds, a spline
+    whose ends at a hold have velocity 0 (natural at the first and last waypoint)."""
+    spline = _cubic_spline()
+    hold = np.all(pos[1:] == pos[:-1], axis=1)  # (m-1,): interval i is a hold
+    if not hold.any():
+        return spline(times, pos, bc_type="natural")
+    from scipy.interpolate import PPoly
+
+    m = times.size
+    c = np.zeros((4, m - 1, 3))
+    zero = np.zeros(3)
+    i = 0
+    while i < m - 1:
+        if hold[i]:
+            c[3, i] = pos[i]
+            i += 1
+            continue
+        j = i
+        while j < m - 1 and not hold[j]:
+            j += 1
+        ends = ((1, zero) if i > 0 else (2, zero), (1, zero) if j < m - 1 else (2, zero))
+        c[:, i:j] = spline(times[i : j + 1], pos[i : j + 1], bc_type=ends).c
+        i = j
+    return PPoly(c, times)
 
 
 @dataclass(frozen=True)

@@ -187,3 +187,53 @@ def test_world_path_equals_the_poses_at_each_time() -> None:
     for name in objects:
         expected = np.array([world.pose(name, float(t))[:3, 3] for t in ts])
         np.testing.assert_allclose(world.path(name, ts), expected, atol=1e-12, err_msg=name)
+
+
+HOLD_TIMES = np.array([0.0, 1.5, 4.0, 6.0, 9.0])
+HOLD_POS = np.array(
+    [[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [3.0, 1.0, 1.0], [2.0, 1.0, 1.0], [2.0, 1.0, 1.0]]
+)
+
+
+def test_a_repeated_smooth_waypoint_is_a_hold():
+    # one natural spline through [A, A, B, ...] swings the object out and back while
+    # it should stand (the zoo's people drifted 0.3 m before they walked)
+    w = Waypoints(HOLD_TIMES, HOLD_POS, interp="smooth")
+    for t in np.linspace(0.0, 1.5, 31):
+        np.testing.assert_array_equal(w.position(float(t)), HOLD_POS[0])
+        np.testing.assert_array_equal(w.velocity(float(t)), np.zeros(3))
+    for t in np.linspace(6.0, 9.0, 31):
+        np.testing.assert_array_equal(w.position(float(t)), HOLD_POS[-1])
+    np.testing.assert_array_equal(
+        w.positions_at(np.linspace(0.0, 1.5, 7)), np.tile(HOLD_POS[0], (7, 1))
+    )
+    # the keys are met, the velocity is continuous through every key (0 at the holds'
+    # ends: the walk leaves and reaches them at rest) and matches finite differences
+    for t, p in zip(HOLD_TIMES, HOLD_POS, strict=True):
+        np.testing.assert_allclose(w.position(float(t)), p, rtol=0, atol=1e-14)
+    for t in HOLD_TIMES[1:-1]:
+        np.testing.assert_allclose(
+            w.velocity(float(t) - 1e-9), w.velocity(float(t) + 1e-9), atol=1e-7
+        )
+    for t in (1.5, 6.0):
+        np.testing.assert_allclose(w.velocity(t + 1e-9), np.zeros(3), atol=1e-7)
+    for t in (2.0, 3.3, 4.5, 5.9):
+        np.testing.assert_allclose(w.velocity(t), _fd_velocity(w, t), atol=1e-7)
+    # between the holds it still passes through the interior key without stopping
+    assert np.linalg.norm(w.velocity(4.0)) > 0.1
+
+
+def test_smooth_waypoints_without_a_hold_are_the_natural_spline():
+    from scipy.interpolate import CubicSpline
+
+    w = Waypoints(TIMES, POS, interp="smooth")
+    ref = CubicSpline(TIMES, POS, bc_type="natural")
+    ts = np.linspace(0.0, 4.0, 101)
+    np.testing.assert_array_equal(w.positions_at(ts), ref(ts))
+    np.testing.assert_array_equal(w.velocity(1.7), ref(1.7, 1))
+
+
+def test_a_smooth_two_point_hold_stands():
+    w = Waypoints([0.0, 2.0], [[1.0, 2.0, 3.0], [1.0, 2.0, 3.0]], interp="smooth")
+    np.testing.assert_array_equal(w.position(1.0), [1.0, 2.0, 3.0])
+    np.testing.assert_array_equal(w.velocity(1.0), np.zeros(3))
