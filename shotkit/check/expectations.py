@@ -92,12 +92,24 @@ def _fmt(x: float) -> str:
     return f"{x:.6g}"
 
 
+#: Relative slack of the acceleration and jerk checks: the solver holds its rows to a
+#: feasibility tolerance (``tasks.qp.PRIMAL_TOL``, 1e-9 m/s or rad/s a step), and a camera
+#: held at its 180 deg/s^2 bound measured 180.0000034 ("180 > 180" failed the shot).
+MOTION_RTOL = 1e-6
+
+
 def _at_most(
-    name: str, figure: float | None, limit: float, loc: Loc, what: str, **kw: Any
+    name: str,
+    figure: float | None,
+    limit: float,
+    loc: Loc,
+    what: str,
+    rtol: float = 0.0,
+    **kw: Any,
 ) -> CheckResult:
     if figure is None or not math.isfinite(figure):
         return CheckResult(name, None, f"<= {_fmt(limit)}", False, f"{what}: not measured", loc)
-    ok = figure <= limit
+    ok = figure <= limit + rtol * abs(limit)
     rel = "<=" if ok else ">"
     return CheckResult(
         name,
@@ -648,7 +660,11 @@ def _checks(
                     what += f" after {_fmt(spec.jerk_after)} s"
             else:
                 fig = (mo.get(key) or {}).get("max")
-            out.append(_at_most(f"motion.{key}", fig, limit, (*loc, key), f"{what} ({units})"))
+            out.append(
+                _at_most(
+                    f"motion.{key}", fig, limit, (*loc, key), f"{what} ({units})", MOTION_RTOL
+                )
+            )
         if spec.chatter is not None:
             fig = (mo.get("chatter") or {}).get("per_s")
             out.append(

@@ -199,6 +199,16 @@ def test_each_motion_gate_passes_and_fails(plan: Plan, traj: Trajectory) -> None
     res = _by_name(evaluate(None, plan, still, bad))
     for name in ("acc_linear", "acc_angular", "chatter", "zigzag", "first_step"):
         assert not res[f"motion.{name}"].passed
+    # a camera held at its bound passes (the solver's rows hold to a feasibility
+    # tolerance: 180.0000034 deg/s^2 was measured); a hair more than that fails
+    at = _by_name(
+        evaluate(None, plan, still, _summary(still, acc_linear=3.0 + 3e-6, acc_angular=180.0000034))
+    )
+    assert at["motion.acc_linear"].passed and at["motion.acc_angular"].passed
+    over = _by_name(
+        evaluate(None, plan, still, _summary(still, acc_linear=3.00001, acc_angular=180.001))
+    )
+    assert not over["motion.acc_linear"].passed and not over["motion.acc_angular"].passed
     # the jerk gate reads the per-step jerk after 0.2 s: a jolt at 0.1 s passes, one at
     # 0.4 s fails
     n = traj.n
