@@ -52,9 +52,11 @@ def _worst_margins(plan, traj, heads) -> np.ndarray:
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["group_spread_0", "group_spread_3"])
 def test_a_scattering_group_stays_wholly_in_frame_by_default(name):
-    """Measured: least margin 0.259 (_0) and 0.159 (_3) of the frame; with no preview
-    the scatter cuts a head out on 61 and 67 steps (least -0.19, -0.29) and the framing
-    rows give way by 3.7 and 3.4. The motion stays inside the cinematic limits."""
+    """Measured: least margin 0.248 (_0) and 0.192 (_3) of the frame, the framing tier
+    giving way by 0.149 and 0.062 at most (_0: at 1.1 s, where the members' line-of-sight
+    rows, in the same tier, keep the camera from hiding ann more); with no preview the
+    scatter cuts a head out on 129 and 90 steps (least -0.71, -0.50) and the framing rows
+    give way by 12.7 and 5.1. The motion stays inside the cinematic limits."""
     plan, traj, heads = _run(name, None)
     assert _worst_margins(plan, traj, heads).min() >= 0.1
     m = motion_summary(traj)
@@ -63,7 +65,9 @@ def test_a_scattering_group_stays_wholly_in_frame_by_default(name):
     assert m["jerk_angular"]["max_after_start"] <= 1500.0 + 1e-6
     assert m["chatter"]["per_s"] == 0.0
     assert m["zigzag"]["linear"] == m["zigzag"]["angular"] == 0
-    assert np.nanmax(traj.metrics["qp_slack_framing"]) <= 0.1
+    # the framing rows (edges, preview, the members' sight) barely give way
+    assert np.nanmax(traj.metrics["qp_slack_framing"]) <= 0.2
     # the reactive camera alone (no preview) loses them: what the preview is for
     plan0, traj0, _ = _run(name, 0.0)
     assert (_worst_margins(plan0, traj0, heads) < 0).sum() > 50
+    assert np.nanmax(traj0.metrics["qp_slack_framing"]) > 5.0

@@ -25,7 +25,7 @@ from shotkit.features.group import GroupFeature, GroupLimits
 from shotkit.features.sources import FeatureBuild
 from shotkit.geometry import se3
 from shotkit.geometry.camera import PinholeCamera
-from shotkit.geometry.primitives import Primitive
+from shotkit.geometry.primitives import PointSet, Primitive
 from shotkit.geometry.types import Array, Pose
 from shotkit.moves.height import HeightBand
 from shotkit.moves.horizon import HorizonBand
@@ -427,7 +427,33 @@ def _implicit_rows(
         from shotkit.constraints.obstacles import ObstacleAvoidance
 
         rows.append(ObstacleAvoidance(world, members, safety=SUBJECT_CLEARANCE, name="subjects"))
+    if control.safety_first:
+        rows.extend(_member_sight(world, tasks))
     return tuple(rows)
+
+
+def _member_sight(world: World, tasks: Sequence[FeatureTask]) -> list[InequalitySource]:
+    """One :class:`~shotkit.constraints.member_sight.MemberSight` per group whose targets
+    lie on two or more objects (a member's body may then hide another's target)."""
+    from shotkit.constraints.member_sight import MemberSight
+
+    out: list[InequalitySource] = []
+    for k, t in enumerate(tasks):
+        if not isinstance(t.feature, GroupFeature):
+            continue
+        parts = [(o, p) for o, p in t.source.parts if isinstance(p, PointSet)]
+        if (
+            len(parts) != len(t.source.parts)
+            or len({o for o, _ in parts}) < 2
+            or any(p.P.shape[0] != 1 for _, p in parts)
+        ):
+            continue
+        targets = [
+            (o, np.asarray(p.P[0], dtype=np.float64), float(r))
+            for (o, p), r in zip(parts, t.feature.radii, strict=True)
+        ]
+        out.append(MemberSight(world, targets, name="member_sight" + (f"{k}" if k else "")))
+    return out
 
 
 def _ground_height(world: World, z0: float) -> float | None:

@@ -11,6 +11,8 @@ Marchand & Courty (GI 2000), eq. 10-13 and section 3.2 (file models in
 - :mod:`~shotkit.constraints.sweep`: :class:`OcclusionRisk` (swept lines of sight);
 - :mod:`~shotkit.constraints.risk`: :class:`PredictiveOcclusionAvoidance`
   (``predict_occlusions``).
+- :mod:`~shotkit.constraints.member_sight`: :class:`MemberSight` (rows only: a group's
+  members off each other's targets, from the ``cinematic`` profile, no file entry).
 
 Each module has a ``build(entry, world, name=..., task_objects=...)``, named by its
 file model's ``builder``.

@@ -92,6 +92,9 @@ VELOCITY, ACCELERATION, DAMPER, ZOOM = 1, 2, 4, 8
 JERK, HORIZON, DISTANCE, FRAMING, RIG = 16, 32, 64, 128, 256
 #: Bit of what gave way when even the physical rows could not hold: the previous twist.
 HELD = 512
+#: A group's members' line of sight to each other's targets (framing tier, a bit of its
+#: own: the run says when the members hid each other despite the camera).
+SIGHT = 1024
 #: Names of the category bits (``summary.json``'s ``gave_way``, the CLI's warnings).
 CATEGORY_NAMES = {
     VELOCITY: "velocity",
@@ -104,13 +107,14 @@ CATEGORY_NAMES = {
     FRAMING: "framing",
     RIG: "rig",
     HELD: "held",
+    SIGHT: "sight",
 }
 #: The tiers of the ``safety_first`` order, highest first (never relaxed, then safety,
 #: then comfort, then framing).
 PHYSICAL_TIER = VELOCITY | ZOOM | RIG
 SAFETY_TIER = DAMPER
 COMFORT_TIERS = (ACCELERATION, JERK)
-FRAMING_TIER = HORIZON | DISTANCE | FRAMING
+FRAMING_TIER = HORIZON | DISTANCE | FRAMING | SIGHT
 
 if TYPE_CHECKING:
     from shotkit.tasks.secondary import StepContext

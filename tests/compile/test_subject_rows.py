@@ -69,6 +69,7 @@ def _walked_into(profile: str | None = None) -> dict[str, Any]:
 
 def test_a_cinematic_group_keeps_the_camera_off_its_members() -> None:
     from shotkit.compile.compiler import SUBJECT_CLEARANCE
+    from shotkit.constraints.member_sight import MemberSight
     from shotkit.constraints.obstacles import ObstacleAvoidance
 
     plan = compile_shot(load_shot_data(_walked_into()))
@@ -96,8 +97,13 @@ def test_a_cinematic_group_keeps_the_camera_off_its_members() -> None:
     # without the rows nothing keeps her off: the framing holds the camera where she
     # walks at it (0.10 m off her), or she walks past it and the group ends behind the
     # camera (which of the two is a matter of the last digits: under the floors the first,
-    # under the newest dependencies the second)
-    bare = dataclasses.replace(plan, rows=tuple(r for r in plan.rows if r is not rows))
+    # under the newest dependencies the second). The members' line-of-sight rows go too:
+    # as she nears, her body would cover the others' heads, and they back the camera off
+    # as well (0.22 m off her with them alone)
+    bare = dataclasses.replace(
+        plan,
+        rows=tuple(r for r in plan.rows if r is not rows and not isinstance(r, MemberSight)),
+    )
     try:
         assert least_gap(simulate(bare)) < SUBJECT_CLEARANCE - 0.3
     except SolveError as exc:
