@@ -150,7 +150,7 @@ def test_a_covered_head_is_never_hidden_more_by_the_camera() -> None:
 def test_a_scattering_group_keeps_its_heads_in_sight() -> None:
     """The zoo's group_spread_3 (nobody tuned it): with the rows no head is under 0.95
     visible on more than 5 % of the counted frames (measured: 0 %); without them ann
-    and ben hide behind the others (6.1 % of the frames, the default gate failed)."""
+    hides behind the others (6.7 % of the frames, the default gate failed)."""
     (g,) = [g for g in zoo.generate() if g.name == "group_spread_3"]
     row = bench_zoo.measure_shot(g.name, g.shot, visibility=True)
     assert row["gates_failed"] == [] and row["vis_share_below"] <= 0.05
