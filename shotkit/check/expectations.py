@@ -661,9 +661,7 @@ def _checks(
             else:
                 fig = (mo.get(key) or {}).get("max")
             out.append(
-                _at_most(
-                    f"motion.{key}", fig, limit, (*loc, key), f"{what} ({units})", MOTION_RTOL
-                )
+                _at_most(f"motion.{key}", fig, limit, (*loc, key), f"{what} ({units})", MOTION_RTOL)
             )
         if spec.chatter is not None:
             fig = (mo.get("chatter") or {}).get("per_s")
