@@ -103,7 +103,8 @@ class WaypointsMotion(Strict):
     interp: Interp = Field(
         "linear",
         description="linear: constant speed between waypoints; smooth: a natural cubic"
-        " spline through them",
+        " spline through them; a position repeated is a hold (smooth: left and reached at"
+        " rest)",
     )
 
     @model_validator(mode="after")
