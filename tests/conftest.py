@@ -498,6 +498,28 @@ def tmpfs(tmp_path: Path) -> Callable[[str], Path]:
         subprocess.run(["umount", "-l", str(disk)], check=False)
 
 
+def capsule_person(
+    name: str, x: float, y: float, to: tuple[float, float] | None = None, until: float = 3.0
+) -> dict[str, Any]:
+    """A person at ``(x, y)``: a capsule (radius 0.22 m, 1.75 m tall) with a ``head``
+    anchor; with ``to``, walking there in a straight line (waypoints) by ``until`` s."""
+    obj: dict[str, Any] = {
+        "name": name,
+        "shape": {"kind": "capsule", "radius": 0.22, "height": 1.75},
+        "pose": {"position": [x, y, 0.875]},
+        "anchors": {"head": [0, 0, 0.72]},
+    }
+    if to is not None:
+        obj["motion"] = {
+            "kind": "waypoints",
+            "points": [
+                {"t": 0.0, "position": [x, y, 0.875]},
+                {"t": until, "position": [to[0], to[1], 0.875]},
+            ],
+        }
+    return obj
+
+
 def walking_pair_shot(
     name: str, camera: dict[str, Any], side: str, duration: float, dt: float
 ) -> dict[str, Any]:

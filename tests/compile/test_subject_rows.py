@@ -14,35 +14,18 @@ from shotkit.api import compile_shot, load_shot_data, simulate
 from shotkit.errors import SolveError
 from shotkit.sim.motion import motion_metrics
 from shotkit.sim.trajectory import Trajectory
+from tests.conftest import capsule_person
 
 
 def _walked_into(profile: str | None = None) -> dict[str, Any]:
     """Three people framed as a group; cal walks straight at the camera (1.2 m/s)."""
-
-    def person(name: str, x: float, y: float, to: tuple[float, float] | None = None):
-        obj: dict[str, Any] = {
-            "name": name,
-            "shape": {"kind": "capsule", "radius": 0.22, "height": 1.75},
-            "pose": {"position": [x, y, 0.875]},
-            "anchors": {"head": [0, 0, 0.72]},
-        }
-        if to is not None:
-            obj["motion"] = {
-                "kind": "waypoints",
-                "points": [
-                    {"t": 0.0, "position": [x, y, 0.875]},
-                    {"t": 3.0, "position": [to[0], to[1], 0.875]},
-                ],
-            }
-        return obj
-
     data: dict[str, Any] = {
         "name": "walked_into",
         "scene": {
             "objects": [
-                person("ann", -0.7, 3.0),
-                person("ben", 0.7, 3.0),
-                person("cal", 0.0, 2.4, (0.0, -1.2)),
+                capsule_person("ann", -0.7, 3.0),
+                capsule_person("ben", 0.7, 3.0),
+                capsule_person("cal", 0.0, 2.4, (0.0, -1.2)),
             ]
         },
         "camera": {

@@ -18,6 +18,7 @@ from shotkit.constraints.member_sight import REACH, SPEED, MemberSight
 from shotkit.geometry import se3
 from shotkit.measure import MeasureOptions, measure
 from shotkit.tasks.secondary import StepContext
+from tests.conftest import capsule_person
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
@@ -29,33 +30,15 @@ import zoo  # noqa: E402
 H = 1e-6
 
 
-def _person(name: str, x: float, y: float, to: tuple[float, float] | None) -> dict[str, Any]:
-    obj: dict[str, Any] = {
-        "name": name,
-        "shape": {"kind": "capsule", "radius": 0.22, "height": 1.75},
-        "pose": {"position": [x, y, 0.875]},
-        "anchors": {"head": [0, 0, 0.72]},
-    }
-    if to is not None:
-        obj["motion"] = {
-            "kind": "waypoints",
-            "points": [
-                {"t": 0.0, "position": [x, y, 0.875]},
-                {"t": 4.0, "position": [to[0], to[1], 0.875]},
-            ],
-        }
-    return obj
-
-
 def _group(profile: str | None = None, one_object: bool = False) -> dict[str, Any]:
     """ben walks across in front of ann (seen from the camera at the origin, looking +y)."""
     data: dict[str, Any] = {
         "name": "across",
         "scene": {
             "objects": [
-                _person("ann", 0.0, 6.0, None),
-                _person("ben", -0.6, 4.0, (1.0, 4.2)),
-                _person("cal", 1.2, 5.0, None),
+                capsule_person("ann", 0.0, 6.0),
+                capsule_person("ben", -0.6, 4.0, (1.0, 4.2), until=4.0),
+                capsule_person("cal", 1.2, 5.0),
             ]
         },
         "camera": {
