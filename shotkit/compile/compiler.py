@@ -427,7 +427,6 @@ def _implicit_rows(
         from shotkit.constraints.obstacles import ObstacleAvoidance
 
         rows.append(ObstacleAvoidance(world, members, safety=SUBJECT_CLEARANCE, name="subjects"))
-    if control.safety_first:
         rows.extend(_member_sight(world, tasks))
     return tuple(rows)
 

@@ -67,7 +67,6 @@ class MemberSight:
         targets: Sequence[tuple[str, Array, float]],
         name: str = "member_sight",
     ) -> None:
-        self.world = world
         self.name = name
         members = tuple(dict.fromkeys(o for o, _, _ in targets))
         self.targets: tuple[tuple[str, Array, float], ...] = tuple(
