@@ -5,6 +5,7 @@ room before the members spread, at the cinematic limits (issue 24, the zoo's
 from __future__ import annotations
 
 import copy
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -12,6 +13,7 @@ import numpy as np
 import pytest
 
 from shotkit.api import compile_shot, load_shot_data, simulate
+from shotkit.constraints.over_heads import OverHeads
 from shotkit.features.group import extents
 from shotkit.sim.motion import motion_summary
 
@@ -22,11 +24,15 @@ import zoo
 SHOTS = {g.name: g for g in zoo.generate() if g.kind == "group_spread"}
 
 
-def _run(name: str, preview: float | None):
+def _run(name: str, preview: float | None, rise: bool = True):
     shot = copy.deepcopy(SHOTS[name].shot)
     if preview is not None:
         shot["task"][0]["preview"] = preview
     plan = compile_shot(load_shot_data(shot, name=f"{name}.yaml"))
+    if not rise:
+        plan = dataclasses.replace(
+            plan, rows=tuple(r for r in plan.rows if not isinstance(r, OverHeads))
+        )
     return plan, simulate(plan), [t["at"] for t in shot["task"][0]["targets"]]
 
 
@@ -52,11 +58,12 @@ def _worst_margins(plan, traj, heads) -> np.ndarray:
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["group_spread_0", "group_spread_3"])
 def test_a_scattering_group_stays_wholly_in_frame_by_default(name):
-    """Measured: least margin 0.248 (_0) and 0.192 (_3) of the frame, the framing tier
-    giving way by 0.149 and 0.062 at most (_0: at 1.1 s, where the members' line-of-sight
-    rows, in the same tier, keep the camera from hiding ann more); with no preview the
-    scatter cuts a head out on 129 and 90 steps (least -0.71, -0.50) and the framing rows
-    give way by 12.7 and 5.1. The motion stays inside the cinematic limits."""
+    """Measured: least margin 0.230 (_0) and 0.175 (_3) of the frame, the framing tier
+    (edges, preview, the members' sight and the rise over their heads) giving way by
+    0.049 and 0.053 at most; with neither the preview nor the rise the scatter cuts a
+    head out on 129 and 90 steps (least -0.71, -0.50) and the framing rows give way by
+    12.7 and 5.1 (with the rise alone the least margins are 0.096 and -0.011). The motion
+    stays inside the cinematic limits."""
     plan, traj, heads = _run(name, None)
     assert _worst_margins(plan, traj, heads).min() >= 0.1
     m = motion_summary(traj)
@@ -67,7 +74,9 @@ def test_a_scattering_group_stays_wholly_in_frame_by_default(name):
     assert m["zigzag"]["linear"] == m["zigzag"]["angular"] == 0
     # the framing rows (edges, preview, the members' sight) barely give way
     assert np.nanmax(traj.metrics["qp_slack_framing"]) <= 0.2
-    # the reactive camera alone (no preview) loses them: what the preview is for
-    plan0, traj0, _ = _run(name, 0.0)
+    # the reactive camera alone (no preview, and no rise over the heads, whose higher
+    # view keeps these two scatters in frame on its own) loses them: what the preview is
+    # for
+    plan0, traj0, _ = _run(name, 0.0, rise=False)
     assert (_worst_margins(plan0, traj0, heads) < 0).sum() > 50
     assert np.nanmax(traj0.metrics["qp_slack_framing"]) > 5.0

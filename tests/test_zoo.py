@@ -23,14 +23,7 @@ import bench_zoo  # noqa: E402
 import zoo  # noqa: E402
 
 #: Generated shots the defaults do not hold yet: name -> the gates that fail.
-NOT_YET: dict[str, str] = {
-    "group_spread_0": "visibility: ann under 0.95 visible in 17 % of the counted frames"
-    " (0.77 at worst): ben's body covers a tenth of her head at the camera's start, the"
-    " camera no longer hides her more (the members' line-of-sight rows), but as the"
-    " members walk off their own parallax hides more of her before she is revealed at"
-    " 1.7 s; rows that made the camera take that back left it nodding at 1.3 Hz, and"
-    " pushing a covered head out flew it over group_spread_3's huddle (roll 164 deg)",
-}
+NOT_YET: dict[str, str] = {}
 
 SUBSET = zoo.zoo_subset()
 

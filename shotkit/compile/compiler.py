@@ -404,12 +404,17 @@ def _implicit_rows(
     world: World,
     T_wc0: Pose,
     tasks: Sequence[FeatureTask] = (),
+    *,
+    hold_height: bool = True,
 ) -> tuple[InequalitySource, ...]:
     """The row sources the control settings imply (no entry of the shot names them):
     ``control.horizon``'s :class:`~shotkit.moves.horizon.HorizonBand`, and under
     ``safety_first`` a floor :data:`GROUND_CLEARANCE` above the ground (a static,
     horizontal plane under the camera's start): a camera never dives through the floor,
-    where a planar target's mirror image can trap it."""
+    where a planar target's mirror image can trap it. A framed group also gets the
+    subjects' clearance and, per group, its members' sight rows (:func:`_member_sight`);
+    ``hold_height`` (no secondary drives the camera's position) lets those keep the
+    camera near its start's height when no head needs it higher."""
     if control.solver != "qp":
         return ()
     rows: list[InequalitySource] = []
@@ -427,14 +432,20 @@ def _implicit_rows(
         from shotkit.constraints.obstacles import ObstacleAvoidance
 
         rows.append(ObstacleAvoidance(world, members, safety=SUBJECT_CLEARANCE, name="subjects"))
-        rows.extend(_member_sight(world, tasks))
+        start = float(T_wc0[2, 3]) if hold_height else None
+        rows.extend(_member_sight(world, tasks, start, lift=any(control.free_axes[:3])))
     return tuple(rows)
 
 
-def _member_sight(world: World, tasks: Sequence[FeatureTask]) -> list[InequalitySource]:
-    """One :class:`~shotkit.constraints.member_sight.MemberSight` per group whose targets
-    lie on two or more objects (a member's body may then hide another's target)."""
+def _member_sight(
+    world: World, tasks: Sequence[FeatureTask], start: float | None, *, lift: bool = True
+) -> list[InequalitySource]:
+    """Per group whose targets lie on two or more objects (a member's body may then hide
+    another's target) a :class:`~shotkit.constraints.member_sight.MemberSight` and, when
+    the camera can move (``lift``), an :class:`~shotkit.constraints.over_heads.OverHeads`
+    (with its height band about ``start``, m, when given)."""
     from shotkit.constraints.member_sight import MemberSight
+    from shotkit.constraints.over_heads import OverHeads
 
     out: list[InequalitySource] = []
     for k, t in enumerate(tasks):
@@ -451,7 +462,10 @@ def _member_sight(world: World, tasks: Sequence[FeatureTask]) -> list[Inequality
             (o, np.asarray(p.P[0], dtype=np.float64), float(r))
             for (o, p), r in zip(parts, t.feature.radii, strict=True)
         ]
-        out.append(MemberSight(world, targets, name="member_sight" + (f"{k}" if k else "")))
+        suffix = f"{k}" if k else ""
+        out.append(MemberSight(world, targets, name="member_sight" + suffix))
+        if lift:
+            out.append(OverHeads(world, targets, name="over_heads" + suffix, start=start))
     return out
 
 
@@ -673,7 +687,13 @@ def compile_shot(shot: LoadedShot) -> Plan:
         fps=spec.timing.fps,
         secondary=secondary,
         rows=(
-            *_implicit_rows(control, world, T_wc0, [t for t in tasks if t is not None]),
+            *_implicit_rows(
+                control,
+                world,
+                T_wc0,
+                [t for t in tasks if t is not None],
+                hold_height=not any(s.kind in _POSITION_DRIVERS for s in spec.secondary),
+            ),
             *entry_rows,
         ),
         levels=levels,

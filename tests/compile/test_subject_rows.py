@@ -54,6 +54,7 @@ def test_a_cinematic_group_keeps_the_camera_off_its_members() -> None:
     from shotkit.compile.compiler import SUBJECT_CLEARANCE
     from shotkit.constraints.member_sight import MemberSight
     from shotkit.constraints.obstacles import ObstacleAvoidance
+    from shotkit.constraints.over_heads import OverHeads
 
     plan = compile_shot(load_shot_data(_walked_into()))
     (rows,) = [r for r in plan.rows if getattr(r, "name", "") == "subjects"]
@@ -82,10 +83,12 @@ def test_a_cinematic_group_keeps_the_camera_off_its_members() -> None:
     # camera (which of the two is a matter of the last digits: under the floors the first,
     # under the newest dependencies the second). The members' line-of-sight rows go too:
     # as she nears, her body would cover the others' heads, and they back the camera off
-    # as well (0.22 m off her with them alone)
+    # as well (0.22 m off her with them alone), and so does the rise over the heads
     bare = dataclasses.replace(
         plan,
-        rows=tuple(r for r in plan.rows if r is not rows and not isinstance(r, MemberSight)),
+        rows=tuple(
+            r for r in plan.rows if r is not rows and not isinstance(r, (MemberSight, OverHeads))
+        ),
     )
     try:
         assert least_gap(simulate(bare)) < SUBJECT_CLEARANCE - 0.3

@@ -131,21 +131,28 @@ def test_a_covered_head_is_never_hidden_more_by_the_camera() -> None:
 @pytest.mark.slow
 @pytest.mark.render
 def test_a_scattering_group_keeps_its_heads_in_sight() -> None:
-    """The zoo's group_spread_3 (nobody tuned it): with the rows no head is under 0.95
-    visible on more than 5 % of the counted frames (measured: 0 %); without them ann
-    hides behind the others (6.7 % of the frames, the default gate failed)."""
+    """The zoo's group_spread_3 (nobody tuned it), with every cinematic row: no head
+    under 0.95 visible on more than 5 % of the counted frames (measured 0). Without
+    these rows (the rise over the heads alone) the camera's own moves hide ann more:
+    3.6 % (before the rise came in, 6.7 %, the gate failed)."""
     (g,) = [g for g in zoo.generate() if g.name == "group_spread_3"]
     row = bench_zoo.measure_shot(g.name, g.shot, visibility=True)
     assert row["gates_failed"] == [] and row["vis_share_below"] <= 0.05
     loaded = load_shot_data(g.shot, name="group_spread_3.yaml")
     plan = compile_shot(loaded)
+
+    def worst_share(p: Any) -> float:
+        got = measure(simulate(p), p, MeasureOptions(visibility=gate_targets(None, p)))
+        worst = 0.0
+        for f in got.visibility.values():
+            f = np.asarray(f)
+            keep = counted_frames(f, 0.95)
+            worst = max(worst, 1.0 if keep is None else float(np.mean(f[keep] < 0.95)))
+        return worst
+
     bare = dataclasses.replace(
         plan, rows=tuple(r for r in plan.rows if not isinstance(r, MemberSight))
     )
-    got = measure(simulate(bare), bare, MeasureOptions(visibility=gate_targets(None, bare)))
-    worst = 0.0
-    for f in got.visibility.values():
-        f = np.asarray(f)
-        keep = counted_frames(f, 0.95)
-        worst = max(worst, 1.0 if keep is None else float(np.mean(f[keep] < 0.95)))
-    assert worst > 0.05
+    with_rows, without = worst_share(plan), worst_share(bare)
+    assert with_rows <= 0.01
+    assert without > with_rows + 0.02
