@@ -23,6 +23,7 @@ from shotkit.measure import MeasureOptions, measure
 from shotkit.outdir import TaskFolders, output_folder, write_marker
 from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle, GridLines
 from shotkit.report import build_report
+from shotkit.scene.regions import Region, unique
 from shotkit.shotfile.load import (
     LoadedShot,
     load_scene,
@@ -203,6 +204,10 @@ class RunOptions:
         Also write ``video.mp4`` / ``video.gif`` (None: as the shot file says).
     contact_sheet : bool or None
         Write ``contact_sheet.png`` (None: as the shot file says, else with a video).
+    gate_visibility : tuple of (str or Region)
+        More targets whose visibility the run measures when it renders frames anyway
+        (``shotkit render``: those of the shot's default gates, so that its warning line
+        names a failed visibility gate); measured besides the shot's own.
     """
 
     out: Path | None = None
@@ -215,6 +220,7 @@ class RunOptions:
     frames_every: int | None = None
     video: str | None = None
     contact_sheet: bool | None = None
+    gate_visibility: tuple[str | Region, ...] = ()
 
 
 def output_target(shot: LoadedShot, options: RunOptions = RunOptions()) -> Path:
@@ -243,8 +249,8 @@ class ShotRun:
     size : (width, height)
     outputs : tuple of str
         The sinks to run (``shotkit.sinks``).
-    visibility : tuple of str
-        Objects whose visibility is measured.
+    visibility : tuple of (str or Region)
+        Objects (or anchors' spheres) whose visibility is measured.
     visibility_threshold, clearance_threshold : float
     source : str
         The shot file (for the summary).
@@ -259,7 +265,7 @@ class ShotRun:
     plan: Plan
     size: tuple[int, int]
     outputs: tuple[str, ...]
-    visibility: tuple[str, ...]
+    visibility: tuple[str | Region, ...]
     visibility_threshold: float
     clearance_threshold: float
     source: str
@@ -312,7 +318,11 @@ def prepare_run(
         plan=plan,
         size=size,
         outputs=outputs,
-        visibility=tuple(visibility_targets(shot)),
+        visibility=(
+            unique([*visibility_targets(shot), *options.gate_visibility])
+            if options.gate_visibility and "frames" in outputs
+            else tuple(visibility_targets(shot))
+        ),
         visibility_threshold=out_spec.visibility_threshold,
         clearance_threshold=out_spec.clearance_threshold,
         source=str(Path(shot.path).absolute()),  # export OUT reads it from any folder

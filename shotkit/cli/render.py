@@ -199,6 +199,8 @@ def render(
     # Every target is checked before any shot runs (refused folders, files, permissions).
     for shot_file, target in zip(loaded, targets, strict=True):
         check_target(target, force=force, inputs=api.shot_inputs(shot_file))
+    from shotkit.check import expectations
+
     options = [
         api.RunOptions(
             out=target,
@@ -210,8 +212,9 @@ def render(
             frames_every=every,
             video=video,
             contact_sheet=contact_sheet,
+            gate_visibility=tuple(expectations.visibility_targets(shot.spec.expect, plan)),
         )
-        for target in targets
+        for target, shot, plan in zip(targets, loaded, plans, strict=True)
     ]
     show = not quiet and console.is_terminal
 

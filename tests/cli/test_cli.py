@@ -29,6 +29,7 @@ from typer.testing import CliRunner
 import shotkit.api
 import shotkit.plots
 import shotkit.render
+import shotkit.render.visibility
 from shotkit.cli import make_app
 from shotkit.errors import RenderError
 from shotkit.sim.trajectory import Trajectory
@@ -271,6 +272,50 @@ def test_render_warns_of_the_failed_default_gates(
     assert "visibility" not in lines[0] and "acc_linear" not in lines[0]
 
 
+@pytest.mark.render
+def test_render_warns_of_a_failed_default_visibility_gate(
+    runner: CliRunner, tmp_path: Path
+) -> None:
+    """A group on a tripod whose ann stands behind ben for the whole shot: render (which
+    renders frames anyway) measures the default gates' targets and its warning line names
+    ann's visibility gate; with --no-frames they are not measured, and not named."""
+    from tests.conftest import capsule_person
+
+    shot = {
+        "name": "hidden",
+        "scene": {"objects": [capsule_person("ann", 0.0, 6.0), capsule_person("ben", 0.0, 4.0)]},
+        "camera": {
+            "fov": 50,
+            "resolution": [96, 54],
+            "position": [0.0, 0.0, 1.8],
+            "look_at": [0.0, 5.0, 1.5],
+        },
+        "timing": {"duration": 0.4, "dt": 0.02, "fps": 10},
+        "control": {"rig": "tripod"},
+        "task": [
+            {
+                "kind": "group",
+                "targets": [{"at": f"{n}.head", "radius": 0.15} for n in ("ann", "ben")],
+                "desired": {"fraction": [[0.5, 0.45]], "size": 0.3},
+            }
+        ],
+    }
+    path = tmp_path / "hidden.yaml"
+    path.write_text(yaml.safe_dump(shot), encoding="utf-8")
+    result = run(runner, "render", path, "--no-plots", "-o", tmp_path / "o1")
+    assert result.exit_code == 0, result.output
+    lines = [ln for ln in result.stderr.splitlines() if "fails gates" in ln]
+    assert len(lines) == 1, result.stderr
+    # never in sight (0.04 visible at best): failed whatever the share
+    assert "visibility.ann.head.share_below (0.04, not >= 0.95 on some frame)" in lines[0]
+    assert "ben.head" not in lines[0]
+    summary = json.loads((tmp_path / "o1" / "summary.json").read_text(encoding="utf-8"))
+    assert summary["visibility"]["ann.head"]["min"] < 0.5
+    result = run(runner, "render", path, "--no-frames", "--no-plots", "-o", tmp_path / "o2")
+    assert result.exit_code == 0, result.output
+    assert "visibility" not in result.stderr, result.stderr
+
+
 def test_render_no_plots_quiet(runner: CliRunner, data_dir: Path, tmp_path: Path) -> None:
     out = tmp_path / "out"
     result = run(
@@ -418,6 +463,10 @@ def test_interrupt_while_writing_keeps_the_previous_output(
         raise KeyboardInterrupt
 
     monkeypatch.setattr(shotkit.render, "render_frames", interrupted)
+    # a run that renders frames also measures its default gates' targets (OpenGL too)
+    monkeypatch.setattr(
+        shotkit.render.visibility, "measure_visibility", lambda *a, **k: (np.zeros(0), {})
+    )
     result = run(runner, "render", data_dir / "tiny.yaml", "--out", out)
     assert calls, "the renderer was not called"
     assert result.exit_code == 130
@@ -434,6 +483,8 @@ def test_render_error_exit_code(
         raise RenderError("no OpenGL context (test)")
 
     monkeypatch.setattr(shotkit.render, "render_frames", no_gl)
+    # where there is no OpenGL the default gates' visibility (measured first) fails alike
+    monkeypatch.setattr(shotkit.render.visibility, "measure_visibility", no_gl)
     out = tmp_path / "out"
     result = run(runner, "render", data_dir / "tiny.yaml", "--out", out)
     assert result.exit_code == 4
