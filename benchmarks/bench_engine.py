@@ -49,10 +49,10 @@ from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.rotations import look_at
 from shotkit.scene.world import BoxShape, SceneObject, Source, World
 from shotkit.sim import simulate
-from shotkit.sim.trajectory import Trajectory
 from shotkit.tasks.control import ControlSettings
 from shotkit.tasks.gain import ConstantGain
 from shotkit.tasks.secondary import KeepDistance, MoveToward, WeightedCost
+from shotkit.trajectory import Trajectory
 
 TARGET_US = 100.0  # shotkit us per 4-point step
 TARGET_RATIO = 3.0  # peer / shotkit

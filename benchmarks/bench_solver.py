@@ -57,8 +57,8 @@ import bench_engine as be
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
 from shotkit.sim import simulate
-from shotkit.sim.trajectory import Trajectory
 from shotkit.tasks.qp import JERK
+from shotkit.trajectory import Trajectory
 
 COUNTS = (25, 50, 100, 200)
 TARGET_4PT_US = 50.0

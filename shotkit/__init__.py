@@ -30,7 +30,7 @@ _PUBLIC = {
     "FEATURES": "shotkit.shotfile.features",
     "SECONDARY": "shotkit.shotfile.secondary",
     "MOVES": "shotkit.shotfile.camera_moves",
-    "Trajectory": "shotkit.sim.trajectory",
+    "Trajectory": "shotkit.trajectory",
     "ShotkitError": "shotkit.errors",
     "SpecError": "shotkit.errors",
     "SolveError": "shotkit.errors",

@@ -35,12 +35,12 @@ from shotkit.shotfile.shot import GradientSpec, OutputSpec
 from shotkit.shotfile.yamlio import load_yaml
 from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.stack import evaluate_tasks
-from shotkit.sim.trajectory import Trajectory
 from shotkit.sinks import Progress, RenderJob, shot_summary, write_outputs
 from shotkit.sinks.camera import camera_wanted
 from shotkit.sinks.video import require_video
 from shotkit.tasks.linalg import pinv
 from shotkit.tasks.zoom import ZoomSettings
+from shotkit.trajectory import Trajectory
 
 if TYPE_CHECKING:
     from shotkit.parallel import Engine

@@ -31,7 +31,7 @@ import numpy as np
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
 from shotkit.scene.regions import Region
-from shotkit.sim.trajectory import VISIBILITY_METRIC, Trajectory
+from shotkit.trajectory import VISIBILITY_METRIC, Trajectory
 
 __all__ = ["MeasureOptions", "Measured", "measure"]
 

@@ -416,7 +416,7 @@ class ExampleRuns:
 
     def trajectory(self, name: str) -> Any:
         """The measured Trajectory of shot ``name`` (its ``trajectory.npz``)."""
-        from shotkit.sim.trajectory import Trajectory
+        from shotkit.trajectory import Trajectory
 
         if name not in self._traj:
             path = self.folder(name) / "trajectory.npz"

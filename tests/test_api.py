@@ -10,7 +10,7 @@ import pytest
 
 import shotkit.api
 from shotkit.api import RunOptions, compile_shot, load_shot, run_shot
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 
 @pytest.mark.render

@@ -16,7 +16,7 @@ import pytest
 from shotkit.api import compile_shot, describe, load_shot, simulate
 from shotkit.compile.plan import Plan
 from shotkit.moves import horizon_roll
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 SHOTS = Path(__file__).resolve().parents[1] / "shots"
 

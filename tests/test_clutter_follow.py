@@ -19,7 +19,7 @@ from shotkit.compile.plan import Plan
 from shotkit.constraints.clearance import clearance
 from shotkit.planning.follow import GuideFollowing, stall_summary
 from shotkit.sim.motion import motion_summary
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parents[1]
 SHOT = ROOT / "shots" / "clutter_follow.yaml"

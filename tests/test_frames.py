@@ -26,7 +26,7 @@ from scipy import ndimage
 
 from shotkit.compile.plan import Plan
 from shotkit.geometry.camera import PinholeCamera
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 pytestmark = [pytest.mark.render, pytest.mark.shots("positioning", "follow", "focus_sphere")]
 

@@ -144,9 +144,9 @@ def test_frames_are_rendered_from_the_shaken_camera(tmp_path: Path) -> None:
     from PIL import Image
 
     from shotkit.api import compile_shot, load_shot, simulate
-    from shotkit.camera.rendered import rendered_camera
     from shotkit.render import Renderer
     from shotkit.render import gl as glmod
+    from shotkit.sim.rendered import rendered_camera
 
     problem = glmod.probe()
     if problem is not None:

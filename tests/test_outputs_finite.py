@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parents[1]
 SHOTS = sorted((ROOT / "shots").glob("*.yaml"))

@@ -38,7 +38,7 @@ import pytest
 
 from shotkit.compile.plan import Plan
 from shotkit.constraints.clearance import clearance
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parents[1]
 SIZE = (160, 120)  # visibility resolution: fractions agree with 320x240 to about 1 %

@@ -44,7 +44,7 @@ import numpy as np
 import pytest
 
 from shotkit.api import compile_shot, load_shot, simulate
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "shots" / "goldens"

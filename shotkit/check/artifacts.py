@@ -17,7 +17,7 @@ import numpy as np
 from shotkit.check.expectations import CheckResult
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 
 def diff_plot(

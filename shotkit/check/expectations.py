@@ -36,7 +36,7 @@ from shotkit.sim.motion import (
     roll_metrics,
     world_velocities,
 )
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 #: The gates' figures a cinematic run is held to.
 FIRST_STEP = 0.05  # m/s

@@ -25,7 +25,7 @@ from shotkit.geometry.so3 import quat_from_matrix
 from shotkit.geometry.types import Array
 from shotkit.render.sampling import sample_fovs, trajectory_frames
 from shotkit.shotfile.expect import GoldenTolerance
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 PATH_COLUMNS = ("t", "x", "y", "z", "qx", "qy", "qz", "qw", "fov")
 _FORMATS = ("%.6f", "%.7f", "%.7f", "%.7f", "%.9f", "%.9f", "%.9f", "%.9f", "%.7f")

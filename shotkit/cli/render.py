@@ -318,7 +318,7 @@ def _gate_line(shot: LoadedShot, plan: Plan, folder: Path, data: dict[str, Any])
     """The gates the run in ``folder`` fails (``check.expectations.gate_warning``), those
     it has figures for (no visibility unless measured); None when it fails none."""
     from shotkit.check import expectations
-    from shotkit.sim.trajectory import Trajectory
+    from shotkit.trajectory import Trajectory
 
     traj = Trajectory.load(folder / "trajectory.npz")
     return expectations.gate_warning(shot.spec.expect, plan, traj, data)

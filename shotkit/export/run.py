@@ -94,7 +94,7 @@ def export_shot(
         A bad shot, a trajectory of another shot, a refused or unwritable file.
     """
     from shotkit import api
-    from shotkit.sim.trajectory import Trajectory
+    from shotkit.trajectory import Trajectory
 
     targets = [(fmt, p) for fmt, p in (("gltf", gltf), ("usd", usd)) if p is not None]
     if not targets:

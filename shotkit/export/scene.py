@@ -1,7 +1,7 @@
 """What an export holds: the rendered camera per output frame and the scene's objects.
 
 Frames are at ``k / fps`` (``shotkit.render.sampling``), the camera of each one is the
-rendered camera (``shotkit.camera.rendered``: the simulated pose sampled exactly, the
+rendered camera (``shotkit.sim.rendered``: the simulated pose sampled exactly, the
 shake on top when the shot has one, the lens's focal length and focus), so an exported
 shot shows what the frames show. Objects are posed at the same times
 (``World.pose``, attachments composed), in shotkit's world (z up, metres).
@@ -22,13 +22,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from shotkit.camera.rendered import rendered_camera
 from shotkit.compile.plan import Plan
 from shotkit.geometry.lens import pixel_pitch
 from shotkit.geometry.types import Array
 from shotkit.scene.shapes import TriMesh
 from shotkit.scene.world import Material
-from shotkit.sim.trajectory import Trajectory
+from shotkit.sim.rendered import rendered_camera
+from shotkit.trajectory import Trajectory
 
 __all__ = ["FULL_FRAME_MM", "ZFAR", "ZNEAR", "ExportCamera", "ExportObject", "ExportScene"]
 

@@ -22,10 +22,10 @@ import numpy as np
 from shotkit.moves._common import ScenePoint, cost_eval
 from shotkit.moves.follow import TrajectoryFollowing
 from shotkit.planning.guide import Guide
-from shotkit.sim.runs import true_runs
-from shotkit.sim.trajectory import Trajectory
 from shotkit.tasks.qp import NO_ROWS, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext, band_reach, distance_band_rows
+from shotkit.trajectory import Trajectory
+from shotkit.trajectory.runs import true_runs
 
 __all__ = ["LAG_WINDOW", "GuideFollowing", "lag_column", "stall_intervals", "stall_summary"]
 

@@ -21,7 +21,7 @@ from matplotlib.patches import FancyArrowPatch, Patch, Polygon
 
 from shotkit.geometry.types import Array, Index
 from shotkit.plots._base import DPI, SIZE_MAP, finite_rows, new_figure, palette, save_figure, style
-from shotkit.sim.trajectory import ObjectTrack, Trajectory
+from shotkit.trajectory import ObjectTrack, Trajectory
 
 if TYPE_CHECKING:  # matplotlib.typing exists from matplotlib 3.8
     from matplotlib.typing import ColorType

@@ -43,7 +43,7 @@ from shotkit.geometry.types import Array
 from shotkit.plots._base import save_figure, style
 from shotkit.plots.birdseye import birdseye_overlay
 from shotkit.plots.timeseries import series_figure
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 __all__ = ["main", "scene_view", "target_distance", "with_target_distance"]
 

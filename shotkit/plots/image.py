@@ -16,7 +16,7 @@ from matplotlib.patches import Rectangle
 
 from shotkit.geometry.types import Array
 from shotkit.plots._base import DPI, SIZE_IMAGE, new_figure, note, palette, save_figure, style
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 _MAX_LEGEND = 16
 

@@ -28,7 +28,7 @@ import numpy as np
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.plots import birdseye, series
 from shotkit.scene.world import World
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 
 def view_strip(

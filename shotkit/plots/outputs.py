@@ -16,7 +16,7 @@ from shotkit.plots.timeseries import (
     velocities,
 )
 from shotkit.sim.motion import MOTION_METRICS
-from shotkit.sim.trajectory import VISIBILITY_METRIC, Trajectory
+from shotkit.trajectory import VISIBILITY_METRIC, Trajectory
 
 _VISIBILITY_PREFIX = VISIBILITY_METRIC.format("")
 

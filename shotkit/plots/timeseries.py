@@ -21,7 +21,7 @@ from shotkit.plots._base import (
     style,
 )
 from shotkit.sim.motion import MOTION_METRICS, chatter_rate, motion_metrics
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 
 def _t(traj: Trajectory) -> Array:

@@ -37,7 +37,7 @@ from shotkit.render.sampling import sample_fovs, step_index, trajectory_frames
 from shotkit.render.style import FrameStyle
 from shotkit.safeio import ENVIRONMENT_ERRNOS
 from shotkit.scene.world import World
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 if TYPE_CHECKING:
     from shotkit.parallel.base import Engine
@@ -296,7 +296,7 @@ def render_frames(
         ``shotkit.parallel.local.choose_start_method()``).
     poses : (F, 4, 4), optional
         The camera pose of each frame, in place of the trajectory's (the rendered
-        camera of a handheld shot: ``shotkit.camera.rendered``); the frame times stay
+        camera of a handheld shot: ``shotkit.sim.rendered``); the frame times stay
         the trajectory's, and there must be one pose per frame.
     style : FrameStyle, optional
         Shadows, background gradient, ground grid and overlays

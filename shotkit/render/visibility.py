@@ -22,7 +22,7 @@ from shotkit.render.renderer import Renderer
 from shotkit.render.sampling import sample_fovs, step_index, trajectory_frames
 from shotkit.scene.regions import Region
 from shotkit.scene.world import World
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 #: Segmentation resolution: fractions are stable to ~1% at this size and it is ~8x
 #: cheaper than a 640x480 pass.

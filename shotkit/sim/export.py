@@ -17,8 +17,8 @@ import numpy as np
 
 from shotkit.geometry.rotations import quat_from_matrix
 from shotkit.geometry.types import Array
-from shotkit.sim.runs import run_spans
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
+from shotkit.trajectory.runs import run_spans
 
 BASE_COLUMNS = (
     "step", "t", "x", "y", "z", "qx", "qy", "qz", "qw", "error_norm",

@@ -44,7 +44,7 @@ import numpy as np
 
 from shotkit.geometry.so3 import so3_log
 from shotkit.geometry.types import Array
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 __all__ = [
     "CHATTER_THRESHOLD",

@@ -28,7 +28,6 @@ from shotkit.geometry.primitives import PointSet, Primitive
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane
 from shotkit.sim.stack import TaskStack, evaluate_tasks
-from shotkit.sim.trajectory import ObjectTrack, Trajectory
 from shotkit.tasks.braking import Braking, ImageBraking
 from shotkit.tasks.control import ControlSettings, control_law
 from shotkit.tasks.qp import (
@@ -41,6 +40,7 @@ from shotkit.tasks.qp import (
 )
 from shotkit.tasks.secondary import StepContext
 from shotkit.tasks.zoom import rate_bounds
+from shotkit.trajectory import ObjectTrack, Trajectory
 
 ProgressFn = Callable[[int, int], None]
 _FD_STEP = 1e-5  # s, central-difference step for multi-object feed-forward

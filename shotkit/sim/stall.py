@@ -28,7 +28,7 @@ import numpy as np
 
 from shotkit.geometry.types import Array
 from shotkit.scene.world import World
-from shotkit.sim.runs import run_spans, true_runs
+from shotkit.trajectory.runs import run_spans, true_runs
 
 __all__ = [
     "SIGHT_GATE",

@@ -27,7 +27,7 @@ import numpy as np
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
 from shotkit.render.style import FrameStyle
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 if TYPE_CHECKING:
     from shotkit.parallel import Engine

@@ -62,7 +62,7 @@ class FramesSink(BaseSink):
 
         poses = None
         if job.plan.shake is not None:  # handheld: the rendered camera, not the simulated
-            from shotkit.camera.rendered import rendered_camera
+            from shotkit.sim.rendered import rendered_camera
 
             poses = rendered_camera(job.trajectory, job.plan).T_wc
         stream = FrameStream(job, folder)

@@ -18,9 +18,9 @@ from shotkit.sim.export import (
     write_summary,
 )
 from shotkit.sim.motion import MOTION_METRICS, motion_summary
-from shotkit.sim.trajectory import Trajectory
 from shotkit.sinks.base import BaseSink, RenderJob, register
 from shotkit.sinks.frames import FRAMES_DIR
+from shotkit.trajectory import Trajectory
 
 SUMMARY = "summary.json"
 
@@ -79,7 +79,7 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
         focus = job.trajectory.metrics.get(FOCUS_METRIC)
         extra["lens"] = plan.lens.summary(plan.camera, focus)
     if plan.shake is not None:
-        from shotkit.camera.rendered import rendered_camera
+        from shotkit.sim.rendered import rendered_camera
 
         extra["shake"] = plan.shake.summary(rendered_camera(job.trajectory, plan).offsets)
     horizon = plan.control.horizon

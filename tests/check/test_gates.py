@@ -30,7 +30,7 @@ from shotkit.geometry.so3 import so3_exp
 from shotkit.scene.regions import Region
 from shotkit.shotfile.expect import ExpectSpec
 from shotkit.sim.motion import motion_summary
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 BOARD = {
     "name": "board",

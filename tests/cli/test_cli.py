@@ -32,7 +32,7 @@ import shotkit.render
 import shotkit.render.visibility
 from shotkit.cli import make_app
 from shotkit.errors import RenderError
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 HEADER = "step,t,x,y,z,qx,qy,qz,qw,error_norm,vx,vy,vz,wx,wy,wz"
 SHOTKIT = Path(sys.executable).parent / "shotkit"

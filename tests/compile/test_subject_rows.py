@@ -13,7 +13,7 @@ import pytest
 from shotkit.api import compile_shot, load_shot_data, simulate
 from shotkit.errors import SolveError
 from shotkit.sim.motion import motion_metrics
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 from tests.conftest import capsule_person
 
 

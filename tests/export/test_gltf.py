@@ -84,7 +84,7 @@ def test_a_zoom_animates_yfov_through_the_animation_pointer(simulated, scenes, t
 
 
 def test_a_fixed_lens_has_no_fov_channel_and_the_shake_is_exported(simulated, scenes, tmp_path):
-    from shotkit.camera.rendered import rendered_camera
+    from shotkit.sim.rendered import rendered_camera
 
     traj, plan = simulated["handheld_lens"]
     path = tmp_path / "h.glb"

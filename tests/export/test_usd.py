@@ -63,7 +63,7 @@ def test_focal_length_and_apertures_give_the_fov_of_a_zoom(simulated, scenes, tm
 
 
 def test_a_lens_gives_focal_length_sensor_f_stop_and_focus(simulated, scenes, tmp_path):
-    from shotkit.camera.rendered import rendered_camera
+    from shotkit.sim.rendered import rendered_camera
 
     traj, plan = simulated["handheld_lens"]
     path = tmp_path / "h.usda"

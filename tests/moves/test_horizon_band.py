@@ -21,8 +21,8 @@ from shotkit.moves.horizon import (
     roll_rate_row,
     wrap_angle,
 )
-from shotkit.sim.trajectory import Trajectory
 from shotkit.tasks.qp import HORIZON
+from shotkit.trajectory import Trajectory
 
 BAND_DEG = math.degrees(HORIZON_BAND)
 

@@ -24,10 +24,10 @@ from shotkit.moves.follow import TrajectoryFollowing
 from shotkit.moves.horizon import LevelHorizon, horizon_roll
 from shotkit.scene.world import SceneObject, Source, SphereShape, World
 from shotkit.sim.simulate import simulate
-from shotkit.sim.trajectory import Trajectory
 from shotkit.tasks.control import ControlSettings
 from shotkit.tasks.gain import ConstantGain
 from shotkit.tasks.secondary import WeightedCost
+from shotkit.trajectory import Trajectory
 
 RADIUS = 0.25  # ball
 R_CIRCLE, HEIGHT = 1.5, 0.5

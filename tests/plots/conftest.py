@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from shotkit.geometry.rotations import look_at
-from shotkit.sim.trajectory import ObjectTrack, Trajectory
+from shotkit.trajectory import ObjectTrack, Trajectory
 
 BOX_CENTRE = np.array([0.0, 0.0, 0.5])
 INTRINSICS = np.array([500.0, 500.0, 320.0, 240.0, 640.0, 480.0])

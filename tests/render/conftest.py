@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from shotkit.geometry import se3
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 
 def pose(p: tuple[float, float, float] | np.ndarray) -> np.ndarray:

@@ -27,7 +27,7 @@ from shotkit.sim.motion import (
     roll_metrics,
     zigzag,
 )
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parents[2]
 

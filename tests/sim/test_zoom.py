@@ -15,7 +15,7 @@ from shotkit.api import compile_shot, load_shot, load_shot_data, simulate
 from shotkit.errors import SpecError
 from shotkit.geometry.camera import log_zoom
 from shotkit.sim.export import summary, write_csv
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parents[2]
 ALL_LOCKED = ["vx", "vy", "vz", "wx", "wy", "wz"]

@@ -21,7 +21,6 @@ from shotkit.geometry.so3 import so3_exp, so3_log
 from shotkit.scene.motion import LinePath
 from shotkit.sim.motion import motion_summary
 from shotkit.sim.simulate import simulate
-from shotkit.sim.trajectory import Trajectory
 from shotkit.tasks import qp
 from shotkit.tasks.control import ControlSettings
 from shotkit.tasks.gain import ConstantGain
@@ -36,6 +35,7 @@ from shotkit.tasks.qp import (
 )
 from shotkit.tasks.shaping import SHARE
 from shotkit.tasks.zoom import ZoomSettings
+from shotkit.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parents[2]
 LOCKS = [

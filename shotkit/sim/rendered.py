@@ -19,7 +19,7 @@ from shotkit.compile.plan import Plan
 from shotkit.geometry.lens import fov_deg
 from shotkit.geometry.types import Array
 from shotkit.render.sampling import step_index, trajectory_frames
-from shotkit.sim.trajectory import Trajectory
+from shotkit.trajectory import Trajectory
 
 __all__ = ["RenderedCamera", "rendered_camera"]
 

@@ -127,7 +127,7 @@ def test_derived_properties(make_positioning_plan):
 def test_object_tracks_keep_their_order_and_ground_flag(tmp_path) -> None:
     """Plots draw floors as a backdrop and list objects in scene order: both must survive
     a save/load (meta.json is written with sorted keys)."""
-    from shotkit.sim.trajectory import ObjectTrack, Trajectory
+    from shotkit.trajectory import ObjectTrack, Trajectory
 
     n = 3
     objects = {

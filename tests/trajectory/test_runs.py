@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shotkit.sim.runs import run_spans, true_runs
+from shotkit.trajectory.runs import run_spans, true_runs
 
 
 def test_runs_at_the_edges_inside_and_none() -> None:
