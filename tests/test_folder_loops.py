@@ -1,5 +1,6 @@
 """No folder of ``shotkit`` imports, directly or through others, a folder that imports it
-back, except the loops listed in :data:`NOT_YET` (issue 25, item 1).
+back, except the loops listed in :data:`NOT_YET`, and every import goes down the layer
+order ARCHITECTURE.md declares, :data:`LAYERS` (issue 25, item 1).
 
 Every import statement counts, those inside functions too (a lazy import hides a loop
 from Python's import machinery, not from a reader). A top-level module (``api.py``,
@@ -14,10 +15,28 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1] / "shotkit"
 
-#: The folder loops not broken yet, each a set of folders that reach each other:
-#: ``render/frames.py`` hands frames to the engines of ``parallel/``, whose local engine
-#: asks ``render/gl.py`` whether this process made an OpenGL context (it must not fork).
-NOT_YET: list[frozenset[str]] = [frozenset({"parallel", "render"})]
+#: The folder loops not broken yet, each a set of folders that reach each other (none:
+#: the last, parallel <-> render, went when the process's OpenGL platform and context
+#: flag moved below both, to ``glplatform.py``).
+NOT_YET: list[frozenset[str]] = []
+
+#: The layers, bottom first, as ARCHITECTURE.md ("Layers") states them: a folder (or a
+#: top-level module) imports only folders of lower layers.
+LAYERS: list[set[str]] = [
+    {"atomicfile", "errors", "geometry", "glplatform", "limits", "signals"},
+    {"safeio", "scene", "shotfile", "trajectory"},
+    {"camera", "features", "outdir", "parallel", "tasks"},
+    {"constraints", "moves", "render"},
+    {"planning", "rigs"},
+    {"compile"},
+    {"lighting", "sim"},
+    {"export", "measure"},
+    {"sinks"},
+    {"plots", "report"},
+    {"api"},
+    {"check"},
+    {"cli"},
+]
 
 
 def _unit(path: Path) -> str:
@@ -105,3 +124,18 @@ def test_the_trajectory_is_below_the_simulation() -> None:
     assert set(graph.get("trajectory", {})) <= {"geometry"}
     for user in ("planning", "render", "sinks", "plots", "measure"):
         assert "trajectory" in graph.get(user, {}), user
+
+
+def test_every_import_goes_down_the_declared_layers() -> None:
+    graph = import_graph()
+    layer = {name: k for k, names in enumerate(LAYERS) for name in names}
+    units = {_unit(p) for p in ROOT.rglob("*.py")} - {"__init__"}
+    assert units - set(layer) == set(), "a folder ARCHITECTURE.md's layers do not place"
+    up = [
+        f"{a} -> {b} ({graph[a][b][0]})"
+        for a in sorted(graph)
+        if a != "__init__"  # the package's own __init__ may re-export from anywhere
+        for b in sorted(graph[a])
+        if b in layer and layer[b] >= layer[a]
+    ]
+    assert up == []

@@ -40,7 +40,7 @@ __all__ = ["LocalEngine", "choose_start_method", "lp_threads"]
 def choose_start_method() -> str:
     """``fork`` when safe (POSIX but not macOS, no GL context, one thread), else
     ``spawn``."""
-    from shotkit.render import gl
+    from shotkit import glplatform as gl
 
     if "fork" in mp.get_all_start_methods() and sys.platform != "darwin":
         if not gl.context_created() and threading.active_count() == 1:
@@ -124,7 +124,7 @@ class LocalEngine(Engine):
     def __init__(self, jobs: int, start_method: str | None = None) -> None:
         if not 1 <= jobs <= 64:
             raise UsageError(f"--jobs must be 1 to 64, got {jobs}")
-        from shotkit.render import gl
+        from shotkit import glplatform as gl
 
         self.slots = jobs
         self.name = f"{jobs} local worker process{'es' if jobs > 1 else ''}"

@@ -5,8 +5,9 @@ pyrender / PyOpenGL, inside its functions. The files of a run (PNG frames includ
 written by the sinks of ``shotkit.sinks``.
 """
 
+from shotkit.glplatform import context_created, ensure_platform
 from shotkit.render.frames import FrameWriter, render_frames
-from shotkit.render.gl import context_created, cv_to_gl, ensure_platform
+from shotkit.render.gl import cv_to_gl
 from shotkit.render.renderer import Renderer, Visibility
 from shotkit.render.sampling import frame_times, pose_at, sample_poses, trajectory_frames
 

@@ -6,7 +6,8 @@ inside functions: importing shotkit (or this module) never loads OpenGL.
 Platform
 --------
 PyOpenGL chooses its platform (EGL, OSMesa, GLX) once, at its first import, from the
-``PYOPENGL_PLATFORM`` environment variable. ``ensure_platform`` therefore runs before
+``PYOPENGL_PLATFORM`` environment variable. ``ensure_platform`` (``shotkit.glplatform``,
+below this package and the engines, with the process's context flag) therefore runs before
 any OpenGL import and sets ``PYOPENGL_PLATFORM=egl`` (headless; Mesa llvmpipe without a
 GPU) unless the user set the variable. When this default fails to make a context,
 ``offscreen`` probes OSMesa in a fresh subprocess (a process that has loaded PyOpenGL
@@ -47,24 +48,21 @@ from shotkit.errors import RenderError
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.interchange import camera_to_gl
 from shotkit.geometry.types import Array, Pose
+from shotkit.glplatform import (
+    PLATFORM_ENV,
+    ensure_platform,
+    mark_context_created,
+    platform_defaulted,
+)
 from shotkit.render.meshes import shape_mesh
 from shotkit.render.style import GridLines
 from shotkit.scene.world import World
-
-PLATFORM_ENV = "PYOPENGL_PLATFORM"
 
 _INSTALL_HINT = (
     "install Mesa EGL (Debian/Ubuntu: libegl1 libegl-mesa0) or OSMesa (libosmesa6, and "
     "PyOpenGL >= 3.1.5: the 3.1.0 that pyrender pins lacks OSMesaCreateContextAttribs); "
     "OSMesa is tried when EGL fails, or set PYOPENGL_PLATFORM=osmesa"
 )
-
-
-class _State:
-    """Process-wide facts about OpenGL (module private, never configuration)."""
-
-    defaulted = False  # PYOPENGL_PLATFORM was set by ensure_platform, not by the user
-    context_created = False  # a GL context has been made in this process
 
 
 # --------------------------------------------------------------------------- poses
@@ -78,25 +76,6 @@ def cv_to_gl(T_wc: Pose) -> Pose:
 
 
 # ------------------------------------------------------------------------ platform
-def ensure_platform() -> str:
-    """Set the default ``PYOPENGL_PLATFORM=egl`` unless set; return the platform name.
-
-    Must run before OpenGL is first imported in the process (every function of this
-    module that imports pyrender calls it first).
-    """
-    plat = os.environ.get(PLATFORM_ENV)
-    if plat:
-        return plat
-    os.environ[PLATFORM_ENV] = "egl"
-    _State.defaulted = True
-    return "egl"
-
-
-def context_created() -> bool:
-    """True once this process has made an OpenGL context (it must not fork after)."""
-    return _State.context_created
-
-
 def _forget_opengl_modules() -> None:
     for name in list(sys.modules):
         if name == "OpenGL" or name.startswith(("OpenGL.", "pyrender")):
@@ -159,7 +138,7 @@ def offscreen(width: int, height: int) -> Any:
         r = _new_offscreen(width, height)
     except Exception as exc:
         first = _reason(exc)
-        if not (plat == "egl" and _State.defaulted):
+        if not (plat == "egl" and platform_defaulted()):
             raise RenderError(
                 f"no OpenGL context ({PLATFORM_ENV}={plat}: {first}): {_INSTALL_HINT}"
             ) from exc
@@ -177,7 +156,7 @@ def offscreen(width: int, height: int) -> Any:
                 f"no OpenGL context (EGL: {first}; OSMesa in this process: "
                 f"{_reason(exc2)}); set {PLATFORM_ENV}=osmesa before starting: {_INSTALL_HINT}"
             ) from exc2
-    _State.context_created = True
+    mark_context_created()
     return r
 
 

@@ -6,7 +6,7 @@ summed in by the shader change with the memory addresses of a process: the same 
 rendered twice gave frames one level apart in a few pixels. :class:`OrderedScene` answers
 the same queries in insertion order, which makes every frame a function of the shot.
 
-Imported only after :func:`shotkit.render.gl.ensure_platform` (it imports pyrender).
+Imported only after :func:`shotkit.glplatform.ensure_platform` (it imports pyrender).
 """
 
 from __future__ import annotations

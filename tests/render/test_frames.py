@@ -184,7 +184,7 @@ _FRESH = textwrap.dedent(
     sys.path[:0] = [{here!r}]
     from conftest import integrated_trajectory, pose
     from test_frames import _orbit, _world, CAM, render_frames
-    from shotkit.render import gl
+    from shotkit import glplatform as gl
     from shotkit.parallel.local import choose_start_method
     assert choose_start_method() == "fork", choose_start_method()
     traj = _orbit(lambda *a: integrated_trajectory(*a))
