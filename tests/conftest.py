@@ -520,6 +520,44 @@ def capsule_person(
     return obj
 
 
+def group_shot(
+    shot: str,
+    people: list[dict[str, Any]],
+    *,
+    eye: tuple[float, float] = (1.8, 5.0),
+    duration: float = 4.0,
+    size: float = 0.5,
+    radius: float = 0.15,
+    targets: list[Any] | None = None,
+    **task: Any,
+) -> dict[str, Any]:
+    """Shot ``shot``: a group of ``people`` (:func:`capsule_person`) framed by their
+    heads, the camera at the origin at height ``eye[0]`` looking +y at
+    ``(0, eye[1], 1.5)`` (64 x 36 px, fov 50); ``targets`` in place of the heads,
+    ``task`` more keys of the group entry."""
+    return {
+        "name": shot,
+        "scene": {"objects": people},
+        "camera": {
+            "fov": 50,
+            "resolution": [64, 36],
+            "position": [0.0, 0.0, eye[0]],
+            "look_at": [0.0, eye[1], 1.5],
+        },
+        "timing": {"duration": duration, "dt": 0.02},
+        "task": [
+            {
+                "kind": "group",
+                "targets": targets
+                if targets is not None
+                else [{"at": f"{p['name']}.head", "radius": radius} for p in people],
+                "desired": {"fraction": [[0.5, 0.45]], "size": size},
+                **task,
+            }
+        ],
+    }
+
+
 def walking_pair_shot(
     name: str, camera: dict[str, Any], side: str, duration: float, dt: float
 ) -> dict[str, Any]:

@@ -14,37 +14,20 @@ from shotkit.api import compile_shot, load_shot_data, simulate
 from shotkit.errors import SolveError
 from shotkit.sim.motion import motion_metrics
 from shotkit.trajectory import Trajectory
-from tests.conftest import capsule_person
+from tests.conftest import capsule_person, group_shot
 
 
 def _walked_into(profile: str | None = None) -> dict[str, Any]:
     """Three people framed as a group; cal walks straight at the camera (1.2 m/s)."""
-    data: dict[str, Any] = {
-        "name": "walked_into",
-        "scene": {
-            "objects": [
-                capsule_person("ann", -0.7, 3.0),
-                capsule_person("ben", 0.7, 3.0),
-                capsule_person("cal", 0.0, 2.4, (0.0, -1.2)),
-            ]
-        },
-        "camera": {
-            "fov": 50,
-            "resolution": [64, 36],
-            "position": [0.0, 0.0, 1.7],
-            "look_at": [0.0, 3.0, 1.5],
-        },
-        "timing": {"duration": 3.0, "dt": 0.02},
-        "task": [
-            {
-                "kind": "group",
-                "name": "three",
-                "targets": [{"at": f"{n}.head", "radius": 0.12} for n in ("ann", "ben", "cal")],
-                "desired": {"fraction": [[0.5, 0.45]], "size": 0.5},
-                "margin": 0.02,
-            }
-        ],
-    }
+    people = [
+        capsule_person("ann", -0.7, 3.0),
+        capsule_person("ben", 0.7, 3.0),
+        capsule_person("cal", 0.0, 2.4, (0.0, -1.2)),
+    ]
+    data = group_shot(
+        "walked_into", people, eye=(1.7, 3.0), duration=3.0, radius=0.12, name="three",
+        margin=0.02,
+    )  # fmt: skip
     if profile is not None:
         data["control"] = {"profile": profile}
     return data

@@ -18,7 +18,7 @@ from shotkit.constraints.member_sight import REACH, SPEED, MemberSight
 from shotkit.geometry import se3
 from shotkit.measure import MeasureOptions, measure
 from shotkit.tasks.secondary import StepContext
-from tests.conftest import capsule_person
+from tests.conftest import capsule_person, group_shot
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
@@ -32,34 +32,13 @@ H = 1e-6
 
 def _group(profile: str | None = None, one_object: bool = False) -> dict[str, Any]:
     """ben walks across in front of ann (seen from the camera at the origin, looking +y)."""
-    data: dict[str, Any] = {
-        "name": "across",
-        "scene": {
-            "objects": [
-                capsule_person("ann", 0.0, 6.0),
-                capsule_person("ben", -0.6, 4.0, (1.0, 4.2), until=4.0),
-                capsule_person("cal", 1.2, 5.0),
-            ]
-        },
-        "camera": {
-            "fov": 50,
-            "resolution": [64, 36],
-            "position": [0.0, 0.0, 1.8],
-            "look_at": [0.0, 5.0, 1.5],
-        },
-        "timing": {"duration": 4.0, "dt": 0.02},
-        "task": [
-            {
-                "kind": "group",
-                "targets": (
-                    [{"at": "ann.head", "radius": 0.15}, {"at": "ann", "radius": 0.3}]
-                    if one_object
-                    else [{"at": f"{n}.head", "radius": 0.15} for n in ("ann", "ben", "cal")]
-                ),
-                "desired": {"fraction": [[0.5, 0.45]], "size": 0.5},
-            }
-        ],
-    }
+    people = [
+        capsule_person("ann", 0.0, 6.0),
+        capsule_person("ben", -0.6, 4.0, (1.0, 4.2), until=4.0),
+        capsule_person("cal", 1.2, 5.0),
+    ]
+    one = [{"at": "ann.head", "radius": 0.15}, {"at": "ann", "radius": 0.3}]
+    data = group_shot("across", people, targets=one if one_object else None)
     if profile is not None:
         data["control"] = {"profile": profile}
     return data

@@ -21,7 +21,7 @@ from shotkit.constraints.over_heads import OverHeads
 from shotkit.measure import MeasureOptions, measure
 from shotkit.tasks.braking import Braking
 from shotkit.tasks.secondary import StepContext
-from tests.conftest import capsule_person
+from tests.conftest import capsule_person, group_shot
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tools"))
@@ -37,25 +37,7 @@ def _group(
     people: list[dict[str, Any]], control: dict[str, Any] | None = None, **extra: Any
 ) -> dict[str, Any]:
     """A group of ``people`` framed by their heads, the camera at the origin looking +y."""
-    data: dict[str, Any] = {
-        "name": "over",
-        "scene": {"objects": people},
-        "camera": {
-            "fov": 50,
-            "resolution": [64, 36],
-            "position": [0.0, 0.0, 1.8],
-            "look_at": [0.0, 5.0, 1.5],
-        },
-        "timing": {"duration": 4.0, "dt": 0.02},
-        "task": [
-            {
-                "kind": "group",
-                "targets": [{"at": f"{p['name']}.head", "radius": 0.15} for p in people],
-                "desired": {"fraction": [[0.5, 0.45]], "size": 0.4},
-            }
-        ],
-        **extra,
-    }
+    data = {**group_shot("over", people, size=0.4), **extra}
     if control is not None:
         data["control"] = control
     return data
