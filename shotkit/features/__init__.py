@@ -1,25 +1,14 @@
-"""Visual features, one module each, registered by ``kind`` (see ``base.Feature``).
-
-Importing this package registers every feature: ``point``, ``segment``, ``line``,
-``sphere``, ``circle``, ``cylinder``, ``depth``, ``centroid``, ``group``.
+"""Visual features, one module each: its run-time class (``base.Feature``) and its
+builder. The kinds a shot file may name are those of the file models' registry
+(``FEATURES``, ``shotkit/shotfile/features.py``); each model names its builder here.
 """
 
-from shotkit.features import (  # noqa: F401  (importing a module registers its feature)
-    centroid,
-    circle,
-    cylinder,
-    depth,
-    group,
-    line,
-    point,
-    segment,
-    sphere,
-)
-from shotkit.features.base import Feature, feature_class, known_kinds
+from shotkit.features.base import Feature
 from shotkit.features.centroid import CentroidFeature
 from shotkit.features.circle import CircleFeature
 from shotkit.features.cylinder import CylinderFeature
 from shotkit.features.depth import DepthFeature
+from shotkit.features.group import GroupFeature
 from shotkit.features.line import LineFeature
 from shotkit.features.point import PointFeature
 from shotkit.features.segment import SegmentFeature
@@ -31,10 +20,9 @@ __all__ = [
     "CylinderFeature",
     "DepthFeature",
     "Feature",
+    "GroupFeature",
     "LineFeature",
     "PointFeature",
     "SegmentFeature",
     "SphereFeature",
-    "feature_class",
-    "known_kinds",
 ]

@@ -94,33 +94,3 @@ def observe(feature: Feature, T_cw: Pose, prim: Primitive) -> tuple[FeatureVec, 
     if not ok:
         return np.zeros(feature.dim), np.zeros(0), False
     return feature.measure(T_cw, prim), feature.depth(T_cw, prim), True
-
-
-_REGISTRY: dict[str, type] = {}
-
-
-def register(cls: type) -> type:
-    """Class decorator: add a feature class to the registry under its ``kind``."""
-    kind = cls.kind  # type: ignore[attr-defined]
-    if kind in _REGISTRY:
-        raise ValueError(f"feature kind {kind!r} registered twice")
-    _REGISTRY[kind] = cls
-    return cls
-
-
-def feature_class(kind: str) -> type:
-    """The feature class registered as ``kind``; KeyError names the known kinds."""
-    import shotkit.features  # noqa: F401  (importing the package registers every feature)
-
-    try:
-        return _REGISTRY[kind]
-    except KeyError:
-        raise KeyError(
-            f"unknown feature kind {kind!r}; known: {', '.join(sorted(_REGISTRY))}"
-        ) from None
-
-
-def known_kinds() -> list[str]:
-    import shotkit.features  # noqa: F401
-
-    return sorted(_REGISTRY)

@@ -22,7 +22,6 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from shotkit.features.base import register
 from shotkit.features.point import camera_points, point_interaction
 from shotkit.features.sources import FeatureBuild, points_source
 from shotkit.geometry.primitives import PointSet
@@ -33,7 +32,6 @@ if TYPE_CHECKING:
     from shotkit.shotfile.features import CentroidFeatureSpec
 
 
-@register
 @dataclass(frozen=True)
 class CentroidFeature:
     """Centroid ``(xg, yg)`` of the image projections of the points of a PointSet.

@@ -40,7 +40,6 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from shotkit.features.base import register
 from shotkit.features.sources import FeatureBuild, point_of
 from shotkit.geometry.primitives import Circle
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
@@ -129,7 +128,6 @@ def circle_conic(c: Array, n: Array, r: float) -> Array:
     )
 
 
-@register
 @dataclass(frozen=True)
 class CircleFeature:
     """Ellipse moments ``(xg, yg, n20, n11, n02)`` of the image of a 3-D Circle."""

@@ -30,7 +30,6 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from shotkit.features.base import register
 from shotkit.features.line import line_error, line_feet, line_from_normal, line_interaction
 from shotkit.features.sources import FeatureBuild
 from shotkit.geometry.primitives import Cylinder
@@ -73,7 +72,6 @@ def limb_normals(p0: Array, d: Array, r: float) -> tuple[Array, Array]:
     return c * e1 + si * e2, c * e1 - si * e2
 
 
-@register
 @dataclass(frozen=True)
 class CylinderFeature:
     """The two limb lines ``(rho1, theta1, rho2, theta2)`` of an infinite Cylinder."""

@@ -17,7 +17,6 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from shotkit.errors import EntryProblem
-from shotkit.features.base import register
 from shotkit.features.point import camera_points
 from shotkit.features.sources import FeatureBuild, points_source
 from shotkit.geometry import se3
@@ -30,7 +29,6 @@ if TYPE_CHECKING:
     from shotkit.shotfile.features import DepthFeatureSpec
 
 
-@register
 @dataclass(frozen=True)
 class DepthFeature:
     """``log(Z / z_star)`` of the one point of a PointSet.

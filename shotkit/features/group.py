@@ -30,7 +30,6 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from shotkit.features.base import register
 from shotkit.features.point import camera_points
 from shotkit.features.sources import FeatureBuild, points_source
 from shotkit.geometry.camera import PinholeCamera
@@ -102,7 +101,6 @@ def _smax(w: float, h: float) -> tuple[float, float, float]:
     return 0.5 * (w + h) + root - DELTA, 0.5 + 0.5 * half / root, 0.5 - 0.5 * half / root
 
 
-@register
 @dataclass(frozen=True)
 class GroupFeature:
     """The bounding box of the images of a group of spheres: ``(xc, yc, size)``.

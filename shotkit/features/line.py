@@ -33,7 +33,7 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from shotkit.features.base import register, wrap_angle
+from shotkit.features.base import wrap_angle
 from shotkit.features.sources import FeatureBuild, point_of
 from shotkit.geometry.primitives import Line
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
@@ -118,7 +118,6 @@ def line_feet(s: FeatureVec) -> Array:
     return np.stack([a[:, 0] * np.cos(a[:, 1]), a[:, 0] * np.sin(a[:, 1])], axis=1)
 
 
-@register
 @dataclass(frozen=True)
 class LineFeature:
     """Image line ``(rho, theta)`` of an infinite 3-D line (``geometry.primitives.Line``)."""

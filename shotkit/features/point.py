@@ -16,7 +16,6 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from shotkit.features.base import register
 from shotkit.features.sources import FeatureBuild, points_source
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
@@ -59,7 +58,6 @@ def camera_points(T_cw: Pose, prim: PointSet) -> Array:
     return prim.P @ T_cw[:3, :3].T + T_cw[:3, 3]
 
 
-@register
 @dataclass(frozen=True)
 class PointFeature:
     """n image points of a PointSet (n given at construction)."""

@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING, ClassVar, Literal
 
 import numpy as np
 
-from shotkit.features.base import register, wrap_angle
+from shotkit.features.base import wrap_angle
 from shotkit.features.point import camera_points, point_interaction
 from shotkit.features.sources import FeatureBuild, points_source
 from shotkit.geometry.primitives import PointSet
@@ -64,7 +64,6 @@ def polar_to_endpoints(s: FeatureVec) -> Array:
     return np.stack([centre - half, centre + half])
 
 
-@register
 @dataclass(frozen=True)
 class SegmentFeature:
     """Segment between the two points of a PointSet.

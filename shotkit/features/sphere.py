@@ -34,7 +34,6 @@ from typing import TYPE_CHECKING, ClassVar, Literal
 
 import numpy as np
 
-from shotkit.features.base import register
 from shotkit.features.circle import ELLIPSE_LABELS, ellipse_from_conic, ellipse_interaction
 from shotkit.features.sources import FeatureBuild
 from shotkit.geometry.primitives import Sphere
@@ -55,7 +54,6 @@ def camera_centre(T_cw: Pose, prim: Sphere) -> Array:
     return T_cw[:3, :3] @ prim.c + T_cw[:3, 3]
 
 
-@register
 @dataclass(frozen=True)
 class SphereFeature:
     """A Sphere seen by the camera.

@@ -9,8 +9,8 @@ of" messages and written into the JSON Schema like the built-in ones.
 A model names the function that builds its run-time object in ``builder``: a
 ``"module:function"`` path (imported when a shot is compiled, so this layer imports
 nothing above it) or the function itself. The compiler calls it with the validated
-entry (see ``shotkit.compile.kinds`` for the signatures). Adding a kind is then one
-module: its model (a subclass of :class:`FeatureEntry`, :class:`SecondaryEntry` or
+entry (ARCHITECTURE.md, "Kinds and their registries", gives the signatures). Adding a
+kind is then one module: its model (a subclass of :class:`FeatureEntry`, :class:`SecondaryEntry` or
 :class:`MoveEntryBase` with ``kind: Literal[...]``) registered with ``add``, and its
 builder. See ARCHITECTURE.md for where the built-in kinds live.
 """

@@ -1,4 +1,5 @@
-"""Every feature is registered and honours the protocol's shapes."""
+"""Every feature class honours the protocol's shapes, and every feature kind a shot file
+may name builds through its model's builder."""
 
 from __future__ import annotations
 
@@ -7,10 +8,24 @@ import dataclasses
 import numpy as np
 import pytest
 
-from shotkit.features import Feature, feature_class, known_kinds
+import shotkit.features as F
+from shotkit.features import Feature
 from shotkit.geometry import se3
+from shotkit.shotfile.features import FEATURES
+from shotkit.shotfile.registry import resolve
 
-KINDS = ["centroid", "circle", "cylinder", "depth", "group", "line", "point", "segment", "sphere"]
+CLASSES = {
+    "centroid": F.CentroidFeature,
+    "circle": F.CircleFeature,
+    "cylinder": F.CylinderFeature,
+    "depth": F.DepthFeature,
+    "group": F.GroupFeature,
+    "line": F.LineFeature,
+    "point": F.PointFeature,
+    "segment": F.SegmentFeature,
+    "sphere": F.SphereFeature,
+}
+KINDS = sorted(CLASSES)
 
 # (feature, primitive maker, number of image points)
 CASES = {
@@ -30,16 +45,17 @@ CASES = {
 }
 
 
-def test_known_kinds():
-    assert known_kinds() == KINDS
-    with pytest.raises(KeyError, match="known: centroid, circle"):
-        feature_class("ellipse")
+def test_every_class_is_exported_and_every_file_kind_has_a_builder():
+    assert {c.kind for c in CLASSES.values()} == set(KINDS)
+    assert all(getattr(F, c.__name__) is c for c in CLASSES.values())
+    for model in FEATURES:  # the one registry of feature kinds: the file models'
+        assert callable(resolve(model)), model
 
 
 @pytest.mark.parametrize("kind", KINDS)
 def test_protocol_shapes(fd, kind):
     make, prim_maker, m = CASES[kind]
-    cls = feature_class(kind)
+    cls = CLASSES[kind]
     f = make(cls)
     assert f.kind == kind
     assert isinstance(f, Feature)

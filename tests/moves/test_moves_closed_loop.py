@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from shotkit.compile.plan import FeatureTask, Plan, StopSettings
-from shotkit.features.base import feature_class
+from shotkit.features import SphereFeature
 from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.primitives import Sphere
 from shotkit.geometry.rotations import look_at
@@ -40,7 +40,7 @@ def _run(curve: CircleCurve, *, horizon: bool, feedforward: bool = False, durati
     world = World({"ball": SceneObject("ball", SphereShape(RADIUS), np.eye(4))})
     task = FeatureTask(
         "ball",
-        feature_class("sphere")(),
+        SphereFeature(),
         Source((("ball", Sphere(np.zeros(3), RADIUS)),)),
         np.array([0.0, 0.0, RADIUS / D_STAR]),
     )
