@@ -99,7 +99,9 @@ class AvoidOcclusionsSpec(SecondaryEntry):
     inner: NonNegative | None = Field(
         None, description="shift of the bell inside the occluder (default 1/sqrt(2 beta); 0: paper)"
     )
-    cutoff: Float = Field(1e-3, gt=0, lt=1, description="relative level of the cut-off")
+    cutoff: Float = Field(
+        1e-3, gt=0, lt=1, description="relative level under which the bell is cut off (C1)"
+    )
     behind: bool = Field(False, description="also react to occluders behind the target")
     margin: Length = Field(0.05, description="width (m) of the depth gate")
     line_of_sight: ImageDamperSpec | None = Field(
@@ -120,7 +122,9 @@ class PredictOcclusionsSpec(AvoidOcclusionsSpec):
     alpha: Positive = Field(1.0, description="amplitude when an occlusion is imminent")
     horizon: Positive = Field(2.0, description="prediction horizon (s)")
     samples: Int = Field(40, ge=1, le=10000, description="sample intervals over the horizon")
-    camera_radius: NonNegative = Field(0.1, description="camera body radius (m), collisions")
+    camera_radius: NonNegative = Field(
+        0.1, description="camera body radius (m) for the predicted collisions (reported only)"
+    )
     release: Annotated[Float, Field(ge=0, le=60)] = Field(
         0.5,
         description="time (s) over which an object's amplitude may fall from alpha to 0 once"

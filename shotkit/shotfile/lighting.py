@@ -77,6 +77,8 @@ class MaximizeContrastSpec(_LightingBase):
         description="pixels kept off the silhouette (its step is not the target's contrast)",
     )
     sigma: Annotated[Float, Field(ge=0.0, le=MAX_SIGMA)] = Field(
-        DEFAULT_SIGMA, description="Gaussian pre-smoothing (pixels), at most 64"
+        DEFAULT_SIGMA,
+        description="Gaussian pre-smoothing of the image (pixels, 0 to 64: a kernel of at"
+        " most 513 taps)",
     )
     builder: ClassVar[str] = "shotkit.lighting.build:maximize_contrast"

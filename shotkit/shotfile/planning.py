@@ -83,7 +83,12 @@ class FollowPlanSpec(SecondaryEntry):
     )
     step: Float = Field(0.25, ge=0.02, le=5.0, description="time between plan layers (s)")
     angles: Int = Field(72, ge=8, le=720, description="candidate directions per ring")
-    rings: Int = Field(5, ge=1, le=21, description="candidate distances")
+    rings: Int = Field(
+        5,
+        ge=1,
+        le=21,
+        description="candidate distances (m) around the target, within distance x (1 +- tolerance)",
+    )
     max_speed: Positive = Field(2.0, description="camera speed bound of the search (m/s)")
     max_accel: Positive = Field(1.0, description="acceleration bound of the smoothed guide (m/s^2)")
     ease_in: NonNegative = Field(
