@@ -459,7 +459,7 @@ def _command(command: Any, ctx: Any, title: str) -> list[str]:
         for p in opts:
             names = ", ".join(f"`{o}`" for o in [*p.opts, *p.secondary_opts])
             default = p.default
-            if p.is_flag and p.secondary_opts:
+            if p.is_flag and p.secondary_opts and default is not None:
                 shown = f"`{p.opts[0] if default else p.secondary_opts[0]}`"
             elif p.is_flag or default in (None, (), []) or callable(default):
                 shown = ""
