@@ -238,6 +238,8 @@ class SchemaPage:
             return f"list{counts} ({self.type_of(items)})" if items else f"list{counts}"
         if kind == "object":
             extra = node.get("additionalProperties")
+            if not isinstance(extra, dict) and node.get("patternProperties"):
+                extra = next(iter(node["patternProperties"].values()))  # keyed by names
             if isinstance(extra, dict):
                 return f"mapping of names to {self.type_of(extra)}"
             return "mapping"
@@ -276,8 +278,11 @@ class SchemaPage:
             for key in ("anyOf", "oneOf", "prefixItems"):
                 for sub in n.get(key, ()):
                     visit(sub)
-            if isinstance(n.get("items"), dict):
-                visit(n["items"])
+            for key in ("items", "additionalProperties"):
+                if isinstance(n.get(key), dict):
+                    visit(n[key])
+            for sub in n.get("patternProperties", {}).values():
+                visit(sub)
 
         visit(node)
         return "; ".join(bounds)
@@ -291,6 +296,10 @@ class SchemaPage:
                 default = "its keys' defaults"
             else:
                 default = _code(_json(value))
+        elif "$ref" in prop:
+            default = "its keys' defaults"  # a default_factory of the mapping's model
+        elif prop.get("type") in ("array", "object"):
+            default = "empty"  # a default_factory: the schema writes no default
         else:
             default = "none"
         description = prop.get("description", "")
