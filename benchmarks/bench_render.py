@@ -51,7 +51,7 @@ from pathlib import Path
 import numpy as np
 
 from shotkit.api import compile_shot, load_shot, simulate
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.render.meshes import shape_mesh
 from shotkit.render.renderer import DEFAULT_BACKGROUND, DEFAULT_ZFAR, DEFAULT_ZNEAR
 from shotkit.render.sampling import trajectory_frames

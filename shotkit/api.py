@@ -17,7 +17,7 @@ from shotkit.compile.compiler import compile_shot
 from shotkit.compile.plan import Plan
 from shotkit.errors import SpecError
 from shotkit.geometry import se3
-from shotkit.geometry.camera import zoomed_vfov
+from shotkit.geometry.pinhole import zoomed_vfov
 from shotkit.limits import Limits
 from shotkit.measure import MeasureOptions, measure
 from shotkit.outdir import TaskFolders, output_folder, write_marker
@@ -36,7 +36,7 @@ from shotkit.shotfile.yamlio import load_yaml
 from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.stack import evaluate_tasks
 from shotkit.sinks import Progress, RenderJob, shot_summary, write_outputs
-from shotkit.sinks.camera import camera_wanted
+from shotkit.sinks.camera_csv import camera_wanted
 from shotkit.sinks.video import require_video
 from shotkit.tasks.linalg import pinv
 from shotkit.tasks.zoom import ZoomSettings

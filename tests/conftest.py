@@ -19,7 +19,7 @@ import pytest
 from shotkit.compile.plan import FeatureTask, Plan, StopSettings
 from shotkit.features.point import PointFeature
 from shotkit.geometry import se3
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.rotations import look_at
 from shotkit.scene.world import BoxShape, SceneObject, Source, World

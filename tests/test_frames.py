@@ -25,7 +25,7 @@ from matplotlib.colors import rgb_to_hsv
 from scipy import ndimage
 
 from shotkit.compile.plan import Plan
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.trajectory import Trajectory
 
 pytestmark = [pytest.mark.render, pytest.mark.shots("positioning", "follow", "focus_sphere")]

@@ -101,7 +101,7 @@ from shotkit.api import simulate as api_simulate
 from shotkit.cli.schema import schema_text
 from shotkit.errors import ShotkitError
 from shotkit.sim import simulate
-from shotkit.sim.export import clearance_summary, summary, write_csv, write_summary
+from shotkit.sim.writers import clearance_summary, summary, write_csv, write_summary
 
 #: Long work, on (mutated, clamped) example shots: the ``slow`` tier.
 pytestmark = pytest.mark.slow

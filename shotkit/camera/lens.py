@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.lens import SensorFit, axial_distance, fov_deg, pixel_pitch
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.types import Array
 from shotkit.scene.world import World
 

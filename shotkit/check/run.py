@@ -203,7 +203,7 @@ def check_task(run: CheckRun, folder: Path) -> CheckOutcome:
     from shotkit.check.artifacts import diff_plot, worst_frames
     from shotkit.measure import MeasureOptions, measure
     from shotkit.sinks import RenderJob, shot_summary, write_outputs
-    from shotkit.sinks.camera import camera_wanted
+    from shotkit.sinks.camera_csv import camera_wanted
 
     plan, expect = run.plan, run.expect
     tol = expect.golden if expect is not None else GoldenTolerance()

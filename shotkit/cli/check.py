@@ -125,7 +125,7 @@ def check(
     _stop_on(problems)
     check_suite_target(out)
     if html:
-        from shotkit.report.build import check_report_target
+        from shotkit.report.write import check_report_target
 
         check_report_target(out / "report.html")
     if junit is not None:

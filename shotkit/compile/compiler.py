@@ -24,7 +24,7 @@ from shotkit.features.base import Feature, why_unmeasurable
 from shotkit.features.group import GroupFeature, GroupLimits
 from shotkit.features.sources import FeatureBuild
 from shotkit.geometry import se3
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.primitives import PointSet, Primitive
 from shotkit.geometry.types import Array, Pose
 from shotkit.moves.height import HeightBand

@@ -15,7 +15,7 @@ import numpy as np
 from shotkit.camera.lens import Lens
 from shotkit.camera.shake import Shake
 from shotkit.features.base import Feature
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.types import Array, FeatureVec, Pose
 from shotkit.scene.world import Source, World
 from shotkit.shotfile.profiles import ControlKey

@@ -9,8 +9,8 @@ import numpy as np
 
 from shotkit.camera.lens import Lens
 from shotkit.camera.shake import Impulse, Shake
-from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.lens import pixel_pitch
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.rotations import pose_from
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.motion import CirclePath, LinePath, Motion, NodePath, Waypoints

@@ -32,7 +32,7 @@ import numpy as np
 
 from shotkit.features.point import camera_points
 from shotkit.features.sources import FeatureBuild, points_source
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.types import Array, FeatureVec, Interaction, Pose
 from shotkit.shotfile.common import AnchorRef

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.plots import birdseye, series
 from shotkit.scene.world import World
 from shotkit.trajectory import Trajectory

@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 
 from shotkit.errors import RenderError, ShotkitError, UsageError
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.parallel.base import Task, describe_exception, run_tasks, tick
 from shotkit.render.overlays import burn_in_text, draw_overlays
 from shotkit.render.renderer import DEFAULT_BACKGROUND, Renderer

@@ -45,8 +45,8 @@ from typing import Any
 import numpy as np
 
 from shotkit.errors import RenderError
-from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.interchange import camera_to_gl
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.types import Array, Pose
 from shotkit.glplatform import (
     PLATFORM_ENV,

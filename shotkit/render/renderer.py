@@ -22,7 +22,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from shotkit.errors import RenderError
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.types import Array, Pose
 from shotkit.render import gl
 from shotkit.render.style import DEFAULT_BACKGROUND, GridLines

@@ -43,7 +43,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from shotkit.geometry import se3
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.types import Array, Pose
 from shotkit.render.renderer import Closing, Renderer
 from shotkit.scene.world import SphereShape, World

@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.types import Array
 from shotkit.render.renderer import Renderer
 from shotkit.render.sampling import sample_fovs, step_index, trajectory_frames

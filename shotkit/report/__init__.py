@@ -10,7 +10,7 @@ bytes.
 
 from __future__ import annotations
 
-from shotkit.report.build import GENERATOR, build_report, is_report
 from shotkit.report.collect import ShotRun, find_outputs, load_run
+from shotkit.report.write import GENERATOR, build_report, is_report
 
 __all__ = ["GENERATOR", "ShotRun", "build_report", "find_outputs", "is_report", "load_run"]

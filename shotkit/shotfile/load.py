@@ -26,10 +26,10 @@ from shotkit.shotfile.gltf import GltfScene
 from shotkit.shotfile.planning import DENSE_STEP, MIN_LAYERS, FollowPlanSpec
 from shotkit.shotfile.profiles import ProfileConflict, resolve_control
 from shotkit.shotfile.registry import Kinds
-from shotkit.shotfile.report import validate
 from shotkit.shotfile.scene import MeshSpec, ObjectSpec, SceneSpec
 from shotkit.shotfile.secondary import SECONDARY
 from shotkit.shotfile.shot import CameraSpec, OutputSpec, ShotSpec, shot_model
+from shotkit.shotfile.validation import validate
 from shotkit.shotfile.yamlio import LoadedYaml, load_yaml, parse_yaml, path_exists, path_is_file
 
 Loc = tuple[str | int, ...]

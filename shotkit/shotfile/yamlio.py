@@ -219,7 +219,7 @@ class LoadedYaml:
             component ``'[key]'`` after a key selects that key rather than its value.
         tags
             Positions in ``loc`` known to be union tags or member names (from the model,
-            see :mod:`shotkit.shotfile.report`): always skipped. Without it, a component that
+            see :mod:`shotkit.shotfile.validation`): always skipped. Without it, a component that
             is both a key of the mapping and the value of one of its string fields (the
             tag ``points`` of ``{kind: points, points: [...]}``) is taken as a tag if the
             rest of the loc then fits the data, and as a key otherwise.

@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 from shotkit.compile.plan import FeatureTask, Plan
 from shotkit.errors import SolveError
 from shotkit.geometry import se3
-from shotkit.geometry.camera import PinholeCamera, zoomed_vfov
+from shotkit.geometry.pinhole import PinholeCamera, zoomed_vfov
 from shotkit.geometry.primitives import PointSet, Primitive
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane

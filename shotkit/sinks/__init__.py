@@ -7,7 +7,7 @@ kind is one module with a class decorated by :func:`register`, imported here.
 """
 
 from shotkit.sinks import (  # noqa: F401  (registers the sinks)
-    camera,
+    camera_csv,
     export,
     frames,
     plots,

@@ -10,14 +10,14 @@ from shotkit import __version__
 from shotkit.camera.lens import FOCUS_METRIC
 from shotkit.geometry.types import Array
 from shotkit.planning.follow import stall_summary
-from shotkit.sim.export import (
+from shotkit.sim.motion import MOTION_METRICS, motion_summary
+from shotkit.sim.writers import (
     clearance_summary,
     gave_way_summary,
     summary,
     visibility_summary,
     write_summary,
 )
-from shotkit.sim.motion import MOTION_METRICS, motion_summary
 from shotkit.sinks.base import BaseSink, RenderJob, register
 from shotkit.sinks.frames import FRAMES_DIR
 from shotkit.trajectory import Trajectory

@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import ClassVar
 
-from shotkit.sim.export import write_csv
+from shotkit.sim.writers import write_csv
 from shotkit.sinks.base import BaseSink, RenderJob, register
 
 

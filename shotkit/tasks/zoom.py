@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from shotkit.geometry.camera import log_zoom
+from shotkit.geometry.pinhole import log_zoom
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from shotkit.geometry import se3
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.types import Twist
 from shotkit.tasks.secondary import StepContext
 

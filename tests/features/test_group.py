@@ -8,7 +8,7 @@ import pytest
 
 from shotkit.features.group import GroupFeature, GroupLimits, extent_rows, extents
 from shotkit.geometry import se3
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.rotations import look_at
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from shotkit.camera.lens import Lens
-from shotkit.geometry.camera import PinholeCamera
 from shotkit.geometry.lens import axial_distance, fov_deg, pixel_pitch
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.rotations import look_at
 
 FULL_FRAME = (36.0, 24.0)

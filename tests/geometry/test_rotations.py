@@ -7,7 +7,7 @@ import pytest
 from scipy.spatial.transform import Rotation as R
 
 from shotkit.geometry import se3
-from shotkit.geometry.camera import project, to_camera
+from shotkit.geometry.pinhole import project, to_camera
 from shotkit.geometry.rotations import (
     euler_to_matrix,
     look_at,

@@ -16,7 +16,7 @@ import pytest
 
 from shotkit.compile.plan import FeatureTask, Plan, StopSettings
 from shotkit.features import SphereFeature
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.primitives import Sphere
 from shotkit.geometry.rotations import look_at
 from shotkit.moves.curves import CircleCurve

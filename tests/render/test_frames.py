@@ -14,7 +14,7 @@ import pytest
 from PIL import Image
 
 from shotkit.errors import RenderError, UsageError
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.rotations import look_at
 from shotkit.parallel.local import choose_start_method
 from shotkit.render import render_frames as render_with

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.render.gl import build_scene, ensure_platform
 from shotkit.scene.world import BoxShape, Light, SceneObject, World
 

@@ -17,7 +17,7 @@ def test_clear_error_without_any_context(tmp_path):
         """
         import numpy as np
         from shotkit.errors import RenderError
-        from shotkit.geometry.camera import PinholeCamera
+        from shotkit.geometry.pinhole import PinholeCamera
         from shotkit.render import Renderer
         from shotkit.scene.world import World
         try:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from shotkit.geometry import se3
-from shotkit.geometry.camera import PinholeCamera, project, to_camera
+from shotkit.geometry.pinhole import PinholeCamera, project, to_camera
 from shotkit.geometry.rotations import look_at
 from shotkit.render import Renderer
 from shotkit.scene.motion import Waypoints

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.rotations import look_at
 from shotkit.render import Renderer, gl
 from shotkit.render.style import DEFAULT_BACKGROUND, GridLines
@@ -130,7 +130,7 @@ def test_shadows_darken_the_floor_under_the_character():
 
 def _project(T: np.ndarray, P: np.ndarray) -> tuple[int, int]:
     from shotkit.geometry import se3
-    from shotkit.geometry.camera import project, to_camera
+    from shotkit.geometry.pinhole import project, to_camera
 
     uv = CAM.to_pixels(project(to_camera(se3.inv(T), P[None])))[0]
     return int(uv[0]), int(uv[1])

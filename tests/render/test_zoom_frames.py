@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from shotkit.geometry.camera import PinholeCamera, log_zoom
+from shotkit.geometry.pinhole import PinholeCamera, log_zoom
 from shotkit.geometry.rotations import look_at
 from shotkit.render import render_frames
 from shotkit.render.sampling import sample_fovs

@@ -112,7 +112,7 @@ def test_the_geometric_estimate_counts_only_the_framed_part() -> None:
     """A low table hides a standing person's legs from a camera 3 m away: the whole-body
     estimate says a third hidden; a close-up that frames her head and chest alone says
     none; a camera looking away from her counts her as hidden."""
-    from shotkit.geometry.camera import PinholeCamera
+    from shotkit.geometry.pinhole import PinholeCamera
 
     person = SceneObject("p", CylinderShape(0.2, 1.5), pose(0.0, 0.0, 0.75))
     table = SceneObject("table", BoxShape(np.array([0.6, 1.2, 0.5])), pose(-1.0, 0.0, 0.25))

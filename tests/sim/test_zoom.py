@@ -13,8 +13,8 @@ import pytest
 
 from shotkit.api import compile_shot, load_shot, load_shot_data, simulate
 from shotkit.errors import SpecError
-from shotkit.geometry.camera import log_zoom
-from shotkit.sim.export import summary, write_csv
+from shotkit.geometry.pinhole import log_zoom
+from shotkit.sim.writers import summary, write_csv
 from shotkit.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from shotkit.geometry import se3
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.scene.world import BoxShape, SceneObject, World
 from shotkit.tasks.control import (
     ALL_FREE,

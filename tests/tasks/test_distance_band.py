@@ -14,7 +14,7 @@ import pytest
 from shotkit.api import compile_shot, describe, load_shot_data, simulate
 from shotkit.errors import SpecError
 from shotkit.geometry import se3
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.planning.follow import GuideFollowing
 from shotkit.scene.shapes import SphereShape
 from shotkit.scene.world import SceneObject, World

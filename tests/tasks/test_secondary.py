@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from shotkit.geometry import se3
-from shotkit.geometry.camera import PinholeCamera
+from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.scene.motion import LinePath
 from shotkit.scene.world import BoxShape, SceneObject, World
 from shotkit.tasks.secondary import KeepDistance, MoveToward, StepContext, WeightedCost

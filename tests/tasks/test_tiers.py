@@ -19,8 +19,8 @@ from shotkit.geometry.rotations import look_at, pose_from
 from shotkit.moves._common import ScenePoint
 from shotkit.moves.side import KeepSide
 from shotkit.scene.world import BoxShape, SceneObject, SphereShape, World
-from shotkit.sim.export import gave_way_summary
 from shotkit.sim.simulate import braking_of
+from shotkit.sim.writers import gave_way_summary
 from shotkit.tasks.braking import Braking, brake_distance, brake_speed
 from shotkit.tasks.control import ControlSettings
 from shotkit.tasks.gain import ConstantGain

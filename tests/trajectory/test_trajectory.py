@@ -157,7 +157,7 @@ def test_non_finite_values_round_trip_and_never_reach_the_files(rich_trajectory,
     import io
     import json
 
-    from shotkit.sim.export import summary, write_csv, write_summary
+    from shotkit.sim.writers import summary, write_csv, write_summary
 
     cond = rich_trajectory.cond.copy()
     cond[3] = np.inf

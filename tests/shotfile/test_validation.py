@@ -9,7 +9,7 @@ import pytest
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from shotkit.errors import SpecError
-from shotkit.shotfile.report import format_validation_error, validate
+from shotkit.shotfile.validation import format_validation_error, validate
 from shotkit.shotfile.yamlio import load_yaml, parse_yaml
 
 

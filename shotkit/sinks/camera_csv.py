@@ -17,8 +17,8 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from shotkit.geometry.rotations import quat_from_matrix
-from shotkit.sim.export import _fmt
 from shotkit.sim.rendered import RenderedCamera, rendered_camera
+from shotkit.sim.writers import _fmt
 from shotkit.sinks.base import BaseSink, RenderJob, register
 
 if TYPE_CHECKING:
