@@ -84,7 +84,7 @@ def measure_shot(
     from shotkit.measure import MeasureOptions, measure
     from shotkit.scene.regions import unique
     from shotkit.sim.motion import motion_metrics
-    from shotkit.sinks import RenderJob, shot_summary
+    from shotkit.sinks import OutputPlan, RenderJob, shot_summary
     from shotkit.tasks.secondary import KeepDistance
 
     t0 = time.perf_counter()
@@ -114,10 +114,11 @@ def measure_shot(
         RenderJob(
             trajectory=mt,
             plan=plan,
-            size=(plan.camera.width, plan.camera.height),
-            outputs=(),
-            visibility_threshold=out.visibility_threshold,
-            clearance_threshold=out.clearance_threshold,
+            outputs=OutputPlan(
+                size=(plan.camera.width, plan.camera.height),
+                visibility_threshold=out.visibility_threshold,
+                clearance_threshold=out.clearance_threshold,
+            ),
             frame_times=measured.frame_times,
             visibility=measured.visibility,
             source=f"{name}.yaml",

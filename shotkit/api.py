@@ -21,9 +21,7 @@ from shotkit.geometry.pinhole import zoomed_vfov
 from shotkit.limits import Limits
 from shotkit.measure import MeasureOptions, measure
 from shotkit.outdir import TaskFolders, output_folder, write_marker
-from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle, GridLines
 from shotkit.report import build_report
-from shotkit.scene.regions import Region, unique
 from shotkit.shotfile.load import (
     LoadedShot,
     load_scene,
@@ -31,13 +29,11 @@ from shotkit.shotfile.load import (
     load_shot_data,
     load_shot_text,
 )
-from shotkit.shotfile.shot import GradientSpec, OutputSpec
 from shotkit.shotfile.yamlio import load_yaml
 from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.stack import evaluate_tasks
 from shotkit.sinks import Progress, RenderJob, shot_summary, write_outputs
-from shotkit.sinks.camera_csv import camera_wanted
-from shotkit.sinks.video import require_video
+from shotkit.sinks.output_plan import OutputFlags, OutputPlan, output_visibility, resolve_outputs
 from shotkit.tasks.linalg import pinv
 from shotkit.tasks.zoom import ZoomSettings
 from shotkit.trajectory import Trajectory
@@ -47,8 +43,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "Limits",
+    "PreparedRun",
     "RunOptions",
-    "ShotRun",
     "build_report",
     "compile_shot",
     "describe",
@@ -179,48 +175,26 @@ def _zoom_info(zoom: ZoomSettings) -> dict[str, Any]:
 
 
 @dataclass(frozen=True)
-class RunOptions:
-    """Options of ``run_shot`` (CLI flags override the shot file's output section).
+class RunOptions(OutputFlags):
+    """Options of ``run_shot``: the output flags (:class:`~shotkit.sinks.OutputFlags`:
+    ``size``, ``frames``, ``plots``, ``overlays``, ``frames_every``, ``video``,
+    ``contact_sheet``, ``gate_visibility``; None leaves the shot file's ``output:``) and
+    where and how to run.
 
     Attributes
     ----------
     out : Path or None
         Output folder (default ``out/<shot>``).
-    size : (width, height) or None
-        Frame size (default: the shot's output size, else the camera resolution).
-    frames, plots : bool or None
-        Write frames / plots (None: as the shot file says).
     workers : int
         Frame-rendering processes.
     force : bool
         Replace an existing ``out`` folder even if shotkit did not write it
         (``shotkit.outdir``: a protected folder is never replaced).
-    overlays : tuple of str or None
-        Overlays of the frames (``shotkit.render.style.OVERLAYS``) in place of the shot
-        file's ``output.overlays`` (None: as the shot file says; ``()``: none).
-    frames_every : int or None
-        Write every N-th frame as PNG (None: as the shot file says).
-    video : {"mp4", "gif"} or None
-        Also write ``video.mp4`` / ``video.gif`` (None: as the shot file says).
-    contact_sheet : bool or None
-        Write ``contact_sheet.png`` (None: as the shot file says, else with a video).
-    gate_visibility : tuple of (str or Region)
-        More targets whose visibility the run measures when it renders frames anyway
-        (``shotkit render``: those of the shot's default gates, so that its warning line
-        names a failed visibility gate); measured besides the shot's own.
     """
 
     out: Path | None = None
-    size: tuple[int, int] | None = None
-    frames: bool | None = None
-    plots: bool | None = None
     workers: int = 1
     force: bool = False
-    overlays: tuple[str, ...] | None = None
-    frames_every: int | None = None
-    video: str | None = None
-    contact_sheet: bool | None = None
-    gate_visibility: tuple[str | Region, ...] = ()
 
 
 def output_target(shot: LoadedShot, options: RunOptions = RunOptions()) -> Path:
@@ -239,45 +213,30 @@ def shot_inputs(shot: LoadedShot) -> list[Path]:
 
 
 @dataclass(frozen=True)
-class ShotRun:
+class PreparedRun:
     """One shot's run once loaded and compiled: all a worker needs (it pickles: the
     ``LoadedShot`` does not travel, its Plan does). Made by :func:`prepare_run`.
 
     Attributes
     ----------
     plan : Plan
-    size : (width, height)
-    outputs : tuple of str
-        The sinks to run (``shotkit.sinks``).
-    visibility : tuple of (str or Region)
-        Objects (or anchors' spheres) whose visibility is measured.
-    visibility_threshold, clearance_threshold : float
+    outputs : OutputPlan
+        What the run writes and measures (``sinks.resolve_outputs``).
     source : str
         The shot file (for the summary).
-    style : FrameStyle or None
-    frame_every : int
-        Every N-th frame as PNG (0: none).
-    video : str or None
     workers : int
         Frame-rendering processes when the frames render here without an engine.
     """
 
     plan: Plan
-    size: tuple[int, int]
-    outputs: tuple[str, ...]
-    visibility: tuple[str | Region, ...]
-    visibility_threshold: float
-    clearance_threshold: float
+    outputs: OutputPlan
     source: str
-    style: FrameStyle | None
-    frame_every: int
-    video: str | None
     workers: int = 1
 
 
 def prepare_run(
     shot: LoadedShot, options: RunOptions = RunOptions(), plan: Plan | None = None
-) -> ShotRun:
+) -> PreparedRun:
     """What ``run_shot`` runs for ``shot`` (CLI flags over the shot's ``output``).
 
     Raises
@@ -287,54 +246,18 @@ def prepare_run(
     """
     if plan is None:
         plan = compile_shot(shot)
-    out_spec = shot.spec.output
-    size = options.size or out_spec.size or (plan.camera.width, plan.camera.height)
-    want_frames = out_spec.frames if options.frames is None else options.frames
-    want_plots = out_spec.plots if options.plots is None else options.plots
-    video = options.video or out_spec.video
-    if video is not None:
-        require_video(video, plan.fps)  # before any work: a missing extra is one line, exit 2
-    sheet = options.contact_sheet
-    if sheet is None:
-        sheet = out_spec.contact_sheet if out_spec.contact_sheet is not None else bool(video)
-    every = options.frames_every or out_spec.frames_every
-    outputs = (
-        *(["frames"] if want_frames or video or sheet else []),
-        *(["video"] if video else []),
-        *(["contact_sheet"] if sheet else []),
-        *(["plots"] if want_plots else []),
-        "npz",
-        "csv",
-        *(["camera"] if camera_wanted(plan) else []),
-        *[fmt for fmt in ("gltf", "usd") if getattr(out_spec.export, fmt)],
-        "summary",
-    )
-    for fmt in ("gltf", "usd"):
-        if getattr(out_spec.export, fmt):
-            from shotkit.export.files import require
-
-            require(fmt)  # a missing library is reported before anything runs
-    return ShotRun(
+    outputs = resolve_outputs(shot.spec, options, plan)
+    outputs.require(plan.fps)  # before any work: a missing extra is one line, exit 2
+    return PreparedRun(
         plan=plan,
-        size=size,
         outputs=outputs,
-        visibility=(
-            unique([*visibility_targets(shot), *options.gate_visibility])
-            if options.gate_visibility and "frames" in outputs
-            else tuple(visibility_targets(shot))
-        ),
-        visibility_threshold=out_spec.visibility_threshold,
-        clearance_threshold=out_spec.clearance_threshold,
         source=str(Path(shot.path).absolute()),  # export OUT reads it from any folder
-        style=frame_style(out_spec, options.overlays),
-        frame_every=every if want_frames else 0,
-        video=video,
         workers=options.workers,
     )
 
 
 def execute_run(
-    run: ShotRun,
+    run: PreparedRun,
     folder: Path,
     progress: Progress | None = None,
     engine: Engine | None = None,
@@ -355,31 +278,25 @@ def execute_run(
     measured = measure(
         traj,
         plan,
-        MeasureOptions(visibility=run.visibility),
+        MeasureOptions(visibility=run.outputs.visibility),
         progress=_phase(progress, "visibility"),
     )
     job = RenderJob(
         trajectory=measured.trajectory,
         plan=plan,
-        size=run.size,
         outputs=run.outputs,
-        visibility_threshold=run.visibility_threshold,
-        clearance_threshold=run.clearance_threshold,
         frame_times=measured.frame_times,
         visibility=measured.visibility,
         source=run.source,
         workers=run.workers,
         progress=progress,
-        style=run.style,
-        frame_every=run.frame_every,
-        video=run.video,
         engine=engine,
     )
     done = write_outputs(job, folder)
     return done.written, shot_summary(done)
 
 
-def shot_task(run: ShotRun, folder: Path) -> tuple[tuple[str, ...], dict[str, Any]]:
+def shot_task(run: PreparedRun, folder: Path) -> tuple[tuple[str, ...], dict[str, Any]]:
     """A whole shot as one task of an engine (``shotkit.parallel``): ``execute_run``
     into ``folder``, its frames rendered in the worker."""
     return execute_run(replace(run, workers=1), folder)
@@ -503,25 +420,6 @@ class _Cancelled(Exception):
     """A shot that never ran (an earlier one failed)."""
 
 
-def frame_style(out_spec: OutputSpec, overlays: Sequence[str] | None = None) -> FrameStyle | None:
-    """The frames' look from a shot's ``output`` section; None when it is the default.
-
-    ``overlays`` replaces ``output.overlays`` when given (``render --overlay``).
-    """
-    bg = out_spec.background
-    grid = None
-    if out_spec.grid is not None:
-        g = out_spec.grid
-        grid = GridLines(g.spacing, g.extent, g.color, g.z)
-    chosen = tuple(out_spec.overlays if overlays is None else overlays)
-    kw: dict[str, Any] = {"shadows": out_spec.shadows, "grid": grid, "overlays": chosen}
-    if isinstance(bg, GradientSpec):
-        style = FrameStyle.with_gradient(bg.top, bg.bottom, **kw)
-    else:
-        style = FrameStyle(background=bg or DEFAULT_BACKGROUND, **kw)
-    return None if style == FrameStyle() else style
-
-
 def _phase(progress: Progress | None, phase: str) -> Callable[[int, int], None] | None:
     """``progress`` as a ``(done, total)`` callback of one phase (None stays None)."""
     if progress is None:
@@ -571,14 +469,5 @@ def simulate_with_sensor(
 
 
 def visibility_targets(shot: LoadedShot) -> list[str]:
-    """Objects whose visibility a run measures: as the shot says, else the objects that
-    its occlusion tasks protect."""
-    from shotkit.shotfile.constraints import AvoidOcclusionsSpec  # and predict_occlusions
-
-    if shot.spec.output.visibility is not None:
-        return [r.object for r in shot.spec.output.visibility]
-    names: list[str] = []
-    for s in shot.spec.secondary:
-        if isinstance(s, AvoidOcclusionsSpec):
-            names += [r.object for r in s.targets]
-    return list(dict.fromkeys(names))
+    """Objects whose visibility a run measures (``sinks.output_plan.output_visibility``)."""
+    return output_visibility(shot.spec)

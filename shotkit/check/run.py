@@ -21,13 +21,13 @@ from shotkit.check.golden import (
 )
 from shotkit.errors import GoldenError, OutputError, SolveError, UsageError
 from shotkit.geometry.lens import fov_deg
-from shotkit.scene.regions import Region, unique
 from shotkit.shotfile.expect import ExpectSpec, GoldenTolerance
 from shotkit.shotfile.load import LoadedShot
 
 if TYPE_CHECKING:
     from shotkit.compile.plan import Plan
     from shotkit.parallel import Engine
+    from shotkit.sinks.output_plan import OutputPlan
 
 #: Written into ``check.json`` and ``check-suite.json``: a file shotkit check wrote.
 GENERATOR = "shotkit check"
@@ -117,14 +117,11 @@ class CheckRun:
 
     plan: Plan
     expect: ExpectSpec | None
-    visibility: tuple[Region, ...]
-    visibility_threshold: float
-    clearance_threshold: float
+    outputs: OutputPlan
     source: str
     golden: Golden | None
     golden_dir: str
     update: bool
-    plots: bool = True
 
 
 @dataclass(frozen=True)
@@ -151,25 +148,22 @@ def prepare_check(
     an automatic guide's search is seconds of a shot's compile); ``plots``: False to
     write no ``plots/`` (``check --no-plots``)."""
     from shotkit.api import compile_shot
-    from shotkit.api import visibility_targets as output_targets
+    from shotkit.sinks.output_plan import check_outputs  # start-up: the sinks load plots
 
     if plan is None:
         plan = compile_shot(shot)
     # what the checks need, and what `render` measures of this shot: a check's folder
     # holds the render's outputs but the frames
     # (with the default gates on, a cinematic shot's task targets too)
-    seen = unique([*visibility_targets(shot.spec.expect, plan), *output_targets(shot)])
+    gates = visibility_targets(shot.spec.expect, plan)
     return CheckRun(
         plan=plan,
         expect=shot.spec.expect,
-        visibility=seen,
-        visibility_threshold=shot.spec.output.visibility_threshold,
-        clearance_threshold=shot.spec.output.clearance_threshold,
+        outputs=check_outputs(shot.spec, plan, gates, plots=plots),
         source=str(Path(shot.path).absolute()),  # export OUT reads it from any folder
         golden=golden_before(golden_dir, plan.name, update=update),
         golden_dir=str(golden_dir),
         update=update,
-        plots=plots,
     )
 
 
@@ -203,7 +197,6 @@ def check_task(run: CheckRun, folder: Path) -> CheckOutcome:
     from shotkit.check.artifacts import diff_plot, worst_frames
     from shotkit.measure import MeasureOptions, measure
     from shotkit.sinks import RenderJob, shot_summary, write_outputs
-    from shotkit.sinks.camera_csv import camera_wanted
 
     plan, expect = run.plan, run.expect
     tol = expect.golden if expect is not None else GoldenTolerance()
@@ -212,15 +205,11 @@ def check_task(run: CheckRun, folder: Path) -> CheckOutcome:
     except SolveError as exc:
         unsolved = CheckResult("solved", None, "solved", False, str(exc).splitlines()[0])
         return CheckOutcome([unsolved], [], None, solved=False)
-    measured = measure(traj, plan, MeasureOptions(visibility=run.visibility))
-    camera = ("camera",) if camera_wanted(plan) else ()
+    measured = measure(traj, plan, MeasureOptions(visibility=run.outputs.visibility))
     job = RenderJob(
         trajectory=measured.trajectory,
         plan=plan,
-        size=(plan.camera.width, plan.camera.height),
-        outputs=(*(("plots",) if run.plots else ()), "npz", "csv", *camera, "summary"),
-        visibility_threshold=run.visibility_threshold,
-        clearance_threshold=run.clearance_threshold,
+        outputs=run.outputs,
         frame_times=measured.frame_times,
         visibility=measured.visibility,
         source=run.source,

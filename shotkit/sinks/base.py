@@ -1,13 +1,14 @@
 """The output sinks of a run: one small interface, one job object, a registry by name.
 
 A :class:`RenderJob` holds everything the outputs of one shot are made from: the
-measured Trajectory, the Plan (world, camera, frame rate), the frame size, the per-frame
-visibility, the summary's thresholds and how to work (PNG level, worker processes,
-progress). A sink turns a job into files of the output folder and returns their names
-(relative POSIX paths), which the ``.shotkit-output`` marker lists. Sinks are registered
-by ``name`` (:func:`register`); an output kind is one module with one class.
+measured Trajectory, the Plan (world, camera, frame rate), the :class:`OutputPlan` (what
+is written, resolved once), the per-frame visibility and how to work (PNG level, worker
+processes, progress). A sink turns a job into files of the output folder and returns
+their names (relative POSIX paths), which the ``.shotkit-output`` marker lists. Sinks
+are registered by ``name`` (:func:`register`); an output kind is one module with one
+class, which says from the OutputPlan whether it is wanted.
 
-``write_outputs(job, folder)`` runs the sinks of ``job.outputs`` stage by stage (the
+``write_outputs(job, folder)`` runs the wanted sinks (``job.outputs.sinks``) stage by stage (the
 summary, stage 1, lists the files of stage 0). Within a stage, *background* sinks (CPU
 work without OpenGL: the plots) run in one helper thread while the others run here (the
 frame renderer spends its time in OpenGL calls that release the GIL); when the job forks
@@ -26,7 +27,7 @@ import numpy as np
 
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
-from shotkit.render.style import FrameStyle
+from shotkit.sinks.output_plan import OutputPlan
 from shotkit.trajectory import Trajectory
 
 if TYPE_CHECKING:
@@ -39,6 +40,7 @@ __all__ = [
     "known_sinks",
     "register",
     "sink_class",
+    "sink_classes",
     "write_outputs",
 ]
 
@@ -59,14 +61,8 @@ class RenderJob:
         The simulated and measured shot (``shotkit.measure``).
     plan : Plan
         Its plan: ``world``, ``camera`` (intrinsics), ``fps`` and ``name``.
-    size : (width, height)
-        Frame size (pixels); the camera is scaled to it (same field of view).
-    outputs : tuple of str
-        Names of the sinks to run (:func:`known_sinks`).
-    visibility_threshold : float
-        Visible fraction under which the summary counts a frame.
-    clearance_threshold : float
-        Clearance (m) under which the summary counts a step.
+    outputs : OutputPlan
+        What the run writes (``sinks.output_plan``): the sinks' one source of settings.
     frame_times : (F,)
         Times (s) of the frames the visibility was measured at.
     visibility : dict[str, (F,)]
@@ -79,26 +75,15 @@ class RenderJob:
         PNG zlib level 0-9 of the frames.
     progress : callable, optional
         ``progress(phase, done, total)``.
-    style : FrameStyle or None
-        The look of the frames (``output``'s shadows, background, grid, overlays);
-        None: the default style.
     written : tuple of str
         Files the sinks of earlier stages wrote (filled by :func:`write_outputs`).
-    frame_every : int
-        The frames sink writes every ``frame_every``-th frame as PNG (0: none, the
-        frames are rendered for the frame sinks only).
-    video : {"mp4", "gif"} or None
-        Format of the ``video`` sink.
     engine : shotkit.parallel.Engine or None
         Where the frames sink renders its frames, as chunks (None: ``workers``).
     """
 
     trajectory: Trajectory
     plan: Plan
-    size: tuple[int, int]
-    outputs: tuple[str, ...]
-    visibility_threshold: float
-    clearance_threshold: float
+    outputs: OutputPlan
     frame_times: Array = field(default_factory=lambda: np.zeros(0))
     visibility: Mapping[str, Array] = field(default_factory=dict)
     source: str = ""
@@ -106,9 +91,6 @@ class RenderJob:
     compress_level: int = PNG_COMPRESS_LEVEL
     progress: Progress | None = None
     written: tuple[str, ...] = ()
-    style: FrameStyle | None = None
-    frame_every: int = 1
-    video: str | None = None
     engine: Engine | None = field(default=None, compare=False)
 
     @property
@@ -118,7 +100,7 @@ class RenderJob:
         return (
             self.engine is None
             and self.workers > 1
-            and "frames" in self.outputs
+            and self.outputs.renders_frames
             and not self.frame_sinks
         )
 
@@ -126,7 +108,9 @@ class RenderJob:
     def frame_sinks(self) -> tuple[str, ...]:
         """The sinks of ``outputs`` fed by the frames sink (``consumes_frames``): with
         them the frames render in this process, in order."""
-        return tuple(n for n in self.outputs if getattr(sink_class(n), "consumes_frames", False))
+        return tuple(
+            n for n in self.outputs.sinks if getattr(sink_class(n), "consumes_frames", False)
+        )
 
     def report(self, phase: str) -> Callable[[int, int], None]:
         """A ``progress(done, total)`` callback that reports ``phase`` to ``progress``."""
@@ -157,6 +141,17 @@ class Sink(Protocol):
     stage: ClassVar[int]
     background: ClassVar[bool]
 
+    @classmethod
+    def wanted(cls, outputs: OutputPlan) -> bool:
+        """Whether a run with ``outputs`` writes this sink's files."""
+        ...
+
+    @classmethod
+    def require(cls, outputs: OutputPlan, fps: float) -> None:
+        """Raise ``UsageError`` before any work when this sink cannot write here (an
+        optional library missing, a format that cannot play ``fps``)."""
+        ...
+
     def write(self, job: RenderJob, folder: Path) -> list[str]:
         """Write into ``folder``; returns the files written (POSIX paths relative to it)."""
         ...
@@ -170,6 +165,15 @@ class BaseSink:
     background: ClassVar[bool] = False
     #: Fed the rendered frames by the frames sink instead of run by ``write_outputs``.
     consumes_frames: ClassVar[bool] = False
+
+    @classmethod
+    def wanted(cls, outputs: OutputPlan) -> bool:
+        """Every run writes it (the default of a sink without a setting)."""
+        return True
+
+    @classmethod
+    def require(cls, outputs: OutputPlan, fps: float) -> None:
+        """Needs nothing optional (the default)."""
 
 
 _REGISTRY: dict[str, type[Sink]] = {}
@@ -194,6 +198,14 @@ def sink_class(name: str) -> type[Sink]:
         raise KeyError(f"unknown sink {name!r}; known: {', '.join(known_sinks())}") from None
 
 
+def sink_classes() -> list[type[Sink]]:
+    """The registered sink classes in their running order: the order of registration
+    (``shotkit.sinks`` imports the built-in modules in that order)."""
+    import shotkit.sinks  # noqa: F401
+
+    return list(_REGISTRY.values())
+
+
 def known_sinks() -> list[str]:
     """Names of the registered sinks, sorted."""
     import shotkit.sinks  # noqa: F401
@@ -202,7 +214,7 @@ def known_sinks() -> list[str]:
 
 
 def write_outputs(job: RenderJob, folder: Path) -> RenderJob:
-    """Run the sinks of ``job.outputs`` into ``folder`` (module docstring: the order).
+    """Run the wanted sinks of ``job.outputs`` into ``folder`` (module docstring: the order).
 
     Returns
     -------
@@ -215,7 +227,7 @@ def write_outputs(job: RenderJob, folder: Path) -> RenderJob:
         Whatever a sink raised; every sink already started has finished by then (nothing
         writes into ``folder`` any more).
     """
-    sinks = [sink_class(name)() for name in job.outputs if name not in job.frame_sinks]
+    sinks = [sink_class(name)() for name in job.outputs.sinks if name not in job.frame_sinks]
     for stage in sorted({s.stage for s in sinks}):
         here = [s for s in sinks if s.stage == stage and not s.background]
         beside = [s for s in sinks if s.stage == stage and s.background]

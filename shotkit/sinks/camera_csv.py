@@ -20,6 +20,7 @@ from shotkit.geometry.rotations import quat_from_matrix
 from shotkit.sim.rendered import RenderedCamera, rendered_camera
 from shotkit.sim.writers import _fmt
 from shotkit.sinks.base import BaseSink, RenderJob, register
+from shotkit.sinks.output_plan import OutputPlan
 
 if TYPE_CHECKING:
     from shotkit.compile.plan import Plan
@@ -81,6 +82,11 @@ class CameraSink(BaseSink):
     """The rendered camera per frame (``camera_rendered.csv``)."""
 
     name: ClassVar[str] = "camera"
+
+    @classmethod
+    def wanted(cls, outputs: OutputPlan) -> bool:
+        """The camera has a lens or a shake (:func:`camera_wanted`)."""
+        return outputs.rendered_camera
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:
         write_camera_csv(job, folder / CAMERA_CSV)

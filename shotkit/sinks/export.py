@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import ClassVar
 
 from shotkit.sinks.base import BaseSink, RenderJob, register
+from shotkit.sinks.output_plan import OutputPlan
 
 __all__ = ["GLTF_FILE", "USD_FILE", "GltfSink", "UsdSink"]
 
@@ -40,6 +41,18 @@ class GltfSink(BaseSink):
 
     name: ClassVar[str] = "gltf"
 
+    @classmethod
+    def wanted(cls, outputs: OutputPlan) -> bool:
+        """``output.export.gltf``."""
+        return cls.name in outputs.export
+
+    @classmethod
+    def require(cls, outputs: OutputPlan, fps: float) -> None:
+        """pygltflib (``shotkit[export]``)."""
+        from shotkit.export.files import require
+
+        require(cls.name)
+
     def write(self, job: RenderJob, folder: Path) -> list[str]:
         _write(job, folder / GLTF_FILE, "gltf")
         return [GLTF_FILE]
@@ -50,6 +63,18 @@ class UsdSink(BaseSink):
     """``camera.usda``: a USD stage of the camera and the scene."""
 
     name: ClassVar[str] = "usd"
+
+    @classmethod
+    def wanted(cls, outputs: OutputPlan) -> bool:
+        """``output.export.usd``."""
+        return cls.name in outputs.export
+
+    @classmethod
+    def require(cls, outputs: OutputPlan, fps: float) -> None:
+        """usd-core (``shotkit[export]``)."""
+        from shotkit.export.files import require
+
+        require(cls.name)
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:
         _write(job, folder / USD_FILE, "usd")

@@ -14,6 +14,7 @@ import numpy as np
 
 from shotkit.errors import UsageError
 from shotkit.sinks.base import PNG_COMPRESS_LEVEL, BaseSink, RenderJob, register
+from shotkit.sinks.output_plan import OutputPlan
 
 #: The folder of the frames in an output folder.
 FRAMES_DIR = "frames"
@@ -51,10 +52,15 @@ class PngWriter:
 class FramesSink(BaseSink):
     """Renders every frame of the job (``plan.fps``, ``size``, ``workers``), from the
     rendered camera: the simulated one, shaken when the plan has a shake; writes every
-    ``job.frame_every``-th as PNG (0: none) and feeds the job's frame sinks (video,
+    ``job.outputs.frame_every``-th as PNG (0: none) and feeds the job's frame sinks (video,
     contact sheet: ``shotkit.sinks.stream``)."""
 
     name: ClassVar[str] = "frames"
+
+    @classmethod
+    def wanted(cls, outputs: OutputPlan) -> bool:
+        """PNG frames, a video or a contact sheet."""
+        return outputs.renders_frames
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:
         from shotkit import render  # looked up here: tests replace render_frames
@@ -73,12 +79,12 @@ class FramesSink(BaseSink):
                 job.plan.camera,
                 stream.out_dir,
                 job.plan.fps,
-                size=job.size,
+                size=job.outputs.size,
                 workers=stream.workers,
                 progress=job.report("render"),
                 writer=stream,
                 poses=poses,
-                style=job.style,
+                style=job.outputs.style,
                 engine=None if stream.consumers else job.engine,  # frame sinks: here
             )
         except BaseException:

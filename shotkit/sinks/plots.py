@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import ClassVar
 
 from shotkit.sinks.base import BaseSink, RenderJob, register
+from shotkit.sinks.output_plan import OutputPlan
 
 
 @register
@@ -13,6 +14,12 @@ class PlotsSink(BaseSink):
     """Matplotlib figures of the Trajectory alone; runs beside the frames (CPU, no GL)."""
 
     name: ClassVar[str] = "plots"
+
+    @classmethod
+    def wanted(cls, outputs: OutputPlan) -> bool:
+        """``output.plots`` (``--no-plots``: not)."""
+        return outputs.plots
+
     background: ClassVar[bool] = True
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:

@@ -47,7 +47,7 @@ class FrameStream:
     suffix = ".png"
 
     def __init__(self, job: RenderJob, folder: Path) -> None:
-        self.every = job.frame_every
+        self.every = job.outputs.frame_every
         self.png = PngWriter(job.compress_level)
         self.folder = folder
         # no PNG: the frame paths point into the output folder itself, never written
@@ -55,7 +55,7 @@ class FrameStream:
         self.count = frame_count(job)
         self.consumers = [
             cls().consumer(job, folder, self.count)  # type: ignore[attr-defined]
-            for cls in (sink_class(n) for n in job.outputs)
+            for cls in (sink_class(n) for n in job.outputs.sinks)
             if getattr(cls, "consumes_frames", False)
         ]
         self.workers = 1 if self.consumers else job.workers

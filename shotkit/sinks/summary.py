@@ -66,7 +66,7 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
                 job.trajectory,
                 job.frame_times,
                 job.visibility,
-                job.visibility_threshold,
+                job.outputs.visibility_threshold,
             )
         )
     if stall is not None:
@@ -90,10 +90,10 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
             "source": job.source,
             "frames": n_frames,
             "fps": job.plan.fps,
-            "size": list(job.size),
+            "size": list(job.outputs.size),
             "files": sorted(files),
-            "visibility": visibility_summary(job.visibility, job.visibility_threshold),
-            "clearance": clearance_summary(job.trajectory, job.clearance_threshold),
+            "visibility": visibility_summary(job.visibility, job.outputs.visibility_threshold),
+            "clearance": clearance_summary(job.trajectory, job.outputs.clearance_threshold),
             "profile": plan.profile,
             "motion": motion_summary(
                 job.trajectory,

@@ -32,6 +32,7 @@ import numpy as np
 from shotkit.errors import UsageError
 from shotkit.safeio import errno_in_text, fd2_to
 from shotkit.sinks.base import BaseSink, RenderJob, register
+from shotkit.sinks.output_plan import OutputPlan
 
 __all__ = [
     "CONTACT_SHEET",
@@ -359,13 +360,23 @@ class _FrameSink(BaseSink):
 
 @register
 class VideoSink(_FrameSink):
-    """``video.mp4`` or ``video.gif`` (``job.video``) of every frame, at ``plan.fps``."""
+    """``video.mp4`` or ``video.gif`` (``job.outputs.video``) of every frame, at ``plan.fps``."""
 
     name: ClassVar[str] = "video"
 
+    @classmethod
+    def wanted(cls, outputs: OutputPlan) -> bool:
+        """``output.video`` (``--video``)."""
+        return outputs.video is not None
+
+    @classmethod
+    def require(cls, outputs: OutputPlan, fps: float) -> None:
+        """imageio-ffmpeg for MP4; a frame rate a GIF can play (:func:`require_video`)."""
+        require_video(outputs.video or "mp4", fps)
+
     def consumer(self, job: RenderJob, folder: Path, count: int) -> FrameConsumer:
-        """The encoder of ``job.video`` writing into ``folder``."""
-        fmt = job.video or "mp4"
+        """The encoder of ``job.outputs.video`` writing into ``folder``."""
+        fmt = job.outputs.video or "mp4"
         require_video(fmt)
         if fmt == "gif":
             return GifEncoder(folder, job.plan.fps)
@@ -377,6 +388,11 @@ class ContactSheetSink(_FrameSink):
     """``contact_sheet.png``: frames of the shot on a grid, with their times."""
 
     name: ClassVar[str] = "contact_sheet"
+
+    @classmethod
+    def wanted(cls, outputs: OutputPlan) -> bool:
+        """``output.contact_sheet`` (default: with a video)."""
+        return outputs.contact_sheet
 
     def consumer(self, job: RenderJob, folder: Path, count: int) -> FrameConsumer:
         """The sheet of ``count`` frames, writing into ``folder``."""

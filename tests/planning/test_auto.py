@@ -94,16 +94,13 @@ def shot(
 def summary_of(plan: Any) -> dict[str, Any]:
     """The ``summary.json`` content of ``plan`` simulated (no frames: geometric figures)."""
     from shotkit.sim.simulate import simulate
-    from shotkit.sinks import RenderJob
+    from shotkit.sinks import OutputPlan, RenderJob
     from shotkit.sinks.summary import shot_summary
 
     job = RenderJob(
         trajectory=simulate(plan),
         plan=plan,
-        size=(64, 48),
-        outputs=("summary",),
-        visibility_threshold=0.95,
-        clearance_threshold=0.3,
+        outputs=OutputPlan(size=(64, 48), visibility_threshold=0.95, clearance_threshold=0.3),
     )
     return shot_summary(job)
 

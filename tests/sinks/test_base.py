@@ -12,7 +12,15 @@ import pytest
 
 from shotkit.outdir import MARKER, output_folder, write_marker
 from shotkit.sim.simulate import simulate
-from shotkit.sinks import RenderJob, known_sinks, register, sink_class, write_outputs
+from shotkit.sinks import (
+    BaseSink,
+    OutputPlan,
+    RenderJob,
+    known_sinks,
+    register,
+    sink_class,
+    write_outputs,
+)
 from shotkit.sinks import base as sinks_base
 
 
@@ -22,10 +30,7 @@ def job(make_positioning_plan) -> RenderJob:
     return RenderJob(
         trajectory=simulate(plan),
         plan=plan,
-        size=(64, 48),
-        outputs=("csv", "summary"),
-        visibility_threshold=0.5,
-        clearance_threshold=0.3,
+        outputs=OutputPlan(size=(64, 48), plots=False, visibility_threshold=0.5),
     )
 
 
@@ -33,6 +38,14 @@ def job(make_positioning_plan) -> RenderJob:
 def toy_registry(monkeypatch: pytest.MonkeyPatch) -> dict[str, type]:
     """The registry, restored after the test (toy sinks do not leak into other tests)."""
     registry = dict(sinks_base._REGISTRY)
+    monkeypatch.setattr(sinks_base, "_REGISTRY", registry)
+    return registry
+
+
+@pytest.fixture
+def only_toys(monkeypatch: pytest.MonkeyPatch) -> dict[str, type]:
+    """An empty registry for the test's toy sinks alone (restored after)."""
+    registry: dict[str, type] = {}
     monkeypatch.setattr(sinks_base, "_REGISTRY", registry)
     return registry
 
@@ -74,34 +87,57 @@ def test_a_name_is_registered_once(toy_registry) -> None:
 def test_a_registered_toy_sink_writes_its_file_and_the_marker_and_summary_list_it(
     toy_registry, job, tmp_path: Path
 ) -> None:
+    """A sink that says nothing of when it is wanted runs on every run (``BaseSink``)."""
+
     @register
-    class Toy:
+    class Toy(BaseSink):
         name: ClassVar[str] = "toy"
-        stage: ClassVar[int] = 0
-        background: ClassVar[bool] = False
 
         def write(self, job: RenderJob, folder: Path) -> list[str]:
             (folder / "toy.txt").write_text(job.plan.name, encoding="utf-8")
             return ["toy.txt"]
 
+    assert job.outputs.sinks == ("csv", "npz", "summary", "toy")
     final = tmp_path / "out"
     with output_folder(final, "shot") as tmp:
-        done = write_outputs(replace(job, outputs=("toy", "csv", "summary")), tmp)
+        done = write_outputs(job, tmp)
         write_marker(tmp, "shot", done.written)
-    assert sorted(done.written) == ["summary.json", "toy.txt", "trajectory.csv"]
+    files = ["summary.json", "toy.txt", "trajectory.csv", "trajectory.npz"]
+    assert sorted(done.written) == files
     assert (final / "toy.txt").read_text(encoding="utf-8") == job.plan.name
     marker = json.loads((final / MARKER).read_text(encoding="utf-8"))
-    assert marker["files"] == ["summary.json", "toy.txt", "trajectory.csv"]
+    assert marker["files"] == files
     summary = json.loads((final / "summary.json").read_text(encoding="utf-8"))
-    assert summary["files"] == ["summary.json", "toy.txt", "trajectory.csv"]
+    assert summary["files"] == files
     assert summary["frames"] == 0
 
 
-def test_a_sink_sees_the_files_of_earlier_stages_only(toy_registry, job, tmp_path: Path) -> None:
+def test_a_sink_runs_when_the_output_plan_wants_it(toy_registry, job, tmp_path: Path) -> None:
+    @register
+    class Wide(BaseSink):
+        name: ClassVar[str] = "wide"
+
+        @classmethod
+        def wanted(cls, outputs: OutputPlan) -> bool:
+            return outputs.size[0] > 100
+
+        def write(self, job: RenderJob, folder: Path) -> list[str]:
+            (folder / "wide.txt").write_text("x", encoding="utf-8")
+            return ["wide.txt"]
+
+    assert "wide" not in job.outputs.sinks
+    assert "wide.txt" not in write_outputs(job, tmp_path).written
+    wide = replace(job, outputs=replace(job.outputs, size=(640, 480)))
+    assert "wide" in wide.outputs.sinks
+    (tmp_path / "w").mkdir()
+    assert "wide.txt" in write_outputs(wide, tmp_path / "w").written
+
+
+def test_a_sink_sees_the_files_of_earlier_stages_only(only_toys, job, tmp_path: Path) -> None:
     seen: dict[str, tuple[str, ...]] = {}
 
     def sink(sink_name: str, sink_stage: int, background: bool = False) -> type:
-        class S:
+        class S(BaseSink):
             name: ClassVar[str] = sink_name
             stage: ClassVar[int] = sink_stage
 
@@ -110,20 +146,20 @@ def test_a_sink_sees_the_files_of_earlier_stages_only(toy_registry, job, tmp_pat
                 (folder / f"{self.name}.txt").write_text("x", encoding="utf-8")
                 return [f"{self.name}.txt"]
 
-        S.background = background  # type: ignore[attr-defined]
-        return register(S)  # type: ignore[arg-type]
+        S.background = background
+        return register(S)
 
     sink("late", 1)
     sink("early", 0)
     sink("beside", 0, background=True)
-    done = write_outputs(replace(job, outputs=("late", "early", "beside")), tmp_path)
+    done = write_outputs(job, tmp_path)
     assert seen["early"] == () and seen["beside"] == ()
     assert sorted(seen["late"]) == ["beside.txt", "early.txt"]
     assert sorted(done.written) == ["beside.txt", "early.txt", "late.txt"]
 
 
 def test_background_sinks_run_in_the_helper_thread_beside_the_others(
-    toy_registry, job, tmp_path: Path
+    only_toys, job, tmp_path: Path
 ) -> None:
     """The background sink starts first and runs while the foreground one waits for it:
     this only finishes if the two run at the same time."""
@@ -131,7 +167,7 @@ def test_background_sinks_run_in_the_helper_thread_beside_the_others(
     threads: dict[str, str] = {}
 
     @register
-    class Beside:
+    class Beside(BaseSink):
         name: ClassVar[str] = "beside"
         stage: ClassVar[int] = 0
         background: ClassVar[bool] = True
@@ -142,7 +178,7 @@ def test_background_sinks_run_in_the_helper_thread_beside_the_others(
             return []
 
     @register
-    class Here:
+    class Here(BaseSink):
         name: ClassVar[str] = "here"
         stage: ClassVar[int] = 0
         background: ClassVar[bool] = False
@@ -152,28 +188,27 @@ def test_background_sinks_run_in_the_helper_thread_beside_the_others(
             assert started.wait(timeout=10), "the background sink did not run meanwhile"
             return []
 
-    write_outputs(replace(job, outputs=("here", "beside")), tmp_path)
+    write_outputs(job, tmp_path)
     assert threads["here"] == threading.current_thread().name != threads["beside"]
 
 
 def test_a_job_that_forks_workers_runs_background_sinks_after(
-    toy_registry, job, tmp_path: Path
+    only_toys, job, tmp_path: Path
 ) -> None:
     order: list[str] = []
 
     for sink_name, bg in (("frames", False), ("beside", True)):
 
-        class S:
+        class S(BaseSink):
             name: ClassVar[str] = sink_name
-            stage: ClassVar[int] = 0
             background: ClassVar[bool] = bg
 
             def write(self, job: RenderJob, folder: Path) -> list[str]:
                 order.append(self.name)
                 return []
 
-        toy_registry[sink_name] = S
-    forking = replace(job, outputs=("beside", "frames"), workers=2)
+        only_toys[sink_name] = S
+    forking = replace(job, outputs=replace(job.outputs, frame_every=1), workers=2)
     assert forking.forks
     write_outputs(forking, tmp_path)
     assert order == ["frames", "beside"]

@@ -1,0 +1,179 @@
+"""The output plan: which sinks a run writes (flags over the shot's output:, over the
+defaults), and output.shadows, background, grid and overlays: the frame style."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from shotkit.api import compile_shot, load_shot_data
+from shotkit.cli.render import parse_overlays
+from shotkit.errors import SpecError, UsageError
+from shotkit.render.style import FrameStyle, GridLines
+from shotkit.scene.regions import Region
+from shotkit.sinks.output_plan import (
+    OutputFlags,
+    OutputPlan,
+    check_outputs,
+    frame_style,
+    resolve_outputs,
+)
+
+DATA = Path(__file__).resolve().parents[1] / "cli" / "data"
+
+BASE: dict[str, Any] = {
+    "name": "style",
+    "scene": "board.yaml",
+    "camera": {"resolution": [640, 480], "position": [0.3, -1.6, 1.2], "look_at": [0, 0, 1]},
+    "timing": {"duration": 1.0},
+    "task": [{"kind": "point", "point": "board.tl", "desired": {"normalized": [[0, 0]]}}],
+}
+
+
+def style_of(**output: Any) -> FrameStyle | None:
+    data = copy.deepcopy(BASE)
+    data["output"] = output
+    return frame_style(load_shot_data(data, base=DATA).spec.output)
+
+
+def test_the_default_output_is_the_default_style():
+    assert style_of() is None
+    assert style_of(background=[0.12, 0.12, 0.14]) is None
+
+
+def test_every_key_reaches_the_style():
+    st = style_of(
+        shadows=True,
+        background={"top": [1, 1, 1], "bottom": [0, 0, 0]},
+        grid={"spacing": 0.5},
+        overlays=["thirds", "burn_in"],
+    )
+    assert st == FrameStyle(
+        background=(0.5, 0.5, 0.5),
+        gradient=((1, 1, 1), (0, 0, 0)),
+        shadows=True,
+        grid=GridLines(spacing=0.5),
+        overlays=("thirds", "burn_in"),
+    )
+    st2 = style_of(overlays=["thirds"])
+    assert st2 is not None
+    assert frame_style(load_shot_data(BASE, base=DATA).spec.output, ("desired",)) == FrameStyle(
+        overlays=("desired",)
+    )
+
+
+@pytest.mark.parametrize(
+    ("output", "where"),
+    [
+        ({"overlays": ["thirds", "grid"]}, "output.overlays[1]"),
+        ({"background": [1.5, 0, 0]}, "output.background"),
+        ({"grid": {"spacing": 0.001, "extent": 10}}, "output.grid"),
+    ],
+)
+def test_bad_values_are_located(output, where):
+    data = copy.deepcopy(BASE)
+    data["output"] = output
+    with pytest.raises(SpecError) as err:
+        load_shot_data(data, base=DATA)
+    assert where in str(err.value), str(err.value)
+
+
+def test_the_overlay_flag():
+    assert parse_overlays(None) is None
+    assert parse_overlays("none") == ()
+    assert parse_overlays("thirds, burn_in,thirds") == ("thirds", "burn_in")
+    with pytest.raises(UsageError, match="--overlay"):
+        parse_overlays("thirds,rule")
+
+
+def plan_of(flags: OutputFlags | None = None, **output: Any) -> OutputPlan:
+    data = copy.deepcopy(BASE)
+    data["output"] = output
+    shot = load_shot_data(data, base=DATA)
+    return resolve_outputs(shot.spec, flags or OutputFlags(), compile_shot(shot))
+
+
+def test_the_defaults_write_frames_plots_tables_and_the_summary() -> None:
+    plan = plan_of()
+    assert plan.sinks == ("frames", "plots", "csv", "npz", "summary")
+    assert (plan.size, plan.frame_every, plan.video, plan.contact_sheet) == (
+        (640, 480),
+        1,
+        None,
+        False,
+    )
+    assert plan.visibility == () and plan.visibility_threshold == 0.95
+
+
+def test_the_shot_file_chooses_and_the_flags_override_it() -> None:
+    filed = plan_of(video="gif", frames_every=5, plots=False, size=[320, 240])
+    assert filed.sinks == ("frames", "video", "contact_sheet", "csv", "npz", "summary")
+    assert (filed.size, filed.frame_every) == ((320, 240), 5)
+    flagged = plan_of(
+        OutputFlags(size=(64, 48), frames=False, contact_sheet=False, plots=True, frames_every=2),
+        video="gif",
+        frames_every=5,
+        plots=False,
+    )
+    # no PNGs, but the frames still render for the video
+    assert flagged.sinks == ("frames", "video", "plots", "csv", "npz", "summary")
+    assert (flagged.size, flagged.frame_every, flagged.renders_frames) == ((64, 48), 0, True)
+
+
+def test_no_frames_and_no_video_render_no_frames() -> None:
+    plan = plan_of(OutputFlags(frames=False, plots=False))
+    assert plan.sinks == ("csv", "npz", "summary") and not plan.renders_frames
+
+
+def test_gate_targets_are_measured_only_when_frames_render() -> None:
+    gates = ("board",)
+    assert plan_of(OutputFlags(gate_visibility=gates)).visibility == (Region("board"),)
+    assert plan_of(OutputFlags(frames=False, gate_visibility=gates)).visibility == ()
+    assert plan_of(OutputFlags(gate_visibility=gates), visibility=["board"]).visibility == (
+        Region("board"),
+    )
+    assert plan_of(visibility=["board"]).visibility == ("board",)
+
+
+def test_export_formats_and_a_missing_library_are_found_before_any_work(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    plan = plan_of(export={"gltf": True, "usd": True})
+    assert plan.export == ("gltf", "usd")
+    assert plan.sinks[-3:] == ("gltf", "usd", "summary")
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_pygltflib(name: str, *args: Any, **kwargs: Any) -> Any:
+        if name == "pygltflib":
+            raise ImportError(name)
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_pygltflib)
+    with pytest.raises(UsageError, match="gltf export needs pygltflib"):
+        plan.require(25.0)
+
+
+def test_a_gif_too_fast_to_play_is_refused_before_any_work() -> None:
+    with pytest.raises(UsageError, match="over the 50 a GIF can play"):
+        plan_of(video="gif").require(60.0)
+
+
+def test_check_writes_the_render_files_but_frames_video_and_exports() -> None:
+    data = copy.deepcopy(BASE)
+    data["output"] = {
+        "video": "mp4",
+        "export": {"gltf": True},
+        "size": [64, 48],
+        "visibility": ["board"],
+    }
+    shot = load_shot_data(data, base=DATA)
+    corner = Region("board", "tl", 0.1)
+    plan = check_outputs(shot.spec, compile_shot(shot), [corner, "board"], plots=False)
+    assert plan.sinks == ("csv", "npz", "summary")
+    assert plan.size == (640, 480)  # the camera's: nothing renders
+    assert plan.visibility == (corner, Region("board"))  # each name once
