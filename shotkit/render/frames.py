@@ -85,35 +85,111 @@ def frame_path(out_dir: Path, k: int, suffix: str) -> Path:
     return out_dir / (FRAME_STEM.format(k) + suffix)
 
 
+@dataclass(frozen=True)
+class FrameLook:
+    """What the frames show and how they look (``render_frames``).
+
+    Attributes
+    ----------
+    size : (width, height), optional
+        Frame size; the camera is re-derived at it (``PinholeCamera.resized``: same
+        vertical field of view, square pixels stay square; another aspect ratio shows
+        more or less of the scene horizontally, never a stretched image).
+    background : (3,) float
+        Clear colour, linear RGB in [0, 1].
+    style : FrameStyle, optional
+        Shadows, background gradient, ground grid and overlays
+        (``shotkit.render.style``); its ``background`` replaces ``background``. The
+        ``desired`` overlay marks the trajectory's desired image points (at the step
+        of each frame, through that frame's camera); ``burn_in`` writes ``traj.name``,
+        the frame number and its time.
+    poses : (F, 4, 4), optional
+        The camera pose ``T_wc`` of each frame, in place of the trajectory's (the
+        rendered camera of a handheld shot: ``shotkit.sim.rendered``); the frame times
+        stay the trajectory's, and there must be one pose per frame.
+    """
+
+    size: tuple[int, int] | None = None
+    background: tuple[float, float, float] = DEFAULT_BACKGROUND
+    style: FrameStyle | None = None
+    poses: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class FrameWork:
+    """Where and how the frames render (``render_frames``).
+
+    Attributes
+    ----------
+    workers : int
+        Rendering processes (a ``LocalEngine`` made for the call); 1 renders in this
+        process. Ignored when ``engine`` is given.
+    start_method : {"fork", "spawn", "forkserver"}, optional
+        Worker start method of ``workers`` (default:
+        ``shotkit.parallel.local.choose_start_method()``).
+    engine : shotkit.parallel.Engine, optional
+        Render the frames as ``engine.slots`` chunks on its workers (``--jobs``,
+        ``--scheduler``); progress is then reported per chunk.
+    progress : callable, optional
+        ``progress(done, total)`` after each frame is written.
+    """
+
+    workers: int = 1
+    start_method: str | None = None
+    engine: Engine | None = None
+    progress: Progress | None = None
+
+
+@dataclass(frozen=True)
+class _Frames:
+    """Frames to render, all a worker needs (it pickles): the scene, the camera at the
+    frame size, each frame's pose (F, 4, 4), time (F,) and vertical field of view (F,)
+    in degrees (a zooming shot's; None: the camera's), the writer, the clear colour
+    and the look of the overlays (None: the default style)."""
+
+    world: World
+    camera: PinholeCamera
+    poses: np.ndarray
+    times: np.ndarray
+    writer: FrameWriter
+    background: tuple[float, float, float]
+    fovs: np.ndarray | None = None
+    look: _Look | None = None
+
+    def chunk(self, a: int, b: int) -> _Frames:
+        """Frames ``a`` to ``b - 1``."""
+        return _Frames(
+            self.world,
+            self.camera,
+            self.poses[a:b],
+            self.times[a:b],
+            self.writer,
+            self.background,
+            None if self.fovs is None else self.fovs[a:b],
+            None if self.look is None else self.look.chunk(a, b),
+        )
+
+
 def _render_chunk(
-    world: World,
-    camera: PinholeCamera,
-    poses: np.ndarray,
-    times: np.ndarray,
+    frames: _Frames,
     indices: Sequence[int],
     out_dir: Path,
-    writer: FrameWriter,
-    background: tuple[float, float, float],
     done: Callable[[int], None],
     current: list[int] | None = None,
-    fovs: np.ndarray | None = None,
-    look: _Look | None = None,
 ) -> None:
-    """Render frames ``indices`` (poses (n, 4, 4), times (n,)) and write them.
-
-    ``fovs`` (n,), degrees: a zooming shot's vertical field of view at each frame.
-    ``look``: shadows, gradient, grid and overlays (None: the default style).
+    """Render ``frames`` (numbered ``indices``) and write them into ``out_dir``.
 
     Encoding runs in one helper thread, overlapped with the next render (Pillow and
     zlib release the GIL); ``done(k)`` is called once frame ``k`` is on disk.
     ``current[0]``, if given, holds the frame being rendered (for error reports).
     """
-    st = look.style if look is not None else FrameStyle(background=background)
+    look, writer, fovs = frames.look, frames.writer, frames.fovs
+    st = look.style if look is not None else FrameStyle(background=frames.background)
     with (
         Renderer(
-            world,
-            camera,
-            background=background,
+            frames.world,
+            frames.camera,
+            background=frames.background,
             shadows=st.shadows,
             gradient=st.gradient,
             grid=st.grid,
@@ -123,7 +199,7 @@ def _render_chunk(
     ):
         pending: Future[None] | None = None
         last = -1
-        for j, (k, T, t) in enumerate(zip(indices, poses, times, strict=True)):
+        for j, (k, T, t) in enumerate(zip(indices, frames.poses, frames.times, strict=True)):
             if current is not None:
                 current[0] = k
             if fovs is not None:
@@ -152,19 +228,7 @@ def _split(n: int, parts: int) -> list[list[int]]:
     return [list(range(bounds[i], bounds[i + 1])) for i in range(parts)]
 
 
-def render_chunk_task(
-    label: str,
-    world: World,
-    camera: PinholeCamera,
-    poses: np.ndarray,
-    times: np.ndarray,
-    indices: list[int],
-    writer: FrameWriter,
-    background: tuple[float, float, float],
-    fovs: np.ndarray | None,
-    look: _Look | None,
-    folder: Path,
-) -> int:
+def render_chunk_task(label: str, frames: _Frames, indices: list[int], folder: Path) -> int:
     """A frame chunk's task (``shotkit.parallel``): render ``indices`` into ``folder``.
 
     Any failure becomes a :class:`RenderError` naming the chunk and its frame (exit 4,
@@ -172,10 +236,7 @@ def render_chunk_task(
     """
     current = [-1]
     try:
-        _render_chunk(
-            world, camera, poses, times, indices, folder, writer, background,
-            lambda k: tick(), current, fovs, look,
-        )  # fmt: skip
+        _render_chunk(frames, indices, folder, lambda k: tick(), current)
     except ShotkitError as exc:
         where = f"frame {current[0]}: " if current[0] >= 0 else ""
         raise RenderError(f"{label}: {where}{exc}") from None
@@ -191,21 +252,10 @@ def render_chunk_task(
 
 
 def _render_on(
-    engine: Engine,
-    name: str,
-    world: World,
-    camera: PinholeCamera,
-    poses: np.ndarray,
-    times: np.ndarray,
-    out_dir: Path,
-    writer: FrameWriter,
-    background: tuple[float, float, float],
-    progress: Progress | None,
-    fovs: np.ndarray | None = None,
-    look: _Look | None = None,
+    engine: Engine, name: str, frames: _Frames, out_dir: Path, progress: Progress | None
 ) -> None:
     """The frames in ``engine.slots`` contiguous chunks, one task each (``run_tasks``)."""
-    n = poses.shape[0]
+    n = frames.poses.shape[0]
     chunks = _split(n, min(engine.slots, n))
     done = [0]  # frames on disk: by ticks (local workers), else by whole chunks
     ticked: dict[int, int] = {}
@@ -219,18 +269,7 @@ def _render_on(
     def start(idx: list[int]) -> Task:
         a, b = idx[0], idx[-1] + 1
         label = f"shot {name or '?'} frames {a}-{b - 1}"
-        args = (
-            label,
-            world,
-            camera,
-            poses[a:b],
-            times[a:b],
-            idx,
-            writer,
-            background,
-            None if fovs is None else fovs[a:b],
-            None if look is None else look.chunk(a, b),
-        )
+        args = (label, frames.chunk(a, b), idx)
         return Task(label, render_chunk_task, args, out_dir, lambda: on_tick(a))
 
     def finish(idx: list[int], count: int) -> None:
@@ -250,16 +289,10 @@ def render_frames(
     camera: PinholeCamera,
     out_dir: str | Path,
     fps: float,
-    size: tuple[int, int] | None = None,
-    workers: int = 1,
-    progress: Progress | None = None,
     *,
     writer: FrameWriter,
-    background: tuple[float, float, float] = DEFAULT_BACKGROUND,
-    start_method: str | None = None,
-    poses: np.ndarray | None = None,
-    style: FrameStyle | None = None,
-    engine: Engine | None = None,
+    look: FrameLook = FrameLook(),
+    work: FrameWork = FrameWork(),
 ) -> list[Path]:
     """Render the frames of a trajectory into ``out_dir/frame_00000<suffix>``, ...
 
@@ -278,35 +311,12 @@ def render_frames(
         Folder of the frame files (created; older ``frame_*<suffix>`` in it are removed).
     fps : float
         Frame rate.
-    size : (width, height), optional
-        Frame size; the camera is re-derived at it (``PinholeCamera.resized``: same
-        vertical field of view, square pixels stay square; another aspect ratio shows
-        more or less of the scene horizontally, never a stretched image).
-    workers : int
-        Rendering processes (a ``LocalEngine`` made for this call); 1 renders in this
-        process. Ignored when ``engine`` is given.
-    progress : callable, optional
-        ``progress(done, total)`` after each frame is written.
     writer : FrameWriter
         Writes each frame (its file format and ``suffix``).
-    background : (3,) float
-        Clear colour, linear RGB in [0, 1].
-    start_method : {"fork", "spawn", "forkserver"}, optional
-        Worker start method of ``workers`` (default:
-        ``shotkit.parallel.local.choose_start_method()``).
-    poses : (F, 4, 4), optional
-        The camera pose of each frame, in place of the trajectory's (the rendered
-        camera of a handheld shot: ``shotkit.sim.rendered``); the frame times stay
-        the trajectory's, and there must be one pose per frame.
-    style : FrameStyle, optional
-        Shadows, background gradient, ground grid and overlays
-        (``shotkit.render.style``); its ``background`` replaces ``background``. The
-        ``desired`` overlay marks the trajectory's desired image points (at the step
-        of each frame, through that frame's camera); ``burn_in`` writes ``traj.name``,
-        the frame number and its time.
-    engine : shotkit.parallel.Engine, optional
-        Render the frames as ``engine.slots`` chunks on its workers (``--jobs``,
-        ``--scheduler``); progress is then reported per chunk.
+    look : FrameLook
+        Size, background, style and the frames' own poses.
+    work : FrameWork
+        Worker processes or an engine, and progress.
 
     Returns
     -------
@@ -324,6 +334,40 @@ def render_frames(
         ``fps <= 0``, ``workers < 1``, a size that is not two positive integers, or
         ``poses`` that are not one (4, 4) pose per frame.
     """
+    camera = _checked(fps, work.workers, look.size, camera)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    for old in out.glob(f"frame_*{writer.suffix}"):
+        old.unlink()
+    frames = _sampled(traj, world, camera, fps, writer, look)
+    n = frames.times.shape[0]
+    paths = [frame_path(out, k, writer.suffix) for k in range(n)]
+    if n == 0:
+        return paths
+    progress = work.progress
+    if work.engine is None and min(work.workers, n) > 1:
+        from shotkit.parallel.local import LocalEngine
+
+        with LocalEngine(min(work.workers, n), work.start_method) as local:
+            _render_on(local, traj.name, frames, out, progress)
+    elif work.engine is not None:
+        _render_on(work.engine, traj.name, frames, out, progress)
+    else:
+        count = [0]
+
+        def done(_k: int) -> None:
+            count[0] += 1
+            if progress is not None:
+                progress(count[0], n)
+
+        _render_chunk(frames, range(n), out, done)
+    return paths
+
+
+def _checked(
+    fps: float, workers: int, size: tuple[int, int] | None, camera: PinholeCamera
+) -> PinholeCamera:
+    """The camera at the frame size, once the options are checked (``UsageError``)."""
     if not fps > 0:
         raise UsageError(f"fps must be positive, got {fps}")
     if workers < 1:
@@ -333,49 +377,32 @@ def render_frames(
         if w <= 0 or h <= 0:
             raise UsageError(f"frame size must be positive, got {size}")
         camera = camera.resized(w, h)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    for old in out.glob(f"frame_*{writer.suffix}"):
-        old.unlink()
+    return camera
+
+
+def _sampled(
+    traj: Trajectory,
+    world: World,
+    camera: PinholeCamera,
+    fps: float,
+    writer: FrameWriter,
+    look: FrameLook,
+) -> _Frames:
+    """The frames of ``traj`` at ``fps``: times, poses (the look's, else sampled),
+    fields of view and the overlays' data."""
     times, sampled = trajectory_frames(traj.t, traj.T_wc, traj.v, fps)
     fovs = None if traj.fov is None else sample_fovs(traj.t, traj.fov, times)
     n = times.shape[0]
+    poses = look.poses
     if poses is None:
         poses = sampled
     elif np.shape(poses) != (n, 4, 4) or not np.all(np.isfinite(poses)):
         raise UsageError(f"need {n} finite frame poses (4, 4), got shape {np.shape(poses)}")
-    paths = [frame_path(out, k, writer.suffix) for k in range(n)]
-    if n == 0:
-        return paths
-    look = None
-    if style is not None:
-        background = style.background
-        look = _Look(style, traj.name, _desired_px(traj, camera, times, fovs, style))
-    if engine is None and min(workers, n) > 1:
-        from shotkit.parallel.local import LocalEngine
-
-        with LocalEngine(min(workers, n), start_method) as local:
-            _render_on(
-                local, traj.name, world, camera, poses, times, out, writer, background,
-                progress, fovs, look,
-            )  # fmt: skip
-    elif engine is not None:
-        _render_on(
-            engine, traj.name, world, camera, poses, times, out, writer, background,
-            progress, fovs, look,
-        )  # fmt: skip
-    else:
-        count = [0]
-
-        def done(_k: int) -> None:
-            count[0] += 1
-            if progress is not None:
-                progress(count[0], n)
-
-        _render_chunk(
-            world, camera, poses, times, range(n), out, writer, background, done, None, fovs, look
-        )
-    return paths
+    background, style = look.background, None
+    if look.style is not None and n:
+        background = look.style.background
+        style = _Look(look.style, traj.name, _desired_px(traj, camera, times, fovs, look.style))
+    return _Frames(world, camera, poses, times, writer, background, fovs, style)
 
 
 def _desired_px(

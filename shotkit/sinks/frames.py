@@ -79,13 +79,13 @@ class FramesSink(BaseSink):
                 job.plan.camera,
                 stream.out_dir,
                 job.plan.fps,
-                size=job.outputs.size,
-                workers=stream.workers,
-                progress=job.report("render"),
                 writer=stream,
-                poses=poses,
-                style=job.outputs.style,
-                engine=None if stream.consumers else job.engine,  # frame sinks: here
+                look=render.FrameLook(size=job.outputs.size, style=job.outputs.style, poses=poses),
+                work=render.FrameWork(
+                    workers=stream.workers,
+                    engine=None if stream.consumers else job.engine,  # frame sinks: here
+                    progress=job.report("render"),
+                ),
             )
         except BaseException:
             stream.abort()

@@ -17,6 +17,7 @@ from shotkit.errors import RenderError, UsageError
 from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.rotations import look_at
 from shotkit.parallel.local import choose_start_method
+from shotkit.render import FrameLook, FrameWork
 from shotkit.render import render_frames as render_with
 from shotkit.scene.motion import Waypoints
 from shotkit.scene.world import BoxShape, Light, Material, SceneObject, SphereShape, World
@@ -25,9 +26,19 @@ from shotkit.sinks.frames import PngWriter
 CAM = PinholeCamera.from_fov(60.0, 320, 240)
 
 
-def render_frames(*args, **kwargs):
-    """``shotkit.render.render_frames`` writing PNG files (the frames sink's writer)."""
-    return render_with(*args, writer=PngWriter(), **kwargs)
+def render_frames(traj, world, camera, out, fps, writer=None, size=None, **work):
+    """``shotkit.render.render_frames`` writing PNG files (the frames sink's writer), at
+    ``size``; ``work``: ``FrameWork``'s fields."""
+    return render_with(
+        traj,
+        world,
+        camera,
+        out,
+        fps,
+        writer=writer or PngWriter(),
+        look=FrameLook(size=size),
+        work=FrameWork(**work),
+    )
 
 
 class NpyWriter:
@@ -155,13 +166,14 @@ def test_a_full_disk_in_a_chunk_stays_an_oserror(monkeypatch):
         raise OSError(errno.ENOSPC, "No space left on device", "out/frames/frame_00001.png")
 
     monkeypatch.setattr(frames, "_render_chunk", full)
-    args = ("shot s frames 0-1", None, CAM, None, None, [0, 1], PngWriter(), (0, 0, 0))
+    chunk = frames._Frames(None, CAM, np.zeros((2, 4, 4)), np.zeros(2), PngWriter(), (0, 0, 0))
+    args = ("shot s frames 0-1", chunk, [0, 1], Path("out"))
     with pytest.raises(OSError) as caught:
-        frames.render_chunk_task(*args, None, None, Path("out"))
+        frames.render_chunk_task(*args)
     assert caught.value.errno == errno.ENOSPC and not isinstance(caught.value, RenderError)
     monkeypatch.setattr(frames, "_render_chunk", lambda *a, **k: 1 / 0)
     with pytest.raises(RenderError, match="ZeroDivisionError"):
-        frames.render_chunk_task(*args, None, None, Path("out"))
+        frames.render_chunk_task(*args)
 
 
 @pytest.mark.parametrize(
@@ -214,7 +226,9 @@ def test_a_frame_writer_chooses_the_format(tmp_path, make_pose, make_trajectory)
     """The writer decides the files: suffix and bytes; the pixels are the PNG frames'."""
     traj, world = _orbit(make_trajectory), _world(make_pose)
     png = render_frames(traj, world, CAM, tmp_path / "png", fps=5, size=(64, 48))
-    npy = render_with(traj, world, CAM, tmp_path / "npy", fps=5, size=(64, 48), writer=NpyWriter())
+    npy = render_frames(
+        traj, world, CAM, tmp_path / "npy", fps=5, size=(64, 48), writer=NpyWriter()
+    )
     assert [p.name for p in npy] == [p.name.replace(".png", ".npy") for p in png]
     for a, b in zip(png, npy, strict=True):
         with Image.open(a) as im:

@@ -11,7 +11,7 @@ from PIL import Image
 
 from shotkit.geometry.pinhole import PinholeCamera, log_zoom
 from shotkit.geometry.rotations import look_at
-from shotkit.render import render_frames
+from shotkit.render import FrameLook, FrameWork, render_frames
 from shotkit.render.sampling import sample_fovs
 from shotkit.scene.world import Light, Material, SceneObject, SphereShape, World
 from shotkit.sinks.frames import PngWriter
@@ -47,7 +47,13 @@ def test_each_frame_renders_through_its_fov(tmp_path, make_pose, make_trajectory
     traj = make_trajectory(T0, np.zeros((3, 6)), 1.0)  # still camera, frames at t = 0, 1, 2
     traj = replace(traj, fov=np.array([60.0, 45.0, 30.0]))
     paths = render_frames(
-        traj, world, CAM, tmp_path, fps=1.0, writer=PngWriter(), background=(0.0, 0.0, 0.0)
+        traj,
+        world,
+        CAM,
+        tmp_path,
+        fps=1.0,
+        writer=PngWriter(),
+        look=FrameLook(background=(0.0, 0.0, 0.0)),
     )
     areas = [
         np.count_nonzero(np.asarray(Image.open(p).convert("L"), dtype=np.int64) > 20) for p in paths
@@ -58,7 +64,7 @@ def test_each_frame_renders_through_its_fov(tmp_path, make_pose, make_trajectory
         assert areas[k] / areas[0] == pytest.approx(z2, rel=0.05)
     # two workers: each gets its frames' fovs
     par = render_frames(
-        traj, world, CAM, tmp_path / "par", fps=1.0, workers=2, writer=PngWriter(),
-        background=(0.0, 0.0, 0.0),
+        traj, world, CAM, tmp_path / "par", fps=1.0, writer=PngWriter(),
+        look=FrameLook(background=(0.0, 0.0, 0.0)), work=FrameWork(workers=2),
     )  # fmt: skip
     assert [p.read_bytes() for p in par] == [p.read_bytes() for p in paths]
