@@ -121,24 +121,7 @@ def describe(plan: Plan) -> dict[str, Any]:
         "duration": plan.stop.duration,
         "steps": plan.n_steps,
         "fps": plan.fps,
-        "camera": {
-            "width": plan.camera.width,
-            "height": plan.camera.height,
-            "fx": plan.camera.fx,
-            "fy": plan.camera.fy,
-            "vfov_deg": float(np.degrees(plan.camera.vfov)),
-            **(
-                {}
-                if plan.lens is None
-                else {
-                    "focal_length_mm": plan.lens.focal_mm,
-                    "sensor_mm": list(plan.lens.sensor_mm),
-                    "sensor_fit": plan.lens.fit,
-                    "f_stop": plan.lens.f_stop,
-                }
-            ),
-            **({} if plan.shake is None else {"shake_seed": plan.shake.seed}),
-        },
+        "camera": _camera_info(plan),
         **({} if zoom is None else {"zoom": _zoom_info(zoom)}),
         "tasks": tasks,
         "rows": plan.dim,
@@ -166,6 +149,28 @@ def describe(plan: Plan) -> dict[str, Any]:
         ],
         **({"guide": plan.metadata["guide"]} if "guide" in plan.metadata else {}),
     }
+
+
+def _camera_info(plan: Plan) -> dict[str, Any]:
+    """``describe``'s camera entry: the intrinsics (pixels), the lens and the shake."""
+    camera = plan.camera
+    info: dict[str, Any] = {
+        "width": camera.width,
+        "height": camera.height,
+        "fx": camera.fx,
+        "fy": camera.fy,
+        "vfov_deg": float(np.degrees(camera.vfov)),
+    }
+    if plan.lens is not None:
+        info.update(
+            focal_length_mm=plan.lens.focal_mm,
+            sensor_mm=list(plan.lens.sensor_mm),
+            sensor_fit=plan.lens.fit,
+            f_stop=plan.lens.f_stop,
+        )
+    if plan.shake is not None:
+        info["shake_seed"] = plan.shake.seed
+    return info
 
 
 def _zoom_info(zoom: ZoomSettings) -> dict[str, Any]:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import contextlib
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -21,6 +21,7 @@ from shotkit.errors import ShotkitError
 if TYPE_CHECKING:
     from shotkit.check.run import ShotVerdict
     from shotkit.compile.plan import Plan
+    from shotkit.parallel import Engine
     from shotkit.shotfile.load import LoadedShot
 
 
@@ -43,49 +44,41 @@ def _stop_on(problems: list[str]) -> None:
         raise typer.Exit(2)
 
 
+# The check command's options (one alias each, so that its signature is its table).
+Paths = Annotated[list[Path], typer.Argument(help="shot files, or folders of them")]
+Golden = Annotated[
+    Path | None, typer.Option(help="folder of the goldens (default: goldens/ beside each shot)")
+]
+Update = Annotated[
+    bool, typer.Option("--update", help="bless these runs: write the goldens that changed")
+]
+Format = Annotated[str, typer.Option("--format", help="text, json, junit or github (annotations)")]
+Out = Annotated[Path, typer.Option("--out", "-o", help="folder of the runs (one folder per shot)")]
+Junit = Annotated[Path | None, typer.Option(help="also write JUnit XML to this file")]
+Html = Annotated[
+    bool, typer.Option("--report/--no-report", help="write OUT/report.html (HTML report)")
+]
+NoPlots = Annotated[
+    bool,
+    typer.Option("--no-plots", help="write no plots/ (the checks are the same; 2-7 s a shot less)"),
+]
+
+
 @guarded
 def check(
-    paths: Annotated[list[Path], typer.Argument(help="shot files, or folders of them")],
-    golden: Annotated[
-        Path | None,
-        typer.Option(help="folder of the goldens (default: goldens/ beside each shot)"),
-    ] = None,
-    update: Annotated[
-        bool, typer.Option("--update", help="bless these runs: write the goldens that changed")
-    ] = False,
-    fmt: Annotated[
-        str, typer.Option("--format", help="text, json, junit or github (annotations)")
-    ] = "text",
-    out: Annotated[
-        Path, typer.Option("--out", "-o", help="folder of the runs (one folder per shot)")
-    ] = Path("out/check"),
-    junit: Annotated[Path | None, typer.Option(help="also write JUnit XML to this file")] = None,
-    html: Annotated[
-        bool, typer.Option("--report/--no-report", help="write OUT/report.html (HTML report)")
-    ] = True,
-    no_plots: Annotated[
-        bool,
-        typer.Option(
-            "--no-plots", help="write no plots/ (the checks are the same; 2-7 s a shot less)"
-        ),
-    ] = False,
+    paths: Paths,
+    golden: Golden = None,
+    update: Update = False,
+    fmt: Format = "text",
+    out: Out = Path("out/check"),
+    junit: Junit = None,
+    html: Html = True,
+    no_plots: NoPlots = False,
     jobs: common.Jobs = None,
     scheduler: common.Scheduler = None,
 ) -> None:
     """Run shots and hold them to their expect: and their goldens."""
-    from shotkit.api import compile_shot, load_shot
-    from shotkit.check.formats import FORMATS, check_junit_target, render
-    from shotkit.check.formats import junit as junit_xml
-    from shotkit.check.run import (
-        check_shot,
-        check_shots,
-        check_suite_target,
-        find_shots,
-        golden_before,
-        name_clashes,
-        suite_files,
-        write_suite,
-    )
+    from shotkit.check.formats import FORMATS
     from shotkit.errors import UsageError
     from shotkit.safeio import check_name_lengths, refuse_non_regular
 
@@ -97,11 +90,30 @@ def check(
     if junit is not None:
         check_name_lengths(junit, "--junit")
         refuse_non_regular(junit, "--junit")  # a FIFO or device is not replaced
-    files = find_shots(paths)
+    shots, plans = _load_all(paths)
+
+    def golden_dir(shot: LoadedShot) -> Path:
+        return golden if golden is not None else shot.path.parent / "goldens"
+
+    _check_targets(shots, out, golden_dir, update=update, html=html, junit=junit)
+    with common.engine(jobs, scheduler) as engine:
+        verdicts = _run_all(shots, plans, out, golden_dir, engine, update, not no_plots)
+    _write_results(verdicts, out, fmt, html=html, junit=junit)
+    if not all(v.passed for v in verdicts):
+        raise typer.Exit(1)
+
+
+def _load_all(paths: list[Path]) -> tuple[list[LoadedShot], list[Plan]]:
+    """The shots of ``paths``, each loaded and compiled once (the runs take these plans):
+    every bad one reported at once (exit 2), and no two of the same name."""
+    from shotkit.api import compile_shot, load_shot  # start-up: loads the engine
+    from shotkit.check.run import find_shots
+    from shotkit.errors import UsageError
+
     shots: list[LoadedShot] = []
-    plans: list[Plan] = []  # compiled once: the runs below take these
+    plans: list[Plan] = []
     problems: list[str] = []
-    for f in files:  # every shot is loaded and compiled first: all bad input at once
+    for f in find_shots(paths):  # every shot is loaded and compiled first: all bad input at once
         with _bad_input_to(problems):
             loaded = load_shot(f)
             plan = compile_shot(loaded)
@@ -112,12 +124,24 @@ def check(
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         raise UsageError(f"two shots are named {dup[0]}: give each its own name")
+    return shots, plans
 
-    def golden_dir(shot: LoadedShot) -> Path:
-        return golden if golden is not None else shot.path.parent / "goldens"
 
-    # before any shot runs: names that are the suite's own files, goldens that are
-    # corrupt (or, with --update, files a golden must not replace), the suite file
+def _check_targets(
+    shots: list[LoadedShot],
+    out: Path,
+    golden_dir: Callable[[LoadedShot], Path],
+    *,
+    update: bool,
+    html: bool,
+    junit: Path | None,
+) -> None:
+    """Before any shot runs: names that are the suite's own files, goldens that are
+    corrupt (or, with ``--update``, files a golden must not replace), the suite file,
+    the report and the JUnit file may be written."""
+    from shotkit.check.formats import check_junit_target
+    from shotkit.check.run import check_suite_target, golden_before, name_clashes, suite_files
+
     problems = name_clashes(shots, out, suite_files(out, report=html, junit=junit))
     for shot in shots:
         with _bad_input_to(problems):
@@ -131,44 +155,53 @@ def check(
     if junit is not None:
         check_junit_target(junit)
 
-    with common.engine(jobs, scheduler) as engine:
-        if engine is not None and len(shots) > 1:
-            landed = [0]
 
-            def done(i: int, verdict: ShotVerdict) -> None:
-                landed[0] += 1
-                state = "passed" if verdict.passed else "FAILED"
-                print(
-                    f"[{landed[0]}/{len(shots)}] {shots[i].path}: {state}",
-                    file=sys.stderr,
-                    flush=True,
-                )
+def _run_all(
+    shots: list[LoadedShot],
+    plans: list[Plan],
+    out: Path,
+    golden_dir: Callable[[LoadedShot], Path],
+    engine: Engine | None,
+    update: bool,
+    plots: bool,
+) -> list[ShotVerdict]:
+    """Check every shot: on ``engine`` when there is one and several shots (a line as
+    each lands), else one after the other (a line as each starts)."""
+    from shotkit.check.run import check_shot, check_shots
 
-            print(f"{len(shots)} shots on {engine.name}", file=sys.stderr, flush=True)
-            verdicts = check_shots(
-                shots,
-                out,
-                golden_dir,
-                engine,
-                update=update,
-                on_done=done,
-                plans=plans,
-                plots=not no_plots,
+    if engine is not None and len(shots) > 1:
+        landed = [0]
+
+        def done(i: int, verdict: ShotVerdict) -> None:
+            landed[0] += 1
+            state = "passed" if verdict.passed else "FAILED"
+            print(
+                f"[{landed[0]}/{len(shots)}] {shots[i].path}: {state}", file=sys.stderr, flush=True
             )
-        else:
-            verdicts = []
-            for i, shot in enumerate(shots):
-                print(f"[{i + 1}/{len(shots)}] {shot.path}", file=sys.stderr)
-                verdicts.append(
-                    check_shot(
-                        shot,
-                        out / shot.name,
-                        golden_dir(shot),
-                        update=update,
-                        plan=plans[i],
-                        plots=not no_plots,
-                    )
-                )
+
+        print(f"{len(shots)} shots on {engine.name}", file=sys.stderr, flush=True)
+        return check_shots(
+            shots, out, golden_dir, engine, update=update, on_done=done, plans=plans, plots=plots
+        )
+    verdicts = []
+    for i, shot in enumerate(shots):
+        print(f"[{i + 1}/{len(shots)}] {shot.path}", file=sys.stderr)
+        verdicts.append(
+            check_shot(
+                shot, out / shot.name, golden_dir(shot), update=update, plan=plans[i], plots=plots
+            )
+        )
+    return verdicts
+
+
+def _write_results(
+    verdicts: list[ShotVerdict], out: Path, fmt: str, *, html: bool, junit: Path | None
+) -> None:
+    """The suite file, the HTML report, the verdicts on stdout in ``fmt``, the JUnit file."""
+    from shotkit.check.formats import check_junit_target, render
+    from shotkit.check.formats import junit as junit_xml
+    from shotkit.check.run import write_suite
+
     write_suite(out, verdicts)
     if html:
         from shotkit.report import build_report
@@ -186,5 +219,3 @@ def check(
             write_texts([(junit, junit_xml(verdicts))])
         except OSError as exc:
             raise OutputError(f"--junit {junit}: cannot write it: {_reason(exc)}") from None
-    if not all(v.passed for v in verdicts):
-        raise typer.Exit(1)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 import sys
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -27,8 +28,11 @@ from shotkit.limits import MAX_FRAME_SIDE
 from shotkit.outdir import check_target
 
 if TYPE_CHECKING:  # the API (and all it imports) loads when a command runs
+    from shotkit.api import RunOptions
     from shotkit.compile.plan import Plan
+    from shotkit.limits import Limits
     from shotkit.shotfile.load import LoadedShot
+    from shotkit.sinks.output_plan import OutputFlags
 
 
 def parse_size(text: str | None) -> tuple[int, int] | None:
@@ -86,57 +90,67 @@ def _progress_to(bar: Progress, label: str) -> Callable[[str, int, int], None]:
     return progress
 
 
+# The render command's options (one alias each, so that its signature is its table).
+Shots = Annotated[list[Path], typer.Argument(help="shot files", exists=False)]
+Out = Annotated[
+    Path | None,
+    typer.Option("--out", "-o", help="output folder (several shots: one sub-folder each)"),
+]
+Size = Annotated[str | None, typer.Option(help="frame size WIDTHxHEIGHT")]
+NoFrames = Annotated[
+    bool, typer.Option("--no-frames", help="write no PNG frames (with --video: the video only)")
+]
+Frames = Annotated[
+    str | None,
+    typer.Option("--frames", help="every:N writes every N-th frame as PNG", metavar="every:N"),
+]
+Video = Annotated[
+    str | None,
+    typer.Option("--video", help="also write video.mp4 (needs shotkit\\[video]) or video.gif"),
+]
+ContactSheet = Annotated[
+    bool | None,
+    typer.Option(
+        "--contact-sheet/--no-contact-sheet", help="contact_sheet.png (default: with a video)"
+    ),
+]
+NoPlots = Annotated[bool, typer.Option("--no-plots", help="skip plots")]
+Workers = Annotated[
+    int | None, typer.Option(min=1, max=64, help="the same as --jobs (its name before --jobs)")
+]
+Overlay = Annotated[
+    str | None,
+    typer.Option(
+        help="overlays on the frames, comma-separated, in place of output.overlays:"
+        " thirds, safe_frame, desired, burn_in (none: no overlay)"
+    ),
+]
+Force = Annotated[
+    bool,
+    typer.Option(
+        "--force", help="replace an existing --out folder even if shotkit did not write it"
+    ),
+]
+Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="no progress, no summary line")]
+
+
 @guarded
 def render(
     ctx: typer.Context,
-    shots: Annotated[list[Path], typer.Argument(help="shot files", exists=False)],
-    out: Annotated[
-        Path | None,
-        typer.Option("--out", "-o", help="output folder (several shots: one sub-folder each)"),
-    ] = None,
-    size: Annotated[str | None, typer.Option(help="frame size WIDTHxHEIGHT")] = None,
-    no_frames: Annotated[
-        bool,
-        typer.Option("--no-frames", help="write no PNG frames (with --video: the video only)"),
-    ] = False,
-    frames: Annotated[
-        str | None,
-        typer.Option("--frames", help="every:N writes every N-th frame as PNG", metavar="every:N"),
-    ] = None,
-    video: Annotated[
-        str | None,
-        typer.Option("--video", help="also write video.mp4 (needs shotkit\\[video]) or video.gif"),
-    ] = None,
-    contact_sheet: Annotated[
-        bool | None,
-        typer.Option(
-            "--contact-sheet/--no-contact-sheet",
-            help="contact_sheet.png (default: with a video)",
-        ),
-    ] = None,
-    no_plots: Annotated[bool, typer.Option("--no-plots", help="skip plots")] = False,
+    shots: Shots,
+    out: Out = None,
+    size: Size = None,
+    no_frames: NoFrames = False,
+    frames: Frames = None,
+    video: Video = None,
+    contact_sheet: ContactSheet = None,
+    no_plots: NoPlots = False,
     jobs: common.Jobs = None,
-    workers: Annotated[
-        int | None,
-        typer.Option(min=1, max=64, help="the same as --jobs (its name before --jobs)"),
-    ] = None,
+    workers: Workers = None,
     scheduler: common.Scheduler = None,
-    overlay: Annotated[
-        str | None,
-        typer.Option(
-            help="overlays on the frames, comma-separated, in place of output.overlays:"
-            " thirds, safe_frame, desired, burn_in (none: no overlay)"
-        ),
-    ] = None,
-    force: Annotated[
-        bool,
-        typer.Option(
-            "--force", help="replace an existing --out folder even if shotkit did not write it"
-        ),
-    ] = False,
-    quiet: Annotated[
-        bool, typer.Option("--quiet", "-q", help="no progress, no summary line")
-    ] = False,
+    overlay: Overlay = None,
+    force: Force = False,
+    quiet: Quiet = False,
     max_steps: common.MaxSteps = common.DEFAULT_MAX_STEPS,
     max_frames: common.MaxFrames = common.DEFAULT_MAX_FRAMES,
     max_yaml_mb: common.MaxYamlMb = common.DEFAULT_MAX_YAML_MB,
@@ -148,42 +162,93 @@ def render(
     max_occlusion_work: common.MaxOcclusionWork = common.DEFAULT_MAX_OCCLUSION_WORK,
 ) -> None:
     """Simulate each shot and write out/<shot>/: frames/, trajectory.csv, summary.json, plots/."""
-    from shotkit import api
-    from shotkit.shotfile.load import check_frame_size
-
-    wh = parse_size(size)
-    overlays = parse_overlays(overlay)
-    every = parse_every(frames)
-    if every is not None and no_frames:
-        raise UsageError("--frames every:N and --no-frames: give one of them")
-    if video is not None:
-        from shotkit.sinks.video import require_video
-
-        require_video(video.strip().lower())
-        video = video.strip().lower()
+    flags = _output_flags(size, overlay, frames, no_frames, video, contact_sheet)
+    flags = replace(flags, plots=False if no_plots else None)
     if jobs is not None and workers is not None and jobs != workers:
         raise UsageError(f"--jobs {jobs} and --workers {workers}: give one of them")
     jobs = jobs if jobs is not None else workers
-    limits = common.make_limits(ctx.params)
-    console = Console(stderr=True)
     # Load and compile every shot first: a broken one is reported before anything is written.
-    # Each shot is compiled here only: run_shot is given its Plan.
+    loaded, plans = _load_all(shots, common.make_limits(ctx.params), flags.size)
+    targets = _targets(out, loaded)
+    # Every target is checked before any shot runs (refused folders, files, permissions).
+    from shotkit import api  # start-up: the API loads when a command runs
+
+    for shot_file, target in zip(loaded, targets, strict=True):
+        check_target(target, force=force, inputs=api.shot_inputs(shot_file))
+    from shotkit.check import expectations  # start-up: as the API
+
+    base = api.RunOptions(**vars(flags), force=force)
+    options = [
+        replace(
+            base,
+            out=target,
+            gate_visibility=tuple(expectations.visibility_targets(shot.spec.expect, plan)),
+        )
+        for target, shot, plan in zip(targets, loaded, plans, strict=True)
+    ]
+    _run_all(shots, loaded, plans, options, (jobs, scheduler), quiet)
+
+
+def _output_flags(
+    size: str | None,
+    overlay: str | None,
+    frames: str | None,
+    no_frames: bool,
+    video: str | None,
+    contact_sheet: bool | None,
+) -> OutputFlags:
+    """The output flags, parsed and checked in this order (``UsageError``: exit 2,
+    before any work)."""
+    from shotkit.sinks.output_plan import OutputFlags  # start-up: the sinks load plots
+
+    wh, overlays, every = parse_size(size), parse_overlays(overlay), parse_every(frames)
+    if every is not None and no_frames:
+        raise UsageError("--frames every:N and --no-frames: give one of them")
+    if video is not None:
+        from shotkit.sinks.video import require_video  # start-up: as above
+
+        video = video.strip().lower()
+        require_video(video)
+    return OutputFlags(
+        size=wh,
+        frames=False if no_frames else None,
+        overlays=overlays,
+        frames_every=every,
+        video=video,
+        contact_sheet=contact_sheet,
+    )
+
+
+def _load_all(
+    shots: list[Path], limits: Limits, size: tuple[int, int] | None
+) -> tuple[list[LoadedShot], list[Plan]]:
+    """Every shot loaded and compiled (once: ``run_shot`` is given its Plan); every
+    broken one reported together (``SpecError``)."""
+    from shotkit import api  # start-up: the API loads when a command runs
+    from shotkit.shotfile.load import check_frame_size
+
     problems: list[str] = []
     loaded: list[LoadedShot] = []
     plans: list[Plan] = []
     for s in shots:
         try:
             shot_file = api.load_shot(s, limits, keep_going=True)
-            if wh is not None:  # the file's own size was checked by the load phase
-                check_frame_size(shot_file, limits, wh)
+            if size is not None:  # the file's own size was checked by the load phase
+                check_frame_size(shot_file, limits, size)
             plans.append(api.compile_shot(shot_file))
             loaded.append(shot_file)
         except SpecError as exc:
             problems.extend(exc.lines())
     if problems:
         raise SpecError(problems)
+    return loaded, plans
+
+
+def _targets(out: Path | None, loaded: list[LoadedShot]) -> list[Path]:
+    """The output folder of each shot: ``out/<shot>`` by default, ``--out`` for one
+    shot, ``--out/<shot>`` for several; two shots may not share one (``UsageError``)."""
     if out is None:
-        targets = [api.output_target(shot) for shot in loaded]
+        targets = [Path("out") / shot.name for shot in loaded]
     elif len(loaded) == 1:
         targets = [out]
     else:
@@ -196,50 +261,30 @@ def render(
             f"--out {out or 'out'}: these shots have the same name and would write the same"
             " folder: " + ", ".join(clash)
         )
-    # Every target is checked before any shot runs (refused folders, files, permissions).
-    for shot_file, target in zip(loaded, targets, strict=True):
-        check_target(target, force=force, inputs=api.shot_inputs(shot_file))
-    from shotkit.check import expectations
+    return targets
 
-    options = [
-        api.RunOptions(
-            out=target,
-            size=wh,
-            frames=False if no_frames else None,
-            plots=False if no_plots else None,
-            force=force,
-            overlays=overlays,
-            frames_every=every,
-            video=video,
-            contact_sheet=contact_sheet,
-            gate_visibility=tuple(expectations.visibility_targets(shot.spec.expect, plan)),
-        )
-        for target, shot, plan in zip(targets, loaded, plans, strict=True)
-    ]
+
+def _run_all(
+    shots: list[Path],
+    loaded: list[LoadedShot],
+    plans: list[Plan],
+    options: list[RunOptions],
+    where: tuple[int | None, str | None],
+    quiet: bool,
+) -> None:
+    """Run the shots, one after the other or on the engine of ``where`` (``--jobs``,
+    ``--scheduler``), a progress bar on a terminal and a line per shot as it lands."""
+    from shotkit import api  # start-up: the API loads when a command runs
+
+    console = Console(stderr=True)
     show = not quiet and console.is_terminal
 
     def done(i: int, folder: Path, data: dict[str, Any]) -> None:
-        for line in stall_warnings(data) + gave_way_warnings(data):
-            console.print(f"[yellow]warning:[/] {shots[i]}: {line}", highlight=False)
-        gate_line = _gate_line(loaded[i], plans[i], folder, data)
-        if gate_line is not None:
-            # one line whatever the terminal's width
-            console.print(
-                f"[yellow]warning:[/] {escape(f'{shots[i]}: {gate_line}')}",
-                highlight=False,
-                soft_wrap=True,
-            )
+        _report_shot(console, quiet, shots[i], _gate_line(loaded[i], plans[i], folder, data), data)
         if not quiet:
-            state = "converged" if data["converged"] else "not converged"
-            print(
-                f"{shots[i]}: {data['steps']} steps, {state} (final error"
-                f" {data['final_error']:.3g}), {data['frames']} frames{_motion_words(data)}"
-                f" -> {folder}",
-                file=sys.stdout,
-                flush=True,
-            )
+            print(f"{shots[i]}: {_result_words(data)} -> {folder}", file=sys.stdout, flush=True)
 
-    with common.engine(jobs, scheduler) as engine:
+    with common.engine(*where) as engine:
         if api.shots_in_parallel(len(loaded), engine):
             assert engine is not None
             with _bar(console, show) as bar:
@@ -259,6 +304,30 @@ def render(
                     shot_file, opts, _progress_to(bar, shot.name), plan=plan, engine=engine
                 )
             done(i, folder, data)
+
+
+def _report_shot(
+    console: Console, quiet: bool, shot: Path, gate_line: str | None, data: dict[str, Any]
+) -> None:
+    """The warnings of one shot's run on stderr: stalls, rows that gave way, failed gates."""
+    for line in stall_warnings(data) + gave_way_warnings(data):
+        console.print(f"[yellow]warning:[/] {shot}: {line}", highlight=False)
+    if gate_line is not None:
+        # one line whatever the terminal's width
+        console.print(
+            f"[yellow]warning:[/] {escape(f'{shot}: {gate_line}')}",
+            highlight=False,
+            soft_wrap=True,
+        )
+
+
+def _result_words(data: dict[str, Any]) -> str:
+    """``120 steps, converged (final error 0.00123), 49 frames, motion: ...``."""
+    state = "converged" if data["converged"] else "not converged"
+    return (
+        f"{data['steps']} steps, {state} (final error {data['final_error']:.3g}),"
+        f" {data['frames']} frames{_motion_words(data)}"
+    )
 
 
 def _bar(console: Console, show: bool) -> Progress:
