@@ -7,6 +7,9 @@ in sight, its clearance and distance band (README, "Default gates"). An ``expect
 replaces the default gate of the same name (``motion`` and ``visibility`` key by key:
 ``motion.acc_linear``, one target's ``visibility``) and the other defaults still apply;
 ``expect: {defaults: false}`` keeps only what the file writes.
+
+Each key is evaluated by its check (``shotkit.shotfile.expect.CHECKS``: the built-ins in
+``check/checks/<key>.py``, and the plug-ins'), in the registry's order.
 """
 
 from __future__ import annotations
@@ -17,170 +20,48 @@ from typing import Any
 
 import numpy as np
 
+from shotkit.check.checks.common import CheckResult, at_least, at_most, fmt
+from shotkit.check.checks.hold import ZONE_INSIDE, held_steps
+from shotkit.check.checks.motion import MOTION_RTOL
+from shotkit.check.checks.visibility import counted_frames, first_seen
 from shotkit.compile.plan import Plan
-from shotkit.geometry.types import Array, Index
 from shotkit.scene.regions import Region, unique
-from shotkit.shotfile.common import Loc
 from shotkit.shotfile.expect import (
+    CHECKS,
     DEFAULTS,
     ExpectSpec,
     HorizonExpect,
     MotionExpect,
     VisibilityExpect,
 )
-from shotkit.sim.motion import (
-    JERK_SETTLE,
-    jerk_after,
-    motion_metrics,
-    roll_error,
-    roll_metrics,
-    world_velocities,
-)
+from shotkit.sim.motion import JERK_SETTLE
 from shotkit.trajectory import Trajectory
+
+__all__ = [
+    "FIRST_STEP",
+    "HORIZON",
+    "MOTION_RTOL",
+    "POOR_SHARE",
+    "VISIBLE",
+    "ZONE_INSIDE",
+    "CheckResult",
+    "DefaultGates",
+    "counted_frames",
+    "default_gates",
+    "evaluate",
+    "first_seen",
+    "gate_label",
+    "gate_warning",
+    "gates",
+    "held_steps",
+    "visibility_targets",
+]
 
 #: The gates' figures a cinematic run is held to.
 FIRST_STEP = 0.05  # m/s
 HORIZON = 1.0  # deg
 VISIBLE = 0.95  # visible fraction under which a frame is poor ...
 POOR_SHARE = 0.05  # ... and the largest share of poor frames
-#: The per-step metric ``simulate`` records for a task with a dead zone: 1 while every
-#: zoned row of the task is inside it, else 0.
-ZONE_INSIDE = "zone_inside:{}"
-
-
-@dataclass(frozen=True)
-class CheckResult:
-    """One check of one shot.
-
-    Attributes
-    ----------
-    name : str
-        What is checked, e.g. ``visibility.visitor.min``.
-    figure : float or None
-        What was measured (None when it could not be).
-    threshold : str
-        The condition, e.g. ``>= 0.95``.
-    passed : bool
-    message : str
-        One line: the figure against the threshold, or why it could not be measured.
-    loc : tuple
-        Where the condition is written in the shot file (``()``: a default).
-    worst_time : float or None
-        Time (s) of the worst step of a per-step check (for the worst frame).
-    """
-
-    name: str
-    figure: float | None
-    threshold: str
-    passed: bool
-    message: str
-    loc: Loc = ()
-    worst_time: float | None = None
-
-    def as_dict(self) -> dict[str, Any]:
-        return {
-            "name": self.name,
-            "figure": self.figure,
-            "threshold": self.threshold,
-            "passed": self.passed,
-            "message": self.message,
-            "worst_time": self.worst_time,
-        }
-
-
-def _fmt(x: float) -> str:
-    return f"{x:.6g}"
-
-
-#: Relative slack of the acceleration and jerk checks: the solver holds its rows to a
-#: feasibility tolerance (``tasks.qp.PRIMAL_TOL``, 1e-9 m/s or rad/s a step), and a camera
-#: held at its 180 deg/s^2 bound measured 180.0000034 ("180 > 180" failed the shot).
-MOTION_RTOL = 1e-6
-
-
-def _at_most(
-    name: str,
-    figure: float | None,
-    limit: float,
-    loc: Loc,
-    what: str,
-    rtol: float = 0.0,
-    **kw: Any,
-) -> CheckResult:
-    if figure is None or not math.isfinite(figure):
-        return CheckResult(name, None, f"<= {_fmt(limit)}", False, f"{what}: not measured", loc)
-    ok = figure <= limit + rtol * abs(limit)
-    rel = "<=" if ok else ">"
-    return CheckResult(
-        name,
-        figure,
-        f"<= {_fmt(limit)}",
-        ok,
-        f"{what} {_fmt(figure)} {rel} {_fmt(limit)}",
-        loc,
-        **kw,
-    )
-
-
-def _at_least(
-    name: str, figure: float | None, limit: float, loc: Loc, what: str, **kw: Any
-) -> CheckResult:
-    if figure is None or not math.isfinite(figure):
-        return CheckResult(name, None, f">= {_fmt(limit)}", False, f"{what}: not measured", loc)
-    ok = figure >= limit
-    rel = ">=" if ok else "<"
-    return CheckResult(
-        name,
-        figure,
-        f">= {_fmt(limit)}",
-        ok,
-        f"{what} {_fmt(figure)} {rel} {_fmt(limit)}",
-        loc,
-        **kw,
-    )
-
-
-def first_seen(frames: Array, below: float) -> int | None:
-    """The index of the first frame at least ``below`` visible (None: none is).
-
-    Parameters
-    ----------
-    frames : array (n,)
-        A target's visible fraction (0-1) per measured frame, in time order.
-    below : float
-        The visible fraction (0-1) from which the target counts as in sight.
-    """
-    seen = np.flatnonzero(np.asarray(frames) >= below)
-    return int(seen[0]) if seen.size else None
-
-
-def counted_frames(frames: Array, below: float) -> Index | None:
-    """The frames a ``since: seen`` visibility gate counts (None: never in sight).
-
-    A reveal is not a loss: the frames before the first one at least ``below`` visible
-    are left out from the least visible of them on (the reveal's start, its first
-    occurrence); those before it, where the target was getting more hidden, count.
-
-    Parameters
-    ----------
-    frames : array (n,)
-        A target's visible fraction (0-1) per measured frame, in time order.
-    below : float
-        The visible fraction (0-1) from which the target counts as in sight.
-
-    Returns
-    -------
-    array of int or None
-        Indices into ``frames``: every frame but the reveal's, those from the least
-        visible frame before the first one in sight (its first occurrence) up to that
-        one; None when no frame is at least ``below`` visible.
-    """
-    f = np.asarray(frames, dtype=float)
-    k0 = first_seen(f, below)
-    if k0 is None:
-        return None
-    k = int(np.argmin(f[:k0])) if k0 > 0 else 0
-    return np.concatenate([np.arange(k), np.arange(k0, f.size)])
 
 
 def visibility_targets(expect: ExpectSpec | None, plan: Plan | None = None) -> list[Region]:
@@ -314,18 +195,16 @@ def default_gates(plan: Plan) -> DefaultGates:
         for reg in _task_regions(plan)
         if reg.object not in plan.foreground
     ]
-    spec = ExpectSpec(
-        converged=None if moving else True,
-        visibility=visibility or None,
-        clearance=_safety(plan),
-        motion=motion,
-        horizon=None if c.horizon is None else HorizonExpect(max=HORIZON, after=0.0),
+    spec = ExpectSpec.model_validate(
+        {
+            "converged": None if moving else True,
+            "visibility": visibility or None,
+            "clearance": _safety(plan),
+            "motion": motion,
+            "horizon": None if c.horizon is None else HorizonExpect(max=HORIZON, after=0.0),
+        }
     )
     return DefaultGates(spec, c.distance_band)
-
-
-#: The ``expect:`` keys that are gates (not ``golden`` nor ``defaults``).
-_GATE_KEYS = tuple(k for k in ExpectSpec.model_fields if k not in ("golden", "defaults"))
 
 
 def gates(
@@ -348,17 +227,18 @@ def gates(
     if expect is not None and not expect.defaults:
         return expect, frozenset(), None
     d = default_gates(plan)
+    keys = tuple(check.key for check in CHECKS)  # the gates: every key but golden, defaults
     if expect is None:
         spec = d.expect
         own: set[str] = set()
     else:
-        own = {k for k in expect.model_fields_set if k in _GATE_KEYS}
+        own = {k for k in expect.model_fields_set if k in keys}
         spec = expect
     dflt = d.expect
     update: dict[str, Any] = {}
     default: set[str] = set()
-    for key in _GATE_KEYS:
-        value = getattr(dflt, key)
+    for key in keys:
+        value = getattr(dflt, key, None)  # the default gates have built-in keys only
         if value is None:
             continue
         if key == "motion":
@@ -389,40 +269,6 @@ def gates(
     if "distance" not in own and (band is not None or _band_sources(plan)):
         default.add("distance_band")
     return spec.model_copy(update=update), frozenset(default), band
-
-
-def _image_rows(plan: Plan) -> tuple[Index, Array]:
-    """Indices of the stacked rows that are image positions and their pixel scales."""
-    idx, scale = [], []
-    cam = plan.camera
-    for k, label in enumerate(plan.labels()):
-        row = label.rsplit(".", 1)[-1]
-        if row[:1] == "x":
-            idx.append(k)
-            scale.append(cam.fx)
-        elif row[:1] == "y":
-            idx.append(k)
-            scale.append(cam.fy)
-    return np.array(idx, dtype=np.int64), np.array(scale, dtype=np.float64)
-
-
-def _side_distance(plan: Plan, traj: Trajectory, a: Any, b: Any) -> Array:
-    """Signed horizontal distance (m) of the camera to the vertical plane through the
-    line a -> b, positive on its left seen from a."""
-    out = np.empty(traj.n)
-    for k, t in enumerate(traj.t):
-        pa, pb = _point(plan, a, t), _point(plan, b, t)
-        d = (pb - pa)[:2]
-        n = float(np.hypot(*d))
-        c = traj.T_wc[k, :2, 3] - pa[:2]
-        out[k] = (d[0] * c[1] - d[1] * c[0]) / n if n > 0 else 0.0
-    return out
-
-
-def _point(plan: Plan, ref: Any, t: float) -> Array:
-    if ref.anchor is None:
-        return plan.world.pose(ref.object, t)[:3, 3]
-    return plan.world.anchor(ref.object, ref.anchor, t)
 
 
 def _gate_of(name: str) -> str:
@@ -486,371 +332,20 @@ def _legacy_defaults(traj: Trajectory) -> list[CheckResult]:
     ]
     c = traj.metrics.get("clearance")
     if c is not None and np.isfinite(c).any():
-        out.append(_at_least("clearance", float(np.nanmin(c)), 0.0, (), "least clearance (m)"))
+        out.append(at_least("clearance", float(np.nanmin(c)), 0.0, (), "least clearance (m)"))
     return out
 
 
 def _checks(
     expect: ExpectSpec, plan: Plan, traj: Trajectory, summary: dict[str, Any]
 ) -> list[CheckResult]:
-    """The checks of every key of ``expect``, located in the file's ``expect:``."""
+    """The checks of every key of ``expect`` (:data:`~shotkit.shotfile.expect.CHECKS`, in
+    its order), located in the file's ``expect:``."""
     out: list[CheckResult] = []
-    base: Loc = ("expect",)
-    if expect.converged is not None:
-        ok = bool(traj.converged) == expect.converged
-        word = "converged" if traj.converged else "did not converge"
-        out.append(
-            CheckResult(
-                "converged",
-                float(traj.converged),
-                str(expect.converged).lower(),
-                ok,
-                word
-                + ("" if ok else f" (expected {'to' if expect.converged else 'not to'} converge)"),
-                (*base, "converged"),
-            )
-        )
-    if expect.final_error is not None:
-        out.append(
-            _at_most(
-                "final_error",
-                float(summary.get("final_error", math.nan)),
-                expect.final_error,
-                (*base, "final_error"),
-                "final error",
-            )
-        )
-    for i, v in enumerate(expect.visibility or []):
-        name = v.name
-        f = traj.metrics.get(f"visibility:{name}")
-        loc = (*base, "visibility", i)
-        frames = f[np.isfinite(f)] if f is not None else np.zeros(0)
-        times = traj.t[np.isfinite(f)] if f is not None else np.zeros(0)
-        if v.since == "seen" and frames.size:
-            keep = counted_frames(frames, v.below)
-            if keep is None:  # never in sight: every frame is poor
-                out.append(
-                    CheckResult(
-                        f"visibility.{name}.share_below"
-                        if v.share_below is not None
-                        else f"visibility.{name}.min",
-                        float(frames.max()),
-                        f">= {_fmt(v.below)} on some frame",
-                        False,
-                        f"{name} never {_fmt(v.below)} visible (at most {_fmt(frames.max())})",
-                        (*loc, "since"),
-                        worst_time=float(times[int(np.argmin(frames))]),
-                    )
-                )
-                continue
-            frames, times = frames[keep], times[keep]
-        if v.min is not None:
-            if frames.size == 0:
-                out.append(
-                    CheckResult(
-                        f"visibility.{name}.min",
-                        None,
-                        f">= {_fmt(v.min)}",
-                        False,
-                        f"visibility of {name}: not measured",
-                        (*loc, "min"),
-                    )
-                )
-            else:
-                k = int(np.argmin(frames))
-                out.append(
-                    _at_least(
-                        f"visibility.{name}.min",
-                        float(frames[k]),
-                        v.min,
-                        (*loc, "min"),
-                        f"least visible fraction of {name}",
-                        worst_time=float(times[k]),
-                    )
-                )
-        if v.share_below is not None:
-            share = float(np.mean(frames < v.below)) if frames.size else None
-            worst = float(times[int(np.argmin(frames))]) if frames.size else None
-            out.append(
-                _at_most(
-                    f"visibility.{name}.share_below",
-                    share,
-                    v.share_below,
-                    (*loc, "share_below"),
-                    f"share of frames with {name} under {_fmt(v.below)} visible",
-                    worst_time=worst,
-                )
-            )
-    if expect.clearance is not None:
-        c = traj.metrics.get("clearance")
-        fig = float(np.nanmin(c)) if c is not None and np.isfinite(c).any() else None
-        worst = float(traj.t[int(np.nanargmin(c))]) if fig is not None and c is not None else None
-        out.append(
-            _at_least(
-                "clearance",
-                fig,
-                expect.clearance,
-                (*base, "clearance"),
-                "least clearance (m)",
-                worst_time=worst,
-            )
-        )
-    if expect.framing is not None:
-        fr = expect.framing
-        idx, scale = _image_rows(plan)
-        after = traj.t >= fr.after
-        loc = (*base, "framing")
-        if idx.size == 0 or not after.any():
-            out.append(
-                CheckResult(
-                    "framing",
-                    None,
-                    "",
-                    False,
-                    "framing: the task has no image rows after the settle time",
-                    loc,
-                )
-            )
-        else:
-            px = np.abs(traj.e[:, idx]) * scale  # (n, m) pixels
-            worst_step = np.flatnonzero(after)[int(np.argmax(px[after].max(axis=1)))]
-            worst = float(px[after].max())
-            if fr.px is not None:
-                out.append(
-                    _at_most(
-                        "framing.px",
-                        worst,
-                        fr.px,
-                        (*loc, "px"),
-                        f"largest image error after {_fmt(fr.after)} s (px)",
-                        worst_time=float(traj.t[worst_step]),
-                    )
-                )
-            else:
-                assert fr.fraction is not None
-                frac = worst / plan.camera.width
-                out.append(
-                    _at_most(
-                        "framing.fraction",
-                        frac,
-                        fr.fraction,
-                        (*loc, "fraction"),
-                        f"largest image error after {_fmt(fr.after)} s (frame widths)",
-                        worst_time=float(traj.t[worst_step]),
-                    )
-                )
-    if expect.motion is not None:
-        mo = summary.get("motion") or {}
-        loc = (*base, "motion")
-        spec = expect.motion
-        per_step: dict[str, Array] | None = None
-        for key in ("acc_linear", "acc_angular", "jerk_linear", "jerk_angular"):
-            limit = getattr(spec, key)
-            if limit is None:
-                continue
-            units = mo.get("units", {}).get(key, "")
-            what = f"largest {key.replace('_', ' ')}"
-            if key.startswith("jerk"):
-                jerk = traj.metrics.get(key)
-                if jerk is None:
-                    per_step = motion_metrics(traj) if per_step is None else per_step
-                    jerk = per_step[key]
-                fig = jerk_after(jerk, traj.t, spec.jerk_after)
-                if spec.jerk_after > 0:
-                    what += f" after {_fmt(spec.jerk_after)} s"
-            else:
-                fig = (mo.get(key) or {}).get("max")
-            out.append(
-                _at_most(f"motion.{key}", fig, limit, (*loc, key), f"{what} ({units})", MOTION_RTOL)
-            )
-        if spec.chatter is not None:
-            fig = (mo.get("chatter") or {}).get("per_s")
-            out.append(
-                _at_most(
-                    "motion.chatter", fig, spec.chatter, (*loc, "chatter"), "chatter (reversals/s)"
-                )
-            )
-        if spec.zigzag is not None:
-            z = mo.get("zigzag") or {}
-            fig = float(z["linear"] + z["angular"]) if z else None
-            out.append(
-                _at_most("motion.zigzag", fig, spec.zigzag, (*loc, "zigzag"), "zigzag (steps)")
-            )
-        if spec.speed is not None:
-            lin, _ = world_velocities(traj)
-            sp = np.linalg.norm(lin, axis=1) if lin.size else np.zeros(1)
-            out.append(
-                _at_most(
-                    "motion.speed",
-                    float(sp.max()),
-                    spec.speed,
-                    (*loc, "speed"),
-                    "largest camera speed (m/s)",
-                    worst_time=float(traj.t[int(np.argmax(sp))]),
-                )
-            )
-        if spec.first_step is not None:
-            fig = (mo.get("first_step_speed") or {}).get("linear")
-            out.append(
-                _at_most(
-                    "motion.first_step",
-                    fig,
-                    spec.first_step,
-                    (*loc, "first_step"),
-                    "first-step speed (m/s)",
-                )
-            )
-    for i, d in enumerate(expect.distance or []):
-        after = traj.t >= d.after
-        loc = (*base, "distance", i)
-        pts = np.array([_point(plan, d.target, t) for t in traj.t])
-        dist = np.linalg.norm(traj.T_wc[:, :3, 3] - pts, axis=1)[after]
-        times = traj.t[after]
-        name = f"distance.{d.target}"
-        lo, hi = d.range
-        if dist.size == 0:
-            out.append(
-                CheckResult(
-                    name,
-                    None,
-                    f"in [{_fmt(lo)}, {_fmt(hi)}]",
-                    False,
-                    f"distance to {d.target}: no step after the settle time",
-                    loc,
-                )
-            )
-            continue
-        k_lo, k_hi = int(np.argmin(dist)), int(np.argmax(dist))
-        ok = bool(dist[k_lo] >= lo and dist[k_hi] <= hi)
-        bad = k_lo if dist[k_lo] < lo else k_hi
-        out.append(
-            CheckResult(
-                name,
-                float(dist[bad] if not ok else dist[k_hi]),
-                f"in [{_fmt(lo)}, {_fmt(hi)}]",
-                ok,
-                f"distance to {d.target} {_fmt(float(dist[k_lo]))}-{_fmt(float(dist[k_hi]))} m"
-                + ("" if ok else f", outside [{_fmt(lo)}, {_fmt(hi)}]"),
-                (*loc, "range"),
-                float(times[bad]),
-            )
-        )
-    if expect.horizon is not None:
-        out.append(_horizon_check(expect.horizon, plan, traj, (*base, "horizon")))
-    if expect.hold is not None:
-        out.extend(_hold_checks(expect.hold, traj, (*base, "hold")))
-    if expect.side is not None:
-        a, b = expect.side.line
-        sd = _side_distance(plan, traj, a, b)
-        signed = sd if expect.side.side == "left" else -sd
-        k = int(np.argmin(signed))
-        out.append(
-            _at_least(
-                "side",
-                float(signed[k]),
-                0.0,
-                (*base, "side"),
-                f"least distance (m) on the {expect.side.side} of {a}-{b}",
-                worst_time=float(traj.t[k]),
-            )
-        )
-    return out
-
-
-def _horizon_check(h: HorizonExpect, plan: Plan, traj: Trajectory, loc: Loc) -> CheckResult:
-    """``|wrap(roll - target)| <= max`` (deg) from ``after`` on, once the roll first came
-    within ``max`` (the target: ``control.horizon``, 0 when free)."""
-    target = 0.0 if plan.control.horizon is None else math.degrees(plan.control.horizon)
-    err = roll_error(roll_metrics(traj), target)
-    cond = f"<= {_fmt(h.max)}"
-    after = np.flatnonzero(traj.t >= h.after - 1e-9)
-    if after.size == 0:
-        return CheckResult(
-            "horizon", None, cond, False, "horizon: no step after the settle time", loc
-        )
-    inside = after[err[after] <= h.max]
-    if inside.size == 0:
-        k = int(after[np.argmin(err[after])])
-        return CheckResult(
-            "horizon",
-            float(err[k]),
-            cond,
-            False,
-            f"the roll never came within {_fmt(h.max)} deg of {_fmt(target)} deg"
-            f" (closest {_fmt(float(err[k]))} deg)",
-            loc,
-            float(traj.t[k]),
-        )
-    steps = np.arange(int(inside[0]), traj.n)
-    k = int(steps[np.argmax(err[steps])])
-    return _at_most(
-        "horizon",
-        float(err[k]),
-        h.max,
-        loc,
-        f"largest roll off {_fmt(target)} deg once level (deg)",
-        worst_time=float(traj.t[k]),
-    )
-
-
-def held_steps(inside: Array, dt: float, after: float) -> Index:
-    """Steps (bool (n,)) at which ``inside`` (n,) has been true for at least ``after`` s
-    (``round(after / dt)`` steps before, and this one)."""
-    flag = np.asarray(inside, dtype=np.float64) > 0.5
-    need = round(after / dt)
-    run = np.zeros(flag.shape[0], dtype=np.int64)
-    count = 0
-    for k, f in enumerate(flag):
-        count = count + 1 if f else 0
-        run[k] = count
-    return run > need
-
-
-def _hold_checks(h: Any, traj: Trajectory, loc: Loc) -> list[CheckResult]:
-    """The camera's speed (m/s) and turn rate (deg/s) over the steps its subject has been
-    inside the task's dead zone for ``after`` s (``zone_inside:<task>``)."""
-    inside = traj.metrics.get(ZONE_INSIDE.format(h.task))
-    names = ("hold.speed", "hold.angular")
-    if inside is None:
-        why = f"hold: task {h.task!r} has no dead zone (zone.dead) to hold in"
-        return [CheckResult(n, None, "", False, why, (*loc, "task")) for n in names]
-    held = held_steps(inside, traj.dt, h.after)[:-1]  # the last step has no motion
-    lin, ang = world_velocities(traj)
-    out = []
-    for name, v, limit, key, what in (
-        (names[0], np.linalg.norm(lin, axis=1), h.speed, "speed", "camera speed (m/s)"),
-        (
-            names[1],
-            np.degrees(np.linalg.norm(ang, axis=1)),
-            h.angular,
-            "angular",
-            "turn rate (deg/s)",
-        ),
-    ):
-        if not held.any():
-            out.append(
-                CheckResult(
-                    name,
-                    0.0,
-                    f"<= {_fmt(limit)}",
-                    True,
-                    f"{h.task} was never inside its dead zone for {_fmt(h.after)} s: nothing held",
-                    (*loc, key),
-                )
-            )
-            continue
-        idx = np.flatnonzero(held)
-        k = int(idx[np.argmax(v[idx])])
-        out.append(
-            _at_most(
-                name,
-                float(v[k]),
-                limit,
-                (*loc, key),
-                f"largest {what} while {h.task} is held",
-                worst_time=float(traj.t[k]),
-            )
-        )
+    for check in CHECKS:
+        value = getattr(expect, check.key, None)  # None: not written (or not a key of this model)
+        if value is not None:
+            out += check.function()(value, plan, traj, summary, ("expect", check.key))
     return out
 
 
@@ -897,9 +392,9 @@ def _band_checks(plan: Plan, traj: Trajectory, band: float | None) -> list[Check
                 CheckResult(
                     f"distance_band.{key}",
                     float(a[k]),
-                    f"<= {_fmt(b)}",
+                    f"<= {fmt(b)}",
                     False,
-                    f"{key} never came within the band of {_fmt(b)} (closest {_fmt(float(a[k]))})",
+                    f"{key} never came within the band of {fmt(b)} (closest {fmt(float(a[k]))})",
                     (),
                     float(traj.t[k]),
                 )
@@ -909,7 +404,7 @@ def _band_checks(plan: Plan, traj: Trajectory, band: float | None) -> list[Check
         k = int(np.nanargmax(a))
         what = "closest approach" if near else "largest distance error"
         out.append(
-            _at_most(
+            at_most(
                 f"distance_band.{key}",
                 float(a[k]),
                 b,

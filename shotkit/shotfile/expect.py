@@ -1,17 +1,19 @@
 """``expect:``: what a run must show, for ``shotkit check`` (CI regression shots).
 
-Each key is a threshold on a figure the run measures (the summary's, or the
-trajectory's); a shot without ``expect:`` is held to :data:`DEFAULTS` (with the default
-gates on, ``check.expectations.default_gates``: its profile's gates, which an ``expect:``
-key replaces one by one). ``golden`` sets the tolerances of the comparison with the
-shot's golden.
+Each key is a check (:data:`CHECKS`: its model here, its evaluator in
+``shotkit/check/checks/<key>.py``), a threshold on a figure the run measures (the
+summary's, or the trajectory's); a shot without ``expect:`` is held to :data:`DEFAULTS`
+(with the default gates on, ``check.expectations.default_gates``: its profile's gates,
+which an ``expect:`` key replaces one by one). ``golden`` sets the tolerances of the
+comparison with the shot's golden. :func:`expect_model` is the model of the block, built
+from the registry.
 """
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, create_model, model_validator
 
 from shotkit.shotfile.common import (
     Coord,
@@ -22,15 +24,21 @@ from shotkit.shotfile.common import (
     Strict,
     Unit,
 )
+from shotkit.shotfile.registry import Check, CheckEntry, Checks
 
 #: What a shot without ``expect:`` must show (README, "CI regression shots").
 DEFAULTS: dict[str, object] = {"converged": True, "clearance": 0.0}
 
 
-class VisibilityExpect(Strict):
+class VisibilityExpect(CheckEntry):
     """The visible fraction of one target over the output frames: a whole object, or
     the part of it about one of its anchors (``object.anchor``: the anchor's pixel, or
     with ``radius`` the disc of that sphere)."""
+
+    key: ClassVar[str] = "visibility"
+    key_description: ClassVar[str] = "per target: least visible fraction, share of poor frames"
+    evaluator: ClassVar[Any] = "shotkit.check.checks.visibility:evaluate"
+    many: ClassVar[bool] = True
 
     target: Ref = Field(
         description="the object whose visible fraction is measured, or 'object.anchor': its"
@@ -67,8 +75,12 @@ class VisibilityExpect(Strict):
         return str(self.target)
 
 
-class FramingExpect(Strict):
+class FramingExpect(CheckEntry):
     """The image error of the task's image-position rows after a settle time."""
+
+    key: ClassVar[str] = "framing"
+    key_description: ClassVar[str] = "image error after a settle time"
+    evaluator: ClassVar[Any] = "shotkit.check.checks.framing:evaluate"
 
     after: NonNegative = Field(0.0, description="settle time (s) before the check applies")
     px: Positive | None = Field(None, description="largest error of any image row (pixels)")
@@ -83,8 +95,12 @@ class FramingExpect(Strict):
         return self
 
 
-class MotionExpect(Strict):
+class MotionExpect(CheckEntry):
     """Bounds on how the camera moves (the summary's ``motion``)."""
+
+    key: ClassVar[str] = "motion"
+    key_description: ClassVar[str] = "acceleration, jerk, chatter, speed"
+    evaluator: ClassVar[Any] = "shotkit.check.checks.motion:evaluate"
 
     acc_linear: NonNegative | None = Field(None, description="largest acceleration (m/s^2)")
     acc_angular: NonNegative | None = Field(
@@ -105,8 +121,14 @@ class MotionExpect(Strict):
     )
 
 
-class HorizonExpect(Strict):
+class HorizonExpect(CheckEntry):
     """The camera's roll about its optical axis stays near the shot's horizon target."""
+
+    key: ClassVar[str] = "horizon"
+    key_description: ClassVar[str] = (
+        "roll about the optical axis (degrees) against the horizon target"
+    )
+    evaluator: ClassVar[Any] = "shotkit.check.checks.horizon:evaluate"
 
     max: NonNegative = Field(
         1.0,
@@ -120,8 +142,14 @@ class HorizonExpect(Strict):
     )
 
 
-class HoldExpect(Strict):
+class HoldExpect(CheckEntry):
     """No camera motion while a task's subject stays inside the task's dead zone."""
+
+    key: ClassVar[str] = "hold"
+    key_description: ClassVar[str] = (
+        "no camera motion while a task's subject is inside its dead zone"
+    )
+    evaluator: ClassVar[Any] = "shotkit.check.checks.hold:evaluate"
 
     task: str = Field(description="the task (by name) whose zone.dead is watched")
     speed: NonNegative = Field(0.01, description="largest camera speed (m/s) while held")
@@ -133,8 +161,13 @@ class HoldExpect(Strict):
     )
 
 
-class DistanceExpect(Strict):
+class DistanceExpect(CheckEntry):
     """The camera's distance to a scene point stays in a range."""
+
+    key: ClassVar[str] = "distance"
+    key_description: ClassVar[str] = "distances to scene points in ranges"
+    evaluator: ClassVar[Any] = "shotkit.check.checks.distance:evaluate"
+    many: ClassVar[bool] = True
 
     target: Ref = Field(description="the point: object or object.anchor")
     range: tuple[NonNegative, NonNegative] = Field(description="[min, max] (m)")
@@ -147,8 +180,12 @@ class DistanceExpect(Strict):
         return self
 
 
-class SideExpect(Strict):
+class SideExpect(CheckEntry):
     """The camera stays on one side of the vertical plane through a line (180-degree rule)."""
+
+    key: ClassVar[str] = "side"
+    key_description: ClassVar[str] = "stay on one side of a line"
+    evaluator: ClassVar[Any] = "shotkit.check.checks.side:evaluate"
 
     line: tuple[Ref, Ref] = Field(description="the line of interest: two scene points")
     side: Literal["left", "right"] = Field(description="seen from the first point to the second")
@@ -163,34 +200,125 @@ class GoldenTolerance(Strict):
     metrics: Positive = Field(1e-6, description="summary figures, relative (of max(|golden|, 1))")
 
 
-class ExpectSpec(Strict):
-    """What the run must show (``shotkit check``); see README, "CI regression shots"."""
+#: The built-in checks, in the order they are evaluated (and their fields' order).
+BUILTIN_CHECKS: tuple[Check, ...] = (
+    Check(
+        "converged",
+        bool,
+        "the task converged (true) or must not",
+        "shotkit.check.checks.converged:evaluate",
+    ),
+    Check(
+        "final_error",
+        Positive,
+        "largest final error norm",
+        "shotkit.check.checks.final_error:evaluate",
+    ),
+    Check.of(VisibilityExpect),
+    Check(
+        "clearance",
+        Coord,
+        "least clearance (m) of the camera to any obstacle surface",
+        "shotkit.check.checks.clearance:evaluate",
+    ),
+    Check.of(FramingExpect),
+    Check.of(MotionExpect),
+    Check.of(DistanceExpect),
+    Check.of(HorizonExpect),
+    Check.of(HoldExpect),
+    Check.of(SideExpect),
+)
 
-    converged: bool | None = Field(None, description="the task converged (true) or must not")
-    final_error: Positive | None = Field(None, description="largest final error norm")
-    visibility: list[VisibilityExpect] | None = Field(
-        None, min_length=1, description="per target: least visible fraction, share of poor frames"
+
+class ExpectBase(Strict):
+    """What every ``expect:`` model has beside its checks' keys (:func:`expect_model`)."""
+
+    if TYPE_CHECKING:  # the static view of the fields :func:`expect_model` makes
+        converged: bool | None
+        final_error: float | None
+        visibility: list[VisibilityExpect] | None
+        clearance: float | None
+        framing: FramingExpect | None
+        motion: MotionExpect | None
+        distance: list[DistanceExpect] | None
+        horizon: HorizonExpect | None
+        hold: HoldExpect | None
+        side: SideExpect | None
+        defaults: bool
+        golden: GoldenTolerance
+
+
+#: The keys of ``expect:`` that are no check.
+OWN_KEYS = ("defaults", "golden")
+
+#: The checks of ``expect:``: the built-ins, then any registered with ``add``. No check
+#: takes a key of the block's own or a name of its model (``model_copy``).
+CHECKS = Checks(BUILTIN_CHECKS, reserved=(*OWN_KEYS, *dir(ExpectBase)))
+
+
+_EXPECT_DOC = """What the run must show (``shotkit check``); see README, "CI regression shots"."""
+
+
+def _own_fields() -> dict[str, Any]:
+    return {
+        "defaults": (
+            bool,
+            Field(
+                True,
+                description="false: no default gate applies, only the keys written here (with"
+                " the default gates on, each key written here replaces the default of the same"
+                " name)",
+            ),
+        ),
+        "golden": (
+            GoldenTolerance,
+            Field(
+                default_factory=GoldenTolerance,
+                description="tolerances of the golden comparison",
+            ),
+        ),
+    }
+
+
+def _model_of(checks: tuple[Check, ...], base: type[ExpectBase]) -> type[ExpectBase]:
+    """The ``expect:`` model with a field per check (then ``defaults`` and ``golden``,
+    unless ``base`` has them)."""
+    fields: dict[str, Any] = {c.key: c.field() for c in checks}
+    if base is ExpectBase:
+        fields.update(_own_fields())
+    return create_model(  # type: ignore[no-any-return,call-overload,unused-ignore]
+        "ExpectSpec", __base__=base, __module__=__name__, __doc__=_EXPECT_DOC, **fields
     )
-    clearance: Coord | None = Field(
-        None, description="least clearance (m) of the camera to any obstacle surface"
-    )
-    framing: FramingExpect | None = Field(None, description="image error after a settle time")
-    motion: MotionExpect | None = Field(None, description="acceleration, jerk, chatter, speed")
-    distance: list[DistanceExpect] | None = Field(
-        None, min_length=1, description="distances to scene points in ranges"
-    )
-    side: SideExpect | None = Field(None, description="stay on one side of a line")
-    horizon: HorizonExpect | None = Field(
-        None, description="roll about the optical axis (degrees) against the horizon target"
-    )
-    hold: HoldExpect | None = Field(
-        None, description="no camera motion while a task's subject is inside its dead zone"
-    )
-    defaults: bool = Field(
-        True,
-        description="false: no default gate applies, only the keys written here (with the"
-        " default gates on, each key written here replaces the default of the same name)",
-    )
-    golden: GoldenTolerance = Field(
-        default_factory=GoldenTolerance, description="tolerances of the golden comparison"
-    )
+
+
+if TYPE_CHECKING:
+    ExpectSpec = ExpectBase
+else:
+    #: The ``expect:`` model of the built-in checks (:func:`expect_model`: with the
+    #: registered ones).
+    ExpectSpec = _model_of(BUILTIN_CHECKS, ExpectBase)
+
+_BUILT: dict[int, type[ExpectBase]] = {}
+
+
+def expect_model() -> type[ExpectBase]:
+    """The ``expect:`` model with every registered check.
+
+    :data:`ExpectSpec` while the registry holds the built-ins only; else a subclass of it
+    with a field per further check (or, built-ins removed, a model of the registry's),
+    rebuilt when the registry changes.
+    """
+    key = CHECKS.version
+    model = _BUILT.get(key)
+    if model is None:
+        checks = tuple(CHECKS)
+        n = len(BUILTIN_CHECKS)
+        if checks == BUILTIN_CHECKS:
+            model = ExpectSpec
+        elif checks[:n] == BUILTIN_CHECKS:
+            model = _model_of(checks[n:], ExpectSpec)
+        else:
+            model = _model_of(checks, ExpectBase)
+        _BUILT.clear()
+        _BUILT[key] = model
+    return model

@@ -1,31 +1,36 @@
-"""The kinds of entry a shot file's lists take, by ``kind``: one registry per list.
+"""The registries of the shot language: kinds of list entries by ``kind``, ``expect:`` checks.
 
 A shot's ``task`` (features), ``secondary`` (costs and constraints) and ``move`` (named
-camera moves) are discriminated unions on ``kind``. Each registry below holds the file
-models of one of them; :func:`shotkit.shotfile.shot.shot_model` builds the shot model
-from them, so a kind registered here is validated, located, listed in "expected one
-of" messages and written into the JSON Schema like the built-in ones.
+camera moves) are discriminated unions on ``kind``; :class:`Kinds` holds the file models
+of one list. :class:`Checks` holds the keys of ``expect:``, each a :class:`Check` (the key,
+the model of its value, the evaluator). :func:`shotkit.shotfile.shot.shot_model` and
+:func:`shotkit.shotfile.expect.expect_model` build the models from them, so what is
+registered is validated, located, listed in "expected one of" and unknown-field
+messages and written into the JSON Schema like the built-ins.
 
-A model names the function that builds its run-time object in ``builder``: a
-``"module:function"`` path (imported when a shot is compiled, so this layer imports
-nothing above it) or the function itself. The compiler calls it with the validated
-entry (ARCHITECTURE.md, "Kinds and their registries", gives the signatures). Adding a
-kind is then one module: its model (a subclass of :class:`FeatureEntry`, :class:`SecondaryEntry` or
-:class:`MoveEntryBase` with ``kind: Literal[...]``) registered with ``add``, and its
-builder. See ARCHITECTURE.md for where the built-in kinds live.
+What runs is named by a ``"module:function"`` path (a kind's ``builder``, a check's
+``evaluator``: imported when a shot is compiled or checked, so this layer imports nothing
+above it) or is the function itself. Adding a kind or a check is one module (its model
+and its function) registered with ``add``. ARCHITECTURE.md ("Kinds and their registries")
+says where the built-ins live and what each function is called with.
 """
 
 from __future__ import annotations
 
 import importlib
 from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Generic, TypeVar, Union, get_args
 
 from pydantic import Field
+from pydantic.fields import FieldInfo
 
 from shotkit.shotfile.common import Name, Positive, Strict
 
 __all__ = [
+    "Check",
+    "CheckEntry",
+    "Checks",
     "Entry",
     "FeatureEntry",
     "Kinds",
@@ -108,9 +113,14 @@ class Kinds(Generic[E]):
         self.what = what
         self.base = base
         self._models: dict[str, type[E]] = {}
-        self.version = 0  # bumped on every change: shot_model() rebuilds on it
+        self._version = 0
         for model in models:
             self.add(model)
+
+    @property
+    def version(self) -> int:
+        """Bumped on every change: ``shot_model()`` rebuilds on it."""
+        return self._version
 
     def add(self, model: type[E]) -> type[E]:
         """Register ``model`` under its ``kind`` (usable as a class decorator)."""
@@ -122,7 +132,7 @@ class Kinds(Generic[E]):
                 raise ValueError(f"{self.what} kind '{kind}' is already registered")
         for kind in kinds:
             self._models[kind] = model
-        self.version += 1
+        self._version += 1
         return model
 
     def remove(self, model: type[E]) -> None:
@@ -130,7 +140,7 @@ class Kinds(Generic[E]):
         for kind in kinds_of(model):
             if self._models.get(kind) is model:
                 del self._models[kind]
-        self.version += 1
+        self._version += 1
 
     def __contains__(self, kind: object) -> bool:
         return kind in self._models
@@ -145,12 +155,149 @@ class Kinds(Generic[E]):
         return Annotated[member, Field(discriminator="kind")]
 
 
+def _function(target: str | Callable[..., Any]) -> Callable[..., Any]:
+    """``target`` itself, or the function a ``"module:function"`` path names (imported)."""
+    if callable(target):
+        return target
+    module, _, func = target.partition(":")
+    return getattr(importlib.import_module(module), func)  # type: ignore[no-any-return,unused-ignore]
+
+
 def resolve(model: type[Entry]) -> Callable[..., Any]:
     """The builder function a model names (imported on first use)."""
     target = model.builder
     if target is None:
         raise LookupError(f"{model.__name__} names no builder")
-    if callable(target):
-        return target
-    module, _, func = target.partition(":")
-    return getattr(importlib.import_module(module), func)  # type: ignore[no-any-return,unused-ignore]
+    return _function(target)
+
+
+# ----------------------------------------------------------------------------- checks
+
+
+class CheckEntry(Strict):
+    """Base of the model of an ``expect:`` key whose value is a mapping (or a list of them).
+
+    A subclass declares its fields (with descriptions) and, as class variables, the key
+    it owns, the key's description, its evaluator and whether the key takes a list;
+    :meth:`Check.of` turns it into the registry's record.
+    """
+
+    #: The ``expect:`` key this model is the value of.
+    key: ClassVar[str]
+    #: The key's description (``shotkit schema``).
+    key_description: ClassVar[str] = ""
+    #: ``"package.module:function"`` or the function: :attr:`Check.evaluator`.
+    evaluator: ClassVar[str | Callable[..., Any] | None] = None
+    #: True: the key takes a list of these (at least one).
+    many: ClassVar[bool] = False
+
+
+@dataclass(frozen=True)
+class Check:
+    """One ``expect:`` key: what it takes and what evaluates it.
+
+    Attributes
+    ----------
+    key : str
+        The key of ``expect:`` it owns.
+    value : type
+        The type of the key's value (without ``None``): a :class:`CheckEntry` model, a
+        list of one, or a scalar annotation (``bool``, ``Positive``).
+    description : str
+        The key's description (``shotkit schema``).
+    evaluator : str or callable
+        ``"package.module:function"`` (imported when a run is checked) or the function:
+        ``evaluator(spec, plan, traj, summary, loc) -> list[CheckResult]``, with ``spec``
+        the key's validated value (never None), ``plan`` the compiled Plan, ``traj`` the
+        measured Trajectory, ``summary`` the run's ``summary.json`` (dict) and ``loc``
+        the key's location, ``("expect", key)``.
+    min_length : int or None
+        For a list value: the fewest items.
+    """
+
+    key: str
+    value: Any
+    description: str
+    evaluator: str | Callable[..., Any]
+    min_length: int | None = None
+
+    @classmethod
+    def of(cls, model: type[CheckEntry]) -> Check:
+        """The record of a :class:`CheckEntry` model (its class variables)."""
+        if not isinstance(model, type) or not issubclass(model, CheckEntry):
+            raise TypeError(f"a check is a Check or a CheckEntry model, not {model!r}")
+        key = getattr(model, "key", None)
+        if not isinstance(key, str) or not key.isidentifier():
+            raise TypeError(f"{model.__name__} needs key: ClassVar[str], its expect: key")
+        if model.evaluator is None:
+            raise TypeError(f"{model.__name__} names no evaluator")
+        value: Any = list[model] if model.many else model  # type: ignore[valid-type]
+        return cls(key, value, model.key_description, model.evaluator, 1 if model.many else None)
+
+    def field(self) -> tuple[Any, FieldInfo]:
+        """The key as a field of the ``expect:`` model: optional, None by default."""
+        extra: dict[str, Any] = {} if self.min_length is None else {"min_length": self.min_length}
+        info: FieldInfo = Field(None, description=self.description, **extra)
+        return Union[self.value, None], info  # noqa: UP007
+
+    def function(self) -> Callable[..., Any]:
+        """The evaluator function (imported on first use)."""
+        return _function(self.evaluator)
+
+
+class Checks:
+    """The registered checks of ``expect:``, in registration order (the order they are
+    evaluated and their results listed in).
+
+    Parameters
+    ----------
+    checks : iterable of Check or CheckEntry model
+        The built-in checks, in this order.
+    reserved : iterable of str
+        Keys no check may take: those of ``expect:`` that are not checks (``defaults``,
+        ``golden``) and the names of its model's attributes.
+    """
+
+    what = "check"
+
+    def __init__(
+        self,
+        checks: Iterable[Check | type[CheckEntry]] = (),
+        reserved: Iterable[str] = (),
+    ) -> None:
+        self.reserved = frozenset(reserved)
+        self._checks: dict[str, Check] = {}
+        self._version = 0
+        for check in checks:
+            self.add(check)
+        self.builtin = tuple(self._checks.values())
+
+    def add(self, check: Check | type[CheckEntry]) -> Check:
+        """Register a check (a :class:`Check`, or a :class:`CheckEntry` model) under its key."""
+        record = check if isinstance(check, Check) else Check.of(check)
+        if record.key in self.reserved or record.key.startswith("_"):
+            raise ValueError(f"'{record.key}' is taken: a key of expect: that is no check")
+        known = self._checks.get(record.key)
+        if known is not None and known != record:
+            raise ValueError(f"check '{record.key}' is already registered")
+        self._checks[record.key] = record
+        self._version += 1
+        return record
+
+    def remove(self, check: Check | type[CheckEntry]) -> None:
+        """Forget a check (for tests and plug-ins that register temporarily)."""
+        record = check if isinstance(check, Check) else Check.of(check)
+        if self._checks.get(record.key) == record:
+            del self._checks[record.key]
+        self._version += 1
+
+    @property
+    def version(self) -> int:
+        """Bumped on every change: the models rebuild on it."""
+        return self._version
+
+    def __contains__(self, key: object) -> bool:
+        return key in self._checks
+
+    def __iter__(self) -> Iterator[Check]:
+        return iter(tuple(self._checks.values()))

@@ -32,7 +32,7 @@ from shotkit.shotfile.common import (
     StrictNumber,
     Unit,
 )
-from shotkit.shotfile.expect import ExpectSpec
+from shotkit.shotfile.expect import CHECKS, ExpectSpec, expect_model
 from shotkit.shotfile.features import FEATURES
 from shotkit.shotfile.registry import FeatureEntry, MoveEntryBase, SecondaryEntry
 from shotkit.shotfile.scene import SceneSpec
@@ -405,6 +405,7 @@ SceneRef = Annotated[
 _MOVE_DOC = "a named camera move; it adds its features, control and costs"
 _TASK_DOC = "the primary task, stacked in order (after a move's)"
 _SECONDARY_DOC = "secondary tasks: costs, constraints and rigs, by kind"
+_EXPECT_DOC = "what a run must show, for shotkit check (default: converged, clearance >= 0)"
 
 
 class ShotSpec(Strict):
@@ -430,10 +431,7 @@ class ShotSpec(Strict):
     secondary: list[SecondaryEntry] = Field(default_factory=list, description=_SECONDARY_DOC)
     stop: StopSpec = Field(StopSpec(), description="early stop and convergence thresholds")
     output: OutputSpec = Field(OutputSpec(), description="what a render writes")
-    expect: ExpectSpec | None = Field(
-        None,
-        description="what a run must show, for shotkit check (default: converged, clearance >= 0)",
-    )
+    expect: ExpectSpec | None = Field(None, description=_EXPECT_DOC)
 
     @model_validator(mode="after")
     def _some_task(self) -> ShotSpec:
@@ -442,16 +440,17 @@ class ShotSpec(Strict):
         return self
 
 
-_BUILT: dict[tuple[int, int, int], type[ShotSpec]] = {}
+_BUILT: dict[tuple[int, int, int, int], type[ShotSpec]] = {}
 
 
 def shot_model() -> type[ShotSpec]:
-    """The shot-file model with every registered feature, secondary and move kind.
+    """The shot-file model with every registered feature, secondary and move kind and
+    ``expect:`` check.
 
     A subclass of :class:`ShotSpec`, rebuilt when a registry changes
     (``shotkit.shotfile.registry``).
     """
-    key = (FEATURES.version, SECONDARY.version, MOVES.version)
+    key = (FEATURES.version, SECONDARY.version, MOVES.version, CHECKS.version)
     model = _BUILT.get(key)
     if model is None:
         fields: dict[str, Any] = {
@@ -461,6 +460,7 @@ def shot_model() -> type[ShotSpec]:
                 list[SECONDARY.union()],  # type: ignore[misc]
                 Field(default_factory=list, description=_SECONDARY_DOC),
             ),
+            "expect": (expect_model() | None, Field(None, description=_EXPECT_DOC)),
         }
         model = create_model(
             "ShotSpec", __base__=ShotSpec, __module__=__name__, __doc__="A shot file.", **fields

@@ -1,0 +1,101 @@
+"""``expect: motion``: bounds on how the camera moves (the summary's ``motion``)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from shotkit.check.checks.common import CheckResult, at_most, fmt
+from shotkit.compile.plan import Plan
+from shotkit.geometry.types import Array
+from shotkit.shotfile.common import Loc
+from shotkit.shotfile.expect import MotionExpect
+from shotkit.sim.motion import jerk_after, motion_metrics, world_velocities
+from shotkit.trajectory import Trajectory
+
+#: Relative slack of the acceleration and jerk checks: the solver holds its rows to a
+#: feasibility tolerance (``tasks.qp.PRIMAL_TOL``, 1e-9 m/s or rad/s a step), and a camera
+#: held at its 180 deg/s^2 bound measured 180.0000034 ("180 > 180" failed the shot).
+MOTION_RTOL = 1e-6
+
+
+def evaluate(
+    spec: MotionExpect, plan: Plan, traj: Trajectory, summary: dict[str, Any], loc: Loc
+) -> list[CheckResult]:
+    """Each bound ``spec`` sets, against the summary's figures (the jerk from
+    ``jerk_after`` s on, the speed from the poses).
+
+    Parameters
+    ----------
+    spec : MotionExpect
+    plan : Plan
+    traj : Trajectory
+        The measured run.
+    summary : dict
+        The run's ``summary.json``.
+    loc : tuple
+        The key's location, ``("expect", "motion")``.
+
+    Returns
+    -------
+    list of CheckResult
+        ``motion.<key>`` per bound set: accelerations and jerks, chatter, zigzag, speed,
+        first step, in this order.
+    """
+    out: list[CheckResult] = []
+    mo = summary.get("motion") or {}
+    per_step: dict[str, Array] | None = None
+    for key in ("acc_linear", "acc_angular", "jerk_linear", "jerk_angular"):
+        limit = getattr(spec, key)
+        if limit is None:
+            continue
+        units = mo.get("units", {}).get(key, "")
+        what = f"largest {key.replace('_', ' ')}"
+        if key.startswith("jerk"):
+            jerk = traj.metrics.get(key)
+            if jerk is None:
+                per_step = motion_metrics(traj) if per_step is None else per_step
+                jerk = per_step[key]
+            fig = jerk_after(jerk, traj.t, spec.jerk_after)
+            if spec.jerk_after > 0:
+                what += f" after {fmt(spec.jerk_after)} s"
+        else:
+            fig = (mo.get(key) or {}).get("max")
+        out.append(
+            at_most(f"motion.{key}", fig, limit, (*loc, key), f"{what} ({units})", MOTION_RTOL)
+        )
+    if spec.chatter is not None:
+        fig = (mo.get("chatter") or {}).get("per_s")
+        out.append(
+            at_most("motion.chatter", fig, spec.chatter, (*loc, "chatter"), "chatter (reversals/s)")
+        )
+    if spec.zigzag is not None:
+        z = mo.get("zigzag") or {}
+        fig = float(z["linear"] + z["angular"]) if z else None
+        out.append(at_most("motion.zigzag", fig, spec.zigzag, (*loc, "zigzag"), "zigzag (steps)"))
+    if spec.speed is not None:
+        lin, _ = world_velocities(traj)
+        sp = np.linalg.norm(lin, axis=1) if lin.size else np.zeros(1)
+        out.append(
+            at_most(
+                "motion.speed",
+                float(sp.max()),
+                spec.speed,
+                (*loc, "speed"),
+                "largest camera speed (m/s)",
+                worst_time=float(traj.t[int(np.argmax(sp))]),
+            )
+        )
+    if spec.first_step is not None:
+        fig = (mo.get("first_step_speed") or {}).get("linear")
+        out.append(
+            at_most(
+                "motion.first_step",
+                fig,
+                spec.first_step,
+                (*loc, "first_step"),
+                "first-step speed (m/s)",
+            )
+        )
+    return out
