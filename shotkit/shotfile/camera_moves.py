@@ -205,5 +205,5 @@ class ViewMove(MoveEntryBase):
 
 #: The named camera moves of ``move:``.
 MOVES: Kinds[MoveEntryBase] = Kinds(
-    "camera move", MoveEntryBase, (PanMove, TrackMove, ApexMove, ViewMove)
+    "camera move", MoveEntryBase, (PanMove, TrackMove, ApexMove, ViewMove), "shotkit.moves"
 )

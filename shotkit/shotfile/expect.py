@@ -11,6 +11,7 @@ from the registry.
 
 from __future__ import annotations
 
+import sys
 from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
 
 from pydantic import Field, create_model, model_validator
@@ -247,13 +248,23 @@ class ExpectBase(Strict):
         defaults: bool
         golden: GoldenTolerance
 
+    def __reduce_ex__(self, protocol: Any) -> Any:
+        # A model expect_model() built for further checks is no attribute of its module,
+        # so it cannot be pickled by name (to a worker process): its instances go by
+        # their state and are rebuilt on the model of the registry where they land.
+        cls = type(self)
+        if getattr(sys.modules.get(cls.__module__), cls.__qualname__, None) is cls:
+            return super().__reduce_ex__(protocol)
+        return (_rebuilt, (self.__getstate__(),))
+
 
 #: The keys of ``expect:`` that are no check.
 OWN_KEYS = ("defaults", "golden")
 
-#: The checks of ``expect:``: the built-ins, then any registered with ``add``. No check
-#: takes a key of the block's own or a name of its model (``model_copy``).
-CHECKS = Checks(BUILTIN_CHECKS, reserved=(*OWN_KEYS, *dir(ExpectBase)))
+#: The checks of ``expect:``: the built-ins, then the plug-ins' (entry points of the
+#: group ``shotkit.checks``, registered on first use). No check takes a key of the block's
+#: own or a name of its model (``model_copy``).
+CHECKS = Checks(BUILTIN_CHECKS, reserved=(*OWN_KEYS, *dir(ExpectBase)), group="shotkit.checks")
 
 
 _EXPECT_DOC = """What the run must show (``shotkit check``); see README, "CI regression shots"."""
@@ -322,3 +333,11 @@ def expect_model() -> type[ExpectBase]:
         _BUILT.clear()
         _BUILT[key] = model
     return model
+
+
+def _rebuilt(state: dict[Any, Any]) -> ExpectBase:
+    """An ``expect:`` value of :func:`expect_model`'s model from its pickled state."""
+    model = expect_model()
+    value = model.__new__(model)
+    value.__setstate__(state)
+    return value

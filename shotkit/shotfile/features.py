@@ -376,4 +376,5 @@ FEATURES: Kinds[FeatureEntry] = Kinds(
         DepthFeatureSpec,
         GroupFeatureSpec,
     ),
+    "shotkit.features",
 )

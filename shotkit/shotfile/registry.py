@@ -11,7 +11,11 @@ messages and written into the JSON Schema like the built-ins.
 What runs is named by a ``"module:function"`` path (a kind's ``builder``, a check's
 ``evaluator``: imported when a shot is compiled or checked, so this layer imports nothing
 above it) or is the function itself. Adding a kind or a check is one module (its model
-and its function) registered with ``add``. ARCHITECTURE.md ("Kinds and their registries")
+and its function) registered with ``add``, or, from a package outside shotkit, named by
+an entry point of the registry's group (``shotkit.features``, ``shotkit.secondary``,
+``shotkit.moves``, ``shotkit.checks``; ``shotkit.sinks`` for outputs): the entry points are
+loaded on a registry's first use, once, sorted by name, and one that cannot be loaded
+or registered is a :class:`PluginError`. ARCHITECTURE.md ("Kinds and their registries")
 says where the built-ins live and what each function is called with.
 """
 
@@ -25,6 +29,7 @@ from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Generic, TypeVar, Un
 from pydantic import Field
 from pydantic.fields import FieldInfo
 
+from shotkit.errors import ShotkitError
 from shotkit.shotfile.common import Name, Positive, Strict
 
 __all__ = [
@@ -35,12 +40,97 @@ __all__ = [
     "FeatureEntry",
     "Kinds",
     "MoveEntryBase",
+    "PluginError",
+    "PluginGroup",
     "SecondaryEntry",
     "kinds_of",
+    "plugin_objects",
     "resolve",
 ]
 
 Loc = tuple[str | int, ...]
+
+
+class PluginError(ShotkitError):
+    """A plug-in's entry point that cannot be loaded or registered (bad input: exit 2)."""
+
+    exit_code = 2
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    return f"{type(exc).__name__}: {text[0]}" if text else type(exc).__name__
+
+
+def plugin_objects(group: str) -> list[tuple[str, object]]:
+    """The objects the installed entry points of ``group`` name, loaded, sorted by name.
+
+    Parameters
+    ----------
+    group : str
+        An entry-point group, e.g. ``"shotkit.features"``.
+
+    Returns
+    -------
+    list of (str, object)
+        Per entry point, sorted by (name, value): its label for messages (group, name,
+        value and distribution) and the object it names.
+
+    Raises
+    ------
+    PluginError
+        One line naming the entry point whose object cannot be imported.
+    """
+    from importlib.metadata import entry_points
+
+    out: list[tuple[str, object]] = []
+    for ep in sorted(entry_points(group=group), key=lambda e: (e.name, e.value)):
+        dist = getattr(ep, "dist", None)
+        origin = f", from {dist.name} {dist.version}" if dist is not None else ""
+        label = f"plug-in {group} '{ep.name}' ({ep.value}{origin})"
+        try:
+            obj = ep.load()
+        except Exception as exc:  # whatever the plug-in's import raises
+            raise PluginError(f"{label}: cannot be loaded: {_first_line(exc)}") from None
+        out.append((label, obj))
+    return out
+
+
+class PluginGroup:
+    """The entry points of one group, registered on first use, once.
+
+    Parameters
+    ----------
+    group : str
+        The entry-point group.
+    register : callable
+        ``register(obj)``: adds one loaded object to its registry; a ``TypeError`` or
+        ``ValueError`` it raises becomes a :class:`PluginError` naming the entry point.
+    """
+
+    def __init__(self, group: str, register: Callable[[Any], object]) -> None:
+        self.group = group
+        self.register = register
+        self._done = False
+        self._error: PluginError | None = None
+
+    def load(self) -> None:
+        """Register the group's entry points (the first call); a failure is raised again
+        by every later call."""
+        if self._done:
+            if self._error is not None:
+                raise self._error
+            return
+        self._done = True  # before loading: a plug-in's import may use the registry
+        try:
+            for label, obj in plugin_objects(self.group):
+                try:
+                    self.register(obj)
+                except (TypeError, ValueError) as exc:
+                    raise PluginError(f"{label}: {_first_line(exc)}") from None
+        except PluginError as exc:
+            self._error = exc
+            raise
 
 
 class Entry(Strict):
@@ -107,19 +197,39 @@ class Kinds(Generic[E]):
         The class every model of this list derives from.
     models : iterable of type
         The built-in models, registered in this order (the order of the schema's union).
+    group : str, optional
+        The entry-point group whose models (entry points naming model classes) are
+        registered after the built-ins on first use (:class:`PluginGroup`).
     """
 
-    def __init__(self, what: str, base: type[E], models: Iterable[type[E]] = ()) -> None:
+    def __init__(
+        self,
+        what: str,
+        base: type[E],
+        models: Iterable[type[E]] = (),
+        group: str | None = None,
+    ) -> None:
         self.what = what
         self.base = base
         self._models: dict[str, type[E]] = {}
         self._version = 0
         for model in models:
             self.add(model)
+        self.plugins = None if group is None else PluginGroup(group, self._add_plugin)
+
+    def _add_plugin(self, obj: Any) -> None:
+        if not isinstance(obj, type):
+            raise TypeError(f"names {obj!r}, not a {self.what} model class")
+        self.add(obj)
+
+    def _load(self) -> None:
+        if self.plugins is not None:
+            self.plugins.load()
 
     @property
     def version(self) -> int:
-        """Bumped on every change: ``shot_model()`` rebuilds on it."""
+        """Bumped on every change (``shot_model()`` rebuilds on it); loads the plug-ins."""
+        self._load()
         return self._version
 
     def add(self, model: type[E]) -> type[E]:
@@ -143,9 +253,11 @@ class Kinds(Generic[E]):
         self._version += 1
 
     def __contains__(self, kind: object) -> bool:
+        self._load()
         return kind in self._models
 
     def __iter__(self) -> Iterator[type[E]]:
+        self._load()
         return iter(tuple(dict.fromkeys(self._models.values())))
 
     def union(self) -> Any:
@@ -256,6 +368,9 @@ class Checks:
     reserved : iterable of str
         Keys no check may take: those of ``expect:`` that are not checks (``defaults``,
         ``golden``) and the names of its model's attributes.
+    group : str, optional
+        The entry-point group of plug-in checks (each names a :class:`CheckEntry` model
+        or a :class:`Check`), registered after the built-ins on first use.
     """
 
     what = "check"
@@ -264,6 +379,7 @@ class Checks:
         self,
         checks: Iterable[Check | type[CheckEntry]] = (),
         reserved: Iterable[str] = (),
+        group: str | None = None,
     ) -> None:
         self.reserved = frozenset(reserved)
         self._checks: dict[str, Check] = {}
@@ -271,6 +387,7 @@ class Checks:
         for check in checks:
             self.add(check)
         self.builtin = tuple(self._checks.values())
+        self.plugins = None if group is None else PluginGroup(group, self.add)
 
     def add(self, check: Check | type[CheckEntry]) -> Check:
         """Register a check (a :class:`Check`, or a :class:`CheckEntry` model) under its key."""
@@ -291,13 +408,20 @@ class Checks:
             del self._checks[record.key]
         self._version += 1
 
+    def _load(self) -> None:
+        if self.plugins is not None:
+            self.plugins.load()
+
     @property
     def version(self) -> int:
-        """Bumped on every change: the models rebuild on it."""
+        """Bumped on every change (the models rebuild on it); loads the plug-ins."""
+        self._load()
         return self._version
 
     def __contains__(self, key: object) -> bool:
+        self._load()
         return key in self._checks
 
     def __iter__(self) -> Iterator[Check]:
+        self._load()
         return iter(tuple(self._checks.values()))

@@ -84,4 +84,5 @@ SECONDARY: Kinds[SecondaryEntry] = Kinds(
         MaximizeContrastSpec,
         FollowPlanSpec,
     ),
+    "shotkit.secondary",
 )

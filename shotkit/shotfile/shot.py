@@ -448,7 +448,7 @@ def shot_model() -> type[ShotSpec]:
     ``expect:`` check.
 
     A subclass of :class:`ShotSpec`, rebuilt when a registry changes
-    (``shotkit.shotfile.registry``).
+    (``shotkit.shotfile.registry``; the first call registers the plug-ins').
     """
     key = (FEATURES.version, SECONDARY.version, MOVES.version, CHECKS.version)
     model = _BUILT.get(key)

@@ -5,7 +5,9 @@ measured Trajectory, the Plan (world, camera, frame rate), the frame size, the p
 visibility, the summary's thresholds and how to work (PNG level, worker processes,
 progress). A sink turns a job into files of the output folder and returns their names
 (relative POSIX paths), which the ``.shotkit-output`` marker lists. Sinks are registered
-by ``name`` (:func:`register`); an output kind is one module with one class.
+by ``name`` (:func:`register`); an output kind is one module with one class, and a
+package outside shotkit adds one with an entry point of the group ``shotkit.sinks``
+naming its class (registered on the registry's first use).
 
 ``write_outputs(job, folder)`` runs the sinks of ``job.outputs`` stage by stage (the
 summary, stage 1, lists the files of stage 0). Within a stage, *background* sinks (CPU
@@ -20,13 +22,14 @@ from collections.abc import Callable, Mapping
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, ClassVar, Protocol, TypeVar
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol, TypeVar
 
 import numpy as np
 
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
 from shotkit.render.style import FrameStyle
+from shotkit.shotfile.registry import PluginGroup
 from shotkit.trajectory import Trajectory
 
 if TYPE_CHECKING:
@@ -184,10 +187,26 @@ def register(cls: S) -> S:
     return cls
 
 
+def _register_plugin(obj: Any) -> None:
+    """Register the sink class an entry point names (unless it registered itself)."""
+    if not isinstance(obj, type) or not isinstance(getattr(obj, "name", None), str):
+        raise TypeError(f"names {obj!r}, not a sink class (with a name and write)")
+    if not callable(getattr(obj, "write", None)):
+        raise TypeError(f"sink class {obj.__name__} has no write method")
+    sink: type[Sink] = obj  # checked above: a class with a name and write
+    if _REGISTRY.get(sink.name) is not sink:
+        register(sink)
+
+
+#: The sinks of other packages (entry points of ``shotkit.sinks``), registered on first use.
+_PLUGINS = PluginGroup("shotkit.sinks", _register_plugin)
+
+
 def sink_class(name: str) -> type[Sink]:
     """The sink class registered as ``name``; KeyError names the known sinks."""
     import shotkit.sinks  # noqa: F401  (importing the package registers every sink)
 
+    _PLUGINS.load()
     try:
         return _REGISTRY[name]
     except KeyError:
@@ -198,6 +217,7 @@ def known_sinks() -> list[str]:
     """Names of the registered sinks, sorted."""
     import shotkit.sinks  # noqa: F401
 
+    _PLUGINS.load()
     return sorted(_REGISTRY)
 
 

@@ -5,6 +5,7 @@ schema and in messages, and evaluated after the built-ins."""
 from __future__ import annotations
 
 import ast
+import pickle
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, ClassVar
@@ -193,3 +194,14 @@ def test_the_registry_refuses_taken_keys_and_bad_checks() -> None:
     assert many.min_length == 1 and many.value == list[many.value.__args__[0]]  # type: ignore[attr-defined]
     mine.remove(TravelExpect)
     assert [c.key for c in mine] == ["close"]
+
+
+def test_a_value_of_the_built_model_pickles_to_the_registry_model(toy_check: None) -> None:
+    """What a worker process is sent: the model expect_model() built is no module attribute."""
+    value = expect_model().model_validate({"travel": {"max": 2}, "motion": {"speed": 1}})
+    back = pickle.loads(pickle.dumps(value))
+    assert type(back) is expect_model() and back == value
+    assert back.model_fields_set == {"travel", "motion"}
+    assert back.motion.model_fields_set == {"speed"}  # type: ignore[union-attr]
+    plain = ExpectSpec.model_validate({"final_error": 1})
+    assert type(pickle.loads(pickle.dumps(plain))) is ExpectSpec
