@@ -6,7 +6,9 @@ is written, resolved once), the per-frame visibility and how to work (PNG level,
 processes, progress). A sink turns a job into files of the output folder and returns
 their names (relative POSIX paths), which the ``.shotkit-output`` marker lists. Sinks
 are registered by ``name`` (:func:`register`); an output kind is one module with one
-class, which says from the OutputPlan whether it is wanted.
+class, which says from the OutputPlan whether it is wanted, and a package outside
+shotkit adds one with an entry point of the group ``shotkit.sinks`` naming its class
+(registered on the registry's first use).
 
 ``write_outputs(job, folder)`` runs the wanted sinks (``job.outputs.sinks``) stage by stage (the
 summary, stage 1, lists the files of stage 0). Within a stage, *background* sinks (CPU
@@ -21,12 +23,13 @@ from collections.abc import Callable, Mapping
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, ClassVar, Protocol, TypeVar
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol, TypeVar
 
 import numpy as np
 
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
+from shotkit.shotfile.registry import PluginGroup
 from shotkit.sinks.output_plan import OutputPlan
 from shotkit.trajectory import Trajectory
 
@@ -188,10 +191,31 @@ def register(cls: S) -> S:
     return cls
 
 
+def _register_plugin(obj: Any) -> None:
+    """Register the sink class an entry point names (unless it registered itself)."""
+    if not isinstance(obj, type) or not isinstance(getattr(obj, "name", None), str):
+        raise TypeError(f"names {obj!r}, not a sink class (with a name and write)")
+    if not callable(getattr(obj, "write", None)):
+        raise TypeError(f"sink class {obj.__name__} has no write method")
+    if not callable(getattr(obj, "wanted", None)):
+        raise TypeError(
+            f"sink class {obj.__name__} has no wanted method (derive it from"
+            " shotkit.sinks.BaseSink)"
+        )
+    sink: type[Sink] = obj  # checked above: a class with a name and write
+    if _REGISTRY.get(sink.name) is not sink:
+        register(sink)
+
+
+#: The sinks of other packages (entry points of ``shotkit.sinks``), registered on first use.
+_PLUGINS = PluginGroup("shotkit.sinks", _register_plugin)
+
+
 def sink_class(name: str) -> type[Sink]:
     """The sink class registered as ``name``; KeyError names the known sinks."""
     import shotkit.sinks  # noqa: F401  (importing the package registers every sink)
 
+    _PLUGINS.load()
     try:
         return _REGISTRY[name]
     except KeyError:
@@ -200,9 +224,10 @@ def sink_class(name: str) -> type[Sink]:
 
 def sink_classes() -> list[type[Sink]]:
     """The registered sink classes in their running order: the order of registration
-    (``shotkit.sinks`` imports the built-in modules in that order)."""
+    (``shotkit.sinks`` imports the built-in modules in that order; plug-ins after)."""
     import shotkit.sinks  # noqa: F401
 
+    _PLUGINS.load()
     return list(_REGISTRY.values())
 
 
@@ -210,6 +235,7 @@ def known_sinks() -> list[str]:
     """Names of the registered sinks, sorted."""
     import shotkit.sinks  # noqa: F401
 
+    _PLUGINS.load()
     return sorted(_REGISTRY)
 
 
