@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from shotkit import __version__
-from shotkit.export.scene import ExportScene
+from shotkit.export.scene import ExportObject, ExportScene
 from shotkit.geometry.interchange import (
     camera_to_gltf,
     continuous_quats,
@@ -71,6 +71,15 @@ class _Blob:
         return len(self.gltf.accessors) - 1
 
 
+def _channel(anim: Any, time_acc: int, out: int, target: Any) -> None:
+    """Append to ``anim`` a LINEAR sampler (keys ``time_acc``, values ``out``: accessor
+    indices) and the channel that drives ``target`` (an ``AnimationChannelTarget``) by it."""
+    import pygltflib as g
+
+    anim.samplers.append(g.AnimationSampler(input=time_acc, output=out, interpolation="LINEAR"))
+    anim.channels.append(g.AnimationChannel(sampler=len(anim.samplers) - 1, target=target))
+
+
 def _trs_channels(
     gltf: Any, blob: _Blob, anim: Any, node: int, T: Array, time_acc: int, rotate: bool
 ) -> None:
@@ -83,13 +92,7 @@ def _trs_channels(
         parts.append(("rotation", continuous_quats(q), "VEC4"))
     for path, values, kind in parts:
         out = blob.add(values, kind)
-        anim.samplers.append(g.AnimationSampler(input=time_acc, output=out, interpolation="LINEAR"))
-        anim.channels.append(
-            g.AnimationChannel(
-                sampler=len(anim.samplers) - 1,
-                target=g.AnimationChannelTarget(node=node, path=path),
-            )
-        )
+        _channel(anim, time_acc, out, g.AnimationChannelTarget(node=node, path=path))
 
 
 def _set_trs(node: Any, T: Array) -> None:
@@ -115,6 +118,116 @@ def _camera_extras(scene: ExportScene) -> dict[str, Any]:
     }
 
 
+def _camera(scene: ExportScene) -> Any:
+    """The glTF perspective camera of ``scene``: its aspect, clipping range and the
+    vertical field of view (radians) of frame 0 (0.8 without frames)."""
+    import pygltflib as g
+
+    cam = scene.camera
+    vfov0 = float(np.radians(cam.vfov_deg[0])) if scene.frames else 0.8
+    return g.Camera(
+        name="camera",
+        type="perspective",
+        perspective=g.Perspective(
+            aspectRatio=float(cam.aspect), yfov=vfov0, znear=cam.znear, zfar=cam.zfar
+        ),
+    )
+
+
+def _add_camera_node(
+    gltf: Any, blob: _Blob, anim: Any, scene: ExportScene, time_acc: int | None
+) -> None:
+    """Node 0: the camera at frame 0 (y up, looking down its -z), the lens in its
+    extras; with keys (``time_acc``) its translation, rotation and zoom channels."""
+    import pygltflib as g
+
+    cam = scene.camera
+    node_T = camera_to_gltf(cam.T_wc) if scene.frames else np.eye(4)[None]
+    cam_node = g.Node(name="camera", camera=0, extras=_camera_extras(scene))
+    _set_trs(cam_node, node_T[0])
+    gltf.nodes.append(cam_node)
+    gltf.scenes[0].nodes.append(0)
+    if time_acc is not None:
+        _trs_channels(gltf, blob, anim, 0, node_T, time_acc, rotate=True)
+        if cam.zooms:
+            out = blob.add(np.radians(cam.vfov_deg), "SCALAR")
+            target = g.AnimationChannelTarget(
+                path="pointer",
+                extensions={POINTER_EXT: {"pointer": "/cameras/0/perspective/yfov"}},
+            )
+            _channel(anim, time_acc, out, target)
+            gltf.extensionsUsed.append(POINTER_EXT)
+
+
+def _add_mesh(gltf: Any, blob: _Blob, obj: ExportObject) -> int:
+    """Append ``obj``'s mesh (points and unit normals y up, triangles) and its PBR
+    material; the index of the mesh."""
+    import pygltflib as g
+
+    m = obj.mesh
+    attrs = g.Attributes(
+        POSITION=blob.add(points_to_yup(m.vertices), "VEC3", _ARRAY_BUFFER, bounds=True)
+    )
+    if m.normals is not None:
+        n = points_to_yup(m.normals)
+        n = n / np.linalg.norm(n, axis=1, keepdims=True)
+        attrs.NORMAL = blob.add(n, "VEC3", _ARRAY_BUFFER)
+    indices = blob.add(m.faces.reshape(-1), "SCALAR_U", _ELEMENT_ARRAY_BUFFER, bounds=True)
+    mat = obj.material
+    gltf.materials.append(
+        g.Material(
+            name=obj.name,
+            pbrMetallicRoughness=g.PbrMetallicRoughness(
+                baseColorFactor=[float(c) for c in mat.color],
+                metallicFactor=float(mat.metallic),
+                roughnessFactor=float(mat.roughness),
+            ),
+            alphaMode="BLEND" if mat.color[3] < 1.0 else "OPAQUE",
+            alphaCutoff=None,  # pygltflib < 1.16.2 writes 0.5: a warning outside MASK
+            doubleSided=False,
+        )
+    )
+    gltf.meshes.append(
+        g.Mesh(
+            name=obj.name,
+            primitives=[
+                g.Primitive(attributes=attrs, indices=indices, material=len(gltf.materials) - 1)
+            ],
+        )
+    )
+    return len(gltf.meshes) - 1
+
+
+def _add_object(
+    gltf: Any, blob: _Blob, anim: Any, obj: ExportObject, frames: int, time_acc: int | None
+) -> None:
+    """Append the node of ``obj`` (a scene root) with its mesh, posed at frame 0 (of
+    ``frames``); a moving one gets translation (and, when it turns, rotation) channels."""
+    import pygltflib as g
+
+    mesh = _add_mesh(gltf, blob, obj)
+    T = world_to_yup(obj.T_wo) if frames else world_to_yup(np.eye(4)[None])
+    node = g.Node(name=obj.name, mesh=mesh)
+    _set_trs(node, T[0])
+    gltf.nodes.append(node)
+    index = len(gltf.nodes) - 1
+    gltf.scenes[0].nodes.append(index)
+    if obj.moving and time_acc is not None:
+        rotates = bool(np.ptp(T[:, :3, :3], axis=0).max() > 0.0)
+        _trs_channels(gltf, blob, anim, index, T, time_acc, rotate=rotates)
+
+
+def _save(gltf: Any, blob: _Blob, path: Path) -> None:
+    """Pad the binary chunk to 4 bytes, make it buffer 0 and write the .glb at ``path``."""
+    import pygltflib as g
+
+    while len(blob.data) % 4:
+        blob.data.append(0)
+    gltf.buffers.append(g.Buffer(byteLength=len(blob.data)))
+    gltf.set_binary_blob(bytes(blob.data))
+    gltf.save_binary(str(path))
+
+
 def write_glb(scene: ExportScene, path: Path) -> None:
     """Write ``scene`` as a binary glTF 2.0 file at ``path`` (module docstring).
 
@@ -133,94 +246,16 @@ def write_glb(scene: ExportScene, path: Path) -> None:
         scenes=[g.Scene(name=scene.name, nodes=[])],
     )
     blob = _Blob(gltf)
-    cam = scene.camera
-    F = scene.frames
-    vfov0 = float(np.radians(cam.vfov_deg[0])) if F else 0.8
-    gltf.cameras.append(
-        g.Camera(
-            name="camera",
-            type="perspective",
-            perspective=g.Perspective(
-                aspectRatio=float(cam.aspect), yfov=vfov0, znear=cam.znear, zfar=cam.zfar
-            ),
-        )
-    )
+    gltf.cameras.append(_camera(scene))
     anim = g.Animation(name=scene.name, samplers=[], channels=[])
-    time_acc = blob.add(scene.times, "SCALAR", bounds=True) if F > 1 else None
-
-    node_T = camera_to_gltf(cam.T_wc) if F else np.eye(4)[None]
-    cam_node = g.Node(name="camera", camera=0, extras=_camera_extras(scene))
-    _set_trs(cam_node, node_T[0])
-    gltf.nodes.append(cam_node)
-    gltf.scenes[0].nodes.append(0)
-    if time_acc is not None:
-        _trs_channels(gltf, blob, anim, 0, node_T, time_acc, rotate=True)
-        if cam.zooms:
-            out = blob.add(np.radians(cam.vfov_deg), "SCALAR")
-            anim.samplers.append(
-                g.AnimationSampler(input=time_acc, output=out, interpolation="LINEAR")
-            )
-            anim.channels.append(
-                g.AnimationChannel(
-                    sampler=len(anim.samplers) - 1,
-                    target=g.AnimationChannelTarget(
-                        path="pointer",
-                        extensions={POINTER_EXT: {"pointer": "/cameras/0/perspective/yfov"}},
-                    ),
-                )
-            )
-            gltf.extensionsUsed.append(POINTER_EXT)
-
+    time_acc = blob.add(scene.times, "SCALAR", bounds=True) if scene.frames > 1 else None
+    _add_camera_node(gltf, blob, anim, scene, time_acc)
     for obj in scene.objects:
-        if not obj.visible or obj.mesh.faces.shape[0] == 0:
-            continue
-        m = obj.mesh
-        attrs = g.Attributes(
-            POSITION=blob.add(points_to_yup(m.vertices), "VEC3", _ARRAY_BUFFER, bounds=True)
-        )
-        if m.normals is not None:
-            n = points_to_yup(m.normals)
-            n = n / np.linalg.norm(n, axis=1, keepdims=True)
-            attrs.NORMAL = blob.add(n, "VEC3", _ARRAY_BUFFER)
-        indices = blob.add(m.faces.reshape(-1), "SCALAR_U", _ELEMENT_ARRAY_BUFFER, bounds=True)
-        mat = obj.material
-        gltf.materials.append(
-            g.Material(
-                name=obj.name,
-                pbrMetallicRoughness=g.PbrMetallicRoughness(
-                    baseColorFactor=[float(c) for c in mat.color],
-                    metallicFactor=float(mat.metallic),
-                    roughnessFactor=float(mat.roughness),
-                ),
-                alphaMode="BLEND" if mat.color[3] < 1.0 else "OPAQUE",
-                alphaCutoff=None,  # pygltflib < 1.16.2 writes 0.5: a warning outside MASK
-                doubleSided=False,
-            )
-        )
-        gltf.meshes.append(
-            g.Mesh(
-                name=obj.name,
-                primitives=[
-                    g.Primitive(attributes=attrs, indices=indices, material=len(gltf.materials) - 1)
-                ],
-            )
-        )
-        T = world_to_yup(obj.T_wo) if F else world_to_yup(np.eye(4)[None])
-        node = g.Node(name=obj.name, mesh=len(gltf.meshes) - 1)
-        _set_trs(node, T[0])
-        gltf.nodes.append(node)
-        index = len(gltf.nodes) - 1
-        gltf.scenes[0].nodes.append(index)
-        if obj.moving and time_acc is not None:
-            rotates = bool(np.ptp(T[:, :3, :3], axis=0).max() > 0.0)
-            _trs_channels(gltf, blob, anim, index, T, time_acc, rotate=rotates)
+        if obj.visible and obj.mesh.faces.shape[0] != 0:
+            _add_object(gltf, blob, anim, obj, scene.frames, time_acc)
     if anim.channels:
         gltf.animations.append(anim)
-    while len(blob.data) % 4:
-        blob.data.append(0)
-    gltf.buffers.append(g.Buffer(byteLength=len(blob.data)))
-    gltf.set_binary_blob(bytes(blob.data))
-    gltf.save_binary(str(path))
+    _save(gltf, blob, path)
 
 
 def glb_generator(path: Path) -> str:

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from shotkit import __version__
-from shotkit.export.scene import ExportScene
+from shotkit.export.scene import ExportCamera, ExportObject, ExportScene
 from shotkit.geometry.interchange import camera_to_gl
 from shotkit.geometry.types import Array
 from shotkit.safeio import errno_in_text, fd2_to
@@ -69,17 +69,11 @@ def _held(values: Array) -> Array:
     return v[idx]
 
 
-def write_usd(scene: ExportScene, path: Path) -> None:
-    """Write ``scene`` as a USD layer at ``path`` (.usda text; .usd/.usdc crate).
-
-    Parameters
-    ----------
-    scene : ExportScene
-        Frame times (F,), the camera and the objects (module docstring).
-    path : Path
-        The file to write; its extension chooses the encoding.
-    """
-    from pxr import Gf, Sdf, Usd, UsdGeom, Vt
+def _stage(scene: ExportScene) -> tuple[object, list[object]]:
+    """An in-memory stage for ``scene``: z up, metres, time codes at its fps from 0 to
+    F - 1, the generator and the shot's name in the layer's data, ``/World`` the default
+    prim; and the time code of each frame."""
+    from pxr import Usd, UsdGeom
 
     stage = Usd.Stage.CreateInMemory()
     UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z)
@@ -94,8 +88,16 @@ def write_usd(scene: ExportScene, path: Path) -> None:
     world = UsdGeom.Xform.Define(stage, "/World")
     stage.SetDefaultPrim(world.GetPrim())
     codes = [Usd.TimeCode(float(round(t * scene.fps))) for t in scene.times]
+    return stage, codes
 
-    cam = scene.camera
+
+def _define_camera(stage: object, cam: ExportCamera, codes: list[object]) -> None:
+    """``/World/camera``: a transform sample a frame (``T_wc F``), the apertures and
+    focal length (mm; per frame when it changes), the clipping range (m), and a lens's
+    f-stop and focus distance (m, held over the frames without one)."""
+    from pxr import Gf, UsdGeom
+
+    F = len(codes)
     ucam = UsdGeom.Camera.Define(stage, "/World/camera")
     op = ucam.AddTransformOp()
     for code, T in zip(codes, camera_to_gl(cam.T_wc), strict=True):
@@ -121,35 +123,57 @@ def write_usd(scene: ExportScene, path: Path) -> None:
         else:
             attr.Set(float(focus[0]))
 
+
+def _define_object(stage: object, obj: ExportObject, prim_name: str, codes: list[object]) -> None:
+    """``/World/objects/<prim_name>``: an Xform posed per frame when ``obj`` moves (else
+    once), over a ``Mesh`` of its triangles (object frame, m) in its base colour."""
+    from pxr import Gf, Sdf, UsdGeom, Vt
+
+    F = len(codes)
+    base = Sdf.Path("/World/objects").AppendChild(prim_name)
+    xf = UsdGeom.Xform.Define(stage, base)
+    xf.GetPrim().SetCustomDataByKey("shotkit:name", obj.name)
+    op = xf.AddTransformOp()
+    if obj.moving and F > 1:
+        for code, T in zip(codes, obj.T_wo, strict=True):
+            op.Set(_matrix(T), code)
+    elif F:
+        op.Set(_matrix(obj.T_wo[0]))
+    mesh = UsdGeom.Mesh.Define(stage, base.AppendChild("mesh"))
+    m = obj.mesh
+    mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(np.asarray(m.vertices, dtype=np.float32)))
+    mesh.CreateFaceVertexCountsAttr(Vt.IntArray([3] * int(m.faces.shape[0])))
+    mesh.CreateFaceVertexIndicesAttr(Vt.IntArray([int(i) for i in np.asarray(m.faces).reshape(-1)]))
+    mesh.CreateSubdivisionSchemeAttr(UsdGeom.Tokens.none)
+    if m.normals is not None:
+        mesh.CreateNormalsAttr(Vt.Vec3fArray.FromNumpy(np.asarray(m.normals, np.float32)))
+        mesh.SetNormalsInterpolation(UsdGeom.Tokens.vertex)
+    lo, hi = m.vertices.min(axis=0), m.vertices.max(axis=0)
+    mesh.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(*map(float, lo)), Gf.Vec3f(*map(float, hi))]))
+    r, g, b, a = (float(c) for c in obj.material.color)
+    mesh.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(r, g, b)]))
+    mesh.CreateDisplayOpacityAttr(Vt.FloatArray([a]))
+
+
+def write_usd(scene: ExportScene, path: Path) -> None:
+    """Write ``scene`` as a USD layer at ``path`` (.usda text; .usd/.usdc crate).
+
+    Parameters
+    ----------
+    scene : ExportScene
+        Frame times (F,), the camera and the objects (module docstring).
+    path : Path
+        The file to write; its extension chooses the encoding.
+    """
+    from pxr import UsdGeom
+
+    stage, codes = _stage(scene)
+    _define_camera(stage, scene.camera, codes)
     UsdGeom.Scope.Define(stage, "/World/objects")
     shown = [o for o in scene.objects if o.visible and o.mesh.faces.shape[0]]
     for obj, prim_name in zip(shown, _names([o.name for o in shown]), strict=True):
-        base = Sdf.Path("/World/objects").AppendChild(prim_name)
-        xf = UsdGeom.Xform.Define(stage, base)
-        xf.GetPrim().SetCustomDataByKey("shotkit:name", obj.name)
-        op = xf.AddTransformOp()
-        if obj.moving and F > 1:
-            for code, T in zip(codes, obj.T_wo, strict=True):
-                op.Set(_matrix(T), code)
-        elif F:
-            op.Set(_matrix(obj.T_wo[0]))
-        mesh = UsdGeom.Mesh.Define(stage, base.AppendChild("mesh"))
-        m = obj.mesh
-        mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(np.asarray(m.vertices, dtype=np.float32)))
-        mesh.CreateFaceVertexCountsAttr(Vt.IntArray([3] * int(m.faces.shape[0])))
-        mesh.CreateFaceVertexIndicesAttr(
-            Vt.IntArray([int(i) for i in np.asarray(m.faces).reshape(-1)])
-        )
-        mesh.CreateSubdivisionSchemeAttr(UsdGeom.Tokens.none)
-        if m.normals is not None:
-            mesh.CreateNormalsAttr(Vt.Vec3fArray.FromNumpy(np.asarray(m.normals, np.float32)))
-            mesh.SetNormalsInterpolation(UsdGeom.Tokens.vertex)
-        lo, hi = m.vertices.min(axis=0), m.vertices.max(axis=0)
-        mesh.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(*map(float, lo)), Gf.Vec3f(*map(float, hi))]))
-        r, g, b, a = (float(c) for c in obj.material.color)
-        mesh.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(r, g, b)]))
-        mesh.CreateDisplayOpacityAttr(Vt.FloatArray([a]))
-    _export(layer, path)
+        _define_object(stage, obj, prim_name, codes)
+    _export(stage.GetRootLayer(), path)  # type: ignore[attr-defined]
 
 
 def _export(layer: object, path: Path) -> None:
