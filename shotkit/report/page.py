@@ -110,45 +110,76 @@ def _href(path: Path, base: Path) -> str:
 Row = tuple[str, str, str, bool]  # quantity, value, threshold, under (highlighted)
 
 
-def _summary_rows(s: dict[str, Any]) -> list[Row]:
-    """The figures of ``summary.json`` worth a line, with their thresholds."""
-    rows: list[Row] = []
+class _Rows:
+    """The rows of the figures table, added in the order they show."""
 
-    def add(label: str, value: Any, threshold: Any = None, under: bool = False) -> None:
-        rows.append((label, _fmt(value), "" if threshold is None else str(threshold), under))
+    def __init__(self) -> None:
+        self.rows: list[Row] = []
 
-    add("steps", s.get("steps"))
-    add("simulated time (s)", s.get("simulated_time"))
-    add("converged", s.get("converged"))
-    add("initial error", s.get("initial_error"))
-    add("final error", s.get("final_error"))
+    def add(self, label: str, value: Any, threshold: Any = None, under: bool = False) -> None:
+        """Add a row.
+
+        Parameters
+        ----------
+        label : str
+            The quantity, with its unit.
+        value : Any
+            The figure (``_fmt``: a number, a flag, None as a dash, or text).
+        threshold : Any, optional
+            What the figure is counted against, as text (None: an empty cell).
+        under : bool
+            Highlight the row (a count that is not zero).
+        """
+        self.rows.append((label, _fmt(value), "" if threshold is None else str(threshold), under))
+
+
+def _run_rows(rows: _Rows, s: dict[str, Any]) -> None:
+    """The loop's figures: steps, time, convergence, errors, rank, conditioning, frames."""
+    rows.add("steps", s.get("steps"))
+    rows.add("simulated time (s)", s.get("simulated_time"))
+    rows.add("converged", s.get("converged"))
+    rows.add("initial error", s.get("initial_error"))
+    rows.add("final error", s.get("final_error"))
     if s.get("rank_min") is not None:
-        add("rank (min / max)", f"{_fmt(s.get('rank_min'))} / {_fmt(s.get('rank_max'))}")
-    add("conditioning (max)", s.get("cond_max"))
+        rows.add("rank (min / max)", f"{_fmt(s.get('rank_min'))} / {_fmt(s.get('rank_max'))}")
+    rows.add("conditioning (max)", s.get("cond_max"))
     size = s.get("size")
     size_text = f"{size[0]}x{size[1]}" if isinstance(size, list) and len(size) == 2 else None
-    add("frames", f"{_fmt(s.get('frames'))} at {_fmt(s.get('fps'))} fps, {_fmt(size_text)}")
+    rows.add("frames", f"{_fmt(s.get('frames'))} at {_fmt(s.get('fps'))} fps, {_fmt(size_text)}")
+
+
+def _visibility_rows(rows: _Rows, s: dict[str, Any]) -> None:
+    """Per target (by name): the least and mean visibility, the frames under its threshold."""
     vis = _dict(s.get("visibility"))
     for target in sorted(vis):
         v = vis[target]
         thr = _get(v, "threshold")
         under = _get(v, "frames_under")
-        add(f"visibility of {target}: min", _get(v, "min"), f">= {_fmt(thr)} counted")
-        add(f"visibility of {target}: mean", _get(v, "mean"))
-        add(
+        rows.add(f"visibility of {target}: min", _get(v, "min"), f">= {_fmt(thr)} counted")
+        rows.add(f"visibility of {target}: mean", _get(v, "mean"))
+        rows.add(
             f"visibility of {target}: frames under {_fmt(thr)}",
             f"{_fmt(under)} of {_fmt(_get(v, 'frames'))}",
             under=bool(under),
         )
+
+
+def _clearance_rows(rows: _Rows, s: dict[str, Any]) -> None:
+    """The least clearance (m) and the steps under its threshold, when there is one."""
     c = s.get("clearance")
     if isinstance(c, dict) and c.get("min") is not None:
         thr = c.get("threshold")
-        add("clearance: min (m)", c.get("min"), f">= {_fmt(thr)} m counted")
-        add(
+        rows.add("clearance: min (m)", c.get("min"), f">= {_fmt(thr)} m counted")
+        rows.add(
             f"clearance: steps under {_fmt(thr)} m",
             c.get("steps_under"),
             under=bool(c.get("steps_under")),
         )
+
+
+def _motion_rows(rows: _Rows, s: dict[str, Any]) -> None:
+    """The camera's motion: accelerations and jerks (max, p99), chatter, zigzag steps
+    and the first step's speed, when the summary has them."""
     m = s.get("motion")
     if isinstance(m, dict) and _get(m, "acc_linear", "max") is not None:
         for key, label, unit in (
@@ -157,11 +188,11 @@ def _summary_rows(s: dict[str, Any]) -> list[Row]:
             ("jerk_linear", "jerk, linear", "m/s^3"),
             ("jerk_angular", "jerk, angular", "deg/s^3"),
         ):
-            add(
+            rows.add(
                 f"{label} ({unit}): max / p99",
                 f"{_fmt(_get(m, key, 'max'))} / {_fmt(_get(m, key, 'p99'))}",
             )
-        add(
+        rows.add(
             "chatter (reversals/s)",
             _get(m, "chatter", "per_s"),
             f"reversals over {_fmt(_get(m, 'chatter', 'threshold'))}",
@@ -169,42 +200,61 @@ def _summary_rows(s: dict[str, Any]) -> list[Row]:
         )
         z = m.get("zigzag")
         if isinstance(z, dict):
-            add(
+            rows.add(
                 "zigzag steps: linear / angular",
                 f"{_fmt(z.get('linear'))} / {_fmt(z.get('angular'))}",
                 f"over {_fmt(_get(z, 'thresholds', 'linear'))} m/s^2 /"
                 f" {_fmt(_get(z, 'thresholds', 'angular'))} deg/s^2",
                 under=bool(z.get("linear") or z.get("angular")),
             )
-        add(
+        rows.add(
             "first step speed: linear (m/s) / angular (deg/s)",
             f"{_fmt(_get(m, 'first_step_speed', 'linear'))} /"
             f" {_fmt(_get(m, 'first_step_speed', 'angular'))}",
         )
+
+
+def _lens_rows(rows: _Rows, s: dict[str, Any]) -> None:
+    """The field of view (deg) along the shot and the lens's focal length and f-stop."""
     fov = s.get("fov")
     if isinstance(fov, dict):
-        add(
+        rows.add(
             "vertical fov (deg): initial / min / max / final",
             " / ".join(_fmt(fov.get(k)) for k in ("initial", "min", "max", "final")),
         )
     lens = s.get("lens")
     if isinstance(lens, dict):
-        add(
+        rows.add(
             "lens: focal length (mm), f-stop",
             f"{_fmt(lens.get('focal_length_mm'))}, f/{_fmt(lens.get('f_stop'))}",
         )
+
+
+def _stall_rows(rows: _Rows, s: dict[str, Any]) -> None:
+    """Per guide (by name): whether it stalled and its largest lag (m)."""
     stall = s.get("stall")
     if isinstance(stall, dict):
         guides = _dict(stall.get("guides"))
         for name in sorted(guides):
             g = guides[name]
-            add(
+            rows.add(
                 f"guide {name}: stalled, max lag (m)",
                 f"{_fmt(_get(g, 'stalled'))}, {_fmt(_get(g, 'max_lag'))}",
                 f"stall over {_fmt(_get(g, 'stall_lag'))} m",
                 under=bool(_get(g, "stalled")),
             )
-    return rows
+
+
+def _summary_rows(s: dict[str, Any]) -> list[Row]:
+    """The figures of ``summary.json`` worth a line, with their thresholds."""
+    rows = _Rows()
+    _run_rows(rows, s)
+    _visibility_rows(rows, s)
+    _clearance_rows(rows, s)
+    _motion_rows(rows, s)
+    _lens_rows(rows, s)
+    _stall_rows(rows, s)
+    return rows.rows
 
 
 def _table(head: Iterable[str], body: str, cls: str = "") -> str:
