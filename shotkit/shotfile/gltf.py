@@ -968,16 +968,68 @@ def _node_name(node: dict[str, Any]) -> str:
     return raw if isinstance(raw, str) else ""
 
 
+@dataclass
+class _Walk:
+    """One walk down a file's node hierarchy: what it reads and what it has found.
+
+    Attributes
+    ----------
+    spec : GltfSpec
+        The scene's ``gltf:`` entry (shapes, overrides, the marker radius).
+    doc : dict
+        The file's JSON document.
+    buf : _Buffers
+        Its buffers and decoded accessors.
+    limits : Limits
+        ``max_mesh_bytes`` bounds the nodes' meshes, every instance counted.
+    names : dict of int to (str, str)
+        Per node index: its name in the file and its object name.
+    overrides : dict of int to GltfNodeSpec
+        The merged override of each node that has one.
+    keys : dict of int to str
+        The ``gltf.nodes`` key that named each overridden node.
+    out : GltfScene
+        The objects, meshes and tracks found so far.
+    problems : list of GltfProblem
+        The problems found so far, in the order found.
+    links : _Links
+        The animated chains' node transforms and evaluations, counted.
+    instanced : int
+        Bytes the nodes' meshes take so far (``MESH_ITEM_BYTES`` an item).
+    anchors : dict of str to dict of str to (3,) float
+        Per object name: its anchors (object frame, m), by node name.
+    seen_names : dict of str to int
+        The node index of each object name given so far (the first one).
+    """
+
+    spec: GltfSpec
+    doc: dict[str, Any]
+    buf: _Buffers
+    limits: Limits
+    names: dict[int, tuple[str, str]]
+    overrides: dict[int, GltfNodeSpec]
+    keys: dict[int, str]
+    out: GltfScene
+    problems: list[GltfProblem]
+    links: _Links = field(default_factory=_Links)
+    instanced: int = 0
+    anchors: dict[str, dict[str, tuple[float, float, float]]] = field(default_factory=dict)
+    seen_names: dict[str, int] = field(default_factory=dict)
+
+    def where(self, i: int) -> Loc:
+        """Where a problem of node ``i`` is told: its override's key, else ``gltf.path``."""
+        return ("gltf", "nodes", self.keys[i]) if i in self.keys else ("gltf", "path")
+
+
 def _read(
     spec: GltfSpec, path: Path, limits: Limits, size: int
 ) -> tuple[GltfScene, list[GltfProblem]]:
+    """Read the glTF file at ``path`` (``size`` bytes; ``read_gltf`` checked it): its
+    nodes walked from the scene's roots into objects and anchors; the problems of its
+    animations, overrides and nodes. A problem of the file itself raises ``_Bad``."""
     doc, blob = _read_document(path)
     buf = _Buffers(doc, blob, path.parent, limits.max_mesh_bytes, size)
-    nodes = _get_list(doc, "nodes", "", "a list of nodes")
-    if len(nodes) > MAX_NODES:
-        raise _Bad(f"/nodes: {len(nodes)} nodes, over the limit of {MAX_NODES}")
-    for i, node in enumerate(nodes):
-        _as_dict(node, f"/nodes/{i}")
+    nodes = _nodes(doc)
     roots, children = _hierarchy(doc, nodes)
     channels, missing = _channels(doc, buf, spec.animations, len(nodes))
     problems = [
@@ -987,15 +1039,8 @@ def _read(
     names = {i: (_node_name(n), object_name(n.get("name"), i)) for i, n in enumerate(nodes)}
     overrides, keys, ignored, more = _overrides(spec, names)
     problems += more
-
-    def where(i: int) -> Loc:
-        return ("gltf", "nodes", keys[i]) if i in keys else ("gltf", "path")
-
     out = GltfScene(files=[path, *_external_files(doc, path.parent)])
-    links = _Links()
-    instanced = 0
-    anchors: dict[str, dict[str, tuple[float, float, float]]] = {}
-    seen_names: dict[str, int] = {}
+    walk = _Walk(spec, doc, buf, limits, names, overrides, keys, out, problems)
     visited: set[int] = set()
     stack: list[tuple[int, _Node | None]] = [(r, None) for r in reversed(roots)]
     while stack:
@@ -1004,74 +1049,113 @@ def _read(
         if i in visited:
             raise _Bad(f"{at}: node {i} is both a root of the scene and a child of a node in it")
         visited.add(i)
-        node = nodes[i]
         if i in ignored:
             continue
-        raw, name = names[i]
-        shown = _clip(repr(raw))
-        local = _transform(node, at, channels.get(i, ()))
-        W0 = (parent.W0 if parent else np.eye(4)) @ local.at(np.zeros(1))[0]
-        if not np.all(np.isfinite(W0)):
-            raise _Bad(f"{at}: its world transform overflows (not finite): absurd numbers")
-        me = _Node(i, name, parent, local, W0)
-        me.animated = local.animated or bool(parent and parent.animated)
-        if name in seen_names:
-            j = seen_names[name]
-            problems.append(
-                GltfProblem(
-                    where(i),
-                    f"nodes {j} ({_clip(repr(names[j][0]))}) and {i} ({shown}) both give the"
-                    f" object name {_clip(repr(name))}: rename one in the file (object names"
-                    " are unique)",
-                )
-            )
-        seen_names.setdefault(name, i)
-        ov = overrides.get(i, GltfNodeSpec())
-        me.owner = parent.owner if parent else None
-        me.moves_in_owner = local.animated or bool(
-            parent and parent is not parent.owner and parent.moves_in_owner
-        )
-        is_object = False
-        try:
-            if "mesh" in node:
-                V, F, mat = _mesh(doc, buf, node["mesh"], f"{at}/mesh")
-                # every instance of a mesh is a mesh of its own in the scene
-                instanced += MESH_ITEM_BYTES * (V.shape[0] + F.shape[0])
-                if instanced > limits.max_mesh_bytes:
-                    raise _Bad(
-                        f"{at}/mesh: the nodes' meshes so far (each instance counted, at"
-                        f" {MESH_ITEM_BYTES} bytes a vertex and a triangle) take"
-                        f" {instanced / 2**20:.3g} MiB, over the limit of"
-                        f" {limits.max_mesh_bytes / 2**20:.3g} MiB (--max-mesh-mb)"
-                    )
-                if F.shape[0]:
-                    is_object = True
-                    _add_mesh_object(out, me, ov, spec, doc, V, F, mat, problems, where(i), links)
-            if not is_object:
-                if me.owner is not None and not me.moves_in_owner:
-                    _anchor(anchors, me.owner, me)
-                elif me.owner is not None and _fixed_in(me, me.owner, links):
-                    _anchor(anchors, me.owner, me)
-                else:
-                    is_object = True
-                    _add_marker(out, me, ov, spec, links)
-            elif me.owner is not None and (not me.moves_in_owner or _fixed_in(me, me.owner, links)):
-                _anchor(anchors, me.owner, me)
-        except np.linalg.LinAlgError:
-            raise _Bad(f"{at} ({shown}): its transform is singular (a zero scale?)") from None
-        except ValidationError as exc:
-            raise _Bad(f"{at} ({shown}): {_first_error(exc)}") from None
-        if is_object:
-            me.owner = me
-            me.moves_in_owner = False
+        me = _visit(walk, nodes[i], i, parent, channels.get(i, ()))
         for c in reversed(children[i]):
             stack.append((c, me))
-    if len(out.objects) > 0 and anchors:
+    if len(out.objects) > 0 and walk.anchors:
+        anchors = walk.anchors
         out.objects = [
             o.model_copy(update={"anchors": anchors[o.name]}) if o.name in anchors else o
             for o in out.objects
         ]
     return out, problems
+
+
+def _nodes(doc: dict[str, Any]) -> list[dict[str, Any]]:
+    """The document's nodes, checked: a list of objects, at most ``MAX_NODES``."""
+    nodes = _get_list(doc, "nodes", "", "a list of nodes")
+    if len(nodes) > MAX_NODES:
+        raise _Bad(f"/nodes: {len(nodes)} nodes, over the limit of {MAX_NODES}")
+    for i, node in enumerate(nodes):
+        _as_dict(node, f"/nodes/{i}")
+    return nodes
+
+
+def _visit(
+    walk: _Walk,
+    node: dict[str, Any],
+    i: int,
+    parent: _Node | None,
+    channels: tuple[Channel, ...],
+) -> _Node:
+    """Node ``i`` (``node``, under ``parent``, animated by ``channels``) into the walk:
+    an object, a marker or an anchor of its owner (module docstring); the node, its
+    owner set for its children."""
+    at = f"/nodes/{i}"
+    raw, name = walk.names[i]
+    shown = _clip(repr(raw))
+    local = _transform(node, at, channels)
+    W0 = (parent.W0 if parent else np.eye(4)) @ local.at(np.zeros(1))[0]
+    if not np.all(np.isfinite(W0)):
+        raise _Bad(f"{at}: its world transform overflows (not finite): absurd numbers")
+    me = _Node(i, name, parent, local, W0)
+    me.animated = local.animated or bool(parent and parent.animated)
+    if name in walk.seen_names:
+        j = walk.seen_names[name]
+        walk.problems.append(
+            GltfProblem(
+                walk.where(i),
+                f"nodes {j} ({_clip(repr(walk.names[j][0]))}) and {i} ({shown}) both give the"
+                f" object name {_clip(repr(name))}: rename one in the file (object names"
+                " are unique)",
+            )
+        )
+    walk.seen_names.setdefault(name, i)
+    ov = walk.overrides.get(i, GltfNodeSpec())
+    me.owner = parent.owner if parent else None
+    me.moves_in_owner = local.animated or bool(
+        parent and parent is not parent.owner and parent.moves_in_owner
+    )
+    try:
+        is_object = _place(walk, me, node, ov)
+    except np.linalg.LinAlgError:
+        raise _Bad(f"{at} ({shown}): its transform is singular (a zero scale?)") from None
+    except ValidationError as exc:
+        raise _Bad(f"{at} ({shown}): {_first_error(exc)}") from None
+    if is_object:
+        me.owner = me
+        me.moves_in_owner = False
+    return me
+
+
+def _place(walk: _Walk, me: _Node, node: dict[str, Any], ov: GltfNodeSpec) -> bool:
+    """Make ``me`` an object (a mesh with triangles, or a marker) or an anchor of its
+    owner, or both (a mesh fixed in its owner); True when it is an object."""
+    at = f"/nodes/{me.index}"
+    is_object = False
+    if "mesh" in node:
+        V, F, mat = _mesh(walk.doc, walk.buf, node["mesh"], f"{at}/mesh")
+        _count_mesh(walk, V, F, at)
+        if F.shape[0]:
+            is_object = True
+            _add_mesh_object(walk, me, ov, V, F, mat)
+    links = walk.links
+    if not is_object:
+        if me.owner is not None and not me.moves_in_owner:
+            _anchor(walk.anchors, me.owner, me)
+        elif me.owner is not None and _fixed_in(me, me.owner, links):
+            _anchor(walk.anchors, me.owner, me)
+        else:
+            is_object = True
+            _add_marker(walk.out, me, ov, walk.spec, links)
+    elif me.owner is not None and (not me.moves_in_owner or _fixed_in(me, me.owner, links)):
+        _anchor(walk.anchors, me.owner, me)
+    return is_object
+
+
+def _count_mesh(walk: _Walk, V: np.ndarray, F: np.ndarray, at: str) -> None:
+    """Count a node's mesh (vertices ``V`` (n, 3), triangles ``F`` (m, 3)) against
+    ``max_mesh_bytes``: every instance of a mesh is a mesh of its own in the scene."""
+    walk.instanced += MESH_ITEM_BYTES * (V.shape[0] + F.shape[0])
+    if walk.instanced > walk.limits.max_mesh_bytes:
+        raise _Bad(
+            f"{at}/mesh: the nodes' meshes so far (each instance counted, at"
+            f" {MESH_ITEM_BYTES} bytes a vertex and a triangle) take"
+            f" {walk.instanced / 2**20:.3g} MiB, over the limit of"
+            f" {walk.limits.max_mesh_bytes / 2**20:.3g} MiB (--max-mesh-mb)"
+        )
 
 
 def _first_error(exc: ValidationError) -> str:
@@ -1118,18 +1202,28 @@ def _world_z(W: np.ndarray) -> np.ndarray:
 
 
 def _add_mesh_object(
-    out: GltfScene,
-    me: _Node,
-    ov: GltfNodeSpec,
-    spec: GltfSpec,
-    doc: dict[str, Any],
-    V: np.ndarray,
-    F: np.ndarray,
-    mat: int | None,
-    problems: list[GltfProblem],
-    loc: Loc,
-    links: _Links,
+    walk: _Walk, me: _Node, ov: GltfNodeSpec, V: np.ndarray, F: np.ndarray, mat: int | None
 ) -> None:
+    """Add the object of mesh node ``me``: its frame (the node's rotation, the box's
+    centre; a capsule's longest side on z), its shape, its motion and its mesh.
+
+    Parameters
+    ----------
+    walk : _Walk
+        The walk it is added to (``out``; its problems, counted links).
+    me : _Node
+        The node (its ``T_wo`` is set here).
+    ov : GltfNodeSpec
+        The node's override (an empty one without).
+    V : (n, 3) float
+        The mesh's vertices (glTF's node frame, y up).
+    F : (m, 3) int
+        Its triangles.
+    mat : int or None
+        The glTF material of its first primitive.
+    """
+    out, spec, doc, problems, links = walk.out, walk.spec, walk.doc, walk.problems, walk.links
+    loc = walk.where(me.index)
     # the node's frame and its mesh with the same axis change: an unturned node has an
     # unturned object (``world_from_yup``), the world points are the same
     Wz = _YZ @ me.W0 @ _ZY
