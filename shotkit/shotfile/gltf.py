@@ -470,83 +470,135 @@ class _Buffers:
         ``most``: the largest count it may have."""
         i, acc = _item(self.doc, "accessors", ref, ptr, "accessor")
         at = f"/accessors/{i}"
-        kind = acc.get("type")
-        if not isinstance(kind, str) or kind not in _WIDTH:
-            raise _Bad(f"{at}/type: expected an accessor type (SCALAR, VEC3...), got {_show(kind)}")
-        if kinds and kind not in kinds:
-            raise _Bad(f"{ptr}: accessor {i} is a {kind}, expected {' or '.join(kinds)}")
-        if "sparse" in acc:
-            raise _Bad(f"{at}: a sparse accessor: not read")
-        ctype = acc.get("componentType")
-        if not isinstance(ctype, int) or isinstance(ctype, bool) or ctype not in _COMPONENTS:
-            raise _Bad(
-                f"{at}/componentType: expected a component type (5120 to 5126), got {_show(ctype)}"
-            )
-        if "count" not in acc:
-            raise _Bad(f"{at}: no count")
-        count, width = _int(acc["count"], f"{at}/count"), _WIDTH[kind]
-        if most is not None and count > most:
-            raise _Bad(f"{ptr}: accessor {i} has {_n(count)} elements, over the limit of {most}")
-        dtype = np.dtype(_COMPONENTS[ctype]).newbyteorder("<")
-        item = dtype.itemsize * width
-        normalized = acc.get("normalized", False)
-        if not isinstance(normalized, bool):
-            raise _Bad(f"{at}/normalized: expected true or false, got {_show(normalized)}")
+        layout = _layout(acc, i, at, ptr, kinds, most)
         if i in self._accessors:
             return self._accessors[i]
         if "bufferView" not in acc:
-            # zeros (glTF's rule): as many bytes as a buffer of them would take
-            if count * item > self.limit:
-                raise _Bad(
-                    f"{at}: {_n(count)} elements without a bufferView: {count * item / 2**20:.3g}"
-                    f" MiB, over the limit of {self.limit / 2**20:.3g} MiB (--max-mesh-mb)"
-                )
-            self._decode(count * width, at)
-            out = np.zeros((count, width))
+            out = self._zeros(layout, at)
         else:
-            v, view = _item(
-                self.doc, "bufferViews", acc["bufferView"], f"{at}/bufferView", "buffer view"
-            )
-            vt = f"/bufferViews/{v}"
-            data = self.buffer(view.get("buffer", 0), f"{vt}/buffer")
-            offset = _int(view.get("byteOffset", 0), f"{vt}/byteOffset")
-            if "byteLength" not in view:
-                raise _Bad(f"{vt}: no byteLength")
-            length = _int(view["byteLength"], f"{vt}/byteLength")
-            if offset + length > len(data):
-                raise _Bad(
-                    f"{vt}: bytes {_n(offset)} to {_n(offset + length)} of a buffer of {len(data)}:"
-                    " runs past its end"
-                )
-            stride = _int(view.get("byteStride", 0), f"{vt}/byteStride", 0, 252)
-            if stride and stride < item:
-                raise _Bad(
-                    f"{vt}/byteStride: {stride} bytes, less than one element of accessor"
-                    f" {i} ({item} bytes)"
-                )
-            stride = stride or item
-            start = offset + _int(acc.get("byteOffset", 0), f"{at}/byteOffset")
-            end = start + stride * (count - 1) + item if count else start
-            if end > offset + length:
-                raise _Bad(
-                    f"{at}: {_n(count)} elements need {_n(end - offset)} bytes of buffer view {v},"
-                    f" which has {_n(length)}: runs past its end"
-                )
-            self._decode(count * width, at)
-            raw = np.ndarray(
-                (count, width),
-                dtype=dtype,
-                buffer=data,
-                offset=start,
-                strides=(stride, dtype.itemsize),
-            )
-            out = raw.astype(np.float64 if ctype == 5126 else np.int64)
-            if normalized and ctype != 5126:
-                out = _denormalize(out.astype(np.float64), ctype)
+            out = self._viewed(acc, layout, i, at)
         if out.dtype == np.float64 and not np.all(np.isfinite(out)):
             raise _Bad(f"{at}: holds numbers that are not finite")
         self._accessors[i] = out
         return out
+
+    def _zeros(self, layout: _Layout, at: str) -> np.ndarray:
+        """The zeros (count, width) of an accessor without a bufferView (glTF's rule),
+        charged as the bytes a buffer of them would take."""
+        count, width, item = layout.count, layout.width, layout.item
+        if count * item > self.limit:
+            raise _Bad(
+                f"{at}: {_n(count)} elements without a bufferView: {count * item / 2**20:.3g}"
+                f" MiB, over the limit of {self.limit / 2**20:.3g} MiB (--max-mesh-mb)"
+            )
+        self._decode(count * width, at)
+        return np.zeros((count, width))
+
+    def _viewed(self, acc: dict[str, Any], layout: _Layout, i: int, at: str) -> np.ndarray:
+        """The elements (count, width) of accessor ``i`` (``acc``, at ``at``) read from
+        its buffer view, bounds and stride checked first: float64 for floats (and
+        normalized integers, in [-1, 1]), else int64."""
+        count, width, ctype = layout.count, layout.width, layout.ctype
+        dtype, item, normalized = layout.dtype, layout.item, layout.normalized
+        v, view = _item(
+            self.doc, "bufferViews", acc["bufferView"], f"{at}/bufferView", "buffer view"
+        )
+        vt = f"/bufferViews/{v}"
+        data = self.buffer(view.get("buffer", 0), f"{vt}/buffer")
+        offset = _int(view.get("byteOffset", 0), f"{vt}/byteOffset")
+        if "byteLength" not in view:
+            raise _Bad(f"{vt}: no byteLength")
+        length = _int(view["byteLength"], f"{vt}/byteLength")
+        if offset + length > len(data):
+            raise _Bad(
+                f"{vt}: bytes {_n(offset)} to {_n(offset + length)} of a buffer of {len(data)}:"
+                " runs past its end"
+            )
+        stride = _int(view.get("byteStride", 0), f"{vt}/byteStride", 0, 252)
+        if stride and stride < item:
+            raise _Bad(
+                f"{vt}/byteStride: {stride} bytes, less than one element of accessor"
+                f" {i} ({item} bytes)"
+            )
+        stride = stride or item
+        start = offset + _int(acc.get("byteOffset", 0), f"{at}/byteOffset")
+        end = start + stride * (count - 1) + item if count else start
+        if end > offset + length:
+            raise _Bad(
+                f"{at}: {_n(count)} elements need {_n(end - offset)} bytes of buffer view {v},"
+                f" which has {_n(length)}: runs past its end"
+            )
+        self._decode(count * width, at)
+        raw = np.ndarray(
+            (count, width),
+            dtype=dtype,
+            buffer=data,
+            offset=start,
+            strides=(stride, dtype.itemsize),
+        )
+        out = raw.astype(np.float64 if ctype == 5126 else np.int64)
+        if normalized and ctype != 5126:
+            out = _denormalize(out.astype(np.float64), ctype)
+        return out
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """How an accessor's elements are read.
+
+    Attributes
+    ----------
+    count : int
+        Its elements.
+    width : int
+        Numbers an element (1 for SCALAR, 3 for VEC3, 16 for MAT4...).
+    ctype : int
+        glTF's component type (5120 to 5126).
+    dtype : numpy.dtype
+        The little-endian type of a number.
+    item : int
+        Bytes of one element.
+    normalized : bool
+        Integers read as fractions of their range.
+    """
+
+    count: int
+    width: int
+    ctype: int
+    dtype: np.dtype
+    item: int
+    normalized: bool
+
+
+def _layout(
+    acc: dict[str, Any], i: int, at: str, ptr: str, kinds: tuple[str, ...], most: int | None
+) -> _Layout:
+    """Accessor ``i`` (``acc``, at ``at``; referenced at ``ptr``) checked: a type of
+    ``kinds`` (any when empty), not sparse, a component type, at most ``most`` elements
+    (None: no bound); how its elements are read."""
+    kind = acc.get("type")
+    if not isinstance(kind, str) or kind not in _WIDTH:
+        raise _Bad(f"{at}/type: expected an accessor type (SCALAR, VEC3...), got {_show(kind)}")
+    if kinds and kind not in kinds:
+        raise _Bad(f"{ptr}: accessor {i} is a {kind}, expected {' or '.join(kinds)}")
+    if "sparse" in acc:
+        raise _Bad(f"{at}: a sparse accessor: not read")
+    ctype = acc.get("componentType")
+    if not isinstance(ctype, int) or isinstance(ctype, bool) or ctype not in _COMPONENTS:
+        raise _Bad(
+            f"{at}/componentType: expected a component type (5120 to 5126), got {_show(ctype)}"
+        )
+    if "count" not in acc:
+        raise _Bad(f"{at}: no count")
+    count, width = _int(acc["count"], f"{at}/count"), _WIDTH[kind]
+    if most is not None and count > most:
+        raise _Bad(f"{ptr}: accessor {i} has {_n(count)} elements, over the limit of {most}")
+    dtype = np.dtype(_COMPONENTS[ctype]).newbyteorder("<")
+    item = dtype.itemsize * width
+    normalized = acc.get("normalized", False)
+    if not isinstance(normalized, bool):
+        raise _Bad(f"{at}/normalized: expected true or false, got {_show(normalized)}")
+    return _Layout(count, width, ctype, dtype, item, normalized)
 
 
 def _denormalize(v: np.ndarray, ctype: int) -> np.ndarray:
