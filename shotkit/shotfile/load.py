@@ -26,7 +26,7 @@ from shotkit.shotfile.gltf import GltfScene
 from shotkit.shotfile.planning import DENSE_STEP, MIN_LAYERS, FollowPlanSpec
 from shotkit.shotfile.profiles import ProfileConflict, resolve_control
 from shotkit.shotfile.registry import Kinds
-from shotkit.shotfile.scene import MeshSpec, ObjectSpec, SceneSpec
+from shotkit.shotfile.scene import GltfSpec, MeshSpec, ObjectSpec, SceneSpec
 from shotkit.shotfile.secondary import SECONDARY
 from shotkit.shotfile.shot import CameraSpec, OutputSpec, ShotSpec, shot_model
 from shotkit.shotfile.validation import validate
@@ -202,19 +202,8 @@ def _check_scene(
     seen: dict[str, int] = {}
     gltf = GltfScene()
     if scene.gltf is not None:
-        from shotkit.shotfile.gltf import read_gltf
-
-        gltf, found = read_gltf(scene.gltf, base, limits)
-        problems += [src.problem(p.loc, p.message) for p in found]
-        own = {o.name: i for i, o in enumerate(scene.objects)}
-        for o in gltf.objects:
-            if o.name in own:
-                problems.append(
-                    src.problem(
-                        ("objects", own[o.name], "name"),
-                        f"object name '{o.name}' is also a node of {scene.gltf.path}",
-                    )
-                )
+        gltf, found = _gltf_objects(scene.gltf, scene.objects, src, base, limits)
+        problems += found
     names = {o.name for o in scene.objects} | {o.name for o in gltf.objects}
     for i, obj in enumerate(scene.objects):
         if obj.name in seen:
@@ -226,55 +215,12 @@ def _check_scene(
             )
         seen.setdefault(obj.name, i)
         if isinstance(obj.shape, MeshSpec):
-            mpath = (base / obj.shape.path).resolve()
-            files.append(mpath)
-            if path_exists(mpath) and not path_is_file(mpath):
-                problems.append(
-                    src.problem(
-                        ("objects", i, "shape", "path"),
-                        f"not a regular file: {obj.shape.path}",
-                    )
-                )
-            elif not path_is_file(mpath):
-                problems.append(
-                    src.problem(
-                        ("objects", i, "shape", "path"), f"mesh file not found: {obj.shape.path}"
-                    )
-                )
-            else:
-                if mpath.suffix.lower() in (".gltf", ".glb"):
-                    from shotkit.shotfile.gltf import referenced_files
-
-                    files.extend(referenced_files(mpath))  # its buffers and images
-                try:
-                    meshes[obj.name] = _load_mesh(mpath, obj.shape.scale, limits, files)
-                except Exception as exc:  # trimesh raises many kinds
-                    problems.append(
-                        src.problem(
-                            ("objects", i, "shape", "path"),
-                            f"cannot read mesh {obj.shape.path}: {exc}",
-                        )
-                    )
+            at: Loc = ("objects", i, "shape", "path")
+            problem = _read_mesh(obj.name, obj.shape, base, limits, meshes, files)
+            if problem is not None:
+                problems.append(src.problem(at, problem))
         if obj.attached_to is not None:
-            parents = {o.name: o.attached_to for o in scene.objects}
-            chain: list[str] = [obj.name]
-            cur: str | None = obj.attached_to
-            while cur is not None and cur in names and cur not in chain:
-                chain.append(cur)
-                cur = parents.get(cur)  # a glTF object is attached to nothing
-            if obj.attached_to not in names:
-                problems.append(
-                    src.problem(
-                        ("objects", i, "attached_to"), f"unknown object '{obj.attached_to}'"
-                    )
-                )
-            elif cur is not None and cur in chain:
-                problems.append(
-                    src.problem(
-                        ("objects", i, "attached_to"),
-                        f"attachment loop: {' -> '.join([*chain, cur])}",
-                    )
-                )
+            problems += _attachment_problems(scene, i, names, src)
         if obj.motion is not None and obj.motion.kind == "circle":
             c, p = obj.motion.centre, obj.pose.position
             if (c[0] - p[0]) ** 2 + (c[1] - p[1]) ** 2 < 1e-12:
@@ -294,6 +240,85 @@ def _check_scene(
     full._tracks = dict(gltf.tracks)
     full._files = [*files, *gltf.files]
     return full, meshes
+
+
+def _gltf_objects(
+    spec: GltfSpec, objects: list[ObjectSpec], src: Located, base: Path, limits: Limits
+) -> tuple[GltfScene, list[str]]:
+    """The objects of a scene's ``gltf:`` file (``spec``, relative to ``base``), and the
+    problems (located in ``src``) of the file and of its object names taken by the
+    scene's own ``objects``."""
+    from shotkit.shotfile.gltf import read_gltf
+
+    problems: list[str] = []
+    gltf, found = read_gltf(spec, base, limits)
+    problems += [src.problem(p.loc, p.message) for p in found]
+    own = {o.name: i for i, o in enumerate(objects)}
+    for o in gltf.objects:
+        if o.name in own:
+            problems.append(
+                src.problem(
+                    ("objects", own[o.name], "name"),
+                    f"object name '{o.name}' is also a node of {spec.path}",
+                )
+            )
+    return gltf, problems
+
+
+def _read_mesh(
+    name: str,
+    shape: MeshSpec,
+    base: Path,
+    limits: Limits,
+    meshes: dict[str, tuple[np.ndarray, np.ndarray]],
+    files: list[Path],
+) -> str | None:
+    """Read the mesh file of object ``name`` (``shape.path``, relative to ``base``) into
+    ``meshes[name]`` (vertices (n, 3) m, faces (m, 3)), and append the files it reads to
+    ``files``; the problem of its path, or None.
+
+    Returns
+    -------
+    str or None
+        What is wrong with the file (not a regular file, not found, unreadable).
+    """
+    mpath = (base / shape.path).resolve()
+    files.append(mpath)
+    if path_exists(mpath) and not path_is_file(mpath):
+        return f"not a regular file: {shape.path}"
+    if not path_is_file(mpath):
+        return f"mesh file not found: {shape.path}"
+    if mpath.suffix.lower() in (".gltf", ".glb"):
+        from shotkit.shotfile.gltf import referenced_files
+
+        files.extend(referenced_files(mpath))  # its buffers and images
+    try:
+        meshes[name] = _load_mesh(mpath, shape.scale, limits, files)
+    except Exception as exc:  # trimesh raises many kinds
+        return f"cannot read mesh {shape.path}: {exc}"
+    return None
+
+
+def _attachment_problems(scene: SceneSpec, i: int, names: set[str], src: Located) -> list[str]:
+    """The problem of object ``i``'s ``attached_to`` (located in ``src``): an unknown
+    object (``names``: the scene's and its glTF file's) or an attachment loop."""
+    obj = scene.objects[i]
+    parents = {o.name: o.attached_to for o in scene.objects}
+    chain: list[str] = [obj.name]
+    cur: str | None = obj.attached_to
+    while cur is not None and cur in names and cur not in chain:
+        chain.append(cur)
+        cur = parents.get(cur)  # a glTF object is attached to nothing
+    if obj.attached_to not in names:
+        return [src.problem(("objects", i, "attached_to"), f"unknown object '{obj.attached_to}'")]
+    if cur is not None and cur in chain:
+        return [
+            src.problem(
+                ("objects", i, "attached_to"),
+                f"attachment loop: {' -> '.join([*chain, cur])}",
+            )
+        ]
+    return []
 
 
 def _ref_problems(entry: Strict, base: Loc, objs: dict[str, ObjectSpec], src: Located) -> list[str]:
