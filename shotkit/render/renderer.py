@@ -95,8 +95,8 @@ class Renderer(Closing):
         Intrinsics and resolution of every image.
     background : (3,) float
         Clear colour, linear RGB in [0, 1].
-    znear, zfar : float
-        Clipping distances (m).
+    clip : (float, float)
+        Near and far clipping distances (m).
     shadows : bool
         Directional and spot lights cast shadows in :meth:`render`.
     gradient : ((3,) float, (3,) float), optional
@@ -119,8 +119,7 @@ class Renderer(Closing):
         camera: PinholeCamera,
         *,
         background: tuple[float, float, float] = DEFAULT_BACKGROUND,
-        znear: float = DEFAULT_ZNEAR,
-        zfar: float = DEFAULT_ZFAR,
+        clip: tuple[float, float] = (DEFAULT_ZNEAR, DEFAULT_ZFAR),
         shadows: bool = False,
         gradient: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None,
         grid: GridLines | None = None,
@@ -128,6 +127,7 @@ class Renderer(Closing):
     ) -> None:
         self.world = world
         self.camera = camera
+        znear, zfar = clip
         self._znear = znear
         self._view = camera  # the intrinsics rendered through (a zoom changes them)
         self.shadows = shadows

@@ -207,6 +207,25 @@ class RenderSensor(Closing):
         self._last = None
 
 
+@dataclass(frozen=True)
+class Lambert:
+    """The shading of ``FakeSensor``'s sphere: ``gray = ambient + albedo * max(0, n . l)``.
+
+    Attributes
+    ----------
+    albedo : float
+        The diffuse reflectance (gray of a surface facing the light, before falloff).
+    ambient : float
+        Gray added on every lit or unlit point of the sphere.
+    falloff : bool
+        Divide the diffuse term by the squared distance (m^2) to the light.
+    """
+
+    albedo: float = 0.8
+    ambient: float = 0.02
+    falloff: bool = False
+
+
 class FakeSensor:
     """A Lambertian sphere under a point light, computed analytically in numpy.
 
@@ -227,6 +246,15 @@ class FakeSensor:
         Light position (world).
     camera : PinholeCamera
         Scaled to ``resolution``.
+    resolution : (int, int)
+        Width and height (px) of the images.
+    target : str
+        The object name the mask is of (and, with ``world``, the object followed).
+    shading : Lambert
+        Albedo, ambient term and light falloff of the sphere.
+    world : World, optional
+        The world whose ``target`` the sphere follows over time (else it stays at
+        ``centre``).
     """
 
     def __init__(
@@ -238,9 +266,7 @@ class FakeSensor:
         resolution: tuple[int, int] = DEFAULT_RESOLUTION,
         *,
         target: str = "sphere",
-        albedo: float = 0.8,
-        ambient: float = 0.02,
-        falloff: bool = False,
+        shading: Lambert = Lambert(),
         world: World | None = None,
     ) -> None:
         self._camera = camera.scaled(int(resolution[0]), int(resolution[1]))
@@ -248,9 +274,9 @@ class FakeSensor:
         self.radius = float(radius)
         self.light = np.asarray(light, dtype=np.float64)
         self.target = target
-        self.albedo = float(albedo)
-        self.ambient = float(ambient)
-        self.falloff = bool(falloff)
+        self.albedo = float(shading.albedo)
+        self.ambient = float(shading.ambient)
+        self.falloff = bool(shading.falloff)
         self._world = world
         x, y = pixel_grid(self._camera)
         self._rays = np.stack(np.broadcast_arrays(x[None, :], y[:, None], np.ones((1, 1))), -1)
