@@ -137,8 +137,22 @@ def _camera(scene: ExportScene) -> Any:
 def _add_camera_node(
     gltf: Any, blob: _Blob, anim: Any, scene: ExportScene, time_acc: int | None
 ) -> None:
-    """Node 0: the camera at frame 0 (y up, looking down its -z), the lens in its
-    extras; with keys (``time_acc``) its translation, rotation and zoom channels."""
+    """Node 0: the camera at frame 0 (y up, looking down its -z), the lens in its extras.
+
+    Parameters
+    ----------
+    gltf : pygltflib.GLTF2
+        The document (its nodes, scene and extensions used).
+    blob : _Blob
+        The binary chunk the channels' values go in.
+    anim : pygltflib.Animation
+        The animation the channels go in.
+    scene : ExportScene
+        The camera's poses (F, 4, 4) and vertical fields of view (F,) in degrees.
+    time_acc : int or None
+        The accessor of the frame times (s); None (one frame or none): no channels, else
+        translation and rotation, and the ``yfov`` pointer (radians) of a zoom.
+    """
     import pygltflib as g
 
     cam = scene.camera
@@ -201,8 +215,24 @@ def _add_mesh(gltf: Any, blob: _Blob, obj: ExportObject) -> int:
 def _add_object(
     gltf: Any, blob: _Blob, anim: Any, obj: ExportObject, frames: int, time_acc: int | None
 ) -> None:
-    """Append the node of ``obj`` (a scene root) with its mesh, posed at frame 0 (of
-    ``frames``); a moving one gets translation (and, when it turns, rotation) channels."""
+    """Append the node of ``obj`` (a scene root) with its mesh, posed at frame 0.
+
+    Parameters
+    ----------
+    gltf : pygltflib.GLTF2
+        The document (its meshes, materials, nodes and scene).
+    blob : _Blob
+        The binary chunk the mesh and the channels' values go in.
+    anim : pygltflib.Animation
+        The animation its channels go in.
+    obj : ExportObject
+        The object: its mesh (object frame, m) and its poses (F, 4, 4), world z up.
+    frames : int
+        F (0: the object is posed at the identity).
+    time_acc : int or None
+        The accessor of the frame times (s); a moving object gets translation (and,
+        when it turns, rotation) channels on them.
+    """
     import pygltflib as g
 
     mesh = _add_mesh(gltf, blob, obj)

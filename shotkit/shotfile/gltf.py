@@ -573,9 +573,23 @@ class _Layout:
 def _layout(
     acc: dict[str, Any], i: int, at: str, ptr: str, kinds: tuple[str, ...], most: int | None
 ) -> _Layout:
-    """Accessor ``i`` (``acc``, at ``at``; referenced at ``ptr``) checked: a type of
-    ``kinds`` (any when empty), not sparse, a component type, at most ``most`` elements
-    (None: no bound); how its elements are read."""
+    """An accessor checked, in the order its messages are told; how its elements are read.
+
+    Parameters
+    ----------
+    acc : dict
+        The accessor's JSON object.
+    i : int
+        Its index in ``/accessors``.
+    at : str
+        Its JSON pointer (``/accessors/<i>``).
+    ptr : str
+        The JSON pointer of the reference to it.
+    kinds : tuple of str
+        The types it may have (SCALAR, VEC3...; empty: any).
+    most : int or None
+        The largest count it may have (None: no bound).
+    """
     kind = acc.get("type")
     if not isinstance(kind, str) or kind not in _WIDTH:
         raise _Bad(f"{at}/type: expected an accessor type (SCALAR, VEC3...), got {_show(kind)}")
@@ -1132,9 +1146,27 @@ def _visit(
     parent: _Node | None,
     channels: tuple[Channel, ...],
 ) -> _Node:
-    """Node ``i`` (``node``, under ``parent``, animated by ``channels``) into the walk:
-    an object, a marker or an anchor of its owner (module docstring); the node, its
-    owner set for its children."""
+    """Node ``i`` into the walk: an object, a marker or an anchor of its owner (module
+    docstring).
+
+    Parameters
+    ----------
+    walk : _Walk
+        The walk (its problems get a name given twice).
+    node : dict
+        The node's JSON object.
+    i : int
+        Its index in ``/nodes``.
+    parent : _Node or None
+        The node it hangs under (None: a root of the scene).
+    channels : tuple of Channel
+        The animation channels of the node (empty: not animated).
+
+    Returns
+    -------
+    _Node
+        The node, its world transform at t = 0 (y up) and its owner set for its children.
+    """
     at = f"/nodes/{i}"
     raw, name = walk.names[i]
     shown = _clip(repr(raw))

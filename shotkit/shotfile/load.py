@@ -245,9 +245,28 @@ def _check_scene(
 def _gltf_objects(
     spec: GltfSpec, objects: list[ObjectSpec], src: Located, base: Path, limits: Limits
 ) -> tuple[GltfScene, list[str]]:
-    """The objects of a scene's ``gltf:`` file (``spec``, relative to ``base``), and the
-    problems (located in ``src``) of the file and of its object names taken by the
-    scene's own ``objects``."""
+    """The objects of a scene's ``gltf:`` file and the problems it brings.
+
+    Parameters
+    ----------
+    spec : GltfSpec
+        The scene's ``gltf:`` entry.
+    objects : list of ObjectSpec
+        The scene's own objects (a glTF object may not take one of their names).
+    src : Located
+        The scene's YAML, where the problems are located.
+    base : Path
+        The folder ``spec.path`` is relative to.
+    limits : Limits
+        The size limits of the file and its meshes.
+
+    Returns
+    -------
+    GltfScene
+        What the file adds (empty when it cannot be read).
+    list of str
+        The problems of the file, then of the names it takes, each ``file:line:col: ...``.
+    """
     from shotkit.shotfile.gltf import read_gltf
 
     problems: list[str] = []
@@ -273,9 +292,23 @@ def _read_mesh(
     meshes: dict[str, tuple[np.ndarray, np.ndarray]],
     files: list[Path],
 ) -> str | None:
-    """Read the mesh file of object ``name`` (``shape.path``, relative to ``base``) into
-    ``meshes[name]`` (vertices (n, 3) m, faces (m, 3)), and append the files it reads to
-    ``files``; the problem of its path, or None.
+    """Read the mesh file of object ``name`` into ``meshes[name]``; the problem of its
+    path, or None.
+
+    Parameters
+    ----------
+    name : str
+        The object's name.
+    shape : MeshSpec
+        Its shape: the file (``path``, relative to ``base``) and its ``scale``.
+    base : Path
+        The scene file's folder.
+    limits : Limits
+        The size limits of a mesh.
+    meshes : dict of str to ((n, 3) float, (m, 3) int)
+        Vertices (scaled, m) and faces by object name: this one is added.
+    files : list of Path
+        The files the load reads: the mesh file and those it names are appended.
 
     Returns
     -------
