@@ -86,64 +86,70 @@ def evaluate(
     """
     out: list[CheckResult] = []
     for i, v in enumerate(spec):
-        name = v.name
-        f = traj.metrics.get(f"visibility:{name}")
-        at = (*loc, i)
-        frames = f[np.isfinite(f)] if f is not None else np.zeros(0)
-        times = traj.t[np.isfinite(f)] if f is not None else np.zeros(0)
-        if v.since == "seen" and frames.size:
-            keep = counted_frames(frames, v.below)
-            if keep is None:  # never in sight: every frame is poor
-                out.append(
-                    CheckResult(
-                        f"visibility.{name}.share_below"
-                        if v.share_below is not None
-                        else f"visibility.{name}.min",
-                        float(frames.max()),
-                        f">= {fmt(v.below)} on some frame",
-                        False,
-                        f"{name} never {fmt(v.below)} visible (at most {fmt(frames.max())})",
-                        (*at, "since"),
-                        worst_time=float(times[int(np.argmin(frames))]),
-                    )
-                )
-                continue
-            frames, times = frames[keep], times[keep]
-        if v.min is not None:
-            if frames.size == 0:
-                out.append(
-                    CheckResult(
-                        f"visibility.{name}.min",
-                        None,
-                        f">= {fmt(v.min)}",
-                        False,
-                        f"visibility of {name}: not measured",
-                        (*at, "min"),
-                    )
-                )
-            else:
-                k = int(np.argmin(frames))
-                out.append(
-                    at_least(
-                        f"visibility.{name}.min",
-                        float(frames[k]),
-                        v.min,
-                        (*at, "min"),
-                        f"least visible fraction of {name}",
-                        worst_time=float(times[k]),
-                    )
-                )
-        if v.share_below is not None:
-            share = float(np.mean(frames < v.below)) if frames.size else None
-            worst = float(times[int(np.argmin(frames))]) if frames.size else None
-            out.append(
-                at_most(
-                    f"visibility.{name}.share_below",
-                    share,
-                    v.share_below,
-                    (*at, "share_below"),
-                    f"share of frames with {name} under {fmt(v.below)} visible",
-                    worst_time=worst,
-                )
-            )
+        out += _target(v, traj, (*loc, i))
     return out
+
+
+def _target(v: VisibilityExpect, traj: Trajectory, at: Loc) -> list[CheckResult]:
+    """One target's gates: its counted frames (``since``), then ``min``, ``share_below``."""
+    name = v.name
+    f = traj.metrics.get(f"visibility:{name}")
+    frames = f[np.isfinite(f)] if f is not None else np.zeros(0)
+    times = traj.t[np.isfinite(f)] if f is not None else np.zeros(0)
+    if v.since == "seen" and frames.size:
+        keep = counted_frames(frames, v.below)
+        if keep is None:  # never in sight: every frame is poor
+            return [
+                CheckResult(
+                    f"visibility.{name}.share_below"
+                    if v.share_below is not None
+                    else f"visibility.{name}.min",
+                    float(frames.max()),
+                    f">= {fmt(v.below)} on some frame",
+                    False,
+                    f"{name} never {fmt(v.below)} visible (at most {fmt(frames.max())})",
+                    (*at, "since"),
+                    worst_time=float(times[int(np.argmin(frames))]),
+                )
+            ]
+        frames, times = frames[keep], times[keep]
+    out: list[CheckResult] = []
+    if v.min is not None:
+        out.append(_least(v, frames, times, at))
+    if v.share_below is not None:
+        share = float(np.mean(frames < v.below)) if frames.size else None
+        worst = float(times[int(np.argmin(frames))]) if frames.size else None
+        out.append(
+            at_most(
+                f"visibility.{name}.share_below",
+                share,
+                v.share_below,
+                (*at, "share_below"),
+                f"share of frames with {name} under {fmt(v.below)} visible",
+                worst_time=worst,
+            )
+        )
+    return out
+
+
+def _least(v: VisibilityExpect, frames: Array, times: Array, at: Loc) -> CheckResult:
+    """The ``min`` gate on the counted frames (n,) at ``times`` (n,) in seconds."""
+    assert v.min is not None
+    if frames.size == 0:
+        return CheckResult(
+            f"visibility.{v.name}.min",
+            None,
+            f">= {fmt(v.min)}",
+            False,
+            f"visibility of {v.name}: not measured",
+            (*at, "min"),
+        )
+    k = int(np.argmin(frames))
+    return at_least(
+        f"visibility.{v.name}.min",
+        float(frames[k]),
+        v.min,
+        (*at, "min"),
+        f"least visible fraction of {v.name}",
+        worst_time=float(times[k]),
+    )
