@@ -14,7 +14,8 @@ the features are measured through it, the law returns ``(v, zeta)`` and
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -260,8 +261,594 @@ def _metrics_of(source: InequalitySource, ctx: StepContext) -> dict[str, float] 
     return None if metrics is None else metrics(ctx)
 
 
+@dataclass(frozen=True)
+class _Setup:
+    """What the loop knows of a plan before its first step (fixed for the run).
+
+    Attributes
+    ----------
+    task_moving : list of bool
+        Per task, whether an object of it moves.
+    moving, use_ff : bool
+        Whether any task moves; whether the feed-forward is on (and has a target).
+    static_prim : list of Primitive or None
+        Per task on static objects its primitive, placed once (None: a moving task).
+    use_qp : bool
+        The ``qp`` solver (else the projection law).
+    level_rows : list
+        The stacked rows of each image level (``Plan.level_rows``; qp only).
+    one_level : bool
+        Exactly one image level.
+    ineq_costs : list
+        The secondary costs that also give hard rows (``InequalitySource``).
+    row_sources : sequence
+        The row sources that are no cost (``Plan.rows``; qp only).
+    stateful : list of bool
+        Per secondary cost, whether it carries a state from step to step.
+    limited : list of int
+        The tasks with their own hard rows (``task.limits``).
+    hard_zones : bool
+        Whether a task has hard zone limits.
+    zoned : list of (str, (r,) int)
+        Per task with a dead or soft zone, its name and stacked rows.
+    brake : Braking or None
+        The braking the dampers assume (:func:`braking_of`).
+    zone_brake : ImageBraking or None
+        Its image part, for the zones' rows.
+    where : str
+        The shot, for messages.
+    report_every : int
+        Steps between two progress reports.
+    """
+
+    task_moving: list[bool]
+    moving: bool
+    use_ff: bool
+    static_prim: list[Primitive | None]
+    use_qp: bool
+    level_rows: list[Any]
+    one_level: bool
+    ineq_costs: list[Any]
+    row_sources: Sequence[InequalitySource]
+    stateful: list[bool]
+    limited: list[int]
+    hard_zones: bool
+    zoned: list[tuple[str, NDArray[np.intp]]]
+    brake: Braking | None
+    zone_brake: ImageBraking | None
+    where: str
+    report_every: int
+
+
+def _setup(plan: Plan) -> _Setup:
+    """The run's constants of ``plan`` (:class:`_Setup`); primitives of tasks on static
+    objects are placed here, once."""
+    world, ctrl = plan.world, plan.control
+    n_max = plan.n_steps + 1
+    task_moving = [any(world.is_moving(o) for o in task.source.objects) for task in plan.tasks]
+    moving = any(task_moving)
+    use_ff = moving and ctrl.feedforward != 0.0
+    report_every = max(1, n_max // 100)
+    where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
+
+    # Primitives of tasks on static objects do not change: place them once.
+    static_prim = [
+        None if mov else task.source.at(world, 0.0)
+        for task, mov in zip(plan.tasks, task_moving, strict=True)
+    ]
+    use_qp = ctrl.solver == "qp"
+    level_rows = plan.level_rows() if use_qp else []
+    one_level = len(level_rows) == 1
+    # costs that also give hard rows to the qp solver (obstacle velocity dampers)
+    ineq_costs = [wc.cost for wc in plan.secondary if isinstance(wc.cost, InequalitySource)]
+    # row sources that are no cost (Plan.rows): rows and metrics, never a gradient
+    row_sources = plan.rows if use_qp else ()
+    # costs that carry a state from step to step (StepContext.state <- CostEval.state)
+    stateful = [bool(getattr(wc.cost, "stateful", False)) for wc in plan.secondary]
+    limited = [j for j, task in enumerate(plan.tasks) if task.limits is not None]
+    hard_zones = any(t.zones is not None and t.zones.has_hard for t in plan.tasks)
+    # per task with a zone: 1 while each of its zoned rows is inside the dead zone
+    # (the shaping's slope is 0 there), for expect.hold
+    zoned = _zone_slices(plan)
+    brake = braking_of(ctrl, plan.dt)
+    zone_brake = None if brake is None else brake.image
+    return _Setup(
+        task_moving,
+        moving,
+        use_ff,
+        static_prim,
+        use_qp,
+        level_rows,
+        one_level,
+        ineq_costs,
+        row_sources,
+        stateful,
+        limited,
+        hard_zones,
+        zoned,
+        brake,
+        zone_brake,
+        where,
+        report_every,
+    )
+
+
+@dataclass(frozen=True)
+class _Columns:
+    """The per-step records of a run, allocated once for every step (``n_max`` rows);
+    step ``i`` writes row ``i``.
+
+    Attributes
+    ----------
+    t, lam, cond : (n_max,)
+        Time (s), gain (1/s), condition number.
+    T : (n_max, 4, 4)
+        Camera pose ``T_wc`` before the step.
+    s, s_star, e : (n_max, k)
+        Features, desired features, errors.
+    v : (n_max, 6)
+        Twist (camera frame; m/s, rad/s).
+    rank : (n_max,) int
+    costs : dict of str to (n_max,)
+        Each secondary cost's value.
+    by_cost : dict of (str, str) to (n_max,)
+        Metrics by (cost or row source, metric), allocated at their first report.
+    cost_columns, row_columns : list of dict of str to (n_max,)
+        The same, per cost and per row source, by metric.
+    qp_metrics : dict of str to (n_max,)
+        The qp solver's per-step report.
+    fov, rate : (n_max,) or None
+        With a zoom, the vertical field of view (degrees) and the zoom rate (1/s).
+    inside : dict of str to (n_max,)
+        Per zoned task, 1 while its zoned rows are inside the dead zone.
+    img_rows : list of (m, 2)
+        The image points of each step.
+    """
+
+    n_max: int
+    t: Array
+    T: Array
+    s: Array
+    s_star: Array
+    e: Array
+    v: Array
+    lam: Array
+    rank: NDArray[np.int64]
+    cond: Array
+    costs: dict[str, Array]
+    by_cost: dict[tuple[str, str], Array]
+    cost_columns: list[dict[str, Array]]
+    row_columns: list[dict[str, Array]]
+    qp_metrics: dict[str, Array]
+    fov: Array | None
+    rate: Array | None
+    inside: dict[str, Array]
+    img_rows: list[Array]
+
+
+def _columns(plan: Plan, setup: _Setup) -> _Columns:
+    """The empty per-step records of a run of ``plan`` (:class:`_Columns`)."""
+    ctrl = plan.control
+    n_max = plan.n_steps + 1
+    k = plan.dim
+    names = [wc.cost.name for wc in plan.secondary]
+    qp_keys: tuple[str, ...] = ("qp_active", "qp_sacrificed", "qp_slack")
+    if ctrl.safety_first:  # what gave way, and the largest slack of each tier
+        qp_keys += GAVE_WAY_METRICS
+    zoom = ctrl.zoom
+    return _Columns(
+        n_max=n_max,
+        t=np.empty(n_max),
+        T=np.empty((n_max, 4, 4)),
+        s=np.empty((n_max, k)),
+        s_star=np.empty((n_max, k)),
+        e=np.empty((n_max, k)),
+        v=np.empty((n_max, 6)),
+        lam=np.empty(n_max),
+        rank=np.empty(n_max, dtype=np.int64),
+        cond=np.empty(n_max),
+        costs={n: np.empty(n_max) for n in names},
+        by_cost={},  # (cost name, metric) -> per-step values
+        cost_columns=[{} for _ in plan.secondary],  # the same, per cost
+        row_columns=[{} for _ in setup.row_sources],
+        qp_metrics={key: np.full(n_max, np.nan) for key in qp_keys},
+        fov=np.empty(n_max) if zoom is not None else None,
+        rate=np.empty(n_max) if zoom is not None else None,
+        inside={f"zone_inside:{name}": np.empty(n_max) for name, _ in setup.zoned},
+        img_rows=[],
+    )
+
+
+@dataclass(slots=True)
+class _State:
+    """What the loop carries from step to step, and the step under way.
+
+    Attributes
+    ----------
+    T_wc : Pose (4, 4)
+        The camera pose (world from camera) at this step.
+    i : int
+        The step's index.
+    t : float
+        Its time (s).
+    T_cw : Pose (4, 4)
+        The inverse of ``T_wc``.
+    e1_initial : (nfree,) or None
+        The first step's ``L^+ e`` (None before it).
+    v_prev, v_prev2 : Twist (6,) or None
+        The twists one and two steps back (None: at rest), for the acceleration and jerk
+        bounds.
+    desired_prev, desired_prev2 : (nfree,) or None
+        The shaped law's previous desired twists (free axes).
+    log_z : float
+        ``ln z`` of the focal length (0 without a zoom).
+    u_prev, u_prev2 : (7,) or None
+        With a zoom, the whole control vectors (with ``zeta``) one and two steps back.
+    states : list
+        Per secondary cost, the state it handed back (``CostEval.state``).
+    seen : dict of int to StepContext
+        This step's context of each stateful cost (by ``id``), which its rows see.
+    """
+
+    T_wc: Pose
+    i: int = 0
+    t: float = 0.0
+    T_cw: Pose = field(default_factory=lambda: np.full((4, 4), np.nan))
+    e1_initial: Array | None = None
+    v_prev: Array | None = None
+    v_prev2: Array | None = None  # the twist before v_prev, for the jerk bounds (rest: None)
+    desired_prev: Array | None = None  # the shaped law's previous desired twist (free axes)
+    desired_prev2: Array | None = None  # and the one before
+    log_z: float = 0.0
+    u_prev: Array | None = None  # the whole control vector of the last step (with zeta)
+    u_prev2: Array | None = None  # and of the step before
+    states: list[object] = field(default_factory=list)
+    seen: dict[int, StepContext] = field(default_factory=dict)
+
+
+def _record_zones(setup: _Setup, cols: _Columns, stack: TaskStack, i: int) -> None:
+    """Step ``i``'s dead-zone flags: 1 while every zoned row of a task is inside."""
+    if setup.zoned and stack.slope is not None:
+        for name, zone_rows in setup.zoned:
+            cols.inside[f"zone_inside:{name}"][i] = float(not stack.slope[zone_rows].any())
+
+
+def _feedforward(
+    plan: Plan, setup: _Setup, stack: TaskStack, state: _State
+) -> tuple[Array | None, Array | None]:
+    """The targets' image motion of this step: ``(ds_target, ds_raw)`` (k,) or None.
+
+    ``ds_raw`` is the targets' motion the hard-limit rows need (with hard zones on a
+    moving task); ``ds_target`` the feed-forward the law adds (None when off), scaled by
+    the zones' slope (no feed-forward inside a dead zone).
+    """
+    ds_target = None
+    if setup.use_ff or (setup.moving and setup.hard_zones):
+        ff_parts = []
+        for j, (task, L_cur) in enumerate(zip(plan.tasks, stack.L_current, strict=True)):
+            if not setup.task_moving[j]:
+                ff_parts.append(np.zeros(task.dim))
+                continue
+            ff_parts.append(
+                _target_motion(
+                    plan,
+                    task,
+                    stack.primitives[j],
+                    state.T_cw,
+                    state.t,
+                    L_cur,
+                    stack.scales[j] if stack.scales else None,
+                )
+            )
+        ds_target = np.concatenate(ff_parts)
+    ds_raw = ds_target  # the hard-limit rows need the targets' motion in any case
+    if not setup.use_ff:
+        ds_target = None
+    elif ds_target is not None and stack.slope is not None:
+        ds_target = ds_target * stack.slope  # no feed-forward inside a dead zone
+    return ds_target, ds_raw
+
+
+def _step_context(plan: Plan, setup: _Setup, state: _State, sensor: Any) -> StepContext | None:
+    """One context for the costs and the row sources of this step (None: neither)."""
+    if plan.secondary or setup.row_sources:
+        return StepContext(
+            state.t,
+            state.T_wc,
+            plan.world,
+            _step_camera(plan, state.log_z),
+            sensor,
+            state.v_prev,
+            brake=setup.brake,
+            v_prev2=state.v_prev2,
+        )
+    return None
+
+
+def _secondary_gradient(
+    plan: Plan, setup: _Setup, cols: _Columns, state: _State, ctx: StepContext | None
+) -> Array | None:
+    """``sum_i w_i grad h_i`` (+ the costs' rates) of this step (6,) or, with a zoom, (7,)
+    (0 on the zoom); None without secondary costs. Records each cost's value and metrics
+    and hands a stateful cost its state."""
+    if not plan.secondary:
+        return None
+    assert ctx is not None
+    i = state.i
+    grad = np.zeros(6)
+    state.seen.clear()
+    for j, wc in enumerate(plan.secondary):
+        if setup.stateful[j]:
+            # its rows see the state its evaluation saw (the previous step's)
+            state.seen[id(wc.cost)] = sctx = ctx.with_state(state.states[j])
+            ev = wc.cost.evaluate(sctx)
+            state.states[j] = ev.state
+        else:
+            ev = wc.cost.evaluate(ctx)
+        cols.costs[wc.cost.name][i] = ev.value
+        grad += wc.weight * ev.gradient
+        if ev.rate is not None:
+            grad += ev.rate
+        if ev.metrics:
+            _record(cols.by_cost, cols.cost_columns[j], wc.cost.name, ev.metrics, i, cols.n_max)
+    if plan.control.zoom is not None:  # no cost acts on the focal length
+        grad = np.append(grad, 0.0)
+    return grad
+
+
+def _qp_rows(
+    plan: Plan,
+    setup: _Setup,
+    cols: _Columns,
+    state: _State,
+    ctx: StepContext | None,
+    stack: TaskStack,
+    ds_raw: Array | None,
+) -> list[Inequalities]:
+    """This step's constraint rows for the qp solver, in order: the costs' dampers, the
+    row sources' (whose metrics are recorded), the zones' hard limits, the tasks' own."""
+    zoom = plan.control.zoom
+    rows: list[Inequalities] = []
+    if ctx is not None:
+        for cost in setup.ineq_costs:
+            q = cost.inequalities(state.seen.get(id(cost), ctx))
+            if q is not None and q.G.shape[0]:
+                rows.append(q)
+    if setup.row_sources:
+        assert ctx is not None
+        rctx = ctx
+        for j, source in enumerate(setup.row_sources):
+            q = source.inequalities(rctx)
+            if q is not None and q.G.shape[0]:
+                rows.append(q)
+            _record(
+                cols.by_cost,
+                cols.row_columns[j],
+                _name_of(source),
+                _metrics_of(source, rctx),
+                state.i,
+                cols.n_max,
+            )
+    if setup.hard_zones:
+        q = _zone_rows(plan, stack, ds_raw, setup.zone_brake, state.v_prev)
+        if q.G.shape[0]:
+            rows.append(q)
+    for j in setup.limited:
+        rows.append(
+            _limit_rows(
+                plan,
+                plan.tasks[j],
+                stack.primitives[j],
+                state.T_cw,
+                state.t,
+                None if zoom is None else state.log_z,
+                setup.task_moving[j],
+            )
+        )
+    return rows
+
+
+LawResult = tuple[Array, Array, float, int, float]  # (e1, v, lam, rank, cond)
+
+
+def _qp_control(
+    plan: Plan,
+    setup: _Setup,
+    cols: _Columns,
+    state: _State,
+    stack: TaskStack,
+    ds_target: Array | None,
+    grad: Array | None,
+    rows: list[Inequalities],
+) -> LawResult:
+    """The qp law's answer at this step, ``(e1, v, lam, rank, cond)``; keeps its desired
+    twist in ``state`` and records its report."""
+    ctrl = plan.control
+    zoom = ctrl.zoom
+    zb = None if zoom is None else rate_bounds(zoom, state.log_z, plan.dt)
+    L_all, e_all = stack.L, stack.e
+    if setup.one_level:
+        levels = [(L_all, e_all, ds_target)]
+    else:
+        levels = [
+            (L_all[r], e_all[r], None if ds_target is None else ds_target[r])
+            for r in setup.level_rows
+        ]
+    if zoom is None:
+        u_last, u_last2 = state.v_prev, state.v_prev2
+    else:
+        u_last, u_last2 = state.u_prev, state.u_prev2
+    qout = qp_law(
+        levels,
+        ctrl,
+        plan.dt,
+        state.t,
+        state.e1_initial,
+        grad,
+        u_last,
+        rows,
+        zoom_bounds=zb,
+        v_prev2=u_last2,
+        desired_prev=state.desired_prev,
+        desired_prev2=state.desired_prev2,
+    )
+    state.desired_prev2, state.desired_prev = state.desired_prev, qout.desired
+    i = state.i
+    qp_metrics = cols.qp_metrics
+    qp_metrics["qp_active"][i] = qout.active
+    qp_metrics["qp_sacrificed"][i] = qout.sacrificed
+    qp_metrics["qp_slack"][i] = qout.slack
+    if ctrl.safety_first:
+        qp_metrics["qp_gave_way"][i] = qout.gave_way
+        qp_metrics["qp_slack_safety"][i] = qout.slack_safety
+        qp_metrics["qp_slack_comfort"][i] = qout.slack_comfort
+        qp_metrics["qp_slack_framing"][i] = qout.slack_framing
+    return qout.e1, qout.v, qout.lam, qout.rank, qout.cond
+
+
+def _projection_control(
+    plan: Plan, state: _State, stack: TaskStack, ds_target: Array | None, grad: Array | None
+) -> LawResult:
+    """The projection law's answer at this step, ``(e1, v, lam, rank, cond)``."""
+    ctrl = plan.control
+    zoom = ctrl.zoom
+    zb = None if zoom is None else rate_bounds(zoom, state.log_z, plan.dt)
+    out = control_law(
+        stack.L, stack.e, ctrl, state.t, state.e1_initial, grad, ds_target, zoom_bounds=zb
+    )
+    return out.e1, out.v, out.lam, out.rank, out.cond
+
+
+def _accept(plan: Plan, setup: _Setup, cols: _Columns, state: _State, e1: Array, v: Array) -> Array:
+    """Take the law's answer ``v`` (6,) or (7,): keep the first ``e1``, refuse a
+    non-finite twist, record the zoom (fov, rate) and shift the twist history; returns
+    the twist (6,).
+
+    Raises
+    ------
+    SolveError
+        The twist is not finite.
+    """
+    if state.e1_initial is None:
+        state.e1_initial = e1
+    if not math.isfinite(float(v @ v)):
+        raise SolveError(
+            f"{setup.where}: the control law gave a non-finite twist at t={state.t:.3f}s"
+        )
+    zoom = plan.control.zoom
+    if zoom is not None:
+        assert cols.fov is not None and cols.rate is not None
+        state.u_prev2, state.u_prev, v = state.u_prev, v, v[:6]
+        cols.fov[state.i] = zoomed_vfov(zoom.vfov0, state.log_z)
+        cols.rate[state.i] = state.u_prev[6]
+    state.v_prev2, state.v_prev = state.v_prev, v
+    return v
+
+
+def _record_step(cols: _Columns, state: _State, stack: TaskStack, v: Array, law: LawResult) -> None:
+    """Row ``state.i`` of the records: time, pose, features, errors, twist ``v`` (6,) and
+    the law's gain, rank and condition (``law``)."""
+    i = state.i
+    _, _, lam, rank, cond = law
+    cols.t[i] = state.t
+    cols.T[i] = state.T_wc
+    cols.s[i] = stack.s
+    cols.s_star[i] = stack.s_star
+    cols.e[i] = stack.e
+    cols.v[i] = v
+    cols.lam[i] = lam
+    cols.rank[i] = rank
+    cols.cond[i] = cond
+    cols.img_rows.append(stack.image_points)
+
+
+def _integrate(plan: Plan, state: _State, v: Array) -> None:
+    """Move the camera by ``v`` (6,) over one step, ``T_wc <- T_wc exp(v dt)``, and the
+    focal length by the last zoom rate."""
+    state.T_wc = state.T_wc @ se3.exp(v * plan.dt)
+    if state.u_prev is not None:
+        state.log_z += float(state.u_prev[6]) * plan.dt
+
+
+def _objects(plan: Plan, t_out: Array) -> dict[str, ObjectTrack]:
+    """Every object's track over the times ``t_out`` (n,): footprint, path (or fixed
+    position), whether it moves, colour, whether it is a floor."""
+    world = plan.world
+    return {
+        name: ObjectTrack(
+            obj.shape.footprint(world.pose(name, 0.0)),
+            world.path(name, t_out)
+            if world.is_moving(name)
+            else world.pose(name, 0.0)[:3, 3][None].copy(),
+            world.is_moving(name),
+            obj.material.color,
+            is_floor_plane(obj.shape, world.pose(name, 0.0)),
+        )
+        for name, obj in world.objects.items()
+    }
+
+
+def _image_labels(plan: Plan) -> list[str]:
+    """One label per image point of the tasks: the task's name, ``name[j]`` for several."""
+    image_labels: list[str] = []
+    for task in plan.tasks:
+        m = task.feature.image_points(task.s_star).shape[0]
+        image_labels.extend([task.name] if m == 1 else [f"{task.name}[{j}]" for j in range(m)])
+    return image_labels
+
+
+def _finish(plan: Plan, setup: _Setup, cols: _Columns, n: int, stopped: bool) -> Trajectory:
+    """The Trajectory of the ``n`` steps recorded in ``cols`` (``stopped``: the stop test
+    passed)."""
+    world = plan.world
+    t_out = cols.t[:n].copy()
+    final_err = math.sqrt(float(cols.e[n - 1] @ cols.e[n - 1]))
+    objects = _objects(plan, t_out)
+    image_labels = _image_labels(plan)
+    star_points = [task.feature.image_points(task.s_star) for task in plan.tasks]
+    img_star_row = np.vstack(star_points) if star_points else np.zeros((0, 2))
+    cam = plan.camera
+    rate_arr, fov_arr = cols.rate, cols.fov
+    return Trajectory(
+        name=plan.name,
+        dt=plan.dt,
+        t=t_out,
+        T_wc=cols.T[:n].copy(),
+        s=cols.s[:n].copy(),
+        s_star=cols.s_star[:n].copy(),
+        e=cols.e[:n].copy(),
+        v=cols.v[:n].copy(),
+        lam=cols.lam[:n].copy(),
+        rank=cols.rank[:n].copy(),
+        cond=cols.cond[:n].copy(),
+        labels=tuple(plan.labels()),
+        costs={k2: a[:n].copy() for k2, a in cols.costs.items()},
+        metrics=_metric_columns(cols.by_cost, n)
+        | ({k2: a[:n].copy() for k2, a in cols.qp_metrics.items()} if setup.use_qp else {})
+        | ({} if rate_arr is None else {"zoom_rate": rate_arr[:n].copy()})
+        | {k2: a[:n].copy() for k2, a in cols.inside.items()},
+        image_points=np.array(cols.img_rows[:n]),
+        image_points_star=np.broadcast_to(img_star_row, (n, *img_star_row.shape)).copy(),
+        image_labels=tuple(image_labels),
+        intrinsics=np.array(
+            [cam.fx, cam.fy, cam.cx, cam.cy, cam.width, cam.height], dtype=np.float64
+        ),
+        objects=objects,
+        lights=np.array([lt.position for lt in world.lights if lt.kind != "directional"]).reshape(
+            -1, 3
+        ),
+        converged=stopped or bool(final_err < plan.stop.converged_below),
+        fov=None if fov_arr is None else fov_arr[:n].copy(),
+    )
+
+
 def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None) -> Trajectory:
     """Run the closed loop of ``plan``.
+
+    Set up (the run's constants, the empty records, the camera at its start pose), then
+    per step: evaluate the tasks, the feed-forward and the secondary costs, apply the
+    control law (with the constraint rows under ``qp``), record, stop or integrate; then
+    finish the Trajectory.
 
     Parameters
     ----------
@@ -280,301 +867,41 @@ def simulate(plan: Plan, sensor: Any = None, progress: ProgressFn | None = None)
     SolveError
         A feature left the front of the camera, or the control produced NaN.
     """
-    world, ctrl = plan.world, plan.control
-    n_max = plan.n_steps + 1
-    k = plan.dim
-    names = [wc.cost.name for wc in plan.secondary]
-
-    t_arr = np.empty(n_max)
-    T_arr = np.empty((n_max, 4, 4))
-    s_arr = np.empty((n_max, k))
-    ss_arr = np.empty((n_max, k))
-    e_arr = np.empty((n_max, k))
-    v_arr = np.empty((n_max, 6))
-    lam_arr = np.empty(n_max)
-    rank_arr = np.empty(n_max, dtype=np.int64)
-    cond_arr = np.empty(n_max)
-    cost_arr = {n: np.empty(n_max) for n in names}
-    by_cost: dict[tuple[str, str], Array] = {}  # (cost name, metric) -> per-step values
-    cost_columns: list[dict[str, Array]] = [{} for _ in plan.secondary]  # the same, per cost
-    img_rows: list[Array] = []
-
-    T_wc = np.array(plan.T_wc0, dtype=np.float64, copy=True)
-    e1_initial: Array | None = None
-    v_prev: Array | None = None
-    v_prev2: Array | None = None  # the twist before v_prev, for the jerk bounds (rest: None)
-    desired_prev: Array | None = None  # the shaped law's previous desired twist (free axes)
-    desired_prev2: Array | None = None  # and the one before
-    task_moving = [any(world.is_moving(o) for o in task.source.objects) for task in plan.tasks]
-    moving = any(task_moving)
-    use_ff = moving and ctrl.feedforward != 0.0
-    ctx: StepContext | None = None
+    setup = _setup(plan)
+    cols = _columns(plan, setup)
+    n_max = cols.n_max
+    zoom = plan.control.zoom
+    state = _State(np.array(plan.T_wc0, dtype=np.float64, copy=True))
+    state.states = [None] * len(plan.secondary)
     n_done = 0
-    report_every = max(1, n_max // 100)
-    where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
-
-    # Primitives of tasks on static objects do not change: place them once.
-    static_prim = [
-        None if mov else task.source.at(world, 0.0)
-        for task, mov in zip(plan.tasks, task_moving, strict=True)
-    ]
-    star_points = [task.feature.image_points(task.s_star) for task in plan.tasks]
-    img_star_row = np.vstack(star_points) if star_points else np.zeros((0, 2))
-    use_qp = ctrl.solver == "qp"
-    level_rows = plan.level_rows() if use_qp else []
-    one_level = len(level_rows) == 1
-    # costs that also give hard rows to the qp solver (obstacle velocity dampers)
-    ineq_costs = [wc.cost for wc in plan.secondary if isinstance(wc.cost, InequalitySource)]
-    # row sources that are no cost (Plan.rows): rows and metrics, never a gradient
-    row_sources = plan.rows if use_qp else ()
-    row_columns: list[dict[str, Array]] = [{} for _ in row_sources]
-    # costs that carry a state from step to step (StepContext.state <- CostEval.state)
-    stateful = [bool(getattr(wc.cost, "stateful", False)) for wc in plan.secondary]
-    states: list[object] = [None] * len(plan.secondary)
-    seen: dict[int, StepContext] = {}  # this step's context of each stateful cost
-    limited = [j for j, task in enumerate(plan.tasks) if task.limits is not None]
-    hard_zones = any(t.zones is not None and t.zones.has_hard for t in plan.tasks)
-    qp_keys: tuple[str, ...] = ("qp_active", "qp_sacrificed", "qp_slack")
-    if ctrl.safety_first:  # what gave way, and the largest slack of each tier
-        qp_keys += GAVE_WAY_METRICS
-    qp_metrics = {key: np.full(n_max, np.nan) for key in qp_keys}
-    zoom = ctrl.zoom  # the focal length as a seventh axis: its ln z, fov and rate per step
-    log_z = 0.0
-    u_prev: Array | None = None  # the whole control vector of the last step (with zeta)
-    u_prev2: Array | None = None  # and of the step before
-    fov_arr = np.empty(n_max) if zoom is not None else None
-    rate_arr = np.empty(n_max) if zoom is not None else None
-    # per task with a zone: 1 while each of its zoned rows is inside the dead zone
-    # (the shaping's slope is 0 there), for expect.hold
-    zoned = _zone_slices(plan)
-    inside_arr = {f"zone_inside:{name}": np.empty(n_max) for name, _ in zoned}
-
-    brake = braking_of(ctrl, plan.dt)
-    zone_brake = None if brake is None else brake.image
     stopped = False
     for i in range(n_max):
-        t = i * plan.dt
-        T_cw = se3.inv(T_wc)
-        stack = evaluate_tasks(plan, T_cw, t, static_prim, None if zoom is None else log_z)
-        s_all, ss_all, e_all, L_all = stack.s, stack.s_star, stack.e, stack.L
-        if zoned and stack.slope is not None:
-            for name, zone_rows in zoned:
-                inside_arr[f"zone_inside:{name}"][i] = float(not stack.slope[zone_rows].any())
-        ds_target = None
-        if use_ff or (moving and hard_zones):
-            ff_parts = []
-            for j, (task, L_cur) in enumerate(zip(plan.tasks, stack.L_current, strict=True)):
-                if not task_moving[j]:
-                    ff_parts.append(np.zeros(task.dim))
-                    continue
-                ff_parts.append(
-                    _target_motion(
-                        plan,
-                        task,
-                        stack.primitives[j],
-                        T_cw,
-                        t,
-                        L_cur,
-                        stack.scales[j] if stack.scales else None,
-                    )
-                )
-            ds_target = np.concatenate(ff_parts)
-        ds_raw = ds_target  # the hard-limit rows need the targets' motion in any case
-        if not use_ff:
-            ds_target = None
-        elif ds_target is not None and stack.slope is not None:
-            ds_target = ds_target * stack.slope  # no feed-forward inside a dead zone
-
-        grad = None
-        ctx = None
-        if plan.secondary or row_sources:  # one context for the costs and the row sources
-            ctx = StepContext(
-                t,
-                T_wc,
-                world,
-                _step_camera(plan, log_z),
-                sensor,
-                v_prev,
-                brake=brake,
-                v_prev2=v_prev2,
-            )
-        if plan.secondary:
-            assert ctx is not None
-            grad = np.zeros(6)
-            seen.clear()
-            for j, wc in enumerate(plan.secondary):
-                if stateful[j]:
-                    # its rows see the state its evaluation saw (the previous step's)
-                    seen[id(wc.cost)] = sctx = ctx.with_state(states[j])
-                    ev = wc.cost.evaluate(sctx)
-                    states[j] = ev.state
-                else:
-                    ev = wc.cost.evaluate(ctx)
-                cost_arr[wc.cost.name][i] = ev.value
-                grad += wc.weight * ev.gradient
-                if ev.rate is not None:
-                    grad += ev.rate
-                if ev.metrics:
-                    _record(by_cost, cost_columns[j], wc.cost.name, ev.metrics, i, n_max)
-            if zoom is not None:  # no cost acts on the focal length
-                grad = np.append(grad, 0.0)
-
-        zb = None if zoom is None else rate_bounds(zoom, log_z, plan.dt)
-        if use_qp:
-            rows: list[Inequalities] = []
-            if ctx is not None:
-                for cost in ineq_costs:
-                    q = cost.inequalities(seen.get(id(cost), ctx))
-                    if q is not None and q.G.shape[0]:
-                        rows.append(q)
-            if row_sources:
-                assert ctx is not None
-                rctx = ctx
-                for j, source in enumerate(row_sources):
-                    q = source.inequalities(rctx)
-                    if q is not None and q.G.shape[0]:
-                        rows.append(q)
-                    _record(
-                        by_cost,
-                        row_columns[j],
-                        _name_of(source),
-                        _metrics_of(source, rctx),
-                        i,
-                        n_max,
-                    )
-            if hard_zones:
-                q = _zone_rows(plan, stack, ds_raw, zone_brake, v_prev)
-                if q.G.shape[0]:
-                    rows.append(q)
-            for j in limited:
-                rows.append(
-                    _limit_rows(
-                        plan,
-                        plan.tasks[j],
-                        stack.primitives[j],
-                        T_cw,
-                        t,
-                        None if zoom is None else log_z,
-                        task_moving[j],
-                    )
-                )
-            if one_level:
-                levels = [(L_all, e_all, ds_target)]
-            else:
-                levels = [
-                    (L_all[r], e_all[r], None if ds_target is None else ds_target[r])
-                    for r in level_rows
-                ]
-            u_last, u_last2 = (v_prev, v_prev2) if zoom is None else (u_prev, u_prev2)
-            qout = qp_law(
-                levels,
-                ctrl,
-                plan.dt,
-                t,
-                e1_initial,
-                grad,
-                u_last,
-                rows,
-                zoom_bounds=zb,
-                v_prev2=u_last2,
-                desired_prev=desired_prev,
-                desired_prev2=desired_prev2,
-            )
-            desired_prev2, desired_prev = desired_prev, qout.desired
-            qp_metrics["qp_active"][i] = qout.active
-            qp_metrics["qp_sacrificed"][i] = qout.sacrificed
-            qp_metrics["qp_slack"][i] = qout.slack
-            if ctrl.safety_first:
-                qp_metrics["qp_gave_way"][i] = qout.gave_way
-                qp_metrics["qp_slack_safety"][i] = qout.slack_safety
-                qp_metrics["qp_slack_comfort"][i] = qout.slack_comfort
-                qp_metrics["qp_slack_framing"][i] = qout.slack_framing
-            e1, v, lam, rank, cond = qout.e1, qout.v, qout.lam, qout.rank, qout.cond
+        state.i = i
+        state.t = t = i * plan.dt
+        state.T_cw = T_cw = se3.inv(state.T_wc)
+        stack = evaluate_tasks(
+            plan, T_cw, t, setup.static_prim, None if zoom is None else state.log_z
+        )
+        _record_zones(setup, cols, stack, i)
+        ds_target, ds_raw = _feedforward(plan, setup, stack, state)
+        ctx = _step_context(plan, setup, state, sensor)
+        grad = _secondary_gradient(plan, setup, cols, state, ctx)
+        if setup.use_qp:
+            rows = _qp_rows(plan, setup, cols, state, ctx, stack, ds_raw)
+            law = _qp_control(plan, setup, cols, state, stack, ds_target, grad, rows)
         else:
-            out = control_law(L_all, e_all, ctrl, t, e1_initial, grad, ds_target, zoom_bounds=zb)
-            e1, v, lam, rank, cond = out.e1, out.v, out.lam, out.rank, out.cond
-        if e1_initial is None:
-            e1_initial = e1
-        if not math.isfinite(float(v @ v)):
-            raise SolveError(f"{where}: the control law gave a non-finite twist at t={t:.3f}s")
-        if zoom is not None:
-            assert fov_arr is not None and rate_arr is not None
-            u_prev2, u_prev, v = u_prev, v, v[:6]
-            fov_arr[i] = zoomed_vfov(zoom.vfov0, log_z)
-            rate_arr[i] = u_prev[6]
-        v_prev2, v_prev = v_prev, v
-
-        t_arr[i] = t
-        T_arr[i] = T_wc
-        s_arr[i] = s_all
-        ss_arr[i] = ss_all
-        e_arr[i] = e_all
-        v_arr[i] = v
-        lam_arr[i] = lam
-        rank_arr[i] = rank
-        cond_arr[i] = cond
-        img_rows.append(stack.image_points)
+            law = _projection_control(plan, state, stack, ds_target, grad)
+        v = _accept(plan, setup, cols, state, law[0], law[1])
+        _record_step(cols, state, stack, v, law)
         n_done = i + 1
-        if progress is not None and (i % report_every == 0 or i == n_max - 1):
+        if progress is not None and (i % setup.report_every == 0 or i == n_max - 1):
             progress(n_done, n_max)
 
+        e_all = stack.e
         err = math.sqrt(float(e_all @ e_all))
         if plan.stop.error_below is not None and err < plan.stop.error_below:
             stopped = True  # the stop test passed: the task converged
             break
         if i + 1 < n_max:
-            T_wc = T_wc @ se3.exp(v * plan.dt)
-            if u_prev is not None:
-                log_z += float(u_prev[6]) * plan.dt
-
-    n = n_done
-    t_out = t_arr[:n].copy()
-    final_err = math.sqrt(float(e_arr[n - 1] @ e_arr[n - 1]))
-    objects = {
-        name: ObjectTrack(
-            obj.shape.footprint(world.pose(name, 0.0)),
-            world.path(name, t_out)
-            if world.is_moving(name)
-            else world.pose(name, 0.0)[:3, 3][None].copy(),
-            world.is_moving(name),
-            obj.material.color,
-            is_floor_plane(obj.shape, world.pose(name, 0.0)),
-        )
-        for name, obj in world.objects.items()
-    }
-    image_labels: list[str] = []
-    for task in plan.tasks:
-        m = task.feature.image_points(task.s_star).shape[0]
-        image_labels.extend([task.name] if m == 1 else [f"{task.name}[{j}]" for j in range(m)])
-    cam = plan.camera
-    return Trajectory(
-        name=plan.name,
-        dt=plan.dt,
-        t=t_out,
-        T_wc=T_arr[:n].copy(),
-        s=s_arr[:n].copy(),
-        s_star=ss_arr[:n].copy(),
-        e=e_arr[:n].copy(),
-        v=v_arr[:n].copy(),
-        lam=lam_arr[:n].copy(),
-        rank=rank_arr[:n].copy(),
-        cond=cond_arr[:n].copy(),
-        labels=tuple(plan.labels()),
-        costs={k2: a[:n].copy() for k2, a in cost_arr.items()},
-        metrics=_metric_columns(by_cost, n)
-        | ({k2: a[:n].copy() for k2, a in qp_metrics.items()} if use_qp else {})
-        | ({} if rate_arr is None else {"zoom_rate": rate_arr[:n].copy()})
-        | {k2: a[:n].copy() for k2, a in inside_arr.items()},
-        image_points=np.array(img_rows[:n]),
-        image_points_star=np.broadcast_to(img_star_row, (n, *img_star_row.shape)).copy(),
-        image_labels=tuple(image_labels),
-        intrinsics=np.array(
-            [cam.fx, cam.fy, cam.cx, cam.cy, cam.width, cam.height], dtype=np.float64
-        ),
-        objects=objects,
-        lights=np.array([lt.position for lt in world.lights if lt.kind != "directional"]).reshape(
-            -1, 3
-        ),
-        converged=stopped or bool(final_err < plan.stop.converged_below),
-        fov=None if fov_arr is None else fov_arr[:n].copy(),
-    )
+            _integrate(plan, state, v)
+    return _finish(plan, setup, cols, n_done, stopped)
