@@ -30,7 +30,7 @@ from shotkit.geometry.types import Array, Pose
 from shotkit.scene.ground import is_floor_plane
 from shotkit.sim.stack import TaskStack, evaluate_tasks
 from shotkit.tasks.braking import Braking, ImageBraking
-from shotkit.tasks.control import ControlSettings, control_law
+from shotkit.tasks.control import ControlSettings, LawState, control_law
 from shotkit.tasks.qp import (
     BRAKING_SHARE,
     FRAMING,
@@ -678,20 +678,10 @@ def _qp_control(
         u_last, u_last2 = state.v_prev, state.v_prev2
     else:
         u_last, u_last2 = state.u_prev, state.u_prev2
-    qout = qp_law(
-        levels,
-        ctrl,
-        plan.dt,
-        state.t,
-        state.e1_initial,
-        grad,
-        u_last,
-        rows,
-        zoom_bounds=zb,
-        v_prev2=u_last2,
-        desired_prev=state.desired_prev,
-        desired_prev2=state.desired_prev2,
+    law_state = LawState(
+        state.t, state.e1_initial, zb, u_last, u_last2, state.desired_prev, state.desired_prev2
     )
+    qout = qp_law(levels, ctrl, plan.dt, law_state, grad, rows)
     state.desired_prev2, state.desired_prev = state.desired_prev, qout.desired
     i = state.i
     qp_metrics = cols.qp_metrics
@@ -714,7 +704,7 @@ def _projection_control(
     zoom = ctrl.zoom
     zb = None if zoom is None else rate_bounds(zoom, state.log_z, plan.dt)
     out = control_law(
-        stack.L, stack.e, ctrl, state.t, state.e1_initial, grad, ds_target, zoom_bounds=zb
+        stack.L, stack.e, ctrl, LawState(state.t, state.e1_initial, zb), grad, ds_target
     )
     return out.e1, out.v, out.lam, out.rank, out.cond
 

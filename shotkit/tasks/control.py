@@ -188,17 +188,57 @@ def null_space_projector(L: Interaction, rtol: float = DEFAULT_RTOL) -> Array:
     return np.eye(L.shape[1]) - Lp @ L
 
 
+@dataclass(frozen=True, slots=True)
+class LawState:
+    """What a control law reads of the loop at one step besides the task itself: the
+    time and the first step's ``e1`` (the smooth start), this step's zoom-rate bounds,
+    and the twists of the steps before (the qp law's acceleration and jerk bounds and its
+    shaping). The default is the first step of a camera at rest.
+
+    Attributes
+    ----------
+    t : float
+        Time since the start of the shot (s), for the smooth start.
+    e1_initial : (nfree,) or None
+        ``L^+ e`` at t = 0, for the smooth start (None: this is the first step, and its
+        own ``L^+ e`` is used, so the twist starts at exactly zero).
+    zoom_bounds : (lo, hi) or None
+        Zoom on: the bounds on the zoom rate ``zeta`` (1/s) at this step
+        (``tasks.zoom.rate_bounds``).
+    v_prev : Twist (6,) or (7,), or None
+        Twist of the previous step, camera frame then (None: at rest); qp law only.
+    v_prev2 : Twist (6,) or (7,), or None
+        Twist of the step before ``v_prev`` (None: at rest), for the jerk bounds; qp law
+        only.
+    desired_prev : (nfree,) or None
+        The previous step's ``QPOutput.desired`` (None: the first step), whose change
+        the shaped law feeds forward; qp law only.
+    desired_prev2 : (nfree,) or None
+        The one before it (None: fewer than two steps yet); qp law only.
+    """
+
+    t: float = 0.0
+    e1_initial: Array | None = None
+    zoom_bounds: tuple[float, float] | None = None
+    v_prev: Twist | None = None
+    v_prev2: Twist | None = None
+    desired_prev: Array | None = None
+    desired_prev2: Array | None = None
+
+
+#: The first step of a camera at rest: t = 0, no e1 yet, no previous twist.
+AT_START = LawState()
+
+
 def control_law(
     L: Interaction,
     e: Array,
     settings: ControlSettings,
-    t: float = 0.0,
-    e1_initial: Array | None = None,
+    state: LawState = AT_START,
     secondary: Twist | None = None,
     ds_target: Array | None = None,
     *,
     saturated: bool = True,
-    zoom_bounds: tuple[float, float] | None = None,
 ) -> ControlOutput:
     """Evaluate the control law once.
 
@@ -210,11 +250,10 @@ def control_law(
     e : (k,)
         Primary task error ``s - s*``.
     settings : ControlSettings
-    t : float
-        Time since the start of the shot (s), for the smooth start.
-    e1_initial : (nfree,) or None
-        ``L^+ e`` at t = 0, for the smooth start (None: this is the first step, and
-        its own ``L^+ e`` is used, so the twist starts at exactly zero).
+    state : LawState
+        The step's time and the first step's ``L^+ e`` (the smooth start), and its zoom
+        rate bounds: after the saturation, ``zeta`` is clamped to them (only when
+        ``saturated``); the previous twists are not read.
     secondary : Twist (6,) or (7,), or None
         Weighted sum of secondary-cost gradients ``sum_i w_i dh_i/dr`` (camera frame),
         one entry per column of ``L``.
@@ -223,9 +262,6 @@ def control_law(
     saturated : bool
         Scale the twist to the speed limits (False: the law before saturation, which the
         qp solver checks against its rows).
-    zoom_bounds : (lo, hi) or None
-        Bounds on the zoom rate (1/s) at this step (``tasks.zoom.rate_bounds``): after
-        the saturation, ``zeta`` is clamped to them (only when ``saturated``).
 
     Returns
     -------
@@ -242,8 +278,9 @@ def control_law(
     # added to it (feed-forward, secondary), ramped in by 1 - exp(-mu t)
     ramp = 1.0
     if settings.smooth_start is not None:
+        e1_initial = state.e1_initial
         e1_0 = e1 if e1_initial is None else e1_initial  # the first step defines e1(0)
-        fade = math.exp(-settings.smooth_start * t)
+        fade = math.exp(-settings.smooth_start * state.t)
         vf = vf + lam * e1_0 * fade
         ramp = 1.0 - fade
     if ds_target is not None and settings.feedforward != 0.0:
@@ -262,6 +299,7 @@ def control_law(
         v = saturate(
             v, settings.max_linear, settings.max_angular, None if zoom is None else zoom.max_rate
         )
+        zoom_bounds = state.zoom_bounds
         if zoom_bounds is not None:
             v = v.copy()
             v[6] = clamp_rate(float(v[6]), zoom_bounds)

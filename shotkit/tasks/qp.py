@@ -62,7 +62,14 @@ from numpy.typing import NDArray
 
 from shotkit.geometry.so3 import so3_exp
 from shotkit.geometry.types import Array, Interaction, Twist
-from shotkit.tasks.control import ControlSettings, control_law, gain_of
+from shotkit.tasks.control import (
+    AT_START,
+    ControlOutput,
+    ControlSettings,
+    LawState,
+    control_law,
+    gain_of,
+)
 from shotkit.tasks.linalg import pinv
 from shotkit.tasks.shaping import shaped, shaped_blocks
 
@@ -321,6 +328,144 @@ def left_jacobian(phi: Array) -> Array:
     return np.eye(3) + (1.0 - math.cos(th)) / th2 * K + (th - math.sin(th)) / (th2 * th) * K @ K
 
 
+class _RowParts:
+    """Two-sided rows collected block by block (:func:`bound_rows`), stacked at the end."""
+
+    def __init__(self) -> None:
+        self.G: list[Array] = []
+        self.lo: list[Array] = []
+        self.hi: list[Array] = []
+        self.cat_lo: list[NDArray[np.int64]] = []
+        self.cat_hi: list[NDArray[np.int64]] = []
+
+    def add(
+        self, G: Array, lo: Array, hi: Array, cl: NDArray[np.int64], ch: NDArray[np.int64]
+    ) -> None:
+        """Rows ``lo <= G x <= hi`` (m, nfree) with each side's category."""
+        self.G.append(G)
+        self.lo.append(np.minimum(lo, hi))  # a previous twist just outside: still feasible
+        self.hi.append(hi)
+        self.cat_lo.append(cl)
+        self.cat_hi.append(ch)
+
+    def stacked(
+        self, nfree: int
+    ) -> tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]]:
+        """Every row added, ``(G (m, nfree), lo, hi, cat_lo, cat_hi)`` (m = 0: none)."""
+        if not self.G:
+            z = np.zeros(0, dtype=np.int64)
+            return np.zeros((0, nfree)), np.zeros(0), np.zeros(0), z, z
+        return (
+            np.vstack(self.G),
+            np.concatenate(self.lo),
+            np.concatenate(self.hi),
+            np.concatenate(self.cat_lo),
+            np.concatenate(self.cat_hi),
+        )
+
+
+def _linear_speed_rows(settings: ControlSettings, vp: Array, dt: float, parts: _RowParts) -> None:
+    """The linear speed rows, camera frame (viable under a linear jerk bound), into
+    ``parts``; ``vp`` (6,) or (7,) is the previous twist."""
+    free = settings.free_axes
+    nfree = settings.free_index.size
+    nlin = int(sum(free[:3]))
+    lin_idx = [i for i in range(3) if free[i]]
+    jerk_lin = settings.max_linear_jerk
+    if nlin and settings.max_linear is not None:
+        D, s = _block_rows(tuple(free[:3]))
+        G = np.zeros((D.shape[0], nfree))
+        G[:, :nlin] = D
+        c = np.full(D.shape[0], VELOCITY, dtype=np.int64)
+        if jerk_lin is None:
+            parts.add(G, -s * settings.max_linear, s * settings.max_linear, c, c)
+        else:
+            brake = _braking_jerk(jerk_lin)
+            lo, hi = _viable_speed(D @ vp[:3][lin_idx], s * settings.max_linear, brake, dt)
+            parts.add(G, lo, hi, c, c)
+
+
+def _linear_accel_rows(
+    settings: ControlSettings, vp: Array, vp2: Array, dt: float, parts: _RowParts
+) -> None:
+    """The linear acceleration rows and, under a linear jerk bound, the jerk rows (one
+    two-sided set), inertial, into ``parts``; ``vp``, ``vp2`` (6,) or (7,) are the twists
+    one and two steps back."""
+    free = settings.free_axes
+    nfree = settings.free_index.size
+    nlin = int(sum(free[:3]))
+    lin_idx = [i for i in range(3) if free[i]]
+    jerk_lin = settings.max_linear_jerk
+    if nlin and jerk_lin is not None:
+        G, lo, hi, cl, ch = _linear_jerk_rows(settings, vp, vp2, dt)
+        G_full = np.zeros((G.shape[0], nfree))
+        G_full[:, :nlin] = G[:, lin_idx]
+        keep = np.linalg.norm(G_full, axis=1) > 1e-12
+        parts.add(G_full[keep], lo[keep], hi[keep], cl[keep], ch[keep])
+    elif nlin and settings.max_linear_accel is not None:
+        D = _all_rows()
+        Vp = left_jacobian(vp[3:6] * dt)
+        G = np.zeros((D.shape[0], nfree))
+        G[:, :nlin] = (D @ Vp)[:, lin_idx]
+        dp = D @ (Vp.T @ vp[:3])
+        r = POLY_SCALE * settings.max_linear_accel * dt
+        # V changes within the step with w: ||(V(w dt) - V_p) v|| <= ||w - w_p|| dt ||v|| / 2
+        # (to first order); keep that much margin when the angular change is bounded
+        dw = _angular_change(settings, dt)
+        if dw is not None:
+            vn = float(np.linalg.norm(vp[:3])) + settings.max_linear_accel * dt
+            r = max(0.5 * r, r - 0.505 * dw * dt * vn)
+        c = np.full(D.shape[0], ACCELERATION, dtype=np.int64)
+        keep = np.linalg.norm(G, axis=1) > 1e-12
+        parts.add(G[keep], (dp - r)[keep], (dp + r)[keep], c[keep], c[keep])
+
+
+def _angular_rows(
+    settings: ControlSettings, vp: Array, vp2: Array, dt: float, parts: _RowParts
+) -> None:
+    """The angular speed, acceleration and jerk rows, which share their rows (the
+    tighter side wins and names its category), into ``parts``; ``vp``, ``vp2`` (6,) or
+    (7,) are the twists one and two steps back."""
+    free = settings.free_axes
+    nfree = settings.free_index.size
+    nlin = int(sum(free[:3]))
+    ang_idx = [i for i in range(3) if free[3 + i]]
+    jerk_ang = settings.max_angular_jerk
+    nang = len(ang_idx)
+    vmax, amax = settings.max_angular, settings.max_angular_accel
+    if nang and (vmax is not None or amax is not None or jerk_ang is not None):
+        D, s = _block_rows(tuple(free[3:]))
+        G = np.zeros((D.shape[0], nfree))
+        G[:, nlin : nlin + nang] = D
+        hi = np.full(D.shape[0], math.inf)
+        lo = np.full(D.shape[0], -math.inf)
+        ch = np.zeros(D.shape[0], dtype=np.int64)
+        cl = np.zeros(D.shape[0], dtype=np.int64)
+        if vmax is not None:
+            if jerk_ang is None:
+                hi, lo = s * vmax, -s * vmax
+            else:
+                brake = _braking_jerk(jerk_ang)
+                lo, hi = _viable_speed(D @ vp[3:6][ang_idx], s * vmax, brake, dt)
+            ch[:] = cl[:] = VELOCITY
+        if amax is not None:
+            dp = D @ vp[3:6][ang_idx]
+            ah, al = dp + s * amax * dt, dp - s * amax * dt
+            ch = np.where(ah < hi, ACCELERATION, ch)
+            cl = np.where(al > lo, ACCELERATION, cl)
+            hi, lo = np.minimum(hi, ah), np.maximum(lo, al)
+        if jerk_ang is not None:
+            w_1, w_2 = vp[3:6], vp2[3:6]
+            dj = D @ (2.0 * w_1 - so3_exp(-w_1 * dt) @ w_2)[ang_idx]
+            rj = s * (jerk_ang * dt * dt * (1.0 - 1e-6))
+            rj = np.maximum(0.5 * rj, rj - SOLVER_TOL)
+            jh, jl = dj + rj, dj - rj
+            ch = np.where(jh < hi, JERK, ch)
+            cl = np.where(jl > lo, JERK, cl)
+            hi, lo = np.minimum(hi, jh), np.maximum(lo, jl)
+        parts.add(G, lo, hi, cl, ch)
+
+
 def bound_rows(
     settings: ControlSettings,
     v_prev: Twist | None,
@@ -378,111 +523,19 @@ def bound_rows(
     cat_lo, cat_hi : (m,) int
         Which bound (VELOCITY, ACCELERATION or JERK) each side comes from.
     """
-    free = settings.free_axes
     nfree = settings.free_index.size
     vp = np.zeros(6) if v_prev is None else np.asarray(v_prev, dtype=np.float64)
-    G_parts: list[Array] = []
-    lo_parts: list[Array] = []
-    hi_parts: list[Array] = []
-    clo: list[NDArray[np.int64]] = []
-    chi: list[NDArray[np.int64]] = []
-
-    def add(G: Array, lo: Array, hi: Array, cl: NDArray[np.int64], ch: NDArray[np.int64]) -> None:
-        G_parts.append(G)
-        lo_parts.append(np.minimum(lo, hi))  # a previous twist just outside: still feasible
-        hi_parts.append(hi)
-        clo.append(cl)
-        chi.append(ch)
-
-    nlin = int(sum(free[:3]))
-    lin_idx = [i for i in range(3) if free[i]]
-    ang_idx = [i for i in range(3) if free[3 + i]]
-    jerk_lin, jerk_ang = settings.max_linear_jerk, settings.max_angular_jerk
     vp2 = np.zeros(6) if v_prev2 is None else np.asarray(v_prev2, dtype=np.float64)
-    # linear speed, camera frame (viable under a linear jerk bound)
-    if nlin and settings.max_linear is not None:
-        D, s = _block_rows(tuple(free[:3]))
-        G = np.zeros((D.shape[0], nfree))
-        G[:, :nlin] = D
-        c = np.full(D.shape[0], VELOCITY, dtype=np.int64)
-        if jerk_lin is None:
-            add(G, -s * settings.max_linear, s * settings.max_linear, c, c)
-        else:
-            brake = _braking_jerk(jerk_lin)
-            lo, hi = _viable_speed(D @ vp[:3][lin_idx], s * settings.max_linear, brake, dt)
-            add(G, lo, hi, c, c)
-    # linear acceleration and jerk, inertial
-    if nlin and jerk_lin is not None:
-        G, lo, hi, cl, ch = _linear_jerk_rows(settings, vp, vp2, dt)
-        G_full = np.zeros((G.shape[0], nfree))
-        G_full[:, :nlin] = G[:, lin_idx]
-        keep = np.linalg.norm(G_full, axis=1) > 1e-12
-        add(G_full[keep], lo[keep], hi[keep], cl[keep], ch[keep])
-    elif nlin and settings.max_linear_accel is not None:
-        D = _all_rows()
-        Vp = left_jacobian(vp[3:6] * dt)
-        G = np.zeros((D.shape[0], nfree))
-        G[:, :nlin] = (D @ Vp)[:, lin_idx]
-        dp = D @ (Vp.T @ vp[:3])
-        r = POLY_SCALE * settings.max_linear_accel * dt
-        # V changes within the step with w: ||(V(w dt) - V_p) v|| <= ||w - w_p|| dt ||v|| / 2
-        # (to first order); keep that much margin when the angular change is bounded
-        dw = _angular_change(settings, dt)
-        if dw is not None:
-            vn = float(np.linalg.norm(vp[:3])) + settings.max_linear_accel * dt
-            r = max(0.5 * r, r - 0.505 * dw * dt * vn)
-        c = np.full(D.shape[0], ACCELERATION, dtype=np.int64)
-        keep = np.linalg.norm(G, axis=1) > 1e-12
-        add(G[keep], (dp - r)[keep], (dp + r)[keep], c[keep], c[keep])
-    # angular speed, acceleration and jerk share their rows
-    nang = len(ang_idx)
-    vmax, amax = settings.max_angular, settings.max_angular_accel
-    if nang and (vmax is not None or amax is not None or jerk_ang is not None):
-        D, s = _block_rows(tuple(free[3:]))
-        G = np.zeros((D.shape[0], nfree))
-        G[:, nlin : nlin + nang] = D
-        hi = np.full(D.shape[0], math.inf)
-        lo = np.full(D.shape[0], -math.inf)
-        ch = np.zeros(D.shape[0], dtype=np.int64)
-        cl = np.zeros(D.shape[0], dtype=np.int64)
-        if vmax is not None:
-            if jerk_ang is None:
-                hi, lo = s * vmax, -s * vmax
-            else:
-                brake = _braking_jerk(jerk_ang)
-                lo, hi = _viable_speed(D @ vp[3:6][ang_idx], s * vmax, brake, dt)
-            ch[:] = cl[:] = VELOCITY
-        if amax is not None:
-            dp = D @ vp[3:6][ang_idx]
-            ah, al = dp + s * amax * dt, dp - s * amax * dt
-            ch = np.where(ah < hi, ACCELERATION, ch)
-            cl = np.where(al > lo, ACCELERATION, cl)
-            hi, lo = np.minimum(hi, ah), np.maximum(lo, al)
-        if jerk_ang is not None:
-            w_1, w_2 = vp[3:6], vp2[3:6]
-            dj = D @ (2.0 * w_1 - so3_exp(-w_1 * dt) @ w_2)[ang_idx]
-            rj = s * (jerk_ang * dt * dt * (1.0 - 1e-6))
-            rj = np.maximum(0.5 * rj, rj - SOLVER_TOL)
-            jh, jl = dj + rj, dj - rj
-            ch = np.where(jh < hi, JERK, ch)
-            cl = np.where(jl > lo, JERK, cl)
-            hi, lo = np.minimum(hi, jh), np.maximum(lo, jl)
-        add(G, lo, hi, cl, ch)
+    parts = _RowParts()
+    _linear_speed_rows(settings, vp, dt, parts)
+    _linear_accel_rows(settings, vp, vp2, dt, parts)
+    _angular_rows(settings, vp, vp2, dt, parts)
     if zoom_bounds is not None:
         G = np.zeros((1, nfree))
         G[0, -1] = 1.0
         c = np.full(1, ZOOM, dtype=np.int64)
-        add(G, np.array([zoom_bounds[0]]), np.array([zoom_bounds[1]]), c, c)
-    if not G_parts:
-        z = np.zeros(0, dtype=np.int64)
-        return np.zeros((0, nfree)), np.zeros(0), np.zeros(0), z, z
-    return (
-        np.vstack(G_parts),
-        np.concatenate(lo_parts),
-        np.concatenate(hi_parts),
-        np.concatenate(clo),
-        np.concatenate(chi),
-    )
+        parts.add(G, np.array([zoom_bounds[0]]), np.array([zoom_bounds[1]]), c, c)
+    return parts.stacked(nfree)
 
 
 def _angular_change(settings: ControlSettings, dt: float) -> float | None:
@@ -940,22 +993,269 @@ def _holds(inequalities: Sequence[Inequalities], x: Array, settings: ControlSett
     return True
 
 
+@dataclass(frozen=True)
+class _StepRows:
+    """The rows of one qp step over the free axes, as given and shifted for the levels'
+    variable ``x = v - x_off``.
+
+    Attributes
+    ----------
+    Gh : (m, nfree)
+        The motion bounds (speed, acceleration, jerk, zoom), ``lo <= Gh v <= hi``.
+    lo, hi : (m,)
+    cat_lo, cat_hi : (m,) int
+        The category of each side.
+    Gs : (p, nfree)
+        The soft (constraint) rows, ``Gs v <= hs``.
+    x_off : (nfree,)
+        The smooth start's offset.
+    lo_h, hi_h : (m,)
+        ``lo``, ``hi`` shifted by ``Gh x_off``.
+    hs_x : (p,)
+        ``hs`` shifted by ``gs_off = Gs x_off``.
+    gs_off : (p,)
+    """
+
+    Gh: Array
+    lo: Array
+    hi: Array
+    cat_lo: NDArray[np.int64]
+    cat_hi: NDArray[np.int64]
+    Gs: Array
+    x_off: Array
+    lo_h: Array
+    hi_h: Array
+    hs_x: Array
+    gs_off: Array
+
+
+def _shifted(
+    bounds: tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]],
+    Gs: Array,
+    hs: Array,
+    x_off: Array,
+) -> _StepRows:
+    """The step's rows (:class:`_StepRows`) from the motion ``bounds`` (Gh, lo, hi,
+    cat_lo, cat_hi) and the soft rows ``Gs v <= hs``, shifted by the offset ``x_off``."""
+    Gh, lo, hi, cat_lo, cat_hi = bounds
+    # the levels are written for x = v - x_off: shift the rows by the offset
+    gh_off, gs_off = Gh @ x_off, Gs @ x_off
+    lo_h, hi_h, hs_x = lo - gh_off, hi - gh_off, hs - gs_off
+    return _StepRows(Gh, lo, hi, cat_lo, cat_hi, Gs, x_off, lo_h, hi_h, hs_x, gs_off)
+
+
+def _primary(
+    Ls: Sequence[Array],
+    levels: Sequence[tuple[Interaction, Array, Array | None]],
+    settings: ControlSettings,
+    ref: ControlOutput | None,
+) -> tuple[Array, float, int, float]:
+    """``(e1, lam, rank, cond)`` of the stacked image levels (``Ls``: their matrices over
+    the free axes): ``e1 = L^+ e`` (nfree,), the gain (1/s), the rank and condition of
+    ``L``; those of the reference ``ref`` when there is one (one level)."""
+    if ref is not None:
+        return ref.e1, ref.lam, ref.rank, ref.cond
+    L_all = np.vstack(Ls)
+    e_all = np.concatenate([e for _, e, _ in levels])
+    Lp, rank, cond = pinv(L_all, settings.rtol)
+    e1 = Lp @ e_all
+    lam = gain_of(settings.gain, e1)
+    return e1, lam, rank, cond
+
+
+def _smooth_offset(
+    settings: ControlSettings, state: LawState, e1: Array, lam: float
+) -> tuple[Array, float]:
+    """The smooth start's twist offset ``x_off`` (nfree,) and the ramp (in [0, 1]) of the
+    feed-forward and secondary terms, as ``control_law`` has them."""
+    nfree = settings.free_index.size
+    x_off = np.zeros(nfree)
+    ramp = 1.0  # the smooth start ramps feed-forward and secondary in, as control_law does
+    if settings.smooth_start is not None:
+        e1_initial = state.e1_initial
+        e1_0 = e1 if e1_initial is None else e1_initial
+        fade = math.exp(-settings.smooth_start * state.t)
+        x_off = lam * e1_0 * fade
+        ramp = 1.0 - fade
+    return x_off, ramp
+
+
+def _task_levels(
+    Ls: Sequence[Array],
+    levels: Sequence[tuple[Interaction, Array, Array | None]],
+    settings: ControlSettings,
+    secondary: Twist | None,
+    lam: float,
+    ramp: float,
+) -> list[Level]:
+    """The hierarchy's levels over ``x = v - x_off``: each image level
+    ``L_j x = -lam e_j - ramp alpha (ds/dt)_j`` (``Ls``: the matrices over the free
+    axes), then the secondary one ``x = -ramp v_sec``."""
+    free = settings.free_index
+    eq: list[Level] = []  # built once the reference twist is known to bind a row
+    for Lf, (_, e, ds) in zip(Ls, levels, strict=True):
+        b = e * (-lam)
+        if ds is not None and settings.feedforward != 0.0:
+            b = b - (ramp * settings.feedforward) * ds
+        eq.append(Level(Lf, b))
+    if secondary is not None:
+        sec = secondary if settings.all_free else secondary[free]
+        eq.append(Level(np.eye(free.size), -(sec if ramp == 1.0 else ramp * sec)))
+    return eq
+
+
+def _attempt(
+    eq: Sequence[Level],
+    rows: _StepRows,
+    Gs: Array,
+    hs: Array,
+    settings: ControlSettings,
+    solve: QPSolve,
+) -> HierarchyResult:
+    """The hierarchy under the shifted motion bounds and the soft rows ``Gs x <= hs``
+    (all hard)."""
+    G = np.vstack([rows.Gh, Gs])
+    return solve_hierarchy(
+        eq,
+        G,
+        np.concatenate([rows.lo_h, np.full(Gs.shape[0], -math.inf)]),
+        np.concatenate([rows.hi_h, hs]),
+        settings.rtol,
+        solve,
+    )
+
+
+def _relaxed(
+    eq: Sequence[Level],
+    rows: _StepRows,
+    res: HierarchyResult,
+    settings: ControlSettings,
+    v_prev: Twist | None,
+    solve: QPSolve,
+) -> tuple[Array, int, float, Array]:
+    """The older order's answer after the first attempt ``res``: when it failed, the
+    soft rows widened by their least-squares slack, then dropped; when even the bounds
+    fail, the previous twist held.
+
+    Returns
+    -------
+    (vf, sacrificed, slack, hs_used)
+        The twist over the free axes (nfree,), the sacrificed level (``QPOutput``), the
+        largest slack (m/s, rad/s; inf: dropped) and the soft rows' shifted right-hand
+        sides it was solved under (p,).
+    """
+    free = settings.free_index
+    nfree = free.size
+    Gh, lo_h, hi_h, Gs, hs_x = rows.Gh, rows.lo_h, rows.hi_h, rows.Gs, rows.hs_x
+    sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
+    slack = 0.0
+    hs_used = hs_x
+    if res.x is None and Gs.shape[0]:
+        w = _slack(Gh, lo_h, hi_h, Gs, hs_x, solve)
+        if w is not None:
+            hs_used = hs_x + w + 1e-9
+            res = _attempt(eq, rows, Gs, hs_used, settings, solve)
+            slack = float(w.max(initial=0.0))
+        if res.x is None:  # the soft rows cannot be honoured: drop them
+            hs_used = np.full(hs_x.shape, math.inf)
+            res = _attempt(eq, rows, np.zeros((0, nfree)), np.zeros(0), settings, solve)
+            slack = math.inf
+        sacrificed = 0
+    if res.x is None:  # the hard bounds alone failed (round-off): hold the previous twist
+        vf = np.zeros(nfree) if v_prev is None else np.asarray(v_prev, dtype=np.float64)[free]
+        sacrificed = 0
+    else:
+        vf = res.x + rows.x_off
+        if sacrificed != 0:
+            sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
+    return vf, sacrificed, slack, hs_used
+
+
+def _active_bits(rows: _StepRows, vf: Array, hs_used: Array) -> int:
+    """The categories of the rows the twist ``vf`` (nfree,) binds (``QPOutput.active``):
+    each side of a motion bound within 1e-7, ``DAMPER`` for any soft row."""
+    Gh, lo, hi, Gs = rows.Gh, rows.lo, rows.hi, rows.Gs
+    active = 0
+    if Gh.shape[0]:
+        g = Gh @ vf
+        tol = 1e-7
+        if np.any(g >= hi - tol):
+            active |= int(np.bitwise_or.reduce(rows.cat_hi[g >= hi - tol]))
+        if np.any(g <= lo + tol):
+            active |= int(np.bitwise_or.reduce(rows.cat_lo[g <= lo + tol]))
+    if Gs.shape[0] and np.any(Gs @ vf >= hs_used + rows.gs_off - 1e-7):
+        active |= DAMPER
+    return active
+
+
+def _on_axes(settings: ControlSettings, vf: Array) -> Array:
+    """The twist over every control axis (6,) or (7,) from its free axes ``vf`` (locked
+    axes 0)."""
+    if settings.all_free:
+        return vf
+    v = np.zeros(settings.n_axes)
+    v[settings.free_index] = vf
+    return v
+
+
+def _reference(
+    levels: Sequence[tuple[Interaction, Array, Array | None]],
+    settings: ControlSettings,
+    dt: float,
+    state: LawState,
+    secondary: Twist | None,
+    inequalities: Sequence[Inequalities],
+) -> tuple[
+    QPOutput | None,
+    ControlOutput | None,
+    tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]] | None,
+]:
+    """The projection law's twist of one image level (``control_law`` unsaturated), and
+    whether it is the answer: with no row at all, or (unshaped) when it satisfies the
+    motion bounds and every soft row.
+
+    Returns
+    -------
+    (kept, ref, bounds)
+        The reference as the law's output when it is kept (else None), the reference
+        itself (None for several levels) and the motion bounds of the step
+        (:func:`bound_rows`; None when the reference is kept before they are built).
+    """
+    ref = None
+    if len(levels) == 1:  # one image level: the projection law's twist, kept if it binds no row
+        L0, e0, ds0 = levels[0]
+        ref = control_law(L0, e0, settings, state, secondary, ds0, saturated=False)
+        if not inequalities and _unbounded(settings) and state.zoom_bounds is None:
+            return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0), ref, None
+    bounds = _bounds(settings, state.v_prev, dt, state.zoom_bounds, state.v_prev2)
+    Gh, lo, hi = bounds[0], bounds[1], bounds[2]
+    if ref is not None:
+        x_ref = ref.v if settings.all_free else ref.v[settings.free_index]
+        if (
+            not _shapes(settings)
+            and _feasible(Gh @ x_ref, lo, hi)
+            and _holds(inequalities, x_ref, settings)
+        ):
+            return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0), ref, bounds
+    return None, ref, bounds
+
+
 def qp_law(
     levels: Sequence[tuple[Interaction, Array, Array | None]],
     settings: ControlSettings,
     dt: float,
-    t: float = 0.0,
-    e1_initial: Array | None = None,
+    state: LawState = AT_START,
     secondary: Twist | None = None,
-    v_prev: Twist | None = None,
     inequalities: Sequence[Inequalities] = (),
+    *,
     backend: str | QPSolve = DEFAULT_BACKEND,
-    zoom_bounds: tuple[float, float] | None = None,
-    v_prev2: Twist | None = None,
-    desired_prev: Array | None = None,
-    desired_prev2: Array | None = None,
 ) -> QPOutput:
     """Evaluate the task-priority law once.
+
+    The reference (one image level: the projection law's twist, kept when it binds no
+    row), else the levels over ``x = v - x_off`` (shaped under jerk and acceleration
+    bounds), solved under every row; when the rows conflict, the tiers decide
+    (``safety_first``) or the soft rows give way (:func:`_relaxed`).
 
     Parameters
     ----------
@@ -969,28 +1269,19 @@ def qp_law(
         feed-forward, rank threshold.
     dt : float
         Control step (s), for the acceleration and jerk bounds.
-    t : float
-        Time since the start (s), for the smooth start.
-    e1_initial : (nfree,) or None
-        ``L^+ e`` at t = 0 (None: this is the first step).
+    state : LawState
+        The step's time and the first step's ``L^+ e`` (the smooth start; ``e1_initial``
+        (nfree,)), with zoom on the bounds on ``zeta`` (1/s) this step (a hard row), the
+        twists (6,) or (7,) of the two steps before (None: at rest; the acceleration and
+        jerk bounds) and the previous two ``QPOutput.desired`` (nfree,) (None: not yet),
+        whose change the shaped law feeds forward.
     secondary : Twist (6,) or (7,), or None
         ``sum_i w_i grad h_i`` (camera frame): the last level is ``v = -secondary``
         (one entry per control axis: with zoom on, 7).
-    v_prev : Twist (6,) or (7,), or None
-        Twist of the previous step (None: at rest), for the acceleration bounds.
     inequalities : sequence of Inequalities
         Soft rows (obstacle dampers...), kept with least slack at level 0.
     backend : str or callable
         QP solver: a key of :data:`BACKENDS` or a function of the same form.
-    zoom_bounds : (lo, hi) or None
-        Zoom on: the bounds on ``zeta`` (1/s) this step, a hard row.
-    v_prev2 : Twist (6,) or (7,), or None
-        Twist of the step before ``v_prev`` (None: at rest), for the jerk bounds.
-    desired_prev : (nfree,) or None
-        The previous step's ``QPOutput.desired`` (None: the first step), whose change
-        the shaped law feeds forward.
-    desired_prev2 : (nfree,) or None
-        The one before it (None: fewer than two steps yet), for the change of that rate.
 
     Returns
     -------
@@ -998,132 +1289,34 @@ def qp_law(
     """
     solve = BACKENDS[backend] if isinstance(backend, str) else backend
     free = settings.free_index
-    all_free = settings.all_free
-    ref = None
     shape = _shapes(settings)
-    if len(levels) == 1:  # one image level: the projection law's twist, kept if it binds no row
-        L0, e0, ds0 = levels[0]
-        ref = control_law(L0, e0, settings, t, e1_initial, secondary, ds0, saturated=False)
-        if not inequalities and _unbounded(settings) and zoom_bounds is None:  # no row at all
-            return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
-    Gh, lo, hi, cat_lo, cat_hi = _bounds(settings, v_prev, dt, zoom_bounds, v_prev2)
-    if ref is not None:
-        x_ref = ref.v if all_free else ref.v[free]
-        if not shape and _feasible(Gh @ x_ref, lo, hi) and _holds(inequalities, x_ref, settings):
-            return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0)
-        e1, lam, rank, cond = ref.e1, ref.lam, ref.rank, ref.cond
-    Ls = [L if all_free else L[:, free] for L, _, _ in levels]
-    if ref is None:
-        L_all = np.vstack(Ls)
-        e_all = np.concatenate([e for _, e, _ in levels])
-        Lp, rank, cond = pinv(L_all, settings.rtol)
-        e1 = Lp @ e_all
-        lam = gain_of(settings.gain, e1)
-
-    nfree = free.size
-    x_off = np.zeros(nfree)
-    ramp = 1.0  # the smooth start ramps feed-forward and secondary in, as control_law does
-    if settings.smooth_start is not None:
-        e1_0 = e1 if e1_initial is None else e1_initial
-        fade = math.exp(-settings.smooth_start * t)
-        x_off = lam * e1_0 * fade
-        ramp = 1.0 - fade
-
+    kept, ref, bounds = _reference(levels, settings, dt, state, secondary, inequalities)
+    if kept is not None:
+        return kept
+    assert bounds is not None  # built whenever the reference is not kept
+    Ls = [L if settings.all_free else L[:, free] for L, _, _ in levels]
+    primary = _primary(Ls, levels, settings, ref)
+    e1, lam, rank, cond = primary
+    x_off, ramp = _smooth_offset(settings, state, e1, lam)
     Gs, hs = _soft_rows(inequalities, settings)
-    eq: list[Level] = []  # built once the reference twist is known to bind a row
-    for Lf, (_, e, ds) in zip(Ls, levels, strict=True):
-        b = e * (-lam)
-        if ds is not None and settings.feedforward != 0.0:
-            b = b - (ramp * settings.feedforward) * ds
-        eq.append(Level(Lf, b))
-    if secondary is not None:
-        sec = secondary if all_free else secondary[free]
-        eq.append(Level(np.eye(nfree), -(sec if ramp == 1.0 else ramp * sec)))
-
-    # the levels are written for x = v - x_off: shift the rows by the offset
-    gh_off, gs_off = Gh @ x_off, Gs @ x_off
-    lo_h, hi_h, hs_x = lo - gh_off, hi - gh_off, hs - gs_off
-
-    desired = None
-    shaped_sacrificed = -1
+    eq = _task_levels(Ls, levels, settings, secondary, lam, ramp)
+    rows = _shifted(bounds, Gs, hs, x_off)
+    desired, shaped_sacrificed = None, -1
     if shape:
         eq, desired, shaped_sacrificed = _shaped_levels(
-            eq,
-            len(levels),
-            settings,
-            dt,
-            (Gs, hs_x),
-            x_off,
-            (v_prev, v_prev2),
-            (desired_prev, desired_prev2),
-            solve,
+            eq, len(levels), settings, dt, (Gs, rows.hs_x), x_off, state, solve
         )
-
-    def attempt(Gs_: Array, hs_: Array) -> HierarchyResult:
-        G = np.vstack([Gh, Gs_])
-        return solve_hierarchy(
-            eq,
-            G,
-            np.concatenate([lo_h, np.full(Gs_.shape[0], -math.inf)]),
-            np.concatenate([hi_h, hs_]),
-            settings.rtol,
-            solve,
-        )
-
-    res = attempt(Gs, hs_x)
+    res = _attempt(eq, rows, Gs, rows.hs_x, settings, solve)
     if settings.safety_first and res.x is None:  # the rows conflict: the tiers decide
         out = _safety_first(
-            eq,
-            settings,
-            dt,
-            (Gh, lo_h, hi_h, cat_lo, cat_hi),
-            (Gs, hs_x, _row_categories(inequalities)),
-            x_off,
-            v_prev,
-            solve,
-            (e1, lam, rank, cond),
+            eq, settings, dt, rows, _row_categories(inequalities), state.v_prev, solve, primary
         )
         if shape and out.sacrificed != 0:
             out = out._replace(sacrificed=shaped_sacrificed)
         return out._replace(desired=desired)
-    sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
-    slack = 0.0
-    hs_used = hs_x
-    if res.x is None and Gs.shape[0]:
-        w = _slack(Gh, lo_h, hi_h, Gs, hs_x, solve)
-        if w is not None:
-            hs_used = hs_x + w + 1e-9
-            res = attempt(Gs, hs_used)
-            slack = float(w.max(initial=0.0))
-        if res.x is None:  # the soft rows cannot be honoured: drop them
-            hs_used = np.full(hs_x.shape, math.inf)
-            res = attempt(np.zeros((0, nfree)), np.zeros(0))
-            slack = math.inf
-        sacrificed = 0
-    if res.x is None:  # the hard bounds alone failed (round-off): hold the previous twist
-        vf = np.zeros(nfree) if v_prev is None else np.asarray(v_prev, dtype=np.float64)[free]
-        sacrificed = 0
-    else:
-        vf = res.x + x_off
-        if sacrificed != 0:
-            sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
-
-    active = 0
-    if Gh.shape[0]:
-        g = Gh @ vf
-        tol = 1e-7
-        if np.any(g >= hi - tol):
-            active |= int(np.bitwise_or.reduce(cat_hi[g >= hi - tol]))
-        if np.any(g <= lo + tol):
-            active |= int(np.bitwise_or.reduce(cat_lo[g <= lo + tol]))
-    if Gs.shape[0] and np.any(Gs @ vf >= hs_used + gs_off - 1e-7):
-        active |= DAMPER
-
-    if all_free:
-        v = vf
-    else:
-        v = np.zeros(settings.n_axes)
-        v[free] = vf
+    vf, sacrificed, slack, hs_used = _relaxed(eq, rows, res, settings, state.v_prev, solve)
+    active = _active_bits(rows, vf, hs_used)
+    v = _on_axes(settings, vf)
     if shape and sacrificed != 0:  # the shaped levels are the law's own: report the tasks'
         sacrificed = shaped_sacrificed
     return QPOutput(v, e1, lam, rank, cond, active, sacrificed, slack, desired=desired)
@@ -1142,8 +1335,7 @@ def _shaped_levels(
     dt: float,
     soft: tuple[Array, Array],
     x_off: Array,
-    previous: tuple[Twist | None, Twist | None],
-    desired_previous: tuple[Array | None, Array | None],
+    state: LawState,
     solve: QPSolve,
 ) -> tuple[list[Level], Array, int]:
     """The levels of the shaped law over ``x = v - x_off``, and the desired twist.
@@ -1168,11 +1360,11 @@ def _shaped_levels(
         shaped law's own.
     """
     Gs, hs = soft
-    dp1, dp2 = desired_previous
+    dp1, dp2 = state.desired_prev, state.desired_prev2
     free = settings.free_index
     nfree = free.size
-    v1 = None if previous[0] is None else np.asarray(previous[0], dtype=np.float64)[free]
-    v2 = None if previous[1] is None else np.asarray(previous[1], dtype=np.float64)[free]
+    v1 = None if state.v_prev is None else np.asarray(state.v_prev, dtype=np.float64)[free]
+    v2 = None if state.v_prev2 is None else np.asarray(state.v_prev2, dtype=np.float64)[free]
     x_des, sacrificed = _desired(eq, settings, dt, Gs, hs, x_off, solve)
     desired = x_des + x_off
     target = shaped(desired, v1, v2, settings, dt, dp1, dp2)
@@ -1300,13 +1492,43 @@ def _row_categories(inequalities: Sequence[Inequalities]) -> NDArray[np.int64]:
     return np.concatenate([np.full(q.G.shape[0], q.category, dtype=np.int64) for q in inequalities])
 
 
+def _cascade_rows(
+    settings: ControlSettings,
+    dt: float,
+    rows: _StepRows,
+    cat_s: NDArray[np.int64],
+    v_prev: Twist | None,
+) -> tuple[Array, Array, NDArray[np.int64]]:
+    """Every row of step (b) one-sided, ``G x <= h`` with its category: the motion bounds
+    (under a jerk bound, viable speed rows count as jerk), the plain speed and
+    acceleration rows (the physical caps), the soft rows (``cat_s``)."""
+    cat_lo, cat_hi = rows.cat_lo, rows.cat_hi
+    if settings.max_linear_jerk is not None or settings.max_angular_jerk is not None:
+        # under a jerk bound the speed rows are viable ones (brakeable at that jerk):
+        # tighter than the speed caps by a jerk comfort, which gives way with the jerk;
+        # the caps themselves stay physical (the plain speed rows below)
+        cat_lo = np.where(cat_lo == VELOCITY, JERK, cat_lo)
+        cat_hi = np.where(cat_hi == VELOCITY, JERK, cat_hi)
+    Ge, lo_e, hi_e, cl_e, ch_e = _plain_rows(settings, v_prev, dt)
+    ge_off = Ge @ rows.x_off
+    return _one_sided(
+        np.vstack([rows.Gh, Ge]),
+        np.concatenate([rows.lo_h, lo_e - ge_off]),
+        np.concatenate([rows.hi_h, hi_e - ge_off]),
+        np.concatenate([cat_lo, cl_e]),
+        np.concatenate([cat_hi, ch_e]),
+        rows.Gs,
+        rows.hs_x,
+        cat_s,
+    )
+
+
 def _safety_first(
     eq: Sequence[Level],
     settings: ControlSettings,
     dt: float,
-    bounds: tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]],
-    soft: tuple[Array, Array, NDArray[np.int64]],
-    x_off: Array,
+    rows: _StepRows,
+    cat_s: NDArray[np.int64],
     v_prev: Twist | None,
     solve: QPSolve,
     primary: tuple[Array, float, int, float],
@@ -1324,43 +1546,26 @@ def _safety_first(
     ----------
     eq : sequence of Level
         The levels over ``x = v - x_off`` (free axes).
-    bounds : (Gh, lo, hi, cat_lo, cat_hi)
-        The motion bounds, shifted by the offset, and the category of each side.
-    soft : (Gs, hs, cat_s)
-        The other rows, shifted by the offset, and their categories.
-    x_off : (nfree,)
-        The smooth start's offset.
+    rows : _StepRows
+        The motion bounds and the other rows, shifted by the smooth start's offset
+        ``x_off`` (nfree,), and the category of each side of a bound.
+    cat_s : (p,) int
+        The soft rows' categories.
+    v_prev : Twist (6,) or (7,), or None
+        The previous twist (None: at rest).
     primary : (e1, lam, rank, cond)
         Reported as they are.
     """
-    Gh, lo_h, hi_h, cat_lo, cat_hi = bounds
-    Gs, hs, cat_s = soft
     free = settings.free_index
-    if settings.max_linear_jerk is not None or settings.max_angular_jerk is not None:
-        # under a jerk bound the speed rows are viable ones (brakeable at that jerk):
-        # tighter than the speed caps by a jerk comfort, which gives way with the jerk;
-        # the caps themselves stay physical (the plain speed rows below)
-        cat_lo = np.where(cat_lo == VELOCITY, JERK, cat_lo)
-        cat_hi = np.where(cat_hi == VELOCITY, JERK, cat_hi)
-    Gv, lo_v, hi_v = _velocity_rows(settings, dt)
-    Ge, lo_e, hi_e, cl_e, ch_e = _plain_rows(settings, v_prev, dt)
-    ge_off = Ge @ x_off
-    G, h, cat = _one_sided(
-        np.vstack([Gh, Ge]),
-        np.concatenate([lo_h, lo_e - ge_off]),
-        np.concatenate([hi_h, hi_e - ge_off]),
-        np.concatenate([cat_lo, cl_e]),
-        np.concatenate([cat_hi, ch_e]),
-        Gs,
-        hs,
-        cat_s,
-    )
+    x_off = rows.x_off
+    G, h, cat = _cascade_rows(settings, dt, rows, cat_s, v_prev)
     tier = _tier_of(cat)
     cas = slack_cascade(G, h, tier, solve)
     upper, dropped = cas.upper, cas.dropped
     res, upper, dropped, margin = _after_cascade(eq, G, h, tier, upper, dropped, settings, solve)
     gave_way = 0
     if res.x is None:  # even the physical rows fail: the previous twist, within the speeds
+        Gv, lo_v, hi_v = _velocity_rows(settings, dt)
         vp = np.zeros(free.size) if v_prev is None else np.asarray(v_prev, np.float64)[free]
         vf = _project(vp, Gv, lo_v, hi_v, solve)
         gave_way = HELD
@@ -1370,12 +1575,7 @@ def _safety_first(
         vf = res.x + x_off
         sacrificed = -1 if res.sacrificed < 0 else res.sacrificed + 1
     g = G @ (vf - x_off)
-    over = np.maximum(g - h, 0.0)  # how far each row is violated at the twist
-    kept = np.maximum(cas.slack, 0.0)
-    if margin > 0.0:  # the kept tiers were widened: what exceeds the solver's tolerance
-        kept = np.maximum(kept, over - cas.slack - (GAVE_WAY_TOL + SOLVER_TOL))
-    row_slack = np.where(dropped[tier], over, kept)
-    row_slack[tier == 0] = 0.0
+    row_slack = _gave_way_slack(g, h, tier, cas.slack, dropped, margin)
     gave = row_slack > GAVE_WAY_TOL
     if gave.any():
         gave_way |= int(np.bitwise_or.reduce(cat[gave]))
@@ -1385,11 +1585,7 @@ def _safety_first(
     fin = np.isfinite(upper)
     hit = fin & (g >= np.where(fin, upper, 0.0) - 1e-7)
     active = int(np.bitwise_or.reduce(cat[hit])) if hit.any() else 0
-    if settings.all_free:
-        v = vf
-    else:
-        v = np.zeros(settings.n_axes)
-        v[free] = vf
+    v = _on_axes(settings, vf)
     e1, lam, rank, cond = primary
     return QPOutput(
         v,
@@ -1405,3 +1601,23 @@ def _safety_first(
         float(max(tier_slack[2], tier_slack[3])),
         float(max(tier_slack[4], tier_slack[5])),
     )
+
+
+def _gave_way_slack(
+    g: Array,
+    h: Array,
+    tier: NDArray[np.int64],
+    slack: Array,
+    dropped: NDArray[np.bool_],
+    margin: float,
+) -> Array:
+    """How far each row (m,) gave way at the answer, ``g = G x`` (m,) against ``G x <= h``:
+    a dropped tier's violation, a kept tier's cascade slack (and, when the rows were
+    widened by ``margin``, what exceeds the solver's tolerance); 0 for the physical rows."""
+    over = np.maximum(g - h, 0.0)  # how far each row is violated at the twist
+    kept = np.maximum(slack, 0.0)
+    if margin > 0.0:  # the kept tiers were widened: what exceeds the solver's tolerance
+        kept = np.maximum(kept, over - slack - (GAVE_WAY_TOL + SOLVER_TOL))
+    row_slack = np.where(dropped[tier], over, kept)
+    row_slack[tier == 0] = 0.0
+    return row_slack

@@ -14,6 +14,7 @@ from shotkit.tasks.control import (
     ALL_FREE,
     TRIPOD,
     ControlSettings,
+    LawState,
     control_law,
     null_space_projector,
     saturate,
@@ -218,24 +219,24 @@ def test_smooth_start(rng, make_viewing_pose, point_matrices, gain):
     e = rng.normal(scale=0.05, size=8)
     e1_0 = control_law(L, e, settings).e1  # what simulate records at t = 0
     np.testing.assert_allclose(e1_0, np.linalg.pinv(L) @ e, rtol=1e-10, atol=1e-16)
-    out0 = control_law(L, e, settings, t=0.0, e1_initial=e1_0)
+    out0 = control_law(L, e, settings, LawState(0.0, e1_0))
     np.testing.assert_array_equal(out0.v, np.zeros(6))  # exactly zero at t = 0
     # later: -lambda e1 + lambda e1(0) exp(-mu t), tending to the classic law
     e_later = 0.3 * e
     classic = control_law(L, e_later, ControlSettings(gain))
     for t in (0.1, 0.5, 2.0):
-        out = control_law(L, e_later, settings, t=t, e1_initial=e1_0)
+        out = control_law(L, e_later, settings, LawState(t, e1_0))
         np.testing.assert_allclose(
             out.v, classic.v + out.lam * e1_0 * math.exp(-mu * t), rtol=1e-12, atol=1e-16
         )
-    late = control_law(L, e_later, settings, t=10.0, e1_initial=e1_0)
+    late = control_law(L, e_later, settings, LawState(10.0, e1_0))
     np.testing.assert_allclose(late.v, classic.v, rtol=1e-12, atol=1e-17)
 
 
 def test_smooth_start_off_without_initial(rng, make_viewing_pose, point_matrices):
     _, _, L = point_matrices(make_viewing_pose(rng), PTS[4])
     e = rng.normal(scale=0.05, size=8)
-    out = control_law(L, e, ControlSettings(smooth_start=None), t=0.0, e1_initial=np.ones(6))
+    out = control_law(L, e, ControlSettings(smooth_start=None), LawState(0.0, np.ones(6)))
     np.testing.assert_allclose(out.v, -np.linalg.pinv(L) @ e, rtol=1e-10)
 
 

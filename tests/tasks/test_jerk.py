@@ -229,13 +229,12 @@ def hard_row_check(monkeypatch):
     law = sim.qp_law
     count = {"infeasible": 0, "jerk": 0}
 
-    def checked(levels, settings, dt, *args, zoom_bounds=None, v_prev2=None, **kw):
-        v_prev = args[3]
-        G, lo, hi, _, _ = bound_rows(settings, v_prev, dt, zoom_bounds, v_prev2)
+    def checked(levels, settings, dt, state, *args, **kw):
+        G, lo, hi, _, _ = bound_rows(settings, state.v_prev, dt, state.zoom_bounds, state.v_prev2)
         n = G.shape[1]
         if G.shape[0] and BACKENDS["daqp"](np.eye(n), np.zeros(n), G, lo, hi) is None:
             count["infeasible"] += 1
-        out = law(levels, settings, dt, *args, zoom_bounds=zoom_bounds, v_prev2=v_prev2, **kw)
+        out = law(levels, settings, dt, state, *args, **kw)
         count["jerk"] += bool(out.active & JERK)
         return out
 

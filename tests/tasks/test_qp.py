@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy.spatial import HalfspaceIntersection
 
-from shotkit.tasks.control import ControlSettings, control_law
+from shotkit.tasks.control import ControlSettings, LawState, control_law
 from shotkit.tasks.gain import AdaptiveGain, ConstantGain
 from shotkit.tasks.qp import (
     ACCELERATION,
@@ -52,8 +52,8 @@ def test_equals_the_projection_law_when_nothing_binds(rng, free, k):
             L, e = _problem(rng, k)
             ds = rng.normal(size=k)
             e0 = rng.normal(size=int(sum(free)))
-            ref = control_law(L, e, s, 0.7, e0, None, ds)
-            out = qp_law([(L, e, ds)], q, 0.02, 0.7, e0, None)
+            ref = control_law(L, e, s, LawState(0.7, e0), None, ds)
+            out = qp_law([(L, e, ds)], q, 0.02, LawState(0.7, e0), None)
             np.testing.assert_allclose(out.v, ref.v, atol=1e-9, rtol=0)
             assert out.lam == ref.lam and out.rank == ref.rank
             assert out.active == 0 and out.sacrificed == -1
@@ -61,8 +61,8 @@ def test_equals_the_projection_law_when_nothing_binds(rng, free, k):
             assert np.all(out.v[locked] == 0.0)
             # with a secondary motion too: the last level is P v_sec, as in eq. 9
             sec = rng.normal(size=6)
-            ref = control_law(L, e, s, 0.7, e0, sec, ds)
-            out = qp_law([(L, e, ds)], q, 0.02, 0.7, e0, sec)
+            ref = control_law(L, e, s, LawState(0.7, e0), sec, ds)
+            out = qp_law([(L, e, ds)], q, 0.02, LawState(0.7, e0), sec)
             np.testing.assert_allclose(out.v, ref.v, atol=1e-9, rtol=0)
 
 
@@ -120,7 +120,7 @@ def test_infeasible_dampers_take_the_least_slack(rng):
     G[0, 2] = 1.0  # approach speed along +z at most 0.5 m/s
     ineq = Inequalities(G, np.array([0.5]))
     L, e = _problem(rng, 2)
-    out = qp_law([(L, e, None)], s, 0.02, v_prev=v_prev, inequalities=[ineq])
+    out = qp_law([(L, e, None)], s, 0.02, LawState(v_prev=v_prev), inequalities=[ineq])
     assert np.all(np.isfinite(out.v))
     assert out.sacrificed == 0
     assert out.active & DAMPER and out.active & ACCELERATION

@@ -22,7 +22,7 @@ from shotkit.scene.world import BoxShape, SceneObject, SphereShape, World
 from shotkit.sim.simulate import braking_of
 from shotkit.sim.writers import gave_way_summary
 from shotkit.tasks.braking import Braking, brake_distance, brake_speed
-from shotkit.tasks.control import ControlSettings
+from shotkit.tasks.control import ControlSettings, LawState
 from shotkit.tasks.gain import ConstantGain
 from shotkit.tasks.qp import (
     ACCELERATION,
@@ -71,14 +71,21 @@ def _conflict(rng):
 
 def test_safety_first_keeps_the_damper_and_the_acceleration_gives_way(rng):
     levels, v_prev, damper = _conflict(rng)
-    out = qp_law(levels, _settings(safety_first=True), CAMERA_DT, 1.0, None, None, v_prev, [damper])
+    out = qp_law(
+        levels,
+        _settings(safety_first=True),
+        CAMERA_DT,
+        LawState(1.0, v_prev=v_prev),
+        None,
+        [damper],
+    )
     assert np.all(np.isfinite(out.v))
     assert out.v[2] <= 0.5 + 1e-8  # the safety row holds
     assert out.gave_way == ACCELERATION
     assert out.slack_safety == 0.0 and out.slack_framing == 0.0
     # the slack the acceleration took: from the slowest it allows (what the older order
     # keeps) down to the damper's 0.5 m/s
-    older = qp_law(levels, _settings(), CAMERA_DT, 1.0, None, None, v_prev, [damper])
+    older = qp_law(levels, _settings(), CAMERA_DT, LawState(1.0, v_prev=v_prev), None, [damper])
     assert out.slack_comfort == pytest.approx(older.v[2] - 0.5, abs=1e-6)
     assert np.linalg.norm(out.v[:3]) <= 3.0 + 1e-9 and np.linalg.norm(out.v[3:]) <= 2.0 + 1e-9
 
@@ -87,7 +94,7 @@ def test_safety_first_off_keeps_the_older_order(rng):
     """Without the flag the damper takes the slack and the acceleration holds; nothing is
     reported as having given way."""
     levels, v_prev, damper = _conflict(rng)
-    out = qp_law(levels, _settings(), CAMERA_DT, 1.0, None, None, v_prev, [damper])
+    out = qp_law(levels, _settings(), CAMERA_DT, LawState(1.0, v_prev=v_prev), None, [damper])
     assert out.v[2] > 1.9  # as slow as the acceleration allows, the damper violated
     assert out.sacrificed == 0 and out.slack == pytest.approx(out.v[2] - 0.5, abs=1e-6)
     assert out.gave_way == 0 and out.slack_comfort == 0.0
@@ -102,9 +109,9 @@ def test_safety_first_changes_nothing_when_the_rows_agree(rng):
         v_prev = rng.normal(size=6) * 0.3
         G = rng.normal(size=(2, 6))
         rows = [Inequalities(G, np.abs(rng.normal(size=2)) + 0.5)]
-        a = qp_law([(L, e, None)], s, CAMERA_DT, 0.5, None, None, v_prev, rows)
+        a = qp_law([(L, e, None)], s, CAMERA_DT, LawState(0.5, v_prev=v_prev), None, rows)
         sf = replace(s, safety_first=True)
-        b = qp_law([(L, e, None)], sf, CAMERA_DT, 0.5, None, None, v_prev, rows)
+        b = qp_law([(L, e, None)], sf, CAMERA_DT, LawState(0.5, v_prev=v_prev), None, rows)
         if a.sacrificed == 0:  # infeasible: the two orders differ by design
             continue
         assert a.v.tobytes() == b.v.tobytes() and b.gave_way == 0
@@ -119,8 +126,9 @@ def test_framing_gives_way_before_safety(rng):
     G = np.zeros((1, 6))
     G[0, 2] = -1.0  # framing asks for at least 1 m/s along +z
     framing = Inequalities(G, np.array([-1.0]), FRAMING)
-    out = qp_law(levels, _settings(safety_first=True), CAMERA_DT, 1.0, None, None,
-                 np.array([0.0, 0.0, 0.5, 0.0, 0.0, 0.0]), [framing, damper])  # fmt: skip
+    v_prev = np.array([0.0, 0.0, 0.5, 0.0, 0.0, 0.0])
+    out = qp_law(levels, _settings(safety_first=True), CAMERA_DT, LawState(1.0, v_prev=v_prev),
+                 None, [framing, damper])  # fmt: skip
     assert out.v[2] <= 0.5 + 1e-8
     assert out.gave_way == FRAMING
     assert out.slack_framing == pytest.approx(0.5, abs=1e-6) and out.slack_safety == 0.0
@@ -132,8 +140,9 @@ def test_rig_rows_are_never_relaxed(rng):
     G = np.zeros((1, 6))
     G[0, 2] = -1.0
     rig = Inequalities(G, np.array([-1.0]), RIG)  # the rail drives the camera at 1 m/s
-    out = qp_law(levels, _settings(safety_first=True), CAMERA_DT, 1.0, None, None,
-                 np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0]), [rig, damper])  # fmt: skip
+    v_prev = np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0])
+    out = qp_law(levels, _settings(safety_first=True), CAMERA_DT, LawState(1.0, v_prev=v_prev),
+                 None, [rig, damper])  # fmt: skip
     assert out.v[2] >= 1.0 - 1e-8
     assert out.gave_way == DAMPER and out.slack_safety == pytest.approx(0.5, abs=1e-6)
 
@@ -156,11 +165,13 @@ def test_held_when_even_the_physical_rows_fail(rng):
     levels = [(np.eye(6), np.array([-10.0, 0.0, 0.0, 0.0, 0.0, 0.0]), None)]  # 10 m/s
     s = _settings(safety_first=True)
     inside = np.array([0.0, 0.0, 2.0, 0.1, 0.0, 0.0])
-    out = qp_law(levels, s, CAMERA_DT, 1.0, None, None, inside, [damper], backend=failing)
+    out = qp_law(
+        levels, s, CAMERA_DT, LawState(1.0, v_prev=inside), None, [damper], backend=failing
+    )
     assert out.gave_way & HELD
     assert out.v.tobytes() == inside.tobytes()  # within the speeds: kept as it was
     fast = np.array([0.0, 0.0, 5.0, 0.0, 0.0, 3.0])  # beyond both speed bounds
-    out = qp_law(levels, s, CAMERA_DT, 1.0, None, None, fast, [damper], backend=failing)
+    out = qp_law(levels, s, CAMERA_DT, LawState(1.0, v_prev=fast), None, [damper], backend=failing)
     assert out.gave_way & HELD and np.all(np.isfinite(out.v))
     G, lo, hi, _, _ = bound_rows(replace(s, max_linear_accel=None, max_angular_accel=None),
                                  None, CAMERA_DT)  # fmt: skip
@@ -171,7 +182,7 @@ def test_held_when_even_the_physical_rows_fail(rng):
     def nothing(H, f, G, lo, hi):
         return None
 
-    out = qp_law(levels, s, CAMERA_DT, 1.0, None, None, fast, [damper], backend=nothing)
+    out = qp_law(levels, s, CAMERA_DT, LawState(1.0, v_prev=fast), None, [damper], backend=nothing)
     assert out.gave_way & HELD and np.all(out.v == 0.0)  # the projection failed too
 
 
@@ -375,7 +386,7 @@ def test_zone_hard_limits_are_framing_rows(monkeypatch):
     real = sim.qp_law
 
     def spy(*args, **kw):
-        seen.update(q.category for q in args[7])
+        seen.update(q.category for q in args[5])  # the inequalities
         return real(*args, **kw)
 
     monkeypatch.setattr(sim, "qp_law", spy)

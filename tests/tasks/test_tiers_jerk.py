@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from shotkit.tasks.control import ControlSettings
+from shotkit.tasks.control import ControlSettings, LawState
 from shotkit.tasks.gain import ConstantGain
 from shotkit.tasks.qp import ACCELERATION, DAMPER, JERK, Inequalities, qp_law
 
@@ -20,7 +20,7 @@ def _run(damper_speed: float):
     G[0, 2] = 1.0
     rows = [Inequalities(G, np.array([damper_speed]), DAMPER)]
     L = np.eye(6)[:2]
-    out = qp_law([(L, np.zeros(2), None)], s, 0.02, 1.0, None, None, v, rows, v_prev2=v)
+    out = qp_law([(L, np.zeros(2), None)], s, 0.02, LawState(1.0, v_prev=v, v_prev2=v), None, rows)
     return out
 
 
