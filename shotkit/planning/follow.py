@@ -101,9 +101,13 @@ class GuideFollowing(TrajectoryFollowing):
         """The band's rows on the horizontal distance (none without a band)."""
         if self.band is None or self.target is None or self.distance is None:
             return NO_ROWS
-        o, o_dot = self.target.motion(ctx.world, ctx.t)
         return distance_band_rows(
-            ctx.T_wc, o, o_dot, self.distance, self.band, horizontal=True, reach=band_reach(ctx)
+            ctx.T_wc,
+            self.target.motion(ctx.world, ctx.t),
+            self.distance,
+            self.band,
+            horizontal=True,
+            reach=band_reach(ctx),
         )
 
     def stall_report(self, traj: Trajectory) -> dict[str, Any]:

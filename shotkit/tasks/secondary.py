@@ -164,8 +164,7 @@ class MoveToward:
 
 def distance_band_rows(
     T_wc: Pose,
-    o: Vec3,
-    o_dot: Vec3,
+    target: tuple[Vec3, Vec3],
     distance: float,
     band: float,
     *,
@@ -186,7 +185,7 @@ def distance_band_rows(
     ----------
     T_wc : Pose (4, 4)
         Camera pose in the world.
-    o, o_dot : (3,)
+    target : (o, o_dot), each (3,)
         The target point (world, m) and its velocity (m/s), exact (from the object's
         twist).
     distance : float
@@ -213,6 +212,7 @@ def distance_band_rows(
         One or two rows (6 columns, m/s), category ``DISTANCE``; none when the camera
         is at the target.
     """
+    o, o_dot = target
     diff = T_wc[:3, 3] - o
     vel = np.asarray(o_dot, dtype=np.float64)
     if horizontal:
@@ -360,8 +360,7 @@ class KeepDistance:
         o_dot = xi[:3] + np.cross(xi[3:], o)
         return distance_band_rows(
             ctx.T_wc,
-            o,
-            o_dot,
+            (o, o_dot),
             self.distance,
             self.band,
             near_only=self.near_only,

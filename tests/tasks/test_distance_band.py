@@ -42,7 +42,7 @@ def test_rows_are_the_distance_rate(rng, make_random_pose, horizontal):
             return float(np.linalg.norm((c - (o + s * o_dot)) * keep))
 
         d = 1.7
-        q = distance_band_rows(T, o, o_dot, d, 0.1, horizontal=horizontal)
+        q = distance_band_rows(T, (o, o_dot), d, 0.1, horizontal=horizontal)
         assert q.category == DISTANCE and q.G.shape == (2, 6)
         np.testing.assert_array_equal(q.G[1], -q.G[0])
         np.testing.assert_array_equal(q.G[:, 3:], 0.0)
@@ -53,7 +53,7 @@ def test_rows_are_the_distance_rate(rng, make_random_pose, horizontal):
         k = DISTANCE_GAIN
         assert q.upper[0] == pytest.approx(k * (r0 - 0.9 * d) - float(n @ (o_dot * keep)))
         assert q.upper[1] == pytest.approx(k * (1.1 * d - r0) + float(n @ (o_dot * keep)))
-        floor = distance_band_rows(T, o, o_dot, d, 0.1, near_only=True, horizontal=horizontal)
+        floor = distance_band_rows(T, (o, o_dot), d, 0.1, near_only=True, horizontal=horizontal)
         np.testing.assert_array_equal(floor.G, q.G[:1])
 
 
