@@ -15,10 +15,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
-from shotkit.compile.plan import Plan
+from shotkit.compile.plan import FeatureTask, Plan
 from shotkit.errors import SolveError
 from shotkit.features.base import Feature, observe, why_unmeasurable
 from shotkit.features.zoom import zoom_powers, zoom_scale, zoomed_interaction
@@ -81,6 +82,125 @@ def _zoomed(
     return s, zoomed_interaction(f.interaction(s1, depth), s, scale, powers), scale, powers
 
 
+class _TaskRows(NamedTuple):
+    """One task evaluated at a pose and time, its rows selected (:func:`_task_rows`).
+
+    ``s``, ``ss``, ``e`` (k_i,): features, desired features, errors (shaped by the
+    zones); ``L``, ``L_cur`` (k_i, 6) or (k_i, 7): the law's and the current interaction
+    matrix; ``img`` (m_i, 2) the image points; ``raw``, ``slope`` (k_i,) the errors
+    before the zones and their slope (None when the plan has no zones); ``scale`` (k_i,)
+    the zoom's ``z**p`` (None without a zoom).
+    """
+
+    s: Array
+    ss: Array
+    e: Array
+    L: Array
+    L_cur: Array
+    img: Array
+    raw: Array | None
+    slope: Array | None
+    scale: Array | None
+
+
+def _observed(
+    plan: Plan, task: FeatureTask, T_cw: Pose, t: float, prim: Primitive
+) -> tuple[Array, Array]:
+    """The task's features ``s`` (k,) and depth information measured from ``T_cw`` at its
+    primitive ``prim`` (world frame) of time ``t`` (s).
+
+    Raises
+    ------
+    SolveError
+        The feature cannot be measured from there.
+    """
+    f = task.feature
+    s, depth, ok = observe(f, T_cw, prim)
+    if not ok:
+        where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
+        why = why_unmeasurable(f, T_cw, prim)
+        raise SolveError(
+            f"{where}: at t={t:.3f}s the feature"
+            f" '{task.name}' can no longer be measured: {why}; the task cannot be"
+            " solved from here (try a smaller gain or another start)"
+        )
+    return s, depth
+
+
+def _interactions(
+    plan: Plan, task: FeatureTask, s: Array, depth: Array, log_zoom: float | None
+) -> tuple[Array, Array, Array, Array | None]:
+    """``(s, L, L_cur, scale)``: the features (zoomed to ``ln z`` with a zoom), the
+    interaction matrix the control settings ask for (current, desired or their mean;
+    (k, 6), or (k, 7) with a zoom), the current one and the zoom's ``z**p`` (k,) (None
+    without a zoom).
+
+    Raises
+    ------
+    SolveError
+        The desired interaction matrix of a feature without a desired depth.
+    """
+    f = task.feature
+    mode = plan.control.interaction
+    scale = None
+    if log_zoom is None:
+        L_cur = f.interaction(s, depth)
+    else:
+        s, L_cur, scale, powers = _zoomed(f, s, depth, log_zoom)
+    if mode == "current":
+        L = L_cur
+    else:
+        if task.depth_star is None:
+            where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
+            raise SolveError(f"{where}: feature '{task.name}' has no desired depth")
+        if scale is None:
+            L_star = f.interaction(task.s_star, task.depth_star)
+        else:  # at the desired features, seen through the current zoom
+            L1 = f.interaction(task.s_star / scale, task.depth_star)
+            L_star = zoomed_interaction(L1, task.s_star, scale, powers)
+        L = L_star if mode == "desired" else 0.5 * (L_cur + L_star)
+    return s, L, L_cur, scale
+
+
+def _task_rows(
+    plan: Plan,
+    task: FeatureTask,
+    T_cw: Pose,
+    t: float,
+    prim: Primitive,
+    log_zoom: float | None,
+    zoned: bool,
+) -> _TaskRows:
+    """One task measured from ``T_cw`` at its primitive ``prim`` of time ``t``: features,
+    interaction matrices (a group's zoom policy applied), errors, the task's rows
+    selected, and with ``zoned`` (the plan has zones) the zones' shaping."""
+    f = task.feature
+    s, depth = _observed(plan, task, T_cw, t, prim)
+    s, L, L_cur, scale = _interactions(plan, task, s, depth, log_zoom)
+    if log_zoom is not None and task.limits is not None:
+        mask = getattr(task.limits, "policy_rows", None)  # group framing's policy
+        if mask is not None:
+            L = mask(L, T_cw, prim)
+    e = f.error(s, task.s_star)
+    img = f.image_points(s)
+    if task.rows is not None:
+        rows = list(task.rows)
+        s, e, L, L_cur = s[rows], e[rows], L[rows], L_cur[rows]
+        ss = task.s_star[rows]
+        if scale is not None:
+            scale = scale[rows]
+    else:
+        ss = task.s_star
+    raw = sl = None
+    if zoned:
+        raw = e
+        if task.zones is not None:
+            e, sl = task.zones.shape(e)
+        else:
+            sl = np.ones(e.shape[0])
+    return _TaskRows(s, ss, e, L, L_cur, img, raw, sl, scale)
+
+
 def evaluate_tasks(
     plan: Plan,
     T_cw: Pose,
@@ -113,93 +233,47 @@ def evaluate_tasks(
         A feature cannot be measured from ``T_cw`` (behind the camera...), or the
         desired interaction matrix is asked for a feature without a desired depth.
     """
-    world, mode = plan.world, plan.control.interaction
-    where = plan.metadata.get("shot", plan.name)  # the shot file, for messages
-    s_parts, ss_parts, e_parts, L_parts, Lc_parts = [], [], [], [], []
-    pts = []
     zoned = plan.has_zones
     placed: list[Primitive] = []
-    raw_parts: list[Array] = []
-    slope_parts: list[Array] = []
-    scales: list[Array] = []
+    parts: list[_TaskRows] = []
     for j, task in enumerate(plan.tasks):
-        f = task.feature
         prim = prims[j] if prims is not None else None
         if prim is None:
-            prim = task.source.at(world, t)
+            prim = task.source.at(plan.world, t)
         placed.append(prim)
-        s, depth, ok = observe(f, T_cw, prim)
-        if not ok:
-            why = why_unmeasurable(f, T_cw, prim)
-            raise SolveError(
-                f"{where}: at t={t:.3f}s the feature"
-                f" '{task.name}' can no longer be measured: {why}; the task cannot be"
-                " solved from here (try a smaller gain or another start)"
-            )
-        if log_zoom is None:
-            L_cur = f.interaction(s, depth)
-        else:
-            s, L_cur, scale, powers = _zoomed(f, s, depth, log_zoom)
-        if mode == "current":
-            L = L_cur
-        else:
-            if task.depth_star is None:
-                raise SolveError(f"{where}: feature '{task.name}' has no desired depth")
-            if log_zoom is None:
-                L_star = f.interaction(task.s_star, task.depth_star)
-            else:  # at the desired features, seen through the current zoom
-                L1 = f.interaction(task.s_star / scale, task.depth_star)
-                L_star = zoomed_interaction(L1, task.s_star, scale, powers)
-            L = L_star if mode == "desired" else 0.5 * (L_cur + L_star)
-        if log_zoom is not None and task.limits is not None:
-            mask = getattr(task.limits, "policy_rows", None)  # group framing's policy
-            if mask is not None:
-                L = mask(L, T_cw, prim)
-        e = f.error(s, task.s_star)
-        pts.append(f.image_points(s))
-        if task.rows is not None:
-            rows = list(task.rows)
-            s, e, L, L_cur = s[rows], e[rows], L[rows], L_cur[rows]
-            ss = task.s_star[rows]
-            if log_zoom is not None:
-                scale = scale[rows]
-        else:
-            ss = task.s_star
-        if zoned:
-            raw_parts.append(e)
-            if task.zones is not None:
-                e, sl = task.zones.shape(e)
-            else:
-                sl = np.ones(e.shape[0])
-            slope_parts.append(sl)
-        if log_zoom is not None:
-            scales.append(scale)
-        s_parts.append(s)
-        ss_parts.append(ss)
-        e_parts.append(e)
-        L_parts.append(L)
-        Lc_parts.append(L_cur)
-    if len(plan.tasks) == 1:
-        s_all, ss_all, e_all, L_all = s_parts[0], ss_parts[0], e_parts[0], L_parts[0]
-        img = pts[0]
+        parts.append(_task_rows(plan, task, T_cw, t, prim, log_zoom, zoned))
+    return _stacked(parts, placed, log_zoom is not None, zoned)
+
+
+def _stacked(
+    parts: Sequence[_TaskRows], placed: Sequence[Primitive], zoomed: bool, zoned: bool
+) -> TaskStack:
+    """The tasks' rows ``parts`` stacked in task order (``placed``: their primitives;
+    ``zoomed``: with a zoom; ``zoned``: the plan has zones)."""
+    if len(parts) == 1:
+        p = parts[0]
+        s_all, ss_all, e_all, L_all, img = p.s, p.ss, p.e, p.L, p.img
     else:
-        s_all = np.concatenate(s_parts)
-        ss_all = np.concatenate(ss_parts)
-        e_all = np.concatenate(e_parts)
-        L_all = np.vstack(L_parts)
-        img = np.vstack(pts)
+        s_all = np.concatenate([p.s for p in parts])
+        ss_all = np.concatenate([p.ss for p in parts])
+        e_all = np.concatenate([p.e for p in parts])
+        L_all = np.vstack([p.L for p in parts])
+        img = np.vstack([p.img for p in parts])
+    L_parts = tuple(p.L for p in parts)
+    Lc_parts = tuple(p.L_cur for p in parts)
+    scales = tuple(p.scale for p in parts if p.scale is not None) if zoomed else ()
     if zoned:
         return TaskStack(
             s_all,
             ss_all,
             e_all,
             L_all,
-            tuple(L_parts),
-            tuple(Lc_parts),
+            L_parts,
+            Lc_parts,
             img,
-            np.concatenate(raw_parts),
-            np.concatenate(slope_parts),
-            tuple(scales),
+            np.concatenate([p.raw for p in parts if p.raw is not None]),
+            np.concatenate([p.slope for p in parts if p.slope is not None]),
+            scales,
             tuple(placed),
         )
     return TaskStack(
@@ -207,9 +281,9 @@ def evaluate_tasks(
         ss_all,
         e_all,
         L_all,
-        tuple(L_parts),
-        tuple(Lc_parts),
+        L_parts,
+        Lc_parts,
         img,
-        scales=tuple(scales),
+        scales=scales,
         primitives=tuple(placed),
     )
