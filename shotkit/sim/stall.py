@@ -175,8 +175,7 @@ def lost_sight(
     ts: Array,
     visibility: Array,
     positions: Array,
-    obstacles: Sequence[str],
-    occluders: Sequence[str] = (),
+    blockers: tuple[Sequence[str], Sequence[str]],
     *,
     gate: float = SIGHT_GATE,
     source: str = "frames",
@@ -196,8 +195,9 @@ def lost_sight(
     positions : (F, 3)
         The camera centre at each time (world, m): the rings of the scan are at its
         horizontal distance from the target and its height above it.
-    obstacles, occluders : sequence of str
-        Boxes that must be kept clear of and block sight / that only block sight.
+    blockers : (obstacles, occluders), each a sequence of str
+        Boxes that must be kept clear of and block sight / that only block sight (as
+        ``planning.build.auto_obstacles`` gives them).
     source : str
         Where the visibility came from (``frames`` or ``geometric``), reported.
 
@@ -210,6 +210,7 @@ def lost_sight(
     """
     from shotkit.planning.guide import GuideOptions, OneTarget, clear_position_exists
 
+    obstacles, occluders = blockers
     ts = np.asarray(ts, dtype=np.float64)
     one = OneTarget(world, target, np.zeros(3))
     out: list[dict[str, Any]] = []
@@ -280,13 +281,12 @@ def stall_extras(
     for name in targets:
         # the task's objects and what is attached to them are no obstacles to each other
         # (an over-the-shoulder view looks past the other character on purpose)
-        obstacles, occluders = auto_obstacles(world, (name, *task_objects), task_objects)
+        blockers = auto_obstacles(world, (name, *task_objects), task_objects)
+        obstacles, occluders = blockers
         if name in visibility and np.asarray(frame_times).size:
             ft = np.asarray(frame_times, dtype=np.float64)
             at = np.clip(np.searchsorted(traj.t, ft - 1e-9), 0, traj.t.size - 1)
-            lost += lost_sight(
-                world, name, ft, visibility[name], pos[at], obstacles, occluders, gate=gate
-            )
+            lost += lost_sight(world, name, ft, visibility[name], pos[at], blockers, gate=gate)
         else:
             frame = (np.asarray(traj.T_wc), plan.camera)
             vis = 1.0 - sight_blocked(world, name, (*obstacles, *occluders), pos, traj.t, frame)
@@ -296,8 +296,7 @@ def stall_extras(
                 traj.t,
                 vis,
                 pos,
-                obstacles,
-                occluders,
+                blockers,
                 gate=gate,
                 source="geometric",
             )

@@ -63,7 +63,7 @@ def test_lost_sight_while_a_clear_position_existed() -> None:
     hidden = t[blocked > 0.05]
     assert hidden.min() > 0.5 and hidden.max() < 5.5  # behind the wall only (x in 1..3)
     assert blocked.max() == 1.0
-    (span,) = lost_sight(w, "walker", t, 1.0 - blocked, cams, ["wall"], source="geometric")
+    (span,) = lost_sight(w, "walker", t, 1.0 - blocked, cams, (["wall"], ()), source="geometric")
     assert span["target"] == "walker" and span["source"] == "geometric"
     assert span["min_visibility"] == 0.0
     assert span["from"] < 2.0 < 4.0 < span["to"]
@@ -83,7 +83,7 @@ def test_lost_sight_while_a_clear_position_existed() -> None:
     }
     w2 = World({"walker": walker, **pen})
     b2 = sight_blocked(w2, "walker", list(pen), cams, t)
-    spans = lost_sight(w2, "walker", t, 1.0 - b2, cams, list(pen))
+    spans = lost_sight(w2, "walker", t, 1.0 - b2, cams, (list(pen), ()))
     assert spans and not any(s["clear_position"] for s in spans)
 
 
