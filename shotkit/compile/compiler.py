@@ -13,7 +13,7 @@ from __future__ import annotations
 import inspect
 import math
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -119,19 +119,56 @@ def _desired(
     return pts.reshape(-1), depth
 
 
+@dataclass(frozen=True)
+class _TaskScene:
+    """What every task of a shot is built against.
+
+    Attributes
+    ----------
+    world : World
+    camera : PinholeCamera
+        The output camera (a builder may take it: frame fractions).
+    T_cw0 : Pose (4, 4)
+        The camera's start pose, world to camera.
+    f_zoom : object
+        The shot's ``control.zoom`` entry (None without a zoom).
+    """
+
+    world: World
+    camera: PinholeCamera
+    T_cw0: Pose
+    f_zoom: object = None
+
+
+def _tasks(shot: LoadedShot, scene: _TaskScene, problems: list[str]) -> list[FeatureTask | None]:
+    """Every task of the shot's stack, in order (None: a broken entry, or one with a
+    problem, told in ``problems``)."""
+    return [
+        None
+        if shot.task_loc(i) in shot.broken
+        else _feature_task(
+            i,
+            shot.task_loc(i),
+            f,  # type: ignore[arg-type]
+            scene,
+            shot.shot_src,
+            problems,
+        )
+        for i, f in enumerate(shot.spec.task)
+    ]
+
+
 def _feature_task(
     i: int,
     loc: tuple[str | int, ...],
     f: _FeatureBase,
-    world: World,
-    camera: PinholeCamera,
-    T_cw0: Pose,
+    scene: _TaskScene,
     src: Located,
     problems: list[str],
-    f_zoom: object = None,
 ) -> FeatureTask | None:
-    """Task ``i`` of the stack; ``loc`` is where it is written in the file (``f_zoom``:
-    the shot's ``control.zoom`` entry, None without a zoom)."""
+    """Task ``i`` of the stack; ``loc`` is where it is written in the file, ``scene``
+    what it is built against; its problems go to ``problems``."""
+    world, camera, T_cw0, f_zoom = scene.world, scene.camera, scene.T_cw0, scene.f_zoom
     builder = resolve(type(f))
     # a builder may take the output camera (keyword ``camera``: frame fractions)
     if "camera" in inspect.signature(builder).parameters:
@@ -539,7 +576,7 @@ def _auto_plan(
     secondary that drives the position, or a group framed with ``policy: zoom``, the
     lens alone: a guide drew that camera 11.2 m back from the spreading group), when no
     target moves, or when nothing lies in the region the camera may sweep."""
-    from shotkit.planning.build import AUTO_WEIGHT, auto_guide
+    from shotkit.planning.build import AUTO_WEIGHT, AutoTargets, auto_guide
 
     if spec.control.rig == "tripod" or not any(control.free_axes[:3]):
         return None
@@ -569,11 +606,9 @@ def _auto_plan(
     name = "guide" if "guide" not in used else "auto_guide"
     auto = auto_guide(
         world,
-        members,
+        AutoTargets(members, dialogue, limits),
         T_wc0,
         spec.timing.duration,
-        dialogue=dialogue,
-        group_limits=limits,
         task_objects=tuple(anchors),
         name=name,
         band=control.distance_band,
@@ -581,58 +616,41 @@ def _auto_plan(
     return None if auto is None else WeightedCost(auto.cost, AUTO_WEIGHT)
 
 
-def compile_shot(shot: LoadedShot) -> Plan:
-    """Compile phase: a validated shot becomes a Plan.
+def _zoom_problems(
+    shot: LoadedShot, tasks: Sequence[FeatureTask | None], problems: list[str]
+) -> None:
+    """Under ``control.zoom``: the features that do not say how they scale with the
+    focal length, and the lighting costs (which render through the start's lens)."""
+    src = shot.shot_src
+    for i, t in enumerate(tasks):
+        if t is not None and getattr(t.feature, "zoom_powers", None) is None:
+            problems.append(
+                src.problem(
+                    shot.task_loc(i),
+                    f"a {t.feature.kind} feature does not say how it scales with the"
+                    " focal length (zoom_powers): it cannot be used with control.zoom",
+                )
+            )
+    for i, s in enumerate(shot.spec.secondary):
+        if s.kind in ("maximize_intensity", "maximize_contrast"):
+            problems.append(
+                src.problem(
+                    shot.secondary_loc(i),
+                    "the lighting costs render through the start's lens: they cannot"
+                    " be used with control.zoom yet",
+                )
+            )
 
-    Raises
-    ------
-    SpecError
-        Located problems that need the geometry (behind the camera, sizes...).
-    """
-    spec, src = shot.spec, shot.shot_src
-    world = build_world(shot.scene, shot.meshes)
-    camera = camera_of(spec.camera)
-    T_wc0 = pose_of(spec.camera)
-    T_cw0 = se3.inv(T_wc0)
-    problems: list[str] = list(shot.problems)
-    tasks = [
-        None
-        if shot.task_loc(i) in shot.broken
-        else _feature_task(
-            i,
-            shot.task_loc(i),
-            f,  # type: ignore[arg-type]
-            world,
-            camera,
-            T_cw0,
-            src,
-            problems,
-            spec.control.zoom,
-        )
-        for i, f in enumerate(spec.task)
-    ]
-    control = _control(spec.control)
-    zoom = _zoom(spec, camera, src, problems)
-    if zoom is not None:
-        control = replace(control, zoom=zoom)
-        for i, t in enumerate(tasks):
-            if t is not None and getattr(t.feature, "zoom_powers", None) is None:
-                problems.append(
-                    src.problem(
-                        shot.task_loc(i),
-                        f"a {t.feature.kind} feature does not say how it scales with the"
-                        " focal length (zoom_powers): it cannot be used with control.zoom",
-                    )
-                )
-        for i, s in enumerate(spec.secondary):
-            if s.kind in ("maximize_intensity", "maximize_contrast"):
-                problems.append(
-                    src.problem(
-                        shot.secondary_loc(i),
-                        "the lighting costs render through the start's lens: they cannot"
-                        " be used with control.zoom yet",
-                    )
-                )
+
+def _task_problems(
+    shot: LoadedShot,
+    tasks: Sequence[FeatureTask | None],
+    control: ControlSettings,
+    problems: list[str],
+) -> None:
+    """The tasks without the desired depth a desired or mean interaction needs, and the
+    duplicate task names."""
+    src = shot.shot_src
     if control.interaction != "current":
         for i, t in enumerate(tasks):
             if t is not None and t.depth_star is None and t.feature.kind != "depth":
@@ -649,8 +667,16 @@ def compile_shot(shot: LoadedShot) -> Plan:
             problems.append(
                 src.problem((*shot.task_loc(i), "name"), f"duplicate task name '{t.name}'")
             )
-    levels = _levels(shot, tasks, control, src, problems)
-    _hold_task(spec, tasks, src, problems)
+
+
+def _hard_zone_problems(
+    shot: LoadedShot,
+    tasks: Sequence[FeatureTask | None],
+    control: ControlSettings,
+    problems: list[str],
+) -> None:
+    """The hard zone limits of a shot that does not use the qp solver."""
+    src = shot.shot_src
     if control.solver != "qp":
         for i, t in enumerate(tasks):
             if t is not None and t.zones is not None and t.zones.has_hard:
@@ -660,6 +686,32 @@ def compile_shot(shot: LoadedShot) -> Plan:
                         "hard limits need control.solver: qp (they are inequality rows)",
                     )
                 )
+
+
+def compile_shot(shot: LoadedShot) -> Plan:
+    """Compile phase: a validated shot becomes a Plan.
+
+    Raises
+    ------
+    SpecError
+        Located problems that need the geometry (behind the camera, sizes...).
+    """
+    spec, src = shot.spec, shot.shot_src
+    world = build_world(shot.scene, shot.meshes)
+    camera = camera_of(spec.camera)
+    T_wc0 = pose_of(spec.camera)
+    T_cw0 = se3.inv(T_wc0)
+    problems: list[str] = list(shot.problems)
+    tasks = _tasks(shot, _TaskScene(world, camera, T_cw0, spec.control.zoom), problems)
+    control = _control(spec.control)
+    zoom = _zoom(spec, camera, src, problems)
+    if zoom is not None:
+        control = replace(control, zoom=zoom)
+        _zoom_problems(shot, tasks, problems)
+    _task_problems(shot, tasks, control, problems)
+    levels = _levels(shot, tasks, control, src, problems)
+    _hold_task(spec, tasks, src, problems)
+    _hard_zone_problems(shot, tasks, control, problems)
     task_objects = tuple(dict.fromkeys(o for t in tasks if t for o in t.source.objects))
     # the secondary entries are checked too, so that every problem is told at once
     secondary, entry_rows = _secondary(shot, world, src, task_objects, T_wc0, problems, control)

@@ -41,6 +41,7 @@ from shotkit.shotfile.planning import (
 __all__ = [
     "AUTO_WEIGHT",
     "AutoGuide",
+    "AutoTargets",
     "auto_guide",
     "auto_obstacles",
     "follow_plan",
@@ -63,6 +64,66 @@ def _attached(world: World, name: str) -> list[str]:
                 break
             p = world.obj(p).attached_to
     return out
+
+
+def _entry_distance(entry: FollowPlanSpec, horizontal: float) -> float:
+    """The entry's distance (m), else the start's ``horizontal`` distance to the target.
+
+    Raises
+    ------
+    EntryProblem
+        No distance given and the camera starts above the target.
+    """
+    distance = entry.distance
+    if distance is None:
+        if horizontal < 1e-6:
+            raise EntryProblem(
+                ("distance",), "follow_plan: the camera starts above the target (distance 0)"
+            )
+        distance = horizontal
+    return distance
+
+
+def _entry_horizon(entry: FollowPlanSpec, world: World, target: str) -> float:
+    """The entry's horizon (s), else when the target stops (at least ``MIN_LAYERS``
+    steps).
+
+    Raises
+    ------
+    EntryProblem
+        No horizon given and the target never stops.
+    """
+    horizon = entry.horizon
+    if horizon is None:
+        end = motion_end(world, target)
+        if end is None:
+            raise EntryProblem(
+                ("horizon",), f"follow_plan: {target} never stops moving: give a horizon (s)"
+            )
+        horizon = max(end, MIN_LAYERS * entry.step)
+    return horizon
+
+
+def _entry_options(
+    entry: FollowPlanSpec, distance: float, horizon: float, height0: float
+) -> GuideOptions:
+    """The pre-pass options of an entry at its resolved ``distance`` (m) and ``horizon``
+    (s); its height, else the start's ``height0`` (m)."""
+    return GuideOptions(
+        distance=distance,
+        height=height0 if entry.height is None else entry.height,
+        horizon=horizon,
+        tolerance=DEFAULT_TOLERANCE if entry.tolerance is None else entry.tolerance,
+        clearance=entry.clearance,
+        sight_margin=entry.sight_margin,
+        step=entry.step,
+        angles=entry.angles,
+        rings=entry.rings,
+        max_speed=entry.max_speed,
+        max_accel=entry.max_accel,
+        ease_in=entry.ease_in,
+        bearing=entry.bearing,
+    )
 
 
 def follow_plan(
@@ -101,21 +162,8 @@ def follow_plan(
     c0 = np.asarray(start[:3, 3], dtype=np.float64)
     p0 = world.pose(target, 0.0) @ np.append(anchor, 1.0)
     horizontal = math.hypot(float(c0[0] - p0[0]), float(c0[1] - p0[1]))
-    distance = entry.distance
-    if distance is None:
-        if horizontal < 1e-6:
-            raise EntryProblem(
-                ("distance",), "follow_plan: the camera starts above the target (distance 0)"
-            )
-        distance = horizontal
-    horizon = entry.horizon
-    if horizon is None:
-        end = motion_end(world, target)
-        if end is None:
-            raise EntryProblem(
-                ("horizon",), f"follow_plan: {target} never stops moving: give a horizon (s)"
-            )
-        horizon = max(end, MIN_LAYERS * entry.step)
+    distance = _entry_distance(entry, horizontal)
+    horizon = _entry_horizon(entry, world, target)
     names = None if entry.obstacles is None else [r.object for r in entry.obstacles]
     obstacles = select_objects(
         world,
@@ -124,21 +172,7 @@ def follow_plan(
         "follow_plan obstacles",
         role="obstacle",
     )
-    opts = GuideOptions(
-        distance=distance,
-        height=float(c0[2]) if entry.height is None else entry.height,
-        horizon=horizon,
-        tolerance=DEFAULT_TOLERANCE if entry.tolerance is None else entry.tolerance,
-        clearance=entry.clearance,
-        sight_margin=entry.sight_margin,
-        step=entry.step,
-        angles=entry.angles,
-        rings=entry.rings,
-        max_speed=entry.max_speed,
-        max_accel=entry.max_accel,
-        ease_in=entry.ease_in,
-        bearing=entry.bearing,
-    )
+    opts = _entry_options(entry, distance, horizon, float(c0[2]))
     guide = plan_guide(world, target, anchor, obstacles, c0, opts)
     return GuideFollowing(
         guide.curve,
@@ -232,14 +266,72 @@ def _in_swept_region(
     return bool(meets.all(-1).any())
 
 
+@dataclass(frozen=True)
+class AutoTargets:
+    """Whom an automatic guide keeps in view.
+
+    Attributes
+    ----------
+    members : sequence of (object, anchor (3,) object frame m)
+        The targets of the primary task; one: a single target, several: a group.
+    dialogue : ((object, anchor), side, margin) or None
+        The other end of a line of interest whose first end is ``members[0]``, the side
+        kept and the margin (m) (``keep_side``, external and internal views).
+    group_limits : (min, max) or None
+        Distance range (m) of a group's framing limits.
+    """
+
+    members: Sequence[tuple[str, np.ndarray]]
+    dialogue: tuple[tuple[str, np.ndarray], str, float] | None = None
+    group_limits: tuple[float, float] | None = None
+
+
+def _guide_target(world: World, targets: AutoTargets, c0: np.ndarray) -> tuple[GuideTarget, str]:
+    """The planner's target of ``targets`` and its kind (``one``, ``dialogue``,
+    ``group``), from the camera centre ``c0`` (3,) at t = 0 (world, m)."""
+    ones = [OneTarget(world, m, a, seen_object(world, m)) for m, a in targets.members]
+    target: GuideTarget
+    kind = "one"
+    dialogue = targets.dialogue
+    if dialogue is not None:
+        (other, o_anchor), side, margin = dialogue
+        p0 = ones[0].point(np.zeros(1))[0]
+        o = OneTarget(world, other, o_anchor, seen_object(world, other))
+        q0 = o.point(np.zeros(1))[0]
+        r0 = math.hypot(float(c0[0] - p0[0]), float(c0[1] - p0[1]))
+        # never nearer to the other than 0.9 x the start's distance to either (an
+        # over-the-shoulder view starts close to the other character)
+        r0 = min(r0, math.hypot(float(c0[0] - q0[0]), float(c0[1] - q0[1])))
+        target = DialogueTarget(ones[0], o, side, margin, r0)
+        kind = "dialogue"
+    elif len(ones) > 1:
+        target = GroupTarget(ones, targets.group_limits)
+        kind = "group"
+    else:
+        target = ones[0]
+    return target, kind
+
+
+def _auto_horizon(
+    world: World, moving: set[str], duration: float, step: float
+) -> tuple[float, np.ndarray]:
+    """The horizon (s) of an automatic guide, when the ``moving`` objects stop (the
+    shot's ``duration`` if one never does; at least ``MIN_LAYERS`` steps of ``step``
+    s), and the times (s) of its layers."""
+    ends = [motion_end(world, m) for m in moving if m in world.objects]
+    end = duration if any(e is None for e in ends) else max(e or 0.0 for e in ends)
+    horizon = max(min(end, duration), MIN_LAYERS * step)
+    layers = max(math.ceil(horizon / step - 1e-9), 1)
+    taus = np.minimum(np.arange(layers + 1) * step, horizon)
+    return horizon, taus
+
+
 def auto_guide(
     world: World,
-    members: Sequence[tuple[str, np.ndarray]],
+    targets: AutoTargets,
     start: Pose,
     duration: float,
     *,
-    dialogue: tuple[tuple[str, np.ndarray], str, float] | None = None,
-    group_limits: tuple[float, float] | None = None,
     task_objects: Sequence[str] = (),
     name: str = "guide",
     band: float | None = None,
@@ -255,17 +347,13 @@ def auto_guide(
     Parameters
     ----------
     world : World
-    members : sequence of (object, anchor (3,) object frame m)
-        The targets of the primary task; one: a single target, several: a group.
+    targets : AutoTargets
+        The members (one: a single target, several: a group), the other end of a line
+        of interest, a group's distance range.
     start : Pose (4, 4)
         Camera pose ``T_wc`` at t = 0.
     duration : float
         The shot's duration (s): the horizon of a target that never stops.
-    dialogue : ((object, anchor), side, margin) or None
-        The other end of a line of interest whose first end is ``members[0]``, the side
-        kept and the margin (m) (``keep_side``, external and internal views).
-    group_limits : (min, max) or None
-        Distance range (m) of a group's framing limits.
     task_objects : sequence of str
     name : str
         Label of the cost.
@@ -273,41 +361,20 @@ def auto_guide(
         ``control.distance_band``: the rings lie within it (else the ``follow_plan``
         default tolerance).
     """
+    members, dialogue = targets.members, targets.dialogue
     if not members:
         return None
     moving = {m for m, _ in members} | set(task_objects)
     if not any(world.is_moving(m) for m in moving if m in world.objects):
         return None
     spec = _Defaults()
-    ones = [OneTarget(world, m, a, seen_object(world, m)) for m, a in members]
     c0 = np.asarray(start[:3, 3], dtype=np.float64)
-    target: GuideTarget
-    kind = "one"
-    if dialogue is not None:
-        (other, o_anchor), side, margin = dialogue
-        p0 = ones[0].point(np.zeros(1))[0]
-        o = OneTarget(world, other, o_anchor, seen_object(world, other))
-        q0 = o.point(np.zeros(1))[0]
-        r0 = math.hypot(float(c0[0] - p0[0]), float(c0[1] - p0[1]))
-        # never nearer to the other than 0.9 x the start's distance to either (an
-        # over-the-shoulder view starts close to the other character)
-        r0 = min(r0, math.hypot(float(c0[0] - q0[0]), float(c0[1] - q0[1])))
-        target = DialogueTarget(ones[0], o, side, margin, r0)
-        kind = "dialogue"
-    elif len(ones) > 1:
-        target = GroupTarget(ones, group_limits)
-        kind = "group"
-    else:
-        target = ones[0]
+    target, kind = _guide_target(world, targets, c0)
     p0 = target.point(np.zeros(1))[0]
     distance = math.hypot(float(c0[0] - p0[0]), float(c0[1] - p0[1]))
     if distance < 1e-6:
         return None
-    ends = [motion_end(world, m) for m in moving if m in world.objects]
-    end = duration if any(e is None for e in ends) else max(e or 0.0 for e in ends)
-    horizon = max(min(end, duration), MIN_LAYERS * spec.step)
-    layers = max(math.ceil(horizon / spec.step - 1e-9), 1)
-    taus = np.minimum(np.arange(layers + 1) * spec.step, horizon)
+    horizon, taus = _auto_horizon(world, moving, duration, spec.step)
     names = [m for m, _ in members] + ([dialogue[0][0]] if dialogue is not None else [])
     obstacles, occluders = auto_obstacles(world, names, task_objects)
     tolerance = DEFAULT_TOLERANCE if band is None else min(band, MAX_BAND_TOLERANCE)
