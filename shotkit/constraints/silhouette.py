@@ -19,9 +19,10 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
+from numpy.typing import NDArray
 
 from shotkit.constraints.common import MotionBatch, smoothstep, smoothstep_slope
 from shotkit.features.point import point_interaction
@@ -102,6 +103,93 @@ class ImageContacts:
     gate: Array
     gate_slope: Array
     near: Array
+
+
+class _Faces(NamedTuple):
+    """The polytopes of selected occluders against the camera (:meth:`_faces_of`).
+
+    ``nv`` (k,) vertices per occluder; ``le`` (edges,) each edge's owner (position in
+    the selection); ``sv``, ``sf`` (k,) the start of each occluder's vertices and faces;
+    ``Vo`` (vertices, 3) the vertices (object frames); ``FE`` (faces,) the face offsets;
+    ``E``, ``EF`` (edges, 2) each edge's vertex rows and face rows; ``fc``, ``fd``
+    (faces,) each face normal against the camera centre and the viewing ray (object
+    frame); ``z`` (vertices,) each vertex's depth (camera frame, m).
+    """
+
+    nv: Index
+    le: Index
+    sv: Index
+    sf: Index
+    Vo: Array
+    FE: Array
+    E: Index
+    EF: Index
+    fc: Array
+    fd: Array
+    z: Array
+
+
+def _silhouette_edges(
+    fa: _Faces, front: NDArray[np.bool_], R: Array, tc: Array, k: int
+) -> tuple[Array, Array, Array, Array, Index] | None:
+    """The silhouette edges of ``k`` occluders (an edge between a face turned to the
+    camera, ``front``, and one turned away; none of an occluder the camera is inside),
+    clipped at the near plane: ``(A, B, za, zb, owner)``, their ends (camera frame, m),
+    depths and owners; None when no edge is left."""
+    # a camera inside an occluder has no face turned toward it: skip that occluder
+    outside = np.logical_or.reduceat(front, fa.sf)
+    sil = front[fa.EF[:, 0]] != front[fa.EF[:, 1]]
+    if not outside.all():
+        sil &= outside[fa.le]
+    owner = fa.le[sil]
+    if owner.size == 0:
+        return None
+    if k == 1:
+        AB = fa.Vo[fa.E[sil]] @ R[0].T + tc[0]
+    else:
+        AB = np.matmul(fa.Vo[fa.E[sil]], R[owner].transpose(0, 2, 1)) + tc[owner][:, None]
+    A, B = AB[:, 0], AB[:, 1]
+    za, zb = A[:, 2], B[:, 2]
+    if owner.size == 0:
+        return None
+    if min(float(za.min()), float(zb.min())) <= Z_NEAR:  # clip at the near plane
+        vis = (za > Z_NEAR) | (zb > Z_NEAR)
+        A, B, za, zb, owner = A[vis], B[vis], za[vis], zb[vis], owner[vis]
+        if owner.size == 0:
+            return None
+        ta = np.where(za < Z_NEAR, (Z_NEAR - za) / np.where(za < Z_NEAR, zb - za, 1.0), 0.0)
+        tb = np.where(zb < Z_NEAR, (Z_NEAR - zb) / np.where(zb < Z_NEAR, za - zb, 1.0), 0.0)
+        A, B = A + ta[:, None] * (B - A), B + tb[:, None] * (A - B)
+        za, zb = A[:, 2], B[:, 2]
+    return A, B, za, zb, owner
+
+
+def _nearest_points(
+    p: Array, edges: tuple[Array, Array, Array, Array, Index], k: int
+) -> tuple[Index, Array, Array, Array]:
+    """Per occluder the silhouette point nearest to the image point ``p`` (2,):
+    ``(grp, O, Z_O, dist)``, the occluders' positions in the selection (g,), the points
+    (g, 2) (normalized image coordinates), their depths (g,) (m) and distances to ``p``
+    (g,)."""
+    A, B, za, zb, owner = edges
+    pa = A[:, :2] / za[:, None]
+    ab = B[:, :2] / zb[:, None] - pa
+    w = p - pa
+    l2 = (ab * ab).sum(1)
+    u = (w * ab).sum(1) / np.maximum(l2, 1e-300)
+    u = np.minimum(np.maximum(u, 0.0), 1.0)
+    q = w - u[:, None] * ab  # P - O
+    d2 = (q * q).sum(1)
+    if k == 1:
+        grp = np.zeros(1, dtype=np.int64)
+        best = np.array([int(np.argmin(d2))])
+    else:
+        grp, best = _group_argmin(d2, owner)
+    ub = u[best]
+    O = p - q[best]
+    Z_O = 1.0 / ((1.0 - ub) / za[best] + ub / zb[best])
+    dist = np.sqrt(d2[best])
+    return grp, O, Z_O, dist
 
 
 class OccluderImages:
@@ -353,9 +441,10 @@ class OccluderImages:
         self._gathered = (key, lf, out)
         return out
 
-    def _contacts_of(self, sel: Index, R: Array, tc: Array, P_c: Array) -> ImageContacts | None:
-        Z_P = float(P_c[2])
-        p = P_c[:2] / Z_P
+    def _faces_of(self, sel: Index, R: Array, tc: Array, p: Array) -> _Faces:
+        """The polytopes of the occluders ``sel`` (k,) posed by ``R`` (k, 3, 3), ``tc``
+        (k, 3) (camera frame), against the camera centre and the viewing ray through the
+        image point ``p`` (2,) (:class:`_Faces`)."""
         k = sel.size
         nv, nf, ne = self._nv[sel], self._nf[sel], self._ne[sel]
         # camera centre and the viewing ray through P, in each occluder's frame
@@ -382,59 +471,42 @@ class OccluderImages:
             fc = cols[np.arange(lf.size), lf]
             fd = cols[np.arange(lf.size), lf + k]
             z = (Vo @ R[:, 2].T)[np.arange(lv.size), lv] + tc[lv, 2]
-        front = fc > FE  # the camera is on the outer side of the face plane
-        # a camera inside an occluder has no face turned toward it: skip that occluder
-        outside = np.logical_or.reduceat(front, sf)
-        sil = front[EF[:, 0]] != front[EF[:, 1]]
-        if not outside.all():
-            sil &= outside[le]
-        owner = le[sil]
-        if owner.size == 0:
+        return _Faces(nv, le, sv, sf, Vo, FE, E, EF, fc, fd, z)
+
+    def _contacts_of(self, sel: Index, R: Array, tc: Array, P_c: Array) -> ImageContacts | None:
+        """The contacts of the occluders ``sel`` (k,) posed by ``R`` (k, 3, 3) and ``tc``
+        (k, 3) (camera frame) with the target point ``P_c`` (3,) (camera frame, m): per
+        occluder whose silhouette is in front of the near plane, the nearest silhouette
+        point to P's image, whether P is covered, the depth gate (None: no silhouette)."""
+        Z_P = float(P_c[2])
+        p = P_c[:2] / Z_P
+        k = sel.size
+        fa = self._faces_of(sel, R, tc, p)
+        front = fa.fc > fa.FE  # the camera is on the outer side of the face plane
+        edges = _silhouette_edges(fa, front, R, tc, k)
+        if edges is None:
             return None
-        if k == 1:
-            AB = Vo[E[sil]] @ R[0].T + tc[0]
-        else:
-            AB = np.matmul(Vo[E[sil]], R[owner].transpose(0, 2, 1)) + tc[owner][:, None]
-        A, B = AB[:, 0], AB[:, 1]
-        za, zb = A[:, 2], B[:, 2]
-        if owner.size == 0:
-            return None
-        if min(float(za.min()), float(zb.min())) <= Z_NEAR:  # clip at the near plane
-            vis = (za > Z_NEAR) | (zb > Z_NEAR)
-            A, B, za, zb, owner = A[vis], B[vis], za[vis], zb[vis], owner[vis]
-            if owner.size == 0:
-                return None
-            ta = np.where(za < Z_NEAR, (Z_NEAR - za) / np.where(za < Z_NEAR, zb - za, 1.0), 0.0)
-            tb = np.where(zb < Z_NEAR, (Z_NEAR - zb) / np.where(zb < Z_NEAR, za - zb, 1.0), 0.0)
-            A, B = A + ta[:, None] * (B - A), B + tb[:, None] * (A - B)
-            za, zb = A[:, 2], B[:, 2]
-        pa = A[:, :2] / za[:, None]
-        ab = B[:, :2] / zb[:, None] - pa
-        w = p - pa
-        l2 = (ab * ab).sum(1)
-        u = (w * ab).sum(1) / np.maximum(l2, 1e-300)
-        u = np.minimum(np.maximum(u, 0.0), 1.0)
-        q = w - u[:, None] * ab  # P - O
-        d2 = (q * q).sum(1)
-        if k == 1:
-            grp = np.zeros(1, dtype=np.int64)
-            best = np.array([int(np.argmin(d2))])
-        else:
-            grp, best = _group_argmin(d2, owner)
-        ub = u[best]
-        O = p - q[best]
-        Z_O = 1.0 / ((1.0 - ub) / za[best] + ub / zb[best])
-        dist = np.sqrt(d2[best])
+        grp, O, Z_O, dist = _nearest_points(p, edges, k)
         # is P covered? the viewing ray t (x, y, 1) against every face plane of the polytope
-        den = fd
-        tt = (FE - fc) / np.where(den == 0.0, 1.0, den)
+        den = fa.fd
+        tt = (fa.FE - fa.fc) / np.where(den == 0.0, 1.0, den)
         enter = np.where(den < 0.0, tt, -np.inf)
         leave = np.where(den > 0.0, tt, np.where((den == 0.0) & front, -np.inf, np.inf))
-        t_in = np.maximum.reduceat(enter, sf)[grp]
-        t_out = np.minimum.reduceat(leave, sf)[grp]
+        t_in = np.maximum.reduceat(enter, fa.sf)[grp]
+        t_out = np.minimum.reduceat(leave, fa.sf)[grp]
         inside = (t_in <= t_out) & (t_out > Z_NEAR)
         dist = np.where(inside, -dist, dist)
-        # depth gate on the nearest vertex
+        gate, slope, near = self._depth_gate(fa, grp, Z_P, R, tc)
+        return ImageContacts(sel[grp], O, Z_O, inside, dist, gate, slope, near)
+
+    def _depth_gate(
+        self, fa: _Faces, grp: Index, Z_P: float, R: Array, tc: Array
+    ) -> tuple[Array, Array, Array]:
+        """The depth gate of the occluders ``grp`` (positions in the selection) on their
+        nearest vertex against the target's depth ``Z_P`` (m): ``(gate, slope, near)``,
+        (g,), (g,) 1/m and (g, 3) the nearest vertex (camera frame; only its depth
+        unless the gate's slope is not 0)."""
+        z, sv, nv, Vo = fa.z, fa.sv, fa.nv, fa.Vo
         zmin = np.minimum.reduceat(z, sv)[grp]
         near = np.zeros((grp.size, 3))
         near[:, 2] = zmin
@@ -453,4 +525,4 @@ class OccluderImages:
                     lo = int(sv[grp[j]])
                     hi = lo + int(nv[grp[j]])
                     near[j] = R[grp[j]] @ Vo[lo + int(np.argmin(z[lo:hi]))] + tc[grp[j]]
-        return ImageContacts(sel[grp], O, Z_O, inside, dist, gate, slope, near)
+        return gate, slope, near
