@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -56,6 +57,51 @@ from shotkit.tasks.qp import FRAMING, NO_ROWS, Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 
+@dataclass(frozen=True)
+class Bell:
+    """The profile of the occlusion cost's bell around each occluder's image.
+
+    Attributes
+    ----------
+    alpha : float
+        Amplitude (dimensionless; the weight of the cost scales it further).
+    beta : float
+        Sharpness (1 / normalized image units squared); the bell falls to 1/e over an
+        image distance of ``1/sqrt(beta)``.
+    inner : float or None
+        ``delta_0`` (normalized image units) the bell is moved inside the occluder;
+        None: ``1/sqrt(2 beta)``; 0 for the paper's profile.
+    cutoff : float
+        ``e_c`` in (0, 1): relative level under which the exponential is cut off.
+    """
+
+    alpha: float = 1.0
+    beta: float = 30.0
+    inner: float | None = None
+    cutoff: float = 1e-3
+
+
+@dataclass(frozen=True)
+class DepthGate:
+    """Which occluders count by depth.
+
+    Attributes
+    ----------
+    behind : bool
+        True: occluders behind the target count as well (no depth gate).
+    margin : float
+        Width (m) of the depth gate.
+    """
+
+    behind: bool = False
+    margin: float = 0.05
+
+
+#: The defaults of :class:`OcclusionAvoidance`'s bell and depth gate.
+DEFAULT_BELL = Bell()
+DEFAULT_GATE = DepthGate()
+
+
 class OcclusionAvoidance:
     """Secondary cost that keeps occluders' images away from the target's image.
 
@@ -70,20 +116,10 @@ class OcclusionAvoidance:
         ``exclude`` and the ground (see :mod:`shotkit.constraints.common`).
     exclude : iterable of str
         Further objects left out of the default.
-    alpha : float
-        Amplitude (dimensionless; the weight of the cost scales it further).
-    beta : float
-        Sharpness (1 / normalized image units squared); the bell falls to 1/e over an
-        image distance of ``1/sqrt(beta)``.
-    inner : float, optional
-        ``delta_0`` (normalized image units) the bell is moved inside the occluder;
-        default ``1/sqrt(2 beta)``; 0 for the paper's profile.
-    cutoff : float
-        ``e_c`` in (0, 1): relative level under which the exponential is cut off.
-    behind : bool
-        True: occluders behind the target count as well (no depth gate).
-    margin : float
-        Width (m) of the depth gate.
+    bell : Bell
+        The bell's amplitude, sharpness, inner offset and cut-off.
+    gate : DepthGate
+        Whether occluders behind the target count, else the depth gate's width.
     damper : (safety, reach, speed) or None
         Line-of-sight velocity damper of the ``qp`` solver (normalized image units and
         units/s, see the module docstring); ``reach`` must not exceed the cost's reach
@@ -98,15 +134,13 @@ class OcclusionAvoidance:
         occluders: Sequence[str] | None = None,
         *,
         exclude: Iterable[str] = (),
-        alpha: float = 1.0,
-        beta: float = 30.0,
-        inner: float | None = None,
-        cutoff: float = 1e-3,
-        behind: bool = False,
-        margin: float = 0.05,
+        bell: Bell = DEFAULT_BELL,
+        gate: DepthGate = DEFAULT_GATE,
         damper: tuple[float, float, float] | None = None,
         name: str = "avoid_occlusions",
     ) -> None:
+        alpha, beta, inner, cutoff = bell.alpha, bell.beta, bell.inner, bell.cutoff
+        behind, margin = gate.behind, gate.margin
         if isinstance(targets, str):
             targets = (targets,)
         if not targets:
@@ -361,12 +395,8 @@ def occlusion_options(
     cost, whose spec extends this one)."""
     return {
         "exclude": task_objects,
-        "alpha": spec.alpha,
-        "beta": spec.beta,
-        "inner": spec.inner,
-        "cutoff": spec.cutoff,
-        "behind": spec.behind,
-        "margin": spec.margin,
+        "bell": Bell(spec.alpha, spec.beta, spec.inner, spec.cutoff),
+        "gate": DepthGate(spec.behind, spec.margin),
         "damper": None
         if spec.line_of_sight is None
         else (spec.line_of_sight.safety, spec.line_of_sight.reach, spec.line_of_sight.speed),
@@ -375,7 +405,11 @@ def occlusion_options(
 
 
 __all__ = [
+    "DEFAULT_BELL",
+    "DEFAULT_GATE",
     "Z_NEAR",
+    "Bell",
+    "DepthGate",
     "ImageContacts",
     "OccluderImages",
     "OcclusionAvoidance",

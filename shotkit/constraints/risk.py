@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -35,14 +36,39 @@ from shotkit.tasks.qp import Inequalities
 from shotkit.tasks.secondary import CostEval, StepContext
 
 __all__ = [
+    "DEFAULT_PREDICTION",
     "OcclusionRisk",
     "PredictOcclusionsSpec",
+    "Prediction",
     "PredictiveOcclusionAvoidance",
     "RiskReport",
     "build",
     "segment_distances",
     "smoothstep_amplitude",
 ]
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """How far and how finely the predictive cost sweeps the lines of sight.
+
+    Attributes
+    ----------
+    horizon : float
+        Prediction horizon ``H`` (s).
+    samples : int
+        Sample intervals over the horizon.
+    camera_radius : float
+        Camera body radius (m) for the collision prediction (reported only).
+    """
+
+    horizon: float = 2.0
+    samples: int = 40
+    camera_radius: float = 0.1
+
+
+#: The default sweep of :class:`PredictiveOcclusionAvoidance`.
+DEFAULT_PREDICTION = Prediction()
 
 
 class PredictiveOcclusionAvoidance:
@@ -64,12 +90,8 @@ class PredictiveOcclusionAvoidance:
     occluders : sequence of str, optional
         Default: every visible object except the targets' objects, ``exclude`` and the
         ground.
-    horizon : float
-        Prediction horizon ``H`` (s).
-    samples : int
-        Sample intervals over the horizon.
-    camera_radius : float
-        Camera body radius (m) for the collision prediction (reported only).
+    prediction : Prediction
+        The sweep's horizon, samples and camera radius.
     release : float
         Time (s) over which an amplitude may fall from ``alpha_max`` to 0 once its
         prediction clears (linear release, the amplitudes of the previous step are the
@@ -77,9 +99,9 @@ class PredictiveOcclusionAvoidance:
         once.
     name : str
     **occlusion
-        ``exclude``, ``alpha``, ``beta``, ``inner``, ``cutoff``, ``behind``, ``margin``: as
-        in :class:`~shotkit.constraints.occlusion.OcclusionAvoidance` (same defaults);
-        ``alpha`` is ``alpha_max``, the amplitude at ``t_occ = 0``.
+        ``exclude``, ``bell``, ``gate``, ``damper``: as in
+        :class:`~shotkit.constraints.occlusion.OcclusionAvoidance` (same defaults); the
+        bell's ``alpha`` is ``alpha_max``, the amplitude at ``t_occ = 0``.
 
     Notes
     -----
@@ -94,9 +116,7 @@ class PredictiveOcclusionAvoidance:
         targets: Sequence[str],
         occluders: Sequence[str] | None = None,
         *,
-        horizon: float = 2.0,
-        samples: int = 40,
-        camera_radius: float = 0.1,
+        prediction: Prediction = DEFAULT_PREDICTION,
         release: float = 0.0,
         name: str = "predict_occlusions",
         **occlusion: Any,
@@ -108,9 +128,9 @@ class PredictiveOcclusionAvoidance:
             world,
             self.occlusion.targets,
             self.occlusion.occluders,
-            horizon=horizon,
-            samples=samples,
-            camera_radius=camera_radius,
+            horizon=prediction.horizon,
+            samples=prediction.samples,
+            camera_radius=prediction.camera_radius,
         )
         self.alpha = self.occlusion.alpha
         self.release = float(release)
@@ -204,9 +224,7 @@ def build(
     return PredictiveOcclusionAvoidance(
         world,
         *refs_of(spec),
-        horizon=spec.horizon,
-        samples=spec.samples,
-        camera_radius=spec.camera_radius,
+        prediction=Prediction(spec.horizon, spec.samples, spec.camera_radius),
         release=spec.release,
         **occlusion_options(spec, task_objects, name),
     )

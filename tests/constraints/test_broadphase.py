@@ -17,7 +17,7 @@ import pytest
 from shotkit.constraints import closest, silhouette, sweep
 from shotkit.constraints.obstacles import ObstacleAvoidance
 from shotkit.constraints.occlusion import OcclusionAvoidance
-from shotkit.constraints.risk import PredictiveOcclusionAvoidance
+from shotkit.constraints.risk import Prediction, PredictiveOcclusionAvoidance
 from shotkit.geometry import se3
 from shotkit.geometry.rotations import look_at, pose_from
 from shotkit.scene.motion import LinePath
@@ -154,7 +154,9 @@ def test_prediction_with_the_tree_gives_the_same_figures(rng, cx, monkeypatch, r
     world = _layout(rng)
     on, off = _both(
         monkeypatch,
-        lambda: PredictiveOcclusionAvoidance(world, ["hero"], horizon=2.0, release=release),
+        lambda: PredictiveOcclusionAvoidance(
+            world, ["hero"], prediction=Prediction(2.0), release=release
+        ),
     )
     assert on.risk.indexed and not off.risk.indexed
     s_on = s_off = None

@@ -20,7 +20,7 @@ from shotkit.constraints.common import (
     smoothstep,
     smoothstep_slope,
 )
-from shotkit.constraints.risk import PredictiveOcclusionAvoidance
+from shotkit.constraints.risk import Prediction, PredictiveOcclusionAvoidance
 from shotkit.geometry import se3
 from shotkit.geometry.rotations import look_at, pose_from
 from shotkit.scene.motion import LinePath
@@ -121,8 +121,12 @@ def test_a_quiet_prediction_step_equals_the_full_evaluation(rng, cx, release):
     quiet_steps = predicted = 0
     for _ in range(4):
         world = _clutter(rng)
-        fast = PredictiveOcclusionAvoidance(world, ["hero"], horizon=1.5, release=release)
-        slow = PredictiveOcclusionAvoidance(world, ["hero"], horizon=1.5, release=release)
+        fast = PredictiveOcclusionAvoidance(
+            world, ["hero"], prediction=Prediction(1.5), release=release
+        )
+        slow = PredictiveOcclusionAvoidance(
+            world, ["hero"], prediction=Prediction(1.5), release=release
+        )
         slow._quiet_ok = False
         assert fast._quiet_ok
         eye = EYE + rng.normal(scale=0.5, size=3)

@@ -12,6 +12,8 @@ from scipy.spatial import ConvexHull
 
 from shotkit.constraints.occlusion import (
     Z_NEAR,
+    Bell,
+    DepthGate,
     OcclusionAvoidance,
     build,
 )
@@ -97,7 +99,7 @@ def test_image_contacts_match_brute_force(rng):
     checked = inside_seen = 0
     for _ in range(60):
         world, T_wc = _random_occluded_scene(rng, n=2)
-        cost = OcclusionAvoidance(world, ["hero"], behind=True)
+        cost = OcclusionAvoidance(world, ["hero"], gate=DepthGate(behind=True))
         P_c = (TARGET - T_wc[:3, 3]) @ T_wc[:3, :3]
         p = P_c[:2] / P_c[2]
         c = cost.images.contacts(T_wc, 0.0, P_c, world)
@@ -133,7 +135,7 @@ def test_gradient_matches_finite_differences(rng, cx):
     checked = skipped = inside_seen = gated = at_vertex = on_edge = 0
     for k in range(150):
         world, T_wc = _random_occluded_scene(rng)
-        cost = OcclusionAvoidance(world, ["hero"], beta=12.0, margin=0.5)
+        cost = OcclusionAvoidance(world, ["hero"], bell=Bell(beta=12.0), gate=DepthGate(margin=0.5))
         t = 0.1 * k
         ev = cost.evaluate(cx.ctx(T_wc, world, t))
         if ev.value == 0.0:
@@ -178,7 +180,9 @@ def test_occluder_behind_the_target_causes_no_reaction(cx):
     assert ev.value > 0.0 and ev.metrics["occluded"] == 1.0
     assert ev.metrics["occlusion_margin"] < 0.0
     # with behind=True the far box counts too (it covers the target's image point)
-    ev = OcclusionAvoidance(behind, ["hero"], behind=True).evaluate(cx.ctx(T_wc, behind))
+    ev = OcclusionAvoidance(behind, ["hero"], gate=DepthGate(behind=True)).evaluate(
+        cx.ctx(T_wc, behind)
+    )
     assert ev.value > 0.0
 
 
@@ -188,7 +192,7 @@ def test_descent_uncovers_the_target(cx):
     T_wc = look_at([0.0, -4.0, 0.8], TARGET)
     box = BoxShape(np.array([0.4, 0.2, 0.8]))
     world = _world([(box, pose_from(np.eye(3), [0.05, -2.0, 0.8]), None)])
-    cost = OcclusionAvoidance(world, ["hero"], beta=20.0)
+    cost = OcclusionAvoidance(world, ["hero"], bell=Bell(beta=20.0))
     m0 = cost.evaluate(cx.ctx(T_wc, world)).metrics["occlusion_margin"]
     assert m0 < 0
     g = cost.evaluate(cx.ctx(T_wc, world)).gradient
@@ -226,7 +230,9 @@ def test_value_is_the_paper_formula_outside(cx):
     T_wc = look_at([0.0, -4.0, 0.8], TARGET)
     box = BoxShape(np.array([0.2, 0.2, 0.2]))
     world = _world([(box, pose_from(np.eye(3), [0.5, -2.0, 0.8]), None)])
-    cost = OcclusionAvoidance(world, ["hero"], alpha=2.0, beta=10.0, inner=0.0, cutoff=1e-9)
+    cost = OcclusionAvoidance(
+        world, ["hero"], bell=Bell(alpha=2.0, beta=10.0, inner=0.0, cutoff=1e-9)
+    )
     ev = cost.evaluate(cx.ctx(T_wc, world))
     # the box spans depths 1.9 to 2.1 and x >= 0.4 m: its far edge is nearest, 0.4/2.1
     d = 0.4 / 2.1
@@ -247,7 +253,7 @@ def test_straddling_occluder_is_clipped(cx, rng):
     T_wc = look_at([0.0, -4.0, 0.8], TARGET)
     wall = BoxShape(np.array([0.2, 3.0, 0.6]))  # from behind the camera to y = -2.5
     world = _world([(wall, pose_from(np.eye(3), [0.25, -4.0, 0.8]), None)])
-    cost = OcclusionAvoidance(world, ["hero"], beta=5.0)
+    cost = OcclusionAvoidance(world, ["hero"], bell=Bell(beta=5.0))
     ev = cost.evaluate(cx.ctx(T_wc, world))
     assert ev.value > 0.0 and np.all(np.isfinite(ev.gradient))
     fd = cx.fd_gradient(cost, T_wc, world)
@@ -320,7 +326,7 @@ def test_line_of_sight_rows_are_the_image_distance_rate(moving, rng, cx):
     occ = LinePath(start, np.array([1.0, 0.2, 0.1]), 0.6) if moving else None
     hero = LinePath(TARGET, np.array([0.3, 0.0, 1.0]), 0.4) if moving else None
     world = _world([(box, pose_from(np.eye(3), start), occ)], target_motion=hero)
-    cost = OcclusionAvoidance(world, ["hero"], beta=20.0, damper=(safety, reach, speed))
+    cost = OcclusionAvoidance(world, ["hero"], bell=Bell(beta=20.0), damper=(safety, reach, speed))
     T_wc = look_at([0.1, -4.0, 0.9], TARGET)
     t, h = 0.1, 1e-6
     d = _delta(cost, T_wc, t, world)
@@ -347,14 +353,14 @@ def test_line_of_sight_rows_only_near_and_in_front(cx):
     far = _world([(box, pose_from(np.eye(3), [-1.2, -2.0, 0.8]), None)])
     behind = _world([(box, pose_from(np.eye(3), [0.25, 2.0, 0.8]), None)])
     for world in (far, behind):
-        cost = OcclusionAvoidance(world, ["hero"], beta=20.0, damper=(0.02, 0.2, 1.0))
+        cost = OcclusionAvoidance(world, ["hero"], bell=Bell(beta=20.0), damper=(0.02, 0.2, 1.0))
         assert cost.inequalities(cx.ctx(T_wc, world)).G.shape == (0, 6)
-    plain = OcclusionAvoidance(far, ["hero"], beta=20.0)
+    plain = OcclusionAvoidance(far, ["hero"], bell=Bell(beta=20.0))
     assert plain.inequalities(cx.ctx(T_wc, far)).G.shape == (0, 6)
     with pytest.raises(ValueError, match="beyond the cost's image reach"):
-        OcclusionAvoidance(far, ["hero"], beta=20.0, damper=(0.02, 5.0, 1.0))
+        OcclusionAvoidance(far, ["hero"], bell=Bell(beta=20.0), damper=(0.02, 5.0, 1.0))
     with pytest.raises(ValueError, match="safety"):
-        OcclusionAvoidance(far, ["hero"], beta=20.0, damper=(0.3, 0.2, 1.0))
+        OcclusionAvoidance(far, ["hero"], bell=Bell(beta=20.0), damper=(0.3, 0.2, 1.0))
     with pytest.raises(pydantic.ValidationError, match="safety must be smaller than reach"):
         AvoidOcclusionsSpec.model_validate(
             {

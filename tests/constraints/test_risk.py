@@ -8,8 +8,10 @@ import numpy as np
 import pydantic
 import pytest
 
+from shotkit.constraints.occlusion import Bell, DepthGate
 from shotkit.constraints.risk import (
     OcclusionRisk,
+    Prediction,
     PredictiveOcclusionAvoidance,
     build,
     segment_distances,
@@ -99,14 +101,14 @@ def test_object_crossing_behind_the_target_gives_no_reaction(cx):
     world = _world(start, _line(start, [1, 0, 0]))
     rep = _risk(world).predict(T_WC, None, 0.0)
     assert rep.time_to_occlusion == math.inf
-    cost = PredictiveOcclusionAvoidance(world, ["hero"], horizon=H, samples=S)
+    cost = PredictiveOcclusionAvoidance(world, ["hero"], prediction=Prediction(H, S))
     for t in (1.0, 1.9, 2.0, 2.5):  # even while it is right behind the target
         ev = cost.evaluate(cx.ctx(T_WC, world, t))
         assert ev.value == 0.0 and not ev.gradient.any()
         assert ev.metrics["occlusion_alpha"] == 0.0
     # the same crossing in front of the target is predicted and reacted to
     front = _world([-2.0, -2.0, 1.0], _line([-2.0, -2.0, 1.0], [1, 0, 0]))
-    cost_front = PredictiveOcclusionAvoidance(front, ["hero"], horizon=H, samples=S)
+    cost_front = PredictiveOcclusionAvoidance(front, ["hero"], prediction=Prediction(H, S))
     ev = cost_front.evaluate(cx.ctx(T_WC, front, 1.5))
     assert 0.0 < ev.metrics["time_to_occlusion"] < 0.5
     assert ev.metrics["occlusion_alpha"] > 0.5 and ev.value > 0.0 and ev.gradient.any()
@@ -135,13 +137,13 @@ def test_moving_away_object_is_not_avoided(cx):
 
     ev = OcclusionAvoidance(world, ["hero"]).evaluate(cx.ctx(T_WC, world))
     assert ev.value > 0.0
-    ev = PredictiveOcclusionAvoidance(world, ["hero"], horizon=H, samples=S).evaluate(
+    ev = PredictiveOcclusionAvoidance(world, ["hero"], prediction=Prediction(H, S)).evaluate(
         cx.ctx(T_WC, world)
     )
     assert ev.value == 0.0 and ev.metrics["time_to_occlusion"] == H
     # coming back toward the line of sight: predicted at (0.3 - 0.1) / 1 = 0.2 s
     world = _world(start, _line(start, [-1, 0, 0]))
-    ev = PredictiveOcclusionAvoidance(world, ["hero"], horizon=H, samples=S).evaluate(
+    ev = PredictiveOcclusionAvoidance(world, ["hero"], prediction=Prediction(H, S)).evaluate(
         cx.ctx(T_WC, world)
     )
     assert ev.metrics["time_to_occlusion"] == pytest.approx(0.2, abs=DTAU)
@@ -151,7 +153,7 @@ def test_moving_away_object_is_not_avoided(cx):
 def test_predictive_gradient_is_the_occlusion_gradient_at_frozen_amplitudes(cx):
     start = [-0.6, -2.0, 1.05]
     world = _world(start, _line(start, [1, 0, 0]))
-    cost = PredictiveOcclusionAvoidance(world, ["hero"], horizon=H, samples=S)
+    cost = PredictiveOcclusionAvoidance(world, ["hero"], prediction=Prediction(H, S))
     ctx = cx.ctx(T_WC, world, 0.2)
     ev = cost.evaluate(ctx)
     alphas = cost.risk.amplitudes(cost.risk.predict(T_WC, None, 0.2), cost.alpha)
@@ -171,7 +173,7 @@ def test_predictive_gradient_is_the_occlusion_gradient_at_frozen_amplitudes(cx):
 
 def test_v_prev_from_the_step_context_feeds_the_prediction(cx):
     world = _world([-1.0, -2.0, 1.0])
-    cost = PredictiveOcclusionAvoidance(world, ["hero"], horizon=H, samples=S)
+    cost = PredictiveOcclusionAvoidance(world, ["hero"], prediction=Prediction(H, S))
     rest = cost.evaluate(cx.ctx(T_WC, world))
     moving = cost.evaluate(cx.ctx(T_WC, world, v_prev=np.array([-1.0, 0, 0, 0, 0, 0])))
     assert rest.metrics["time_to_occlusion"] == H
@@ -242,13 +244,17 @@ def test_spec_and_build():
 def test_predictive_cost_forwards_the_occlusion_options():
     world = _world(np.array([0.0, -2.0, 1.0]))
     cost = PredictiveOcclusionAvoidance(
-        world, ["hero"], horizon=H, samples=S, alpha=2.5, beta=12.0, inner=0.0, margin=0.2
+        world,
+        ["hero"],
+        prediction=Prediction(H, S),
+        bell=Bell(alpha=2.5, beta=12.0, inner=0.0),
+        gate=DepthGate(margin=0.2),
     )
     occ = cost.occlusion
     assert (occ.alpha, occ.beta, occ.inner, occ.margin) == (2.5, 12.0, 0.0, 0.2)
     assert cost.alpha == 2.5 and occ.name == cost.name == "predict_occlusions"
     with pytest.raises(TypeError):
-        PredictiveOcclusionAvoidance(world, ["hero"], horizon=H, bogus=1.0)
+        PredictiveOcclusionAvoidance(world, ["hero"], prediction=Prediction(H), bogus=1.0)
 
 
 def test_release_lets_an_amplitude_fall_no_faster_than_alpha_per_release(cx):
@@ -260,9 +266,9 @@ def test_release_lets_an_amplitude_fall_no_faster_than_alpha_per_release(cx):
     start = [0.3, -2.0, 1.0]  # coming toward the line of sight: predicted at 0.2 s
     coming = _world(start, _line(start, [-1, 0, 0]))
     going = _world(start, _line(start, [1, 0, 0]))  # moving away: nothing predicted
-    paper = PredictiveOcclusionAvoidance(coming, ["hero"], horizon=H, samples=S)
+    paper = PredictiveOcclusionAvoidance(coming, ["hero"], prediction=Prediction(H, S))
     assert not paper.stateful and paper.evaluate(cx.ctx(T_WC, coming)).state is None
-    cost = PredictiveOcclusionAvoidance(coming, ["hero"], horizon=H, samples=S, release=0.5)
+    cost = PredictiveOcclusionAvoidance(coming, ["hero"], prediction=Prediction(H, S), release=0.5)
     assert cost.stateful
     first = cost.evaluate(cx.ctx(T_WC, coming))
     a0 = first.metrics["occlusion_alpha"]
@@ -280,4 +286,4 @@ def test_release_lets_an_amplitude_fall_no_faster_than_alpha_per_release(cx):
     again = cost.evaluate(replace(cx.ctx(T_WC, going, 0.1), state=first.state))
     assert again.metrics == later.metrics
     with pytest.raises(ValueError, match="release"):
-        PredictiveOcclusionAvoidance(coming, ["hero"], horizon=H, release=-1.0)
+        PredictiveOcclusionAvoidance(coming, ["hero"], prediction=Prediction(H), release=-1.0)
