@@ -250,18 +250,21 @@ def _stacked(
 ) -> TaskStack:
     """The tasks' rows ``parts`` stacked in task order (``placed``: their primitives;
     ``zoomed``: with a zoom; ``zoned``: the plan has zones)."""
-    if len(parts) == 1:
+    L_parts: tuple[Array, ...]
+    Lc_parts: tuple[Array, ...]
+    if len(parts) == 1:  # the common case, without building lists
         p = parts[0]
         s_all, ss_all, e_all, L_all, img = p.s, p.ss, p.e, p.L, p.img
+        L_parts, Lc_parts = (p.L,), (p.L_cur,)
     else:
         s_all = np.concatenate([p.s for p in parts])
         ss_all = np.concatenate([p.ss for p in parts])
         e_all = np.concatenate([p.e for p in parts])
         L_all = np.vstack([p.L for p in parts])
         img = np.vstack([p.img for p in parts])
-    L_parts = tuple(p.L for p in parts)
-    Lc_parts = tuple(p.L_cur for p in parts)
-    scales = tuple(p.scale for p in parts if p.scale is not None) if zoomed else ()
+        L_parts = tuple([p.L for p in parts])
+        Lc_parts = tuple([p.L_cur for p in parts])
+    scales = tuple([p.scale for p in parts if p.scale is not None]) if zoomed else ()
     if zoned:
         return TaskStack(
             s_all,

@@ -188,12 +188,12 @@ def null_space_projector(L: Interaction, rtol: float = DEFAULT_RTOL) -> Array:
     return np.eye(L.shape[1]) - Lp @ L
 
 
-@dataclass(frozen=True, slots=True)
-class LawState:
+class LawState(NamedTuple):
     """What a control law reads of the loop at one step besides the task itself: the
     time and the first step's ``e1`` (the smooth start), this step's zoom-rate bounds,
     and the twists of the steps before (the qp law's acceleration and jerk bounds and its
-    shaping). The default is the first step of a camera at rest.
+    shaping). The default is the first step of a camera at rest. A NamedTuple: the loop
+    makes one per step, and a frozen dataclass costs a microsecond more to build.
 
     Attributes
     ----------

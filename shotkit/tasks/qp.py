@@ -1205,14 +1205,15 @@ def _reference(
     state: LawState,
     secondary: Twist | None,
     inequalities: Sequence[Inequalities],
+    shape: bool,
 ) -> tuple[
     QPOutput | None,
     ControlOutput | None,
     tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]] | None,
 ]:
     """The projection law's twist of one image level (``control_law`` unsaturated), and
-    whether it is the answer: with no row at all, or (unshaped) when it satisfies the
-    motion bounds and every soft row.
+    whether it is the answer: with no row at all, or (unshaped: ``shape`` False) when
+    it satisfies the motion bounds and every soft row.
 
     Returns
     -------
@@ -1231,11 +1232,7 @@ def _reference(
     Gh, lo, hi = bounds[0], bounds[1], bounds[2]
     if ref is not None:
         x_ref = ref.v if settings.all_free else ref.v[settings.free_index]
-        if (
-            not _shapes(settings)
-            and _feasible(Gh @ x_ref, lo, hi)
-            and _holds(inequalities, x_ref, settings)
-        ):
+        if not shape and _feasible(Gh @ x_ref, lo, hi) and _holds(inequalities, x_ref, settings):
             return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0), ref, bounds
     return None, ref, bounds
 
@@ -1290,7 +1287,7 @@ def qp_law(
     solve = BACKENDS[backend] if isinstance(backend, str) else backend
     free = settings.free_index
     shape = _shapes(settings)
-    kept, ref, bounds = _reference(levels, settings, dt, state, secondary, inequalities)
+    kept, ref, bounds = _reference(levels, settings, dt, state, secondary, inequalities, shape)
     if kept is not None:
         return kept
     assert bounds is not None  # built whenever the reference is not kept
