@@ -134,7 +134,7 @@ DEFAULT_MAX_MESH_MB = _DEFAULT.max_mesh_bytes / 2**20
 def engine(jobs: int | None, scheduler: str | None) -> Iterator[Engine | None]:
     """The engine of ``--jobs`` / ``--scheduler`` for the block (None: this process);
     its workers are stopped on leaving (at once on an error or a signal)."""
-    from shotkit.parallel import make_engine
+    from shotkit.parallel import make_engine  # start-up: --help loads no engine
 
     made = make_engine(jobs, scheduler)
     if made is None:

@@ -14,9 +14,12 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
+from shotkit.atomicfile import write_texts
 from shotkit.cli import _common as common
 from shotkit.cli._common import guarded, report
-from shotkit.errors import ShotkitError
+from shotkit.errors import OutputError, ShotkitError, UsageError
+from shotkit.outdir import _reason
+from shotkit.safeio import check_name_lengths, refuse_non_regular
 
 if TYPE_CHECKING:
     from shotkit.check.run import ShotVerdict
@@ -78,9 +81,7 @@ def check(
     scheduler: common.Scheduler = None,
 ) -> None:
     """Run shots and hold them to their expect: and their goldens."""
-    from shotkit.check.formats import FORMATS
-    from shotkit.errors import UsageError
-    from shotkit.safeio import check_name_lengths, refuse_non_regular
+    from shotkit.check.formats import FORMATS  # start-up: loads the engine
 
     if fmt not in FORMATS:
         raise UsageError(f"--format: expected one of {', '.join(FORMATS)}, got '{fmt}'")
@@ -107,8 +108,7 @@ def _load_all(paths: list[Path]) -> tuple[list[LoadedShot], list[Plan]]:
     """The shots of ``paths``, each loaded and compiled once (the runs take these plans):
     every bad one reported at once (exit 2), and no two of the same name."""
     from shotkit.api import compile_shot, load_shot  # start-up: loads the engine
-    from shotkit.check.run import find_shots
-    from shotkit.errors import UsageError
+    from shotkit.check.run import find_shots  # start-up: loads the engine
 
     shots: list[LoadedShot] = []
     plans: list[Plan] = []
@@ -139,8 +139,13 @@ def _check_targets(
     """Before any shot runs: names that are the suite's own files, goldens that are
     corrupt (or, with ``--update``, files a golden must not replace), the suite file,
     the report and the JUnit file may be written."""
-    from shotkit.check.formats import check_junit_target
-    from shotkit.check.run import check_suite_target, golden_before, name_clashes, suite_files
+    from shotkit.check.formats import check_junit_target  # start-up: loads the engine
+    from shotkit.check.run import (  # start-up: loads the engine
+        check_suite_target,
+        golden_before,
+        name_clashes,
+        suite_files,
+    )
 
     problems = name_clashes(shots, out, suite_files(out, report=html, junit=junit))
     for shot in shots:
@@ -149,7 +154,7 @@ def _check_targets(
     _stop_on(problems)
     check_suite_target(out)
     if html:
-        from shotkit.report.write import check_report_target
+        from shotkit.report.write import check_report_target  # start-up: loads the engine
 
         check_report_target(out / "report.html")
     if junit is not None:
@@ -167,7 +172,7 @@ def _run_all(
 ) -> list[ShotVerdict]:
     """Check every shot: on ``engine`` when there is one and several shots (a line as
     each lands), else one after the other (a line as each starts)."""
-    from shotkit.check.run import check_shot, check_shots
+    from shotkit.check.run import check_shot, check_shots  # start-up: loads the engine
 
     if engine is not None and len(shots) > 1:
         landed = [0]
@@ -198,22 +203,18 @@ def _write_results(
     verdicts: list[ShotVerdict], out: Path, fmt: str, *, html: bool, junit: Path | None
 ) -> None:
     """The suite file, the HTML report, the verdicts on stdout in ``fmt``, the JUnit file."""
-    from shotkit.check.formats import check_junit_target, render
-    from shotkit.check.formats import junit as junit_xml
-    from shotkit.check.run import write_suite
+    from shotkit.check.formats import check_junit_target, render  # start-up: loads the engine
+    from shotkit.check.formats import junit as junit_xml  # start-up: loads the engine
+    from shotkit.check.run import write_suite  # start-up: loads the engine
 
     write_suite(out, verdicts)
     if html:
-        from shotkit.report import build_report
+        from shotkit.report import build_report  # start-up: loads the engine
 
         page = build_report([out], out / "report.html")
         print(f"report: {page}", file=sys.stderr)
     sys.stdout.write(render(verdicts, fmt))
     if junit is not None:
-        from shotkit.atomicfile import write_texts
-        from shotkit.errors import OutputError
-        from shotkit.outdir import _reason
-
         check_junit_target(junit)  # again: it may have appeared while the shots ran
         try:
             write_texts([(junit, junit_xml(verdicts))])

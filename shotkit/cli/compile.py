@@ -31,7 +31,7 @@ def compile_(
 ) -> None:
     """Compile a shot and print its task stack without simulating."""
     limits = common.make_limits(ctx.params)
-    from shotkit.api import compile_shot, describe, load_shot
+    from shotkit.api import compile_shot, describe, load_shot  # start-up: loads the engine
 
     info = describe(compile_shot(load_shot(shot, limits, keep_going=True)))
     if as_json:

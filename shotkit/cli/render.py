@@ -52,7 +52,7 @@ def parse_size(text: str | None) -> tuple[int, int] | None:
 
 def parse_overlays(text: str | None) -> tuple[str, ...] | None:
     """``"thirds,burn_in"`` -> ("thirds", "burn_in"); ``"none"`` -> (); None stays None."""
-    from shotkit.render.style import OVERLAYS
+    from shotkit.render.style import OVERLAYS  # start-up: loads numpy
 
     if text is None:
         return None
@@ -175,7 +175,7 @@ def render(
 
     for shot_file, target in zip(loaded, targets, strict=True):
         check_target(target, force=force, inputs=api.shot_inputs(shot_file))
-    from shotkit.check import expectations  # start-up: as the API
+    from shotkit.check import expectations  # start-up: loads the engine
 
     base = api.RunOptions(**vars(flags), force=force)
     options = [
@@ -225,7 +225,7 @@ def _load_all(
     """Every shot loaded and compiled (once: ``run_shot`` is given its Plan); every
     broken one reported together (``SpecError``)."""
     from shotkit import api  # start-up: the API loads when a command runs
-    from shotkit.shotfile.load import check_frame_size
+    from shotkit.shotfile.load import check_frame_size  # start-up: loads pydantic
 
     problems: list[str] = []
     loaded: list[LoadedShot] = []
@@ -386,8 +386,8 @@ def gave_way_warnings(data: dict[str, Any]) -> list[str]:
 def _gate_line(shot: LoadedShot, plan: Plan, folder: Path, data: dict[str, Any]) -> str | None:
     """The gates the run in ``folder`` fails (``check.expectations.gate_warning``), those
     it has figures for (no visibility unless measured); None when it fails none."""
-    from shotkit.check import expectations
-    from shotkit.trajectory import Trajectory
+    from shotkit.check import expectations  # start-up: loads the engine
+    from shotkit.trajectory import Trajectory  # start-up: loads numpy
 
     traj = Trajectory.load(folder / "trajectory.npz")
     return expectations.gate_warning(shot.spec.expect, plan, traj, data)

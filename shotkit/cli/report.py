@@ -30,7 +30,7 @@ def report(
     ] = False,
 ) -> None:
     """Write one HTML page of the shots: verdicts, figures, contact sheets, plots, video."""
-    from shotkit import api
+    from shotkit import api  # start-up: loads the engine
 
     def progress(name: str) -> None:
         if not quiet:

@@ -15,8 +15,8 @@ from shotkit.safeio import check_name_lengths, refuse_non_regular
 
 
 def schema_text(scene: bool = False) -> str:
-    from shotkit.shotfile.scene import SceneSpec
-    from shotkit.shotfile.shot import shot_model
+    from shotkit.shotfile.scene import SceneSpec  # start-up: loads pydantic
+    from shotkit.shotfile.shot import shot_model  # start-up: loads pydantic
 
     model = SceneSpec if scene else shot_model()
     data = model.model_json_schema()

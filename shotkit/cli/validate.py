@@ -26,7 +26,7 @@ def validate(
     max_occlusion_work: common.MaxOcclusionWork = common.DEFAULT_MAX_OCCLUSION_WORK,
 ) -> None:
     """Validate files; prints 'ok: FILE' for each good one, located problems otherwise."""
-    from shotkit.api import validate_files
+    from shotkit.api import validate_files  # start-up: loads the engine
 
     limits = common.make_limits(ctx.params)
     bad = False
