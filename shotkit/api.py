@@ -6,6 +6,7 @@ output folder atomically (a failed or interrupted run leaves nothing behind).
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -21,6 +22,7 @@ from shotkit.geometry.pinhole import zoomed_vfov
 from shotkit.limits import Limits
 from shotkit.measure import MeasureOptions, measure
 from shotkit.outdir import TaskFolders, output_folder, write_marker
+from shotkit.parallel import Task, run_tasks
 from shotkit.report import build_report
 from shotkit.shotfile.load import (
     LoadedShot,
@@ -34,6 +36,7 @@ from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.stack import evaluate_tasks
 from shotkit.sinks import Progress, RenderJob, shot_summary, write_outputs
 from shotkit.sinks.output_plan import OutputFlags, OutputPlan, output_visibility, resolve_outputs
+from shotkit.tasks.control import control_law
 from shotkit.tasks.linalg import pinv
 from shotkit.tasks.zoom import ZoomSettings
 from shotkit.trajectory import Trajectory
@@ -94,7 +97,6 @@ def describe(plan: Plan) -> dict[str, Any]:
     SolveError
         A feature cannot be measured from the start pose.
     """
-    from shotkit.tasks.control import control_law
 
     zoom = plan.control.zoom
     stack = evaluate_tasks(plan, se3.inv(plan.T_wc0), 0.0, None, None if zoom is None else 0.0)
@@ -386,9 +388,6 @@ def run_shots(
         The first shot that failed (the shots running then are finished first), or
         ``EngineError`` (a dead worker, a cluster failure) naming the shot.
     """
-    import sys
-
-    from shotkit.parallel import Task, run_tasks
 
     runs = [prepare_run(loaded, opts, plan) for loaded, plan, opts in shots]
     folders = TaskFolders(_Cancelled())
@@ -453,7 +452,7 @@ def simulate(
     """
     if sensor is not None:
         return closed_loop(plan, sensor=sensor, progress=progress)
-    from shotkit.lighting.build import make_sensor
+    from shotkit.lighting.build import make_sensor  # start-up: scipy.ndimage; validate needs none
 
     try:
         made = make_sensor(plan)

@@ -16,7 +16,11 @@ import numpy as np
 
 from shotkit.check.expectations import CheckResult
 from shotkit.compile.plan import Plan
+from shotkit.errors import RenderError
 from shotkit.geometry.types import Array
+from shotkit.render.renderer import Renderer
+from shotkit.render.sampling import pose_at
+from shotkit.sinks.frames import write_png
 from shotkit.trajectory import Trajectory
 
 
@@ -32,7 +36,11 @@ def diff_plot(
     traj : Trajectory
         The measured run (its ``visibility:<target>`` metrics are drawn).
     """
-    from shotkit.plots._base import new_figure, save_figure, style
+    from shotkit.plots._base import (  # start-up: matplotlib loads for a diff plot only
+        new_figure,
+        save_figure,
+        style,
+    )
 
     with style():
         fig = new_figure((10.0, 3.4))
@@ -77,10 +85,6 @@ def worst_frames(
     wanted = [r for r in failed if r.worst_time is not None]
     if not wanted:
         return []
-    from shotkit.errors import RenderError
-    from shotkit.render.renderer import Renderer
-    from shotkit.render.sampling import pose_at
-    from shotkit.sinks.frames import write_png
 
     out: list[Path] = []
     try:

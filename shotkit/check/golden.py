@@ -19,10 +19,12 @@ from typing import Any
 
 import numpy as np
 
+from shotkit.atomicfile import write_texts
 from shotkit.check.expectations import CheckResult
 from shotkit.errors import GoldenError, OutputError
 from shotkit.geometry.so3 import quat_from_matrix
 from shotkit.geometry.types import Array
+from shotkit.outdir import _reason
 from shotkit.render.sampling import sample_fovs, trajectory_frames
 from shotkit.shotfile.expect import GoldenTolerance
 from shotkit.trajectory import Trajectory
@@ -358,8 +360,6 @@ def write_golden(folder: Path, shot: str, texts: tuple[str, str]) -> bool:
         writes over a file it did not write; then neither file is written), or the
         folder cannot be written (the message names it).
     """
-    from shotkit.atomicfile import write_texts
-    from shotkit.outdir import _reason
 
     check_golden_target(folder, shot)
     changed: list[tuple[Path, str]] = []

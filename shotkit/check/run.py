@@ -3,11 +3,15 @@
 from __future__ import annotations
 
 import json
+import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from shotkit.api import compile_shot, shot_inputs, simulate
+from shotkit.atomicfile import write_texts
+from shotkit.check.artifacts import diff_plot, worst_frames
 from shotkit.check.expectations import CheckResult, evaluate, visibility_targets
 from shotkit.check.golden import (
     Golden,
@@ -21,8 +25,13 @@ from shotkit.check.golden import (
 )
 from shotkit.errors import GoldenError, OutputError, SolveError, UsageError
 from shotkit.geometry.lens import fov_deg
+from shotkit.measure import MeasureOptions, measure
+from shotkit.outdir import TaskFolders, _reason, output_folder, write_marker
+from shotkit.parallel import Task, run_tasks
 from shotkit.shotfile.expect import ExpectSpec, GoldenTolerance
 from shotkit.shotfile.load import LoadedShot
+from shotkit.sinks import RenderJob, shot_summary, write_outputs
+from shotkit.sinks.output_plan import check_outputs
 
 if TYPE_CHECKING:
     from shotkit.compile.plan import Plan
@@ -147,8 +156,6 @@ def prepare_check(
     ``plan``: ``compile_shot(shot)`` when the caller already has it (not compiled again:
     an automatic guide's search is seconds of a shot's compile); ``plots``: False to
     write no ``plots/`` (``check --no-plots``)."""
-    from shotkit.api import compile_shot
-    from shotkit.sinks.output_plan import check_outputs  # start-up: the sinks load plots
 
     if plan is None:
         plan = compile_shot(shot)
@@ -193,10 +200,6 @@ def check_task(run: CheckRun, folder: Path) -> CheckOutcome:
     ``trajectory.npz`` and ``.csv``, the rendered camera, the summary) and check, into
     ``folder`` (no golden, ``check.json`` or marker: those are written by
     :func:`finish_check`, where the shot and its goldens are). The task of ``check --jobs``."""
-    from shotkit.api import simulate
-    from shotkit.check.artifacts import diff_plot, worst_frames
-    from shotkit.measure import MeasureOptions, measure
-    from shotkit.sinks import RenderJob, shot_summary, write_outputs
 
     plan, expect = run.plan, run.expect
     tol = expect.golden if expect is not None else GoldenTolerance()
@@ -273,7 +276,6 @@ def finish_check(
     (tmp / "check.json").write_text(
         json.dumps(verdict.as_dict(), indent=1, sort_keys=True) + "\n", encoding="utf-8"
     )
-    from shotkit.outdir import write_marker
 
     write_marker(tmp, name)
     return verdict
@@ -308,8 +310,6 @@ def check_shot(
     plots : bool
         False: no ``plots/`` in ``out`` (the checks are the same).
     """
-    from shotkit.api import shot_inputs
-    from shotkit.outdir import output_folder
 
     run = prepare_check(shot, golden_dir, update=update, plan=plan, plots=plots)
     with output_folder(out, run.plan.name, inputs=shot_inputs(shot)) as tmp:
@@ -334,11 +334,6 @@ def check_shots(
     ``api.run_shots``. Goldens are read and written here, never in a worker.
     ``plans``: the shots' compiled plans when the caller already has them; ``plots``
     False: no ``plots/``."""
-    import sys
-
-    from shotkit.api import shot_inputs
-    from shotkit.outdir import TaskFolders, output_folder
-    from shotkit.parallel import Task, run_tasks
 
     if plans is not None and len(plans) != len(shots):
         raise ValueError(f"{len(plans)} plans for {len(shots)} shots")
@@ -470,8 +465,6 @@ def write_suite(root: Path, verdicts: Sequence[ShotVerdict]) -> Path:
         replaced), or ``root`` cannot be written (the message names it); nothing
         half-written is left.
     """
-    from shotkit.atomicfile import write_texts
-    from shotkit.outdir import _reason
 
     target = root / SUITE_FILE
     check_suite_target(root)  # again: it may have appeared while the shots ran
