@@ -97,7 +97,6 @@ def describe(plan: Plan) -> dict[str, Any]:
     SolveError
         A feature cannot be measured from the start pose.
     """
-
     zoom = plan.control.zoom
     stack = evaluate_tasks(plan, se3.inv(plan.T_wc0), 0.0, None, None if zoom is None else 0.0)
     tasks = [
@@ -388,7 +387,6 @@ def run_shots(
         The first shot that failed (the shots running then are finished first), or
         ``EngineError`` (a dead worker, a cluster failure) naming the shot.
     """
-
     runs = [prepare_run(loaded, opts, plan) for loaded, plan, opts in shots]
     folders = TaskFolders(_Cancelled())
     opened = folders.opened

@@ -360,7 +360,6 @@ def write_golden(folder: Path, shot: str, texts: tuple[str, str]) -> bool:
         writes over a file it did not write; then neither file is written), or the
         folder cannot be written (the message names it).
     """
-
     check_golden_target(folder, shot)
     changed: list[tuple[Path, str]] = []
     try:

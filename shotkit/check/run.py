@@ -156,7 +156,6 @@ def prepare_check(
     ``plan``: ``compile_shot(shot)`` when the caller already has it (not compiled again:
     an automatic guide's search is seconds of a shot's compile); ``plots``: False to
     write no ``plots/`` (``check --no-plots``)."""
-
     if plan is None:
         plan = compile_shot(shot)
     # what the checks need, and what `render` measures of this shot: a check's folder
@@ -200,7 +199,6 @@ def check_task(run: CheckRun, folder: Path) -> CheckOutcome:
     ``trajectory.npz`` and ``.csv``, the rendered camera, the summary) and check, into
     ``folder`` (no golden, ``check.json`` or marker: those are written by
     :func:`finish_check`, where the shot and its goldens are). The task of ``check --jobs``."""
-
     plan, expect = run.plan, run.expect
     tol = expect.golden if expect is not None else GoldenTolerance()
     try:
@@ -310,7 +308,6 @@ def check_shot(
     plots : bool
         False: no ``plots/`` in ``out`` (the checks are the same).
     """
-
     run = prepare_check(shot, golden_dir, update=update, plan=plan, plots=plots)
     with output_folder(out, run.plan.name, inputs=shot_inputs(shot)) as tmp:
         outcome = check_task(run, tmp)
@@ -334,7 +331,6 @@ def check_shots(
     ``api.run_shots``. Goldens are read and written here, never in a worker.
     ``plans``: the shots' compiled plans when the caller already has them; ``plots``
     False: no ``plots/``."""
-
     if plans is not None and len(plans) != len(shots):
         raise ValueError(f"{len(plans)} plans for {len(shots)} shots")
     runs = [
@@ -465,7 +461,6 @@ def write_suite(root: Path, verdicts: Sequence[ShotVerdict]) -> Path:
         replaced), or ``root`` cannot be written (the message names it); nothing
         half-written is left.
     """
-
     target = root / SUITE_FILE
     check_suite_target(root)  # again: it may have appeared while the shots ran
     data = {

@@ -14,7 +14,6 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from shotkit.atomicfile import write_texts
 from shotkit.cli import _common as common
 from shotkit.cli._common import guarded, report
 from shotkit.errors import OutputError, ShotkitError, UsageError
@@ -215,6 +214,8 @@ def _write_results(
         print(f"report: {page}", file=sys.stderr)
     sys.stdout.write(render(verdicts, fmt))
     if junit is not None:
+        from shotkit.atomicfile import write_texts  # start-up: --help loads no atomicfile
+
         check_junit_target(junit)  # again: it may have appeared while the shots ran
         try:
             write_texts([(junit, junit_xml(verdicts))])
