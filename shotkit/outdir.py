@@ -110,7 +110,7 @@ def _homes() -> list[Path]:
     with contextlib.suppress(RuntimeError, KeyError, OSError):
         found.append(Path.home().resolve())
     with contextlib.suppress(ImportError, KeyError, OSError, AttributeError):
-        import pwd
+        import pwd  # optional: POSIX only (no pwd on Windows)
 
         found.append(Path(pwd.getpwuid(os.getuid()).pw_dir).resolve())
     return [h for h in dict.fromkeys(found) if h != Path(h.anchor)]  # a home of "/": none

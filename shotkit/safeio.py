@@ -214,7 +214,7 @@ def read_image(path: Path, max_side: int = MAX_FRAME_SIDE) -> Image.Image:
     OSError, ValueError, PIL.UnidentifiedImageError
         Not a readable image.
     """
-    from PIL import Image
+    from PIL import Image  # start-up: --help loads safeio, not PIL
 
     with open_regular(path) as fh:
         head = fh.read(24)

@@ -47,7 +47,7 @@ class Track:
         if np.any(chord < 1e-9):
             raise ValueError("a track repeats a point")
         if self.smooth and P.shape[0] > 2:
-            from scipy.interpolate import CubicSpline
+            from scipy.interpolate import CubicSpline  # start-up: scipy.interpolate costs ~0.4 s
 
             u = np.concatenate([[0.0], np.cumsum(chord)])
             pieces = [np.linspace(a, b, self.samples, endpoint=False) for a, b in pairwise(u)]

@@ -322,6 +322,6 @@ class PlacedCurve:
 
 
 def _cubic_spline() -> type[CubicSpline]:
-    from scipy.interpolate import CubicSpline
+    from scipy.interpolate import CubicSpline  # start-up: scipy.interpolate costs ~0.4 s
 
     return CubicSpline

@@ -346,7 +346,7 @@ def render_frames(
         return paths
     progress = work.progress
     if work.engine is None and min(work.workers, n) > 1:
-        from shotkit.parallel.local import LocalEngine
+        from shotkit.parallel.local import LocalEngine  # start-up: multiprocessing
 
         with LocalEngine(min(work.workers, n), work.start_method) as local:
             _render_on(local, traj.name, frames, out, progress)

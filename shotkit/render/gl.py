@@ -115,7 +115,7 @@ def probe_platform_subprocess(platform: str, timeout: float = 120.0) -> str | No
 
 
 def _new_offscreen(width: int, height: int) -> Any:
-    import pyrender
+    import pyrender  # after ensure_platform; start-up: ~1 s
 
     return pyrender.OffscreenRenderer(int(width), int(height))
 
@@ -170,7 +170,7 @@ def probe() -> str | None:
     except RenderError as exc:
         return str(exc)
     try:
-        import pyrender
+        import pyrender  # after ensure_platform; start-up: ~1 s
 
         scene = pyrender.Scene()
         scene.add(pyrender.IntrinsicsCamera(8.0, 8.0, 4.0, 4.0), pose=np.eye(4))
@@ -237,7 +237,7 @@ class GLScene:
 
 
 def _material(mat: Any) -> Any:
-    import pyrender
+    import pyrender  # after ensure_platform; start-up: ~1 s
 
     color = [float(c) for c in mat.color]
     return pyrender.MetallicRoughnessMaterial(
@@ -249,7 +249,7 @@ def _material(mat: Any) -> Any:
 
 
 def _light(light: Any) -> Any:
-    import pyrender
+    import pyrender  # after ensure_platform; start-up: ~1 s
 
     color = np.asarray(light.color, dtype=np.float64)
     if light.kind == "point":
@@ -286,8 +286,8 @@ def build_scene(
     identity (set it with ``set_camera``).
     """
     ensure_platform()
-    import pyrender
-    import trimesh
+    import pyrender  # after ensure_platform; start-up: ~1 s
+    import trimesh  # start-up: trimesh costs ~0.7 s
 
     from shotkit.render.ordered import OrderedScene  # imports pyrender: after the platform
 
@@ -358,7 +358,7 @@ def color_pass(r: Any, gs: GLScene, shadows: bool = False) -> np.ndarray:
 
 def color_depth_pass(r: Any, gs: GLScene, shadows: bool = False) -> tuple[np.ndarray, Array]:
     """RGB image (H, W, 3) uint8 and depth (H, W) float32 (0 where empty), one pass."""
-    import pyrender
+    import pyrender  # after ensure_platform; start-up: ~1 s
 
     flags = pyrender.RenderFlags.NONE
     if not shadows:
@@ -372,7 +372,7 @@ def color_depth_pass(r: Any, gs: GLScene, shadows: bool = False) -> tuple[np.nda
 
 def depth_pass(r: Any, gs: GLScene) -> Array:
     """Depth (H, W) float32: camera-frame Z (m) of the nearest surface, 0 where empty."""
-    import pyrender
+    import pyrender  # after ensure_platform; start-up: ~1 s
 
     return np.asarray(r.render(gs.scene, flags=pyrender.RenderFlags.DEPTH_ONLY))
 
@@ -383,7 +383,7 @@ def seg_pass(r: Any, gs: GLScene, colors: dict[str, tuple[int, int, int]]) -> np
     Objects not in ``colors`` are not drawn at all (they hide nothing). Multisampling
     is off in this pass, so colours are exact (no blending at edges).
     """
-    import pyrender
+    import pyrender  # after ensure_platform; start-up: ~1 s
 
     node_map = {gs.nodes[name]: np.asarray(c, dtype=np.float64) for name, c in colors.items()}
     color, _ = r.render(gs.scene, flags=pyrender.RenderFlags.SEG, seg_node_map=node_map)

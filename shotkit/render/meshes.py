@@ -28,7 +28,7 @@ def vertex_normals(vertices: Array, faces: np.ndarray) -> Array:
 
     A vertex no face uses (or only degenerate ones) gets +z.
     """
-    import trimesh
+    import trimesh  # start-up: trimesh costs ~0.7 s
 
     tm = trimesh.Trimesh(vertices=vertices, faces=faces, process=False)
     N = np.array(tm.vertex_normals, dtype=np.float64)

@@ -53,7 +53,7 @@ def draw_overlays(
     """
     if not overlays:
         return rgb
-    from PIL import Image, ImageDraw, ImageFont
+    from PIL import Image, ImageDraw, ImageFont  # start-up: PIL loads to draw overlays only
 
     unknown = [o for o in overlays if o not in OVERLAYS]
     if unknown:

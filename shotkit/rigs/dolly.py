@@ -364,7 +364,10 @@ def _easing(times: Array, at: Array) -> Any:
     """The keyed arc length ``s*(t)`` (m) between the first and the last key (``times``,
     ``at``, (k,), k >= 2): a monotone cubic, PCHIP's slopes at the inner keys and 0 at the
     ends (from rest, to rest)."""
-    from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
+    from scipy.interpolate import (  # start-up: scipy.interpolate costs ~0.4 s
+        CubicHermiteSpline,
+        PchipInterpolator,
+    )
 
     slopes = PchipInterpolator(times, at)(times, 1)
     slopes[0] = slopes[-1] = 0.0  # from rest, to rest (still monotone)

@@ -167,7 +167,7 @@ class CirclePath:
 
 
 def _cubic_spline() -> type[CubicSpline]:
-    from scipy.interpolate import CubicSpline
+    from scipy.interpolate import CubicSpline  # start-up: scipy.interpolate costs ~0.4 s
 
     return CubicSpline
 
@@ -181,7 +181,7 @@ def _smooth_path(times: Array, pos: Array) -> PPoly:
     hold = np.all(pos[1:] == pos[:-1], axis=1)  # (m-1,): interval i is a hold
     if not hold.any():
         return spline(times, pos, bc_type="natural")
-    from scipy.interpolate import PPoly
+    from scipy.interpolate import PPoly  # start-up: scipy.interpolate costs ~0.4 s
 
     m = times.size
     c = np.zeros((4, m - 1, 3))

@@ -196,7 +196,7 @@ class SphereShape:
 
     def mesh(self) -> TriMesh:
         """An icosphere of ``SPHERE_SUBDIVISIONS``, shaded smooth."""
-        import trimesh
+        import trimesh  # start-up: trimesh costs ~0.7 s
 
         ico = trimesh.creation.icosphere(subdivisions=SPHERE_SUBDIVISIONS, radius=1.0)
         unit = np.asarray(ico.vertices, dtype=np.float64)

@@ -13,7 +13,7 @@ from functools import cached_property
 
 import numpy as np
 
-from shotkit.geometry.primitives import Primitive
+from shotkit.geometry.primitives import PointSet, Primitive
 from shotkit.geometry.se3 import adjoint, transform_points
 from shotkit.geometry.types import Array, Pose, Twist, Vec3
 from shotkit.scene.motion import Motion
@@ -195,8 +195,6 @@ class Source:
 
     def at(self, world: World, t: float) -> Primitive:
         """The primitive in the world frame at time ``t``."""
-        from shotkit.geometry.primitives import PointSet
-
         if len(self.parts) == 1:
             name, prim = self.parts[0]
             return prim.transformed(world.pose(name, t))
