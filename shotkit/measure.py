@@ -28,9 +28,11 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from shotkit.camera.lens import FOCAL_METRIC, FOCUS_METRIC
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
 from shotkit.scene.regions import Region
+from shotkit.sim.motion import motion_metrics
 from shotkit.trajectory import VISIBILITY_METRIC, Trajectory
 
 __all__ = ["MeasureOptions", "Measured", "measure"]
@@ -109,19 +111,15 @@ def measure(
     """
     metrics = dict(traj.metrics)
     if options.motion:
-        from shotkit.sim.motion import motion_metrics
-
         metrics.update(motion_metrics(traj))
     if options.clearance and "clearance" not in metrics:  # the obstacle cost reports its own
-        from shotkit.constraints.clearance import clearance
+        from shotkit.constraints.clearance import clearance  # start-up: scipy.spatial, ~0.4 s
 
         task_objects = [o for task in plan.tasks for o in task.source.objects]
         c = clearance(traj.positions, traj.t, plan.world, task_objects)
         if not np.all(np.isnan(c)):
             metrics["clearance"] = c
     if options.lens and plan.lens is not None:
-        from shotkit.camera.lens import FOCAL_METRIC, FOCUS_METRIC
-
         if FOCAL_METRIC not in metrics:
             if traj.fov is None:
                 metrics[FOCAL_METRIC] = np.full(traj.n, plan.lens.focal_mm)
@@ -134,7 +132,10 @@ def measure(
     times: Array = np.zeros(0)
     fractions: dict[str, Array] = {}
     if options.visibility:
-        from shotkit.render.visibility import measure_visibility, per_step
+        from shotkit.render.visibility import (  # looked up here: tests patch measure_visibility
+            measure_visibility,
+            per_step,
+        )
 
         times, fractions = measure_visibility(
             traj, plan.world, plan.camera, options.visibility, plan.fps, progress=progress

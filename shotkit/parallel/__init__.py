@@ -42,11 +42,11 @@ def make_engine(jobs: int | None, scheduler: str | None = None) -> Engine | None
                 f"--scheduler {address!r}: expected a Dask scheduler address such as"
                 " tcp://127.0.0.1:8786"
             )
-        from shotkit.parallel.dask import DaskEngine
+        from shotkit.parallel.dask import DaskEngine  # start-up: for --scheduler only
 
         return DaskEngine(address, jobs)
     if jobs is None or jobs == 1:
         return None
-    from shotkit.parallel.local import LocalEngine
+    from shotkit.parallel.local import LocalEngine  # start-up: multiprocessing, for --jobs
 
     return LocalEngine(jobs)

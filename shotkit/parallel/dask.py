@@ -26,6 +26,7 @@ import time
 from collections.abc import Iterable, Sequence
 from typing import Any
 
+from shotkit import __version__
 from shotkit.errors import EngineError, UsageError
 from shotkit.parallel.base import Engine, Failed, Task, call_task, describe_exception, unpack
 
@@ -38,7 +39,7 @@ CONNECT_TIMEOUT = 30.0
 def require_dask() -> Any:
     """The ``distributed`` module, or a one-line UsageError naming the extra (exit 2)."""
     try:
-        import distributed
+        import distributed  # optional: shotkit[dask]
     except ImportError:
         raise UsageError(
             "--scheduler needs Dask's distributed package: pip install 'shotkit[dask]'"
@@ -72,7 +73,7 @@ class _Quiet:
 def _worker_version() -> str:
     """Run on each worker: its shotkit's version (or why it has none)."""
     try:
-        from shotkit import __version__
+        from shotkit import __version__  # on the worker, which may have no shotkit
     except ImportError as exc:
         return f"no shotkit: {exc}"
     return str(__version__)
@@ -121,8 +122,6 @@ class DaskEngine(Engine):
     def _check_workers(self, address: str) -> None:
         """Every worker must import this shotkit: a task it cannot unpickle would
         otherwise wait for ever."""
-        from shotkit import __version__
-
         try:
             found = self._client.run(_worker_version)
         except Exception as exc:

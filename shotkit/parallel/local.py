@@ -19,6 +19,7 @@ task still running is reported as :class:`~shotkit.errors.EngineError` naming it
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing as mp
 import os
 import signal
@@ -30,6 +31,7 @@ from concurrent.futures import wait as wait_futures
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
+from shotkit import glplatform as gl
 from shotkit.errors import EngineError, ShotkitError, UsageError
 from shotkit.parallel import base
 from shotkit.parallel.base import Engine, Failed, Task, call_task, describe_exception, unpack
@@ -40,8 +42,6 @@ __all__ = ["LocalEngine", "choose_start_method", "lp_threads"]
 def choose_start_method() -> str:
     """``fork`` when safe (POSIX but not macOS, no GL context, one thread), else
     ``spawn``."""
-    from shotkit import glplatform as gl
-
     if "fork" in mp.get_all_start_methods() and sys.platform != "darwin":
         if not gl.context_created() and threading.active_count() == 1:
             return "fork"
@@ -67,8 +67,6 @@ def _die_with_parent(parent_pid: int) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     if sys.platform.startswith("linux"):
-        import ctypes
-
         try:
             libc = ctypes.CDLL(None, use_errno=True)
             libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
@@ -124,7 +122,6 @@ class LocalEngine(Engine):
     def __init__(self, jobs: int, start_method: str | None = None) -> None:
         if not 1 <= jobs <= 64:
             raise UsageError(f"--jobs must be 1 to 64, got {jobs}")
-        from shotkit import glplatform as gl
 
         self.slots = jobs
         self.name = f"{jobs} local worker process{'es' if jobs > 1 else ''}"

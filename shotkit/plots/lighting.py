@@ -27,7 +27,9 @@ import numpy as np
 
 from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.plots import birdseye, series
+from shotkit.render.renderer import Renderer
 from shotkit.scene.world import World
+from shotkit.sinks.frames import write_png
 from shotkit.trajectory import Trajectory
 
 
@@ -40,9 +42,6 @@ def view_strip(
     size: tuple[int, int] = (320, 240),
 ) -> Path:
     """Render the views at ``steps`` (default: first, middle, last) side by side (PNG)."""
-    from shotkit.render.renderer import Renderer
-    from shotkit.sinks.frames import write_png
-
     idx = list(steps) if steps is not None else [0, traj.n // 2, traj.n - 1]
     cam = camera.scaled(*size)
     with Renderer(world, cam) as r:
