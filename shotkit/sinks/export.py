@@ -20,17 +20,17 @@ USD_FILE = "camera.usda"
 
 
 def _write(job: RenderJob, path: Path, fmt: str) -> None:
-    from shotkit.export.files import require
-    from shotkit.export.scene import export_scene
+    from shotkit.export.files import require  # start-up: for output.export only
+    from shotkit.export.scene import export_scene  # start-up: as above
 
     require(fmt)
     scene = export_scene(job.trajectory, job.plan)
     if fmt == "gltf":
-        from shotkit.export.gltf import write_glb
+        from shotkit.export.gltf import write_glb  # start-up: as above
 
         write_glb(scene, path)
     else:
-        from shotkit.export.usd import write_usd
+        from shotkit.export.usd import write_usd  # start-up: as above
 
         write_usd(scene, path)
 
@@ -49,7 +49,7 @@ class GltfSink(BaseSink):
     @classmethod
     def require(cls, outputs: OutputPlan, fps: float) -> None:
         """pygltflib (``shotkit[export]``)."""
-        from shotkit.export.files import require
+        from shotkit.export.files import require  # start-up: for output.export only
 
         require(cls.name)
 
@@ -72,7 +72,7 @@ class UsdSink(BaseSink):
     @classmethod
     def require(cls, outputs: OutputPlan, fps: float) -> None:
         """usd-core (``shotkit[export]``)."""
-        from shotkit.export.files import require
+        from shotkit.export.files import require  # start-up: for output.export only
 
         require(cls.name)
 

@@ -13,6 +13,7 @@ from typing import ClassVar
 import numpy as np
 
 from shotkit.errors import UsageError
+from shotkit.sim.rendered import rendered_camera
 from shotkit.sinks.base import PNG_COMPRESS_LEVEL, BaseSink, RenderJob, register
 from shotkit.sinks.output_plan import OutputPlan
 
@@ -22,7 +23,7 @@ FRAMES_DIR = "frames"
 
 def write_png(path: Path, rgb: np.ndarray, compress_level: int = PNG_COMPRESS_LEVEL) -> None:
     """Write an RGB image (H, W, 3) uint8 as PNG (no timestamp: same pixels, same bytes)."""
-    from PIL import Image
+    from PIL import Image  # start-up: PIL; validate writes no PNG
 
     Image.fromarray(rgb).save(path, format="PNG", compress_level=compress_level)
 
@@ -64,12 +65,10 @@ class FramesSink(BaseSink):
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:
         from shotkit import render  # looked up here: tests replace render_frames
-        from shotkit.sinks.stream import FrameStream  # PNGs (every N-th), video, sheet
+        from shotkit.sinks.stream import FrameStream  # import cycle: stream imports this module
 
         poses = None
         if job.plan.shake is not None:  # handheld: the rendered camera, not the simulated
-            from shotkit.sim.rendered import rendered_camera
-
             poses = rendered_camera(job.trajectory, job.plan).T_wc
         stream = FrameStream(job, folder)
         try:

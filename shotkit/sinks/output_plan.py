@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 
 from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle, GridLines
 from shotkit.scene.regions import Region, unique
+from shotkit.shotfile.constraints import AvoidOcclusionsSpec  # and predict_occlusions
 from shotkit.shotfile.shot import GradientSpec, OutputSpec
 
 if TYPE_CHECKING:
@@ -120,7 +121,7 @@ class OutputPlan:
     @property
     def sinks(self) -> tuple[str, ...]:
         """The registered sinks that say they are wanted, in their running order."""
-        from shotkit.sinks.base import sink_classes
+        from shotkit.sinks.base import sink_classes  # import cycle: sinks.base imports this module
 
         return tuple(cls.name for cls in sink_classes() if cls.wanted(self))
 
@@ -132,7 +133,7 @@ class OutputPlan:
         UsageError
             A sink's optional library is missing or its format cannot play ``fps``.
         """
-        from shotkit.sinks.base import sink_class
+        from shotkit.sinks.base import sink_class  # import cycle: sinks.base imports this module
 
         for name in self.sinks:
             sink_class(name).require(self, fps)
@@ -160,8 +161,6 @@ def frame_style(out_spec: OutputSpec, overlays: Sequence[str] | None = None) -> 
 def output_visibility(spec: ShotSpec) -> list[str]:
     """Objects whose visibility a run measures: as ``output.visibility`` says, else the
     objects that the shot's occlusion tasks protect."""
-    from shotkit.shotfile.constraints import AvoidOcclusionsSpec  # and predict_occlusions
-
     if spec.output.visibility is not None:
         return [r.object for r in spec.output.visibility]
     names: list[str] = []

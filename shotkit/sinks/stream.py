@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from shotkit.render.sampling import frame_times
 from shotkit.sinks.base import RenderJob, sink_class
 from shotkit.sinks.frames import FRAMES_DIR, PngWriter
 
@@ -26,8 +27,6 @@ def frame_index(path: Path) -> int:
 
 def frame_count(job: RenderJob) -> int:
     """Number of frames ``render_frames`` renders for ``job``."""
-    from shotkit.render.sampling import frame_times
-
     t = job.trajectory.t
     return 0 if t.size == 0 else int(frame_times(float(t[-1]), job.plan.fps, float(t[0])).size)
 

@@ -11,6 +11,7 @@ from shotkit.camera.lens import FOCUS_METRIC
 from shotkit.geometry.types import Array
 from shotkit.planning.follow import stall_summary
 from shotkit.sim.motion import MOTION_METRICS, motion_summary
+from shotkit.sim.rendered import rendered_camera
 from shotkit.sim.writers import (
     clearance_summary,
     gave_way_summary,
@@ -57,7 +58,7 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
     extra: dict[str, Any] = {}
     stall = stall_summary(job.plan.secondary, job.trajectory)
     if job.plan.control.plan_auto:  # the reactive and lost-sight reports (opt-in)
-        from shotkit.sim.stall import stall_extras
+        from shotkit.sim.stall import stall_extras  # start-up: for plan: auto only
 
         stall = {"stalled": False, "guides": {}} if stall is None else stall
         stall.update(
@@ -79,8 +80,6 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
         focus = job.trajectory.metrics.get(FOCUS_METRIC)
         extra["lens"] = plan.lens.summary(plan.camera, focus)
     if plan.shake is not None:
-        from shotkit.sim.rendered import rendered_camera
-
         extra["shake"] = plan.shake.summary(rendered_camera(job.trajectory, plan).offsets)
     horizon = plan.control.horizon
     return summary(

@@ -32,6 +32,7 @@ import numpy as np
 from shotkit.errors import UsageError
 from shotkit.safeio import errno_in_text, fd2_to
 from shotkit.sinks.base import BaseSink, RenderJob, register
+from shotkit.sinks.frames import write_png
 from shotkit.sinks.output_plan import OutputPlan
 
 __all__ = [
@@ -83,7 +84,7 @@ def require_video(fmt: str, fps: float | None = None) -> None:
         )
     if fmt == "mp4":
         try:
-            import imageio_ffmpeg  # noqa: F401
+            import imageio_ffmpeg  # noqa: F401  (optional: shotkit[video])
         except ImportError:
             raise UsageError(
                 "video mp4 needs the imageio-ffmpeg package: install shotkit[video]"
@@ -142,7 +143,7 @@ class Mp4Encoder:
         self._count = 0
 
     def _open(self, width: int, height: int) -> None:
-        import imageio_ffmpeg
+        import imageio_ffmpeg  # optional: shotkit[video]
 
         self._log = tempfile.TemporaryFile()
         self._gen = imageio_ffmpeg.write_frames(
@@ -247,7 +248,7 @@ class GifEncoder:
         self._frames: list[Any] = []
 
     def add(self, k: int, rgb: np.ndarray) -> None:
-        from PIL import Image
+        from PIL import Image  # start-up: PIL loads to draw only
 
         self._frames.append(Image.fromarray(rgb).quantize(256, method=Image.Quantize.MEDIANCUT))
 
@@ -303,7 +304,7 @@ class ContactSheet:
     def add(self, k: int, rgb: np.ndarray) -> None:
         if k not in self.picks:
             return
-        from PIL import Image
+        from PIL import Image  # start-up: PIL loads to draw only
 
         im = Image.fromarray(rgb)
         if im.width > _THUMB_WIDTH:
@@ -312,9 +313,7 @@ class ContactSheet:
         self._thumbs[k] = im
 
     def finish(self) -> list[str]:
-        from PIL import Image, ImageDraw
-
-        from shotkit.sinks.frames import write_png
+        from PIL import Image, ImageDraw  # start-up: PIL loads to draw only
 
         thumbs, self._thumbs = self._thumbs, {}
         if not thumbs:
