@@ -23,16 +23,16 @@ NOT_YET: list[frozenset[str]] = []
 #: The layers, bottom first, as ARCHITECTURE.md ("Layers") states them: a folder (or a
 #: top-level module) imports only folders of lower layers.
 LAYERS: list[set[str]] = [
-    {"atomicfile", "errors", "geometry", "glplatform", "limits", "signals"},
+    {"atomicfile", "errors", "geometry", "glplatform", "limits", "pngfile", "signals"},
     {"safeio", "scene", "shotfile", "trajectory"},
     {"camera", "features", "outdir", "parallel", "tasks"},
     {"constraints", "moves", "render"},
     {"planning", "rigs"},
     {"compile"},
     {"lighting", "sim"},
-    {"export", "measure"},
+    {"export", "measure", "plots"},
     {"sinks"},
-    {"plots", "report"},
+    {"report"},
     {"api"},
     {"check"},
     {"cli"},
@@ -50,7 +50,9 @@ def import_graph() -> dict[str, dict[str, list[str]]]:
     for path in sorted(ROOT.rglob("*.py")):
         src = _unit(path)
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-            if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module == "shotkit":
+                names = [f"shotkit.{a.name}" for a in node.names]  # from shotkit import api
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
                 names = [node.module]
             elif isinstance(node, ast.Import):
                 names = [a.name for a in node.names]

@@ -22,25 +22,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1] / "shotkit"
 
-#: Files (relative to the repository) whose in-function imports do not all say why yet.
-NOT_YET: set[str] = {
-    "shotkit/check/expectations.py",
-    "shotkit/compile/compiler.py",
-    "shotkit/constraints/common.py",
-    "shotkit/export/files.py",
-    "shotkit/export/gltf.py",
-    "shotkit/export/run.py",
-    "shotkit/export/usd.py",
-    "shotkit/planning/guide.py",
-    "shotkit/report/thumbs.py",
-    "shotkit/shotfile/gltf.py",
-    "shotkit/shotfile/load.py",
-    "shotkit/sim/rendered.py",
-    "shotkit/sim/stall.py",
-    "shotkit/sim/writers.py",
-    "shotkit/sinks/base.py",
-    "shotkit/tasks/qp.py",
-}
+#: Files (relative to the repository) whose in-function imports do not all say why yet
+#: (none: the last went when the branches that reworked them landed).
+NOT_YET: set[str] = set()
 
 #: Lint pragmas: a comment made only of these says nothing about why.
 _PRAGMA = re.compile(

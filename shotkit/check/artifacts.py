@@ -18,9 +18,9 @@ from shotkit.check.expectations import CheckResult
 from shotkit.compile.plan import Plan
 from shotkit.errors import RenderError
 from shotkit.geometry.types import Array
+from shotkit.pngfile import write_png
 from shotkit.render.renderer import Renderer
 from shotkit.render.sampling import pose_at
-from shotkit.sinks.frames import write_png
 from shotkit.trajectory import Trajectory
 
 

@@ -25,6 +25,9 @@ from shotkit.check.checks.hold import ZONE_INSIDE, held_steps
 from shotkit.check.checks.motion import MOTION_RTOL
 from shotkit.check.checks.visibility import counted_frames, first_seen
 from shotkit.compile.plan import Plan
+from shotkit.constraints.obstacles import ObstacleAvoidance
+from shotkit.features.group import GroupFeature
+from shotkit.geometry.primitives import PointSet
 from shotkit.scene.regions import Region, unique
 from shotkit.shotfile.expect import (
     CHECKS,
@@ -101,8 +104,6 @@ def _task_regions(plan: Plan) -> list[Region]:
     each by the sphere about its anchor (the group's radius); an object one point of a
     task names, by that anchor (its pixel); an object framed by several points, another
     primitive or its origin, whole."""
-    from shotkit.features.group import GroupFeature
-    from shotkit.geometry.primitives import PointSet
 
     found_all: list[Region] = []
     add = found_all.append
@@ -135,7 +136,6 @@ def _task_regions(plan: Plan) -> list[Region]:
 
 def _safety(plan: Plan) -> float:
     """The largest ``safety`` (m) of the shot's obstacle costs, 0 with none."""
-    from shotkit.constraints.obstacles import ObstacleAvoidance
 
     found = [
         float(wc.cost.safety) for wc in plan.secondary if isinstance(wc.cost, ObstacleAvoidance)

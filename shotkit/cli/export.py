@@ -35,7 +35,7 @@ def export(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="print nothing")] = False,
 ) -> None:
     """Export the rendered camera (per frame) and the scene's objects, animated."""
-    from shotkit.export.run import export_shot  # start-up: loads the engine
+    from shotkit.api import export_shot  # start-up: loads the engine
 
     for path in export_shot(source, gltf=gltf, usd=usd, shot=shot, force=force):
         if not quiet:

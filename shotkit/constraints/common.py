@@ -28,6 +28,7 @@ from shotkit.geometry.types import Array, Vec3
 from shotkit.geometry.types import Index as Index  # re-exported for the constraints
 from shotkit.scene.ground import GROUND_HEIGHT as GROUND_HEIGHT  # re-exported
 from shotkit.scene.ground import is_ground as is_ground  # re-exported
+from shotkit.scene.motion import LinePath
 from shotkit.scene.world import World
 from shotkit.shotfile.common import AnchorRef
 
@@ -143,7 +144,6 @@ class MotionBatch:
     """
 
     def __init__(self, world: World, names: Sequence[str]) -> None:
-        from shotkit.scene.motion import LinePath
 
         self.world = world
         self.names = tuple(names)

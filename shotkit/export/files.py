@@ -46,10 +46,14 @@ def written_by_shotkit(path: Path, fmt: str) -> bool:
     """Whether the file at ``path`` is an export shotkit wrote (its recorded generator)."""
     try:
         if fmt == "gltf":
-            from shotkit.export.gltf import glb_generator
+            from shotkit.export.gltf import (
+                glb_generator,
+            )  # start-up: the writers load only for an export
 
             return glb_generator(path).startswith(GENERATOR)
-        from shotkit.export.usd import usd_generator
+        from shotkit.export.usd import (
+            usd_generator,
+        )  # start-up: the writers load only for an export
 
         return usd_generator(path).startswith(GENERATOR)
     except Exception:  # anything unreadable is not ours
@@ -88,9 +92,13 @@ def write_export(scene: ExportScene, path: Path, fmt: str, *, force: bool = Fals
         raise OutputError(f"{path}: no folder {path.parent}")
     writer: Callable[[ExportScene, Path], None]
     if fmt == "gltf":
-        from shotkit.export.gltf import write_glb as writer
+        from shotkit.export.gltf import (
+            write_glb as writer,
+        )  # start-up: the writers load only for an export
     else:
-        from shotkit.export.usd import write_usd as writer
+        from shotkit.export.usd import (
+            write_usd as writer,
+        )  # start-up: the writers load only for an export
     tmp = path.with_name(f".{path.stem}.tmp-{os.getpid()}-{secrets.token_hex(4)}{path.suffix}")
     try:
         writer(scene, tmp)

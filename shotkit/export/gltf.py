@@ -14,6 +14,8 @@ for: the lens (focal length, apertures, focus, f-stop) per shot.
 
 from __future__ import annotations
 
+import json
+import struct
 from pathlib import Path
 from typing import Any
 
@@ -45,7 +47,7 @@ class _Blob:
         self.data = bytearray()
 
     def add(self, a: Array, kind: str, target: int | None = None, bounds: bool = False) -> int:
-        import pygltflib as g
+        import pygltflib as g  # optional: shotkit[export]
 
         arr = np.ascontiguousarray(a, dtype=np.uint32 if kind == "SCALAR_U" else np.float32)
         while len(self.data) % 4:
@@ -74,7 +76,7 @@ class _Blob:
 def _channel(anim: Any, time_acc: int, out: int, target: Any) -> None:
     """Append to ``anim`` a LINEAR sampler (keys ``time_acc``, values ``out``: accessor
     indices) and the channel that drives ``target`` (an ``AnimationChannelTarget``) by it."""
-    import pygltflib as g
+    import pygltflib as g  # optional: shotkit[export]
 
     anim.samplers.append(g.AnimationSampler(input=time_acc, output=out, interpolation="LINEAR"))
     anim.channels.append(g.AnimationChannel(sampler=len(anim.samplers) - 1, target=target))
@@ -84,7 +86,7 @@ def _trs_channels(
     gltf: Any, blob: _Blob, anim: Any, node: int, T: Array, time_acc: int, rotate: bool
 ) -> None:
     """Translation (and rotation) channels of ``node`` along the y-up transforms ``T``."""
-    import pygltflib as g
+    import pygltflib as g  # optional: shotkit[export]
 
     t, q = pose_to_trs(T)
     parts = [("translation", t, "VEC3")]
@@ -121,7 +123,7 @@ def _camera_extras(scene: ExportScene) -> dict[str, Any]:
 def _camera(scene: ExportScene) -> Any:
     """The glTF perspective camera of ``scene``: its aspect, clipping range and the
     vertical field of view (radians) of frame 0 (0.8 without frames)."""
-    import pygltflib as g
+    import pygltflib as g  # optional: shotkit[export]
 
     cam = scene.camera
     vfov0 = float(np.radians(cam.vfov_deg[0])) if scene.frames else 0.8
@@ -153,7 +155,7 @@ def _add_camera_node(
         The accessor of the frame times (s); None (one frame or none): no channels, else
         translation and rotation, and the ``yfov`` pointer (radians) of a zoom.
     """
-    import pygltflib as g
+    import pygltflib as g  # optional: shotkit[export]
 
     cam = scene.camera
     node_T = camera_to_gltf(cam.T_wc) if scene.frames else np.eye(4)[None]
@@ -176,7 +178,7 @@ def _add_camera_node(
 def _add_mesh(gltf: Any, blob: _Blob, obj: ExportObject) -> int:
     """Append ``obj``'s mesh (points and unit normals y up, triangles) and its PBR
     material; the index of the mesh."""
-    import pygltflib as g
+    import pygltflib as g  # optional: shotkit[export]
 
     m = obj.mesh
     attrs = g.Attributes(
@@ -233,7 +235,7 @@ def _add_object(
         The accessor of the frame times (s); a moving object gets translation (and,
         when it turns, rotation) channels on them.
     """
-    import pygltflib as g
+    import pygltflib as g  # optional: shotkit[export]
 
     mesh = _add_mesh(gltf, blob, obj)
     T = world_to_yup(obj.T_wo) if frames else world_to_yup(np.eye(4)[None])
@@ -249,7 +251,7 @@ def _add_object(
 
 def _save(gltf: Any, blob: _Blob, path: Path) -> None:
     """Pad the binary chunk to 4 bytes, make it buffer 0 and write the .glb at ``path``."""
-    import pygltflib as g
+    import pygltflib as g  # optional: shotkit[export]
 
     while len(blob.data) % 4:
         blob.data.append(0)
@@ -268,7 +270,7 @@ def write_glb(scene: ExportScene, path: Path) -> None:
     path : Path
         The file to write (any name: ``files.write_export`` chooses it).
     """
-    import pygltflib as g
+    import pygltflib as g  # optional: shotkit[export]
 
     gltf = g.GLTF2(
         asset=g.Asset(version="2.0", generator=f"shotkit {__version__}"),
@@ -290,8 +292,6 @@ def write_glb(scene: ExportScene, path: Path) -> None:
 
 def glb_generator(path: Path) -> str:
     """The ``asset.generator`` of a .glb file (reads only its JSON chunk)."""
-    import json
-    import struct
 
     with open(path, "rb") as fh:
         head = fh.read(20)

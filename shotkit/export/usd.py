@@ -38,14 +38,14 @@ __all__ = ["usd_generator", "write_usd"]
 
 def _matrix(T: Array) -> object:
     """``Gf.Matrix4d`` of a pose (4, 4): USD matrices act on row vectors (the transpose)."""
-    from pxr import Gf
+    from pxr import Gf  # optional: shotkit[export]
 
     return Gf.Matrix4d(*[float(x) for x in np.asarray(T, dtype=np.float64).T.reshape(-1)])
 
 
 def _names(names: list[str]) -> list[str]:
     """Valid, unique prim names for the objects' names."""
-    from pxr import Tf
+    from pxr import Tf  # optional: shotkit[export]
 
     out: list[str] = []
     for n in names:
@@ -73,7 +73,7 @@ def _stage(scene: ExportScene) -> tuple[object, list[object]]:
     """An in-memory stage for ``scene``: z up, metres, time codes at its fps from 0 to
     F - 1, the generator and the shot's name in the layer's data, ``/World`` the default
     prim; and the time code of each frame."""
-    from pxr import Usd, UsdGeom
+    from pxr import Usd, UsdGeom  # optional: shotkit[export]
 
     stage = Usd.Stage.CreateInMemory()
     UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.z)
@@ -95,7 +95,7 @@ def _define_camera(stage: object, cam: ExportCamera, codes: list[object]) -> Non
     """``/World/camera``: a transform sample a frame (``T_wc F``), the apertures and
     focal length (mm; per frame when it changes), the clipping range (m), and a lens's
     f-stop and focus distance (m, held over the frames without one)."""
-    from pxr import Gf, UsdGeom
+    from pxr import Gf, UsdGeom  # optional: shotkit[export]
 
     F = len(codes)
     ucam = UsdGeom.Camera.Define(stage, "/World/camera")
@@ -127,7 +127,7 @@ def _define_camera(stage: object, cam: ExportCamera, codes: list[object]) -> Non
 def _define_object(stage: object, obj: ExportObject, prim_name: str, codes: list[object]) -> None:
     """``/World/objects/<prim_name>``: an Xform posed per frame when ``obj`` moves (else
     once), over a ``Mesh`` of its triangles (object frame, m) in its base colour."""
-    from pxr import Gf, Sdf, UsdGeom, Vt
+    from pxr import Gf, Sdf, UsdGeom, Vt  # optional: shotkit[export]
 
     F = len(codes)
     base = Sdf.Path("/World/objects").AppendChild(prim_name)
@@ -165,7 +165,7 @@ def write_usd(scene: ExportScene, path: Path) -> None:
     path : Path
         The file to write; its extension chooses the encoding.
     """
-    from pxr import UsdGeom
+    from pxr import UsdGeom  # optional: shotkit[export]
 
     stage, codes = _stage(scene)
     _define_camera(stage, scene.camera, codes)
@@ -180,7 +180,7 @@ def _export(layer: object, path: Path) -> None:
     """``layer.Export(path)``; USD's errors (``pxr.Tf.ErrorException``, several C++
     lines) as one ``OSError``: the errno of a full disk and the like, else USD's first
     message."""
-    from pxr import Tf
+    from pxr import Tf  # optional: shotkit[export]
 
     try:
         with tempfile.TemporaryFile() as scratch, fd2_to(scratch):  # USD's prints: dropped
@@ -198,7 +198,7 @@ def _export(layer: object, path: Path) -> None:
 
 def usd_generator(path: Path) -> str:
     """The generator a USD layer records (``customLayerData``), or ``""``."""
-    from pxr import Sdf
+    from pxr import Sdf  # optional: shotkit[export]
 
     layer = Sdf.Layer.OpenAsAnonymous(str(path))
     if layer is None:

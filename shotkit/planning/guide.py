@@ -666,7 +666,7 @@ def _guide_points(
 ) -> Array:
     """The smoothed, eased-in guide (D, 3) at ``ts``, from the layer points (K, 3), at
     the heights ``z`` (D,) or one height."""
-    from scipy.interpolate import make_smoothing_spline
+    from scipy.interpolate import make_smoothing_spline  # start-up: scipy.interpolate ~0.4 s
 
     g = np.empty((ts.size, 3))
     for c in range(2):

@@ -27,9 +27,9 @@ import numpy as np
 
 from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.plots import birdseye, series
+from shotkit.pngfile import write_png
 from shotkit.render.renderer import Renderer
 from shotkit.scene.world import World
-from shotkit.sinks.frames import write_png
 from shotkit.trajectory import Trajectory
 
 

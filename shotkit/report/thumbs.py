@@ -56,7 +56,7 @@ def thumbnail(path: Path, width: int = 320) -> tuple[str, int, int] | None:
         Not a regular file (a FIFO would block), or an image over
         :data:`~shotkit.limits.MAX_FRAME_SIDE` pixels a side (a decompression bomb).
     """
-    from PIL import Image, UnidentifiedImageError
+    from PIL import Image, UnidentifiedImageError  # start-up: PIL loads only to draw the thumbnails
 
     try:
         rgb = read_image(path)

@@ -61,7 +61,7 @@ from shotkit.geometry.animation import Chain, Channel, NodeTransform
 from shotkit.geometry.interchange import Z_UP_TO_Y_UP
 from shotkit.geometry.so3 import quat_from_matrix
 from shotkit.limits import Limits
-from shotkit.shotfile.common import MAX_LENGTH, Loc
+from shotkit.shotfile.common import MAX_LENGTH, Loc, PoseSpec
 from shotkit.shotfile.scene import (
     BoxSpec,
     CapsuleShapeSpec,
@@ -1458,7 +1458,6 @@ def _anchor(
 
 
 def _pose(T: np.ndarray) -> Any:
-    from shotkit.shotfile.common import PoseSpec
 
     q = quat_from_matrix(T[:3, :3])
     return PoseSpec(

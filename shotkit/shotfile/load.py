@@ -7,6 +7,7 @@ Meshes named by the scene are read here (the only file reading before rendering)
 
 from __future__ import annotations
 
+import os
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -22,7 +23,7 @@ from shotkit.shotfile.camera_moves import MOVES
 from shotkit.shotfile.common import MAX_LENGTH, MIN_LENGTH, AnchorRef, Strict
 from shotkit.shotfile.constraints import PredictOcclusionsSpec
 from shotkit.shotfile.features import FEATURES
-from shotkit.shotfile.gltf import GltfScene
+from shotkit.shotfile.gltf import GltfScene, read_gltf, referenced_files
 from shotkit.shotfile.planning import DENSE_STEP, MIN_LAYERS, FollowPlanSpec
 from shotkit.shotfile.profiles import ProfileConflict, resolve_control
 from shotkit.shotfile.registry import Kinds
@@ -125,9 +126,8 @@ class LoadedShot:
 def _recording_resolver(path: Path, read: list[Path]) -> Any:
     """trimesh's resolver of the files a mesh file names (an OBJ's .mtl and textures, a
     glTF's buffers and images), which also appends each file it reads to ``read``."""
-    import os
 
-    from trimesh.resolvers import FilePathResolver
+    from trimesh.resolvers import FilePathResolver  # start-up: trimesh ~0.7 s, for mesh files only
 
     class Recording(FilePathResolver):
         def get(self, name: str) -> bytes:
@@ -147,7 +147,7 @@ def _load_mesh(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Vertices (scaled) and faces of a mesh file; the other files trimesh reads for it
     are appended to ``read``."""
-    import trimesh
+    import trimesh  # start-up: trimesh ~0.7 s, for mesh files only
 
     size = path.stat().st_size
     if size > limits.max_mesh_bytes:
@@ -267,7 +267,6 @@ def _gltf_objects(
     list of str
         The problems of the file, then of the names it takes, each ``file:line:col: ...``.
     """
-    from shotkit.shotfile.gltf import read_gltf
 
     problems: list[str] = []
     gltf, found = read_gltf(spec, base, limits)
@@ -322,8 +321,6 @@ def _read_mesh(
     if not path_is_file(mpath):
         return f"mesh file not found: {shape.path}"
     if mpath.suffix.lower() in (".gltf", ".glb"):
-        from shotkit.shotfile.gltf import referenced_files
-
         files.extend(referenced_files(mpath))  # its buffers and images
     try:
         meshes[name] = _load_mesh(mpath, shape.scale, limits, files)

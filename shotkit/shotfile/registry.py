@@ -24,6 +24,7 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
+from importlib.metadata import entry_points
 from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Generic, TypeVar, Union, get_args
 
 from pydantic import Field
@@ -81,7 +82,6 @@ def plugin_objects(group: str) -> list[tuple[str, object]]:
     PluginError
         One line naming the entry point whose object cannot be imported.
     """
-    from importlib.metadata import entry_points
 
     out: list[tuple[str, object]] = []
     for ep in sorted(entry_points(group=group), key=lambda e: (e.name, e.value)):

@@ -18,7 +18,7 @@ from shotkit.camera.lens import FOCAL_METRIC
 from shotkit.compile.plan import Plan
 from shotkit.geometry.lens import fov_deg
 from shotkit.geometry.types import Array
-from shotkit.render.sampling import step_index, trajectory_frames
+from shotkit.render.sampling import sample_fovs, step_index, trajectory_frames
 from shotkit.trajectory import Trajectory
 
 __all__ = ["RenderedCamera", "rendered_camera"]
@@ -79,8 +79,6 @@ def rendered_camera(traj: Trajectory, plan: Plan) -> RenderedCamera:
     cam = plan.camera
     if plan.lens is None:
         if traj.fov is not None:  # a zoom: the fov the frames are rendered with
-            from shotkit.render.sampling import sample_fovs
-
             vfov = sample_fovs(traj.t, traj.fov, times)
         else:
             vfov = np.full(n, fov_deg(cam.fy, cam.height))

@@ -27,6 +27,14 @@ from typing import Any
 import numpy as np
 
 from shotkit.geometry.types import Array
+from shotkit.planning.build import auto_obstacles, seen_object
+from shotkit.planning.guide import (
+    GuideOptions,
+    ObstacleBoxes,
+    OneTarget,
+    clear_position_exists,
+    sight_and_clearance,
+)
 from shotkit.scene.world import World
 from shotkit.trajectory.runs import run_spans, true_runs
 
@@ -139,7 +147,6 @@ def sight_blocked(
     the image (the framed part of the target: legs hidden under a table do not count in
     a close-up); a step with none inside counts as hidden (1).
     """
-    from shotkit.planning.guide import ObstacleBoxes, OneTarget, sight_and_clearance
 
     ts = np.asarray(ts, dtype=np.float64)
     out = np.zeros(ts.size)
@@ -208,7 +215,6 @@ def lost_sight(
         clear position existed at one of up to :data:`SCAN_TIMES` times of the span)
         and ``source``.
     """
-    from shotkit.planning.guide import GuideOptions, OneTarget, clear_position_exists
 
     obstacles, occluders = blockers
     ts = np.asarray(ts, dtype=np.float64)
@@ -265,7 +271,6 @@ def stall_extras(
     gate : float
         Visible fraction under which sight counts as lost.
     """
-    from shotkit.planning.build import auto_obstacles, seen_object
 
     speed = np.linalg.norm(np.asarray(traj.v)[:, :3], axis=1)
     reactive = reactive_stalls(traj.t, traj.error_norm, speed, plan.stop.converged_below)

@@ -17,6 +17,8 @@ import numpy as np
 
 from shotkit.geometry.rotations import quat_from_matrix
 from shotkit.geometry.types import Array
+from shotkit.sim.simulate import GAVE_WAY_METRICS
+from shotkit.tasks.qp import CATEGORY_NAMES, tier_slack_metric
 from shotkit.trajectory import Trajectory
 from shotkit.trajectory.runs import run_spans
 
@@ -102,8 +104,6 @@ def gave_way_summary(traj: Trajectory) -> dict[str, Any] | None:
     per row category that gave way on some step, ``steps`` (how many), ``spans`` (the
     ``[t0, t1]`` s of each run of such steps) and ``max_slack`` (m/s or rad/s: the
     largest slack of its tier over those steps)."""
-    from shotkit.sim.simulate import GAVE_WAY_METRICS
-    from shotkit.tasks.qp import CATEGORY_NAMES, tier_slack_metric
 
     if not all(k in traj.metrics for k in GAVE_WAY_METRICS):
         return None

@@ -29,6 +29,7 @@ import numpy as np
 
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
+from shotkit.pngfile import PNG_COMPRESS_LEVEL
 from shotkit.shotfile.registry import PluginGroup
 from shotkit.sinks.output_plan import OutputPlan
 from shotkit.trajectory import Trajectory
@@ -49,9 +50,6 @@ __all__ = [
 
 #: ``progress(phase, done, total)``: phases ``"render"`` (frames) and any a sink adds.
 Progress = Callable[[str, int, int], None]
-#: zlib level of the PNG frames: 1 is ~4x faster to encode than Pillow's default 6 for
-#: files ~10-25 % larger on rendered frames (see benchmarks/bench_render.py).
-PNG_COMPRESS_LEVEL = 1
 
 
 @dataclass(frozen=True)
@@ -225,7 +223,7 @@ def sink_class(name: str) -> type[Sink]:
 def sink_classes() -> list[type[Sink]]:
     """The registered sink classes in their running order: the order of registration
     (``shotkit.sinks`` imports the built-in modules in that order; plug-ins after)."""
-    import shotkit.sinks  # noqa: F401
+    import shotkit.sinks  # noqa: F401  (import cycle: the package imports this module)
 
     _PLUGINS.load()
     return list(_REGISTRY.values())
@@ -233,7 +231,7 @@ def sink_classes() -> list[type[Sink]]:
 
 def known_sinks() -> list[str]:
     """Names of the registered sinks, sorted."""
-    import shotkit.sinks  # noqa: F401
+    import shotkit.sinks  # noqa: F401  (import cycle: the package imports this module)
 
     _PLUGINS.load()
     return sorted(_REGISTRY)

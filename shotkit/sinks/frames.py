@@ -13,19 +13,13 @@ from typing import ClassVar
 import numpy as np
 
 from shotkit.errors import UsageError
+from shotkit.pngfile import PNG_COMPRESS_LEVEL, write_png
 from shotkit.sim.rendered import rendered_camera
-from shotkit.sinks.base import PNG_COMPRESS_LEVEL, BaseSink, RenderJob, register
+from shotkit.sinks.base import BaseSink, RenderJob, register
 from shotkit.sinks.output_plan import OutputPlan
 
 #: The folder of the frames in an output folder.
 FRAMES_DIR = "frames"
-
-
-def write_png(path: Path, rgb: np.ndarray, compress_level: int = PNG_COMPRESS_LEVEL) -> None:
-    """Write an RGB image (H, W, 3) uint8 as PNG (no timestamp: same pixels, same bytes)."""
-    from PIL import Image  # start-up: PIL; validate writes no PNG
-
-    Image.fromarray(rgb).save(path, format="PNG", compress_level=compress_level)
 
 
 @dataclass(frozen=True)

@@ -30,9 +30,9 @@ from typing import IO, Any, ClassVar, Protocol
 import numpy as np
 
 from shotkit.errors import UsageError
+from shotkit.pngfile import write_png
 from shotkit.safeio import errno_in_text, fd2_to
 from shotkit.sinks.base import BaseSink, RenderJob, register
-from shotkit.sinks.frames import write_png
 from shotkit.sinks.output_plan import OutputPlan
 
 __all__ = [

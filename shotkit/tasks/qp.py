@@ -243,7 +243,7 @@ def solve_daqp(H: Array, f: Array, G: Array, lo: Array, hi: Array) -> Array | No
 
 def solve_quadprog(H: Array, f: Array, G: Array, lo: Array, hi: Array) -> Array | None:
     """The same problem with quadprog (Goldfarb-Idnani; the rows are stacked both ways)."""
-    import quadprog
+    import quadprog  # optional: another QP backend, not a dependency
 
     C = np.vstack([-G, G]).T
     b = np.concatenate([-hi, lo])
@@ -257,7 +257,7 @@ def solve_quadprog(H: Array, f: Array, G: Array, lo: Array, hi: Array) -> Array 
 
 def solve_proxsuite(H: Array, f: Array, G: Array, lo: Array, hi: Array) -> Array | None:
     """The same problem with ProxSuite's dense ProxQP."""
-    import proxsuite
+    import proxsuite  # optional: another QP backend, not a dependency
 
     n, m = H.shape[0], G.shape[0]
     qp = proxsuite.proxqp.dense.QP(n, 0, m)
