@@ -290,13 +290,11 @@ def execute_run(
         MeasureOptions(visibility=run.outputs.visibility),
         progress=_phase(progress, "visibility"),
     )
-    job = RenderJob(
-        trajectory=measured.trajectory,
-        plan=plan,
-        outputs=run.outputs,
-        frame_times=measured.frame_times,
-        visibility=measured.visibility,
-        source=run.source,
+    job = RenderJob.of(
+        measured,
+        plan,
+        run.outputs,
+        run.source,
         workers=run.workers,
         progress=progress,
         engine=engine,

@@ -207,14 +207,7 @@ def check_task(run: CheckRun, folder: Path) -> CheckOutcome:
         unsolved = CheckResult("solved", None, "solved", False, str(exc).splitlines()[0])
         return CheckOutcome([unsolved], [], None, solved=False)
     measured = measure(traj, plan, MeasureOptions(visibility=run.outputs.visibility))
-    job = RenderJob(
-        trajectory=measured.trajectory,
-        plan=plan,
-        outputs=run.outputs,
-        frame_times=measured.frame_times,
-        visibility=measured.visibility,
-        source=run.source,
-    )
+    job = RenderJob.of(measured, plan, run.outputs, run.source)
     done = write_outputs(job, folder)
     summary = shot_summary(done)
     mtraj = measured.trajectory

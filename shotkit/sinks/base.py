@@ -29,6 +29,7 @@ import numpy as np
 
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
+from shotkit.measure import Measured
 from shotkit.pngfile import PNG_COMPRESS_LEVEL
 from shotkit.shotfile.registry import PluginGroup
 from shotkit.sinks.output_plan import OutputPlan
@@ -93,6 +94,22 @@ class RenderJob:
     progress: Progress | None = None
     written: tuple[str, ...] = ()
     engine: Engine | None = field(default=None, compare=False)
+
+    @classmethod
+    def of(
+        cls, measured: Measured, plan: Plan, outputs: OutputPlan, source: str, **how: Any
+    ) -> RenderJob:
+        """The job of a measured run (``shotkit.measure``): its trajectory, frame times
+        and visibility; ``how``: ``workers``, ``progress``, ``engine``, ``compress_level``."""
+        return cls(
+            trajectory=measured.trajectory,
+            plan=plan,
+            outputs=outputs,
+            frame_times=measured.frame_times,
+            visibility=measured.visibility,
+            source=source,
+            **how,
+        )
 
     @property
     def forks(self) -> bool:

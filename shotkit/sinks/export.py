@@ -35,47 +35,39 @@ def _write(job: RenderJob, path: Path, fmt: str) -> None:
         write_usd(scene, path)
 
 
+class _ExportSink(BaseSink):
+    """An ``output.export`` format (the sink's ``name``) written to ``file``."""
+
+    file: ClassVar[str]
+
+    @classmethod
+    def wanted(cls, outputs: OutputPlan) -> bool:
+        """``output.export.<name>``."""
+        return cls.name in outputs.export
+
+    @classmethod
+    def require(cls, outputs: OutputPlan, fps: float) -> None:
+        """The format's library (``shotkit[export]``)."""
+        from shotkit.export.files import require  # start-up: for output.export only
+
+        require(cls.name)
+
+    def write(self, job: RenderJob, folder: Path) -> list[str]:
+        _write(job, folder / self.file, self.name)
+        return [self.file]
+
+
 @register
-class GltfSink(BaseSink):
-    """``camera.glb``: binary glTF 2.0 of the camera and the scene."""
+class GltfSink(_ExportSink):
+    """``camera.glb``: binary glTF 2.0 of the camera and the scene (pygltflib)."""
 
     name: ClassVar[str] = "gltf"
-
-    @classmethod
-    def wanted(cls, outputs: OutputPlan) -> bool:
-        """``output.export.gltf``."""
-        return cls.name in outputs.export
-
-    @classmethod
-    def require(cls, outputs: OutputPlan, fps: float) -> None:
-        """pygltflib (``shotkit[export]``)."""
-        from shotkit.export.files import require  # start-up: for output.export only
-
-        require(cls.name)
-
-    def write(self, job: RenderJob, folder: Path) -> list[str]:
-        _write(job, folder / GLTF_FILE, "gltf")
-        return [GLTF_FILE]
+    file: ClassVar[str] = GLTF_FILE
 
 
 @register
-class UsdSink(BaseSink):
-    """``camera.usda``: a USD stage of the camera and the scene."""
+class UsdSink(_ExportSink):
+    """``camera.usda``: a USD stage of the camera and the scene (usd-core)."""
 
     name: ClassVar[str] = "usd"
-
-    @classmethod
-    def wanted(cls, outputs: OutputPlan) -> bool:
-        """``output.export.usd``."""
-        return cls.name in outputs.export
-
-    @classmethod
-    def require(cls, outputs: OutputPlan, fps: float) -> None:
-        """usd-core (``shotkit[export]``)."""
-        from shotkit.export.files import require  # start-up: for output.export only
-
-        require(cls.name)
-
-    def write(self, job: RenderJob, folder: Path) -> list[str]:
-        _write(job, folder / USD_FILE, "usd")
-        return [USD_FILE]
+    file: ClassVar[str] = USD_FILE
