@@ -16,13 +16,18 @@ else:  # pragma: no cover - the oldest Python reads the file by hand
     tomllib = None
 
 
-def _declared() -> dict[str, str]:
+def _declared(extra: str = "test") -> dict[str, str]:
+    """The floors of the dependencies and of ``extra`` (``test``: with them; ``docs``:
+    that extra alone)."""
     text = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
     if tomllib is not None:
         project = tomllib.loads(text)["project"]
-        reqs = list(project["dependencies"]) + list(project["optional-dependencies"]["test"])
-    else:
-        reqs = re.findall(r'^\s*"([A-Za-z0-9_.\-]+>=[^"]+)",?\s*$', text, flags=re.M)
+        extras = list(project["optional-dependencies"][extra])
+        reqs = extras if extra != "test" else list(project["dependencies"]) + extras
+    else:  # the lists by hand: `name = [` up to its `]`
+        lists = dict(re.findall(r"^(\w+) = \[\n(.*?)^\]", text, flags=re.M | re.S))
+        body = lists[extra] if extra != "test" else lists["dependencies"] + lists["test"]
+        reqs = re.findall(r'^\s*"([A-Za-z0-9_.\-]+>=[^"]+)",?\s*$', body, flags=re.M)
     floors = {}
     for r in reqs:
         m = re.match(r"^([A-Za-z0-9_.\-]+)>=([0-9][^,;]*)", r)
@@ -31,9 +36,9 @@ def _declared() -> dict[str, str]:
     return floors
 
 
-def _pinned() -> dict[str, str]:
+def _pinned(name: str = "floors.txt") -> dict[str, str]:
     out = {}
-    for line in (ROOT / ".ci" / "floors.txt").read_text(encoding="utf-8").splitlines():
+    for line in (ROOT / ".ci" / name).read_text(encoding="utf-8").splitlines():
         line = line.split("#", 1)[0].strip()
         if line:
             name, version = line.split("==")
@@ -52,6 +57,13 @@ def test_ci_installs_exactly_the_declared_floors() -> None:
     declared, pinned = _declared(), _pinned()
     tools = {"ruff", "mypy"}  # linters: not run by the suite, so not pinned to their floor
     assert set(pinned) == set(declared) - tools
+    for name, version in pinned.items():
+        assert _norm(version) == _norm(declared[name]), name
+
+
+def test_ci_builds_the_site_with_exactly_the_docs_floors() -> None:
+    declared, pinned = _declared("docs"), _pinned("docs-floors.txt")
+    assert set(pinned) == set(declared) and len(pinned) >= 5
     for name, version in pinned.items():
         assert _norm(version) == _norm(declared[name]), name
 
