@@ -30,6 +30,8 @@ _PUBLIC = {
     "FEATURES": "shotkit.shotfile.features",
     "SECONDARY": "shotkit.shotfile.secondary",
     "MOVES": "shotkit.shotfile.camera_moves",
+    "CHECKS": "shotkit.shotfile.expect",
+    "export_shot": "shotkit.api",
     "Trajectory": "shotkit.trajectory",
     "ShotkitError": "shotkit.errors",
     "SpecError": "shotkit.errors",
