@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import inspect
 import sys
 import warnings
 from collections.abc import Callable, Iterator, Mapping
@@ -145,8 +146,7 @@ def engine(jobs: int | None, scheduler: str | None) -> Iterator[Engine | None]:
 
 
 def make_limits(params: Mapping[str, Any]) -> Limits:
-    """The ``Limits`` of a command's ``--max-*`` options (its ``ctx.params``: every
-    command that takes them takes them all, under these names)."""
+    """The ``Limits`` of a command's ``--max-*`` option values, by option name."""
     return Limits(
         max_steps=params["max_steps"],
         max_frames=params["max_frames"],
@@ -158,6 +158,46 @@ def make_limits(params: Mapping[str, Any]) -> Limits:
         max_plan_work=params["max_plan_work"],
         max_occlusion_work=params["max_occlusion_work"],
     )
+
+
+#: The ``--max-*`` options: (parameter name, option type, default), in --help's order.
+LIMIT_OPTIONS: tuple[tuple[str, Any, Any], ...] = (
+    ("max_steps", MaxSteps, DEFAULT_MAX_STEPS),
+    ("max_frames", MaxFrames, DEFAULT_MAX_FRAMES),
+    ("max_yaml_mb", MaxYamlMb, DEFAULT_MAX_YAML_MB),
+    ("max_mesh_mb", MaxMeshMb, DEFAULT_MAX_MESH_MB),
+    ("max_pixels", MaxPixels, DEFAULT_MAX_PIXELS),
+    ("max_plan_candidates", MaxPlanCandidates, DEFAULT_MAX_PLAN_CANDIDATES),
+    ("max_plan_samples", MaxPlanSamples, DEFAULT_MAX_PLAN_SAMPLES),
+    ("max_plan_work", MaxPlanWork, DEFAULT_MAX_PLAN_WORK),
+    ("max_occlusion_work", MaxOcclusionWork, DEFAULT_MAX_OCCLUSION_WORK),
+)
+
+
+def with_limits(command: Callable[..., Any]) -> Callable[..., Any]:
+    """The command, with the ``--max-*`` options added after its own and handed to it
+    as one ``limits: Limits`` argument (its last parameter).
+
+    typer reads the options from the returned function's signature; one table
+    (:data:`LIMIT_OPTIONS`) serves every command that takes them.
+    """
+    sig = inspect.signature(command, eval_str=True)
+    own = [p for p in sig.parameters.values() if p.name != "limits"]
+    added = [
+        inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=default, annotation=tp)
+        for name, tp, default in LIMIT_OPTIONS
+    ]
+
+    @functools.wraps(command)
+    def run(*args: Any, **kwargs: Any) -> Any:
+        values = {name: kwargs.pop(name) for name, _, _ in LIMIT_OPTIONS}
+        return command(*args, limits=make_limits(values), **kwargs)
+
+    params = [*own, *added]
+    run.__signature__ = sig.replace(parameters=params)  # type: ignore[attr-defined]
+    run.__annotations__ = {p.name: p.annotation for p in params}
+    run.__annotations__["return"] = sig.return_annotation
+    return run
 
 
 Jobs = Annotated[

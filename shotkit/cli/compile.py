@@ -12,25 +12,18 @@ from rich.table import Table
 
 from shotkit.cli import _common as common
 from shotkit.cli._common import guarded
+from shotkit.limits import Limits
 
 
 @guarded
+@common.with_limits
 def compile_(
-    ctx: typer.Context,
     shot: Annotated[Path, typer.Argument(help="shot file")],
     as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
-    max_steps: common.MaxSteps = common.DEFAULT_MAX_STEPS,
-    max_frames: common.MaxFrames = common.DEFAULT_MAX_FRAMES,
-    max_yaml_mb: common.MaxYamlMb = common.DEFAULT_MAX_YAML_MB,
-    max_mesh_mb: common.MaxMeshMb = common.DEFAULT_MAX_MESH_MB,
-    max_pixels: common.MaxPixels = common.DEFAULT_MAX_PIXELS,
-    max_plan_candidates: common.MaxPlanCandidates = common.DEFAULT_MAX_PLAN_CANDIDATES,
-    max_plan_samples: common.MaxPlanSamples = common.DEFAULT_MAX_PLAN_SAMPLES,
-    max_plan_work: common.MaxPlanWork = common.DEFAULT_MAX_PLAN_WORK,
-    max_occlusion_work: common.MaxOcclusionWork = common.DEFAULT_MAX_OCCLUSION_WORK,
+    *,
+    limits: Limits,
 ) -> None:
     """Compile a shot and print its task stack without simulating."""
-    limits = common.make_limits(ctx.params)
     from shotkit.api import compile_shot, describe, load_shot  # start-up: loads the engine
 
     info = describe(compile_shot(load_shot(shot, limits, keep_going=True)))

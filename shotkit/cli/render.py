@@ -24,13 +24,12 @@ from rich.progress import (
 from shotkit.cli import _common as common
 from shotkit.cli._common import guarded
 from shotkit.errors import SpecError, UsageError
-from shotkit.limits import MAX_FRAME_SIDE
+from shotkit.limits import MAX_FRAME_SIDE, Limits
 from shotkit.outdir import check_target
 
 if TYPE_CHECKING:  # the API (and all it imports) loads when a command runs
     from shotkit.api import RunOptions
     from shotkit.compile.plan import Plan
-    from shotkit.limits import Limits
     from shotkit.shotfile.load import LoadedShot
     from shotkit.sinks.output_plan import OutputFlags
 
@@ -135,8 +134,8 @@ Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="no progress, no summ
 
 
 @guarded
+@common.with_limits
 def render(
-    ctx: typer.Context,
     shots: Shots,
     out: Out = None,
     size: Size = None,
@@ -151,15 +150,8 @@ def render(
     overlay: Overlay = None,
     force: Force = False,
     quiet: Quiet = False,
-    max_steps: common.MaxSteps = common.DEFAULT_MAX_STEPS,
-    max_frames: common.MaxFrames = common.DEFAULT_MAX_FRAMES,
-    max_yaml_mb: common.MaxYamlMb = common.DEFAULT_MAX_YAML_MB,
-    max_mesh_mb: common.MaxMeshMb = common.DEFAULT_MAX_MESH_MB,
-    max_pixels: common.MaxPixels = common.DEFAULT_MAX_PIXELS,
-    max_plan_candidates: common.MaxPlanCandidates = common.DEFAULT_MAX_PLAN_CANDIDATES,
-    max_plan_samples: common.MaxPlanSamples = common.DEFAULT_MAX_PLAN_SAMPLES,
-    max_plan_work: common.MaxPlanWork = common.DEFAULT_MAX_PLAN_WORK,
-    max_occlusion_work: common.MaxOcclusionWork = common.DEFAULT_MAX_OCCLUSION_WORK,
+    *,
+    limits: Limits,
 ) -> None:
     """Simulate each shot and write out/<shot>/: frames/, trajectory.csv, summary.json, plots/."""
     flags = _output_flags(size, overlay, frames, no_frames, video, contact_sheet)
@@ -168,7 +160,7 @@ def render(
         raise UsageError(f"--jobs {jobs} and --workers {workers}: give one of them")
     jobs = jobs if jobs is not None else workers
     # Load and compile every shot first: a broken one is reported before anything is written.
-    loaded, plans = _load_all(shots, common.make_limits(ctx.params), flags.size)
+    loaded, plans = _load_all(shots, limits, flags.size)
     targets = _targets(out, loaded)
     # Every target is checked before any shot runs (refused folders, files, permissions).
     from shotkit import api  # start-up: the API loads when a command runs
