@@ -72,8 +72,8 @@ def test_the_reference_gives_ranges_units_and_kinds() -> None:
     shot_page, scene_page = gen.pages()
     shot = shot_page.markdown()
     assert (
-        "| `fov` | number or null | `null` | 0.01 ≤ x < 180 | vertical field of view (degrees) |"
-        in shot
+        "| `fov` | number or null | `null` | 0.01 ≤ x < 180 | vertical field of view"
+        " (degrees); without fov, intrinsics or a lens: 60 |" in shot
     )
     assert "| `dt` | number | `0.01` | 1e-12 ≤ x ≤ 1e6 | control step (s) |" in shot
     for kind in ("points", "group", "sphere"):

@@ -27,7 +27,7 @@ from shotkit.shotfile.common import (
 )
 from shotkit.shotfile.registry import Check, CheckEntry, Checks
 
-#: What a shot without ``expect:`` must show (README, "CI regression shots").
+#: What a shot without ``expect:`` must show (the guide's "CI regression shots").
 DEFAULTS: dict[str, object] = {"converged": True, "clearance": 0.0}
 
 
@@ -267,7 +267,9 @@ OWN_KEYS = ("defaults", "golden")
 CHECKS = Checks(BUILTIN_CHECKS, reserved=(*OWN_KEYS, *dir(ExpectBase)), group="shotkit.checks")
 
 
-_EXPECT_DOC = """What the run must show (``shotkit check``); see README, "CI regression shots"."""
+_EXPECT_DOC = (
+    """What the run must show (``shotkit check``); see the guide's "CI regression shots"."""
+)
 
 
 def _own_fields() -> dict[str, Any]:

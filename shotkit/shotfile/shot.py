@@ -60,7 +60,8 @@ class CameraSpec(PoseSpec):
     initial pose, and the physical camera: its lens and the shake of the hands holding it."""
 
     fov: Annotated[Float, Field(ge=0.01, lt=180)] | None = Field(
-        None, description="vertical field of view (degrees)"
+        None,
+        description="vertical field of view (degrees); without fov, intrinsics or a lens: 60",
     )
     intrinsics: IntrinsicsSpec | None = Field(None, description="pixels, at 'resolution'")
     resolution: tuple[FrameSide, FrameSide] = Field(
@@ -405,7 +406,9 @@ SceneRef = Annotated[
 _MOVE_DOC = "a named camera move; it adds its features, control and costs"
 _TASK_DOC = "the primary task, stacked in order (after a move's)"
 _SECONDARY_DOC = "secondary tasks: costs, constraints and rigs, by kind"
-_EXPECT_DOC = "what a run must show, for shotkit check (default: converged, clearance >= 0)"
+_EXPECT_DOC = (
+    "what a run must show, for shotkit check (without it: the default gates of the shot's profile)"
+)
 
 
 class ShotSpec(Strict):
