@@ -23,19 +23,13 @@ from shotkit.sinks.base import BaseSink, RenderJob, register
 from shotkit.sinks.output_plan import OutputPlan
 
 if TYPE_CHECKING:
-    from shotkit.compile.plan import Plan
+    pass
 
-__all__ = ["CAMERA_CSV", "CameraSink", "camera_columns", "camera_wanted", "write_camera_csv"]
+__all__ = ["CAMERA_CSV", "CameraSink", "camera_columns", "write_camera_csv"]
 
 CAMERA_CSV = "camera_rendered.csv"
 #: Columns of the shake offsets: translation (m) and rotation (degrees), camera frame.
 SHAKE_COLUMNS = ("shake_x", "shake_y", "shake_z", "shake_rx", "shake_ry", "shake_rz")
-
-
-def camera_wanted(plan: Plan) -> bool:
-    """Whether a run of ``plan`` writes the rendered camera: its camera has a lens or a
-    shake (``render`` and ``check`` alike)."""
-    return plan.lens is not None or plan.shake is not None
 
 
 def camera_columns(cam: RenderedCamera, f_stop: bool, shake: bool) -> list[str]:
@@ -85,7 +79,7 @@ class CameraSink(BaseSink):
 
     @classmethod
     def wanted(cls, outputs: OutputPlan) -> bool:
-        """The camera has a lens or a shake (:func:`camera_wanted`)."""
+        """The camera has a lens or a shake (``output_plan.rendered_camera``)."""
         return outputs.rendered_camera
 
     def write(self, job: RenderJob, folder: Path) -> list[str]:

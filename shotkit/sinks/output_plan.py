@@ -28,6 +28,7 @@ __all__ = [
     "check_outputs",
     "frame_style",
     "output_visibility",
+    "rendered_camera",
     "resolve_outputs",
 ]
 
@@ -133,10 +134,11 @@ class OutputPlan:
         UsageError
             A sink's optional library is missing or its format cannot play ``fps``.
         """
-        from shotkit.sinks.base import sink_class  # import cycle: sinks.base imports this module
+        from shotkit.sinks.base import sink_classes  # import cycle: sinks.base imports this
 
-        for name in self.sinks:
-            sink_class(name).require(self, fps)
+        for cls in sink_classes():
+            if cls.wanted(self):
+                cls.require(self, fps)
 
 
 def frame_style(out_spec: OutputSpec, overlays: Sequence[str] | None = None) -> FrameStyle | None:
@@ -156,6 +158,12 @@ def frame_style(out_spec: OutputSpec, overlays: Sequence[str] | None = None) -> 
     else:
         style = FrameStyle(background=bg or DEFAULT_BACKGROUND, **kw)
     return None if style == FrameStyle() else style
+
+
+def rendered_camera(plan: Plan) -> bool:
+    """Whether a run of ``plan`` writes the rendered camera (``camera_rendered.csv``): its
+    camera has a lens or a shake (``render`` and ``check`` alike)."""
+    return plan.lens is not None or plan.shake is not None
 
 
 def output_visibility(spec: ShotSpec) -> list[str]:
@@ -203,7 +211,7 @@ def resolve_outputs(spec: ShotSpec, flags: OutputFlags, plan: Plan) -> OutputPla
         contact_sheet=sheet,
         plots=out_spec.plots if flags.plots is None else flags.plots,
         export=tuple(f for f in EXPORT_FORMATS if getattr(out_spec.export, f)),
-        rendered_camera=plan.lens is not None or plan.shake is not None,
+        rendered_camera=rendered_camera(plan),
         visibility=(
             unique([*own, *flags.gate_visibility])
             if flags.gate_visibility and renders
@@ -234,7 +242,7 @@ def check_outputs(
     return OutputPlan(
         size=(plan.camera.width, plan.camera.height),
         plots=plots,
-        rendered_camera=plan.lens is not None or plan.shake is not None,
+        rendered_camera=rendered_camera(plan),
         visibility=unique([*gates, *output_visibility(spec)]),
         visibility_threshold=spec.output.visibility_threshold,
         clearance_threshold=spec.output.clearance_threshold,
