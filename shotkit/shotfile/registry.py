@@ -186,7 +186,25 @@ def kinds_of(model: type[Entry]) -> tuple[str, ...]:
     return tuple(values)
 
 
-class Kinds(Generic[E]):
+class _Registry:
+    """What every registry has: a change counter and its plug-ins, loaded on first use."""
+
+    _version: int
+    plugins: PluginGroup | None
+
+    def _load(self) -> None:
+        if self.plugins is not None:
+            self.plugins.load()
+
+    @property
+    def version(self) -> int:
+        """Bumped on every change (the models built from it rebuild on it); loads the
+        plug-ins."""
+        self._load()
+        return self._version
+
+
+class Kinds(_Registry, Generic[E]):
     """The registered models of one list of a shot file, in registration order.
 
     Parameters
@@ -221,16 +239,6 @@ class Kinds(Generic[E]):
         if not isinstance(obj, type):
             raise TypeError(f"names {obj!r}, not a {self.what} model class")
         self.add(obj)
-
-    def _load(self) -> None:
-        if self.plugins is not None:
-            self.plugins.load()
-
-    @property
-    def version(self) -> int:
-        """Bumped on every change (``shot_model()`` rebuilds on it); loads the plug-ins."""
-        self._load()
-        return self._version
 
     def add(self, model: type[E]) -> type[E]:
         """Register ``model`` under its ``kind`` (usable as a class decorator)."""
@@ -357,7 +365,7 @@ class Check:
         return _function(self.evaluator)
 
 
-class Checks:
+class Checks(_Registry):
     """The registered checks of ``expect:``, in registration order (the order they are
     evaluated and their results listed in).
 
@@ -407,16 +415,6 @@ class Checks:
         if self._checks.get(record.key) == record:
             del self._checks[record.key]
         self._version += 1
-
-    def _load(self) -> None:
-        if self.plugins is not None:
-            self.plugins.load()
-
-    @property
-    def version(self) -> int:
-        """Bumped on every change (the models rebuild on it); loads the plug-ins."""
-        self._load()
-        return self._version
 
     def __contains__(self, key: object) -> bool:
         self._load()
