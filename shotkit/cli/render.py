@@ -154,8 +154,7 @@ def render(
     limits: Limits,
 ) -> None:
     """Simulate each shot and write out/<shot>/: frames/, trajectory.csv, summary.json, plots/."""
-    flags = _output_flags(size, overlay, frames, no_frames, video, contact_sheet)
-    flags = replace(flags, plots=False if no_plots else None)
+    flags = _output_flags(size, overlay, frames, no_frames, video, contact_sheet, no_plots)
     if jobs is not None and workers is not None and jobs != workers:
         raise UsageError(f"--jobs {jobs} and --workers {workers}: give one of them")
     jobs = jobs if jobs is not None else workers
@@ -188,6 +187,7 @@ def _output_flags(
     no_frames: bool,
     video: str | None,
     contact_sheet: bool | None,
+    no_plots: bool,
 ) -> OutputFlags:
     """The output flags, parsed and checked in this order (``UsageError``: exit 2,
     before any work)."""
@@ -204,6 +204,7 @@ def _output_flags(
     return OutputFlags(
         size=wh,
         frames=False if no_frames else None,
+        plots=False if no_plots else None,
         overlays=overlays,
         frames_every=every,
         video=video,
