@@ -466,9 +466,7 @@ def _implicit_rows(
         )
     )
     if control.safety_first and members:
-        from shotkit.constraints.obstacles import (
-            ObstacleAvoidance,
-        )  # start-up: for the shots that need it (validate imports this module)
+        from shotkit.constraints.obstacles import ObstacleAvoidance  # start-up: safety_first only
 
         rows.append(ObstacleAvoidance(world, members, safety=SUBJECT_CLEARANCE, name="subjects"))
         start = float(T_wc0[2, 3]) if hold_height else None
@@ -483,12 +481,8 @@ def _member_sight(
     another's target) a :class:`~shotkit.constraints.member_sight.MemberSight` and, when
     the camera can move (``lift``), an :class:`~shotkit.constraints.over_heads.OverHeads`
     (with its height band about ``start``, m, when given)."""
-    from shotkit.constraints.member_sight import (
-        MemberSight,
-    )  # start-up: for the shots that need it (validate imports this module)
-    from shotkit.constraints.over_heads import (
-        OverHeads,
-    )  # start-up: for the shots that need it (validate imports this module)
+    from shotkit.constraints.member_sight import MemberSight  # start-up: groups only
+    from shotkit.constraints.over_heads import OverHeads  # start-up: groups only
 
     out: list[InequalitySource] = []
     for k, t in enumerate(tasks):
@@ -582,11 +576,7 @@ def _auto_plan(
     secondary that drives the position, or a group framed with ``policy: zoom``, the
     lens alone: a guide drew that camera 11.2 m back from the spreading group), when no
     target moves, or when nothing lies in the region the camera may sweep."""
-    from shotkit.planning.build import (
-        AUTO_WEIGHT,
-        AutoTargets,
-        auto_guide,
-    )  # start-up: the planner, for plan: auto only
+    from shotkit.planning.build import AUTO_WEIGHT, AutoTargets, auto_guide  # start-up
 
     if spec.control.rig == "tripod" or not any(control.free_axes[:3]):
         return None

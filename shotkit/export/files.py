@@ -46,14 +46,10 @@ def written_by_shotkit(path: Path, fmt: str) -> bool:
     """Whether the file at ``path`` is an export shotkit wrote (its recorded generator)."""
     try:
         if fmt == "gltf":
-            from shotkit.export.gltf import (
-                glb_generator,
-            )  # start-up: the writers load only for an export
+            from shotkit.export.gltf import glb_generator  # start-up: export only
 
             return glb_generator(path).startswith(GENERATOR)
-        from shotkit.export.usd import (
-            usd_generator,
-        )  # start-up: the writers load only for an export
+        from shotkit.export.usd import usd_generator  # start-up: export only
 
         return usd_generator(path).startswith(GENERATOR)
     except Exception:  # anything unreadable is not ours
@@ -92,13 +88,9 @@ def write_export(scene: ExportScene, path: Path, fmt: str, *, force: bool = Fals
         raise OutputError(f"{path}: no folder {path.parent}")
     writer: Callable[[ExportScene, Path], None]
     if fmt == "gltf":
-        from shotkit.export.gltf import (
-            write_glb as writer,
-        )  # start-up: the writers load only for an export
+        from shotkit.export.gltf import write_glb as writer  # start-up: export only
     else:
-        from shotkit.export.usd import (
-            write_usd as writer,
-        )  # start-up: the writers load only for an export
+        from shotkit.export.usd import write_usd as writer  # start-up: export only
     tmp = path.with_name(f".{path.stem}.tmp-{os.getpid()}-{secrets.token_hex(4)}{path.suffix}")
     try:
         writer(scene, tmp)
