@@ -33,8 +33,7 @@ from shotkit.shotfile.load import (
     load_shot_data,
     load_shot_text,
 )
-from shotkit.shotfile.load_sequence import LoadedSequence, load_sequence
-from shotkit.shotfile.sequence import is_sequence_data
+from shotkit.shotfile.load_sequence import LoadedSequence, document_kind, load_sequence
 from shotkit.shotfile.yamlio import load_yaml
 from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.stack import evaluate_tasks
@@ -78,13 +77,10 @@ def validate_files(paths: list[Path], limits: Limits | None = None) -> list[str]
     problems: list[str] = []
     for p in paths:
         try:
-            doc = load_yaml(p, max_bytes=limits.max_yaml_bytes)
-            scene_keys = isinstance(doc.data, dict) and (
-                "objects" in doc.data or "gltf" in doc.data
-            )
-            if is_sequence_data(doc.data):
+            kind = document_kind(load_yaml(p, max_bytes=limits.max_yaml_bytes).data)
+            if kind == "sequence":
                 problems.extend(_compile_sequence(load_sequence(p, limits)))
-            elif scene_keys and "camera" not in doc.data:
+            elif kind == "scene":
                 load_scene(p, limits)
             else:
                 compile_shot(load_shot(p, limits, keep_going=True))
@@ -128,7 +124,7 @@ def describe(plan: Plan) -> dict[str, Any]:
     tasks = [
         {
             "name": task.name,
-            "kind": task.feature.kind,
+            "kind": task.kind or task.feature.kind,  # as the shot file wrote it
             "rows": task.dim,
             "objects": list(task.source.objects),
             "rank": pinv(L).rank,
@@ -146,7 +142,7 @@ def describe(plan: Plan) -> dict[str, Any]:
         "shot": plan.name,
         "dt": plan.dt,
         "duration": plan.stop.duration,
-        "steps": plan.n_steps,
+        "steps": plan.n_steps + 1,  # the poses t = 0 .. duration, as render counts them
         "fps": plan.fps,
         "camera": _camera_info(plan),
         **({} if zoom is None else {"zoom": _zoom_info(zoom)}),

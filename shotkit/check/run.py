@@ -31,6 +31,7 @@ from shotkit.parallel import Task, run_tasks
 from shotkit.scene.regions import Region
 from shotkit.shotfile.expect import ExpectSpec, GoldenTolerance
 from shotkit.shotfile.load import LoadedShot
+from shotkit.shotfile.load_sequence import file_kind
 from shotkit.sinks import RenderJob, shot_summary, write_outputs
 from shotkit.sinks.output_plan import check_outputs
 
@@ -88,8 +89,27 @@ class ShotVerdict:
         }
 
 
-def find_shots(paths: Sequence[Path]) -> list[Path]:
-    """The shot files named by ``paths``: files as given, folders by their ``*.yaml``.
+@dataclass(frozen=True)
+class FoundShots:
+    """The files ``check`` runs, and the scene files it passed over in folders.
+
+    Attributes
+    ----------
+    files : list of Path
+        Shot and sequence files, in the order given (a folder's sorted), each once.
+    skipped_scenes : list of Path
+        Scene files found in a folder (``document_kind``: what ``validate`` calls a
+        scene); a scene file named on its own is not skipped (its loader says why it
+        is no shot).
+    """
+
+    files: list[Path]
+    skipped_scenes: list[Path]
+
+
+def find_shots(paths: Sequence[Path]) -> FoundShots:
+    """The shot files named by ``paths``: files as given, folders by their ``*.yaml``
+    shot and sequence files (scene files are skipped and counted).
 
     Raises
     ------
@@ -97,17 +117,19 @@ def find_shots(paths: Sequence[Path]) -> list[Path]:
         A path does not exist, or a folder holds no ``.yaml`` file.
     """
     out: list[Path] = []
+    scenes: list[Path] = []
     for p in paths:
         if p.is_dir():
             found = sorted(q for q in p.glob("*.yaml") if q.is_file())
             if not found:
                 raise UsageError(f"{p}: no shot files (*.yaml) in this folder")
-            out.extend(found)
+            for q in found:
+                (scenes if file_kind(q) == "scene" else out).append(q)
         elif p.is_file():
             out.append(p)
         else:
             raise UsageError(f"{p}: no such file or folder")
-    return list(dict.fromkeys(out))
+    return FoundShots(list(dict.fromkeys(out)), list(dict.fromkeys(scenes)))
 
 
 def _line(shot: LoadedShot, loc: tuple[Any, ...]) -> int:

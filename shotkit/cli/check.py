@@ -122,7 +122,14 @@ def _load_all(paths: list[Path]) -> tuple[list[LoadedShot], list[Plan], list[Loa
     plans: list[Plan] = []
     sequences: list[LoadedSequence] = []
     problems: list[str] = []
-    for f in find_shots(paths):  # every shot is loaded and compiled first: all bad input at once
+    found = find_shots(paths)
+    if found.skipped_scenes:
+        n = len(found.skipped_scenes)
+        listed = ", ".join(str(p) for p in found.skipped_scenes)
+        print(
+            f"skipped {n} scene file{'s' if n != 1 else ''} (not shots): {listed}", file=sys.stderr
+        )
+    for f in found.files:  # every shot is loaded and compiled first: all bad input at once
         with _bad_input_to(problems):
             if is_sequence_file(f):
                 seq = load_sequence(f)

@@ -19,6 +19,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 from shotkit.errors import SpecError
 from shotkit.limits import Limits
@@ -35,7 +36,18 @@ from shotkit.shotfile.sequence import (
 from shotkit.shotfile.validation import validate
 from shotkit.shotfile.yamlio import load_yaml, path_exists, path_is_file
 
-__all__ = ["LoadedEntry", "LoadedSequence", "is_sequence_file", "load_sequence"]
+__all__ = [
+    "FileKind",
+    "LoadedEntry",
+    "LoadedSequence",
+    "document_kind",
+    "file_kind",
+    "is_sequence_file",
+    "load_sequence",
+]
+
+#: What a YAML file of shotkit's holds.
+FileKind = Literal["shot", "scene", "sequence"]
 
 
 @dataclass(frozen=True)
@@ -99,17 +111,35 @@ class LoadedSequence:
         return self.spec.name or self.path.stem
 
 
+def document_kind(data: object) -> FileKind:
+    """What a parsed YAML document is: ``kind: sequence`` a sequence, a mapping with a
+    top-level ``objects`` or ``gltf`` key and no ``camera`` a scene, anything else a
+    shot (whose loader then says what is wrong with it). ``validate`` and ``check``
+    tell files apart by this one rule."""
+    if is_sequence_data(data):
+        return "sequence"
+    if isinstance(data, dict) and ("objects" in data or "gltf" in data) and "camera" not in data:
+        return "scene"
+    return "shot"
+
+
+def file_kind(path: str | Path, limits: Limits | None = None) -> FileKind:
+    """:func:`document_kind` of the file ``path``; a file that cannot be read or parsed
+    is a shot (the shot loader then says why)."""
+    limits = limits or Limits()
+    try:
+        doc = load_yaml(Path(path), max_bytes=limits.max_yaml_bytes)
+    except SpecError:
+        return "shot"
+    return document_kind(doc.data)
+
+
 def is_sequence_file(path: str | Path, limits: Limits | None = None) -> bool:
     """Whether ``path`` is a sequence file (a YAML mapping with ``kind: sequence``).
 
     A file that cannot be read or parsed is not one (the shot loader then says why).
     """
-    limits = limits or Limits()
-    try:
-        doc = load_yaml(Path(path), max_bytes=limits.max_yaml_bytes)
-    except SpecError:
-        return False
-    return is_sequence_data(doc.data)
+    return file_kind(path, limits) == "sequence"
 
 
 @dataclass(frozen=True)

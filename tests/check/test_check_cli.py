@@ -105,6 +105,23 @@ def test_bless_then_hold_deterministically(tmp_path: Path) -> None:
     }
 
 
+def test_a_folder_s_scene_files_are_skipped_and_counted(tmp_path: Path) -> None:
+    """``check DIR`` runs the shots of DIR and passes over its scene files the way
+    ``validate`` tells them apart, saying how many it skipped (a scene read as a shot
+    gave six misleading errors and exit 2)."""
+    folder = tmp_path / "shots"
+    data = _shot()
+    scene = folder / "board.yaml"
+    folder.mkdir()
+    scene.write_text(yaml.safe_dump(data.pop("scene"), sort_keys=False), encoding="utf-8")
+    data["scene"] = "board.yaml"
+    _write(folder, data)
+    result = _run([folder, "--update", "--out", tmp_path / "o", "--no-plots", "--no-report"])
+    assert result.exit_code == 0, result.stdout + result.stderr
+    assert f"skipped 1 scene file (not shots): {scene}" in result.stderr
+    assert [p.name for p in (tmp_path / "o").iterdir() if p.is_dir()] == ["tinycheck"]
+
+
 def _bless(tmp_path: Path) -> Path:
     shot = _write(tmp_path / "shots", _shot())
     assert _run([shot, "--update", "--out", tmp_path / "bless"]).exit_code == 0
