@@ -110,8 +110,14 @@ class Lens:
         Z = axial_distance(T_wc, P)
         return np.where(Z > 0.0, Z, np.nan)
 
-    def summary(self, camera: PinholeCamera, focus: Array | None) -> dict[str, Any]:
+    def summary(
+        self, camera: PinholeCamera, focus: Array | None, focal: Array | None = None
+    ) -> dict[str, Any]:
         """The ``lens`` entry of ``summary.json``.
+
+        ``focal_length_mm`` and the fields of view are the start's; ``focal_length``
+        gives the focal length over the shot (start, end, min, max, mm), which a zoom
+        changes.
 
         Parameters
         ----------
@@ -119,7 +125,14 @@ class Lens:
             The shot's camera (its resolution and the fields of view it gives).
         focus : (N,) or None
             The focus distance per step (``Lens.focus`` on the trajectory).
+        focal : (N,) or None
+            The focal length (mm) per step (the measure phase's ``focal_length_mm``);
+            None: the lens's, all along.
         """
+        f = np.zeros(0) if focal is None else np.asarray(focal, dtype=np.float64)
+        f = f[np.isfinite(f)]
+        if not f.size:
+            f = np.full(1, self.focal_mm)
         target = None
         if self.focus_target is not None:
             name, anchor = self.focus_target
@@ -127,6 +140,12 @@ class Lens:
         good = focus[np.isfinite(focus)] if focus is not None else np.zeros(0)
         return {
             "focal_length_mm": self.focal_mm,
+            "focal_length": {
+                "start_mm": float(f[0]),
+                "end_mm": float(f[-1]),
+                "min_mm": float(f.min()),
+                "max_mm": float(f.max()),
+            },
             "sensor_mm": list(self.sensor_mm),
             "sensor": self.sensor_name,
             "sensor_fit": self.fit,

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from shotkit import __version__
-from shotkit.camera.lens import FOCUS_METRIC
+from shotkit.camera.lens import FOCAL_METRIC, FOCUS_METRIC
 from shotkit.geometry.types import Array
 from shotkit.planning.follow import stall_summary
 from shotkit.sim.motion import MOTION_METRICS, motion_summary
@@ -21,6 +21,8 @@ from shotkit.sim.writers import (
 )
 from shotkit.sinks.base import BaseSink, RenderJob, register
 from shotkit.sinks.frames import FRAMES_DIR
+from shotkit.sinks.stream import frame_count
+from shotkit.sinks.video import video_name
 from shotkit.trajectory import Trajectory
 
 SUMMARY = "summary.json"
@@ -48,13 +50,16 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
     ``paper``).
 
     ``files`` lists ``job.written`` (the frames as one ``frames/`` entry) and the summary
-    itself; ``frames`` counts the frames written.
+    itself; ``frames`` counts the frames written in any form: every frame when a video
+    holds them, else the PNGs.
     """
     prefix = f"{FRAMES_DIR}/"
-    n_frames = sum(1 for f in job.written if f.startswith(prefix))
+    n_png = sum(1 for f in job.written if f.startswith(prefix))
     files = {f for f in job.written if not f.startswith(prefix)} | {SUMMARY}
-    if n_frames:
+    if n_png:
         files.add(prefix)
+    video = job.outputs.video is not None and video_name(job.outputs.video) in job.written
+    n_frames = frame_count(job) if video else n_png  # a video holds every frame
     extra: dict[str, Any] = {}
     stall = stall_summary(job.plan.secondary, job.trajectory)
     if job.plan.control.plan_auto:  # the reactive and lost-sight reports (opt-in)
@@ -78,7 +83,8 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
     plan = job.plan
     if plan.lens is not None:
         focus = job.trajectory.metrics.get(FOCUS_METRIC)
-        extra["lens"] = plan.lens.summary(plan.camera, focus)
+        focal = job.trajectory.metrics.get(FOCAL_METRIC)
+        extra["lens"] = plan.lens.summary(plan.camera, focus, focal)
     if plan.shake is not None:
         extra["shake"] = plan.shake.summary(rendered_camera(job.trajectory, plan).offsets)
     horizon = plan.control.horizon

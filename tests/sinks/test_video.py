@@ -111,7 +111,8 @@ def test_no_frames_renders_for_the_video_only(gl: None, shot: Path, tmp_path: Pa
     out, data = run_shot(
         shot, RunOptions(out=tmp_path / "out", size=SIZE, video="gif", frames=False)
     )
-    assert not (out / "frames").exists() and data["frames"] == 0
+    # the summary counts the frames written in any form: the video's 26 (it said 0)
+    assert not (out / "frames").exists() and data["frames"] == 26
     assert len(read_gif(out / "video.gif")[1]) == 26
     assert sorted(p.name for p in out.iterdir()) == sorted(
         [
