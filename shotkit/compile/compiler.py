@@ -242,7 +242,7 @@ def _feature_task(
     if isinstance(f, GroupFeatureSpec) and isinstance(feat, GroupFeature):
         limits = GroupLimits(feat, camera, f.margin, f.distance, policy=f.policy, preview=f.preview)
     name = f.name or (f"{f.kind}{i}")
-    return FeatureTask(name, feat, source, s_star, depth_star, rows, zones, limits)
+    return FeatureTask(name, feat, source, s_star, depth_star, rows, zones, limits, kind=f.kind)
 
 
 def _zones(

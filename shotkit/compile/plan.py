@@ -54,6 +54,9 @@ class FeatureTask:
         Time-varying desired features (a beat's change, ``shotkit.tasks.ramp``): ``s*(t)``
         goes from ``ramp.s_from`` to ``ramp.s_to`` (which is ``s_star``) and its rate is
         fed forward; None: ``s_star`` holds for the whole run.
+    kind : str or None
+        The ``kind`` the shot file wrote (``points`` for a feature of kind ``point``);
+        None: the feature's own.
     """
 
     name: str
@@ -65,6 +68,7 @@ class FeatureTask:
     zones: Zones | None = None
     limits: Any = None
     ramp: DesiredRamp | None = None
+    kind: str | None = None
 
     @property
     def dim(self) -> int:
