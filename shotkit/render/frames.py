@@ -401,7 +401,7 @@ def _sampled(
     background, style = look.background, None
     if look.style is not None and n:
         background = look.style.background
-        style = _Look(look.style, traj.name, _desired_px(traj, camera, times, fovs, look.style))
+        style = _Look(look.style, traj.name, _desired_px(traj, camera, times, look.style))
     return _Frames(world, camera, poses, times, writer, background, fovs, style)
 
 
@@ -409,15 +409,14 @@ def _desired_px(
     traj: Trajectory,
     camera: PinholeCamera,
     times: np.ndarray,
-    fovs: np.ndarray | None,
     style: FrameStyle,
 ) -> np.ndarray | None:
-    """Pixels (F, m, 2) of the desired image points at each frame (``desired`` overlay)."""
+    """Pixels (F, m, 2) of the desired image points at each frame (``desired`` overlay).
+
+    Under a zoom the desired points are zoomed features (``s(z) = z s(1)``,
+    ``docs/zoom.md``): the base camera's intrinsics put them on the zoomed frame's
+    pixels, whatever the frame's fov (the zoomed camera's pushed them off the frame).
+    """
     if "desired" not in style.overlays or traj.image_points_star.shape[1] == 0:
         return None
-    xy = traj.image_points_star[step_index(traj.t, times)]
-    if fovs is None:
-        return camera.to_pixels(xy)
-    return np.stack(
-        [camera.with_vfov(float(f)).to_pixels(p) for f, p in zip(fovs, xy, strict=True)]
-    )
+    return camera.to_pixels(traj.image_points_star[step_index(traj.t, times)])

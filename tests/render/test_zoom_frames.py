@@ -13,6 +13,7 @@ from shotkit.geometry.pinhole import PinholeCamera, log_zoom
 from shotkit.geometry.rotations import look_at
 from shotkit.render import FrameLook, FrameWork, render_frames
 from shotkit.render.sampling import sample_fovs
+from shotkit.render.style import FrameStyle
 from shotkit.scene.world import Light, Material, SceneObject, SphereShape, World
 from shotkit.sinks.frames import PngWriter
 
@@ -68,3 +69,43 @@ def test_each_frame_renders_through_its_fov(tmp_path, make_pose, make_trajectory
         look=FrameLook(background=(0.0, 0.0, 0.0)), work=FrameWork(workers=2),
     )  # fmt: skip
     assert [p.read_bytes() for p in par] == [p.read_bytes() for p in paths]
+
+
+@pytest.mark.render
+def test_the_desired_marks_follow_the_zoom(tmp_path, make_pose, make_trajectory):
+    """A ball off the centre, seen through a lens zooming 60 -> 30 deg, with its
+    desired image point at its own zoomed feature: the ``desired`` cross sits on the
+    ball in every frame (it drifted off the frame, converted with the zoomed fov: the
+    desired features are zoomed features, ``s(z) = z s(1)``, pixels of the base camera)."""
+    world = World(
+        {
+            "ball": SceneObject(
+                "ball",
+                SphereShape(0.08),
+                make_pose((0.8, 0.0, 0.4)),
+                Material((0.9, 0.9, 0.9, 1.0)),
+            )
+        },
+        (Light("point", make_pose((0.0, -3.0, 1.0)), intensity=30.0),),
+        ambient=(0.5, 0.5, 0.5),
+    )
+    T0 = look_at([0.0, -4.0, 0.0], [0.0, 0.0, 0.0])
+    fovs = np.array([60.0, 45.0, 30.0])
+    traj = make_trajectory(T0, np.zeros((3, 6)), 1.0)
+    p_c = (np.linalg.inv(T0) @ np.array([0.8, 0.0, 0.4, 1.0]))[:3]
+    x1 = p_c[:2] / p_c[2]  # normalized, focal-free
+    z = np.exp([log_zoom(60.0, f) for f in fovs])
+    star = (z[:, None] * x1)[:, None, :]  # (3, 1, 2): the zoomed feature at each frame
+    traj = replace(traj, fov=fovs, image_points_star=star, image_labels=("ball",))
+    paths = render_frames(
+        traj, world, CAM, tmp_path, fps=1.0, writer=PngWriter(),
+        look=FrameLook(background=(0.0, 0.0, 0.0), style=FrameStyle(overlays=("desired",))),
+    )  # fmt: skip
+    for k, path in enumerate(paths):
+        rgb = np.asarray(Image.open(path).convert("RGB"), dtype=np.int64)
+        mark = (rgb[..., 0] > 240) & (np.abs(rgb[..., 1] - 210) < 8) & (rgb[..., 2] < 30)
+        assert mark.sum() > 10, f"frame {k}: no desired mark"
+        ys, xs = np.nonzero(mark)
+        cam = CAM.with_vfov(float(fovs[k]))
+        u, v = cam.fx * x1[0] + cam.cx, cam.fy * x1[1] + cam.cy  # where the ball is
+        assert abs(xs.mean() - u) < 1.0 and abs(ys.mean() - v) < 1.0, (k, xs.mean(), u)
