@@ -1,9 +1,12 @@
 """What shows why a check failed, written beside the run (``<out>/<shot>/check/``).
 
 - ``diff.png``: a bird's-eye view of the golden and the current camera path, the
-  position error over time, and the visibility of the checked targets over time;
+  position error over time, and the visibility of the checked targets over time (not
+  written without a golden and a measured visibility: nothing to show);
 - ``worst_<check>.png``: the frame at the worst step of each failed per-step check
-  (visibility, framing, clearance, distance, side), rendered from the current run.
+  (visibility, framing, clearance, distance, side), rendered from the current run,
+  with the desired and actual image positions, the error between them and the
+  check's message.
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -19,15 +23,20 @@ from shotkit.compile.plan import Plan
 from shotkit.errors import RenderError
 from shotkit.geometry.types import Array
 from shotkit.pngfile import write_png
+from shotkit.render.overlays import draw_error_marks
 from shotkit.render.renderer import Renderer
-from shotkit.render.sampling import pose_at
+from shotkit.render.sampling import pose_at, sample_fovs, step_index
 from shotkit.trajectory import Trajectory
 
 
 def diff_plot(
     path: Path, current: Array, golden: Array | None, traj: Trajectory, name: str
-) -> Path:
+) -> Path | None:
     """Draw ``diff.png``: paths (x, y), position error (m) and visibility over time.
+
+    Without a golden the error panel says so; without a golden and without a
+    measured visibility there is nothing to compare or show, and nothing is written
+    (None).
 
     Parameters
     ----------
@@ -36,6 +45,13 @@ def diff_plot(
     traj : Trajectory
         The measured run (its ``visibility:<target>`` metrics are drawn).
     """
+    visibility = {
+        key.split(":", 1)[1]: values
+        for key, values in sorted(traj.metrics.items())
+        if key.startswith("visibility:")
+    }
+    if golden is None and not visibility:
+        return None
     from shotkit.plots._base import (  # start-up: matplotlib loads for a diff plot only
         new_figure,
         save_figure,
@@ -57,27 +73,44 @@ def diff_plot(
             err = np.linalg.norm(current[:, 1:4] - golden[:, 1:4], axis=1)
             ax1.plot(current[:, 0], err, color="tab:red")
             ax1.set_title("distance to the golden (m)")
+            ax1.set_xlabel("t (s)")
         else:
-            ax1.set_title("no comparable golden")
-        ax1.set_xlabel("t (s)")
-        shown = False
-        for key, values in sorted(traj.metrics.items()):
-            if key.startswith("visibility:"):
-                ok = np.isfinite(values)
-                ax2.plot(traj.t[ok], values[ok], label=key.split(":", 1)[1])
-                shown = True
-        ax2.set_title("visible fraction" if shown else "no visibility measured")
-        ax2.set_xlabel("t (s)")
-        if shown:
+            why = "no golden" if golden is None else "the golden has other frame times"
+            _note(ax1, f"{why}:\nnothing to compare\n(bless this run with --update)")
+        for target, values in visibility.items():
+            ok = np.isfinite(values)
+            ax2.plot(traj.t[ok], values[ok], label=target)
+        if visibility:
+            ax2.set_title("visible fraction")
+            ax2.set_xlabel("t (s)")
             ax2.set_ylim(-0.02, 1.02)
             ax2.legend(loc="best")
+        else:
+            _note(ax2, "no visibility measured")
         return save_figure(fig, path)
+
+
+def _caption(res: CheckResult, t: float) -> str:
+    """``framing.fraction at t 0.02 s: 0.0342, not <= 0.001``: short enough for a frame."""
+    figure = "no figure" if res.figure is None else f"{res.figure:.3g}"
+    return f"{res.name} at t {t:.2f} s: {figure}, not {res.threshold}"
+
+
+def _note(ax: Any, text: str) -> None:
+    """An empty panel that says why it is empty: the text, no axes."""
+    ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, color="0.35")
+    ax.set_axis_off()
 
 
 def worst_frames(
     folder: Path, failed: Sequence[CheckResult], plan: Plan, traj: Trajectory
 ) -> list[Path]:
     """Render the frame at the worst step of each failed per-step check.
+
+    The frame is the run's at that time (through its fov when it zooms), with the
+    tasks' desired and actual image positions, the error between them (off-frame ones
+    on the edge) and the check's figure, threshold and time across the top
+    (``shotkit.render.overlays.draw_error_marks``).
 
     Returns the written files (none when nothing failed per step, or when no OpenGL
     context can be made: the failure itself is reported by the caller's messages).
@@ -91,8 +124,17 @@ def worst_frames(
         with Renderer(plan.world, plan.camera, smooth_meshes=True) as r:
             for res in wanted:
                 assert res.worst_time is not None
-                T = pose_at(traj.t, traj.T_wc, traj.v, res.worst_time)
-                rgb = r.render(T, res.worst_time)
+                t = res.worst_time
+                if traj.fov is not None:
+                    r.set_fov(float(sample_fovs(traj.t, traj.fov, np.array([t]))[0]))
+                rgb = r.render(pose_at(traj.t, traj.T_wc, traj.v, t), t)
+                k = int(step_index(traj.t, np.array([t]))[0])
+                rgb = draw_error_marks(
+                    rgb,
+                    plan.camera.to_pixels(traj.image_points[k]),  # zoomed features: base camera
+                    plan.camera.to_pixels(traj.image_points_star[k]),
+                    _caption(res, t),
+                )
                 slug = re.sub(r"[^A-Za-z0-9_]+", "_", res.name).strip("_")
                 p = folder / f"worst_{slug}.png"
                 folder.mkdir(parents=True, exist_ok=True)

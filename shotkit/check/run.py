@@ -260,8 +260,10 @@ def check_task(run: CheckRun, folder: Path) -> CheckOutcome:
     failed = [c for c in checks if not c.passed]
     if failed:
         sub = folder / "check"
-        diff_plot(sub / "diff.png", path, None if golden is None else golden.path, mtraj, plan.name)
-        artifacts.append("check/diff.png")
+        if diff_plot(
+            sub / "diff.png", path, None if golden is None else golden.path, mtraj, plan.name
+        ):
+            artifacts.append("check/diff.png")
         for p in worst_frames(sub, failed, plan, mtraj):
             artifacts.append(f"check/{p.name}")
     return CheckOutcome(checks, artifacts, texts)

@@ -6,8 +6,10 @@ import json
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
+from PIL import Image
 from typer.testing import CliRunner
 
 from shotkit.cli import make_app
@@ -207,6 +209,25 @@ def test_visibility_expectations_render_and_name_the_worst_frame(tmp_path: Path)
     shot = _write(tmp_path / "shots", data)
     res = _run([shot, "--update", "--out", tmp_path / "o"])
     assert "visibility.board.min" in res.stdout
+
+
+@pytest.mark.render
+def test_the_worst_framing_frame_shows_the_desired_and_actual_positions(tmp_path: Path) -> None:
+    """A framing gate the run cannot meet (the error at t = 0 is the worst): its review
+    picture marks the desired positions (yellow), the actual ones (red), the lines
+    between them and the message across the top; a missing golden and no visibility
+    give no ``diff.png`` (it was two empty panels)."""
+    data = _shot(expect={"framing": {"fraction": 0.001}})
+    shot = _write(tmp_path / "shots", data)
+    res = _run([shot, "--out", tmp_path / "o", "--no-report"])
+    assert res.exit_code == 1 and "framing.fraction" in res.stdout
+    check = tmp_path / "o" / "tinycheck" / "check"
+    assert not (check / "diff.png").exists()
+    rgb = np.asarray(Image.open(check / "worst_framing_fraction.png").convert("RGB"), np.int64)
+    yellow = (rgb[..., 0] > 240) & (np.abs(rgb[..., 1] - 210) < 10) & (rgb[..., 2] < 30)
+    red = (rgb[..., 0] > 240) & (rgb[..., 1] < 80) & (rgb[..., 2] < 80)
+    assert yellow.sum() > 20 and red.sum() > 20
+    assert rgb[:4].mean() < rgb[12:].mean()  # the dark caption band at the top
 
 
 def test_update_never_writes_over_a_file_shotkit_did_not_write(tmp_path: Path) -> None:

@@ -38,3 +38,26 @@ def test_desired_marks_and_burn_in():
 def test_unknown_overlay_is_refused():
     with pytest.raises(ValueError, match="unknown overlays"):
         draw_overlays(BLACK, ["grid"])
+
+
+def test_error_marks_put_an_off_frame_position_on_the_edge() -> None:
+    """A review picture of a frame that shows only a wall: the desired mark where it
+    belongs, the actual position 400 px off to the right drawn on the right edge, and a
+    red line between them."""
+    from shotkit.render.overlays import ACTUAL, DESIRED, draw_error_marks
+
+    rgb = np.zeros((80, 100, 3), np.uint8)
+    out = draw_error_marks(rgb, np.array([[500.0, 40.0]]), np.array([[30.0, 40.0]]), "x")
+    assert out is not rgb and not rgb.any()  # a copy; the input is left as it was
+    assert tuple(out[40, 30]) == DESIRED[:3]  # the cross's centre
+    assert tuple(out[40, 99 - 6]) == ACTUAL[:3]  # the actual dot, clamped 6 px inside
+    assert tuple(out[40, 60]) == ACTUAL[:3]  # the error line
+    assert out[:10].any()  # the caption
+
+
+def test_error_marks_skip_a_pair_without_a_position() -> None:
+    from shotkit.render.overlays import draw_error_marks
+
+    rgb = np.zeros((40, 40, 3), np.uint8)
+    out = draw_error_marks(rgb, np.array([[np.nan, 5.0]]), np.array([[20.0, 20.0]]))
+    assert not out.any()
