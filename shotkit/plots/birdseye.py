@@ -4,7 +4,11 @@ The camera centre is ``T_wc[:, :3, 3]`` and its viewing direction ``T_wc[:, :3, 
 (camera z forward); the arrows show that unit direction projected on the ground plane,
 so a camera looking straight down has a short arrow. Objects are drawn from their
 ``ObjectTrack``: the footprint at t = 0 filled with the object's colour, and for a
-moving object its path as a dashed line ending with an arrow head.
+moving object its path as a dashed line ending with an arrow head. The view of one run
+(``birdseye_figure``) colours the camera's path, its arrows and every moving object's
+path by time (one colour bar, ``TIME_CMAP``), so that an out-and-back move or two
+walkers crossing read in order; it names the moving objects at their start (and the
+others, when there are few).
 """
 
 from __future__ import annotations
@@ -14,7 +18,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+from matplotlib import colormaps
 from matplotlib.axes import Axes
+from matplotlib.cm import ScalarMappable
+from matplotlib.collections import LineCollection
+from matplotlib.colors import Normalize
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import FancyArrowPatch, Patch, Polygon
@@ -38,6 +46,8 @@ _ARROW_FRACTION = 0.07  # arrow length as a fraction of the scene's larger exten
 _PAD_FRACTION = 0.06
 _MIN_SPAN = 1.0  # m, extent of a scene that is a single point
 _MAX_OBJECT_LEGEND = 10
+_MAX_LABELS = 10  # static objects are named on the map up to this many
+TIME_CMAP = "viridis"  # the single-run view colours the camera and the walkers by time
 
 
 # --------------------------------------------------------------------------- helpers
@@ -159,7 +169,47 @@ def _end_arrow(ax: Axes, path: Array, color: ColorType, min_len: float) -> None:
     )
 
 
-def _draw_object(ax: Axes, name: str, obj: ObjectTrack, arrow_len: float) -> Patch | None:
+def _time_line(
+    ax: Axes, xy: Array, t: Array, norm: Normalize, lw: float, ls: str = "-", zorder: int = 5
+) -> bool:
+    """The polyline ``xy`` (n, 2) coloured by its times ``t`` (n,); whether drawn."""
+    ok = np.all(np.isfinite(xy), 1) & np.isfinite(t)
+    xy, t = xy[ok], t[ok]
+    if xy.shape[0] < 2:
+        return False
+    lc = LineCollection(
+        list(np.stack([xy[:-1], xy[1:]], 1)), cmap=TIME_CMAP, norm=norm, linewidths=lw,
+        linestyles=ls, zorder=zorder, capstyle="round",
+    )  # fmt: skip
+    lc.set_array(0.5 * (t[:-1] + t[1:]))
+    ax.add_collection(lc, autolim=False)  # the limits are set from the points
+    return True
+
+
+def _time_colour(norm: Normalize, t: float) -> tuple[float, float, float, float]:
+    """The colour of time ``t`` (s) on the scale ``norm``."""
+    r, g, b, a = colormaps[TIME_CMAP](float(norm(t)))
+    return (float(r), float(g), float(b), float(a))
+
+
+def _label(ax: Axes, xy: Array, text: str) -> None:
+    """``text`` beside the point ``xy`` (2,), readable over anything."""
+    ax.annotate(
+        text, tuple(xy), xytext=(5, 5), textcoords="offset points", fontsize=8, zorder=8,
+        bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.7},
+    )  # fmt: skip
+
+
+def _draw_object(
+    ax: Axes,
+    name: str,
+    obj: ObjectTrack,
+    arrow_len: float,
+    time: tuple[Array, Normalize] | None = None,
+) -> Patch | None:
+    """The footprint, and the path of a moving object: dashed in its colour, or by
+    ``time`` (the run's times and their colour scale) when its path has one row each;
+    the legend handle (None for a floor)."""
     color = _rgba(obj.color)
     fill = (*color[:3], 0.55 * color[3])
     fp = _xy(obj.footprint)
@@ -177,7 +227,14 @@ def _draw_object(ax: Axes, name: str, obj: ObjectTrack, arrow_len: float) -> Pat
         handle = Patch(fc=fill, ec=_edge(color), label=name)
     if obj.moving:
         path = _xy(obj.path)
-        if path.shape[0] >= 2:
+        raw = np.asarray(obj.path, dtype=np.float64)
+        if time is not None and raw.ndim == 2 and raw.shape[0] == time[0].shape[0]:
+            t, norm = time
+            if _time_line(ax, raw[:, :2], t, norm, 1.4, zorder=3):
+                _end_arrow(ax, path, _time_colour(norm, float(t[-1])), 0.5 * arrow_len)
+                c0 = _time_colour(norm, float(t[0]))
+                ax.plot(*path[0], marker="o", ms=5, mfc=c0, mec="k", mew=0.8, ls="none", zorder=4)
+        elif path.shape[0] >= 2:
             ax.plot(path[:, 0], path[:, 1], ls="--", lw=1.4, color=_edge(color), zorder=3)
             _end_arrow(ax, path, _edge(color), 0.5 * arrow_len)
         if handle is not None:
@@ -185,13 +242,32 @@ def _draw_object(ax: Axes, name: str, obj: ObjectTrack, arrow_len: float) -> Pat
     return handle
 
 
-def _draw_scene(ax: Axes, traj: Trajectory, arrow_len: float) -> tuple[list[Patch], bool]:
-    """Objects and lights; returns object legend handles and whether lights were drawn."""
+def _draw_scene(
+    ax: Axes, traj: Trajectory, arrow_len: float, time: tuple[Array, Normalize] | None = None
+) -> tuple[list[Patch], bool]:
+    """Objects and lights; returns object legend handles and whether lights were drawn.
+
+    With ``time`` the moving objects' paths are coloured by it and named at their
+    start, and the standing objects named at their footprint when there are at most
+    ``_MAX_LABELS``.
+    """
     handles = []
+    standing = [n for n, o in traj.objects.items() if not o.moving and not o.ground]
+    labels: list[tuple[Array, list[str]]] = []  # names that start within a mark's size
     for name, obj in traj.objects.items():
-        h = _draw_object(ax, name, obj, arrow_len)
+        h = _draw_object(ax, name, obj, arrow_len, time)
         if h is not None:
             handles.append(h)
+        where = _xy(obj.path)[:1] if obj.moving else _xy(obj.footprint).mean(0, keepdims=True)
+        if obj.moving or (name in standing and len(standing) <= _MAX_LABELS):
+            if time is not None and where.shape[0] and np.all(np.isfinite(where)):
+                near = [lb for lb in labels if np.linalg.norm(lb[0] - where[0]) < 0.5 * arrow_len]
+                if near:
+                    near[0][1].append(name)
+                else:
+                    labels.append((where[0], [name]))
+    for xy, names in labels:
+        _label(ax, xy, ", ".join(names))
     lights = _xy(traj.lights)
     if lights.shape[0]:
         ax.scatter(
@@ -208,23 +284,37 @@ def _draw_scene(ax: Axes, traj: Trajectory, arrow_len: float) -> tuple[list[Patc
 
 
 def _draw_camera(
-    ax: Axes, traj: Trajectory, color: ColorType, n_arrows: int, arrow_len: float, lw: float = 1.8
+    ax: Axes,
+    traj: Trajectory,
+    color: ColorType,
+    n_arrows: int,
+    arrow_len: float,
+    time: Normalize | None = None,
 ) -> None:
+    """The camera's path, its viewing arrows and its start and end marks: in ``color``,
+    or coloured by the run's times on the scale ``time``."""
     p = np.asarray(traj.positions, dtype=np.float64)
     if p.shape[0] == 0:
         return
-    ax.plot(p[:, 0], p[:, 1], color=color, lw=lw, zorder=5, marker="o" if p.shape[0] < 2 else None)
+    timed = time is not None and _time_line(ax, p[:, :2], np.asarray(traj.t), time, 2.6)
+    if not timed:
+        ax.plot(
+            p[:, 0], p[:, 1], color=color, lw=1.8, zorder=5, marker="o" if p.shape[0] < 2 else None
+        )
     base, d = _view_arrows(traj, n_arrows, arrow_len)
     if base.shape[0]:
+        arrows = [base[:, 0], base[:, 1], d[:, 0], d[:, 1]]
+        if timed:  # each arrow in the colour of its time
+            idx = _arrow_indices(traj.n, n_arrows)
+            T = np.asarray(traj.T_wc, dtype=np.float64)[idx]
+            ok = np.all(np.isfinite(T[:, :2, 3]), 1) & np.all(np.isfinite(T[:, :2, 2]), 1)
+            arrows.append(np.asarray(traj.t)[idx][ok])
         ax.quiver(
-            base[:, 0],
-            base[:, 1],
-            d[:, 0],
-            d[:, 1],
+            *arrows,
             angles="xy",
             scale_units="xy",
             scale=1.0,
-            color=color,
+            **({"cmap": TIME_CMAP, "norm": time} if timed else {"color": color}),
             width=0.0045,
             headwidth=3.8,
             headlength=4.5,
@@ -235,9 +325,13 @@ def _draw_camera(
     ok = finite_rows(p[:, :2])
     if ok.shape[0]:
         first, last = ok[0], ok[-1]
-        ax.plot(*first, marker="o", ms=9, mfc=color, mec="black", mew=1.2, ls="none", zorder=7)
+        c0 = c1 = color
+        if timed and time is not None:
+            t = np.asarray(traj.t)[np.all(np.isfinite(p[:, :2]), 1)]
+            c0, c1 = _time_colour(time, float(t[0])), _time_colour(time, float(t[-1]))
+        ax.plot(*first, marker="o", ms=9, mfc=c0, mec="black", mew=1.2, ls="none", zorder=7)
         if ok.shape[0] > 1:  # a single pose is only a start
-            ax.plot(*last, marker="s", ms=8, mfc="white", mec=color, mew=2.0, ls="none", zorder=7)
+            ax.plot(*last, marker="s", ms=8, mfc="white", mec=c1, mew=2.0, ls="none", zorder=7)
 
 
 def _generic_handles(lights: bool, arrows: bool, color: ColorType = "0.3") -> list[Line2D]:
@@ -308,14 +402,24 @@ def birdseye_figure(
         ax = fig.add_subplot()
         pts = _scene_points(traj)
         L = arrow_length if arrow_length is not None else _arrow_length(*_bounds(pts))
-        obj_handles, lights = _draw_scene(ax, traj, L)
-        _draw_camera(ax, traj, "C0", n_arrows, L)
+        t = np.asarray(traj.t, dtype=np.float64)
+        span = (float(t[0]), float(t[-1])) if t.size > 1 and np.all(np.isfinite(t)) else None
+        norm = None if span is None or span[1] <= span[0] else Normalize(*span)
+        obj_handles, lights = _draw_scene(ax, traj, L, None if norm is None else (t, norm))
+        _draw_camera(ax, traj, "C0", n_arrows, L, norm)
         base, d = _view_arrows(traj, n_arrows, L)
         _set_limits(ax, [*pts, base + d], limits)
-        cam = Line2D([], [], color="C0", lw=1.8, label="camera path")
+        if norm is not None:
+            bar = fig.colorbar(
+                ScalarMappable(norm, TIME_CMAP), ax=ax, orientation="horizontal",
+                fraction=0.04, pad=0.1, aspect=40,
+            )  # fmt: skip
+            bar.set_label("t (s): the camera's path (thick) and the moving objects' (thin)")
+        mark = "C0" if norm is None else "0.3"  # by time: the colour bar says the colours
+        cam = Line2D([], [], color=mark, lw=1.8 if norm is None else 2.6, label="camera path")
         handles = [
             cam,
-            *_generic_handles(lights, base.shape[0] > 0, "C0"),
+            *_generic_handles(lights, base.shape[0] > 0, mark),
             *_object_handles(obj_handles),
         ]
         status = "converged" if traj.converged else "not converged"

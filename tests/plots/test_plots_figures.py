@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from matplotlib.collections import LineCollection
 from matplotlib.patches import Polygon, Rectangle
 from matplotlib.quiver import Quiver
 
@@ -76,12 +77,37 @@ def test_birdseye_objects_footprints_colours_and_moving_path(traj):
         np.testing.assert_allclose(poly.get_xy()[: len(obj.footprint)], obj.footprint)
         np.testing.assert_allclose(poly.get_facecolor()[:3], obj.color[:3])
     ball = traj.objects["ball"]
-    dashed = [ln for ln in ax.lines if ln.get_linestyle() == "--"]
-    assert len(dashed) == 1
-    np.testing.assert_allclose(dashed[0].get_xydata(), ball.path[:, :2])
+    (walk,) = [
+        c for c in ax.collections if isinstance(c, LineCollection) and c.get_linewidth()[0] < 2
+    ]
+    segs = np.array(walk.get_segments())
+    np.testing.assert_allclose(segs[:, 0], ball.path[:-1, :2])
+    np.testing.assert_allclose(segs[:, 1], ball.path[1:, :2])
+    np.testing.assert_allclose(walk.get_array(), 0.5 * (traj.t[:-1] + traj.t[1:]))
     texts = _legend_texts(ax)
     assert "camera path" in texts and "box" in texts and "wall" in texts and "light" in texts
     assert any(t.startswith("ball") for t in texts)
+
+
+def test_birdseye_colours_the_camera_by_time_and_names_the_walkers(traj):
+    """An out-and-back dolly overlaps itself: the path, its arrows and the walkers'
+    paths take the colour of their time on one colour bar, and the walkers are named on
+    the map, so the order reads."""
+    fig = birdseye_figure(traj, n_arrows=5)
+    ax = _drawn(fig)
+    (cam,) = [
+        c for c in ax.collections if isinstance(c, LineCollection) and c.get_linewidth()[0] > 2
+    ]
+    np.testing.assert_allclose(np.array(cam.get_segments())[:, 0], traj.positions[:-1, :2])
+    mid = 0.5 * (traj.t[:-1] + traj.t[1:])
+    np.testing.assert_allclose(cam.get_array(), mid)
+    (q,) = [c for c in ax.collections if isinstance(c, Quiver)]
+    idx = np.round(np.linspace(0, traj.n - 1, 5)).astype(int)
+    np.testing.assert_allclose(q.get_array(), traj.t[idx])  # each arrow at its time
+    assert cam.norm.vmin == traj.t[0] and cam.norm.vmax == traj.t[-1]
+    (bar,) = [a for a in fig.axes if a is not ax]
+    assert bar.get_xlabel().startswith("t (s)")
+    assert "ball" in [t.get_text() for t in ax.texts]
 
 
 def test_birdseye_one_row_and_a_camera_looking_down(make_traj):
