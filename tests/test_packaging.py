@@ -91,3 +91,24 @@ def test_public_names_load_on_first_use() -> None:
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert int(result.stdout) >= 16
+
+
+@pytest.mark.slow
+def test_validate_loads_no_lapack_plots_or_gl() -> None:
+    """``shotkit validate`` of a shot (and its scene) parses, checks and compiles, and
+    loads neither scipy's LAPACK wrappers, matplotlib, pyrender nor OpenGL: start-up
+    is what a user waits for there (scipy.linalg alone cost 150 ms)."""
+    import subprocess
+
+    root = Path(__file__).resolve().parents[1]
+    code = (
+        "import sys\n"
+        "from shotkit.cli import main\n"
+        f"sys.argv = ['shotkit', 'validate', {str(root / 'shots' / 'positioning.yaml')!r}]\n"
+        "try:\n    main()\nexcept SystemExit as exc:\n    assert not exc.code, exc.code\n"
+        "heavy = ('scipy.linalg', 'scipy.spatial', 'matplotlib', 'pyrender', 'OpenGL')\n"
+        "print(sorted(m for m in heavy if m in sys.modules))\n"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip().splitlines()[-1] == "[]"

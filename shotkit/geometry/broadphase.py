@@ -19,7 +19,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from shotkit.geometry.types import Array, Index, Vec3
 
@@ -64,7 +63,11 @@ class SphereIndex:
         self._big = np.flatnonzero(big)
         self._small = np.flatnonzero(~big)
         self._r_max = float(fr[self._small].max()) if self._small.size else 0.0
-        self._tree = cKDTree(c[self._small]) if self._small.size else None
+        self._tree = None
+        if self._small.size:
+            from scipy.spatial import cKDTree  # start-up: scipy.spatial costs ~0.4 s
+
+            self._tree = cKDTree(c[self._small])
         self._all = np.arange(self.n)
 
     def __len__(self) -> int:

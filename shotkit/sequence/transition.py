@@ -36,7 +36,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.spatial.transform import Rotation, Slerp
 
 from shotkit.compile.plan import Beat, BeatTrigger, Plan
 from shotkit.constraints.clearance import clearance
@@ -145,6 +144,11 @@ def naive_blend(traj_out: Trajectory, traj_in: Trajectory, times: np.ndarray) ->
     u = (times - times[0]) / (times[-1] - times[0])
     out = np.tile(np.eye(4), (times.size, 1, 1))
     out[:, :3, 3] = (1.0 - u)[:, None] * a[:3, 3] + u[:, None] * b[:3, 3]
+    from scipy.spatial.transform import (  # start-up: scipy.spatial costs ~0.4 s (validate)
+        Rotation,
+        Slerp,
+    )
+
     slerp = Slerp([0.0, 1.0], Rotation.from_matrix(np.stack([a[:3, :3], b[:3, :3]])))
     out[:, :3, :3] = slerp(u).as_matrix()
     return out

@@ -2,18 +2,28 @@
 
 The SVD goes straight to LAPACK's dgesdd through scipy (the routine numpy.linalg.svd
 calls), which halves the wrapper overhead on the small matrices of a control step.
+scipy.linalg is imported at the first SVD, not with the module: ``validate`` and
+``compile`` load no LAPACK wrapper (150 ms of start-up, half of it numpy.f2py).
 """
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from functools import cache
+from typing import Any, NamedTuple
 
 import numpy as np
-from scipy.linalg.lapack import dgesdd as _dgesdd
 
 from shotkit.geometry.types import Array
 
 DEFAULT_RTOL = 1e-6
+
+
+@cache
+def _gesdd() -> Any:
+    """LAPACK's dgesdd, through scipy (imported once, at the first call)."""
+    from scipy.linalg.lapack import dgesdd  # start-up: scipy.linalg costs ~150 ms
+
+    return dgesdd
 
 
 class PinvResult(NamedTuple):
@@ -38,7 +48,7 @@ def pinv(A: Array, rtol: float = DEFAULT_RTOL) -> PinvResult:
     k, n = A.shape
     if k == 0 or n == 0:
         return PinvResult(np.zeros((n, k)), 0, float("inf"))
-    U, sv, Vt, info = _dgesdd(A, compute_uv=1, full_matrices=0)
+    U, sv, Vt, info = _gesdd()(A, compute_uv=1, full_matrices=0)
     if info != 0:
         raise np.linalg.LinAlgError("SVD did not converge")
     smax, smin = float(sv[0]), float(sv[-1])
