@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 from shotkit.errors import EntryProblem
 from shotkit.geometry.types import Pose
 from shotkit.lighting.contrast import MaximizeContrast
-from shotkit.lighting.intensity import MaximizeIntensity
+from shotkit.lighting.intensity import LightingCost, MaximizeIntensity
 from shotkit.render.sensor import RenderSensor
 from shotkit.scene.world import World
 from shotkit.shotfile.lighting import MaximizeContrastSpec, MaximizeIntensitySpec
@@ -21,8 +21,6 @@ if TYPE_CHECKING:  # the compiler imports this module's builders
     from shotkit.compile.plan import Plan
 
 __all__ = ["lighting_costs", "make_sensor", "maximize_contrast", "maximize_intensity"]
-
-LightingCost = MaximizeIntensity | MaximizeContrast
 
 
 def maximize_intensity(

@@ -62,10 +62,10 @@ from scipy import ndimage
 
 from shotkit.geometry.types import Array
 from shotkit.lighting import _image
-from shotkit.lighting.intensity import MIN_PIXELS, observation
-from shotkit.render.sensor import DEFAULT_RESOLUTION, Observation
+from shotkit.lighting.intensity import LightingCost
+from shotkit.render.sensor import Observation
 from shotkit.shotfile.lighting import DEFAULT_ERODE, DEFAULT_SIGMA
-from shotkit.tasks.secondary import CostEval, StepContext
+from shotkit.tasks.secondary import StepContext
 
 _STRUCT = np.ones((3, 3), dtype=bool)
 
@@ -120,35 +120,26 @@ def contrast_gradient(
 
 
 @dataclass(frozen=True)
-class MaximizeContrast:
+class MaximizeContrast(LightingCost):
     """Secondary cost: move where the target shows the most shading contrast.
 
     Attributes
     ----------
-    target : str
-        Object whose visible pixels are measured.
-    name : str
-        Column label.
-    resolution : (width, height)
-        Control resolution of the sensor (``make_sensor`` reads it).
-    erode : int
-        Pixels of the target's mask kept out of the region (see the module docstring).
+    target, name, resolution, erode
+        As :class:`~shotkit.lighting.intensity.LightingCost`'s (``erode``: see the
+        module docstring).
     sigma : float
         Gaussian pre-smoothing, pixels (0: none).
 
     Metrics: ``contrast`` (``E = -h``, NaN when fewer than ``MIN_PIXELS`` pixels).
     """
 
-    target: str
     name: str = "maximize_contrast"
-    resolution: tuple[int, int] = DEFAULT_RESOLUTION
     erode: int = DEFAULT_ERODE
     sigma: float = DEFAULT_SIGMA
 
-    def evaluate(self, ctx: StepContext) -> CostEval:
-        obs = observation(ctx, self.name)
-        energy, g, n = contrast_gradient(obs, obs.mask_of(self.target), self.erode, self.sigma)
-        metrics = {"contrast": energy if n >= MIN_PIXELS else math.nan}
-        if n < MIN_PIXELS:
-            return CostEval(0.0, np.zeros(6), metrics)
-        return CostEval(-energy, g, metrics)
+    def measure(self, obs: Observation, mask: np.ndarray) -> tuple[float, Array, int]:
+        return contrast_gradient(obs, mask, self.erode, self.sigma)
+
+    def metrics(self, value: float, n: int, ctx: StepContext) -> dict[str, float]:
+        return {"contrast": value}

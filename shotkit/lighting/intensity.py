@@ -122,19 +122,55 @@ def intensity_gradient(
 
 
 @dataclass(frozen=True)
-class MaximizeIntensity:
-    """Secondary cost: move where the target looks brightest (image in the loop).
+class LightingCost:
+    """A secondary cost read on the rendered image of a target's visible pixels: the
+    value and gradient a subclass measures (:meth:`measure`), descended as ``-value``;
+    flat (0, zero gradient) when fewer than ``MIN_PIXELS`` pixels are seen.
 
     Attributes
     ----------
     target : str
-        Object whose visible pixels are averaged.
+        Object whose visible pixels are measured.
     name : str
         Column label.
     resolution : (width, height)
         Control resolution of the sensor (``make_sensor`` reads it).
     erode : int
-        Pixels removed from the target's rim before averaging.
+        Pixels removed from the target's rim before measuring.
+    """
+
+    target: str
+    name: str = "lighting"
+    resolution: tuple[int, int] = DEFAULT_RESOLUTION
+    erode: int = 0
+
+    def measure(self, obs: Observation, mask: np.ndarray) -> tuple[float, Array, int]:
+        """``(value, g, n)``: the figure over the region, the gradient (6,) of
+        ``h = -value`` and the region's pixel count."""
+        raise NotImplementedError
+
+    def metrics(self, value: float, n: int, ctx: StepContext) -> dict[str, float]:
+        """The step's metrics; ``value`` is NaN when fewer than ``MIN_PIXELS`` are seen."""
+        raise NotImplementedError
+
+    def evaluate(self, ctx: StepContext) -> CostEval:
+        obs = observation(ctx, self.name)
+        value, g, n = self.measure(obs, obs.mask_of(self.target))
+        metrics = self.metrics(value if n >= MIN_PIXELS else math.nan, n, ctx)
+        if n < MIN_PIXELS:
+            return CostEval(0.0, np.zeros(6), metrics)
+        return CostEval(-value, g, metrics)
+
+
+@dataclass(frozen=True)
+class MaximizeIntensity(LightingCost):
+    """Secondary cost: move where the target looks brightest (image in the loop).
+
+    Attributes
+    ----------
+    target, name, resolution, erode
+        As :class:`LightingCost`'s (``target``: the object whose visible pixels are
+        averaged).
     light : int or None
         Index into ``world.lights`` of the light whose target-light axis distance is
         reported as ``light_axis_distance`` (None: the first point or spot light, else
@@ -145,22 +181,17 @@ class MaximizeIntensity:
     :func:`light_axis_distance`).
     """
 
-    target: str
     name: str = "maximize_intensity"
-    resolution: tuple[int, int] = DEFAULT_RESOLUTION
-    erode: int = 0
     light: int | None = None
 
-    def evaluate(self, ctx: StepContext) -> CostEval:
-        obs = observation(ctx, self.name)
-        mean, g, n = intensity_gradient(obs, obs.mask_of(self.target), self.erode)
-        metrics = {
-            "mean_intensity": mean if n >= MIN_PIXELS else math.nan,
+    def measure(self, obs: Observation, mask: np.ndarray) -> tuple[float, Array, int]:
+        return intensity_gradient(obs, mask, self.erode)
+
+    def metrics(self, value: float, n: int, ctx: StepContext) -> dict[str, float]:
+        return {
+            "mean_intensity": value,
             "target_pixels": float(n),
             "light_axis_distance": _axis_metric(
                 ctx.world, self.target, self.light, ctx.T_wc, ctx.t
             ),
         }
-        if n < MIN_PIXELS:
-            return CostEval(0.0, np.zeros(6), metrics)
-        return CostEval(-mean, g, metrics)
