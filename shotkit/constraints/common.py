@@ -42,6 +42,33 @@ def target_spheres(targets: Iterable[tuple[str, Array, float]]) -> tuple[TargetS
     return tuple((o, np.asarray(p, dtype=np.float64), float(r)) for o, p, r in targets)
 
 
+class GroupRows:
+    """Rows over a framed group: its target spheres and its members (the base of
+    ``member_sight.MemberSight`` and ``over_heads.OverHeads``, built from the same
+    targets).
+
+    Parameters
+    ----------
+    targets : sequence of TargetSphere
+        The group's target spheres (:data:`TargetSphere`).
+    name : str
+        The rows' name (metrics, reports).
+
+    Attributes
+    ----------
+    name : str
+    targets : tuple of TargetSphere
+        ``targets`` as :func:`target_spheres` gives them.
+    members : tuple of str
+        The targets' objects, each once, in the targets' order.
+    """
+
+    def __init__(self, targets: Sequence[TargetSphere], name: str) -> None:
+        self.name = name
+        self.targets = target_spheres(targets)
+        self.members = tuple(dict.fromkeys(o for o, _, _ in self.targets))
+
+
 def split_ref(ref: str | AnchorRef) -> tuple[str, str | None]:
     """``'object'`` -> ``('object', None)``; ``'object.anchor'`` -> ``('object', 'anchor')``."""
     r = ref if isinstance(ref, AnchorRef) else AnchorRef.parse(ref)

@@ -36,7 +36,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from shotkit.constraints.common import TargetSphere, target_spheres
+from shotkit.constraints.common import GroupRows, TargetSphere
 from shotkit.constraints.silhouette import OccluderImages, depth_rows, point_rows
 from shotkit.geometry.types import Array
 from shotkit.scene.world import World
@@ -51,16 +51,10 @@ SPEED = 0.25
 SAFETY = 0.005
 
 
-class MemberSight:
-    """Hard rows keeping every group target's image off the other members' images.
-
-    Parameters
-    ----------
-    world : World
-    targets : sequence of TargetSphere
-        The group's target spheres (``constraints.common.TargetSphere``).
-    name : str
-    """
+class MemberSight(GroupRows):
+    """Hard rows keeping every group target's image off the other members' images: the
+    ``targets`` and ``name`` of :class:`~shotkit.constraints.common.GroupRows` in the
+    scene ``world``."""
 
     def __init__(
         self,
@@ -68,12 +62,10 @@ class MemberSight:
         targets: Sequence[TargetSphere],
         name: str = "member_sight",
     ) -> None:
-        self.name = name
-        members = tuple(dict.fromkeys(o for o, _, _ in targets))
-        self.targets = target_spheres(targets)
+        super().__init__(targets, name)
         self._images: list[OccluderImages | None] = []
         for obj, _, _ in self.targets:
-            others = [m for m in members if m != obj and world.obj(m).visible]
+            others = [m for m in self.members if m != obj and world.obj(m).visible]
             self._images.append(
                 OccluderImages(world, others, d_c=2.0 * REACH + 0.5, behind=False, margin=0.05)
                 if others

@@ -39,7 +39,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from shotkit.constraints.common import TargetSphere, target_spheres
+from shotkit.constraints.common import GroupRows, TargetSphere
 from shotkit.geometry.types import Array
 from shotkit.scene.world import World
 from shotkit.tasks.qp import SIGHT, Inequalities
@@ -79,15 +79,14 @@ def _body(world: World, name: str) -> tuple[Array, float, float]:
     return off, float(off[2] + half[2]), float(max(half[0], half[1]))
 
 
-class OverHeads:
+class OverHeads(GroupRows):
     """Height rows that keep a group's target spheres over the other members' bodies.
 
     Parameters
     ----------
     world : World
-    targets : sequence of TargetSphere
-        The group's target spheres (``constraints.common.TargetSphere``).
-    name : str
+    targets, name
+        As :class:`~shotkit.constraints.common.GroupRows`'s.
     start : float or None
         The camera's start height (world z, m): the band it keeps when no head needs it
         higher (following the group's height). None: no band, only the rise.
@@ -100,15 +99,13 @@ class OverHeads:
         name: str = "over_heads",
         start: float | None = None,
     ) -> None:
-        self.name = name
+        super().__init__(targets, name)
         self.start = start
-        self.targets = target_spheres(targets)
-        members = tuple(dict.fromkeys(o for o, _, _ in self.targets))
-        self.bodies = {m: _body(world, m) for m in members if world.obj(m).visible}
+        self.bodies = {m: _body(world, m) for m in self.members if world.obj(m).visible}
         self._tan = math.tan(math.radians(MAX_ELEVATION))
         # motions translate: each target point's offset from its object's origin is fixed
         self._offsets = [world.pose(o, 0.0)[:3, :3] @ p for o, p, _ in self.targets]
-        self._objects = tuple(dict.fromkeys([*self.bodies, *members]))
+        self._objects = tuple(dict.fromkeys([*self.bodies, *self.members]))
         self._centre_z0 = float(
             np.mean(
                 [
