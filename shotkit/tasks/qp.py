@@ -364,13 +364,19 @@ class _RowParts:
         )
 
 
+def _linear_axes(settings: ControlSettings) -> tuple[int, int, list[int]]:
+    """``(nfree, nlin, lin_idx)``: how many axes are free, how many of them are linear
+    (the first ``nlin`` columns of a row over the free axes), and which linear axes
+    (0..2) they are."""
+    free = settings.free_axes
+    return settings.free_index.size, int(sum(free[:3])), [i for i in range(3) if free[i]]
+
+
 def _linear_speed_rows(settings: ControlSettings, vp: Array, dt: float, parts: _RowParts) -> None:
     """The linear speed rows, camera frame (viable under a linear jerk bound), into
     ``parts``; ``vp`` (6,) or (7,) is the previous twist."""
     free = settings.free_axes
-    nfree = settings.free_index.size
-    nlin = int(sum(free[:3]))
-    lin_idx = [i for i in range(3) if free[i]]
+    nfree, nlin, lin_idx = _linear_axes(settings)
     jerk_lin = settings.max_linear_jerk
     if nlin and settings.max_linear is not None:
         D, s = _block_rows(tuple(free[:3]))
@@ -391,10 +397,7 @@ def _linear_accel_rows(
     """The linear acceleration rows and, under a linear jerk bound, the jerk rows (one
     two-sided set), inertial, into ``parts``; ``vp``, ``vp2`` (6,) or (7,) are the twists
     one and two steps back."""
-    free = settings.free_axes
-    nfree = settings.free_index.size
-    nlin = int(sum(free[:3]))
-    lin_idx = [i for i in range(3) if free[i]]
+    nfree, nlin, lin_idx = _linear_axes(settings)
     jerk_lin = settings.max_linear_jerk
     if nlin and jerk_lin is not None:
         G, lo, hi, cl, ch = _linear_jerk_rows(settings, vp, vp2, dt)
@@ -427,8 +430,7 @@ def _angular_rows(
     tighter side wins and names its category), into ``parts``; ``vp``, ``vp2`` (6,) or
     (7,) are the twists one and two steps back."""
     free = settings.free_axes
-    nfree = settings.free_index.size
-    nlin = int(sum(free[:3]))
+    nfree, nlin, _ = _linear_axes(settings)
     ang_idx = [i for i in range(3) if free[3 + i]]
     jerk_ang = settings.max_angular_jerk
     nang = len(ang_idx)
@@ -639,23 +641,20 @@ def _speed_rows(
 
 
 def _bounds(
-    settings: ControlSettings,
-    v_prev: Twist | None,
-    dt: float,
-    zoom_bounds: tuple[float, float] | None = None,
-    v_prev2: Twist | None = None,
+    settings: ControlSettings, state: LawState, dt: float
 ) -> tuple[Array, Array, Array, NDArray[np.int64], NDArray[np.int64]]:
-    """:func:`bound_rows`, memoized when no acceleration or jerk bound and no zoom range
-    (which moves every step) makes it vary."""
+    """:func:`bound_rows` of the step ``state`` (its previous twists and zoom range),
+    memoized when no acceleration or jerk bound and no zoom range (which moves every
+    step) makes it vary."""
     if (
-        zoom_bounds is None
+        state.zoom_bounds is None
         and settings.max_linear_accel is None
         and settings.max_angular_accel is None
         and settings.max_linear_jerk is None
         and settings.max_angular_jerk is None
     ):
         return _speed_rows(settings, dt)
-    return bound_rows(settings, v_prev, dt, zoom_bounds, v_prev2)
+    return bound_rows(settings, state.v_prev, dt, state.zoom_bounds, state.v_prev2)
 
 
 # ----------------------------------------------------------------------------- hierarchy
@@ -1228,7 +1227,7 @@ def _reference(
         ref = control_law(L0, e0, settings, state, secondary, ds0, saturated=False)
         if not inequalities and _unbounded(settings) and state.zoom_bounds is None:
             return QPOutput(ref.v, ref.e1, ref.lam, ref.rank, ref.cond, 0, -1, 0.0), ref, None
-    bounds = _bounds(settings, state.v_prev, dt, state.zoom_bounds, state.v_prev2)
+    bounds = _bounds(settings, state, dt)
     Gh, lo, hi = bounds[0], bounds[1], bounds[2]
     if ref is not None:
         x_ref = ref.v if settings.all_free else ref.v[settings.free_index]

@@ -22,7 +22,7 @@ from shotkit.scene.motion import LinePath
 from shotkit.sim.motion import motion_summary
 from shotkit.sim.simulate import simulate
 from shotkit.tasks import qp
-from shotkit.tasks.control import ControlSettings
+from shotkit.tasks.control import ControlSettings, LawState
 from shotkit.tasks.gain import ConstantGain
 from shotkit.tasks.qp import (
     ACCELERATION,
@@ -102,7 +102,7 @@ def test_with_the_jerk_off_the_rows_are_those_of_main():
         h.update(d.encode())
         vp2 = None if vp is None else 0.5 * vp - 0.1
         assert _digest(bound_rows(s, vp, dt, zb, vp2)) == d
-        assert _digest(_bounds(s, vp, dt, zb, vp2)) == d
+        assert _digest(_bounds(s, LawState(zoom_bounds=zb, v_prev=vp, v_prev2=vp2), dt)) == d
     assert h.hexdigest()[:16] == MAIN_DIGEST
 
 
@@ -112,12 +112,20 @@ def test_the_bounds_are_memoized_only_without_accel_jerk_or_zoom(rng):
     ang_jerk = ControlSettings(max_angular=1.1, max_angular_jerk=J_ANG, solver="qp")
     v1, v2 = rng.normal(size=6), rng.normal(size=6)
     assert all(
-        a is b for a, b in zip(_bounds(speed, v1, 0.02), _bounds(speed, v2, 0.02), strict=True)
+        a is b
+        for a, b in zip(
+            _bounds(speed, LawState(v_prev=v1), 0.02),
+            _bounds(speed, LawState(v_prev=v2), 0.02),
+            strict=True,
+        )
     )
     for s in (jerk, ang_jerk):
-        a, b = _bounds(s, v1, 0.02, None, v2), bound_rows(s, v1, 0.02, None, v2)
+        a, b = _bounds(s, LawState(v_prev=v1, v_prev2=v2), 0.02), bound_rows(s, v1, 0.02, None, v2)
         assert all(x.tobytes() == y.tobytes() for x, y in zip(a, b, strict=True))
-        assert _bounds(s, v1, 0.02, None, v2)[2].tobytes() != _bounds(s, v1, 0.02)[2].tobytes()
+        assert (
+            _bounds(s, LawState(v_prev=v1, v_prev2=v2), 0.02)[2].tobytes()
+            != _bounds(s, LawState(v_prev=v1), 0.02)[2].tobytes()
+        )
 
 
 # --------------------------------------------------------------------------- the rows

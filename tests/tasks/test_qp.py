@@ -196,13 +196,20 @@ def test_speed_bounds_are_built_once_and_equal_bound_rows(rng):
     speed = ControlSettings(max_linear=0.7, max_angular=1.1, solver="qp")
     accel = ControlSettings(max_linear=0.7, max_linear_accel=2.0, solver="qp")
     v_prev = rng.normal(size=6)
-    first = _bounds(speed, None, 0.02)
-    assert all(a is b for a, b in zip(first, _bounds(speed, v_prev, 0.02), strict=True))
+    first = _bounds(speed, LawState(), 0.02)
+    assert all(
+        a is b for a, b in zip(first, _bounds(speed, LawState(v_prev=v_prev), 0.02), strict=True)
+    )
     for a, b in zip(first, bound_rows(speed, v_prev, 0.02), strict=True):
         assert a.tobytes() == b.tobytes() and not a.flags.writeable
-    for a, b in zip(_bounds(accel, v_prev, 0.02), bound_rows(accel, v_prev, 0.02), strict=True):
+    for a, b in zip(
+        _bounds(accel, LawState(v_prev=v_prev), 0.02), bound_rows(accel, v_prev, 0.02), strict=True
+    ):
         assert a.tobytes() == b.tobytes()
-    assert _bounds(accel, v_prev, 0.02)[1].tobytes() != _bounds(accel, None, 0.02)[1].tobytes()
+    assert (
+        _bounds(accel, LawState(v_prev=v_prev), 0.02)[1].tobytes()
+        != _bounds(accel, LawState(), 0.02)[1].tobytes()
+    )
 
 
 @pytest.mark.parametrize("zoom", [False, True])
