@@ -36,7 +36,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, fields
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -68,7 +68,10 @@ _VIS_PREFIX = VISIBILITY_METRIC.format("")
 
 @dataclass(frozen=True)
 class _Figures:
-    """Fields that are finite numbers >= 0, checked on creation."""
+    """Fields that are finite numbers >= 0 (each > 0 with ``_positive``), checked on
+    creation."""
+
+    _positive: ClassVar[bool] = False
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -76,6 +79,9 @@ class _Figures:
             if not (math.isfinite(value) and value >= 0.0):
                 name = f"{type(self).__name__}.{f.name}"
                 raise ValueError(f"{name} must be finite and >= 0, got {value}")
+        for f in fields(self) if self._positive else ():
+            if getattr(self, f.name) == 0.0:
+                raise ValueError(f"{type(self).__name__}.{f.name} must be > 0")
 
 
 @dataclass(frozen=True)
@@ -116,11 +122,7 @@ class ScoreScales(_Figures):
     jerk_angular: float = 1500.0
     clearance: float = 0.5
 
-    def __post_init__(self) -> None:
-        super().__post_init__()
-        for f in fields(self):
-            if getattr(self, f.name) == 0.0:
-                raise ValueError(f"ScoreScales.{f.name} must be > 0")
+    _positive: ClassVar[bool] = True
 
 
 @dataclass(frozen=True)
@@ -342,14 +344,9 @@ def score_terms(
     traj : Trajectory
         A measured run (``visibility:*``, ``clearance`` and motion metrics are read
         when present).
-    start, end : float
-        The interval (scene time, s).
-    offset : float
-        Scene time (s) of the trajectory's time 0.
-    failures : int
-        Continuity gates failed with the neighbours.
-    targets : tuple of str
-        Visibility targets (empty: all measured).
+    start, end, offset, failures, targets
+        As a :class:`Candidate`'s: the interval (scene time, s), the scene time of the
+        trajectory's time 0, the failed continuity gates, the visibility targets.
     scales : ScoreScales
 
     Raises
