@@ -15,9 +15,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from shotkit.compile.compiler import compile_shot
+from shotkit.compile.compiler import compile_shot as compile_plan
 from shotkit.compile.plan import Plan
 from shotkit.errors import OutputError, SpecError, UsageError
+from shotkit.footage import attach_path, path_file, path_trajectory
 from shotkit.geometry import se3
 from shotkit.geometry.pinhole import zoomed_vfov
 from shotkit.limits import Limits
@@ -109,6 +110,18 @@ def _compile_sequence(seq: LoadedSequence) -> list[str]:
             at = seq.src.problem(("shots", entry.index, *entry.spec.path_loc(j)), "")
             problems += [at + line for line in found[id(shot)]]
     return problems
+
+
+def compile_shot(loaded: LoadedShot) -> Plan:
+    """Compile phase (``compile.compiler.compile_shot``), then, for a ``camera_path:``
+    shot, the import of its camera (``footage.attach_path``: ``Plan.camera_path``).
+
+    Raises
+    ------
+    SpecError
+        Problems of the shot (all of them, located), or of its camera file (one line).
+    """
+    return attach_path(loaded, compile_plan(loaded))
 
 
 def describe(plan: Plan) -> dict[str, Any]:
@@ -241,6 +254,9 @@ def shot_inputs(shot: LoadedShot) -> list[Path]:
     if shot.scene_path is not None:
         paths.append(shot.scene_path)
     paths.extend(shot.scene.files)
+    camera = path_file(shot)
+    if camera is not None:
+        paths.append(camera)
     return list(dict.fromkeys(paths))
 
 
@@ -471,7 +487,11 @@ def simulate(
     Returns
     -------
     Trajectory
+        The closed loop's; for a plan with a ``camera_path`` its path sampled at the
+        control steps (``footage.path_trajectory``), not simulated.
     """
+    if plan.camera_path is not None:
+        return path_trajectory(plan)
     if sensor is not None:
         return closed_loop(plan, sensor=sensor, progress=progress)
     from shotkit.lighting.build import make_sensor  # start-up: scipy.ndimage; validate needs none

@@ -30,7 +30,7 @@ LAYERS: list[set[str]] = [
     {"planning", "rigs"},
     {"compile"},
     {"lighting", "sim"},
-    {"export", "measure", "plots"},
+    {"export", "footage", "measure", "plots"},
     {"edit", "sinks"},
     {"report"},
     {"api"},

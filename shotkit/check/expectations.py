@@ -160,7 +160,8 @@ def default_gates(plan: Plan) -> DefaultGates:
     edge by design);
     clearance >= the largest obstacle ``safety``; the distance band when the control sets
     one; converged only when no task object moves (a moving target is followed, not
-    reached).
+    reached). A measured camera (``plan.camera_path``) has no task and did not start from
+    rest: neither converged nor the first step is a default gate.
     """
     if plan.profile != "cinematic":
         return DefaultGates(ExpectSpec.model_validate(DEFAULTS))
@@ -171,6 +172,7 @@ def default_gates(plan: Plan) -> DefaultGates:
             return None
         return math.degrees(x) if deg else x
 
+    measured = plan.camera_path is not None  # a camera made elsewhere: no start from rest
     motion = MotionExpect(
         acc_linear=limit(c.max_linear_accel),
         acc_angular=limit(c.max_angular_accel, deg=True),
@@ -178,10 +180,10 @@ def default_gates(plan: Plan) -> DefaultGates:
         jerk_angular=limit(c.max_angular_jerk, deg=True),
         chatter=0.0,
         zigzag=0.0,
-        first_step=FIRST_STEP,
+        first_step=None if measured else FIRST_STEP,
         jerk_after=JERK_SETTLE,
     )
-    moving = any(plan.world.is_moving(o) for t in plan.tasks for o in t.source.objects)
+    moving = measured or any(plan.world.is_moving(o) for t in plan.tasks for o in t.source.objects)
     visibility = [
         VisibilityExpect.model_validate(
             {

@@ -15,6 +15,7 @@ import numpy as np
 from shotkit.camera.lens import Lens
 from shotkit.camera.shake import Shake
 from shotkit.features.base import Feature
+from shotkit.geometry.camerapath import CameraPath
 from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.types import Array, FeatureVec, Pose
 from shotkit.scene.world import Source, World
@@ -237,6 +238,10 @@ class Plan:
     beats : tuple of Beat
         Changes of the task at times or events, in the order they fire (each waits for
         the one before); empty: the task holds for the whole shot.
+    camera_path : CameraPath or None
+        A camera made elsewhere (``camera_path:``, read by ``shotkit.footage``): the shot
+        is this path sampled at the control steps, not simulated (``api.simulate``);
+        None: simulated.
     """
 
     name: str
@@ -257,6 +262,7 @@ class Plan:
     control_keys: tuple[ControlKey, ...] = ()
     foreground: tuple[str, ...] = ()
     beats: tuple[Beat, ...] = ()
+    camera_path: CameraPath | None = None
 
     @property
     def profile(self) -> str:

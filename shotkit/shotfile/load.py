@@ -485,6 +485,9 @@ def _load(doc: LoadedYaml, base: Path, path: Path, limits: Limits, keep_going: b
     except SpecError as exc:  # also tell what the valid entries get wrong
         raise SpecError(in_file_order(exc.problems + _salvage(doc, base, limits))) from None
     _check_work(spec, shot_src, limits)
+    both = _path_problems(spec, shot_src)
+    if both:
+        raise SpecError(both)
     if spec.name is None and not _STEM_RE.match(path.stem):
         what = "file name" if doc.positions and path.suffix else "source name"
         raise SpecError(
@@ -533,6 +536,22 @@ def _load(doc: LoadedYaml, base: Path, path: Path, limits: Limits, keep_going: b
         frozenset(by_entry),
         sources,
     )
+
+
+def _path_problems(spec: ShotSpec, src: Located) -> list[str]:
+    """A ``camera_path:`` shot is measured, not simulated: a task, move, beat or secondary
+    entry beside it is a problem, one per key, located at the key."""
+    if spec.camera_path is None:
+        return []
+    given = [k for k in ("move", "task", "beats", "secondary") if getattr(spec, k)]
+    return [
+        src.problem(
+            (k,),
+            f"a shot with a camera_path is measured as it is, not simulated: give"
+            f" camera_path or {k}, not both",
+        )
+        for k in given
+    ]
 
 
 def _shot_scene(

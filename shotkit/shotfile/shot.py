@@ -17,6 +17,7 @@ from shotkit.limits import MAX_FRAME_SIDE
 from shotkit.shotfile.beats import BeatSpec
 from shotkit.shotfile.camera import LensSpec, ShakeSpec
 from shotkit.shotfile.camera_moves import MOVES
+from shotkit.shotfile.camera_path import CameraPathSpec
 from shotkit.shotfile.common import (
     RGB,
     Bounded,
@@ -442,6 +443,10 @@ _BEATS_DOC = (
     "changes of the task at times or events, in the order they fire: new desired"
     " features or a new task stack, ramped in image space (docs/beats.md)"
 )
+_PATH_DOC = (
+    "a camera made elsewhere (glTF node, USD camera, CSV or JSON of poses), measured"
+    " instead of simulated: give it instead of task and move (docs/guide/measure.md)"
+)
 _EXPECT_DOC = (
     "what a run must show, for shotkit check (without it: the default gates of the shot's profile)"
 )
@@ -472,11 +477,25 @@ class ShotSpec(Strict):
     stop: StopSpec = Field(StopSpec(), description="early stop and convergence thresholds")
     output: OutputSpec = Field(OutputSpec(), description=_OUTPUT_DOC)
     expect: ExpectSpec | None = Field(None, description=_EXPECT_DOC)
+    camera_path: CameraPathSpec | None = Field(None, description=_PATH_DOC)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _path_camera(cls, data: Any) -> Any:
+        """A measured camera's pose is its path's: ``camera.position`` is not asked for."""
+        if isinstance(data, dict) and data.get("camera_path") is not None:
+            cam = data.get("camera", {})
+            if isinstance(cam, dict) and "position" not in cam:
+                return {**data, "camera": {**cam, "position": (0.0, 0.0, 0.0)}}
+        return data
 
     @model_validator(mode="after")
     def _some_task(self) -> ShotSpec:
-        if not self.task and self.move is None:
-            raise ValueError("the shot needs a primary task: give 'task' or a 'move'")
+        if not self.task and self.move is None and self.camera_path is None:
+            raise ValueError(
+                "the shot needs a primary task: give 'task' or a 'move' (or a 'camera_path'"
+                " to measure)"
+            )
         return self
 
 

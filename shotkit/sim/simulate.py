@@ -859,7 +859,7 @@ def _integrate(plan: Plan, state: _State, v: Array) -> None:
         state.log_z += float(state.u_prev[6]) * plan.dt
 
 
-def _objects(plan: Plan, t_out: Array) -> dict[str, ObjectTrack]:
+def object_tracks(plan: Plan, t_out: Array) -> dict[str, ObjectTrack]:
     """Every object's track over the times ``t_out`` (n,): footprint, path (or fixed
     position), whether it moves, colour, whether it is a floor."""
     world = plan.world
@@ -923,7 +923,7 @@ def _finish(
     layout = extra.layout
     t_out = cols.t[:n].copy()
     final_err = math.sqrt(float(cols.e[n - 1] @ cols.e[n - 1]))
-    objects = _objects(plan, t_out)
+    objects = object_tracks(plan, t_out)
     image_labels = _image_labels(plan) if layout is None else list(layout.image_labels)
     s_arr, ss_arr = cols.s[:n], cols.s_star[:n]
     if layout is not None:
