@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from shotkit.check.checks.common import CheckResult, at_least, at_most, fmt
+from shotkit.check.checks.common import CheckResult, at_least, at_most, fmt, when
 from shotkit.check.checks.hold import ZONE_INSIDE, held_steps
 from shotkit.check.checks.motion import MOTION_RTOL
 from shotkit.check.checks.visibility import counted_frames, first_seen
@@ -396,7 +396,8 @@ def _band_checks(plan: Plan, traj: Trajectory, band: float | None) -> list[Check
                     float(a[k]),
                     f"<= {fmt(b)}",
                     False,
-                    f"{key} never came within the band of {fmt(b)} (closest {fmt(float(a[k]))})",
+                    f"{key} never came within the band of {fmt(b)} (closest"
+                    f" {fmt(float(a[k]))}{when(float(traj.t[k]))})",
                     (),
                     float(traj.t[k]),
                 )
@@ -448,9 +449,10 @@ def gate_label(c: CheckResult) -> str:
         bound = float(limit)
     except ValueError:
         rel = None
+    at = when(c.worst_time)
     if rel is None:  # a range (distance), or no threshold
-        return f"{name} ({c.figure:.3g}{units}, not {c.threshold})".replace(", not )", ")")
-    return f"{name} ({c.figure:.3g} {rel} {bound:.3g}{units})"
+        return f"{name} ({c.figure:.3g}{units}, not {c.threshold}{at})".replace(", not )", ")")
+    return f"{name} ({c.figure:.3g} {rel} {bound:.3g}{units}{at})"
 
 
 def gate_warning(

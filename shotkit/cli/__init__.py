@@ -10,6 +10,7 @@ from shotkit import __version__
 from shotkit.cli import check as check_cmd
 from shotkit.cli import compile as compile_cmd
 from shotkit.cli import export as export_cmd
+from shotkit.cli import measure as measure_cmd
 from shotkit.cli import render as render_cmd
 from shotkit.cli import report as report_cmd
 from shotkit.cli import schema as schema_cmd
@@ -57,6 +58,7 @@ def make_app() -> typer.Typer:
     app.command("schema")(schema_cmd.schema)
     app.command("report")(report_cmd.report)
     app.command("export")(export_cmd.export)
+    app.command("measure")(measure_cmd.measure)
     return app
 
 

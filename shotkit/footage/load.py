@@ -48,10 +48,12 @@ def _read_bytes(path: Path, what: str, max_bytes: int) -> bytes:
         with open_regular(path) as fh:
             data = fh.read(max_bytes + 1)
     except NotRegular:
-        raise PathProblem(f"{what} is not a regular file") from None
+        raise PathProblem(
+            f"{what.removeprefix('the file') or 'it'} is not a regular file".strip()
+        ) from None
     except OSError as exc:
         if exc.errno == errno.ENOENT:
-            raise PathProblem(f"{what} not found") from None
+            raise PathProblem("not found" if what == "the file" else f"{what} not found") from None
         why = ENVIRONMENT_ERRNOS.get(exc.errno or 0, exc.strerror or str(exc))
         raise PathProblem(f"{what} cannot be read: {why}") from None
     if len(data) > max_bytes:

@@ -24,7 +24,7 @@ from shotkit.shotfile.common import MAX_LENGTH, MIN_LENGTH, AnchorRef, Strict
 from shotkit.shotfile.constraints import PredictOcclusionsSpec
 from shotkit.shotfile.features import FEATURES
 from shotkit.shotfile.gltf import GltfScene, read_gltf, referenced_files
-from shotkit.shotfile.overrides import with_output
+from shotkit.shotfile.overrides import with_camera_path, with_output
 from shotkit.shotfile.planning import DENSE_STEP, MIN_LAYERS, FollowPlanSpec
 from shotkit.shotfile.profiles import ProfileConflict, resolve_control
 from shotkit.shotfile.registry import Kinds
@@ -410,6 +410,7 @@ def load_shot(
     *,
     keep_going: bool = False,
     output: Mapping[str, Any] | None = None,
+    camera: str | Path | None = None,
 ) -> LoadedShot:
     """Load phase: parse and validate a shot file and its scene; check every reference.
 
@@ -425,6 +426,10 @@ def load_shot(
     output
         Keys of ``output:`` over the file's (``render --set``, parsed by
         :func:`shotkit.shotfile.overrides.output_overrides`), validated with the file.
+    camera
+        A camera file measured instead of the shot's task or camera path (``measure
+        --camera``: :func:`shotkit.shotfile.overrides.with_camera_path`; relative to the
+        current folder).
 
     Raises
     ------
@@ -436,6 +441,8 @@ def load_shot(
     doc = load_yaml(path, max_bytes=limits.max_yaml_bytes)
     if output:
         doc = replace(doc, data=with_output(doc.data, output))
+    if camera is not None:
+        doc = replace(doc, data=with_camera_path(doc.data, str(Path(camera).absolute())))
     return _load(doc, path.parent, path, limits, keep_going)
 
 

@@ -78,3 +78,28 @@ def with_output(data: Any, output: Mapping[str, Any]) -> Any:
     if not isinstance(own, dict):
         return data
     return {**data, "output": {**own, **output}}
+
+
+#: The keys of a simulated shot that a ``camera_path`` replaces.
+_SIMULATED = ("move", "task", "beats", "secondary")
+
+
+def with_camera_path(data: Any, camera: str) -> Any:
+    """The shot document ``data`` measuring the camera file ``camera`` (``measure
+    --camera``; a path relative to the shot file, or absolute): its ``camera_path.file``
+    replaced (its ``format``, ``node`` and ``prim`` dropped when the file's suffix
+    differs), or, for a simulated shot, a ``camera_path`` in place of its task (``move``,
+    ``task``, ``beats`` and ``secondary`` dropped). A copy; a document that is no mapping
+    is left for validation to refuse."""
+    if not isinstance(data, dict):
+        return data
+    own = data.get("camera_path")
+    out = {k: v for k, v in data.items() if k not in _SIMULATED}
+    if isinstance(own, dict):
+        old = str(own.get("file", ""))
+        same = old.rsplit(".", 1)[-1].lower() == camera.rsplit(".", 1)[-1].lower()
+        keep = {k: v for k, v in own.items() if same or k == "time_offset"}
+        out["camera_path"] = {**keep, "file": camera}
+    else:
+        out["camera_path"] = {"file": camera}
+    return out

@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 
 from shotkit.geometry.so3 import so3_log
-from shotkit.geometry.types import Array
+from shotkit.geometry.types import Array, Index
 from shotkit.trajectory import Trajectory
 
 __all__ = [
@@ -55,9 +55,11 @@ __all__ = [
     "jerk_after",
     "motion_metrics",
     "motion_summary",
+    "reversal_steps",
     "roll_error",
     "roll_metrics",
     "zigzag",
+    "zigzag_steps",
 ]
 
 #: Speed (m/s or rad/s) above which a sign reversal of a twist component counts.
@@ -172,6 +174,17 @@ def reversals(v: Array, threshold: float = CHATTER_THRESHOLD) -> Array:
     return flip.sum(axis=0).astype(np.int64)
 
 
+def reversal_steps(v: Array, threshold: float = CHATTER_THRESHOLD) -> Index:
+    """Steps (int, increasing) at which some twist component reverses its sign from the
+    step before, both faster than ``threshold`` (:func:`reversals`' count, by step)."""
+    v = np.asarray(v, dtype=np.float64)
+    if v.ndim != 2 or v.shape[0] < 2:
+        return np.zeros(0, dtype=np.int64)
+    fast = np.abs(v) > threshold
+    flip = (np.sign(v[1:]) != np.sign(v[:-1])) & fast[1:] & fast[:-1]
+    return np.flatnonzero(flip.any(axis=1)) + 1
+
+
 def chatter_rate(traj: Trajectory, threshold: float = CHATTER_THRESHOLD) -> float:
     """Twist sign reversals per second of the shot (all components, :func:`reversals`)."""
     duration = float(traj.t[-1] - traj.t[0]) if traj.n > 1 else 0.0
@@ -185,6 +198,26 @@ def _zigzag_steps(acc: Array, threshold: float) -> int:
     big = np.sqrt((acc * acc).sum(1)) > threshold
     flip = ((acc[1:] * acc[:-1]).sum(1) < 0.0) & big[1:] & big[:-1]
     return int((flip[1:] & flip[:-1]).sum())
+
+
+def _zigzag_at(acc: Array, threshold: float) -> Index:
+    """Steps of the trajectory (the acceleration of row j is step j + 1) where ``acc``
+    (m, 3) zigzags (:func:`_zigzag_steps`' count, by step)."""
+    if acc.shape[0] < 3:
+        return np.zeros(0, dtype=np.int64)
+    big = np.sqrt((acc * acc).sum(1)) > threshold
+    flip = ((acc[1:] * acc[:-1]).sum(1) < 0.0) & big[1:] & big[:-1]
+    return np.flatnonzero(flip[1:] & flip[:-1]) + 2
+
+
+def zigzag_steps(traj: Trajectory) -> Index:
+    """Steps (int, increasing) at which the linear or angular acceleration zigzags
+    (:func:`zigzag`'s count, by step)."""
+    lin, ang = world_velocities(traj)
+    acc_l, acc_a = np.diff(lin, axis=0) / traj.dt, np.diff(ang, axis=0) / traj.dt
+    lin_at = _zigzag_at(acc_l, ZIGZAG_THRESHOLDS["linear"])
+    ang_at = _zigzag_at(acc_a, math.radians(ZIGZAG_THRESHOLDS["angular"]))
+    return np.union1d(lin_at, ang_at).astype(np.int64)
 
 
 def zigzag(traj: Trajectory) -> dict[str, int]:

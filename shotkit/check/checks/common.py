@@ -11,7 +11,7 @@ from shotkit.geometry.types import Array
 from shotkit.shotfile.common import Loc
 from shotkit.trajectory import Trajectory
 
-__all__ = ["CheckResult", "Evaluator", "at_least", "at_most", "fmt", "scene_point"]
+__all__ = ["CheckResult", "Evaluator", "at_least", "at_most", "fmt", "scene_point", "when"]
 
 
 @dataclass(frozen=True)
@@ -93,6 +93,11 @@ def fmt(x: float) -> str:
     return f"{x:.6g}"
 
 
+def when(worst_time: float | None) -> str:
+    """`` at 1.24 s``: when a failed per-step check is at its worst (empty: no time)."""
+    return "" if worst_time is None else f" at {fmt(worst_time)} s"
+
+
 def at_most(
     name: str,
     figure: float | None,
@@ -110,7 +115,7 @@ def at_most(
         The check's name (``motion.speed``).
     figure : float or None
         What was measured, in the units of ``limit`` (None or not finite: not measured,
-        a failure).
+        a failure). A failure's message ends with its ``worst_time`` (`` at 1.24 s``).
     limit : float
         The largest figure that passes.
     loc : tuple
@@ -131,7 +136,7 @@ def at_most(
         figure,
         f"<= {fmt(limit)}",
         ok,
-        f"{what} {fmt(figure)} {rel} {fmt(limit)}",
+        f"{what} {fmt(figure)} {rel} {fmt(limit)}{'' if ok else when(kw.get('worst_time'))}",
         loc,
         **kw,
     )
@@ -150,7 +155,7 @@ def at_least(
         figure,
         f">= {fmt(limit)}",
         ok,
-        f"{what} {fmt(figure)} {rel} {fmt(limit)}",
+        f"{what} {fmt(figure)} {rel} {fmt(limit)}{'' if ok else when(kw.get('worst_time'))}",
         loc,
         **kw,
     )

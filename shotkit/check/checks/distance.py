@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from shotkit.check.checks.common import CheckResult, fmt, scene_point
+from shotkit.check.checks.common import CheckResult, fmt, scene_point, when
 from shotkit.compile.plan import Plan
 from shotkit.shotfile.common import Loc
 from shotkit.shotfile.expect import DistanceExpect
@@ -56,7 +56,7 @@ def evaluate(
                 f"in [{fmt(lo)}, {fmt(hi)}]",
                 ok,
                 f"distance to {d.target} {fmt(float(dist[k_lo]))}-{fmt(float(dist[k_hi]))} m"
-                + ("" if ok else f", outside [{fmt(lo)}, {fmt(hi)}]"),
+                + ("" if ok else f", outside [{fmt(lo)}, {fmt(hi)}]{when(float(times[bad]))}"),
                 (*at, "range"),
                 float(times[bad]),
             )

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from shotkit.check.checks.common import CheckResult, at_most, fmt
+from shotkit.check.checks.common import CheckResult, at_most, fmt, when
 from shotkit.compile.plan import Plan
 from shotkit.shotfile.common import Loc
 from shotkit.shotfile.expect import HorizonExpect
@@ -35,7 +35,7 @@ def horizon_check(h: HorizonExpect, plan: Plan, traj: Trajectory, loc: Loc) -> C
             cond,
             False,
             f"the roll never came within {fmt(h.max)} deg of {fmt(target)} deg"
-            f" (closest {fmt(float(err[k]))} deg)",
+            f" (closest {fmt(float(err[k]))} deg{when(float(traj.t[k]))})",
             loc,
             float(traj.t[k]),
         )

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from shotkit.check.checks.common import CheckResult, at_least, at_most, fmt
+from shotkit.check.checks.common import CheckResult, at_least, at_most, fmt, when
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array, Index
 from shotkit.shotfile.common import Loc
@@ -87,7 +87,8 @@ def _target(v: VisibilityExpect, traj: Trajectory, at: Loc) -> list[CheckResult]
                     float(frames.max()),
                     f">= {fmt(v.below)} on some frame",
                     False,
-                    f"{name} never {fmt(v.below)} visible (at most {fmt(frames.max())})",
+                    f"{name} never {fmt(v.below)} visible (at most {fmt(frames.max())};"
+                    f" least{when(float(times[int(np.argmin(frames))]))})",
                     (*at, "since"),
                     worst_time=float(times[int(np.argmin(frames))]),
                 )
