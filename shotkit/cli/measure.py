@@ -70,5 +70,6 @@ def measure(
         api.RunOptions(**vars(flags), force=force),
         out=target,
         gate_visibility=tuple(expectations.visibility_targets(loaded.spec.expect, plan)),
+        measure_gates=True,
     )
     _run_all([shot], [loaded], [plan], [options], (None, None), quiet)

@@ -61,6 +61,9 @@ class OutputFlags:
         More targets whose visibility the run measures when it renders frames anyway
         (``shotkit render``: those of the shot's default gates, so that its warning line
         names a failed visibility gate); measured besides the shot's own.
+    measure_gates : bool
+        Measure ``gate_visibility`` even when no frame is rendered (``shotkit measure``,
+        whose purpose the gates are).
     """
 
     size: tuple[int, int] | None = None
@@ -71,6 +74,7 @@ class OutputFlags:
     video: str | None = None
     contact_sheet: bool | None = None
     gate_visibility: tuple[str | Region, ...] = ()
+    measure_gates: bool = False
 
 
 @dataclass(frozen=True)
@@ -224,7 +228,7 @@ def resolve_outputs(spec: ShotSpec, flags: OutputFlags, plan: Plan) -> OutputPla
         rendered_camera=rendered_camera(plan),
         visibility=(
             unique([*own, *flags.gate_visibility])
-            if flags.gate_visibility and renders
+            if flags.gate_visibility and (renders or flags.measure_gates)
             else tuple(own)
         ),
         visibility_threshold=out_spec.visibility_threshold,
