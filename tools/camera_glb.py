@@ -8,8 +8,8 @@ bad ones add, on the keys (:data:`POP_AT`, :data:`JITTER_FRAMES`, :data:`WALL_AT
 
 - ``pop``: from 1.0 s on the camera is 0.3 m further along x (a jump between two keys);
 - ``jitter``: 10 frames from 2.4 s alternate 1 cm up and down;
-- ``wall``: nothing in the camera: the scene's pillar stands where it passes at 3.2 s
-  (:data:`PILLAR`);
+- ``wall``: the camera 0.5 m further back (and 0.3 m on), through the scene's pillar
+  (:data:`PILLAR`, 0.3 m behind the path of the others) at 3.2 s;
 - ``all``: the three at once (the example of ``shots/imported/``).
 
 The camera node hangs under a ``Rig`` empty lifted 0.2 m (its parent's transform counts),
@@ -29,9 +29,9 @@ import numpy as np
 import pygltflib as g
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from gltf_layout import GlbWriter  # noqa: E402  (a tool beside this one)
+from gltf_layout import GlbWriter
 
-from shotkit.geometry.interchange import camera_to_gltf, continuous_quats, pose_to_trs  # noqa: E402
+from shotkit.geometry.interchange import camera_to_gltf, continuous_quats, pose_to_trs
 
 FPS = 25.0
 DURATION = 4.0
@@ -41,7 +41,7 @@ POP_AT, POP = 1.0, 0.3
 JITTER_FRAMES, JITTER = range(60, 70), 0.01
 #: When the ``wall`` camera is inside the pillar, and the pillar (centre, size), m.
 WALL_AT = 3.2
-PILLAR = ((1.5, -4.0, 1.0), (0.4, 0.4, 2.0))
+PILLAR = ((1.5, -4.5, 1.0), (0.4, 0.4, 2.0))
 #: The ``Rig`` parent's lift (m, shotkit's z).
 RIG_LIFT = 0.2
 #: Looking along world +y at the horizon (x right = +x, y down = -z, z forward = +y).
@@ -51,7 +51,7 @@ LOOK_Y = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
 def dolly(kind: str = "smooth") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Key times (k,), camera poses ``T_wc`` (k, 4, 4) (shotkit's world) and vertical
     fields of view (k,) degrees of the camera ``kind`` (module docstring)."""
-    t = np.arange(int(round(DURATION * FPS)) + 1) / FPS
+    t = np.arange(round(DURATION * FPS) + 1) / FPS
     p = np.zeros((t.size, 3))
     p[:, 0] = -2.0 + t
     p[:, 1] = -4.0
@@ -61,7 +61,9 @@ def dolly(kind: str = "smooth") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if kind in ("jitter", "all"):
         for k in JITTER_FRAMES:
             p[k, 2] += JITTER * (1 if k % 2 else -1)
-    if kind == "wall":  # the pillar is where the popped camera passes at WALL_AT
+    if kind in ("wall", "all"):  # 0.5 m further back, through the pillar at WALL_AT
+        p[:, 1] -= 0.5
+    if kind == "wall":
         p[:, 0] += POP
     T = np.tile(np.eye(4), (t.size, 1, 1))
     T[:, :3, :3] = LOOK_Y

@@ -12,7 +12,7 @@ objects:
     material: {color: [0.35, 0.25, 0.15]}
   - name: pillar
     shape: {kind: box, size: [0.4, 0.4, 2.0]}
-    pose: {position: [1.5, -4.0, 1.0]}
+    pose: {position: [1.5, -4.5, 1.0]}
     material: {color: [0.6, 0.3, 0.2]}
   - name: floor
     shape: {kind: plane, size: [12.0, 12.0]}

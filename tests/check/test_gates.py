@@ -411,7 +411,7 @@ def test_the_hold_expect(plan: Plan, traj: Trajectory) -> None:
 def test_render_s_warning_line_names_each_failed_gate(plan: Plan, traj: Trajectory) -> None:
     still = _still(traj, np.full(traj.n, 3.1))
     line = gate_warning(None, plan, still, _summary(still, acc_linear=4.0, chatter=0.0))
-    assert line == "fails gates acc_linear (4 > 3 m/s^2), horizon (3.1 > 1 deg)"
+    assert line == "fails gates acc_linear (4 > 3 m/s^2 at 0.02 s), horizon (3.1 > 1 deg at 0 s)"
     # no visibility measured (render --no-frames): not named
     assert "visibility" not in line
     assert gate_warning(None, plan, _still(traj), _summary(_still(traj))) is None
