@@ -25,6 +25,8 @@ objects:
   - name: board
     shape: {kind: box, size: [0.8, 0.05, 0.6]}
     pose: {position: [0.0, 0.0, 1.2]}
+    anchors:
+      {tl: [-0.3, -0.03, 0.2], tr: [0.3, -0.03, 0.2], br: [0.3, -0.03, -0.2], bl: [-0.3, -0.03, -0.2]}
   - name: pillar
     shape: {kind: box, size: [0.4, 0.4, 2.0]}
     pose: {position: [1.5, -4.5, 1.0]}

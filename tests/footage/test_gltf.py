@@ -33,7 +33,7 @@ def test_a_smooth_dolly_reads_back_its_keys_under_its_parent(
 ) -> None:
     _camera(tmp_path, camera_tool, "smooth")
     run = measured(write_shot(tmp_path, "{file: smooth.glb}"))
-    times, T, vfov = camera_tool.dolly("smooth")
+    times, T, _ = camera_tool.dolly("smooth")
     traj = run.traj
     assert np.allclose(traj.t, times, atol=1e-12)  # dt = 1 / fps: a step per key
     # the Rig's 0.2 m lift counts: the camera is where the tool put it, 1.2 m up
