@@ -25,8 +25,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from shotkit.api import RunOptions, run_shot, run_shots, shot_inputs, shots_in_parallel
-from shotkit.compile.compiler import compile_shot
+from shotkit.api import (
+    RunOptions,
+    compile_shot,
+    run_shot,
+    run_shots,
+    shot_inputs,
+    shots_in_parallel,
+)
 from shotkit.compile.plan import Plan
 from shotkit.errors import SpecError
 from shotkit.outdir import output_folder, write_marker

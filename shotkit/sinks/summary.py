@@ -81,6 +81,9 @@ def shot_summary(job: RenderJob) -> dict[str, Any]:
         extra["lens"] = plan.lens.summary(plan.camera, focus)
     if plan.shake is not None:
         extra["shake"] = plan.shake.summary(rendered_camera(job.trajectory, plan).offsets)
+    if plan.camera_path is not None:  # a measured camera: what was read, its keys' span
+        path = plan.camera_path
+        extra["camera_path"] = {"source": path.source, "keys": [path.start, path.end]}
     horizon = plan.control.horizon
     return summary(
         job.trajectory,
