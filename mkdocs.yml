@@ -89,6 +89,7 @@ nav:
       - Camera moves: guide/moves.md
       - Timing, stop, output: guide/output.md
       - Expectations: guide/expect.md
+      - Measuring a camera made elsewhere: guide/measure.md
       - Sequences: guide/sequences.md
       - Continuity and the score: guide/continuity.md
       - Commands in depth: guide/cli.md
