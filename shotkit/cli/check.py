@@ -65,6 +65,15 @@ NoPlots = Annotated[
     bool,
     typer.Option("--no-plots", help="write no plots/ (the checks are the same; 2-7 s a shot less)"),
 ]
+Camera = Annotated[
+    Path | None,
+    typer.Option(
+        "--camera",
+        help="with one shot file: measure this camera file (.glb, .usda, .csv, .json...) in"
+        " place of its camera_path file or its task",
+        metavar="FILE",
+    ),
+]
 
 
 @guarded
@@ -79,6 +88,7 @@ def check(
     no_plots: NoPlots = False,
     jobs: common.Jobs = None,
     scheduler: common.Scheduler = None,
+    camera: Camera = None,
 ) -> None:
     """Run shots and hold them to their expect: and their goldens."""
     from shotkit.check.formats import FORMATS  # start-up: loads the engine
@@ -91,7 +101,9 @@ def check(
     if junit is not None:
         check_name_lengths(junit, "--junit")
         refuse_non_regular(junit, "--junit")  # a FIFO or device is not replaced
-    shots, plans, sequences = _load_all(paths)
+    if camera is not None and (len(paths) != 1 or not paths[0].is_file()):
+        raise UsageError("--camera: give one shot file")
+    shots, plans, sequences = _load_all(paths, camera)
 
     def golden_dir(shot: LoadedShot) -> Path:
         return golden if golden is not None else shot.path.parent / "goldens"
@@ -106,10 +118,13 @@ def check(
         raise typer.Exit(1)
 
 
-def _load_all(paths: list[Path]) -> tuple[list[LoadedShot], list[Plan], list[LoadedSequence]]:
+def _load_all(
+    paths: list[Path], camera: Path | None = None
+) -> tuple[list[LoadedShot], list[Plan], list[LoadedSequence]]:
     """The shots of ``paths``, each loaded and compiled once (the runs take these plans),
     and the sequence files among them, loaded: every bad one reported at once (exit 2),
-    and no two shots of the same name."""
+    and no two shots of the same name. ``camera``: the camera file a shot measures
+    (``--camera``, one shot)."""
     from shotkit.api import compile_shot, load_shot  # start-up: loads the engine
     from shotkit.check.run import find_shots  # start-up: loads the engine
     from shotkit.sequence.run import sequence_shots  # start-up: loads the engine
@@ -125,11 +140,13 @@ def _load_all(paths: list[Path]) -> tuple[list[LoadedShot], list[Plan], list[Loa
     for f in find_shots(paths):  # every shot is loaded and compiled first: all bad input at once
         with _bad_input_to(problems):
             if is_sequence_file(f):
+                if camera is not None:
+                    raise UsageError(f"{f}: --camera measures a shot file, not a sequence")
                 seq = load_sequence(f)
                 sequence_shots(seq)  # its shots compile (each located at its entry)
                 sequences.append(seq)
                 continue
-            loaded = load_shot(f)
+            loaded = load_shot(f, camera=camera)
             plan = compile_shot(loaded)
             shots.append(loaded)
             plans.append(plan)

@@ -107,3 +107,15 @@ def test_a_bad_camera_file_is_one_line_exit_2_and_nothing_written(
         lines[0].startswith("dolly.yaml:8:21: camera_path.file: cam.csv: ") and message in lines[0]
     )
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cam.csv", "dolly.yaml"]
+
+
+@pytest.mark.slow
+def test_check_camera_measures_another_file_in_place_of_the_shot_s(tmp_path: Path) -> None:
+    _write(tmp_path)
+    (tmp_path / "dolly.yaml").write_text(SHOT.replace("clearance: 0.05", "clearance: -1"))
+    (tmp_path / "cam.csv").rename(tmp_path / "other.csv")  # the shot's own file is gone
+    args = ("check", "dolly.yaml", "--golden", "g", "-o", "runs", "--no-report", "--update")
+    proc = _run(tmp_path, *args, "--camera", "other.csv")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    bad = _run(tmp_path, "check", "dolly.yaml", "dolly.yaml", "--camera", "other.csv")
+    assert bad.returncode == 2 and "--camera: give one shot file" in bad.stderr
