@@ -137,19 +137,7 @@ def describe(plan: Plan) -> dict[str, Any]:
         A feature cannot be measured from the start pose.
     """
     zoom = plan.control.zoom
-    stack = evaluate_tasks(plan, se3.inv(plan.T_wc0), 0.0, None, None if zoom is None else 0.0)
-    tasks = [
-        {
-            "name": task.name,
-            "kind": task.feature.kind,
-            "rows": task.dim,
-            "objects": list(task.source.objects),
-            "rank": pinv(L).rank,
-        }
-        for task, L in zip(plan.tasks, stack.L_parts, strict=True)
-    ]
-    e_all = stack.e
-    out = control_law(stack.L, e_all, plan.control)
+    tasks, rank, e_norm = _stack_info(plan)
     axes: tuple[str, ...] = ("vx", "vy", "vz", "wx", "wy", "wz")
     free = [a for a, f in zip(axes, plan.control.free_axes, strict=True) if f]
     if zoom is not None:  # the focal length: a seventh axis, always free
@@ -165,11 +153,11 @@ def describe(plan: Plan) -> dict[str, Any]:
         **({} if zoom is None else {"zoom": _zoom_info(zoom)}),
         "tasks": tasks,
         "rows": plan.dim,
-        "rank_at_start": out.rank,
+        "rank_at_start": rank,
         "free_axes": free,
         "locked_axes": [a for a in axes if a not in free],
-        "null_space_dim": len(free) - out.rank,
-        "initial_error": float(np.linalg.norm(e_all)),
+        "null_space_dim": len(free) - rank,
+        "initial_error": e_norm,
         "gain": repr(plan.control.gain),
         "interaction": plan.control.interaction,
         "feedforward": plan.control.feedforward,
@@ -188,7 +176,31 @@ def describe(plan: Plan) -> dict[str, Any]:
             for r in plan.rows
         ],
         **({"guide": plan.metadata["guide"]} if "guide" in plan.metadata else {}),
+        **(
+            {} if plan.camera_path is None else {"camera_path": {"source": plan.camera_path.source}}
+        ),
     }
+
+
+def _stack_info(plan: Plan) -> tuple[list[dict[str, Any]], int, float]:
+    """``describe``'s tasks (name, kind, rows, objects, rank), the rank of the stack and
+    ``||e||`` at the start; a measured camera (no task): none, 0 and 0."""
+    if not plan.tasks:
+        return [], 0, 0.0
+    zoom = plan.control.zoom
+    stack = evaluate_tasks(plan, se3.inv(plan.T_wc0), 0.0, None, None if zoom is None else 0.0)
+    tasks = [
+        {
+            "name": task.name,
+            "kind": task.feature.kind,
+            "rows": task.dim,
+            "objects": list(task.source.objects),
+            "rank": pinv(L).rank,
+        }
+        for task, L in zip(plan.tasks, stack.L_parts, strict=True)
+    ]
+    out = control_law(stack.L, stack.e, plan.control)
+    return tasks, int(out.rank), float(np.linalg.norm(stack.e))
 
 
 def _camera_info(plan: Plan) -> dict[str, Any]:

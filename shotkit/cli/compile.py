@@ -42,6 +42,8 @@ def compile_(
             f"lens {cam['focal_length_mm']:.4g} mm on a {w:g}x{h:g} mm sensor"
             f" ({cam['sensor_fit']}){stop}: vertical fov {cam['vfov_deg']:.4g} degrees"
         )
+    if "camera_path" in info:
+        console.print(f"measured camera: {info['camera_path']['source']} (no task)")
     table = Table("task", "kind", "rows", "rank", "objects")
     for t in info["tasks"]:
         table.add_row(t["name"], t["kind"], str(t["rows"]), str(t["rank"]), ", ".join(t["objects"]))

@@ -60,3 +60,18 @@ def test_the_load_phase_validates_overrides_with_the_file() -> None:
     # a reference is checked against the scene like the file's own
     with pytest.raises(SpecError, match=r"output.visibility\[0\]: unknown object 'nobody'"):
         load_shot(DATA / "tiny.yaml", output={"visibility": ["nobody"]})
+
+
+def test_with_camera_path_replaces_the_file_or_the_task() -> None:
+    from shotkit.shotfile.overrides import with_camera_path
+
+    shot = {"camera_path": {"file": "a.glb", "node": "cam", "time_offset": 1.0}, "name": "s"}
+    assert with_camera_path(shot, "/x/b.glb") == {
+        "name": "s",
+        "camera_path": {"file": "/x/b.glb", "node": "cam", "time_offset": 1.0},
+    }
+    # another format: the glTF node is not the CSV's; the clock's offset stays
+    assert with_camera_path(shot, "b.csv")["camera_path"] == {"file": "b.csv", "time_offset": 1.0}
+    simulated = {"task": [{"kind": "point"}], "move": {}, "secondary": [], "timing": {}}
+    assert with_camera_path(simulated, "c.csv") == {"timing": {}, "camera_path": {"file": "c.csv"}}
+    assert shot["camera_path"]["file"] == "a.glb"  # a copy
