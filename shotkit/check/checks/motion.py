@@ -91,7 +91,7 @@ def evaluate(
                 fig,
                 spec.chatter,
                 (*loc, "chatter"),
-                "chatter (reversals/s; the first)",
+                "chatter (reversals/s)",
                 worst_time=_first_time(flips, traj.t),
             )
         )
@@ -104,7 +104,7 @@ def evaluate(
                 fig,
                 spec.zigzag,
                 (*loc, "zigzag"),
-                "zigzag (steps; the first)",
+                "zigzag (steps)",
                 worst_time=_first_time(zigzag_steps(traj), traj.t),
             )
         )
