@@ -41,15 +41,12 @@ def _first_time(steps: Index, t: Array) -> float | None:
     return float(t[int(steps[0])]) if steps.size else None
 
 
-def evaluate(
-    spec: MotionExpect, plan: Plan, traj: Trajectory, summary: dict[str, Any], loc: Loc
+def _rate_checks(
+    spec: MotionExpect, traj: Trajectory, mo: dict[str, Any], loc: Loc
 ) -> list[CheckResult]:
-    """``motion``: each bound ``spec`` sets, against the summary's figures (the jerk
-    from ``jerk_after`` s on, the speed from the poses). One result per bound set,
-    ``motion.<key>``: accelerations and jerks, chatter, zigzag, speed, first step, in
-    this order (an :class:`~shotkit.check.checks.common.Evaluator`)."""
+    """The acceleration and jerk bounds of ``spec`` (the summary's ``motion`` ``mo``;
+    the jerk from ``jerk_after`` s on), each with the time of its largest step."""
     out: list[CheckResult] = []
-    mo = summary.get("motion") or {}
     per_step: dict[str, Array] | None = None
     for key in ("acc_linear", "acc_angular", "jerk_linear", "jerk_angular"):
         limit = getattr(spec, key)
@@ -81,6 +78,18 @@ def evaluate(
                 worst_time=worst,
             )
         )
+    return out
+
+
+def evaluate(
+    spec: MotionExpect, plan: Plan, traj: Trajectory, summary: dict[str, Any], loc: Loc
+) -> list[CheckResult]:
+    """``motion``: each bound ``spec`` sets, against the summary's figures (the jerk
+    from ``jerk_after`` s on, the speed from the poses). One result per bound set,
+    ``motion.<key>``: accelerations and jerks, chatter, zigzag, speed, first step, in
+    this order (an :class:`~shotkit.check.checks.common.Evaluator`)."""
+    mo = summary.get("motion") or {}
+    out = _rate_checks(spec, traj, mo, loc)
     if spec.chatter is not None:
         fig = (mo.get("chatter") or {}).get("per_s")
         thr = (mo.get("chatter") or {}).get("threshold")
