@@ -15,9 +15,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from shotkit.compile.compiler import compile_shot
+from shotkit.compile.compiler import compile_shot as compile_plan
 from shotkit.compile.plan import Plan
 from shotkit.errors import OutputError, SpecError, UsageError
+from shotkit.footage import attach_path, path_file, path_trajectory
 from shotkit.geometry import se3
 from shotkit.geometry.pinhole import zoomed_vfov
 from shotkit.limits import Limits
@@ -107,6 +108,18 @@ def _compile_sequence(seq: LoadedSequence) -> list[str]:
     return problems
 
 
+def compile_shot(loaded: LoadedShot) -> Plan:
+    """Compile phase (``compile.compiler.compile_shot``), then, for a ``camera_path:``
+    shot, the import of its camera (``footage.attach_path``: ``Plan.camera_path``).
+
+    Raises
+    ------
+    SpecError
+        Problems of the shot (all of them, located), or of its camera file (one line).
+    """
+    return attach_path(loaded, compile_plan(loaded))
+
+
 def describe(plan: Plan) -> dict[str, Any]:
     """What a shot became: tasks, dimensions, rank at the start, free axes, secondary tasks
     and the row sources that are no cost (``Plan.rows``: the horizon band...).
@@ -120,19 +133,7 @@ def describe(plan: Plan) -> dict[str, Any]:
         A feature cannot be measured from the start pose.
     """
     zoom = plan.control.zoom
-    stack = evaluate_tasks(plan, se3.inv(plan.T_wc0), 0.0, None, None if zoom is None else 0.0)
-    tasks = [
-        {
-            "name": task.name,
-            "kind": task.kind or task.feature.kind,  # as the shot file wrote it
-            "rows": task.dim,
-            "objects": list(task.source.objects),
-            "rank": pinv(L).rank,
-        }
-        for task, L in zip(plan.tasks, stack.L_parts, strict=True)
-    ]
-    e_all = stack.e
-    out = control_law(stack.L, e_all, plan.control)
+    tasks, rank, e_norm = _stack_info(plan)
     axes: tuple[str, ...] = ("vx", "vy", "vz", "wx", "wy", "wz")
     free = [a for a, f in zip(axes, plan.control.free_axes, strict=True) if f]
     if zoom is not None:  # the focal length: a seventh axis, always free
@@ -148,11 +149,11 @@ def describe(plan: Plan) -> dict[str, Any]:
         **({} if zoom is None else {"zoom": _zoom_info(zoom)}),
         "tasks": tasks,
         "rows": plan.dim,
-        "rank_at_start": out.rank,
+        "rank_at_start": rank,
         "free_axes": free,
         "locked_axes": [a for a in axes if a not in free],
-        "null_space_dim": len(free) - out.rank,
-        "initial_error": float(np.linalg.norm(e_all)),
+        "null_space_dim": len(free) - rank,
+        "initial_error": e_norm,
         "gain": repr(plan.control.gain),
         "interaction": plan.control.interaction,
         "feedforward": plan.control.feedforward,
@@ -171,7 +172,31 @@ def describe(plan: Plan) -> dict[str, Any]:
             for r in plan.rows
         ],
         **({"guide": plan.metadata["guide"]} if "guide" in plan.metadata else {}),
+        **(
+            {} if plan.camera_path is None else {"camera_path": {"source": plan.camera_path.source}}
+        ),
     }
+
+
+def _stack_info(plan: Plan) -> tuple[list[dict[str, Any]], int, float]:
+    """``describe``'s tasks (name, kind, rows, objects, rank), the rank of the stack and
+    ``||e||`` at the start; a measured camera (no task): none, 0 and 0."""
+    if not plan.tasks:
+        return [], 0, 0.0
+    zoom = plan.control.zoom
+    stack = evaluate_tasks(plan, se3.inv(plan.T_wc0), 0.0, None, None if zoom is None else 0.0)
+    tasks = [
+        {
+            "name": task.name,
+            "kind": task.kind or task.feature.kind,  # as the shot file wrote it
+            "rows": task.dim,
+            "objects": list(task.source.objects),
+            "rank": pinv(L).rank,
+        }
+        for task, L in zip(plan.tasks, stack.L_parts, strict=True)
+    ]
+    out = control_law(stack.L, stack.e, plan.control)
+    return tasks, int(out.rank), float(np.linalg.norm(stack.e))
 
 
 def _camera_info(plan: Plan) -> dict[str, Any]:
@@ -237,6 +262,9 @@ def shot_inputs(shot: LoadedShot) -> list[Path]:
     if shot.scene_path is not None:
         paths.append(shot.scene_path)
     paths.extend(shot.scene.files)
+    camera = path_file(shot)
+    if camera is not None:
+        paths.append(camera)
     return list(dict.fromkeys(paths))
 
 
@@ -467,7 +495,11 @@ def simulate(
     Returns
     -------
     Trajectory
+        The closed loop's; for a plan with a ``camera_path`` its path sampled at the
+        control steps (``footage.path_trajectory``), not simulated.
     """
+    if plan.camera_path is not None:
+        return path_trajectory(plan)
     if sensor is not None:
         return closed_loop(plan, sensor=sensor, progress=progress)
     from shotkit.lighting.build import make_sensor  # start-up: scipy.ndimage; validate needs none

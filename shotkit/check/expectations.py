@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from shotkit.check.checks.common import CheckResult, at_least, at_most, fmt
+from shotkit.check.checks.common import CheckResult, at_least, at_most, fmt, when
 from shotkit.check.checks.hold import ZONE_INSIDE, held_steps
 from shotkit.check.checks.motion import MOTION_RTOL
 from shotkit.check.checks.visibility import counted_frames, first_seen
@@ -160,7 +160,8 @@ def default_gates(plan: Plan) -> DefaultGates:
     edge by design);
     clearance >= the largest obstacle ``safety``; the distance band when the control sets
     one; converged only when no task object moves (a moving target is followed, not
-    reached).
+    reached). A measured camera (``plan.camera_path``) has no task and did not start from
+    rest: neither converged nor the first step is a default gate.
     """
     if plan.profile != "cinematic":
         return DefaultGates(ExpectSpec.model_validate(DEFAULTS))
@@ -171,6 +172,7 @@ def default_gates(plan: Plan) -> DefaultGates:
             return None
         return math.degrees(x) if deg else x
 
+    measured = plan.camera_path is not None  # a camera made elsewhere: no start from rest
     motion = MotionExpect(
         acc_linear=limit(c.max_linear_accel),
         acc_angular=limit(c.max_angular_accel, deg=True),
@@ -178,10 +180,10 @@ def default_gates(plan: Plan) -> DefaultGates:
         jerk_angular=limit(c.max_angular_jerk, deg=True),
         chatter=0.0,
         zigzag=0.0,
-        first_step=FIRST_STEP,
+        first_step=None if measured else FIRST_STEP,
         jerk_after=JERK_SETTLE,
     )
-    moving = any(plan.world.is_moving(o) for t in plan.tasks for o in t.source.objects)
+    moving = measured or any(plan.world.is_moving(o) for t in plan.tasks for o in t.source.objects)
     visibility = [
         VisibilityExpect.model_validate(
             {
@@ -394,7 +396,8 @@ def _band_checks(plan: Plan, traj: Trajectory, band: float | None) -> list[Check
                     float(a[k]),
                     f"<= {fmt(b)}",
                     False,
-                    f"{key} never came within the band of {fmt(b)} (closest {fmt(float(a[k]))})",
+                    f"{key} never came within the band of {fmt(b)} (closest"
+                    f" {fmt(float(a[k]))}{when(float(traj.t[k]))})",
                     (),
                     float(traj.t[k]),
                 )
@@ -446,9 +449,10 @@ def gate_label(c: CheckResult) -> str:
         bound = float(limit)
     except ValueError:
         rel = None
+    at = when(c.worst_time)
     if rel is None:  # a range (distance), or no threshold
-        return f"{name} ({c.figure:.3g}{units}, not {c.threshold})".replace(", not )", ")")
-    return f"{name} ({c.figure:.3g} {rel} {bound:.3g}{units})"
+        return f"{name} ({c.figure:.3g}{units}, not {c.threshold}{at})".replace(", not )", ")")
+    return f"{name} ({c.figure:.3g} {rel} {bound:.3g}{units}{at})"
 
 
 def gate_warning(
