@@ -300,7 +300,9 @@ def test_render_warns_of_the_failed_default_gates(
     lines = [ln for ln in result.stderr.splitlines() if "fails gates" in ln]
     assert len(lines) == 1, result.stderr
     assert lines[0].startswith(f"warning: {loose}: fails gates ")
-    assert "first_step (" in lines[0] and "m/s)" in lines[0]
+    assert (
+        "first_step (" in lines[0] and "m/s at 0 s)" in lines[0]
+    )  # the failed gate names its time
     assert "visibility" not in lines[0] and "acc_linear" not in lines[0]
 
 
@@ -339,7 +341,7 @@ def test_render_warns_of_a_failed_default_visibility_gate(
     lines = [ln for ln in result.stderr.splitlines() if "fails gates" in ln]
     assert len(lines) == 1, result.stderr
     # never in sight (0.04 visible at best): failed whatever the share
-    assert "visibility.ann.head.share_below (0.04, not >= 0.95 on some frame)" in lines[0]
+    assert "visibility.ann.head.share_below (0.04, not >= 0.95 on some frame at 0 s)" in lines[0]
     assert "ben.head" not in lines[0]
     summary = json.loads((tmp_path / "o1" / "summary.json").read_text(encoding="utf-8"))
     assert summary["visibility"]["ann.head"]["min"] < 0.5
