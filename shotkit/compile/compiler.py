@@ -37,6 +37,8 @@ from shotkit.geometry.primitives import PointSet, Primitive
 from shotkit.geometry.types import Array, Pose
 from shotkit.moves.height import HeightBand
 from shotkit.moves.horizon import HorizonBand
+from shotkit.moves.side import KeepSide
+from shotkit.moves.vantage import Vantage, line_problem
 from shotkit.scene.shapes import PlaneShape
 from shotkit.scene.world import World
 from shotkit.shotfile import shot as sh
@@ -369,6 +371,34 @@ def _zoom(
     return ZoomSettings.from_fov(fov0, (narrow, wide), z.max_rate)
 
 
+def _cost_names(spec: sh.ShotSpec) -> list[str]:
+    """The name of each secondary entry's cost, in order: its ``name`` or its kind, with
+    the entry's index after a name taken before."""
+    names: list[str] = []
+    for i, s in enumerate(spec.secondary):
+        name = s.name or s.kind
+        names.append(f"{name}{i}" if name in names else name)
+    return names
+
+
+def _line_problems(
+    shot: LoadedShot, secondary: tuple[WeightedCost, ...], world: World, problems: list[str]
+) -> None:
+    """A ``vantage`` whose schedule puts the camera across a ``keep_side`` line (and that
+    says ``across_line: refuse``): a located problem at the vantage entry."""
+    sides = [w.cost for w in secondary if isinstance(w.cost, KeepSide)]
+    if not sides:
+        return
+    locs = {n: shot.secondary_loc(i) for i, n in enumerate(_cost_names(shot.spec))}
+    for w in secondary:
+        if not isinstance(w.cost, Vantage):
+            continue
+        for side in sides:
+            message = line_problem(w.cost, side, world, shot.spec.timing.duration)
+            if message is not None:
+                problems.append(shot.shot_src.problem(locs[w.cost.name], message))
+
+
 def _secondary(
     shot: LoadedShot,
     world: World,
@@ -388,13 +418,8 @@ def _secondary(
     out: list[WeightedCost] = []
     rows: list[InequalitySource] = []
     band = control.distance_band
-    used: set[str] = set()
-    for i, s in enumerate(spec.secondary):
+    for i, (s, name) in enumerate(zip(spec.secondary, _cost_names(spec), strict=True)):
         assert isinstance(s, SecondaryEntry)
-        name = s.name or s.kind
-        if name in used:
-            name = f"{name}{i}"
-        used.add(name)
         loc = shot.secondary_loc(i)
         if loc in shot.broken:
             continue
@@ -566,7 +591,9 @@ def _levels(
 
 
 #: Secondary kinds that already drive the camera's position: no automatic guide beside them.
-_POSITION_DRIVERS = frozenset({"dolly", "crane", "follow_curve", "follow_plan", "move_toward"})
+_POSITION_DRIVERS = frozenset(
+    {"dolly", "crane", "follow_curve", "follow_plan", "move_toward", "vantage"}
+)
 
 
 def _ref_point(world: World, ref: object) -> tuple[str, Array]:
@@ -727,6 +754,7 @@ def compile_shot(shot: LoadedShot) -> Plan:
     task_objects = tuple(dict.fromkeys(o for t in tasks if t for o in t.source.objects))
     # the secondary entries are checked too, so that every problem is told at once
     secondary, entry_rows = _secondary(shot, world, src, task_objects, T_wc0, problems, control)
+    _line_problems(shot, secondary, world, problems)
     beats = _beats(shot, _TaskScene(world, camera, T_cw0, spec.control.zoom), tasks, problems)
     if problems:
         raise SpecError(in_file_order(problems))

@@ -38,6 +38,8 @@ __all__ = [
     "Source",
     "SphereShape",
     "World",
+    "facing_at",
+    "facing_rate",
 ]
 
 
@@ -85,6 +87,61 @@ class SceneObject:
         if self.motion is not None:
             xi[:3] = self.motion.velocity(t)
         return xi
+
+
+#: Horizontal length (m, of a unit axis) under which an object's +x axis defines no facing.
+_MIN_FACING = 1e-6
+
+
+def facing_at(obj: SceneObject, t: float) -> Vec3:
+    """Where the object faces at time ``t``: a unit horizontal vector (3,), world frame.
+
+    An object's facing is its local +x axis, ``R_wo(t) @ (1, 0, 0)``, projected on the
+    horizontal plane (world z up) and normalized. This is the one place a facing is
+    looked up (the ``vantage`` cost, its checks and its metrics all call it): an object
+    that turns changes its ``pose(t)``'s rotation and every user follows.
+
+    Parameters
+    ----------
+    obj : SceneObject
+        A top-level object (its ``T_wo`` is world-from-object).
+    t : float
+        Time (s).
+
+    Returns
+    -------
+    Vec3 (3,)
+        ``(cos psi, sin psi, 0)``, ``psi`` the heading from world +x toward +y.
+
+    Raises
+    ------
+    ValueError
+        The object's +x axis is vertical: it faces no horizontal direction.
+    """
+    x = obj.pose(t)[:3, 0]
+    r = float(np.hypot(x[0], x[1]))
+    if r < _MIN_FACING:
+        raise ValueError(f"{obj.name}: its +x axis is vertical, it faces no horizontal direction")
+    return np.array([x[0] / r, x[1] / r, 0.0])
+
+
+def facing_rate(obj: SceneObject, t: float) -> float:
+    """How fast the object's facing turns at time ``t``: ``d psi / dt`` (rad/s), positive
+    counter-clockwise seen from above.
+
+    The projection of the object's world angular velocity (the rotation part of
+    :meth:`SceneObject.twist`, 0 for an object that only translates) that turns its
+    facing: with ``x = R_wo e_x`` and ``dx/dt = w x x``, ``d psi/dt = (x_h' x dx_h/dt)_z /
+    |x_h|^2``, ``x_h`` the horizontal part of ``x``. :func:`facing_at`'s companion: the
+    vantage cost's feed-forward of a turning subject reads it.
+    """
+    x = obj.pose(t)[:3, 0]
+    w = obj.twist(t)[3:]
+    dx = np.cross(w, x)
+    r2 = float(x[0] * x[0] + x[1] * x[1])
+    if r2 < _MIN_FACING * _MIN_FACING:
+        return 0.0
+    return float(x[0] * dx[1] - x[1] * dx[0]) / r2
 
 
 @dataclass(frozen=True)

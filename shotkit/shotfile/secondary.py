@@ -29,6 +29,7 @@ from shotkit.shotfile.moves import (
 from shotkit.shotfile.planning import FollowPlanSpec
 from shotkit.shotfile.registry import Kinds, SecondaryEntry
 from shotkit.shotfile.rigs import CraneSpec, DollySpec
+from shotkit.shotfile.vantage import VantageSpec
 
 
 class MoveTowardSpec(SecondaryEntry):
@@ -83,6 +84,7 @@ SECONDARY: Kinds[SecondaryEntry] = Kinds(
         MaximizeIntensitySpec,
         MaximizeContrastSpec,
         FollowPlanSpec,
+        VantageSpec,
     ),
     "shotkit.secondary",
 )
