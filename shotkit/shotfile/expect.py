@@ -19,6 +19,7 @@ from pydantic import Field, create_model, model_validator
 from shotkit.shotfile.common import (
     Coord,
     Float,
+    Name,
     NonNegative,
     Positive,
     Ref,
@@ -192,6 +193,26 @@ class SideExpect(CheckEntry):
     side: Literal["left", "right"] = Field(description="seen from the first point to the second")
 
 
+class VantageExpect(CheckEntry):
+    """The camera stays near its vantage about a subject (a ``vantage`` secondary entry)."""
+
+    key: ClassVar[str] = "vantage"
+    key_description: ClassVar[str] = "the camera near the vantage its vantage entry asks for"
+    evaluator: ClassVar[Any] = "shotkit.check.checks.vantage:evaluate"
+
+    within_deg: NonNegative = Field(
+        10.0,
+        description="largest angle (degrees) at the subject between the camera's direction"
+        " and the vantage's (vantage_error_deg)",
+    )
+    after: NonNegative = Field(0.0, description="settle time (s) before the check applies")
+    entry: Name | None = Field(
+        None,
+        description="the vantage entry, by its name (default: its kind, vantage), when the"
+        " shot has several",
+    )
+
+
 class GoldenTolerance(Strict):
     """How far a run may be from its golden and still match."""
 
@@ -228,6 +249,7 @@ BUILTIN_CHECKS: tuple[Check, ...] = (
     Check.of(HorizonExpect),
     Check.of(HoldExpect),
     Check.of(SideExpect),
+    Check.of(VantageExpect),
 )
 
 
@@ -245,6 +267,7 @@ class ExpectBase(Strict):
         horizon: HorizonExpect | None
         hold: HoldExpect | None
         side: SideExpect | None
+        vantage: VantageExpect | None
         defaults: bool
         golden: GoldenTolerance
 

@@ -3,7 +3,7 @@
 # front (45 degrees round to its left) and goes round it to behind it over 5 s, from
 # t = 1 s, while a framing task holds the figure's head on the frame's centre line.
 name: vantage_round_to_behind
-scene: ../../scenes/vantage_walker.yaml
+scene: ../../scenes/vantage_figure.yaml
 camera:
   fov: 50
   resolution: [640, 480]
@@ -24,3 +24,5 @@ secondary:
     duration: 5.0
 control:
   gain: 1.5
+expect:
+  vantage: {within_deg: 5}   # the largest angle off the eased vantage, all the way round

@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../schemas/scene.schema.json
-# A figure that faces +x (its local +x axis: the facing the vantage reads), a nose on its
-# head that shows which way it looks, and a walker that does the same while it walks +x.
+# A figure that faces +x (its local +x axis: the facing a vantage reads), with a nose on
+# its head that shows which way it looks, on a floor with two posts for reference.
 objects:
   - name: figure
     shape: {kind: capsule, radius: 0.25, height: 1.7}
@@ -8,8 +8,8 @@ objects:
     material: {color: [0.25, 0.45, 0.75]}
     anchors: {head: [0.0, 0.0, 0.6]}
   - name: figure_nose
-    shape: {kind: box, size: [0.2, 0.08, 0.08]}
-    pose: {position: [0.3, 0.0, 0.6]}
+    shape: {kind: box, size: [0.3, 0.1, 0.1]}
+    pose: {position: [0.3, 0.0, 0.55]}
     attached_to: figure
     material: {color: [0.9, 0.3, 0.15]}
     obstacle: false
