@@ -1766,6 +1766,33 @@ ADDITIONS: dict[str, tuple[str, Edit]] = {
         ),
     ),
     "HorizonExpect": ("positioning", _put(("shot", "expect", "horizon"), {"max": 1.0})),
+    "VantageExpect": ("positioning", _put(("shot", "expect", "vantage"), {"within_deg": 10.0})),
+    "VantageSpec": (  # the board faces +x: the camera starts near its -60 deg
+        "positioning",
+        _append(
+            "shot.secondary",
+            {"kind": "vantage", "subject": "board", "azimuth_deg": -60.0, "elevation_deg": 15.0,
+             "distance": 2.5},
+        ),
+    ),
+    "VantageValue": (
+        "positioning",
+        _append(
+            "shot.secondary",
+            {"kind": "vantage", "subject": "board", "from": {"vantage": "profile_right"},
+             "to": {"azimuth_deg": -30.0, "elevation_deg": 20.0, "distance": 2.0},
+             "start": 0.1, "duration": 0.3},
+        ),
+    ),
+    "VantageKey": (
+        "positioning",
+        _append(
+            "shot.secondary",
+            {"kind": "vantage", "subject": "board.tl", "way": "decreasing", "keys": [
+                {"at": 0.0, "vantage": "three_quarter_front_right"},
+                {"at": 0.2, "azimuth_deg": -120.0, "elevation_deg": -10.0, "distance": 3.0}]},
+        ),
+    ),
     "HoldExpect": ("deadzone_follow", _put(("shot", "expect", "hold"), {"task": "head"})),
     "GradientSpec": (
         "positioning",
