@@ -87,6 +87,7 @@ nav:
       - Control and profiles: guide/control.md
       - Secondary tasks: guide/secondary.md
       - Camera moves: guide/moves.md
+      - Vantage: guide/vantage.md
       - Timing, stop, output: guide/output.md
       - Expectations: guide/expect.md
       - Sequences: guide/sequences.md
