@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import sys
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +25,7 @@ from shotkit.geometry import se3
 from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.primitives import PointSet
 from shotkit.geometry.rotations import look_at
+from shotkit.geometry.so3 import so3_exp
 from shotkit.scene.world import BoxShape, SceneObject, Source, World
 from shotkit.tasks.control import ControlSettings
 from shotkit.tasks.gain import ConstantGain
@@ -595,6 +597,31 @@ def walking_pair_shot(
             "other_at": [0.8, 0.6],
         },
     }
+
+
+# ----------------------------------------------------------------------------- turning
+# Objects only translate today; a subject that turns is this (the facing lookups and the
+# vantage feed-forward are tested with it).
+
+
+@dataclass(frozen=True)
+class Turning(SceneObject):
+    """A test object that turns about the world z at ``rate`` (rad/s) and walks along
+    ``velocity``: the pose and twist a turning subject will have."""
+
+    rate: float = 0.0
+    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def pose(self, t: float) -> np.ndarray:
+        T = self.T_wo.copy()
+        T[:3, :3] = so3_exp(np.array([0.0, 0.0, self.rate * t])) @ self.T_wo[:3, :3]
+        T[:3, 3] = self.T_wo[:3, 3] + np.asarray(self.velocity) * t
+        return T
+
+    def twist(self, t: float) -> np.ndarray:
+        p = self.pose(t)[:3, 3]
+        w = np.array([0.0, 0.0, self.rate])
+        return np.r_[np.asarray(self.velocity) - np.cross(w, p), w]
 
 
 # ----------------------------------------------------------------------------- glTF validator

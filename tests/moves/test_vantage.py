@@ -4,7 +4,6 @@ the builder's defaults and the 180-degree line check."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -26,8 +25,9 @@ from shotkit.moves.vantage import (
     unwrap_azimuths,
 )
 from shotkit.scene.motion import LinePath
-from shotkit.scene.world import BoxShape, SceneObject, World, facing_at, facing_rate
+from shotkit.scene.world import BoxShape, SceneObject, World
 from shotkit.shotfile.vantage import VantageSpec
+from tests.conftest import Turning
 
 HEAD = np.array([0.0, 0.0, 1.5])
 
@@ -44,26 +44,6 @@ def _figure(yaw_deg: float = 0.0, motion: Any = None, position=(0.0, 0.0, 0.0)) 
     return SceneObject("fig", BoxShape(np.full(3, 0.3)), T, motion=motion, anchors={"head": HEAD})
 
 
-@dataclass(frozen=True)
-class Turning(SceneObject):
-    """A test object that turns about the world z at ``rate`` (rad/s) and walks along
-    ``velocity``: the pose and twist a turning subject will have."""
-
-    rate: float = 0.0
-    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)
-
-    def pose(self, t: float) -> np.ndarray:
-        T = self.T_wo.copy()
-        T[:3, :3] = exp_so3(np.array([0.0, 0.0, self.rate * t])) @ self.T_wo[:3, :3]
-        T[:3, 3] = self.T_wo[:3, 3] + np.asarray(self.velocity) * t
-        return T
-
-    def twist(self, t: float) -> np.ndarray:
-        p = self.pose(t)[:3, 3]
-        w = np.array([0.0, 0.0, self.rate])
-        return np.r_[np.asarray(self.velocity) - np.cross(w, p), w]
-
-
 def _fixed(az_deg: float, el_deg: float = 0.0, d: float = 3.0) -> VantageSchedule:
     return VantageSchedule((VantageKey(0.0, math.radians(az_deg), math.radians(el_deg), d),))
 
@@ -74,30 +54,6 @@ def _cost(world: World, schedule: VantageSchedule, **kw: Any) -> Vantage:
 
 def _at(p) -> np.ndarray:
     return look_at(np.asarray(p, dtype=float), HEAD)
-
-
-# ----------------------------------------------------------------------------- facing
-
-
-def test_facing_is_the_horizontal_local_x_axis():
-    np.testing.assert_allclose(facing_at(_figure(), 0.0), [1.0, 0.0, 0.0])
-    np.testing.assert_allclose(facing_at(_figure(90.0), 0.0), [0.0, 1.0, 0.0], atol=1e-15)
-    T = np.eye(4)
-    T[:3, :3] = exp_so3(np.array([0.0, -math.radians(30.0), 0.0]))  # nose tilted up 30 deg
-    tilted = SceneObject("t", BoxShape(np.ones(3)), T)
-    np.testing.assert_allclose(facing_at(tilted, 0.0), [1.0, 0.0, 0.0], atol=1e-15)
-    T[:3, :3] = exp_so3(np.array([0.0, -math.pi / 2, 0.0]))  # +x straight up
-    with pytest.raises(ValueError, match="vertical"):
-        facing_at(SceneObject("up", BoxShape(np.ones(3)), T), 0.0)
-
-
-def test_facing_rate_is_the_turn_rate_about_the_vertical():
-    assert facing_rate(_figure(30.0), 1.0) == 0.0  # objects do not turn (yet)
-    spin = Turning("fig", BoxShape(np.ones(3)), _yaw(20.0), rate=0.7)
-    assert facing_rate(spin, 2.0) == pytest.approx(0.7)
-    f = [facing_at(spin, t) for t in (1.999, 2.001)]
-    psi = [math.atan2(v[1], v[0]) for v in f]
-    assert (psi[1] - psi[0]) / 0.002 == pytest.approx(0.7, rel=1e-9)
 
 
 # ----------------------------------------------------------------------------- angles
@@ -332,26 +288,6 @@ def test_the_builder_refuses_a_start_at_the_subject():
     T[:3, 3] = HEAD
     with pytest.raises(EntryProblem, match="starts at the subject"):
         build_vantage(_spec(vantage="front"), world, name="v", start=T)
-
-
-@pytest.mark.parametrize(
-    ("fields", "match"),
-    [
-        ({}, "one form"),
-        ({"vantage": "front", "keys": [{"at": 0, "vantage": "front"}]}, "one form"),
-        ({"vantage": "front", "azimuth_deg": 10}, "not both"),
-        ({"from": {"vantage": "front"}, "duration": 2}, "from, to and duration"),
-        ({"vantage": "front", "duration": 2}, "change"),
-        ({"keys": [{"at": 0, "vantage": "front", "elevation_deg": 85}]}, "less than or equal"),
-        ({"keys": [{"at": 1, "vantage": "front"}, {"at": 1, "vantage": "behind"}]}, "increasing"),
-        ({"keys": [{"at": 0}]}, "vantage"),
-        ({"keys": [{"at": 0, "vantage": "front"}], "distance": 2}, "each key"),
-        ({"vantage": "sideways"}, "front"),
-    ],
-)
-def test_the_file_model_refuses(fields, match):
-    with pytest.raises(ValueError, match=match):
-        _spec(**fields)
 
 
 # ----------------------------------------------------------------------------- the line
