@@ -346,3 +346,41 @@ def test_the_compiler_refuses_a_vantage_across_a_keep_side_line():
     data["secondary"][1]["across_line"] = "stop"  # type: ignore[index]
     plan = compile_shot(load_shot_data(data))
     assert [w.cost.name for w in plan.secondary] == ["keep_side", "vantage"]
+
+
+# ----------------------------------------------------------------------------- closed loop
+
+
+def test_the_camera_goes_round_the_subject_not_along_the_chord():
+    """Front to behind (180 degrees, way increasing) under the cinematic defaults with a
+    point task holding the head: the camera passes the subject's left profile at the set
+    distance (a chord would pass through the subject), and ends behind it."""
+    from shotkit.api import compile_shot, load_shot_data, simulate
+
+    data = {
+        "name": "round",
+        "scene": {
+            "objects": [
+                {"name": "fig", "shape": {"kind": "capsule", "radius": 0.25, "height": 1.7},
+                 "pose": {"position": [0.0, 0.0, 0.85]}, "anchors": {"head": [0.0, 0.0, 0.6]}},
+            ]
+        },
+        "camera": {"fov": 50, "position": [3.0, 0.0, 1.45], "look_at": [0.0, 0.0, 1.45]},
+        "timing": {"duration": 8.0, "dt": 0.02},
+        "task": [{"kind": "point", "point": "fig.head", "desired": {"fraction": [[0.5, 0.5]]}}],
+        "secondary": [
+            {"kind": "vantage", "subject": "fig.head", "way": "increasing",
+             "from": {"vantage": "front"}, "to": {"vantage": "behind"},
+             "start": 0.5, "duration": 6.0},
+        ],
+    }  # fmt: skip
+    traj = simulate(compile_shot(load_shot_data(data)))
+    az = traj.metrics["vantage_azimuth_deg"]
+    dist = traj.metrics["vantage_distance"]
+    assert dist.min() > 2.9 and dist.max() < 3.1  # on the sphere all the way
+    assert np.any(np.abs(az - 90.0) < 2.0)  # through the left profile
+    assert not np.any((az < -5.0) & (az > -175.0))  # never on the right
+    assert abs(abs(az[-1]) - 180.0) < 1.0
+    # mid-move the cinematic 3 m/s^2 bound binds (2.9 m/s round 3 m): a lag of 6 degrees
+    assert traj.metrics["vantage_error_deg"].max() < 8.0
+    assert traj.metrics["vantage_error_deg"][-1] < 1.0
