@@ -3,6 +3,8 @@
 - ``diff.png``: a bird's-eye view of the golden and the current camera path, the
   position error over time, and the visibility of the checked targets over time (not
   written without a golden and a measured visibility: nothing to show);
+- ``failures.png``: when a failed check has a worst time, the camera's speed and
+  acceleration over the shot with each such failure flagged in red at its time;
 - ``worst_<check>.png``: the frame at the worst step of each failed per-step check
   (visibility, framing, clearance, distance, side), rendered from the current run,
   with the desired and actual image positions, the error between them and the
@@ -87,6 +89,54 @@ def diff_plot(
             ax2.legend(loc="best")
         else:
             _note(ax2, "no visibility measured")
+        return save_figure(fig, path)
+
+
+def failures_plot(path: Path, failed: Sequence[CheckResult], traj: Trajectory) -> Path | None:
+    """Draw ``failures.png``: the camera centre's speed (m/s) and the measured linear
+    acceleration (m/s^2) over the shot, each failed check with a worst time a red line
+    at that time, named. None (nothing written) when no failed check has a time.
+
+    Parameters
+    ----------
+    failed : sequence of CheckResult
+        The failed checks (those without ``worst_time`` are left out).
+    traj : Trajectory
+        The measured run (its ``acc_linear`` metric, when measured, is drawn).
+    """
+    timed = sorted((r for r in failed if r.worst_time is not None), key=lambda r: r.worst_time or 0)
+    if not timed or traj.n < 2:
+        return None
+    from shotkit.plots._base import (  # start-up: matplotlib loads for a failure only
+        new_figure,
+        save_figure,
+        style,
+    )
+
+    p = traj.positions
+    speed = np.linalg.norm(np.diff(p, axis=0), axis=1) / np.diff(traj.t)
+    mid = 0.5 * (traj.t[:-1] + traj.t[1:])
+    acc = traj.metrics.get("acc_linear")
+    with style():
+        fig = new_figure((10.0, 4.2))
+        ax_v, ax_a = fig.subplots(2, 1, sharex=True)
+        ax_v.plot(mid, speed, color="0.25", lw=1.2)
+        ax_v.set_ylabel("speed (m/s)")
+        if acc is not None and np.isfinite(acc).any():
+            ok = np.isfinite(acc)
+            ax_a.plot(traj.t[ok], acc[ok], color="0.25", lw=1.2)
+        ax_a.set_ylabel("acceleration (m/s^2)")
+        ax_a.set_xlabel("t (s)")
+        for k, res in enumerate(timed):
+            t = float(res.worst_time or 0.0)
+            for ax in (ax_v, ax_a):
+                ax.axvline(t, color="tab:red", lw=1.4, alpha=0.85)
+            ax_v.annotate(
+                f"{res.name} ({t:.2f} s)", (t, 1.0), xycoords=("data", "axes fraction"),
+                xytext=(3, -12 - 11 * (k % 4)), textcoords="offset points", color="tab:red",
+                fontsize=8,
+            )  # fmt: skip
+        ax_v.set_title(f"{traj.name}: the failed checks at their times")
         return save_figure(fig, path)
 
 

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Any
 
 from shotkit.api import compile_shot, shot_inputs, simulate
 from shotkit.atomicfile import write_texts
-from shotkit.check.artifacts import diff_plot, worst_frames
+from shotkit.check.artifacts import diff_plot, failures_plot, worst_frames
 from shotkit.check.expectations import CheckResult, evaluate, visibility_targets
 from shotkit.check.golden import (
     Golden,
@@ -264,6 +264,8 @@ def check_task(run: CheckRun, folder: Path) -> CheckOutcome:
             sub / "diff.png", path, None if golden is None else golden.path, mtraj, plan.name
         ):
             artifacts.append("check/diff.png")
+        if failures_plot(sub / "failures.png", failed, mtraj):
+            artifacts.append("check/failures.png")
         for p in worst_frames(sub, failed, plan, mtraj):
             artifacts.append(f"check/{p.name}")
     return CheckOutcome(checks, artifacts, texts)
