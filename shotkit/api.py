@@ -21,7 +21,7 @@ from shotkit.errors import OutputError, SpecError, UsageError
 from shotkit.geometry import se3
 from shotkit.geometry.pinhole import zoomed_vfov
 from shotkit.limits import Limits
-from shotkit.measure import MeasureOptions, measure
+from shotkit.measure import measure
 from shotkit.outdir import TaskFolders, add_to_marker, output_folder, write_marker
 from shotkit.parallel import Task, run_tasks
 from shotkit.report import build_report
@@ -39,7 +39,13 @@ from shotkit.shotfile.yamlio import load_yaml
 from shotkit.sim.simulate import simulate as closed_loop
 from shotkit.sim.stack import evaluate_tasks
 from shotkit.sinks import Progress, RenderJob, shot_summary, write_outputs
-from shotkit.sinks.output_plan import OutputFlags, OutputPlan, output_visibility, resolve_outputs
+from shotkit.sinks.output_plan import (
+    OutputFlags,
+    OutputPlan,
+    measure_options,
+    output_visibility,
+    resolve_outputs,
+)
 from shotkit.tasks.control import control_law
 from shotkit.tasks.linalg import pinv
 from shotkit.tasks.zoom import ZoomSettings
@@ -310,7 +316,7 @@ def execute_run(
     measured = measure(
         traj,
         plan,
-        MeasureOptions(visibility=run.outputs.visibility),
+        measure_options(run.outputs),
         progress=_phase(progress, "visibility"),
     )
     job = RenderJob.of(

@@ -13,7 +13,10 @@ compute, added to its Trajectory before any output is written.
   an anchor's part of it: ``object.anchor``) in the output
   frames (``shotkit.render.visibility``: two segmentation passes per frame, OpenGL),
   spread onto control steps (the smallest fraction among a step's frames, NaN for a
-  step without a frame).
+  step without a frame);
+- the composition of the subjects :class:`~shotkit.composition.CompositionAsk` names
+  (``headroom:<s>``, ``lead_room:<s>``, ``thirds:<s>``... ``balance:<a>+<b>``,
+  ``shotkit.composition``), only when asked: pure numpy, per step.
 
 The plots, the CSV, the ``.npz`` and the summary then read one Trajectory. The per-frame
 fractions are kept beside it (:class:`Measured`) because the summary reports frames
@@ -30,6 +33,7 @@ import numpy as np
 
 from shotkit.camera.lens import FOCAL_METRIC, FOCUS_METRIC
 from shotkit.compile.plan import Plan
+from shotkit.composition import CompositionAsk, composition_metrics
 from shotkit.geometry.types import Array
 from shotkit.scene.regions import Region
 from shotkit.sim.motion import motion_metrics
@@ -54,12 +58,15 @@ class MeasureOptions:
         Objects (a string) or parts of them (:class:`~shotkit.scene.regions.Region`)
         whose visible fraction is measured in the output frames (needs OpenGL when not
         empty); the metric is ``visibility:<name>``.
+    composition : CompositionAsk
+        Subjects (and pairs) whose composition is measured (none: no metric added).
     """
 
     clearance: bool = True
     motion: bool = True
     lens: bool = True
     visibility: tuple[str | Region, ...] = ()
+    composition: CompositionAsk = field(default_factory=CompositionAsk)
 
 
 @dataclass(frozen=True)
@@ -129,6 +136,8 @@ def measure(
         focus = plan.lens.focus(plan.world, traj.T_wc, traj.t)
         if focus is not None:
             metrics[FOCUS_METRIC] = focus
+    if options.composition:
+        metrics.update(composition_metrics(traj, plan, options.composition))
     times: Array = np.zeros(0)
     fractions: dict[str, Array] = {}
     if options.visibility:

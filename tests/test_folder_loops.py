@@ -29,7 +29,7 @@ LAYERS: list[set[str]] = [
     {"constraints", "moves", "render"},
     {"planning", "rigs"},
     {"compile"},
-    {"lighting", "sim"},
+    {"composition", "lighting", "sim"},
     {"export", "measure", "plots"},
     {"edit", "sinks"},
     {"report"},

@@ -25,14 +25,14 @@ from shotkit.check.golden import (
 )
 from shotkit.errors import GoldenError, OutputError, SolveError, UsageError
 from shotkit.geometry.lens import fov_deg
-from shotkit.measure import MeasureOptions, measure
+from shotkit.measure import measure
 from shotkit.outdir import TaskFolders, _reason, output_folder, write_marker
 from shotkit.parallel import Task, run_tasks
 from shotkit.scene.regions import Region
 from shotkit.shotfile.expect import ExpectSpec, GoldenTolerance
 from shotkit.shotfile.load import LoadedShot
 from shotkit.sinks import RenderJob, shot_summary, write_outputs
-from shotkit.sinks.output_plan import check_outputs
+from shotkit.sinks.output_plan import check_outputs, measure_options
 
 if TYPE_CHECKING:
     from shotkit.compile.plan import Plan
@@ -209,7 +209,7 @@ def check_task(run: CheckRun, folder: Path) -> CheckOutcome:
     except SolveError as exc:
         unsolved = CheckResult("solved", None, "solved", False, str(exc).splitlines()[0])
         return CheckOutcome([unsolved], [], None, solved=False)
-    measured = measure(traj, plan, MeasureOptions(visibility=run.outputs.visibility))
+    measured = measure(traj, plan, measure_options(run.outputs))
     job = RenderJob.of(measured, plan, run.outputs, run.source)
     done = write_outputs(job, folder)
     summary = shot_summary(done)

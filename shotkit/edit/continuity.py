@@ -73,7 +73,6 @@ and returns the results in time order.
 
 from __future__ import annotations
 
-import bisect
 import itertools
 import math
 from collections.abc import Sequence
@@ -82,6 +81,7 @@ from typing import Any
 
 import numpy as np
 
+from shotkit.geometry.composition import SHOT_SIZE_BOUNDS, SHOT_SIZES, shot_size
 from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.se3 import inv
 from shotkit.geometry.types import Pose, Twist, Vec3
@@ -115,18 +115,6 @@ __all__ = [
 
 #: The gates' rule names, in the order their results are listed at one time.
 RULES = ("line_of_action", "thirty_degree", "screen_direction", "cut_spacing")
-#: The shot sizes, widest first (index = step on the scale).
-SHOT_SIZES = (
-    "extreme_long",
-    "long",
-    "medium_long",
-    "medium",
-    "medium_close_up",
-    "close_up",
-    "extreme_close_up",
-)
-#: Lower bounds of ``r`` (screen height / frame height) of each size after the first.
-SHOT_SIZE_BOUNDS = (0.35, 1.2, 2.0, 3.0, 4.3, 7.0)
 #: Relative slack on a time read off a trajectory (s): a cut on the last step is inside.
 _TIME_EPS = 1e-9
 #: Depth (m) in front of a camera under which a point is not seen.
@@ -449,11 +437,6 @@ def screen_height(side: CutSide, subject: Subject) -> float | None:
     if Z <= _NEAR:
         return None
     return side.camera.fy * subject.height / (Z * side.camera.height)
-
-
-def shot_size(r: float) -> str:
-    """The shot size (:data:`SHOT_SIZES`) of a screen-height fraction ``r`` (module doc)."""
-    return SHOT_SIZES[bisect.bisect_right(SHOT_SIZE_BOUNDS, r)]
 
 
 def _result(cut: Cut, rule: str, ok: bool, figure: float | None, **kw: Any) -> ContinuityResult:

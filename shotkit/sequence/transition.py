@@ -40,7 +40,7 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from shotkit.compile.plan import Beat, BeatTrigger, Plan
 from shotkit.constraints.clearance import clearance
-from shotkit.measure import MeasureOptions, measure
+from shotkit.measure import measure
 from shotkit.outdir import output_folder, write_marker
 from shotkit.render.sampling import sample_poses
 from shotkit.rigs.crane import Crane
@@ -49,7 +49,7 @@ from shotkit.sequence.choose import Pick, Shown
 from shotkit.shotfile.load_sequence import LoadedSequence
 from shotkit.sim.simulate import SimState, simulate_run
 from shotkit.sinks import RenderJob, write_outputs
-from shotkit.sinks.output_plan import OutputFlags, resolve_outputs
+from shotkit.sinks.output_plan import OutputFlags, measure_options, resolve_outputs
 from shotkit.trajectory import Trajectory
 
 if TYPE_CHECKING:
@@ -194,7 +194,7 @@ def _write_run(
     plan = shot.plan
     flags = OutputFlags(size=size, frames=True, frames_every=1)
     outputs = resolve_outputs(shot.loaded.spec, flags, plan)
-    measured = measure(traj, plan, MeasureOptions(visibility=outputs.visibility))
+    measured = measure(traj, plan, measure_options(outputs))
     with output_folder(folder, plan.name) as tmp:
         done = write_outputs(RenderJob.of(measured, plan, outputs, str(shot.loaded.path)), tmp)
         write_marker(tmp, plan.name, done.written)

@@ -12,7 +12,7 @@ from the registry.
 from __future__ import annotations
 
 import sys
-from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal
+from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal, get_args
 
 from pydantic import Field, create_model, model_validator
 
@@ -20,6 +20,7 @@ from shotkit.shotfile.common import (
     Coord,
     Float,
     NonNegative,
+    ObjectRef,
     Positive,
     Ref,
     Strict,
@@ -192,6 +193,144 @@ class SideExpect(CheckEntry):
     side: Literal["left", "right"] = Field(description="seen from the first point to the second")
 
 
+#: The shot sizes by name, widest first (``geometry.composition.SHOT_SIZES``).
+ShotSizeName = Literal[
+    "extreme_long",
+    "long",
+    "medium_long",
+    "medium",
+    "medium_close_up",
+    "close_up",
+    "extreme_close_up",
+]
+#: A frame fraction a composition bound takes (a negative headroom: the head is cut).
+FrameFraction = Annotated[Float, Field(ge=-1, le=2)]
+
+
+class _Composition(CheckEntry):
+    """The fields every composition check has (``docs/guide/composition.md``)."""
+
+    after: NonNegative = Field(0.0, description="settle time (s) before the check applies")
+
+
+class HeadroomExpect(_Composition):
+    """The space above a subject's head in the frame: the fraction of the frame height
+    between the top of its image and the frame top (``headroom:<subject>``)."""
+
+    key: ClassVar[str] = "headroom"
+    key_description: ClassVar[str] = "space above a subject's image (frame heights) in a range"
+    evaluator: ClassVar[Any] = "shotkit.check.checks.headroom:evaluate"
+
+    subject: ObjectRef = Field(description="the object (with its attached parts) measured")
+    min: FrameFraction | None = Field(None, description="least headroom (frame heights)")
+    max: FrameFraction | None = Field(None, description="largest headroom (frame heights)")
+
+    @model_validator(mode="after")
+    def _bounds(self) -> HeadroomExpect:
+        _check_bounds(self.min, self.max)
+        return self
+
+
+class LeadRoomExpect(_Composition):
+    """The room ahead of a subject: of the frame width left free beside its image, the
+    share in the direction it moves (or, standing, faces), ``lead_room:<subject>``; the
+    steps where it faces along the line of sight are not counted."""
+
+    key: ClassVar[str] = "lead_room"
+    key_description: ClassVar[str] = "share of the free frame width ahead of a subject"
+    evaluator: ClassVar[Any] = "shotkit.check.checks.lead_room:evaluate"
+
+    subject: ObjectRef = Field(description="the object (with its attached parts) measured")
+    min: FrameFraction | None = Field(
+        None, description="least share ahead (0.5: centred; 2/3: on the third behind)"
+    )
+    max: FrameFraction | None = Field(None, description="largest share ahead")
+
+    @model_validator(mode="after")
+    def _bounds(self) -> LeadRoomExpect:
+        _check_bounds(self.min, self.max)
+        return self
+
+
+class ThirdsExpect(_Composition):
+    """A subject's eyes near the rule of thirds (its anchor ``eyes``, else the point at
+    0.9 of its height): the distance to the nearest third line or intersection."""
+
+    key: ClassVar[str] = "thirds"
+    key_description: ClassVar[str] = "a subject's eyes near a third line or intersection"
+    evaluator: ClassVar[Any] = "shotkit.check.checks.thirds:evaluate"
+
+    subject: ObjectRef = Field(description="the object whose eyes are placed")
+    within: Unit = Field(description="largest distance (frame fractions)")
+    to: Literal["line", "point"] = Field(
+        "line",
+        description="the nearest third line ('thirds:<subject>') or intersection"
+        " ('thirds_point:<subject>')",
+    )
+
+
+class ShotSizeExpect(_Composition):
+    """The shot size a subject's height in the frame names (``screen_height:<subject>``,
+    the table of ``docs/guide/composition.md``): one size, or a range of them."""
+
+    key: ClassVar[str] = "shot_size"
+    key_description: ClassVar[str] = "the shot size of a subject's height in frame"
+    evaluator: ClassVar[Any] = "shotkit.check.checks.shot_size:evaluate"
+
+    subject: ObjectRef = Field(description="the object (with its attached parts) measured")
+    is_: ShotSizeName | None = Field(None, alias="is", description="the one size")
+    range: tuple[ShotSizeName, ShotSizeName] | None = Field(
+        None, description="[widest, tightest]: the sizes allowed, both included"
+    )
+
+    @model_validator(mode="after")
+    def _one(self) -> ShotSizeExpect:
+        if (self.is_ is None) == (self.range is None):
+            raise ValueError("give is or range")
+        if self.range is not None:
+            order = list(get_args(ShotSizeName))
+            if order.index(self.range[1]) < order.index(self.range[0]):
+                raise ValueError("range: the first size must be the wider one")
+        return self
+
+    @property
+    def sizes(self) -> tuple[str, str]:
+        """``(widest, tightest)`` allowed."""
+        if self.is_ is not None:
+            return (self.is_, self.is_)
+        assert self.range is not None
+        return self.range
+
+
+class BalanceExpect(_Composition):
+    """A two-shot's balance: the image-weighted centre of two subjects' images (each its
+    area in frame) about the frame centre, in frame widths (``balance:<a>+<b>``)."""
+
+    key: ClassVar[str] = "balance"
+    key_description: ClassVar[str] = "two subjects' image weight about the frame centre"
+    evaluator: ClassVar[Any] = "shotkit.check.checks.balance:evaluate"
+
+    subjects: tuple[ObjectRef, ObjectRef] = Field(description="the two objects")
+    within: Unit = Field(description="largest |balance| (frame widths; 0: balanced)")
+
+    @model_validator(mode="after")
+    def _two(self) -> BalanceExpect:
+        if self.subjects[0] == self.subjects[1]:
+            raise ValueError("subjects: give two different objects")
+        return self
+
+
+def _check_bounds(lo: float | None, hi: float | None) -> None:
+    if lo is None and hi is None:
+        raise ValueError("give min, max or both")
+    if lo is not None and hi is not None and hi < lo:
+        raise ValueError("max is below min")
+
+
+#: The composition checks (their subjects are measured: ``composition_subjects``).
+COMPOSITION_CHECKS = (HeadroomExpect, LeadRoomExpect, ThirdsExpect, ShotSizeExpect)
+
+
 class GoldenTolerance(Strict):
     """How far a run may be from its golden and still match."""
 
@@ -228,6 +367,11 @@ BUILTIN_CHECKS: tuple[Check, ...] = (
     Check.of(HorizonExpect),
     Check.of(HoldExpect),
     Check.of(SideExpect),
+    Check.of(HeadroomExpect),
+    Check.of(LeadRoomExpect),
+    Check.of(ThirdsExpect),
+    Check.of(ShotSizeExpect),
+    Check.of(BalanceExpect),
 )
 
 
@@ -245,6 +389,11 @@ class ExpectBase(Strict):
         horizon: HorizonExpect | None
         hold: HoldExpect | None
         side: SideExpect | None
+        headroom: HeadroomExpect | None
+        lead_room: LeadRoomExpect | None
+        thirds: ThirdsExpect | None
+        shot_size: ShotSizeExpect | None
+        balance: BalanceExpect | None
         defaults: bool
         golden: GoldenTolerance
 

@@ -363,6 +363,13 @@ class OutputSpec(Strict):
         description="objects whose visible fraction is measured per frame (default: the"
         " targets of occlusion tasks)",
     )
+    composition: list[ObjectRef] | None = Field(
+        None,
+        description="objects whose composition is measured per step (headroom, lead room,"
+        " thirds, shot size; the balance of every pair of them) into trajectory.csv and"
+        " plots/composition.png, besides those the expect: composition checks name"
+        " (docs/guide/composition.md)",
+    )
     visibility_threshold: Unit = Field(
         0.95, description="summary counts the frames where a target is less visible"
     )

@@ -9,12 +9,15 @@ from the plan alone whether it runs (``Sink.wanted``) and what it needs installe
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
+from shotkit.composition import CompositionAsk
+from shotkit.measure import MeasureOptions
 from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle, GridLines
 from shotkit.scene.regions import Region, unique
 from shotkit.shotfile.constraints import AvoidOcclusionsSpec  # and predict_occlusions
+from shotkit.shotfile.expect import COMPOSITION_CHECKS
 from shotkit.shotfile.shot import OUTPUTS, GradientSpec, OutputSpec
 
 if TYPE_CHECKING:
@@ -26,7 +29,9 @@ __all__ = [
     "OutputFlags",
     "OutputPlan",
     "check_outputs",
+    "composition_ask",
     "frame_style",
+    "measure_options",
     "output_visibility",
     "rendered_camera",
     "resolve_outputs",
@@ -104,6 +109,8 @@ class OutputPlan:
     settings : tuple of (str, object)
         The registered sink settings (``shotkit.shotfile.shot.OUTPUTS``), each key with
         the shot's validated value (None: not set): read with :meth:`setting`.
+    composition : CompositionAsk
+        The subjects (and pairs) whose composition the run measures (none: nothing).
     """
 
     size: tuple[int, int]
@@ -118,6 +125,7 @@ class OutputPlan:
     clearance_threshold: float = OutputSpec.model_fields["clearance_threshold"].default
     style: FrameStyle | None = None
     settings: tuple[tuple[str, Any], ...] = ()
+    composition: CompositionAsk = field(default_factory=CompositionAsk)
 
     def setting(self, key: str) -> Any:
         """The value of the sink setting ``key`` (its ``OutputEntry`` model), or
@@ -188,6 +196,36 @@ def output_visibility(spec: ShotSpec) -> list[str]:
     return list(dict.fromkeys(names))
 
 
+def composition_ask(spec: ShotSpec) -> CompositionAsk:
+    """The composition a run of ``spec`` measures: the subjects of ``output.composition``
+    (and the balance of every pair of them), then those the ``expect:`` composition
+    checks name, in file order, each once; measured in the shot's frame
+    (``output.size``, else the camera's: ``render --size`` does not change the figures).
+    """
+    listed = [r.object for r in spec.output.composition or []]
+    subjects, pairs = list(listed), []
+    for i, a in enumerate(listed):
+        pairs += [(a, b) for b in listed[i + 1 :] if b != a]
+    expect = spec.expect
+    if expect is not None:
+        for model in COMPOSITION_CHECKS:
+            entry = getattr(expect, model.key, None)
+            if entry is not None:
+                subjects.append(entry.subject.object)
+        if expect.balance is not None:
+            a, b = (r.object for r in expect.balance.subjects)
+            pairs.append((a, b))
+    return CompositionAsk(
+        tuple(dict.fromkeys(subjects)), tuple(dict.fromkeys(pairs)), spec.output.size
+    )
+
+
+def measure_options(outputs: OutputPlan) -> MeasureOptions:
+    """What the measure phase adds for ``outputs``: the visibility and the composition
+    they ask for."""
+    return MeasureOptions(visibility=outputs.visibility, composition=outputs.composition)
+
+
 def resolve_outputs(spec: ShotSpec, flags: OutputFlags, plan: Plan) -> OutputPlan:
     """The outputs of ``shotkit render``: the flags over the shot's ``output:``.
 
@@ -231,6 +269,7 @@ def resolve_outputs(spec: ShotSpec, flags: OutputFlags, plan: Plan) -> OutputPla
         clearance_threshold=out_spec.clearance_threshold,
         style=frame_style(out_spec, flags.overlays),
         settings=sink_settings(out_spec),
+        composition=composition_ask(spec),
     )
 
 
@@ -258,6 +297,7 @@ def check_outputs(
         visibility_threshold=spec.output.visibility_threshold,
         clearance_threshold=spec.output.clearance_threshold,
         settings=sink_settings(spec.output),
+        composition=composition_ask(spec),
     )
 
 

@@ -3,15 +3,27 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Protocol
+
+import numpy as np
 
 from shotkit.compile.plan import Plan
 from shotkit.geometry.types import Array
 from shotkit.shotfile.common import Loc
 from shotkit.trajectory import Trajectory
 
-__all__ = ["CheckResult", "Evaluator", "at_least", "at_most", "fmt", "scene_point"]
+__all__ = [
+    "CheckResult",
+    "Evaluator",
+    "at_least",
+    "at_most",
+    "fmt",
+    "in_bounds",
+    "measured_after",
+    "scene_point",
+    "timed",
+]
 
 
 @dataclass(frozen=True)
@@ -162,3 +174,64 @@ def scene_point(plan: Plan, ref: Any, t: float) -> Array:
     if ref.anchor is None:
         return plan.world.pose(ref.object, t)[:3, 3]
     return plan.world.anchor(ref.object, ref.anchor, t)
+
+
+def measured_after(traj: Trajectory, key: str, after: float) -> tuple[Array, Array] | None:
+    """The finite values (n,) of the metric ``key`` at the steps from ``after`` (s) on,
+    and their times (n,) (s); None when the run has no such metric (not measured)."""
+    a = traj.metrics.get(key)
+    if a is None:
+        return None
+    keep = (traj.t >= after) & np.isfinite(a)
+    return np.asarray(a[keep], dtype=np.float64), np.asarray(traj.t[keep], dtype=np.float64)
+
+
+def in_bounds(
+    name: str,
+    series: tuple[Array, Array] | None,
+    bounds: tuple[float | None, float | None],
+    loc: Loc,
+    what: str,
+) -> list[CheckResult]:
+    """The ``min`` and ``max`` gates (each when given) of a per-step figure.
+
+    Parameters
+    ----------
+    name : str
+        The check's name (``headroom.walker``): the results are ``<name>.min`` and
+        ``<name>.max``.
+    series : (values (n,), times (n,)) or None
+        :func:`measured_after`'s: the counted steps (None or empty: not measured).
+    bounds : (min, max)
+        Each None when not given.
+    loc : tuple
+        The entry's location; each result's is ``(*loc, "min")`` / ``(*loc, "max")``.
+    what : str
+        The figure in words, with its units.
+
+    Returns
+    -------
+    list of CheckResult
+        Each with the time of its worst step (the least value for ``min``, the largest
+        for ``max``).
+    """
+    out: list[CheckResult] = []
+    lo, hi = bounds
+    values, times = series if series is not None else (np.zeros(0), np.zeros(0))
+    for bound, gate, pick in ((lo, at_least, np.argmin), (hi, at_most, np.argmax)):
+        if bound is None:
+            continue
+        key = "min" if gate is at_least else "max"
+        if values.size == 0:
+            out.append(gate(f"{name}.{key}", None, bound, (*loc, key), what))
+            continue
+        k = int(pick(values))
+        res = gate(f"{name}.{key}", float(values[k]), bound, (*loc, key), what)
+        out.append(timed(res, float(times[k])))
+    return out
+
+
+def timed(res: CheckResult, t: float) -> CheckResult:
+    """``res`` with its worst step's time ``t`` (s), named in its message when it failed."""
+    msg = res.message if res.passed else f"{res.message} at t = {fmt(t)} s"
+    return replace(res, message=msg, worst_time=t)
