@@ -6,6 +6,7 @@ from pathlib import Path
 
 from shotkit.plots._base import safe_name
 from shotkit.plots.birdseye import birdseye
+from shotkit.plots.composition import composition, composition_metrics_of
 from shotkit.plots.image import image_paths
 from shotkit.plots.timeseries import (
     ZOOM_RATE_METRIC,
@@ -33,11 +34,13 @@ def series_file_names(traj: Trajectory) -> dict[tuple[str, str], str]:
     measured visibility has plots of its own: ``plot_all``)."""
     names: dict[tuple[str, str], str] = {}
     used: set[str] = set()
+    drawn = set(composition_metrics_of(traj))  # drawn in composition.png
     metrics = [
         k
         for k in traj.metrics
         if not k.startswith(_VISIBILITY_PREFIX)
         and k not in MOTION_METRICS
+        and k not in drawn
         and not (k == ZOOM_RATE_METRIC and traj.fov is not None)  # drawn in fov.png
     ]
     for kind, keys in (("cost", list(traj.costs)), ("metric", metrics)):
@@ -56,7 +59,8 @@ def plot_all(traj: Trajectory, out_dir: str | Path) -> list[Path]:
 
     ``birdseye.png``, ``errors.png``, ``velocities.png``, ``motion.png`` (acceleration
     and jerk), ``image_paths.png``, ``fov.png`` when the shot zooms (field of view and
-    zoom rate), then one
+    zoom rate), ``composition.png`` when it holds composition metrics
+    (``shotkit.composition``), then one
     ``cost_<name>.png`` per secondary cost and one ``metric_<name>.png`` per metric
     (sorted by name), then one ``visibility_<object>.png`` per measured visibility
     (``visibility:<object>`` metrics, from ``shotkit.measure``); the motion metrics
@@ -74,6 +78,8 @@ def plot_all(traj: Trajectory, out_dir: str | Path) -> list[Path]:
     ]
     if traj.fov is not None:
         paths.append(fov(traj, out / "fov.png"))
+    if composition_metrics_of(traj):
+        paths.append(composition(traj, out / "composition.png"))
     for (_, key), name in series_file_names(traj).items():
         paths.append(series(traj, key, out / name))
     for n in visibility_targets(traj):
