@@ -18,7 +18,9 @@ from shotkit.sinks.output_plan import (
     OutputFlags,
     OutputPlan,
     check_outputs,
+    composition_ask,
     frame_style,
+    measure_options,
     resolve_outputs,
 )
 
@@ -177,3 +179,51 @@ def test_check_writes_the_render_files_but_frames_video_and_exports() -> None:
     assert plan.sinks == ("csv", "npz", "summary")
     assert plan.size == (640, 480)  # the camera's: nothing renders
     assert plan.visibility == (corner, Region("board"))  # each name once
+
+
+def _composition_shot(**extra: Any):
+    obj = [{"name": n, "shape": {"kind": "sphere", "radius": 0.2},
+            "pose": {"position": [x, 0.0, 1.0]}} for n, x in (("a", -1), ("b", 0), ("c", 1))]  # fmt: skip
+    data: dict[str, Any] = {
+        "name": "comp",
+        "scene": {"objects": obj},
+        "camera": {"resolution": [320, 240], "position": [0, -4, 1], "look_at": [0, 0, 1]},
+        "timing": {"duration": 0.2},
+        "task": [{"kind": "point", "point": "b", "desired": {"normalized": [[0, 0]]}}],
+        **extra,
+    }
+    return load_shot_data(data)
+
+
+def test_composition_is_measured_only_for_what_the_shot_names() -> None:
+    shot = _composition_shot()
+    assert not composition_ask(shot.spec)  # an existing shot measures nothing new
+    plan = compile_shot(shot)
+    assert not resolve_outputs(shot.spec, OutputFlags(), plan).composition
+    assert not measure_options(check_outputs(shot.spec, plan, [])).composition
+
+
+def test_composition_subjects_from_output_and_expect_in_file_order_once() -> None:
+    shot = _composition_shot(
+        output={"composition": ["c", "a"], "size": [640, 240]},
+        expect={
+            "headroom": {"subject": "b", "min": 0.1},
+            "lead_room": {"subject": "c", "min": 0.5},
+            "balance": {"subjects": ["a", "b"], "within": 0.1},
+        },
+    )
+    ask = composition_ask(shot.spec)
+    assert ask.subjects == ("c", "a", "b")
+    assert ask.pairs == (("c", "a"), ("a", "b"))  # every pair listed, then expect's
+    assert ask.size == (640, 240)  # the shot's frame, whatever render --size says
+    plan = compile_shot(shot)
+    flags = OutputFlags(size=(64, 48))
+    assert resolve_outputs(shot.spec, flags, plan).composition == ask
+    assert measure_options(check_outputs(shot.spec, plan, [])).composition == ask
+
+
+def test_a_composition_subject_not_in_the_scene_is_located() -> None:
+    with pytest.raises(SpecError, match=r"expect\.thirds\.subject.*'nobody'"):
+        _composition_shot(expect={"thirds": {"subject": "nobody", "within": 0.1}})
+    with pytest.raises(SpecError, match=r"output\.composition\[1\].*'ghost'"):
+        _composition_shot(output={"composition": ["a", "ghost"]})
