@@ -182,8 +182,11 @@ def test_check_writes_the_render_files_but_frames_video_and_exports() -> None:
 
 
 def _composition_shot(**extra: Any):
-    obj = [{"name": n, "shape": {"kind": "sphere", "radius": 0.2},
-            "pose": {"position": [x, 0.0, 1.0]}} for n, x in (("a", -1), ("b", 0), ("c", 1))]  # fmt: skip
+    ball = {"kind": "sphere", "radius": 0.2}
+    obj = [
+        {"name": n, "shape": ball, "pose": {"position": [x, 0.0, 1.0]}}
+        for n, x in (("a", -1), ("b", 0), ("c", 1))
+    ]
     data: dict[str, Any] = {
         "name": "comp",
         "scene": {"objects": obj},
