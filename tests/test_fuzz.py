@@ -1767,6 +1767,24 @@ ADDITIONS: dict[str, tuple[str, Edit]] = {
     ),
     "HorizonExpect": ("positioning", _put(("shot", "expect", "horizon"), {"max": 1.0})),
     "HoldExpect": ("deadzone_follow", _put(("shot", "expect", "hold"), {"task": "head"})),
+    "HeadroomExpect": (
+        "positioning", _put(("shot", "expect", "headroom"), {"subject": "board", "min": -1.0})
+    ),
+    "LeadRoomExpect": (
+        "positioning", _put(("shot", "expect", "lead_room"), {"subject": "board", "max": 2.0})
+    ),
+    "ThirdsExpect": (
+        "positioning", _put(("shot", "expect", "thirds"), {"subject": "board", "within": 1.0})
+    ),
+    "ShotSizeExpect": (
+        "positioning",
+        _put(("shot", "expect", "shot_size"),
+             {"subject": "board", "range": ["extreme_long", "extreme_close_up"]}),
+    ),
+    "BalanceExpect": (
+        "positioning",
+        _put(("shot", "expect", "balance"), {"subjects": ["board", "easel"], "within": 1.0}),
+    ),
     "GradientSpec": (
         "positioning",
         _put(("shot", "output", "background"), {"top": [0.2, 0.3, 0.5], "bottom": [0.9, 0.9, 0.9]}),
