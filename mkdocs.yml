@@ -89,6 +89,7 @@ nav:
       - Camera moves: guide/moves.md
       - Timing, stop, output: guide/output.md
       - Expectations: guide/expect.md
+      - Composition: guide/composition.md
       - Sequences: guide/sequences.md
       - Continuity and the score: guide/continuity.md
       - Commands in depth: guide/cli.md
