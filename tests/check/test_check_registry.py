@@ -88,6 +88,7 @@ def _write(tmp_path: Path, travel: str = "{max: 10}") -> Path:
 def test_the_builtin_checks_are_the_keys_of_expect_in_evaluation_order() -> None:
     order = ["converged", "final_error", "visibility", "clearance", "framing", "motion"]
     order += ["distance", "horizon", "hold", "side"]
+    order += ["headroom", "lead_room", "thirds", "shot_size", "balance"]  # composition
     assert [c.key for c in CHECKS] == order
     assert list(ExpectSpec.model_fields) == [*order, "defaults", "golden"]
     assert expect_model() is ExpectSpec
