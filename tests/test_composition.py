@@ -10,8 +10,12 @@ stand on the floor 2 m either side of the axis, ``a`` facing +x (image right).
 
 from __future__ import annotations
 
+import json
 import math
+import subprocess
+import sys
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,6 +24,8 @@ from shotkit.api import compile_shot, load_shot_data, simulate
 from shotkit.composition import CompositionAsk, composition_metrics
 from shotkit.geometry.rotations import look_at
 from shotkit.measure import MeasureOptions, measure
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def _box(name: str, x: float, **kw: object) -> dict[str, object]:
@@ -118,3 +124,21 @@ def test_measure_adds_composition_only_when_asked(two_boxes) -> None:
                    for k in plain)  # fmt: skip
     asked = measure(traj, plan, MeasureOptions(composition=CompositionAsk(("a",)))).trajectory
     assert "headroom:a" in asked.metrics and set(plain) < set(asked.metrics)
+
+
+@pytest.mark.slow
+def test_the_lead_room_example_holds_its_composition_gates(tmp_path) -> None:
+    """``shots/composition/lead_room_walk.yaml`` under ``shotkit check`` (as CI runs it):
+    every gate and its golden hold, the composition figures are those of
+    ``docs/guide/composition.md``."""
+    shot = ROOT / "shots" / "composition" / "lead_room_walk.yaml"
+    cmd = [str(Path(sys.executable).parent / "shotkit"), "check", str(shot)]
+    cmd += ["-o", str(tmp_path / "o"), "--jobs", "1"]  # in this one process (conftest's why)
+    done = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stdout + done.stderr
+    report = json.loads((tmp_path / "o" / "lead_room_walk" / "check.json").read_text())
+    figures = {c["name"]: c["figure"] for c in report["checks"]}
+    assert figures["lead_room.walker.min"] == pytest.approx(0.514, abs=1e-3)
+    assert figures["headroom.walker.min"] == pytest.approx(0.275, abs=1e-3)
+    assert figures["thirds.walker"] < 0.02
+    assert report["passed"]
