@@ -91,6 +91,7 @@ nav:
       - Timing, stop, output: guide/output.md
       - Expectations: guide/expect.md
       - Measuring a camera made elsewhere: guide/measure.md
+      - Composition: guide/composition.md
       - Sequences: guide/sequences.md
       - Continuity and the score: guide/continuity.md
       - Commands in depth: guide/cli.md
