@@ -44,7 +44,7 @@ def test_headroom_in_a_range_with_the_worst_step_named(run) -> None:
     out = _check(run, hr, headroom={"subject": "a", "min": 0.05, "max": 0.2})
     lo, hi = out["headroom.a.min"], out["headroom.a.max"]
     assert not lo.passed and lo.figure == 0.02 and lo.worst_time == pytest.approx(0.06)
-    assert "at t = 0.06 s" in lo.message and lo.loc == ("expect", "headroom", "min")
+    assert "at 0.06 s" in lo.message and lo.loc == ("expect", "headroom", "min")
     assert not hi.passed and hi.figure == 0.3 and hi.worst_time == 0.0
     out = _check(run, hr, headroom={"subject": "a", "min": 0.05, "max": 0.2, "after": 0.07})
     assert out["headroom.a.min"].passed and out["headroom.a.max"].passed  # the last step only
