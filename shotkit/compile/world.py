@@ -11,9 +11,20 @@ from shotkit.camera.lens import Lens
 from shotkit.camera.shake import Impulse, Shake
 from shotkit.geometry.lens import pixel_pitch
 from shotkit.geometry.pinhole import PinholeCamera
-from shotkit.geometry.rotations import pose_from
+from shotkit.geometry.rotations import euler_to_matrix, pose_from
+from shotkit.geometry.so3 import quat_to_matrix
 from shotkit.geometry.types import Array, Pose
 from shotkit.scene.motion import CirclePath, LinePath, Motion, NodePath, Waypoints
+from shotkit.scene.orientation import (
+    DirectionTo,
+    HeadingTrack,
+    KeyedTurn,
+    NodeTurn,
+    Orientation,
+    TravelDirection,
+    WorldLink,
+    heading_of,
+)
 from shotkit.scene.shapes import CapsuleShape, ProxiedShape
 from shotkit.scene.world import (
     BoxShape,
@@ -103,6 +114,50 @@ def _motion(obj: sc.ObjectSpec, tracks: dict[str, Any]) -> Motion | None:
     )
 
 
+def _key_rotation(k: sc.TurnKeySpec) -> Array:
+    """``R_key`` (3, 3) of a turn key: its quaternion, or ``Rz(yaw) Ry(pitch) Rx(roll)``."""
+    if k.quaternion is not None:
+        return quat_to_matrix(np.asarray(k.quaternion, dtype=np.float64))
+    yaw, pitch, roll = (math.radians(a) for a in (k.yaw, k.pitch, k.roll))
+    return euler_to_matrix(np.array([roll, pitch, yaw]), "xyz")
+
+
+def _turn(
+    obj: sc.ObjectSpec, motion: Motion | None, T_wo: Pose, link: WorldLink
+) -> Orientation | None:
+    """The run-time turn of an object (``scene.orientation``), or None."""
+    tn = obj.turn
+    if tn is None:
+        return None
+    if isinstance(tn, sc.KeyedTurnSpec):
+        times = np.array([k.t for k in tn.keys], dtype=np.float64)
+        if tn.interp == "smooth" and all(k.quaternion is None for k in tn.keys):
+            angles = np.radians([[k.yaw, k.pitch, k.roll] for k in tn.keys])
+            return KeyedTurn.from_angles(times, angles, "smooth")
+        return KeyedTurn(times, np.array([_key_rotation(k) for k in tn.keys]), tn.interp)
+    h0 = heading_of(T_wo[:3, :3])
+    if isinstance(tn, sc.FaceTravelSpec):
+        assert motion is not None  # the file model refuses face_travel without a motion
+        return HeadingTrack(TravelDirection(motion, tn.min_speed), h0, math.radians(tn.max_rate))
+    if tn.point is not None:
+        to = DirectionTo(link, obj.name, point=np.asarray(tn.point, dtype=np.float64))
+    else:
+        assert tn.target is not None
+        anchor = None
+        if tn.target.anchor is not None:
+            anchor = np.asarray(link.anchors[tn.target.object][tn.target.anchor], float)
+        to = DirectionTo(link, obj.name, target=tn.target.object, anchor=anchor)
+    return HeadingTrack(to, h0, math.radians(tn.max_rate), tn.start)
+
+
+def _node_turn(obj: sc.ObjectSpec, tracks: dict[str, Any]) -> Orientation | None:
+    """The turn of a glTF object whose node's animation rotates it, or None."""
+    tr = tracks.get(obj.name)
+    if tr is None or tr.axes is None:
+        return None
+    return NodeTurn(tr.chain, tr.base[:3, :3], tr.axes, pose_of(obj.pose)[:3, :3])
+
+
 def _light(light: sc.LightSpec) -> Light:
     if isinstance(light, sc.PointLightSpec):
         pos = np.asarray(light.position, dtype=np.float64)
@@ -126,21 +181,27 @@ def build_world(scene: sc.SceneSpec, meshes: dict[str, tuple[Array, Array]] | No
     """The run-time World of a validated scene."""
     meshes = meshes or {}
     objects: dict[str, SceneObject] = {}
+    link = WorldLink(anchors={o.name: o.anchors for o in scene.objects})
     for o in scene.objects:
         color = tuple(o.material.color) + ((1.0,) if len(o.material.color) == 3 else ())
+        T_wo = pose_of(o.pose)
+        motion = _motion(o, scene.tracks)
         objects[o.name] = SceneObject(
             name=o.name,
             shape=_shape(o, meshes),
-            T_wo=pose_of(o.pose),
+            T_wo=T_wo,
             material=Material(color, o.material.metallic, o.material.roughness),  # type: ignore[arg-type]
-            motion=_motion(o, scene.tracks),
+            motion=motion,
             anchors={k: np.asarray(v, dtype=np.float64) for k, v in o.anchors.items()},
             visible=o.visible,
             attached_to=o.attached_to,
             obstacle=o.obstacle,
             occluder=o.occluder,
+            turn=_turn(o, motion, T_wo, link) or _node_turn(o, scene.tracks),
         )
-    return World(objects, tuple(_light(lt) for lt in scene.lights), tuple(scene.ambient))  # type: ignore[arg-type]
+    world = World(objects, tuple(_light(lt) for lt in scene.lights), tuple(scene.ambient))  # type: ignore[arg-type]
+    link.world = world
+    return world
 
 
 def camera_of(spec: sh.CameraSpec) -> PinholeCamera:

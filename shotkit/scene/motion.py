@@ -1,7 +1,8 @@
 """Object motions over time: the object's position ``p(t)`` and velocity ``dp/dt``.
 
-Motions translate an object (its orientation stays the one of its pose); the object's
-spatial twist in the world is therefore ``(dp/dt, 0)``. :class:`NodePath` is the path
+Motions translate an object; its orientation is the one of its pose unless the object
+also has a turn (``shotkit.scene.orientation``). Without one the object's spatial twist
+in the world is ``(dp/dt, 0)``. :class:`NodePath` is the path
 of a point of an animated glTF node (``shotkit.shotfile.gltf``). Before the first time and after
 the last one an object rests where the motion puts it.
 """
@@ -199,6 +200,11 @@ def _smooth_path(times: Array, pos: Array) -> PPoly:
         c[:, i:j] = spline(times[i : j + 1], pos[i : j + 1], bc_type=ends).c
         i = j
     return PPoly(c, times)
+
+
+#: The piecewise cubic of ``interp: smooth`` through values (m, 3) at times (m,) (holds
+#: kept at rest): also the angles of a smoothly keyed turn (``scene.orientation``).
+smooth_curve = _smooth_path
 
 
 @dataclass(frozen=True)

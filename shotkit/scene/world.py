@@ -17,6 +17,7 @@ from shotkit.geometry.primitives import PointSet, Primitive
 from shotkit.geometry.se3 import adjoint, transform_points
 from shotkit.geometry.types import Array, Pose, Twist, Vec3
 from shotkit.scene.motion import Motion
+from shotkit.scene.orientation import Orientation, heading_of
 from shotkit.scene.shapes import (
     BoxShape,
     CylinderShape,
@@ -55,9 +56,11 @@ class SceneObject:
     """A named object: shape, initial pose ``T_wo`` (4, 4), optional motion, anchors.
 
     ``anchors`` maps a name to a point (3,) in the object's frame. An object
-    ``attached_to`` another one moves with it: its ``T_wo`` and motion are then
-    relative to the parent's frame (``World.pose`` composes them). ``obstacle`` and
-    ``occluder`` false leave it out of the constraints' default selections.
+    ``attached_to`` another one moves with it: its ``T_wo``, motion and turn are then
+    relative to the parent's frame (``World.pose`` composes them). ``turn`` turns it:
+    its rotation is ``turn.rotation(t) @ T_wo[:3, :3]`` (``scene.orientation``).
+    ``obstacle`` and ``occluder`` false leave it out of the constraints' default
+    selections.
     """
 
     name: str
@@ -70,20 +73,46 @@ class SceneObject:
     attached_to: str | None = None
     obstacle: bool = True
     occluder: bool = True
+    turn: Orientation | None = None
 
     def pose(self, t: float) -> Pose:
-        """``T_wo(t)``: the motion replaces the position, the orientation stays."""
+        """``T_wo(t)``: the motion replaces the position, the turn turns the orientation
+        (without a turn the orientation stays)."""
+        if self.turn is not None:
+            T = self.T_wo.copy()
+            T[:3, :3] = self.turn.rotation(t) @ self.T_wo[:3, :3]
+            if self.motion is not None:
+                T[:3, 3] = self.motion.position(t)
+            return T
         if self.motion is None:
             return self.T_wo
         T = self.T_wo.copy()
         T[:3, 3] = self.motion.position(t)
         return T
 
+    def poses_at(self, ts: Array) -> Array:
+        """``pose`` (n, 4, 4) at times ``ts`` (n,), computed at once."""
+        ts = np.asarray(ts, dtype=np.float64).reshape(-1)
+        T = np.broadcast_to(self.T_wo, (ts.size, 4, 4)).copy()
+        if self.motion is not None:
+            T[:, :3, 3] = self.motion.positions_at(ts)
+        if self.turn is not None:
+            T[:, :3, :3] = self.turn.rotations_at(ts) @ self.T_wo[:3, :3]
+        return T
+
     def twist(self, t: float) -> Twist:
-        """Spatial twist (6,) of the object in the world: ``(dp/dt, 0)``."""
+        """Spatial twist (6,) of the object in the world (its parent's frame when
+        attached): ``(v, w)`` with ``w`` the turn's angular velocity and ``v = dp/dt - w x
+        p`` (``p`` its origin), so a point ``x`` moves at ``v + w x x``; ``(dp/dt, 0)``
+        without a turn."""
         xi = np.zeros(6)
         if self.motion is not None:
             xi[:3] = self.motion.velocity(t)
+        if self.turn is not None:
+            w = self.turn.angular_velocity(t)
+            p = self.T_wo[:3, 3] if self.motion is None else self.motion.position(t)
+            xi[:3] -= np.cross(w, p)
+            xi[3:] = w
         return xi
 
 
@@ -147,6 +176,52 @@ class World:
             return xi
         return self.twist(obj.attached_to, t) + adjoint(self.pose(obj.attached_to, t)) @ xi
 
+    def rotation(self, name: str, t: float) -> Array:
+        """``R_wo(t)`` (3, 3) of object ``name`` (through its parents)."""
+        return self.pose(name, t)[:3, :3]
+
+    def facing(self, name: str, t: float) -> Vec3:
+        """The object's facing (3,), its local +x in the world: ``R_wo(t) @ (1, 0, 0)``."""
+        return self.pose(name, t)[:3, 0].copy()
+
+    def heading(self, name: str, t: float) -> float:
+        """Heading (rad) of the facing in the world xy plane: ``atan2(f_y, f_x)``."""
+        return heading_of(self.pose(name, t)[:3, :3])
+
+    def angular_velocity(self, name: str, t: float) -> Vec3:
+        """World angular velocity (3,) rad/s of object ``name``: ``twist(name, t)[3:]``."""
+        return self.twist(name, t)[3:].copy()
+
+    def point_velocity(self, name: str, point: Vec3, t: float) -> Vec3:
+        """World velocity (3,) m/s of the world point ``point`` (3,) carried by object
+        ``name`` at ``t``: ``v + w x point`` of its spatial twist."""
+        xi = self.twist(name, t)
+        return xi[:3] + np.cross(xi[3:], point)
+
+    def velocity(self, name: str, t: float) -> Vec3:
+        """World velocity (3,) m/s of object ``name``'s origin."""
+        xi = self.twist(name, t)
+        if not xi[3:].any():
+            return xi[:3].copy()
+        return xi[:3] + np.cross(xi[3:], self.pose(name, t)[:3, 3])
+
+    def anchor_velocity(self, name: str, anchor: str, t: float) -> Vec3:
+        """World velocity (3,) m/s of ``anchor`` of object ``name``."""
+        return self.point_velocity(name, self.anchor(name, anchor, t), t)
+
+    def turns(self, name: str) -> bool:
+        """Whether object ``name`` or one of its parents has a turn."""
+        obj = self.objects[name]
+        return obj.turn is not None or (obj.attached_to is not None and self.turns(obj.attached_to))
+
+    def poses(self, name: str, ts: Array) -> Array:
+        """``pose(name, t)`` (n, 4, 4) at times ``ts`` (n,), computed at once."""
+        obj = self.objects[name]
+        own = obj.poses_at(ts)
+        if obj.attached_to is None:
+            return own
+        return np.asarray(self.poses(obj.attached_to, ts) @ own)
+
     def anchor(self, name: str, anchor: str, t: float) -> Vec3:
         """World position (3,) of ``anchor`` of object ``name`` at time ``t``."""
         return transform_points(self.pose(name, t), self.objects[name].anchors[anchor])
@@ -154,11 +229,14 @@ class World:
     def path(self, name: str, ts: Array) -> Array:
         """World positions (n, 3) of object ``name``'s origin at times ``ts`` (n,).
 
-        Equal to ``pose(name, t)[:3, 3]`` at each time, computed at once: motions only
-        translate, so every frame's rotation is constant in time.
+        Equal to ``pose(name, t)[:3, 3]`` at each time, computed at once: without a
+        turn in the chain every frame's rotation is constant in time (with one, through
+        :meth:`poses`).
         """
         obj = self.objects[name]
         ts = np.asarray(ts, dtype=np.float64)
+        if obj.attached_to is not None and self.turns(obj.attached_to):
+            return np.asarray(self.poses(name, ts)[:, :3, 3])
         own = (
             np.broadcast_to(obj.T_wo[:3, 3], (ts.shape[0], 3)).copy()
             if obj.motion is None
@@ -171,8 +249,10 @@ class World:
 
     def is_moving(self, name: str) -> bool:
         obj = self.objects[name]
-        return obj.motion is not None or (
-            obj.attached_to is not None and self.is_moving(obj.attached_to)
+        return (
+            obj.motion is not None
+            or obj.turn is not None
+            or (obj.attached_to is not None and self.is_moving(obj.attached_to))
         )
 
 

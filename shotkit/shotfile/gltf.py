@@ -23,8 +23,9 @@ The rules (``docs/gltf.md`` tells them to users):
 - Animation: translation, rotation and scale channels, ``LINEAR`` and ``STEP``
   (``CUBICSPLINE`` is refused); ``weights`` (morph targets) are ignored. An object
   follows the path of its origin through the whole hierarchy (a parent's animation moves
-  its children); its orientation and size must stay those of t = 0, unless its override
-  says ``animation: path`` (the origin follows, the orientation is kept) or ``static``.
+  its children) and turns with the node's rotation (``scene.orientation.NodeTurn``); its
+  size must stay that of t = 0, unless its override says ``animation: path`` (the origin
+  follows, the orientation is kept) or ``static``.
 
 The file is read with the standard library (``json``, ``struct``) and numpy: pygltflib's
 document model costs ~0.25 ms a node (2.5 s for 10,000 nodes), this reader is linear in
@@ -98,6 +99,10 @@ class PointTrack(NamedTuple):
     chain: Chain
     point: np.ndarray
     base: np.ndarray
+    #: With a turning object (``animation: full`` of a node that rotates): ``A`` (3, 3)
+    #: with ``R_wo(t) = polar((base @ chain.matrices(t))[:3, :3]) @ A``; None: the
+    #: object keeps its orientation.
+    axes: np.ndarray | None = None
 
 
 @dataclass
@@ -1389,33 +1394,44 @@ def _motion(
     loc: Loc,
     links: _Links,
 ) -> None:
-    """The track of an animated object's origin (checked: it only translates)."""
+    """The track of an animated object's origin, and with ``animation: full`` of its
+    rotation (checked: its scale and shear stay those of t = 0)."""
     if not me.animated or ov.animation == "static":
         return
     chain = links.chain(me)
+    axes = None
     if ov.animation != "path":
         ts = chain.probe_times()
         L0 = _world_z(me.W0)[:3, :3]
-        change, k = 0.0, 0  # the largest change and the first time it is reached
+        S0 = L0.T @ L0  # the stretch: unchanged by a rotation
+        change, k, turned = 0.0, 0, False  # the largest change and the first time it is reached
         for start, M in links.matrices(chain, ts):
-            d = np.abs(_world_z(M)[:, :3, :3] - L0).reshape(M.shape[0], -1).max(1)
+            L = _world_z(M)[:, :3, :3]
+            d = np.abs(np.swapaxes(L, 1, 2) @ L - S0).reshape(M.shape[0], -1).max(1)
+            turned = turned or bool(
+                np.abs(L - L0).max() > CONSTANT_TOL * max(1.0, np.abs(L0).max())
+            )
             if float(d.max()) > change:
                 change, k = float(d.max()), start + int(np.argmax(d))
-        if change > CONSTANT_TOL * max(1.0, float(np.abs(L0).max())):
+        if change > CONSTANT_TOL * max(1.0, float(np.abs(S0).max())):
             name = _clip(me.name)
             problems.append(
                 GltfProblem(
                     loc,
-                    f"node {name!r}: its animation rotates or scales it (at t = {ts[k]:.6g} s)"
-                    " but scene objects only translate: set"
+                    f"node {name!r}: its animation scales it (at t = {ts[k]:.6g} s) but"
+                    " scene objects keep their size: set"
                     f" gltf.nodes.{name}.animation: path (its centre follows the"
                     " animation, its orientation stays that of t = 0) or static",
                 )
             )
             return
+        if turned:
+            assert me.T_wo is not None
+            # R_wo(t) = polar(base M(t))[:3, :3] @ axes: the object's axes in the node's
+            axes = _polar(L0)[0].T @ me.T_wo[:3, :3]
     # the object's origin in the node's glTF frame, carried by the chain
     point = np.linalg.solve(me.W0, np.append(_ZY[:3, :3] @ origin, 1.0))[:3]
-    out.tracks[me.name] = _checked_track(links, me, PointTrack(chain, point, _YZ))
+    out.tracks[me.name] = _checked_track(links, me, PointTrack(chain, point, _YZ, axes))
 
 
 def _checked_track(links: _Links, me: _Node, track: PointTrack) -> PointTrack:

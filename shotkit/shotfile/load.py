@@ -222,6 +222,8 @@ def _check_scene(
                 problems.append(src.problem(at, problem))
         if obj.attached_to is not None:
             problems += _attachment_problems(scene, i, names, src)
+        if obj.turn is not None and obj.turn.kind == "look_at" and obj.turn.target is not None:
+            problems += _look_at_problems(scene, gltf, i, names, src)
         if obj.motion is not None and obj.motion.kind == "circle":
             c, p = obj.motion.centre, obj.pose.position
             if (c[0] - p[0]) ** 2 + (c[1] - p[1]) ** 2 < 1e-12:
@@ -349,6 +351,30 @@ def _attachment_problems(scene: SceneSpec, i: int, names: set[str], src: Located
                 f"attachment loop: {' -> '.join([*chain, cur])}",
             )
         ]
+    return []
+
+
+def _look_at_problems(
+    scene: SceneSpec, gltf: GltfScene, i: int, names: set[str], src: Located
+) -> list[str]:
+    """The problem of object ``i``'s ``turn.target`` (a ``look_at`` turn): an unknown
+    object or anchor, or the object itself or a part attached to it."""
+    obj = scene.objects[i]
+    assert obj.turn is not None and obj.turn.kind == "look_at" and obj.turn.target is not None
+    ref = obj.turn.target
+    at: Loc = ("objects", i, "turn", "target")
+    if ref.object not in names:
+        return [src.problem(at, f"unknown object '{ref.object}'")]
+    specs = {o.name: o for o in [*scene.objects, *gltf.objects]}
+    if ref.anchor is not None and ref.anchor not in specs[ref.object].anchors:
+        return [src.problem(at, f"object '{ref.object}' has no anchor '{ref.anchor}'")]
+    cur: str | None = ref.object
+    seen: set[str] = set()
+    while cur is not None and cur in specs and cur not in seen:
+        if cur == obj.name:
+            return [src.problem(at, f"'{ref}' turns with '{obj.name}': it cannot look at it")]
+        seen.add(cur)
+        cur = specs[cur].attached_to
     return []
 
 

@@ -13,6 +13,8 @@ from shotkit.shotfile.common import (
     MIN_LENGTH,
     MIN_TIME_STEP,
     RGB,
+    Angle,
+    Bounded,
     Color,
     Direction,
     Float,
@@ -22,6 +24,7 @@ from shotkit.shotfile.common import (
     NonNegative,
     PoseSpec,
     Positive,
+    Ref,
     Strict,
     Unit,
     Vec3,
@@ -144,6 +147,94 @@ class CircleMotion(Strict):
 
 MotionSpec = Annotated[WaypointsMotion | LineMotion | CircleMotion, Field(discriminator="kind")]
 
+# ----------------------------------------------------------------------------- turns
+
+
+class TurnKeySpec(Strict):
+    """One key of a keyed turn: a time and a rotation (yaw, pitch, roll or a quaternion)."""
+
+    t: NonNegative = Field(description="time (s)")
+    yaw: Angle = Field(0.0, description="degrees about world z, counter-clockwise seen from above")
+    pitch: Angle = Field(0.0, description="degrees about the yawed y axis (positive: nose down)")
+    roll: Angle = Field(0.0, description="degrees about the pitched x axis (the facing)")
+    quaternion: tuple[Bounded, Bounded, Bounded, Bounded] | None = Field(
+        None, description="x, y, z, w instead of yaw, pitch and roll"
+    )
+
+    @model_validator(mode="after")
+    def _one_rotation(self) -> TurnKeySpec:
+        if self.quaternion is not None:
+            if any(n in self.model_fields_set for n in ("yaw", "pitch", "roll")):
+                raise ValueError("give yaw/pitch/roll or a quaternion, not both")
+            if max(abs(q) for q in self.quaternion) < 1e-9:
+                raise ValueError("quaternion has (almost) zero norm")
+        return self
+
+
+class KeyedTurnSpec(Strict):
+    """Keyed rotations of the object, turned from its pose's orientation:
+    ``R_wo(t) = R_key(t) R_pose`` with ``R_key = Rz(yaw) Ry(pitch) Rx(roll)``. Before the
+    first key and after the last the rotation holds."""
+
+    kind: Literal["keys"]
+    keys: list[TurnKeySpec] = Field(
+        min_length=2,
+        description="two or more {t, yaw, pitch, roll} or {t, quaternion}, times"
+        " strictly increasing",
+    )
+    interp: Literal["slerp", "smooth"] = Field(
+        "slerp",
+        description="slerp: constant angular velocity between keys, along the shorter arc;"
+        " smooth: a natural cubic spline on yaw, pitch and roll as written (0 then 270"
+        " turns 270 degrees left; a quaternion key is taken at the nearer turn; a key"
+        " repeated is a hold, left and reached at rest), continuous angular velocity and"
+        " acceleration",
+    )
+
+    @model_validator(mode="after")
+    def _increasing(self) -> KeyedTurnSpec:
+        ts = [k.t for k in self.keys]
+        if any(b <= a for a, b in pairwise(ts)):
+            raise ValueError("turn key times must be strictly increasing")
+        if any(b - a < MIN_TIME_STEP for a, b in pairwise(ts)):
+            raise ValueError(f"turn key times must be at least {MIN_TIME_STEP:g} s apart")
+        return self
+
+
+class FaceTravelSpec(Strict):
+    """Face the direction of the object's own motion, horizontally (heading about world
+    z): the heading turns towards the travel direction at most ``max_rate`` (a
+    waypoint's corner becomes a turn over angle / max_rate seconds); while the object is
+    slower than ``min_speed`` (standing) it keeps its last heading. At t = 0 the heading
+    is the pose's."""
+
+    kind: Literal["face_travel"]
+    max_rate: Positive = Field(180.0, description="largest turn rate (degrees/s)")
+    min_speed: Positive = Field(
+        0.05, description="m/s below which the object stands and keeps its heading"
+    )
+
+
+class LookAtTurnSpec(Strict):
+    """Turn to face another object (or one of its anchors) or a point, horizontally
+    (heading about world z), from ``start`` on, at most ``max_rate``; before ``start``
+    the pose's heading; within 1 um of the target the heading stays."""
+
+    kind: Literal["look_at"]
+    target: Ref | None = Field(None, description="'object' (its origin) or 'object.anchor'")
+    point: Vec3 | None = Field(None, description="a fixed world point (m) instead of a target")
+    start: NonNegative = Field(0.0, description="time (s) the object starts turning to it")
+    max_rate: Positive = Field(180.0, description="largest turn rate (degrees/s)")
+
+    @model_validator(mode="after")
+    def _one_target(self) -> LookAtTurnSpec:
+        if (self.target is None) == (self.point is None):
+            raise ValueError("give a target or a point (one of them)")
+        return self
+
+
+TurnSpec = Annotated[KeyedTurnSpec | FaceTravelSpec | LookAtTurnSpec, Field(discriminator="kind")]
+
 # ----------------------------------------------------------------------------- objects
 
 
@@ -178,6 +269,22 @@ class ObjectSpec(Strict):
         description="false: left out of the default occluders (avoid_occlusions,"
         " predict_occlusions)",
     )
+    turn: TurnSpec | None = Field(
+        None,
+        description="rotation over time (keys, face_travel, look_at), applied on the world"
+        " side of the pose's orientation; the facing is the object's +x; none: the pose's",
+    )
+
+    @model_validator(mode="after")
+    def _turn_fits(self) -> ObjectSpec:
+        turn = self.turn
+        if turn is None or turn.kind == "keys":
+            return self
+        if self.attached_to is not None:
+            raise ValueError(f"a {turn.kind} turn is for an object that is not attached_to one")
+        if turn.kind == "face_travel" and self.motion is None:
+            raise ValueError("a face_travel turn needs a motion to face")
+        return self
 
 
 # ----------------------------------------------------------------------------- lights

@@ -216,20 +216,50 @@ def test_node_animation_moves_objects_on_the_analytic_path(
         np.testing.assert_allclose(world.pose("Rider", t)[:3, 3], zup(p), atol=1e-6)
 
 
-def test_an_animation_that_turns_an_object_needs_an_override(
+def test_an_animation_that_turns_an_object_plays_as_it_is(
     tmp_path: Path, animated_glb: Path
 ) -> None:
-    path = _scene(tmp_path, "gltf: {path: anim.glb}\n")
-    with pytest.raises(SpecError) as err:
-        load_scene(path)
-    (line,) = err.value.problems
-    assert "scene.yaml:1:" in line and "gltf.path" in line
-    assert "'Rider'" in line and "animation: path" in line
+    # no override: Rider (2 m out on the Spin empty turning 90 deg/s about glTF y, which
+    # is shotkit's z) turns with it: R_wo(t) = Rz(90 t deg) R_wo(0), w = (0, 0, pi/2)
+    scene, _, meshes = load_scene(_scene(tmp_path, "gltf: {path: anim.glb}\n"))
+    world = build_world(scene, meshes)
+    R0 = world.rotation("Rider", 0.0)
+    for t in (0.0, 0.5, 1.0, 2.5, 4.0, 6.0):
+        a = math.radians(90.0 * min(t, 4.0))
+        Rz = np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])
+        np.testing.assert_allclose(world.rotation("Rider", t), Rz @ R0, atol=1e-9)
+        p = (5.0 + 2.0 * math.cos(a), 0.0, 5.0 - 2.0 * math.sin(a))
+        np.testing.assert_allclose(world.pose("Rider", t)[:3, 3], zup(p), atol=1e-6)
+    for t in (0.5, 2.5):
+        np.testing.assert_allclose(world.angular_velocity("Rider", t), [0, 0, math.pi / 2], atol=1e-7)
+        # the spatial twist carries the origin round the circle: v + w x p = dp/dt
+        h = 1e-5
+        dp = (world.pose("Rider", t + h)[:3, 3] - world.pose("Rider", t - h)[:3, 3]) / (2 * h)
+        np.testing.assert_allclose(world.velocity("Rider", t), dp, atol=1e-6)
+    np.testing.assert_allclose(world.angular_velocity("Rider", 5.0), np.zeros(3))
+    # animation: path keeps the orientation of t = 0
+    scene, _, meshes = load_scene(_scene(tmp_path, ANIM))
+    world = build_world(scene, meshes)
+    np.testing.assert_allclose(world.rotation("Rider", 2.5), world.rotation("Rider", 0.0))
     with pytest.raises(SpecError, match=r"gltf\.animations: no animation named 'Nope'"):
         load_scene(_scene(tmp_path, "gltf: {path: anim.glb, animations: [Move, Nope]}\n"))
-    # only the Move clip: Rider stands still, no override needed
+    # only the Move clip: Rider stands still
     scene, _, meshes = load_scene(_scene(tmp_path, "gltf: {path: anim.glb, animations: [Move]}\n"))
     assert not build_world(scene, meshes).is_moving("Rider")
+
+
+def test_an_animation_that_scales_an_object_needs_an_override(tmp_path: Path) -> None:
+    w = GlbWriter()
+    cube = w.mesh(*box_mesh((1.0, 1.0, 1.0)))
+    grow = w.node("Grow", mesh=cube)
+    sizes = np.array([[1.0, 1.0, 1.0], [2.0, 1.0, 1.0]])
+    w.animation("Grow", [(grow, "scale", np.array([0.0, 1.0]), sizes, "LINEAR")])
+    w.save(tmp_path / "grow.glb")
+    with pytest.raises(SpecError) as err:
+        load_scene(_scene(tmp_path, "gltf: {path: grow.glb}\n"))
+    (line,) = err.value.problems
+    assert "scene.yaml:1:" in line and "gltf.path" in line
+    assert "'Grow'" in line and "scales it" in line and "animation: path" in line
 
 
 def test_a_shot_follows_an_animated_node(tmp_path: Path, animated_glb: Path) -> None:
