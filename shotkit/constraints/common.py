@@ -65,8 +65,11 @@ def point_of(world: World, obj: str, anchor: str | None, t: float) -> Vec3:
 
 
 def ref_velocity(world: World, ref: str, t: float) -> Vec3:
-    """World velocity (3,) of a reference point (objects translate: the object's dp/dt)."""
-    obj, _ = split_ref(ref)
+    """World velocity (3,) of a reference point: the object's ``dp/dt`` when nothing in
+    its chain turns, else ``v + w x p`` of its twist at the point."""
+    obj, anchor = split_ref(ref)
+    if world.turns(obj):
+        return world.point_velocity(obj, point_of(world, obj, anchor, t), t)
     return world.twist(obj, t)[:3].copy()
 
 

@@ -189,7 +189,12 @@ class ObstacleAvoidance:
         # fastest moving obstacle's speed, whatever its direction (a person walking at the
         # camera showed up inside the static reach, too late to brake for: 24 m/s^2)
         speeds = [
-            np.linalg.norm(ctx.world.twist(self.obstacles[k], ctx.t)[:3]) for k in self._moving
+            np.linalg.norm(
+                ctx.world.velocity(self.obstacles[k], ctx.t)
+                if ctx.world.turns(self.obstacles[k])
+                else ctx.world.twist(self.obstacles[k], ctx.t)[:3]
+            )
+            for k in self._moving
         ]
         closing = float(max(speeds, default=0.0))
         if b.max_speed is not None:

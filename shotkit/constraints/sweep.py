@@ -212,6 +212,11 @@ class OcclusionRisk:
         self._c0 = np.array([T[:3, 3] for T in T0], dtype=np.float64).reshape(n, 3)
         self._offw = np.einsum("nij,nj->ni", self._R, self._off)
         self._moving = np.array([k for k, nm in enumerate(self.names) if world.is_moving(nm)])
+        # turning objects: their bounds posed at each step's rotation (held over the
+        # horizon, as their velocity is)
+        self._turning = np.array(
+            [k for k, nm in enumerate(self.names) if world.turns(nm)], dtype=np.int64
+        )
         self._motions = MotionBatch(world, [self.names[k] for k in self._moving])
         self._tau = np.linspace(0.0, self.horizon, self.samples + 1)
         # static parts, computed once: bound centres at rest, zero velocities, and whether
@@ -274,6 +279,21 @@ class OcclusionRisk:
         v[self._moving] = self._motions.velocities(t)
         return c, v, np.sqrt((v * v).sum(1))
 
+    def _turned(self, t: float, world: World) -> tuple[Array, Array, Array, Array] | None:
+        """With turning objects: the rotations (n, 3, 3) at ``t``, and the bound centres
+        (n, 3), velocities (n, 3) (``v + w x c`` of each object's twist) and speeds (n,)
+        with theirs posed at ``t``; None without."""
+        if not self._turning.size:
+            return None
+        O, V, _ = self._objects(t, world)
+        R, O, V = self._R.copy(), O.copy(), V.copy()
+        for k in self._turning.tolist():
+            T = world.pose(self.names[k], t)
+            R[k] = T[:3, :3]
+            O[k] = T[:3, 3] + R[k] @ self._off[k]
+            V[k] = world.point_velocity(self.names[k], O[k], t)
+        return R, O, V, np.sqrt((V * V).sum(1))
+
     def predict(
         self, T_wc: Pose, v_cam: Twist | None, t: float, world: World | None = None
     ) -> RiskReport:
@@ -298,7 +318,12 @@ class OcclusionRisk:
             return RiskReport(self.names, t_occ, t_col)
         C0 = T_wc[:3, 3]
         Vc = np.zeros(3) if v_cam is None else T_wc[:3, :3] @ np.asarray(v_cam[:3], dtype=float)
-        O0, Vo, sp_o = self._objects(t, world)
+        turned = self._turned(t, world)
+        if turned is None:
+            R = None
+            O0, Vo, sp_o = self._objects(t, world)
+        else:
+            R, O0, Vo, sp_o = turned
         H = self.horizon
         # --- collision: relative motion against the bounds inflated by the camera radius
         # the candidates of each cull: every object, or the tree's (static ones within
@@ -313,13 +338,13 @@ class OcclusionRisk:
         near = ((r0 * r0).sum(1) <= (reach + H * np.sqrt((w * w).sum(1))) ** 2).nonzero()[0]
         if near.size:
             hit = near if rows is None else rows[near]
-            t_col[hit] = self._first_contact(hit, r0[near], w[near])
+            t_col[hit] = self._first_contact(hit, r0[near], w[near], R)
         # --- occlusion of each target
         dtau = H / self.samples
         vc = math.sqrt(float(Vc.dot(Vc)))  # = np.linalg.norm(Vc)
         for obj, anchor in self._refs:
             T0 = point_of(world, obj, anchor, t)
-            Vt = world.twist(obj, t)[:3]
+            Vt = world.point_velocity(obj, T0, t) if world.turns(obj) else world.twist(obj, t)[:3]
             vt = math.sqrt(float(Vt.dot(Vt)))
             sweep = Sweep(C0, Vc, T0, Vt, O0, Vo)
             v_los = max(vc, vt)
@@ -343,7 +368,7 @@ class OcclusionRisk:
                 cand = self._cull_pieces(cand, sweep, v_los, sp_o, m)
             if cand.size == 0:
                 continue
-            hit = self._may_hit(cand, sweep, self._tau, 0.5 * dtau, sp_o, vc, vt)
+            hit = self._may_hit(cand, sweep, self._tau, 0.5 * dtau, sp_o, vc, vt, R)
             found = hit.any(1)
             times = np.where(found, self._tau[np.argmax(hit, axis=1)], math.inf)
             t_occ[cand] = np.minimum(t_occ[cand], times)
@@ -467,15 +492,19 @@ class OcclusionRisk:
         sp_o: Array | None = None,
         vc: float | None = None,
         vt: float | None = None,
+        R: Array | None = None,
     ) -> Index:
         """May objects ``cand`` (K,) meet the line of sight within ``half_dt`` of ``tau`` (S,)?
 
         Each object is inflated by ``half_dt (v_los + |V_O|)``, ``v_los`` the fastest the
         line-of-sight points next to it move: ``(1 - s)|V_c| + s |V_T|`` over the range of
         segment parameters ``s`` the object spans. ``sp_o`` (n,) ``|V_O|``, ``vc = |V_c|``
-        and ``vt = |V_T|`` may be given (computed otherwise). Returns (K, S) bool.
+        and ``vt = |V_T|`` may be given (computed otherwise); ``R`` (n, 3, 3) the objects'
+        rotations now (None: those at t = 0, nothing turns). Returns (K, S) bool.
         """
         C0, Vc, T0, Vt, O0, Vo = sweep
+        identity = self._identity if R is None else False
+        R = self._R if R is None else R
         if tau.ndim > 1:  # the same instants for every object
             tau = tau[0]
         Ct = C0 + tau[:, None] * Vc  # (S, 3), shared by the objects
@@ -496,10 +525,10 @@ class OcclusionRisk:
         grow = half_dt * (v_los + sp[:, None])  # (K, S)
         sph = self._sphere[cand]
         if not sph.any():  # boxes only: no masked gather / scatter
-            if self._identity:
+            if identity:
                 p0, dd = -a, b
             else:
-                Rt = self._R[cand].transpose(0, 2, 1)
+                Rt = R[cand].transpose(0, 2, 1)
                 p0 = np.einsum("kij,ksj->ksi", Rt, -a)
                 dd = np.einsum("kij,ksj->ksi", Rt, np.broadcast_to(b, a.shape))
             lo, hi = _slab(p0, dd, self._half[cand][:, None, :] + grow[..., None])
@@ -513,11 +542,11 @@ class OcclusionRisk:
         box = ~sph
         if box.any():
             kb = cand[box]
-            if self._identity:  # object frames = world frame: nothing to rotate
+            if identity:  # object frames = world frame: nothing to rotate
                 p0 = -a[box]
                 dd = b  # (S, 3), broadcast over the objects
             else:
-                Rt = self._R[kb].transpose(0, 2, 1)  # world -> object
+                Rt = R[kb].transpose(0, 2, 1)  # world -> object
                 p0 = np.einsum("kij,ksj->ksi", Rt, -a[box])
                 dd = np.einsum("kij,ksj->ksi", Rt, np.broadcast_to(b, a[box].shape))
             half = self._half[kb][:, None, :] + grow[box][..., None]
@@ -525,11 +554,13 @@ class OcclusionRisk:
             out[box] = np.maximum(lo, 0.0) <= np.minimum(hi, 1.0)
         return out
 
-    def _first_contact(self, idx: Index, r0: Array, w: Array) -> Array:
+    def _first_contact(self, idx: Index, r0: Array, w: Array, R: Array | None = None) -> Array:
         """First ``tau`` in [0, H] with ``r0 + tau w`` (k, 3) inside the bounds of ``idx`` (k,).
 
-        Bounds are inflated by the camera radius (a box per axis: conservative).
+        Bounds are inflated by the camera radius (a box per axis: conservative), posed at
+        the rotations ``R`` (n, 3, 3) (None: those at t = 0).
         """
+        R = self._R if R is None else R
         H = self.horizon
         rc = self.camera_radius
         out = np.full(idx.size, math.inf)
@@ -547,7 +578,7 @@ class OcclusionRisk:
         box = ~sph
         if box.any():
             ib = idx[box]
-            Rt = self._R[ib].transpose(0, 2, 1)
+            Rt = R[ib].transpose(0, 2, 1)
             p0 = np.einsum("nij,nj->ni", Rt, r0[box])
             d = np.einsum("nij,nj->ni", Rt, w[box])
             lo, hi = _slab(p0, d, self._half[ib] + rc)

@@ -421,7 +421,7 @@ def subject_at(world: World, name: str, t: float) -> Subject:
         pts.append(P @ T[:3, :3].T + T[:3, 3])
     P = np.vstack(pts)
     lo, hi = P.min(axis=0), P.max(axis=0)
-    velocity = np.asarray(world.twist(name, t)[:3], dtype=np.float64)
+    velocity = np.asarray(world.velocity(name, t), dtype=np.float64)
     return Subject(name, 0.5 * (lo + hi), float(hi[2] - lo[2]), velocity)
 
 

@@ -392,7 +392,7 @@ class OneTarget:
         return self.world.path(self.name, ts)
 
     def velocity(self, ts: Array) -> Array:
-        return np.array([self.world.twist(self.name, float(t))[:3] for t in ts]).reshape(-1, 3)
+        return np.array([self.world.velocity(self.name, float(t)) for t in ts]).reshape(-1, 3)
 
     def lattice(self, ts: Array) -> Array:
         return self.world.path(self.name, ts)[:, None, :] + self.lat[None]

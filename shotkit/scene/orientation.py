@@ -248,8 +248,8 @@ class HeadingTrack:
     """A heading about world z that turns towards ``direction``'s at ``max_rate`` rad/s.
 
     ``psi_0 = heading0`` up to ``start``; on the grid ``t_k = start + k step``,
-    ``psi_k+1 = psi_k + clip(wrap(target_k+1 - psi_k), +-max_rate step)`` where the
-    direction source gives a direction at ``t_k+1``, else ``psi_k``; linear between grid
+    ``psi_k+1 = psi_k + clip(wrap(target_k - psi_k), +-max_rate step)`` where the
+    direction source gives a direction at ``t_k``, else ``psi_k``; linear between grid
     times. The turn is ``Rz(psi(t) - heading0)``. The grid is computed on demand, in
     order, so a value never depends on which times were asked first.
     """
@@ -267,7 +267,8 @@ class HeadingTrack:
         psi = self._psi[0] if self._psi else np.array([self.heading0])
         while psi.size < need:
             k0 = psi.size
-            ts = self.start + self.step * np.arange(k0, k0 + _CHUNK, dtype=np.float64)
+            # the step from t_k to t_k+1 turns towards the direction at t_k
+            ts = self.start + self.step * np.arange(k0 - 1, k0 - 1 + _CHUNK, dtype=np.float64)
             d, ok = self.direction(ts)
             goal = np.arctan2(d[:, 1], d[:, 0])
             cap = self.max_rate * self.step

@@ -231,7 +231,9 @@ def test_an_animation_that_turns_an_object_plays_as_it_is(
         p = (5.0 + 2.0 * math.cos(a), 0.0, 5.0 - 2.0 * math.sin(a))
         np.testing.assert_allclose(world.pose("Rider", t)[:3, 3], zup(p), atol=1e-6)
     for t in (0.5, 2.5):
-        np.testing.assert_allclose(world.angular_velocity("Rider", t), [0, 0, math.pi / 2], atol=1e-7)
+        np.testing.assert_allclose(
+            world.angular_velocity("Rider", t), [0, 0, math.pi / 2], atol=1e-7
+        )
         # the spatial twist carries the origin round the circle: v + w x p = dp/dt
         h = 1e-5
         dp = (world.pose("Rider", t + h)[:3, 3] - world.pose("Rider", t - h)[:3, 3]) / (2 * h)
