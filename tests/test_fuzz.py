@@ -1866,6 +1866,47 @@ ADDITIONS: dict[str, tuple[str, Edit]] = {
             },
         ),
     ),
+    "KeyedTurnSpec": (
+        "positioning",
+        _append(
+            "scene.objects",
+            {
+                "name": "spinner",
+                "shape": {"kind": "box", "size": [0.1, 0.05, 0.2]},
+                "pose": {"position": [1.0, 1.5, 0.3]},
+                "turn": {
+                    "kind": "keys",
+                    "interp": "smooth",
+                    "keys": [{"t": 0.0, "yaw": 0.0}, {"t": 1.0, "yaw": 90.0, "pitch": 10.0}],
+                },
+            },
+        ),
+    ),
+    "FaceTravelSpec": (
+        "positioning",
+        _append(
+            "scene.objects",
+            {
+                "name": "traveller",
+                "shape": {"kind": "capsule", "radius": 0.05, "height": 0.3},
+                "pose": {"position": [1.5, 1.0, 0.3]},
+                "motion": {"kind": "circle", "centre": [1.0, 1.0, 0.3], "speed": 0.5},
+                "turn": {"kind": "face_travel", "max_rate": 90.0, "min_speed": 0.01},
+            },
+        ),
+    ),
+    "LookAtTurnSpec": (
+        "positioning",
+        _append(
+            "scene.objects",
+            {
+                "name": "watcher",
+                "shape": {"kind": "sphere", "radius": 0.05},
+                "pose": {"position": [1.5, 1.5, 0.3]},
+                "turn": {"kind": "look_at", "target": "board", "start": 0.1, "max_rate": 90.0},
+            },
+        ),
+    ),
     "SpotLightSpec": (
         "positioning",
         _append(
