@@ -82,6 +82,7 @@ nav:
   - The shot language:
       - Conventions: guide/conventions.md
       - Scene files: guide/scenes.md
+      - Turning objects: guide/turning.md
       - Camera, lens and shake: guide/camera.md
       - Primary task: guide/tasks.md
       - Control and profiles: guide/control.md

@@ -5,7 +5,8 @@ The geometry lives with the shapes: each kind's ``closest_point`` and ``rounded_
 (:mod:`shotkit.scene.distance`, whose docstring states the conventions: metres, signed
 distances positive outside, unit normals). :class:`ShapeSet` groups the objects by kernel
 with their static arrays ready; moving objects get their position refreshed at each query
-(motions translate only, so their rotation never changes).
+(their rotation stays the one of t = 0: exact for objects without a turn, and for an
+upright capsule or cylinder turning about its axis; see ``docs/guide/turning.md``).
 """
 
 from __future__ import annotations

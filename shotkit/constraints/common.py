@@ -7,7 +7,8 @@ ground" (:func:`~shotkit.scene.ground.is_ground`: static floor planes and static
 lying flat on z = 0, which neither block nor hide anything in the sense of these costs).
 
 Objects attached to a parent are placed through ``World.pose`` (composed with the
-parent's pose); motions translate, so every object keeps its initial world rotation.
+parent's pose); motions translate, so an object without a turn (``scene.orientation``)
+keeps its initial world rotation.
 
 Objects with ``obstacle: false`` (``occluder: false``) are left out of the default
 obstacles (occluders): decoration the camera may pass through (see through).

@@ -148,6 +148,12 @@ class Sweep(NamedTuple):
     Vo: Array
 
 
+def _turning_rows(world: World, names: Sequence[str]) -> Index:
+    """Indices (k,) of the objects ``names`` that turn (``World.turns``): their bounds are
+    posed at each step's rotation, held over the horizon as their velocity is."""
+    return np.array([k for k, nm in enumerate(names) if world.turns(nm)], dtype=np.int64)
+
+
 class OcclusionRisk:
     """Predicts occlusions of target points and collisions with the camera.
 
@@ -212,11 +218,7 @@ class OcclusionRisk:
         self._c0 = np.array([T[:3, 3] for T in T0], dtype=np.float64).reshape(n, 3)
         self._offw = np.einsum("nij,nj->ni", self._R, self._off)
         self._moving = np.array([k for k, nm in enumerate(self.names) if world.is_moving(nm)])
-        # turning objects: their bounds posed at each step's rotation (held over the
-        # horizon, as their velocity is)
-        self._turning = np.array(
-            [k for k, nm in enumerate(self.names) if world.turns(nm)], dtype=np.int64
-        )
+        self._turning = _turning_rows(world, self.names)  # posed at each step's rotation
         self._motions = MotionBatch(world, [self.names[k] for k in self._moving])
         self._tau = np.linspace(0.0, self.horizon, self.samples + 1)
         # static parts, computed once: bound centres at rest, zero velocities, and whether

@@ -357,9 +357,9 @@ class GltfNodeSpec(Strict):
     )
     animation: GltfAnimation | None = Field(
         None,
-        description="full: follow the node's animation, which must only translate the"
-        " object; path: its bounds centre follows the animated path, its orientation and"
-        " size stay those at t = 0; static: the pose at t = 0 (none: full)",
+        description="full: follow the node's animation, its path and its rotation (it must"
+        " not scale the object); path: its bounds centre follows the animated path, its"
+        " orientation and size stay those at t = 0; static: the pose at t = 0 (none: full)",
     )
 
 
