@@ -1866,7 +1866,7 @@ ADDITIONS: dict[str, tuple[str, Edit]] = {
             },
         ),
     ),
-    "KeyedTurnSpec": (
+    "TurnKeySpec": (
         "positioning",
         _append(
             "scene.objects",
