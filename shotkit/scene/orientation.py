@@ -113,7 +113,8 @@ class KeyedTurn:
     ``"smooth"``: ``angles`` (m, 3) yaw, pitch, roll (rad) through a cubic spline
     (``scene.motion.smooth_curve``: natural, a key repeated a hold), ``R = Rz(yaw)
     Ry(pitch) Rx(roll)``; the angles are taken as given (yaw 0 then 270 degrees turns
-    three quarters left), so :meth:`from_rotations` unwraps them to the nearer turn.
+    three quarters left: :meth:`from_angles`); without ``angles`` they are read from the
+    rotations and unwrapped to the nearer turn.
     """
 
     times: Array
