@@ -108,6 +108,8 @@ class OverHeads:
         self._tan = math.tan(math.radians(MAX_ELEVATION))
         # motions translate: each target point's offset from its object's origin is fixed
         self._offsets = [world.pose(o, 0.0)[:3, :3] @ p for o, p, _ in self.targets]
+        # a target on a turning object: its point carried by the object's poses instead
+        self._turning = [world.turns(o) for o, _, _ in self.targets]
         self._objects = tuple(dict.fromkeys([*self.bodies, *members]))
         self._centre_z0 = float(
             np.mean(
@@ -128,8 +130,14 @@ class OverHeads:
         paths = {o: ctx.world.path(o, taus) for o in self._objects}
         heights, weights = [], []
         centre = 0.0
-        for (obj, _, r), offset in zip(self.targets, self._offsets, strict=True):
-            P = paths[obj] + offset  # (k, 3)
+        for (obj, p, r), offset, turns in zip(
+            self.targets, self._offsets, self._turning, strict=True
+        ):
+            if turns:
+                T = ctx.world.poses(obj, taus)
+                P = T[:, :3, :3] @ p + T[:, :3, 3]
+            else:
+                P = paths[obj] + offset  # (k, 3)
             centre += float(P[0, 2]) / len(self.targets)
             dp = P[:, :2] - C[:2]
             d_i = np.hypot(dp[:, 0], dp[:, 1])

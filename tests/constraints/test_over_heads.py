@@ -203,3 +203,31 @@ def test_a_group_scattering_towards_the_camera_stays_in_sight() -> None:
     row = bench_zoo.measure_shot(g.name, g.shot, visibility=True)
     assert row["gates_failed"] == []
     assert math.isfinite(row["jerk_linear"]) and row["jerk_linear"] <= 20.0
+
+
+def test_a_target_on_a_turning_body_is_carried_round_with_it() -> None:
+    # ann's head sphere 0.6 m out on her +y (away from the camera), ann turning half
+    # round by t = 1 s: from then on the rows see it where a still ann with the head at
+    # -0.6 m (nearer the camera, a different height over ben) has it
+    def ann(head_y: float, turn: bool) -> dict[str, Any]:
+        person = capsule_person("ann", 0.0, 6.0)
+        person["anchors"] = {"head": [0.0, head_y, 0.72]}
+        if turn:
+            person["turn"] = {"kind": "keys", "keys": [{"t": 0, "yaw": 0}, {"t": 1, "yaw": 180}]}
+        return person
+
+    def needed(head_x: float, turn: bool, t: float) -> tuple[np.ndarray, np.ndarray]:
+        plan = compile_shot(
+            load_shot_data(_group([ann(head_x, turn), capsule_person("ben", 0.0, 4.0)]))
+        )
+        (rows,) = _rows(plan)
+        _, H, W, _ = rows._needed(_ctx(plan, t, 1.8))
+        return H, W
+
+    turned_H, turned_W = needed(0.6, True, 1.0)
+    still_H, still_W = needed(-0.6, False, 1.0)
+    np.testing.assert_allclose(turned_H, still_H, atol=1e-9)
+    np.testing.assert_allclose(turned_W, still_W, atol=1e-12)
+    assert turned_W[0].max() == 1.0  # ann's head behind ben: the pair that needs a rise
+    before_H, _ = needed(0.6, True, 0.0)
+    assert abs(before_H[0, 0] - turned_H[0, 0]) > 0.05
