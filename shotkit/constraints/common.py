@@ -7,7 +7,8 @@ ground" (:func:`~shotkit.scene.ground.is_ground`: static floor planes and static
 lying flat on z = 0, which neither block nor hide anything in the sense of these costs).
 
 Objects attached to a parent are placed through ``World.pose`` (composed with the
-parent's pose); motions translate, so every object keeps its initial world rotation.
+parent's pose); motions translate, so an object without a turn (``scene.orientation``)
+keeps its initial world rotation.
 
 Objects with ``obstacle: false`` (``occluder: false``) are left out of the default
 obstacles (occluders): decoration the camera may pass through (see through).
@@ -92,8 +93,11 @@ def point_of(world: World, obj: str, anchor: str | None, t: float) -> Vec3:
 
 
 def ref_velocity(world: World, ref: str, t: float) -> Vec3:
-    """World velocity (3,) of a reference point (objects translate: the object's dp/dt)."""
-    obj, _ = split_ref(ref)
+    """World velocity (3,) of a reference point: the object's ``dp/dt`` when nothing in
+    its chain turns, else ``v + w x p`` of its twist at the point."""
+    obj, anchor = split_ref(ref)
+    if world.turns(obj):
+        return world.point_velocity(obj, point_of(world, obj, anchor, t), t)
     return world.twist(obj, t)[:3].copy()
 
 

@@ -2,9 +2,10 @@
 
 Convention (issue 27): an object's *facing* is its local +x axis, ``R_wo(t) @ (1, 0, 0)``
 with ``R_wo(t)`` the rotation of ``World.pose(name, t)`` (today the fixed rotation of the
-object's pose, through its parents when attached; a subject that turns changes it
-there, and this function follows). Its *travel* is the linear part of
-``World.twist(name, t)``, the velocity of its origin in the world (m/s).
+object's pose, through its parents when attached; a subject that turns, ``turn:``,
+changes it there, and this function follows). Its *travel* is
+``World.velocity(name, t)``, the velocity of its origin in the world (m/s; not the
+spatial twist's linear part, which differs from it on a turning object).
 """
 
 from __future__ import annotations
@@ -54,7 +55,7 @@ def heading(
         Unit vector, world frame (zeros for ``travel`` of a still object).
     """
     if by != "facing":
-        v = np.asarray(world.twist(name, t)[:3], dtype=np.float64)
+        v = np.asarray(world.velocity(name, t), dtype=np.float64)
         speed = float(np.linalg.norm(v))
         if by == "travel":
             return v / speed if speed > 0 else np.zeros(3)
