@@ -20,12 +20,44 @@ from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.types import Array
 from shotkit.scene.world import World
 
-__all__ = ["FOCAL_METRIC", "FOCUS_METRIC", "Lens"]
+__all__ = ["FOCAL_METRIC", "FOCUS_METRIC", "FocusPull", "Lens"]
 
 #: Metric (and CSV column ``metric:<name>``) of the focal length per step (mm).
 FOCAL_METRIC = "focal_length_mm"
 #: Metric of the focus distance per step (m, along the optical axis).
 FOCUS_METRIC = "focus_distance"
+
+
+@dataclass(frozen=True)
+class FocusPull:
+    """A focus pull: from ``at`` (s) over ``over`` (s) the focus eases (smoothstep)
+    from the lens's focus to ``distance`` (m) or to the depth of ``target``."""
+
+    at: float
+    over: float
+    distance: float | None = None
+    target: tuple[str, str | None] | None = None
+
+    def weight(self, times: Array) -> Array:
+        """The share (n,) of the pulled-to focus at each time: 0 before, 1 after."""
+        s = np.clip((np.asarray(times, dtype=np.float64) - self.at) / self.over, 0.0, 1.0)
+        return s * s * (3.0 - 2.0 * s)
+
+
+def _target_depth(world: World, target: tuple[str, str | None], T_wc: Array, times: Array) -> Array:
+    """Depth (n,) of a scene point along the optical axis of each pose, NaN behind."""
+    n = np.asarray(times).shape[0]
+    name, anchor = target
+    P = np.array(
+        [
+            world.pose(name, float(t))[:3, 3]
+            if anchor is None
+            else world.anchor(name, anchor, float(t))
+            for t in times
+        ]
+    ).reshape(n, 3)
+    Z = axial_distance(T_wc, P)
+    return np.where(Z > 0.0, Z, np.nan)
 
 
 @dataclass(frozen=True)
@@ -48,6 +80,8 @@ class Lens:
         Auto-focus: the scene point whose depth is the focus distance at each time.
     sensor_name : str or None
         The preset the sensor was named by (``full_frame``...), for the summary.
+    pull : FocusPull or None
+        A focus pull from the focus above to another.
     """
 
     focal_mm: float
@@ -57,6 +91,12 @@ class Lens:
     focus_distance: float | None = None
     focus_target: tuple[str, str | None] | None = None
     sensor_name: str | None = None
+    pull: FocusPull | None = None
+
+    @property
+    def has_focus(self) -> bool:
+        """Whether the lens has a focus (manual or auto)."""
+        return self.focus_distance is not None or self.focus_target is not None
 
     def pitch(self, width: int, height: int) -> float:
         """Size of one pixel on the sensor (mm) at a resolution ``width x height``."""
@@ -95,20 +135,22 @@ class Lens:
         """
         n = np.asarray(times).shape[0]
         if self.focus_distance is not None:
-            return np.full(n, float(self.focus_distance))
-        if self.focus_target is None:
+            d = np.full(n, float(self.focus_distance))
+        elif self.focus_target is not None:
+            d = _target_depth(world, self.focus_target, T_wc, times)
+        else:
             return None
-        name, anchor = self.focus_target
-        P = np.array(
-            [
-                world.pose(name, float(t))[:3, 3]
-                if anchor is None
-                else world.anchor(name, anchor, float(t))
-                for t in times
-            ]
-        ).reshape(n, 3)
-        Z = axial_distance(T_wc, P)
-        return np.where(Z > 0.0, Z, np.nan)
+        pull = self.pull
+        if pull is None:
+            return d
+        if pull.distance is not None:
+            d_to = np.full(n, float(pull.distance))
+        else:
+            assert pull.target is not None
+            d_to = _target_depth(world, pull.target, T_wc, times)
+        w = pull.weight(times)
+        mixed = (1.0 - w) * d + w * d_to
+        return np.where(w <= 0.0, d, np.where(w >= 1.0, d_to, mixed))
 
     def summary(self, camera: PinholeCamera, focus: Array | None) -> dict[str, Any]:
         """The ``lens`` entry of ``summary.json``.

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from shotkit.camera.lens import Lens
+from shotkit.camera.lens import FocusPull, Lens
 from shotkit.camera.shake import Impulse, Shake
 from shotkit.geometry.lens import pixel_pitch
 from shotkit.geometry.pinhole import PinholeCamera
@@ -29,6 +29,7 @@ from shotkit.scene.world import (
 )
 from shotkit.shotfile import scene as sc
 from shotkit.shotfile import shot as sh
+from shotkit.shotfile.camera import FocusPullSpec
 from shotkit.shotfile.common import PoseSpec
 
 __all__ = ["build_world", "camera_of", "lens_of", "pose_of", "shake_of"]
@@ -182,6 +183,17 @@ def lens_of(spec: sh.CameraSpec, camera: PinholeCamera | None) -> Lens | None:
         if focus is None or focus.target is None
         else (focus.target.object, focus.target.anchor),
         sensor_name=ls.sensor if isinstance(ls.sensor, str) else None,
+        pull=None if focus is None or focus.pull is None else _pull(focus.pull),
+    )
+
+
+def _pull(spec: FocusPullSpec) -> FocusPull:
+    """The run-time focus pull of a shot file's ``focus.pull``."""
+    return FocusPull(
+        at=spec.at,
+        over=spec.over,
+        distance=spec.distance,
+        target=None if spec.to is None else (spec.to.object, spec.to.anchor),
     )
 
 

@@ -6,12 +6,14 @@ written by the sinks of ``shotkit.sinks``.
 """
 
 from shotkit.glplatform import context_created, ensure_platform
+from shotkit.render.dof import FrameFocus
 from shotkit.render.frames import FrameLook, FrameWork, FrameWriter, render_frames
 from shotkit.render.gl import cv_to_gl
 from shotkit.render.renderer import Renderer, Visibility
 from shotkit.render.sampling import frame_times, pose_at, sample_poses, trajectory_frames
 
 __all__ = [
+    "FrameFocus",
     "FrameLook",
     "FrameWork",
     "FrameWriter",

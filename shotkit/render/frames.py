@@ -31,6 +31,7 @@ import numpy as np
 from shotkit.errors import RenderError, ShotkitError, UsageError
 from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.parallel.base import Task, describe_exception, run_tasks, tick
+from shotkit.render.dof import FrameFocus, defocus
 from shotkit.render.overlays import burn_in_text, draw_overlays
 from shotkit.render.renderer import DEFAULT_BACKGROUND, Renderer
 from shotkit.render.sampling import sample_fovs, step_index, trajectory_frames
@@ -107,12 +108,16 @@ class FrameLook:
         The camera pose ``T_wc`` of each frame, in place of the trajectory's (the
         rendered camera of a handheld shot: ``shotkit.sim.rendered``); the frame times
         stay the trajectory's, and there must be one pose per frame.
+    focus : FrameFocus, optional
+        Each frame's focus, focal length and the f-stop: the depth of field of a style
+        with ``depth_of_field`` (``shotkit.render.dof``); one per frame.
     """
 
     size: tuple[int, int] | None = None
     background: tuple[float, float, float] = DEFAULT_BACKGROUND
     style: FrameStyle | None = None
     poses: np.ndarray | None = None
+    focus: FrameFocus | None = None
 
 
 @dataclass(frozen=True)
@@ -144,8 +149,9 @@ class FrameWork:
 class _Frames:
     """Frames to render, all a worker needs (it pickles): the scene, the camera at the
     frame size, each frame's pose (F, 4, 4), time (F,) and vertical field of view (F,)
-    in degrees (a zooming shot's; None: the camera's), the writer, the clear colour
-    and the look of the overlays (None: the default style)."""
+    in degrees (a zooming shot's; None: the camera's), the writer, the clear colour,
+    the look of the overlays (None: the default style) and each frame's focus (None:
+    no depth of field)."""
 
     world: World
     camera: PinholeCamera
@@ -155,6 +161,7 @@ class _Frames:
     background: tuple[float, float, float]
     fovs: np.ndarray | None = None
     look: _Look | None = None
+    focus: FrameFocus | None = None
 
     def chunk(self, a: int, b: int) -> _Frames:
         """Frames ``a`` to ``b - 1``."""
@@ -167,6 +174,7 @@ class _Frames:
             self.background,
             None if self.fovs is None else self.fovs[a:b],
             None if self.look is None else self.look.chunk(a, b),
+            None if self.focus is None else self.focus.chunk(a, b),
         )
 
 
@@ -183,7 +191,7 @@ def _render_chunk(
     zlib release the GIL); ``done(k)`` is called once frame ``k`` is on disk.
     ``current[0]``, if given, holds the frame being rendered (for error reports).
     """
-    look, writer, fovs = frames.look, frames.writer, frames.fovs
+    look, writer, fovs, focus = frames.look, frames.writer, frames.fovs, frames.focus
     st = look.style if look is not None else FrameStyle(background=frames.background)
     with (
         Renderer(
@@ -194,6 +202,8 @@ def _render_chunk(
             gradient=st.gradient,
             grid=st.grid,
             smooth_meshes=True,
+            tone=st.tone,
+            sky=st.sky,
         ) as r,
         ThreadPoolExecutor(1) as pool,
     ):
@@ -204,7 +214,11 @@ def _render_chunk(
                 current[0] = k
             if fovs is not None:
                 r.set_fov(float(fovs[j]))
-            rgb = r.render(T, float(t))
+            if focus is None:
+                rgb = r.render(T, float(t))
+            else:
+                rgb, depth = r.render_rgbd(T, float(t))
+                rgb = defocus(rgb, depth, focus, j, r.view.fy)
             if look is not None and st.overlays:
                 rgb = draw_overlays(
                     rgb,
@@ -398,11 +412,15 @@ def _sampled(
         poses = sampled
     elif np.shape(poses) != (n, 4, 4) or not np.all(np.isfinite(poses)):
         raise UsageError(f"need {n} finite frame poses (4, 4), got shape {np.shape(poses)}")
-    background, style = look.background, None
+    background, style, focus = look.background, None, None
     if look.style is not None and n:
         background = look.style.background
         style = _Look(look.style, traj.name, _desired_px(traj, camera, times, fovs, look.style))
-    return _Frames(world, camera, poses, times, writer, background, fovs, style)
+        if look.style.depth_of_field and look.focus is not None:
+            focus = look.focus
+            if np.shape(focus.focus_m) != (n,) or np.shape(focus.focal_mm) != (n,):
+                raise UsageError(f"need the focus and focal length of {n} frames")
+    return _Frames(world, camera, poses, times, writer, background, fovs, style, focus)
 
 
 def _desired_px(

@@ -7,15 +7,16 @@ or alone). The mask pair gives the measured visibility of a target:
 ``visible fraction = visible target pixels / target pixels when rendered alone``.
 
 One Renderer per process (or per worker); release it with ``close()`` or a ``with``
-block. Not thread-safe. Shadows, a background gradient and a ground grid are options
-of the colour image (``shotkit.render.style``); the other passes never see them.
+block. Not thread-safe. Shadows, a background gradient or a sky, a ground grid and a
+tone map are options of the colour image (``shotkit.render.style``); the other passes
+never see them (the tone map's scaled lights light nothing else).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from types import TracebackType
 from typing import Any, TypeVar
 
@@ -25,7 +26,8 @@ from shotkit.errors import RenderError
 from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.types import Array, Pose
 from shotkit.render import gl
-from shotkit.render.style import DEFAULT_BACKGROUND, GridLines
+from shotkit.render.look import GAMMA, sky_image, source_level, tone_lut
+from shotkit.render.style import DEFAULT_BACKGROUND, GridLines, Sky, ToneMap
 from shotkit.scene.regions import Region
 from shotkit.scene.world import World
 from shotkit.signals import check_interrupt
@@ -106,6 +108,13 @@ class Renderer(Closing):
         A ground grid in the colour and depth images (never in labels or masks).
     smooth_meshes : bool
         Shade loaded meshes smooth (the written frames); False for images in the loop.
+    tone : ToneMap, optional
+        Exposure and filmic tone map of :meth:`render` (lights divided by its
+        headroom, then the curve; ``shotkit.render.look``). ``background`` and the
+        grid's colour are then display colours (after the curve).
+    sky : Sky, optional
+        A sky by ray elevation in :meth:`render` where nothing is drawn (in place of
+        ``gradient``).
 
     Raises
     ------
@@ -124,6 +133,8 @@ class Renderer(Closing):
         gradient: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None,
         grid: GridLines | None = None,
         smooth_meshes: bool = False,
+        tone: ToneMap | None = None,
+        sky: Sky | None = None,
     ) -> None:
         self.world = world
         self.camera = camera
@@ -132,6 +143,19 @@ class Renderer(Closing):
         self._view = camera  # the intrinsics rendered through (a zoom changes them)
         self.shadows = shadows
         self.gradient = gradient
+        self.sky = sky
+        self._lut = None if tone is None else tone_lut(tone)
+        light_scale = 1.0
+        if sky is not None:  # partly covered edge pixels blend with about the horizon
+            background = tuple(  # type: ignore[assignment]
+                0.7 * h + 0.3 * z for h, z in zip(sky.horizon, sky.zenith, strict=True)
+            )
+        if tone is not None:  # display colours: the levels the curve maps to them
+            light_scale = 1.0 / tone.headroom
+            background = tuple(float(c) for c in source_level(tone, background))  # type: ignore[assignment]
+            if grid is not None:  # emissive enters pyrender squared (mesh.frag)
+                emit = source_level(tone, grid.color) ** (GAMMA / 2.0)
+                grid = replace(grid, color=tuple(float(c) for c in emit))  # type: ignore[arg-type]
         # context first: a platform fallback must happen before scene objects exist
         self._r: Any = gl.offscreen(camera.width, camera.height)
         try:
@@ -143,6 +167,7 @@ class Renderer(Closing):
                 zfar=zfar,
                 grid=grid,
                 smooth_meshes=smooth_meshes,
+                light_scale=light_scale,
             )
         except Exception:
             self.close()
@@ -159,6 +184,11 @@ class Renderer(Closing):
             r.delete()
             del r  # pyrender's __del__ runs here, where an exception would be dropped
         check_interrupt()  # ... so a Ctrl-C or SIGTERM that landed in it is raised now
+
+    @property
+    def view(self) -> PinholeCamera:
+        """The intrinsics the next image is rendered through (a zoom's included)."""
+        return self._view
 
     def set_fov(self, vfov_deg: float) -> None:
         """Zoom: render from now on through ``camera.with_vfov(vfov_deg)`` (degrees)."""
@@ -177,17 +207,30 @@ class Renderer(Closing):
     # --------------------------------------------------------------------- passes
     def render(self, T_wc: Pose, t: float = 0.0) -> np.ndarray:
         """Colour image (H, W, 3) uint8 from camera pose ``T_wc`` (4, 4) at time ``t``."""
+        if self.gradient is None and self.sky is None and self._lut is None:
+            return gl.color_pass(self._place(T_wc, t), self._gs, self.shadows)
+        return self.render_rgbd(T_wc, t)[0]
+
+    def render_rgbd(self, T_wc: Pose, t: float = 0.0) -> tuple[np.ndarray, Array]:
+        """Colour image (H, W, 3) uint8, as :meth:`render`, and depth (H, W) float32
+        (camera-frame Z in m, 0 where nothing is seen) of one pass."""
         r = self._place(T_wc, t)
-        if self.gradient is None:
-            return gl.color_pass(r, self._gs, self.shadows)
         rgb, depth = gl.color_depth_pass(r, self._gs, self.shadows)
+        if self._lut is not None:
+            rgb = self._lut[rgb]
+        if self.sky is not None:
+            empty = depth <= 0
+            rgb[empty] = sky_image(self._view, T_wc, self.sky)[empty]
+            return rgb, depth
+        if self.gradient is None:
+            return rgb, depth
         top, bottom = (np.asarray(c, dtype=np.float64) for c in self.gradient)
         h = rgb.shape[0]
         a = ((np.arange(h) + 0.5) / h)[:, None]
         rows = np.clip(np.round(((1.0 - a) * top + a * bottom) * 255.0), 0, 255).astype(np.uint8)
         empty = depth <= 0
         rgb[empty] = np.broadcast_to(rows[:, None, :], rgb.shape)[empty]
-        return rgb
+        return rgb, depth
 
     def render_depth(self, T_wc: Pose, t: float = 0.0) -> Array:
         """Depth (H, W) float32: camera-frame Z (m) per pixel, 0 where nothing is seen."""

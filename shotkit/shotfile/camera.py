@@ -20,6 +20,7 @@ from shotkit.shotfile.common import Int, Length, Positive, Ref, Strict
 
 __all__ = [
     "SENSORS",
+    "FocusPullSpec",
     "FocusSpec",
     "ImpulseSpec",
     "LensSpec",
@@ -62,8 +63,32 @@ KickMetres = Annotated[float, StrictNumber(), Field(ge=-10, le=10, description="
 KickDegrees = Annotated[float, StrictNumber(), Field(ge=-45, le=45, description="degrees")]
 
 
+class FocusPullSpec(Strict):
+    """A focus pull: from the focus at the start to another distance or scene point."""
+
+    to: Ref | None = Field(None, description="the scene point the focus is pulled to")
+    distance: Length | None = Field(
+        None, description="the distance (m, along the optical axis) the focus is pulled to"
+    )
+    at: Annotated[float, StrictNumber(), Field(ge=0, le=1e6)] = Field(
+        description="when the pull starts (s from the start of the shot)"
+    )
+    over: Annotated[float, StrictNumber(), Field(ge=0.01, le=1e6)] = Field(
+        1.0,
+        description="how long the pull takes (s): the distance eases from one focus to"
+        " the other (smoothstep)",
+    )
+
+    @model_validator(mode="after")
+    def _one(self) -> FocusPullSpec:
+        if (self.to is None) == (self.distance is None):
+            raise ValueError("give the pull's 'to' (a scene point) or 'distance', one of them")
+        return self
+
+
 class FocusSpec(Strict):
-    """Focus: a fixed distance, or auto-focus on a scene point (exactly one)."""
+    """Focus: a fixed distance, or auto-focus on a scene point (exactly one), and an
+    optional pull to another."""
 
     distance: Length | None = Field(
         None, description="manual focus: distance along the optical axis (m), held all shot"
@@ -72,6 +97,10 @@ class FocusSpec(Strict):
         None,
         description="auto-focus: the scene point kept in focus; the focus distance is its"
         " depth along the optical axis at every step and frame",
+    )
+    pull: FocusPullSpec | None = Field(
+        None,
+        description="a focus pull: at a time, the focus eases to another scene point or distance",
     )
 
     @model_validator(mode="after")

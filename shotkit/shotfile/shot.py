@@ -373,17 +373,40 @@ class OutputSpec(Strict):
         ExportSpec(),
         description="camera and scene files for DCC tools and engines (needs shotkit[export])",
     )
+    look: Literal["film", "flat"] = Field(
+        "film",
+        description="film: shadows from the directional and spot lights, a sky, a ground"
+        " grid on the floor and a filmic (ACES) tone map with exposure, so highlights roll"
+        " off; flat: no shadows, sky, grid or tone map (shadows, background and grid as"
+        " set here), the look of shotkit 0.2 and before",
+    )
+    exposure: Annotated[float, StrictNumber(), Field(ge=-6.0, le=6.0)] = Field(
+        0.0,
+        description="exposure of the film look in stops (EV): +1 doubles the light"
+        " before the tone curve",
+    )
+    depth_of_field: bool | None = Field(
+        None,
+        description="blur the frames by the lens's circle of confusion (f-stop, focus,"
+        " focal length; docs/depth_of_field.md); default: when camera.lens has an"
+        " f_stop and a focus; true needs both",
+    )
     shadows: bool = Field(
         False,
         description="directional and spot lights cast shadows in the frames (point lights"
-        " never do; images in the loop never have shadows)",
+        " never do; images in the loop never have shadows; always under look: film)",
     )
     background: RGB | GradientSpec | None = Field(
         None,
         description="frame background: an RGB colour, or a gradient {top, bottom}"
-        " (default: dark grey [0.12, 0.12, 0.14])",
+        " (default: dark grey [0.12, 0.12, 0.14]; look: film shows a sky instead unless"
+        " this is set)",
     )
-    grid: GridSpec | None = Field(None, description="a ground grid in the frames")
+    grid: GridSpec | None = Field(
+        None,
+        description="a ground grid in the frames (look: film draws one on the floor unless"
+        " this is set)",
+    )
     overlays: list[Overlay] = Field(
         default_factory=list,
         description="guides drawn on the written frames: thirds (rule of thirds),"

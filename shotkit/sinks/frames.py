@@ -61,9 +61,16 @@ class FramesSink(BaseSink):
         from shotkit import render  # looked up here: tests replace render_frames
         from shotkit.sinks.stream import FrameStream  # import cycle: stream imports this module
 
-        poses = None
-        if job.plan.shake is not None:  # handheld: the rendered camera, not the simulated
-            poses = rendered_camera(job.trajectory, job.plan).T_wc
+        poses, focus = None, None
+        style, lens = job.outputs.style, job.plan.lens
+        dof = style is not None and style.depth_of_field and lens is not None
+        if job.plan.shake is not None or dof:
+            cam = rendered_camera(job.trajectory, job.plan)
+            if job.plan.shake is not None:  # handheld: the rendered camera, not the simulated
+                poses = cam.T_wc
+            if dof and lens is not None and lens.f_stop is not None and cam.focus is not None:
+                assert cam.focal_mm is not None  # a lens gives both
+                focus = render.FrameFocus(cam.focus, cam.focal_mm, lens.f_stop)
         stream = FrameStream(job, folder)
         try:
             paths = render.render_frames(
@@ -73,7 +80,7 @@ class FramesSink(BaseSink):
                 stream.out_dir,
                 job.plan.fps,
                 writer=stream,
-                look=render.FrameLook(size=job.outputs.size, style=job.outputs.style, poses=poses),
+                look=render.FrameLook(size=job.outputs.size, style=style, poses=poses, focus=focus),
                 work=render.FrameWork(
                     workers=stream.workers,
                     engine=None if stream.consumers else job.engine,  # frame sinks: here

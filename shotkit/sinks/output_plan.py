@@ -12,7 +12,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle, GridLines
+from shotkit.render.look import ground_grid
+from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle, GridLines, Sky, ToneMap
 from shotkit.scene.regions import Region, unique
 from shotkit.shotfile.constraints import AvoidOcclusionsSpec  # and predict_occlusions
 from shotkit.shotfile.shot import OUTPUTS, GradientSpec, OutputSpec
@@ -26,6 +27,7 @@ __all__ = [
     "OutputFlags",
     "OutputPlan",
     "check_outputs",
+    "depth_of_field",
     "frame_style",
     "output_visibility",
     "rendered_camera",
@@ -151,23 +153,53 @@ class OutputPlan:
                 cls.require(self, fps)
 
 
-def frame_style(out_spec: OutputSpec, overlays: Sequence[str] | None = None) -> FrameStyle | None:
-    """The frames' look from a shot's ``output`` section; None when it is the default.
+def frame_style(
+    out_spec: OutputSpec,
+    overlays: Sequence[str] | None = None,
+    plan: Plan | None = None,
+) -> FrameStyle | None:
+    """The frames' look from a shot's ``output`` section; None when it is the flat
+    default.
 
     ``overlays`` replaces ``output.overlays`` when given (``render --overlay``).
+    ``output.look: film`` (the default) adds shadows, a sky (unless ``background`` is
+    set), a grid on the floor of ``plan.world`` (unless ``grid`` is set;
+    ``render.look.ground_grid``) and the tone map at ``output.exposure``. The depth
+    of field is on as :func:`depth_of_field` says (``plan``'s lens; off without a plan).
     """
     bg = out_spec.background
+    film = out_spec.look == "film"
     grid = None
     if out_spec.grid is not None:
         g = out_spec.grid
         grid = GridLines(g.spacing, g.extent, g.color, g.z)
+    elif film and plan is not None:
+        grid = ground_grid(plan.world)
     chosen = tuple(out_spec.overlays if overlays is None else overlays)
-    kw: dict[str, Any] = {"shadows": out_spec.shadows, "grid": grid, "overlays": chosen}
+    kw: dict[str, Any] = {
+        "shadows": out_spec.shadows or film,
+        "grid": grid,
+        "overlays": chosen,
+        "depth_of_field": plan is not None and depth_of_field(out_spec, plan),
+    }
+    if film:
+        kw["tone"] = ToneMap(exposure=out_spec.exposure)
+        kw["sky"] = Sky() if bg is None else None
     if isinstance(bg, GradientSpec):
         style = FrameStyle.with_gradient(bg.top, bg.bottom, **kw)
     else:
         style = FrameStyle(background=bg or DEFAULT_BACKGROUND, **kw)
     return None if style == FrameStyle() else style
+
+
+def depth_of_field(out_spec: OutputSpec, plan: Plan) -> bool:
+    """Whether the frames are blurred by the lens (``output.depth_of_field``; by
+    default when the plan's lens has an f-stop and a focus)."""
+    lens = plan.lens
+    has = lens is not None and lens.f_stop is not None and lens.has_focus
+    if out_spec.depth_of_field is None:
+        return has
+    return bool(out_spec.depth_of_field) and has
 
 
 def rendered_camera(plan: Plan) -> bool:
@@ -229,7 +261,7 @@ def resolve_outputs(spec: ShotSpec, flags: OutputFlags, plan: Plan) -> OutputPla
         ),
         visibility_threshold=out_spec.visibility_threshold,
         clearance_threshold=out_spec.clearance_threshold,
-        style=frame_style(out_spec, flags.overlays),
+        style=frame_style(out_spec, flags.overlays, plan),
         settings=sink_settings(out_spec),
     )
 
