@@ -505,6 +505,14 @@ def _load(doc: LoadedYaml, base: Path, path: Path, limits: Limits, keep_going: b
     ]
     if camera:
         by_entry.setdefault(("camera",), []).extend(camera)
+    lens = spec.camera.lens
+    if spec.output.depth_of_field and (lens is None or lens.f_stop is None or lens.focus is None):
+        by_entry.setdefault(("output",), []).append(
+            shot_src.problem(
+                ("output", "depth_of_field"),
+                "the depth of field needs camera.lens with an f_stop and a focus",
+            )
+        )
     problems = [p for ps in by_entry.values() for p in ps]
     if problems and not keep_going:
         raise SpecError(in_file_order(problems))

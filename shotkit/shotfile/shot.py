@@ -98,7 +98,8 @@ class CameraSpec(PoseSpec):
         """What the camera gets wrong with the rest of the shot: ``(location, message)``.
 
         A lens's focal length given with ``fov`` or ``intrinsics``, or one whose focal
-        length in pixels is out of range; an impulse after ``duration`` (s).
+        length in pixels is out of range; a focus pull or an impulse after ``duration``
+        (s).
         """
         out: list[tuple[Loc, str]] = []
         lens = self.lens
@@ -132,6 +133,15 @@ class CameraSpec(PoseSpec):
                         f" {FOCAL_PIXELS[1]:g}",
                     )
                 )
+        pull = None if lens is None or lens.focus is None else lens.focus.pull
+        if pull is not None and pull.at > duration:
+            out.append(
+                (
+                    ("lens", "focus", "pull", "at"),
+                    f"the focus pull at t = {pull.at:g} s is after the end of the shot"
+                    f" (timing.duration: {duration:g} s)",
+                )
+            )
         for i, imp in enumerate(self.shake.impulses if self.shake is not None else []):
             if imp.t > duration:
                 out.append(
@@ -381,9 +391,11 @@ class OutputSpec(Strict):
         " set here), the look of shotkit 0.2 and before",
     )
     exposure: Annotated[float, StrictNumber(), Field(ge=-6.0, le=6.0)] = Field(
-        0.0,
+        -1.0,
         description="exposure of the film look in stops (EV): +1 doubles the light"
-        " before the tone curve",
+        " before the tone curve, 0 keeps an 18% grey at 18%; the default -1 suits lights"
+        " that take a white surface to 2-4 times the flat look's white, as the example"
+        " scenes' do",
     )
     depth_of_field: bool | None = Field(
         None,

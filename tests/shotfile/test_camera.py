@@ -158,3 +158,39 @@ def test_an_impulse_needs_an_amplitude() -> None:
         "<dict>: camera.shake.impulses[0]: an impulse needs a 'translation' or a"
         " 'rotation' amplitude"
     )
+
+
+def test_a_focus_pull_eases_from_one_focus_to_the_other() -> None:
+    """From 2 m to 6 m at 0.2 s over 0.5 s: smoothstep, so 4 m half-way, at 0.45 s."""
+    plan = plan_of(
+        shot(lens={"focus": {"distance": 2.0, "pull": {"distance": 6.0, "at": 0.2, "over": 0.5}}})
+    )
+    lens = plan.lens
+    T = np.repeat(np.eye(4)[None], 5, axis=0)
+    d = lens.focus(plan.world, T, np.array([0.0, 0.2, 0.325, 0.45, 0.9]))
+    # s = 0.25 at 0.325 s: 3 s^2 - 2 s^3 = 0.15625 of the way
+    np.testing.assert_allclose(d, [2.0, 2.0, 2.0 + 4.0 * 0.15625, 4.0, 6.0], rtol=1e-12)
+    # to a scene point: its depth along the optical axis once the pull is over
+    to = plan_of(shot(lens={"focus": {"distance": 2.0, "pull": {"to": "board.tl", "at": 0.0}}}))
+    T0 = plan.T_wc0
+    P = np.array([-0.2, -0.011, 1.2])  # board.tl in the world
+    depth = float((np.linalg.inv(T0) @ np.append(P, 1.0))[2])
+    got = to.lens.focus(to.world, T0[None], np.array([1.0]))
+    assert got[0] == pytest.approx(depth, abs=1e-12)
+    assert plan_of(shot(lens={"focus": {"distance": 2.0}})).lens.pull is None
+
+
+def test_focus_pull_and_depth_of_field_problems_are_located() -> None:
+    bad = shot(lens={"focus": {"target": "board.tl", "pull": {"to": "ghost", "at": 3.0}}})
+    bad["output"] = {"depth_of_field": True}
+    assert problems(bad) == [
+        "<dict>: camera.lens.focus.pull.at: the focus pull at t = 3 s is after the end of the"
+        " shot (timing.duration: 1 s)",
+        "<dict>: camera.lens.focus.pull.to: unknown object 'ghost'; scene objects: board",
+        "<dict>: output.depth_of_field: the depth of field needs camera.lens with an f_stop"
+        " and a focus",
+    ]
+    (line,) = problems(
+        shot(lens={"focus": {"distance": 2.0, "pull": {"to": "board.tl", "distance": 3, "at": 0}}})
+    )
+    assert "camera.lens.focus.pull: give the pull's 'to' (a scene point) or 'distance'" in line

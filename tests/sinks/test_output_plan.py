@@ -12,7 +12,8 @@ import pytest
 from shotkit.api import compile_shot, load_shot_data
 from shotkit.cli.render import parse_overlays
 from shotkit.errors import SpecError, UsageError
-from shotkit.render.style import FrameStyle, GridLines
+from shotkit.render.look import GRID_LIFT
+from shotkit.render.style import FrameStyle, GridLines, Sky, ToneMap
 from shotkit.scene.regions import Region
 from shotkit.sinks.output_plan import (
     OutputFlags,
@@ -39,13 +40,46 @@ def style_of(**output: Any) -> FrameStyle | None:
     return frame_style(load_shot_data(data, base=DATA).spec.output)
 
 
-def test_the_default_output_is_the_default_style():
-    assert style_of() is None
-    assert style_of(background=[0.12, 0.12, 0.14]) is None
+def test_the_flat_look_is_the_flat_style():
+    assert style_of(look="flat") is None
+    assert style_of(look="flat", background=[0.12, 0.12, 0.14]) is None
+
+
+def test_the_default_look_is_film():
+    assert style_of() == FrameStyle(shadows=True, tone=ToneMap(exposure=-1.0), sky=Sky())
+    assert style_of(exposure=0.5) == FrameStyle(shadows=True, tone=ToneMap(0.5), sky=Sky())
+    # a background of the shot's own replaces the sky; a grid of its own, the floor's
+    assert style_of(background=[0.2, 0.2, 0.2], grid={"spacing": 0.5}) == FrameStyle(
+        background=(0.2, 0.2, 0.2),
+        shadows=True,
+        grid=GridLines(spacing=0.5),
+        tone=ToneMap(exposure=-1.0),
+    )
+
+
+def test_the_film_look_draws_its_grid_on_the_floor() -> None:
+    data = copy.deepcopy(BASE)
+    data["scene"] = {
+        "objects": [
+            {"name": "board", "shape": {"kind": "box", "size": [0.6, 0.02, 0.6]},
+             "pose": {"position": [0, 0, 1]}, "anchors": {"tl": [-0.2, -0.011, 0.2]}},
+            {"name": "floor", "shape": {"kind": "plane", "size": [6.0, 4.0]},
+             "pose": {"position": [0, 0, 0.25]}},
+        ]
+    }  # fmt: skip
+    shot = load_shot_data(data, base=DATA)
+    style = resolve_outputs(shot.spec, OutputFlags(), compile_shot(shot)).style
+    assert style is not None
+    # half the floor's larger side, at its height (lifted clear of the depth buffer)
+    assert style.grid == GridLines(
+        spacing=1.0, extent=3.0, color=style.grid.color, z=0.25 + GRID_LIFT
+    )
+    assert resolve_outputs(shot.spec, OutputFlags(), compile_shot(shot)).style == style
 
 
 def test_every_key_reaches_the_style():
     st = style_of(
+        look="flat",
         shadows=True,
         background={"top": [1, 1, 1], "bottom": [0, 0, 0]},
         grid={"spacing": 0.5},
@@ -60,7 +94,9 @@ def test_every_key_reaches_the_style():
     )
     st2 = style_of(overlays=["thirds"])
     assert st2 is not None
-    assert frame_style(load_shot_data(BASE, base=DATA).spec.output, ("desired",)) == FrameStyle(
+    flat = copy.deepcopy(BASE)
+    flat["output"] = {"look": "flat"}
+    assert frame_style(load_shot_data(flat, base=DATA).spec.output, ("desired",)) == FrameStyle(
         overlays=("desired",)
     )
 
@@ -71,6 +107,8 @@ def test_every_key_reaches_the_style():
         ({"overlays": ["thirds", "grid"]}, "output.overlays[1]"),
         ({"background": [1.5, 0, 0]}, "output.background"),
         ({"grid": {"spacing": 0.001, "extent": 10}}, "output.grid"),
+        ({"look": "filmic"}, "output.look"),
+        ({"exposure": 7.0}, "output.exposure"),
     ],
 )
 def test_bad_values_are_located(output, where):
