@@ -107,6 +107,7 @@ nav:
       - Shaping under jerk bounds: shaping.md
       - Beats inside a shot: beats.md
       - Zoom: zoom.md
+      - Depth of field: depth_of_field.md
       - Occlusion: occlusion.md
       - Over the heads: over_heads.md
       - Risk: risk.md
