@@ -42,22 +42,18 @@ from shotkit.render.dof import FrameFocus, defocus
 from shotkit.render.look import ground_grid
 from shotkit.render.renderer import Renderer
 from shotkit.render.sampling import trajectory_frames
-from shotkit.render.style import Sky, ToneMap
+from shotkit.render.style import FrameStyle, Sky, ToneMap
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET = 1.5
 
 
 def _film(world, camera, shadows: bool = True) -> Renderer:  # type: ignore[no-untyped-def]
-    return Renderer(
-        world,
-        camera,
-        shadows=shadows,
-        grid=ground_grid(world),
-        smooth_meshes=True,
-        tone=ToneMap(exposure=-1.0),
-        sky=Sky(),
+    """A Renderer of the film look, as ``output.look: film`` makes it."""
+    style = FrameStyle(
+        shadows=shadows, grid=ground_grid(world), tone=ToneMap(exposure=-1.0), sky=Sky()
     )
+    return Renderer(world, camera, style=style, smooth_meshes=True)
 
 
 def _stats(xs: list[float]) -> str:

@@ -195,15 +195,7 @@ def _render_chunk(
     st = look.style if look is not None else FrameStyle(background=frames.background)
     with (
         Renderer(
-            frames.world,
-            frames.camera,
-            background=frames.background,
-            shadows=st.shadows,
-            gradient=st.gradient,
-            grid=st.grid,
-            smooth_meshes=True,
-            tone=st.tone,
-            sky=st.sky,
+            frames.world, frames.camera, background=frames.background, style=st, smooth_meshes=True
         ) as r,
         ThreadPoolExecutor(1) as pool,
     ):

@@ -248,19 +248,18 @@ def _material(mat: Any) -> Any:
     )
 
 
-def _light(light: Any, scale: float = 1.0) -> Any:
+def _light(light: Any) -> Any:
     import pyrender  # after ensure_platform; start-up: ~1 s
 
     color = np.asarray(light.color, dtype=np.float64)
-    intensity = float(light.intensity) if scale == 1.0 else float(light.intensity) * scale
     if light.kind == "point":
-        return pyrender.PointLight(color=color, intensity=intensity)
+        return pyrender.PointLight(color=color, intensity=float(light.intensity))
     if light.kind == "directional":
-        return pyrender.DirectionalLight(color=color, intensity=intensity)
+        return pyrender.DirectionalLight(color=color, intensity=float(light.intensity))
     if light.kind == "spot":
         return pyrender.SpotLight(
             color=color,
-            intensity=intensity,
+            intensity=float(light.intensity),
             innerConeAngle=float(light.inner_cone),
             outerConeAngle=float(light.outer_cone),
         )
@@ -277,15 +276,12 @@ def build_scene(
     t: float = 0.0,
     grid: GridLines | None = None,
     smooth_meshes: bool = False,
-    light_scale: float = 1.0,
 ) -> GLScene:
     """A pyrender scene of ``world`` at time ``t`` seen through ``camera``.
 
     Objects with ``visible=False`` are left out. ``grid``: a ground grid (not an object:
     it has no label and is left out of segmentation passes). ``smooth_meshes``: loaded
-    meshes shaded smooth (the written frames; ``render.meshes.shape_mesh``). ``light_scale``:
-    every light's intensity and the ambient multiplied by it (the film look's headroom,
-    ``render.look``; 1 leaves them exactly as they are). The camera is a
+    meshes shaded smooth (the written frames; ``render.meshes.shape_mesh``). The camera is a
     ``pyrender.IntrinsicsCamera(fx, fy, cx, cy, znear, zfar)``; its node starts at the
     identity (set it with ``set_camera``).
     """
@@ -297,9 +293,7 @@ def build_scene(
 
     scene = OrderedScene(
         bg_color=[*(float(c) for c in background), 1.0],
-        ambient_light=[
-            float(c) if light_scale == 1.0 else float(c) * light_scale for c in world.ambient
-        ],
+        ambient_light=[float(c) for c in world.ambient],
     )
     nodes: dict[str, Any] = {}
     moving: list[str] = []
@@ -327,16 +321,20 @@ def build_scene(
         prim = pyrender.Primitive(positions=grid_lines(grid), mode=1, material=lines)
         scene.add(pyrender.Mesh([prim]), name="grid")
     for i, light in enumerate(world.lights):
-        scene.add(
-            _light(light, light_scale),
-            name=f"light{i}",
-            pose=np.asarray(light.T_wl, dtype=np.float64),
-        )
+        scene.add(_light(light), name=f"light{i}", pose=np.asarray(light.T_wl, dtype=np.float64))
     cam = pyrender.IntrinsicsCamera(
         fx=camera.fx, fy=camera.fy, cx=camera.cx, cy=camera.cy, znear=znear, zfar=zfar
     )
     camera_node = scene.add(cam, name="camera", pose=np.eye(4))
     return GLScene(scene, camera_node, nodes, tuple(moving))
+
+
+def scale_lights(gs: GLScene, scale: float) -> None:
+    """Multiply every light's intensity and the ambient light of ``gs`` by ``scale``
+    (the film look's headroom, ``render.look``)."""
+    for node in gs.scene.light_nodes:
+        node.light.intensity = float(node.light.intensity) * scale
+    gs.scene.ambient_light = np.asarray(gs.scene.ambient_light, dtype=np.float64) * scale
 
 
 def set_intrinsics(gs: GLScene, camera: PinholeCamera) -> None:

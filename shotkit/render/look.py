@@ -113,8 +113,9 @@ def ground_grid(
 
     Its height is the plane's plus :data:`GRID_LIFT` (lines drawn at the floor's own
     height break up where the depth buffer cannot tell them from it, at grazing
-    views), its extent half the plane's larger side (whole ``spacing`` steps, at most
-    :data:`MAX_LINES` lines); without a floor plane, the plane z = 0 out to 10 m.
+    views), its extent half the plane's smaller side, so that the square grid stays on
+    it (whole ``spacing`` steps, at most :data:`MAX_LINES` lines); without a floor
+    plane, the plane z = 0 out to 10 m.
     """
     best_area, best_z, best_half = 0.0, 0.0, 10.0
     for name, obj in world.objects.items():
@@ -125,7 +126,7 @@ def ground_grid(
             continue
         sx, sy = (float(s) for s in obj.shape.size)
         if sx * sy > best_area:
-            best_area, best_z, best_half = sx * sy, float(T[2, 3]), 0.5 * max(sx, sy)
+            best_area, best_z, best_half = sx * sy, float(T[2, 3]), 0.5 * min(sx, sy)
     steps = min(int(np.floor(best_half / spacing + 1e-9)), (MAX_LINES - 1) // 2)
     extent = max(steps, 1) * spacing
     return GridLines(spacing=spacing, extent=extent, color=color, z=best_z + GRID_LIFT)

@@ -27,7 +27,7 @@ from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.types import Array, Pose
 from shotkit.render import gl
 from shotkit.render.look import GAMMA, sky_image, source_level, tone_lut
-from shotkit.render.style import DEFAULT_BACKGROUND, GridLines, Sky, ToneMap
+from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle
 from shotkit.scene.regions import Region
 from shotkit.scene.world import World
 from shotkit.signals import check_interrupt
@@ -96,25 +96,21 @@ class Renderer(Closing):
     camera : PinholeCamera
         Intrinsics and resolution of every image.
     background : (3,) float
-        Clear colour, linear RGB in [0, 1].
+        Clear colour, linear RGB in [0, 1], without a ``style``.
     clip : (float, float)
         Near and far clipping distances (m).
-    shadows : bool
-        Directional and spot lights cast shadows in :meth:`render`.
-    gradient : ((3,) float, (3,) float), optional
-        Top and bottom colours of a vertical background gradient in :meth:`render`
-        (pixels where nothing is drawn).
-    grid : GridLines, optional
-        A ground grid in the colour and depth images (never in labels or masks).
+    style : FrameStyle, optional
+        The look of :meth:`render` (``shotkit.render.style``; None: the flat look, the
+        images in the loop's): its background; shadows from the directional and spot
+        lights; a vertical background ``gradient`` (top and bottom colours, where
+        nothing is drawn); a ground ``grid`` in the colour and depth images (never in
+        labels or masks); a ``tone`` map (lights divided by its headroom, then the
+        curve, ``shotkit.render.look``: the background and the grid's colour are then
+        display colours, after the curve); a ``sky`` by ray elevation where nothing is
+        drawn (in place of the gradient). Its overlays and depth of field are the
+        frames' (``render.frames``).
     smooth_meshes : bool
         Shade loaded meshes smooth (the written frames); False for images in the loop.
-    tone : ToneMap, optional
-        Exposure and filmic tone map of :meth:`render` (lights divided by its
-        headroom, then the curve; ``shotkit.render.look``). ``background`` and the
-        grid's colour are then display colours (after the curve).
-    sky : Sky, optional
-        A sky by ray elevation in :meth:`render` where nothing is drawn (in place of
-        ``gradient``).
 
     Raises
     ------
@@ -129,29 +125,25 @@ class Renderer(Closing):
         *,
         background: tuple[float, float, float] = DEFAULT_BACKGROUND,
         clip: tuple[float, float] = (DEFAULT_ZNEAR, DEFAULT_ZFAR),
-        shadows: bool = False,
-        gradient: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None,
-        grid: GridLines | None = None,
+        style: FrameStyle | None = None,
         smooth_meshes: bool = False,
-        tone: ToneMap | None = None,
-        sky: Sky | None = None,
     ) -> None:
         self.world = world
         self.camera = camera
         znear, zfar = clip
         self._znear = znear
         self._view = camera  # the intrinsics rendered through (a zoom changes them)
-        self.shadows = shadows
-        self.gradient = gradient
+        st = FrameStyle(background=background) if style is None else style
+        background, grid, tone, sky = st.background, st.grid, st.tone, st.sky
+        self.shadows = st.shadows
+        self.gradient = st.gradient
         self.sky = sky
         self._lut = None if tone is None else tone_lut(tone)
-        light_scale = 1.0
         if sky is not None:  # partly covered edge pixels blend with about the horizon
             background = tuple(  # type: ignore[assignment]
                 0.7 * h + 0.3 * z for h, z in zip(sky.horizon, sky.zenith, strict=True)
             )
         if tone is not None:  # display colours: the levels the curve maps to them
-            light_scale = 1.0 / tone.headroom
             background = tuple(float(c) for c in source_level(tone, background))  # type: ignore[assignment]
             if grid is not None:  # emissive enters pyrender squared (mesh.frag)
                 emit = source_level(tone, grid.color) ** (GAMMA / 2.0)
@@ -167,8 +159,9 @@ class Renderer(Closing):
                 zfar=zfar,
                 grid=grid,
                 smooth_meshes=smooth_meshes,
-                light_scale=light_scale,
             )
+            if tone is not None:
+                gl.scale_lights(self._gs, 1.0 / tone.headroom)
         except Exception:
             self.close()
             raise

@@ -73,9 +73,9 @@ def test_the_grid_lies_on_the_largest_floor() -> None:
         "box": SceneObject("box", BoxShape(np.array([20.0, 20.0, 1.0])), np.eye(4)),
     }
     g = ground_grid(World(objs, ()), spacing=0.5)
-    assert (g.z, g.extent, g.spacing) == (0.3 + GRID_LIFT, 4.0, 0.5)
+    assert (g.z, g.extent, g.spacing) == (0.3 + GRID_LIFT, 2.5, 0.5)  # on the 8 x 5 floor
     bare = ground_grid(World({"box": objs["box"]}, ()))
     assert (bare.z, bare.extent) == (GRID_LIFT, 10.0)
     # at most 401 lines an axis
-    huge = {"floor": SceneObject("floor", PlaneShape(np.array([5000.0, 10.0])), np.eye(4))}
+    huge = {"floor": SceneObject("floor", PlaneShape(np.array([5000.0, 6000.0])), np.eye(4))}
     assert ground_grid(World(huge, ())).extent == 200.0

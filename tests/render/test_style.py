@@ -11,7 +11,7 @@ import trimesh
 from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.rotations import look_at
 from shotkit.render import Renderer, gl
-from shotkit.render.style import DEFAULT_BACKGROUND, GridLines
+from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle, GridLines
 from shotkit.scene.world import (
     BoxShape,
     Light,
@@ -114,7 +114,7 @@ def test_shadows_darken_the_floor_under_the_character():
         plain = r.render(T)
         floor = r.mask("floor", T)
     had_infty = "infty" in vars(np)  # numpy < 2 has it; 2 removed it
-    with Renderer(world, CAM, shadows=True) as r:
+    with Renderer(world, CAM, style=FrameStyle(shadows=True)) as r:
         shadowed = r.render(T)
     # the shadow falls toward -x +y: the floor just left of and behind the box
     u, v = _project(T, np.array([-0.45, 0.3, 0.0]))
@@ -146,7 +146,7 @@ def test_numpy_infty_is_there_inside_the_block_only():
 def test_gradient_background_and_grid():
     world, T = _stage()
     top, bottom = (0.8, 0.2, 0.1), (0.1, 0.2, 0.8)
-    with Renderer(world, CAM, gradient=(top, bottom)) as r:
+    with Renderer(world, CAM, style=FrameStyle.with_gradient(top, bottom)) as r:
         img = r.render(T)
     np.testing.assert_array_equal(
         img[0, 0],
@@ -156,7 +156,8 @@ def test_gradient_background_and_grid():
     with Renderer(world, CAM) as r:
         plain = r.render(T)
         labels = r.render_labels(T)
-    with Renderer(world, CAM, grid=GridLines(spacing=0.5, extent=3.0, color=(1, 1, 0))) as r:
+    grid_lines = GridLines(spacing=0.5, extent=3.0, color=(1, 1, 0))
+    with Renderer(world, CAM, style=FrameStyle(grid=grid_lines)) as r:
         grid = r.render(T)
         np.testing.assert_array_equal(r.render_labels(T), labels)  # not an object
     yellow = (grid[..., 2].astype(int) < grid[..., 0] - 40) & (plain[..., 2] >= plain[..., 0] - 5)

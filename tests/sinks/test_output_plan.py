@@ -70,9 +70,9 @@ def test_the_film_look_draws_its_grid_on_the_floor() -> None:
     shot = load_shot_data(data, base=DATA)
     style = resolve_outputs(shot.spec, OutputFlags(), compile_shot(shot)).style
     assert style is not None
-    # half the floor's larger side, at its height (lifted clear of the depth buffer)
+    # half the floor's smaller side, at its height (lifted clear of the depth buffer)
     assert style.grid == GridLines(
-        spacing=1.0, extent=3.0, color=style.grid.color, z=0.25 + GRID_LIFT
+        spacing=1.0, extent=2.0, color=style.grid.color, z=0.25 + GRID_LIFT
     )
     assert resolve_outputs(shot.spec, OutputFlags(), compile_shot(shot)).style == style
 
