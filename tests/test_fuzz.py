@@ -1729,6 +1729,11 @@ def _dolly_keys(docs: dict[str, Any]) -> None:
     dolly["keys"] = [{"t": 0.0, "at": 0.0}, {"t": 1.0, "at": 0.5}]
 
 
+def _pull_to_distance(docs: dict[str, Any]) -> None:
+    docs["shot"]["camera"]["lens"]["focus"]["pull"] = {"distance": 3.0, "at": 0.1, "over": 0.2}
+    docs["shot"].setdefault("output", {}).update({"exposure": -0.5, "depth_of_field": True})
+
+
 def _line_of_sight(docs: dict[str, Any]) -> None:
     entry = next(s for s in docs["shot"]["secondary"] if s["kind"] == "avoid_occlusions")
     entry["line_of_sight"] = {}
@@ -1748,6 +1753,9 @@ ADDITIONS: dict[str, tuple[str, Edit]] = {
         ),
     ),
     "GridSpec": ("positioning", _put(("shot", "output", "grid"), {})),
+    # focus_pull.yaml pulls to a scene point; this one to a distance, with the film
+    # look's exposure and the depth of field set
+    "FocusPullSpec": ("handheld_lens", _pull_to_distance),
     "BeatSpec": (
         "positioning",
         _put(

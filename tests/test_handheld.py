@@ -151,7 +151,9 @@ def test_frames_are_rendered_from_the_shaken_camera(tmp_path: Path) -> None:
     problem = glmod.probe()
     if problem is not None:
         pytest.skip(f"no OpenGL context can be made: {problem}")
-    out = render(SHOT, tmp_path / "out", "--no-plots", "--size", "160x120")
+    # the flat look without the lens's depth of field: the bytes of a bare Renderer
+    flat = ("--set", "output.look=flat", "--set", "output.depth_of_field=false")
+    out = render(SHOT, tmp_path / "out", "--no-plots", "--size", "160x120", *flat)
     frames = sorted((out / "frames").glob("frame_*.png"))
     assert len(frames) == 101
     plan = compile_shot(load_shot(SHOT))

@@ -124,15 +124,34 @@ def _bin_radii(max_radius: float) -> Array:
 
 
 def _blur(stack: Array, radius: float) -> Array:
-    """``stack`` (h, w, 4) blurred in its first two axes by a Gaussian of sigma r / 2."""
+    """``stack`` (4, h, w) float32 blurred in its last two axes by a Gaussian of sigma
+    ``r / 2``.
+
+    From a radius of 4 px the blur runs at a half (8 px: a quarter) of the resolution:
+    block means down, the Gaussian, then nearest up and a box of the block's size (a
+    linear interpolation); the blocks' own spread (variance ``k^2 / 6``) is taken off
+    the Gaussian's.
+    """
     sigma = radius / 2.0
-    return ndimage.gaussian_filter(stack, sigma=(sigma, sigma, 0.0), mode="nearest", truncate=3.0)
+    k = 1 if radius < 4.0 else (2 if radius < 8.0 else 4)
+    if k == 1:
+        return ndimage.gaussian_filter(stack, (0.0, sigma, sigma), truncate=3.0, mode="nearest")
+    n, h, w = stack.shape
+    H, W = -(-h // k) * k, -(-w // k) * k
+    padded = np.pad(stack, ((0, 0), (0, H - h), (0, W - w)), mode="edge")
+    small = padded.reshape(n, H // k, k, W // k, k).mean(axis=(2, 4), dtype=np.float32)
+    s = math.sqrt(max(sigma * sigma - k * k / 6.0, 0.25)) / k
+    small = ndimage.gaussian_filter(small, (0.0, s, s), truncate=3.0, mode="nearest")
+    big = small.repeat(k, axis=1).repeat(k, axis=2)
+    big = ndimage.uniform_filter(big, (1, k, k), mode="nearest")
+    return big[:, :h, :w]
 
 
 def _layer(
     img: Array, bins: Array, k: int, radius: float
 ) -> tuple[tuple[slice, slice], Array, Array] | None:
-    """Blurred colour (premultiplied) and coverage of layer ``k``, on its crop."""
+    """Blurred colour (3, h, w) (premultiplied) and coverage (h, w) of layer ``k`` on
+    its crop; ``img`` is (3, H, W) float32."""
     mask = bins == k
     rows = np.flatnonzero(mask.any(axis=1))
     if rows.size == 0:
@@ -144,11 +163,11 @@ def _layer(
         slice(max(rows[0] - pad, 0), min(rows[-1] + pad + 1, h)),
         slice(max(cols[0] - pad, 0), min(cols[-1] + pad + 1, w)),
     )
-    m = mask[box].astype(np.float64)
-    stack = np.concatenate([img[box] * m[..., None], m[..., None]], axis=2)
+    m = mask[box].astype(np.float32)
+    stack = np.concatenate([img[:, box[0], box[1]] * m, m[None]], axis=0)
     if radius > 0:
         stack = _blur(stack, radius)
-    return box, stack[..., :3], stack[..., 3]
+    return box, stack[:3], stack[3]
 
 
 def blur_layers(rgb: np.ndarray, coc: Array, max_radius: float = MAX_RADIUS) -> np.ndarray:
@@ -179,18 +198,19 @@ def blur_layers(rgb: np.ndarray, coc: Array, max_radius: float = MAX_RADIUS) -> 
     centres = np.minimum(centres, max_radius)
     signed = np.where(np.asarray(coc) < 0, -level, level)
     order = [*range(edges.size - 1, 0, -1), 0, *range(-1, -edges.size, -1)]
-    img = rgb.astype(np.float64)
+    img = np.ascontiguousarray(rgb.transpose(2, 0, 1), dtype=np.float32)
     acc = np.zeros_like(img)
-    cover = np.zeros(rgb.shape[:2], dtype=np.float64)
+    cover = np.zeros(rgb.shape[:2], dtype=np.float32)
     for k in order:
         got = _layer(img, signed, k, float(centres[abs(k)]))
         if got is None:
             continue
-        box, colour, alpha = got
-        keep = (1.0 - alpha)[..., None]
-        acc[box] = acc[box] * keep + colour
-        cover[box] = cover[box] * keep[..., 0] + alpha
+        (rs, cs), colour, alpha = got
+        keep = 1.0 - alpha
+        acc[:, rs, cs] = acc[:, rs, cs] * keep + colour
+        cover[rs, cs] = cover[rs, cs] * keep + alpha
     seen = cover > 1e-6
     out = img.copy()
-    out[seen] = acc[seen] / cover[seen][:, None]
+    out[:, seen] = acc[:, seen] / cover[seen]
+    out = out.transpose(1, 2, 0)
     return np.clip(np.round(out), 0, 255).astype(np.uint8)

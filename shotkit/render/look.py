@@ -39,7 +39,16 @@ from shotkit.scene.ground import is_floor_plane
 from shotkit.scene.shapes import PlaneShape
 from shotkit.scene.world import World
 
-__all__ = ["aces", "display_level", "ground_grid", "sky_image", "source_level", "tone_lut"]
+__all__ = [
+    "aces",
+    "display_level",
+    "ground_grid",
+    "sky_image",
+    "sky_pixels",
+    "sky_table",
+    "source_level",
+    "tone_lut",
+]
 
 #: pyrender's output gamma (``mesh.frag``: ``pow(color, 1 / 2.2)``).
 GAMMA = 2.2
@@ -86,24 +95,43 @@ def source_level(tone: ToneMap, display: ArrayLike) -> Array:
     return (idx / 255.0).reshape(want.shape)
 
 
-def sky_image(camera: PinholeCamera, T_wc: Pose, sky: Sky) -> np.ndarray:
-    """The sky seen from ``T_wc`` (4, 4) through ``camera``: (H, W, 3) uint8.
+#: Elevation steps of the sky's colour table (over e in [-1, 1]).
+SKY_STEPS = 2048
 
-    A pixel's colour follows the world z component ``e`` of its unit ray: the horizon
-    colour at ``e = 0`` blended to the zenith colour by ``sqrt(e)``, and below the
-    horizon the ground colour blended in over ``e`` from 0 to -0.1.
+
+def sky_table(sky: Sky) -> np.ndarray:
+    """The sky's colour (SKY_STEPS, 3) uint8 at ray elevations ``e`` from -1 to 1.
+
+    The horizon colour at ``e = 0`` blended to the zenith colour by ``sqrt(e)``, and
+    below the horizon the ground colour blended in over ``e`` from 0 to -0.1.
     """
-    w, h = camera.width, camera.height
-    x = (np.arange(w) + 0.5 - camera.cx) / camera.fx
-    y = (np.arange(h) + 0.5 - camera.cy) / camera.fy
-    R = np.asarray(T_wc, dtype=np.float64)[:3, :3]
-    num = R[2, 0] * x[None, :] + R[2, 1] * y[:, None] + R[2, 2]
-    e = num / np.sqrt(x[None, :] ** 2 + y[:, None] ** 2 + 1.0)
-    up = np.sqrt(np.clip(e, 0.0, 1.0))[..., None]
-    down = np.clip(-e / 0.1, 0.0, 1.0)[..., None]
+    e = np.linspace(-1.0, 1.0, SKY_STEPS)
+    up = np.sqrt(np.clip(e, 0.0, 1.0))[:, None]
+    down = np.clip(-e / 0.1, 0.0, 1.0)[:, None]
     zen, hor, gnd = (np.asarray(c, dtype=np.float64) for c in (sky.zenith, sky.horizon, sky.ground))
     rgb = hor + up * (zen - hor) + down * (gnd - hor)
     return np.clip(np.round(rgb * 255.0), 0, 255).astype(np.uint8)
+
+
+def sky_pixels(
+    camera: PinholeCamera, T_wc: Pose, table: np.ndarray, rows: np.ndarray, cols: np.ndarray
+) -> np.ndarray:
+    """The sky (n, 3) uint8 at pixels ``rows``, ``cols`` (n,) seen from ``T_wc`` (4, 4):
+    the :func:`sky_table` colour of the world z component of each pixel's unit ray."""
+    x = (cols.astype(np.float64) + 0.5 - camera.cx) / camera.fx
+    y = (rows.astype(np.float64) + 0.5 - camera.cy) / camera.fy
+    R = np.asarray(T_wc, dtype=np.float64)[:3, :3]
+    e = (R[2, 0] * x + R[2, 1] * y + R[2, 2]) / np.sqrt(x * x + y * y + 1.0)
+    k = np.rint((e + 1.0) * (0.5 * (table.shape[0] - 1))).astype(np.intp)
+    return table[np.clip(k, 0, table.shape[0] - 1)]
+
+
+def sky_image(camera: PinholeCamera, T_wc: Pose, sky: Sky) -> np.ndarray:
+    """The sky seen from ``T_wc`` (4, 4) through ``camera``: (H, W, 3) uint8
+    (:func:`sky_pixels` at every pixel)."""
+    rows, cols = np.indices((camera.height, camera.width)).reshape(2, -1)
+    rgb = sky_pixels(camera, T_wc, sky_table(sky), rows, cols)
+    return rgb.reshape(camera.height, camera.width, 3)
 
 
 def ground_grid(

@@ -26,7 +26,7 @@ from shotkit.errors import RenderError
 from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.types import Array, Pose
 from shotkit.render import gl
-from shotkit.render.look import GAMMA, sky_image, source_level, tone_lut
+from shotkit.render.look import GAMMA, sky_pixels, sky_table, source_level, tone_lut
 from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle
 from shotkit.scene.regions import Region
 from shotkit.scene.world import World
@@ -138,6 +138,7 @@ class Renderer(Closing):
         self.shadows = st.shadows
         self.gradient = st.gradient
         self.sky = sky
+        self._sky = None if sky is None else sky_table(sky)
         self._lut = None if tone is None else tone_lut(tone)
         if sky is not None:  # partly covered edge pixels blend with about the horizon
             background = tuple(  # type: ignore[assignment]
@@ -211,9 +212,9 @@ class Renderer(Closing):
         rgb, depth = gl.color_depth_pass(r, self._gs, self.shadows)
         if self._lut is not None:
             rgb = self._lut[rgb]
-        if self.sky is not None:
-            empty = depth <= 0
-            rgb[empty] = sky_image(self._view, T_wc, self.sky)[empty]
+        if self._sky is not None:
+            rows, cols = np.nonzero(depth <= 0)
+            rgb[rows, cols] = sky_pixels(self._view, T_wc, self._sky, rows, cols)
             return rgb, depth
         if self.gradient is None:
             return rgb, depth
