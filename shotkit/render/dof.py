@@ -123,7 +123,7 @@ def _bin_radii(max_radius: float) -> Array:
     return SHARP_RADIUS * BIN_RATIO ** np.arange(n + 1)
 
 
-def _blur(stack: Array, radius: float) -> Array:
+def _blur(stack: np.ndarray, radius: float) -> np.ndarray:
     """``stack`` (4, h, w) float32 blurred in its last two axes by a Gaussian of sigma
     ``r / 2``.
 
@@ -148,8 +148,8 @@ def _blur(stack: Array, radius: float) -> Array:
 
 
 def _layer(
-    img: Array, bins: Array, k: int, radius: float
-) -> tuple[tuple[slice, slice], Array, Array] | None:
+    img: np.ndarray, bins: Array, k: int, radius: float
+) -> tuple[tuple[slice, slice], np.ndarray, np.ndarray] | None:
     """Blurred colour (3, h, w) (premultiplied) and coverage (h, w) of layer ``k`` on
     its crop; ``img`` is (3, H, W) float32."""
     mask = bins == k
