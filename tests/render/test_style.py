@@ -11,7 +11,7 @@ import trimesh
 from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.rotations import look_at
 from shotkit.render import Renderer, gl
-from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle, GridLines
+from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle, GridLines, Sky, ToneMap
 from shotkit.scene.world import (
     BoxShape,
     Light,
@@ -164,3 +164,30 @@ def test_gradient_background_and_grid():
     assert yellow.sum() > 500
     bg = np.round(np.array(DEFAULT_BACKGROUND) * 255)
     np.testing.assert_allclose(plain[0, 0], bg, atol=1)
+
+
+def test_the_film_look_keeps_a_lit_skin_ball_off_255() -> None:
+    """A skin-coloured ball under walking_dialogue's lights (a point light of 20 at 3 m,
+    a directional light of 2, ambient 0.3): about half its pixels clip in the flat look,
+    none in the film look; its sky fills the background; the labels do not change."""
+    skin = Material(color=(0.85, 0.68, 0.55, 1.0))
+    ball = SceneObject("ball", SphereShape(0.3), _pose((0, 0, 1.2)), material=skin)
+    point = Light("point", _pose((0.0, -2.0, 3.0)), intensity=20.0)
+    sun = Light(
+        "directional",
+        look_at([-0.2, -0.6, 1.0], [0, 0, 0]) @ np.diag([1, -1, -1, 1]),
+        intensity=2.0,
+    )
+    world = World({"ball": ball}, (point, sun), ambient=(0.3, 0.3, 0.3))
+    T = look_at([0.0, -2.5, 1.4], [0.0, 0.0, 1.2])
+    film = FrameStyle(shadows=True, tone=ToneMap(exposure=-1.0), sky=Sky())
+    with Renderer(world, CAM, smooth_meshes=True) as r:
+        flat = r.render(T)
+        mask = r.mask("ball", T)
+        labels = r.render_labels(T)
+    with Renderer(world, CAM, style=film, smooth_meshes=True) as r:
+        filmed = r.render(T)
+        np.testing.assert_array_equal(r.render_labels(T), labels)
+    clipped = [float(np.mean((img[mask] == 255).any(axis=1))) for img in (flat, filmed)]
+    assert clipped[0] > 0.3 and clipped[1] == 0.0, clipped
+    assert filmed[0, 0, 2] > filmed[0, 0, 0]  # a blue sky at the top
