@@ -13,7 +13,8 @@ looks:
 - **flat**: ``output.look: flat``, what shotkit rendered before (no shadows, sky, grid
   or tone map; pyrender's 4x MSAA, as every colour pass);
 - **film**: the default (shadows, sky, ground grid, tone map);
-- **film, no shadows**: the film look without its shadow maps (what shadows cost);
+- **film, no shadows**: the film look without its shadow maps (what shadows cost;
+  ``output.shadows: false``);
 - **film + ssaa 2x**: the film look rendered at twice the size and averaged down
   (supersampling on top of the MSAA: what more anti-aliasing would cost);
 - **film + dof**: the film look and the depth of field of a lens at f/2 focused on the

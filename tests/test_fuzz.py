@@ -1730,7 +1730,7 @@ def _dolly_keys(docs: dict[str, Any]) -> None:
 
 
 def _pull_to_distance(docs: dict[str, Any]) -> None:
-    docs["shot"]["camera"]["lens"]["focus"]["pull"] = {"distance": 3.0, "at": 0.1, "over": 0.2}
+    docs["shot"]["camera"]["lens"]["focus"]["pull"] = {"distance": 6.0, "at": 0.05, "over": 0.1}
     docs["shot"].setdefault("output", {}).update({"exposure": -0.5, "depth_of_field": True})
 
 
@@ -1753,9 +1753,9 @@ ADDITIONS: dict[str, tuple[str, Edit]] = {
         ),
     ),
     "GridSpec": ("positioning", _put(("shot", "output", "grid"), {})),
-    # focus_pull.yaml pulls to a scene point; this one to a distance, with the film
-    # look's exposure and the depth of field set
-    "FocusPullSpec": ("handheld_lens", _pull_to_distance),
+    # focus_pull.yaml pulls to a scene point at 1 s, after the sweep's clamped end; this
+    # one to a distance within it, with the film look's exposure and the depth of field
+    "FocusPullSpec": ("focus_pull", _pull_to_distance),
     "BeatSpec": (
         "positioning",
         _put(

@@ -403,10 +403,11 @@ class OutputSpec(Strict):
         " focal length; docs/depth_of_field.md); default: when camera.lens has an"
         " f_stop and a focus; true needs both",
     )
-    shadows: bool = Field(
-        False,
+    shadows: bool | None = Field(
+        None,
         description="directional and spot lights cast shadows in the frames (point lights"
-        " never do; images in the loop never have shadows; always under look: film)",
+        " never do; images in the loop never have shadows); default: under look: film"
+        " (false there renders about twice as fast)",
     )
     background: RGB | GradientSpec | None = Field(
         None,

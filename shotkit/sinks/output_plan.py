@@ -162,9 +162,10 @@ def frame_style(
     default.
 
     ``overlays`` replaces ``output.overlays`` when given (``render --overlay``).
-    ``output.look: film`` (the default) adds shadows, a sky (unless ``background`` is
-    set), a grid on the floor of ``plan.world`` (unless ``grid`` is set;
-    ``render.look.ground_grid``) and the tone map at ``output.exposure``. The depth
+    ``output.look: film`` (the default) adds shadows (unless ``shadows: false``), a sky
+    (unless ``background`` is set), a grid on the floor of ``plan.world`` (unless
+    ``grid`` is set; ``render.look.ground_grid``) and the tone map at
+    ``output.exposure``. The depth
     of field is on as :func:`depth_of_field` says (``plan``'s lens; off without a plan).
     """
     bg = out_spec.background
@@ -177,7 +178,7 @@ def frame_style(
         grid = ground_grid(plan.world)
     chosen = tuple(out_spec.overlays if overlays is None else overlays)
     kw: dict[str, Any] = {
-        "shadows": out_spec.shadows or film,
+        "shadows": film if out_spec.shadows is None else out_spec.shadows,
         "grid": grid,
         "overlays": chosen,
         "depth_of_field": plan is not None and depth_of_field(out_spec, plan),

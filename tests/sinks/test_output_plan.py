@@ -48,7 +48,9 @@ def test_the_flat_look_is_the_flat_style():
 def test_the_default_look_is_film():
     assert style_of() == FrameStyle(shadows=True, tone=ToneMap(exposure=-1.0), sky=Sky())
     assert style_of(exposure=0.5) == FrameStyle(shadows=True, tone=ToneMap(0.5), sky=Sky())
-    # a background of the shot's own replaces the sky; a grid of its own, the floor's
+    # shadows can be turned off; a background of the shot's own replaces the sky; a
+    # grid of its own, the floor's
+    assert style_of(shadows=False) == FrameStyle(tone=ToneMap(exposure=-1.0), sky=Sky())
     assert style_of(background=[0.2, 0.2, 0.2], grid={"spacing": 0.5}) == FrameStyle(
         background=(0.2, 0.2, 0.2),
         shadows=True,
