@@ -233,3 +233,37 @@ def test_a_frame_writer_chooses_the_format(tmp_path, make_pose, make_trajectory)
     for a, b in zip(png, npy, strict=True):
         with Image.open(a) as im:
             assert np.array_equal(np.asarray(im.convert("RGB")), np.load(b))
+
+
+def test_the_depth_of_field_blurs_what_is_off_focus(tmp_path, make_pose, make_trajectory):
+    """A style with depth_of_field and each frame's focus: focused on the box (about
+    2.5 m), the frame differs from the sharp one but keeps the box's middle; focused
+    nearer, the box itself blurs. Two workers give the same bytes."""
+    from shotkit.render import FrameFocus
+    from shotkit.render.style import FrameStyle
+
+    traj = _orbit(make_trajectory, n=3)  # frames at 0, 0.1, 0.2 s at 10 fps
+    world = _world(make_pose)
+
+    def frames(focus_m: float | None, out: str, workers: int = 1) -> list[np.ndarray]:
+        style = FrameStyle(depth_of_field=focus_m is not None)
+        focus = None
+        if focus_m is not None:
+            focus = FrameFocus(np.full(3, focus_m), np.full(3, 50.0), 1.4)
+        look = FrameLook(style=style, focus=focus)
+        paths = render_with(
+            traj, world, CAM, tmp_path / out, 10, writer=PngWriter(), look=look,
+            work=FrameWork(workers=workers),
+        )  # fmt: skip
+        return [np.asarray(Image.open(p).convert("RGB")) for p in paths]
+
+    sharp, near, far = frames(None, "sharp"), frames(2.4, "near"), frames(0.8, "far")
+    middle = (slice(110, 130), slice(150, 170))  # the box's face, in focus at 2.4 m
+    assert not np.array_equal(near[0], sharp[0])
+    np.testing.assert_array_equal(near[0][middle], sharp[0][middle])
+    # the box 2.5 m away, focused at 0.8 m: a circle of 6.7 px softens its edges
+    # (the energy of the horizontal differences drops; their sum would not)
+    edges = (np.diff(sharp[0].astype(float), axis=1) ** 2).sum()
+    assert (np.diff(far[0].astype(float), axis=1) ** 2).sum() < 0.7 * edges
+    two = frames(2.4, "two", workers=2)
+    assert all(a.tobytes() == b.tobytes() for a, b in zip(near, two, strict=True))
