@@ -407,7 +407,7 @@ class OutputSpec(Strict):
         None,
         description="directional and spot lights cast shadows in the frames (point lights"
         " never do; images in the loop never have shadows); default: under look: film"
-        " (false there renders about twice as fast)",
+        " (false there renders about twice as fast: benchmarks/bench_look.py)",
     )
     background: RGB | GradientSpec | None = Field(
         None,
