@@ -329,6 +329,14 @@ def build_scene(
     return GLScene(scene, camera_node, nodes, tuple(moving))
 
 
+def scale_lights(gs: GLScene, scale: float) -> None:
+    """Multiply every light's intensity and the ambient light of ``gs`` by ``scale``
+    (the film look's headroom, ``render.look``)."""
+    for node in gs.scene.light_nodes:
+        node.light.intensity = float(node.light.intensity) * scale
+    gs.scene.ambient_light = np.asarray(gs.scene.ambient_light, dtype=np.float64) * scale
+
+
 def set_intrinsics(gs: GLScene, camera: PinholeCamera) -> None:
     """Give the scene's camera the focal lengths and principal point of ``camera``."""
     cam = gs.camera_node.camera

@@ -99,7 +99,8 @@ class CameraSpec(PoseSpec):
         """What the camera gets wrong with the rest of the shot: ``(location, message)``.
 
         A lens's focal length given with ``fov`` or ``intrinsics``, or one whose focal
-        length in pixels is out of range; an impulse after ``duration`` (s).
+        length in pixels is out of range; a focus pull or an impulse after ``duration``
+        (s).
         """
         out: list[tuple[Loc, str]] = []
         lens = self.lens
@@ -133,6 +134,15 @@ class CameraSpec(PoseSpec):
                         f" {FOCAL_PIXELS[1]:g}",
                     )
                 )
+        pull = None if lens is None or lens.focus is None else lens.focus.pull
+        if pull is not None and pull.at > duration:
+            out.append(
+                (
+                    ("lens", "focus", "pull", "at"),
+                    f"the focus pull at t = {pull.at:g} s is after the end of the shot"
+                    f" (timing.duration: {duration:g} s)",
+                )
+            )
         for i, imp in enumerate(self.shake.impulses if self.shake is not None else []):
             if imp.t > duration:
                 out.append(
@@ -381,17 +391,43 @@ class OutputSpec(Strict):
         ExportSpec(),
         description="camera and scene files for DCC tools and engines (needs shotkit[export])",
     )
-    shadows: bool = Field(
-        False,
+    look: Literal["film", "flat"] = Field(
+        "film",
+        description="film: shadows from the directional and spot lights, a sky, a ground"
+        " grid on the floor and a filmic (ACES) tone map with exposure, so highlights roll"
+        " off; flat: no shadows, sky, grid or tone map (shadows, background and grid as"
+        " set here), the look of shotkit 0.2 and before",
+    )
+    exposure: Annotated[float, StrictNumber(), Field(ge=-6.0, le=6.0)] = Field(
+        -1.0,
+        description="exposure of the film look in stops (EV): +1 doubles the light"
+        " before the tone curve, 0 keeps an 18% grey at 18%; the default -1 suits lights"
+        " that take a white surface to 2-4 times the flat look's white, as the example"
+        " scenes' do",
+    )
+    depth_of_field: bool | None = Field(
+        None,
+        description="blur the frames by the lens's circle of confusion (f-stop, focus,"
+        " focal length; docs/depth_of_field.md); default: when camera.lens has an"
+        " f_stop and a focus; true needs both",
+    )
+    shadows: bool | None = Field(
+        None,
         description="directional and spot lights cast shadows in the frames (point lights"
-        " never do; images in the loop never have shadows)",
+        " never do; images in the loop never have shadows); default: under look: film"
+        " (false there renders about twice as fast: benchmarks/bench_look.py)",
     )
     background: RGB | GradientSpec | None = Field(
         None,
         description="frame background: an RGB colour, or a gradient {top, bottom}"
-        " (default: dark grey [0.12, 0.12, 0.14])",
+        " (default: dark grey [0.12, 0.12, 0.14]; look: film shows a sky instead unless"
+        " this is set)",
     )
-    grid: GridSpec | None = Field(None, description="a ground grid in the frames")
+    grid: GridSpec | None = Field(
+        None,
+        description="a ground grid in the frames (look: film draws one on the floor unless"
+        " this is set)",
+    )
     overlays: list[Overlay] = Field(
         default_factory=list,
         description="guides drawn on the written frames: thirds (rule of thirds),"

@@ -11,7 +11,7 @@ import trimesh
 from shotkit.geometry.pinhole import PinholeCamera
 from shotkit.geometry.rotations import look_at
 from shotkit.render import Renderer, gl
-from shotkit.render.style import DEFAULT_BACKGROUND, GridLines
+from shotkit.render.style import DEFAULT_BACKGROUND, FrameStyle, GridLines, Sky, ToneMap
 from shotkit.scene.world import (
     BoxShape,
     Light,
@@ -114,7 +114,7 @@ def test_shadows_darken_the_floor_under_the_character():
         plain = r.render(T)
         floor = r.mask("floor", T)
     had_infty = "infty" in vars(np)  # numpy < 2 has it; 2 removed it
-    with Renderer(world, CAM, shadows=True) as r:
+    with Renderer(world, CAM, style=FrameStyle(shadows=True)) as r:
         shadowed = r.render(T)
     # the shadow falls toward -x +y: the floor just left of and behind the box
     u, v = _project(T, np.array([-0.45, 0.3, 0.0]))
@@ -146,7 +146,7 @@ def test_numpy_infty_is_there_inside_the_block_only():
 def test_gradient_background_and_grid():
     world, T = _stage()
     top, bottom = (0.8, 0.2, 0.1), (0.1, 0.2, 0.8)
-    with Renderer(world, CAM, gradient=(top, bottom)) as r:
+    with Renderer(world, CAM, style=FrameStyle.with_gradient(top, bottom)) as r:
         img = r.render(T)
     np.testing.assert_array_equal(
         img[0, 0],
@@ -156,10 +156,38 @@ def test_gradient_background_and_grid():
     with Renderer(world, CAM) as r:
         plain = r.render(T)
         labels = r.render_labels(T)
-    with Renderer(world, CAM, grid=GridLines(spacing=0.5, extent=3.0, color=(1, 1, 0))) as r:
+    grid_lines = GridLines(spacing=0.5, extent=3.0, color=(1, 1, 0))
+    with Renderer(world, CAM, style=FrameStyle(grid=grid_lines)) as r:
         grid = r.render(T)
         np.testing.assert_array_equal(r.render_labels(T), labels)  # not an object
     yellow = (grid[..., 2].astype(int) < grid[..., 0] - 40) & (plain[..., 2] >= plain[..., 0] - 5)
     assert yellow.sum() > 500
     bg = np.round(np.array(DEFAULT_BACKGROUND) * 255)
     np.testing.assert_allclose(plain[0, 0], bg, atol=1)
+
+
+def test_the_film_look_keeps_a_lit_skin_ball_off_255() -> None:
+    """A skin-coloured ball under walking_dialogue's lights (a point light of 20 at 3 m,
+    a directional light of 2, ambient 0.3): about half its pixels clip in the flat look,
+    none in the film look; its sky fills the background; the labels do not change."""
+    skin = Material(color=(0.85, 0.68, 0.55, 1.0))
+    ball = SceneObject("ball", SphereShape(0.3), _pose((0, 0, 1.2)), material=skin)
+    point = Light("point", _pose((0.0, -2.0, 3.0)), intensity=20.0)
+    sun = Light(
+        "directional",
+        look_at([-0.2, -0.6, 1.0], [0, 0, 0]) @ np.diag([1, -1, -1, 1]),
+        intensity=2.0,
+    )
+    world = World({"ball": ball}, (point, sun), ambient=(0.3, 0.3, 0.3))
+    T = look_at([0.0, -2.5, 1.4], [0.0, 0.0, 1.2])
+    film = FrameStyle(shadows=True, tone=ToneMap(exposure=-1.0), sky=Sky())
+    with Renderer(world, CAM, smooth_meshes=True) as r:
+        flat = r.render(T)
+        mask = r.mask("ball", T)
+        labels = r.render_labels(T)
+    with Renderer(world, CAM, style=film, smooth_meshes=True) as r:
+        filmed = r.render(T)
+        np.testing.assert_array_equal(r.render_labels(T), labels)
+    clipped = [float(np.mean((img[mask] == 255).any(axis=1))) for img in (flat, filmed)]
+    assert clipped[0] > 0.3 and clipped[1] == 0.0, clipped
+    assert filmed[0, 0, 2] > filmed[0, 0, 0]  # a blue sky at the top
