@@ -1498,7 +1498,8 @@ def run_case(case: Case, workdir: Path, lighting: bool = False) -> Outcome:
                 elif spec.timing.duration / spec.timing.dt > MAX_STEPS:
                     outcome.label = "compiled (too many steps: not simulated)"
                 else:
-                    traj = (api_simulate if lighting else simulate)(plan)  # a sensor
+                    # a sensor, or a measured camera: the API's simulate phase
+                    traj = (api_simulate if lighting or plan.camera_path else simulate)(plan)
                     out = workdir / "out"
                     out.mkdir()
                     traj.save(out / "trajectory.npz")
@@ -1739,6 +1740,14 @@ def _line_of_sight(docs: dict[str, Any]) -> None:
     entry["line_of_sight"] = {}
 
 
+def _camera_path(docs: dict[str, Any]) -> None:
+    """positioning's camera measured, not simulated: a CSV path of its board (absolute:
+    the sweep runs in a temporary folder)."""
+    docs["shot"].pop("task")
+    docs["shot"]["camera_path"] = {"file": str(ROOT / "tests" / "data" / "fuzz_camera.csv"),
+                                   "time_offset": 0.0}  # fmt: skip
+
+
 #: model -> (the example it goes in, the edit that adds the smallest entry of it).
 ADDITIONS: dict[str, tuple[str, Edit]] = {
     "AdaptiveGainSpec": (
@@ -1753,6 +1762,7 @@ ADDITIONS: dict[str, tuple[str, Edit]] = {
         ),
     ),
     "GridSpec": ("positioning", _put(("shot", "output", "grid"), {})),
+    "CameraPathSpec": ("positioning", _camera_path),
     # focus_pull.yaml pulls to a scene point at 1 s, after the sweep's clamped end; this
     # one to a distance within it, with the film look's exposure and the depth of field
     "FocusPullSpec": ("focus_pull", _pull_to_distance),

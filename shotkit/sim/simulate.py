@@ -1215,8 +1215,11 @@ def simulate_run(
     SolveError
         A feature left the front of the camera, or the control produced NaN.
     ValueError
-        ``start`` is at or after the end of the run.
+        ``start`` is at or after the end of the run, or the plan measures a camera
+        made elsewhere (``camera_path``: ``shotkit.api.simulate`` samples it).
     """
+    if plan.camera_path is not None:
+        raise ValueError("a camera_path plan has no closed loop: shotkit.api.simulate samples it")
     start = SimState.at_rest(plan) if start is None else start
     i0, i_end = start.step, _last_step(plan, until)
     if i_end <= i0:
