@@ -356,12 +356,16 @@ def _report_shot(
 
 
 def _result_words(data: dict[str, Any]) -> str:
-    """``120 steps, converged (final error 0.00123), 49 frames, motion: ...``."""
-    state = "converged" if data["converged"] else "not converged"
-    return (
-        f"{data['steps']} steps, {state} (final error {data['final_error']:.3g}),"
-        f" {data['frames']} frames{_motion_words(data)}"
-    )
+    """``120 steps, converged (final error 0.00123), 49 frames, motion: ...``; a camera
+    made elsewhere (``camera_path``) has no task to converge: ``measured (bad.glb: node
+    'Camera')``."""
+    path = data.get("camera_path")
+    if isinstance(path, dict):
+        state = f"measured ({path.get('source', 'a camera file')})"
+    else:
+        state = "converged" if data["converged"] else "not converged"
+        state += f" (final error {data['final_error']:.3g})"
+    return f"{data['steps']} steps, {state}, {data['frames']} frames{_motion_words(data)}"
 
 
 def _bar(console: Console, show: bool) -> Progress:

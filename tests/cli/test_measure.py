@@ -65,6 +65,9 @@ def test_measure_writes_a_render_s_outputs_and_names_when_a_gate_fails(tmp_path:
     assert "clearance (-0.08 < 0.05 m at 1.28 s)" in proc.stderr
     # (the steps either side of the jump are equal to rounding: either is its time)
     assert re.search(r"acc_linear \(125 > 3 m/s\^2 at (0\.96|1) s\)", proc.stderr), proc.stderr
+    # no task to converge: the result line names the camera it measured
+    assert "51 steps, measured (cam.csv" in proc.stdout + proc.stderr, proc.stdout
+    assert "converged" not in proc.stdout + proc.stderr
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["steps"] == 51 and summary["frames"] == 0
     header = (tmp_path / "out" / "trajectory.csv").read_text().splitlines()[0]
