@@ -137,13 +137,25 @@ class _Rows:
         self.rows.append((label, _fmt(value), "" if threshold is None else str(threshold), under))
 
 
+def _converged_cells(s: dict[str, Any]) -> str:
+    """The index's converged and final-error cells: ``measured`` and a dash for a camera
+    made elsewhere (no task)."""
+    if _dict(s.get("camera_path")):
+        return '<td>measured</td><td class="num">\u2014</td>'
+    return f'<td>{_e(s.get("converged"))}</td><td class="num">{_e(s.get("final_error"))}</td>'
+
+
 def _run_rows(rows: _Rows, s: dict[str, Any]) -> None:
     """The loop's figures: steps, time, convergence, errors, rank, conditioning, frames."""
     rows.add("steps", s.get("steps"))
     rows.add("simulated time (s)", s.get("simulated_time"))
-    rows.add("converged", s.get("converged"))
-    rows.add("initial error", s.get("initial_error"))
-    rows.add("final error", s.get("final_error"))
+    path = _dict(s.get("camera_path"))
+    if path:  # a camera made elsewhere: no task to converge, no image error
+        rows.add("camera measured", path.get("source"))
+    else:
+        rows.add("converged", s.get("converged"))
+        rows.add("initial error", s.get("initial_error"))
+        rows.add("final error", s.get("final_error"))
     if s.get("rank_min") is not None:
         rows.add("rank (min / max)", f"{_fmt(s.get('rank_min'))} / {_fmt(s.get('rank_max'))}")
     rows.add("conditioning (max)", s.get("cond_max"))
@@ -862,8 +874,8 @@ def _index(runs: list[ShotRun], ids: list[str], base: Path) -> str:
         body += (
             f'<tr><td><a href="#{sid}">{escape(run.name)}</a></td><td>{_badge(run.verdict)}</td>'
             f'<td class="num">{escape(counts)}</td><td class="num">{_e(s.get("steps"))}</td>'
-            f'<td>{_e(s.get("converged"))}</td><td class="num">{_e(s.get("final_error"))}</td>'
-            f'<td class="num">{_e(s.get("frames"))}</td>'
+            + _converged_cells(s)
+            + f'<td class="num">{_e(s.get("frames"))}</td>'
             f"<td>{escape(_folder_label(run, base))}</td></tr>\n"
         )
     head = (

@@ -218,3 +218,20 @@ def test_cli_errors_are_one_line_exit_2(
     assert "Traceback" not in result.output
     assert not (tmp_path / "r.html").exists()
     assert (tmp_path / "theirs.html").read_text(encoding="utf-8") == "x"
+
+
+def test_a_measured_camera_shows_its_camera_not_a_convergence(
+    tmp_path: Path, fake_output: MakeOutput
+) -> None:
+    """A camera made elsewhere has no task: the index says ``measured`` and the shot's
+    figures name the camera file, with no converged or final-error row."""
+    import json
+
+    folder = fake_output(tmp_path / "out" / "imported", "imported")
+    summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+    summary["camera_path"] = {"source": "bad_camera.glb: node 'Camera'", "keys": [0.0, 4.0]}
+    (folder / "summary.json").write_text(json.dumps(summary), encoding="utf-8")
+    text = build_report([tmp_path / "out"], tmp_path / "report.html").read_text(encoding="utf-8")
+    assert "<td>measured</td>" in text and "camera measured" in text
+    assert "bad_camera.glb: node" in text
+    assert "final error" not in text.split('<nav id="index">')[1].split("</nav>")[1]
