@@ -26,6 +26,7 @@ the line of sight) is NaN; the writers turn NaN into an empty field.
 from __future__ import annotations
 
 import bisect
+from typing import Literal, get_args
 
 import numpy as np
 
@@ -55,8 +56,8 @@ NEAR = 1e-6
 NEUTRAL = 0.25
 #: The third lines, as fractions of the frame width and height.
 THIRDS = (1.0 / 3.0, 2.0 / 3.0)
-#: The shot sizes, widest first (index = step on the scale).
-SHOT_SIZES = (
+#: A shot size's name (the file models' type: ``expect: shot_size``).
+ShotSizeName = Literal[
     "extreme_long",
     "long",
     "medium_long",
@@ -64,7 +65,9 @@ SHOT_SIZES = (
     "medium_close_up",
     "close_up",
     "extreme_close_up",
-)
+]
+#: The shot sizes, widest first (index = step on the scale).
+SHOT_SIZES: tuple[str, ...] = get_args(ShotSizeName)
 #: Lower bounds of ``r`` (subject height / frame height) of each size after the first
 #: (``docs/guide/composition.md``; the continuity gates use the same table).
 SHOT_SIZE_BOUNDS = (0.35, 1.2, 2.0, 3.0, 4.3, 7.0)

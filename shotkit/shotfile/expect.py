@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Annotated, Any, ClassVar, Literal, get_args
 
 from pydantic import Field, create_model, model_validator
 
+from shotkit.geometry.composition import ShotSizeName
 from shotkit.shotfile.common import (
     Coord,
     Float,
@@ -214,16 +215,6 @@ class VantageExpect(CheckEntry):
     )
 
 
-#: The shot sizes by name, widest first (``geometry.composition.SHOT_SIZES``).
-ShotSizeName = Literal[
-    "extreme_long",
-    "long",
-    "medium_long",
-    "medium",
-    "medium_close_up",
-    "close_up",
-    "extreme_close_up",
-]
 #: A frame fraction a composition bound takes (a negative headroom: the head is cut).
 FrameFraction = Annotated[Float, Field(ge=-1, le=2)]
 
