@@ -1175,6 +1175,12 @@ def _last_step(plan: Plan, until: float | None) -> int:
     return min(n_total, math.ceil(until / plan.dt - 1e-9))
 
 
+def _refuse_camera_path(plan: Plan) -> None:
+    """A plan that measures a camera made elsewhere has no closed loop to run."""
+    if plan.camera_path is not None:
+        raise ValueError("a camera_path plan has no closed loop: shotkit.api.simulate samples it")
+
+
 def simulate_run(
     plan: Plan,
     sensor: Any = None,
@@ -1215,11 +1221,9 @@ def simulate_run(
     SolveError
         A feature left the front of the camera, or the control produced NaN.
     ValueError
-        ``start`` is at or after the end of the run, or the plan measures a camera
-        made elsewhere (``camera_path``: ``shotkit.api.simulate`` samples it).
+        ``start`` is at or after the end of the run; a ``camera_path`` plan (no loop).
     """
-    if plan.camera_path is not None:
-        raise ValueError("a camera_path plan has no closed loop: shotkit.api.simulate samples it")
+    _refuse_camera_path(plan)
     start = SimState.at_rest(plan) if start is None else start
     i0, i_end = start.step, _last_step(plan, until)
     if i_end <= i0:
