@@ -103,16 +103,16 @@ def _arrow_indices(n: int, n_arrows: int) -> Index:
     return np.unique(np.round(np.linspace(0, n - 1, min(n_arrows, n))).astype(np.int64))
 
 
-def _view_arrows(traj: Trajectory, n_arrows: int, length: float) -> tuple[Array, Array]:
-    """Bases (k, 2) and vectors (k, 2) of the viewing-direction arrows."""
+def _view_arrows(traj: Trajectory, n_arrows: int, length: float) -> tuple[Array, Array, Array]:
+    """Bases (k, 2), vectors (k, 2) and times (k,) s of the viewing-direction arrows."""
     idx = _arrow_indices(traj.n, n_arrows)
     if idx.size == 0:
-        return np.zeros((0, 2)), np.zeros((0, 2))
+        return np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)
     T = np.asarray(traj.T_wc, dtype=np.float64)[idx]
     base = T[:, :2, 3]
     d = T[:, :2, 2] * length
     ok = np.all(np.isfinite(base), 1) & np.all(np.isfinite(d), 1)
-    return base[ok], d[ok]
+    return base[ok], d[ok], np.asarray(traj.t, dtype=np.float64)[idx][ok]
 
 
 def _set_limits(
@@ -301,14 +301,11 @@ def _draw_camera(
         ax.plot(
             p[:, 0], p[:, 1], color=color, lw=1.8, zorder=5, marker="o" if p.shape[0] < 2 else None
         )
-    base, d = _view_arrows(traj, n_arrows, arrow_len)
+    base, d, t_arrows = _view_arrows(traj, n_arrows, arrow_len)
     if base.shape[0]:
         arrows = [base[:, 0], base[:, 1], d[:, 0], d[:, 1]]
         if timed:  # each arrow in the colour of its time
-            idx = _arrow_indices(traj.n, n_arrows)
-            T = np.asarray(traj.T_wc, dtype=np.float64)[idx]
-            ok = np.all(np.isfinite(T[:, :2, 3]), 1) & np.all(np.isfinite(T[:, :2, 2]), 1)
-            arrows.append(np.asarray(traj.t)[idx][ok])
+            arrows.append(t_arrows)
         ax.quiver(
             *arrows,
             angles="xy",
@@ -322,12 +319,12 @@ def _draw_camera(
             zorder=5,
             alpha=0.85,
         )
-    ok = finite_rows(p[:, :2])
+    finite = np.all(np.isfinite(p[:, :2]), 1)
+    ok, t = p[finite, :2], np.asarray(traj.t, dtype=np.float64)[finite]
     if ok.shape[0]:
         first, last = ok[0], ok[-1]
         c0 = c1 = color
         if timed and time is not None:
-            t = np.asarray(traj.t)[np.all(np.isfinite(p[:, :2]), 1)]
             c0, c1 = _time_colour(time, float(t[0])), _time_colour(time, float(t[-1]))
         ax.plot(*first, marker="o", ms=9, mfc=c0, mec="black", mew=1.2, ls="none", zorder=7)
         if ok.shape[0] > 1:  # a single pose is only a start
@@ -407,7 +404,7 @@ def birdseye_figure(
         norm = None if span is None or span[1] <= span[0] else Normalize(*span)
         obj_handles, lights = _draw_scene(ax, traj, L, None if norm is None else (t, norm))
         _draw_camera(ax, traj, "C0", n_arrows, L, norm)
-        base, d = _view_arrows(traj, n_arrows, L)
+        base, d, _ = _view_arrows(traj, n_arrows, L)
         _set_limits(ax, [*pts, base + d], limits)
         if norm is not None:
             bar = fig.colorbar(
@@ -467,7 +464,7 @@ def birdseye_overlay_figure(
         any_arrows = False
         for (label, tr), c in zip(items, colors, strict=True):
             _draw_camera(ax, tr, c, n_arrows, L)
-            base, d = _view_arrows(tr, n_arrows, L)
+            base, d, _ = _view_arrows(tr, n_arrows, L)
             any_arrows |= base.shape[0] > 0
             tips.append(base + d)
             handles.append(Line2D([], [], color=c, lw=1.8, label=label))
