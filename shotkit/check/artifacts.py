@@ -28,6 +28,7 @@ from shotkit.pngfile import write_png
 from shotkit.render.overlays import draw_error_marks
 from shotkit.render.renderer import Renderer
 from shotkit.render.sampling import pose_at, sample_fovs, step_index
+from shotkit.sim.motion import world_velocities
 from shotkit.trajectory import Trajectory
 
 
@@ -113,8 +114,7 @@ def failures_plot(path: Path, failed: Sequence[CheckResult], traj: Trajectory) -
         style,
     )
 
-    p = traj.positions
-    speed = np.linalg.norm(np.diff(p, axis=0), axis=1) / np.diff(traj.t)
+    speed = np.linalg.norm(world_velocities(traj)[0], axis=1)  # over each step
     mid = 0.5 * (traj.t[:-1] + traj.t[1:])
     acc = traj.metrics.get("acc_linear")
     with style():
